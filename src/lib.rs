@@ -1,0 +1,16 @@
+//! egc: a compiler and interpreter for EventGraph (`.egraph`) files.
+//!
+//! The modules follow the pipeline from text to torque:
+//! [`syntax`] (text -> AST with spans) -> [`check`] (semantic passes, Constraints 1-8,
+//! lowering) -> [`graph`] (the compiled EventGraph) -> [`exec`] (the dispatcher) <->
+//! [`sim`] (the built-in world); [`learn`] tunes a graph's parameters on top;
+//! [`diag`] and [`cli`] sit at the edges.
+
+pub mod check;
+pub mod cli;
+pub mod diag;
+pub mod exec;
+pub mod graph;
+pub mod learn;
+pub mod sim;
+pub mod syntax;

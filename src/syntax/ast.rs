@@ -1,0 +1,276 @@
+//! The abstract syntax tree of an `.egraph` file. Every node carries its byte span.
+
+/// A byte range `[start, end)` in the source.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Span {
+    pub start: usize,
+    pub end: usize,
+}
+
+impl Span {
+    pub fn new(start: usize, end: usize) -> Self {
+        Span { start, end }
+    }
+    pub fn len(&self) -> usize {
+        self.end - self.start
+    }
+    pub fn is_empty(&self) -> bool {
+        self.start == self.end
+    }
+    /// The smallest span covering both.
+    pub fn to(self, other: Span) -> Span {
+        Span::new(self.start.min(other.start), self.end.max(other.end))
+    }
+}
+
+/// A name as written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ident {
+    pub name: String,
+    pub span: Span,
+}
+
+/// A string literal (labels), without the quotes, escapes resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StrLit {
+    pub value: String,
+    pub span: Span,
+}
+
+/// A parsed file: the statements that parsed, and the ones that did not.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct File {
+    pub items: Vec<Item>,
+    /// One per broken statement (recovery skips to the next `;` or `}`).
+    pub errors: Vec<SyntaxError>,
+}
+
+/// A statement that did not parse.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SyntaxError {
+    /// What the parser expected, in human words ("expected `;` or an operator").
+    pub message: String,
+    /// Where the parse failed (often a single position: length 0 or 1).
+    pub span: Span,
+    /// The whole skipped statement.
+    pub statement: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Item {
+    World(WorldBlock),
+    Port(PortDecl),
+    Start(StartDecl),
+    Event(EventDecl),
+    End(EventDecl),
+    Control(ControlDecl),
+    Edge(EdgeDecl),
+    Maximize(MaximizeDecl),
+    Learn(LearnBlock),
+}
+
+impl Item {
+    pub fn span(&self) -> Span {
+        match self {
+            Item::World(x) => x.span,
+            Item::Port(x) => x.span,
+            Item::Start(x) => x.span,
+            Item::Event(x) | Item::End(x) => x.span,
+            Item::Control(x) => x.span,
+            Item::Edge(x) => x.span,
+            Item::Maximize(x) => x.span,
+            Item::Learn(x) => x.span,
+        }
+    }
+}
+
+/// `world NAME { KEY = VALUE; ... }`
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorldBlock {
+    pub name: Ident,
+    pub entries: Vec<WorldEntry>,
+    pub span: Span,
+}
+
+/// `J1.range = [lo, hi];`, `dt = 0.001;`, `trampoline = off;`
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorldEntry {
+    /// Dotted key: `["J1", "range"]`, `["dt"]`.
+    pub key: Vec<Ident>,
+    pub value: WorldValue,
+    pub span: Span,
+}
+
+impl WorldEntry {
+    /// The key as written, `J1.range`.
+    pub fn key_text(&self) -> String {
+        self.key.iter().map(|i| i.name.as_str()).collect::<Vec<_>>().join(".")
+    }
+    pub fn key_span(&self) -> Span {
+        self.key[0].span.to(self.key[self.key.len() - 1].span)
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum WorldValue {
+    Expr(Expr),
+    /// `[lo, hi]`
+    Range(Expr, Expr, Span),
+    /// `off`
+    Off(Span),
+}
+
+/// `port NAME -> JOINT;`
+#[derive(Clone, Debug, PartialEq)]
+pub struct PortDecl {
+    pub name: Ident,
+    pub joint: Ident,
+    pub span: Span,
+}
+
+/// `start NAME;`
+#[derive(Clone, Debug, PartialEq)]
+pub struct StartDecl {
+    pub name: Ident,
+    pub span: Span,
+}
+
+/// `event NAME ["label"] when COND;` and `end NAME ["label"] when COND;`
+#[derive(Clone, Debug, PartialEq)]
+pub struct EventDecl {
+    pub name: Ident,
+    pub label: Option<StrLit>,
+    pub condition: Expr,
+    pub span: Span,
+}
+
+/// `control NAME ["label"] on PORT = PRIMITIVE(ARG: EXPR, ...);`
+#[derive(Clone, Debug, PartialEq)]
+pub struct ControlDecl {
+    pub name: Ident,
+    pub label: Option<StrLit>,
+    pub port: Ident,
+    pub primitive: Ident,
+    pub args: Vec<Arg>,
+    pub span: Span,
+}
+
+/// `ARG: EXPR`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Arg {
+    pub name: Ident,
+    pub value: Expr,
+    pub span: Span,
+}
+
+/// `E1` or `C11.peak`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointRef {
+    pub node: Ident,
+    pub point: Option<Ident>,
+    pub span: Span,
+}
+
+/// `FROM -> TO [by EXPR] [predict EXPR];`
+#[derive(Clone, Debug, PartialEq)]
+pub struct EdgeDecl {
+    pub from: PointRef,
+    pub to: PointRef,
+    pub by: Option<Expr>,
+    pub predict: Option<Expr>,
+    pub span: Span,
+}
+
+/// `maximize [at EVENT]: EXPR;`
+#[derive(Clone, Debug, PartialEq)]
+pub struct MaximizeDecl {
+    pub at: Option<Ident>,
+    pub expr: Expr,
+    pub span: Span,
+}
+
+/// `learn { KEY = VALUE; ... }`
+#[derive(Clone, Debug, PartialEq)]
+pub struct LearnBlock {
+    pub entries: Vec<LearnEntry>,
+    pub span: Span,
+}
+
+/// `population = 20;`, `optimizer = cmaes;` (an identifier value is a `Name` expr).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LearnEntry {
+    pub key: Ident,
+    pub value: Expr,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expr {
+    pub kind: ExprKind,
+    pub span: Span,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UnaryOp {
+    Neg,
+    Not,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BinaryOp {
+    Or,
+    And,
+    Eq,
+    Ne,
+    Lt,
+    Le,
+    Gt,
+    Ge,
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Pow,
+}
+
+impl BinaryOp {
+    pub fn symbol(self) -> &'static str {
+        match self {
+            BinaryOp::Or => "||",
+            BinaryOp::And => "&&",
+            BinaryOp::Eq => "==",
+            BinaryOp::Ne => "!=",
+            BinaryOp::Lt => "<",
+            BinaryOp::Le => "<=",
+            BinaryOp::Gt => ">",
+            BinaryOp::Ge => ">=",
+            BinaryOp::Add => "+",
+            BinaryOp::Sub => "-",
+            BinaryOp::Mul => "*",
+            BinaryOp::Div => "/",
+            BinaryOp::Pow => "^",
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExprKind {
+    /// `0.1`, `5e-3`.
+    Number(f64),
+    /// `true`, `false`.
+    Bool(bool),
+    /// A name, possibly dotted: `pi`, `g`, `t`, `height`, `L0.vz`, `J1.q`, `cmaes`.
+    Name(Vec<Ident>),
+    Unary(UnaryOp, Box<Expr>),
+    Binary(BinaryOp, Box<Expr>, Box<Expr>),
+    /// `sqrt(x)`, `contact(L3)`, `contact()`.
+    Call(Ident, Vec<Expr>),
+    /// `learn INIT in [LO, HI]`.
+    Learn {
+        init: Box<Expr>,
+        lo: Box<Expr>,
+        hi: Box<Expr>,
+    },
+    /// `(e)`, kept so spans and the formatter see the parentheses.
+    Paren(Box<Expr>),
+}

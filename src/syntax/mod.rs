@@ -1,0 +1,4 @@
+//! Text -> AST: the pest grammar (`grammar/eventgraph.pest`), with spans and
+//! per-statement recovery.
+
+pub mod ast;
