@@ -43,6 +43,15 @@ pub struct File {
     pub items: Vec<Item>,
     /// One per broken statement (recovery skips to the next `;` or `}`).
     pub errors: Vec<SyntaxError>,
+    /// Every comment, in source order (the formatter keeps them).
+    pub comments: Vec<Comment>,
+}
+
+/// A `// ...` or `/* ... */` comment; `text` includes the delimiters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Comment {
+    pub text: String,
+    pub span: Span,
 }
 
 /// A statement that did not parse.
