@@ -118,7 +118,10 @@ impl Expr {
                     Func::Tan => v(0).tan(),
                     Func::Exp => v(0).exp(),
                     Func::Ln => v(0).ln(),
-                    Func::Min => args.iter().map(|a| a.eval(params, state)).fold(f64::INFINITY, f64::min),
+                    Func::Min => args
+                        .iter()
+                        .map(|a| a.eval(params, state))
+                        .fold(f64::INFINITY, f64::min),
                     Func::Max => args
                         .iter()
                         .map(|a| a.eval(params, state))

@@ -21,7 +21,10 @@ pub type ParamId = usize;
 pub enum PointOwner {
     Event(EventId),
     /// Control point `index` (0-based, in time order) of a C-node.
-    Control { node: ControlId, index: usize },
+    Control {
+        node: ControlId,
+        index: usize,
+    },
 }
 
 /// A control point or an event's instant.
@@ -204,7 +207,9 @@ impl EventGraph {
 
     /// The EE edge leading into event `e` (its previous event is that edge's `from`).
     pub fn incoming_ee(&self, e: EventId) -> Option<EdgeId> {
-        self.points[self.events[e].point].incoming.filter(|&i| self.edges[i].is_ee)
+        self.points[self.events[e].point]
+            .incoming
+            .filter(|&i| self.edges[i].is_ee)
     }
 }
 

@@ -2,8 +2,10 @@
 //!
 //! Knows nothing of EventGraphs: it takes joint torques and gives observations.
 
+pub mod kinematics;
 pub mod observe;
 pub mod world;
 
+pub use kinematics::initial_observation;
 pub use observe::{JointQuantity, LinkQuantity, Observation, Signal};
-pub use world::{JointParams, LinkParams, Robot, Trampoline, World, N_JOINTS, N_LINKS};
+pub use world::{JointParams, LinkParams, N_JOINTS, N_LINKS, Robot, Trampoline, World};

@@ -132,6 +132,7 @@ impl Default for World {
 impl JointParams {
     /// The initial angle: `q0`, or the in-range value nearest to zero (thesis 5.3.1).
     pub fn initial_angle(&self) -> f64 {
-        self.q0.unwrap_or_else(|| 0.0_f64.clamp(self.range.0, self.range.1))
+        self.q0
+            .unwrap_or_else(|| 0.0_f64.clamp(self.range.0, self.range.1))
     }
 }

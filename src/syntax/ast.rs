@@ -113,7 +113,11 @@ pub struct WorldEntry {
 impl WorldEntry {
     /// The key as written, `J1.range`.
     pub fn key_text(&self) -> String {
-        self.key.iter().map(|i| i.name.as_str()).collect::<Vec<_>>().join(".")
+        self.key
+            .iter()
+            .map(|i| i.name.as_str())
+            .collect::<Vec<_>>()
+            .join(".")
     }
     pub fn key_span(&self) -> Span {
         self.key[0].span.to(self.key[self.key.len() - 1].span)
