@@ -12,5 +12,6 @@ pub mod diag;
 pub mod exec;
 pub mod graph;
 pub mod learn;
+pub mod plot;
 pub mod sim;
 pub mod syntax;

@@ -1,0 +1,333 @@
+//! Line charts in SVG: series, spread bands, shaded intervals and event markers.
+
+use svg::node::element::{Group, Line, Path, Rectangle, Text, path::Data};
+
+/// Colours that stay distinguishable side by side.
+pub const PALETTE: [&str; 8] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
+];
+
+/// One line.
+#[derive(Clone, Debug)]
+pub struct Series {
+    pub name: String,
+    pub points: Vec<(f64, f64)>,
+    pub color: String,
+}
+
+/// A filled area between two curves sampled at the same x (e.g. quartiles).
+#[derive(Clone, Debug)]
+pub struct Band {
+    pub name: String,
+    /// (x, lower, upper).
+    pub points: Vec<(f64, f64, f64)>,
+    pub color: String,
+}
+
+/// A shaded x interval on one row of the chart (e.g. a C-node's active interval).
+#[derive(Clone, Debug)]
+pub struct Shade {
+    pub x0: f64,
+    pub x1: f64,
+    pub label: String,
+    pub color: String,
+}
+
+/// A labelled vertical line (e.g. an event).
+#[derive(Clone, Debug)]
+pub struct Marker {
+    pub x: f64,
+    pub label: String,
+}
+
+/// A chart with axes, ticks and a legend.
+#[derive(Clone, Debug, Default)]
+pub struct Chart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+    pub bands: Vec<Band>,
+    pub shades: Vec<Shade>,
+    pub markers: Vec<Marker>,
+    /// Fixed x range; `None` = fit the data.
+    pub x_range: Option<(f64, f64)>,
+}
+
+/// Tick positions that a person would choose: steps of 1, 2 or 5 times a power of ten.
+pub fn nice_ticks(lo: f64, hi: f64, max_ticks: usize) -> Vec<f64> {
+    if !(lo.is_finite() && hi.is_finite()) || hi <= lo || max_ticks == 0 {
+        return vec![lo];
+    }
+    let raw = (hi - lo) / max_ticks as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last).map(|i| i as f64 * step).collect()
+}
+
+fn format_tick(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e5).contains(&a) {
+        format!("{v:.0e}")
+    } else {
+        let s = format!("{v:.3}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    }
+}
+
+fn text(x: f64, y: f64, s: &str, size: f64, anchor: &str) -> Text {
+    Text::new(s)
+        .set("x", x)
+        .set("y", y)
+        .set("font-size", size)
+        .set("font-family", "sans-serif")
+        .set("text-anchor", anchor)
+}
+
+impl Chart {
+    fn data_range(&self) -> ((f64, f64), (f64, f64)) {
+        let mut xs = (f64::INFINITY, f64::NEG_INFINITY);
+        let mut ys = (f64::INFINITY, f64::NEG_INFINITY);
+        let mut add = |x: f64, y: f64| {
+            if x.is_finite() && y.is_finite() {
+                xs = (xs.0.min(x), xs.1.max(x));
+                ys = (ys.0.min(y), ys.1.max(y));
+            }
+        };
+        for s in &self.series {
+            for &(x, y) in &s.points {
+                add(x, y);
+            }
+        }
+        for b in &self.bands {
+            for &(x, lo, hi) in &b.points {
+                add(x, lo);
+                add(x, hi);
+            }
+        }
+        if let Some(r) = self.x_range {
+            xs = r;
+        }
+        if !xs.0.is_finite() {
+            xs = (0.0, 1.0);
+        }
+        if !ys.0.is_finite() {
+            ys = (0.0, 1.0);
+        }
+        if xs.1 <= xs.0 {
+            xs.1 = xs.0 + 1.0;
+        }
+        if ys.1 <= ys.0 {
+            ys = (ys.0 - 1.0, ys.1 + 1.0);
+        }
+        let pad = (ys.1 - ys.0) * 0.05;
+        (xs, (ys.0 - pad, ys.1 + pad))
+    }
+
+    /// Draw the chart into the box (x, y, width, height), in SVG user units.
+    pub fn render(&self, x: f64, y: f64, width: f64, height: f64) -> Group {
+        let (left, right, top, bottom) = (60.0, 130.0, 28.0, 40.0);
+        let (pw, ph) = (
+            (width - left - right).max(10.0),
+            (height - top - bottom).max(10.0),
+        );
+        let ((x0, x1), (y0, y1)) = self.data_range();
+        let sx = move |v: f64| left + (v - x0) / (x1 - x0) * pw;
+        let sy = move |v: f64| top + ph - (v - y0) / (y1 - y0) * ph;
+        let mut g = Group::new().set("transform", format!("translate({x},{y})"));
+        g = g.add(
+            text(left + pw / 2.0, 18.0, &self.title, 14.0, "middle").set("font-weight", "bold"),
+        );
+        g = g.add(
+            Rectangle::new()
+                .set("x", left)
+                .set("y", top)
+                .set("width", pw)
+                .set("height", ph)
+                .set("fill", "white")
+                .set("stroke", "#444"),
+        );
+        // Shaded intervals, one row each so overlapping intervals stay readable.
+        let rows = self.shades.len().max(1) as f64;
+        for (i, s) in self.shades.iter().enumerate() {
+            let (a, b) = (sx(s.x0.max(x0)), sx(s.x1.min(x1)));
+            if b <= a {
+                continue;
+            }
+            let h = ph / rows;
+            g = g.add(
+                Rectangle::new()
+                    .set("x", a)
+                    .set("y", top + i as f64 * h)
+                    .set("width", b - a)
+                    .set("height", h)
+                    .set("fill", s.color.as_str())
+                    .set("fill-opacity", 0.18),
+            );
+            if !s.label.is_empty() {
+                g = g.add(
+                    text(
+                        a + 2.0,
+                        top + i as f64 * h + h.min(12.0) - 2.0,
+                        &s.label,
+                        h.clamp(6.0, 10.0),
+                        "start",
+                    )
+                    .set("fill", "#333"),
+                );
+            }
+        }
+        for t in nice_ticks(x0, x1, 8) {
+            let px = sx(t);
+            g = g.add(
+                Line::new()
+                    .set("x1", px)
+                    .set("x2", px)
+                    .set("y1", top + ph)
+                    .set("y2", top + ph + 4.0)
+                    .set("stroke", "#444"),
+            );
+            g = g.add(text(px, top + ph + 16.0, &format_tick(t), 10.0, "middle"));
+        }
+        for t in nice_ticks(y0, y1, 6) {
+            let py = sy(t);
+            g = g.add(
+                Line::new()
+                    .set("x1", left)
+                    .set("x2", left + pw)
+                    .set("y1", py)
+                    .set("y2", py)
+                    .set("stroke", "#ddd"),
+            );
+            g = g.add(text(left - 6.0, py + 3.5, &format_tick(t), 10.0, "end"));
+        }
+        if y0 < 0.0 && y1 > 0.0 {
+            g = g.add(
+                Line::new()
+                    .set("x1", left)
+                    .set("x2", left + pw)
+                    .set("y1", sy(0.0))
+                    .set("y2", sy(0.0))
+                    .set("stroke", "#888"),
+            );
+        }
+        g = g.add(text(
+            left + pw / 2.0,
+            height - 6.0,
+            &self.x_label,
+            11.0,
+            "middle",
+        ));
+        g = g.add(text(0.0, 0.0, &self.y_label, 11.0, "middle").set(
+            "transform",
+            format!("translate(14,{}) rotate(-90)", top + ph / 2.0),
+        ));
+        for b in &self.bands {
+            let mut d = Data::new();
+            for (i, &(xv, lo, _)) in b.points.iter().enumerate() {
+                d = if i == 0 {
+                    d.move_to((sx(xv), sy(lo)))
+                } else {
+                    d.line_to((sx(xv), sy(lo)))
+                };
+            }
+            for &(xv, _, hi) in b.points.iter().rev() {
+                d = d.line_to((sx(xv), sy(hi)));
+            }
+            if !b.points.is_empty() {
+                g = g.add(
+                    Path::new()
+                        .set("d", d.close())
+                        .set("fill", b.color.as_str())
+                        .set("fill-opacity", 0.2)
+                        .set("stroke", "none"),
+                );
+            }
+        }
+        for s in &self.series {
+            let mut d = Data::new();
+            let mut pen_down = false;
+            for &(xv, yv) in &s.points {
+                if !(xv.is_finite() && yv.is_finite()) {
+                    pen_down = false;
+                    continue;
+                }
+                d = if pen_down {
+                    d.line_to((sx(xv), sy(yv)))
+                } else {
+                    d.move_to((sx(xv), sy(yv)))
+                };
+                pen_down = true;
+            }
+            g = g.add(
+                Path::new()
+                    .set("d", d)
+                    .set("fill", "none")
+                    .set("stroke", s.color.as_str())
+                    .set("stroke-width", 1.5),
+            );
+        }
+        for m in &self.markers {
+            if m.x < x0 || m.x > x1 {
+                continue;
+            }
+            let px = sx(m.x);
+            g = g.add(
+                Line::new()
+                    .set("x1", px)
+                    .set("x2", px)
+                    .set("y1", top)
+                    .set("y2", top + ph)
+                    .set("stroke", "#000")
+                    .set("stroke-dasharray", "4 3"),
+            );
+            g = g.add(text(px + 3.0, top + ph - 4.0, &m.label, 10.0, "start"));
+        }
+        let mut ly = top + 6.0;
+        for (name, color) in self
+            .series
+            .iter()
+            .map(|s| (&s.name, &s.color))
+            .chain(self.bands.iter().map(|b| (&b.name, &b.color)))
+        {
+            if name.is_empty() {
+                continue;
+            }
+            g = g.add(
+                Rectangle::new()
+                    .set("x", left + pw + 10.0)
+                    .set("y", ly)
+                    .set("width", 14.0)
+                    .set("height", 8.0)
+                    .set("fill", color.as_str()),
+            );
+            g = g.add(text(left + pw + 28.0, ly + 8.0, name, 11.0, "start"));
+            ly += 16.0;
+        }
+        g
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_round_and_inside() {
+        let t = nice_ticks(0.0, 4.0, 8);
+        assert_eq!(t, vec![0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0]);
+        let t = nice_ticks(-63.0, 41.0, 6);
+        assert!(t.iter().all(|v| (-63.0..=41.0).contains(v)));
+        assert!(t.contains(&0.0) && t.windows(2).all(|w| (w[1] - w[0] - 20.0).abs() < 1e-9));
+    }
+}
