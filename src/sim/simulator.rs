@@ -114,13 +114,13 @@ pub struct Simulator {
 /// Checks every number of `world`; the message names the offending key.
 pub fn validate(world: &World) -> Result<(), SimError> {
     fn positive(key: &str, v: f64) -> Result<(), SimError> {
-        if !(v > 0.0) {
+        if v.is_nan() || v <= 0.0 {
             return Err(SimError::InvalidWorld(format!("`{key}` must be > 0")));
         }
         finite(key, v)
     }
     fn non_negative(key: &str, v: f64) -> Result<(), SimError> {
-        if !(v >= 0.0) {
+        if v.is_nan() || v < 0.0 {
             return Err(SimError::InvalidWorld(format!("`{key}` must be >= 0")));
         }
         finite(key, v)
@@ -242,13 +242,14 @@ impl Simulator {
             x[TRAMP_Z] = 0.0;
             x[TRAMP_VZ] = 0.0;
         }
-        if let Some((quantity, value)) = first_bad(&x) {
+        if let Some((i, value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            let quantity = STATE_NAMES[i];
             return Err(SimError::InvalidWorld(format!(
                 "state `{quantity}` must be finite, got {value}"
             )));
         }
         let n = x.fixed_rows::<4>(QUAT).norm();
-        if !(n > 0.0) {
+        if n == 0.0 {
             return Err(SimError::InvalidWorld(
                 "state orientation must be a non-zero quaternion".into(),
             ));
@@ -475,11 +476,6 @@ impl Simulator {
 
 /// The first non-finite or absurd entry of a state vector, by its state name.
 fn first_bad(x: &StateVector) -> Option<(&'static str, f64)> {
-    const NAMES: [&str; N_STATE] = [
-        "L0.x", "L0.y", "L0.z", "L0.qw", "L0.qx", "L0.qy", "L0.qz", "J1.q", "J2.q", "J3.q",
-        "L0.vx", "L0.vy", "L0.vz", "L0.wx", "L0.wy", "L0.wz", "J1.dq", "J2.dq", "J3.dq", "tramp.z",
-        "tramp.vz",
-    ];
     for (i, v) in x.iter().enumerate() {
         let bound = match i {
             POS..QUAT | TRAMP_Z => MAX_DISTANCE,
@@ -488,22 +484,28 @@ fn first_bad(x: &StateVector) -> Option<(&'static str, f64)> {
             _ => MAX_SPEED,
         };
         if !v.is_finite() || v.abs() > bound {
-            return Some((NAMES[i], *v));
+            return Some((STATE_NAMES[i], *v));
         }
     }
     None
 }
 
+/// Names of the state vector's entries (the language's state names where it has one).
+const STATE_NAMES: [&str; N_STATE] = [
+    "L0.x", "L0.y", "L0.z", "L0.qw", "L0.qx", "L0.qy", "L0.qz", "J1.q", "J2.q", "J3.q", "L0.vx",
+    "L0.vy", "L0.vz", "L0.wx", "L0.wy", "L0.wz", "J1.dq", "J2.dq", "J3.dq", "tramp.z", "tramp.vz",
+];
+
 /// The first link speed beyond [`MAX_SPEED`] (the base's is checked in the state).
 fn first_bad_link(obs: &Observation) -> Option<(String, f64)> {
     for (k, l) in obs.links.iter().enumerate() {
         for (axis, v) in ["x", "y", "z"].iter().zip(l.vel) {
-            if !(v.abs() <= MAX_SPEED) {
+            if v.is_nan() || v.abs() > MAX_SPEED {
                 return Some((format!("L{k}.v{axis}"), v));
             }
         }
         for (axis, w) in ["x", "y", "z"].iter().zip(l.omega) {
-            if !(w.abs() <= MAX_SPEED) {
+            if w.is_nan() || w.abs() > MAX_SPEED {
                 return Some((format!("L{k}.w{axis}"), w));
             }
         }

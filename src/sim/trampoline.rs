@@ -30,7 +30,8 @@ pub fn reaction(
     } else {
         (*end_b, *end_a)
     };
-    if !(p1.z < zs) {
+    let immersed = p1.z < zs;
+    if !immersed {
         return None;
     }
     // Where the axis crosses the surface; p2 itself when fully submerged.
@@ -41,7 +42,8 @@ pub fn reaction(
     };
     let r = px - p1;
     let len = r.norm();
-    if !(len > 0.0) {
+    let has_length = len > 0.0;
+    if !has_length {
         return None;
     }
     let u_hat = r / len;
