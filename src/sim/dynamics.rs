@@ -9,7 +9,8 @@
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 use super::spatial::{
-    SpatialMatrix, SpatialVector, angular, cross_force, cross_motion, join, linear, spatial_inertia,
+    SpatialMatrix, SpatialVector, angular, cross_force, cross_motion, join, linear, solve_spd,
+    spatial_inertia,
 };
 use super::world::{N_JOINTS, N_LINKS, Robot};
 
@@ -96,6 +97,18 @@ pub struct Kinematics {
 impl Kinematics {
     #[inline]
     pub fn new(model: &Model, cs: &ChainState) -> Kinematics {
+        Self::compute(model, cs, true)
+    }
+
+    /// Poses and velocities only: `inertia` and `inertia_com` are left zero (for the
+    /// observation, which needs no mass properties).
+    #[inline]
+    pub fn geometry(model: &Model, cs: &ChainState) -> Kinematics {
+        Self::compute(model, cs, false)
+    }
+
+    #[inline]
+    fn compute(model: &Model, cs: &ChainState, with_inertia: bool) -> Kinematics {
         let mut k = Kinematics {
             rot: [Matrix3::identity(); N_LINKS],
             com: [Vector3::zeros(); N_LINKS],
@@ -136,9 +149,18 @@ impl Kinematics {
             k.s[j - 1] = s;
             k.xi[j] = k.xi[j - 1] + s * cs.dq[j - 1];
         }
+        if !with_inertia {
+            return k;
+        }
         for i in 0..N_LINKS {
+            // R Ī Rᵀ = Σ_a Ī_a r_a r_aᵀ over the columns r_a of R.
             let r = &k.rot[i];
-            let ic = r * Matrix3::from_diagonal(&model.principal_inertia[i]) * r.transpose();
+            let pi = &model.principal_inertia[i];
+            let mut ic = Matrix3::zeros();
+            for a in 0..3 {
+                let col = r.column(a);
+                ic += (col * col.transpose()) * pi[a];
+            }
             k.inertia_com[i] = ic;
             k.inertia[i] = spatial_inertia(model.mass[i], &k.com[i], &ic);
         }
@@ -218,7 +240,7 @@ pub fn articulated_body(
         c[j - 1] = cj;
     }
     // eq. E.18: the base is free, F_0 = 0.
-    let base = -ia[0].cholesky()?.solve(&pa[0]);
+    let base = -solve_spd(&ia[0], &pa[0])?;
     let mut a = base;
     let mut qdd = [0.0; N_JOINTS];
     for j in 0..N_JOINTS {

@@ -433,7 +433,7 @@ impl Simulator {
 
     /// The observation of state `x` (time not set).
     fn observe(&self, x: &StateVector) -> Observation {
-        let kin = self.kinematics(x);
+        let kin = Kinematics::geometry(&self.model, &Self::chain_state(x));
         let zs = x[TRAMP_Z];
         let mut obs = Observation {
             t: self.time(),

@@ -74,6 +74,51 @@ pub fn spatial_inertia(m: f64, c: &Vector3<f64>, inertia: &Matrix3<f64>) -> Spat
     out
 }
 
+/// Solves `a x = b` for a symmetric positive-definite 6x6 `a` by Cholesky factorisation,
+/// written out for the fixed size (nalgebra's general one dominates the ABA's cost);
+/// `None` if `a` is not positive definite.
+#[inline]
+pub fn solve_spd(a: &SpatialMatrix, b: &SpatialVector) -> Option<SpatialVector> {
+    // Lower factor L (a = L Lᵀ), row by row; `inv_diag` holds 1 / L_ii.
+    let mut l = [[0.0_f64; 6]; 6];
+    let mut inv_diag = [0.0_f64; 6];
+    for i in 0..6 {
+        for j in 0..=i {
+            let mut sum = a[(i, j)];
+            for k in 0..j {
+                sum -= l[i][k] * l[j][k];
+            }
+            if i == j {
+                if sum.is_nan() || sum <= 0.0 {
+                    return None;
+                }
+                let d = sum.sqrt();
+                l[i][i] = d;
+                inv_diag[i] = 1.0 / d;
+            } else {
+                l[i][j] = sum * inv_diag[j];
+            }
+        }
+    }
+    let mut y = [0.0_f64; 6];
+    for i in 0..6 {
+        let mut sum = b[i];
+        for k in 0..i {
+            sum -= l[i][k] * y[k];
+        }
+        y[i] = sum * inv_diag[i];
+    }
+    let mut x = SpatialVector::zeros();
+    for i in (0..6).rev() {
+        let mut sum = y[i];
+        for k in i + 1..6 {
+            sum -= l[k][i] * x[k];
+        }
+        x[i] = sum * inv_diag[i];
+    }
+    Some(x)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -90,6 +135,20 @@ mod tests {
         let vc = linear(&xi) + w.cross(&c);
         let expected = join(&(vc * m), &(inertia * w + c.cross(&(vc * m))));
         assert!((h - expected).norm() < 1e-14);
+    }
+
+    #[test]
+    fn spd_solve_matches_nalgebra() {
+        let m = 1.7;
+        let c = Vector3::new(0.3, -0.2, 1.1);
+        let inertia = Matrix3::new(0.5, 0.01, 0.02, 0.01, 0.4, 0.03, 0.02, 0.03, 0.2);
+        let a = spatial_inertia(m, &c, &inertia);
+        let b = SpatialVector::new(0.4, -1.0, 0.2, 0.7, 0.1, -0.5);
+        let ours = solve_spd(&a, &b).unwrap();
+        let theirs = a.cholesky().unwrap().solve(&b);
+        assert!((ours - theirs).norm() <= 1e-12 * theirs.norm());
+        assert!((a * ours - b).norm() <= 1e-12 * b.norm());
+        assert!(solve_spd(&(-a), &b).is_none());
     }
 
     #[test]

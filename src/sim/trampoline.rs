@@ -50,7 +50,7 @@ pub fn reaction(
     let ez = Vector3::z();
 
     // Restoring term. eq. E.24 with the effective area max(d d_xy, π d²/4) (model.md).
-    let d_xy = r.x.hypot(r.y); // eq. E.22
+    let d_xy = (r.x * r.x + r.y * r.y).sqrt(); // eq. E.22
     let area = (d * d_xy).max(PI * d * d / 4.0);
     let kda = tramp.depth_stiffness * area;
     let f_k = kda * (zs - 0.5 * px.z - 0.5 * p1.z);
