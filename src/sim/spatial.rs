@@ -85,8 +85,8 @@ pub fn solve_spd(a: &SpatialMatrix, b: &SpatialVector) -> Option<SpatialVector> 
     for i in 0..6 {
         for j in 0..=i {
             let mut sum = a[(i, j)];
-            for k in 0..j {
-                sum -= l[i][k] * l[j][k];
+            for (lik, ljk) in l[i][..j].iter().zip(&l[j][..j]) {
+                sum -= lik * ljk;
             }
             if i == j {
                 if sum.is_nan() || sum <= 0.0 {
