@@ -1,1 +1,30 @@
-//! placeholder
+//! The dispatcher: executes a compiled EventGraph at every sampling instant and turns it
+//! into port outputs (thesis chapter 4, appendices A and C; eventgraph.md §4).
+//!
+//! What the run-time checks do (the run always goes on, nothing panics):
+//! - `EG007` (Constraint 7): a control point mapped before the previous event of the
+//!   event it hangs from is reported when it occurs; it occurs at once all the same.
+//! - `EG003` (Constraint 3): a non-positive (or not-a-number) event prediction is
+//!   reported once per edge and execution and ignored: at the reference's occurrence the
+//!   event falls back to its est-metric (no estimate if that is not positive either);
+//!   a per-step re-prediction keeps the previous prediction.
+//! - `EX001`: a metric that evaluates to NaN or an infinity is replaced by the edge's
+//!   est-metric (0 if that is not usable).
+//! - `EX002`: a width that evaluates to NaN or an infinity is replaced by its estimate.
+//! - `EX003`: re-timing that does not settle (a cycle of dependencies) is stopped.
+//! - `EX004`: a parameter vector of the wrong length; missing values take their
+//!   initial values.
+//!
+//! Reading of eq. 4.5: the ε-hysteresis is applied once, to the re-predicted event's
+//! time (Edge.CalcRest); when the change is accepted it propagates to the dependants
+//! exactly.
+
+mod dispatcher;
+mod estimates;
+mod predict;
+#[doc(hidden)]
+pub mod testing;
+
+pub use dispatcher::{Dispatcher, RuntimeDiagnostic, codes};
+pub use estimates::{Estimates, Tally};
+pub use predict::{EPSILON, passes_update_condition, predict_event_time};

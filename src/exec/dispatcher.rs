@@ -1,0 +1,1170 @@
+//! The dispatcher: EventGraph.Run and EventGraph.StepBy (thesis Algorithm 1, appendix C).
+//!
+//! Three sets drive a step (thesis 4.3): the *waiting points* (monitored events and
+//! control points that may occur next), the *active C-nodes* (whose primitive writes
+//! its port input) and the *active edges* (EE edges whose to-event is predicted). A step
+//! touches only the members of these sets and what an occurrence or an accepted
+//! re-prediction propagates to; nothing loops over the whole graph.
+
+use crate::exec::estimates::Estimates;
+use crate::exec::predict::{passes_update_condition, predict_event_time};
+use crate::graph::{ControlId, EdgeId, EventGraph, EventId, EventKind, PointId, PointOwner, State};
+
+/// Tolerance of "a point scheduled at t occurs at the first instant k*dt >= t".
+const INSTANT_TOLERANCE: f64 = 1e-9;
+
+/// Marks "not in this set" in the position tables.
+const ABSENT: usize = usize::MAX;
+
+/// A problem found while executing a graph. The run always goes on.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RuntimeDiagnostic {
+    /// `EG003`, `EG007` (the constraints checked at run time) or `EX0nn`.
+    pub code: &'static str,
+    /// The instant at which it was found [s].
+    pub time: f64,
+    pub message: String,
+    /// The name of the point or edge concerned (`C11.start`, `Es -> E1`).
+    pub subject: String,
+}
+
+/// Runtime diagnostic codes besides the constraints' `EG003` and `EG007`.
+pub mod codes {
+    /// A metric (m0, m or its est-metric) evaluated to NaN or an infinity.
+    pub const NAN_METRIC: &str = "EX001";
+    /// A primitive's width evaluated to NaN or an infinity.
+    pub const NAN_WIDTH: &str = "EX002";
+    /// Re-timing did not settle: the points' times depend on each other in a cycle.
+    pub const TIMING_CYCLE: &str = "EX003";
+    /// The parameter vector does not match the graph's parameters.
+    pub const PARAM_COUNT: &str = "EX004";
+    /// A C-node with no point that can be placed on the time axis.
+    pub const UNANCHORED_NODE: &str = "EX005";
+}
+
+/// Executes one EventGraph: borrows the graph, owns its run state.
+#[derive(Clone, Debug)]
+pub struct Dispatcher<'g> {
+    graph: &'g EventGraph,
+    params: Vec<f64>,
+    now: f64,
+
+    // Per point.
+    /// Scheduled time, or actual time once occurred; `None` while it cannot be placed.
+    time: Vec<Option<f64>>,
+    occurred: Vec<bool>,
+    /// Index in `waiting_points` (control points) or `monitored_events` (events).
+    waiting_pos: Vec<usize>,
+    /// Event points: the instant at which monitoring began.
+    monitored_at: Vec<f64>,
+    /// First control points: the to-point of an outgoing lead edge has occurred.
+    lead_ready: Vec<bool>,
+    /// First control points that wait as soon as their node is opened.
+    starting_point: Vec<bool>,
+    /// The point of the previous event of the event each control point hangs from
+    /// (Constraint 7); `None` for points rooted at the start node or unrooted ones.
+    root_previous: Vec<Option<PointId>>,
+
+    // Per edge.
+    /// The metric value fixed when the reference occurred (lead edges: at the start).
+    /// For EE edges: m0's value r0.
+    r0: Vec<f64>,
+    /// EE edges: m's value at the reference's occurrence (0 when absent).
+    r_at_call: Vec<f64>,
+    est_metric: Vec<Option<f64>>,
+    active_edge_pos: Vec<usize>,
+    prediction_reported: Vec<bool>,
+    seen_metric: Vec<Option<f64>>,
+
+    // Per C-node.
+    opened_node: Vec<bool>,
+    active_node_pos: Vec<usize>,
+    /// The widths in use: the estimates until the node starts, then the values
+    /// determined at its start ("Primitive を初期化", Algorithm 12).
+    widths: Vec<Vec<f64>>,
+    values: Vec<Vec<f64>>,
+    seen_widths: Vec<Vec<Option<f64>>>,
+
+    // Per event.
+    opened_event: Vec<bool>,
+
+    // The three sets.
+    waiting_points: Vec<PointId>,
+    monitored_events: Vec<PointId>,
+    active_nodes: Vec<ControlId>,
+    active_edges: Vec<EdgeId>,
+
+    // Reused buffers (no allocation per step in the common case).
+    retime_stack: Vec<PointId>,
+    open_stack: Vec<ControlId>,
+    fired: Vec<PointId>,
+    times_buf: Vec<f64>,
+
+    // Results.
+    port_outputs: Vec<f64>,
+    occurred_events: Vec<(EventId, f64)>,
+    occurred_points: Vec<(PointId, f64)>,
+    diagnostics: Vec<RuntimeDiagnostic>,
+    end_reached: bool,
+    estimates: Estimates,
+    work: usize,
+}
+
+impl<'g> Dispatcher<'g> {
+    /// EventGraph.Run() (Algorithm 16) with fresh estimates: reset the three sets and
+    /// all point times, clock to 0, the start node occurs, every reachable point gets
+    /// its estimated time from the est-metrics.
+    ///
+    /// `params` = the parameter vector (`graph.params` order); a missing entry is taken
+    /// at its initial value (and reported). `state` = Q at t = 0.
+    pub fn new(graph: &'g EventGraph, params: &[f64], state: &impl State) -> Self {
+        Self::with_estimates(graph, params, state, Estimates::new(graph))
+    }
+
+    /// EventGraph.Run() with the estimates of earlier executions of the same graph
+    /// (thesis C.1); give them back with [`Dispatcher::into_estimates`]. Estimates made
+    /// for another graph's shape are discarded.
+    pub fn with_estimates(
+        graph: &'g EventGraph,
+        params: &[f64],
+        state: &impl State,
+        estimates: Estimates,
+    ) -> Self {
+        let n_points = graph.points.len();
+        let n_edges = graph.edges.len();
+        let n_controls = graph.controls.len();
+        let estimates = if estimates.fits(graph) {
+            estimates
+        } else {
+            Estimates::new(graph)
+        };
+        let mut diagnostics = Vec::new();
+        let mut full_params: Vec<f64> = graph.params.iter().map(|p| p.init).collect();
+        for (slot, &v) in full_params.iter_mut().zip(params) {
+            *slot = v;
+        }
+        if params.len() != graph.params.len() {
+            diagnostics.push(RuntimeDiagnostic {
+                code: codes::PARAM_COUNT,
+                time: 0.0,
+                message: format!(
+                    "the graph has {} parameters but {} values were given; missing ones \
+                     take their initial values",
+                    graph.params.len(),
+                    params.len()
+                ),
+                subject: String::new(),
+            });
+        }
+        // Expressions index the parameter vector; one that does not fit (a malformed
+        // graph) must not panic, so pad it.
+        let max_param = graph_max_param(graph);
+        if full_params.len() < max_param {
+            full_params.resize(max_param, 0.0);
+        }
+
+        let mut d = Dispatcher {
+            graph,
+            params: full_params,
+            now: 0.0,
+            time: vec![None; n_points],
+            occurred: vec![false; n_points],
+            waiting_pos: vec![ABSENT; n_points],
+            monitored_at: vec![f64::NAN; n_points],
+            lead_ready: vec![false; n_points],
+            starting_point: vec![false; n_points],
+            root_previous: vec![None; n_points],
+            r0: vec![0.0; n_edges],
+            r_at_call: vec![0.0; n_edges],
+            est_metric: vec![None; n_edges],
+            active_edge_pos: vec![ABSENT; n_edges],
+            prediction_reported: vec![false; n_edges],
+            seen_metric: vec![None; n_edges],
+            opened_node: vec![false; n_controls],
+            active_node_pos: vec![ABSENT; n_controls],
+            widths: graph
+                .controls
+                .iter()
+                .map(|c| vec![0.0; c.primitive.widths.len()])
+                .collect(),
+            values: graph
+                .controls
+                .iter()
+                .map(|c| vec![0.0; c.primitive.values.len()])
+                .collect(),
+            seen_widths: graph
+                .controls
+                .iter()
+                .map(|c| vec![None; c.primitive.widths.len()])
+                .collect(),
+            opened_event: vec![false; graph.events.len()],
+            waiting_points: Vec::with_capacity(16),
+            monitored_events: Vec::with_capacity(8),
+            active_nodes: Vec::with_capacity(16),
+            active_edges: Vec::with_capacity(8),
+            retime_stack: Vec::with_capacity(64),
+            open_stack: Vec::with_capacity(16),
+            fired: Vec::with_capacity(8),
+            times_buf: Vec::with_capacity(4),
+            port_outputs: vec![0.0; graph.ports.len()],
+            occurred_events: Vec::with_capacity(graph.events.len()),
+            occurred_points: Vec::with_capacity(n_points),
+            diagnostics,
+            end_reached: false,
+            estimates,
+            work: 0,
+        };
+        d.precompute_structure();
+        d.initial_estimates(state);
+        d.run(state);
+        d
+    }
+
+    /// One sampling instant at time `t` (t = k*dt, increasing): events first, then the
+    /// active edges' re-predictions, then waiting control points, then outputs
+    /// (eventgraph.md "Order inside one instant"; Algorithm 17).
+    pub fn step(&mut self, t: f64, state: &impl State) {
+        self.now = t;
+        self.work = 0;
+        let g = self.graph;
+
+        // Events: every monitored event whose condition holds occurs. One monitored
+        // at this very instant waits for the next one.
+        let mut fired = std::mem::take(&mut self.fired);
+        fired.clear();
+        for &p in &self.monitored_events {
+            self.work += 1;
+            if self.monitored_at[p] >= t - INSTANT_TOLERANCE {
+                continue;
+            }
+            let Some(e) = g.event_of(p) else { continue };
+            let holds = g.events[e]
+                .condition
+                .as_ref()
+                .is_some_and(|c| c.holds(&self.params, state));
+            if holds {
+                fired.push(p);
+            }
+        }
+        // Deterministic order whatever the set's internal order.
+        fired.sort_unstable();
+        for &p in &fired {
+            self.occur_event(p, state);
+        }
+        self.fired = fired;
+
+        // Edge.CalcRest for every active edge. Done before the control points so that
+        // a point re-timed into the past by a prediction at this instant occurs at this
+        // instant ("including points re-timed ... during this same instant").
+        for i in 0..self.active_edges.len() {
+            let e = self.active_edges[i];
+            self.work += 1;
+            self.calc_rest(e, state);
+        }
+
+        // Waiting control points with t <= now occur, earliest first, including those
+        // re-timed or made waiting by earlier occurrences at this instant.
+        loop {
+            let mut best: Option<(f64, PointId)> = None;
+            for &p in &self.waiting_points {
+                self.work += 1;
+                if let Some(tp) = self.time[p] {
+                    if tp <= t + INSTANT_TOLERANCE
+                        && best.is_none_or(|(bt, bp)| tp < bt || (tp == bt && p < bp))
+                    {
+                        best = Some((tp, p));
+                    }
+                }
+            }
+            match best {
+                Some((_, p)) => self.occur_control(p, state),
+                None => break,
+            }
+        }
+
+        self.calc_outputs();
+    }
+
+    /// Port outputs computed at the last step (`graph.ports` order): the torques to hold
+    /// over [t, t + dt).
+    pub fn port_outputs(&self) -> &[f64] {
+        &self.port_outputs
+    }
+
+    /// Nothing waits, is active or predicts (Algorithm 17's return value, negated).
+    pub fn is_over(&self) -> bool {
+        self.waiting_points.is_empty()
+            && self.monitored_events.is_empty()
+            && self.active_nodes.is_empty()
+            && self.active_edges.is_empty()
+    }
+
+    /// The end node has occurred.
+    pub fn end_reached(&self) -> bool {
+        self.end_reached
+    }
+
+    /// Events that occurred, in order: (event id, time). The start node comes first.
+    pub fn occurred_events(&self) -> &[(EventId, f64)] {
+        &self.occurred_events
+    }
+
+    /// Control points that occurred, in order: (point id, time).
+    pub fn occurred_points(&self) -> &[(PointId, f64)] {
+        &self.occurred_points
+    }
+
+    /// Runtime diagnostics so far.
+    pub fn diagnostics(&self) -> &[RuntimeDiagnostic] {
+        &self.diagnostics
+    }
+
+    /// Current (scheduled or actual) time of a point, if known.
+    pub fn point_time(&self, p: PointId) -> Option<f64> {
+        self.time.get(p).copied().flatten()
+    }
+
+    /// Whether point `p` has occurred.
+    pub fn has_occurred(&self, p: PointId) -> bool {
+        self.occurred.get(p).copied().unwrap_or(false)
+    }
+
+    /// The time of the last step (0 before the first).
+    pub fn now(&self) -> f64 {
+        self.now
+    }
+
+    /// The graph being executed.
+    pub fn graph(&self) -> &'g EventGraph {
+        self.graph
+    }
+
+    /// The est-metric edge `e` uses in this execution (`None`: no estimate, an
+    /// unpredicted EE edge).
+    pub fn est_metric(&self, e: EdgeId) -> Option<f64> {
+        self.est_metric.get(e).copied().flatten()
+    }
+
+    /// The widths C-node `c` uses now: its estimates until it starts, then the values
+    /// determined at its start.
+    pub fn widths(&self, c: ControlId) -> &[f64] {
+        self.widths.get(c).map_or(&[], Vec::as_slice)
+    }
+
+    /// Sizes of the three sets: (waiting points incl. monitored events, active C-nodes,
+    /// active edges).
+    pub fn set_sizes(&self) -> (usize, usize, usize) {
+        (
+            self.waiting_points.len() + self.monitored_events.len(),
+            self.active_nodes.len(),
+            self.active_edges.len(),
+        )
+    }
+
+    /// How many set members and re-timed points the last step examined: a debug
+    /// counter for the "cost proportional to the waiting/active elements" property.
+    pub fn last_step_work(&self) -> usize {
+        self.work
+    }
+
+    /// Give back the estimates with this execution's metric values and widths merged in
+    /// (thesis C.1: the next execution's est-metric is the mean over executions).
+    pub fn into_estimates(self) -> Estimates {
+        let mut estimates = self.estimates;
+        estimates.merge(&self.seen_metric, &self.seen_widths);
+        estimates
+    }
+
+    // ----- construction -----
+
+    /// Starting Points (thesis 4.3) and each control point's root event (Constraint 7).
+    fn precompute_structure(&mut self) {
+        let g = self.graph;
+        for node in &g.controls {
+            let Some(&first) = node.points.first() else {
+                continue;
+            };
+            let waits_for_reference = g.points[first]
+                .incoming
+                .is_some_and(|e| !g.edges[e].is_lead);
+            let waits_for_lead_target = g.points[first]
+                .outgoing
+                .iter()
+                .any(|&e| g.edges[e].is_lead && g.event_of(g.edges[e].to).is_none());
+            self.starting_point[first] = !waits_for_reference && !waits_for_lead_target;
+        }
+        let mut memo: Vec<Option<Option<EventId>>> = vec![None; g.points.len()];
+        for p in 0..g.points.len() {
+            if g.event_of(p).is_some() {
+                continue;
+            }
+            let root = root_event(g, p, &mut memo, 0);
+            self.root_previous[p] = root.and_then(|e| g.incoming_ee(e)).map(|e| g.edges[e].from);
+        }
+    }
+
+    /// est-metrics and estimated widths: the mean of earlier executions, else the
+    /// expression on the state at start (C.1). Lead metrics are fixed now (EG004).
+    fn initial_estimates<S: State + ?Sized>(&mut self, state: &S) {
+        let g = self.graph;
+        for (e, edge) in g.edges.iter().enumerate() {
+            let initial = if edge.is_ee {
+                if edge.m0.is_none() && edge.m.is_none() {
+                    None
+                } else {
+                    let r0 = edge
+                        .m0
+                        .as_ref()
+                        .map_or(0.0, |x| x.eval(&self.params, state));
+                    let r = edge.m.as_ref().map_or(0.0, |x| x.eval(&self.params, state));
+                    Some(r0 + r)
+                }
+            } else {
+                Some(
+                    edge.m0
+                        .as_ref()
+                        .map_or(0.0, |x| x.eval(&self.params, state)),
+                )
+            };
+            if edge.is_lead {
+                let fixed = initial.unwrap_or(0.0);
+                self.r0[e] = fixed;
+                self.seen_metric[e] = Some(fixed);
+            }
+            let est = self.estimates.edge_metric(e).or(initial);
+            self.est_metric[e] = match est {
+                Some(v) if !v.is_finite() => {
+                    self.report(
+                        codes::NAN_METRIC,
+                        self.edge_name(e),
+                        format!("the est-metric is {v}; the edge gives no estimate"),
+                    );
+                    None
+                }
+                other => other,
+            };
+            if edge.is_lead && !self.r0[e].is_finite() {
+                self.report(
+                    codes::NAN_METRIC,
+                    self.edge_name(e),
+                    format!("the lead metric is {}; 0 is used", self.r0[e]),
+                );
+                self.r0[e] = 0.0;
+            }
+        }
+        for (c, node) in g.controls.iter().enumerate() {
+            for (j, w) in node.primitive.widths.iter().enumerate() {
+                let v = self
+                    .estimates
+                    .width(c, j)
+                    .unwrap_or_else(|| w.eval(&self.params, state));
+                self.widths[c][j] = if v.is_finite() {
+                    v
+                } else {
+                    self.report(
+                        codes::NAN_WIDTH,
+                        self.width_name(c, j),
+                        format!("the estimated width is {v}; 0 is used"),
+                    );
+                    0.0
+                };
+            }
+        }
+    }
+
+    /// EventGraph.Run (Algorithm 16): estimated times for every reachable point, then
+    /// the start node occurs (flag init) and is opened.
+    fn run<S: State + ?Sized>(&mut self, state: &S) {
+        let g = self.graph;
+        let Some(start) = g.events.get(g.start).map(|e| e.point) else {
+            return;
+        };
+        self.time[start] = Some(0.0);
+        self.retime_stack.push(start);
+        self.propagate();
+        self.open_event(start);
+        self.occur_event(start, state);
+    }
+
+    // ----- occurrences -----
+
+    /// E-Node.Call (Algorithm 10) with Point.Call (Algorithm 3) for an event point.
+    fn occur_event<S: State + ?Sized>(&mut self, p: PointId, state: &S) {
+        let g = self.graph;
+        let now = self.now;
+        self.remove_waiting(p);
+        self.occurred[p] = true;
+        self.time[p] = Some(now);
+        if let Some(e) = g.event_of(p) {
+            self.occurred_events.push((e, now));
+            if g.events[e].kind == EventKind::End {
+                self.end_reached = true;
+            }
+        }
+        // The edge that predicted this event stops predicting.
+        if let Some(e) = g.points[p].incoming {
+            self.remove_active_edge(e);
+        }
+        // m0 of every edge leaving the event is evaluated now (eq. A.1).
+        for &e in &g.points[p].outgoing {
+            let edge = &g.edges[e];
+            if edge.is_lead {
+                continue;
+            }
+            let r0 = edge
+                .m0
+                .as_ref()
+                .map_or(0.0, |x| x.eval(&self.params, state));
+            let r0 = self.checked_metric(e, r0);
+            self.r0[e] = r0;
+            if edge.is_ee {
+                let r = edge.m.as_ref().map_or(0.0, |x| x.eval(&self.params, state));
+                self.r_at_call[e] = r;
+                if edge.m0.is_some() || edge.m.is_some() {
+                    self.seen_metric[e] = Some(r0 + r);
+                }
+            } else {
+                self.seen_metric[e] = Some(r0);
+            }
+        }
+        // Occurrences re-time exactly: every control point computed from this event.
+        self.retime_stack.push(p);
+        self.propagate();
+        for &e in &g.points[p].outgoing {
+            let edge = &g.edges[e];
+            if edge.is_ee {
+                self.ee_edge_call(e);
+            } else if !edge.is_lead {
+                self.try_wait(edge.to);
+            }
+        }
+    }
+
+    /// Edge.Call for an EE edge whose reference just occurred (Algorithm 6 with the
+    /// enforced flag of Algorithm 10): the prediction t1 + r0 + r replaces the estimate
+    /// unconditionally, the edge becomes active and its to-event is monitored and opened.
+    fn ee_edge_call(&mut self, e: EdgeId) {
+        let g = self.graph;
+        let edge = &g.edges[e];
+        let t1 = self.now;
+        let to = edge.to;
+        if self.occurred[to] {
+            return;
+        }
+        let predicted = if edge.m0.is_none() && edge.m.is_none() {
+            // Unpredicted: no estimate until it occurs.
+            None
+        } else {
+            let metric = self.r0[e] + self.r_at_call[e];
+            if metric.is_finite() && metric > 0.0 {
+                Some(t1 + metric)
+            } else {
+                self.report_bad_prediction(e, metric);
+                self.fallback_prediction(e, t1)
+            }
+        };
+        self.set_time(to, predicted);
+        self.propagate();
+        self.add_active_edge(e);
+        self.monitor(to);
+        self.open_event(to);
+    }
+
+    /// Edge.CalcRest (Algorithm 8): re-predict with m now (eq. A.9) and re-time the
+    /// to-event only if the change passes eq. 4.5.
+    fn calc_rest<S: State + ?Sized>(&mut self, e: EdgeId, state: &S) {
+        let g = self.graph;
+        let edge = &g.edges[e];
+        let Some(m) = edge.m.as_ref() else {
+            // t2 = t1 + r0 does not change with time.
+            return;
+        };
+        let from = edge.from;
+        let to = edge.to;
+        let (Some(t1), false) = (self.time[from], self.occurred[to]) else {
+            return;
+        };
+        let r = m.eval(&self.params, state);
+        let r0 = edge.m0.as_ref().map(|_| self.r0[e]);
+        let t2 = predict_event_time(self.now, t1, r0, Some(r));
+        if !t2.is_finite() || t2 - t1 <= 0.0 {
+            self.report_bad_prediction(e, t2 - t1);
+            return;
+        }
+        let accept = match self.time[to] {
+            Some(old) => passes_update_condition(old, t2),
+            None => true,
+        };
+        if accept {
+            self.set_time(to, Some(t2));
+            self.propagate();
+        }
+    }
+
+    /// Point.Call (Algorithm 3) with C-Node.Call (Algorithm 12) for a control point.
+    fn occur_control<S: State + ?Sized>(&mut self, p: PointId, state: &S) {
+        let g = self.graph;
+        let now = self.now;
+        let scheduled = self.time[p];
+        self.remove_waiting(p);
+        self.check_constraint7(p, scheduled);
+        self.occurred[p] = true;
+        self.time[p] = Some(now);
+        self.occurred_points.push((p, now));
+
+        let PointOwner::Control { node: c, index: i } = g.points[p].owner else {
+            return;
+        };
+        let node = &g.controls[c];
+        if i == 0 {
+            // Starting output: the primitive's parameters are determined now.
+            self.add_active_node(c);
+            for (j, w) in node.primitive.widths.iter().enumerate() {
+                let v = w.eval(&self.params, state);
+                let v = if v.is_finite() {
+                    v
+                } else {
+                    let fallback = self.widths[c][j];
+                    self.report(
+                        codes::NAN_WIDTH,
+                        self.width_name(c, j),
+                        format!("the width is {v}; its estimate {fallback} is used"),
+                    );
+                    fallback
+                };
+                self.widths[c][j] = v;
+                self.seen_widths[c][j] = Some(v);
+            }
+            for (j, x) in node.primitive.values.iter().enumerate() {
+                let v = x.eval(&self.params, state);
+                self.values[c][j] = if v.is_finite() { v } else { 0.0 };
+            }
+        }
+        for &e in &g.points[p].outgoing {
+            let edge = &g.edges[e];
+            if edge.is_lead {
+                continue;
+            }
+            let r0 = edge
+                .m0
+                .as_ref()
+                .map_or(0.0, |x| x.eval(&self.params, state));
+            let r0 = self.checked_metric(e, r0);
+            self.r0[e] = r0;
+            self.seen_metric[e] = Some(r0);
+        }
+        // Re-time the node (Algorithm 13, this point is now an anchor) and everything
+        // computed from this point, exactly.
+        self.retime_stack.push(p);
+        self.propagate();
+
+        if let Some(&next) = node.points.get(i + 1) {
+            self.try_wait(next);
+        } else {
+            // Finishing output.
+            self.remove_active_node(c);
+        }
+        for &e in &g.points[p].outgoing {
+            if !g.edges[e].is_lead {
+                self.try_wait(g.edges[e].to);
+            }
+        }
+        // The to-point of a lead edge occurred: its reference may now wait (Algorithm 3).
+        if let Some(e) = g.points[p].incoming {
+            let edge = &g.edges[e];
+            if edge.is_lead && g.event_of(edge.from).is_none() {
+                self.lead_ready[edge.from] = true;
+                self.try_wait(edge.from);
+            }
+        }
+    }
+
+    /// Constraint 7 at run time: a point mapped before the previous event of the event
+    /// it hangs from. Reported; the point occurs at once all the same.
+    fn check_constraint7(&mut self, p: PointId, scheduled: Option<f64>) {
+        let g = self.graph;
+        let Some(prev) = self.root_previous[p] else {
+            return;
+        };
+        let bound = if self.occurred[prev] {
+            self.time[prev]
+        } else {
+            None
+        };
+        let violated = match (scheduled, bound) {
+            (Some(ts), Some(tb)) => ts < tb - INSTANT_TOLERANCE,
+            // The previous event has not even occurred.
+            (_, None) => true,
+            (None, Some(_)) => false,
+        };
+        if violated {
+            let when = scheduled.map_or("an unknown time".to_string(), |t| format!("{t:.6} s"));
+            let message = match bound {
+                Some(tb) => format!(
+                    "`{}` is mapped at {when}, before its root's previous event `{}` \
+                     ({tb:.6} s); it occurs at once",
+                    g.points[p].name, g.points[prev].name
+                ),
+                None => format!(
+                    "`{}` occurs before its root's previous event `{}` has occurred",
+                    g.points[p].name, g.points[prev].name
+                ),
+            };
+            self.report("EG007", g.points[p].name.clone(), message);
+        }
+    }
+
+    // ----- the waiting set -----
+
+    /// Put a control point into the waiting set if it may occur next (eventgraph.md
+    /// "When a point may occur", "Delay edges wait for their reference").
+    fn try_wait(&mut self, p: PointId) {
+        let g = self.graph;
+        if self.occurred[p] || self.waiting_pos[p] != ABSENT {
+            return;
+        }
+        let PointOwner::Control { node: c, index: i } = g.points[p].owner else {
+            return;
+        };
+        let reference_occurred = match g.points[p].incoming {
+            Some(e) if !g.edges[e].is_lead => Some(self.occurred[g.edges[e].from]),
+            _ => None,
+        };
+        if reference_occurred == Some(false) {
+            return;
+        }
+        let in_order = if i == 0 {
+            (self.opened_node[c] && self.starting_point[p])
+                || reference_occurred == Some(true)
+                || self.lead_ready[p]
+        } else {
+            let prev = g.controls[c].points[i - 1];
+            self.occurred[prev]
+        };
+        if in_order {
+            self.waiting_pos[p] = self.waiting_points.len();
+            self.waiting_points.push(p);
+        }
+    }
+
+    fn monitor(&mut self, p: PointId) {
+        if self.occurred[p] || self.waiting_pos[p] != ABSENT {
+            return;
+        }
+        self.monitored_at[p] = self.now;
+        self.waiting_pos[p] = self.monitored_events.len();
+        self.monitored_events.push(p);
+    }
+
+    fn remove_waiting(&mut self, p: PointId) {
+        let pos = self.waiting_pos[p];
+        if pos == ABSENT {
+            return;
+        }
+        let set = if self.graph.event_of(p).is_some() {
+            &mut self.monitored_events
+        } else {
+            &mut self.waiting_points
+        };
+        set.swap_remove(pos);
+        if let Some(&moved) = set.get(pos) {
+            self.waiting_pos[moved] = pos;
+        }
+        self.waiting_pos[p] = ABSENT;
+    }
+
+    fn add_active_node(&mut self, c: ControlId) {
+        if self.active_node_pos[c] == ABSENT {
+            self.active_node_pos[c] = self.active_nodes.len();
+            self.active_nodes.push(c);
+        }
+    }
+
+    fn remove_active_node(&mut self, c: ControlId) {
+        let pos = self.active_node_pos[c];
+        if pos == ABSENT {
+            return;
+        }
+        self.active_nodes.swap_remove(pos);
+        if let Some(&moved) = self.active_nodes.get(pos) {
+            self.active_node_pos[moved] = pos;
+        }
+        self.active_node_pos[c] = ABSENT;
+    }
+
+    fn add_active_edge(&mut self, e: EdgeId) {
+        if self.active_edge_pos[e] == ABSENT {
+            self.active_edge_pos[e] = self.active_edges.len();
+            self.active_edges.push(e);
+        }
+    }
+
+    fn remove_active_edge(&mut self, e: EdgeId) {
+        let pos = self.active_edge_pos[e];
+        if pos == ABSENT {
+            return;
+        }
+        self.active_edges.swap_remove(pos);
+        if let Some(&moved) = self.active_edges.get(pos) {
+            self.active_edge_pos[moved] = pos;
+        }
+        self.active_edge_pos[e] = ABSENT;
+    }
+
+    /// E-Node.Open (Algorithm 11) and C-Node.Open (Algorithm 14): the C-nodes hanging
+    /// from an event that has become monitored (or the start node) are opened, their
+    /// Starting Points wait, and so on along the edges to further C-nodes.
+    fn open_event(&mut self, p: PointId) {
+        let g = self.graph;
+        let Some(ev) = g.event_of(p) else { return };
+        if self.opened_event[ev] {
+            return;
+        }
+        self.opened_event[ev] = true;
+        let mut stack = std::mem::take(&mut self.open_stack);
+        stack.clear();
+        for &e in &g.points[p].outgoing {
+            if let PointOwner::Control { node, .. } = g.points[g.edges[e].to].owner {
+                stack.push(node);
+            }
+        }
+        while let Some(c) = stack.pop() {
+            if self.opened_node[c] {
+                continue;
+            }
+            self.opened_node[c] = true;
+            if let Some(&first) = g.controls[c].points.first() {
+                self.try_wait(first);
+            }
+            for &q in &g.controls[c].points {
+                for &e in &g.points[q].outgoing {
+                    if let PointOwner::Control { node, .. } = g.points[g.edges[e].to].owner {
+                        if !self.opened_node[node] {
+                            stack.push(node);
+                        }
+                    }
+                }
+            }
+        }
+        self.open_stack = stack;
+    }
+
+    // ----- re-timing -----
+
+    /// Point.UpdateF with the enforced flag: set the time of a point that has not
+    /// occurred and queue it for propagation if it changed.
+    fn set_time(&mut self, p: PointId, t: Option<f64>) {
+        if self.occurred[p] {
+            // INVARIANT: occurred points are frozen.
+            return;
+        }
+        let t = t.filter(|v| v.is_finite());
+        if self.time[p] != t {
+            self.time[p] = t;
+            self.retime_stack.push(p);
+        }
+    }
+
+    /// Edge.Update and C-Node.Update (Algorithm 13) until every queued change has
+    /// reached its dependants. Changes are exact here: the hysteresis of eq. 4.5 has
+    /// already been applied by the caller (only Edge.CalcRest applies it).
+    fn propagate(&mut self) {
+        let g = self.graph;
+        // More updates than this can only come from a cycle of dependencies.
+        let budget = 8 * g.points.len() + 64;
+        let mut updates = 0usize;
+        while let Some(p) = self.retime_stack.pop() {
+            updates += 1;
+            self.work += 1;
+            if updates > budget {
+                self.retime_stack.clear();
+                let name = g.points[p].name.clone();
+                self.report(
+                    codes::TIMING_CYCLE,
+                    name,
+                    "the times of the points depend on each other in a cycle; \
+                     re-timing stopped"
+                        .to_string(),
+                );
+                return;
+            }
+            let point = &g.points[p];
+            if let PointOwner::Control { node, .. } = point.owner {
+                // Only an anchor's change moves the node's other points.
+                if point.incoming.is_some() || self.occurred[p] {
+                    self.node_update(node);
+                }
+            }
+            for &e in &point.outgoing {
+                let edge = &g.edges[e];
+                let to = edge.to;
+                if self.occurred[to] {
+                    continue;
+                }
+                let from_occurred = self.occurred[p];
+                let new_t = if edge.is_ee {
+                    if from_occurred {
+                        // Predicted by Edge.Call / Edge.CalcRest, not from here.
+                        continue;
+                    }
+                    self.time[p].zip(self.est_metric[e]).map(|(t, m)| t + m)
+                } else if edge.is_lead || from_occurred {
+                    self.time[p].map(|t| t + self.r0[e])
+                } else {
+                    self.time[p].zip(self.est_metric[e]).map(|(t, m)| t + m)
+                };
+                self.set_time(to, new_t);
+            }
+        }
+    }
+
+    /// C-Node.Update (Algorithm 13): the times of a node's points without an incoming
+    /// edge from its anchors (points with an incoming edge and a known time, and points
+    /// that have occurred, at their actual times). Before the first anchor: step back
+    /// by the widths; after the last: step forward; between two: split the interval in
+    /// proportion to the widths (eq. C.4).
+    fn node_update(&mut self, c: ControlId) {
+        let g = self.graph;
+        let pts = &g.controls[c].points;
+        let n = pts.len();
+        let is_anchor = |d: &Self, i: usize| {
+            let p = pts[i];
+            d.occurred[p] || (g.points[p].incoming.is_some() && d.time[p].is_some())
+        };
+        let is_free = |d: &Self, i: usize| {
+            let p = pts[i];
+            !d.occurred[p] && g.points[p].incoming.is_none()
+        };
+        let width = |d: &Self, i: usize| d.widths[c].get(i).copied().unwrap_or(0.0);
+
+        let Some(first) = (0..n).find(|&i| is_anchor(self, i)) else {
+            // No anchor: the free points cannot be placed (yet).
+            for i in 0..n {
+                if is_free(self, i) {
+                    self.set_time(pts[i], None);
+                }
+            }
+            return;
+        };
+        // Before the first anchor.
+        let mut t = self.time[pts[first]].unwrap_or(0.0);
+        for i in (0..first).rev() {
+            t -= width(self, i);
+            if is_free(self, i) {
+                self.set_time(pts[i], Some(t));
+            }
+        }
+        // Between consecutive anchors.
+        let mut a = first;
+        loop {
+            let Some(b) = (a + 1..n).find(|&i| is_anchor(self, i)) else {
+                break;
+            };
+            if b > a + 1 {
+                let ta = self.time[pts[a]].unwrap_or(0.0);
+                let tb = self.time[pts[b]].unwrap_or(0.0);
+                let sum: f64 = (a..b).map(|i| width(self, i)).sum();
+                let span = tb - ta;
+                let mut t = ta;
+                for i in a + 1..b {
+                    let share = if sum > 0.0 {
+                        width(self, i - 1) / sum
+                    } else {
+                        // Degenerate widths: split evenly.
+                        1.0 / (b - a) as f64
+                    };
+                    t += span * share;
+                    if is_free(self, i) {
+                        self.set_time(pts[i], Some(t));
+                    }
+                }
+            }
+            a = b;
+        }
+        // After the last anchor.
+        let mut t = self.time[pts[a]].unwrap_or(0.0);
+        for i in a + 1..n {
+            t += width(self, i - 1);
+            if is_free(self, i) {
+                self.set_time(pts[i], Some(t));
+            }
+        }
+    }
+
+    // ----- output -----
+
+    /// C-Node.CalcOutput (Algorithm 15) for every active node; each port sums its
+    /// inputs (eq. 5.5).
+    fn calc_outputs(&mut self) {
+        let g = self.graph;
+        for out in &mut self.port_outputs {
+            *out = 0.0;
+        }
+        let mut times = std::mem::take(&mut self.times_buf);
+        for &c in &self.active_nodes {
+            self.work += 1;
+            let node = &g.controls[c];
+            times.clear();
+            for (i, &p) in node.points.iter().enumerate() {
+                // A point not placed yet (its end hangs on an unpredicted event) is
+                // taken one width after the point before it.
+                let t = self.time[p].unwrap_or_else(|| {
+                    times.last().copied().unwrap_or(self.now)
+                        + self.widths[c]
+                            .get(i.wrapping_sub(1))
+                            .copied()
+                            .unwrap_or(0.0)
+                });
+                times.push(t);
+            }
+            let f = node
+                .primitive
+                .kind
+                .output(self.now, &times, &self.values[c]);
+            if let Some(out) = self.port_outputs.get_mut(node.port) {
+                if f.is_finite() {
+                    *out += f;
+                }
+            }
+        }
+        self.times_buf = times;
+    }
+
+    // ----- diagnostics -----
+
+    fn report(&mut self, code: &'static str, subject: String, message: String) {
+        self.diagnostics.push(RuntimeDiagnostic {
+            code,
+            time: self.now,
+            message,
+            subject,
+        });
+    }
+
+    fn edge_name(&self, e: EdgeId) -> String {
+        let g = self.graph;
+        let edge = &g.edges[e];
+        format!("{} -> {}", g.points[edge.from].name, g.points[edge.to].name)
+    }
+
+    fn width_name(&self, c: ControlId, j: usize) -> String {
+        let node = &self.graph.controls[c];
+        let arg = node
+            .primitive
+            .kind
+            .width_names()
+            .get(j)
+            .copied()
+            .unwrap_or("width");
+        format!("{}.{arg}", node.name)
+    }
+
+    /// A metric value that is not a number is replaced by the edge's est-metric (0 if
+    /// that is not usable either), and reported.
+    fn checked_metric(&mut self, e: EdgeId, v: f64) -> f64 {
+        if v.is_finite() {
+            return v;
+        }
+        let fallback = self.est_metric[e].unwrap_or(0.0);
+        let name = self.edge_name(e);
+        self.report(
+            codes::NAN_METRIC,
+            name,
+            format!("the metric is {v}; its est-metric {fallback} is used"),
+        );
+        fallback
+    }
+
+    /// Constraint 3 at run time, once per edge and execution: the prediction is ignored.
+    fn report_bad_prediction(&mut self, e: EdgeId, metric: f64) {
+        if self.prediction_reported[e] {
+            return;
+        }
+        self.prediction_reported[e] = true;
+        let name = self.edge_name(e);
+        self.report(
+            "EG003",
+            name,
+            format!(
+                "the event prediction is not positive ({metric:.6} s after the reference); \
+                 it is ignored"
+            ),
+        );
+    }
+
+    /// After an ignored prediction at the reference's occurrence: the est-metric if it
+    /// is positive, else no estimate (dependants wait for the event).
+    fn fallback_prediction(&self, e: EdgeId, t1: f64) -> Option<f64> {
+        self.est_metric[e]
+            .filter(|m| m.is_finite() && *m > 0.0)
+            .map(|m| t1 + m)
+    }
+}
+
+/// The event a control point hangs from: up its incoming edge, or through its node's
+/// first point that has one. `depth` guards against cyclic graphs.
+fn root_event(
+    g: &EventGraph,
+    p: PointId,
+    memo: &mut Vec<Option<Option<EventId>>>,
+    depth: usize,
+) -> Option<EventId> {
+    if let Some(e) = g.event_of(p) {
+        return Some(e);
+    }
+    if let Some(known) = memo[p] {
+        return known;
+    }
+    if depth > 2 * g.points.len() {
+        return None;
+    }
+    // Provisional answer while this point is being resolved (breaks cycles).
+    memo[p] = Some(None);
+    let root = match g.points[p].incoming {
+        Some(e) => root_event(g, g.edges[e].from, memo, depth + 1),
+        None => match g.points[p].owner {
+            PointOwner::Control { node, .. } => g.controls[node]
+                .points
+                .iter()
+                .find(|&&q| g.points[q].incoming.is_some())
+                .and_then(|&q| root_event(g, q, memo, depth + 1)),
+            PointOwner::Event(e) => Some(e),
+        },
+    };
+    memo[p] = Some(root);
+    root
+}
+
+/// One more than the largest parameter index any expression of the graph reads.
+fn graph_max_param(g: &EventGraph) -> usize {
+    fn walk(x: &crate::graph::Expr, max: &mut usize) {
+        use crate::graph::Expr;
+        match x {
+            Expr::Param(i) => *max = (*max).max(i + 1),
+            Expr::Const(_) | Expr::Signal(_) | Expr::Contact(_) => {}
+            Expr::Neg(a) | Expr::Not(a) => walk(a, max),
+            Expr::Bin(_, a, b) => {
+                walk(a, max);
+                walk(b, max);
+            }
+            Expr::Call(_, args) => args.iter().for_each(|a| walk(a, max)),
+        }
+    }
+    let mut max = 0;
+    for e in &g.edges {
+        for x in e.m0.iter().chain(e.m.iter()) {
+            walk(x, &mut max);
+        }
+    }
+    for ev in &g.events {
+        if let Some(c) = &ev.condition {
+            walk(c, &mut max);
+        }
+    }
+    for c in &g.controls {
+        for x in c.primitive.widths.iter().chain(&c.primitive.values) {
+            walk(x, &mut max);
+        }
+    }
+    max
+}
