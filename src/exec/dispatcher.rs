@@ -923,6 +923,10 @@ impl<'g> Dispatcher<'g> {
     /// that have occurred, at their actual times). Before the first anchor: step back
     /// by the widths; after the last: step forward; between two: split the interval in
     /// proportion to the widths (eq. C.4).
+    #[expect(
+        clippy::needless_range_loop,
+        reason = "Algorithm 13 walks point indices forwards and backwards around anchors"
+    )]
     fn node_update(&mut self, c: ControlId) {
         let g = self.graph;
         let pts = &g.controls[c].points;
@@ -956,10 +960,7 @@ impl<'g> Dispatcher<'g> {
         }
         // Between consecutive anchors.
         let mut a = first;
-        loop {
-            let Some(b) = (a + 1..n).find(|&i| is_anchor(self, i)) else {
-                break;
-            };
+        while let Some(b) = (a + 1..n).find(|&i| is_anchor(self, i)) {
             if b > a + 1 {
                 let ta = self.time[pts[a]].unwrap_or(0.0);
                 let tb = self.time[pts[b]].unwrap_or(0.0);

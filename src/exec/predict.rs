@@ -12,8 +12,10 @@ pub fn predict_event_time(t: f64, t1: f64, r0: Option<f64>, r: Option<f64>) -> f
         (r0, None) => t1 + r0.unwrap_or(0.0),
         // m0 = 0: the remaining time alone, t2 = t + r.
         (None, Some(r)) => t + r,
-        (Some(r0), Some(r)) if r0 == 0.0 => t + r,
         (Some(r0), Some(r)) => {
+            if r0 == 0.0 {
+                return t + r;
+            }
             // eq. A.6-A.7 with the + root (eq. A.9): the root that equals t1 + r0 + r
             // when the prediction is made at t = t1 (eq. A.8).
             let d = (t - t1 - r0 + r).powi(2) + 4.0 * r0 * r;
