@@ -28,7 +28,9 @@ pub fn predict_event_time(t: f64, t1: f64, r0: Option<f64>, r: Option<f64>) -> f
 /// `t_new` is large enough to be propagated, i.e. when
 /// |t_old - t_new| < (ε/2)|t_old + t_new| does NOT hold.
 pub fn passes_update_condition(t_old: f64, t_new: f64) -> bool {
-    !((t_old - t_new).abs() < 0.5 * EPSILON * (t_old + t_new).abs())
+    // Written as `>=` would accept NaN differently; keep eq. 4.5's `<` and negate it.
+    let within = (t_old - t_new).abs() < 0.5 * EPSILON * (t_old + t_new).abs();
+    !within
 }
 
 /// ε of eq. 4.5.

@@ -191,12 +191,15 @@ impl GraphBuilder {
     }
 }
 
+/// A signal as a function of time.
+pub type Script = Box<dyn Fn(f64) -> f64>;
+
 /// A scripted plant: time, contact intervals per link and scripted signals.
 pub struct ScriptedPlant {
     pub t: f64,
     /// (link, from, to): `contact(Llink)` holds for from <= t < to.
     contacts: Vec<(u8, f64, f64)>,
-    signals: Vec<(Signal, Box<dyn Fn(f64) -> f64>)>,
+    signals: Vec<(Signal, Script)>,
 }
 
 impl Default for ScriptedPlant {
