@@ -20,6 +20,7 @@
 //! exactly.
 
 mod dispatcher;
+pub mod episode;
 mod estimates;
 mod predict;
 #[doc(hidden)]

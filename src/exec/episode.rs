@@ -1,0 +1,156 @@
+//! One execution of a compiled graph in the built-in world (thesis Algorithm 1's loop):
+//! observe, advance the dispatcher, apply the port torques held over the step, integrate.
+
+use crate::exec::{Dispatcher, RuntimeDiagnostic};
+use crate::graph::{EventGraph, EventId, PointId, Program};
+use crate::sim::{N_JOINTS, Observation, SimError, Simulator};
+
+/// What to keep of a run.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct EpisodeOptions {
+    /// Keep every step's observation and port outputs.
+    pub record: bool,
+    /// Stop as soon as the objective's event has occurred (learning does this).
+    pub stop_at_objective: bool,
+}
+
+/// Why a run stopped.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StopReason {
+    /// The world's `duration` was reached.
+    TimeLimit,
+    /// The end node occurred and nothing waits, is active or predicts.
+    GraphOver,
+    /// The objective's event occurred and the options asked to stop there.
+    Objective,
+    /// The simulation diverged.
+    Diverged(SimError),
+}
+
+/// One recorded step: the state at `obs.t` and the port outputs computed at that instant
+/// (the torques held over [t, t + dt)).
+#[derive(Clone, Debug)]
+pub struct Sample {
+    pub obs: Observation,
+    pub ports: Vec<f64>,
+}
+
+/// The outcome of one execution.
+#[derive(Clone, Debug)]
+pub struct Episode {
+    pub events: Vec<(EventId, f64)>,
+    pub points: Vec<(PointId, f64)>,
+    pub end_reached: bool,
+    /// The objective's value, if the file has one (NaN if the run diverged first).
+    pub objective: Option<f64>,
+    /// Time at which the objective was read, and whether its event occurred (false: it
+    /// was read at the time limit).
+    pub objective_time: f64,
+    pub objective_event_occurred: bool,
+    pub diagnostics: Vec<RuntimeDiagnostic>,
+    pub stop: StopReason,
+    pub final_time: f64,
+    pub trajectory: Vec<Sample>,
+}
+
+impl Episode {
+    /// The fitness for learning: the objective, NaN when there is none or the run
+    /// diverged (ranks below every real value).
+    pub fn fitness(&self) -> f64 {
+        match (&self.stop, self.objective) {
+            (StopReason::Diverged(_), _) | (_, None) => f64::NAN,
+            (_, Some(v)) => v,
+        }
+    }
+}
+
+/// Sum the port outputs into joint torques (J1..J3).
+fn joint_torques(graph: &EventGraph, ports: &[f64]) -> [f64; N_JOINTS] {
+    let mut u = [0.0; N_JOINTS];
+    for (port, &value) in graph.ports.iter().zip(ports) {
+        u[port.joint as usize - 1] += value;
+    }
+    u
+}
+
+/// Run the program once with the given parameter vector.
+pub fn run_episode(
+    program: &Program,
+    params: &[f64],
+    options: EpisodeOptions,
+) -> Result<Episode, SimError> {
+    let graph = &program.graph;
+    let world = &program.world;
+    let mut sim = Simulator::new(world)?;
+    let mut dispatcher = Dispatcher::new(graph, params, sim.observation());
+    let steps = (world.duration / world.dt).round() as usize;
+    let objective = graph.objective.as_ref();
+    let mut episode = Episode {
+        events: Vec::new(),
+        points: Vec::new(),
+        end_reached: false,
+        objective: None,
+        objective_time: world.duration,
+        objective_event_occurred: false,
+        diagnostics: Vec::new(),
+        stop: StopReason::TimeLimit,
+        final_time: 0.0,
+        trajectory: Vec::new(),
+    };
+    let mut seen_events = 0;
+    for k in 0..=steps {
+        let t = k as f64 * world.dt;
+        let obs = *sim.observation();
+        dispatcher.step(t, &obs);
+        let ports = dispatcher.port_outputs();
+        if options.record {
+            episode.trajectory.push(Sample {
+                obs,
+                ports: ports.to_vec(),
+            });
+        }
+        episode.final_time = t;
+        // The objective is read from the state at its event's occurrence.
+        let occurred = dispatcher.occurred_events();
+        if let Some(obj) = objective {
+            if episode.objective.is_none() {
+                if let Some(at) = obj.at {
+                    if occurred[seen_events..].iter().any(|&(e, _)| e == at) {
+                        episode.objective = Some(obj.expr.eval(params, &obs));
+                        episode.objective_time = t;
+                        episode.objective_event_occurred = true;
+                        if options.stop_at_objective {
+                            episode.stop = StopReason::Objective;
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+        seen_events = occurred.len();
+        if dispatcher.end_reached() && dispatcher.is_over() {
+            episode.stop = StopReason::GraphOver;
+            break;
+        }
+        if k == steps {
+            break;
+        }
+        let torques = joint_torques(graph, ports);
+        if let Err(e) = sim.step(torques) {
+            episode.stop = StopReason::Diverged(e);
+            break;
+        }
+    }
+    if let Some(obj) = objective {
+        if episode.objective.is_none() && !matches!(episode.stop, StopReason::Diverged(_)) {
+            // No event (or it never occurred): read the objective at the end of the run.
+            episode.objective = Some(obj.expr.eval(params, sim.observation()));
+            episode.objective_time = sim.time();
+        }
+    }
+    episode.events = dispatcher.occurred_events().to_vec();
+    episode.points = dispatcher.occurred_points().to_vec();
+    episode.end_reached = dispatcher.end_reached();
+    episode.diagnostics = dispatcher.diagnostics().to_vec();
+    Ok(episode)
+}

@@ -1,0 +1,125 @@
+//! One execution in the real world: the loop of observe -> dispatch -> torque -> step.
+
+use egc::exec::episode::{EpisodeOptions, StopReason, run_episode};
+use egc::exec::testing::GraphBuilder;
+use egc::graph::{Expr, LearnSettings, Program};
+use egc::sim::{Signal, World, initial_observation};
+
+fn program(graph: egc::graph::EventGraph) -> Program {
+    Program {
+        graph,
+        world: World::default(),
+        learn: LearnSettings::default(),
+    }
+}
+
+#[test]
+fn bell_pulse_appears_on_its_port_between_start_and_end_only() {
+    let mut b = GraphBuilder::new();
+    let u2 = b.port("u2", 2);
+    let c = b.bell(
+        "C1",
+        u2,
+        Expr::Const(0.05),
+        Expr::Const(0.08),
+        Expr::Const(5.0),
+    );
+    let es = b.start();
+    let (from, to) = (b.ev(es), b.cp(c, 0));
+    b.edge(from, to, 0.1);
+    let end = b.end("Ee", Expr::Const(0.0));
+    b.ee(es, end, None, None);
+    let mut p = program(b.build());
+    p.world.duration = 0.4;
+    let ep = run_episode(
+        &p,
+        &[],
+        EpisodeOptions {
+            record: true,
+            stop_at_objective: false,
+        },
+    )
+    .expect("the default world is valid");
+    let (t1, t2, t3, peak) = (0.1, 0.15, 0.23, 5.0);
+    let dt = p.world.dt;
+    let mut inside = 0;
+    for (k, s) in ep.trajectory.iter().enumerate() {
+        let t = s.obs.t;
+        // eq. 5.5, computed here independently of the primitive's code.
+        let sigma: f64 = if t < t2 { t2 - t1 } else { t3 - t2 };
+        let expected = peak * (-(t - t2).powi(2) / (2.0 * sigma * sigma)).exp();
+        if t > t1 + dt / 2.0 && t < t3 - dt / 2.0 {
+            inside += 1;
+            assert!(
+                (s.ports[0] - expected).abs() < 1e-9,
+                "t = {t}: {} vs {expected}",
+                s.ports[0]
+            );
+        } else if t < t1 - dt / 2.0 || t > t3 + dt / 2.0 {
+            assert_eq!(
+                s.ports[0], 0.0,
+                "no output outside the node's interval (t = {t})"
+            );
+        }
+        // The torque computed at a row is the one the next row reports as applied.
+        if let Some(next) = ep.trajectory.get(k + 1) {
+            assert_eq!(next.obs.joints[1].u, s.ports[0]);
+            assert_eq!(next.obs.joints[0].u, 0.0);
+        }
+    }
+    assert!(
+        inside >= 125,
+        "the pulse spans about 130 steps, saw {inside}"
+    );
+}
+
+#[test]
+fn landing_event_and_objective_in_free_fall() {
+    // Es -> E1 (foot touches), E1 -> Ee (immediately true): objective read at Ee.
+    let mut b = GraphBuilder::new();
+    let es = b.start();
+    let e1 = b.event("E1", Expr::Contact(Some(3)));
+    let ee = b.end("Ee", Expr::Const(1.0));
+    b.ee(es, e1, None, None);
+    b.ee(e1, ee, None, None);
+    let mut g = b.build();
+    g.objective = Some(egc::graph::Objective {
+        expr: Expr::Signal(Signal::Time),
+        at: Some(ee),
+    });
+    let p = program(g);
+    let ep = run_episode(
+        &p,
+        &[],
+        EpisodeOptions {
+            record: false,
+            stop_at_objective: true,
+        },
+    )
+    .expect("valid world");
+    let h = initial_observation(&p.world).clearance;
+    let t_fall = (2.0 * h / p.world.gravity).sqrt();
+    let dt = p.world.dt;
+    let landing = ep
+        .events
+        .iter()
+        .find(|&&(e, _)| e == e1)
+        .expect("the robot lands")
+        .1;
+    // The event occurs at the first instant at which the foot is below the surface.
+    assert!(
+        landing >= t_fall - 1e-9 && landing <= t_fall + dt + 1e-9,
+        "{landing} vs {t_fall}"
+    );
+    // Ee is monitored from E1's instant and occurs at the next one.
+    let apex = ep
+        .events
+        .iter()
+        .find(|&&(e, _)| e == ee)
+        .expect("end occurs")
+        .1;
+    assert!((apex - landing - dt).abs() < 1e-9);
+    assert_eq!(ep.stop, StopReason::Objective);
+    assert!(ep.objective_event_occurred);
+    assert!((ep.objective.unwrap() - apex).abs() < 1e-12);
+}
