@@ -2,3 +2,7 @@
 //! per-statement recovery.
 
 pub mod ast;
+mod parser;
+mod scan;
+
+pub use parser::{MAX_DEPTH, MAX_OPERATORS, parse, parse_expr};

@@ -1,0 +1,696 @@
+//! The parser: pest (`grammar/eventgraph.pest`) statement by statement, the AST
+//! builder with byte spans, and human error messages with per-statement recovery.
+
+use std::sync::LazyLock;
+
+use pest::Parser as _;
+use pest::error::{ErrorVariant, InputLocation};
+use pest::iterators::Pair;
+use pest::pratt_parser::{Assoc, Op, PrattParser};
+
+use super::ast::{
+    Arg, BinaryOp, ControlDecl, EdgeDecl, EventDecl, Expr, ExprKind, File, Ident, Item, LearnBlock,
+    LearnEntry, MaximizeDecl, PointRef, PortDecl, Span, StartDecl, StrLit, SyntaxError, UnaryOp,
+    WorldBlock, WorldEntry, WorldValue,
+};
+use super::scan;
+
+#[derive(pest_derive::Parser)]
+#[grammar = "grammar/eventgraph.pest"]
+struct EventGraphParser;
+
+/// Deepest bracket nesting accepted in one statement. Every later pass walks
+/// expressions recursively; this bound (with [`MAX_OPERATORS`]) keeps them far from
+/// the stack's end on any input.
+pub const MAX_DEPTH: usize = 64;
+/// Most operator characters accepted in one statement (the eq. 5.7 objective has 40).
+pub const MAX_OPERATORS: usize = 1000;
+
+/// Parse a whole file. Never panics; every broken statement becomes one
+/// `SyntaxError` in `File::errors`, and parsing resumes at the next statement.
+pub fn parse(source: &str) -> File {
+    let scanned = scan::scan(source);
+    let mut file = File {
+        comments: scanned.comments,
+        ..File::default()
+    };
+    let mut pos = 0;
+    loop {
+        pos = scan::skip_trivia(source, pos);
+        if pos >= source.len() {
+            break;
+        }
+        if scanned.unterminated_comment == Some(pos) {
+            file.errors.push(unterminated_comment(source, pos, pos));
+            break;
+        }
+        let extent = scan::statement_extent(source, pos);
+        match parse_statement(source, pos, &extent, &file.comments) {
+            Ok((item, end)) => {
+                file.items.push(item);
+                pos = end.max(pos + 1);
+            }
+            Err(error) => {
+                let stop = extent.unterminated_comment.is_some();
+                file.errors.push(error);
+                if stop {
+                    break;
+                }
+                pos = extent.end.max(pos + 1);
+            }
+        }
+    }
+    file
+}
+
+/// Parse one expression on its own (the whole input must be the expression).
+pub fn parse_expr(source: &str) -> Result<Expr, SyntaxError> {
+    let start = scan::skip_trivia(source, 0);
+    let whole = Span::new(start, source.len());
+    let pairs = EventGraphParser::parse(Rule::expr_here, source)
+        .map_err(|e| syntax_error(source, 0, whole, &[], e))?;
+    let expr = pairs
+        .into_iter()
+        .next()
+        .and_then(|p| p.into_inner().find(|p| p.as_rule() == Rule::expr))
+        .ok_or_else(|| internal(whole))?;
+    build_expr(expr, 0)
+}
+
+fn unterminated_comment(source: &str, statement_start: usize, open: usize) -> SyntaxError {
+    SyntaxError {
+        message: "unterminated block comment: `/*` without a closing `*/`".to_string(),
+        span: Span::new(open, open + 2),
+        statement: Span::new(statement_start, source.len()),
+    }
+}
+
+/// A parse that failed where the grammar says it cannot: reported, not panicked on.
+fn internal(span: Span) -> SyntaxError {
+    SyntaxError {
+        message: "this statement could not be read".to_string(),
+        span,
+        statement: span,
+    }
+}
+
+/// The statement starting at `start` (already past any whitespace and comments): the
+/// item and the position just after it, or the error that covers it.
+fn parse_statement(
+    source: &str,
+    start: usize,
+    extent: &scan::Extent,
+    comments: &[super::ast::Comment],
+) -> Result<(Item, usize), SyntaxError> {
+    let statement = Span::new(start, trim_end(source, start, extent.end, comments));
+    if let Some(open) = extent.unterminated_comment {
+        return Err(unterminated_comment(source, start, open));
+    }
+    if extent.max_depth > MAX_DEPTH {
+        return Err(SyntaxError {
+            message: format!("brackets nested more than {MAX_DEPTH} deep"),
+            span: Span::new(start, start),
+            statement,
+        });
+    }
+    if extent.operators > MAX_OPERATORS {
+        return Err(SyntaxError {
+            message: format!("statement too long: more than {MAX_OPERATORS} operators"),
+            span: Span::new(start, start),
+            statement,
+        });
+    }
+    let rest = &source[start..];
+    let result = EventGraphParser::parse(Rule::statement_here, rest);
+    let pairs = match result {
+        Ok(pairs) => pairs,
+        Err(e) => {
+            if let Some(open) = extent.unterminated_string {
+                return Err(SyntaxError {
+                    message: "unterminated string: `\"` without a closing `\"` on its line"
+                        .to_string(),
+                    span: Span::new(open, open + 1),
+                    statement,
+                });
+            }
+            return Err(syntax_error(source, start, statement, comments, e));
+        }
+    };
+    let item = pairs
+        .into_iter()
+        .next()
+        .and_then(|p| p.into_inner().find(|p| p.as_rule() == Rule::statement))
+        .and_then(|p| p.into_inner().next())
+        .ok_or_else(|| internal(statement))?;
+    let end = start + item.as_span().end();
+    let item_span = Span::new(start + item.as_span().start(), end);
+    build_item(item, start).map(|i| (i, end)).map_err(|mut e| {
+        e.statement = item_span;
+        e
+    })
+}
+
+/// End of the statement's text, without trailing whitespace and comments.
+fn trim_end(source: &str, start: usize, end: usize, comments: &[super::ast::Comment]) -> usize {
+    scan::back_over_trivia(source, comments, end).0.max(start)
+}
+
+// ---- error messages ---------------------------------------------------------------
+
+/// What a rule stands for in a message (style.md: lower-case, user tokens in backticks).
+fn describe(rule: Rule) -> &'static str {
+    match rule {
+        Rule::semi => "`;`",
+        Rule::comma => "`,`",
+        Rule::colon => "`:`",
+        Rule::assign => "`=`",
+        Rule::arrow => "`->`",
+        Rule::lparen => "`(`",
+        Rule::rparen => "`)`",
+        Rule::lbrack => "`[`",
+        Rule::rbrack => "`]`",
+        Rule::lbrace => "`{`",
+        Rule::rbrace => "`}`",
+        Rule::kw_world => "`world`",
+        Rule::kw_port => "`port`",
+        Rule::kw_start => "`start`",
+        Rule::kw_event => "`event`",
+        Rule::kw_end => "`end`",
+        Rule::kw_control => "`control`",
+        Rule::kw_on => "`on`",
+        Rule::kw_maximize => "`maximize`",
+        Rule::kw_at => "`at`",
+        Rule::kw_learn => "`learn`",
+        Rule::kw_in => "`in`",
+        Rule::kw_by | Rule::by_clause => "`by`",
+        Rule::kw_predict | Rule::predict_clause => "`predict`",
+        Rule::kw_when => "`when`",
+        Rule::name | Rule::member | Rule::dotted | Rule::call => "a name",
+        Rule::key | Rule::world_entry | Rule::learn_entry => "a key",
+        Rule::point => "an event or a control point",
+        Rule::arg => "an argument (`name: value`)",
+        Rule::label | Rule::string_inner => "a label string",
+        Rule::range => "a range `[lo, hi]`",
+        Rule::off => "`off`",
+        Rule::word => "a value",
+        Rule::expr
+        | Rule::expr_here
+        | Rule::paren
+        | Rule::learn_expr
+        | Rule::number
+        | Rule::boolean
+        | Rule::neg
+        | Rule::not => "an expression",
+        Rule::or
+        | Rule::and
+        | Rule::eq
+        | Rule::ne
+        | Rule::le
+        | Rule::ge
+        | Rule::lt
+        | Rule::gt
+        | Rule::add
+        | Rule::sub
+        | Rule::mul
+        | Rule::div
+        | Rule::pow => "an operator",
+        Rule::statement
+        | Rule::statement_here
+        | Rule::file
+        | Rule::world_block
+        | Rule::port_decl
+        | Rule::start_decl
+        | Rule::event_decl
+        | Rule::end_decl
+        | Rule::control_decl
+        | Rule::edge_decl
+        | Rule::maximize_decl
+        | Rule::learn_block => "a statement",
+        Rule::EOI => "the end of the file",
+        // Silent rules never appear in errors; named for completeness.
+        Rule::WHITESPACE | Rule::COMMENT | Rule::line_comment | Rule::block_comment => "a comment",
+        Rule::world_value => "a value",
+        Rule::learn_value => "a value",
+        Rule::prefix | Rule::primary => "an expression",
+        Rule::infix => "an operator",
+        Rule::ident_char | Rule::ident | Rule::keyword => "a name",
+    }
+}
+
+/// Where a message lists what it expected: the most specific things first.
+fn rank(what: &str) -> u8 {
+    match what {
+        "a statement" => 0,
+        "an expression" => 1,
+        "a name" => 2,
+        "an operator" => 9,
+        s if s.starts_with('`') => 8,
+        _ => 3,
+    }
+}
+
+/// "a", "a or b", "a, b or c".
+fn one_of(items: &[&str]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => (*one).to_string(),
+        [init @ .., last] => format!("{} or {last}", init.join(", ")),
+    }
+}
+
+/// The word (or single character) at `pos`, for "found ..." and keyword hints.
+fn token_at(source: &str, pos: usize) -> Option<&str> {
+    let rest = source.get(pos..)?;
+    let first = rest.chars().next()?;
+    let len = if first.is_alphanumeric() || first == '_' {
+        rest.find(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .unwrap_or(rest.len())
+    } else {
+        first.len_utf8()
+    };
+    Some(&rest[..len])
+}
+
+const KEYWORDS: [&str; 17] = [
+    "world", "port", "start", "event", "end", "control", "on", "maximize", "at", "learn", "in",
+    "by", "predict", "when", "true", "false", "off",
+];
+
+/// Turn a pest error for the statement at `base` into a human `SyntaxError`.
+fn syntax_error(
+    source: &str,
+    base: usize,
+    statement: Span,
+    comments: &[super::ast::Comment],
+    error: pest::error::Error<Rule>,
+) -> SyntaxError {
+    let at = match error.location {
+        InputLocation::Pos(p) => base + p,
+        InputLocation::Span((s, _)) => base + s,
+    };
+    let at = at.min(source.len());
+    let message = match &error.variant {
+        ErrorVariant::ParsingError { positives, .. } => {
+            let mut wanted: Vec<&str> = positives.iter().map(|&r| describe(r)).collect();
+            wanted.sort_by_key(|w| (rank(w), *w));
+            wanted.dedup();
+            // "a statement" says it all when the statement could not even begin.
+            if wanted.first() == Some(&"a statement") {
+                wanted.truncate(1);
+            }
+            let mut message = if wanted.is_empty() {
+                "unexpected input".to_string()
+            } else {
+                format!("expected {}", one_of(&wanted))
+            };
+            match token_at(source, at) {
+                Some(tok) if KEYWORDS.contains(&tok) && wanted.contains(&"a name") => {
+                    message.push_str(&format!(", found keyword `{tok}`"));
+                }
+                Some(tok) if !tok.trim().is_empty() => {
+                    message.push_str(&format!(", found `{tok}`"));
+                }
+                _ if at >= source.len() => message.push_str(", found the end of the file"),
+                _ => {}
+            }
+            message
+        }
+        // pest's own resource limits ("call limit reached", "stack limit reached").
+        ErrorVariant::CustomError { .. } => "statement nested too deeply".to_string(),
+    };
+    // A missing `;` (or anything else missing at a line's end) is best shown right
+    // after the last token, not at the start of the next line.
+    let (back, crossed_line) = scan::back_over_trivia(source, comments, at);
+    let span = if (crossed_line || at >= source.len()) && back >= statement.start {
+        Span::new(back, back)
+    } else {
+        let len = source[at..].chars().next().map_or(0, char::len_utf8);
+        Span::new(at, at + len)
+    };
+    let span = Span::new(span.start.min(statement.end.max(statement.start)), span.end);
+    let span = Span::new(span.start, span.end.max(span.start));
+    SyntaxError {
+        message,
+        span,
+        statement: statement.to(span),
+    }
+}
+
+// ---- AST building -----------------------------------------------------------------
+
+/// The precedence table of language.md: `||` < `&&` < comparisons < `+ -` < `* /` <
+/// unary `- !` < `^` (right-associative), so `-x^2` is `-(x^2)`.
+static PRATT: LazyLock<PrattParser<Rule>> = LazyLock::new(|| {
+    PrattParser::new()
+        .op(Op::infix(Rule::or, Assoc::Left))
+        .op(Op::infix(Rule::and, Assoc::Left))
+        .op(Op::infix(Rule::eq, Assoc::Left)
+            | Op::infix(Rule::ne, Assoc::Left)
+            | Op::infix(Rule::lt, Assoc::Left)
+            | Op::infix(Rule::le, Assoc::Left)
+            | Op::infix(Rule::gt, Assoc::Left)
+            | Op::infix(Rule::ge, Assoc::Left))
+        .op(Op::infix(Rule::add, Assoc::Left) | Op::infix(Rule::sub, Assoc::Left))
+        .op(Op::infix(Rule::mul, Assoc::Left) | Op::infix(Rule::div, Assoc::Left))
+        .op(Op::prefix(Rule::neg) | Op::prefix(Rule::not))
+        .op(Op::infix(Rule::pow, Assoc::Right))
+});
+
+type Built<T> = Result<T, SyntaxError>;
+
+fn span_of(pair: &Pair<'_, Rule>, base: usize) -> Span {
+    let s = pair.as_span();
+    Span::new(base + s.start(), base + s.end())
+}
+
+fn ident(pair: &Pair<'_, Rule>, base: usize) -> Ident {
+    Ident {
+        name: pair.as_str().to_string(),
+        span: span_of(pair, base),
+    }
+}
+
+/// The children that carry meaning (punctuation and keyword tokens dropped).
+fn parts<'i>(pair: Pair<'i, Rule>) -> impl Iterator<Item = Pair<'i, Rule>> {
+    pair.into_inner().filter(|p| {
+        !matches!(
+            p.as_rule(),
+            Rule::semi
+                | Rule::comma
+                | Rule::colon
+                | Rule::assign
+                | Rule::arrow
+                | Rule::lparen
+                | Rule::rparen
+                | Rule::lbrack
+                | Rule::rbrack
+                | Rule::lbrace
+                | Rule::rbrace
+                | Rule::kw_world
+                | Rule::kw_port
+                | Rule::kw_start
+                | Rule::kw_event
+                | Rule::kw_end
+                | Rule::kw_control
+                | Rule::kw_on
+                | Rule::kw_maximize
+                | Rule::kw_at
+                | Rule::kw_learn
+                | Rule::kw_in
+                | Rule::kw_by
+                | Rule::kw_predict
+                | Rule::kw_when
+        )
+    })
+}
+
+/// The next meaningful child, or an internal error if the grammar and this builder
+/// disagree (never expected, but never a panic).
+fn next<'i>(it: &mut impl Iterator<Item = Pair<'i, Rule>>, span: Span) -> Built<Pair<'i, Rule>> {
+    it.next().ok_or_else(|| internal(span))
+}
+
+fn build_item(pair: Pair<'_, Rule>, base: usize) -> Built<Item> {
+    let span = span_of(&pair, base);
+    let rule = pair.as_rule();
+    let mut it = parts(pair).peekable();
+    Ok(match rule {
+        Rule::world_block => {
+            let name = ident(&next(&mut it, span)?, base);
+            let entries = it
+                .map(|e| build_world_entry(e, base))
+                .collect::<Built<Vec<_>>>()?;
+            Item::World(WorldBlock {
+                name,
+                entries,
+                span,
+            })
+        }
+        Rule::port_decl => {
+            let name = ident(&next(&mut it, span)?, base);
+            let joint = ident(&next(&mut it, span)?, base);
+            Item::Port(PortDecl { name, joint, span })
+        }
+        Rule::start_decl => {
+            let name = ident(&next(&mut it, span)?, base);
+            Item::Start(StartDecl { name, span })
+        }
+        Rule::event_decl | Rule::end_decl => {
+            let name = ident(&next(&mut it, span)?, base);
+            let label = match it.peek() {
+                Some(p) if p.as_rule() == Rule::label => {
+                    Some(build_label(next(&mut it, span)?, base))
+                }
+                _ => None,
+            };
+            let condition = build_expr(next(&mut it, span)?, base)?;
+            let decl = EventDecl {
+                name,
+                label,
+                condition,
+                span,
+            };
+            if rule == Rule::event_decl {
+                Item::Event(decl)
+            } else {
+                Item::End(decl)
+            }
+        }
+        Rule::control_decl => {
+            let name = ident(&next(&mut it, span)?, base);
+            let label = match it.peek() {
+                Some(p) if p.as_rule() == Rule::label => {
+                    Some(build_label(next(&mut it, span)?, base))
+                }
+                _ => None,
+            };
+            let port = ident(&next(&mut it, span)?, base);
+            let primitive = ident(&next(&mut it, span)?, base);
+            let args = it
+                .map(|a| {
+                    let aspan = span_of(&a, base);
+                    let mut ai = parts(a);
+                    let name = ident(&next(&mut ai, aspan)?, base);
+                    let value = build_expr(next(&mut ai, aspan)?, base)?;
+                    Ok(Arg {
+                        name,
+                        value,
+                        span: aspan,
+                    })
+                })
+                .collect::<Built<Vec<_>>>()?;
+            Item::Control(ControlDecl {
+                name,
+                label,
+                port,
+                primitive,
+                args,
+                span,
+            })
+        }
+        Rule::edge_decl => {
+            let from = build_point(next(&mut it, span)?, base);
+            let to = build_point(next(&mut it, span)?, base);
+            let mut by = None;
+            let mut predict = None;
+            for clause in it {
+                let cspan = span_of(&clause, base);
+                let crule = clause.as_rule();
+                let e = build_expr(next(&mut parts(clause), cspan)?, base)?;
+                if crule == Rule::by_clause {
+                    by = Some(e);
+                } else {
+                    predict = Some(e);
+                }
+            }
+            Item::Edge(EdgeDecl {
+                from,
+                to,
+                by,
+                predict,
+                span,
+            })
+        }
+        Rule::maximize_decl => {
+            let first = next(&mut it, span)?;
+            let (at, expr) = if first.as_rule() == Rule::name {
+                (Some(ident(&first, base)), next(&mut it, span)?)
+            } else {
+                (None, first)
+            };
+            Item::Maximize(MaximizeDecl {
+                at,
+                expr: build_expr(expr, base)?,
+                span,
+            })
+        }
+        Rule::learn_block => {
+            let entries = it
+                .map(|e| {
+                    let espan = span_of(&e, base);
+                    let mut ei = parts(e);
+                    let key = ident(&next(&mut ei, espan)?, base);
+                    let v = next(&mut ei, espan)?;
+                    let value = if v.as_rule() == Rule::word {
+                        let id = ident(&v, base);
+                        Expr {
+                            span: id.span,
+                            kind: ExprKind::Name(vec![id]),
+                        }
+                    } else {
+                        build_expr(v, base)?
+                    };
+                    Ok(LearnEntry {
+                        key,
+                        value,
+                        span: espan,
+                    })
+                })
+                .collect::<Built<Vec<_>>>()?;
+            Item::Learn(LearnBlock { entries, span })
+        }
+        _ => return Err(internal(span)),
+    })
+}
+
+fn build_world_entry(pair: Pair<'_, Rule>, base: usize) -> Built<WorldEntry> {
+    let span = span_of(&pair, base);
+    let mut it = parts(pair);
+    let key_pair = next(&mut it, span)?;
+    let key: Vec<Ident> = key_pair.into_inner().map(|p| ident(&p, base)).collect();
+    if key.is_empty() {
+        return Err(internal(span));
+    }
+    let v = next(&mut it, span)?;
+    let value = match v.as_rule() {
+        Rule::off => WorldValue::Off(span_of(&v, base)),
+        Rule::range => {
+            let rspan = span_of(&v, base);
+            let mut ri = parts(v);
+            let lo = build_expr(next(&mut ri, rspan)?, base)?;
+            let hi = build_expr(next(&mut ri, rspan)?, base)?;
+            WorldValue::Range(lo, hi, rspan)
+        }
+        _ => WorldValue::Expr(build_expr(v, base)?),
+    };
+    Ok(WorldEntry { key, value, span })
+}
+
+fn build_point(pair: Pair<'_, Rule>, base: usize) -> PointRef {
+    let span = span_of(&pair, base);
+    let mut it = pair.into_inner();
+    // INVARIANT: `point` always holds a `name` (the grammar requires it); an empty
+    // identifier here would only come from a grammar change.
+    let node = it.next().map_or_else(
+        || Ident {
+            name: String::new(),
+            span,
+        },
+        |p| ident(&p, base),
+    );
+    let point = it.next().map(|p| ident(&p, base));
+    PointRef { node, point, span }
+}
+
+fn build_label(pair: Pair<'_, Rule>, base: usize) -> StrLit {
+    let span = span_of(&pair, base);
+    let raw = pair.into_inner().next().map_or("", |p| p.as_str());
+    let mut value = String::with_capacity(raw.len());
+    let mut chars = raw.chars();
+    while let Some(c) = chars.next() {
+        if c == '\\' {
+            match chars.next() {
+                Some('n') => value.push('\n'),
+                Some('t') => value.push('\t'),
+                Some(other) => value.push(other),
+                None => {}
+            }
+        } else {
+            value.push(c);
+        }
+    }
+    StrLit { value, span }
+}
+
+fn number(pair: &Pair<'_, Rule>, base: usize) -> Built<f64> {
+    let span = span_of(pair, base);
+    let text = pair.as_str();
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(SyntaxError {
+            message: format!("number `{text}` is too large"),
+            span,
+            statement: span,
+        }),
+    }
+}
+
+fn build_expr(pair: Pair<'_, Rule>, base: usize) -> Built<Expr> {
+    PRATT
+        .map_primary(|p| build_primary(p, base))
+        .map_prefix(|op, rhs| {
+            let rhs = rhs?;
+            let op_span = span_of(&op, base);
+            let op = if op.as_rule() == Rule::neg {
+                UnaryOp::Neg
+            } else {
+                UnaryOp::Not
+            };
+            Ok(Expr {
+                span: op_span.to(rhs.span),
+                kind: ExprKind::Unary(op, Box::new(rhs)),
+            })
+        })
+        .map_infix(|lhs, op, rhs| {
+            let (lhs, rhs) = (lhs?, rhs?);
+            let op = match op.as_rule() {
+                Rule::or => BinaryOp::Or,
+                Rule::and => BinaryOp::And,
+                Rule::eq => BinaryOp::Eq,
+                Rule::ne => BinaryOp::Ne,
+                Rule::lt => BinaryOp::Lt,
+                Rule::le => BinaryOp::Le,
+                Rule::gt => BinaryOp::Gt,
+                Rule::ge => BinaryOp::Ge,
+                Rule::add => BinaryOp::Add,
+                Rule::sub => BinaryOp::Sub,
+                Rule::mul => BinaryOp::Mul,
+                Rule::div => BinaryOp::Div,
+                _ => BinaryOp::Pow,
+            };
+            Ok(Expr {
+                span: lhs.span.to(rhs.span),
+                kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)),
+            })
+        })
+        .parse(pair.into_inner())
+}
+
+fn build_primary(pair: Pair<'_, Rule>, base: usize) -> Built<Expr> {
+    let span = span_of(&pair, base);
+    let kind = match pair.as_rule() {
+        Rule::number => ExprKind::Number(number(&pair, base)?),
+        Rule::boolean => ExprKind::Bool(pair.as_str() == "true"),
+        Rule::dotted => ExprKind::Name(pair.into_inner().map(|p| ident(&p, base)).collect()),
+        Rule::paren => ExprKind::Paren(Box::new(build_expr(next(&mut parts(pair), span)?, base)?)),
+        Rule::call => {
+            let mut it = parts(pair);
+            let name = ident(&next(&mut it, span)?, base);
+            let args = it.map(|a| build_expr(a, base)).collect::<Built<Vec<_>>>()?;
+            ExprKind::Call(name, args)
+        }
+        Rule::learn_expr => {
+            let mut it = parts(pair);
+            let init = build_expr(next(&mut it, span)?, base)?;
+            let lo = build_expr(next(&mut it, span)?, base)?;
+            let hi = build_expr(next(&mut it, span)?, base)?;
+            ExprKind::Learn {
+                init: Box::new(init),
+                lo: Box::new(lo),
+                hi: Box::new(hi),
+            }
+        }
+        _ => return Err(internal(span)),
+    };
+    Ok(Expr { kind, span })
+}

@@ -1,0 +1,319 @@
+//! A small lexical scanner beside the pest grammar: comments, unterminated comments and
+//! strings, and where a statement ends (for per-statement recovery).
+//!
+//! It works on bytes: every delimiter it looks at is ASCII, and UTF-8 never puts an
+//! ASCII byte inside a multi-byte character, so every position it returns lies on a
+//! char boundary.
+
+use super::ast::{Comment, Span};
+
+/// The keywords that begin a statement; a line starting with one ends a broken
+/// statement before it (`learn` only when a `{` follows, since `learn` also opens a
+/// learnable parameter inside expressions).
+const STATEMENT_KEYWORDS: [&str; 7] = [
+    "world", "port", "start", "event", "end", "control", "maximize",
+];
+
+/// The whole-file scan.
+#[derive(Debug, Default)]
+pub(crate) struct Scan {
+    pub comments: Vec<Comment>,
+    /// Start of the first `/*` without its `*/` (everything after it is comment).
+    pub unterminated_comment: Option<usize>,
+}
+
+fn is_ident_byte(b: u8) -> bool {
+    b.is_ascii_alphanumeric() || b == b'_'
+}
+
+/// End of the string literal whose opening quote is at `open`, and whether it was
+/// closed (a string may not run past the end of its line).
+fn string_end(bytes: &[u8], open: usize) -> (usize, bool) {
+    let mut i = open + 1;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'"' => return (i + 1, true),
+            b'\n' => return (i, false),
+            // An escape: the next byte can never close the string; a newline still
+            // ends it (handled on the next round if it is `\n`).
+            b'\\' if i + 1 < bytes.len() && bytes[i + 1] != b'\n' => i += 2,
+            _ => i += 1,
+        }
+    }
+    (bytes.len(), false)
+}
+
+/// Length of the comment starting at `i` (a `/` followed by `/` or `*`), and whether a
+/// block comment was closed. `None` if no comment starts at `i`.
+fn comment_at(bytes: &[u8], i: usize) -> Option<(usize, bool)> {
+    if bytes.get(i) != Some(&b'/') {
+        return None;
+    }
+    match bytes.get(i + 1) {
+        Some(b'/') => {
+            let end = bytes[i..]
+                .iter()
+                .position(|&b| b == b'\n')
+                .map_or(bytes.len(), |n| i + n);
+            Some((end, true))
+        }
+        Some(b'*') => {
+            let body = i + 2;
+            match bytes[body..].windows(2).position(|w| w == b"*/") {
+                Some(n) => Some((body + n + 2, true)),
+                None => Some((bytes.len(), false)),
+            }
+        }
+        _ => None,
+    }
+}
+
+/// Every comment in the file, in order, and the first unterminated block comment.
+pub(crate) fn scan(source: &str) -> Scan {
+    let bytes = source.as_bytes();
+    let mut out = Scan::default();
+    let mut i = 0;
+    while i < bytes.len() {
+        if let Some((end, closed)) = comment_at(bytes, i) {
+            out.comments.push(Comment {
+                text: source[i..end].to_string(),
+                span: Span::new(i, end),
+            });
+            if !closed {
+                out.unterminated_comment = Some(i);
+                break;
+            }
+            i = end;
+        } else if bytes[i] == b'"' {
+            i = string_end(bytes, i).0;
+        } else {
+            i += 1;
+        }
+    }
+    out
+}
+
+/// The first position at or after `i` that is neither whitespace nor inside a comment.
+pub(crate) fn skip_trivia(source: &str, mut i: usize) -> usize {
+    let bytes = source.as_bytes();
+    while i < bytes.len() {
+        if bytes[i].is_ascii_whitespace() {
+            i += 1;
+        } else if let Some((end, _)) = comment_at(bytes, i) {
+            i = end;
+        } else {
+            break;
+        }
+    }
+    i
+}
+
+/// The last position at or before `i` that follows a token, stepping back over
+/// whitespace and comments (`comments` is the file's comment list), and whether a line
+/// break was crossed on the way.
+pub(crate) fn back_over_trivia(source: &str, comments: &[Comment], mut i: usize) -> (usize, bool) {
+    let bytes = source.as_bytes();
+    let mut crossed_line = false;
+    loop {
+        if i > 0 && bytes[i - 1].is_ascii_whitespace() {
+            crossed_line |= bytes[i - 1] == b'\n';
+            i -= 1;
+        } else if let Some(c) = comments
+            .iter()
+            .find(|c| c.span.end == i && c.span.start < i)
+        {
+            // A line comment ends at the newline, which the next round crosses.
+            i = c.span.start;
+        } else {
+            return (i, crossed_line);
+        }
+    }
+}
+
+/// What the recovery scan found in a statement.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Extent {
+    /// One past the statement's last byte (after its `;` or closing `}`, or where the
+    /// next statement begins).
+    pub end: usize,
+    /// The opening quote of a string that runs to the end of its line.
+    pub unterminated_string: Option<usize>,
+    /// The `/*` of a comment that runs to the end of the file.
+    pub unterminated_comment: Option<usize>,
+    /// Deepest bracket nesting seen.
+    pub max_depth: usize,
+    /// Operator characters seen (a bound on the expression tree's depth).
+    pub operators: usize,
+}
+
+/// Whether a statement keyword starts the line at `i` (only whitespace before it on its
+/// line, and `i` is the keyword's first byte).
+fn statement_keyword_at(bytes: &[u8], i: usize) -> bool {
+    let line_start = bytes[..i]
+        .iter()
+        .rposition(|&b| b == b'\n')
+        .map_or(0, |n| n + 1);
+    // The caller's statement starts before `i` with a non-blank byte, so a keyword on
+    // the statement's own first line never passes this test.
+    if !bytes[line_start..i]
+        .iter()
+        .all(|&b| b == b' ' || b == b'\t' || b == b'\r')
+    {
+        return false;
+    }
+    let word_end = bytes[i..]
+        .iter()
+        .position(|&b| !is_ident_byte(b))
+        .map_or(bytes.len(), |n| i + n);
+    let word = &bytes[i..word_end];
+    if STATEMENT_KEYWORDS.iter().any(|k| k.as_bytes() == word) {
+        return true;
+    }
+    if word == b"learn" {
+        let mut j = word_end;
+        while j < bytes.len() && bytes[j].is_ascii_whitespace() {
+            j += 1;
+        }
+        return bytes.get(j) == Some(&b'{');
+    }
+    false
+}
+
+/// Where the statement starting at `start` ends: after the first `;` outside brackets,
+/// after the `}` that closes its block, or before a line that starts another statement.
+pub(crate) fn statement_extent(source: &str, start: usize) -> Extent {
+    let bytes = source.as_bytes();
+    let mut stack: Vec<u8> = Vec::new();
+    let mut out = Extent {
+        end: bytes.len(),
+        unterminated_string: None,
+        unterminated_comment: None,
+        max_depth: 0,
+        operators: 0,
+    };
+    let mut i = start;
+    while i < bytes.len() {
+        let b = bytes[i];
+        if i > start
+            && is_ident_byte(b)
+            && !is_ident_byte(bytes[i - 1])
+            && statement_keyword_at(bytes, i)
+        {
+            out.end = i;
+            return out;
+        }
+        if let Some((end, closed)) = comment_at(bytes, i) {
+            if !closed {
+                out.unterminated_comment = Some(i);
+                out.end = bytes.len();
+                return out;
+            }
+            i = end;
+            continue;
+        }
+        match b {
+            b'"' => {
+                let (end, closed) = string_end(bytes, i);
+                if !closed && out.unterminated_string.is_none() {
+                    out.unterminated_string = Some(i);
+                }
+                i = end;
+                continue;
+            }
+            b';' if stack.is_empty() => {
+                out.end = i + 1;
+                return out;
+            }
+            b'(' | b'[' | b'{' => {
+                stack.push(b);
+                out.max_depth = out.max_depth.max(stack.len());
+            }
+            b')' | b']' | b'}' => {
+                let open = match b {
+                    b')' => b'(',
+                    b']' => b'[',
+                    _ => b'{',
+                };
+                // Pop down to the matching opener, if there is one; a stray closer
+                // is left for the parser to report.
+                if let Some(k) = stack.iter().rposition(|&o| o == open) {
+                    stack.truncate(k);
+                }
+                if b == b'}' && stack.is_empty() {
+                    out.end = i + 1;
+                    return out;
+                }
+            }
+            b'+' | b'-' | b'*' | b'/' | b'^' | b'!' | b'<' | b'>' | b'=' | b'&' | b'|' => {
+                out.operators += 1;
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn comments_are_found_outside_strings() {
+        let src = "a // one\n\"no // comment\" /* two */ b";
+        let s = scan(src);
+        let texts: Vec<_> = s.comments.iter().map(|c| c.text.as_str()).collect();
+        assert_eq!(texts, ["// one", "/* two */"]);
+        for c in &s.comments {
+            assert_eq!(&src[c.span.start..c.span.end], c.text);
+        }
+        assert_eq!(s.unterminated_comment, None);
+    }
+
+    #[test]
+    fn unterminated_block_comment_is_reported_at_its_start() {
+        let s = scan("x; /* open\n y;");
+        assert_eq!(s.unterminated_comment, Some(3));
+        assert_eq!(s.comments.len(), 1);
+    }
+
+    #[test]
+    fn extent_stops_after_semicolon_outside_brackets() {
+        let src = "a = f(x; y); b;";
+        assert_eq!(statement_extent(src, 0).end, 12);
+    }
+
+    #[test]
+    fn extent_stops_after_closing_brace() {
+        let src = "world w { a = 1; b = 2 } port p -> J1;";
+        assert_eq!(statement_extent(src, 0).end, 24);
+    }
+
+    #[test]
+    fn extent_stops_before_a_line_starting_a_statement() {
+        let src = "port u1 -> J1\nport u2 -> J2;";
+        assert_eq!(statement_extent(src, 0).end, 14);
+        // `learn` inside an expression does not end the statement ...
+        let src = "control C on u = bell(\n  learn 1 in [0, 2]);";
+        assert_eq!(statement_extent(src, 0).end, src.len());
+        // ... but `learn {` does.
+        let src = "E1 -> E2 by 1\nlearn { runs = 1; }";
+        assert_eq!(statement_extent(src, 0).end, 14);
+    }
+
+    #[test]
+    fn extent_notes_unterminated_strings() {
+        let src = "event E1 \"landing when x;\nport p -> J1;";
+        let e = statement_extent(src, 0);
+        assert_eq!(e.unterminated_string, Some(9));
+        assert_eq!(e.end, 26);
+    }
+
+    #[test]
+    fn back_over_trivia_crosses_comments_and_lines() {
+        let src = "a = 1 // c\n  /* d */ b";
+        let s = scan(src);
+        let b = src.find('b').unwrap_or(0);
+        assert_eq!(back_over_trivia(src, &s.comments, b), (5, true));
+    }
+}
