@@ -36,12 +36,16 @@ pub fn parse(source: &str) -> File {
     };
     let mut pos = 0;
     loop {
+        let before = pos;
         pos = scan::skip_trivia(source, pos);
-        if pos >= source.len() {
+        if let Some(open) = scanned
+            .unterminated_comment
+            .filter(|&o| before <= o && o < pos)
+        {
+            file.errors.push(unterminated_comment(source, open, open));
             break;
         }
-        if scanned.unterminated_comment == Some(pos) {
-            file.errors.push(unterminated_comment(source, pos, pos));
+        if pos >= source.len() {
             break;
         }
         let extent = scan::statement_extent(source, pos);
@@ -294,6 +298,10 @@ fn syntax_error(
             let mut wanted: Vec<&str> = positives.iter().map(|&r| describe(r)).collect();
             wanted.sort_by_key(|w| (rank(w), *w));
             wanted.dedup();
+            // Whatever can begin an expression is already said by "an expression".
+            if wanted.contains(&"an expression") {
+                wanted.retain(|w| !matches!(*w, "a name" | "`(`" | "`learn`"));
+            }
             // "a statement" says it all when the statement could not even begin.
             if wanted.first() == Some(&"a statement") {
                 wanted.truncate(1);
@@ -324,7 +332,8 @@ fn syntax_error(
     let span = if (crossed_line || at >= source.len()) && back >= statement.start {
         Span::new(back, back)
     } else {
-        let len = source[at..].chars().next().map_or(0, char::len_utf8);
+        // The whole offending word, or the single character.
+        let len = token_at(source, at).map_or(0, str::len);
         Span::new(at, at + len)
     };
     let span = Span::new(span.start.min(statement.end.max(statement.start)), span.end);

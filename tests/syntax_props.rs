@@ -1,0 +1,171 @@
+//! Property tests: the parser never panics, and every span lies inside the file on
+//! char boundaries, for random text and for random mutations of the examples.
+
+use egc::syntax::ast::{Expr, ExprKind, File, Item, Span, WorldValue};
+use egc::syntax::parse;
+use proptest::prelude::*;
+
+const EXAMPLES: [&str; 3] = [
+    include_str!("../examples/hop.egraph"),
+    include_str!("../examples/hop_loose_hip.egraph"),
+    include_str!("../examples/hop_loose_hip_balance.egraph"),
+];
+
+fn check_span(src: &str, s: Span, what: &str) {
+    assert!(s.start <= s.end, "{what}: {s:?} reversed");
+    assert!(
+        s.end <= src.len(),
+        "{what}: {s:?} past the end ({})",
+        src.len()
+    );
+    assert!(
+        src.is_char_boundary(s.start) && src.is_char_boundary(s.end),
+        "{what}: {s:?}"
+    );
+}
+
+fn check_expr(src: &str, e: &Expr) {
+    check_span(src, e.span, "expr");
+    match &e.kind {
+        ExprKind::Number(v) => assert!(v.is_finite()),
+        ExprKind::Bool(_) => {}
+        ExprKind::Name(parts) => parts.iter().for_each(|p| check_span(src, p.span, "name")),
+        ExprKind::Unary(_, x) | ExprKind::Paren(x) => check_expr(src, x),
+        ExprKind::Binary(_, a, b) => {
+            check_expr(src, a);
+            check_expr(src, b);
+        }
+        ExprKind::Call(f, args) => {
+            check_span(src, f.span, "call");
+            args.iter().for_each(|a| check_expr(src, a));
+        }
+        ExprKind::Learn { init, lo, hi } => {
+            check_expr(src, init);
+            check_expr(src, lo);
+            check_expr(src, hi);
+        }
+    }
+}
+
+fn check_file(src: &str, f: &File) {
+    for c in &f.comments {
+        check_span(src, c.span, "comment");
+    }
+    for e in &f.errors {
+        check_span(src, e.span, "error");
+        check_span(src, e.statement, "error statement");
+        assert!(!e.message.is_empty());
+    }
+    for item in &f.items {
+        check_span(src, item.span(), "item");
+        match item {
+            Item::World(w) => {
+                for en in &w.entries {
+                    check_span(src, en.span, "entry");
+                    match &en.value {
+                        WorldValue::Expr(e) => check_expr(src, e),
+                        WorldValue::Range(a, b, s) => {
+                            check_expr(src, a);
+                            check_expr(src, b);
+                            check_span(src, *s, "range");
+                        }
+                        WorldValue::Off(s) => check_span(src, *s, "off"),
+                    }
+                }
+            }
+            Item::Event(e) | Item::End(e) => check_expr(src, &e.condition),
+            Item::Control(c) => c.args.iter().for_each(|a| check_expr(src, &a.value)),
+            Item::Edge(e) => {
+                check_span(src, e.from.span, "from");
+                check_span(src, e.to.span, "to");
+                e.by.iter()
+                    .chain(e.predict.iter())
+                    .for_each(|x| check_expr(src, x));
+            }
+            Item::Maximize(m) => check_expr(src, &m.expr),
+            Item::Learn(l) => l.entries.iter().for_each(|e| check_expr(src, &e.value)),
+            Item::Port(_) | Item::Start(_) => {}
+        }
+    }
+    // Statements are reported in order and do not overlap.
+    let mut spans: Vec<Span> = f.items.iter().map(Item::span).collect();
+    spans.extend(f.errors.iter().map(|e| e.statement));
+    spans.sort();
+    for w in spans.windows(2) {
+        assert!(w[0].end <= w[1].start, "overlapping statements {w:?}");
+    }
+}
+
+/// Pieces of the language, so that random text often gets deep into the grammar.
+fn fragment() -> impl Strategy<Value = String> {
+    prop_oneof![
+        Just(";".to_string()),
+        Just("{".to_string()),
+        Just("}".to_string()),
+        Just("(".to_string()),
+        Just(")".to_string()),
+        Just("[".to_string()),
+        Just("]".to_string()),
+        Just("->".to_string()),
+        Just("\"".to_string()),
+        Just("/*".to_string()),
+        Just("*/".to_string()),
+        Just("//".to_string()),
+        Just("\n".to_string()),
+        Just("learn 1 in [0, 2]".to_string()),
+        Just("world w {".to_string()),
+        Just("event E when".to_string()),
+        Just("control C on u = bell(".to_string()),
+        Just("E1 -> C1.peak by".to_string()),
+        Just("é".to_string()),
+        "[a-z0-9 .,:=+*^!<>&|-]{0,8}",
+        any::<char>().prop_map(String::from),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_text_never_panics(s in "\\PC{0,200}") {
+        let f = parse(&s);
+        check_file(&s, &f);
+    }
+
+    #[test]
+    fn random_fragments_never_panic(parts in prop::collection::vec(fragment(), 0..40)) {
+        let s = parts.concat();
+        let f = parse(&s);
+        check_file(&s, &f);
+    }
+
+    #[test]
+    fn mutated_examples_never_panic(
+        which in 0..EXAMPLES.len(),
+        edits in prop::collection::vec((any::<prop::sample::Index>(), 0usize..8, fragment()), 1..6),
+    ) {
+        let mut s = EXAMPLES[which].to_string();
+        for (at, cut, insert) in edits {
+            let mut i = at.index(s.len() + 1);
+            while !s.is_char_boundary(i) {
+                i -= 1;
+            }
+            let mut j = (i + cut).min(s.len());
+            while !s.is_char_boundary(j) {
+                j += 1;
+            }
+            s.replace_range(i..j, &insert);
+        }
+        let f = parse(&s);
+        check_file(&s, &f);
+    }
+}
+
+#[test]
+fn unmutated_examples_pass_the_same_checks() {
+    for src in EXAMPLES {
+        let f = parse(src);
+        assert!(f.errors.is_empty());
+        check_file(src, &f);
+    }
+}
