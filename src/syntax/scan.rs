@@ -118,12 +118,13 @@ pub(crate) fn back_over_trivia(source: &str, comments: &[Comment], mut i: usize)
         if i > 0 && bytes[i - 1].is_ascii_whitespace() {
             crossed_line |= bytes[i - 1] == b'\n';
             i -= 1;
-        } else if let Some(c) = comments
-            .iter()
-            .find(|c| c.span.end == i && c.span.start < i)
-        {
+        } else if let Ok(k) = comments.binary_search_by_key(&i, |c| c.span.end) {
+            // INVARIANT: comments are in order and disjoint, so their ends increase.
             // A line comment ends at the newline, which the next round crosses.
-            i = c.span.start;
+            if comments[k].span.start >= i {
+                return (i, crossed_line);
+            }
+            i = comments[k].span.start;
         } else {
             return (i, crossed_line);
         }
@@ -146,21 +147,8 @@ pub(crate) struct Extent {
     pub operators: usize,
 }
 
-/// Whether a statement keyword starts the line at `i` (only whitespace before it on its
-/// line, and `i` is the keyword's first byte).
+/// Whether a statement keyword starts at `i` (the caller knows it begins a line).
 fn statement_keyword_at(bytes: &[u8], i: usize) -> bool {
-    let line_start = bytes[..i]
-        .iter()
-        .rposition(|&b| b == b'\n')
-        .map_or(0, |n| n + 1);
-    // The caller's statement starts before `i` with a non-blank byte, so a keyword on
-    // the statement's own first line never passes this test.
-    if !bytes[line_start..i]
-        .iter()
-        .all(|&b| b == b' ' || b == b'\t' || b == b'\r')
-    {
-        return false;
-    }
     let word_end = bytes[i..]
         .iter()
         .position(|&b| !is_ident_byte(b))
@@ -192,15 +180,22 @@ pub(crate) fn statement_extent(source: &str, start: usize) -> Extent {
         operators: 0,
     };
     let mut i = start;
+    // Only blanks since the last line break (the statement's own first line never
+    // counts: it starts with the statement).
+    let mut line_blank = false;
     while i < bytes.len() {
         let b = bytes[i];
-        if i > start
-            && is_ident_byte(b)
-            && !is_ident_byte(bytes[i - 1])
-            && statement_keyword_at(bytes, i)
-        {
-            out.end = i;
-            return out;
+        if b == b'\n' {
+            line_blank = true;
+            i += 1;
+            continue;
+        }
+        if line_blank && !matches!(b, b' ' | b'\t' | b'\r') {
+            line_blank = false;
+            if is_ident_byte(b) && statement_keyword_at(bytes, i) {
+                out.end = i;
+                return out;
+            }
         }
         if let Some((end, closed)) = comment_at(bytes, i) {
             if !closed {
