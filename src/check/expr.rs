@@ -1,0 +1,542 @@
+//! Typing and lowering of expressions: names to state signals, `pi`/`g` to constants,
+//! calls to functions, `learn INIT in [LO, HI]` to entries of the parameter vector.
+
+use std::collections::HashMap;
+
+use crate::diag::{Diagnostic, codes};
+use crate::graph::{BinOp, Expr, Func, ParamSite, State};
+use crate::sim::{JointQuantity, LinkQuantity, N_JOINTS, N_LINKS, Signal};
+use crate::syntax::ast::{self, BinaryOp, ExprKind, Span, UnaryOp};
+
+use super::ParamSpans;
+use super::suggest::did_you_mean;
+
+/// The two types of the language.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ty {
+    Real,
+    Bool,
+}
+
+impl Ty {
+    fn describe(self) -> &'static str {
+        match self {
+            Ty::Real => "a number",
+            Ty::Bool => "a condition",
+        }
+    }
+}
+
+/// Where an expression stands, which decides whether `learn` may appear in it.
+#[derive(Clone, Debug)]
+pub enum LearnRule {
+    /// A metric's `by` or a primitive argument: `learn` makes a parameter named `name`.
+    Allowed { name: String, site: ParamSite },
+    /// Anywhere else; the text says where ("an event condition").
+    Forbidden(&'static str),
+}
+
+/// One `learn` found while lowering.
+#[derive(Clone, Debug)]
+pub struct LearnParam {
+    pub name: String,
+    pub init: f64,
+    pub lo: f64,
+    pub hi: f64,
+    pub site: ParamSite,
+    pub spans: ParamSpans,
+}
+
+/// A state that reads nothing: for evaluating constant expressions.
+struct NoState;
+
+impl State for NoState {
+    fn signal(&self, _: Signal) -> f64 {
+        0.0
+    }
+    fn contact(&self, _: Option<u8>) -> bool {
+        false
+    }
+}
+
+/// True when `e` reads neither the state nor a parameter.
+pub fn is_constant(e: &Expr) -> bool {
+    match e {
+        Expr::Const(_) => true,
+        Expr::Param(_) | Expr::Signal(_) | Expr::Contact(_) => false,
+        Expr::Neg(a) | Expr::Not(a) => is_constant(a),
+        Expr::Bin(_, a, b) => is_constant(a) && is_constant(b),
+        Expr::Call(_, args) => args.iter().all(is_constant),
+    }
+}
+
+/// The value of a constant expression.
+pub fn eval_constant(e: &Expr) -> f64 {
+    e.eval(&[], &NoState)
+}
+
+/// Every state name, for "did you mean".
+fn state_names() -> Vec<String> {
+    let mut v: Vec<String> = [
+        "t",
+        "height",
+        "top",
+        "clearance",
+        "tramp.z",
+        "tramp.vz",
+        "pi",
+        "g",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    for k in 0..N_LINKS {
+        for q in ["x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"] {
+            v.push(format!("L{k}.{q}"));
+        }
+        for r in 1..=3 {
+            for c in 1..=3 {
+                v.push(format!("L{k}.R{r}{c}"));
+            }
+        }
+    }
+    for j in 1..=N_JOINTS {
+        for q in ["q", "dq", "u"] {
+            v.push(format!("J{j}.{q}"));
+        }
+    }
+    v
+}
+
+const FUNCTIONS: &[&str] = &[
+    "sqrt", "abs", "sin", "cos", "tan", "exp", "ln", "min", "max", "clamp", "norm", "contact",
+];
+
+/// `Lk` -> k when k is a link number.
+pub fn link_number(name: &str) -> Option<u8> {
+    let k: usize = name.strip_prefix('L')?.parse().ok()?;
+    (k < N_LINKS && name.len() == 2).then_some(k as u8)
+}
+
+/// `Jk` -> k when k is a joint number (1-based).
+pub fn joint_number(name: &str) -> Option<u8> {
+    let k: usize = name.strip_prefix('J')?.parse().ok()?;
+    ((1..=N_JOINTS).contains(&k) && name.len() == 2).then_some(k as u8)
+}
+
+fn link_quantity(q: &str) -> Option<LinkQuantity> {
+    Some(match q {
+        "x" => LinkQuantity::X,
+        "y" => LinkQuantity::Y,
+        "z" => LinkQuantity::Z,
+        "vx" => LinkQuantity::Vx,
+        "vy" => LinkQuantity::Vy,
+        "vz" => LinkQuantity::Vz,
+        "wx" => LinkQuantity::Wx,
+        "wy" => LinkQuantity::Wy,
+        "wz" => LinkQuantity::Wz,
+        _ => {
+            let b = q.as_bytes();
+            if b.len() == 3
+                && b[0] == b'R'
+                && (b'1'..=b'3').contains(&b[1])
+                && (b'1'..=b'3').contains(&b[2])
+            {
+                LinkQuantity::R(b[1] - b'1', b[2] - b'1')
+            } else {
+                return None;
+            }
+        }
+    })
+}
+
+/// Lowers expressions, reporting every problem into `diagnostics`.
+pub struct Lowerer<'a> {
+    pub diagnostics: &'a mut Vec<Diagnostic>,
+    pub params: &'a mut Vec<LearnParam>,
+    /// `g`, from the world.
+    pub gravity: f64,
+    /// How many parameters each base name has had (the second is `name#2`).
+    name_counts: HashMap<String, usize>,
+}
+
+impl<'a> Lowerer<'a> {
+    pub fn new(
+        diagnostics: &'a mut Vec<Diagnostic>,
+        params: &'a mut Vec<LearnParam>,
+        gravity: f64,
+    ) -> Self {
+        Lowerer {
+            diagnostics,
+            params,
+            gravity,
+            name_counts: HashMap::new(),
+        }
+    }
+
+    /// Lower `e` and require type `ty`; `what` names the place ("an event condition").
+    pub fn expect(&mut self, e: &ast::Expr, ty: Ty, rule: &LearnRule, what: &str) -> Option<Expr> {
+        let (x, t) = self.lower(e, rule)?;
+        if t != ty {
+            self.mismatch(e.span, ty, t, what);
+            return None;
+        }
+        Some(x)
+    }
+
+    /// Lower a constant real (a world or learning setting): no state, no `learn`.
+    pub fn constant(&mut self, e: &ast::Expr, what: &'static str) -> Option<f64> {
+        let x = self.expect(e, Ty::Real, &LearnRule::Forbidden(what), what)?;
+        if !is_constant(&x) {
+            self.diagnostics.push(
+                Diagnostic::error(
+                    codes::NOT_CONSTANT,
+                    format!("{what} must be a constant"),
+                    e.span,
+                    "this reads the state",
+                )
+                .with_help("use numbers, `pi`, `g` and arithmetic on them"),
+            );
+            return None;
+        }
+        Some(eval_constant(&x))
+    }
+
+    fn mismatch(&mut self, span: Span, want: Ty, got: Ty, what: &str) {
+        self.diagnostics.push(
+            Diagnostic::error(
+                codes::TYPE_MISMATCH,
+                format!(
+                    "{what} must be {}, found {}",
+                    want.describe(),
+                    got.describe()
+                ),
+                span,
+                format!("this is {}", got.describe()),
+            )
+            .with_help(match want {
+                Ty::Bool => "compare the value, e.g. `L0.vz <= 0`",
+                Ty::Real => "a condition has no numeric value here; use a number",
+            }),
+        );
+    }
+
+    fn operand(&mut self, e: &ast::Expr, ty: Ty, rule: &LearnRule, op: &str) -> Option<Expr> {
+        let (x, t) = self.lower(e, rule)?;
+        if t != ty {
+            self.mismatch(e.span, ty, t, &format!("an operand of `{op}`"));
+            return None;
+        }
+        Some(x)
+    }
+
+    /// Lower and type one expression; `None` after reporting a problem.
+    pub fn lower(&mut self, e: &ast::Expr, rule: &LearnRule) -> Option<(Expr, Ty)> {
+        match &e.kind {
+            ExprKind::Number(x) => Some((Expr::Const(*x), Ty::Real)),
+            ExprKind::Bool(b) => Some((Expr::Const(if *b { 1.0 } else { 0.0 }), Ty::Bool)),
+            ExprKind::Paren(inner) => self.lower(inner, rule),
+            ExprKind::Name(parts) => self.name(parts, e.span).map(|x| (x, Ty::Real)),
+            ExprKind::Unary(UnaryOp::Neg, a) => {
+                let x = self.operand(a, Ty::Real, rule, "-")?;
+                Some((
+                    match x {
+                        Expr::Const(c) => Expr::Const(-c),
+                        x => Expr::Neg(Box::new(x)),
+                    },
+                    Ty::Real,
+                ))
+            }
+            ExprKind::Unary(UnaryOp::Not, a) => {
+                let x = self.operand(a, Ty::Bool, rule, "!")?;
+                Some((Expr::Not(Box::new(x)), Ty::Bool))
+            }
+            ExprKind::Binary(op, a, b) => self.binary(*op, a, b, rule),
+            ExprKind::Call(f, args) => self.call(f, args, e.span, rule),
+            ExprKind::Learn { init, lo, hi } => self.learn(e.span, init, lo, hi, rule),
+        }
+    }
+
+    fn binary(
+        &mut self,
+        op: BinaryOp,
+        a: &ast::Expr,
+        b: &ast::Expr,
+        rule: &LearnRule,
+    ) -> Option<(Expr, Ty)> {
+        let sym = op.symbol();
+        let (bop, operand_ty, result_ty) = match op {
+            BinaryOp::Or => (BinOp::Or, Some(Ty::Bool), Ty::Bool),
+            BinaryOp::And => (BinOp::And, Some(Ty::Bool), Ty::Bool),
+            BinaryOp::Eq => (BinOp::Eq, None, Ty::Bool),
+            BinaryOp::Ne => (BinOp::Ne, None, Ty::Bool),
+            BinaryOp::Lt => (BinOp::Lt, Some(Ty::Real), Ty::Bool),
+            BinaryOp::Le => (BinOp::Le, Some(Ty::Real), Ty::Bool),
+            BinaryOp::Gt => (BinOp::Gt, Some(Ty::Real), Ty::Bool),
+            BinaryOp::Ge => (BinOp::Ge, Some(Ty::Real), Ty::Bool),
+            BinaryOp::Add => (BinOp::Add, Some(Ty::Real), Ty::Real),
+            BinaryOp::Sub => (BinOp::Sub, Some(Ty::Real), Ty::Real),
+            BinaryOp::Mul => (BinOp::Mul, Some(Ty::Real), Ty::Real),
+            BinaryOp::Div => (BinOp::Div, Some(Ty::Real), Ty::Real),
+            BinaryOp::Pow => (BinOp::Pow, Some(Ty::Real), Ty::Real),
+        };
+        let x = match operand_ty {
+            Some(t) => {
+                let x = self.operand(a, t, rule, sym);
+                let y = self.operand(b, t, rule, sym);
+                (x?, y?)
+            }
+            None => {
+                let x = self.lower(a, rule);
+                let y = self.lower(b, rule);
+                let ((x, tx), (y, ty)) = (x?, y?);
+                if tx != ty {
+                    self.mismatch(b.span, tx, ty, &format!("the right side of `{sym}`"));
+                    return None;
+                }
+                (x, y)
+            }
+        };
+        // Fold constants so `pi / 2` and `-0.1 * 2` stay plain numbers.
+        let folded = Expr::Bin(bop, Box::new(x.0), Box::new(x.1));
+        if is_constant(&folded) && result_ty == Ty::Real {
+            return Some((Expr::Const(eval_constant(&folded)), result_ty));
+        }
+        Some((folded, result_ty))
+    }
+
+    fn name(&mut self, parts: &[ast::Ident], span: Span) -> Option<Expr> {
+        let text: Vec<&str> = parts.iter().map(|i| i.name.as_str()).collect();
+        let found = match text.as_slice() {
+            ["pi"] => Some(Expr::Const(std::f64::consts::PI)),
+            ["g"] => Some(Expr::Const(self.gravity)),
+            ["t"] => Some(Expr::Signal(Signal::Time)),
+            ["height"] => Some(Expr::Signal(Signal::Height)),
+            ["top"] => Some(Expr::Signal(Signal::Top)),
+            ["clearance"] => Some(Expr::Signal(Signal::Clearance)),
+            ["tramp", "z"] => Some(Expr::Signal(Signal::TrampZ)),
+            ["tramp", "vz"] => Some(Expr::Signal(Signal::TrampVz)),
+            [node, q] => {
+                if let Some(k) = link_number(node) {
+                    link_quantity(q).map(|q| Expr::Signal(Signal::Link(k, q)))
+                } else if let Some(j) = joint_number(node) {
+                    let q = match *q {
+                        "q" => Some(JointQuantity::Q),
+                        "dq" => Some(JointQuantity::Dq),
+                        "u" => Some(JointQuantity::U),
+                        _ => None,
+                    };
+                    q.map(|q| Expr::Signal(Signal::Joint(j, q)))
+                } else {
+                    None
+                }
+            }
+            _ => None,
+        };
+        if found.is_none() {
+            let written = text.join(".");
+            let names = state_names();
+            let help = did_you_mean(&written, names.iter().map(String::as_str)).unwrap_or_else(
+                || "state names are `t`, `Lk.x`..`Lk.R33`, `Jk.q`, `Jk.dq`, `Jk.u`, `tramp.z`, `tramp.vz`, `height`, `top`, `clearance`".to_string(),
+            );
+            self.diagnostics.push(
+                Diagnostic::error(
+                    codes::UNKNOWN_NAME,
+                    format!("unknown name `{written}`"),
+                    span,
+                    "not a state name or a constant",
+                )
+                .with_help(help),
+            );
+        }
+        found
+    }
+
+    fn call(
+        &mut self,
+        f: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+        rule: &LearnRule,
+    ) -> Option<(Expr, Ty)> {
+        let name = f.name.as_str();
+        if name == "contact" {
+            return match args {
+                [] => Some((Expr::Contact(None), Ty::Bool)),
+                [a] => {
+                    let link = match &a.kind {
+                        ExprKind::Name(p) if p.len() == 1 => link_number(&p[0].name),
+                        _ => None,
+                    };
+                    match link {
+                        Some(k) => Some((Expr::Contact(Some(k)), Ty::Bool)),
+                        None => {
+                            self.diagnostics.push(
+                                Diagnostic::error(
+                                    codes::BAD_CONTACT_ARGUMENT,
+                                    "`contact` takes a link name",
+                                    a.span,
+                                    "not a link",
+                                )
+                                .with_help("write `contact(L3)` for the foot, or `contact()` for any link (links are `L0`..`L3`)"),
+                            );
+                            None
+                        }
+                    }
+                }
+                _ => {
+                    self.arity(f, span, "0 or 1", args.len());
+                    None
+                }
+            };
+        }
+        let (func, arity): (Func, (usize, usize)) = match name {
+            "sqrt" => (Func::Sqrt, (1, 1)),
+            "abs" => (Func::Abs, (1, 1)),
+            "sin" => (Func::Sin, (1, 1)),
+            "cos" => (Func::Cos, (1, 1)),
+            "tan" => (Func::Tan, (1, 1)),
+            "exp" => (Func::Exp, (1, 1)),
+            "ln" => (Func::Ln, (1, 1)),
+            "min" => (Func::Min, (2, usize::MAX)),
+            "max" => (Func::Max, (2, usize::MAX)),
+            "clamp" => (Func::Clamp, (3, 3)),
+            "norm" => (Func::Norm, (1, usize::MAX)),
+            _ => {
+                self.diagnostics.push(
+                    Diagnostic::error(
+                        codes::UNKNOWN_FUNCTION,
+                        format!("unknown function `{name}`"),
+                        f.span,
+                        "not a function",
+                    )
+                    .with_help(
+                        did_you_mean(name, FUNCTIONS.iter().copied()).unwrap_or_else(|| {
+                            format!(
+                                "the functions are {}",
+                                FUNCTIONS
+                                    .iter()
+                                    .map(|f| format!("`{f}`"))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            )
+                        }),
+                    ),
+                );
+                // Still check the arguments.
+                for a in args {
+                    self.lower(a, rule);
+                }
+                return None;
+            }
+        };
+        let mut lowered = Vec::with_capacity(args.len());
+        let mut ok = true;
+        for a in args {
+            match self.operand(a, Ty::Real, rule, name) {
+                Some(x) => lowered.push(x),
+                None => ok = false,
+            }
+        }
+        if args.len() < arity.0 || args.len() > arity.1 {
+            let want = match arity {
+                (a, b) if a == b => format!("{a}"),
+                (a, _) => format!("at least {a}"),
+            };
+            self.arity(f, span, &want, args.len());
+            return None;
+        }
+        ok.then_some((Expr::Call(func, lowered), Ty::Real))
+    }
+
+    fn arity(&mut self, f: &ast::Ident, span: Span, want: &str, got: usize) {
+        let plural = if want == "1" { "" } else { "s" };
+        self.diagnostics.push(
+            Diagnostic::error(
+                codes::ARITY,
+                format!("`{}` takes {want} argument{plural}, not {got}", f.name),
+                span,
+                format!("called with {got}"),
+            )
+            .with_secondary(f.span, "this function"),
+        );
+    }
+
+    fn learn(
+        &mut self,
+        span: Span,
+        init: &ast::Expr,
+        lo: &ast::Expr,
+        hi: &ast::Expr,
+        rule: &LearnRule,
+    ) -> Option<(Expr, Ty)> {
+        let (name, site) = match rule {
+            LearnRule::Allowed { name, site } => (name.clone(), *site),
+            LearnRule::Forbidden(what) => {
+                self.diagnostics.push(
+                    Diagnostic::error(
+                        codes::LEARN_NOT_ALLOWED,
+                        format!("`learn` is not allowed in {what}"),
+                        span,
+                        "no parameter may stand here",
+                    )
+                    .with_help("`learn` may stand in an edge's `by` metric and in a primitive's arguments only"),
+                );
+                return None;
+            }
+        };
+        let v_init = self.constant(init, "a `learn` initial value");
+        let v_lo = self.constant(lo, "a `learn` bound");
+        let v_hi = self.constant(hi, "a `learn` bound");
+        let (v_init, v_lo, v_hi) = (v_init?, v_lo?, v_hi?);
+        if v_lo
+            .partial_cmp(&v_hi)
+            .is_none_or(|o| o == std::cmp::Ordering::Greater)
+        {
+            self.diagnostics.push(
+                Diagnostic::error(
+                    codes::EMPTY_LEARN_RANGE,
+                    format!("the `learn` range [{v_lo}, {v_hi}] is empty"),
+                    lo.span.to(hi.span),
+                    "the lower bound is above the upper bound",
+                )
+                .with_help(format!("write the bounds in order: `[{v_hi}, {v_lo}]`")),
+            );
+            return None;
+        }
+        if !(v_lo..=v_hi).contains(&v_init) {
+            self.diagnostics.push(
+                Diagnostic::error(
+                    codes::LEARN_INIT_OUTSIDE,
+                    format!("the initial value {v_init} is outside the range [{v_lo}, {v_hi}]"),
+                    init.span,
+                    "outside the range",
+                )
+                .with_secondary(lo.span.to(hi.span), "the range")
+                .with_help(
+                    "the optimiser starts at the initial value, so it must lie within the bounds",
+                ),
+            );
+            return None;
+        }
+        let count = self.name_counts.entry(name.clone()).or_insert(0);
+        *count += 1;
+        let name = if *count == 1 {
+            name
+        } else {
+            format!("{name}#{count}")
+        };
+        self.params.push(LearnParam {
+            name,
+            init: v_init,
+            lo: v_lo,
+            hi: v_hi,
+            site,
+            spans: ParamSpans {
+                learn: span,
+                init: init.span,
+            },
+        });
+        Some((Expr::Param(self.params.len() - 1), Ty::Real))
+    }
+}

@@ -1,0 +1,253 @@
+//! Interval arithmetic over expressions: what the checker can prove about a metric's
+//! or a width's sign from the parameters' bounds and what is known of the state.
+
+use crate::graph::{BinOp, Expr, Func};
+use crate::sim::{LinkQuantity, Signal};
+
+/// A closed interval `[lo, hi]` of reals; infinite ends mean "unbounded".
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Interval {
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl Interval {
+    pub const ALL: Interval = Interval {
+        lo: f64::NEG_INFINITY,
+        hi: f64::INFINITY,
+    };
+    pub const BOOL: Interval = Interval { lo: 0.0, hi: 1.0 };
+
+    pub fn new(lo: f64, hi: f64) -> Self {
+        if lo.is_nan() || hi.is_nan() || lo > hi {
+            Interval::ALL
+        } else {
+            Interval { lo, hi }
+        }
+    }
+    pub fn point(x: f64) -> Self {
+        Interval::new(x, x)
+    }
+    pub fn non_negative() -> Self {
+        Interval::new(0.0, f64::INFINITY)
+    }
+    pub fn hull(self, o: Interval) -> Self {
+        Interval::new(self.lo.min(o.lo), self.hi.max(o.hi))
+    }
+    pub fn plus(self, o: Interval) -> Self {
+        Interval::new(self.lo + o.lo, self.hi + o.hi)
+    }
+    pub fn negate(self) -> Self {
+        Interval::new(-self.hi, -self.lo)
+    }
+    pub fn minus(self, o: Interval) -> Self {
+        self.plus(o.negate())
+    }
+    pub fn times(self, o: Interval) -> Self {
+        // 0 * inf counts as 0: a zero factor is exactly zero here.
+        let m = |a: f64, b: f64| if a == 0.0 || b == 0.0 { 0.0 } else { a * b };
+        let c = [
+            m(self.lo, o.lo),
+            m(self.lo, o.hi),
+            m(self.hi, o.lo),
+            m(self.hi, o.hi),
+        ];
+        Interval::new(
+            c.iter().copied().fold(f64::INFINITY, f64::min),
+            c.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        )
+    }
+    pub fn over(self, o: Interval) -> Self {
+        if o.lo > 0.0 || o.hi < 0.0 {
+            self.times(Interval::new(1.0 / o.hi, 1.0 / o.lo))
+        } else {
+            Interval::ALL
+        }
+    }
+    /// Apply a non-decreasing function to both ends.
+    fn monotone(self, f: impl Fn(f64) -> f64) -> Self {
+        Interval::new(f(self.lo), f(self.hi))
+    }
+    fn square(self) -> Self {
+        let (a, b) = (self.lo * self.lo, self.hi * self.hi);
+        if self.lo <= 0.0 && self.hi >= 0.0 {
+            Interval::new(0.0, a.max(b))
+        } else {
+            Interval::new(a.min(b), a.max(b))
+        }
+    }
+    fn pow(self, e: Interval) -> Self {
+        if e.lo == e.hi && e.lo.fract() == 0.0 && e.lo.abs() < 64.0 {
+            let n = e.lo as i32;
+            if n == 0 {
+                return Interval::point(1.0);
+            }
+            if n > 0 {
+                if n % 2 == 0 {
+                    // x^(2k) = (x^2)^k, monotone on [0, inf).
+                    return self.square().monotone(|x| x.powi(n / 2));
+                }
+                return self.monotone(|x| x.powi(n));
+            }
+        }
+        if self.lo >= 0.0 && e.lo >= 0.0 {
+            // x^y with x >= 0, y >= 0: non-negative; increasing in x for y > 0.
+            let c = [
+                self.lo.powf(e.lo),
+                self.lo.powf(e.hi),
+                self.hi.powf(e.lo),
+                self.hi.powf(e.hi),
+            ];
+            let lo = c.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = c.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            if self.lo > 0.0 {
+                return Interval::new(lo, hi);
+            }
+            return Interval::new(0.0, hi.max(1.0));
+        }
+        Interval::ALL
+    }
+    fn abs(self) -> Self {
+        if self.lo >= 0.0 {
+            self
+        } else if self.hi <= 0.0 {
+            self.negate()
+        } else {
+            Interval::new(0.0, (-self.lo).max(self.hi))
+        }
+    }
+    fn min(self, o: Interval) -> Self {
+        Interval::new(self.lo.min(o.lo), self.hi.min(o.hi))
+    }
+    fn max(self, o: Interval) -> Self {
+        Interval::new(self.lo.max(o.lo), self.hi.max(o.hi))
+    }
+}
+
+/// What is known of a state quantity at any time.
+pub fn signal_range(s: Signal) -> Interval {
+    match s {
+        Signal::Time => Interval::non_negative(),
+        // Elements of a rotation matrix.
+        Signal::Link(_, LinkQuantity::R(_, _)) => Interval::new(-1.0, 1.0),
+        _ => Interval::ALL,
+    }
+}
+
+/// The range of `e` when parameter `i` lies in `params[i]` and the state is anything
+/// the world allows.
+pub fn range(e: &Expr, params: &[Interval]) -> Interval {
+    range_with(e, params, &signal_range)
+}
+
+/// As [`range`], with the state ranges given by `state`.
+pub fn range_with(e: &Expr, params: &[Interval], state: &dyn Fn(Signal) -> Interval) -> Interval {
+    let r = |x: &Expr| range_with(x, params, state);
+    match e {
+        Expr::Const(c) => Interval::point(*c),
+        Expr::Param(i) => params.get(*i).copied().unwrap_or(Interval::ALL),
+        Expr::Signal(s) => state(*s),
+        Expr::Contact(_) | Expr::Not(_) => Interval::BOOL,
+        Expr::Neg(a) => r(a).negate(),
+        Expr::Bin(op, a, b) => match op {
+            BinOp::Add => r(a).plus(r(b)),
+            BinOp::Sub => r(a).minus(r(b)),
+            BinOp::Mul => r(a).times(r(b)),
+            BinOp::Div => r(a).over(r(b)),
+            BinOp::Pow => r(a).pow(r(b)),
+            _ => Interval::BOOL,
+        },
+        Expr::Call(f, args) => {
+            let a = |i: usize| args.get(i).map_or(Interval::ALL, r);
+            match f {
+                Func::Sqrt => {
+                    let x = a(0);
+                    Interval::new(x.lo.max(0.0).sqrt(), x.hi.max(0.0).sqrt())
+                }
+                Func::Abs => a(0).abs(),
+                Func::Sin | Func::Cos => Interval::new(-1.0, 1.0),
+                Func::Tan => Interval::ALL,
+                Func::Exp => a(0).monotone(f64::exp),
+                Func::Ln => {
+                    let x = a(0);
+                    if x.lo > 0.0 {
+                        x.monotone(f64::ln)
+                    } else {
+                        Interval::new(f64::NEG_INFINITY, x.hi.ln())
+                    }
+                }
+                Func::Min => args
+                    .iter()
+                    .map(r)
+                    .reduce(Interval::min)
+                    .unwrap_or(Interval::ALL),
+                Func::Max => args
+                    .iter()
+                    .map(r)
+                    .reduce(Interval::max)
+                    .unwrap_or(Interval::ALL),
+                Func::Clamp => a(0).max(a(1)).min(a(2)),
+                Func::Norm => {
+                    let s = args
+                        .iter()
+                        .map(|x| r(x).square())
+                        .fold(Interval::point(0.0), Interval::plus);
+                    Interval::new(s.lo.sqrt(), s.hi.sqrt())
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::JointQuantity;
+
+    fn sig(s: Signal) -> Box<Expr> {
+        Box::new(Expr::Signal(s))
+    }
+
+    #[test]
+    fn known_signs() {
+        let q = Signal::Joint(1, JointQuantity::Q);
+        let sq = Expr::Bin(BinOp::Pow, sig(q), Box::new(Expr::Const(2.0)));
+        assert_eq!(range(&sq, &[]).lo, 0.0);
+        let abs = Expr::Call(Func::Abs, vec![Expr::Signal(q)]);
+        assert_eq!(range(&abs, &[]).lo, 0.0);
+        let cos = Expr::Call(Func::Cos, vec![Expr::Signal(q)]);
+        assert_eq!(range(&cos, &[]), Interval::new(-1.0, 1.0));
+        let t = Expr::Signal(Signal::Time);
+        assert_eq!(range(&t, &[]).lo, 0.0);
+        // 4 / (1 + norm(..)) lies in (0, 4].
+        let n = Expr::Call(Func::Norm, vec![Expr::Signal(q), Expr::Signal(q)]);
+        let d = Expr::Bin(
+            BinOp::Div,
+            Box::new(Expr::Const(4.0)),
+            Box::new(Expr::Bin(
+                BinOp::Add,
+                Box::new(Expr::Const(1.0)),
+                Box::new(n),
+            )),
+        );
+        let r = range(&d, &[]);
+        assert!(r.lo >= 0.0 && r.hi == 4.0, "{r:?}");
+        // A parameter in [-0.4, -0.001] times 2 stays negative.
+        let p = Expr::Bin(
+            BinOp::Mul,
+            Box::new(Expr::Const(2.0)),
+            Box::new(Expr::Param(0)),
+        );
+        let r = range(&p, &[Interval::new(-0.4, -0.001)]);
+        assert_eq!(r, Interval::new(-0.8, -0.002));
+    }
+
+    #[test]
+    fn unknown_state_is_unbounded() {
+        let h = Expr::Signal(Signal::Height);
+        assert_eq!(range(&h, &[]), Interval::ALL);
+        let diff = Expr::Bin(BinOp::Sub, sig(Signal::Time), sig(Signal::Time));
+        // Interval arithmetic does not know both are the same value: sound, not exact.
+        assert_eq!(range(&diff, &[]), Interval::ALL);
+    }
+}

@@ -1,0 +1,548 @@
+//! The `world` block (settings of the built-in `hopper` world, `model.md`) and the
+//! `learn { }` block (defaults for the optimiser, `learning.md`).
+
+use std::collections::HashMap;
+
+use crate::diag::{Diagnostic, codes};
+use crate::graph::LearnSettings;
+use crate::sim::{N_JOINTS, N_LINKS, World};
+use crate::syntax::ast::{self, BinaryOp, ExprKind, Span, WorldValue};
+
+use super::expr::{Lowerer, joint_number, link_number};
+use super::suggest::did_you_mean;
+
+/// Every world key, for "did you mean".
+fn world_keys() -> Vec<String> {
+    let mut v: Vec<String> = [
+        "drop_height",
+        "dt",
+        "duration",
+        "gravity",
+        "trampoline",
+        "trampoline.mass",
+        "trampoline.stiffness",
+        "trampoline.damping",
+        "trampoline.depth_stiffness",
+        "trampoline.depth_damping",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    for j in 1..=N_JOINTS {
+        for k in ["range", "stiffness", "damping", "armature", "q0"] {
+            v.push(format!("J{j}.{k}"));
+        }
+    }
+    for l in 0..N_LINKS {
+        for k in ["mass", "length", "diameter"] {
+            v.push(format!("L{l}.{k}"));
+        }
+    }
+    v
+}
+
+/// What a value must satisfy.
+#[derive(Clone, Copy)]
+enum Need {
+    Finite,
+    Positive,
+    NonNegative,
+}
+
+impl Need {
+    fn holds(self, x: f64) -> bool {
+        x.is_finite()
+            && match self {
+                Need::Finite => true,
+                Need::Positive => x > 0.0,
+                Need::NonNegative => x >= 0.0,
+            }
+    }
+    fn text(self) -> &'static str {
+        match self {
+            Need::Finite => "a finite number",
+            Need::Positive => "positive",
+            Need::NonNegative => "zero or positive",
+        }
+    }
+}
+
+/// The names of the built-in worlds.
+const WORLDS: &[&str] = &["hopper"];
+
+/// Fill a [`World`] from the file's world block (the default world if there is none).
+pub fn lower_world(blocks: &[&ast::WorldBlock], diagnostics: &mut Vec<Diagnostic>) -> World {
+    let mut params = Vec::new();
+    let mut world = World::default();
+    let Some(block) = blocks.first() else {
+        return world;
+    };
+    for extra in &blocks[1..] {
+        diagnostics.push(
+            Diagnostic::error(
+                codes::DUPLICATE_WORLD,
+                "more than one `world` block",
+                extra.name.span,
+                "second world",
+            )
+            .with_secondary(block.name.span, "first world")
+            .with_help("a file runs in one world; merge the settings into the first block"),
+        );
+    }
+    if !WORLDS.contains(&block.name.name.as_str()) {
+        diagnostics.push(
+            Diagnostic::error(
+                codes::UNKNOWN_WORLD,
+                format!("unknown world `{}`", block.name.name),
+                block.name.span,
+                "not a built-in world",
+            )
+            .with_help(
+                did_you_mean(&block.name.name, WORLDS.iter().copied())
+                    .unwrap_or_else(|| "the built-in world is `hopper`".to_string()),
+            ),
+        );
+    }
+    let mut seen: HashMap<String, Span> = HashMap::new();
+    let keys = world_keys();
+    // World values are constants: they never create parameters, so the vector stays empty.
+    let mut lw = Lowerer::new(diagnostics, &mut params, world.gravity);
+    // `g` in later values means the gravity set here, so read `gravity` first.
+    let mut entries: Vec<&ast::WorldEntry> = block.entries.iter().collect();
+    entries.sort_by_key(|e| e.key_text() != "gravity");
+    for entry in entries {
+        let key = entry.key_text();
+        let key_span = entry.key_span();
+        if let Some(first) = seen.get(&key) {
+            lw.diagnostics.push(
+                Diagnostic::error(
+                    codes::DUPLICATE_KEY,
+                    format!("`{key}` is set twice"),
+                    key_span,
+                    "set again here",
+                )
+                .with_secondary(*first, "first set here")
+                .with_help("remove one of them"),
+            );
+            continue;
+        }
+        seen.insert(key.clone(), key_span);
+        let parts: Vec<&str> = entry.key.iter().map(|i| i.name.as_str()).collect();
+        let bad = |lw: &mut Lowerer, span: Span, msg: String, help: &str| {
+            lw.diagnostics.push(
+                Diagnostic::error(codes::BAD_WORLD_VALUE, msg, span, "bad value")
+                    .with_help(help.to_string()),
+            );
+        };
+        // A plain number, checked against `need`.
+        let number = |lw: &mut Lowerer, need: Need| -> Option<f64> {
+            match &entry.value {
+                WorldValue::Expr(e) => {
+                    let x = lw.constant(e, "a world setting")?;
+                    if need.holds(x) {
+                        Some(x)
+                    } else {
+                        bad(
+                            lw,
+                            e.span,
+                            format!("`{key}` must be {}, not {x}", need.text()),
+                            "see the world's settings in the language reference",
+                        );
+                        None
+                    }
+                }
+                WorldValue::Range(_, _, span) => {
+                    bad(
+                        lw,
+                        *span,
+                        format!("`{key}` takes a number, not a range"),
+                        "write a single number",
+                    );
+                    None
+                }
+                WorldValue::Off(span) => {
+                    bad(
+                        lw,
+                        *span,
+                        format!("`{key}` cannot be `off`"),
+                        "only `trampoline` can be `off`",
+                    );
+                    None
+                }
+            }
+        };
+        match parts.as_slice() {
+            ["dt"] => {
+                if let Some(x) = number(&mut lw, Need::Positive) {
+                    world.dt = x;
+                }
+            }
+            ["duration"] => {
+                if let Some(x) = number(&mut lw, Need::Positive) {
+                    world.duration = x;
+                }
+            }
+            ["drop_height"] => {
+                if let Some(x) = number(&mut lw, Need::Finite) {
+                    world.drop_height = x;
+                }
+            }
+            ["gravity"] => {
+                if let Some(x) = number(&mut lw, Need::NonNegative) {
+                    world.gravity = x;
+                    lw.gravity = x;
+                }
+            }
+            ["trampoline"] => match &entry.value {
+                WorldValue::Off(_) => world.trampoline = None,
+                WorldValue::Expr(e) => bad(
+                    &mut lw,
+                    e.span,
+                    "`trampoline` takes `off`".into(),
+                    "write `trampoline = off;` for free flight, or set `trampoline.stiffness` and the like",
+                ),
+                WorldValue::Range(_, _, s) => bad(
+                    &mut lw,
+                    *s,
+                    "`trampoline` takes `off`".into(),
+                    "write `trampoline = off;` for free flight",
+                ),
+            },
+            ["trampoline", field]
+                if [
+                    "mass",
+                    "stiffness",
+                    "damping",
+                    "depth_stiffness",
+                    "depth_damping",
+                ]
+                .contains(field) =>
+            {
+                let need = if *field == "mass" {
+                    Need::Positive
+                } else {
+                    Need::NonNegative
+                };
+                if let Some(x) = number(&mut lw, need)
+                    && let Some(tr) = world.trampoline.as_mut()
+                {
+                    match *field {
+                        "mass" => tr.mass = x,
+                        "stiffness" => tr.stiffness = x,
+                        "damping" => tr.damping = x,
+                        "depth_stiffness" => tr.depth_stiffness = x,
+                        _ => tr.depth_damping = x,
+                    }
+                }
+            }
+            [joint, field]
+                if joint_number(joint).is_some()
+                    && ["range", "stiffness", "damping", "armature", "q0"].contains(field) =>
+            {
+                let j = joint_number(joint).map_or(0, |j| j as usize - 1);
+                if *field == "range" {
+                    match &entry.value {
+                        WorldValue::Range(lo, hi, span) => {
+                            let a = lw.constant(lo, "a world setting");
+                            let b = lw.constant(hi, "a world setting");
+                            if let (Some(a), Some(b)) = (a, b) {
+                                if a.is_finite() && b.is_finite() && a <= b {
+                                    world.robot.joints[j].range = (a, b);
+                                } else {
+                                    bad(
+                                        &mut lw,
+                                        *span,
+                                        format!(
+                                            "`{key}` must be `[lo, hi]` with lo <= hi, not [{a}, {b}]"
+                                        ),
+                                        "write the lower bound first",
+                                    );
+                                }
+                            }
+                        }
+                        WorldValue::Expr(e) => bad(
+                            &mut lw,
+                            e.span,
+                            format!("`{key}` takes a range"),
+                            "write `[lo, hi]` in radians",
+                        ),
+                        WorldValue::Off(s) => bad(
+                            &mut lw,
+                            *s,
+                            format!("`{key}` cannot be `off`"),
+                            "write `[lo, hi]` in radians",
+                        ),
+                    }
+                } else {
+                    let need = if *field == "q0" {
+                        Need::Finite
+                    } else {
+                        Need::NonNegative
+                    };
+                    if let Some(x) = number(&mut lw, need) {
+                        let jp = &mut world.robot.joints[j];
+                        match *field {
+                            "stiffness" => jp.stiffness = x,
+                            "damping" => jp.damping = x,
+                            "armature" => jp.armature = x,
+                            _ => jp.q0 = Some(x),
+                        }
+                    }
+                }
+            }
+            [link, field]
+                if link_number(link).is_some()
+                    && ["mass", "length", "diameter"].contains(field) =>
+            {
+                let l = link_number(link).map_or(0, |l| l as usize);
+                if let Some(x) = number(&mut lw, Need::Positive) {
+                    let lp = &mut world.robot.links[l];
+                    match *field {
+                        "mass" => lp.mass = x,
+                        "length" => lp.length = x,
+                        _ => lp.diameter = x,
+                    }
+                }
+            }
+            _ => {
+                let first = parts.first().copied().unwrap_or("");
+                let (message, help) = if parts.len() == 2
+                    && first.starts_with('J')
+                    && joint_number(first).is_none()
+                    && first[1..].parse::<usize>().is_ok()
+                {
+                    (
+                        format!("unknown joint `{first}`"),
+                        "the hopper's joints are `J1`, `J2`, `J3`".to_string(),
+                    )
+                } else if parts.len() == 2
+                    && first.starts_with('L')
+                    && link_number(first).is_none()
+                    && first[1..].parse::<usize>().is_ok()
+                {
+                    (
+                        format!("unknown link `{first}`"),
+                        "the hopper's links are `L0`, `L1`, `L2`, `L3`".to_string(),
+                    )
+                } else {
+                    (
+                        format!("unknown world setting `{key}`"),
+                        did_you_mean(&key, keys.iter().map(String::as_str)).unwrap_or_else(|| {
+                            "see the world's settings in the language reference".to_string()
+                        }),
+                    )
+                };
+                lw.diagnostics.push(
+                    Diagnostic::error(
+                        codes::UNKNOWN_WORLD_KEY,
+                        message,
+                        key_span,
+                        "unknown setting",
+                    )
+                    .with_help(help),
+                );
+            }
+        }
+    }
+    world
+}
+
+const LEARN_KEYS: &[&str] = &[
+    "population",
+    "children",
+    "parents",
+    "mutation",
+    "generations",
+    "evaluations",
+    "runs",
+    "seed",
+    "optimizer",
+    "init_spread",
+    "mutation_mode",
+];
+const OPTIMIZERS: &[&str] = &["mgg-spx", "cmaes", "sep-cmaes", "random"];
+const MUTATION_MODES: &[&str] = &["individual", "gene"];
+
+/// A name value: `cmaes`, or `sep-cmaes` (which parses as a subtraction of names).
+fn name_value(e: &ast::Expr) -> Option<String> {
+    match &e.kind {
+        ExprKind::Name(p) if p.len() == 1 => Some(p[0].name.clone()),
+        ExprKind::Binary(BinaryOp::Sub, a, b) => {
+            Some(format!("{}-{}", name_value(a)?, name_value(b)?))
+        }
+        _ => None,
+    }
+}
+
+/// Read the `learn { }` block.
+pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettings {
+    let mut s = LearnSettings::default();
+    let Some(block) = blocks.first() else {
+        return s;
+    };
+    for extra in &blocks[1..] {
+        lw.diagnostics.push(
+            Diagnostic::error(
+                codes::DUPLICATE_LEARN_BLOCK,
+                "more than one `learn` block",
+                extra.span,
+                "second block",
+            )
+            .with_secondary(block.span, "first block")
+            .with_help("merge the settings into one block"),
+        );
+    }
+    let mut seen: HashMap<&str, Span> = HashMap::new();
+    for entry in &block.entries {
+        let key = entry.key.name.as_str();
+        if !LEARN_KEYS.contains(&key) {
+            lw.diagnostics.push(
+                Diagnostic::error(
+                    codes::UNKNOWN_LEARN_KEY,
+                    format!("unknown learning setting `{key}`"),
+                    entry.key.span,
+                    "unknown setting",
+                )
+                .with_help(
+                    did_you_mean(key, LEARN_KEYS.iter().copied()).unwrap_or_else(|| {
+                        format!(
+                            "the settings are {}",
+                            LEARN_KEYS
+                                .iter()
+                                .map(|k| format!("`{k}`"))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        )
+                    }),
+                ),
+            );
+            continue;
+        }
+        if let Some(first) = seen.get(key) {
+            lw.diagnostics.push(
+                Diagnostic::error(
+                    codes::DUPLICATE_KEY,
+                    format!("`{key}` is set twice"),
+                    entry.key.span,
+                    "set again here",
+                )
+                .with_secondary(*first, "first set here")
+                .with_help("remove one of them"),
+            );
+            continue;
+        }
+        seen.insert(key, entry.key.span);
+        let bad = |lw: &mut Lowerer, msg: String, help: String| {
+            lw.diagnostics.push(
+                Diagnostic::error(codes::BAD_LEARN_VALUE, msg, entry.value.span, "bad value")
+                    .with_help(help),
+            );
+        };
+        let choice = |lw: &mut Lowerer, options: &[&str]| -> Option<String> {
+            let listed = options
+                .iter()
+                .map(|o| format!("`{o}`"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            match name_value(&entry.value) {
+                Some(v) if options.contains(&v.as_str()) => Some(v),
+                Some(v) => {
+                    let help = did_you_mean(&v, options.iter().copied())
+                        .unwrap_or_else(|| format!("choose one of {listed}"));
+                    bad(lw, format!("`{key}` cannot be `{v}`"), help);
+                    None
+                }
+                None => {
+                    bad(
+                        lw,
+                        format!("`{key}` takes a name"),
+                        format!("choose one of {listed}"),
+                    );
+                    None
+                }
+            }
+        };
+        match key {
+            "optimizer" => s.optimizer = choice(lw, OPTIMIZERS),
+            "mutation_mode" => s.mutation_mode = choice(lw, MUTATION_MODES),
+            "mutation" | "init_spread" => {
+                let Some(x) = lw.constant(&entry.value, "a learning setting") else {
+                    continue;
+                };
+                let ok = if key == "mutation" {
+                    (0.0..=1.0).contains(&x)
+                } else {
+                    x > 0.0 && x <= 1.0
+                };
+                if !ok {
+                    let range = if key == "mutation" {
+                        "between 0 and 1"
+                    } else {
+                        "in (0, 1]"
+                    };
+                    bad(
+                        lw,
+                        format!("`{key}` must be {range}, not {x}"),
+                        format!("`{key}` is a fraction"),
+                    );
+                } else if key == "mutation" {
+                    s.mutation = Some(x);
+                } else {
+                    s.init_spread = Some(x);
+                }
+            }
+            _ => {
+                let Some(x) = lw.constant(&entry.value, "a learning setting") else {
+                    continue;
+                };
+                let min = match key {
+                    "seed" => 0.0,
+                    "parents" => 2.0,
+                    _ => 1.0,
+                };
+                if x.fract() != 0.0 || x < min || x > 1e15 {
+                    let what = if min == 0.0 {
+                        "a whole number"
+                    } else if min == 2.0 {
+                        "a whole number of at least 2"
+                    } else {
+                        "a positive whole number"
+                    };
+                    bad(
+                        lw,
+                        format!("`{key}` must be {what}, not {x}"),
+                        "counts and seeds are whole numbers".to_string(),
+                    );
+                    continue;
+                }
+                let n = x as usize;
+                match key {
+                    "population" => s.population = Some(n),
+                    "children" => s.children = Some(n),
+                    "parents" => s.parents = Some(n),
+                    "generations" => s.generations = Some(n),
+                    "evaluations" => s.evaluations = Some(n),
+                    "runs" => s.runs = Some(n),
+                    _ => s.seed = Some(x as u64),
+                }
+            }
+        }
+    }
+    if let (Some(p), Some(n)) = (s.parents, s.population)
+        && p > n
+        && let Some(span) = seen.get("parents")
+    {
+        lw.diagnostics.push(
+            Diagnostic::error(
+                codes::BAD_LEARN_VALUE,
+                format!("{p} parents cannot be drawn from a population of {n}"),
+                *span,
+                "too many parents",
+            )
+            .with_help(
+                "parents are drawn without replacement, so `parents` must not exceed `population`",
+            ),
+        );
+    }
+    s
+}

@@ -1,0 +1,96 @@
+//! `egc check FILE...`: report every problem of every file.
+
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, ValueEnum};
+
+use crate::check::check_source;
+use crate::diag::{self, HumanStyle, Severity};
+
+use super::{EXIT_ERRORS, EXIT_FAILURE};
+
+/// How to print diagnostics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// Graphical reports with the source, on stderr.
+    Human,
+    /// One `file:line:column: severity[code]: message` line each, on stdout.
+    Short,
+    /// One JSON object covering every file, on stdout.
+    Json,
+}
+
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// The `.egraph` files to check.
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    pub format: Format,
+}
+
+/// Colour only for a terminal, and never when `NO_COLOR` is set (to anything but "").
+fn use_color() -> bool {
+    let no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
+    !no_color && std::io::stderr().is_terminal()
+}
+
+pub fn run(args: &CheckArgs) -> ExitCode {
+    let style = HumanStyle {
+        color: use_color(),
+        width: None,
+    };
+    let mut any_error = false;
+    let mut io_failed = false;
+    let mut json_files = Vec::new();
+    let mut stdout = std::io::stdout().lock();
+    for path in &args.files {
+        let name = path.display().to_string();
+        let source = match std::fs::read_to_string(path) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("error: cannot read `{name}`: {e}");
+                io_failed = true;
+                continue;
+            }
+        };
+        let checked = check_source(&source);
+        let errors = checked.diagnostics.iter().filter(|d| d.severity == Severity::Error).count();
+        let warnings = checked.diagnostics.len() - errors;
+        any_error |= errors > 0;
+        match args.format {
+            Format::Human => {
+                eprint!("{}", diag::render_human(&checked.diagnostics, &name, &source, style));
+                if errors + warnings > 0 {
+                    eprintln!("{name}: {}", summary(errors, warnings));
+                }
+            }
+            Format::Short => {
+                let _ = write!(stdout, "{}", diag::render_short(&checked.diagnostics, &name, &source));
+            }
+            Format::Json => json_files.push(diag::json_file(&checked.diagnostics, &name, &source)),
+        }
+    }
+    if args.format == Format::Json {
+        let _ = writeln!(stdout, "{}", diag::render_json(json_files, false));
+    }
+    if io_failed {
+        ExitCode::from(EXIT_FAILURE)
+    } else if any_error {
+        ExitCode::from(EXIT_ERRORS)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+fn summary(errors: usize, warnings: usize) -> String {
+    let plural = |n: usize, w: &str| format!("{n} {w}{}", if n == 1 { "" } else { "s" });
+    match (errors, warnings) {
+        (0, w) => plural(w, "warning"),
+        (e, 0) => plural(e, "error"),
+        (e, w) => format!("{}, {}", plural(e, "error"), plural(w, "warning")),
+    }
+}

@@ -1,0 +1,84 @@
+//! Every diagnostic code, with a one-line title (`docs/diagnostics.md` explains each).
+//!
+//! EG001..EG008 are the eight constraints of the thesis' appendix B (fixed); EG1xx are
+//! syntax, name, type and value errors; EG2xx are warnings; EG3xx are reported while a
+//! graph runs.
+
+macro_rules! codes {
+    ($($name:ident = $code:literal, $title:literal;)*) => {
+        $(#[doc = $title] pub const $name: &str = $code;)*
+        /// Every code the checker can report, with its title, in code order.
+        pub const ALL: &[(&str, &str)] = &[$(($code, $title)),*];
+    };
+}
+
+codes! {
+    UNREACHABLE_NODE = "EG001", "a node is not reachable from the start node";
+    END_UNREACHABLE = "EG002", "the end node is not reachable through events and event edges";
+    EE_METRIC_NOT_POSITIVE = "EG003", "an event edge's metric is not positive, or a lead hangs on an unpredicted event";
+    LEAD_READS_STATE = "EG004", "a negative metric reads the state";
+    EDGE_INTO_EVENT = "EG005", "an event is the to-point of an edge from a control point";
+    TWO_INCOMING_EDGES = "EG006", "a point is the to-point of two edges";
+    BEFORE_PREVIOUS_EVENT = "EG007", "a point can be placed before the previous event of its event";
+    SIGN_NOT_FIXED = "EG008", "a metric's sign is not known when execution starts";
+
+    SYNTAX = "EG100", "syntax error";
+    UNKNOWN_NODE = "EG101", "unknown node";
+    DUPLICATE_NAME = "EG102", "a name is declared twice";
+    UNKNOWN_POINT = "EG103", "a primitive has no such point";
+    POINT_FORM = "EG104", "an event named with a point, or a control node without one";
+    UNKNOWN_PRIMITIVE = "EG105", "unknown primitive";
+    MISSING_ARGUMENT = "EG106", "a primitive argument is missing";
+    UNKNOWN_ARGUMENT = "EG107", "a primitive has no such argument";
+    DUPLICATE_ARGUMENT = "EG108", "a primitive argument is given twice";
+    UNKNOWN_NAME = "EG109", "unknown name in an expression";
+    TYPE_MISMATCH = "EG110", "an expression has the wrong type";
+    UNKNOWN_FUNCTION = "EG111", "unknown function";
+    ARITY = "EG112", "a function is called with the wrong number of arguments";
+    EMPTY_LEARN_RANGE = "EG113", "a `learn` range is empty";
+    LEARN_INIT_OUTSIDE = "EG114", "a `learn` initial value is outside its range";
+    NOT_CONSTANT = "EG115", "a value that must be constant reads the state or a parameter";
+    LEARN_NOT_ALLOWED = "EG116", "`learn` where no parameter may stand";
+    UNKNOWN_WORLD = "EG117", "unknown world";
+    UNKNOWN_WORLD_KEY = "EG118", "unknown world setting";
+    BAD_WORLD_VALUE = "EG119", "a world setting has a bad value";
+    DUPLICATE_KEY = "EG120", "a setting is given twice";
+    UNKNOWN_PORT = "EG121", "a control node writes an unknown port";
+    UNKNOWN_JOINT = "EG122", "a port drives an unknown joint";
+    JOINT_TWO_PORTS = "EG123", "two ports drive one joint";
+    PREDICT_NOT_EE = "EG124", "`predict` on an edge that is not an event edge";
+    MISSING_START_END = "EG125", "no start node or no end node";
+    DUPLICATE_START_END = "EG126", "more than one start node or end node";
+    BAD_OBJECTIVE_EVENT = "EG127", "`maximize at` names no event";
+    DUPLICATE_MAXIMIZE = "EG128", "more than one `maximize`";
+    UNKNOWN_LEARN_KEY = "EG129", "unknown learning setting";
+    BAD_LEARN_VALUE = "EG130", "a learning setting has a bad value";
+    SELF_EDGE = "EG131", "an edge from a point to itself";
+    CYCLE = "EG132", "the points' times depend on each other in a cycle";
+    WIDTH_NOT_POSITIVE = "EG133", "a primitive width can be zero or negative";
+    DUPLICATE_WORLD = "EG134", "more than one `world` block";
+    BAD_CONTACT_ARGUMENT = "EG135", "`contact` takes a link";
+    EDGE_INTO_START = "EG136", "the start node is the to-point of an edge";
+    DUPLICATE_LEARN_BLOCK = "EG137", "more than one `learn` block";
+
+    UNUSED_PORT = "EG200", "a port is not written by any control node";
+    NEVER_ACTIVE = "EG201", "a control node cannot become active before the time limit";
+    BEFORE_UNPREDICTED_EVENT = "EG202", "a point can be placed before the unpredicted event it hangs from";
+}
+
+/// The title of a code, if it is one.
+pub fn title(code: &str) -> Option<&'static str> {
+    ALL.iter().find(|(c, _)| *c == code).map(|(_, t)| *t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn codes_are_unique_and_sorted() {
+        for w in ALL.windows(2) {
+            assert!(w[0].0 < w[1].0, "{} then {}", w[0].0, w[1].0);
+        }
+    }
+}
