@@ -379,8 +379,9 @@ mod tests {
         assert_eq!(idx.line_column(0), (1, 1));
         assert_eq!(idx.line_column(3), (2, 1));
         // `x` is after a two-byte character: column counts characters.
-        assert_eq!(idx.line_column(9), (3, 1));
-        assert_eq!(idx.line_column(7), (2, 3));
+        assert_eq!(idx.line_column(8), (3, 1));
+        assert_eq!(idx.line_column(7), (2, 4));
+        assert_eq!(idx.line_column(5), (2, 3));
     }
 
     #[test]
