@@ -6,7 +6,7 @@
 
 pub mod expr;
 pub mod interval;
-mod suggest;
+pub mod suggest;
 #[doc(hidden)]
 pub mod testgen;
 mod timing;

@@ -1,6 +1,12 @@
 //! The `egc` command line: one file per subcommand.
 
 mod check;
+mod common;
+mod params;
+mod simulate;
+
+pub use common::{load_program, write_atomic};
+pub use params::ParamsFile;
 
 use std::process::ExitCode;
 
@@ -21,6 +27,12 @@ pub enum Command {
     /// Exit status: 0 when no file has an error (warnings may be printed), 1 when one
     /// has, 2 when a file cannot be read or the arguments are wrong.
     Check(check::CheckArgs),
+    /// Run a file once in the built-in world and report its events and objective.
+    ///
+    /// Every `learn` value takes its initial value, or the value given in `--params`.
+    /// Exit status: 0 on a completed run, 1 if the file has errors or the simulation
+    /// diverged, 2 when a file cannot be read or written or the arguments are wrong.
+    Simulate(simulate::SimulateArgs),
 }
 
 /// Exit codes: the file is wrong (1) vs. the tool failed (2).
@@ -42,5 +54,6 @@ pub fn main() -> ExitCode {
     };
     match cli.command {
         Command::Check(args) => check::run(&args),
+        Command::Simulate(args) => simulate::run(&args),
     }
 }

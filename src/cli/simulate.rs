@@ -1,0 +1,399 @@
+//! `egc simulate`: one execution of a checked file in the built-in world.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use serde::Serialize;
+
+use crate::exec::episode::{Episode, EpisodeOptions, StopReason, run_episode};
+use crate::graph::{PointOwner, Program};
+use crate::plot::{self, Chart, FilmLayout, Frame, Marker, PALETTE, Series, Shade};
+
+use super::params::ParamsFile;
+
+#[derive(clap::Args, Debug)]
+pub struct SimulateArgs {
+    /// The `.egraph` file to run.
+    pub file: PathBuf,
+    /// Values for the `learn` parameters, as `egc learn` writes them
+    /// (`best.params.json`); without it every parameter takes its initial value.
+    #[arg(long, value_name = "P")]
+    pub params: Option<PathBuf>,
+    /// Write the trajectory as CSV: one row per step (state at `t`, port outputs).
+    #[arg(long, value_name = "CSV")]
+    pub out: Option<PathBuf>,
+    /// Write a film strip of the motion and a plot of the port torques as SVG.
+    #[arg(long, value_name = "SVG")]
+    pub svg: Option<PathBuf>,
+    /// Output format of the summary on stdout.
+    #[arg(long, value_enum, default_value_t = SimFormat::Human)]
+    pub format: SimFormat,
+    /// Override the world's time limit [s].
+    #[arg(long, value_name = "SECONDS")]
+    pub duration: Option<f64>,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SimFormat {
+    Human,
+    Json,
+}
+
+#[derive(Serialize)]
+struct NamedTime {
+    name: String,
+    time: f64,
+}
+
+#[derive(Serialize)]
+struct SimJson {
+    events: Vec<NamedTime>,
+    points: Vec<NamedTime>,
+    end_reached: bool,
+    objective: Option<f64>,
+    objective_time: f64,
+    objective_event_occurred: bool,
+    stop: String,
+    final_time: f64,
+    warnings: Vec<RuntimeJson>,
+}
+
+#[derive(Serialize)]
+struct RuntimeJson {
+    code: String,
+    time: f64,
+    message: String,
+}
+
+fn stop_text(stop: &StopReason) -> String {
+    match stop {
+        StopReason::TimeLimit => "time limit".into(),
+        StopReason::GraphOver => "graph over".into(),
+        StopReason::Objective => "objective event".into(),
+        StopReason::Diverged(e) => format!("diverged: {e}"),
+    }
+}
+
+/// Run the command: exit 0 on a completed run, 1 if the file has errors or the
+/// simulation diverged, 2 on usage or I/O errors.
+pub fn run(args: &SimulateArgs) -> ExitCode {
+    let mut program = match super::load_program(&args.file) {
+        Ok((program, _, _)) => program,
+        Err(code) => return ExitCode::from(code),
+    };
+    if let Some(d) = args.duration {
+        if !(d.is_finite() && d > 0.0) {
+            eprintln!("error: `--duration` must be a positive number of seconds");
+            return ExitCode::from(2);
+        }
+        program.world.duration = d;
+    }
+    let params = match &args.params {
+        None => program.graph.initial_params(),
+        Some(p) => match read_params(p, &program) {
+            Ok(v) => v,
+            Err(msg) => {
+                eprintln!("error: {msg}");
+                return ExitCode::from(2);
+            }
+        },
+    };
+    let options = EpisodeOptions {
+        record: args.out.is_some() || args.svg.is_some(),
+        stop_at_objective: false,
+    };
+    let episode = match run_episode(&program, &params, options) {
+        Ok(e) => e,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if let Some(path) = &args.out {
+        if let Err(e) = write_csv(path, &program, &episode) {
+            eprintln!("error: cannot write `{}`: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    }
+    if let Some(path) = &args.svg {
+        let doc = motion_svg(&program, &episode);
+        if let Err(e) = super::write_atomic(path, doc.to_string().as_bytes()) {
+            eprintln!("error: cannot write `{}`: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    }
+    match args.format {
+        SimFormat::Human => print_human(&args.file, &program, &episode),
+        SimFormat::Json => {
+            let json = to_json(&program, &episode);
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&json).expect("plain data serialises")
+            );
+        }
+    }
+    if matches!(episode.stop, StopReason::Diverged(_)) {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+fn read_params(path: &Path, program: &Program) -> Result<Vec<f64>, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
+    let file: ParamsFile = serde_json::from_str(&text)
+        .map_err(|e| format!("`{}` is not a parameters file: {e}", path.display()))?;
+    file.to_vector(&program.graph)
+}
+
+fn to_json(program: &Program, episode: &Episode) -> SimJson {
+    let g = &program.graph;
+    SimJson {
+        events: episode
+            .events
+            .iter()
+            .map(|&(e, t)| NamedTime {
+                name: g.events[e].name.clone(),
+                time: t,
+            })
+            .collect(),
+        points: episode
+            .points
+            .iter()
+            .map(|&(p, t)| NamedTime {
+                name: g.points[p].name.clone(),
+                time: t,
+            })
+            .collect(),
+        end_reached: episode.end_reached,
+        objective: episode.objective.filter(|v| v.is_finite()),
+        objective_time: episode.objective_time,
+        objective_event_occurred: episode.objective_event_occurred,
+        stop: stop_text(&episode.stop),
+        final_time: episode.final_time,
+        warnings: episode
+            .diagnostics
+            .iter()
+            .map(|d| RuntimeJson {
+                code: d.code.to_string(),
+                time: d.time,
+                message: d.message.clone(),
+            })
+            .collect(),
+    }
+}
+
+fn print_human(file: &Path, program: &Program, episode: &Episode) {
+    let g = &program.graph;
+    println!(
+        "{}: simulated {:.3} s ({})",
+        file.display(),
+        episode.final_time,
+        stop_text(&episode.stop)
+    );
+    println!("events:");
+    for &(e, t) in &episode.events {
+        let ev = &g.events[e];
+        let label = ev
+            .label
+            .as_deref()
+            .map(|l| format!(" \"{l}\""))
+            .unwrap_or_default();
+        println!("  {:>8.3} s  {}{}", t, ev.name, label);
+    }
+    let occurred: Vec<usize> = episode.events.iter().map(|&(e, _)| e).collect();
+    for (i, ev) in g.events.iter().enumerate() {
+        if !occurred.contains(&i) {
+            println!("         -    {} never occurred", ev.name);
+        }
+    }
+    match episode.objective {
+        Some(v) if episode.objective_event_occurred => {
+            println!("objective: {v:.4} (at {:.3} s)", episode.objective_time)
+        }
+        Some(v) => println!(
+            "objective: {v:.4} (read at the end of the run, {:.3} s: its event did not occur)",
+            episode.objective_time
+        ),
+        None => println!("objective: none (the file has no `maximize`)"),
+    }
+    for d in &episode.diagnostics {
+        println!("warning[{}] at {:.3} s: {}", d.code, d.time, d.message);
+    }
+}
+
+/// The fixed columns of `--out`, then one per port.
+const STATE_COLUMNS: &[&str] = &[
+    "t",
+    "L0.x",
+    "L0.y",
+    "L0.z",
+    "L0.vx",
+    "L0.vy",
+    "L0.vz",
+    "L0.wx",
+    "L0.wy",
+    "L0.wz",
+    "L0.R33",
+    "J1.q",
+    "J2.q",
+    "J3.q",
+    "J1.dq",
+    "J2.dq",
+    "J3.dq",
+    "J1.u",
+    "J2.u",
+    "J3.u",
+    "tramp.z",
+    "tramp.vz",
+    "height",
+    "top",
+    "clearance",
+    "contact(L0)",
+    "contact(L1)",
+    "contact(L2)",
+    "contact(L3)",
+];
+
+fn write_csv(path: &Path, program: &Program, episode: &Episode) -> std::io::Result<()> {
+    let mut buf = Vec::new();
+    {
+        let mut w = csv::Writer::from_writer(&mut buf);
+        let mut header: Vec<String> = STATE_COLUMNS.iter().map(|s| s.to_string()).collect();
+        header.extend(program.graph.ports.iter().map(|p| p.name.clone()));
+        w.write_record(&header)?;
+        for s in &episode.trajectory {
+            let o = &s.obs;
+            let l0 = &o.links[0];
+            let mut row = vec![
+                o.t,
+                l0.pos[0],
+                l0.pos[1],
+                l0.pos[2],
+                l0.vel[0],
+                l0.vel[1],
+                l0.vel[2],
+                l0.omega[0],
+                l0.omega[1],
+                l0.omega[2],
+                l0.rot[2][2],
+            ];
+            row.extend(o.joints.iter().map(|j| j.q));
+            row.extend(o.joints.iter().map(|j| j.dq));
+            row.extend(o.joints.iter().map(|j| j.u));
+            row.extend([o.tramp_z, o.tramp_vz, o.height, o.top, o.clearance]);
+            row.extend(o.contact.iter().map(|&c| if c { 1.0 } else { 0.0 }));
+            row.extend(&s.ports);
+            w.write_record(row.iter().map(|v| v.to_string()))?;
+        }
+        w.flush()?;
+    }
+    super::write_atomic(path, &buf)
+}
+
+/// The film strip (one frame every 0.1 s, event frames in red) over the port torques
+/// with the C-nodes' active intervals shaded.
+pub fn motion_svg(program: &Program, episode: &Episode) -> svg::Document {
+    let g = &program.graph;
+    let robot = &program.world.robot;
+    let dt = program.world.dt;
+    let every = ((0.1 / dt).round() as usize).max(1);
+    let mut frames = Vec::new();
+    let mut next_event = 0;
+    for (k, s) in episode.trajectory.iter().enumerate() {
+        if k % every != 0 {
+            continue;
+        }
+        let o = &s.obs;
+        let links = o
+            .links
+            .iter()
+            .zip(&robot.links)
+            .map(|(l, p)| {
+                let half = p.length / 2.0;
+                let (ax, az) = (l.rot[0][2] * half, l.rot[2][2] * half);
+                (
+                    (l.pos[0] + ax, l.pos[2] + az),
+                    (l.pos[0] - ax, l.pos[2] - az),
+                )
+            })
+            .collect();
+        let mut events = Vec::new();
+        while next_event < episode.events.len() && episode.events[next_event].1 <= o.t + 1e-9 {
+            events.push(g.events[episode.events[next_event].0].name.clone());
+            next_event += 1;
+        }
+        frames.push(Frame {
+            t: o.t,
+            links,
+            diameters: robot.links.iter().map(|l| l.diameter).collect(),
+            surface: program.world.trampoline.map(|_| o.tramp_z),
+            events,
+        });
+    }
+    let (film, fw, fh) = plot::film_strip(&frames, FilmLayout::default());
+    let t_end = episode.trajectory.last().map(|s| s.obs.t).unwrap_or(0.0);
+    let series = g
+        .ports
+        .iter()
+        .enumerate()
+        .map(|(i, p)| Series {
+            name: format!("{} -> J{}", p.name, p.joint),
+            points: episode
+                .trajectory
+                .iter()
+                .map(|s| (s.obs.t, s.ports[i]))
+                .collect(),
+            color: PALETTE[i % PALETTE.len()].to_string(),
+        })
+        .collect();
+    let mut first_last: Vec<(Option<f64>, Option<f64>)> = vec![(None, None); g.controls.len()];
+    for &(p, t) in &episode.points {
+        if let PointOwner::Control { node, index } = g.points[p].owner {
+            if index == 0 {
+                first_last[node].0 = Some(t);
+            }
+            if index + 1 == g.controls[node].points.len() {
+                first_last[node].1 = Some(t);
+            }
+        }
+    }
+    let shades = g
+        .controls
+        .iter()
+        .zip(&first_last)
+        .filter_map(|(c, &(a, b))| {
+            Some(Shade {
+                x0: a?,
+                x1: b.unwrap_or(t_end),
+                label: c.name.clone(),
+                color: PALETTE[c.port % PALETTE.len()].to_string(),
+            })
+        })
+        .collect();
+    let markers = episode
+        .events
+        .iter()
+        .map(|&(e, t)| Marker {
+            x: t,
+            label: g.events[e].name.clone(),
+        })
+        .collect();
+    let chart = Chart {
+        title: "port torques and active C-nodes".into(),
+        x_label: "time [s]".into(),
+        y_label: "torque [Nm]".into(),
+        series,
+        shades,
+        markers,
+        x_range: Some((0.0, t_end.max(dt))),
+        ..Chart::default()
+    };
+    let cw = fw.max(700.0);
+    let ch = 360.0;
+    plot::stack(vec![
+        (film, fw, fh),
+        (chart.render(0.0, 0.0, cw, ch), cw, ch),
+    ])
+}
