@@ -1,6 +1,12 @@
 //! The built-in world: the thesis' 4-link robot on a trampoline (`model.md`, appendix E).
 //!
 //! Knows nothing of EventGraphs: it takes joint torques and gives observations.
+//!
+//! [`Simulator`] is the entry point: `new(&world)`, then `step(torques)` and read
+//! `observation()`. Below it: `spatial` (6-D vector algebra), `dynamics` (kinematics,
+//! the articulated-body algorithm, inverse dynamics and the unit vector method),
+//! `trampoline` (the reaction on one link) and `simulator` (state vector, RK4, joint
+//! limits, divergence checks, observation).
 
 pub mod dynamics;
 pub mod kinematics;
