@@ -64,6 +64,20 @@ fn initial_observation_matches_closed_form_kinematics() {
 }
 
 #[test]
+fn reset_returns_to_the_initial_state() {
+    let w = World::default();
+    let mut sim = Simulator::new(&w).unwrap();
+    let start = *sim.observation();
+    for _ in 0..500 {
+        sim.step([1.0, -1.0, 0.5]).unwrap();
+    }
+    assert_ne!(sim.observation(), &start);
+    sim.reset();
+    assert_eq!(sim.observation(), &start);
+    assert_eq!(sim.time(), 0.0);
+}
+
+#[test]
 fn invalid_worlds_are_errors_naming_the_key() {
     let check = |w: World, expected: &str| match Simulator::new(&w) {
         Err(SimError::InvalidWorld(msg)) => assert_eq!(msg, expected),

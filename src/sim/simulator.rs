@@ -105,6 +105,8 @@ impl State {
 pub struct Simulator {
     world: World,
     model: Model,
+    /// The state `new` set, for `reset`.
+    initial: StateVector,
     x: StateVector,
     steps: u64,
     torques: [f64; N_JOINTS],
@@ -198,13 +200,24 @@ impl Simulator {
         let mut sim = Simulator {
             world: *world,
             model: Model::new(&world.robot),
+            initial: StateVector::zeros(),
             x: StateVector::zeros(),
             steps: 0,
             torques: [0.0; N_JOINTS],
             obs: Observation::default(),
         };
         sim.set_state(&state)?;
+        sim.initial = sim.x;
         Ok(sim)
+    }
+
+    /// Back to the state `new` set, at time 0 with no torque applied yet (cheaper than a
+    /// new simulator: the world is not validated again).
+    pub fn reset(&mut self) {
+        self.steps = 0;
+        self.torques = [0.0; N_JOINTS];
+        self.x = self.initial;
+        self.obs = self.observe(&self.initial);
     }
 
     /// Simulated time [s]: the number of steps times `dt`.
