@@ -62,15 +62,18 @@ pub fn skew(x: &Vector3<f64>) -> Matrix3<f64> {
 /// inertia `inertia` about `c` (world axes), about the world origin. eq. E.7
 #[inline]
 pub fn spatial_inertia(m: f64, c: &Vector3<f64>, inertia: &Matrix3<f64>) -> SpatialMatrix {
-    let cx = skew(c);
-    let mcx = cx * m;
-    let lower_right = inertia - mcx * cx;
-    let mut out = SpatialMatrix::zeros();
-    out.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&Matrix3::from_diagonal_element(m));
-    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-mcx));
-    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&mcx);
-    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&lower_right);
+    // Blocks [m 1, -m ĉ; m ĉ, I - m ĉ ĉ], with -ĉ ĉ = |c|² 1 - c cᵀ, written out.
+    let (x, y, z) = (m * c.x, m * c.y, m * c.z);
+    let lr = inertia + (Matrix3::from_diagonal_element(c.norm_squared()) - c * c.transpose()) * m;
+    #[rustfmt::skip]
+    let out = SpatialMatrix::new(
+        m,   0.0, 0.0, 0.0,       z,        -y,
+        0.0, m,   0.0, -z,        0.0,      x,
+        0.0, 0.0, m,   y,         -x,       0.0,
+        0.0, -z,  y,   lr[(0, 0)], lr[(0, 1)], lr[(0, 2)],
+        z,   0.0, -x,  lr[(1, 0)], lr[(1, 1)], lr[(1, 2)],
+        -y,  x,   0.0, lr[(2, 0)], lr[(2, 1)], lr[(2, 2)],
+    );
     out
 }
 
