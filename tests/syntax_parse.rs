@@ -520,3 +520,75 @@ fn deep_nesting_is_an_error_not_a_crash() {
     let ok = format!("maximize: {}1{};", "(".repeat(60), ")".repeat(60));
     assert!(parse(&ok).errors.is_empty());
 }
+
+#[test]
+fn broken_block_entries_keep_the_block() {
+    let src = "world hopper {
+    drop_height = 2.7;
+    dt = ;
+    J1.range = [-pi/2, pi/2];
+    3 = 4;
+}
+learn { runs = 15; optimizer = ; seed = 1; }
+port u1 -> J1;
+";
+    let f = parse(src);
+    let messages: Vec<_> = f.errors.iter().map(|e| e.message.as_str()).collect();
+    assert_eq!(
+        messages,
+        [
+            "expected an expression, `[` or `off`, found `;`",
+            "expected a key or `}`, found `3`",
+            "expected an expression, found `;`",
+        ]
+    );
+    let statements: Vec<_> = f.errors.iter().map(|e| text(src, e.statement)).collect();
+    assert_eq!(statements, ["dt = ;", "3 = 4;", "optimizer = ;"]);
+    assert_eq!(f.items.len(), 3);
+    let Item::World(w) = &f.items[0] else {
+        panic!("world")
+    };
+    let keys: Vec<_> = w.entries.iter().map(|e| e.key_text()).collect();
+    assert_eq!(keys, ["drop_height", "J1.range"]);
+    assert!(text(src, w.span).starts_with("world") && text(src, w.span).ends_with('}'));
+    let Item::Learn(l) = &f.items[1] else {
+        panic!("learn")
+    };
+    let keys: Vec<_> = l.entries.iter().map(|e| e.key.name.as_str()).collect();
+    assert_eq!(keys, ["runs", "seed"]);
+}
+
+#[test]
+fn unclosed_block_ends_before_the_next_statement() {
+    let src = "world hopper {\n    dt = 0.001;\n\nport u1 -> J1;\n";
+    let f = parse(src);
+    assert_eq!(f.errors.len(), 1, "{:?}", f.errors);
+    assert_eq!(f.errors[0].message, "expected a key or `}`, found `port`");
+    // Shown right after the last entry.
+    assert_eq!(f.errors[0].span.start, src.find(';').map_or(0, |i| i + 1));
+    assert_eq!(f.items.len(), 2);
+    assert!(matches!(f.items[1], Item::Port(_)));
+    let f = parse("learn { runs = 1;");
+    assert_eq!(f.errors.len(), 1);
+    assert_eq!(
+        f.errors[0].message,
+        "expected a key or `}`, found the end of the file"
+    );
+    assert!(matches!(&f.items[..], [Item::Learn(l)] if l.entries.len() == 1));
+}
+
+#[test]
+fn a_statement_running_into_the_next_one_lacks_its_semicolon() {
+    // `learn` may continue an expression, so the parse runs on into the block.
+    let src = "maximize: height +\nlearn { runs = 1; }\n";
+    let f = parse(src);
+    assert_eq!(f.errors.len(), 1, "{:?}", f.errors);
+    let e = &f.errors[0];
+    assert_eq!(e.message, "expected `;`, found `learn`");
+    assert_eq!(text(src, e.statement), "maximize: height +");
+    assert_eq!(
+        (e.span.start, e.span.end),
+        (e.statement.end, e.statement.end)
+    );
+    assert!(matches!(&f.items[..], [Item::Learn(_)]));
+}

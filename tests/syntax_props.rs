@@ -87,12 +87,25 @@ fn check_file(src: &str, f: &File) {
             Item::Port(_) | Item::Start(_) => {}
         }
     }
-    // Statements are reported in order and do not overlap.
-    let mut spans: Vec<Span> = f.items.iter().map(Item::span).collect();
-    spans.extend(f.errors.iter().map(|e| e.statement));
-    spans.sort();
-    for w in spans.windows(2) {
-        assert!(w[0].end <= w[1].start, "overlapping statements {w:?}");
+    // Items do not overlap, nor do broken statements; a broken statement lies
+    // outside every item, or inside a block (a broken world or learn entry).
+    let disjoint = |mut spans: Vec<Span>| {
+        spans.sort();
+        for w in spans.windows(2) {
+            assert!(w[0].end <= w[1].start, "overlapping statements {w:?}");
+        }
+    };
+    disjoint(f.items.iter().map(Item::span).collect());
+    disjoint(f.errors.iter().map(|e| e.statement).collect());
+    for e in &f.errors {
+        for item in &f.items {
+            let s = item.span();
+            let apart = e.statement.end <= s.start || s.end <= e.statement.start;
+            let inside = matches!(item, Item::World(_) | Item::Learn(_))
+                && s.start <= e.statement.start
+                && e.statement.end <= s.end;
+            assert!(apart || inside, "{:?} overlaps {s:?}", e.statement);
+        }
     }
 }
 

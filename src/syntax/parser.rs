@@ -49,6 +49,19 @@ pub fn parse(source: &str) -> File {
             break;
         }
         let extent = scan::statement_extent(source, pos);
+        if let Some(block) = parse_block(source, pos, &extent, &file.comments) {
+            file.items.push(block.item);
+            let stop = block
+                .errors
+                .iter()
+                .any(|e| e.message.starts_with("unterminated block"));
+            file.errors.extend(block.errors);
+            if stop {
+                break;
+            }
+            pos = block.end.max(pos + 1);
+            continue;
+        }
         match parse_statement(source, pos, &extent, &file.comments) {
             Ok((item, end)) => {
                 file.items.push(item);
@@ -95,6 +108,162 @@ fn internal(span: Span) -> SyntaxError {
         message: "this statement could not be read".to_string(),
         span,
         statement: span,
+    }
+}
+
+/// A block parsed entry by entry: the block with its good entries, and one error per
+/// broken entry.
+struct Block {
+    item: Item,
+    errors: Vec<SyntaxError>,
+    end: usize,
+}
+
+/// `world NAME { ... }` or `learn { ... }` at `start`, entry by entry. `None` when no
+/// block header is there (or the statement breaks a limit): the caller then reports
+/// the statement as a whole.
+fn parse_block(
+    source: &str,
+    start: usize,
+    extent: &scan::Extent,
+    comments: &[super::ast::Comment],
+) -> Option<Block> {
+    if extent.max_depth > MAX_DEPTH || extent.operators > MAX_OPERATORS {
+        return None;
+    }
+    let rest = &source[start..];
+    let (is_world, head) = if rest.starts_with("world") {
+        (
+            true,
+            EventGraphParser::parse(Rule::world_head_here, rest).ok()?,
+        )
+    } else if rest.starts_with("learn") {
+        (
+            false,
+            EventGraphParser::parse(Rule::learn_head_here, rest).ok()?,
+        )
+    } else {
+        return None;
+    };
+    let head = head.into_iter().next()?;
+    let name = head
+        .clone()
+        .into_inner()
+        .find(|p| p.as_rule() == Rule::name)
+        .map(|p| ident(&p, start));
+    let mut pos = start + head.as_span().end();
+    let mut errors = Vec::new();
+    let mut world_entries = Vec::new();
+    let mut learn_entries = Vec::new();
+    let end = loop {
+        let before = pos;
+        pos = scan::skip_trivia(source, pos);
+        if let Some(open) = scan::scan(&source[before..pos]).unterminated_comment {
+            errors.push(unterminated_comment(source, before + open, before + open));
+            break source.len();
+        }
+        if source.as_bytes().get(pos) == Some(&b'}') {
+            break pos + 1;
+        }
+        if pos >= source.len() || scan::starts_statement(source, pos) {
+            // The block was never closed: end it after its last entry.
+            let close = trim_end(source, start, pos, comments);
+            let found = token_at(source, pos)
+                .map_or_else(|| "the end of the file".to_string(), |t| format!("`{t}`"));
+            // Nothing is skipped: the block is kept, so the error covers no statement
+            // of its own (and never overlaps a broken entry's).
+            errors.push(SyntaxError {
+                message: format!("expected a key or `}}`, found {found}"),
+                span: Span::new(close, close),
+                statement: Span::new(close, close),
+            });
+            break close;
+        }
+        let entry = scan::entry_extent(source, pos);
+        let statement = Span::new(pos, trim_end(source, pos, entry.end, comments));
+        let rule = if is_world {
+            Rule::world_entry_here
+        } else {
+            Rule::learn_entry_here
+        };
+        let parsed = EventGraphParser::parse(rule, &source[pos..])
+            .ok()
+            .and_then(|pairs| pairs.into_iter().next())
+            .and_then(|p| p.into_inner().next());
+        if let (Some(open), true) = (entry.unterminated_comment, parsed.is_none()) {
+            errors.push(unterminated_comment(source, pos, open));
+            break source.len();
+        }
+        let built = match parsed {
+            Some(pair) => {
+                let end = pos + pair.as_span().end();
+                let result = if is_world {
+                    build_world_entry(pair, pos).map(|e| world_entries.push(e))
+                } else {
+                    build_learn_entry(pair, pos).map(|e| learn_entries.push(e))
+                };
+                result.map(|()| end).map_err(|mut e| {
+                    e.statement = statement;
+                    (e, end)
+                })
+            }
+            None => Err((
+                entry_error(source, pos, statement, &entry, comments, rule),
+                entry.end,
+            )),
+        };
+        pos = match built {
+            Ok(end) => end,
+            Err((e, end)) => {
+                errors.push(e);
+                end
+            }
+        }
+        .max(pos + 1);
+    };
+    let span = Span::new(start, end);
+    let item = match (is_world, name) {
+        (true, Some(name)) => Item::World(WorldBlock {
+            name,
+            entries: world_entries,
+            span,
+        }),
+        (true, None) => return None,
+        (false, _) => Item::Learn(LearnBlock {
+            entries: learn_entries,
+            span,
+        }),
+    };
+    Some(Block { item, errors, end })
+}
+
+/// The error for a block entry that did not parse.
+fn entry_error(
+    source: &str,
+    pos: usize,
+    statement: Span,
+    entry: &scan::Extent,
+    comments: &[super::ast::Comment],
+    rule: Rule,
+) -> SyntaxError {
+    if let Some(open) = entry.unterminated_string {
+        return SyntaxError {
+            message: "unterminated string: `\"` without a closing `\"` on its line".to_string(),
+            span: Span::new(open, open + 1),
+            statement,
+        };
+    }
+    match EventGraphParser::parse(rule, &source[pos..]) {
+        Err(e) => {
+            let mut error = syntax_error(source, pos, statement, comments, e);
+            // Nothing of the entry could be read: say what may stand there.
+            if error.span.start == pos {
+                let found = token_at(source, pos).unwrap_or_default();
+                error.message = format!("expected a key or `}}`, found `{found}`");
+            }
+            error
+        }
+        Ok(_) => internal(statement),
     }
 }
 
@@ -229,7 +398,10 @@ fn describe(rule: Rule) -> &'static str {
         | Rule::control_decl
         | Rule::edge_decl
         | Rule::maximize_decl
-        | Rule::learn_block => "a statement",
+        | Rule::learn_block
+        | Rule::world_head_here
+        | Rule::learn_head_here => "a statement",
+        Rule::world_entry_here | Rule::learn_entry_here => "a key",
         Rule::EOI => "the end of the file",
         // Silent rules never appear in errors; named for completeness.
         Rule::WHITESPACE | Rule::COMMENT | Rule::line_comment | Rule::block_comment => "a comment",
@@ -293,6 +465,17 @@ fn syntax_error(
         InputLocation::Span((s, _)) => base + s,
     };
     let at = at.min(source.len());
+    let next_statement = scan::skip_trivia(source, statement.end);
+    if at > next_statement {
+        // The parse ran on into the statement on the next line (which the recovery
+        // scan saw begin there): this one lacks its end.
+        let found = token_at(source, next_statement).unwrap_or_default();
+        return SyntaxError {
+            message: format!("expected `;`, found `{found}`"),
+            span: Span::new(statement.end, statement.end),
+            statement,
+        };
+    }
     let message = match &error.variant {
         ErrorVariant::ParsingError { positives, .. } => {
             let mut wanted: Vec<&str> = positives.iter().map(|&r| describe(r)).collect();
@@ -300,7 +483,7 @@ fn syntax_error(
             wanted.dedup();
             // Whatever can begin an expression is already said by "an expression".
             if wanted.contains(&"an expression") {
-                wanted.retain(|w| !matches!(*w, "a name" | "`(`" | "`learn`"));
+                wanted.retain(|w| !matches!(*w, "a name" | "`(`" | "`learn`" | "a value"));
             }
             // "a statement" says it all when the statement could not even begin.
             if wanted.first() == Some(&"a statement") {
@@ -535,31 +718,29 @@ fn build_item(pair: Pair<'_, Rule>, base: usize) -> Built<Item> {
         }
         Rule::learn_block => {
             let entries = it
-                .map(|e| {
-                    let espan = span_of(&e, base);
-                    let mut ei = parts(e);
-                    let key = ident(&next(&mut ei, espan)?, base);
-                    let v = next(&mut ei, espan)?;
-                    let value = if v.as_rule() == Rule::word {
-                        let id = ident(&v, base);
-                        Expr {
-                            span: id.span,
-                            kind: ExprKind::Name(vec![id]),
-                        }
-                    } else {
-                        build_expr(v, base)?
-                    };
-                    Ok(LearnEntry {
-                        key,
-                        value,
-                        span: espan,
-                    })
-                })
+                .map(|e| build_learn_entry(e, base))
                 .collect::<Built<Vec<_>>>()?;
             Item::Learn(LearnBlock { entries, span })
         }
         _ => return Err(internal(span)),
     })
+}
+
+fn build_learn_entry(pair: Pair<'_, Rule>, base: usize) -> Built<LearnEntry> {
+    let span = span_of(&pair, base);
+    let mut it = parts(pair);
+    let key = ident(&next(&mut it, span)?, base);
+    let v = next(&mut it, span)?;
+    let value = if v.as_rule() == Rule::word {
+        let id = ident(&v, base);
+        Expr {
+            span: id.span,
+            kind: ExprKind::Name(vec![id]),
+        }
+    } else {
+        build_expr(v, base)?
+    };
+    Ok(LearnEntry { key, value, span })
 }
 
 fn build_world_entry(pair: Pair<'_, Rule>, base: usize) -> Built<WorldEntry> {

@@ -170,6 +170,23 @@ fn statement_keyword_at(bytes: &[u8], i: usize) -> bool {
 /// Where the statement starting at `start` ends: after the first `;` outside brackets,
 /// after the `}` that closes its block, or before a line that starts another statement.
 pub(crate) fn statement_extent(source: &str, start: usize) -> Extent {
+    extent(source, start, false)
+}
+
+/// Where the block entry starting at `start` ends: as a statement, but before the `}`
+/// that closes the enclosing block.
+pub(crate) fn entry_extent(source: &str, start: usize) -> Extent {
+    extent(source, start, true)
+}
+
+/// Whether a statement keyword begins at `i`: where a broken block entry gives up,
+/// and where an unclosed block ends.
+pub(crate) fn starts_statement(source: &str, i: usize) -> bool {
+    let bytes = source.as_bytes();
+    i < bytes.len() && (i == 0 || !is_ident_byte(bytes[i - 1])) && statement_keyword_at(bytes, i)
+}
+
+fn extent(source: &str, start: usize, in_block: bool) -> Extent {
     let bytes = source.as_bytes();
     let mut stack: Vec<u8> = Vec::new();
     let mut out = Extent {
@@ -222,6 +239,10 @@ pub(crate) fn statement_extent(source: &str, start: usize) -> Extent {
             b'(' | b'[' | b'{' => {
                 stack.push(b);
                 out.max_depth = out.max_depth.max(stack.len());
+            }
+            b'}' if in_block && !stack.contains(&b'{') => {
+                out.end = i;
+                return out;
             }
             b')' | b']' | b'}' => {
                 let open = match b {
@@ -294,6 +315,18 @@ mod tests {
         // ... but `learn {` does.
         let src = "E1 -> E2 by 1\nlearn { runs = 1; }";
         assert_eq!(statement_extent(src, 0).end, 14);
+    }
+
+    #[test]
+    fn entry_extent_stops_before_the_closing_brace() {
+        let src = "dt = 1 } port p -> J1;";
+        assert_eq!(entry_extent(src, 0).end, 7);
+        let src = "r = [0, 1; } x";
+        assert_eq!(entry_extent(src, 0).end, 11);
+        assert!(starts_statement("a port", 2));
+        assert!(!starts_statement("a export", 4));
+        assert!(starts_statement("learn {", 0));
+        assert!(!starts_statement("learn 1", 0));
     }
 
     #[test]
