@@ -59,13 +59,13 @@ pub fn parse(source: &str) -> File {
             if stop {
                 break;
             }
-            pos = block.end.max(pos + 1);
+            pos = advance(source, pos, block.end);
             continue;
         }
         match parse_statement(source, pos, &extent, &file.comments) {
             Ok((item, end)) => {
                 file.items.push(item);
-                pos = end.max(pos + 1);
+                pos = advance(source, pos, end);
             }
             Err(error) => {
                 let stop = extent.unterminated_comment.is_some();
@@ -73,11 +73,21 @@ pub fn parse(source: &str) -> File {
                 if stop {
                     break;
                 }
-                pos = extent.end.max(pos + 1);
+                pos = advance(source, pos, extent.end);
             }
         }
     }
     file
+}
+
+/// `end` if it lies past `pos`, else the next char boundary: progress, always on a
+/// boundary, whatever a recovery scan said.
+fn advance(source: &str, pos: usize, end: usize) -> usize {
+    if end > pos {
+        end.min(source.len())
+    } else {
+        pos + source[pos..].chars().next().map_or(1, char::len_utf8)
+    }
 }
 
 /// Parse one expression on its own (the whole input must be the expression).
@@ -212,14 +222,14 @@ fn parse_block(
                 entry.end,
             )),
         };
-        pos = match built {
+        let end = match built {
             Ok(end) => end,
             Err((e, end)) => {
                 errors.push(e);
                 end
             }
-        }
-        .max(pos + 1);
+        };
+        pos = advance(source, pos, end);
     };
     let span = Span::new(start, end);
     let item = match (is_world, name) {
@@ -883,4 +893,45 @@ fn build_primary(pair: Pair<'_, Rule>, base: usize) -> Built<Expr> {
         _ => return Err(internal(span)),
     };
     Ok(Expr { kind, span })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The statement-by-statement driver and the grammar's own whole-file rule agree
+    /// on the examples: same statements, same spans.
+    #[test]
+    fn driver_agrees_with_the_whole_file_rule() {
+        for src in [
+            include_str!("../../examples/hop.egraph"),
+            include_str!("../../examples/hop_loose_hip.egraph"),
+            include_str!("../../examples/hop_loose_hip_balance.egraph"),
+        ] {
+            let whole = EventGraphParser::parse(Rule::file, src);
+            let Ok(mut whole) = whole else {
+                panic!("the file rule rejects an example")
+            };
+            let spans: Vec<Span> = whole
+                .next()
+                .map(|f| {
+                    f.into_inner()
+                        .filter(|p| p.as_rule() == Rule::statement)
+                        .map(|p| span_of(&p, 0))
+                        .collect()
+                })
+                .unwrap_or_default();
+            let file = parse(src);
+            assert!(file.errors.is_empty());
+            let driver: Vec<Span> = file.items.iter().map(Item::span).collect();
+            assert_eq!(driver, spans);
+        }
+    }
+
+    #[test]
+    fn one_of_lists_like_prose() {
+        assert_eq!(one_of(&["a"]), "a");
+        assert_eq!(one_of(&["a", "b"]), "a or b");
+        assert_eq!(one_of(&["a", "b", "c"]), "a, b or c");
+    }
 }
