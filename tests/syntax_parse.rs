@@ -213,6 +213,16 @@ fn keywords_are_not_names() {
             format!("expected a name, found keyword `{kw}`")
         );
     }
+    let f = parse("E1 -> end;");
+    assert_eq!(
+        f.errors[0].message,
+        "expected an event or a control point, found keyword `end`"
+    );
+    let f = parse("control C on u = bell(peak: 1, in: 2);");
+    assert_eq!(
+        f.errors[0].message,
+        "expected an argument name or `)`, found keyword `in`"
+    );
     // ... but point names after a dot may be keywords.
     let f = parse("C12.end -> C13.start;");
     assert!(f.errors.is_empty(), "{:?}", f.errors);
@@ -591,4 +601,75 @@ fn a_statement_running_into_the_next_one_lacks_its_semicolon() {
         (e.statement.end, e.statement.end)
     );
     assert!(matches!(&f.items[..], [Item::Learn(_)]));
+}
+
+/// The abridged file of the language reference: everything parses except the two
+/// control nodes it abbreviates as `bell(...)`.
+#[test]
+fn the_abridged_reference_file() {
+    let src = r#"// hop.egraph: trampoline hopping with the human-like robot (thesis 5.3)
+world hopper {
+    drop_height = 2.7;        // trampoline surface to the top of the robot [m]
+    dt = 0.001;               // simulator and controller step [s]
+    duration = 4.0;           // give up after this much simulated time [s]
+}
+
+port u1 -> J1;                // a port sums its inputs into joint J1's torque
+port u2 -> J2;
+port u3 -> J3;
+
+start Es;
+event E1 "landing"  when contact(L3);
+event E2 "take-off" when !contact();
+end   Ee "apex"     when L0.vz <= 0;
+
+// the order of events; landing time predicted from free fall (thesis eq. 5.6)
+Es -> E1 predict (sqrt(2 * g * clearance + L0.vz^2) + L0.vz) / g;
+E1 -> E2;
+E2 -> Ee;
+
+// bend the legs before landing: peaks lead the landing
+control C11 on u1 = bell(width_b: learn 0.10 in [0.01, 0.40],
+                         width_f: learn 0.10 in [0.01, 0.40],
+                         peak:    learn 0    in [-60, 60]);
+E1 -> C11.peak by learn -0.10 in [-0.40, -0.001];
+// ... C21 on u2, C31 on u3 alike
+
+// brace right after landing
+control C12 on u1 = bell(width_b: learn 0.05 in [0.01, 0.30],
+                         width_f: learn 0.05 in [0.01, 0.30],
+                         peak:    learn 0    in [-60, 60]);
+E1 -> C12.start by learn 0.01 in [0, 0.20];
+
+// push once the trampoline has sunk: chained to the brace
+control C13 on u1 = bell(...);
+C12.end -> C13.start by learn 0.02 in [0, 0.30];
+
+// balance after take-off
+control C14 on u1 = bell(...);
+E2 -> C14.start by learn 0.05 in [0, 0.50];
+
+maximize at Ee:
+    2.5 * height
+  + 2 * (1 + L0.R33)^2
+  + 4 / (1 + norm(L0.wx, L0.wy, L0.wz))
+  + (1 + cos(J1.q))^2 + 2 / (1 + J1.dq^2)
+  + (1 + cos(J2.q))^2 + 2 / (1 + J2.dq^2)
+  + (1 + cos(J3.q))^2 + 2 / (1 + J3.dq^2);
+
+learn {
+    population = 20; children = 8; parents = 11; mutation = 0.01;
+    generations = 400; runs = 15;
+}
+"#;
+    let f = parse(src);
+    let broken: Vec<_> = f.errors.iter().map(|e| text(src, e.statement)).collect();
+    assert_eq!(
+        broken,
+        [
+            "control C13 on u1 = bell(...);",
+            "control C14 on u1 = bell(...);"
+        ]
+    );
+    assert_eq!(counts(&f), (3, 4, 2, 7, 3));
 }

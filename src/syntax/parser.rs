@@ -370,7 +370,8 @@ fn describe(rule: Rule) -> &'static str {
         Rule::kw_when => "`when`",
         Rule::name | Rule::member | Rule::dotted | Rule::call => "a name",
         Rule::key | Rule::world_entry | Rule::learn_entry => "a key",
-        Rule::point => "an event or a control point",
+        Rule::point | Rule::node_name => "an event or a control point",
+        Rule::arg_name => "an argument name",
         Rule::arg => "an argument (`name: value`)",
         Rule::label | Rule::string_inner => "a label string",
         Rule::range => "a range `[lo, hi]`",
@@ -505,7 +506,15 @@ fn syntax_error(
                 format!("expected {}", one_of(&wanted))
             };
             match token_at(source, at) {
-                Some(tok) if KEYWORDS.contains(&tok) && wanted.contains(&"a name") => {
+                Some(tok)
+                    if KEYWORDS.contains(&tok)
+                        && wanted.iter().any(|w| {
+                            matches!(
+                                *w,
+                                "a name" | "an argument name" | "an event or a control point"
+                            )
+                        }) =>
+                {
                     message.push_str(&format!(", found keyword `{tok}`"));
                 }
                 Some(tok) if !tok.trim().is_empty() => {
@@ -519,22 +528,23 @@ fn syntax_error(
         // pest's own resource limits ("call limit reached", "stack limit reached").
         ErrorVariant::CustomError { .. } => "statement nested too deeply".to_string(),
     };
-    // A missing `;` (or anything else missing at a line's end) is best shown right
-    // after the last token, not at the start of the next line.
+    // Something missing at the statement's end (a `;` at a line's end, say) is best
+    // shown right after the last token, not on the next line or token.
     let (back, crossed_line) = scan::back_over_trivia(source, comments, at);
-    let span = if (crossed_line || at >= source.len()) && back >= statement.start {
-        Span::new(back, back)
+    let span = if at >= statement.end || crossed_line {
+        let p = back.clamp(statement.start, statement.end.max(statement.start));
+        Span::new(p, p)
     } else {
-        // The whole offending word, or the single character.
-        let len = token_at(source, at).map_or(0, str::len);
-        Span::new(at, at + len)
+        // The whole offending word, or the single character (none for a blank).
+        let len = token_at(source, at)
+            .filter(|t| !t.trim().is_empty())
+            .map_or(0, str::len);
+        Span::new(at, (at + len).min(statement.end).max(at))
     };
-    let span = Span::new(span.start.min(statement.end.max(statement.start)), span.end);
-    let span = Span::new(span.start, span.end.max(span.start));
     SyntaxError {
         message,
         span,
-        statement: statement.to(span),
+        statement,
     }
 }
 
