@@ -55,7 +55,7 @@ pub struct ParamSpans {
 
 /// Parse, check and lower one file.
 pub fn check_source(source: &str) -> Checked {
-    let file = parse_stub(source); // TEMP until the parser lands
+    let file = syntax::parse(source);
     let (diagnostics, program, param_spans) = check_file(&file);
     Checked {
         file,
@@ -125,6 +125,8 @@ pub(crate) struct EdgeInfo {
     pub by_span: Option<Span>,
     pub is_ee: bool,
     pub is_lead: bool,
+    /// The metric failed to lower or its sign is wrong: timing below it is not analysed.
+    pub broken: bool,
     /// The text `E1->C11.peak`.
     pub name: String,
 }
@@ -143,6 +145,8 @@ struct Checker {
     /// For each point: the span of its node's name (labels point there).
     point_spans: Vec<Span>,
     edges: Vec<EdgeInfo>,
+    /// Nodes named by an edge that did not resolve: not reported unreachable again.
+    broken_refs: std::collections::HashSet<String>,
     start: Option<usize>,
     end: Option<usize>,
     objective: Option<Objective>,
@@ -629,10 +633,11 @@ impl Checker {
             for a in &c.args {
                 let mut lw =
                     Lowerer::new(&mut self.diagnostics, &mut self.params, self.world.gravity);
-                lw.lower(
-                    &a.value,
-                    &LearnRule::Forbidden("an argument of an unknown primitive"),
-                );
+                let rule = LearnRule::Allowed {
+                    name: format!("{}.{}", c.name.name, a.name.name),
+                    site: ParamSite::PrimitiveArg { node: id, arg: 0 },
+                };
+                lw.lower(&a.value, &rule);
             }
             return;
         };
@@ -862,6 +867,7 @@ impl Checker {
             );
             return;
         }
+        let broken = e.by.is_some() && m0.is_none();
         self.points[to].incoming = Some(id);
         self.points[from].outgoing.push(id);
         self.edges.push(EdgeInfo {
@@ -873,6 +879,7 @@ impl Checker {
             by_span: e.by.as_ref().map(|b| b.span),
             is_ee,
             is_lead: false,
+            broken,
             name,
         });
     }
@@ -956,6 +963,7 @@ impl Checker {
             let r = interval::range(m0, &bounds);
             if e.is_ee {
                 if r.lo <= 0.0 {
+                    e.broken = true;
                     let msg = if r.hi <= 0.0 {
                         format!(
                             "the metric of the event edge `{}` is never positive",
@@ -981,6 +989,7 @@ impl Checker {
             if r.hi <= 0.0 {
                 e.is_lead = true;
                 if !m0.is_state_free() {
+                    e.broken = true;
                     found.push(
                         Diagnostic::error(
                             codes::LEAD_READS_STATE,
@@ -993,6 +1002,7 @@ impl Checker {
                 }
                 continue;
             }
+            e.broken = true;
             let (msg, help) = if m0.is_state_free() {
                 (
                     format!("the metric of `{}` can be negative or positive", e.name),
@@ -1106,7 +1116,10 @@ impl Checker {
                     )
                     .with_help("connect the events in the order they occur, from the start node to the end node (Constraint 2)"),
                 );
-            } else if !seen[ev.point] {
+            } else if !seen[ev.point]
+                && (ev.kind == EventKind::Event || Some(i) == self.start || Some(i) == self.end)
+                && !self.broken_refs.contains(&ev.name)
+            {
                 found.push(
                     Diagnostic::error(
                         codes::UNREACHABLE_NODE,
@@ -1125,7 +1138,7 @@ impl Checker {
             }
         }
         for (i, c) in self.controls.iter().enumerate() {
-            if c.points.is_empty() || node_seen[i] {
+            if c.points.is_empty() || node_seen[i] || self.broken_refs.contains(&c.name) {
                 continue;
             }
             let anchored = c.points.iter().any(|&p| self.points[p].incoming.is_some());
@@ -1253,8 +1266,4 @@ pub(crate) fn fmt_num(x: f64) -> String {
     }
     let r = (x * 1e6).round() / 1e6;
     format!("{r}")
-}
-
-fn parse_stub(_source: &str) -> ast::File {
-    ast::File::default()
 }

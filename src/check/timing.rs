@@ -43,7 +43,12 @@ struct Rel {
 #[derive(Clone, Copy, Debug)]
 enum Delay {
     /// Lower bounds of the delay: over the learnable values, and at the initial values.
-    Known { lo: f64, init: f64, edge: usize },
+    Known {
+        lo: f64,
+        init: f64,
+        edge: usize,
+        predicted: bool,
+    },
     /// Neither `by` nor `predict`.
     Unpredicted { edge: usize },
 }
@@ -142,6 +147,7 @@ pub(crate) fn analyse(m: &Model) -> Vec<Diagnostic> {
                                 lo: b.lo,
                                 init: i.lo,
                                 edge: e,
+                                predicted: false,
                             }
                         }
                         (None, Some(pred)) => {
@@ -152,6 +158,7 @@ pub(crate) fn analyse(m: &Model) -> Vec<Diagnostic> {
                                 lo: v,
                                 init: v,
                                 edge: e,
+                                predicted: true,
                             }
                         }
                         (None, None) => {
@@ -163,6 +170,9 @@ pub(crate) fn analyse(m: &Model) -> Vec<Diagnostic> {
             }
             PointOwner::Control { node, index } => {
                 if let Some(e) = m.points[p].incoming {
+                    if m.edges[e].broken {
+                        continue; // reported already; nothing to say below it
+                    }
                     let (b, i) = metric(&m.edges[e]);
                     rel[p] = rel[m.edges[e].from]
                         .iter()
@@ -178,6 +188,9 @@ pub(crate) fn analyse(m: &Model) -> Vec<Diagnostic> {
                 // previous one, or split the time between the two.
                 let pts = m.control_points[node];
                 let w = &widths[node];
+                if m.control_widths[node].iter().any(Option::is_none) {
+                    continue; // a width is missing or wrong, reported already
+                }
                 let sum = |from: usize, to: usize| {
                     (from..to).fold((Interval::point(0.0), Interval::point(0.0)), |acc, j| {
                         let (b, i) = w.get(j).copied().unwrap_or((Interval::ALL, Interval::ALL));
@@ -263,20 +276,31 @@ pub(crate) fn analyse(m: &Model) -> Vec<Diagnostic> {
                     lo: d_lo,
                     init: d_init,
                     edge,
+                    predicted,
                 }) => {
                     // Constraint 7: no earlier than the previous event.
                     let prev = m.edges[edge].from;
                     let prev_name = &m.points[prev].name;
                     let edge_span = m.edges[edge].span;
+                    let after = |d: f64, may: &str| {
+                        if predicted {
+                            format!(
+                                "`{ev_name}` is predicted {} after `{prev_name}` at the start",
+                                seconds(d)
+                            )
+                        } else {
+                            format!("`{ev_name}` {may} {} after `{prev_name}`", seconds(d))
+                        }
+                    };
                     if init_hi < -d_init - tol {
                         out.push(
                             Diagnostic::error(
                                 codes::BEFORE_PREVIOUS_EVENT,
                                 format!("`{}` comes before `{prev_name}`, the event before `{ev_name}`", m.points[p_init].name),
                                 cspan,
-                                format!("`{}` is at least {} s before `{ev_name}`", m.points[p_init].name, fmt_num(-init_hi)),
+                                format!("`{}` is at least {} before `{ev_name}`", m.points[p_init].name, seconds(-init_hi)),
                             )
-                            .with_secondary(edge_span, format!("`{ev_name}` is expected {} s after `{prev_name}`", fmt_num(d_init)))
+                            .with_secondary(edge_span, after(d_init, "comes at least"))
                             .with_help(format!("points hanging from `{ev_name}` must not come before `{prev_name}` (Constraint 7): shorten the lead or the widths of `{cname}`")),
                         );
                     } else if lo < -d_lo - tol {
@@ -285,9 +309,9 @@ pub(crate) fn analyse(m: &Model) -> Vec<Diagnostic> {
                                 codes::BEFORE_PREVIOUS_EVENT,
                                 format!("`{}` can come before `{prev_name}`, the event before `{ev_name}`", m.points[p_lo].name),
                                 cspan,
-                                format!("`{}` can be {} s before `{ev_name}`", m.points[p_lo].name, fmt_num(-lo)),
+                                format!("`{}` can be {} before `{ev_name}`", m.points[p_lo].name, seconds(-lo)),
                             )
-                            .with_secondary(edge_span, format!("`{ev_name}` can come {} s after `{prev_name}`", fmt_num(d_lo)))
+                            .with_secondary(edge_span, after(d_lo, "can come"))
                             .with_help(format!("some learnable values within their bounds break Constraint 7; tighten the bounds of `{cname}` or of its edge so it stays after `{prev_name}`")),
                         );
                     }
@@ -305,7 +329,7 @@ pub(crate) fn analyse(m: &Model) -> Vec<Diagnostic> {
                                 codes::BEFORE_UNPREDICTED_EVENT,
                                 format!("`{}` can be placed before `{ev_name}`, which is not predicted", m.points[p_lo].name),
                                 cspan,
-                                format!("`{}` can be {} s before `{ev_name}`", m.points[p_lo].name, fmt_num(-lo)),
+                                format!("`{}` can be {} before `{ev_name}`", m.points[p_lo].name, seconds(-lo)),
                             )
                             .with_secondary(m.edges[edge].span, "this edge has neither `by` nor `predict`")
                             .with_help(format!("`{ev_name}` has no estimate until it occurs, so `{cname}` waits for it and then starts late; predict `{ev_name}` or anchor `{cname}` at its first point")),
@@ -336,6 +360,15 @@ pub(crate) fn analyse(m: &Model) -> Vec<Diagnostic> {
         }
     }
     out
+}
+
+/// A duration for messages; an unbounded one is "arbitrarily long".
+fn seconds(x: f64) -> String {
+    if x.is_infinite() {
+        "arbitrarily long".to_string()
+    } else {
+        format!("{} s", fmt_num(x))
+    }
 }
 
 /// Absolute times are measured from the start node, which always has time 0.

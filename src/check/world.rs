@@ -374,6 +374,11 @@ fn name_value(e: &ast::Expr) -> Option<String> {
     }
 }
 
+/// The `learn` keyword at the start of a block.
+fn keyword(block: Span) -> Span {
+    Span::new(block.start, (block.start + 5).min(block.end))
+}
+
 /// Read the `learn { }` block.
 pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettings {
     let mut s = LearnSettings::default();
@@ -385,10 +390,10 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
             Diagnostic::error(
                 codes::DUPLICATE_LEARN_BLOCK,
                 "more than one `learn` block",
-                extra.span,
+                keyword(extra.span),
                 "second block",
             )
-            .with_secondary(block.span, "first block")
+            .with_secondary(keyword(block.span), "first block")
             .with_help("merge the settings into one block"),
         );
     }

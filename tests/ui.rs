@@ -1,0 +1,98 @@
+//! UI tests: for every fixture under `tests/ui/`, the source followed by the rendered
+//! diagnostics (no colour, 100 columns), and the JSON of `egc check --format json`.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+use egc::check::check_source;
+use egc::diag::{self, HumanStyle, codes};
+
+fn fixture_name(path: &Path) -> String {
+    let dir = path
+        .parent()
+        .and_then(Path::file_name)
+        .and_then(|s| s.to_str())
+        .unwrap_or("");
+    let file = path.file_name().and_then(|s| s.to_str()).unwrap_or("");
+    format!("{dir}/{file}")
+}
+
+#[test]
+fn ui() {
+    insta::glob!("ui/**/*.egraph", |path| {
+        let source = std::fs::read_to_string(path).expect("fixture is readable");
+        let name = fixture_name(path);
+        let checked = check_source(&source);
+        let human = diag::render_human(
+            &checked.diagnostics,
+            &name,
+            &source,
+            HumanStyle {
+                color: false,
+                width: Some(100),
+            },
+        );
+        insta::assert_snapshot!("human", format!("{source}\n==== egc check {name}\n{human}"));
+        let json = diag::render_json(
+            vec![diag::json_file(&checked.diagnostics, &name, &source)],
+            true,
+        );
+        insta::assert_snapshot!("json", json);
+        // The directory names the code the fixture is about; `ok` files are clean.
+        let dir = name.split('/').next().unwrap_or("");
+        let found: BTreeSet<&str> = checked.diagnostics.iter().map(|d| d.code).collect();
+        if dir == "ok" {
+            assert!(found.is_empty(), "{name}: {found:?}");
+        } else {
+            assert!(found.contains(dir), "{name} reports {found:?}, not {dir}");
+        }
+        // A program exists exactly when there is no error.
+        assert_eq!(checked.program.is_some(), !checked.has_errors(), "{name}");
+    });
+}
+
+/// Every code the checker defines has a fixture directory with a file that reports it
+/// (the `ui` test checks the "reports it" part).
+#[test]
+fn every_code_has_a_fixture() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ui");
+    let missing: Vec<&str> = codes::ALL
+        .iter()
+        .map(|(c, _)| *c)
+        .filter(|c| {
+            std::fs::read_dir(root.join(c)).map_or(true, |mut d| {
+                !d.any(|e| e.is_ok_and(|e| e.path().extension().is_some_and(|x| x == "egraph")))
+            })
+        })
+        .collect();
+    assert!(missing.is_empty(), "codes without a fixture: {missing:?}");
+}
+
+/// The shipped examples check without any diagnostic, and lower to a program.
+#[test]
+fn examples_are_clean() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let mut n = 0;
+    for entry in std::fs::read_dir(root).expect("examples directory") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_none_or(|x| x != "egraph") {
+            continue;
+        }
+        n += 1;
+        let source = std::fs::read_to_string(&path).expect("readable");
+        let checked = check_source(&source);
+        let name = path.display().to_string();
+        let report = diag::render_short(&checked.diagnostics, &name, &source);
+        assert!(checked.diagnostics.is_empty(), "{report}");
+        let program = checked.program.expect("a program");
+        assert_eq!(program.graph.params.len(), checked.param_spans.len());
+        // Each parameter's INIT span holds its initial value as written.
+        for (p, s) in program.graph.params.iter().zip(&checked.param_spans) {
+            let text = &source[s.init.start..s.init.end];
+            let v: f64 = text.trim().parse().expect("a plain number");
+            assert_eq!(v, p.init, "{}", p.name);
+            assert!(source[s.learn.start..s.learn.end].starts_with("learn"));
+        }
+    }
+    assert!(n >= 3, "expected the three shipped examples, found {n}");
+}
