@@ -13,7 +13,8 @@ pub fn graph(n_controls: usize) -> String {
         s,
         "// generated: {n_controls} control nodes\nworld hopper {{\n    dt = 0.001;\n    duration = {duration};\n}}\n"
     );
-    for j in 1..=3 {
+    // Only the ports some node writes (an unused port is a warning).
+    for j in 1..=n_controls.min(3) {
         let _ = writeln!(s, "port u{j} -> J{j};");
     }
     let _ = writeln!(s, "\nstart Es;");
@@ -53,4 +54,23 @@ pub fn graph(n_controls: usize) -> String {
     }
     let _ = writeln!(s, "\nmaximize at Ee: 2.5 * height + 2 * (1 + L0.R33)^2;");
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check::check_source;
+
+    #[test]
+    fn generated_graphs_are_valid() {
+        for n in [0, 1, 9, 10, 11, 57] {
+            let c = check_source(&graph(n));
+            assert!(c.diagnostics.is_empty(), "{n}: {:?}", c.diagnostics);
+            let p = c.program.expect("a program");
+            assert_eq!(p.graph.controls.len(), n);
+            // Three learnable arguments per node plus one per node's edge, plus the
+            // learnable delays between events.
+            assert_eq!(p.graph.params.len(), 4 * n + n / 10);
+        }
+    }
 }

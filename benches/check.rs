@@ -1,0 +1,24 @@
+//! Speed of `check` (parse + check + lower) on generated graphs of 1,000 and 10,000
+//! control nodes: it should grow about linearly.
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use egc::check::{check_source, testgen};
+
+fn bench_check(c: &mut Criterion) {
+    let mut group = c.benchmark_group("check");
+    group.sample_size(10);
+    for n in [1_000usize, 10_000] {
+        let source = testgen::graph(n);
+        // The generated graph must be valid, or the benchmark measures error paths.
+        let checked = check_source(&source);
+        assert!(checked.diagnostics.is_empty(), "{:?}", checked.diagnostics.first());
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_with_input(BenchmarkId::from_parameter(n), &source, |b, s| {
+            b.iter(|| check_source(s))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_check);
+criterion_main!(benches);
