@@ -829,6 +829,7 @@ impl<'g> Dispatcher<'g> {
             }
         }
         while let Some(c) = stack.pop() {
+            self.work += 1;
             if self.opened_node[c] {
                 continue;
             }
