@@ -552,14 +552,8 @@ fn outputs_of_overlapping_nodes_sum_on_their_port() {
                 want[port] += bell(t, t1, t2, t3, peak);
             }
         }
-        for port in 0..2 {
-            let got = d.port_outputs()[port];
-            assert!(
-                (got - want[port]).abs() < 1e-9,
-                "u{} at {t}: {got} vs {}",
-                port + 1,
-                want[port]
-            );
+        for (port, (&got, &w)) in d.port_outputs().iter().zip(&want).enumerate() {
+            assert!((got - w).abs() < 1e-9, "u{} at {t}: {got} vs {w}", port + 1);
         }
         checked += 1;
     });
