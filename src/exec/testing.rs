@@ -282,3 +282,50 @@ pub fn trace(d: &Dispatcher<'_>) -> String {
     let _ = writeln!(s, "end reached: {}, over: {}", d.end_reached(), d.is_over());
     s
 }
+
+/// 12 C-nodes on Es/E1/E2 (thesis Fig. 5.2 layout: lead, brace, push, balance), plus
+/// `extra` nodes hanging from an event behind two unpredicted events that never occur.
+pub fn sized_graph(extra: usize) -> EventGraph {
+    let mut b = GraphBuilder::new();
+    let ports: Vec<_> = (1..=3).map(|j| b.port(&format!("u{j}"), j)).collect();
+    let e1 = b.event("E1", Expr::Contact(Some(3)));
+    let e2 = b.event("E2", Expr::Not(Box::new(Expr::Contact(None))));
+    let e3 = b.event("E3", Expr::Contact(Some(0)));
+    let e4 = b.event("E4", Expr::Contact(Some(1)));
+    let ee = b.end("Ee", Expr::Contact(Some(2)));
+    b.ee(
+        b.start(),
+        e1,
+        Some(Expr::Const(0.1)),
+        Some(Expr::Signal(Signal::Clearance)),
+    );
+    b.ee(e1, e2, Some(Expr::Const(0.2)), None);
+    b.ee(e2, e3, None, None);
+    b.ee(e3, e4, None, None);
+    b.ee(e4, ee, None, None);
+    let c = |x: f64| Expr::Const(x);
+    for (j, &u) in ports.iter().enumerate() {
+        let lead = b.bell(&format!("C{}1", j + 1), u, c(0.1), c(0.1), c(5.0));
+        b.edge(b.ev(e1), b.cp(lead, 1), -0.1);
+        let brace = b.bell(&format!("C{}2", j + 1), u, c(0.05), c(0.05), c(3.0));
+        b.edge(b.ev(e1), b.cp(brace, 0), 0.01);
+        let push = b.bell(&format!("C{}3", j + 1), u, c(0.05), c(0.1), c(-2.0));
+        b.edge(b.cp(brace, 2), b.cp(push, 0), 0.02);
+        let balance = b.bell(&format!("C{}4", j + 1), u, c(0.1), c(0.1), c(1.0));
+        b.edge(b.ev(e2), b.cp(balance, 0), 0.05);
+    }
+    for i in 0..extra {
+        let u = ports[i % 3];
+        let x = b.bell(&format!("X{i}"), u, c(0.1), c(0.1), c(1.0));
+        b.edge(b.ev(e4), b.cp(x, 0), 0.01 * (i % 50) as f64);
+    }
+    b.build()
+}
+
+/// The plant for [`sized_graph`]: landing at 0.52 (predicted by a falling remaining
+/// time), take-off at 0.8; E3, E4 and the end never occur.
+pub fn sized_graph_plant() -> ScriptedPlant {
+    ScriptedPlant::new()
+        .contact_between(3, 0.52, 0.8)
+        .signal(Signal::Clearance, |t| (0.4 - t).max(0.01))
+}

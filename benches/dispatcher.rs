@@ -1,0 +1,42 @@
+//! Cost of one dispatcher step on graphs of 12 and 1,200 C-nodes with the same elements
+//! waiting and active (the step should cost about the same).
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use egc::exec::Dispatcher;
+use egc::exec::testing::{sized_graph, sized_graph_plant};
+use std::hint::black_box;
+
+const DT: f64 = 0.001;
+
+fn bench_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("dispatcher_step");
+    for (label, extra) in [("12_nodes", 0usize), ("1200_nodes", 1188)] {
+        let graph = sized_graph(extra);
+        // Advance to t = 0.35 s: the landing is being predicted every step (eq. A.9),
+        // three lead nodes are active and their peaks wait.
+        let mut plant = sized_graph_plant();
+        let mut d = Dispatcher::new(&graph, &[], &plant);
+        let k_stop = 350usize;
+        for k in 0..k_stop {
+            plant.t = k as f64 * DT;
+            d.step(plant.t, &plant);
+        }
+        plant.t = k_stop as f64 * DT;
+        let sizes = d.set_sizes();
+        eprintln!("{label}: (waiting, active nodes, active edges) = {sizes:?}");
+        group.bench_function(label, |b| {
+            b.iter_batched_ref(
+                || d.clone(),
+                |d| {
+                    d.step(black_box(plant.t), &plant);
+                    black_box(d.port_outputs()[0])
+                },
+                BatchSize::SmallInput,
+            );
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_step);
+criterion_main!(benches);
