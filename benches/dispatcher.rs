@@ -1,7 +1,7 @@
 //! Cost of one dispatcher step on graphs of 12 and 1,200 C-nodes with the same elements
 //! waiting and active (the step should cost about the same).
 
-use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group, criterion_main};
 use egc::exec::Dispatcher;
 use egc::exec::testing::{sized_graph, sized_graph_plant};
 use std::hint::black_box;
@@ -24,16 +24,16 @@ fn bench_step(c: &mut Criterion) {
         plant.t = k_stop as f64 * DT;
         let sizes = d.set_sizes();
         eprintln!("{label}: (waiting, active nodes, active edges) = {sizes:?}");
+        // Repeating the instant t = 0.35 s is a steady state: nothing occurs, the
+        // prediction does not move, the outputs are recomputed. (Cloning a fresh
+        // dispatcher per iteration would measure cold caches instead of the step.)
         group.bench_function(label, |b| {
-            b.iter_batched_ref(
-                || d.clone(),
-                |d| {
-                    d.step(black_box(plant.t), &plant);
-                    black_box(d.port_outputs()[0])
-                },
-                BatchSize::SmallInput,
-            );
+            b.iter(|| {
+                d.step(black_box(plant.t), &plant);
+                black_box(d.port_outputs()[0])
+            });
         });
+        assert_eq!(d.set_sizes(), sizes, "the repeated instant changed nothing");
     }
     group.finish();
 }
