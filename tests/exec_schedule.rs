@@ -562,3 +562,68 @@ fn outputs_of_overlapping_nodes_sum_on_their_port() {
     let f = PrimitiveKind::Bell.output(0.55, &[0.5, 0.6, 0.8], &[10.0]);
     assert!((f - bell(0.55, 0.5, 0.6, 0.8, 10.0)).abs() < 1e-12);
 }
+
+#[test]
+fn delay_edges_wait_for_their_reference() {
+    let dt = 0.01;
+    let mut b = GraphBuilder::new();
+    let u1 = b.port("u1", 1);
+    let e1 = b.event("E1", contact3());
+    let e2 = b.event("E2", no_contact3());
+    let ee = b.end("Ee", Expr::Contact(Some(2)));
+    b.ee(b.start(), e1, Some(Expr::Const(0.5)), None);
+    // Unpredicted: E2 has no estimate until it occurs.
+    b.ee(e1, e2, None, None);
+    b.ee(e2, ee, None, None);
+    let c = b.bell(
+        "C12",
+        u1,
+        Expr::Const(0.1),
+        Expr::Const(0.1),
+        Expr::Const(1.0),
+    );
+    b.edge(b.ev(e1), b.cp(c, 0), 0.1);
+    // The end hangs on the take-off.
+    b.edge(b.ev(e2), b.cp(c, 2), 0.0);
+    let lonely = b.bell(
+        "C9",
+        u1,
+        Expr::Const(0.1),
+        Expr::Const(0.1),
+        Expr::Const(1.0),
+    );
+    let (start, peak, end) = (b.cp(c, 0), b.cp(c, 1), b.cp(c, 2));
+    let g = b.build();
+    // The landing is expected at 0.5 but comes at 0.7; the take-off at 0.95.
+    let mut plant = ScriptedPlant::new().contact_between(3, 0.7, 0.95);
+    let mut d = Dispatcher::new(&g, &[], &plant);
+    assert_close("estimated start", d.point_time(start), 0.6);
+    assert_eq!(
+        d.point_time(end),
+        None,
+        "no estimate behind an unpredicted event"
+    );
+    let mut active_at_090 = None;
+    drive(&mut d, &mut plant, dt, 1.2, |d| {
+        if (d.now() - 0.9).abs() < 1e-9 {
+            active_at_090 = Some(d.set_sizes().1);
+        }
+    });
+    // The start does not fire at its estimate 0.6 but 0.1 after the actual landing.
+    let s = instant(instant(0.7, dt) + 0.1, dt);
+    assert_close("start", occurred_at(&d, start), s);
+    assert_close("peak", occurred_at(&d, peak), instant(s + 0.1, dt));
+    // The node stays active until the take-off places its end.
+    assert_eq!(active_at_090, Some(1));
+    assert_close("end", occurred_at(&d, end), instant(0.95, dt));
+    // The node without any anchor is reported once, at the start.
+    let unanchored: Vec<_> = d
+        .diagnostics()
+        .iter()
+        .filter(|x| x.code == "EX005")
+        .collect();
+    assert_eq!(unanchored.len(), 1);
+    assert_eq!(unanchored[0].subject, g.controls[lonely].name);
+    assert!(occurred_at(&d, b_cp(&g, lonely, 0)).is_none());
+    insta::assert_snapshot!(trace(&d));
+}

@@ -393,6 +393,18 @@ impl<'g> Dispatcher<'g> {
                 .any(|&e| g.edges[e].is_lead && g.event_of(g.edges[e].to).is_none());
             self.starting_point[first] = !waits_for_reference && !waits_for_lead_target;
         }
+        for (c, node) in g.controls.iter().enumerate() {
+            if node.points.iter().all(|&p| g.points[p].incoming.is_none()) {
+                let name = g.controls[c].name.clone();
+                self.report(
+                    codes::UNANCHORED_NODE,
+                    name,
+                    "no point of this node has an incoming edge; it can never be placed \
+                     on the time axis"
+                        .to_string(),
+                );
+            }
+        }
         let mut memo: Vec<Option<Option<EventId>>> = vec![None; g.points.len()];
         for p in 0..g.points.len() {
             if g.event_of(p).is_some() {
