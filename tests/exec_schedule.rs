@@ -627,3 +627,45 @@ fn delay_edges_wait_for_their_reference() {
     assert!(occurred_at(&d, b_cp(&g, lonely, 0)).is_none());
     insta::assert_snapshot!(trace(&d));
 }
+
+#[test]
+fn nan_prediction_is_reported_and_the_run_goes_on() {
+    let dt = 0.01;
+    let mut b = GraphBuilder::new();
+    let u1 = b.port("u1", 1);
+    let e1 = b.event("E1", contact3());
+    let ee = b.end("Ee", no_contact3());
+    b.ee(b.start(), e1, None, Some(Expr::Signal(Signal::Clearance)));
+    b.ee(e1, ee, None, None);
+    let c = b.bell(
+        "C12",
+        u1,
+        Expr::Signal(Signal::TrampZ),
+        Expr::Const(0.1),
+        Expr::Const(1.0),
+    );
+    b.edge(b.ev(e1), b.cp(c, 0), 0.1);
+    let (start, peak) = (b.cp(c, 0), b.cp(c, 1));
+    let g = b.build();
+    // The remaining time is 0.5 - t until 0.2, then NaN; the width is NaN at the
+    // node's start (0.1 at t = 0, its estimate).
+    let mut plant = ScriptedPlant::new()
+        .contact_between(3, 0.4, 0.9)
+        .signal(Signal::Clearance, |t| {
+            if t < 0.2 - 1e-9 { 0.5 - t } else { f64::NAN }
+        })
+        .signal(Signal::TrampZ, |t| if t < 0.1 { 0.1 } else { f64::NAN });
+    let mut d = Dispatcher::new(&g, &[], &plant);
+    drive(&mut d, &mut plant, dt, 1.0, |_| {});
+    let codes: Vec<_> = d
+        .diagnostics()
+        .iter()
+        .map(|x| (x.code, x.subject.as_str()))
+        .collect();
+    assert_eq!(codes, [("EX001", "Es -> E1"), ("EX002", "C12.width_b")]);
+    // The prediction 0.5 is kept; the width falls back to its estimate 0.1.
+    let s = instant(instant(0.4, dt) + 0.1, dt);
+    assert_close("start", occurred_at(&d, start), s);
+    assert_close("peak", occurred_at(&d, peak), instant(s + 0.1, dt));
+    assert!(d.end_reached());
+}

@@ -530,7 +530,18 @@ impl<'g> Dispatcher<'g> {
             let r0 = self.checked_metric(e, r0);
             self.r0[e] = r0;
             if edge.is_ee {
-                let r = edge.m.as_ref().map_or(0.0, |x| x.eval(&self.params, state));
+                let mut r = edge.m.as_ref().map_or(0.0, |x| x.eval(&self.params, state));
+                if !r.is_finite() {
+                    // Fall back to the est-metric for the whole metric r0 + r.
+                    let fallback = self.est_metric[e].unwrap_or(0.0) - r0;
+                    let name = self.edge_name(e);
+                    self.report(
+                        codes::NAN_METRIC,
+                        name,
+                        format!("the prediction (m) is {r}; the est-metric is used"),
+                    );
+                    r = fallback;
+                }
                 self.r_at_call[e] = r;
                 if edge.m0.is_some() || edge.m.is_some() {
                     self.seen_metric[e] = Some(r0 + r);
@@ -597,6 +608,19 @@ impl<'g> Dispatcher<'g> {
             return;
         };
         let r = m.eval(&self.params, state);
+        if !r.is_finite() {
+            // Reported once per edge and execution, like a non-positive prediction.
+            if !self.prediction_reported[e] {
+                self.prediction_reported[e] = true;
+                let name = self.edge_name(e);
+                self.report(
+                    codes::NAN_METRIC,
+                    name,
+                    format!("the prediction (m) is {r}; the previous prediction is kept"),
+                );
+            }
+            return;
+        }
         let r0 = edge.m0.as_ref().map(|_| self.r0[e]);
         let t2 = predict_event_time(self.now, t1, r0, Some(r));
         if !t2.is_finite() || t2 - t1 <= 0.0 {
