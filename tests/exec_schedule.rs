@@ -669,3 +669,38 @@ fn nan_prediction_is_reported_and_the_run_goes_on() {
     assert_close("peak", occurred_at(&d, peak), instant(s + 0.1, dt));
     assert!(d.end_reached());
 }
+
+#[test]
+fn node_anchored_at_its_end_steps_back_by_the_widths() {
+    // Fig. C.2(b): only the last point has an incoming edge.
+    let dt = 0.01;
+    let mut b = GraphBuilder::new();
+    let u1 = b.port("u1", 1);
+    let e1 = b.event("E1", contact3());
+    let ee = b.end("Ee", no_contact3());
+    b.ee(b.start(), e1, Some(Expr::Const(0.6)), None);
+    b.ee(e1, ee, None, None);
+    let c = b.bell(
+        "C21",
+        u1,
+        Expr::Const(0.15),
+        Expr::Const(0.05),
+        Expr::Const(1.0),
+    );
+    b.edge(b.ev(e1), b.cp(c, 2), -0.02);
+    let (start, peak, end) = (b.cp(c, 0), b.cp(c, 1), b.cp(c, 2));
+    let g = b.build();
+    let mut plant = ScriptedPlant::new().contact_between(3, 0.6, 1.0);
+    let mut d = Dispatcher::new(&g, &[], &plant);
+    let t_end = 0.6 - 0.02;
+    let t_peak = t_end - 0.05;
+    let t_start = t_peak - 0.15;
+    assert_close("estimated start", d.point_time(start), t_start);
+    drive(&mut d, &mut plant, dt, 1.2, |_| {});
+    assert_close("start", occurred_at(&d, start), instant(t_start, dt));
+    // After the start occurs the peak lies between two anchors: split in proportion.
+    let a = instant(t_start, dt);
+    let p = a + (t_end - a) * 0.15 / (0.15 + 0.05);
+    assert_close("peak", occurred_at(&d, peak), instant(p, dt));
+    assert_close("end", occurred_at(&d, end), instant(t_end, dt));
+}

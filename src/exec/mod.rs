@@ -15,6 +15,16 @@
 //! - `EX004`: a parameter vector of the wrong length; missing values take their
 //!   initial values.
 //!
+//! Order inside one instant ([`Dispatcher::step`]): monitored events whose condition
+//! holds occur; the active EE edges re-predict (Edge.CalcRest); waiting control points
+//! with t <= now occur, earliest first; the active C-nodes write their outputs. The
+//! re-predictions come before the control points so that a point they move into the
+//! past occurs at this instant.
+//!
+//! Several executions of one graph share their est-metrics through [`Estimates`]:
+//! `Dispatcher::with_estimates(graph, params, state, estimates)`, then
+//! `dispatcher.into_estimates()` after the run; [`Dispatcher::new`] starts fresh.
+//!
 //! Reading of eq. 4.5: the ε-hysteresis is applied once, to the re-predicted event's
 //! time (Edge.CalcRest); when the change is accepted it propagates to the dependants
 //! exactly.
