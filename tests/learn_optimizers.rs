@@ -173,16 +173,24 @@ fn mgg_keeps_its_population_size_and_never_loses_the_best() {
     }
 }
 
+// With the thesis' sizes (20 individuals, 8 children) MGG stalls on a 10-dimensional
+// sphere between 1e-1 and 1e1 (docs/optimizers.md): the population's affine hull
+// collapses before it reaches the optimum. Five times the population and 20 children
+// per generation converge; the optimum also lies outside the initial spread
+// (INIT 3 ± 2.5), so SPX's expansion has to carry the population there.
 #[test]
 fn mgg_solves_the_10d_sphere_within_20000_evaluations() {
-    // The optimum lies outside the initial spread (INIT 3 ± 2.5): SPX's expansion
-    // has to carry the population there.
     let bounds = cube(10, -5.0, 5.0, 3.0);
     for seed in [1, 2, 3] {
+        let settings = Settings {
+            population: 100,
+            children: 20,
+            ..seeded(seed)
+        };
         let result = run(
             OptimizerKind::MggSpx,
             &bounds,
-            &seeded(seed),
+            &settings,
             Budget::Evaluations(20_000),
             sphere,
             |_| {},
