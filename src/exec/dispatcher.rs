@@ -1046,12 +1046,9 @@ impl<'g> Dispatcher<'g> {
             for (i, &p) in node.points.iter().enumerate() {
                 // A point not placed yet (its end hangs on an unpredicted event) is
                 // taken one width after the point before it.
-                let t = self.time[p].unwrap_or_else(|| {
-                    times.last().copied().unwrap_or(self.now)
-                        + self.widths[c]
-                            .get(i.wrapping_sub(1))
-                            .copied()
-                            .unwrap_or(0.0)
+                let t = self.time[p].unwrap_or_else(|| match i.checked_sub(1) {
+                    Some(j) => times[j] + self.widths[c].get(j).copied().unwrap_or(0.0),
+                    None => self.now,
                 });
                 times.push(t);
             }
