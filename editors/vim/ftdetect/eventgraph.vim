@@ -1,0 +1,2 @@
+" ftdetect/eventgraph.vim: `*.egraph` files are EventGraph.
+autocmd BufNewFile,BufRead *.egraph setfiletype eventgraph

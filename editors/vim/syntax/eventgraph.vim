@@ -1,0 +1,106 @@
+" syntax/eventgraph.vim: highlighting for EventGraph (.egraph) files.
+"
+" The same token classes as the VS Code grammar (editors/vscode/syntaxes). The
+" keyword lists follow grammar/eventgraph.pest; tests/editor_grammars.rs checks
+" that every keyword of the grammar appears here.
+if exists("b:current_syntax")
+  finish
+endif
+let s:cpo_save = &cpo
+set cpo&vim
+
+syn case match
+syn iskeyword @,48-57,_
+
+" Statements, each naming what it declares.
+syn keyword egDeclaration world nextgroup=egWorldName skipwhite skipnl
+syn keyword egDeclaration port nextgroup=egPortName skipwhite skipnl
+syn keyword egDeclaration start event end nextgroup=egEventName skipwhite skipnl
+syn keyword egDeclaration control nextgroup=egControlName skipwhite skipnl
+syn match egWorldName contained "\h\w*" nextgroup=egWorldBlock skipwhite skipnl
+syn match egPortName contained "\h\w*"
+syn match egEventName contained "\h\w*"
+syn match egControlName contained "\h\w*"
+
+" Other keywords. `on PORT` and `at EVENT` name what they refer to; `learn` is a
+" match, not a keyword, so that `learn {` (the settings block) can win over it.
+syn keyword egKeyword when by predict in maximize
+syn keyword egOn on nextgroup=egPortRef skipwhite skipnl
+syn keyword egAt at nextgroup=egEventRef skipwhite skipnl
+syn match egPortRef contained "\h\w*"
+syn match egEventRef contained "\h\w*"
+syn match egKeyword "\<learn\>"
+syn match egLearnKeyword "\<learn\ze\_s*{" nextgroup=egLearnBlock skipwhite skipnl
+syn keyword egBoolean true false
+syn keyword egOff off
+
+" Built-in functions, constants and the primitive.
+syn keyword egBuiltin sqrt abs sin cos tan exp ln min max clamp norm contact
+syn keyword egConstant pi g
+syn keyword egPrimitive bell
+
+" Numbers: 0.1, 5e-3, 1.5E+2.
+syn match egNumber "\<\d\+\%(\.\d\+\)\=\%([eE][+-]\=\d\+\)\=\>"
+
+" Operators (longest first).
+syn match egOperator "->\|||\|&&\|==\|!=\|<=\|>=\|[<>+\-*/^!=]"
+
+" Links and joints by name (contact(L3), port u1 -> J1), then the state names
+" (model.md's Q), then control points; later definitions win at the same column.
+syn match egRobotPart "\<[LJ]\d\+\>"
+syn keyword egState t height top clearance
+syn match egState "\<L\d\+\.\%([xyz]\|v[xyz]\|w[xyz]\|R[1-3][1-3]\)\>"
+syn match egState "\<J\d\+\.\%(q\|dq\|u\)\>"
+syn match egState "\<tramp\.\%(z\|vz\)\>"
+syn match egPoint "\<\h\w*\.\%(start\|peak\|end\)\>" contains=egPointSuffix
+syn match egPointSuffix contained "\.\%(start\|peak\|end\)\>"
+
+" Primitive arguments: `bell(width_b: ...)`.
+syn match egArgName "\<\h\w*\ze\s*:"
+
+" world NAME { KEY = EXPR; ... } and learn { KEY = VALUE; ... }: the key is the
+" (dotted) name before a lone `=`.
+syn cluster egExpr contains=egLineComment,egBlockComment,egString,egKeyword,egBoolean,egOff,egBuiltin,egConstant,egPrimitive,egNumber,egOperator,egRobotPart,egState,egPoint
+syn region egWorldBlock contained matchgroup=egBrace start="{" end="}" contains=@egExpr,egWorldKey
+syn region egLearnBlock contained matchgroup=egBrace start="{" end="}" contains=@egExpr,egLearnKey
+syn match egWorldKey contained "\<\h\w*\%(\.\h\w*\)*\ze\s*=\%(=\)\@!"
+syn match egLearnKey contained "\<\h\w*\ze\s*=\%(=\)\@!"
+
+" Comments and labels, last: at the same column they win over `/` and `*`.
+syn keyword egTodo contained TODO FIXME XXX NOTE
+syn match egLineComment "//.*$" contains=egTodo,@Spell
+syn region egBlockComment start="/\*" end="\*/" contains=egTodo,@Spell
+syn match egEscape contained "\\."
+syn region egString start=+"+ skip=+\\.+ end=+"+ end=+$+ contains=egEscape
+
+hi def link egTodo Todo
+hi def link egLineComment Comment
+hi def link egBlockComment Comment
+hi def link egString String
+hi def link egEscape SpecialChar
+hi def link egDeclaration Structure
+hi def link egWorldName Function
+hi def link egPortName Function
+hi def link egEventName Function
+hi def link egControlName Function
+hi def link egKeyword Keyword
+hi def link egOn Keyword
+hi def link egAt Keyword
+hi def link egLearnKeyword Keyword
+hi def link egBoolean Boolean
+hi def link egOff Constant
+hi def link egBuiltin Function
+hi def link egConstant Constant
+hi def link egPrimitive Special
+hi def link egNumber Number
+hi def link egOperator Operator
+hi def link egRobotPart Identifier
+hi def link egState Identifier
+hi def link egPointSuffix Label
+hi def link egArgName Identifier
+hi def link egWorldKey Tag
+hi def link egLearnKey Tag
+
+let b:current_syntax = "eventgraph"
+let &cpo = s:cpo_save
+unlet s:cpo_save
