@@ -39,8 +39,8 @@ syn keyword egBuiltin sqrt abs sin cos tan exp ln min max clamp norm contact
 syn keyword egConstant pi g
 syn keyword egPrimitive bell
 
-" Numbers: 0.1, 5e-3, 1.5E+2.
-syn match egNumber "\<\d\+\%(\.\d\+\)\=\%([eE][+-]\=\d\+\)\=\>"
+" Numbers: 0.1, .5, 5e-3, 1.5E+2.
+syn match egNumber "\%(\w\|\.\)\@<!\%(\d\+\%(\.\d\+\)\=\|\.\d\+\)\%([eE][+-]\=\d\+\)\=\>"
 
 " Operators (longest first).
 syn match egOperator "->\|||\|&&\|==\|!=\|<=\|>=\|[<>+\-*/^!=]"
@@ -55,29 +55,35 @@ syn match egState "\<tramp\.\%(z\|vz\)\>"
 syn match egPoint "\<\h\w*\.\%(start\|peak\|end\)\>" contains=egPointSuffix
 syn match egPointSuffix contained "\.\%(start\|peak\|end\)\>"
 
-" Primitive arguments: `bell(width_b: ...)`.
+" A primitive other than `bell`: the name after a control's `=` (top level only,
+" so not `dt = sqrt(2)` in a world block); its arguments: `bell(width_b: ...)`.
+syn match egPrimitiveName "\%(\%(^\|[^=!<>]\)=\s*\)\@<=\h\w*\ze\s*("
 syn match egArgName "\<\h\w*\ze\s*:"
 
 " world NAME { KEY = EXPR; ... } and learn { KEY = VALUE; ... }: the key is the
 " (dotted) name before a lone `=`.
 syn cluster egExpr contains=egLineComment,egBlockComment,egString,egKeyword,egBoolean,egOff,egBuiltin,egConstant,egPrimitive,egNumber,egOperator,egRobotPart,egState,egPoint
 syn region egWorldBlock contained matchgroup=egBrace start="{" end="}" contains=@egExpr,egWorldKey
-syn region egLearnBlock contained matchgroup=egBrace start="{" end="}" contains=@egExpr,egLearnKey
+syn region egLearnBlock contained matchgroup=egBrace start="{" end="}" contains=@egExpr,egLearnKey,egLearnWord
 syn match egWorldKey contained "\<\h\w*\%(\.\h\w*\)*\ze\s*=\%(=\)\@!"
 syn match egLearnKey contained "\<\h\w*\ze\s*=\%(=\)\@!"
+" A bare hyphenated word value: `optimizer = mgg-spx;`.
+syn match egLearnWord contained "\<\h\w*\%(-\h\w*\)\+\ze\s*;"
 
 " Comments and labels, last: at the same column they win over `/` and `*`.
 syn keyword egTodo contained TODO FIXME XXX NOTE
 syn match egLineComment "//.*$" contains=egTodo,@Spell
 syn region egBlockComment start="/\*" end="\*/" contains=egTodo,@Spell
-syn match egEscape contained "\\."
-syn region egString start=+"+ skip=+\\.+ end=+"+ end=+$+ contains=egEscape
+syn match egEscapeError contained "\\."
+syn match egEscape contained +\\["\\nt]+
+syn region egString start=+"+ skip=+\\.+ end=+"+ end=+$+ contains=egEscape,egEscapeError
 
 hi def link egTodo Todo
 hi def link egLineComment Comment
 hi def link egBlockComment Comment
 hi def link egString String
 hi def link egEscape SpecialChar
+hi def link egEscapeError Error
 hi def link egDeclaration Structure
 hi def link egWorldName Function
 hi def link egPortName Function
@@ -92,6 +98,7 @@ hi def link egOff Constant
 hi def link egBuiltin Function
 hi def link egConstant Constant
 hi def link egPrimitive Special
+hi def link egPrimitiveName Function
 hi def link egNumber Number
 hi def link egOperator Operator
 hi def link egRobotPart Identifier
@@ -100,6 +107,7 @@ hi def link egPointSuffix Label
 hi def link egArgName Identifier
 hi def link egWorldKey Tag
 hi def link egLearnKey Tag
+hi def link egLearnWord Constant
 
 let b:current_syntax = "eventgraph"
 let &cpo = s:cpo_save

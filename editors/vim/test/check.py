@@ -25,6 +25,7 @@ TESTS = os.path.join(os.path.dirname(VIM_DIR), "vscode", "tests")
 # "" is plain text: no group, or only the enclosing world/learn block.
 SCOPE_TO_GROUP = [
     ("constant.character.escape.eventgraph", "egEscape"),
+    ("invalid.illegal.escape.eventgraph", "egEscapeError"),
     ("string.quoted.double.eventgraph", "egString"),
     ("comment.line.double-slash.eventgraph", "egLineComment"),
     ("comment.block.eventgraph", "egBlockComment"),
@@ -45,6 +46,8 @@ SCOPE_TO_GROUP = [
     ("constant.language.", "egConstant"),
     ("support.function.builtin.", "egBuiltin"),
     ("support.function.primitive.", "egPrimitive"),
+    ("entity.name.function.primitive.", "egPrimitiveName"),
+    ("constant.other.value.", "egLearnWord"),
     ("constant.numeric.", "egNumber"),
     ("variable.language.state.", "egState"),
     ("variable.language.link.", "egRobotPart"),
@@ -148,7 +151,9 @@ def main():
         settings, rows = highlight(source)
         for n, src, start, end, required, excluded in assertions:
             want = [g for g in map(group_of, required) if g is not None]
-            avoid = [g for g in map(group_of, excluded) if g is not None]
+            # Scopes that Vim does not tell apart (`==` and `=` are both
+            # egOperator) cannot be excluded there.
+            avoid = [g for g in map(group_of, excluded) if g is not None and g not in want]
             if not want and not avoid:
                 skipped += 1
                 continue
