@@ -274,8 +274,7 @@ fn both_editors_know_the_same_builtins_constants_and_statements() {
     }
     // The builtin functions of the language reference, exactly.
     let functions: BTreeSet<String> = [
-        "sqrt", "abs", "sin", "cos", "tan", "exp", "ln", "min", "max", "clamp", "norm",
-        "contact",
+        "sqrt", "abs", "sin", "cos", "tan", "exp", "ln", "min", "max", "clamp", "norm", "contact",
     ]
     .map(String::from)
     .into();
@@ -315,7 +314,10 @@ fn vscode_package_json_declares_the_language_grammar_and_setting() {
     let config_path = vscode.join(as_str(&language["configuration"], "configuration"));
     let config = read_json(&config_path.to_string_lossy());
     assert_eq!(config["comments"]["lineComment"], "//");
-    assert_eq!(config["comments"]["blockComment"], serde_json::json!(["/*", "*/"]));
+    assert_eq!(
+        config["comments"]["blockComment"],
+        serde_json::json!(["/*", "*/"])
+    );
 
     let grammar = contributes["grammars"]
         .as_array()
@@ -330,7 +332,11 @@ fn vscode_package_json_declares_the_language_grammar_and_setting() {
     assert_eq!(setting["type"], "string", "no string setting `egc.path`");
 
     let main = vscode.join(as_str(&package["main"], "main"));
-    assert!(root().join(&main).is_file(), "{} does not exist", main.display());
+    assert!(
+        root().join(&main).is_file(),
+        "{} does not exist",
+        main.display()
+    );
 }
 
 #[test]
@@ -346,7 +352,10 @@ fn vscode_lockfile_pins_the_dependencies_of_package_json() {
     }
     for name in ["vscode-languageclient", "vscode-tmgrammar-test"] {
         let entry = &lock["packages"][format!("node_modules/{name}")];
-        assert!(entry["integrity"].is_string(), "{name} is not pinned by integrity");
+        assert!(
+            entry["integrity"].is_string(),
+            "{name} is not pinned by integrity"
+        );
     }
 }
 
