@@ -7,7 +7,9 @@ headless Vim highlight the source with `editors/vim`, and checks that each
 asserted TextMate scope shows as the matching Vim syntax group (and that each
 excluded one does not), so one set of annotated samples tests both editors.
 Assertions on scopes Vim does not distinguish (punctuation, meta scopes) are
-skipped. It also checks file type detection and the ftplugin's comment settings.
+skipped. It also checks file type detection, the ftplugin's comment settings,
+and the indent plugin: `indent.egraph`, laid out by hand, re-indented from flush-left
+lines must come out as written.
 """
 
 import glob
@@ -113,15 +115,29 @@ def parse(path):
 
 
 def highlight(source):
-    """Per source line, the Vim syntax group name at each byte."""
+    """Vim's settings, and per source line the syntax group name at each byte."""
+    out = vim_run("\n".join(source) + "\n", DUMP_VIM)
+    settings = dict(line.split(" ", 1) for line in out[:3])
+    rows = [row.split(" ") for row in out[3 : 3 + len(source)]]
+    return settings, rows
+
+
+INDENT_VIM = r"""
+silent normal! gg=G
+call writefile(getline(1, '$'), $EG_DUMP)
+"""
+
+
+def vim_run(text, script_text):
+    """Open `text` as an .egraph buffer in a headless Vim, run `script_text`, return $EG_DUMP."""
     with tempfile.TemporaryDirectory() as tmp:
         sample = os.path.join(tmp, "sample.egraph")
         dump = os.path.join(tmp, "dump.txt")
-        script = os.path.join(tmp, "dump.vim")
+        script = os.path.join(tmp, "script.vim")
         with open(sample, "w", encoding="utf-8") as f:
-            f.write("\n".join(source) + "\n")
+            f.write(text)
         with open(script, "w", encoding="utf-8") as f:
-            f.write(DUMP_VIM)
+            f.write(script_text)
         cmd = [
             "vim", "-N", "-u", "NONE", "-i", "NONE", "-n", "-es",
             "--cmd", "set rtp^=" + VIM_DIR.replace(" ", "\\ "),
@@ -132,11 +148,23 @@ def highlight(source):
         ]
         env = dict(os.environ, EG_DUMP=dump)
         subprocess.run(cmd, env=env, stdin=subprocess.DEVNULL, timeout=60, check=False)
+        if not os.path.exists(dump):
+            sys.exit("vim wrote nothing: is it installed and working?")
         with open(dump, encoding="utf-8") as f:
-            out = f.read().split("\n")
-    settings = dict(line.split(" ", 1) for line in out[:3])
-    rows = [row.split(" ") for row in out[3 : 3 + len(source)]]
-    return settings, rows
+            return f.read().split("\n")
+
+
+def check_indent():
+    """Failures of re-indenting the hand-laid-out sample."""
+    with open(os.path.join(HERE, "indent.egraph"), encoding="utf-8") as f:
+        want = f.read().rstrip("\n").split("\n")
+    flush = "\n".join(line.lstrip() for line in want) + "\n"
+    got = vim_run(flush, INDENT_VIM)
+    failures = []
+    for n, (w, g) in enumerate(zip(want, got), start=1):
+        if w != g:
+            failures.append(f"indent.egraph:{n}: re-indented as `{g}`, laid out as `{w}`")
+    return failures
 
 
 def main():
@@ -179,11 +207,14 @@ def main():
             failures.append(f"&{key} is `{settings.get(key)}`, want `{value}`")
     if "://" not in settings.get("comments", "").split(","):
         failures.append(f"&comments `{settings.get('comments')}` lacks `//` line comments")
+    indent_failures = check_indent()
+    failures += indent_failures
     for failure in failures:
         print(failure)
     status = "FAILED" if failures else "ok"
     print(f"vim syntax: {status}: {checked} assertions checked, {skipped} skipped "
-          f"(no Vim counterpart), {len(failures)} failures, {len(files)} files")
+          f"(no Vim counterpart), indent sample {'ok' if not indent_failures else 'FAILED'}, "
+          f"{len(failures)} failures, {len(files)} files")
     return 1 if failures else 0
 
 
