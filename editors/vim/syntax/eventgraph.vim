@@ -63,8 +63,9 @@ syn match egArgName "\<\h\w*\ze\s*:"
 " world NAME { KEY = EXPR; ... } and learn { KEY = VALUE; ... }: the key is the
 " (dotted) name before a lone `=`.
 syn cluster egExpr contains=egLineComment,egBlockComment,egString,egKeyword,egBoolean,egOff,egBuiltin,egConstant,egPrimitive,egNumber,egOperator,egRobotPart,egState,egPoint
-syn region egWorldBlock contained matchgroup=egBrace start="{" end="}" contains=@egExpr,egWorldKey
-syn region egLearnBlock contained matchgroup=egBrace start="{" end="}" contains=@egExpr,egLearnKey,egLearnWord
+" A statement keyword first on a line ends a block that is missing its `}`.
+syn region egWorldBlock contained matchgroup=egBrace start="{" end="}" end="^\ze\s*\%(world\|port\|start\|event\|end\|control\|maximize\|learn\)\>" contains=@egExpr,egWorldKey
+syn region egLearnBlock contained matchgroup=egBrace start="{" end="}" end="^\ze\s*\%(world\|port\|start\|event\|end\|control\|maximize\|learn\)\>" contains=@egExpr,egLearnKey,egLearnWord
 syn match egWorldKey contained "\<\h\w*\%(\.\h\w*\)*\ze\s*=\%(=\)\@!"
 syn match egLearnKey contained "\<\h\w*\ze\s*=\%(=\)\@!"
 " A bare hyphenated word value: `optimizer = mgg-spx;`.
