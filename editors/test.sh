@@ -28,7 +28,7 @@ if ! npm ci --no-audit --no-fund --loglevel=error; then
   exit 1
 fi
 run "textmate grammar" npx --no-install vscode-tmgrammar-test "tests/*.egraph.test"
-run "extension" node --test tests/find-egc.test.js tests/extension.test.js
+run "extension" node --test tests/find-egc.test.js tests/extension.test.js tests/language-configuration.test.js
 if command -v vim >/dev/null 2>&1; then
   run "vim syntax" "$here/vim/test/run.sh"
 else
