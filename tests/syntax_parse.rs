@@ -588,13 +588,14 @@ fn unclosed_block_ends_before_the_next_statement() {
 }
 
 #[test]
-fn a_statement_running_into_the_next_one_lacks_its_semicolon() {
-    // `learn` may continue an expression, so the parse runs on into the block.
+fn a_statement_is_cut_where_the_next_one_begins() {
+    // `learn` may continue an expression, but `learn {` at a line's start begins a
+    // block: the broken statement ends before it.
     let src = "maximize: height +\nlearn { runs = 1; }\n";
     let f = parse(src);
     assert_eq!(f.errors.len(), 1, "{:?}", f.errors);
     let e = &f.errors[0];
-    assert_eq!(e.message, "expected `;`, found `learn`");
+    assert_eq!(e.message, "expected an expression, found `learn`");
     assert_eq!(text(src, e.statement), "maximize: height +");
     assert_eq!(
         (e.span.start, e.span.end),

@@ -141,7 +141,10 @@ fn parse_block(
     if extent.max_depth > MAX_DEPTH || extent.operators > MAX_OPERATORS {
         return None;
     }
-    let rest = &source[start..];
+    // pest sees the statement only, as the recovery scan found it: a `;` outside
+    // brackets ends every statement, and an error is then found in time linear in
+    // the statement, not in the rest of the file.
+    let rest = &source[start..extent.end];
     let (is_world, head) = if rest.starts_with("world") {
         (
             true,
@@ -196,7 +199,7 @@ fn parse_block(
         } else {
             Rule::learn_entry_here
         };
-        let parsed = EventGraphParser::parse(rule, &source[pos..])
+        let parsed = EventGraphParser::parse(rule, &source[pos..entry.end])
             .ok()
             .and_then(|pairs| pairs.into_iter().next())
             .and_then(|p| p.into_inner().next());
@@ -263,7 +266,7 @@ fn entry_error(
             statement,
         };
     }
-    match EventGraphParser::parse(rule, &source[pos..]) {
+    match EventGraphParser::parse(rule, &source[pos..entry.end]) {
         Err(e) => {
             let mut error = syntax_error(source, pos, statement, comments, e);
             // Nothing of the entry could be read: say what may stand there.
@@ -303,7 +306,7 @@ fn parse_statement(
             statement,
         });
     }
-    let rest = &source[start..];
+    let rest = &source[start..extent.end];
     let result = EventGraphParser::parse(Rule::statement_here, rest);
     let pairs = match result {
         Ok(pairs) => pairs,
