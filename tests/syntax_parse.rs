@@ -529,6 +529,11 @@ fn deep_nesting_is_an_error_not_a_crash() {
     assert_eq!(f.errors.len(), 1);
     let ok = format!("maximize: {}1{};", "(".repeat(60), ")".repeat(60));
     assert!(parse(&ok).errors.is_empty());
+    let deep = format!("{}1{}", "(".repeat(5000), ")".repeat(5000));
+    assert!(parse_expr(&deep).is_err());
+    let long = format!("1{}", " ^ 1".repeat(5000));
+    assert!(parse_expr(&long).is_err());
+    assert!(parse_expr(&format!("{}1{}", "(".repeat(60), ")".repeat(60))).is_ok());
 }
 
 #[test]

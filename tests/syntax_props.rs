@@ -182,3 +182,116 @@ fn unmutated_examples_pass_the_same_checks() {
         check_file(src, &f);
     }
 }
+
+/// An expression tree of the test's own, printed with the fewest parentheses the
+/// precedence table allows; parsing the text must give the tree back.
+#[derive(Clone, Debug)]
+enum T {
+    Leaf(String),
+    Unary(&'static str, Box<T>),
+    Binary(&'static str, Box<T>, Box<T>),
+}
+
+const BINARY: [&str; 13] = [
+    "||", "&&", "==", "!=", "<", "<=", ">", ">=", "+", "-", "*", "/", "^",
+];
+
+/// Binding power, lowest first, as language.md lists it.
+fn prec(t: &T) -> u8 {
+    match t {
+        T::Leaf(_) => 8,
+        T::Unary(..) => 6,
+        T::Binary(op, ..) => match *op {
+            "||" => 1,
+            "&&" => 2,
+            "+" | "-" => 4,
+            "*" | "/" => 5,
+            "^" => 7,
+            _ => 3,
+        },
+    }
+}
+
+fn print(t: &T, need: u8) -> String {
+    let text = match t {
+        T::Leaf(s) => s.clone(),
+        T::Unary(op, x) => format!("{op} {}", print(x, 6)),
+        // `^` is right-associative and takes a primary on its left.
+        T::Binary("^", a, b) => format!("{} ^ {}", print(a, 8), print(b, 7)),
+        T::Binary(op, a, b) => {
+            let p = prec(t);
+            format!("{} {op} {}", print(a, p), print(b, p + 1))
+        }
+    };
+    if prec(t) < need {
+        format!("( {text} )")
+    } else {
+        text
+    }
+}
+
+fn tree_sexpr(t: &T) -> String {
+    match t {
+        T::Leaf(s) => s.clone(),
+        T::Unary("-", x) => format!("(neg {})", tree_sexpr(x)),
+        T::Unary(_, x) => format!("(not {})", tree_sexpr(x)),
+        T::Binary(op, a, b) => format!("({op} {} {})", tree_sexpr(a), tree_sexpr(b)),
+    }
+}
+
+/// The parsed tree in the same notation (parentheses dropped).
+fn parsed_sexpr(e: &Expr) -> String {
+    match &e.kind {
+        ExprKind::Number(v) => format!("{v}"),
+        ExprKind::Name(p) => p
+            .iter()
+            .map(|i| i.name.as_str())
+            .collect::<Vec<_>>()
+            .join("."),
+        ExprKind::Unary(egc::syntax::ast::UnaryOp::Neg, x) => format!("(neg {})", parsed_sexpr(x)),
+        ExprKind::Unary(_, x) => format!("(not {})", parsed_sexpr(x)),
+        ExprKind::Binary(op, a, b) => {
+            format!("({} {} {})", op.symbol(), parsed_sexpr(a), parsed_sexpr(b))
+        }
+        ExprKind::Paren(x) => parsed_sexpr(x),
+        other => format!("{other:?}"),
+    }
+}
+
+fn tree() -> impl Strategy<Value = T> {
+    let leaf = prop_oneof![
+        (0u8..10).prop_map(|d| T::Leaf(d.to_string())),
+        prop::sample::select(vec!["x", "y", "L0.vz", "J1.q"]).prop_map(|s| T::Leaf(s.into())),
+    ];
+    leaf.prop_recursive(6, 48, 2, |inner| {
+        prop_oneof![
+            (prop::sample::select(vec!["-", "!"]), inner.clone())
+                .prop_map(|(op, x)| T::Unary(op, Box::new(x))),
+            (prop::sample::select(BINARY.to_vec()), inner.clone(), inner)
+                .prop_map(|(op, a, b)| T::Binary(op, Box::new(a), Box::new(b))),
+        ]
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    #[test]
+    fn printed_trees_parse_back(t in tree()) {
+        let text = print(&t, 0);
+        let parsed = egc::syntax::parse_expr(&text);
+        prop_assert!(parsed.is_ok(), "{text}: {:?}", parsed.err());
+        if let Ok(e) = parsed {
+            prop_assert_eq!(parsed_sexpr(&e), tree_sexpr(&t), "{}", text);
+            // The root's span covers the whole text.
+            prop_assert_eq!((e.span.start, e.span.end), (0, text.len()));
+        }
+    }
+
+    #[test]
+    fn parse_expr_never_panics(s in "[-+*/^!<>=&|() .0-9a-z,\\[\\]]{0,60}") {
+        if let Ok(e) = egc::syntax::parse_expr(&s) {
+            check_expr(&s, &e);
+        }
+    }
+}

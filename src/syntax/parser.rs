@@ -94,6 +94,18 @@ fn advance(source: &str, pos: usize, end: usize) -> usize {
 pub fn parse_expr(source: &str) -> Result<Expr, SyntaxError> {
     let start = scan::skip_trivia(source, 0);
     let whole = Span::new(start, source.len());
+    // The limits of a statement hold for a lone expression too (checked up to where
+    // it would have to fail anyway: a `;` or a line starting a statement).
+    let extent = scan::statement_extent(source, start);
+    if extent.max_depth > MAX_DEPTH || extent.operators > MAX_OPERATORS {
+        return Err(SyntaxError {
+            message: format!(
+                "expression too deep: more than {MAX_DEPTH} nested brackets or {MAX_OPERATORS} operators"
+            ),
+            span: Span::new(start, start),
+            statement: whole,
+        });
+    }
     let pairs = EventGraphParser::parse(Rule::expr_here, source)
         .map_err(|e| syntax_error(source, 0, whole, &[], e))?;
     let expr = pairs
