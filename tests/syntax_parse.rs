@@ -679,3 +679,10 @@ learn {
     );
     assert_eq!(counts(&f), (3, 4, 2, 7, 3));
 }
+
+#[test]
+fn a_byte_order_mark_is_ignored() {
+    let f = parse("\u{feff}port u1 -> J1;");
+    assert!(f.errors.is_empty(), "{:?}", f.errors);
+    assert_eq!((f.items[0].span().start, f.items[0].span().end), (3, 17));
+}

@@ -34,7 +34,8 @@ pub fn parse(source: &str) -> File {
         comments: scanned.comments,
         ..File::default()
     };
-    let mut pos = 0;
+    // A byte-order mark some editors write is not part of the text.
+    let mut pos = if source.starts_with('\u{feff}') { 3 } else { 0 };
     loop {
         let before = pos;
         pos = scan::skip_trivia(source, pos);
