@@ -529,6 +529,11 @@ fn deep_nesting_is_an_error_not_a_crash() {
     assert_eq!(f.errors.len(), 1);
     let ok = format!("maximize: {}1{};", "(".repeat(60), ")".repeat(60));
     assert!(parse(&ok).errors.is_empty());
+    let deep = format!("{}1{}", "(".repeat(5000), ")".repeat(5000));
+    assert!(parse_expr(&deep).is_err());
+    let long = format!("1{}", " ^ 1".repeat(5000));
+    assert!(parse_expr(&long).is_err());
+    assert!(parse_expr(&format!("{}1{}", "(".repeat(60), ")".repeat(60))).is_ok());
 }
 
 #[test]
@@ -588,13 +593,14 @@ fn unclosed_block_ends_before_the_next_statement() {
 }
 
 #[test]
-fn a_statement_running_into_the_next_one_lacks_its_semicolon() {
-    // `learn` may continue an expression, so the parse runs on into the block.
+fn a_statement_is_cut_where_the_next_one_begins() {
+    // `learn` may continue an expression, but `learn {` at a line's start begins a
+    // block: the broken statement ends before it.
     let src = "maximize: height +\nlearn { runs = 1; }\n";
     let f = parse(src);
     assert_eq!(f.errors.len(), 1, "{:?}", f.errors);
     let e = &f.errors[0];
-    assert_eq!(e.message, "expected `;`, found `learn`");
+    assert_eq!(e.message, "expected an expression, found `learn`");
     assert_eq!(text(src, e.statement), "maximize: height +");
     assert_eq!(
         (e.span.start, e.span.end),
@@ -672,4 +678,11 @@ learn {
         ]
     );
     assert_eq!(counts(&f), (3, 4, 2, 7, 3));
+}
+
+#[test]
+fn a_byte_order_mark_is_ignored() {
+    let f = parse("\u{feff}port u1 -> J1;");
+    assert!(f.errors.is_empty(), "{:?}", f.errors);
+    assert_eq!((f.items[0].span().start, f.items[0].span().end), (3, 17));
 }

@@ -34,7 +34,8 @@ pub fn parse(source: &str) -> File {
         comments: scanned.comments,
         ..File::default()
     };
-    let mut pos = 0;
+    // A byte-order mark some editors write is not part of the text.
+    let mut pos = if source.starts_with('\u{feff}') { 3 } else { 0 };
     loop {
         let before = pos;
         pos = scan::skip_trivia(source, pos);
@@ -94,6 +95,18 @@ fn advance(source: &str, pos: usize, end: usize) -> usize {
 pub fn parse_expr(source: &str) -> Result<Expr, SyntaxError> {
     let start = scan::skip_trivia(source, 0);
     let whole = Span::new(start, source.len());
+    // The limits of a statement hold for a lone expression too (checked up to where
+    // it would have to fail anyway: a `;` or a line starting a statement).
+    let extent = scan::statement_extent(source, start);
+    if extent.max_depth > MAX_DEPTH || extent.operators > MAX_OPERATORS {
+        return Err(SyntaxError {
+            message: format!(
+                "expression too deep: more than {MAX_DEPTH} nested brackets or {MAX_OPERATORS} operators"
+            ),
+            span: Span::new(start, start),
+            statement: whole,
+        });
+    }
     let pairs = EventGraphParser::parse(Rule::expr_here, source)
         .map_err(|e| syntax_error(source, 0, whole, &[], e))?;
     let expr = pairs
@@ -141,7 +154,10 @@ fn parse_block(
     if extent.max_depth > MAX_DEPTH || extent.operators > MAX_OPERATORS {
         return None;
     }
-    let rest = &source[start..];
+    // pest sees the statement only, as the recovery scan found it: a `;` outside
+    // brackets ends every statement, and an error is then found in time linear in
+    // the statement, not in the rest of the file.
+    let rest = &source[start..extent.end];
     let (is_world, head) = if rest.starts_with("world") {
         (
             true,
@@ -196,7 +212,7 @@ fn parse_block(
         } else {
             Rule::learn_entry_here
         };
-        let parsed = EventGraphParser::parse(rule, &source[pos..])
+        let parsed = EventGraphParser::parse(rule, &source[pos..entry.end])
             .ok()
             .and_then(|pairs| pairs.into_iter().next())
             .and_then(|p| p.into_inner().next());
@@ -263,7 +279,7 @@ fn entry_error(
             statement,
         };
     }
-    match EventGraphParser::parse(rule, &source[pos..]) {
+    match EventGraphParser::parse(rule, &source[pos..entry.end]) {
         Err(e) => {
             let mut error = syntax_error(source, pos, statement, comments, e);
             // Nothing of the entry could be read: say what may stand there.
@@ -303,7 +319,7 @@ fn parse_statement(
             statement,
         });
     }
-    let rest = &source[start..];
+    let rest = &source[start..extent.end];
     let result = EventGraphParser::parse(Rule::statement_here, rest);
     let pairs = match result {
         Ok(pairs) => pairs,
