@@ -2,7 +2,9 @@
 
 mod check;
 mod common;
+mod learn;
 mod params;
+pub mod rewrite;
 mod simulate;
 
 pub use common::{load_program, write_atomic};
@@ -33,6 +35,14 @@ pub enum Command {
     /// Exit status: 0 on a completed run, 1 if the file has errors or the simulation
     /// diverged, 2 when a file cannot be read or written or the arguments are wrong.
     Simulate(simulate::SimulateArgs),
+    /// Learn a file's `learn` values: MGG + SPX (thesis 5.2), CMA-ES or random search.
+    ///
+    /// Writes the learning curves, the best parameters (for `simulate --params`), the
+    /// best graph as an `.egraph` file and a summary into the output directory.
+    /// Ctrl-C stops after the current generation; `--resume DIR` continues.
+    /// Exit status: 0 when done, 1 if the file has errors, 2 on usage or I/O errors,
+    /// 130 when interrupted.
+    Learn(learn::LearnArgs),
 }
 
 /// Exit codes: the file is wrong (1) vs. the tool failed (2).
@@ -55,5 +65,6 @@ pub fn main() -> ExitCode {
     match cli.command {
         Command::Check(args) => check::run(&args),
         Command::Simulate(args) => simulate::run(&args),
+        Command::Learn(args) => learn::run(&args),
     }
 }

@@ -285,7 +285,7 @@ fn write_csv(path: &Path, program: &Program, episode: &Episode) -> std::io::Resu
             row.extend([o.tramp_z, o.tramp_vz, o.height, o.top, o.clearance]);
             row.extend(o.contact.iter().map(|&c| if c { 1.0 } else { 0.0 }));
             row.extend(&s.ports);
-            w.write_record(row.iter().map(|v| v.to_string()))?;
+            w.write_record(row.iter().map(|v| format!("{v:?}")))?;
         }
         w.flush()?;
     }
