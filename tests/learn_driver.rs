@@ -152,3 +152,48 @@ fn checkpoint_between_ask_and_tell_resumes_the_pending_batch() {
         assert_eq!(a.ask(), b.ask(), "{kind}");
     }
 }
+
+#[test]
+fn damaged_checkpoints_are_errors_not_panics() {
+    let settings = Settings::default();
+    for kind in OptimizerKind::ALL {
+        let mut learner = Learner::new(kind, &bounds(), &settings, 0).expect("valid setup");
+        run_learner(&mut learner, Budget::Generations(3), ellipsoid, |_, _| {});
+        let text = serde_json::to_string(&learner).expect("serialisable");
+        assert!(serde_json::from_str::<Learner>(&text[..text.len() / 2]).is_err());
+        // shorten every parameter vector in the state by one entry, wherever it is
+        let mut value: serde_json::Value = serde_json::from_str(&text).expect("json");
+        fn shorten_bounds(v: &mut serde_json::Value) {
+            match v {
+                serde_json::Value::Object(map) => {
+                    if let Some(serde_json::Value::Array(init)) = map.get_mut("init") {
+                        init.pop();
+                    }
+                    map.values_mut().for_each(shorten_bounds);
+                }
+                serde_json::Value::Array(items) => items.iter_mut().for_each(shorten_bounds),
+                _ => {}
+            }
+        }
+        shorten_bounds(&mut value);
+        let err = serde_json::from_value::<Learner>(value).expect_err("inconsistent bounds");
+        assert!(
+            err.to_string().contains("bounds of different lengths"),
+            "{kind}: {err}"
+        );
+    }
+    // a population smaller than the parents it is said to draw
+    let mut learner =
+        Learner::new(OptimizerKind::MggSpx, &bounds(), &settings, 0).expect("valid setup");
+    run_learner(&mut learner, Budget::Generations(2), ellipsoid, |_, _| {});
+    let mut value = serde_json::to_value(&learner).expect("serialisable");
+    let population = value["optimizer"]["mgg-spx"]["population"]
+        .as_array_mut()
+        .expect("a population array");
+    population.truncate(5);
+    let err = serde_json::from_value::<Learner>(value).expect_err("inconsistent population");
+    assert!(
+        err.to_string().contains("inconsistent optimiser state"),
+        "{err}"
+    );
+}

@@ -17,8 +17,8 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::{
-    BestSoFar, Bounds, LearnError, Optimizer, OptimizerKind, OptimizerState, Settings,
-    canonical_batch, score,
+    BestSoFar, Bounds, LearnError, Optimizer, OptimizerKind, OptimizerState, Settings, all_len,
+    canonical_batch, ensure, score,
 };
 
 /// The batch asked and not yet told: the steps y_k = B D z_k (normalised units, without
@@ -147,6 +147,45 @@ impl Cma {
             evaluations: 0,
             generations: 0,
         })
+    }
+
+    pub(crate) fn check(&self) -> Result<(), LearnError> {
+        self.bounds.validate()?;
+        let d = self.bounds.dimension();
+        let n = self.free.len();
+        ensure(
+            n >= 1
+                && self
+                    .free
+                    .iter()
+                    .all(|&i| i < d && self.bounds.range(i) > 0.0),
+            "free parameter index out of range",
+        )?;
+        ensure(
+            self.lambda >= 2 && !self.weights.is_empty() && self.weights.len() <= self.lambda,
+            "population and weights do not match",
+        )?;
+        let square = if self.separable { n } else { n * n };
+        ensure(
+            self.mean.len() == n
+                && self.ps.len() == n
+                && self.pc.len() == n
+                && self.scales.len() == n
+                && self.cov.len() == square
+                && (self.separable || self.basis.len() == n * n),
+            "distribution of the wrong dimension",
+        )?;
+        self.best.check(d)?;
+        if let Some(p) = &self.pending {
+            ensure(
+                p.steps.len() == self.lambda
+                    && p.candidates.len() == self.lambda
+                    && all_len(&p.steps, n)
+                    && all_len(&p.candidates, d),
+                "pending samples of the wrong shape",
+            )?;
+        }
+        Ok(())
     }
 
     /// Current step size σ (range units).

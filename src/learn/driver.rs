@@ -78,12 +78,36 @@ pub fn run_seed(master: u64, run: usize) -> u64 {
 
 /// One run in progress: its index, seed, optimiser state and curve so far. Serialise it
 /// after a generation to checkpoint; deserialise it and call [`run_learner`] to resume.
+/// Deserialising checks the state's consistency ([`OptimizerState::check`]).
 #[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(try_from = "LearnerRepr")]
 pub struct Learner {
     run: usize,
     seed: u64,
     optimizer: OptimizerState,
     history: Vec<GenerationSummary>,
+}
+
+/// `Learner` as read, before its consistency is checked.
+#[derive(Deserialize)]
+struct LearnerRepr {
+    run: usize,
+    seed: u64,
+    optimizer: OptimizerState,
+    history: Vec<GenerationSummary>,
+}
+
+impl TryFrom<LearnerRepr> for Learner {
+    type Error = LearnError;
+    fn try_from(r: LearnerRepr) -> Result<Self, LearnError> {
+        r.optimizer.check()?;
+        Ok(Self {
+            run: r.run,
+            seed: r.seed,
+            optimizer: r.optimizer,
+            history: r.history,
+        })
+    }
 }
 
 impl Learner {

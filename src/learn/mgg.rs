@@ -7,8 +7,8 @@ use serde::{Deserialize, Serialize};
 
 use super::spx::{default_expansion, spx_child};
 use super::{
-    BestSoFar, Bounds, MutationMode, Optimizer, OptimizerKind, OptimizerState, Settings,
-    canonical_batch, score,
+    BestSoFar, Bounds, LearnError, MutationMode, Optimizer, OptimizerKind, OptimizerState,
+    Settings, all_len, canonical_batch, ensure, score,
 };
 
 /// The batch asked and not yet told.
@@ -70,6 +70,37 @@ impl Mgg {
             evaluations: 0,
             generations: 0,
         }
+    }
+
+    pub(crate) fn check(&self) -> Result<(), LearnError> {
+        self.bounds.validate()?;
+        let n = self.bounds.dimension();
+        let size = self.population.len();
+        ensure(
+            size >= self.parents && self.parents >= 2,
+            "too few individuals",
+        )?;
+        ensure(self.children >= 1, "no children per generation")?;
+        ensure(
+            self.fitness.len() == size,
+            "fitnesses do not match the population",
+        )?;
+        ensure(
+            all_len(&self.population, n),
+            "individual of the wrong length",
+        )?;
+        self.best.check(n)?;
+        if let Pending::Children { parents, children } = &self.pending {
+            ensure(
+                parents.len() >= 2 && parents.iter().all(|&p| p < size),
+                "parent index out of range",
+            )?;
+            ensure(
+                children.len() == self.children && all_len(children, n),
+                "pending children of the wrong shape",
+            )?;
+        }
+        Ok(())
     }
 
     /// The current population (after the last tell).

@@ -369,6 +369,22 @@ pub enum LearnError {
     },
     #[error("unknown mutation mode `{name}` (expected `individual` or `gene`)")]
     UnknownMutationMode { name: String },
+    #[error("inconsistent optimiser state: {what}")]
+    CorruptState { what: &'static str },
+}
+
+/// Shorthand for the consistency checks of deserialised states.
+pub(crate) fn ensure(ok: bool, what: &'static str) -> Result<(), LearnError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(LearnError::CorruptState { what })
+    }
+}
+
+/// Every vector has length `n`.
+pub(crate) fn all_len(vs: &[Vec<f64>], n: usize) -> bool {
+    vs.iter().all(|v| v.len() == n)
 }
 
 /// An optimiser in ask/tell form. Higher fitness is better (we maximise). A failed
@@ -421,6 +437,16 @@ impl OptimizerState {
             OptimizerKind::SepCmaEs => Self::Cma(Cma::new(bounds, settings, true)?),
             OptimizerKind::Random => Self::Random(RandomSearch::new(bounds, settings)),
         })
+    }
+
+    /// Checks the invariants the optimisers rely on (lengths, indices), so that a
+    /// state read from a damaged or hand-edited checkpoint is an error, not a panic.
+    pub fn check(&self) -> Result<(), LearnError> {
+        match self {
+            Self::MggSpx(o) => o.check(),
+            Self::Cma(o) => o.check(),
+            Self::Random(o) => o.check(),
+        }
     }
 
     fn inner(&self) -> &dyn Optimizer {
@@ -525,5 +551,12 @@ impl BestSoFar {
 
     pub(crate) fn get(&self) -> Option<(&[f64], f64)> {
         self.x.as_deref().map(|x| (x, self.fitness))
+    }
+
+    pub(crate) fn check(&self, n: usize) -> Result<(), LearnError> {
+        ensure(
+            self.x.as_ref().is_none_or(|x| x.len() == n),
+            "best candidate of the wrong length",
+        )
     }
 }

@@ -5,7 +5,8 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::{
-    BestSoFar, Bounds, Optimizer, OptimizerKind, OptimizerState, Settings, canonical_batch,
+    BestSoFar, Bounds, LearnError, Optimizer, OptimizerKind, OptimizerState, Settings, all_len,
+    canonical_batch, ensure,
 };
 
 /// Random search state. Its batches have MGG's sizes (`population` first, then
@@ -35,6 +36,19 @@ impl RandomSearch {
             evaluations: 0,
             generations: 0,
         }
+    }
+}
+
+impl RandomSearch {
+    pub(crate) fn check(&self) -> Result<(), LearnError> {
+        self.bounds.validate()?;
+        let n = self.bounds.dimension();
+        ensure(self.first_batch >= 1 && self.batch >= 1, "empty batches")?;
+        self.best.check(n)?;
+        ensure(
+            self.pending.as_ref().is_none_or(|p| all_len(p, n)),
+            "pending candidate of the wrong length",
+        )
     }
 }
 
