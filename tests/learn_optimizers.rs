@@ -115,12 +115,10 @@ fn every_candidate_stays_inside_the_bounds() {
                 ..seeded(3)
             };
             let mut opt = make_optimizer(kind, &bounds, &settings).expect("valid setup");
-            let mut on_bound = 0usize;
             for _ in 0..150 {
                 let batch = opt.ask();
                 for x in &batch {
                     assert!(bounds.contains(x), "{kind}: {x:?} outside the bounds");
-                    on_bound += usize::from(x[0] == 1.0 || x[1] == 0.1);
                 }
                 let f: Vec<f64> = batch.iter().map(|x| pull(x)).collect();
                 opt.tell(&f);
@@ -129,7 +127,6 @@ fn every_candidate_stays_inside_the_bounds() {
                 // the pull reaches the upper bounds: the bounds were really tested
                 let (best, _) = opt.best().expect("evaluated");
                 assert!(best[0] > 0.99 && best[4] > 8.99, "{kind}: {best:?}");
-                let _ = on_bound;
             }
         }
     }
