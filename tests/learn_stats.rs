@@ -1,4 +1,4 @@
-//! Statistics helpers against reference values computed with scipy 1.17
+//! Statistics functions against reference values computed with scipy 1.17
 //! (`scipy.stats.mannwhitneyu`, `scipy.special.erfc`) and numpy (`std(ddof=1)`,
 //! `quantile`), and against a hand count of the exact U distribution.
 

@@ -1,4 +1,4 @@
-//! Serde helpers for fitness values, which may be ±inf (a failed evaluation is -inf):
+//! Serde adapters for fitness values, which may be ±inf (a failed evaluation is -inf):
 //! JSON has no infinities, so non-finite values are written as the strings `"-inf"`,
 //! `"inf"` and `"nan"`; finite values stay plain numbers.
 
