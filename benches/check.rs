@@ -11,7 +11,11 @@ fn bench_check(c: &mut Criterion) {
         let source = testgen::graph(n);
         // The generated graph must be valid, or the benchmark measures error paths.
         let checked = check_source(&source);
-        assert!(checked.diagnostics.is_empty(), "{:?}", checked.diagnostics.first());
+        assert!(
+            checked.diagnostics.is_empty(),
+            "{:?}",
+            checked.diagnostics.first()
+        );
         group.throughput(Throughput::Elements(n as u64));
         group.bench_with_input(BenchmarkId::from_parameter(n), &source, |b, s| {
             b.iter(|| check_source(s))

@@ -135,6 +135,8 @@ pub(crate) struct EdgeInfo {
 struct Checker {
     diagnostics: Vec<Diagnostic>,
     params: Vec<LearnParam>,
+    /// `params`' ranges, as far as computed.
+    param_bounds: Vec<Interval>,
     world: crate::sim::World,
     nodes: HashMap<String, (NodeRef, Span)>,
     events: Vec<EventInfo>,
@@ -705,12 +707,14 @@ impl Checker {
             if i < n_widths
                 && let Some(x) = &x
             {
-                let bounds: Vec<Interval> = self
-                    .params
-                    .iter()
-                    .map(|p| Interval::new(p.lo, p.hi))
-                    .collect();
-                let r = interval::range(x, &bounds);
+                // Extend the cached bounds by the parameters made since (no rescans).
+                let known = self.param_bounds.len();
+                self.param_bounds.extend(
+                    self.params[known..]
+                        .iter()
+                        .map(|p| Interval::new(p.lo, p.hi)),
+                );
+                let r = interval::range(x, &self.param_bounds);
                 if r.lo <= 0.0 {
                     let certain = r.hi <= 0.0;
                     let msg = if certain {
