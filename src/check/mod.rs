@@ -1271,3 +1271,6 @@ pub(crate) fn fmt_num(x: f64) -> String {
     let r = (x * 1e6).round() / 1e6;
     format!("{r}")
 }
+
+#[cfg(test)]
+mod tests;
