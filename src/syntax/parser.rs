@@ -49,10 +49,23 @@ pub fn parse(source: &str) -> File {
             break;
         }
         let extent = scan::statement_extent(source, pos);
+        if let Some(block) = parse_block(source, pos, &extent, &file.comments) {
+            file.items.push(block.item);
+            let stop = block
+                .errors
+                .iter()
+                .any(|e| e.message.starts_with("unterminated block"));
+            file.errors.extend(block.errors);
+            if stop {
+                break;
+            }
+            pos = advance(source, pos, block.end);
+            continue;
+        }
         match parse_statement(source, pos, &extent, &file.comments) {
             Ok((item, end)) => {
                 file.items.push(item);
-                pos = end.max(pos + 1);
+                pos = advance(source, pos, end);
             }
             Err(error) => {
                 let stop = extent.unterminated_comment.is_some();
@@ -60,17 +73,39 @@ pub fn parse(source: &str) -> File {
                 if stop {
                     break;
                 }
-                pos = extent.end.max(pos + 1);
+                pos = advance(source, pos, extent.end);
             }
         }
     }
     file
 }
 
+/// `end` if it lies past `pos`, else the next char boundary: progress, always on a
+/// boundary, whatever a recovery scan said.
+fn advance(source: &str, pos: usize, end: usize) -> usize {
+    if end > pos {
+        end.min(source.len())
+    } else {
+        pos + source[pos..].chars().next().map_or(1, char::len_utf8)
+    }
+}
+
 /// Parse one expression on its own (the whole input must be the expression).
 pub fn parse_expr(source: &str) -> Result<Expr, SyntaxError> {
     let start = scan::skip_trivia(source, 0);
     let whole = Span::new(start, source.len());
+    // The limits of a statement hold for a lone expression too (checked up to where
+    // it would have to fail anyway: a `;` or a line starting a statement).
+    let extent = scan::statement_extent(source, start);
+    if extent.max_depth > MAX_DEPTH || extent.operators > MAX_OPERATORS {
+        return Err(SyntaxError {
+            message: format!(
+                "expression too deep: more than {MAX_DEPTH} nested brackets or {MAX_OPERATORS} operators"
+            ),
+            span: Span::new(start, start),
+            statement: whole,
+        });
+    }
     let pairs = EventGraphParser::parse(Rule::expr_here, source)
         .map_err(|e| syntax_error(source, 0, whole, &[], e))?;
     let expr = pairs
@@ -95,6 +130,165 @@ fn internal(span: Span) -> SyntaxError {
         message: "this statement could not be read".to_string(),
         span,
         statement: span,
+    }
+}
+
+/// A block parsed entry by entry: the block with its good entries, and one error per
+/// broken entry.
+struct Block {
+    item: Item,
+    errors: Vec<SyntaxError>,
+    end: usize,
+}
+
+/// `world NAME { ... }` or `learn { ... }` at `start`, entry by entry. `None` when no
+/// block header is there (or the statement breaks a limit): the caller then reports
+/// the statement as a whole.
+fn parse_block(
+    source: &str,
+    start: usize,
+    extent: &scan::Extent,
+    comments: &[super::ast::Comment],
+) -> Option<Block> {
+    if extent.max_depth > MAX_DEPTH || extent.operators > MAX_OPERATORS {
+        return None;
+    }
+    // pest sees the statement only, as the recovery scan found it: a `;` outside
+    // brackets ends every statement, and an error is then found in time linear in
+    // the statement, not in the rest of the file.
+    let rest = &source[start..extent.end];
+    let (is_world, head) = if rest.starts_with("world") {
+        (
+            true,
+            EventGraphParser::parse(Rule::world_head_here, rest).ok()?,
+        )
+    } else if rest.starts_with("learn") {
+        (
+            false,
+            EventGraphParser::parse(Rule::learn_head_here, rest).ok()?,
+        )
+    } else {
+        return None;
+    };
+    let head = head.into_iter().next()?;
+    let name = head
+        .clone()
+        .into_inner()
+        .find(|p| p.as_rule() == Rule::name)
+        .map(|p| ident(&p, start));
+    let mut pos = start + head.as_span().end();
+    let mut errors = Vec::new();
+    let mut world_entries = Vec::new();
+    let mut learn_entries = Vec::new();
+    let end = loop {
+        let before = pos;
+        pos = scan::skip_trivia(source, pos);
+        if let Some(open) = scan::scan(&source[before..pos]).unterminated_comment {
+            errors.push(unterminated_comment(source, before + open, before + open));
+            break source.len();
+        }
+        if source.as_bytes().get(pos) == Some(&b'}') {
+            break pos + 1;
+        }
+        if pos >= source.len() || scan::starts_statement(source, pos) {
+            // The block was never closed: end it after its last entry.
+            let close = trim_end(source, start, pos, comments);
+            let found = token_at(source, pos)
+                .map_or_else(|| "the end of the file".to_string(), |t| format!("`{t}`"));
+            // Nothing is skipped: the block is kept, so the error covers no statement
+            // of its own (and never overlaps a broken entry's).
+            errors.push(SyntaxError {
+                message: format!("expected a key or `}}`, found {found}"),
+                span: Span::new(close, close),
+                statement: Span::new(close, close),
+            });
+            break close;
+        }
+        let entry = scan::entry_extent(source, pos);
+        let statement = Span::new(pos, trim_end(source, pos, entry.end, comments));
+        let rule = if is_world {
+            Rule::world_entry_here
+        } else {
+            Rule::learn_entry_here
+        };
+        let parsed = EventGraphParser::parse(rule, &source[pos..entry.end])
+            .ok()
+            .and_then(|pairs| pairs.into_iter().next())
+            .and_then(|p| p.into_inner().next());
+        if let (Some(open), true) = (entry.unterminated_comment, parsed.is_none()) {
+            errors.push(unterminated_comment(source, pos, open));
+            break source.len();
+        }
+        let built = match parsed {
+            Some(pair) => {
+                let end = pos + pair.as_span().end();
+                let result = if is_world {
+                    build_world_entry(pair, pos).map(|e| world_entries.push(e))
+                } else {
+                    build_learn_entry(pair, pos).map(|e| learn_entries.push(e))
+                };
+                result.map(|()| end).map_err(|mut e| {
+                    e.statement = statement;
+                    (e, end)
+                })
+            }
+            None => Err((
+                entry_error(source, pos, statement, &entry, comments, rule),
+                entry.end,
+            )),
+        };
+        let end = match built {
+            Ok(end) => end,
+            Err((e, end)) => {
+                errors.push(e);
+                end
+            }
+        };
+        pos = advance(source, pos, end);
+    };
+    let span = Span::new(start, end);
+    let item = match (is_world, name) {
+        (true, Some(name)) => Item::World(WorldBlock {
+            name,
+            entries: world_entries,
+            span,
+        }),
+        (true, None) => return None,
+        (false, _) => Item::Learn(LearnBlock {
+            entries: learn_entries,
+            span,
+        }),
+    };
+    Some(Block { item, errors, end })
+}
+
+/// The error for a block entry that did not parse.
+fn entry_error(
+    source: &str,
+    pos: usize,
+    statement: Span,
+    entry: &scan::Extent,
+    comments: &[super::ast::Comment],
+    rule: Rule,
+) -> SyntaxError {
+    if let Some(open) = entry.unterminated_string {
+        return SyntaxError {
+            message: "unterminated string: `\"` without a closing `\"` on its line".to_string(),
+            span: Span::new(open, open + 1),
+            statement,
+        };
+    }
+    match EventGraphParser::parse(rule, &source[pos..entry.end]) {
+        Err(e) => {
+            let mut error = syntax_error(source, pos, statement, comments, e);
+            // Nothing of the entry could be read: say what may stand there.
+            if error.span.start == pos {
+                let found = token_at(source, pos).unwrap_or_default();
+                error.message = format!("expected a key or `}}`, found `{found}`");
+            }
+            error
+        }
+        Ok(_) => internal(statement),
     }
 }
 
@@ -124,7 +318,7 @@ fn parse_statement(
             statement,
         });
     }
-    let rest = &source[start..];
+    let rest = &source[start..extent.end];
     let result = EventGraphParser::parse(Rule::statement_here, rest);
     let pairs = match result {
         Ok(pairs) => pairs,
@@ -191,7 +385,8 @@ fn describe(rule: Rule) -> &'static str {
         Rule::kw_when => "`when`",
         Rule::name | Rule::member | Rule::dotted | Rule::call => "a name",
         Rule::key | Rule::world_entry | Rule::learn_entry => "a key",
-        Rule::point => "an event or a control point",
+        Rule::point | Rule::node_name => "an event or a control point",
+        Rule::arg_name => "an argument name",
         Rule::arg => "an argument (`name: value`)",
         Rule::label | Rule::string_inner => "a label string",
         Rule::range => "a range `[lo, hi]`",
@@ -229,7 +424,10 @@ fn describe(rule: Rule) -> &'static str {
         | Rule::control_decl
         | Rule::edge_decl
         | Rule::maximize_decl
-        | Rule::learn_block => "a statement",
+        | Rule::learn_block
+        | Rule::world_head_here
+        | Rule::learn_head_here => "a statement",
+        Rule::world_entry_here | Rule::learn_entry_here => "a key",
         Rule::EOI => "the end of the file",
         // Silent rules never appear in errors; named for completeness.
         Rule::WHITESPACE | Rule::COMMENT | Rule::line_comment | Rule::block_comment => "a comment",
@@ -293,6 +491,17 @@ fn syntax_error(
         InputLocation::Span((s, _)) => base + s,
     };
     let at = at.min(source.len());
+    let next_statement = scan::skip_trivia(source, statement.end);
+    if at > next_statement {
+        // The parse ran on into the statement on the next line (which the recovery
+        // scan saw begin there): this one lacks its end.
+        let found = token_at(source, next_statement).unwrap_or_default();
+        return SyntaxError {
+            message: format!("expected `;`, found `{found}`"),
+            span: Span::new(statement.end, statement.end),
+            statement,
+        };
+    }
     let message = match &error.variant {
         ErrorVariant::ParsingError { positives, .. } => {
             let mut wanted: Vec<&str> = positives.iter().map(|&r| describe(r)).collect();
@@ -300,7 +509,7 @@ fn syntax_error(
             wanted.dedup();
             // Whatever can begin an expression is already said by "an expression".
             if wanted.contains(&"an expression") {
-                wanted.retain(|w| !matches!(*w, "a name" | "`(`" | "`learn`"));
+                wanted.retain(|w| !matches!(*w, "a name" | "`(`" | "`learn`" | "a value"));
             }
             // "a statement" says it all when the statement could not even begin.
             if wanted.first() == Some(&"a statement") {
@@ -312,7 +521,15 @@ fn syntax_error(
                 format!("expected {}", one_of(&wanted))
             };
             match token_at(source, at) {
-                Some(tok) if KEYWORDS.contains(&tok) && wanted.contains(&"a name") => {
+                Some(tok)
+                    if KEYWORDS.contains(&tok)
+                        && wanted.iter().any(|w| {
+                            matches!(
+                                *w,
+                                "a name" | "an argument name" | "an event or a control point"
+                            )
+                        }) =>
+                {
                     message.push_str(&format!(", found keyword `{tok}`"));
                 }
                 Some(tok) if !tok.trim().is_empty() => {
@@ -326,22 +543,23 @@ fn syntax_error(
         // pest's own resource limits ("call limit reached", "stack limit reached").
         ErrorVariant::CustomError { .. } => "statement nested too deeply".to_string(),
     };
-    // A missing `;` (or anything else missing at a line's end) is best shown right
-    // after the last token, not at the start of the next line.
+    // Something missing at the statement's end (a `;` at a line's end, say) is best
+    // shown right after the last token, not on the next line or token.
     let (back, crossed_line) = scan::back_over_trivia(source, comments, at);
-    let span = if (crossed_line || at >= source.len()) && back >= statement.start {
-        Span::new(back, back)
+    let span = if at >= statement.end || crossed_line {
+        let p = back.clamp(statement.start, statement.end.max(statement.start));
+        Span::new(p, p)
     } else {
-        // The whole offending word, or the single character.
-        let len = token_at(source, at).map_or(0, str::len);
-        Span::new(at, at + len)
+        // The whole offending word, or the single character (none for a blank).
+        let len = token_at(source, at)
+            .filter(|t| !t.trim().is_empty())
+            .map_or(0, str::len);
+        Span::new(at, (at + len).min(statement.end).max(at))
     };
-    let span = Span::new(span.start.min(statement.end.max(statement.start)), span.end);
-    let span = Span::new(span.start, span.end.max(span.start));
     SyntaxError {
         message,
         span,
-        statement: statement.to(span),
+        statement,
     }
 }
 
@@ -535,31 +753,29 @@ fn build_item(pair: Pair<'_, Rule>, base: usize) -> Built<Item> {
         }
         Rule::learn_block => {
             let entries = it
-                .map(|e| {
-                    let espan = span_of(&e, base);
-                    let mut ei = parts(e);
-                    let key = ident(&next(&mut ei, espan)?, base);
-                    let v = next(&mut ei, espan)?;
-                    let value = if v.as_rule() == Rule::word {
-                        let id = ident(&v, base);
-                        Expr {
-                            span: id.span,
-                            kind: ExprKind::Name(vec![id]),
-                        }
-                    } else {
-                        build_expr(v, base)?
-                    };
-                    Ok(LearnEntry {
-                        key,
-                        value,
-                        span: espan,
-                    })
-                })
+                .map(|e| build_learn_entry(e, base))
                 .collect::<Built<Vec<_>>>()?;
             Item::Learn(LearnBlock { entries, span })
         }
         _ => return Err(internal(span)),
     })
+}
+
+fn build_learn_entry(pair: Pair<'_, Rule>, base: usize) -> Built<LearnEntry> {
+    let span = span_of(&pair, base);
+    let mut it = parts(pair);
+    let key = ident(&next(&mut it, span)?, base);
+    let v = next(&mut it, span)?;
+    let value = if v.as_rule() == Rule::word {
+        let id = ident(&v, base);
+        Expr {
+            span: id.span,
+            kind: ExprKind::Name(vec![id]),
+        }
+    } else {
+        build_expr(v, base)?
+    };
+    Ok(LearnEntry { key, value, span })
 }
 
 fn build_world_entry(pair: Pair<'_, Rule>, base: usize) -> Built<WorldEntry> {
@@ -702,4 +918,45 @@ fn build_primary(pair: Pair<'_, Rule>, base: usize) -> Built<Expr> {
         _ => return Err(internal(span)),
     };
     Ok(Expr { kind, span })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The statement-by-statement driver and the grammar's own whole-file rule agree
+    /// on the examples: same statements, same spans.
+    #[test]
+    fn driver_agrees_with_the_whole_file_rule() {
+        for src in [
+            include_str!("../../examples/hop.egraph"),
+            include_str!("../../examples/hop_loose_hip.egraph"),
+            include_str!("../../examples/hop_loose_hip_balance.egraph"),
+        ] {
+            let whole = EventGraphParser::parse(Rule::file, src);
+            let Ok(mut whole) = whole else {
+                panic!("the file rule rejects an example")
+            };
+            let spans: Vec<Span> = whole
+                .next()
+                .map(|f| {
+                    f.into_inner()
+                        .filter(|p| p.as_rule() == Rule::statement)
+                        .map(|p| span_of(&p, 0))
+                        .collect()
+                })
+                .unwrap_or_default();
+            let file = parse(src);
+            assert!(file.errors.is_empty());
+            let driver: Vec<Span> = file.items.iter().map(Item::span).collect();
+            assert_eq!(driver, spans);
+        }
+    }
+
+    #[test]
+    fn one_of_lists_like_prose() {
+        assert_eq!(one_of(&["a"]), "a");
+        assert_eq!(one_of(&["a", "b"]), "a or b");
+        assert_eq!(one_of(&["a", "b", "c"]), "a, b or c");
+    }
 }
