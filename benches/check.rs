@@ -2,7 +2,7 @@
 //! control nodes: it should grow about linearly.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use egc::check::{check_source, testgen};
+use egc::check::{check_file, check_source, testgen};
 
 fn bench_check(c: &mut Criterion) {
     let mut group = c.benchmark_group("check");
@@ -17,8 +17,13 @@ fn bench_check(c: &mut Criterion) {
             checked.diagnostics.first()
         );
         group.throughput(Throughput::Elements(n as u64));
-        group.bench_with_input(BenchmarkId::from_parameter(n), &source, |b, s| {
+        group.bench_with_input(BenchmarkId::new("parse+check+lower", n), &source, |b, s| {
             b.iter(|| check_source(s))
+        });
+        // The checker's own share: the same on an already parsed file.
+        let file = egc::syntax::parse(&source);
+        group.bench_with_input(BenchmarkId::new("check+lower", n), &file, |b, f| {
+            b.iter(|| check_file(f))
         });
     }
     group.finish();
