@@ -1174,12 +1174,12 @@ impl Checker {
     fn build(&mut self) -> Program {
         let edges: Vec<Edge> = self
             .edges
-            .iter()
+            .iter_mut()
             .map(|e| Edge {
                 from: e.from,
                 to: e.to,
-                m0: e.m0.clone(),
-                m: e.m.clone(),
+                m0: e.m0.take(),
+                m: e.m.take(),
                 is_ee: e.is_ee,
                 is_lead: e.is_lead,
             })
@@ -1243,7 +1243,7 @@ impl Checker {
             .collect();
         Program {
             graph: EventGraph {
-                points: self.points.clone(),
+                points: std::mem::take(&mut self.points),
                 edges,
                 events,
                 controls,
