@@ -127,3 +127,50 @@ proptest! {
         assert_spans_inside(&apply(&ex[which], &edits));
     }
 }
+
+/// A lead C-node hanging from E1, whose previous event `Es` comes exactly 0.3 s before.
+fn lead_file(lead: (f64, f64, f64), width: (f64, f64, f64)) -> String {
+    format!(
+        "port u1 -> J1;\nstart Es;\nevent E1 when contact(L3);\nend Ee when L0.vz <= 0;\n\
+         Es -> E1 by 0.3;\nE1 -> Ee by 0.1;\n\
+         control C1 on u1 = bell(width_b: learn {} in [{}, {}], width_f: 0.1, peak: 1);\n\
+         E1 -> C1.peak by learn {} in [{}, {}];\n",
+        width.1, width.0, width.2, lead.1, lead.0, lead.2
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+
+    /// Constraint 7 by hand: `C1.start` = E1 + lead - width_b must not come before `Es`
+    /// (0.3 s before E1). At the initial values a violation is an error; over the bounds
+    /// (the most negative lead with the widest width) only a warning.
+    #[test]
+    fn constraint_7_matches_the_hand_computation(
+        l in prop::array::uniform3(1u32..400),
+        w in prop::array::uniform3(1u32..400),
+    ) {
+        let mut l: Vec<f64> = l.iter().map(|&x| -f64::from(x) / 1000.0).collect();
+        let mut w: Vec<f64> = w.iter().map(|&x| f64::from(x) / 1000.0).collect();
+        l.sort_by(f64::total_cmp);
+        w.sort_by(f64::total_cmp);
+        let source = lead_file((l[0], l[1], l[2]), (w[0], w[1], w[2]));
+        let checked = check_source(&source);
+        let eg007: Vec<_> = checked.diagnostics.iter().filter(|d| d.code == "EG007").collect();
+        let at_init = l[1] - w[1];
+        let worst = l[0] - w[2];
+        let margin = 1e-9;
+        prop_assume!((at_init + 0.3).abs() > margin && (worst + 0.3).abs() > margin);
+        let others: Vec<_> = checked.diagnostics.iter().filter(|d| d.code != "EG007").collect();
+        prop_assert!(others.is_empty(), "{others:?}");
+        if at_init < -0.3 {
+            prop_assert_eq!(eg007.len(), 1);
+            prop_assert!(eg007[0].is_error());
+        } else if worst < -0.3 {
+            prop_assert_eq!(eg007.len(), 1);
+            prop_assert!(!eg007[0].is_error());
+        } else {
+            prop_assert!(eg007.is_empty(), "{eg007:?}");
+        }
+    }
+}
