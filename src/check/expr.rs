@@ -446,7 +446,18 @@ impl<'a> Lowerer<'a> {
             self.arity(f, span, &want, args.len());
             return None;
         }
-        ok.then_some((Expr::Call(func, lowered), Ty::Real))
+        if !ok {
+            return None;
+        }
+        if func == Func::Clamp {
+            // clamp(x, lo, hi) = min(max(x, lo), hi): the same where lo <= hi, and no
+            // panic (f64::clamp's) where a state-dependent lo exceeds hi at run time.
+            let mut it = lowered.into_iter();
+            let (x, lo, hi) = (it.next()?, it.next()?, it.next()?);
+            let inner = Expr::Call(Func::Max, vec![x, lo]);
+            return Some((Expr::Call(Func::Min, vec![inner, hi]), Ty::Real));
+        }
+        Some((Expr::Call(func, lowered), Ty::Real))
     }
 
     fn arity(&mut self, f: &ast::Ident, span: Span, want: &str, got: usize) {

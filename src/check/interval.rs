@@ -116,12 +116,6 @@ impl Interval {
             Interval::new(0.0, (-self.lo).max(self.hi))
         }
     }
-    fn min(self, o: Interval) -> Self {
-        Interval::new(self.lo.min(o.lo), self.hi.min(o.hi))
-    }
-    fn max(self, o: Interval) -> Self {
-        Interval::new(self.lo.max(o.lo), self.hi.max(o.hi))
-    }
 }
 
 /// What is known of a state quantity at any time.
@@ -176,17 +170,38 @@ pub fn range_with(e: &Expr, params: &[Interval], state: &dyn Fn(Signal) -> Inter
                         Interval::new(f64::NEG_INFINITY, x.hi.ln())
                     }
                 }
-                Func::Min => args
-                    .iter()
-                    .map(r)
-                    .reduce(Interval::min)
-                    .unwrap_or(Interval::ALL),
-                Func::Max => args
-                    .iter()
-                    .map(r)
-                    .reduce(Interval::max)
-                    .unwrap_or(Interval::ALL),
-                Func::Clamp => a(0).max(a(1)).min(a(2)),
+                // f64::min/max skip a NaN argument, so the result is the minimum of
+                // the arguments that are numbers: an argument that may be NaN cannot
+                // bound it from the "tight" side.
+                Func::Min | Func::Max => {
+                    let ivs: Vec<Interval> = args.iter().map(r).collect();
+                    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+                    for iv in &ivs {
+                        lo = lo.min(iv.lo);
+                        hi = hi.max(iv.hi);
+                    }
+                    let sure: Vec<Interval> = args
+                        .iter()
+                        .zip(&ivs)
+                        .filter(|(x, _)| never_nan(x, params, state))
+                        .map(|(_, iv)| *iv)
+                        .collect();
+                    if *f == Func::Min {
+                        if let Some(h) = sure.iter().map(|iv| iv.hi).reduce(f64::min) {
+                            hi = h;
+                        }
+                    } else if let Some(l) = sure.iter().map(|iv| iv.lo).reduce(f64::max) {
+                        lo = l;
+                    }
+                    Interval::new(lo, hi)
+                }
+                Func::Clamp => {
+                    let (x, l, h) = (a(0), a(1), a(2));
+                    // f64::clamp: between the bounds where lo <= hi.
+                    Interval::new(x.lo.max(l.lo).min(h.lo), x.hi.max(l.hi).min(h.hi))
+                        .hull(l)
+                        .hull(h)
+                }
                 Func::Norm => {
                     let s = args
                         .iter()
@@ -196,6 +211,33 @@ pub fn range_with(e: &Expr, params: &[Interval], state: &dyn Fn(Signal) -> Inter
                 }
             }
         }
+    }
+}
+
+/// True when `e` is surely a number (never NaN) for every state and parameter value:
+/// built from finite-range parts with operations that cannot produce NaN there.
+fn never_nan(e: &Expr, params: &[Interval], state: &dyn Fn(Signal) -> Interval) -> bool {
+    let finite = |x: &Expr| {
+        let iv = range_with(x, params, state);
+        iv.lo.is_finite() && iv.hi.is_finite() && never_nan(x, params, state)
+    };
+    match e {
+        Expr::Const(c) => !c.is_nan(),
+        // Parameters, state values and conditions are numbers.
+        Expr::Param(_) | Expr::Signal(_) | Expr::Contact(_) | Expr::Not(_) => true,
+        Expr::Neg(a) => never_nan(a, params, state),
+        Expr::Bin(op, a, b) => match op {
+            BinOp::Add | BinOp::Sub | BinOp::Mul => finite(a) && finite(b),
+            BinOp::Div | BinOp::Pow => false,
+            // Comparisons and logic give 0 or 1.
+            _ => true,
+        },
+        Expr::Call(f, args) => match f {
+            Func::Abs => args.iter().all(|x| never_nan(x, params, state)),
+            Func::Sin | Func::Cos | Func::Norm => args.iter().all(finite),
+            Func::Min | Func::Max => args.iter().any(|x| never_nan(x, params, state)),
+            _ => false,
+        },
     }
 }
 
@@ -249,5 +291,103 @@ mod tests {
         let diff = Expr::Bin(BinOp::Sub, sig(Signal::Time), sig(Signal::Time));
         // Interval arithmetic does not know both are the same value: sound, not exact.
         assert_eq!(range(&diff, &[]), Interval::ALL);
+    }
+}
+
+#[cfg(test)]
+mod soundness {
+    //! Interval arithmetic is sound: any value the expression takes at a state and
+    //! parameters inside their ranges lies inside the computed interval.
+
+    use super::*;
+    use crate::graph::State;
+    use crate::sim::JointQuantity;
+    use proptest::prelude::*;
+
+    struct Sample {
+        t: f64,
+        r: f64,
+        q: f64,
+    }
+
+    impl State for Sample {
+        fn signal(&self, s: Signal) -> f64 {
+            match s {
+                Signal::Time => self.t,
+                Signal::Link(_, LinkQuantity::R(_, _)) => self.r,
+                _ => self.q,
+            }
+        }
+        fn contact(&self, _: Option<u8>) -> bool {
+            false
+        }
+    }
+
+    fn leaf() -> impl Strategy<Value = Expr> {
+        prop_oneof![
+            (-5.0..5.0f64).prop_map(Expr::Const),
+            (0usize..2).prop_map(Expr::Param),
+            Just(Expr::Signal(Signal::Time)),
+            Just(Expr::Signal(Signal::Link(0, LinkQuantity::R(2, 2)))),
+            Just(Expr::Signal(Signal::Joint(1, JointQuantity::Q))),
+        ]
+    }
+
+    fn expr() -> impl Strategy<Value = Expr> {
+        leaf().prop_recursive(4, 24, 3, |inner| {
+            let b = |op| {
+                (inner.clone(), inner.clone())
+                    .prop_map(move |(a, c)| Expr::Bin(op, Box::new(a), Box::new(c)))
+            };
+            let f1 = |f| inner.clone().prop_map(move |a| Expr::Call(f, vec![a]));
+            prop_oneof![
+                b(BinOp::Add),
+                b(BinOp::Sub),
+                b(BinOp::Mul),
+                b(BinOp::Div),
+                (inner.clone(), 0i32..4).prop_map(|(a, n)| Expr::Bin(
+                    BinOp::Pow,
+                    Box::new(a),
+                    Box::new(Expr::Const(f64::from(n)))
+                )),
+                inner.clone().prop_map(|a| Expr::Neg(Box::new(a))),
+                f1(Func::Abs),
+                f1(Func::Sqrt),
+                f1(Func::Cos),
+                f1(Func::Exp),
+                f1(Func::Ln),
+                (inner.clone(), inner.clone()).prop_map(|(a, c)| Expr::Call(Func::Min, vec![a, c])),
+                (inner.clone(), inner.clone())
+                    .prop_map(|(a, c)| Expr::Call(Func::Norm, vec![a, c])),
+                // `Func::Clamp` itself panics when lo > hi; the checker lowers `clamp` to
+                // this form.
+                (inner.clone(), inner.clone(), inner.clone()).prop_map(|(a, l, h)| Expr::Call(
+                    Func::Min,
+                    vec![Expr::Call(Func::Max, vec![a, l]), h]
+                )),
+            ]
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+
+        #[test]
+        fn values_lie_inside_the_interval(
+            e in expr(),
+            p in prop::array::uniform2(0.0..1.0f64),
+            t in 0.0..10.0f64,
+            r in -1.0..1.0f64,
+            q in -10.0..10.0f64,
+        ) {
+            let bounds = [Interval::new(-0.5, 0.2), Interval::new(0.01, 0.4)];
+            let params = [-0.5 + 0.7 * p[0], 0.01 + 0.39 * p[1]];
+            let v = e.eval(&params, &Sample { t, r, q });
+            let iv = range(&e, &bounds);
+            if v.is_finite() {
+                let tol = 1e-9 * (1.0 + v.abs());
+                prop_assert!(iv.lo - tol <= v && v <= iv.hi + tol, "{v} outside {iv:?} for {e:?}");
+            }
+        }
     }
 }
