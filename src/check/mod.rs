@@ -135,6 +135,8 @@ pub(crate) struct EdgeInfo {
 struct Checker {
     diagnostics: Vec<Diagnostic>,
     params: Vec<LearnParam>,
+    /// `params`' ranges, as far as computed.
+    param_bounds: Vec<Interval>,
     world: crate::sim::World,
     nodes: HashMap<String, (NodeRef, Span)>,
     events: Vec<EventInfo>,
@@ -705,12 +707,14 @@ impl Checker {
             if i < n_widths
                 && let Some(x) = &x
             {
-                let bounds: Vec<Interval> = self
-                    .params
-                    .iter()
-                    .map(|p| Interval::new(p.lo, p.hi))
-                    .collect();
-                let r = interval::range(x, &bounds);
+                // Extend the cached bounds by the parameters made since (no rescans).
+                let known = self.param_bounds.len();
+                self.param_bounds.extend(
+                    self.params[known..]
+                        .iter()
+                        .map(|p| Interval::new(p.lo, p.hi)),
+                );
+                let r = interval::range(x, &self.param_bounds);
                 if r.lo <= 0.0 {
                     let certain = r.hi <= 0.0;
                     let msg = if certain {
@@ -1170,12 +1174,12 @@ impl Checker {
     fn build(&mut self) -> Program {
         let edges: Vec<Edge> = self
             .edges
-            .iter()
+            .iter_mut()
             .map(|e| Edge {
                 from: e.from,
                 to: e.to,
-                m0: e.m0.clone(),
-                m: e.m.clone(),
+                m0: e.m0.take(),
+                m: e.m.take(),
                 is_ee: e.is_ee,
                 is_lead: e.is_lead,
             })
@@ -1239,7 +1243,7 @@ impl Checker {
             .collect();
         Program {
             graph: EventGraph {
-                points: self.points.clone(),
+                points: std::mem::take(&mut self.points),
                 edges,
                 events,
                 controls,
@@ -1267,3 +1271,6 @@ pub(crate) fn fmt_num(x: f64) -> String {
     let r = (x * 1e6).round() / 1e6;
     format!("{r}")
 }
+
+#[cfg(test)]
+mod tests;
