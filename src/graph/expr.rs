@@ -126,7 +126,8 @@ impl Expr {
                         .iter()
                         .map(|a| a.eval(params, state))
                         .fold(f64::NEG_INFINITY, f64::max),
-                    Func::Clamp => v(0).clamp(v(1), v(2)),
+                    // Not `f64::clamp`, which panics when lo > hi or either is NaN.
+                    Func::Clamp => v(0).max(v(1)).min(v(2)),
                     Func::Norm => args
                         .iter()
                         .map(|a| {
