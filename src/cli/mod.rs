@@ -1,6 +1,7 @@
 //! The `egc` command line: one file per subcommand.
 
 mod check;
+mod fmt;
 
 use std::process::ExitCode;
 
@@ -21,6 +22,12 @@ pub enum Command {
     /// Exit status: 0 when no file has an error (warnings may be printed), 1 when one
     /// has, 2 when a file cannot be read or the arguments are wrong.
     Check(check::CheckArgs),
+    /// Rewrite files in the canonical layout (in place; `-` or no file: stdin to stdout).
+    ///
+    /// Exit status: 0 when done (with `--check`: when every file is already in the
+    /// canonical layout), 1 when a file has syntax errors (it is left alone) or, with
+    /// `--check`, would change, 2 when a file cannot be read or written.
+    Fmt(fmt::FmtArgs),
 }
 
 /// Exit codes: the file is wrong (1) vs. the tool failed (2).
@@ -42,5 +49,6 @@ pub fn main() -> ExitCode {
     };
     match cli.command {
         Command::Check(args) => check::run(&args),
+        Command::Fmt(args) => fmt::run(&args),
     }
 }

@@ -1,0 +1,191 @@
+//! `egc fmt [FILE...]`: rewrite files in the canonical layout, or check that they are.
+
+use std::io::{IsTerminal, Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::Args;
+
+use crate::diag::{self, Diagnostic, HumanStyle, Label, Severity};
+use crate::fmt::format_source;
+use crate::syntax::ast::SyntaxError;
+
+use super::{EXIT_ERRORS, EXIT_FAILURE};
+
+#[derive(Debug, Args)]
+pub struct FmtArgs {
+    /// The `.egraph` files to format in place; `-` or none: stdin to stdout.
+    #[arg(value_name = "FILE")]
+    pub files: Vec<PathBuf>,
+    /// Write nothing; list the files that are not in the canonical layout and exit 1
+    /// if there is one.
+    #[arg(long)]
+    pub check: bool,
+}
+
+/// What became of one input.
+enum Outcome {
+    Unchanged,
+    /// Rewritten, or (with `--check`) would be.
+    Changed,
+    /// Syntax errors: left alone.
+    Invalid,
+    /// Could not be read or written.
+    Failed,
+}
+
+pub fn run(args: &FmtArgs) -> ExitCode {
+    let stdin = PathBuf::from("-");
+    let files: Vec<&Path> = if args.files.is_empty() {
+        vec![stdin.as_path()]
+    } else {
+        args.files.iter().map(PathBuf::as_path).collect()
+    };
+    let (mut changed, mut invalid, mut failed) = (false, false, false);
+    for path in files {
+        let outcome = if path == Path::new("-") {
+            run_stdin(args.check)
+        } else {
+            run_file(path, args.check)
+        };
+        match outcome {
+            Outcome::Unchanged => {}
+            Outcome::Changed => changed = true,
+            Outcome::Invalid => invalid = true,
+            Outcome::Failed => failed = true,
+        }
+    }
+    if failed {
+        ExitCode::from(EXIT_FAILURE)
+    } else if invalid || (args.check && changed) {
+        ExitCode::from(EXIT_ERRORS)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+fn run_stdin(check: bool) -> Outcome {
+    let mut source = String::new();
+    if let Err(e) = std::io::stdin().read_to_string(&mut source) {
+        eprintln!("error: cannot read standard input: {e}");
+        return Outcome::Failed;
+    }
+    let formatted = match format_source(&source) {
+        Ok(f) => f,
+        Err(errors) => {
+            report_syntax_errors(&errors, "<stdin>", &source);
+            return Outcome::Invalid;
+        }
+    };
+    if check {
+        if formatted == source {
+            return Outcome::Unchanged;
+        }
+        println!("<stdin>");
+        return Outcome::Changed;
+    }
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out
+        .write_all(formatted.as_bytes())
+        .and_then(|()| out.flush())
+    {
+        eprintln!("error: cannot write standard output: {e}");
+        return Outcome::Failed;
+    }
+    if formatted == source {
+        Outcome::Unchanged
+    } else {
+        Outcome::Changed
+    }
+}
+
+fn run_file(path: &Path, check: bool) -> Outcome {
+    let name = path.display().to_string();
+    let source = match std::fs::read_to_string(path) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: cannot read `{name}`: {e}");
+            return Outcome::Failed;
+        }
+    };
+    let formatted = match format_source(&source) {
+        Ok(f) => f,
+        Err(errors) => {
+            report_syntax_errors(&errors, &name, &source);
+            return Outcome::Invalid;
+        }
+    };
+    if formatted == source {
+        return Outcome::Unchanged;
+    }
+    if check {
+        println!("{name}");
+        return Outcome::Changed;
+    }
+    match write_atomically(path, &formatted) {
+        Ok(()) => Outcome::Changed,
+        Err(e) => {
+            eprintln!("error: cannot write `{name}`: {e}");
+            Outcome::Failed
+        }
+    }
+}
+
+/// Write a temporary file next to `path`, then rename it over `path`: a reader sees
+/// the old text or the new one, never half of it. The file keeps its permissions.
+fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let file_name = path
+        .file_name()
+        .map_or_else(|| "egraph".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = dir.join(format!(".{file_name}.egc-fmt-{}.tmp", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(text.as_bytes())?;
+        f.sync_all()?;
+        if let Ok(meta) = std::fs::metadata(path) {
+            std::fs::set_permissions(&tmp, meta.permissions())?;
+        }
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// Syntax errors as the checker reports them (miette's graphical report on stderr).
+fn report_syntax_errors(errors: &[SyntaxError], name: &str, source: &str) {
+    let mut diagnostics: Vec<Diagnostic> = crate::check::check_source(source)
+        .diagnostics
+        .into_iter()
+        .filter(|d| d.code == diag::codes::SYNTAX)
+        .collect();
+    if diagnostics.is_empty() {
+        diagnostics = errors.iter().map(syntax_diagnostic).collect();
+    }
+    let no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
+    let style = HumanStyle {
+        color: !no_color && std::io::stderr().is_terminal(),
+        width: None,
+    };
+    eprint!("{}", diag::render_human(&diagnostics, name, source, style));
+    let n = diagnostics.len();
+    eprintln!(
+        "{name}: {n} syntax error{}; not formatted",
+        if n == 1 { "" } else { "s" }
+    );
+}
+
+fn syntax_diagnostic(e: &SyntaxError) -> Diagnostic {
+    Diagnostic {
+        code: diag::codes::SYNTAX,
+        severity: Severity::Error,
+        message: e.message.clone(),
+        help: None,
+        labels: vec![Label::primary(e.span, "here")],
+    }
+}
