@@ -2,6 +2,7 @@
 
 mod check;
 mod fmt;
+mod graph;
 
 use std::process::ExitCode;
 
@@ -28,6 +29,12 @@ pub enum Command {
     /// canonical layout), 1 when a file has syntax errors (it is left alone) or, with
     /// `--check`, would change, 2 when a file cannot be read or written.
     Fmt(fmt::FmtArgs),
+    /// Print the graph as Graphviz DOT: the event layer, and one cluster per control
+    /// node holding its points (thesis Fig. 3.4).
+    ///
+    /// Exit status: 0 when written, 1 when the file has errors, 2 when a file cannot
+    /// be read or written, or `--format svg` finds no Graphviz `dot`.
+    Graph(graph::GraphArgs),
 }
 
 /// Exit codes: the file is wrong (1) vs. the tool failed (2).
@@ -50,5 +57,6 @@ pub fn main() -> ExitCode {
     match cli.command {
         Command::Check(args) => check::run(&args),
         Command::Fmt(args) => fmt::run(&args),
+        Command::Graph(args) => graph::run(&args),
     }
 }

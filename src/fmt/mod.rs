@@ -9,6 +9,7 @@
 //! AST and on where comments and line breaks between objective terms are, so printing
 //! the printed text again gives the same text.
 
+pub mod dot;
 mod printer;
 
 use crate::syntax::{self, ast};
