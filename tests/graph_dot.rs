@@ -1,0 +1,226 @@
+//! `egc graph`: DOT snapshots of the examples, their structure counted from the AST
+//! independently of the DOT writer, SVG through Graphviz when it is installed, and
+//! the command line's exit codes.
+
+use std::path::{Path, PathBuf};
+
+use assert_cmd::Command;
+use egc::syntax::ast::{ExprKind, Item, UnaryOp};
+
+fn examples() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .expect("examples/")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().and_then(|e| e.to_str()) == Some("egraph"))
+        .collect();
+    v.sort();
+    assert!(v.len() >= 3);
+    v
+}
+
+fn dot_of(path: &Path) -> String {
+    let out = Command::cargo_bin("egc")
+        .expect("binary")
+        .arg("graph")
+        .arg(path)
+        .output()
+        .expect("runs");
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("utf-8")
+}
+
+#[test]
+fn dot_snapshots() {
+    for path in examples() {
+        let name = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("")
+            .to_string();
+        insta::assert_snapshot!(format!("dot_{name}"), dot_of(&path));
+    }
+}
+
+#[test]
+fn dot_structure_matches_the_source() {
+    for path in examples() {
+        let source = std::fs::read_to_string(&path).expect("read");
+        let file = egc::syntax::parse(&source);
+        let dot = dot_of(&path);
+        let controls: Vec<&str> = file
+            .items
+            .iter()
+            .filter_map(|i| match i {
+                Item::Control(c) => Some(c.name.name.as_str()),
+                _ => None,
+            })
+            .collect();
+        let events = file
+            .items
+            .iter()
+            .filter(|i| matches!(i, Item::Start(_) | Item::Event(_) | Item::End(_)))
+            .count();
+        let edges: Vec<_> = file
+            .items
+            .iter()
+            .filter_map(|i| match i {
+                Item::Edge(e) => Some(e),
+                _ => None,
+            })
+            .collect();
+        // A lead, read off the source: `by -x` or `by learn INIT in [LO, HI]` with HI < 0.
+        let leads = edges
+            .iter()
+            .filter(|e| match e.by.as_ref().map(|b| &b.kind) {
+                Some(ExprKind::Unary(UnaryOp::Neg, _)) => true,
+                Some(ExprKind::Learn { hi, .. }) => {
+                    matches!(hi.kind, ExprKind::Unary(UnaryOp::Neg, _))
+                }
+                _ => false,
+            })
+            .count();
+        let ee = edges
+            .iter()
+            .filter(|e| e.from.point.is_none() && e.to.point.is_none())
+            .count();
+        for c in &controls {
+            assert!(dot.contains(&format!("subgraph cluster_{c} {{")), "{c}");
+            for p in ["start", "peak", "end"] {
+                assert!(
+                    dot.contains(&format!("\"{c}.{p}\" [shape=circle")),
+                    "{c}.{p}"
+                );
+            }
+        }
+        assert_eq!(dot.matches("subgraph cluster_").count(), controls.len());
+        assert_eq!(dot.matches("shape=doublecircle").count(), events);
+        // Edges between nodes, plus two width edges inside every bell cluster.
+        assert_eq!(
+            dot.matches(" -> ").count(),
+            edges.len() + 2 * controls.len()
+        );
+        assert_eq!(
+            dot.matches("style=dashed").count(),
+            leads,
+            "{}",
+            path.display()
+        );
+        assert_eq!(
+            dot.matches("penwidth=2.2").count(),
+            ee,
+            "{}",
+            path.display()
+        );
+        assert!(leads > 0 && ee > 0);
+        // Every edge's `by` metric appears as written in its label.
+        for e in &edges {
+            if let Some(by) = &e.by {
+                let written = &source[by.span.start..by.span.end];
+                assert!(dot.contains(&format!("by {written}")), "{written}");
+            }
+        }
+    }
+}
+
+fn dot_available() -> bool {
+    std::process::Command::new("dot")
+        .arg("-V")
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+#[test]
+fn graphviz_renders_every_example() {
+    if !dot_available() {
+        eprintln!("skipped: Graphviz `dot` is not on PATH (install graphviz to run this test)");
+        return;
+    }
+    for path in examples() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let svg = dir.path().join("g.svg");
+        let out = Command::cargo_bin("egc")
+            .expect("binary")
+            .args(["graph", "--format", "svg", "--out"])
+            .arg(&svg)
+            .arg(&path)
+            .output()
+            .expect("runs");
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = std::fs::read_to_string(&svg).expect("svg written");
+        assert!(text.contains("<svg"), "{}", path.display());
+        // Every node made it into the drawing.
+        assert!(text.contains("C11.start") && text.contains("<title>Ee</title>"));
+    }
+}
+
+#[test]
+fn svg_without_graphviz_says_so() {
+    let path = &examples()[0];
+    let out = Command::cargo_bin("egc")
+        .expect("binary")
+        .args(["graph", "--format", "svg"])
+        .arg(path)
+        .env("PATH", "")
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("not on PATH") && err.contains("install Graphviz"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn files_with_errors_get_no_graph() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("bad.egraph");
+    std::fs::write(
+        &path,
+        "start Es;\nend Ee when t > 1;\nEs -> Ee;\nEs -> Ex;\n",
+    )
+    .expect("write");
+    let out = Command::cargo_bin("egc")
+        .expect("binary")
+        .arg("graph")
+        .arg(&path)
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("EG101"), "{err}");
+}
+
+#[test]
+fn out_writes_the_dot_file() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out_path = dir.path().join("g.dot");
+    let path = &examples()[0];
+    let out = Command::cargo_bin("egc")
+        .expect("binary")
+        .args(["graph", "--out"])
+        .arg(&out_path)
+        .arg(path)
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(0));
+    assert!(out.stdout.is_empty());
+    assert_eq!(
+        std::fs::read_to_string(&out_path).expect("written"),
+        dot_of(path)
+    );
+}
