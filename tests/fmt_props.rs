@@ -174,3 +174,42 @@ fn mutations_reach_comments_inside_statements() {
         "only {inside} of {total} mutants have inner comments"
     );
 }
+
+/// Statements as tokens; the test puts random blanks, line breaks and comments
+/// between every two tokens.
+const STATEMENTS: &[&[&str]] = &[
+    &["world", "hopper", "{", "dt", "=", "0.001", ";", "J1.range", "=", "[", "-", "pi", "/", "2", ",", "pi", "/", "2", "]", ";", "trampoline", "=", "off", ";", "}"],
+    &["port", "u1", "->", "J1", ";"],
+    &["start", "Es", ";"],
+    &["event", "E1", "\"landing\"", "when", "contact", "(", "L3", ")", "&&", "!", "(", "L0.vz", ">=", "0", ")", ";"],
+    &["end", "Ee", "when", "L0.vz", "<=", "0", ";"],
+    &["Es", "->", "E1", "predict", "(", "sqrt", "(", "2", "*", "g", "*", "clearance", "+", "L0.vz", "^", "2", ")", "+", "L0.vz", ")", "/", "g", ";"],
+    &["E1", "->", "C11.peak", "by", "learn", "-", "0.10", "in", "[", "-", "0.20", ",", "-", "0.001", "]", ";"],
+    &["control", "C11", "\"hip bend\"", "on", "u1", "=", "bell", "(", "width_b", ":", "learn", "0.10", "in", "[", "0.01", ",", "0.15", "]", ",", "width_f", ":", "0.1", ",", "peak", ":", "-", "3e1", ")", ";"],
+    &["maximize", "at", "Ee", ":", "2.5", "*", "height", "+", "2", "*", "(", "1", "+", "L0.R33", ")", "^", "2", "-", "max", "(", "t", ",", "1", ")", "+", "norm", "(", "L0.wx", ",", "L0.wy", ")", ";"],
+    &["learn", "{", "runs", "=", "3", ";", "optimizer", "=", "mgg-spx", ";", "}"],
+];
+
+const SEPARATORS: &[&str] = &[" ", " ", " ", "\n", "\n\n\n", "  /* b */ ", " // l\n", "\n// own\n", " /* m\n   n */ "];
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    #[test]
+    fn fmt_keeps_comments_between_any_tokens(
+        statements in proptest::collection::vec(0..STATEMENTS.len(), 1..6),
+        seps in proptest::collection::vec(0..SEPARATORS.len(), 200),
+    ) {
+        let mut source = String::new();
+        let mut k = 0;
+        for &s in &statements {
+            for token in STATEMENTS[s] {
+                source.push_str(token);
+                source.push_str(SEPARATORS[seps[k % seps.len()]]);
+                k += 1;
+            }
+        }
+        let formatted = format_and_verify(&source);
+        prop_assert!(formatted.is_some(), "does not parse:\n{}", source);
+    }
+}
