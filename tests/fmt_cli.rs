@@ -120,3 +120,22 @@ fn examples_pass_fmt_check() {
         text(&out.stdout)
     );
 }
+
+#[cfg(unix)]
+#[test]
+fn a_symbolic_link_stays_a_link() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let real = dir.path().join("real.egraph");
+    let link = dir.path().join("link.egraph");
+    std::fs::write(&real, MESSY).expect("write");
+    std::os::unix::fs::symlink(&real, &link).expect("symlink");
+    let out = egc().arg("fmt").arg(&link).output().expect("runs");
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .expect("stat")
+            .file_type()
+            .is_symlink()
+    );
+    assert_eq!(std::fs::read_to_string(&real).expect("read"), CANONICAL);
+}

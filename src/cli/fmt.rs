@@ -132,8 +132,11 @@ fn run_file(path: &Path, check: bool) -> Outcome {
 }
 
 /// Write a temporary file next to `path`, then rename it over `path`: a reader sees
-/// the old text or the new one, never half of it. The file keeps its permissions.
+/// the old text or the new one, never half of it. The file keeps its permissions, and
+/// a symbolic link stays a link (the file it points to is replaced).
 fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
+    let resolved = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    let path = resolved.as_path();
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
