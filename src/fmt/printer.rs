@@ -313,9 +313,15 @@ impl<'a> Printer<'a> {
     }
 
     fn blank_between(&self, a: usize, b: usize) -> bool {
-        self.src
-            .get(a..b)
-            .is_some_and(|gap| gap.matches('\n').count() >= 2)
+        // A line of the gap that is blank, between its first and last (partial) lines;
+        // not just two line breaks, since the gap may hold a `;` (see `semi`).
+        self.src.get(a..b).is_some_and(|gap| {
+            let lines: Vec<&str> = gap.split('\n').collect();
+            lines.len() > 2
+                && lines[1..lines.len() - 1]
+                    .iter()
+                    .any(|l| l.trim().is_empty())
+        })
     }
 
     /// Comments before `limit` on lines of their own at `indent`, each after a blank
@@ -354,16 +360,19 @@ impl<'a> Printer<'a> {
         let mut after = end;
         let mut collected: Vec<&str> = Vec::new();
         while let Some(c) = self.pending.get(self.next) {
-            if c.span.start >= limit
-                || self
-                    .src
+            let same_line = if c.span.start < end {
+                // Written before the `;` in the source (see `semi`).
+                !self.starts_line(c.span.start)
+            } else {
+                self.src
                     .get(after..c.span.start)
-                    .is_none_or(|g| g.contains('\n'))
-            {
+                    .is_some_and(|g| !g.contains('\n'))
+            };
+            if c.span.start >= limit || !same_line {
                 break;
             }
             self.next += 1;
-            after = c.span.end;
+            after = c.span.end.max(end);
             if c.text.contains('\n') || self.break_pending {
                 // A block comment over several lines is written as is, not aligned.
                 for t in collected.drain(..) {
@@ -373,6 +382,10 @@ impl<'a> Printer<'a> {
                 self.comment_inline(c);
             } else {
                 collected.push(comment_text(c));
+            }
+            if is_line_comment(c) {
+                // It ends the line, even where the source has a `;` after it.
+                break;
             }
         }
         if !collected.is_empty() {
@@ -461,9 +474,19 @@ impl<'a> Printer<'a> {
         self.token(i.span.start, &i.name);
     }
 
-    /// The `;` that ends the statement `span`.
-    fn semi(&mut self, span: Span) {
-        self.token(span.end.saturating_sub(1), ";");
+    /// The `;` that ends the statement `span`. Comments between the last token and the
+    /// `;` are left for [`Printer::trailing`] and [`Printer::own_line_comments`]: they
+    /// end up after the `;`, where a reader looks for them.
+    fn semi(&mut self, _span: Span) {
+        self.text(";");
+    }
+
+    /// Whether only blanks precede `pos` on its source line.
+    fn starts_line(&self, pos: usize) -> bool {
+        self.src
+            .get(..pos)
+            .and_then(|before| before.rsplit('\n').next())
+            .is_some_and(|line| line.trim().is_empty())
     }
 
     fn label(&mut self, l: &ast::StrLit) {
