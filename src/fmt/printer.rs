@@ -453,13 +453,13 @@ impl<'a> Printer<'a> {
                 self.sym(p.name.span.end, p.joint.span.start, "->");
                 self.space();
                 self.ident(&p.joint);
-                self.semi(p.span);
+                self.semi();
             }
             Item::Start(s) => {
                 self.token(s.span.start, "start");
                 self.space();
                 self.ident(&s.name);
-                self.semi(s.span);
+                self.semi();
             }
             Item::Event(e) => self.event("event", e),
             Item::End(e) => self.event("end", e),
@@ -477,7 +477,7 @@ impl<'a> Printer<'a> {
     /// The `;` that ends the statement `span`. Comments between the last token and the
     /// `;` are left for [`Printer::trailing`] and [`Printer::own_line_comments`]: they
     /// end up after the `;`, where a reader looks for them.
-    fn semi(&mut self, _span: Span) {
+    fn semi(&mut self) {
         self.text(";");
     }
 
@@ -508,7 +508,7 @@ impl<'a> Printer<'a> {
         self.sym(after, e.condition.span.start, "when");
         self.space();
         self.expr(&e.condition);
-        self.semi(e.span);
+        self.semi();
     }
 
     fn point(&mut self, p: &PointRef) {
@@ -539,7 +539,7 @@ impl<'a> Printer<'a> {
             self.space();
             self.expr(predict);
         }
-        self.semi(e.span);
+        self.semi();
     }
 
     /// `{`, the entries one per line at one indentation level, `}`.
@@ -617,7 +617,7 @@ impl<'a> Printer<'a> {
             }
             WorldValue::Off(s) => self.token(s.start, "off"),
         }
-        self.semi(e.span);
+        self.semi();
     }
 
     fn learn(&mut self, l: &LearnBlock) {
@@ -633,7 +633,7 @@ impl<'a> Printer<'a> {
                 p.sym(e.key.span.end, e.value.span.start, "=");
                 p.space();
                 p.expr(&e.value);
-                p.semi(e.span);
+                p.semi();
             },
         );
     }
@@ -742,7 +742,7 @@ impl<'a> Printer<'a> {
         }
         self.token(rparen, ")");
         self.cont = INDENT;
-        self.semi(c.span);
+        self.semi();
     }
 
     fn measure_arg_value(&self, a: &ast::Arg, init_w: Option<usize>) -> usize {
@@ -818,7 +818,7 @@ impl<'a> Printer<'a> {
         if !broken {
             self.space();
             self.expr(&m.expr);
-            self.semi(m.span);
+            self.semi();
             return;
         }
         let first = terms[0].1;
@@ -850,7 +850,7 @@ impl<'a> Printer<'a> {
             self.expr(t);
             prev = t;
         }
-        self.semi(m.span);
+        self.semi();
     }
 
     // ---- expressions -----------------------------------------------------------
