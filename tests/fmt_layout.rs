@@ -85,6 +85,11 @@ fn layout_rules() {
             "a -> b;   // x\nc -> dd;  // y\n",
         ),
         ("a -> b;\n\n\n\nc -> d;", "a -> b;\n\nc -> d;\n"),
+        (
+            "a -> b; // x\r\n\r\nc -> d;\r\n",
+            "a -> b;  // x\n\nc -> d;\n",
+        ),
+        ("\u{feff}start Es;", "start Es;\n"),
         ("", ""),
         ("// only a comment   ", "// only a comment\n"),
     ];
