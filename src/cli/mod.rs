@@ -9,6 +9,8 @@ mod simulate;
 
 pub use common::{load_program, write_atomic};
 pub use params::ParamsFile;
+mod fmt;
+mod graph;
 
 use std::process::ExitCode;
 
@@ -43,6 +45,18 @@ pub enum Command {
     /// Exit status: 0 when done, 1 if the file has errors, 2 on usage or I/O errors,
     /// 130 when interrupted.
     Learn(learn::LearnArgs),
+    /// Rewrite files in the canonical layout (in place; `-` or no file: stdin to stdout).
+    ///
+    /// Exit status: 0 when done (with `--check`: when every file is already in the
+    /// canonical layout), 1 when a file has syntax errors (it is left alone) or, with
+    /// `--check`, would change, 2 when a file cannot be read or written.
+    Fmt(fmt::FmtArgs),
+    /// Print the graph as Graphviz DOT: the event layer, and one cluster per control
+    /// node holding its points (thesis Fig. 3.4).
+    ///
+    /// Exit status: 0 when written, 1 when the file has errors, 2 when a file cannot
+    /// be read or written, or `--format svg` finds no Graphviz `dot`.
+    Graph(graph::GraphArgs),
 }
 
 /// Exit codes: the file is wrong (1) vs. the tool failed (2).
@@ -66,5 +80,7 @@ pub fn main() -> ExitCode {
         Command::Check(args) => check::run(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::Learn(args) => learn::run(&args),
+        Command::Fmt(args) => fmt::run(&args),
+        Command::Graph(args) => graph::run(&args),
     }
 }
