@@ -12,6 +12,7 @@ pub mod diag;
 pub mod exec;
 pub mod graph;
 pub mod learn;
+pub mod lsp;
 pub mod plot;
 pub mod sim;
 pub mod syntax;

@@ -1,6 +1,7 @@
 //! The `egc` command line: one file per subcommand.
 
 mod check;
+mod lsp;
 
 use std::process::ExitCode;
 
@@ -21,6 +22,9 @@ pub enum Command {
     /// Exit status: 0 when no file has an error (warnings may be printed), 1 when one
     /// has, 2 when a file cannot be read or the arguments are wrong.
     Check(check::CheckArgs),
+    /// Run the language server on stdin/stdout (diagnostics, hover, go to definition,
+    /// completion), for editors.
+    Lsp(lsp::LspArgs),
 }
 
 /// Exit codes: the file is wrong (1) vs. the tool failed (2).
@@ -42,5 +46,6 @@ pub fn main() -> ExitCode {
     };
     match cli.command {
         Command::Check(args) => check::run(&args),
+        Command::Lsp(args) => lsp::run(&args),
     }
 }

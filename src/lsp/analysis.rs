@@ -1,0 +1,344 @@
+//! One open document: its text, parse, check, and an index of every name in it (what
+//! each occurrence refers to), which hover, go to definition and completion read.
+
+use std::collections::HashMap;
+
+use crate::check;
+use crate::diag::Diagnostic;
+use crate::syntax::{
+    self,
+    ast::{self, ExprKind, Item, Span},
+};
+
+use super::text::LineIndex;
+
+/// What kind of node a name declares.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NodeKind {
+    Start,
+    Event,
+    End,
+    Control,
+}
+
+/// A declared node (first declaration of its name).
+#[derive(Clone, Debug)]
+pub struct NodeDecl {
+    pub kind: NodeKind,
+    pub name: ast::Ident,
+    pub label: Option<String>,
+    /// Control nodes: the port written and the primitive.
+    pub port: Option<ast::Ident>,
+    pub primitive: Option<ast::Ident>,
+    /// Events: the condition's span.
+    pub condition: Option<Span>,
+}
+
+/// A declared port (first declaration of its name).
+#[derive(Clone, Debug)]
+pub struct PortDecl {
+    pub name: ast::Ident,
+    pub joint: ast::Ident,
+}
+
+/// What an occurrence of text refers to.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Target {
+    /// A node name, declared or referenced.
+    Node(String),
+    /// `C11.peak`'s point part: (node, point).
+    Point(String, String),
+    Port(String),
+    /// A dotted name in an expression, as written (`L0.vz`, `pi`, `height`).
+    Name(String),
+    /// A link named as `contact`'s argument.
+    Link(String),
+    Function(String),
+    /// `learn INIT in [LO, HI]`: the parameter's name where one may stand, and the
+    /// three parts' spans.
+    Learn {
+        param: Option<String>,
+        init: Span,
+        lo: Span,
+        hi: Span,
+    },
+}
+
+#[derive(Clone, Debug)]
+pub struct Occurrence {
+    pub span: Span,
+    pub target: Target,
+}
+
+/// Everything the server knows about one version of a document.
+pub struct Document {
+    pub text: String,
+    pub version: i32,
+    pub lines: LineIndex,
+    pub file: ast::File,
+    pub diagnostics: Vec<Diagnostic>,
+    pub nodes: HashMap<String, NodeDecl>,
+    pub ports: HashMap<String, PortDecl>,
+    /// Sorted by span start.
+    pub occurrences: Vec<Occurrence>,
+}
+
+impl Document {
+    pub fn new(text: String, version: i32) -> Self {
+        let file = syntax::parse(&text);
+        let (diagnostics, _, _) = check::check_file(&file);
+        let lines = LineIndex::new(&text);
+        let mut doc = Document {
+            text,
+            version,
+            lines,
+            file,
+            diagnostics,
+            nodes: HashMap::new(),
+            ports: HashMap::new(),
+            occurrences: Vec::new(),
+        };
+        doc.index();
+        doc
+    }
+
+    /// The innermost occurrence at a byte offset (a cursor just after a name still
+    /// touches it).
+    pub fn at(&self, offset: usize) -> Option<&Occurrence> {
+        self.occurrences
+            .iter()
+            .filter(|o| o.span.start <= offset && offset <= o.span.end)
+            .min_by_key(|o| o.span.len())
+    }
+
+    /// The source text of a span ("" if it is not one).
+    pub fn slice(&self, span: Span) -> &str {
+        self.text.get(span.start..span.end).unwrap_or("")
+    }
+
+    fn index(&mut self) {
+        let mut occ = Vec::new();
+        for item in &self.file.items {
+            match item {
+                Item::World(_) => {}
+                Item::Port(p) => {
+                    self.ports
+                        .entry(p.name.name.clone())
+                        .or_insert_with(|| PortDecl {
+                            name: p.name.clone(),
+                            joint: p.joint.clone(),
+                        });
+                    occ.push(Occurrence {
+                        span: p.name.span,
+                        target: Target::Port(p.name.name.clone()),
+                    });
+                }
+                Item::Start(s) => {
+                    declare(
+                        &mut self.nodes,
+                        NodeDecl {
+                            kind: NodeKind::Start,
+                            name: s.name.clone(),
+                            label: None,
+                            port: None,
+                            primitive: None,
+                            condition: None,
+                        },
+                    );
+                    occ.push(node_occurrence(&s.name));
+                }
+                Item::Event(e) | Item::End(e) => {
+                    let kind = if matches!(item, Item::End(_)) {
+                        NodeKind::End
+                    } else {
+                        NodeKind::Event
+                    };
+                    declare(
+                        &mut self.nodes,
+                        NodeDecl {
+                            kind,
+                            name: e.name.clone(),
+                            label: e.label.as_ref().map(|l| l.value.clone()),
+                            port: None,
+                            primitive: None,
+                            condition: Some(e.condition.span),
+                        },
+                    );
+                    occ.push(node_occurrence(&e.name));
+                    expr_occurrences(&e.condition, None, &mut occ);
+                }
+                Item::Control(c) => {
+                    declare(
+                        &mut self.nodes,
+                        NodeDecl {
+                            kind: NodeKind::Control,
+                            name: c.name.clone(),
+                            label: c.label.as_ref().map(|l| l.value.clone()),
+                            port: Some(c.port.clone()),
+                            primitive: Some(c.primitive.clone()),
+                            condition: None,
+                        },
+                    );
+                    occ.push(node_occurrence(&c.name));
+                    occ.push(Occurrence {
+                        span: c.port.span,
+                        target: Target::Port(c.port.name.clone()),
+                    });
+                    for a in &c.args {
+                        // The checker names a primitive argument's parameter `C11.width_b`.
+                        let param = format!("{}.{}", c.name.name, a.name.name);
+                        expr_occurrences(&a.value, Some(&param), &mut occ);
+                    }
+                }
+                Item::Edge(e) => {
+                    for r in [&e.from, &e.to] {
+                        occ.push(node_occurrence(&r.node));
+                        if let Some(p) = &r.point {
+                            occ.push(Occurrence {
+                                span: p.span,
+                                target: Target::Point(r.node.name.clone(), p.name.clone()),
+                            });
+                        }
+                    }
+                    // The checker names an edge's parameter `E1->C11.peak`.
+                    let param = format!("{}->{}", ref_text(&e.from), ref_text(&e.to));
+                    if let Some(by) = &e.by {
+                        expr_occurrences(by, Some(&param), &mut occ);
+                    }
+                    if let Some(predict) = &e.predict {
+                        expr_occurrences(predict, None, &mut occ);
+                    }
+                }
+                Item::Maximize(m) => {
+                    if let Some(at) = &m.at {
+                        occ.push(node_occurrence(at));
+                    }
+                    expr_occurrences(&m.expr, None, &mut occ);
+                }
+                Item::Learn(_) => {}
+            }
+        }
+        occ.sort_by_key(|o| (o.span.start, o.span.end));
+        self.occurrences = occ;
+    }
+
+    /// Where a target is declared: a node's or a port's name.
+    pub fn definition(&self, target: &Target) -> Option<Span> {
+        match target {
+            Target::Node(n) | Target::Point(n, _) => self.nodes.get(n).map(|d| d.name.span),
+            Target::Port(p) => self.ports.get(p).map(|d| d.name.span),
+            _ => None,
+        }
+    }
+
+    /// A part of a `learn` as written, with its value when it is a plain constant
+    /// (`pi / 2` -> `pi / 2 (1.5708)`).
+    pub fn value_text(&self, span: Span) -> String {
+        let src = self.slice(span).trim().to_string();
+        match syntax::parse_expr(&src).ok().as_ref().and_then(constant) {
+            Some(v) if src.parse::<f64>().is_err() => format!("{src} ({v:.4})"),
+            _ => src,
+        }
+    }
+}
+
+/// The value of a constant built from numbers, `pi` and arithmetic (`g` depends on the
+/// world, so it is left alone).
+fn constant(e: &ast::Expr) -> Option<f64> {
+    use ast::{BinaryOp as B, UnaryOp};
+    let v = match &e.kind {
+        ExprKind::Number(n) => *n,
+        ExprKind::Name(parts) if parts.len() == 1 && parts[0].name == "pi" => std::f64::consts::PI,
+        ExprKind::Paren(x) => constant(x)?,
+        ExprKind::Unary(UnaryOp::Neg, x) => -constant(x)?,
+        ExprKind::Binary(op, a, b) => {
+            let (a, b) = (constant(a)?, constant(b)?);
+            match op {
+                B::Add => a + b,
+                B::Sub => a - b,
+                B::Mul => a * b,
+                B::Div => a / b,
+                B::Pow => a.powf(b),
+                _ => return None,
+            }
+        }
+        _ => return None,
+    };
+    v.is_finite().then_some(v)
+}
+
+/// The first declaration of a name wins (the checker reports the others).
+fn declare(nodes: &mut HashMap<String, NodeDecl>, decl: NodeDecl) {
+    nodes.entry(decl.name.name.clone()).or_insert(decl);
+}
+
+fn node_occurrence(name: &ast::Ident) -> Occurrence {
+    Occurrence {
+        span: name.span,
+        target: Target::Node(name.name.clone()),
+    }
+}
+
+fn ref_text(r: &ast::PointRef) -> String {
+    match &r.point {
+        Some(p) => format!("{}.{}", r.node.name, p.name),
+        None => r.node.name.clone(),
+    }
+}
+
+/// Every name, call and `learn` in an expression; `param` is the parameter name a
+/// `learn` here gets (`None` where the checker forbids one).
+fn expr_occurrences(e: &ast::Expr, param: Option<&str>, out: &mut Vec<Occurrence>) {
+    match &e.kind {
+        ExprKind::Number(_) | ExprKind::Bool(_) => {}
+        ExprKind::Name(parts) => {
+            if let (Some(first), Some(last)) = (parts.first(), parts.last()) {
+                let text = parts
+                    .iter()
+                    .map(|p| p.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(".");
+                out.push(Occurrence {
+                    span: first.span.to(last.span),
+                    target: Target::Name(text),
+                });
+            }
+        }
+        ExprKind::Unary(_, x) | ExprKind::Paren(x) => expr_occurrences(x, param, out),
+        ExprKind::Binary(_, a, b) => {
+            expr_occurrences(a, param, out);
+            expr_occurrences(b, param, out);
+        }
+        ExprKind::Call(f, args) => {
+            out.push(Occurrence {
+                span: f.span,
+                target: Target::Function(f.name.clone()),
+            });
+            for a in args {
+                match &a.kind {
+                    ExprKind::Name(parts) if f.name == "contact" && parts.len() == 1 => {
+                        out.push(Occurrence {
+                            span: a.span,
+                            target: Target::Link(parts[0].name.clone()),
+                        });
+                    }
+                    _ => expr_occurrences(a, param, out),
+                }
+            }
+        }
+        ExprKind::Learn { init, lo, hi } => {
+            out.push(Occurrence {
+                span: e.span,
+                target: Target::Learn {
+                    param: param.map(str::to_string),
+                    init: init.span,
+                    lo: lo.span,
+                    hi: hi.span,
+                },
+            });
+            for x in [init, lo, hi] {
+                expr_occurrences(x, param, out);
+            }
+        }
+    }
+}

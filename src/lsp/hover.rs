@@ -1,0 +1,131 @@
+//! Hover: what a name means (a state name's meaning and unit, a node's kind and label, a
+//! port's joint) and what a `learn` tunes.
+
+use lsp_types::{Hover, HoverContents, MarkupContent, MarkupKind};
+
+use super::analysis::{Document, NodeKind, Target};
+use super::states;
+
+/// The hover text at a byte offset, if the offset is on something with a meaning.
+pub fn hover(doc: &Document, offset: usize) -> Option<Hover> {
+    let occ = doc.at(offset)?;
+    let value = describe(doc, &occ.target)?;
+    Some(Hover {
+        contents: HoverContents::Markup(MarkupContent {
+            kind: MarkupKind::Markdown,
+            value,
+        }),
+        range: Some(doc.lines.range(&doc.text, occ.span)),
+    })
+}
+
+/// The Markdown text for a target.
+pub fn describe(doc: &Document, target: &Target) -> Option<String> {
+    match target {
+        Target::Node(n) => describe_node(doc, n),
+        Target::Point(n, p) => {
+            let what = point_meaning(p).unwrap_or("not a point of a `bell`");
+            let node = describe_node(doc, n).unwrap_or_else(|| format!("unknown node `{n}`"));
+            Some(format!("point `{p}` of `{n}`: {what}\n\n{node}"))
+        }
+        Target::Port(p) => {
+            let decl = doc.ports.get(p)?;
+            let joint = &decl.joint.name;
+            Some(match states::role(joint) {
+                Some(role) => format!("port `{p}` -> joint `{joint}` ({role})"),
+                None => format!("port `{p}` -> `{joint}` (not a joint of the hopper)"),
+            })
+        }
+        Target::Name(n) => describe_name(n),
+        Target::Link(l) => {
+            let role = states::role(l).filter(|_| l.starts_with('L'))?;
+            Some(format!("link `{l}` ({role})"))
+        }
+        Target::Function(f) => function_meaning(f).map(|m| format!("`{f}`: {m}")),
+        Target::Learn {
+            param,
+            init,
+            lo,
+            hi,
+        } => {
+            let (init, lo, hi) = (
+                doc.value_text(*init),
+                doc.value_text(*lo),
+                doc.value_text(*hi),
+            );
+            let bounds = format!("init `{init}`, range [`{lo}`, `{hi}`]");
+            Some(match param {
+                Some(p) => format!("learn parameter `{p}`\n\n{bounds}"),
+                None => format!("`learn` where no parameter may stand\n\n{bounds}"),
+            })
+        }
+    }
+}
+
+fn describe_node(doc: &Document, name: &str) -> Option<String> {
+    let d = doc.nodes.get(name)?;
+    let label = d
+        .label
+        .as_ref()
+        .map_or(String::new(), |l| format!(" \"{l}\""));
+    let when = d
+        .condition
+        .map_or(String::new(), |c| format!("\n\nwhen `{}`", doc.slice(c)));
+    Some(match d.kind {
+        NodeKind::Start => format!("start node `{name}`{label}: occurs at t = 0"),
+        NodeKind::Event => format!("event `{name}`{label}{when}"),
+        NodeKind::End => format!("end node `{name}`{label}: reaching it finishes the graph{when}"),
+        NodeKind::Control => {
+            let port = d.port.as_ref().map_or("?", |p| p.name.as_str());
+            let joint = doc
+                .ports
+                .get(port)
+                .map_or(String::new(), |p| format!(" (joint `{}`)", p.joint.name));
+            let primitive = d.primitive.as_ref().map_or("?", |p| p.name.as_str());
+            format!("control node `{name}`{label} on port `{port}`{joint}, `{primitive}`")
+        }
+    })
+}
+
+fn describe_name(name: &str) -> Option<String> {
+    match name {
+        "pi" => Some("`pi`: the constant π = 3.14159…".into()),
+        "g" => Some(
+            "`g`: gravitational acceleration of the world [m/s^2] (9.8 unless the world sets `gravity`)"
+                .into(),
+        ),
+        _ => {
+            let (meaning, unit) = states::describe(name)?;
+            Some(format!("`{name}`: {meaning} [{unit}]"))
+        }
+    }
+}
+
+/// The points of a `bell` (thesis 3.2: a C-node's points).
+pub fn point_meaning(point: &str) -> Option<&'static str> {
+    match point {
+        "start" => Some("the pulse begins (torque 0)"),
+        "peak" => Some("the torque reaches `peak`, `width_b` after `start`"),
+        "end" => Some("the pulse ends (torque 0), `width_f` after `peak`"),
+        _ => None,
+    }
+}
+
+/// The built-in functions.
+pub fn function_meaning(f: &str) -> Option<&'static str> {
+    Some(match f {
+        "sqrt" => "square root",
+        "abs" => "absolute value",
+        "sin" => "sine (radians)",
+        "cos" => "cosine (radians)",
+        "tan" => "tangent (radians)",
+        "exp" => "exponential",
+        "ln" => "natural logarithm",
+        "min" => "the smallest argument",
+        "max" => "the largest argument",
+        "clamp" => "`clamp(x, lo, hi)`: x kept inside [lo, hi]",
+        "norm" => "Euclidean norm of the arguments",
+        "contact" => "`contact(L)`: link L touches the trampoline; `contact()`: any link does",
+        _ => return None,
+    })
+}
