@@ -58,29 +58,18 @@ pub fn run(args: &CheckArgs) -> ExitCode {
             }
         };
         let checked = check_source(&source);
-        let errors = checked
-            .diagnostics
-            .iter()
-            .filter(|d| d.severity == Severity::Error)
-            .count();
+        let errors = checked.diagnostics.iter().filter(|d| d.severity == Severity::Error).count();
         let warnings = checked.diagnostics.len() - errors;
         any_error |= errors > 0;
         match args.format {
             Format::Human => {
-                eprint!(
-                    "{}",
-                    diag::render_human(&checked.diagnostics, &name, &source, style)
-                );
+                eprint!("{}", diag::render_human(&checked.diagnostics, &name, &source, style));
                 if errors + warnings > 0 {
                     eprintln!("{name}: {}", summary(errors, warnings));
                 }
             }
             Format::Short => {
-                let _ = write!(
-                    stdout,
-                    "{}",
-                    diag::render_short(&checked.diagnostics, &name, &source)
-                );
+                let _ = write!(stdout, "{}", diag::render_short(&checked.diagnostics, &name, &source));
             }
             Format::Json => json_files.push(diag::json_file(&checked.diagnostics, &name, &source)),
         }
