@@ -111,6 +111,70 @@ impl Document {
             .min_by_key(|o| o.span.len())
     }
 
+    /// What the text at a byte offset refers to: the parsed occurrence there, or, in a
+    /// statement that did not parse (a half-typed line), the word under the cursor when
+    /// it names a node, a point, a port or a state.
+    pub fn target_at(&self, offset: usize) -> Option<(Span, Target)> {
+        if let Some(o) = self.at(offset) {
+            return Some((o.span, o.target.clone()));
+        }
+        let in_comment = self
+            .file
+            .comments
+            .iter()
+            .any(|c| c.span.start <= offset && offset < c.span.end);
+        if in_comment || self.in_string(offset) {
+            return None;
+        }
+        let span = self.word_at(offset)?;
+        let word = self.slice(span);
+        let target = match word.split_once('.') {
+            _ if self.nodes.contains_key(word) => Target::Node(word.to_string()),
+            _ if self.ports.contains_key(word) => Target::Port(word.to_string()),
+            Some((node, point)) if self.nodes.contains_key(node) => {
+                // On the node part, the node; on the point part, the point.
+                let dot = span.start + node.len();
+                if offset <= dot {
+                    return Some((Span::new(span.start, dot), Target::Node(node.to_string())));
+                }
+                Target::Point(node.to_string(), point.to_string())
+            }
+            _ if super::states::describe(word).is_some() => Target::Name(word.to_string()),
+            _ => return None,
+        };
+        Some((span, target))
+    }
+
+    /// The dotted word (`C11.peak`, `L0.vz`) around a byte offset.
+    fn word_at(&self, offset: usize) -> Option<Span> {
+        let is_word = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '.';
+        let offset = offset.min(self.text.len());
+        let before = self.text.get(..offset)?;
+        let after = self.text.get(offset..)?;
+        let start = before
+            .char_indices()
+            .rev()
+            .take_while(|(_, c)| is_word(*c))
+            .last()
+            .map_or(offset, |(i, _)| i);
+        let mut end = offset + after.find(|c: char| !is_word(c)).unwrap_or(after.len());
+        // `C11.` while typing: the word is `C11`.
+        while end > start && self.text.as_bytes().get(end - 1) == Some(&b'.') {
+            end -= 1;
+        }
+        let span = Span::new(start, end);
+        let word = self.slice(span);
+        (!word.is_empty() && !word.starts_with('.')).then_some(span)
+    }
+
+    /// Whether an offset is inside a string on its line (an odd number of quotes before
+    /// it), for lines the parser could not read.
+    fn in_string(&self, offset: usize) -> bool {
+        let before = self.text.get(..offset).unwrap_or("");
+        let line = before.rsplit('\n').next().unwrap_or("");
+        line.matches('"').count() % 2 == 1
+    }
+
     /// The source text of a span ("" if it is not one).
     pub fn slice(&self, span: Span) -> &str {
         self.text.get(span.start..span.end).unwrap_or("")

@@ -8,14 +8,14 @@ use super::states;
 
 /// The hover text at a byte offset, if the offset is on something with a meaning.
 pub fn hover(doc: &Document, offset: usize) -> Option<Hover> {
-    let occ = doc.at(offset)?;
-    let value = describe(doc, &occ.target)?;
+    let (span, target) = doc.target_at(offset)?;
+    let value = describe(doc, &target)?;
     Some(Hover {
         contents: HoverContents::Markup(MarkupContent {
             kind: MarkupKind::Markdown,
             value,
         }),
-        range: Some(doc.lines.range(&doc.text, occ.span)),
+        range: Some(doc.lines.range(&doc.text, span)),
     })
 }
 

@@ -137,8 +137,8 @@ impl Server {
 
     fn definition(&self, p: &TextDocumentPositionParams) -> Option<GotoDefinitionResponse> {
         let (doc, offset) = self.at(p)?;
-        let occ = doc.at(offset)?;
-        let span = doc.definition(&occ.target)?;
+        let (_, target) = doc.target_at(offset)?;
+        let span = doc.definition(&target)?;
         Some(GotoDefinitionResponse::Scalar(Location::new(
             p.text_document.uri.clone(),
             doc.lines.range(&doc.text, span),
@@ -216,10 +216,9 @@ pub fn diagnostics(uri: &Uri, doc: &Document) -> Vec<LspDiagnostic> {
 fn to_lsp(uri: &Uri, doc: &Document, d: &diag::Diagnostic) -> LspDiagnostic {
     let primary = d.labels.iter().find(|l| l.primary).or(d.labels.first());
     let range = doc.lines.range(&doc.text, d.primary_span());
+    // The primary label's text is what an editor shows at the range: the message alone
+    // reads whole (the checker writes it so), with the help line after it.
     let mut message = d.message.clone();
-    if let Some(label) = primary.filter(|l| !l.message.is_empty()) {
-        message.push_str(&format!(": {}", label.message));
-    }
     if let Some(help) = &d.help {
         message.push_str(&format!("\nhelp: {help}"));
     }

@@ -1,0 +1,231 @@
+//! The language server's behaviour against independent computations: the checker's
+//! own diagnostics and parameters, hand-counted UTF-16 positions, the checker's idea
+//! of which state names exist.
+
+#[path = "lsp/client.rs"]
+mod client;
+
+use client::{Client, position_of};
+use egc::check;
+use egc::diag::codes;
+use egc::lsp::{analysis::Document, states};
+use egc::syntax;
+use serde_json::Value;
+
+const HOP: &str = include_str!("../examples/hop.egraph");
+
+fn codes_of(published: &Value) -> Vec<String> {
+    published["diagnostics"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .map(|d| d["code"].as_str().unwrap_or("").to_string())
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+#[test]
+fn published_codes_are_the_checkers() {
+    let text = "port u1 -> J1;\nport u9 -> J9;\nstart Es;\nevent E1 when contact(L3);\n\
+                event E1 when true;\nend Ee when L0.vz <= 0;\nEs -> E1;\nE1 -> Ee;\n\
+                E1 -> Ee predict 1;\n";
+    let file = syntax::parse(text);
+    let (expected, _, _) = check::check_file(&file);
+    assert!(!expected.is_empty());
+    let mut client = Client::start();
+    let published = client.open(text);
+    let want: Vec<String> = expected.iter().map(|d| d.code.to_string()).collect();
+    assert_eq!(codes_of(&published), want);
+    // Severity: 1 error, 2 warning, as the checker says.
+    for (d, e) in published["diagnostics"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .zip(&expected)
+    {
+        let severity = if e.is_error() { 1 } else { 2 };
+        assert_eq!(d["severity"], severity, "{d}");
+    }
+    client.shutdown();
+}
+
+#[test]
+fn the_examples_are_clean_and_a_change_is_rechecked() {
+    let mut client = Client::start();
+    let published = client.open(HOP);
+    assert_eq!(codes_of(&published), Vec::<String>::new(), "{published}");
+    assert_eq!(published["version"], 1);
+    let broken = HOP.replace("when L0.vz <= 0", "when L0.vzz <= 0");
+    let published = client.change(2, &broken);
+    assert_eq!(codes_of(&published), vec![codes::UNKNOWN_NAME.to_string()]);
+    assert_eq!(published["version"], 2);
+    let published = client.change(3, HOP);
+    assert_eq!(codes_of(&published), Vec::<String>::new());
+    client.shutdown();
+}
+
+#[test]
+fn positions_count_utf16_units_after_non_ascii_text() {
+    // `着地` is 2 units, `🦘` is 2 (a surrogate pair), the comment's kana 1 each.
+    let text = "// ジャンプ 🦘\nport u1 -> J1;\nstart Es;\nevent E1 \"着地🦘\" when nope;\n";
+    let mut client = Client::start();
+    let published = client.open(text);
+    let unknown = published["diagnostics"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .find(|d| d["code"] == codes::UNKNOWN_NAME)
+        .cloned()
+        .unwrap_or(Value::Null);
+    // `event E1 "着地🦘" when ` is 9 + 1 + 2 + 2 + 1 + 6 = 21 units.
+    assert_eq!(unknown["range"]["start"]["line"], 3, "{published}");
+    assert_eq!(unknown["range"]["start"]["character"], 21, "{published}");
+    assert_eq!(unknown["range"]["end"]["character"], 25, "{published}");
+    // A hover request in UTF-16 lands on the right name: the label's units are skipped.
+    let hover = client.at("textDocument/hover", 3, 6);
+    let shown = hover["result"]["contents"]["value"].as_str().unwrap_or("");
+    assert!(shown.contains("着地🦘"), "{hover}");
+    assert_eq!(hover["result"]["range"]["start"]["character"], 6);
+    assert_eq!(hover["result"]["range"]["end"]["character"], 8);
+    client.shutdown();
+}
+
+#[test]
+fn secondary_labels_become_related_information() {
+    let text = "start Es;\nevent E1 when true;\nevent E1 when false;\n";
+    let file = syntax::parse(text);
+    let (expected, _, _) = check::check_file(&file);
+    let duplicate = expected
+        .iter()
+        .find(|d| d.code == codes::DUPLICATE_NAME)
+        .expect("the checker reports the duplicate");
+    let secondary: Vec<_> = duplicate.labels.iter().filter(|l| !l.primary).collect();
+    assert!(!secondary.is_empty());
+    let mut client = Client::start();
+    let published = client.open(text);
+    let d = published["diagnostics"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .find(|d| d["code"] == codes::DUPLICATE_NAME)
+        .cloned()
+        .unwrap_or(Value::Null);
+    let related = d["relatedInformation"]
+        .as_array()
+        .cloned()
+        .unwrap_or_default();
+    assert_eq!(related.len(), secondary.len(), "{d}");
+    // The first `E1` is on line 1, characters 6..8.
+    assert_eq!(related[0]["location"]["range"]["start"]["line"], 1);
+    assert_eq!(related[0]["location"]["range"]["start"]["character"], 6);
+    assert_eq!(related[0]["message"], secondary[0].message.as_str());
+    client.shutdown();
+}
+
+#[test]
+fn every_state_name_in_the_table_is_one_the_checker_accepts() {
+    for name in states::all_names() {
+        let text = format!("start Es;\nend Ee when {name} > 0;\nEs -> Ee;\n");
+        let (diagnostics, _, _) = check::check_file(&syntax::parse(&text));
+        assert!(
+            diagnostics.iter().all(|d| d.code != codes::UNKNOWN_NAME),
+            "`{name}`: {diagnostics:?}"
+        );
+        assert!(states::describe(&name).is_some());
+    }
+    // Names the checker rejects have no entry either.
+    for name in [
+        "L4.vz", "L0.q", "J0.q", "J1.vz", "tramp.x", "speed", "L0.R34",
+    ] {
+        let text = format!("start Es;\nend Ee when {name} > 0;\nEs -> Ee;\n");
+        let (diagnostics, _, _) = check::check_file(&syntax::parse(&text));
+        assert!(
+            diagnostics.iter().any(|d| d.code == codes::UNKNOWN_NAME),
+            "`{name}` is accepted by the checker"
+        );
+        assert!(states::describe(name).is_none(), "`{name}`");
+    }
+}
+
+#[test]
+fn learn_hover_names_the_checkers_parameters() {
+    let file = syntax::parse(HOP);
+    let (diagnostics, program, spans) = check::check_file(&file);
+    assert!(diagnostics.iter().all(|d| !d.is_error()), "{diagnostics:?}");
+    let program = program.expect("hop.egraph lowers");
+    assert_eq!(program.graph.params.len(), spans.len());
+    assert!(!spans.is_empty());
+    let doc = Document::new(HOP.to_string(), 1);
+    for (param, span) in program.graph.params.iter().zip(&spans) {
+        let hover = egc::lsp::hover::hover(&doc, span.learn.start).expect("a hover on `learn`");
+        let lsp_types::HoverContents::Markup(m) = hover.contents else {
+            panic!("markdown expected");
+        };
+        assert!(
+            m.value.contains(&format!("`{}`", param.name)),
+            "{}: {}",
+            param.name,
+            m.value
+        );
+        // The lower bound as shown, read back as a number.
+        let lo: f64 = m
+            .value
+            .split("range [`")
+            .nth(1)
+            .and_then(|rest| rest.split('`').next())
+            .and_then(|lo| lo.parse().ok())
+            .unwrap_or(f64::NAN);
+        assert!((lo - param.lo).abs() < 1e-12, "{}: {}", param.name, m.value);
+    }
+}
+
+#[test]
+fn definition_of_every_edge_end_is_its_declaration() {
+    let mut client = Client::start();
+    client.open(HOP);
+    let file = syntax::parse(HOP);
+    for item in &file.items {
+        let syntax::ast::Item::Edge(e) = item else {
+            continue;
+        };
+        for r in [&e.from, &e.to] {
+            let name = &r.node.name;
+            let offset = r.node.span.start;
+            let line = HOP[..offset].matches('\n').count() as u32;
+            let character = (offset - HOP[..offset].rfind('\n').map_or(0, |i| i + 1)) as u32;
+            let found = client.at("textDocument/definition", line, character);
+            // Declarations: `event E1`, `control C11`, ... : found by text, not the AST.
+            let decl = [
+                format!("event {name} "),
+                format!("control {name} "),
+                format!("start {name};"),
+                format!("end   {name} "),
+            ]
+            .iter()
+            .find_map(|d| {
+                HOP.find(d.as_str())
+                    .map(|i| i + d.find(name.as_str()).unwrap_or(0))
+            })
+            .unwrap_or_else(|| panic!("no declaration of `{name}`"));
+            let (want_line, want_char) = position_of(HOP, &HOP[decl..], 0);
+            let range = &found["result"]["range"]["start"];
+            assert_eq!(range["line"], want_line, "{name}: {found}");
+            assert_eq!(range["character"], want_char, "{name}: {found}");
+        }
+    }
+    client.shutdown();
+}
+
+#[test]
+fn unknown_requests_and_bad_parameters_get_errors_not_a_crash() {
+    let mut client = Client::start();
+    let r = client.request("textDocument/rename", serde_json::json!({}));
+    assert_eq!(r["error"]["code"], -32601, "{r}");
+    let r = client.request("textDocument/hover", serde_json::json!({"nonsense": 1}));
+    assert_eq!(r["error"]["code"], -32602, "{r}");
+    // A document never opened: no answer, but an answer.
+    let r = client.at("textDocument/hover", 0, 0);
+    assert_eq!(r["result"], Value::Null, "{r}");
+    client.shutdown();
+}
