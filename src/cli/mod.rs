@@ -1,6 +1,8 @@
 //! The `egc` command line: one file per subcommand.
 
 mod check;
+mod fmt;
+mod graph;
 mod lsp;
 
 use std::process::ExitCode;
@@ -22,6 +24,18 @@ pub enum Command {
     /// Exit status: 0 when no file has an error (warnings may be printed), 1 when one
     /// has, 2 when a file cannot be read or the arguments are wrong.
     Check(check::CheckArgs),
+    /// Rewrite files in the canonical layout (in place; `-` or no file: stdin to stdout).
+    ///
+    /// Exit status: 0 when done (with `--check`: when every file is already in the
+    /// canonical layout), 1 when a file has syntax errors (it is left alone) or, with
+    /// `--check`, would change, 2 when a file cannot be read or written.
+    Fmt(fmt::FmtArgs),
+    /// Print the graph as Graphviz DOT: the event layer, and one cluster per control
+    /// node holding its points (thesis Fig. 3.4).
+    ///
+    /// Exit status: 0 when written, 1 when the file has errors, 2 when a file cannot
+    /// be read or written, or `--format svg` finds no Graphviz `dot`.
+    Graph(graph::GraphArgs),
     /// Run the language server on stdin/stdout (diagnostics, hover, go to definition,
     /// completion), for editors.
     Lsp(lsp::LspArgs),
@@ -46,6 +60,8 @@ pub fn main() -> ExitCode {
     };
     match cli.command {
         Command::Check(args) => check::run(&args),
+        Command::Fmt(args) => fmt::run(&args),
+        Command::Graph(args) => graph::run(&args),
         Command::Lsp(args) => lsp::run(&args),
     }
 }
