@@ -63,8 +63,13 @@ fn fixtures() {
         let mut exchanges = Vec::new();
         for r in &fixture.requests {
             let (line, character) = position_of(&text, &r.at, r.nth);
-            let params = json!({"textDocument": {"uri": URI},
-                                "position": {"line": line, "character": character}});
+            let params = if r.method == "textDocument/formatting" {
+                json!({"textDocument": {"uri": URI},
+                       "options": {"tabSize": 4, "insertSpaces": true}})
+            } else {
+                json!({"textDocument": {"uri": URI},
+                       "position": {"line": line, "character": character}})
+            };
             let response = client.request(&r.method, params.clone());
             exchanges.push(json!({
                 "cursor": cursor_line(&text, line, character),

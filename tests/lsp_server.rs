@@ -200,7 +200,7 @@ fn definition_of_every_edge_end_is_its_declaration() {
                 format!("event {name} "),
                 format!("control {name} "),
                 format!("start {name};"),
-                format!("end   {name} "),
+                format!("end {name} "),
             ]
             .iter()
             .find_map(|d| {
@@ -226,6 +226,57 @@ fn unknown_requests_and_bad_parameters_get_errors_not_a_crash() {
     assert_eq!(r["error"]["code"], -32602, "{r}");
     // A document never opened: no answer, but an answer.
     let r = client.at("textDocument/hover", 0, 0);
+    assert_eq!(r["result"], Value::Null, "{r}");
+    client.shutdown();
+}
+
+/// Apply LSP text edits (UTF-16 ranges) to a text, counting units by hand.
+fn apply_edits(text: &str, edits: &[Value]) -> String {
+    let offset = |p: &Value| -> usize {
+        let line = p["line"].as_u64().unwrap_or(0) as usize;
+        let character = p["character"].as_u64().unwrap_or(0) as usize;
+        let start: usize = text.split_inclusive('\n').take(line).map(str::len).sum();
+        let mut units = 0;
+        for (i, c) in text[start..].char_indices() {
+            if units >= character || c == '\n' {
+                return start + i;
+            }
+            units += c.len_utf16();
+        }
+        text.len()
+    };
+    let mut out = text.to_string();
+    // Edits do not overlap; apply from the last one.
+    let mut edits: Vec<&Value> = edits.iter().collect();
+    edits.sort_by_key(|e| std::cmp::Reverse(offset(&e["range"]["start"])));
+    for e in edits {
+        let (a, b) = (offset(&e["range"]["start"]), offset(&e["range"]["end"]));
+        out.replace_range(a..b, e["newText"].as_str().unwrap_or(""));
+    }
+    out
+}
+
+#[test]
+fn formatting_gives_egc_fmts_layout() {
+    let text = "// 跳躍 🦘\nport   u1->J1;\nstart Es;event E1 \"着地\" when contact( L3 );\n\
+                end Ee when L0.vz<=0;\nEs->E1;E1->Ee;\n";
+    let want = egc::fmt::format_source(text).expect("the text parses");
+    assert_ne!(want, text);
+    let mut client = Client::start();
+    client.open(text);
+    let options = serde_json::json!({"textDocument": {"uri": client::URI},
+                                     "options": {"tabSize": 4, "insertSpaces": true}});
+    let r = client.request("textDocument/formatting", options.clone());
+    let edits = r["result"].as_array().cloned().unwrap_or_default();
+    let formatted = apply_edits(text, &edits);
+    assert_eq!(formatted, want);
+    // Formatted text needs no edit.
+    client.change(2, &formatted);
+    let r = client.request("textDocument/formatting", options.clone());
+    assert_eq!(r["result"], serde_json::json!([]), "{r}");
+    // A file with a syntax error is left alone, as `egc fmt` leaves it.
+    client.change(3, "start Es;\nevent E1 when ;\n");
+    let r = client.request("textDocument/formatting", options);
     assert_eq!(r["result"], Value::Null, "{r}");
     client.shutdown();
 }

@@ -16,15 +16,15 @@ use lsp_server::{Connection, ErrorCode, Message, Notification, Request, RequestI
 use lsp_types::{
     CompletionOptions, CompletionResponse, Diagnostic as LspDiagnostic,
     DiagnosticRelatedInformation, DiagnosticSeverity, DidChangeTextDocumentParams,
-    DidCloseTextDocumentParams, DidOpenTextDocumentParams, GotoDefinitionParams,
-    GotoDefinitionResponse, HoverParams, HoverProviderCapability, Location, NumberOrString, OneOf,
-    PositionEncodingKind, PublishDiagnosticsParams, ServerCapabilities, TextDocumentPositionParams,
-    TextDocumentSyncCapability, TextDocumentSyncKind, Uri,
+    DidCloseTextDocumentParams, DidOpenTextDocumentParams, DocumentFormattingParams,
+    GotoDefinitionParams, GotoDefinitionResponse, HoverParams, HoverProviderCapability, Location,
+    NumberOrString, OneOf, PositionEncodingKind, PublishDiagnosticsParams, ServerCapabilities,
+    TextDocumentPositionParams, TextDocumentSyncCapability, TextDocumentSyncKind, TextEdit, Uri,
     notification::{
         DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, Notification as _,
         PublishDiagnostics,
     },
-    request::{Completion, GotoDefinition, HoverRequest, Request as _},
+    request::{Completion, Formatting, GotoDefinition, HoverRequest, Request as _},
 };
 use serde_json::Value;
 
@@ -41,6 +41,7 @@ pub fn capabilities() -> ServerCapabilities {
         text_document_sync: Some(TextDocumentSyncCapability::Kind(TextDocumentSyncKind::FULL)),
         hover_provider: Some(HoverProviderCapability::Simple(true)),
         definition_provider: Some(OneOf::Left(true)),
+        document_formatting_provider: Some(OneOf::Left(true)),
         completion_provider: Some(CompletionOptions {
             trigger_characters: Some(vec![".".into()]),
             ..CompletionOptions::default()
@@ -101,6 +102,9 @@ impl Server {
                     })
                 })
             }
+            Formatting::METHOD => self.with_params(req.params, |s, p: DocumentFormattingParams| {
+                s.format(p.text_document.uri.as_str())
+            }),
             _ => {
                 return Response::new_err(
                     id,
@@ -133,6 +137,24 @@ impl Server {
         let doc = self.documents.get(p.text_document.uri.as_str())?;
         let offset = doc.lines.offset(&doc.text, p.position);
         Some((doc, offset))
+    }
+
+    /// `egc fmt`'s layout as one edit over the whole text; none when the text is already
+    /// canonical, and no answer (null) when it has syntax errors, which the formatter
+    /// refuses, as `egc fmt` does.
+    fn format(&self, uri: &str) -> Option<Vec<TextEdit>> {
+        let doc = self.documents.get(uri)?;
+        if !doc.file.errors.is_empty() {
+            return None;
+        }
+        let formatted = crate::fmt::format_file(&doc.text, &doc.file);
+        if formatted == doc.text {
+            return Some(Vec::new());
+        }
+        let whole = doc
+            .lines
+            .range(&doc.text, crate::syntax::ast::Span::new(0, doc.text.len()));
+        Some(vec![TextEdit::new(whole, formatted)])
     }
 
     fn definition(&self, p: &TextDocumentPositionParams) -> Option<GotoDefinitionResponse> {
