@@ -280,3 +280,54 @@ fn formatting_gives_egc_fmts_layout() {
     assert_eq!(r["result"], Value::Null, "{r}");
     client.shutdown();
 }
+
+/// The state names and units of the language reference's table, expanded (`Lk.x` for
+/// k = 0..3, `Jk.q` for k = 1..3, `Lk.R11` .. `Lk.R33` for the nine elements).
+fn documented_states() -> Vec<(String, String)> {
+    let docs = include_str!("../docs/language.md");
+    let section = docs
+        .split("### State names")
+        .nth(1)
+        .and_then(|s| s.split("\n## ").next())
+        .expect("the reference has a state names table");
+    let mut out = Vec::new();
+    for row in section.lines().filter(|l| l.starts_with("| `")) {
+        let cells: Vec<&str> = row.trim_matches('|').split('|').map(str::trim).collect();
+        let unit = cells.last().copied().unwrap_or("").to_string();
+        let mut names: Vec<String> = cells[0]
+            .split('`')
+            .skip(1)
+            .step_by(2)
+            .map(str::to_string)
+            .collect();
+        if cells[0].contains("..") {
+            names = (1..=3)
+                .flat_map(|i| (1..=3).map(move |j| format!("Lk.R{i}{j}")))
+                .collect();
+        }
+        for n in names {
+            if let Some(q) = n.strip_prefix("Lk.") {
+                out.extend((0..4).map(|k| (format!("L{k}.{q}"), unit.clone())));
+            } else if let Some(q) = n.strip_prefix("Jk.") {
+                out.extend((1..4).map(|k| (format!("J{k}.{q}"), unit.clone())));
+            } else {
+                out.push((n, unit.clone()));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn the_state_table_is_the_references() {
+    let documented = documented_states();
+    let mut want: Vec<&str> = documented.iter().map(|(n, _)| n.as_str()).collect();
+    let mut have = states::all_names();
+    want.sort_unstable();
+    have.sort_unstable();
+    assert_eq!(have, want);
+    for (name, unit) in &documented {
+        let (_, u) = states::describe(name).expect("described");
+        assert_eq!(u, unit, "`{name}`");
+    }
+}

@@ -37,7 +37,7 @@ pub enum Command {
     /// be read or written, or `--format svg` finds no Graphviz `dot`.
     Graph(graph::GraphArgs),
     /// Run the language server on stdin/stdout (diagnostics, hover, go to definition,
-    /// completion), for editors.
+    /// completion, formatting), for editors.
     Lsp(lsp::LspArgs),
 }
 

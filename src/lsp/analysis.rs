@@ -54,6 +54,10 @@ pub enum Target {
     /// A link named as `contact`'s argument.
     Link(String),
     Function(String),
+    /// A control node's primitive (`bell`).
+    Primitive(String),
+    /// A primitive argument's name (`width_b`).
+    Argument(String),
     /// `learn INIT in [LO, HI]`: the parameter's name where one may stand, and the
     /// three parts' spans.
     Learn {
@@ -248,7 +252,15 @@ impl Document {
                         span: c.port.span,
                         target: Target::Port(c.port.name.clone()),
                     });
+                    occ.push(Occurrence {
+                        span: c.primitive.span,
+                        target: Target::Primitive(c.primitive.name.clone()),
+                    });
                     for a in &c.args {
+                        occ.push(Occurrence {
+                            span: a.name.span,
+                            target: Target::Argument(a.name.name.clone()),
+                        });
                         // The checker names a primitive argument's parameter `C11.width_b`.
                         let param = format!("{}.{}", c.name.name, a.name.name);
                         expr_occurrences(&a.value, Some(&param), &mut occ);

@@ -28,6 +28,14 @@ pub fn complete(doc: &Document, offset: usize) -> Vec<CompletionItem> {
     while !doc.text.is_char_boundary(offset) {
         offset -= 1;
     }
+    let in_comment = doc.file.comments.iter().any(|c| {
+        // A `//` comment runs to the end of its line: a cursor there is still in it.
+        let line_comment = c.text.starts_with("//");
+        c.span.start < offset && (offset < c.span.end || (line_comment && offset == c.span.end))
+    });
+    if in_comment {
+        return Vec::new();
+    }
     let before = &doc.text[..offset];
     // The word being typed, and what stands before it.
     let word_start = before

@@ -41,6 +41,13 @@ pub fn describe(doc: &Document, target: &Target) -> Option<String> {
             let role = states::role(l).filter(|_| l.starts_with('L'))?;
             Some(format!("link `{l}` ({role})"))
         }
+        Target::Primitive(p) => (p == "bell").then(|| {
+            "primitive `bell`: one bell-shaped torque pulse, points `start`, `peak`, `end`; \
+             arguments `width_b` (start -> peak [s]), `width_f` (peak -> end [s]), `peak` \
+             (torque at the peak [Nm])"
+                .to_string()
+        }),
+        Target::Argument(a) => argument_meaning(a).map(|m| format!("`{a}`: {m}")),
         Target::Function(f) => function_meaning(f).map(|m| format!("`{f}`: {m}")),
         Target::Learn {
             param,
@@ -107,6 +114,16 @@ pub fn point_meaning(point: &str) -> Option<&'static str> {
         "start" => Some("the pulse begins (torque 0)"),
         "peak" => Some("the torque reaches `peak`, `width_b` after `start`"),
         "end" => Some("the pulse ends (torque 0), `width_f` after `peak`"),
+        _ => None,
+    }
+}
+
+/// The arguments of a `bell`.
+pub fn argument_meaning(arg: &str) -> Option<&'static str> {
+    match arg {
+        "width_b" => Some("time from `start` to `peak` [s]"),
+        "width_f" => Some("time from `peak` to `end` [s]"),
+        "peak" => Some("torque at the peak [Nm]"),
         _ => None,
     }
 }

@@ -1,7 +1,9 @@
 //! `egc lsp`: a language server over stdio (diagnostics, hover, go to definition,
-//! completion) on top of the parser and the checker. Synchronous: one loop reads a
-//! message, answers it, and reads the next; a change re-parses and re-checks the whole
-//! file, which takes well under a frame for files of the thesis' size.
+//! completion, formatting) on top of the parser, the checker and `egc fmt`.
+//!
+//! Synchronous: one loop reads a message, answers it, and reads the next; a change
+//! re-parses and re-checks the whole file, which takes about a millisecond for the
+//! thesis' graphs (see `benches/lsp.rs`).
 
 pub mod analysis;
 pub mod completion;
@@ -64,6 +66,10 @@ pub fn run(connection: &Connection) -> Result<(), ServerError> {
                 }
                 let response = server.request(req);
                 connection.sender.send(Message::Response(response))?;
+            }
+            Message::Notification(note) if note.method == "exit" => {
+                // `exit` without `shutdown`: stop all the same (the editor is leaving).
+                return Ok(());
             }
             Message::Notification(note) => {
                 for out in server.notification(note) {
