@@ -33,6 +33,10 @@ impl LineIndex {
         while !text.is_char_boundary(offset) {
             offset -= 1;
         }
+        // Between `\r` and `\n` is no position: the line ends before the `\r`.
+        if offset > 0 && text[offset..].starts_with('\n') && text[..offset].ends_with('\r') {
+            offset -= 1;
+        }
         let line = self.starts.partition_point(|&s| s <= offset) - 1;
         let start = self.starts[line];
         let character = text[start..offset].encode_utf16().count();
@@ -106,8 +110,13 @@ mod tests {
     fn round_trip_on_every_boundary() {
         let text = "// ジャンプ 🦘\nevent E1 \"着地\" when x;\r\nend\n";
         let index = LineIndex::new(text);
-        for (offset, _) in text.char_indices() {
+        for (offset, c) in text.char_indices() {
             let p = index.position(text, offset);
+            if c == '\n' && text[..offset].ends_with('\r') {
+                // The `\n` of a `\r\n` has the `\r`'s position.
+                assert_eq!(p, index.position(text, offset - 1));
+                continue;
+            }
             assert_eq!(index.offset(text, p), offset, "{p:?}");
         }
         // The kangaroo is two UTF-16 units: the line's length is 3 + 4 + 1 + 2.
