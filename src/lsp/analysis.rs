@@ -81,6 +81,8 @@ pub struct Document {
     pub lines: LineIndex,
     pub file: ast::File,
     pub diagnostics: Vec<Diagnostic>,
+    /// The parser or the checker failed on this text (a bug, reported to the user).
+    pub internal_error: bool,
     pub nodes: HashMap<String, NodeDecl>,
     pub ports: HashMap<String, PortDecl>,
     /// Sorted by span start.
@@ -89,8 +91,15 @@ pub struct Document {
 
 impl Document {
     pub fn new(text: String, version: i32) -> Self {
-        let file = syntax::parse(&text);
-        let (diagnostics, _, _) = check::check_file(&file);
+        // A bug in the parser or the checker must not take the editor's server down:
+        // the document is kept (without its problems) and the failure is reported.
+        let analysed = std::panic::catch_unwind(|| {
+            let file = syntax::parse(&text);
+            let (diagnostics, _, _) = check::check_file(&file);
+            (file, diagnostics)
+        });
+        let internal_error = analysed.is_err();
+        let (file, diagnostics) = analysed.unwrap_or_default();
         let lines = LineIndex::new(&text);
         let mut doc = Document {
             text,
@@ -98,6 +107,7 @@ impl Document {
             lines,
             file,
             diagnostics,
+            internal_error,
             nodes: HashMap::new(),
             ports: HashMap::new(),
             occurrences: Vec::new(),

@@ -13,8 +13,9 @@ pub mod text;
 
 use std::collections::HashMap;
 use std::error::Error;
+use std::panic::AssertUnwindSafe;
 
-use lsp_server::{Connection, ErrorCode, Message, Notification, Request, RequestId, Response};
+use lsp_server::{Connection, ErrorCode, Message, Notification, Request, Response};
 use lsp_types::{
     CompletionOptions, CompletionResponse, Diagnostic as LspDiagnostic,
     DiagnosticRelatedInformation, DiagnosticSeverity, DidChangeTextDocumentParams,
@@ -64,7 +65,17 @@ pub fn run(connection: &Connection) -> Result<(), ServerError> {
                 if connection.handle_shutdown(&req)? {
                     return Ok(());
                 }
-                let response = server.request(req);
+                let id = req.id.clone();
+                let method = req.method.clone();
+                // A bug in one answer must not end the session.
+                let response = std::panic::catch_unwind(AssertUnwindSafe(|| server.request(req)))
+                    .unwrap_or_else(|_| {
+                        Response::new_err(
+                            id,
+                            ErrorCode::InternalError as i32,
+                            format!("internal error while answering `{method}`"),
+                        )
+                    });
                 connection.sender.send(Message::Response(response))?;
             }
             Message::Notification(note) if note.method == "exit" => {
@@ -235,10 +246,20 @@ fn publish(uri: &Uri, doc: &Document) -> Notification {
 /// label's range, the help line after the message, secondary labels as related
 /// information.
 pub fn diagnostics(uri: &Uri, doc: &Document) -> Vec<LspDiagnostic> {
-    doc.diagnostics
+    let mut out: Vec<LspDiagnostic> = doc
+        .diagnostics
         .iter()
         .map(|d| to_lsp(uri, doc, d))
-        .collect()
+        .collect();
+    if doc.internal_error {
+        out.push(LspDiagnostic {
+            severity: Some(DiagnosticSeverity::ERROR),
+            source: Some("egc".into()),
+            message: "internal error: the checker failed on this text (a bug in egc)".into(),
+            ..LspDiagnostic::default()
+        });
+    }
+    out
 }
 
 fn to_lsp(uri: &Uri, doc: &Document, d: &diag::Diagnostic) -> LspDiagnostic {
@@ -271,9 +292,4 @@ fn to_lsp(uri: &Uri, doc: &Document, d: &diag::Diagnostic) -> LspDiagnostic {
         related_information: (!related.is_empty()).then_some(related),
         ..LspDiagnostic::default()
     }
-}
-
-/// A request id for tests and tools that drive [`Server`] directly.
-pub fn request_id(n: i32) -> RequestId {
-    RequestId::from(n)
 }
