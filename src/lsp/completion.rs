@@ -45,6 +45,9 @@ pub fn complete(doc: &Document, offset: usize) -> Vec<CompletionItem> {
         .last()
         .map_or(offset, |(i, _)| i);
     let head = &before[..word_start];
+    if let Some(block) = enclosing_block(head) {
+        return in_block(block, head);
+    }
     if let Some(owner_text) = head.strip_suffix('.') {
         let owner_start = owner_text
             .char_indices()
@@ -63,6 +66,129 @@ pub fn complete(doc: &Document, offset: usize) -> Vec<CompletionItem> {
         "on" => ports(doc),
         "at" => nodes(doc, |k| k != NodeKind::Control),
         _ => everything(doc),
+    }
+}
+
+/// The settings of a `world` block (the language reference's table): key, meaning.
+const WORLD_KEYS: &[(&str, &str)] = &[
+    (
+        "drop_height",
+        "trampoline surface to the top of the robot at t = 0 [m]",
+    ),
+    ("dt", "simulator and controller step [s]"),
+    ("duration", "time limit of one run [s]"),
+    ("gravity", "gravitational acceleration, along -z [m/s^2]"),
+    ("trampoline", "`off`: no trampoline (free flight)"),
+];
+const JOINT_KEYS: &[(&str, &str)] = &[
+    ("range", "`[lo, hi]`: the joint's range [rad]"),
+    ("stiffness", "limit stiffness K_J [Nm/rad]"),
+    ("damping", "limit damping D_J [Nms/rad]"),
+    ("armature", "armature (rotor inertia) [kg m^2]"),
+    ("q0", "initial angle [rad]"),
+];
+const LINK_KEYS: &[(&str, &str)] = &[
+    ("mass", "the link's mass [kg]"),
+    ("length", "the link's length [m]"),
+    ("diameter", "the link's diameter [m]"),
+];
+const TRAMPOLINE_KEYS: &[(&str, &str)] = &[
+    ("mass", "surface mass M_f [kg]"),
+    ("stiffness", "surface spring K_f [N/m]"),
+    ("damping", "surface damper D_f [Ns/m]"),
+    ("depth_stiffness", "restoring coefficient K_d [N/m^3]"),
+    ("depth_damping", "viscous coefficient D_d [Ns/m^3]"),
+];
+/// The settings of a `learn` block.
+const LEARN_KEYS: &[(&str, &str)] = &[
+    ("population", "population size N_group"),
+    ("children", "children per generation N_child"),
+    ("parents", "parents per generation N_parent"),
+    ("mutation", "mutation probability in [0, 1]"),
+    ("generations", "generations per run"),
+    (
+        "evaluations",
+        "evaluation budget per run (instead of generations)",
+    ),
+    ("runs", "independent runs"),
+    ("seed", "master seed; per-run seeds derive from it"),
+    ("optimizer", "`mgg-spx`, `cmaes`, `sep-cmaes` or `random`"),
+    (
+        "init_spread",
+        "spread of the initial population around INIT, as a fraction of each range",
+    ),
+    ("mutation_mode", "`individual` or `gene`"),
+];
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Block {
+    World,
+    Learn,
+}
+
+/// The `world { ... }` or `learn { ... }` block the text before the cursor is open in
+/// (read from the text, so a block being typed counts).
+fn enclosing_block(head: &str) -> Option<Block> {
+    let open = head.rfind('{')?;
+    if head.rfind('}').is_some_and(|close| close > open) {
+        return None;
+    }
+    let before = head[..open].trim_end();
+    let statement_start = before.rfind([';', '}']).map_or(0, |i| i + 1);
+    let words: Vec<&str> = before[statement_start..]
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("//"))
+        .flat_map(str::split_whitespace)
+        .collect();
+    match words.as_slice() {
+        [.., "world", _] => Some(Block::World),
+        [.., "learn"] => Some(Block::Learn),
+        _ => None,
+    }
+}
+
+fn in_block(block: Block, head: &str) -> Vec<CompletionItem> {
+    let entry = head.rsplit(['{', ';']).next().unwrap_or("");
+    let keys = |list: &[(&str, &str)]| {
+        list.iter()
+            .map(|(k, m)| item(k, CompletionItemKind::PROPERTY, Some((*m).to_string())))
+            .collect()
+    };
+    if let Some((key, _)) = entry.split_once('=') {
+        // A value: the words a setting takes.
+        let words: &[&str] = match (block, key.trim()) {
+            (Block::World, "trampoline") => &["off"],
+            (Block::Learn, "optimizer") => &["mgg-spx", "cmaes", "sep-cmaes", "random"],
+            (Block::Learn, "mutation_mode") => &["individual", "gene"],
+            (Block::World, _) => &["pi", "g"],
+            _ => &[],
+        };
+        return words
+            .iter()
+            .map(|w| item(w, CompletionItemKind::VALUE, None))
+            .collect();
+    }
+    match (block, entry.trim().strip_suffix('.')) {
+        (Block::Learn, None) => keys(LEARN_KEYS),
+        (Block::World, None) => {
+            let mut items: Vec<CompletionItem> = keys(WORLD_KEYS);
+            for (who, role) in states::JOINTS.iter().chain(states::LINKS) {
+                items.push(item(
+                    who,
+                    CompletionItemKind::MODULE,
+                    Some((*role).to_string()),
+                ));
+            }
+            items
+        }
+        (Block::World, Some("trampoline")) => keys(TRAMPOLINE_KEYS),
+        (Block::World, Some(who)) if states::JOINTS.iter().any(|(j, _)| *j == who) => {
+            keys(JOINT_KEYS)
+        }
+        (Block::World, Some(who)) if states::LINKS.iter().any(|(l, _)| *l == who) => {
+            keys(LINK_KEYS)
+        }
+        _ => Vec::new(),
     }
 }
 
