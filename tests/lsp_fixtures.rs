@@ -63,7 +63,9 @@ fn fixtures() {
         let mut exchanges = Vec::new();
         for r in &fixture.requests {
             let (line, character) = position_of(&text, &r.at, r.nth);
-            let params = if r.method == "textDocument/formatting" {
+            let params = if r.method == "textDocument/documentSymbol" {
+                json!({"textDocument": {"uri": URI}})
+            } else if r.method == "textDocument/formatting" {
                 json!({"textDocument": {"uri": URI},
                        "options": {"tabSize": 4, "insertSpaces": true}})
             } else {

@@ -9,6 +9,7 @@ pub mod analysis;
 pub mod completion;
 pub mod hover;
 pub mod states;
+pub mod symbols;
 pub mod text;
 
 use std::collections::HashMap;
@@ -20,14 +21,17 @@ use lsp_types::{
     CompletionOptions, CompletionResponse, Diagnostic as LspDiagnostic,
     DiagnosticRelatedInformation, DiagnosticSeverity, DidChangeTextDocumentParams,
     DidCloseTextDocumentParams, DidOpenTextDocumentParams, DocumentFormattingParams,
-    GotoDefinitionParams, GotoDefinitionResponse, HoverParams, HoverProviderCapability, Location,
-    NumberOrString, OneOf, PositionEncodingKind, PublishDiagnosticsParams, ServerCapabilities,
-    TextDocumentPositionParams, TextDocumentSyncCapability, TextDocumentSyncKind, TextEdit, Uri,
+    DocumentSymbolParams, DocumentSymbolResponse, GotoDefinitionParams, GotoDefinitionResponse,
+    HoverParams, HoverProviderCapability, Location, NumberOrString, OneOf, PositionEncodingKind,
+    PublishDiagnosticsParams, ServerCapabilities, TextDocumentPositionParams,
+    TextDocumentSyncCapability, TextDocumentSyncKind, TextEdit, Uri,
     notification::{
         DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, Notification as _,
         PublishDiagnostics,
     },
-    request::{Completion, Formatting, GotoDefinition, HoverRequest, Request as _},
+    request::{
+        Completion, DocumentSymbolRequest, Formatting, GotoDefinition, HoverRequest, Request as _,
+    },
 };
 use serde_json::Value;
 
@@ -45,6 +49,7 @@ pub fn capabilities() -> ServerCapabilities {
         hover_provider: Some(HoverProviderCapability::Simple(true)),
         definition_provider: Some(OneOf::Left(true)),
         document_formatting_provider: Some(OneOf::Left(true)),
+        document_symbol_provider: Some(OneOf::Left(true)),
         completion_provider: Some(CompletionOptions {
             trigger_characters: Some(vec![".".into()]),
             ..CompletionOptions::default()
@@ -117,6 +122,13 @@ impl Server {
                     s.at(&p.text_document_position).map(|(doc, offset)| {
                         CompletionResponse::Array(completion::complete(doc, offset))
                     })
+                })
+            }
+            DocumentSymbolRequest::METHOD => {
+                self.with_params(req.params, |s, p: DocumentSymbolParams| {
+                    s.documents
+                        .get(p.text_document.uri.as_str())
+                        .map(|doc| DocumentSymbolResponse::Nested(symbols::outline(doc)))
                 })
             }
             Formatting::METHOD => self.with_params(req.params, |s, p: DocumentFormattingParams| {
