@@ -124,6 +124,11 @@ fn ask_everything(client: &mut Client, line: u32, character: u32) {
                "options": {"tabSize": 4, "insertSpaces": true}}),
     );
     assert!(r.get("error").is_none(), "formatting: {r}");
+    let r = client.request(
+        "textDocument/documentSymbol",
+        json!({"textDocument": {"uri": URI}}),
+    );
+    assert!(r.get("error").is_none(), "documentSymbol: {r}");
 }
 
 proptest! {
