@@ -13,6 +13,7 @@ pub mod exec;
 pub mod fmt;
 pub mod graph;
 pub mod learn;
+pub mod lsp;
 pub mod plot;
 pub mod sim;
 pub mod syntax;

@@ -73,9 +73,25 @@ pub struct LearnArgs {
     /// Continue the interrupted experiment in DIR, with its own settings.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "runs", "generations", "evaluations", "seed", "optimizer", "mutation_mode", "init_spread"])]
     pub resume: Option<PathBuf>,
+    /// What a candidate whose objective event never occurs is worth: `end` reads the
+    /// objective at the time limit (as `simulate` does); `fail` ranks it below every
+    /// candidate whose event occurred (the thesis evaluates at the apex only).
+    #[arg(long, value_enum)]
+    pub missed_objective: Option<MissedObjective>,
     /// No progress display.
     #[arg(long, short = 'q')]
     pub quiet: bool,
+}
+
+/// The value of a candidate whose objective event did not occur.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MissedObjective {
+    /// The objective read at the time limit.
+    #[default]
+    End,
+    /// A failed evaluation: below every candidate whose event occurred.
+    Fail,
 }
 
 /// Everything that fixes an experiment's result (`settings.json`).
@@ -88,6 +104,8 @@ struct Plan {
     settings: Settings,
     budget: Budget,
     runs: usize,
+    #[serde(default)]
+    missed_objective: MissedObjective,
 }
 
 /// A run's checkpoint (`runs/run-NN.json`).
@@ -111,6 +129,9 @@ pub fn run(args: &LearnArgs) -> ExitCode {
 }
 
 fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
+    if args.resume.is_some() && args.missed_objective.is_some() {
+        return Err(fail("`--resume` continues with the experiment's own settings; drop `--missed-objective`"));
+    }
     let (dir, source, plan) = match &args.resume {
         Some(dir) => {
             let source = std::fs::read_to_string(dir.join("input.egraph")).map_err(|e| {
@@ -249,7 +270,13 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
                 stop_at_objective: true,
             },
         )
-        .map_or(f64::NAN, |e| e.fitness())
+        .map_or(f64::NAN, |e| {
+            if plan.missed_objective == MissedObjective::Fail && !e.objective_event_occurred {
+                f64::NAN
+            } else {
+                e.fitness()
+            }
+        })
     };
     let io_error: Mutex<Option<String>> = Mutex::new(None);
     let finished = AtomicUsize::new(
@@ -387,6 +414,7 @@ fn make_plan(args: &LearnArgs, program: &Program, file_name: &str) -> Result<Pla
         settings: s,
         budget,
         runs,
+        missed_objective: args.missed_objective.unwrap_or_default(),
     })
 }
 
@@ -572,6 +600,7 @@ struct Summary<'a> {
     file: &'a str,
     optimizer: &'a str,
     mutation_mode: &'a str,
+    missed_objective: MissedObjective,
     settings: &'a Settings,
     budget: Budget,
     master_seed: u64,
@@ -693,6 +722,7 @@ fn write_results(
         file: &plan.file,
         optimizer: plan.optimizer.name(),
         mutation_mode: plan.settings.mutation_mode.name(),
+        missed_objective: plan.missed_objective,
         settings: &plan.settings,
         budget: plan.budget,
         master_seed: plan.settings.seed,

@@ -11,6 +11,7 @@ pub use common::{load_program, write_atomic};
 pub use params::ParamsFile;
 mod fmt;
 mod graph;
+mod lsp;
 
 use std::process::ExitCode;
 
@@ -57,6 +58,9 @@ pub enum Command {
     /// Exit status: 0 when written, 1 when the file has errors, 2 when a file cannot
     /// be read or written, or `--format svg` finds no Graphviz `dot`.
     Graph(graph::GraphArgs),
+    /// Run the language server on stdin/stdout (diagnostics, hover, go to definition,
+    /// completion, formatting), for editors.
+    Lsp(lsp::LspArgs),
 }
 
 /// Exit codes: the file is wrong (1) vs. the tool failed (2).
@@ -82,5 +86,6 @@ pub fn main() -> ExitCode {
         Command::Learn(args) => learn::run(&args),
         Command::Fmt(args) => fmt::run(&args),
         Command::Graph(args) => graph::run(&args),
+        Command::Lsp(args) => lsp::run(&args),
     }
 }
