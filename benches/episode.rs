@@ -26,7 +26,10 @@ fn episode(c: &mut Criterion) {
     };
     let recorded = run_episode(&p, &params, full).expect("the example runs");
     let steps = recorded.trajectory.len();
-    eprintln!("hop.egraph: {steps} steps, {:.3} s simulated", recorded.final_time);
+    eprintln!(
+        "hop.egraph: {steps} steps, {:.3} s simulated",
+        recorded.final_time
+    );
 
     let mut g = c.benchmark_group("episode");
     g.bench_function("simulate hop.egraph", |b| {

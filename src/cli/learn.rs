@@ -130,7 +130,9 @@ pub fn run(args: &LearnArgs) -> ExitCode {
 
 fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
     if args.resume.is_some() && args.missed_objective.is_some() {
-        return Err(fail("`--resume` continues with the experiment's own settings; drop `--missed-objective`"));
+        return Err(fail(
+            "`--resume` continues with the experiment's own settings; drop `--missed-objective`",
+        ));
     }
     let (dir, source, plan) = match &args.resume {
         Some(dir) => {
