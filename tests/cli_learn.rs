@@ -209,3 +209,47 @@ fn an_existing_experiment_is_not_overwritten() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--resume"));
 }
+
+#[test]
+fn compare_reports_both_experiments_and_a_rank_sum_test() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = short_hop(tmp.path());
+    let (a, b) = (tmp.path().join("mgg"), tmp.path().join("rnd"));
+    assert!(
+        learn(&file, &a, &["--runs", "3", "--generations", "2"])
+            .status
+            .success()
+    );
+    assert!(
+        learn(
+            &file,
+            &b,
+            &["--runs", "3", "--generations", "2", "--optimizer", "random"]
+        )
+        .status
+        .success()
+    );
+    let svg = tmp.path().join("cmp.svg");
+    let o = egc()
+        .arg("compare")
+        .arg(&a)
+        .arg(&b)
+        .arg("--svg")
+        .arg(&svg)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("mgg (mgg-spx)") && out.contains("rnd (random)"),
+        "{out}"
+    );
+    assert!(out.contains("p = "), "{out}");
+    assert!(read(&svg).starts_with("<svg"));
+    let o = egc()
+        .arg("compare")
+        .arg(tmp.path().join("nothing"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -2,6 +2,7 @@
 
 mod check;
 mod common;
+mod compare;
 mod learn;
 mod params;
 pub mod rewrite;
@@ -46,6 +47,8 @@ pub enum Command {
     /// Exit status: 0 when done, 1 if the file has errors, 2 on usage or I/O errors,
     /// 130 when interrupted.
     Learn(learn::LearnArgs),
+    /// Compare learning experiments: final results, rank-sum tests, mean curves.
+    Compare(compare::CompareArgs),
     /// Rewrite files in the canonical layout (in place; `-` or no file: stdin to stdout).
     ///
     /// Exit status: 0 when done (with `--check`: when every file is already in the
@@ -84,6 +87,7 @@ pub fn main() -> ExitCode {
         Command::Check(args) => check::run(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::Learn(args) => learn::run(&args),
+        Command::Compare(args) => compare::run(&args),
         Command::Fmt(args) => fmt::run(&args),
         Command::Graph(args) => graph::run(&args),
         Command::Lsp(args) => lsp::run(&args),

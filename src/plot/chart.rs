@@ -277,11 +277,18 @@ impl Chart {
                     .set("stroke-width", 1.5),
             );
         }
+        // Labels of markers that stand close together go on separate lines.
+        let mut last_label: Option<(f64, f64)> = None;
         for m in &self.markers {
             if m.x < x0 || m.x > x1 {
                 continue;
             }
             let px = sx(m.x);
+            let lift = match last_label {
+                Some((lx, lift)) if px - lx < 24.0 => lift + 12.0,
+                _ => 0.0,
+            };
+            last_label = Some((px, lift));
             g = g.add(
                 Line::new()
                     .set("x1", px)
@@ -291,7 +298,13 @@ impl Chart {
                     .set("stroke", "#000")
                     .set("stroke-dasharray", "4 3"),
             );
-            g = g.add(text(px + 3.0, top + ph - 4.0, &m.label, 10.0, "start"));
+            g = g.add(text(
+                px + 3.0,
+                top + ph - 4.0 - lift,
+                &m.label,
+                10.0,
+                "start",
+            ));
         }
         let mut ly = top + 6.0;
         for (name, color) in self
