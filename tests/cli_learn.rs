@@ -43,10 +43,27 @@ fn thread_count_does_not_change_the_result() {
     let file = short_hop(tmp.path());
     let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
     let args = ["--runs", "3", "--generations", "4"];
-    assert!(learn(&file, &a, &[&args[..], &["--jobs", "1"]].concat()).status.success());
-    assert!(learn(&file, &b, &[&args[..], &["--jobs", "2"]].concat()).status.success());
-    for f in ["best.egraph", "curve.csv", "evaluations.csv", "best.params.json"] {
-        assert_eq!(read(&a.join(f)), read(&b.join(f)), "{f} differs between --jobs 1 and 2");
+    assert!(
+        learn(&file, &a, &[&args[..], &["--jobs", "1"]].concat())
+            .status
+            .success()
+    );
+    assert!(
+        learn(&file, &b, &[&args[..], &["--jobs", "2"]].concat())
+            .status
+            .success()
+    );
+    for f in [
+        "best.egraph",
+        "curve.csv",
+        "evaluations.csv",
+        "best.params.json",
+    ] {
+        assert_eq!(
+            read(&a.join(f)),
+            read(&b.join(f)),
+            "{f} differs between --jobs 1 and 2"
+        );
     }
     // 3 runs x (generation 0 + 4) = 15 curve rows, 3 x (20 + 4 x 8) = 156 evaluations.
     assert_eq!(read(&a.join("curve.csv")).lines().count(), 1 + 15);
@@ -58,13 +75,27 @@ fn best_graph_and_parameters_reproduce_the_best_objective() {
     let tmp = tempfile::tempdir().unwrap();
     let file = short_hop(tmp.path());
     let out = tmp.path().join("o");
-    assert!(learn(&file, &out, &["--runs", "2", "--generations", "3"]).status.success());
-    let summary: serde_json::Value = serde_json::from_str(&read(&out.join("summary.json"))).unwrap();
+    assert!(
+        learn(&file, &out, &["--runs", "2", "--generations", "3"])
+            .status
+            .success()
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&read(&out.join("summary.json"))).unwrap();
     let best = summary["best_fitness"].as_f64().expect("a best fitness");
     // The written graph checks clean and, run as it is, reaches the same objective.
-    egc().arg("check").arg(out.join("best.egraph")).assert().success();
+    egc()
+        .arg("check")
+        .arg(out.join("best.egraph"))
+        .assert()
+        .success();
     let run = |args: &[&std::ffi::OsStr]| -> f64 {
-        let o = egc().arg("simulate").args(args).args(["--format", "json"]).output().unwrap();
+        let o = egc()
+            .arg("simulate")
+            .args(args)
+            .args(["--format", "json"])
+            .output()
+            .unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
         v["objective"].as_f64().expect("an objective")
@@ -99,20 +130,43 @@ fn an_interrupted_experiment_resumes_to_the_same_result() {
     let log = cut.join("runs").join("run-00.evals.csv");
     let t0 = Instant::now();
     while std::fs::metadata(&log).map_or(true, |m| m.len() == 0) {
-        assert!(t0.elapsed() < Duration::from_secs(60), "no evaluation logged");
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "no evaluation logged"
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
     // SAFETY: sending a signal to our own child process.
     unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
     let status = child.wait().unwrap();
-    assert_eq!(status.code(), Some(130), "an interrupted run exits with 130");
+    assert_eq!(
+        status.code(),
+        Some(130),
+        "an interrupted run exits with 130"
+    );
     let partial = read(&cut.join("curve.csv")).lines().count();
-    assert!(partial < 1 + 2 * 61, "the run was cut short ({partial} rows)");
+    assert!(
+        partial < 1 + 2 * 61,
+        "the run was cut short ({partial} rows)"
+    );
 
-    let o = egc().args(["learn", "--quiet", "--resume"]).arg(&cut).output().unwrap();
+    let o = egc()
+        .args(["learn", "--quiet", "--resume"])
+        .arg(&cut)
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    for f in ["best.egraph", "curve.csv", "evaluations.csv", "best.params.json"] {
-        assert_eq!(read(&whole.join(f)), read(&cut.join(f)), "{f} differs after resuming");
+    for f in [
+        "best.egraph",
+        "curve.csv",
+        "evaluations.csv",
+        "best.params.json",
+    ] {
+        assert_eq!(
+            read(&whole.join(f)),
+            read(&cut.join(f)),
+            "{f} differs after resuming"
+        );
     }
 }
 
@@ -124,7 +178,11 @@ fn a_file_without_objective_or_with_errors_is_refused() {
     let end = start + src[start..].find(';').unwrap() + 1;
     let no_obj = tmp.path().join("no_obj.egraph");
     std::fs::write(&no_obj, format!("{}{}", &src[..start], &src[end..])).unwrap();
-    let o = learn(&no_obj, &tmp.path().join("x"), &["--runs", "1", "--generations", "1"]);
+    let o = learn(
+        &no_obj,
+        &tmp.path().join("x"),
+        &["--runs", "1", "--generations", "1"],
+    );
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("no `maximize`"));
 
@@ -142,7 +200,11 @@ fn an_existing_experiment_is_not_overwritten() {
     let tmp = tempfile::tempdir().unwrap();
     let file = short_hop(tmp.path());
     let out = tmp.path().join("o");
-    assert!(learn(&file, &out, &["--runs", "1", "--generations", "1"]).status.success());
+    assert!(
+        learn(&file, &out, &["--runs", "1", "--generations", "1"])
+            .status
+            .success()
+    );
     let o = learn(&file, &out, &["--runs", "1", "--generations", "1"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--resume"));

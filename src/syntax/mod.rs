@@ -2,6 +2,7 @@
 //! per-statement recovery.
 
 pub mod ast;
+mod fast;
 mod parser;
 mod scan;
 

@@ -13,7 +13,7 @@ use super::ast::{
     LearnEntry, MaximizeDecl, PointRef, PortDecl, Span, StartDecl, StrLit, SyntaxError, UnaryOp,
     WorldBlock, WorldEntry, WorldValue,
 };
-use super::scan;
+use super::{fast, scan};
 
 #[derive(pest_derive::Parser)]
 #[grammar = "grammar/eventgraph.pest"]
@@ -29,6 +29,13 @@ pub const MAX_OPERATORS: usize = 1000;
 /// Parse a whole file. Never panics; every broken statement becomes one
 /// `SyntaxError` in `File::errors`, and parsing resumes at the next statement.
 pub fn parse(source: &str) -> File {
+    parse_with(source, true)
+}
+
+/// [`parse`], with or without the hand-written fast path for well-formed statements
+/// (without it, pest reads every statement: the reference the fast path is tested
+/// against).
+pub(super) fn parse_with(source: &str, fast_path: bool) -> File {
     let scanned = scan::scan(source);
     let mut file = File {
         comments: scanned.comments,
@@ -63,7 +70,7 @@ pub fn parse(source: &str) -> File {
             pos = advance(source, pos, block.end);
             continue;
         }
-        match parse_statement(source, pos, &extent, &file.comments) {
+        match parse_statement(source, pos, &extent, &file.comments, fast_path) {
             Ok((item, end)) => {
                 file.items.push(item);
                 pos = advance(source, pos, end);
@@ -300,6 +307,7 @@ fn parse_statement(
     start: usize,
     extent: &scan::Extent,
     comments: &[super::ast::Comment],
+    fast_path: bool,
 ) -> Result<(Item, usize), SyntaxError> {
     let statement = Span::new(start, trim_end(source, start, extent.end, comments));
     if let Some(open) = extent.unterminated_comment {
@@ -320,6 +328,11 @@ fn parse_statement(
         });
     }
     let rest = &source[start..extent.end];
+    if fast_path {
+        if let Some(read) = fast::statement(rest, start) {
+            return Ok(read);
+        }
+    }
     let result = EventGraphParser::parse(Rule::statement_here, rest);
     let pairs = match result {
         Ok(pairs) => pairs,
@@ -474,7 +487,8 @@ fn token_at(source: &str, pos: usize) -> Option<&str> {
     Some(&rest[..len])
 }
 
-const KEYWORDS: [&str; 17] = [
+/// The grammar's `keyword` rule: words that are not names.
+pub(super) const KEYWORDS: [&str; 17] = [
     "world", "port", "start", "event", "end", "control", "on", "maximize", "at", "learn", "in",
     "by", "predict", "when", "true", "false", "off",
 ];
@@ -821,6 +835,14 @@ fn build_point(pair: Pair<'_, Rule>, base: usize) -> PointRef {
 fn build_label(pair: Pair<'_, Rule>, base: usize) -> StrLit {
     let span = span_of(&pair, base);
     let raw = pair.into_inner().next().map_or("", |p| p.as_str());
+    StrLit {
+        value: unescape(raw),
+        span,
+    }
+}
+
+/// A label's text without its escapes (`string_inner` in the grammar).
+pub(super) fn unescape(raw: &str) -> String {
     let mut value = String::with_capacity(raw.len());
     let mut chars = raw.chars();
     while let Some(c) = chars.next() {
@@ -835,7 +857,7 @@ fn build_label(pair: Pair<'_, Rule>, base: usize) -> StrLit {
             value.push(c);
         }
     }
-    StrLit { value, span }
+    value
 }
 
 fn number(pair: &Pair<'_, Rule>, base: usize) -> Built<f64> {
@@ -952,6 +974,19 @@ mod tests {
             let driver: Vec<Span> = file.items.iter().map(Item::span).collect();
             assert_eq!(driver, spans);
         }
+    }
+
+    /// Writes the generated 10,000-node graph (the speed target's input) for timing
+    /// `egc check` by hand: `cargo test --release --lib write_generated_graph --
+    /// --ignored`, then `egc check` the path it prints.
+    #[test]
+    #[ignore = "writes a file for manual timing"]
+    fn write_generated_graph() {
+        let path = std::env::temp_dir().join("egc_graph_10000.egraph");
+        let source = crate::check::testgen::graph(10_000);
+        assert!(parse(&source).errors.is_empty());
+        assert!(std::fs::write(&path, source).is_ok());
+        println!("{}", path.display());
     }
 
     #[test]
