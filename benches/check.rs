@@ -1,5 +1,5 @@
-//! Speed of `check` (parse + check + lower) on generated graphs of 1,000 and 10,000
-//! control nodes: it should grow about linearly.
+//! Speed of `check` (parse + check + lower), and of parsing alone, on generated graphs
+//! of 1,000 and 10,000 control nodes: both should grow about linearly.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use egc::check::{check_file, check_source, testgen};
@@ -29,5 +29,18 @@ fn bench_check(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_check);
+fn bench_parse(c: &mut Criterion) {
+    let mut group = c.benchmark_group("parse");
+    group.sample_size(10);
+    for n in [1_000usize, 10_000] {
+        let source = testgen::graph(n);
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_with_input(BenchmarkId::new("parse", n), &source, |b, s| {
+            b.iter(|| egc::syntax::parse(s))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_check, bench_parse);
 criterion_main!(benches);
