@@ -611,7 +611,7 @@ mod tests {
     /// after expressions (an argument's span takes in trivia after a lone operand),
     /// trailing commas, prefix chains, `^` associativity, keywords as members, labels
     /// with escapes, and near-misses the fast path must leave to pest.
-    const TRICKY: [&str; 24] = [
+    const TRICKY: [&str; 30] = [
         "control C on u = bell(a: 1 , b: 2 /*x*/ );",
         "control C \"a \\\"b\\\" \\n\" on u = bell(a: 1 + 2 , b: -x ^ 2 ^ -3, );",
         "control C on u = bell ( ) ;",
@@ -636,6 +636,12 @@ mod tests {
         "event E when -!-!x^y^z;",
         "control C on u = bell(a: x\n,\n);",
         "end.x -> E2;",
+        "event E \"é ü\" when x.y.z > f (x) ;",
+        "E1 -> E2 by learn 1 in [0,2] predict x;\r\nport u -> J1;\r\n",
+        "maximize: 1. + 2;",
+        "maximize\t:\u{c}1;",
+        "event E when (((1)));",
+        "control C on u = bell(a: learn 0 in [-60, 60]);",
     ];
 
     #[test]
