@@ -84,6 +84,10 @@ pub fn run(args: &CheckArgs) -> ExitCode {
             }
             Format::Json => json_files.push(diag::json_file(&checked.diagnostics, &name, &source)),
         }
+        // The process ends soon: freeing a large file's syntax tree and program node by
+        // node would cost a tenth of the check's time, and the operating system takes the
+        // memory back at exit anyway.
+        std::mem::forget(checked);
     }
     if args.format == Format::Json {
         let _ = writeln!(stdout, "{}", diag::render_json(json_files, false));

@@ -976,17 +976,19 @@ mod tests {
         }
     }
 
-    /// Writes the generated 10,000-node graph (the speed target's input) for timing
-    /// `egc check` by hand: `cargo test --release --lib write_generated_graph --
-    /// --ignored`, then `egc check` the path it prints.
+    /// Writes the generated 1,000- and 10,000-node graphs (the speed target's inputs)
+    /// for timing `egc check` by hand: `cargo test --lib write_generated_graph --
+    /// --ignored`, then `egc check` the paths it prints.
     #[test]
-    #[ignore = "writes a file for manual timing"]
+    #[ignore = "writes files for manual timing"]
     fn write_generated_graph() {
-        let path = std::env::temp_dir().join("egc_graph_10000.egraph");
-        let source = crate::check::testgen::graph(10_000);
-        assert!(parse(&source).errors.is_empty());
-        assert!(std::fs::write(&path, source).is_ok());
-        println!("{}", path.display());
+        for n in [1_000, 10_000] {
+            let path = std::env::temp_dir().join(format!("egc_graph_{n}.egraph"));
+            let source = crate::check::testgen::graph(n);
+            assert!(parse(&source).errors.is_empty());
+            assert!(std::fs::write(&path, source).is_ok());
+            println!("{}", path.display());
+        }
     }
 
     #[test]
