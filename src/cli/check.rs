@@ -1,6 +1,6 @@
 //! `egc check FILE...`: report every problem of every file.
 
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -32,15 +32,9 @@ pub struct CheckArgs {
     pub format: Format,
 }
 
-/// Colour only for a terminal, and never when `NO_COLOR` is set (to anything but "").
-fn use_color() -> bool {
-    let no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
-    !no_color && std::io::stderr().is_terminal()
-}
-
 pub fn run(args: &CheckArgs) -> ExitCode {
     let style = HumanStyle {
-        color: use_color(),
+        color: super::common::use_color(),
         width: None,
     };
     let mut any_error = false;

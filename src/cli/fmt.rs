@@ -1,6 +1,6 @@
 //! `egc fmt [FILE...]`: rewrite files in the canonical layout, or check that they are.
 
-use std::io::{IsTerminal, Read, Write};
+use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -170,9 +170,8 @@ fn report_syntax_errors(errors: &[SyntaxError], name: &str, source: &str) {
     if diagnostics.is_empty() {
         diagnostics = errors.iter().map(syntax_diagnostic).collect();
     }
-    let no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
     let style = HumanStyle {
-        color: !no_color && std::io::stderr().is_terminal(),
+        color: super::common::use_color(),
         width: None,
     };
     eprint!("{}", diag::render_human(&diagnostics, name, source, style));

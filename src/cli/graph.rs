@@ -1,6 +1,6 @@
 //! `egc graph FILE`: the graph as Graphviz DOT (or SVG through Graphviz's `dot`).
 
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
 
@@ -44,9 +44,8 @@ pub fn run(args: &GraphArgs) -> ExitCode {
     };
     let checked = check_source(&source);
     let Some(program) = checked.program.as_ref().filter(|_| !checked.has_errors()) else {
-        let no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
         let style = HumanStyle {
-            color: !no_color && std::io::stderr().is_terminal(),
+            color: super::common::use_color(),
             width: None,
         };
         eprint!(
