@@ -444,26 +444,18 @@ fn optimizer_text(plan: &Plan) -> String {
 /// Evaluations one run makes under the plan's budget (for the progress bar).
 fn evaluations_per_run(plan: &Plan, learners: &[Learner]) -> usize {
     let Some(l) = learners.first() else { return 0 };
-    let mut probe = l.clone();
-    // Count without evaluating: batch sizes are fixed per optimiser after the first.
-    let first = match plan.optimizer {
-        OptimizerKind::MggSpx | OptimizerKind::Random => plan.settings.population,
-        _ => probe.optimizer().batch_size(),
+    // MGG and random search evaluate a whole population first, then fixed batches;
+    // CMA-ES' batch size never changes.
+    let (first, later) = match plan.optimizer {
+        OptimizerKind::MggSpx | OptimizerKind::Random => {
+            (plan.settings.population, plan.settings.children)
+        }
+        _ => (l.optimizer().batch_size(), l.optimizer().batch_size()),
     };
-    let later = match plan.optimizer {
-        OptimizerKind::MggSpx | OptimizerKind::Random => plan.settings.children,
-        _ => probe.optimizer().batch_size(),
-    };
-    let _ = &mut probe;
     match plan.budget {
         Budget::Generations(g) => first + g * later,
-        Budget::Evaluations(e) => {
-            if e < first {
-                0
-            } else {
-                first + (e - first) / later * later
-            }
-        }
+        Budget::Evaluations(e) if e < first => 0,
+        Budget::Evaluations(e) => first + (e - first) / later.max(1) * later,
     }
 }
 
