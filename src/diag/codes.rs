@@ -1,8 +1,8 @@
 //! Every diagnostic code, with a one-line title (`docs/diagnostics.md` explains each).
 //!
 //! EG001..EG008 are the eight constraints of the thesis' appendix B (fixed); EG1xx are
-//! syntax, name, type and value errors; EG2xx are warnings; EG3xx are reported while a
-//! graph runs.
+//! syntax, name, type and value errors; EG2xx are warnings. While a graph runs, the
+//! dispatcher reports EG003 and EG007 again, and EX001..EX005 (`exec::codes`).
 
 macro_rules! codes {
     ($($name:ident = $code:literal, $title:literal;)*) => {
