@@ -1,0 +1,128 @@
+//! `egc simulate` as users see it: the JSON shape, the trajectory columns, the picture,
+//! and clear errors for bad parameters files and bad input.
+
+use std::process::Command;
+
+use assert_cmd::cargo::CommandCargoExt;
+
+fn egc() -> Command {
+    Command::cargo_bin("egc").expect("the binary is built")
+}
+
+#[test]
+fn json_summary_has_the_fixed_shape() {
+    let o = egc()
+        .args(["simulate", "examples/hop.egraph", "--format", "json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let events: Vec<&str> = v["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(events.first(), Some(&"Es"));
+    assert!(events.contains(&"E1"));
+    // The first landing of the rigid posture: free fall from the foot's height (0.371 s).
+    let e1 = v["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["name"] == "E1")
+        .unwrap();
+    assert!((e1["time"].as_f64().unwrap() - 0.371).abs() < 2e-3);
+    let points = v["points"].as_array().unwrap();
+    assert!(
+        points
+            .iter()
+            .all(|p| p["name"].as_str().unwrap().contains('.') && p["time"].is_f64())
+    );
+    assert!(v["end_reached"].is_boolean());
+    assert!(v["objective"].is_f64());
+}
+
+#[test]
+fn trajectory_csv_has_a_row_per_step_and_the_fixed_columns() {
+    let tmp = tempfile::tempdir().unwrap();
+    let csv = tmp.path().join("traj.csv");
+    let svg = tmp.path().join("motion.svg");
+    let o = egc()
+        .args(["simulate", "examples/hop.egraph", "--out"])
+        .arg(&csv)
+        .arg("--svg")
+        .arg(&svg)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for col in [
+        "t", "L0.x", "L0.z", "L0.vz", "J1.q", "J2.q", "J3.q", "J1.dq", "J2.dq", "J3.dq", "tramp.z",
+        "u1", "u2", "u3",
+    ] {
+        assert!(header.contains(&col), "missing column {col}");
+    }
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let final_time = v["final_time"].as_f64().unwrap();
+    assert_eq!(
+        rows.len(),
+        (final_time / 0.001).round() as usize + 1,
+        "one row per instant"
+    );
+    assert!(
+        rows.windows(2)
+            .all(|w| (w[1][0] - w[0][0] - 0.001).abs() < 1e-9)
+    );
+    let svg_text = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg_text.starts_with("<svg") && svg_text.contains("E1"));
+}
+
+#[test]
+fn a_parameters_file_that_does_not_fit_is_named_precisely() {
+    let tmp = tempfile::tempdir().unwrap();
+    let p = tmp.path().join("p.json");
+    std::fs::write(&p, r#"{"version": 1, "params": {"C11.width_bb": 0.1}}"#).unwrap();
+    let o = egc()
+        .args(["simulate", "examples/hop.egraph", "--params"])
+        .arg(&p)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("unknown parameter `C11.width_bb`"), "{err}");
+    assert!(err.contains("did you mean `C11.width_b`"), "{err}");
+    assert!(err.contains("missing parameter `C11.width_f`"), "{err}");
+    std::fs::write(&p, "not json").unwrap();
+    let o = egc()
+        .args(["simulate", "examples/hop.egraph", "--params"])
+        .arg(&p)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn bad_input_exit_codes() {
+    let o = egc()
+        .args(["simulate", "no/such/file.egraph"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let tmp = tempfile::tempdir().unwrap();
+    let bad = tmp.path().join("bad.egraph");
+    std::fs::write(&bad, "start Es;\nport u1 -> J7;\n").unwrap();
+    let o = egc().arg("simulate").arg(&bad).output().unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let o = egc()
+        .args(["simulate", "examples/hop.egraph", "--duration", "-1"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}
