@@ -558,10 +558,11 @@ fn checkpoint(
 fn best_of(learners: &[Learner]) -> Option<(Vec<f64>, f64)> {
     let mut best: Option<(Vec<f64>, f64)> = None;
     for l in learners {
-        if let Some((x, f)) = l.optimizer().best() {
-            if f.is_finite() && best.as_ref().is_none_or(|(_, b)| f > *b) {
-                best = Some((x.to_vec(), f));
-            }
+        if let Some((x, f)) = l.optimizer().best()
+            && f.is_finite()
+            && best.as_ref().is_none_or(|(_, b)| f > *b)
+        {
+            best = Some((x.to_vec(), f));
         }
     }
     best

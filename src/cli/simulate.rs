@@ -109,11 +109,11 @@ pub fn run(args: &SimulateArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    if let Some(path) = &args.out {
-        if let Err(e) = write_csv(path, &program, &episode) {
-            eprintln!("error: cannot write `{}`: {e}", path.display());
-            return ExitCode::from(2);
-        }
+    if let Some(path) = &args.out
+        && let Err(e) = write_csv(path, &program, &episode)
+    {
+        eprintln!("error: cannot write `{}`: {e}", path.display());
+        return ExitCode::from(2);
     }
     if let Some(path) = &args.svg {
         let doc = motion_svg(&program, &episode);

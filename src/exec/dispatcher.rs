@@ -268,12 +268,11 @@ impl<'g> Dispatcher<'g> {
             let mut best: Option<(f64, PointId)> = None;
             for &p in &self.waiting_points {
                 self.work += 1;
-                if let Some(tp) = self.time[p] {
-                    if tp <= t + INSTANT_TOLERANCE
-                        && best.is_none_or(|(bt, bp)| tp < bt || (tp == bt && p < bp))
-                    {
-                        best = Some((tp, p));
-                    }
+                if let Some(tp) = self.time[p]
+                    && tp <= t + INSTANT_TOLERANCE
+                    && best.is_none_or(|(bt, bp)| tp < bt || (tp == bt && p < bp))
+                {
+                    best = Some((tp, p));
                 }
             }
             match best {
@@ -875,10 +874,10 @@ impl<'g> Dispatcher<'g> {
             }
             for &q in &g.controls[c].points {
                 for &e in &g.points[q].outgoing {
-                    if let PointOwner::Control { node, .. } = g.points[g.edges[e].to].owner {
-                        if !self.opened_node[node] {
-                            stack.push(node);
-                        }
+                    if let PointOwner::Control { node, .. } = g.points[g.edges[e].to].owner
+                        && !self.opened_node[node]
+                    {
+                        stack.push(node);
                     }
                 }
             }
@@ -1056,10 +1055,10 @@ impl<'g> Dispatcher<'g> {
                 .primitive
                 .kind
                 .output(self.now, &times, &self.values[c]);
-            if let Some(out) = self.port_outputs.get_mut(node.port) {
-                if f.is_finite() {
-                    *out += f;
-                }
+            if let Some(out) = self.port_outputs.get_mut(node.port)
+                && f.is_finite()
+            {
+                *out += f;
             }
         }
         self.times_buf = times;

@@ -112,19 +112,17 @@ pub fn run_episode(
         episode.final_time = t;
         // The objective is read from the state at its event's occurrence.
         let occurred = dispatcher.occurred_events();
-        if let Some(obj) = objective {
-            if episode.objective.is_none() {
-                if let Some(at) = obj.at {
-                    if occurred[seen_events..].iter().any(|&(e, _)| e == at) {
-                        episode.objective = Some(obj.expr.eval(params, &obs));
-                        episode.objective_time = t;
-                        episode.objective_event_occurred = true;
-                        if options.stop_at_objective {
-                            episode.stop = StopReason::Objective;
-                            break;
-                        }
-                    }
-                }
+        if let Some(obj) = objective
+            && episode.objective.is_none()
+            && let Some(at) = obj.at
+            && occurred[seen_events..].iter().any(|&(e, _)| e == at)
+        {
+            episode.objective = Some(obj.expr.eval(params, &obs));
+            episode.objective_time = t;
+            episode.objective_event_occurred = true;
+            if options.stop_at_objective {
+                episode.stop = StopReason::Objective;
+                break;
             }
         }
         seen_events = occurred.len();
@@ -141,12 +139,13 @@ pub fn run_episode(
             break;
         }
     }
-    if let Some(obj) = objective {
-        if episode.objective.is_none() && !matches!(episode.stop, StopReason::Diverged(_)) {
-            // No event (or it never occurred): read the objective at the end of the run.
-            episode.objective = Some(obj.expr.eval(params, sim.observation()));
-            episode.objective_time = sim.time();
-        }
+    if let Some(obj) = objective
+        && episode.objective.is_none()
+        && !matches!(episode.stop, StopReason::Diverged(_))
+    {
+        // No event (or it never occurred): read the objective at the end of the run.
+        episode.objective = Some(obj.expr.eval(params, sim.observation()));
+        episode.objective_time = sim.time();
     }
     episode.events = dispatcher.occurred_events().to_vec();
     episode.points = dispatcher.occurred_points().to_vec();

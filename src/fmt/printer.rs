@@ -291,12 +291,12 @@ impl<'a> Printer<'a> {
         let mut k = self.all.partition_point(|c| c.span.end <= from);
         let mut i = from;
         while i < to {
-            if let Some(c) = self.all.get(k) {
-                if c.span.start <= i {
-                    i = i.max(c.span.end);
-                    k += 1;
-                    continue;
-                }
+            if let Some(c) = self.all.get(k)
+                && c.span.start <= i
+            {
+                i = i.max(c.span.end);
+                k += 1;
+                continue;
             }
             if bytes[i..].starts_with(sym.as_bytes()) {
                 return i;

@@ -328,10 +328,8 @@ fn parse_statement(
         });
     }
     let rest = &source[start..extent.end];
-    if fast_path {
-        if let Some(read) = fast::statement(rest, start) {
-            return Ok(read);
-        }
+    if fast_path && let Some(read) = fast::statement(rest, start) {
+        return Ok(read);
     }
     let result = EventGraphParser::parse(Rule::statement_here, rest);
     let pairs = match result {
