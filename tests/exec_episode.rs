@@ -123,3 +123,36 @@ fn landing_event_and_objective_in_free_fall() {
     assert!(ep.objective_event_occurred);
     assert!((ep.objective.unwrap() - apex).abs() < 1e-12);
 }
+
+#[test]
+fn objective_without_event_is_read_when_the_end_node_occurs() {
+    let mut b = GraphBuilder::new();
+    let es = b.start();
+    let e1 = b.event("E1", Expr::Contact(Some(3)));
+    let ee = b.end("Ee", Expr::Const(1.0));
+    b.ee(es, e1, None, None);
+    b.ee(e1, ee, None, None);
+    let mut g = b.build();
+    g.objective = Some(egc::graph::Objective {
+        expr: Expr::Signal(Signal::Time),
+        at: None,
+    });
+    let p = program(g);
+    let ep = run_episode(
+        &p,
+        &[],
+        EpisodeOptions {
+            record: false,
+            stop_at_objective: false,
+        },
+    )
+    .expect("valid world");
+    let end = ep
+        .events
+        .iter()
+        .find(|&&(e, _)| e == ee)
+        .expect("end occurs")
+        .1;
+    assert!(ep.objective_event_occurred);
+    assert_eq!(ep.objective, Some(end));
+}

@@ -112,10 +112,12 @@ pub fn run_episode(
         episode.final_time = t;
         // The objective is read from the state at its event's occurrence.
         let occurred = dispatcher.occurred_events();
+        // Without `at`, the objective is read when the end node occurs.
         if let Some(obj) = objective
             && episode.objective.is_none()
-            && let Some(at) = obj.at
-            && occurred[seen_events..].iter().any(|&(e, _)| e == at)
+            && occurred[seen_events..]
+                .iter()
+                .any(|&(e, _)| e == obj.at.unwrap_or(graph.end))
         {
             episode.objective = Some(obj.expr.eval(params, &obs));
             episode.objective_time = t;

@@ -172,8 +172,8 @@ pub struct Param {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Objective {
     pub expr: Expr,
-    /// Evaluated at this event's occurrence (at the time limit if it never occurs, or
-    /// if `None`).
+    /// Evaluated at this event's occurrence (`None`: the end node's), or at the end of
+    /// the run if it never occurs.
     pub at: Option<EventId>,
 }
 
