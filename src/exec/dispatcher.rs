@@ -16,6 +16,55 @@ const INSTANT_TOLERANCE: f64 = 1e-9;
 /// Marks "not in this set" in the position tables.
 const ABSENT: usize = usize::MAX;
 
+/// A set of indices below a fixed bound with O(1) insert, remove and membership, and
+/// iteration over its members only (the active C-nodes and EE edges, thesis 4.3).
+#[derive(Clone, Debug)]
+struct IndexSet {
+    items: Vec<usize>,
+    /// `pos[i]`: where `i` stands in `items`, or `ABSENT`.
+    pos: Vec<usize>,
+}
+
+impl IndexSet {
+    fn new(bound: usize) -> Self {
+        IndexSet {
+            items: Vec::with_capacity(bound.min(16)),
+            pos: vec![ABSENT; bound],
+        }
+    }
+
+    fn items(&self) -> &[usize] {
+        &self.items
+    }
+
+    fn len(&self) -> usize {
+        self.items.len()
+    }
+
+    fn is_empty(&self) -> bool {
+        self.items.is_empty()
+    }
+
+    fn insert(&mut self, i: usize) {
+        if self.pos[i] == ABSENT {
+            self.pos[i] = self.items.len();
+            self.items.push(i);
+        }
+    }
+
+    fn remove(&mut self, i: usize) {
+        let at = self.pos[i];
+        if at == ABSENT {
+            return;
+        }
+        self.items.swap_remove(at);
+        if let Some(&moved) = self.items.get(at) {
+            self.pos[moved] = at;
+        }
+        self.pos[i] = ABSENT;
+    }
+}
+
 /// A problem found while executing a graph. The run always goes on.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RuntimeDiagnostic {
@@ -72,13 +121,11 @@ pub struct Dispatcher<'g> {
     /// EE edges: m's value at the reference's occurrence (0 when absent).
     r_at_call: Vec<f64>,
     est_metric: Vec<Option<f64>>,
-    active_edge_pos: Vec<usize>,
     prediction_reported: Vec<bool>,
     seen_metric: Vec<Option<f64>>,
 
     // Per C-node.
     opened_node: Vec<bool>,
-    active_node_pos: Vec<usize>,
     /// The widths in use: the estimates until the node starts, then the values
     /// determined at its start ("Primitive を初期化", Algorithm 12).
     widths: Vec<Vec<f64>>,
@@ -91,8 +138,8 @@ pub struct Dispatcher<'g> {
     // The three sets.
     waiting_points: Vec<PointId>,
     monitored_events: Vec<PointId>,
-    active_nodes: Vec<ControlId>,
-    active_edges: Vec<EdgeId>,
+    active_nodes: IndexSet,
+    active_edges: IndexSet,
 
     // Reused buffers (no allocation per step in the common case).
     retime_stack: Vec<PointId>,
@@ -177,11 +224,9 @@ impl<'g> Dispatcher<'g> {
             r0: vec![0.0; n_edges],
             r_at_call: vec![0.0; n_edges],
             est_metric: vec![None; n_edges],
-            active_edge_pos: vec![ABSENT; n_edges],
             prediction_reported: vec![false; n_edges],
             seen_metric: vec![None; n_edges],
             opened_node: vec![false; n_controls],
-            active_node_pos: vec![ABSENT; n_controls],
             widths: graph
                 .controls
                 .iter()
@@ -200,8 +245,8 @@ impl<'g> Dispatcher<'g> {
             opened_event: vec![false; graph.events.len()],
             waiting_points: Vec::with_capacity(16),
             monitored_events: Vec::with_capacity(8),
-            active_nodes: Vec::with_capacity(16),
-            active_edges: Vec::with_capacity(8),
+            active_nodes: IndexSet::new(n_controls),
+            active_edges: IndexSet::new(n_edges),
             retime_stack: Vec::with_capacity(64),
             open_stack: Vec::with_capacity(16),
             fired: Vec::with_capacity(8),
@@ -257,7 +302,7 @@ impl<'g> Dispatcher<'g> {
         // a point re-timed into the past by a prediction at this instant occurs at this
         // instant ("including points re-timed ... during this same instant").
         for i in 0..self.active_edges.len() {
-            let e = self.active_edges[i];
+            let e = self.active_edges.items()[i];
             self.work += 1;
             self.calc_rest(e, state);
         }
@@ -809,41 +854,19 @@ impl<'g> Dispatcher<'g> {
     }
 
     fn add_active_node(&mut self, c: ControlId) {
-        if self.active_node_pos[c] == ABSENT {
-            self.active_node_pos[c] = self.active_nodes.len();
-            self.active_nodes.push(c);
-        }
+        self.active_nodes.insert(c);
     }
 
     fn remove_active_node(&mut self, c: ControlId) {
-        let pos = self.active_node_pos[c];
-        if pos == ABSENT {
-            return;
-        }
-        self.active_nodes.swap_remove(pos);
-        if let Some(&moved) = self.active_nodes.get(pos) {
-            self.active_node_pos[moved] = pos;
-        }
-        self.active_node_pos[c] = ABSENT;
+        self.active_nodes.remove(c);
     }
 
     fn add_active_edge(&mut self, e: EdgeId) {
-        if self.active_edge_pos[e] == ABSENT {
-            self.active_edge_pos[e] = self.active_edges.len();
-            self.active_edges.push(e);
-        }
+        self.active_edges.insert(e);
     }
 
     fn remove_active_edge(&mut self, e: EdgeId) {
-        let pos = self.active_edge_pos[e];
-        if pos == ABSENT {
-            return;
-        }
-        self.active_edges.swap_remove(pos);
-        if let Some(&moved) = self.active_edges.get(pos) {
-            self.active_edge_pos[moved] = pos;
-        }
-        self.active_edge_pos[e] = ABSENT;
+        self.active_edges.remove(e);
     }
 
     /// E-Node.Open (Algorithm 11) and C-Node.Open (Algorithm 14): the C-nodes hanging
@@ -1038,7 +1061,7 @@ impl<'g> Dispatcher<'g> {
             *out = 0.0;
         }
         let mut times = std::mem::take(&mut self.times_buf);
-        for &c in &self.active_nodes {
+        for &c in self.active_nodes.items() {
             self.work += 1;
             let node = &g.controls[c];
             times.clear();
