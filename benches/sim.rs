@@ -1,5 +1,7 @@
-//! Simulator speed: forward dynamics (ABA and the unit vector method), one RK4 step in
-//! flight and in contact with the trampoline, and a whole 20 s free-flight run.
+//! Simulator speed: forward dynamics (ABA and the unit vector method, and the planar
+//! fast path's kinematics, ABA and trampoline reaction), one RK4 step in flight and in
+//! contact with the trampoline (planar and full 3-D paths), and a whole 20 s free-flight
+//! run.
 //!
 //! Times are the benchmark thread's CPU time, not wall-clock time, so that other work on
 //! a shared machine does not inflate them.
@@ -86,6 +88,35 @@ fn dynamics(c: &mut Bench) {
         base_omega: Vector3::new(1.5, -2.0, 0.7),
         dq,
     };
+    let ps = egc::sim::planar::PlanarState {
+        base_position: nalgebra::Vector2::new(0.1, 1.5),
+        base_pitch: (0.3f64.cos(), 0.3f64.sin()),
+        q: [-0.4, 0.9, -0.7],
+        base_velocity: nalgebra::Vector2::new(0.8, 3.0),
+        base_omega: -2.0,
+        dq,
+    };
+    let pk = egc::sim::planar::PlanarKinematics::new(&model, &ps);
+    let pf = [egc::sim::planar::PlanarVector::new(1.0, 30.0, 0.1); 4];
+    c.bench_function("planar_kinematics", |b| {
+        b.iter(|| egc::sim::planar::PlanarKinematics::new(black_box(&model), black_box(&ps)))
+    });
+    c.bench_function("planar_aba", |b| {
+        b.iter(|| {
+            egc::sim::planar::articulated_body(black_box(&model), black_box(&pk), &dq, &tau, &pf)
+        })
+    });
+    let tramp = egc::sim::Trampoline::default();
+    let (ea, eb) = (
+        nalgebra::Vector2::new(0.1, -0.2),
+        nalgebra::Vector2::new(0.5, 0.3),
+    );
+    let xi = egc::sim::planar::PlanarVector::new(0.3, -1.0, 0.7);
+    c.bench_function("planar_reaction", |b| {
+        b.iter(|| {
+            egc::sim::planar::reaction(&tramp, 0.1, black_box(&ea), black_box(&eb), &xi, 0.0, -0.1)
+        })
+    });
     c.bench_function("kinematics", |b| {
         b.iter(|| Kinematics::new(black_box(&model), black_box(&cs)))
     });
@@ -113,6 +144,16 @@ fn steps(c: &mut Bench) {
     c.bench_function("step_contact", |b| {
         b.iter_batched_ref(
             || contact.clone(),
+            |s| s.step(black_box([1.0, -1.0, 0.5])),
+            BatchSize::SmallInput,
+        )
+    });
+    // The same step on the full 3-D path, for the planar fast path's ratio.
+    let mut spatial = contact.clone();
+    spatial.set_planar_path(false);
+    c.bench_function("step_contact_spatial", |b| {
+        b.iter_batched_ref(
+            || spatial.clone(),
             |s| s.step(black_box([1.0, -1.0, 0.5])),
             BatchSize::SmallInput,
         )

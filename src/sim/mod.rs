@@ -5,12 +5,14 @@
 //! [`Simulator`] is the entry point: `new(&world)`, then `step(torques)` and read
 //! `observation()`. Below it: `spatial` (6-D vector algebra), `dynamics` (kinematics,
 //! the articulated-body algorithm, inverse dynamics and the unit vector method),
-//! `trampoline` (the reaction on one link) and `simulator` (state vector, RK4, joint
-//! limits, divergence checks, observation).
+//! `trampoline` (the reaction on one link), `planar` (the same dynamics on the x-z plane's
+//! components, taken while the state lies in it) and `simulator` (state vector, RK4,
+//! joint limits, divergence checks, observation).
 
 pub mod dynamics;
 pub mod kinematics;
 pub mod observe;
+pub mod planar;
 pub mod simulator;
 pub mod spatial;
 pub mod trampoline;

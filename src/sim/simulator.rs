@@ -1,10 +1,11 @@
 //! The simulator: state vector, RK4 integration, joint limits, trampoline coupling,
 //! divergence checks and the observation (model.md "Dynamics", "Task and initial state").
 
-use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector2, Vector3};
 
 use super::dynamics::{ChainState, Kinematics, Model, articulated_body};
 use super::observe::{JointObservation, LinkObservation, Observation};
+use super::planar::{self, PlanarKinematics, PlanarState, PlanarVector};
 use super::spatial::{SpatialVector, force_at};
 use super::trampoline;
 use super::world::{JointParams, N_JOINTS, N_LINKS, World};
@@ -111,6 +112,11 @@ pub struct Simulator {
     steps: u64,
     torques: [f64; N_JOINTS],
     obs: Observation,
+    /// The planar kinematics of `x` when it takes the planar path: the observation
+    /// computes them, and the next step's first RK4 stage reuses them.
+    kinematics: Option<PlanarKinematics>,
+    /// Whether a state in the x-z plane takes the planar path (`planar`).
+    planar_path: bool,
 }
 
 /// Checks every number of `world`; the message names the offending key.
@@ -205,6 +211,8 @@ impl Simulator {
             steps: 0,
             torques: [0.0; N_JOINTS],
             obs: Observation::default(),
+            kinematics: None,
+            planar_path: true,
         };
         sim.set_state(&state)?;
         sim.initial = sim.x;
@@ -217,7 +225,7 @@ impl Simulator {
         self.steps = 0;
         self.torques = [0.0; N_JOINTS];
         self.x = self.initial;
-        self.obs = self.observe(&self.initial);
+        (self.obs, self.kinematics) = self.observe(&self.initial);
     }
 
     /// Simulated time [s]: the number of steps times `dt`.
@@ -234,6 +242,14 @@ impl Simulator {
     /// The world this simulator runs.
     pub fn world(&self) -> &World {
         &self.world
+    }
+
+    /// Whether states lying exactly in the x-z plane are integrated by the planar
+    /// fast path (the default; `planar`). Both paths implement the same equations; the
+    /// switch exists so that tests and benchmarks can compare them.
+    pub fn set_planar_path(&mut self, on: bool) {
+        self.planar_path = on;
+        (self.obs, self.kinematics) = self.observe(&self.x);
     }
 
     /// The robot's mass properties.
@@ -269,7 +285,7 @@ impl Simulator {
         }
         x.fixed_rows_mut::<4>(QUAT).unscale_mut(n);
         self.x = x;
-        self.obs = self.observe(&x);
+        (self.obs, self.kinematics) = self.observe(&x);
         Ok(())
     }
 
@@ -278,10 +294,25 @@ impl Simulator {
     pub fn step(&mut self, torques: [f64; N_JOINTS]) -> Result<(), SimError> {
         let h = self.world.dt;
         let x = self.x;
-        let k1 = self.derivative(&x, &torques);
-        let k2 = self.derivative(&(x + k1 * (h / 2.0)), &torques);
-        let k3 = self.derivative(&(x + k2 * (h / 2.0)), &torques);
-        let k4 = self.derivative(&(x + k3 * h), &torques);
+        let (k1, k2, k3, k4) = if let Some(kin) = &self.kinematics {
+            // x is planar, so every stage is: the planar derivatives' out-of-plane parts
+            // are exactly zero. The stages start from x's kinematics.
+            let stage = |xs: &StateVector| {
+                let near = PlanarKinematics::near(&self.model, &planar_state(xs), kin);
+                self.planar_derivative_at(xs, &near, &torques)
+            };
+            let k1 = self.planar_derivative_at(&x, kin, &torques);
+            let k2 = stage(&(x + k1 * (h / 2.0)));
+            let k3 = stage(&(x + k2 * (h / 2.0)));
+            let k4 = stage(&(x + k3 * h));
+            (k1, k2, k3, k4)
+        } else {
+            let k1 = self.derivative(&x, &torques);
+            let k2 = self.derivative(&(x + k1 * (h / 2.0)), &torques);
+            let k3 = self.derivative(&(x + k2 * (h / 2.0)), &torques);
+            let k4 = self.derivative(&(x + k3 * h), &torques);
+            (k1, k2, k3, k4)
+        };
         let mut next = x + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
         let n = next.fixed_rows::<4>(QUAT).norm();
         next.fixed_rows_mut::<4>(QUAT).unscale_mut(n);
@@ -295,7 +326,7 @@ impl Simulator {
         }
         let prev_torques = self.torques;
         self.torques = torques;
-        let obs = self.observe(&next);
+        let (obs, kinematics) = self.observe(&next);
         if let Some((quantity, value)) = first_bad_link(&obs) {
             self.torques = prev_torques;
             return Err(SimError::Diverged {
@@ -308,6 +339,7 @@ impl Simulator {
         self.steps += 1;
         self.obs = obs;
         self.obs.t = time;
+        self.kinematics = kinematics;
         Ok(())
     }
 
@@ -390,6 +422,85 @@ impl Simulator {
     /// ẋ = f(x, u): the ODE the RK4 step integrates.
     #[inline]
     fn derivative(&self, x: &StateVector, torques: &[f64; N_JOINTS]) -> StateVector {
+        if self.planar_path && is_planar(x) {
+            self.planar_derivative(x, torques)
+        } else {
+            self.spatial_derivative(x, torques)
+        }
+    }
+
+    /// [`Self::derivative`] for a state in the x-z plane: the same equations on the
+    /// plane's components (`planar`). The out-of-plane derivatives are exactly zero, so
+    /// RK4 keeps a planar state planar.
+    #[inline]
+    fn planar_derivative(&self, x: &StateVector, torques: &[f64; N_JOINTS]) -> StateVector {
+        let kin = PlanarKinematics::new(&self.model, &planar_state(x));
+        self.planar_derivative_at(x, &kin, torques)
+    }
+
+    /// [`Self::planar_derivative`] with the kinematics of `x` already computed.
+    #[inline]
+    fn planar_derivative_at(
+        &self,
+        x: &StateVector,
+        kin: &PlanarKinematics,
+        torques: &[f64; N_JOINTS],
+    ) -> StateVector {
+        let (position, velocity, w) = (kin.com[0], Vector2::new(x[VEL], x[VEL + 2]), x[OMEGA + 1]);
+        let (q, dq) = ([x[Q], x[Q + 1], x[Q + 2]], [x[DQ], x[DQ + 1], x[DQ + 2]]);
+        let mut f_ext = [PlanarVector::zeros(); N_LINKS];
+        for (k, f) in f_ext.iter_mut().enumerate() {
+            let weight = Vector2::new(0.0, -self.world.gravity * self.model.mass[k]);
+            *f = planar::force_at(&weight, &kin.com[k]);
+        }
+        let (zs, vzs) = (x[TRAMP_Z], x[TRAMP_VZ]);
+        let mut tramp_acc = 0.0;
+        if let Some(tramp) = &self.world.trampoline {
+            let mut f_z = 0.0;
+            for (k, f) in f_ext.iter_mut().enumerate() {
+                let d = self.model.diameter[k];
+                if let Some(r) =
+                    planar::reaction(tramp, d, &kin.top[k], &kin.bottom[k], &kin.xi[k], zs, vzs)
+                {
+                    *f += r;
+                    f_z += r[1];
+                }
+            }
+            // eq. E.19
+            tramp_acc = (-tramp.stiffness * zs - tramp.damping * vzs - f_z) / tramp.mass;
+        }
+        let mut tau = *torques;
+        for (j, t) in tau.iter_mut().enumerate() {
+            *t += limit_torque(&self.world.robot.joints[j], q[j], dq[j]);
+        }
+        let mut dx = StateVector::zeros();
+        let Some((base, qdd)) = planar::articulated_body(&self.model, kin, &dq, &tau, &f_ext)
+        else {
+            dx.fill(f64::NAN);
+            return dx;
+        };
+        let dw = base[2];
+        // a_c = v̇_o + ω̇ × p + ω × v in the plane.
+        dx[VEL] = base[0] + dw * position.y + w * velocity.y;
+        dx[VEL + 2] = base[1] - dw * position.x - w * velocity.x;
+        dx[OMEGA + 1] = dw;
+        // q̇ = ½ (0, ω) ⊗ q (ω × q_v = 0 for two y vectors).
+        dx[QUAT] = -0.5 * w * x[QUAT + 2];
+        dx[QUAT + 2] = 0.5 * w * x[QUAT];
+        dx[POS] = velocity.x;
+        dx[POS + 2] = velocity.y;
+        for j in 0..N_JOINTS {
+            dx[Q + j] = dq[j];
+            dx[DQ + j] = qdd[j];
+        }
+        dx[TRAMP_Z] = vzs;
+        dx[TRAMP_VZ] = tramp_acc;
+        dx
+    }
+
+    /// [`Self::derivative`] in full 3-D.
+    #[inline]
+    fn spatial_derivative(&self, x: &StateVector, torques: &[f64; N_JOINTS]) -> StateVector {
         let cs = Self::chain_state(x);
         let kin = Kinematics::new(&self.model, &cs);
         let gravity = Vector3::new(0.0, 0.0, -self.world.gravity);
@@ -444,9 +555,9 @@ impl Simulator {
         dx
     }
 
-    /// The observation of state `x` (time not set).
-    fn observe(&self, x: &StateVector) -> Observation {
-        let kin = Kinematics::geometry(&self.model, &Self::chain_state(x));
+    /// The observation of state `x` (time not set), and its planar kinematics if `x`
+    /// takes the planar path.
+    fn observe(&self, x: &StateVector) -> (Observation, Option<PlanarKinematics>) {
         let zs = x[TRAMP_Z];
         let mut obs = Observation {
             t: self.time(),
@@ -454,21 +565,43 @@ impl Simulator {
             tramp_vz: x[TRAMP_VZ],
             ..Observation::default()
         };
+        // The z of each link's two axis ends.
+        let mut ends = [(0.0, 0.0); N_LINKS];
+        let mut planar_kinematics = None;
+        if self.planar_path && is_planar(x) {
+            let kin = PlanarKinematics::new(&self.model, &planar_state(x));
+            planar_kinematics = Some(kin);
+            for (k, end) in ends.iter_mut().enumerate() {
+                let ((c, s), com, xi) = (kin.pitch[k], kin.com[k], kin.xi[k]);
+                obs.links[k] = LinkObservation {
+                    pos: [com.x, 0.0, com.y],
+                    // v_o + ω × c in the plane.
+                    vel: [xi[0] + xi[2] * com.y, 0.0, xi[1] - xi[2] * com.x],
+                    omega: [0.0, xi[2], 0.0],
+                    rot: [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]],
+                };
+                *end = (kin.top[k].y, kin.bottom[k].y);
+            }
+        } else {
+            let kin = Kinematics::geometry(&self.model, &Self::chain_state(x));
+            for (k, end) in ends.iter_mut().enumerate() {
+                let r = &kin.rot[k];
+                obs.links[k] = LinkObservation {
+                    pos: kin.com[k].into(),
+                    vel: kin.com_velocity(k).into(),
+                    omega: super::spatial::angular(&kin.xi[k]).into(),
+                    rot: [
+                        [r[(0, 0)], r[(0, 1)], r[(0, 2)]],
+                        [r[(1, 0)], r[(1, 1)], r[(1, 2)]],
+                        [r[(2, 0)], r[(2, 1)], r[(2, 2)]],
+                    ],
+                };
+                *end = (kin.top[k].z, kin.bottom[k].z);
+            }
+        }
         let (mut lowest, mut highest) = (f64::INFINITY, f64::NEG_INFINITY);
-        for k in 0..N_LINKS {
-            let r = &kin.rot[k];
-            obs.links[k] = LinkObservation {
-                pos: kin.com[k].into(),
-                vel: kin.com_velocity(k).into(),
-                omega: super::spatial::angular(&kin.xi[k]).into(),
-                rot: [
-                    [r[(0, 0)], r[(0, 1)], r[(0, 2)]],
-                    [r[(1, 0)], r[(1, 1)], r[(1, 2)]],
-                    [r[(2, 0)], r[(2, 1)], r[(2, 2)]],
-                ],
-            };
-            let low = kin.top[k].z.min(kin.bottom[k].z);
-            let high = kin.top[k].z.max(kin.bottom[k].z);
+        for (k, (top, bottom)) in ends.into_iter().enumerate() {
+            let (low, high) = (top.min(bottom), top.max(bottom));
             lowest = lowest.min(low);
             highest = highest.max(high);
             obs.contact[k] = self.world.trampoline.is_some() && low < zs;
@@ -483,25 +616,68 @@ impl Simulator {
         obs.height = lowest;
         obs.top = highest;
         obs.clearance = lowest - zs;
-        obs
+        (obs, planar_kinematics)
     }
+}
+
+/// The chain of a planar state `x` (see [`is_planar`]).
+#[inline]
+fn planar_state(x: &StateVector) -> PlanarState {
+    // The unit quaternion (w, 0, y, 0) is a pitch θ with cos θ = 1 - 2y², sin θ = 2wy.
+    let n = (x[QUAT] * x[QUAT] + x[QUAT + 2] * x[QUAT + 2]).sqrt();
+    let (qw, qy) = (x[QUAT] / n, x[QUAT + 2] / n);
+    PlanarState {
+        base_position: Vector2::new(x[POS], x[POS + 2]),
+        base_pitch: (1.0 - 2.0 * qy * qy, 2.0 * qw * qy),
+        q: [x[Q], x[Q + 1], x[Q + 2]],
+        base_velocity: Vector2::new(x[VEL], x[VEL + 2]),
+        base_omega: x[OMEGA + 1],
+        dq: [x[DQ], x[DQ + 1], x[DQ + 2]],
+    }
+}
+
+/// Whether `x` lies exactly in the x-z plane: no y position or speed, and a base
+/// orientation and angular velocity about y only.
+#[inline]
+fn is_planar(x: &StateVector) -> bool {
+    x[POS + 1] == 0.0
+        && x[QUAT + 1] == 0.0
+        && x[QUAT + 3] == 0.0
+        && x[VEL + 1] == 0.0
+        && x[OMEGA] == 0.0
+        && x[OMEGA + 2] == 0.0
 }
 
 /// The first non-finite or absurd entry of a state vector, by its state name.
 fn first_bad(x: &StateVector) -> Option<(&'static str, f64)> {
-    for (i, v) in x.iter().enumerate() {
-        let bound = match i {
-            POS..QUAT | TRAMP_Z => MAX_DISTANCE,
-            QUAT..Q => 2.0,
-            Q..VEL => MAX_DISTANCE,
-            _ => MAX_SPEED,
-        };
-        if !v.is_finite() || v.abs() > bound {
-            return Some((STATE_NAMES[i], *v));
-        }
+    // One pass without branches for the usual case (`|v| <= bound` is false for NaN),
+    // then the search for the name.
+    let all_fine = x
+        .iter()
+        .zip(&STATE_BOUNDS)
+        .fold(true, |fine, (v, bound)| fine & (v.abs() <= *bound));
+    if all_fine {
+        return None;
     }
-    None
+    let i = (0..N_STATE).find(|&i| x[i].is_nan() || x[i].abs() > STATE_BOUNDS[i])?;
+    Some((STATE_NAMES[i], x[i]))
 }
+
+/// Bound on the magnitude of each state vector entry: positions and angles within
+/// [`MAX_DISTANCE`], quaternion entries within 2, speeds within [`MAX_SPEED`].
+const STATE_BOUNDS: [f64; N_STATE] = {
+    let mut b = [MAX_SPEED; N_STATE];
+    let mut i = 0;
+    while i < N_STATE {
+        if i < QUAT || (i >= Q && i < VEL) || i == TRAMP_Z {
+            b[i] = MAX_DISTANCE;
+        } else if i < Q {
+            b[i] = 2.0;
+        }
+        i += 1;
+    }
+    b
+};
 
 /// Names of the state vector's entries (the language's state names where it has one).
 const STATE_NAMES: [&str; N_STATE] = [
@@ -511,6 +687,15 @@ const STATE_NAMES: [&str; N_STATE] = [
 
 /// The first link speed beyond [`MAX_SPEED`] (the base's is checked in the state).
 fn first_bad_link(obs: &Observation) -> Option<(String, f64)> {
+    let all_fine = obs.links.iter().fold(true, |fine, l| {
+        l.vel
+            .iter()
+            .chain(&l.omega)
+            .fold(fine, |f, v| f & (v.abs() <= MAX_SPEED))
+    });
+    if all_fine {
+        return None;
+    }
     for (k, l) in obs.links.iter().enumerate() {
         for (axis, v) in ["x", "y", "z"].iter().zip(l.vel) {
             if v.is_nan() || v.abs() > MAX_SPEED {

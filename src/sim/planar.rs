@@ -1,0 +1,458 @@
+//! The simulator's planar fast path: the same dynamics on the x-z plane's three spatial
+//! components.
+//!
+//! Every joint axis of the hopper is its parent's y axis, gravity is along -z and the
+//! trampoline pushes in the x-z plane, so a state in that plane stays there (model.md
+//! "Frames and geometry"). While it does, every spatial vector of the 3-D algorithm has
+//! only three non-zero components: `[v_ox, v_oz, ω_y]` for a motion, `[f_x, f_z, n_y]`
+//! for a force, and a 6x6 inertia acts on them through its rows and columns {0, 2, 4}.
+//! This module is the 3-D algorithm (eqs. E.2-E.18 and E.20-E.43) written on those three
+//! components, which is about a quarter of the arithmetic. [`super::Simulator`] takes it
+//! while the state is exactly planar and the 3-D path otherwise; tests compare the two.
+//!
+//! Points in the plane are `Vector2` holding `(x, z)`.
+
+use std::f64::consts::PI;
+
+use nalgebra::{Matrix3, Vector2, Vector3};
+
+use super::dynamics::Model;
+use super::world::{N_JOINTS, N_LINKS, Trampoline};
+
+/// A planar spatial motion `[v_ox, v_oz, ω_y]` or force `[f_x, f_z, n_y]` (about the
+/// world origin, like the 3-D ones).
+pub type PlanarVector = Vector3<f64>;
+/// A planar spatial inertia: rows and columns {0, 2, 4} of the 3-D one. Inertias and
+/// articulated inertias are symmetric, so only the upper triangle is kept, and the few
+/// operations the algorithm needs are written out (nalgebra's general 3x3 products cost
+/// about twice as much here).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlanarMatrix {
+    /// Row-major upper triangle: (0,0), (0,1), (0,2), (1,1), (1,2), (2,2).
+    pub upper: [f64; 6],
+}
+
+impl PlanarMatrix {
+    /// The full matrix.
+    pub fn to_matrix(&self) -> Matrix3<f64> {
+        let [a, b, c, d, e, f] = self.upper;
+        Matrix3::new(a, b, c, b, d, e, c, e, f)
+    }
+
+    #[inline]
+    fn mul(&self, v: &PlanarVector) -> PlanarVector {
+        let [a, b, c, d, e, f] = self.upper;
+        PlanarVector::new(
+            a * v[0] + b * v[1] + c * v[2],
+            b * v[0] + d * v[1] + e * v[2],
+            c * v[0] + e * v[1] + f * v[2],
+        )
+    }
+
+    /// `self - k u uᵀ`.
+    #[inline]
+    fn minus_outer(&self, u: &PlanarVector, k: f64) -> PlanarMatrix {
+        let [a, b, c, d, e, f] = self.upper;
+        let (ku0, ku1, ku2) = (k * u[0], k * u[1], k * u[2]);
+        PlanarMatrix {
+            upper: [
+                a - ku0 * u[0],
+                b - ku0 * u[1],
+                c - ku0 * u[2],
+                d - ku1 * u[1],
+                e - ku1 * u[2],
+                f - ku2 * u[2],
+            ],
+        }
+    }
+
+    #[inline]
+    fn add_assign(&mut self, other: &PlanarMatrix) {
+        for (x, y) in self.upper.iter_mut().zip(&other.upper) {
+            *x += y;
+        }
+    }
+}
+
+/// The y component of `a × b` for two vectors of the x-z plane.
+#[inline]
+fn cross_y(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
+    a.y * b.x - a.x * b.y
+}
+
+/// `ξ × m` (eq. E.5) in the plane: the angular part of two y rotations' product is zero.
+#[inline]
+fn cross_motion(xi: &PlanarVector, m: &PlanarVector) -> PlanarVector {
+    PlanarVector::new(
+        xi[2] * m[1] - xi[1] * m[2],
+        xi[0] * m[2] - xi[2] * m[0],
+        0.0,
+    )
+}
+
+/// `ξ ×* f` (eq. E.10) in the plane.
+#[inline]
+fn cross_force(xi: &PlanarVector, f: &PlanarVector) -> PlanarVector {
+    PlanarVector::new(xi[2] * f[1], -xi[2] * f[0], xi[1] * f[0] - xi[0] * f[1])
+}
+
+/// A pure force `f` through the point `p`, about the origin.
+#[inline]
+pub fn force_at(f: &Vector2<f64>, p: &Vector2<f64>) -> PlanarVector {
+    PlanarVector::new(f.x, f.y, cross_y(p, f))
+}
+
+/// eq. E.7 restricted to the plane: mass `m`, centre of mass `c`, moment of inertia
+/// `iyy` about the y axis through `c`.
+#[inline]
+fn spatial_inertia(m: f64, c: &Vector2<f64>, iyy: f64) -> PlanarMatrix {
+    let (x, z) = (m * c.x, m * c.y);
+    PlanarMatrix {
+        upper: [m, 0.0, z, m, -x, iyy + m * c.norm_squared()],
+    }
+}
+
+/// Configuration and velocity of a planar chain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlanarState {
+    /// L0's centre of mass `(x, z)`.
+    pub base_position: Vector2<f64>,
+    /// `(cos θ, sin θ)` of L0's pitch θ: its rotation is R_y(θ).
+    pub base_pitch: (f64, f64),
+    pub q: [f64; N_JOINTS],
+    /// L0's centre-of-mass velocity `(v_x, v_z)`.
+    pub base_velocity: Vector2<f64>,
+    /// L0's angular velocity about y.
+    pub base_omega: f64,
+    pub dq: [f64; N_JOINTS],
+}
+
+/// The planar counterpart of [`super::dynamics::Kinematics`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlanarKinematics {
+    /// `(cos θ_k, sin θ_k)` of each link's pitch.
+    pub pitch: [(f64, f64); N_LINKS],
+    pub com: [Vector2<f64>; N_LINKS],
+    /// Upper and lower end of each link's axis.
+    pub top: [Vector2<f64>; N_LINKS],
+    pub bottom: [Vector2<f64>; N_LINKS],
+    /// Joint motion subspaces (eq. E.4).
+    pub s: [PlanarVector; N_JOINTS],
+    /// Spatial velocity of each link (eq. E.2).
+    pub xi: [PlanarVector; N_LINKS],
+    /// Spatial inertia of each link about the origin (eq. E.7).
+    pub inertia: [PlanarMatrix; N_LINKS],
+    /// The joint angles and their `(sin, cos)`, for [`PlanarKinematics::near`].
+    pub q: [f64; N_JOINTS],
+    pub joint_sin_cos: [(f64, f64); N_JOINTS],
+}
+
+impl PlanarKinematics {
+    #[inline]
+    pub fn new(model: &Model, cs: &PlanarState) -> PlanarKinematics {
+        Self::compute(model, cs, cs.q.map(f64::sin_cos))
+    }
+
+    /// The kinematics of `cs`, a state close to the one `base` was computed for: the
+    /// joints' sines and cosines come from `base`'s by the angle-addition formulas when
+    /// the angles moved by less than [`NEAR`] (as in the stages of one RK4 step), which
+    /// keeps the slow `sin_cos` off the step's critical path. Agrees with
+    /// [`Self::new`] to a few ulps.
+    #[inline]
+    pub fn near(model: &Model, cs: &PlanarState, base: &PlanarKinematics) -> PlanarKinematics {
+        let mut sc = [(0.0, 0.0); N_JOINTS];
+        for (j, sc_j) in sc.iter_mut().enumerate() {
+            let delta = cs.q[j] - base.q[j];
+            *sc_j = if delta.abs() < NEAR {
+                let (s, c) = base.joint_sin_cos[j];
+                let (sd, cd) = small_sin_cos(delta);
+                (s * cd + c * sd, c * cd - s * sd)
+            } else {
+                cs.q[j].sin_cos()
+            };
+        }
+        Self::compute(model, cs, sc)
+    }
+
+    #[inline]
+    fn compute(model: &Model, cs: &PlanarState, sc: [(f64, f64); N_JOINTS]) -> PlanarKinematics {
+        let mut k = PlanarKinematics {
+            pitch: [(1.0, 0.0); N_LINKS],
+            com: [Vector2::zeros(); N_LINKS],
+            top: [Vector2::zeros(); N_LINKS],
+            bottom: [Vector2::zeros(); N_LINKS],
+            s: [PlanarVector::zeros(); N_JOINTS],
+            xi: [PlanarVector::zeros(); N_LINKS],
+            inertia: [PlanarMatrix { upper: [0.0; 6] }; N_LINKS],
+            q: cs.q,
+            joint_sin_cos: sc,
+        };
+        let (c0, s0) = cs.base_pitch;
+        // A link's axis (its frame's z column) is (sin θ, cos θ) in the plane.
+        let half = Vector2::new(s0, c0) * (0.5 * model.length[0]);
+        let p0 = cs.base_position;
+        k.pitch[0] = (c0, s0);
+        k.com[0] = p0;
+        k.top[0] = p0 + half;
+        k.bottom[0] = p0 - half;
+        let w0 = cs.base_omega;
+        // v_o = v - ω × p (E.2).
+        k.xi[0] = PlanarVector::new(
+            cs.base_velocity.x - w0 * p0.y,
+            cs.base_velocity.y + w0 * p0.x,
+            w0,
+        );
+        for j in 1..N_LINKS {
+            let p = k.bottom[j - 1];
+            let (sn, cn) = sc[j - 1];
+            let (c, s) = k.pitch[j - 1];
+            // R_j = R_{j-1} R_y(q_j): pitches add.
+            let (cj, sj) = (c * cn - s * sn, c * sn + s * cn);
+            k.pitch[j] = (cj, sj);
+            let axis_len = Vector2::new(sj, cj) * model.length[j];
+            k.top[j] = p;
+            k.bottom[j] = p - axis_len;
+            k.com[j] = p - axis_len * 0.5;
+            // s_j = [p × a; a] with a = y (eq. E.4).
+            let s = PlanarVector::new(-p.y, p.x, 1.0);
+            k.s[j - 1] = s;
+            k.xi[j] = k.xi[j - 1] + s * cs.dq[j - 1];
+        }
+        for i in 0..N_LINKS {
+            // A rotation about y leaves the y principal moment (E.1) as it is.
+            let iyy = model.principal_inertia[i][1];
+            k.inertia[i] = spatial_inertia(model.mass[i], &k.com[i], iyy);
+        }
+        k
+    }
+}
+
+/// How far (rad) [`PlanarKinematics::near`] reaches by angle addition: at 0.05 the
+/// Taylor series of [`small_sin_cos`] are exact to below 1e-17.
+const NEAR: f64 = 0.05;
+
+/// `(sin d, cos d)` for |d| < [`NEAR`] by their Taylor series: the first omitted terms,
+/// d⁹/9! and d¹⁰/10!, are below 6e-18 and 3e-20 there.
+#[inline]
+fn small_sin_cos(d: f64) -> (f64, f64) {
+    let d2 = d * d;
+    let sin = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+    let cos = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+    (sin, cos)
+}
+
+/// The articulated-body algorithm (eqs. E.13-E.18) in the plane: returns
+/// `[v̇_ox, v̇_oz, ω̇_y]` of L0 and the joint accelerations, or `None` if the base's
+/// articulated inertia is not positive definite.
+#[inline]
+pub fn articulated_body(
+    model: &Model,
+    kin: &PlanarKinematics,
+    dq: &[f64; N_JOINTS],
+    tau: &[f64; N_JOINTS],
+    f_ext: &[PlanarVector; N_LINKS],
+) -> Option<(PlanarVector, [f64; N_JOINTS])> {
+    let mut ia = kin.inertia;
+    // eq. E.17
+    let mut pa = [PlanarVector::zeros(); N_LINKS];
+    for k in 0..N_LINKS {
+        pa[k] = cross_force(&kin.xi[k], &kin.inertia[k].mul(&kin.xi[k])) - f_ext[k];
+    }
+    let mut u_vec = [PlanarVector::zeros(); N_JOINTS];
+    let mut d_inv = [0.0; N_JOINTS];
+    let mut u_res = [0.0; N_JOINTS];
+    let mut c = [PlanarVector::zeros(); N_JOINTS];
+    for j in (1..N_LINKS).rev() {
+        let s = &kin.s[j - 1];
+        // eq. E.5
+        let cj = cross_motion(&kin.xi[j], s) * dq[j - 1];
+        let u = ia[j].mul(s);
+        let dinv = 1.0 / (s.dot(&u) + model.armature[j - 1]);
+        let res = tau[j - 1] - s.dot(&pa[j]);
+        // eqs. E.13, E.14
+        let ia_j = ia[j].minus_outer(&u, dinv);
+        let pa_j = pa[j] + ia_j.mul(&cj) + u * (res * dinv);
+        ia[j - 1].add_assign(&ia_j);
+        pa[j - 1] += pa_j;
+        u_vec[j - 1] = u;
+        d_inv[j - 1] = dinv;
+        u_res[j - 1] = res;
+        c[j - 1] = cj;
+    }
+    // eq. E.18
+    let base = -solve_spd3(&ia[0], &pa[0])?;
+    let mut a = base;
+    let mut qdd = [0.0; N_JOINTS];
+    for j in 0..N_JOINTS {
+        let a_pre = a + c[j];
+        // eqs. E.15, E.6
+        qdd[j] = (u_res[j] - u_vec[j].dot(&a_pre)) * d_inv[j];
+        a = a_pre + kin.s[j] * qdd[j];
+    }
+    Some((base, qdd))
+}
+
+/// Solves `a x = b` for a symmetric 3x3 `a` by its adjugate (one division); `None`
+/// unless `a` is positive definite (Sylvester's criterion on its leading minors).
+#[inline]
+fn solve_spd3(a: &PlanarMatrix, b: &PlanarVector) -> Option<PlanarVector> {
+    let [a00, a01, a02, a11, a12, a22] = a.upper;
+    // Cofactors of the first row, then the rest of the (symmetric) adjugate.
+    let c00 = a11 * a22 - a12 * a12;
+    let c01 = a02 * a12 - a01 * a22;
+    let c02 = a01 * a12 - a02 * a11;
+    let det = a00 * c00 + a01 * c01 + a02 * c02;
+    let minor2 = a00 * a11 - a01 * a01;
+    if !(a00 > 0.0 && minor2 > 0.0 && det > 0.0) {
+        return None;
+    }
+    let c11 = a00 * a22 - a02 * a02;
+    let c12 = a01 * a02 - a00 * a12;
+    let inv_det = 1.0 / det;
+    Some(PlanarVector::new(
+        (c00 * b[0] + c01 * b[1] + c02 * b[2]) * inv_det,
+        (c01 * b[0] + c11 * b[1] + c12 * b[2]) * inv_det,
+        (c02 * b[0] + c12 * b[1] + minor2 * b[2]) * inv_det,
+    ))
+}
+
+/// The trampoline's reaction on one link in the plane: [`super::trampoline::reaction`]
+/// on the three planar components (eqs. E.20-E.43), `[f_x, f_z, n_y]` about the origin.
+#[inline]
+pub fn reaction(
+    tramp: &Trampoline,
+    d: f64,
+    end_a: &Vector2<f64>,
+    end_b: &Vector2<f64>,
+    xi: &PlanarVector,
+    zs: f64,
+    vzs: f64,
+) -> Option<PlanarVector> {
+    // p1 is whichever end is lower now.
+    let (p1, p2) = if end_a.y <= end_b.y {
+        (*end_a, *end_b)
+    } else {
+        (*end_b, *end_a)
+    };
+    let immersed = p1.y < zs;
+    if !immersed {
+        return None;
+    }
+    let px = if p2.y <= zs {
+        p2
+    } else {
+        p1 + (p2 - p1) * ((zs - p1.y) / (p2.y - p1.y))
+    };
+    let r = px - p1;
+    let len = r.norm();
+    let has_length = len > 0.0;
+    if !has_length {
+        return None;
+    }
+    let u_hat = r * (1.0 / len);
+
+    // Restoring term, eq. E.24 with the effective area of model.md; d_xy = |r_x| (E.22).
+    let area = (d * r.x.abs()).max(PI * d * d / 4.0);
+    let kda = tramp.depth_stiffness * area;
+    let f_k = kda * (zs - 0.5 * px.y - 0.5 * p1.y);
+    // eq. E.27: (p × e_z)_y = -p_x.
+    let t_k = (-px.x * (zs / 2.0 - px.y / 3.0 - p1.y / 6.0)
+        - p1.x * (zs / 2.0 - px.y / 6.0 - p1.y / 3.0))
+        * kda;
+
+    // Viscous term: v_r at both ends of the immersed part (eqs. E.31, E.32).
+    let (vo, w) = (Vector2::new(xi[0], xi[1]), xi[2]);
+    let at = |p: &Vector2<f64>| Vector2::new(vo.x + w * p.y, vo.y - w * p.x - vzs);
+    let v1 = at(&p1);
+    let vx = at(&px);
+    let (g1, gx) = sines_to_axis(&v1, &vx, &u_hat);
+    let seg = Segment {
+        p1,
+        dr: r,
+        g1,
+        dg: gx - g1,
+    };
+    let flat = |v: &Vector2<f64>| Vector2::new(v.x, 0.0);
+    // The four cases of E.41 (see the 3-D function).
+    let (f_d, t_d) = match (v1.y > 0.0, vx.y > 0.0) {
+        (false, false) => seg.integrate(0.0, 1.0, &v1, &vx),
+        (true, true) => seg.integrate(0.0, 1.0, &flat(&v1), &flat(&vx)),
+        (true, false) => {
+            let t0 = v1.y / (v1.y - vx.y);
+            let (fa, ta) = seg.integrate(0.0, t0, &flat(&v1), &flat(&vx));
+            let (fb, tb) = seg.integrate(t0, 1.0, &v1, &vx);
+            (fa + fb, ta + tb)
+        }
+        (false, true) => {
+            let t0 = v1.y / (v1.y - vx.y);
+            let (fa, ta) = seg.integrate(0.0, t0, &v1, &vx);
+            let (fb, tb) = seg.integrate(t0, 1.0, &flat(&v1), &flat(&vx));
+            (fa + fb, ta + tb)
+        }
+    };
+    let scale = tramp.depth_damping * d * len;
+    // eqs. E.42, E.43
+    Some(PlanarVector::new(
+        -f_d.x * scale,
+        f_k - f_d.y * scale,
+        t_k - t_d * scale,
+    ))
+}
+
+/// sin θ between the axis and each of `v1`, `vx` (E.33), 0 for a zero velocity; one
+/// division for both.
+#[inline]
+fn sines_to_axis(v1: &Vector2<f64>, vx: &Vector2<f64>, u_hat: &Vector2<f64>) -> (f64, f64) {
+    let (n1, nx) = (v1.norm(), vx.norm());
+    let (c1, cx) = (cross_y(v1, u_hat).abs(), cross_y(vx, u_hat).abs());
+    let product = n1 * nx;
+    if product > 0.0 && product.is_finite() {
+        let inv = 1.0 / product;
+        (c1 * nx * inv, cx * n1 * inv)
+    } else {
+        let sine = |c: f64, n: f64| if n > 0.0 { c / n } else { 0.0 };
+        (sine(c1, n1), sine(cx, nx))
+    }
+}
+
+/// The immersed part of the axis, as in the 3-D module.
+struct Segment {
+    p1: Vector2<f64>,
+    dr: Vector2<f64>,
+    g1: f64,
+    dg: f64,
+}
+
+impl Segment {
+    /// eqs. E.37 and E.39 over [ta, tb] (see the 3-D `Segment::integrate`).
+    #[inline]
+    fn integrate(
+        &self,
+        ta: f64,
+        tb: f64,
+        v1: &Vector2<f64>,
+        vx: &Vector2<f64>,
+    ) -> (Vector2<f64>, f64) {
+        // ∫ t^k dt over [ta, tb] for k = 0..3; [0, 1], the common case, in closed form.
+        let (m0, m1, m2, m3) = if ta == 0.0 && tb == 1.0 {
+            (1.0, 0.5, 1.0 / 3.0, 0.25)
+        } else {
+            let (a2, b2) = (ta * ta, tb * tb);
+            (
+                tb - ta,
+                (b2 - a2) * 0.5,
+                (b2 * tb - a2 * ta) * (1.0 / 3.0),
+                (b2 * b2 - a2 * a2) * 0.25,
+            )
+        };
+        let dv = vx - v1;
+        let (g1, dg) = (self.g1, self.dg);
+        let force = v1 * (g1 * m0) + (v1 * dg + dv * g1) * m1 + dv * (dg * m2);
+        let c0 = cross_y(&self.p1, v1);
+        let c1 = cross_y(&self.p1, &dv) + cross_y(&self.dr, v1);
+        let c2 = cross_y(&self.dr, &dv);
+        let moment =
+            c0 * (g1 * m0) + (c1 * g1 + c0 * dg) * m1 + (c2 * g1 + c1 * dg) * m2 + c2 * (dg * m3);
+        (force, moment)
+    }
+}
