@@ -100,12 +100,12 @@ pub fn run_episode(
     let mut seen_events = 0;
     for k in 0..=steps {
         let t = k as f64 * world.dt;
-        let obs = *sim.observation();
-        dispatcher.step(t, &obs);
+        let obs = sim.observation();
+        dispatcher.step(t, obs);
         let ports = dispatcher.port_outputs();
         if options.record {
             episode.trajectory.push(Sample {
-                obs,
+                obs: *obs,
                 ports: ports.to_vec(),
             });
         }
@@ -119,7 +119,7 @@ pub fn run_episode(
                 .iter()
                 .any(|&(e, _)| e == obj.at.unwrap_or(graph.end))
         {
-            episode.objective = Some(obj.expr.eval(params, &obs));
+            episode.objective = Some(obj.expr.eval(params, obs));
             episode.objective_time = t;
             episode.objective_event_occurred = true;
             if options.stop_at_objective {
