@@ -156,3 +156,62 @@ fn objective_without_event_is_read_when_the_end_node_occurs() {
     assert!(ep.objective_event_occurred);
     assert_eq!(ep.objective, Some(end));
 }
+
+/// A knee pulse far beyond what the hopper's limit springs hold, in a world with the given
+/// extra settings.
+fn knee_pulse(world: &str) -> Program {
+    let src = format!(
+        "world hopper {{ duration = 1.0; {world} }}
+         port u2 -> J2;
+         start Es;
+         end Ee when t > 0.9;
+         Es -> Ee;
+         control C on u2 = bell(width_b: 0.2, width_f: 0.2, peak: 60);
+         Es -> C.start by 0.05;
+         maximize at Ee: height;"
+    );
+    let checked = egc::check::check_source(&src);
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+    checked.program.unwrap()
+}
+
+#[test]
+fn a_joint_far_past_its_range_is_reported_once_when_it_gets_there() {
+    let options = EpisodeOptions {
+        record: true,
+        stop_at_objective: false,
+    };
+    let soft = knee_pulse("");
+    let ep = run_episode(&soft, &[], options).unwrap();
+    let found: Vec<_> = ep
+        .diagnostics
+        .iter()
+        .filter(|d| d.code == "EX006")
+        .collect();
+    // The first recorded instant at which the knee is more than π/2 past its upper end.
+    let hi = soft.world.robot.joints[1].range.1;
+    let first = ep
+        .trajectory
+        .iter()
+        .find(|s| s.obs.joints[1].q > hi + std::f64::consts::FRAC_PI_2)
+        .expect("60 Nm for 0.4 s turns the knee through its soft limit");
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert_eq!(found[0].subject, "J2");
+    assert_eq!(found[0].time, first.obs.t);
+    assert!(
+        found[0].message.contains("0.02 Nm/rad"),
+        "{}",
+        found[0].message
+    );
+    // A limit spring that holds: no report. The knee arrives at its limit fast and
+    // overshoots it (about 0.5 rad at 1000 Nm/rad), but stays within a quarter turn.
+    let stiff = knee_pulse("J2.stiffness = 1000;");
+    let ep = run_episode(&stiff, &[], options).unwrap();
+    assert!(ep.diagnostics.iter().all(|d| d.code != "EX006"));
+    let most = ep
+        .trajectory
+        .iter()
+        .map(|s| s.obs.joints[1].q)
+        .fold(f64::MIN, f64::max);
+    assert!(most < hi + 0.6, "knee reached {most}");
+}

@@ -2,7 +2,7 @@
 //!
 //! EG001..EG008 are the eight constraints of the thesis' appendix B (fixed); EG1xx are
 //! syntax, name, type and value errors; EG2xx are warnings. While a graph runs, the
-//! dispatcher reports EG003 and EG007 again, and EX001..EX005 (`exec::codes`).
+//! dispatcher reports EG003 and EG007 again, and EX001..EX006 (`exec::codes`).
 
 macro_rules! codes {
     ($($name:ident = $code:literal, $title:literal;)*) => {

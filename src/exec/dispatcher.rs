@@ -89,6 +89,8 @@ pub mod codes {
     pub const PARAM_COUNT: &str = "EX004";
     /// A C-node with no point that can be placed on the time axis.
     pub const UNANCHORED_NODE: &str = "EX005";
+    /// A joint went far past its range (reported by the episode, not the dispatcher).
+    pub const LIMIT_OVERRUN: &str = "EX006";
 }
 
 /// Executes one EventGraph: borrows the graph, owns its run state.

@@ -1,9 +1,11 @@
 //! One execution of a compiled graph in the built-in world (thesis Algorithm 1's loop):
 //! observe, advance the dispatcher, apply the port torques held over the step, integrate.
 
-use crate::exec::{Dispatcher, RuntimeDiagnostic};
+use std::f64::consts::FRAC_PI_2;
+
+use crate::exec::{Dispatcher, RuntimeDiagnostic, codes};
 use crate::graph::{EventGraph, EventId, PointId, Program};
-use crate::sim::{N_JOINTS, Observation, SimError, Simulator};
+use crate::sim::{N_JOINTS, Observation, SimError, Simulator, World};
 
 /// What to keep of a run.
 #[derive(Clone, Copy, Debug, Default)]
@@ -98,9 +100,11 @@ pub fn run_episode(
         trajectory: Vec::new(),
     };
     let mut seen_events = 0;
+    let mut limits = LimitWatch::default();
     for k in 0..=steps {
         let t = k as f64 * world.dt;
         let obs = sim.observation();
+        limits.watch(world, obs, t);
         dispatcher.step(t, obs);
         let ports = dispatcher.port_outputs();
         if options.record {
@@ -153,5 +157,46 @@ pub fn run_episode(
     episode.points = dispatcher.occurred_points().to_vec();
     episode.end_reached = dispatcher.end_reached();
     episode.diagnostics = dispatcher.diagnostics().to_vec();
+    episode.diagnostics.extend(limits.found);
+    // In time order; the sort is stable, so the dispatcher's come first within an instant.
+    episode
+        .diagnostics
+        .sort_by(|a, b| a.time.total_cmp(&b.time));
     Ok(episode)
+}
+
+/// How far past its range (rad) a joint may go before EX006 says its limit does not hold.
+/// A limit spring that holds lets a joint overshoot by a few hundredths of a radian; a
+/// quarter turn means the torques have overpowered it.
+const LIMIT_OVERRUN: f64 = FRAC_PI_2;
+
+/// EX006: a joint far past its range, once per joint and run.
+#[derive(Default)]
+struct LimitWatch {
+    reported: [bool; N_JOINTS],
+    found: Vec<RuntimeDiagnostic>,
+}
+
+impl LimitWatch {
+    fn watch(&mut self, world: &World, obs: &Observation, t: f64) {
+        for (j, joint) in world.robot.joints.iter().enumerate() {
+            let q = obs.joints[j].q;
+            let (lo, hi) = joint.range;
+            let past = (lo - q).max(q - hi);
+            if past > LIMIT_OVERRUN && !self.reported[j] {
+                self.reported[j] = true;
+                let name = format!("J{}", j + 1);
+                self.found.push(RuntimeDiagnostic {
+                    code: codes::LIMIT_OVERRUN,
+                    time: t,
+                    message: format!(
+                        "`{name}.q` is {past:.2} rad past its range [{lo:.3}, {hi:.3}]: \
+                         its limit (stiffness {} Nm/rad) does not hold against the torques",
+                        joint.stiffness
+                    ),
+                    subject: name,
+                });
+            }
+        }
+    }
 }

@@ -14,6 +14,9 @@
 //! - `EX003`: re-timing that does not settle (a cycle of dependencies) is stopped.
 //! - `EX004`: a parameter vector of the wrong length; missing values take their
 //!   initial values.
+//! - `EX005`: a control node with no point that can be placed is never placed.
+//! - `EX006` (from [`episode::run_episode`], not the dispatcher): a joint more than a quarter
+//!   turn past its range, once per joint and run: its limit spring does not hold.
 //!
 //! Order inside one instant ([`Dispatcher::step`]): monitored events whose condition
 //! holds occur; the active EE edges re-predict (Edge.CalcRest); waiting control points
