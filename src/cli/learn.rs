@@ -336,11 +336,24 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         );
         return Ok(ExitCode::from(130));
     }
-    let best = best_of(&learners).map(|(_, f)| f).unwrap_or(f64::NAN);
+    let best = best_of(&learners);
     eprintln!(
-        "done in {wall:.1} s: best objective {best:.4}; results in `{}`",
+        "done in {wall:.1} s: best objective {:.4}; results in `{}`",
+        best.as_ref().map_or(f64::NAN, |(_, f)| *f),
         dir.display()
     );
+    // What only running the best candidate shows (a joint past its range, say) is worth
+    // knowing before one trusts its number.
+    if let Some((x, _)) = &best
+        && let Ok(ep) = run_episode(&program, x, EpisodeOptions::default())
+    {
+        for d in &ep.diagnostics {
+            eprintln!(
+                "the best candidate's run: warning[{}] at {:.3} s: {}",
+                d.code, d.time, d.message
+            );
+        }
+    }
     Ok(ExitCode::SUCCESS)
 }
 
