@@ -17,7 +17,9 @@ const INSTANT_TOLERANCE: f64 = 1e-9;
 const ABSENT: usize = usize::MAX;
 
 /// A set of indices below a fixed bound with O(1) insert, remove and membership, and
-/// iteration over its members only (the active C-nodes and EE edges, thesis 4.3).
+/// iteration over its members only (thesis 4.3's three sets: the waiting points, split into
+/// control points and monitored events, the active C-nodes and the active EE edges).
+/// Members keep insertion order, except that a removal moves the last member into the gap.
 #[derive(Clone, Debug)]
 struct IndexSet {
     items: Vec<usize>,
@@ -43,6 +45,10 @@ impl IndexSet {
 
     fn is_empty(&self) -> bool {
         self.items.is_empty()
+    }
+
+    fn contains(&self, i: usize) -> bool {
+        self.pos[i] != ABSENT
     }
 
     fn insert(&mut self, i: usize) {
@@ -104,8 +110,6 @@ pub struct Dispatcher<'g> {
     /// Scheduled time, or actual time once occurred; `None` while it cannot be placed.
     time: Vec<Option<f64>>,
     occurred: Vec<bool>,
-    /// Index in `waiting_points` (control points) or `monitored_events` (events).
-    waiting_pos: Vec<usize>,
     /// Event points: the instant at which monitoring began.
     monitored_at: Vec<f64>,
     /// First control points: the to-point of an outgoing lead edge has occurred.
@@ -138,8 +142,9 @@ pub struct Dispatcher<'g> {
     opened_event: Vec<bool>,
 
     // The three sets.
-    waiting_points: Vec<PointId>,
-    monitored_events: Vec<PointId>,
+    /// Waiting control points, and monitored events (the events' part of the waiting set).
+    waiting_points: IndexSet,
+    monitored_events: IndexSet,
     active_nodes: IndexSet,
     active_edges: IndexSet,
 
@@ -218,7 +223,6 @@ impl<'g> Dispatcher<'g> {
             now: 0.0,
             time: vec![None; n_points],
             occurred: vec![false; n_points],
-            waiting_pos: vec![ABSENT; n_points],
             monitored_at: vec![f64::NAN; n_points],
             lead_ready: vec![false; n_points],
             starting_point: vec![false; n_points],
@@ -245,8 +249,8 @@ impl<'g> Dispatcher<'g> {
                 .map(|c| vec![None; c.primitive.widths.len()])
                 .collect(),
             opened_event: vec![false; graph.events.len()],
-            waiting_points: Vec::with_capacity(16),
-            monitored_events: Vec::with_capacity(8),
+            waiting_points: IndexSet::new(n_points),
+            monitored_events: IndexSet::new(n_points),
             active_nodes: IndexSet::new(n_controls),
             active_edges: IndexSet::new(n_edges),
             retime_stack: Vec::with_capacity(64),
@@ -279,7 +283,7 @@ impl<'g> Dispatcher<'g> {
         // at this very instant waits for the next one.
         let mut fired = std::mem::take(&mut self.fired);
         fired.clear();
-        for &p in &self.monitored_events {
+        for &p in self.monitored_events.items() {
             self.work += 1;
             if self.monitored_at[p] >= t - INSTANT_TOLERANCE {
                 continue;
@@ -313,7 +317,7 @@ impl<'g> Dispatcher<'g> {
         // re-timed or made waiting by earlier occurrences at this instant.
         loop {
             let mut best: Option<(f64, PointId)> = None;
-            for &p in &self.waiting_points {
+            for &p in self.waiting_points.items() {
                 self.work += 1;
                 if let Some(tp) = self.time[p]
                     && tp <= t + INSTANT_TOLERANCE
@@ -802,7 +806,7 @@ impl<'g> Dispatcher<'g> {
     /// "When a point may occur", "Delay edges wait for their reference").
     fn try_wait(&mut self, p: PointId) {
         let g = self.graph;
-        if self.occurred[p] || self.waiting_pos[p] != ABSENT {
+        if self.occurred[p] || self.waiting_points.contains(p) {
             return;
         }
         let PointOwner::Control { node: c, index: i } = g.points[p].owner else {
@@ -824,35 +828,24 @@ impl<'g> Dispatcher<'g> {
             self.occurred[prev]
         };
         if in_order {
-            self.waiting_pos[p] = self.waiting_points.len();
-            self.waiting_points.push(p);
+            self.waiting_points.insert(p);
         }
     }
 
     fn monitor(&mut self, p: PointId) {
-        if self.occurred[p] || self.waiting_pos[p] != ABSENT {
+        if self.occurred[p] || self.monitored_events.contains(p) {
             return;
         }
         self.monitored_at[p] = self.now;
-        self.waiting_pos[p] = self.monitored_events.len();
-        self.monitored_events.push(p);
+        self.monitored_events.insert(p);
     }
 
     fn remove_waiting(&mut self, p: PointId) {
-        let pos = self.waiting_pos[p];
-        if pos == ABSENT {
-            return;
-        }
-        let set = if self.graph.event_of(p).is_some() {
-            &mut self.monitored_events
+        if self.graph.event_of(p).is_some() {
+            self.monitored_events.remove(p);
         } else {
-            &mut self.waiting_points
-        };
-        set.swap_remove(pos);
-        if let Some(&moved) = set.get(pos) {
-            self.waiting_pos[moved] = pos;
+            self.waiting_points.remove(p);
         }
-        self.waiting_pos[p] = ABSENT;
     }
 
     fn add_active_node(&mut self, c: ControlId) {
