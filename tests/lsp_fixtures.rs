@@ -24,6 +24,9 @@ struct FixtureRequest {
     /// The cursor: before the `nth` character of the first occurrence of `at`.
     at: String,
     nth: usize,
+    /// `textDocument/rename`: the new name.
+    #[serde(default)]
+    new_name: Option<String>,
 }
 
 /// The cursor's line, with `‸` where the cursor is.
@@ -68,6 +71,14 @@ fn fixtures() {
             } else if r.method == "textDocument/formatting" {
                 json!({"textDocument": {"uri": URI},
                        "options": {"tabSize": 4, "insertSpaces": true}})
+            } else if r.method == "textDocument/references" {
+                json!({"textDocument": {"uri": URI},
+                       "position": {"line": line, "character": character},
+                       "context": {"includeDeclaration": true}})
+            } else if r.method == "textDocument/rename" {
+                json!({"textDocument": {"uri": URI},
+                       "position": {"line": line, "character": character},
+                       "newName": r.new_name.as_deref().expect("a rename needs `new_name`")})
             } else {
                 json!({"textDocument": {"uri": URI},
                        "position": {"line": line, "character": character}})

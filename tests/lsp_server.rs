@@ -220,8 +220,10 @@ fn definition_of_every_edge_end_is_its_declaration() {
 #[test]
 fn unknown_requests_and_bad_parameters_get_errors_not_a_crash() {
     let mut client = Client::start();
-    let r = client.request("textDocument/rename", serde_json::json!({}));
+    let r = client.request("egc/noSuchRequest", serde_json::json!({}));
     assert_eq!(r["error"]["code"], -32601, "{r}");
+    let r = client.request("textDocument/rename", serde_json::json!({}));
+    assert_eq!(r["error"]["code"], -32602, "{r}");
     let r = client.request("textDocument/hover", serde_json::json!({"nonsense": 1}));
     assert_eq!(r["error"]["code"], -32602, "{r}");
     // A document never opened: no answer, but an answer.

@@ -1,5 +1,6 @@
-//! `egc lsp`: a language server over stdio (diagnostics, hover, go to definition,
-//! completion, formatting) on top of the parser, the checker and `egc fmt`.
+//! `egc lsp`: a language server over stdio (diagnostics, hover, go to definition, find
+//! references, rename, completion, formatting) on top of the parser, the checker and
+//! `egc fmt`.
 //!
 //! Synchronous: one loop reads a message, answers it, and reads the next; a change
 //! re-parses and re-checks the whole file, which takes about a millisecond for the
@@ -8,6 +9,7 @@
 pub mod analysis;
 pub mod completion;
 pub mod hover;
+pub mod rename;
 pub mod states;
 pub mod symbols;
 pub mod text;
@@ -23,14 +25,16 @@ use lsp_types::{
     DidCloseTextDocumentParams, DidOpenTextDocumentParams, DocumentFormattingParams,
     DocumentSymbolParams, DocumentSymbolResponse, GotoDefinitionParams, GotoDefinitionResponse,
     HoverParams, HoverProviderCapability, Location, NumberOrString, OneOf, PositionEncodingKind,
-    PublishDiagnosticsParams, ServerCapabilities, TextDocumentPositionParams,
-    TextDocumentSyncCapability, TextDocumentSyncKind, TextEdit, Uri,
+    PrepareRenameResponse, PublishDiagnosticsParams, ReferenceParams, RenameOptions, RenameParams,
+    ServerCapabilities, TextDocumentPositionParams, TextDocumentSyncCapability,
+    TextDocumentSyncKind, TextEdit, Uri, WorkspaceEdit,
     notification::{
         DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, Notification as _,
         PublishDiagnostics,
     },
     request::{
-        Completion, DocumentSymbolRequest, Formatting, GotoDefinition, HoverRequest, Request as _,
+        Completion, DocumentSymbolRequest, Formatting, GotoDefinition, HoverRequest,
+        PrepareRenameRequest, References, Rename, Request as _,
     },
 };
 use serde_json::Value;
@@ -48,6 +52,11 @@ pub fn capabilities() -> ServerCapabilities {
         text_document_sync: Some(TextDocumentSyncCapability::Kind(TextDocumentSyncKind::FULL)),
         hover_provider: Some(HoverProviderCapability::Simple(true)),
         definition_provider: Some(OneOf::Left(true)),
+        references_provider: Some(OneOf::Left(true)),
+        rename_provider: Some(OneOf::Right(RenameOptions {
+            prepare_provider: Some(true),
+            work_done_progress_options: Default::default(),
+        })),
         document_formatting_provider: Some(OneOf::Left(true)),
         document_symbol_provider: Some(OneOf::Left(true)),
         completion_provider: Some(CompletionOptions {
@@ -134,6 +143,27 @@ impl Server {
             Formatting::METHOD => self.with_params(req.params, |s, p: DocumentFormattingParams| {
                 s.format(p.text_document.uri.as_str())
             }),
+            References::METHOD => self.with_params(req.params, |s, p: ReferenceParams| {
+                s.references(&p.text_document_position, p.context.include_declaration)
+            }),
+            PrepareRenameRequest::METHOD => {
+                self.with_params(req.params, |s, p: TextDocumentPositionParams| {
+                    let (doc, offset) = s.at(&p)?;
+                    let (span, _) = rename::renameable(doc, offset)?;
+                    Some(PrepareRenameResponse::Range(
+                        doc.lines.range(&doc.text, span),
+                    ))
+                })
+            }
+            Rename::METHOD => match serde_json::from_value::<RenameParams>(req.params) {
+                Err(e) => Err(format!("bad parameters: {e}")),
+                Ok(p) => match self.rename(&p) {
+                    Ok(edit) => serde_json::to_value(edit).map_err(|e| e.to_string()),
+                    Err(message) => {
+                        return Response::new_err(id, ErrorCode::RequestFailed as i32, message);
+                    }
+                },
+            },
             _ => {
                 return Response::new_err(
                     id,
@@ -194,6 +224,40 @@ impl Server {
             p.text_document.uri.clone(),
             doc.lines.range(&doc.text, span),
         )))
+    }
+
+    fn references(
+        &self,
+        p: &TextDocumentPositionParams,
+        include_declaration: bool,
+    ) -> Option<Vec<Location>> {
+        let (doc, offset) = self.at(p)?;
+        let (_, target) = rename::renameable(doc, offset)?;
+        let spans = rename::references(doc, &target, include_declaration);
+        Some(
+            spans
+                .into_iter()
+                .map(|s| Location::new(p.text_document.uri.clone(), doc.lines.range(&doc.text, s)))
+                .collect(),
+        )
+    }
+
+    /// The edits of a rename (none when nothing renameable is under the cursor), or why
+    /// the rename is refused.
+    fn rename(&self, p: &RenameParams) -> Result<Option<WorkspaceEdit>, String> {
+        let Some((doc, offset)) = self.at(&p.text_document_position) else {
+            return Ok(None);
+        };
+        let Some((_, target)) = rename::renameable(doc, offset) else {
+            return Ok(None);
+        };
+        let spans = rename::rename(doc, &target, &p.new_name)?;
+        let edits = spans
+            .into_iter()
+            .map(|s| TextEdit::new(doc.lines.range(&doc.text, s), p.new_name.clone()))
+            .collect();
+        let uri = p.text_document_position.text_document.uri.clone();
+        Ok(Some(WorkspaceEdit::new(HashMap::from([(uri, edits)]))))
     }
 
     /// Handle one notification; returns the notifications to send back (diagnostics).
