@@ -8,7 +8,7 @@ use super::observe::{JointObservation, LinkObservation, Observation};
 use super::planar::{self, PlanarKinematics, PlanarState, PlanarVector};
 use super::spatial::{SpatialVector, force_at};
 use super::trampoline;
-use super::world::{JointParams, N_JOINTS, N_LINKS, World};
+use super::world::{JointParams, N_JOINTS, N_LINKS, Trampoline, World};
 
 /// Length of the RK4 state vector: base position (3), unit quaternion (4), joint angles
 /// (3), base linear velocity (3) and angular velocity (3), joint rates (3), z_s, ż_s.
@@ -454,25 +454,12 @@ impl Simulator {
             *f = planar::force_at(&weight, &kin.com[k]);
         }
         let (zs, vzs) = (x[TRAMP_Z], x[TRAMP_VZ]);
-        let mut tramp_acc = 0.0;
-        if let Some(tramp) = &self.world.trampoline {
-            let mut f_z = 0.0;
-            for (k, f) in f_ext.iter_mut().enumerate() {
-                let d = self.model.diameter[k];
-                if let Some(r) =
-                    planar::reaction(tramp, d, &kin.top[k], &kin.bottom[k], &kin.xi[k], zs, vzs)
-                {
-                    *f += r;
-                    f_z += r[1];
-                }
-            }
-            // eq. E.19
-            tramp_acc = (-tramp.stiffness * zs - tramp.damping * vzs - f_z) / tramp.mass;
-        }
-        let mut tau = *torques;
-        for (j, t) in tau.iter_mut().enumerate() {
-            *t += limit_torque(&self.world.robot.joints[j], q[j], dq[j]);
-        }
+        let tramp_acc = self.add_trampoline(&mut f_ext, zs, vzs, |tramp, k| {
+            let d = self.model.diameter[k];
+            planar::reaction(tramp, d, &kin.top[k], &kin.bottom[k], &kin.xi[k], zs, vzs)
+                .map(|r| (r, r[1]))
+        });
+        let tau = self.with_limits(torques, &q, &dq);
         let mut dx = StateVector::zeros();
         let Some((base, qdd)) = planar::articulated_body(&self.model, kin, &dq, &tau, &f_ext)
         else {
@@ -498,6 +485,46 @@ impl Simulator {
         dx
     }
 
+    /// Adds the trampoline's reaction on each link to `f_ext` (`reaction` gives a link's
+    /// force and its vertical component) and returns the surface's acceleration; 0 and
+    /// nothing added without a trampoline.
+    #[inline]
+    fn add_trampoline<V: Copy + std::ops::AddAssign>(
+        &self,
+        f_ext: &mut [V; N_LINKS],
+        zs: f64,
+        vzs: f64,
+        reaction: impl Fn(&Trampoline, usize) -> Option<(V, f64)>,
+    ) -> f64 {
+        let Some(tramp) = &self.world.trampoline else {
+            return 0.0;
+        };
+        let mut f_z = 0.0;
+        for (k, f) in f_ext.iter_mut().enumerate() {
+            if let Some((r, vertical)) = reaction(tramp, k) {
+                *f += r;
+                f_z += vertical;
+            }
+        }
+        // M_f z̈_s = -K_f z_s - D_f ż_s - F_z (eq. E.19, weight taken by the preload).
+        (-tramp.stiffness * zs - tramp.damping * vzs - f_z) / tramp.mass
+    }
+
+    /// The commanded torques plus each joint's limit torque.
+    #[inline]
+    fn with_limits(
+        &self,
+        torques: &[f64; N_JOINTS],
+        q: &[f64; N_JOINTS],
+        dq: &[f64; N_JOINTS],
+    ) -> [f64; N_JOINTS] {
+        let mut tau = *torques;
+        for (j, t) in tau.iter_mut().enumerate() {
+            *t += limit_torque(&self.world.robot.joints[j], q[j], dq[j]);
+        }
+        tau
+    }
+
     /// [`Self::derivative`] in full 3-D.
     #[inline]
     fn spatial_derivative(&self, x: &StateVector, torques: &[f64; N_JOINTS]) -> StateVector {
@@ -509,25 +536,12 @@ impl Simulator {
             *f = force_at(&(gravity * self.model.mass[k]), &kin.com[k]);
         }
         let (zs, vzs) = (x[TRAMP_Z], x[TRAMP_VZ]);
-        let mut tramp_acc = 0.0;
-        if let Some(tramp) = &self.world.trampoline {
-            let mut f_z = 0.0;
-            for (k, f) in f_ext.iter_mut().enumerate() {
-                let d = self.model.diameter[k];
-                if let Some(r) =
-                    trampoline::reaction(tramp, d, &kin.top[k], &kin.bottom[k], &kin.xi[k], zs, vzs)
-                {
-                    *f += r;
-                    f_z += r[2];
-                }
-            }
-            // M_f z̈_s = -K_f z_s - D_f ż_s - F_z (eq. E.19, weight taken by the preload).
-            tramp_acc = (-tramp.stiffness * zs - tramp.damping * vzs - f_z) / tramp.mass;
-        }
-        let mut tau = *torques;
-        for (j, t) in tau.iter_mut().enumerate() {
-            *t += limit_torque(&self.world.robot.joints[j], cs.q[j], cs.dq[j]);
-        }
+        let tramp_acc = self.add_trampoline(&mut f_ext, zs, vzs, |tramp, k| {
+            let d = self.model.diameter[k];
+            trampoline::reaction(tramp, d, &kin.top[k], &kin.bottom[k], &kin.xi[k], zs, vzs)
+                .map(|r| (r, r[2]))
+        });
+        let tau = self.with_limits(torques, &cs.q, &cs.dq);
         let mut dx = StateVector::zeros();
         let Some(acc) = articulated_body(&self.model, &kin, &cs.dq, &tau, &f_ext) else {
             dx.fill(f64::NAN);
