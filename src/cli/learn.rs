@@ -21,6 +21,7 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 use crate::check::{Checked, check_source};
+use crate::exec::RuntimeDiagnostic;
 use crate::exec::episode::{EpisodeOptions, run_episode};
 use crate::graph::Program;
 use crate::learn::{
@@ -311,7 +312,7 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         return Err(fail(e));
     }
     let interrupted = learners.iter().any(|l| l.has_budget(plan.budget));
-    write_results(
+    let best_warnings = write_results(
         &dir,
         &plan,
         &program,
@@ -336,23 +337,18 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         );
         return Ok(ExitCode::from(130));
     }
-    let best = best_of(&learners);
+    let best = best_of(&learners).map(|(_, f)| f).unwrap_or(f64::NAN);
     eprintln!(
-        "done in {wall:.1} s: best objective {:.4}; results in `{}`",
-        best.as_ref().map_or(f64::NAN, |(_, f)| *f),
+        "done in {wall:.1} s: best objective {best:.4}; results in `{}`",
         dir.display()
     );
     // What only running the best candidate shows (a joint past its range, say) is worth
     // knowing before one trusts its number.
-    if let Some((x, _)) = &best
-        && let Ok(ep) = run_episode(&program, x, EpisodeOptions::default())
-    {
-        for d in &ep.diagnostics {
-            eprintln!(
-                "the best candidate's run: warning[{}] at {:.3} s: {}",
-                d.code, d.time, d.message
-            );
-        }
+    for d in &best_warnings {
+        eprintln!(
+            "the best candidate's run: warning[{}] at {:.3} s: {}",
+            d.code, d.time, d.message
+        );
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -636,7 +632,7 @@ fn write_results(
     wall: f64,
     jobs: usize,
     interrupted: bool,
-) -> std::io::Result<()> {
+) -> std::io::Result<Vec<RuntimeDiagnostic>> {
     let names: Vec<&str> = program
         .graph
         .params
@@ -675,8 +671,9 @@ fn write_results(
         &dir.join("curve.svg"),
         curve_svg(plan, learners).to_string().as_bytes(),
     )?;
-    // The best of all runs.
+    // The best of all runs; its run's runtime warnings go back to the caller.
     let best = best_of(learners);
+    let mut best_warnings = Vec::new();
     if let Some((x, f)) = &best {
         let params = ParamsFile::new(&program.graph, x, Some(*f));
         write_atomic(
@@ -698,6 +695,7 @@ fn write_results(
         ) {
             let doc = super::simulate::motion_svg(program, &ep);
             write_atomic(&dir.join("best-motion.svg"), doc.to_string().as_bytes())?;
+            best_warnings = ep.diagnostics;
         }
     }
     let finals: Vec<f64> = learners
@@ -762,7 +760,8 @@ fn write_results(
         serde_json::to_string_pretty(&summary)
             .expect("plain data")
             .as_bytes(),
-    )
+    )?;
+    Ok(best_warnings)
 }
 
 fn csv_field(s: &str) -> String {

@@ -573,12 +573,7 @@ impl<'g> Dispatcher<'g> {
             if edge.is_lead {
                 continue;
             }
-            let r0 = edge
-                .m0
-                .as_ref()
-                .map_or(0.0, |x| x.eval(&self.params, state));
-            let r0 = self.checked_metric(e, r0);
-            self.r0[e] = r0;
+            let r0 = self.start_metric(e, state);
             if edge.is_ee {
                 let mut r = edge.m.as_ref().map_or(0.0, |x| x.eval(&self.params, state));
                 if !r.is_finite() {
@@ -731,12 +726,7 @@ impl<'g> Dispatcher<'g> {
             if edge.is_lead {
                 continue;
             }
-            let r0 = edge
-                .m0
-                .as_ref()
-                .map_or(0.0, |x| x.eval(&self.params, state));
-            let r0 = self.checked_metric(e, r0);
-            self.r0[e] = r0;
+            let r0 = self.start_metric(e, state);
             self.seen_metric[e] = Some(r0);
         }
         // Re-time the node (Algorithm 13, this point is now an anchor) and everything
@@ -1113,6 +1103,19 @@ impl<'g> Dispatcher<'g> {
 
     /// A metric value that is not a number is replaced by the edge's est-metric (0 if
     /// that is not usable either), and reported.
+    /// m0 of edge `e` evaluated on `state` as its from-point occurs (eq. A.1), checked
+    /// (EX001) and kept as `r0[e]`.
+    fn start_metric<S: State + ?Sized>(&mut self, e: EdgeId, state: &S) -> f64 {
+        let g = self.graph;
+        let r0 = g.edges[e]
+            .m0
+            .as_ref()
+            .map_or(0.0, |x| x.eval(&self.params, state));
+        let r0 = self.checked_metric(e, r0);
+        self.r0[e] = r0;
+        r0
+    }
+
     fn checked_metric(&mut self, e: EdgeId, v: f64) -> f64 {
         if v.is_finite() {
             return v;

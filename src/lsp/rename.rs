@@ -60,17 +60,16 @@ pub fn rename(doc: &Document, target: &Target, new_name: &str) -> Result<Vec<Spa
     if let Some(kind) = taken {
         return Err(format!("`{new_name}` is already the name of a {kind}"));
     }
-    // The renamed text must check no worse than the text does now.
+    // The renamed text must check no worse than the text does now (the document's own
+    // diagnostics).
+    let is_error = |d: &crate::diag::Diagnostic| d.severity == crate::diag::Severity::Error;
+    let before = doc.diagnostics.iter().filter(|d| is_error(d)).count();
     let renamed = apply(&doc.text, &spans, new_name);
-    let errors = |text: &str| {
-        check::check_source(text)
-            .diagnostics
-            .into_iter()
-            .filter(|d| d.severity == crate::diag::Severity::Error)
-            .collect::<Vec<_>>()
-    };
-    let before = errors(&doc.text).len();
-    let after = errors(&renamed);
+    let after: Vec<_> = check::check_source(&renamed)
+        .diagnostics
+        .into_iter()
+        .filter(is_error)
+        .collect();
     if after.len() > before {
         let first = &after[0];
         return Err(format!(

@@ -307,10 +307,10 @@ impl Simulator {
             let k4 = stage(&(x + k3 * h));
             (k1, k2, k3, k4)
         } else {
-            let k1 = self.derivative(&x, &torques);
-            let k2 = self.derivative(&(x + k1 * (h / 2.0)), &torques);
-            let k3 = self.derivative(&(x + k2 * (h / 2.0)), &torques);
-            let k4 = self.derivative(&(x + k3 * h), &torques);
+            let k1 = self.spatial_derivative(&x, &torques);
+            let k2 = self.spatial_derivative(&(x + k1 * (h / 2.0)), &torques);
+            let k3 = self.spatial_derivative(&(x + k2 * (h / 2.0)), &torques);
+            let k4 = self.spatial_derivative(&(x + k3 * h), &torques);
             (k1, k2, k3, k4)
         };
         let mut next = x + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
@@ -419,26 +419,9 @@ impl Simulator {
         Kinematics::new(&self.model, &Self::chain_state(x))
     }
 
-    /// ẋ = f(x, u): the ODE the RK4 step integrates.
-    #[inline]
-    fn derivative(&self, x: &StateVector, torques: &[f64; N_JOINTS]) -> StateVector {
-        if self.planar_path && is_planar(x) {
-            self.planar_derivative(x, torques)
-        } else {
-            self.spatial_derivative(x, torques)
-        }
-    }
-
-    /// [`Self::derivative`] for a state in the x-z plane: the same equations on the
-    /// plane's components (`planar`). The out-of-plane derivatives are exactly zero, so
-    /// RK4 keeps a planar state planar.
-    #[inline]
-    fn planar_derivative(&self, x: &StateVector, torques: &[f64; N_JOINTS]) -> StateVector {
-        let kin = PlanarKinematics::new(&self.model, &planar_state(x));
-        self.planar_derivative_at(x, &kin, torques)
-    }
-
-    /// [`Self::planar_derivative`] with the kinematics of `x` already computed.
+    /// ẋ = f(x, u) for a state in the x-z plane whose kinematics are `kin`: the same
+    /// equations as [`Self::spatial_derivative`] on the plane's components (`planar`).
+    /// The out-of-plane derivatives are exactly zero, so RK4 keeps a planar state planar.
     #[inline]
     fn planar_derivative_at(
         &self,
@@ -525,7 +508,8 @@ impl Simulator {
         tau
     }
 
-    /// [`Self::derivative`] in full 3-D.
+    /// ẋ = f(x, u) in full 3-D: the ODE the RK4 step integrates when the state is not
+    /// planar (or the planar path is off).
     #[inline]
     fn spatial_derivative(&self, x: &StateVector, torques: &[f64; N_JOINTS]) -> StateVector {
         let cs = Self::chain_state(x);
@@ -664,34 +648,19 @@ fn is_planar(x: &StateVector) -> bool {
 
 /// The first non-finite or absurd entry of a state vector, by its state name.
 fn first_bad(x: &StateVector) -> Option<(&'static str, f64)> {
-    // One pass without branches for the usual case (`|v| <= bound` is false for NaN),
-    // then the search for the name.
-    let all_fine = x
-        .iter()
-        .zip(&STATE_BOUNDS)
-        .fold(true, |fine, (v, bound)| fine & (v.abs() <= *bound));
-    if all_fine {
-        return None;
-    }
-    let i = (0..N_STATE).find(|&i| x[i].is_nan() || x[i].abs() > STATE_BOUNDS[i])?;
-    Some((STATE_NAMES[i], x[i]))
-}
-
-/// Bound on the magnitude of each state vector entry: positions and angles within
-/// [`MAX_DISTANCE`], quaternion entries within 2, speeds within [`MAX_SPEED`].
-const STATE_BOUNDS: [f64; N_STATE] = {
-    let mut b = [MAX_SPEED; N_STATE];
-    let mut i = 0;
-    while i < N_STATE {
-        if i < QUAT || (i >= Q && i < VEL) || i == TRAMP_Z {
-            b[i] = MAX_DISTANCE;
-        } else if i < Q {
-            b[i] = 2.0;
+    for (i, v) in x.iter().enumerate() {
+        let bound = match i {
+            POS..QUAT | TRAMP_Z => MAX_DISTANCE,
+            QUAT..Q => 2.0,
+            Q..VEL => MAX_DISTANCE,
+            _ => MAX_SPEED,
+        };
+        if !v.is_finite() || v.abs() > bound {
+            return Some((STATE_NAMES[i], *v));
         }
-        i += 1;
     }
-    b
-};
+    None
+}
 
 /// Names of the state vector's entries (the language's state names where it has one).
 const STATE_NAMES: [&str; N_STATE] = [
@@ -701,15 +670,6 @@ const STATE_NAMES: [&str; N_STATE] = [
 
 /// The first link speed beyond [`MAX_SPEED`] (the base's is checked in the state).
 fn first_bad_link(obs: &Observation) -> Option<(String, f64)> {
-    let all_fine = obs.links.iter().fold(true, |fine, l| {
-        l.vel
-            .iter()
-            .chain(&l.omega)
-            .fold(fine, |f, v| f & (v.abs() <= MAX_SPEED))
-    });
-    if all_fine {
-        return None;
-    }
     for (k, l) in obs.links.iter().enumerate() {
         for (axis, v) in ["x", "y", "z"].iter().zip(l.vel) {
             if v.is_nan() || v.abs() > MAX_SPEED {
