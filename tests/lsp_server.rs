@@ -8,7 +8,8 @@ mod client;
 use client::{Client, position_of};
 use egc::check;
 use egc::diag::codes;
-use egc::lsp::{analysis::Document, states};
+use egc::lsp::analysis::Document;
+use egc::sim::names;
 use egc::syntax;
 use serde_json::Value;
 
@@ -125,14 +126,14 @@ fn secondary_labels_become_related_information() {
 
 #[test]
 fn every_state_name_in_the_table_is_one_the_checker_accepts() {
-    for name in states::all_names() {
+    for name in names::all_names() {
         let text = format!("start Es;\nend Ee when {name} > 0;\nEs -> Ee;\n");
         let (diagnostics, _, _) = check::check_file(&syntax::parse(&text));
         assert!(
             diagnostics.iter().all(|d| d.code != codes::UNKNOWN_NAME),
             "`{name}`: {diagnostics:?}"
         );
-        assert!(states::describe(&name).is_some());
+        assert!(names::describe(&name).is_some());
     }
     // Names the checker rejects have no entry either.
     for name in [
@@ -144,7 +145,7 @@ fn every_state_name_in_the_table_is_one_the_checker_accepts() {
             diagnostics.iter().any(|d| d.code == codes::UNKNOWN_NAME),
             "`{name}` is accepted by the checker"
         );
-        assert!(states::describe(name).is_none(), "`{name}`");
+        assert!(names::describe(name).is_none(), "`{name}`");
     }
 }
 
@@ -324,12 +325,12 @@ fn documented_states() -> Vec<(String, String)> {
 fn the_state_table_is_the_references() {
     let documented = documented_states();
     let mut want: Vec<&str> = documented.iter().map(|(n, _)| n.as_str()).collect();
-    let mut have = states::all_names();
+    let mut have = names::all_names();
     want.sort_unstable();
     have.sort_unstable();
     assert_eq!(have, want);
     for (name, unit) in &documented {
-        let (_, u) = states::describe(name).expect("described");
+        let (_, u) = names::describe(name).expect("described");
         assert_eq!(u, unit, "`{name}`");
     }
 }

@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use crate::diag::{Diagnostic, codes};
 use crate::graph::{BinOp, Expr, Func, ParamSite, State};
-use crate::sim::{JointQuantity, LinkQuantity, N_JOINTS, N_LINKS, Signal};
+use crate::sim::{Signal, names};
 use crate::syntax::ast::{self, BinaryOp, ExprKind, Span, UnaryOp};
 
 use super::ParamSpans;
@@ -75,36 +75,10 @@ pub fn eval_constant(e: &Expr) -> f64 {
     e.eval(&[], &NoState)
 }
 
-/// Every state name, for "did you mean".
+/// Every state name, and the constants, for "did you mean".
 fn state_names() -> Vec<String> {
-    let mut v: Vec<String> = [
-        "t",
-        "height",
-        "top",
-        "clearance",
-        "tramp.z",
-        "tramp.vz",
-        "pi",
-        "g",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    for k in 0..N_LINKS {
-        for q in ["x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"] {
-            v.push(format!("L{k}.{q}"));
-        }
-        for r in 1..=3 {
-            for c in 1..=3 {
-                v.push(format!("L{k}.R{r}{c}"));
-            }
-        }
-    }
-    for j in 1..=N_JOINTS {
-        for q in ["q", "dq", "u"] {
-            v.push(format!("J{j}.{q}"));
-        }
-    }
+    let mut v = names::all_names();
+    v.extend(["pi".to_string(), "g".to_string()]);
     v
 }
 
@@ -112,43 +86,7 @@ const FUNCTIONS: &[&str] = &[
     "sqrt", "abs", "sin", "cos", "tan", "exp", "ln", "min", "max", "clamp", "norm", "contact",
 ];
 
-/// `Lk` -> k when k is a link number.
-pub fn link_number(name: &str) -> Option<u8> {
-    let k: usize = name.strip_prefix('L')?.parse().ok()?;
-    (k < N_LINKS && name.len() == 2).then_some(k as u8)
-}
-
-/// `Jk` -> k when k is a joint number (1-based).
-pub fn joint_number(name: &str) -> Option<u8> {
-    let k: usize = name.strip_prefix('J')?.parse().ok()?;
-    ((1..=N_JOINTS).contains(&k) && name.len() == 2).then_some(k as u8)
-}
-
-fn link_quantity(q: &str) -> Option<LinkQuantity> {
-    Some(match q {
-        "x" => LinkQuantity::X,
-        "y" => LinkQuantity::Y,
-        "z" => LinkQuantity::Z,
-        "vx" => LinkQuantity::Vx,
-        "vy" => LinkQuantity::Vy,
-        "vz" => LinkQuantity::Vz,
-        "wx" => LinkQuantity::Wx,
-        "wy" => LinkQuantity::Wy,
-        "wz" => LinkQuantity::Wz,
-        _ => {
-            let b = q.as_bytes();
-            if b.len() == 3
-                && b[0] == b'R'
-                && (b'1'..=b'3').contains(&b[1])
-                && (b'1'..=b'3').contains(&b[2])
-            {
-                LinkQuantity::R(b[1] - b'1', b[2] - b'1')
-            } else {
-                return None;
-            }
-        }
-    })
-}
+pub use crate::sim::names::{joint_number, link_number};
 
 /// Lowers expressions, reporting every problem into `diagnostics`.
 pub struct Lowerer<'a> {
@@ -310,34 +248,13 @@ impl<'a> Lowerer<'a> {
         let found = match text.as_slice() {
             ["pi"] => Some(Expr::Const(std::f64::consts::PI)),
             ["g"] => Some(Expr::Const(self.gravity)),
-            ["t"] => Some(Expr::Signal(Signal::Time)),
-            ["height"] => Some(Expr::Signal(Signal::Height)),
-            ["top"] => Some(Expr::Signal(Signal::Top)),
-            ["clearance"] => Some(Expr::Signal(Signal::Clearance)),
-            ["tramp", "z"] => Some(Expr::Signal(Signal::TrampZ)),
-            ["tramp", "vz"] => Some(Expr::Signal(Signal::TrampVz)),
-            [node, q] => {
-                if let Some(k) = link_number(node) {
-                    link_quantity(q).map(|q| Expr::Signal(Signal::Link(k, q)))
-                } else if let Some(j) = joint_number(node) {
-                    let q = match *q {
-                        "q" => Some(JointQuantity::Q),
-                        "dq" => Some(JointQuantity::Dq),
-                        "u" => Some(JointQuantity::U),
-                        _ => None,
-                    };
-                    q.map(|q| Expr::Signal(Signal::Joint(j, q)))
-                } else {
-                    None
-                }
-            }
-            _ => None,
+            _ => names::resolve(&text.join(".")).map(Expr::Signal),
         };
         if found.is_none() {
             let written = text.join(".");
             let names = state_names();
             let help = did_you_mean(&written, names.iter().map(String::as_str)).unwrap_or_else(
-                || "state names are `t`, `Lk.x`..`Lk.R33`, `Jk.q`, `Jk.dq`, `Jk.u`, `tramp.z`, `tramp.vz`, `height`, `top`, `clearance`".to_string(),
+                || "state names are `t`, `Lk.x`..`Lk.R33`, `Jk.q`, `Jk.dq`, `Jk.u`, `tramp.z`, `tramp.vz`, `height`, `top`, `clearance`, `com.x`..`com.vz`, `mom.wx`..`mom.wz`".to_string(),
             );
             self.diagnostics.push(
                 Diagnostic::error(

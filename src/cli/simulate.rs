@@ -8,6 +8,7 @@ use serde::Serialize;
 use crate::exec::episode::{Episode, EpisodeOptions, StopReason, run_episode};
 use crate::graph::{PointOwner, Program};
 use crate::plot::{self, Chart, FilmLayout, Frame, Marker, PALETTE, Series, Shade};
+use crate::sim::{Signal, names};
 
 use super::params::ParamsFile;
 
@@ -223,7 +224,9 @@ fn print_human(file: &Path, program: &Program, episode: &Episode) {
     }
 }
 
-/// The fixed columns of `--out`, then one per port.
+/// The state columns of `--out` (values through the state-name table), then the
+/// contacts, then one column per port. New columns go after the first release's ones,
+/// whose order outside tools rely on.
 const STATE_COLUMNS: &[&str] = &[
     "t",
     "L0.x",
@@ -250,40 +253,31 @@ const STATE_COLUMNS: &[&str] = &[
     "height",
     "top",
     "clearance",
-    "contact(L0)",
-    "contact(L1)",
-    "contact(L2)",
-    "contact(L3)",
+];
+const LATER_COLUMNS: &[&str] = &[
+    "L0.R13", "com.x", "com.y", "com.z", "com.vx", "com.vy", "com.vz", "mom.wx", "mom.wy", "mom.wz",
 ];
 
 fn write_csv(path: &Path, program: &Program, episode: &Episode) -> std::io::Result<()> {
+    let signals: Vec<Signal> = STATE_COLUMNS
+        .iter()
+        .chain(LATER_COLUMNS)
+        .map(|n| names::resolve(n).expect("the columns are state names"))
+        .collect();
+    let (first, later) = signals.split_at(STATE_COLUMNS.len());
     let mut buf = Vec::new();
     {
         let mut w = csv::Writer::from_writer(&mut buf);
         let mut header: Vec<String> = STATE_COLUMNS.iter().map(|s| s.to_string()).collect();
+        header.extend(names::LINKS.iter().map(|(l, _)| format!("contact({l})")));
+        header.extend(LATER_COLUMNS.iter().map(|s| s.to_string()));
         header.extend(program.graph.ports.iter().map(|p| p.name.clone()));
         w.write_record(&header)?;
         for s in &episode.trajectory {
             let o = &s.obs;
-            let l0 = &o.links[0];
-            let mut row = vec![
-                o.t,
-                l0.pos[0],
-                l0.pos[1],
-                l0.pos[2],
-                l0.vel[0],
-                l0.vel[1],
-                l0.vel[2],
-                l0.omega[0],
-                l0.omega[1],
-                l0.omega[2],
-                l0.rot[2][2],
-            ];
-            row.extend(o.joints.iter().map(|j| j.q));
-            row.extend(o.joints.iter().map(|j| j.dq));
-            row.extend(o.joints.iter().map(|j| j.u));
-            row.extend([o.tramp_z, o.tramp_vz, o.height, o.top, o.clearance]);
+            let mut row: Vec<f64> = first.iter().map(|&sig| o.get(sig)).collect();
             row.extend(o.contact.iter().map(|&c| if c { 1.0 } else { 0.0 }));
+            row.extend(later.iter().map(|&sig| o.get(sig)));
             row.extend(&s.ports);
             w.write_record(row.iter().map(|v| format!("{v:?}")))?;
         }

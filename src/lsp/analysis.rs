@@ -153,7 +153,7 @@ impl Document {
                 }
                 Target::Point(node.to_string(), point.to_string())
             }
-            _ if super::states::describe(word).is_some() => Target::Name(word.to_string()),
+            _ if crate::sim::names::describe(word).is_some() => Target::Name(word.to_string()),
             _ => return None,
         };
         Some((span, target))

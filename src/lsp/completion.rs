@@ -6,7 +6,7 @@ use lsp_types::{CompletionItem, CompletionItemKind};
 
 use super::analysis::{Document, NodeKind};
 use super::hover::{function_meaning, point_meaning};
-use super::states;
+use crate::sim::names;
 
 /// The statement and expression keywords.
 pub const KEYWORDS: &[&str] = &[
@@ -172,7 +172,7 @@ fn in_block(block: Block, head: &str) -> Vec<CompletionItem> {
         (Block::Learn, None) => keys(LEARN_KEYS),
         (Block::World, None) => {
             let mut items: Vec<CompletionItem> = keys(WORLD_KEYS);
-            for (who, role) in states::JOINTS.iter().chain(states::LINKS) {
+            for (who, role) in names::JOINTS.iter().chain(names::LINKS) {
                 items.push(item(
                     who,
                     CompletionItemKind::MODULE,
@@ -182,12 +182,10 @@ fn in_block(block: Block, head: &str) -> Vec<CompletionItem> {
             items
         }
         (Block::World, Some("trampoline")) => keys(TRAMPOLINE_KEYS),
-        (Block::World, Some(who)) if states::JOINTS.iter().any(|(j, _)| *j == who) => {
+        (Block::World, Some(who)) if names::JOINTS.iter().any(|(j, _)| *j == who) => {
             keys(JOINT_KEYS)
         }
-        (Block::World, Some(who)) if states::LINKS.iter().any(|(l, _)| *l == who) => {
-            keys(LINK_KEYS)
-        }
+        (Block::World, Some(who)) if names::LINKS.iter().any(|(l, _)| *l == who) => keys(LINK_KEYS),
         _ => Vec::new(),
     }
 }
@@ -218,7 +216,7 @@ fn after_dot(doc: &Document, owner: &str) -> Vec<CompletionItem> {
             })
             .collect();
     }
-    states::quantities_of(owner)
+    names::quantities_of(owner)
         .into_iter()
         .map(|q| {
             let meaning = q.meaning.replace("{}", owner);
@@ -270,8 +268,8 @@ fn nodes(doc: &Document, keep: impl Fn(NodeKind) -> bool) -> Vec<CompletionItem>
 fn everything(doc: &Document) -> Vec<CompletionItem> {
     let mut items = nodes(doc, |_| true);
     items.extend(ports(doc));
-    for name in states::all_names() {
-        let detail = states::describe(&name).map(|(m, u)| format!("{m} [{u}]"));
+    for name in names::all_names() {
+        let detail = names::describe(&name).map(|(m, u)| format!("{m} [{u}]"));
         items.push(item(&name, CompletionItemKind::VARIABLE, detail));
     }
     for f in FUNCTIONS {

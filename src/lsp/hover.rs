@@ -4,7 +4,7 @@
 use lsp_types::{Hover, HoverContents, MarkupContent, MarkupKind};
 
 use super::analysis::{Document, NodeKind, Target};
-use super::states;
+use crate::sim::names;
 
 /// The hover text at a byte offset, if the offset is on something with a meaning.
 pub fn hover(doc: &Document, offset: usize) -> Option<Hover> {
@@ -31,14 +31,14 @@ pub fn describe(doc: &Document, target: &Target) -> Option<String> {
         Target::Port(p) => {
             let decl = doc.ports.get(p)?;
             let joint = &decl.joint.name;
-            Some(match states::role(joint) {
+            Some(match names::role(joint) {
                 Some(role) => format!("port `{p}` -> joint `{joint}` ({role})"),
                 None => format!("port `{p}` -> `{joint}` (not a joint of the hopper)"),
             })
         }
         Target::Name(n) => describe_name(n),
         Target::Link(l) => {
-            let role = states::role(l).filter(|_| l.starts_with('L'))?;
+            let role = names::role(l).filter(|_| l.starts_with('L'))?;
             Some(format!("link `{l}` ({role})"))
         }
         Target::Primitive(p) => (p == "bell").then(|| {
@@ -102,7 +102,7 @@ fn describe_name(name: &str) -> Option<String> {
                 .into(),
         ),
         _ => {
-            let (meaning, unit) = states::describe(name)?;
+            let (meaning, unit) = names::describe(name)?;
             Some(format!("`{name}`: {meaning} [{unit}]"))
         }
     }

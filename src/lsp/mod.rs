@@ -10,7 +10,6 @@ pub mod analysis;
 pub mod completion;
 pub mod hover;
 pub mod rename;
-pub mod states;
 pub mod symbols;
 pub mod text;
 

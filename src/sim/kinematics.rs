@@ -4,6 +4,7 @@
 //! first event's time for Constraint 7) without running the simulator; the simulator's
 //! own initial observation must agree with this one.
 
+use super::dynamics::Model;
 use super::observe::{JointObservation, Observation};
 use super::world::{N_JOINTS, N_LINKS, World};
 
@@ -43,6 +44,7 @@ pub fn initial_observation(world: &World) -> Observation {
     obs.height = lowest;
     obs.top = highest;
     obs.clearance = lowest;
+    obs.fill_whole_body(&Model::new(&world.robot));
     obs
 }
 

@@ -11,6 +11,7 @@
 
 pub mod dynamics;
 pub mod kinematics;
+pub mod names;
 pub mod observe;
 pub mod planar;
 pub mod simulator;
@@ -19,6 +20,6 @@ pub mod trampoline;
 pub mod world;
 
 pub use kinematics::initial_observation;
-pub use observe::{JointQuantity, LinkQuantity, Observation, Signal};
+pub use observe::{BodyQuantity, JointQuantity, LinkQuantity, Observation, Signal};
 pub use simulator::{SimError, Simulator, State};
 pub use world::{JointParams, LinkParams, N_JOINTS, N_LINKS, Robot, Trampoline, World};

@@ -3,6 +3,7 @@
 //! The simulator fills an [`Observation`] after every step; [`Signal`] names one real
 //! quantity of it without any text, so compiled expressions index it directly.
 
+use super::dynamics::Model;
 use super::world::{N_JOINTS, N_LINKS};
 
 /// A real-valued quantity of a link.
@@ -53,6 +54,25 @@ pub enum Signal {
     Top,
     /// `Height` minus z_s [m].
     Clearance,
+    /// `com.…` and `mom.…`: the whole body.
+    Body(BodyQuantity),
+}
+
+/// A real-valued quantity of the whole robot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BodyQuantity {
+    /// Centre of mass, world frame [m].
+    X,
+    Y,
+    Z,
+    /// Centre-of-mass velocity, world frame [m/s].
+    Vx,
+    Vy,
+    Vz,
+    /// Angular momentum about the centre of mass, world axes [kg m^2/s].
+    Hx,
+    Hy,
+    Hz,
 }
 
 /// Observed state of one link.
@@ -90,6 +110,11 @@ pub struct Observation {
     pub clearance: f64,
     /// `contact[k]`: some part of link k's axis is below the trampoline surface.
     pub contact: [bool; N_LINKS],
+    /// The robot's centre of mass [m] and its velocity [m/s].
+    pub com: [f64; 3],
+    pub com_vel: [f64; 3],
+    /// Angular momentum about the centre of mass, world axes [kg m^2/s].
+    pub momentum: [f64; 3],
 }
 
 impl Observation {
@@ -125,7 +150,61 @@ impl Observation {
             Signal::Height => self.height,
             Signal::Top => self.top,
             Signal::Clearance => self.clearance,
+            Signal::Body(q) => match q {
+                BodyQuantity::X => self.com[0],
+                BodyQuantity::Y => self.com[1],
+                BodyQuantity::Z => self.com[2],
+                BodyQuantity::Vx => self.com_vel[0],
+                BodyQuantity::Vy => self.com_vel[1],
+                BodyQuantity::Vz => self.com_vel[2],
+                BodyQuantity::Hx => self.momentum[0],
+                BodyQuantity::Hy => self.momentum[1],
+                BodyQuantity::Hz => self.momentum[2],
+            },
         }
+    }
+
+    /// Fill the whole-body quantities from the links': the centre of mass c = Σ m_k p_k / M,
+    /// its velocity, and the angular momentum about it,
+    /// h = Σ (R_k I_k R_kᵀ ω_k + m_k (p_k - c) × (v_k - v_c)),
+    /// with I_k the principal moments of link k in its own frame (eq. E.1).
+    pub fn fill_whole_body(&mut self, model: &Model) {
+        let (mass, principal_inertia) = (&model.mass, &model.principal_inertia);
+        let total = model.total_mass();
+        let (mut c, mut v) = ([0.0; 3], [0.0; 3]);
+        for (l, &m) in self.links.iter().zip(mass) {
+            for i in 0..3 {
+                c[i] += m * l.pos[i];
+                v[i] += m * l.vel[i];
+            }
+        }
+        for i in 0..3 {
+            c[i] /= total;
+            v[i] /= total;
+        }
+        let mut h = [0.0; 3];
+        for ((l, &m), inertia) in self.links.iter().zip(mass).zip(principal_inertia) {
+            let r = &l.rot;
+            // ω in the link frame (Rᵀ ω), scaled by the principal moments, back to world.
+            let mut local = [0.0; 3];
+            for (j, lj) in local.iter_mut().enumerate() {
+                *lj = inertia[j]
+                    * (r[0][j] * l.omega[0] + r[1][j] * l.omega[1] + r[2][j] * l.omega[2]);
+            }
+            let d = [l.pos[0] - c[0], l.pos[1] - c[1], l.pos[2] - c[2]];
+            let u = [l.vel[0] - v[0], l.vel[1] - v[1], l.vel[2] - v[2]];
+            let cross = [
+                d[1] * u[2] - d[2] * u[1],
+                d[2] * u[0] - d[0] * u[2],
+                d[0] * u[1] - d[1] * u[0],
+            ];
+            for i in 0..3 {
+                h[i] += r[i][0] * local[0] + r[i][1] * local[1] + r[i][2] * local[2] + m * cross[i];
+            }
+        }
+        self.com = c;
+        self.com_vel = v;
+        self.momentum = h;
     }
 
     /// `contact(L)` for one link, or `contact()` (any link) for `None`.

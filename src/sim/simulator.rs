@@ -614,6 +614,7 @@ impl Simulator {
         obs.height = lowest;
         obs.top = highest;
         obs.clearance = lowest - zs;
+        obs.fill_whole_body(&self.model);
         (obs, planar_kinematics)
     }
 }

@@ -1,0 +1,459 @@
+//! The state names (docs/language.md, "State names"): the one table of what an
+//! expression may read, with meaning and unit. The checker resolves names with it, the
+//! language server describes and completes them from it, the trajectory writer takes its
+//! values through it, and a test holds docs/language.md to it.
+
+use super::observe::{BodyQuantity, JointQuantity, LinkQuantity, Signal};
+use super::world::{N_JOINTS, N_LINKS};
+
+/// Who a state name belongs to: what is written before the dot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Owner {
+    /// `t`, `height`, `top`, `clearance`: no dot.
+    Global,
+    /// `Lk.…`, k = 0..3.
+    Link,
+    /// `Jk.…`, k = 1..3.
+    Joint,
+    /// `tramp.…`.
+    Trampoline,
+    /// `com.…`: the centre of mass of the whole robot.
+    Com,
+    /// `mom.…`: the angular momentum about the centre of mass.
+    Momentum,
+}
+
+/// What a row reads, given the link or joint it is written for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reads {
+    /// One quantity whatever the owner (`t`, `tramp.z`, `com.vz`).
+    Fixed(Signal),
+    /// A quantity of the link named before the dot.
+    Link(LinkQuantity),
+    /// A quantity of the joint named before the dot.
+    Joint(JointQuantity),
+}
+
+/// One row: the quantity's name after the owner's dot (the whole name for
+/// [`Owner::Global`]), its meaning (`{}` stands for the link or joint), its unit.
+pub struct Quantity {
+    pub owner: Owner,
+    pub name: &'static str,
+    pub meaning: &'static str,
+    pub unit: &'static str,
+    pub reads: Reads,
+}
+
+const fn q(
+    owner: Owner,
+    name: &'static str,
+    meaning: &'static str,
+    unit: &'static str,
+    reads: Reads,
+) -> Quantity {
+    Quantity {
+        owner,
+        name,
+        meaning,
+        unit,
+        reads,
+    }
+}
+
+use Owner::{Com, Global, Joint, Link, Momentum, Trampoline};
+
+const fn link(
+    name: &'static str,
+    meaning: &'static str,
+    unit: &'static str,
+    lq: LinkQuantity,
+) -> Quantity {
+    q(Link, name, meaning, unit, Reads::Link(lq))
+}
+
+const fn rot(name: &'static str, meaning: &'static str, r: u8, c: u8) -> Quantity {
+    link(name, meaning, "1", LinkQuantity::R(r, c))
+}
+
+const fn body(
+    owner: Owner,
+    name: &'static str,
+    meaning: &'static str,
+    unit: &'static str,
+    b: BodyQuantity,
+) -> Quantity {
+    q(owner, name, meaning, unit, Reads::Fixed(Signal::Body(b)))
+}
+
+/// Every state name, world frame, z up, SI units.
+pub const QUANTITIES: &[Quantity] = &[
+    q(
+        Global,
+        "t",
+        "simulated time",
+        "s",
+        Reads::Fixed(Signal::Time),
+    ),
+    q(
+        Global,
+        "height",
+        "z of the lowest point of the links' axes",
+        "m",
+        Reads::Fixed(Signal::Height),
+    ),
+    q(
+        Global,
+        "top",
+        "z of the highest point of the links' axes",
+        "m",
+        Reads::Fixed(Signal::Top),
+    ),
+    q(
+        Global,
+        "clearance",
+        "`height` minus the trampoline surface height z_s",
+        "m",
+        Reads::Fixed(Signal::Clearance),
+    ),
+    link(
+        "x",
+        "x coordinate of link {}'s centre of mass",
+        "m",
+        LinkQuantity::X,
+    ),
+    link(
+        "y",
+        "y coordinate of link {}'s centre of mass",
+        "m",
+        LinkQuantity::Y,
+    ),
+    link(
+        "z",
+        "height (z) of link {}'s centre of mass",
+        "m",
+        LinkQuantity::Z,
+    ),
+    link(
+        "vx",
+        "horizontal (x) velocity of link {}'s centre of mass",
+        "m/s",
+        LinkQuantity::Vx,
+    ),
+    link(
+        "vy",
+        "horizontal (y) velocity of link {}'s centre of mass",
+        "m/s",
+        LinkQuantity::Vy,
+    ),
+    link(
+        "vz",
+        "vertical velocity of link {}'s centre of mass",
+        "m/s",
+        LinkQuantity::Vz,
+    ),
+    link(
+        "wx",
+        "angular velocity of link {} about the world x axis",
+        "rad/s",
+        LinkQuantity::Wx,
+    ),
+    link(
+        "wy",
+        "angular velocity of link {} about the world y axis",
+        "rad/s",
+        LinkQuantity::Wy,
+    ),
+    link(
+        "wz",
+        "angular velocity of link {} about the world z axis",
+        "rad/s",
+        LinkQuantity::Wz,
+    ),
+    rot(
+        "R11",
+        "rotation matrix of link {} (link -> world), row 1 column 1",
+        0,
+        0,
+    ),
+    rot(
+        "R12",
+        "rotation matrix of link {} (link -> world), row 1 column 2",
+        0,
+        1,
+    ),
+    rot(
+        "R13",
+        "rotation matrix of link {} (link -> world), row 1 column 3",
+        0,
+        2,
+    ),
+    rot(
+        "R21",
+        "rotation matrix of link {} (link -> world), row 2 column 1",
+        1,
+        0,
+    ),
+    rot(
+        "R22",
+        "rotation matrix of link {} (link -> world), row 2 column 2",
+        1,
+        1,
+    ),
+    rot(
+        "R23",
+        "rotation matrix of link {} (link -> world), row 2 column 3",
+        1,
+        2,
+    ),
+    rot(
+        "R31",
+        "rotation matrix of link {} (link -> world), row 3 column 1",
+        2,
+        0,
+    ),
+    rot(
+        "R32",
+        "rotation matrix of link {} (link -> world), row 3 column 2",
+        2,
+        1,
+    ),
+    rot(
+        "R33",
+        "rotation matrix of link {} (link -> world), row 3 column 3: cos θ cos φ in Z-Y-X Euler angles, 1 when upright",
+        2,
+        2,
+    ),
+    q(
+        Joint,
+        "q",
+        "angle of joint {}",
+        "rad",
+        Reads::Joint(JointQuantity::Q),
+    ),
+    q(
+        Joint,
+        "dq",
+        "rate of joint {}",
+        "rad/s",
+        Reads::Joint(JointQuantity::Dq),
+    ),
+    q(
+        Joint,
+        "u",
+        "torque commanded on joint {} over the current step",
+        "Nm",
+        Reads::Joint(JointQuantity::U),
+    ),
+    q(
+        Trampoline,
+        "z",
+        "trampoline surface height z_s (0 = unloaded rest)",
+        "m",
+        Reads::Fixed(Signal::TrampZ),
+    ),
+    q(
+        Trampoline,
+        "vz",
+        "trampoline surface speed",
+        "m/s",
+        Reads::Fixed(Signal::TrampVz),
+    ),
+    body(
+        Com,
+        "x",
+        "x coordinate of the robot's centre of mass",
+        "m",
+        BodyQuantity::X,
+    ),
+    body(
+        Com,
+        "y",
+        "y coordinate of the robot's centre of mass",
+        "m",
+        BodyQuantity::Y,
+    ),
+    body(
+        Com,
+        "z",
+        "height (z) of the robot's centre of mass",
+        "m",
+        BodyQuantity::Z,
+    ),
+    body(
+        Com,
+        "vx",
+        "horizontal (x) velocity of the robot's centre of mass",
+        "m/s",
+        BodyQuantity::Vx,
+    ),
+    body(
+        Com,
+        "vy",
+        "horizontal (y) velocity of the robot's centre of mass",
+        "m/s",
+        BodyQuantity::Vy,
+    ),
+    body(
+        Com,
+        "vz",
+        "vertical velocity of the robot's centre of mass (in flight it falls at g: the apex is `com.vz <= 0`, `com.vz / g` ahead)",
+        "m/s",
+        BodyQuantity::Vz,
+    ),
+    body(
+        Momentum,
+        "wx",
+        "angular momentum of the robot about its centre of mass, world x axis (constant in flight)",
+        "kg m^2/s",
+        BodyQuantity::Hx,
+    ),
+    body(
+        Momentum,
+        "wy",
+        "angular momentum of the robot about its centre of mass, world y axis (constant in flight; the hopper turns about y)",
+        "kg m^2/s",
+        BodyQuantity::Hy,
+    ),
+    body(
+        Momentum,
+        "wz",
+        "angular momentum of the robot about its centre of mass, world z axis (constant in flight)",
+        "kg m^2/s",
+        BodyQuantity::Hz,
+    ),
+];
+
+/// The hopper's links, top to foot, with their role.
+pub const LINKS: &[(&str, &str)] = &[
+    ("L0", "trunk"),
+    ("L1", "thigh"),
+    ("L2", "shank"),
+    ("L3", "foot"),
+];
+
+/// The hopper's joints, with their role.
+pub const JOINTS: &[(&str, &str)] = &[("J1", "hip"), ("J2", "knee"), ("J3", "ankle")];
+
+/// The owners' names as written before the dot.
+pub const TRAMPOLINE: &str = "tramp";
+pub const COM: &str = "com";
+pub const MOMENTUM: &str = "mom";
+
+/// `Lk` -> k when k is a link number.
+pub fn link_number(name: &str) -> Option<u8> {
+    let k: usize = name.strip_prefix('L')?.parse().ok()?;
+    (k < N_LINKS && name.len() == 2).then_some(k as u8)
+}
+
+/// `Jk` -> k when k is a joint number (1-based).
+pub fn joint_number(name: &str) -> Option<u8> {
+    let k: usize = name.strip_prefix('J')?.parse().ok()?;
+    ((1..=N_JOINTS).contains(&k) && name.len() == 2).then_some(k as u8)
+}
+
+/// The owner written before a dot (`L0`, `J2`, `tramp`, `com`, `mom`).
+fn owner_of(who: &str) -> Option<Owner> {
+    Some(if link_number(who).is_some() {
+        Link
+    } else if joint_number(who).is_some() {
+        Joint
+    } else {
+        match who {
+            TRAMPOLINE => Trampoline,
+            COM => Com,
+            MOMENTUM => Momentum,
+            _ => return None,
+        }
+    })
+}
+
+/// Split a full name into its owner, the text before the dot, and its row.
+fn lookup(name: &str) -> Option<(&str, &'static Quantity)> {
+    let (owner, who, quantity) = match name.split_once('.') {
+        None => (Global, "", name),
+        Some((who, quantity)) => (owner_of(who)?, who, quantity),
+    };
+    let row = QUANTITIES
+        .iter()
+        .find(|r| r.owner == owner && r.name == quantity)?;
+    Some((who, row))
+}
+
+/// The signal a full state name reads: `L0.vz` -> `Signal::Link(0, Vz)`.
+pub fn resolve(name: &str) -> Option<Signal> {
+    let (who, row) = lookup(name)?;
+    Some(match row.reads {
+        Reads::Fixed(s) => s,
+        Reads::Link(q) => Signal::Link(link_number(who)?, q),
+        Reads::Joint(q) => Signal::Joint(joint_number(who)?, q),
+    })
+}
+
+/// A state name's meaning and unit: `L0.vz` -> ("vertical velocity of link L0's centre
+/// of mass", "m/s").
+pub fn describe(name: &str) -> Option<(String, &'static str)> {
+    let (who, row) = lookup(name)?;
+    Some((row.meaning.replace("{}", who), row.unit))
+}
+
+/// The quantities after `who.`: a link's, a joint's, the trampoline's, `com`'s or `mom`'s.
+pub fn quantities_of(who: &str) -> Vec<&'static Quantity> {
+    match owner_of(who) {
+        Some(owner) => QUANTITIES.iter().filter(|r| r.owner == owner).collect(),
+        None => Vec::new(),
+    }
+}
+
+/// Every full state name (`t`, `L0.x`, ..., `tramp.vz`, `com.x`, ..., `mom.wz`).
+pub fn all_names() -> Vec<String> {
+    let mut names = Vec::new();
+    for row in QUANTITIES {
+        match row.owner {
+            Global => names.push(row.name.to_string()),
+            Link => names.extend(LINKS.iter().map(|(l, _)| format!("{l}.{}", row.name))),
+            Joint => names.extend(JOINTS.iter().map(|(j, _)| format!("{j}.{}", row.name))),
+            Trampoline => names.push(format!("{TRAMPOLINE}.{}", row.name)),
+            Com => names.push(format!("{COM}.{}", row.name)),
+            Momentum => names.push(format!("{MOMENTUM}.{}", row.name)),
+        }
+    }
+    names
+}
+
+/// A link's or joint's role (`L3` -> "foot", `J1` -> "hip").
+pub fn role(who: &str) -> Option<&'static str> {
+    LINKS
+        .iter()
+        .chain(JOINTS)
+        .find(|(n, _)| *n == who)
+        .map(|(_, r)| *r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_name_resolves_to_a_distinct_signal() {
+        let names = all_names();
+        let mut seen = std::collections::HashSet::new();
+        for n in &names {
+            let s = resolve(n).unwrap_or_else(|| panic!("`{n}` does not resolve"));
+            assert!(
+                seen.insert(s),
+                "`{n}` reads the same signal as another name"
+            );
+            assert!(describe(n).is_some(), "`{n}` has no meaning");
+        }
+        assert_eq!(names.len(), 4 + 4 * 18 + 3 * 3 + 2 + 6 + 3);
+    }
+
+    #[test]
+    fn unknown_owners_and_quantities_resolve_to_nothing() {
+        for n in [
+            "L4.x", "J0.q", "J4.q", "L0.q", "J1.x", "tramp.x", "com.q", "mom.x", "L00.x", "x",
+        ] {
+            assert_eq!(resolve(n), None, "{n}");
+        }
+    }
+}
