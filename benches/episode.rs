@@ -18,7 +18,7 @@ fn program(path: &str) -> Program {
 }
 
 fn episode(c: &mut Criterion) {
-    let p = program("examples/hop.egraph");
+    let p = program("examples/thesis/hop.egraph");
     let params = p.graph.initial_params();
     let full = EpisodeOptions {
         record: true,

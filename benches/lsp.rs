@@ -9,10 +9,10 @@ use criterion::{Criterion, criterion_group, criterion_main};
 
 fn did_change_to_diagnostics(c: &mut Criterion) {
     for (name, text) in [
-        ("hop", include_str!("../examples/hop.egraph")),
+        ("hop", include_str!("../examples/thesis/hop.egraph")),
         (
             "hop_loose_hip_balance",
-            include_str!("../examples/hop_loose_hip_balance.egraph"),
+            include_str!("../examples/thesis/hop_loose_hip_balance.egraph"),
         ),
     ] {
         let mut client = client::Client::start();

@@ -22,9 +22,9 @@ fn examples_check_clean() {
         .current_dir(root)
         .args([
             "check",
-            "examples/hop.egraph",
-            "examples/hop_loose_hip.egraph",
-            "examples/hop_loose_hip_balance.egraph",
+            "examples/thesis/hop.egraph",
+            "examples/thesis/hop_loose_hip.egraph",
+            "examples/thesis/hop_loose_hip_balance.egraph",
         ])
         .output()
         .expect("runs");

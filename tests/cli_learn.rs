@@ -14,7 +14,7 @@ fn egc() -> Command {
 
 /// The hop example with a short time limit, so each evaluation is cheap.
 fn short_hop(dir: &Path) -> std::path::PathBuf {
-    let src = std::fs::read_to_string("examples/hop.egraph").unwrap();
+    let src = std::fs::read_to_string("examples/thesis/hop.egraph").unwrap();
     assert!(src.contains("duration = 4.0;"));
     let path = dir.join("hop_short.egraph");
     std::fs::write(&path, src.replace("duration = 4.0;", "duration = 0.9;")).unwrap();
@@ -173,7 +173,7 @@ fn an_interrupted_experiment_resumes_to_the_same_result() {
 #[test]
 fn a_file_without_objective_or_with_errors_is_refused() {
     let tmp = tempfile::tempdir().unwrap();
-    let src = read(Path::new("examples/hop.egraph"));
+    let src = read(Path::new("examples/thesis/hop.egraph"));
     let start = src.find("maximize").unwrap();
     let end = start + src[start..].find(';').unwrap() + 1;
     let no_obj = tmp.path().join("no_obj.egraph");

@@ -12,7 +12,7 @@ fn egc() -> Command {
 #[test]
 fn json_summary_has_the_fixed_shape() {
     let o = egc()
-        .args(["simulate", "examples/hop.egraph", "--format", "json"])
+        .args(["simulate", "examples/thesis/hop.egraph", "--format", "json"])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -49,7 +49,7 @@ fn trajectory_csv_has_a_row_per_step_and_the_fixed_columns() {
     let csv = tmp.path().join("traj.csv");
     let svg = tmp.path().join("motion.svg");
     let o = egc()
-        .args(["simulate", "examples/hop.egraph", "--out"])
+        .args(["simulate", "examples/thesis/hop.egraph", "--out"])
         .arg(&csv)
         .arg("--svg")
         .arg(&svg)
@@ -90,7 +90,7 @@ fn a_parameters_file_that_does_not_fit_is_named_precisely() {
     let p = tmp.path().join("p.json");
     std::fs::write(&p, r#"{"version": 1, "params": {"C11.width_bb": 0.1}}"#).unwrap();
     let o = egc()
-        .args(["simulate", "examples/hop.egraph", "--params"])
+        .args(["simulate", "examples/thesis/hop.egraph", "--params"])
         .arg(&p)
         .output()
         .unwrap();
@@ -101,7 +101,7 @@ fn a_parameters_file_that_does_not_fit_is_named_precisely() {
     assert!(err.contains("missing parameter `C11.width_f`"), "{err}");
     std::fs::write(&p, "not json").unwrap();
     let o = egc()
-        .args(["simulate", "examples/hop.egraph", "--params"])
+        .args(["simulate", "examples/thesis/hop.egraph", "--params"])
         .arg(&p)
         .output()
         .unwrap();
@@ -121,7 +121,7 @@ fn bad_input_exit_codes() {
     let o = egc().arg("simulate").arg(&bad).output().unwrap();
     assert_eq!(o.status.code(), Some(1));
     let o = egc()
-        .args(["simulate", "examples/hop.egraph", "--duration", "-1"])
+        .args(["simulate", "examples/thesis/hop.egraph", "--duration", "-1"])
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(2));

@@ -107,9 +107,9 @@ fn examples_pass_fmt_check() {
         .args([
             "fmt",
             "--check",
-            "examples/hop.egraph",
-            "examples/hop_loose_hip.egraph",
-            "examples/hop_loose_hip_balance.egraph",
+            "examples/thesis/hop.egraph",
+            "examples/thesis/hop_loose_hip.egraph",
+            "examples/thesis/hop_loose_hip_balance.egraph",
         ])
         .output()
         .expect("runs");

@@ -19,9 +19,12 @@ fn fixtures() {
 
 #[test]
 fn examples_are_canonical() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
     let mut seen = 0;
-    for entry in std::fs::read_dir(&dir).expect("examples/ exists") {
+    let entries = std::fs::read_dir(&root)
+        .expect("examples/ exists")
+        .chain(std::fs::read_dir(root.join("thesis")).expect("examples/thesis/ exists"));
+    for entry in entries {
         let path = entry.expect("directory entry").path();
         if path.extension().and_then(|e| e.to_str()) != Some("egraph") {
             continue;

@@ -11,9 +11,9 @@ use fmt_common::format_and_verify;
 use proptest::prelude::*;
 
 const EXAMPLES: [&str; 3] = [
-    include_str!("../examples/hop.egraph"),
-    include_str!("../examples/hop_loose_hip.egraph"),
-    include_str!("../examples/hop_loose_hip_balance.egraph"),
+    include_str!("../examples/thesis/hop.egraph"),
+    include_str!("../examples/thesis/hop_loose_hip.egraph"),
+    include_str!("../examples/thesis/hop_loose_hip_balance.egraph"),
 ];
 
 #[derive(Clone, Debug)]

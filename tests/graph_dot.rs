@@ -9,8 +9,9 @@ use egc::syntax::ast::{ExprKind, Item, UnaryOp};
 
 fn examples() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+    let mut v: Vec<PathBuf> = std::fs::read_dir(&dir)
         .expect("examples/")
+        .chain(std::fs::read_dir(dir.join("thesis")).expect("examples/thesis/"))
         .map(|e| e.expect("entry").path())
         .filter(|p| p.extension().and_then(|e| e.to_str()) == Some("egraph"))
         .collect();
@@ -38,11 +39,13 @@ fn dot_of(path: &Path) -> String {
 #[test]
 fn dot_snapshots() {
     for path in examples() {
-        let name = path
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .unwrap_or("")
-            .to_string();
+        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+        let in_thesis = path.parent().is_some_and(|d| d.ends_with("thesis"));
+        let name = if in_thesis {
+            format!("thesis_{stem}")
+        } else {
+            stem.to_string()
+        };
         insta::assert_snapshot!(format!("dot_{name}"), dot_of(&path));
     }
 }

@@ -11,9 +11,9 @@ use proptest::prelude::*;
 use serde_json::{Value, json};
 
 const EXAMPLES: [&str; 3] = [
-    include_str!("../examples/hop.egraph"),
-    include_str!("../examples/hop_loose_hip.egraph"),
-    include_str!("../examples/hop_loose_hip_balance.egraph"),
+    include_str!("../examples/thesis/hop.egraph"),
+    include_str!("../examples/thesis/hop_loose_hip.egraph"),
+    include_str!("../examples/thesis/hop_loose_hip_balance.egraph"),
 ];
 
 /// What a typist inserts: pieces of the language, brackets left open, non-ASCII text.

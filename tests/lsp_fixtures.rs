@@ -12,7 +12,7 @@ use serde_json::{Value, json};
 
 #[derive(Deserialize)]
 struct Fixture {
-    /// A file of the package (`examples/hop.egraph`), or the text itself.
+    /// A file of the package (`examples/thesis/hop.egraph`), or the text itself.
     file: Option<String>,
     text: Option<String>,
     requests: Vec<FixtureRequest>,

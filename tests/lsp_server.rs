@@ -13,7 +13,7 @@ use egc::sim::names;
 use egc::syntax;
 use serde_json::Value;
 
-const HOP: &str = include_str!("../examples/hop.egraph");
+const HOP: &str = include_str!("../examples/thesis/hop.egraph");
 
 fn codes_of(published: &Value) -> Vec<String> {
     published["diagnostics"]

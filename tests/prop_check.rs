@@ -7,7 +7,7 @@ use egc::check::check_source;
 use proptest::prelude::*;
 
 fn examples() -> Vec<String> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/thesis");
     [
         "hop.egraph",
         "hop_loose_hip.egraph",

@@ -105,3 +105,55 @@ fn momentum_is_conserved_under_internal_torques() {
     assert!(dp <= 1e-9 * norm(p0), "linear momentum drift {dp:e}");
     assert!(dl <= 1e-9 * norm(l0), "angular momentum drift {dl:e}");
 }
+
+#[test]
+fn whole_body_names_agree_with_the_spatial_momentum() {
+    // `com.*` and `mom.*` are summed from the observed links; the simulator's own
+    // momenta come from the spatial kinematics of the state. A tumbling 3-D flight
+    // with gravity and torques visits states far from the plane.
+    let mut sim = Simulator::new(&free_flight(9.8, 1e-3)).unwrap();
+    tumbling(&mut sim).unwrap();
+    let mass: f64 = sim.world().robot.links.iter().map(|l| l.mass).sum();
+    let mut worst = 0.0_f64;
+    for k in 0..500 {
+        let t = sim.time();
+        sim.step([2.0 * (3.0 * t).sin(), -1.5, 1.0]).unwrap();
+        if k % 50 != 0 {
+            continue;
+        }
+        let o = sim.observation();
+        let (c, p, h) = (
+            sim.centre_of_mass(),
+            sim.linear_momentum(),
+            sim.angular_momentum_about_com(),
+        );
+        for i in 0..3 {
+            worst = worst
+                .max((o.com[i] - c[i]).abs())
+                .max((o.com_vel[i] * mass - p[i]).abs())
+                .max((o.momentum[i] - h[i]).abs());
+        }
+    }
+    assert!(worst <= 1e-12, "whole-body names differ by {worst:e}");
+}
+
+#[test]
+fn in_flight_the_centre_of_mass_falls_at_g_and_the_momentum_holds() {
+    let mut sim = Simulator::new(&free_flight(9.8, 1e-3)).unwrap();
+    tumbling(&mut sim).unwrap();
+    let (vz0, h0) = (sim.observation().com_vel[2], sim.observation().momentum);
+    run(&mut sim, 0.5, |t| [3.0 * (5.0 * t).sin(), -2.0, 1.0]);
+    let o = sim.observation();
+    assert!(
+        (o.com_vel[2] - (vz0 - 9.8 * 0.5)).abs() < 1e-9,
+        "{}",
+        o.com_vel[2]
+    );
+    for i in 0..3 {
+        assert!(
+            (o.momentum[i] - h0[i]).abs() < 1e-8,
+            "{:?} vs {h0:?}",
+            o.momentum
+        );
+    }
+}

@@ -3,9 +3,9 @@
 use egc::syntax::ast::{BinaryOp, Expr, ExprKind, File, Item, UnaryOp, WorldValue};
 use egc::syntax::{parse, parse_expr};
 
-const HOP: &str = include_str!("../examples/hop.egraph");
-const LOOSE: &str = include_str!("../examples/hop_loose_hip.egraph");
-const BALANCE: &str = include_str!("../examples/hop_loose_hip_balance.egraph");
+const HOP: &str = include_str!("../examples/thesis/hop.egraph");
+const LOOSE: &str = include_str!("../examples/thesis/hop_loose_hip.egraph");
+const BALANCE: &str = include_str!("../examples/thesis/hop_loose_hip_balance.egraph");
 
 /// An s-expression of the tree, written independently of the parser: `(+ a (* b c))`.
 fn sexpr(e: &Expr) -> String {

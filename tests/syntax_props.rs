@@ -6,9 +6,9 @@ use egc::syntax::parse;
 use proptest::prelude::*;
 
 const EXAMPLES: [&str; 3] = [
-    include_str!("../examples/hop.egraph"),
-    include_str!("../examples/hop_loose_hip.egraph"),
-    include_str!("../examples/hop_loose_hip_balance.egraph"),
+    include_str!("../examples/thesis/hop.egraph"),
+    include_str!("../examples/thesis/hop_loose_hip.egraph"),
+    include_str!("../examples/thesis/hop_loose_hip_balance.egraph"),
 ];
 
 fn check_span(src: &str, s: Span, what: &str) {

@@ -73,7 +73,10 @@ fn every_code_has_a_fixture() {
 fn examples_are_clean() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
     let mut n = 0;
-    for entry in std::fs::read_dir(root).expect("examples directory") {
+    let entries = std::fs::read_dir(&root)
+        .expect("examples directory")
+        .chain(std::fs::read_dir(root.join("thesis")).expect("examples/thesis directory"));
+    for entry in entries {
         let path = entry.expect("entry").path();
         if path.extension().is_none_or(|x| x != "egraph") {
             continue;

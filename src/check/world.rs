@@ -359,7 +359,11 @@ const LEARN_KEYS: &[&str] = &[
     "optimizer",
     "init_spread",
     "mutation_mode",
+    "missed_objective",
+    "lambda",
+    "sigma0",
 ];
+const MISSED_OBJECTIVE: &[&str] = &["end", "fail"];
 const OPTIMIZERS: &[&str] = &["mgg-spx", "cmaes", "sep-cmaes", "random"];
 const MUTATION_MODES: &[&str] = &["individual", "gene"];
 
@@ -470,6 +474,22 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
         match key {
             "optimizer" => s.optimizer = choice(lw, OPTIMIZERS),
             "mutation_mode" => s.mutation_mode = choice(lw, MUTATION_MODES),
+            "missed_objective" => s.missed_objective = choice(lw, MISSED_OBJECTIVE),
+            "sigma0" => {
+                let Some(x) = lw.constant(&entry.value, "a learning setting") else {
+                    continue;
+                };
+                if x > 0.0 && x <= 1.0 {
+                    s.sigma0 = Some(x);
+                } else {
+                    bad(
+                        lw,
+                        format!("`sigma0` must be in (0, 1], not {x}"),
+                        "`sigma0` is CMA-ES' initial step size as a fraction of each range"
+                            .to_string(),
+                    );
+                }
+            }
             "mutation" | "init_spread" => {
                 let Some(x) = lw.constant(&entry.value, "a learning setting") else {
                     continue;
@@ -502,7 +522,7 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
                 };
                 let min = match key {
                     "seed" => 0.0,
-                    "parents" => 2.0,
+                    "parents" | "lambda" => 2.0,
                     _ => 1.0,
                 };
                 if x.fract() != 0.0 || x < min || x > 1e15 {
@@ -528,6 +548,7 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
                     "generations" => s.generations = Some(n),
                     "evaluations" => s.evaluations = Some(n),
                     "runs" => s.runs = Some(n),
+                    "lambda" => s.lambda = Some(n),
                     _ => s.seed = Some(x as u64),
                 }
             }

@@ -68,15 +68,23 @@ pub struct LearnArgs {
     /// Initial spread around each INIT, as a fraction of its range [default: 0.25].
     #[arg(long)]
     pub init_spread: Option<f64>,
+    /// CMA-ES samples per generation [default: file, else 4 + 3 ln(parameters)].
+    #[arg(long)]
+    pub lambda: Option<usize>,
+    /// CMA-ES initial step size as a fraction of each range [default: file, else the
+    /// initial spread].
+    #[arg(long)]
+    pub sigma0: Option<f64>,
     /// Output directory [default: `<file stem>.learn`].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Continue the interrupted experiment in DIR, with its own settings.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "runs", "generations", "evaluations", "seed", "optimizer", "mutation_mode", "init_spread"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "runs", "generations", "evaluations", "seed", "optimizer", "mutation_mode", "init_spread", "lambda", "sigma0"])]
     pub resume: Option<PathBuf>,
     /// What a candidate whose objective event never occurs is worth: `end` reads the
     /// objective at the time limit (as `simulate` does); `fail` ranks it below every
-    /// candidate whose event occurred (the thesis evaluates at the apex only).
+    /// candidate whose event occurred (the thesis evaluates at the apex only)
+    /// [default: the file's `learn { missed_objective }`, else end].
     #[arg(long, value_enum)]
     pub missed_objective: Option<MissedObjective>,
     /// No progress display.
@@ -392,6 +400,8 @@ fn make_plan(args: &LearnArgs, program: &Program, file_name: &str) -> Result<Pla
     if let Some(v) = args.init_spread.or(file.init_spread) {
         s.init_spread = v;
     }
+    s.lambda = args.lambda.or(file.lambda);
+    s.sigma0 = args.sigma0.or(file.sigma0);
     s.seed = args.seed.or(file.seed).unwrap_or(1);
     if let Some(m) = args
         .mutation_mode
@@ -425,7 +435,11 @@ fn make_plan(args: &LearnArgs, program: &Program, file_name: &str) -> Result<Pla
         settings: s,
         budget,
         runs,
-        missed_objective: args.missed_objective.unwrap_or_default(),
+        missed_objective: match (args.missed_objective, file.missed_objective.as_deref()) {
+            (Some(m), _) => m,
+            (None, Some("fail")) => MissedObjective::Fail,
+            (None, _) => MissedObjective::End,
+        },
     })
 }
 

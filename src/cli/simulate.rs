@@ -8,6 +8,7 @@ use serde::Serialize;
 use crate::exec::episode::{Episode, EpisodeOptions, StopReason, run_episode};
 use crate::graph::{PointOwner, Program};
 use crate::plot::{self, Chart, FilmLayout, Frame, Marker, PALETTE, Series, Shade};
+use crate::sim::motion::{Motion, clean};
 use crate::sim::{Signal, names};
 
 use super::params::ParamsFile;
@@ -57,6 +58,10 @@ struct SimJson {
     stop: String,
     final_time: f64,
     warnings: Vec<RuntimeJson>,
+    /// Flights, apexes, contacts, joint excursions.
+    motion: Motion,
+    /// Every state name's value at the end of the run.
+    final_state: std::collections::BTreeMap<String, f64>,
 }
 
 #[derive(Serialize)]
@@ -100,7 +105,8 @@ pub fn run(args: &SimulateArgs) -> ExitCode {
         },
     };
     let options = EpisodeOptions {
-        record: args.out.is_some() || args.svg.is_some(),
+        // The motion summary reads every step.
+        record: true,
         stop_at_objective: false,
     };
     let episode = match run_episode(&program, &params, options) {
@@ -123,10 +129,12 @@ pub fn run(args: &SimulateArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     }
+    let observations: Vec<_> = episode.trajectory.iter().map(|s| &s.obs).collect();
+    let motion = Motion::of(&program.world, &observations);
     match args.format {
-        SimFormat::Human => print_human(&args.file, &program, &episode),
+        SimFormat::Human => print_human(&args.file, &program, &episode, &motion),
         SimFormat::Json => {
-            let json = to_json(&program, &episode);
+            let json = to_json(&program, &episode, motion);
             println!(
                 "{}",
                 serde_json::to_string_pretty(&json).expect("plain data serialises")
@@ -148,7 +156,12 @@ fn read_params(path: &Path, program: &Program) -> Result<Vec<f64>, String> {
     file.to_vector(&program.graph)
 }
 
-fn to_json(program: &Program, episode: &Episode) -> SimJson {
+fn to_json(program: &Program, episode: &Episode, motion: Motion) -> SimJson {
+    let last = episode.trajectory.last().map(|s| s.obs).unwrap_or_default();
+    let final_state = names::all_names()
+        .into_iter()
+        .filter_map(|n| Some((n.clone(), last.get(names::resolve(&n)?))))
+        .collect();
     let g = &program.graph;
     SimJson {
         events: episode
@@ -182,10 +195,12 @@ fn to_json(program: &Program, episode: &Episode) -> SimJson {
                 message: d.message.clone(),
             })
             .collect(),
+        motion,
+        final_state,
     }
 }
 
-fn print_human(file: &Path, program: &Program, episode: &Episode) {
+fn print_human(file: &Path, program: &Program, episode: &Episode, motion: &Motion) {
     let g = &program.graph;
     println!(
         "{}: simulated {:.3} s ({})",
@@ -221,6 +236,73 @@ fn print_human(file: &Path, program: &Program, episode: &Episode) {
     }
     for d in &episode.diagnostics {
         println!("warning[{}] at {:.3} s: {}", d.code, d.time, d.message);
+    }
+    print_motion(motion);
+}
+
+/// The motion's phases, for people: flights with their apex, contacts, joints.
+fn print_motion(m: &Motion) {
+    println!("motion:");
+    if m.flights.is_empty() {
+        println!("  no flight after the first landing");
+    }
+    for (i, f) in m.flights.iter().enumerate() {
+        let down = match f.touch_down {
+            Some(t) => format!("touch-down {t:.3} s"),
+            None => "still in the air at the end".to_string(),
+        };
+        println!(
+            "  flight {}: take-off {:.3} s, {down}: {:.3} s in the air",
+            i + 1,
+            f.take_off,
+            f.duration
+        );
+        let a = &f.apex;
+        println!(
+            "    apex at {:.3} s: com.z {:.3} m, {:.3} m above take-off; trunk tilt {:.1}° (L0.R33 {:.3}); body spans {:.2} m",
+            a.time, a.height, a.rise, a.tilt_deg, a.r33, a.extent
+        );
+    }
+    for c in &m.contacts {
+        let role = names::role(&c.link).unwrap_or("");
+        let when = if c.intervals.is_empty() {
+            "never".to_string()
+        } else {
+            c.intervals
+                .iter()
+                .map(|(a, b)| match b {
+                    Some(b) => format!("{a:.3}-{b:.3} s"),
+                    None => format!("from {a:.3} s"),
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        println!("  {} ({role}) on the trampoline: {when}", c.link);
+    }
+    for e in &m.excursions {
+        let role = names::role(&e.joint).unwrap_or("");
+        if e.past > 0.0 {
+            println!(
+                "  {} ({role}) past its range by up to {:.3} rad (at {:.3} s)",
+                e.joint, e.past, e.time
+            );
+        } else {
+            println!("  {} ({role}) stayed within its range", e.joint);
+        }
+    }
+    match (m.clean_hop, m.shortfall()) {
+        (Some(i), _) => println!(
+            "a clean hop (flight {}): at least {} s in the air, the centre of mass {} m higher, \
+             upright (L0.R33 >= {}) and extended (>= {} m) at the apex, joints within {} rad of their ranges",
+            i + 1,
+            clean::FLIGHT,
+            clean::RISE,
+            clean::UPRIGHT,
+            clean::EXTENT,
+            clean::PAST_RANGE
+        ),
+        (None, Some(why)) => println!("not a clean hop: {why}"),
+        (None, None) => {}
     }
 }
 

@@ -230,6 +230,12 @@ pub struct LearnSettings {
     pub init_spread: Option<f64>,
     /// `individual` (thesis D.2) or `gene`.
     pub mutation_mode: Option<String>,
+    /// `end` or `fail`: what a candidate whose objective event never occurs is worth.
+    pub missed_objective: Option<String>,
+    /// CMA-ES samples per generation.
+    pub lambda: Option<usize>,
+    /// CMA-ES initial step size, as a fraction of each range.
+    pub sigma0: Option<f64>,
 }
 
 /// A checked file: the graph, the world it runs in, and the learning defaults.

@@ -118,6 +118,15 @@ const LEARN_KEYS: &[(&str, &str)] = &[
         "spread of the initial population around INIT, as a fraction of each range",
     ),
     ("mutation_mode", "`individual` or `gene`"),
+    (
+        "missed_objective",
+        "`end` (read the objective at the time limit) or `fail` (a candidate whose objective event never occurs ranks below every other)",
+    ),
+    ("lambda", "CMA-ES samples per generation"),
+    (
+        "sigma0",
+        "CMA-ES initial step size, as a fraction of each range",
+    ),
 ];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -160,6 +169,7 @@ fn in_block(block: Block, head: &str) -> Vec<CompletionItem> {
             (Block::World, "trampoline") => &["off"],
             (Block::Learn, "optimizer") => &["mgg-spx", "cmaes", "sep-cmaes", "random"],
             (Block::Learn, "mutation_mode") => &["individual", "gene"],
+            (Block::Learn, "missed_objective") => &["end", "fail"],
             (Block::World, _) => &["pi", "g"],
             _ => &[],
         };

@@ -11,6 +11,7 @@
 
 pub mod dynamics;
 pub mod kinematics;
+pub mod motion;
 pub mod names;
 pub mod observe;
 pub mod planar;

@@ -602,9 +602,9 @@ mod tests {
     }
 
     const EXAMPLES: [&str; 3] = [
-        include_str!("../../examples/hop.egraph"),
-        include_str!("../../examples/hop_loose_hip.egraph"),
-        include_str!("../../examples/hop_loose_hip_balance.egraph"),
+        include_str!("../../examples/thesis/hop.egraph"),
+        include_str!("../../examples/thesis/hop_loose_hip.egraph"),
+        include_str!("../../examples/thesis/hop_loose_hip_balance.egraph"),
     ];
 
     /// Statements where pest's rules are easy to get subtly wrong: trivia inside and

@@ -950,9 +950,9 @@ mod tests {
     #[test]
     fn driver_agrees_with_the_whole_file_rule() {
         for src in [
-            include_str!("../../examples/hop.egraph"),
-            include_str!("../../examples/hop_loose_hip.egraph"),
-            include_str!("../../examples/hop_loose_hip_balance.egraph"),
+            include_str!("../../examples/thesis/hop.egraph"),
+            include_str!("../../examples/thesis/hop_loose_hip.egraph"),
+            include_str!("../../examples/thesis/hop_loose_hip_balance.egraph"),
         ] {
             let whole = EventGraphParser::parse(Rule::file, src);
             let Ok(mut whole) = whole else {
