@@ -95,9 +95,12 @@ fn run_seeds_are_distinct_and_stable() {
 fn checkpoint_and_resume_give_the_same_result() {
     let budget = Budget::Generations(120);
     for kind in OptimizerKind::ALL {
+        // CMA-ES restarts twice on the way (every 600 evaluations), once after the
+        // checkpoint.
         let settings = Settings {
             seed: 99,
             mutation: 0.05,
+            restart_every: Some(600),
             ..Settings::default()
         };
         let mut whole = Learner::new(kind, &bounds(), &settings, 3).expect("valid setup");

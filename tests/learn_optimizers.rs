@@ -421,3 +421,75 @@ fn optimizer_names_parse() {
     assert_eq!("gene".parse::<MutationMode>(), Ok(MutationMode::Gene));
     assert!("genes!".parse::<MutationMode>().is_err());
 }
+
+#[test]
+fn a_restart_starts_the_distribution_again_and_keeps_the_best() {
+    let bounds = cube(6, -5.0, 5.0, 2.0);
+    let settings = Settings {
+        restart_every: Some(300),
+        ..seeded(3)
+    };
+    let mut cma = make_optimizer(OptimizerKind::CmaEs, &bounds, &settings).expect("valid");
+    let lambda = cma.batch_size();
+    let first = cma.ask();
+    let mut best_before = f64::NEG_INFINITY;
+    while cma.evaluations() + lambda <= 300 {
+        let batch = cma.ask();
+        let f: Vec<f64> = batch.iter().map(|x| sphere(x)).collect();
+        cma.tell(&f);
+        best_before = best_before.max(cma.best().expect("told").1);
+    }
+    // The search has contracted towards the optimum at 0, away from INIT = 2.
+    let OptimizerState::Cma(c) = cma.state() else {
+        panic!("a CMA-ES state")
+    };
+    assert!(c.sigma() < 0.1 && c.mean().iter().all(|m| m.abs() < 1.0), "{c:?}");
+    // The batch that crosses 300 evaluations ends the search.
+    let batch = cma.ask();
+    let f: Vec<f64> = batch.iter().map(|x| sphere(x)).collect();
+    cma.tell(&f);
+    let OptimizerState::Cma(c) = cma.state() else {
+        panic!("a CMA-ES state")
+    };
+    assert_eq!(c.sigma(), 0.25);
+    assert!(c.mean().iter().all(|&m| (m - 2.0).abs() < 1e-12), "{:?}", c.mean());
+    assert!(cma.best().expect("kept").1 >= best_before);
+    // The next search samples around INIT again, with a fresh random draw.
+    let next = cma.ask();
+    assert_ne!(next, first);
+    let spread = next.iter().map(|x| (x[0] - 2.0).abs()).fold(0.0, f64::max);
+    assert!(spread > 0.5, "{spread}");
+}
+
+#[test]
+fn restarts_find_the_global_optimum_more_often_on_rastrigin() {
+    // A multimodal test: of 12 seeds, runs of 4 searches x 1,500 reach a better median
+    // than single searches of 6,000 evaluations.
+    let bounds = cube(5, -5.12, 5.12, 3.0);
+    let finals = |restart_every: Option<usize>| -> Vec<f64> {
+        (0..12)
+            .map(|seed| {
+                let settings = Settings {
+                    restart_every,
+                    ..seeded(seed)
+                };
+                run(
+                    OptimizerKind::CmaEs,
+                    &bounds,
+                    &settings,
+                    Budget::Evaluations(6_000),
+                    rastrigin,
+                    |_| {},
+                )
+                .expect("valid setup")
+                .best_fitness
+            })
+            .collect()
+    };
+    let single = finals(None);
+    let restarted = finals(Some(1_500));
+    assert!(
+        median(&restarted) > median(&single),
+        "restarts {restarted:?} against one search {single:?}"
+    );
+}

@@ -362,6 +362,7 @@ const LEARN_KEYS: &[&str] = &[
     "missed_objective",
     "lambda",
     "sigma0",
+    "restart_every",
 ];
 const MISSED_OBJECTIVE: &[&str] = &["end", "fail"];
 const OPTIMIZERS: &[&str] = &["mgg-spx", "cmaes", "sep-cmaes", "random"];
@@ -549,6 +550,7 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
                     "evaluations" => s.evaluations = Some(n),
                     "runs" => s.runs = Some(n),
                     "lambda" => s.lambda = Some(n),
+                    "restart_every" => s.restart_every = Some(n),
                     _ => s.seed = Some(x as u64),
                 }
             }

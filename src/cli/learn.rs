@@ -75,11 +75,15 @@ pub struct LearnArgs {
     /// initial spread].
     #[arg(long)]
     pub sigma0: Option<f64>,
+    /// CMA-ES restarts: start the search again from the initial distribution after
+    /// every N evaluations, keeping the best so far [default: file, else never].
+    #[arg(long, value_name = "N")]
+    pub restart_every: Option<usize>,
     /// Output directory [default: `<file stem>.learn`].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Continue the interrupted experiment in DIR, with its own settings.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "runs", "generations", "evaluations", "seed", "optimizer", "mutation_mode", "init_spread", "lambda", "sigma0"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "runs", "generations", "evaluations", "seed", "optimizer", "mutation_mode", "init_spread", "lambda", "sigma0", "restart_every"])]
     pub resume: Option<PathBuf>,
     /// What a candidate whose objective event never occurs is worth: `end` reads the
     /// objective at the time limit (as `simulate` does); `fail` ranks it below every
@@ -320,7 +324,7 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         return Err(fail(e));
     }
     let interrupted = learners.iter().any(|l| l.has_budget(plan.budget));
-    let best_warnings = write_results(
+    let (best_warnings, clean) = write_results(
         &dir,
         &plan,
         &program,
@@ -349,6 +353,10 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
     eprintln!(
         "done in {wall:.1} s: best objective {best:.4}; results in `{}`",
         dir.display()
+    );
+    eprintln!(
+        "clean hops: {clean} of {} runs' best motions (`egc simulate` says why for each)",
+        plan.runs
     );
     // What only running the best candidate shows (a joint past its range, say) is worth
     // knowing before one trusts its number.
@@ -402,6 +410,7 @@ fn make_plan(args: &LearnArgs, program: &Program, file_name: &str) -> Result<Pla
     }
     s.lambda = args.lambda.or(file.lambda);
     s.sigma0 = args.sigma0.or(file.sigma0);
+    s.restart_every = args.restart_every.or(file.restart_every);
     s.seed = args.seed.or(file.seed).unwrap_or(1);
     if let Some(m) = args
         .mutation_mode
@@ -599,6 +608,41 @@ struct RunSummary {
     generations: usize,
     best_fitness: Option<f64>,
     finished: bool,
+    /// What the run's best candidate does, as `egc simulate` reports it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    motion: Option<RunMotion>,
+}
+
+/// A run's best motion in brief: whether it is a clean hop, and its clean (else its
+/// longest) flight.
+#[derive(Serialize)]
+struct RunMotion {
+    clean_hop: bool,
+    flight: Option<crate::sim::motion::Flight>,
+}
+
+/// Run the best candidate of `learner` and say what its motion is.
+fn run_motion(program: &Program, learner: &Learner) -> Option<RunMotion> {
+    let (x, _) = learner.optimizer().best()?;
+    let options = EpisodeOptions {
+        record: true,
+        stop_at_objective: false,
+    };
+    let ep = run_episode(program, x, options).ok()?;
+    let obs: Vec<_> = ep.trajectory.iter().map(|s| &s.obs).collect();
+    let m = crate::sim::motion::Motion::of(&program.world, &obs);
+    let flight = match m.clean_hop {
+        Some(i) => Some(m.flights[i]),
+        None => m
+            .flights
+            .iter()
+            .copied()
+            .max_by(|a, b| a.duration.total_cmp(&b.duration)),
+    };
+    Some(RunMotion {
+        clean_hop: m.clean_hop.is_some(),
+        flight,
+    })
 }
 
 #[derive(Serialize)]
@@ -646,7 +690,7 @@ fn write_results(
     wall: f64,
     jobs: usize,
     interrupted: bool,
-) -> std::io::Result<Vec<RuntimeDiagnostic>> {
+) -> std::io::Result<(Vec<RuntimeDiagnostic>, usize)> {
     let names: Vec<&str> = program
         .graph
         .params
@@ -758,6 +802,7 @@ fn write_results(
                     .best()
                     .map(|(_, f)| f)
                     .filter(|f| f.is_finite()),
+                motion: run_motion(program, l),
                 finished: !l.has_budget(plan.budget),
             })
             .collect(),
@@ -775,7 +820,12 @@ fn write_results(
             .expect("plain data")
             .as_bytes(),
     )?;
-    Ok(best_warnings)
+    let clean = summary
+        .runs
+        .iter()
+        .filter(|r| r.motion.as_ref().is_some_and(|m| m.clean_hop))
+        .count();
+    Ok((best_warnings, clean))
 }
 
 fn csv_field(s: &str) -> String {

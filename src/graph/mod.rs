@@ -236,6 +236,8 @@ pub struct LearnSettings {
     pub lambda: Option<usize>,
     /// CMA-ES initial step size, as a fraction of each range.
     pub sigma0: Option<f64>,
+    /// CMA-ES restarts after every this many evaluations.
+    pub restart_every: Option<usize>,
 }
 
 /// A checked file: the graph, the world it runs in, and the learning defaults.

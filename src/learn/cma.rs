@@ -64,6 +64,13 @@ pub struct Cma {
     population_best: f64,
     evaluations: usize,
     generations: usize,
+    /// Start the distribution again after every this many evaluations (`None`: never).
+    /// Absent from states written before restarts existed, which never restart.
+    #[serde(default)]
+    restart_every: Option<usize>,
+    /// σ₀, for restarts.
+    #[serde(default)]
+    sigma0: f64,
 }
 
 /// Largest σ allowed, in range units: beyond a few ranges mirrored samples are uniform
@@ -146,7 +153,34 @@ impl Cma {
             population_best: f64::NEG_INFINITY,
             evaluations: 0,
             generations: 0,
+            restart_every: settings.restart_every,
+            sigma0: settings.sigma0.unwrap_or(settings.init_spread),
         })
+    }
+
+    /// A restart: the distribution as `new` made it (mean at INIT, σ₀, C = I, no
+    /// evolution paths), with the random stream, the counters and the best so far
+    /// carried on, so the next search is independent of the last one but not a copy.
+    fn restart(&mut self) {
+        let n = self.n();
+        self.mean = self
+            .free
+            .iter()
+            .map(|&i| (self.bounds.init[i] - self.bounds.lo[i]) / self.bounds.range(i))
+            .collect();
+        self.sigma = self.sigma0;
+        self.ps = vec![0.0; n];
+        self.pc = vec![0.0; n];
+        self.cov = if self.separable {
+            vec![1.0; n]
+        } else {
+            identity(n)
+        };
+        if !self.separable {
+            self.basis = identity(n);
+        }
+        self.scales = vec![1.0; n];
+        self.last_eigen = self.generations;
     }
 
     pub(crate) fn check(&self) -> Result<(), LearnError> {
@@ -365,8 +399,16 @@ impl Optimizer for Cma {
         let f = canonical_batch(fitness, candidates.len());
         self.best.offer(&candidates, &f);
         self.population_best = f.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let before = self.evaluations;
         self.evaluations += candidates.len();
         self.generations += 1;
+        if let Some(every) = self.restart_every
+            && before / every != self.evaluations / every
+        {
+            // This batch ends a search; its samples do not update the next one.
+            self.restart();
+            return;
+        }
 
         // Selection: stable descending sort, so equal fitnesses keep sampling order.
         let mut order: Vec<usize> = (0..steps.len()).collect();

@@ -267,6 +267,10 @@ pub struct Settings {
     pub lambda: Option<usize>,
     /// CMA-ES initial step size σ₀ as a fraction of the range; `None` = `init_spread`.
     pub sigma0: Option<f64>,
+    /// CMA-ES restarts: after every this many evaluations the search distribution starts
+    /// again from the initial one (the best so far is kept), so that one run is the best
+    /// of several independent searches; `None` = never.
+    pub restart_every: Option<usize>,
 }
 
 impl Default for Settings {
@@ -282,6 +286,7 @@ impl Default for Settings {
             expansion: None,
             lambda: None,
             sigma0: None,
+            restart_every: None,
         }
     }
 }
@@ -324,6 +329,9 @@ impl Settings {
                     && !(s.is_finite() && s > 0.0)
                 {
                     return bad("sigma0", "must be a positive number");
+                }
+                if self.restart_every == Some(0) {
+                    return bad("restart-every", "must be at least 1 evaluation");
                 }
             }
             OptimizerKind::Random => {

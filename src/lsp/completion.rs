@@ -124,6 +124,10 @@ const LEARN_KEYS: &[(&str, &str)] = &[
     ),
     ("lambda", "CMA-ES samples per generation"),
     (
+        "restart_every",
+        "CMA-ES restarts from the initial distribution after every this many evaluations",
+    ),
+    (
         "sigma0",
         "CMA-ES initial step size, as a fraction of each range",
     ),
