@@ -76,6 +76,15 @@ fn layout_rules() {
         ("E1->C1.peak by -(1+2)^2;", "E1 -> C1.peak by -(1 + 2)^2;\n"),
         ("E1 -> Ee predict 2^-x^2;", "E1 -> Ee predict 2^-x^2;\n"),
         ("maximize:1.50e0+.5;", "maximize: 1.50e0 + .5;\n"),
+        // The running aggregates are calls like any other.
+        (
+            "end Ee when ever(contact(L3))&&!always(J1.q<1);",
+            "end Ee when ever(contact(L3)) && !always(J1.q < 1);\n",
+        ),
+        (
+            "maximize:max_ever(L0.z-min_ever(L0.z));",
+            "maximize: max_ever(L0.z - min_ever(L0.z));\n",
+        ),
         (
             "learn{runs=1;optimizer=mgg-spx;}",
             "learn {\n    runs = 1;\n    optimizer = mgg-spx;\n}\n",

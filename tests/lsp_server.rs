@@ -334,3 +334,32 @@ fn the_state_table_is_the_references() {
         assert_eq!(u, unit, "`{name}`");
     }
 }
+
+#[test]
+fn hover_and_completion_describe_the_running_aggregates() {
+    let text = "start Es;\nend Ee when ever(contact(L3)) && always(L0.z > 0.5);\nEs -> Ee;\n\
+                maximize: max_ever(J2.q) - min_ever(L0.z) + m;\n";
+    // The cursor on the `m` being typed, where every function is offered.
+    let doc = Document::new(text.to_string(), 1);
+    let completions = egc::lsp::completion::complete(&doc, text.len() - 2);
+    for f in ["ever", "always", "max_ever", "min_ever"] {
+        let at = text
+            .find(&format!("{f}("))
+            .expect("the call is in the text");
+        let hover = egc::lsp::hover::hover(&doc, at + 1).expect("a hover on the function");
+        let lsp_types::HoverContents::Markup(m) = hover.contents else {
+            panic!("markdown expected");
+        };
+        assert!(m.value.starts_with(&format!("`{f}`: `{f}(")), "{}", m.value);
+        assert!(m.value.contains("so far"), "{}", m.value);
+        let item = completions
+            .iter()
+            .find(|c| c.label == f)
+            .unwrap_or_else(|| panic!("`{f}` is not offered"));
+        assert_eq!(item.kind, Some(lsp_types::CompletionItemKind::FUNCTION));
+        assert!(
+            item.detail.as_deref().is_some_and(|d| d.contains("so far")),
+            "{item:?}"
+        );
+    }
+}

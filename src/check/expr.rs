@@ -4,7 +4,7 @@
 use std::collections::HashMap;
 
 use crate::diag::{Diagnostic, codes};
-use crate::graph::{BinOp, Expr, Func, ParamSite, State};
+use crate::graph::{AggKind, BinOp, Expr, Func, ParamSite, State};
 use crate::sim::{Signal, names};
 use crate::syntax::ast::{self, BinaryOp, ExprKind, Span, UnaryOp};
 
@@ -67,6 +67,8 @@ pub fn is_constant(e: &Expr) -> bool {
         Expr::Neg(a) | Expr::Not(a) => is_constant(a),
         Expr::Bin(_, a, b) => is_constant(a) && is_constant(b),
         Expr::Call(_, args) => args.iter().all(is_constant),
+        // A value of the run so far, never a setting.
+        Expr::Aggregate { .. } => false,
     }
 }
 
@@ -84,6 +86,16 @@ fn state_names() -> Vec<String> {
 
 const FUNCTIONS: &[&str] = &[
     "sqrt", "abs", "sin", "cos", "tan", "exp", "ln", "min", "max", "clamp", "norm", "contact",
+    "ever", "always", "max_ever", "min_ever",
+];
+
+/// The running aggregates: name, kind, and the type of the argument (the result has
+/// the same type).
+const AGGREGATES: &[(&str, AggKind, Ty)] = &[
+    ("ever", AggKind::Ever, Ty::Bool),
+    ("always", AggKind::Always, Ty::Bool),
+    ("max_ever", AggKind::MaxEver, Ty::Real),
+    ("min_ever", AggKind::MinEver, Ty::Real),
 ];
 
 pub use crate::sim::names::{joint_number, link_number};
@@ -307,6 +319,9 @@ impl<'a> Lowerer<'a> {
                 }
             };
         }
+        if let Some(&(_, kind, ty)) = AGGREGATES.iter().find(|(n, _, _)| *n == name) {
+            return self.aggregate(f, kind, ty, args, span, rule);
+        }
         let (func, arity): (Func, (usize, usize)) = match name {
             "sqrt" => (Func::Sqrt, (1, 1)),
             "abs" => (Func::Abs, (1, 1)),
@@ -375,6 +390,54 @@ impl<'a> Lowerer<'a> {
             return Some((Expr::Call(Func::Min, vec![inner, hi]), Ty::Real));
         }
         Some((Expr::Call(func, lowered), Ty::Real))
+    }
+
+    /// `ever(c)`, `always(c)`, `max_ever(x)`, `min_ever(x)`: one argument of type `ty`,
+    /// lowered under the rule of the place the call stands in (so `learn` inside follows
+    /// that place's rule). The slot is numbered when the graph is built.
+    fn aggregate(
+        &mut self,
+        f: &ast::Ident,
+        kind: AggKind,
+        ty: Ty,
+        args: &[ast::Expr],
+        span: Span,
+        rule: &LearnRule,
+    ) -> Option<(Expr, Ty)> {
+        let name = kind.name();
+        let mut lowered = None;
+        let mut ok = true;
+        for a in args {
+            let Some((x, t)) = self.lower(a, rule) else {
+                ok = false;
+                continue;
+            };
+            if t != ty {
+                ok = false;
+                self.mismatch(a.span, ty, t, &format!("the argument of `{name}`"));
+                // Point to the aggregate of the other type, which is what was meant.
+                if let Some(d) = self.diagnostics.last_mut() {
+                    d.help = Some(match ty {
+                        Ty::Bool => format!(
+                            "`{name}` takes a condition, e.g. `{name}(L0.vz <= 0)`; for a number use `max_ever(..)` or `min_ever(..)`"
+                        ),
+                        Ty::Real => format!(
+                            "`{name}` takes a number; for a condition use `ever(..)` or `always(..)`"
+                        ),
+                    });
+                }
+            }
+            lowered = Some(x);
+        }
+        if args.len() != 1 {
+            self.arity(f, span, "1", args.len());
+            return None;
+        }
+        if !ok {
+            return None;
+        }
+        let arg = Box::new(lowered?);
+        Some((Expr::Aggregate { kind, slot: 0, arg }, ty))
     }
 
     fn arity(&mut self, f: &ast::Ident, span: Span, want: &str, got: usize) {

@@ -1,7 +1,7 @@
 //! Interval arithmetic over expressions: what the checker can prove about a metric's
 //! or a width's sign from the parameters' bounds and what is known of the state.
 
-use crate::graph::{BinOp, Expr, Func};
+use crate::graph::{AggKind, BinOp, Expr, Func};
 use crate::sim::{LinkQuantity, Signal};
 
 /// A closed interval `[lo, hi]` of reals; infinite ends mean "unbounded".
@@ -211,6 +211,12 @@ pub fn range_with(e: &Expr, params: &[Interval], state: &dyn Fn(Signal) -> Inter
                 }
             }
         }
+        // The state ranges hold at every instant, so a value the argument had at some
+        // instant lies in the argument's range.
+        Expr::Aggregate { kind, arg, .. } => match kind {
+            AggKind::Ever | AggKind::Always => Interval::BOOL,
+            AggKind::MaxEver | AggKind::MinEver => r(arg),
+        },
     }
 }
 
@@ -237,6 +243,11 @@ fn never_nan(e: &Expr, params: &[Interval], state: &dyn Fn(Signal) -> Interval) 
             Func::Sin | Func::Cos | Func::Norm => args.iter().all(finite),
             Func::Min | Func::Max => args.iter().any(|x| never_nan(x, params, state)),
             _ => false,
+        },
+        // A condition's history is a condition; a number's is one of its values.
+        Expr::Aggregate { kind, arg, .. } => match kind {
+            AggKind::Ever | AggKind::Always => true,
+            AggKind::MaxEver | AggKind::MinEver => never_nan(arg, params, state),
         },
     }
 }
@@ -357,6 +368,13 @@ mod soundness {
                 f1(Func::Exp),
                 f1(Func::Ln),
                 (inner.clone(), inner.clone()).prop_map(|(a, c)| Expr::Call(Func::Min, vec![a, c])),
+                // Without a history an aggregate is its argument at the state, and its
+                // range is the argument's.
+                inner.clone().prop_map(|a| Expr::Aggregate {
+                    kind: AggKind::MaxEver,
+                    slot: 0,
+                    arg: Box::new(a),
+                }),
                 (inner.clone(), inner.clone())
                     .prop_map(|(a, c)| Expr::Call(Func::Norm, vec![a, c])),
                 // `Func::Clamp` itself panics when lo > hi; the checker lowers `clamp` to

@@ -1241,18 +1241,22 @@ impl Checker {
                 site: p.site,
             })
             .collect();
+        let mut graph = EventGraph {
+            points: std::mem::take(&mut self.points),
+            edges,
+            events,
+            controls,
+            ports,
+            start: self.start.unwrap_or(0),
+            end: self.end.unwrap_or(0),
+            params,
+            objective: self.objective.clone(),
+            aggregates: Vec::new(),
+        };
+        // Lowering leaves every aggregate at slot 0; the slots are the graph's.
+        graph.number_aggregates();
         Program {
-            graph: EventGraph {
-                points: std::mem::take(&mut self.points),
-                edges,
-                events,
-                controls,
-                ports,
-                start: self.start.unwrap_or(0),
-                end: self.end.unwrap_or(0),
-                params,
-                objective: self.objective.clone(),
-            },
+            graph,
             world: self.world,
             learn: self.learn.clone(),
         }

@@ -1,7 +1,7 @@
 //! Lowering: the compiled graph matches what the file says.
 
 use super::*;
-use crate::graph::{BinOp, Func};
+use crate::graph::{AggKind, BinOp, Func};
 use crate::sim::{JointQuantity, LinkQuantity, Signal};
 
 const SOURCE: &str = r#"
@@ -178,4 +178,148 @@ fn errors_give_no_program_and_are_sorted() {
     for want in ["EG122", "EG101", "EG125"] {
         assert!(codes.contains(&want), "{codes:?}");
     }
+}
+
+/// A file around one edge metric, one condition and one objective.
+fn with(condition: &str, metric: &str, objective: &str) -> Checked {
+    check_source(&format!(
+        "port u1 -> J1;\nstart Es;\nevent E1 when {condition};\nend Ee when L0.vz <= 0;\n\
+         Es -> E1 by 0.3;\nE1 -> Ee by 0.2;\n\
+         control C1 on u1 = bell(width_b: 0.05, width_f: 0.05, peak: 1);\n\
+         E1 -> C1.start by {metric};\nmaximize at Ee: {objective};\n"
+    ))
+}
+
+fn codes_of(c: &Checked) -> Vec<&'static str> {
+    c.diagnostics.iter().map(|d| d.code).collect()
+}
+
+#[test]
+fn aggregates_lower_with_their_types_and_slots() {
+    let c = with(
+        "ever(contact(L3)) && always(L0.z > 0.5)",
+        "0.01 + abs(max_ever(J1.q))",
+        "max_ever(L0.z - min_ever(L0.z)) - max_ever(J1.q)",
+    );
+    assert!(c.diagnostics.is_empty(), "{:?}", c.diagnostics);
+    let g = c.program.expect("program").graph;
+    let kinds: Vec<AggKind> = g.aggregates.iter().map(|a| a.kind).collect();
+    // Conditions, then edges, then the objective; `max_ever(J1.q)` is kept once.
+    assert_eq!(
+        kinds,
+        [
+            AggKind::Ever,
+            AggKind::Always,
+            AggKind::MaxEver,
+            AggKind::MinEver,
+            AggKind::MaxEver
+        ]
+    );
+    assert_eq!(g.aggregates[0].arg, Expr::Contact(Some(3)));
+    let Some(Expr::Bin(BinOp::Sub, outer, shared)) = g.objective.as_ref().map(|o| &o.expr) else {
+        panic!("{:?}", g.objective)
+    };
+    assert!(matches!(
+        **shared,
+        Expr::Aggregate {
+            kind: AggKind::MaxEver,
+            slot: 2,
+            ..
+        }
+    ));
+    let Expr::Aggregate { slot: 4, arg, .. } = &**outer else {
+        panic!("{outer:?}")
+    };
+    // The nested `min_ever` has a lower slot than the `max_ever` that reads it.
+    let Expr::Bin(BinOp::Sub, _, inner) = &**arg else {
+        panic!("{arg:?}")
+    };
+    assert!(matches!(
+        **inner,
+        Expr::Aggregate {
+            kind: AggKind::MinEver,
+            slot: 3,
+            ..
+        }
+    ));
+    assert_eq!(g.aggregates[4].arg, **arg);
+}
+
+#[test]
+fn aggregates_read_the_state() {
+    // A lead may not read them (EG004), even of a constant; settings neither (EG115).
+    let c = with("contact(L3)", "-0.05 - max_ever(abs(J1.q))", "height");
+    assert_eq!(codes_of(&c), ["EG004"]);
+    let c = with("contact(L3)", "min_ever(-0.05)", "height");
+    assert_eq!(codes_of(&c), ["EG004"]);
+    let c = check_source("world hopper { duration = max_ever(4); }\n");
+    assert!(codes_of(&c).contains(&"EG115"), "{:?}", c.diagnostics);
+    // A delay may, when its sign is proved from the argument's range.
+    let c = with("contact(L3)", "max_ever(J1.q)", "height");
+    assert_eq!(codes_of(&c), ["EG008"]);
+    let c = with("contact(L3)", "0.01 + max_ever(J1.q^2)", "height");
+    assert!(c.diagnostics.is_empty(), "{:?}", c.diagnostics);
+}
+
+#[test]
+fn aggregate_types_and_arities() {
+    let c = with("ever(1.5)", "0.01", "max_ever(contact(L0))");
+    assert_eq!(codes_of(&c), ["EG110", "EG110"]);
+    // The result has the argument's type.
+    let c = with("max_ever(L0.z)", "0.01", "ever(contact(L0))");
+    assert_eq!(codes_of(&c), ["EG110", "EG110"]);
+    let c = with("always()", "0.01", "max_ever(J1.q, J2.q)");
+    assert_eq!(codes_of(&c), ["EG112", "EG112"]);
+    // A misspelt aggregate is suggested.
+    let c = with("evr(contact(L3))", "0.01", "height");
+    assert_eq!(codes_of(&c), ["EG111"]);
+    assert_eq!(
+        c.diagnostics[0].help.as_deref(),
+        Some("did you mean `ever`?")
+    );
+}
+
+#[test]
+fn learn_in_an_aggregate_follows_its_place() {
+    let c = with(
+        "contact(L3)",
+        "max_ever(learn 0.1 in [0.01, 0.2] + abs(J1.q))",
+        "height",
+    );
+    assert!(c.diagnostics.is_empty(), "{:?}", c.diagnostics);
+    let p = c.program.expect("program");
+    assert_eq!(p.graph.params.len(), 1);
+    assert_eq!(p.graph.params[0].name, "E1->C1.start");
+    let c = with("ever(L0.z > learn 1 in [0, 2])", "0.01", "height");
+    assert_eq!(codes_of(&c), ["EG116"]);
+}
+
+#[test]
+fn the_checker_reads_an_aggregate_as_its_argument_at_the_initial_state() {
+    // EG007's timing reads the prediction at t = 0: `max_ever(0.5)` is 0.5 there, so
+    // this lead of 0.6 s before an event predicted 0.5 s ahead is reported.
+    let plain = check_source(
+        "port u1 -> J1;\nstart Es;\nevent E1 when contact(L3);\nend Ee when L0.vz <= 0;\n\
+         Es -> E1 predict 0.5;\nE1 -> Ee by 0.2;\n\
+         control C1 on u1 = bell(width_b: 0.05, width_f: 0.05, peak: 1);\n\
+         E1 -> C1.peak by -0.6;\n",
+    );
+    let aggregated = check_source(
+        "port u1 -> J1;\nstart Es;\nevent E1 when contact(L3);\nend Ee when L0.vz <= 0;\n\
+         Es -> E1 predict max_ever(0.5);\nE1 -> Ee by 0.2;\n\
+         control C1 on u1 = bell(width_b: 0.05, width_f: 0.05, peak: 1);\n\
+         E1 -> C1.peak by -0.6;\n",
+    );
+    assert!(
+        codes_of(&plain).contains(&"EG007"),
+        "{:?}",
+        plain.diagnostics
+    );
+    let messages = |c: &Checked| -> Vec<String> {
+        c.diagnostics
+            .iter()
+            .map(|d| format!("{}: {}", d.code, d.message))
+            .collect()
+    };
+    assert_eq!(messages(&plain), messages(&aggregated));
 }

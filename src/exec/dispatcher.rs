@@ -8,7 +8,10 @@
 
 use crate::exec::estimates::Estimates;
 use crate::exec::predict::{passes_update_condition, predict_event_time};
-use crate::graph::{ControlId, EdgeId, EventGraph, EventId, EventKind, PointId, PointOwner, State};
+use crate::graph::{
+    ControlId, EdgeId, EventGraph, EventId, EventKind, Expr, PointId, PointOwner, State,
+    WithAggregates,
+};
 
 /// Tolerance of "a point scheduled at t occurs at the first instant k*dt >= t".
 const INSTANT_TOLERANCE: f64 = 1e-9;
@@ -141,6 +144,10 @@ pub struct Dispatcher<'g> {
     // Per event.
     opened_event: Vec<bool>,
 
+    /// Per aggregate slot (`graph.aggregates`): its value over the run so far, folded
+    /// at every instant before anything else of the instant is evaluated.
+    aggregate_values: Vec<f64>,
+
     // The three sets.
     /// Waiting control points, and monitored events (the events' part of the waiting set).
     waiting_points: IndexSet,
@@ -249,6 +256,7 @@ impl<'g> Dispatcher<'g> {
                 .map(|c| vec![None; c.primitive.widths.len()])
                 .collect(),
             opened_event: vec![false; graph.events.len()],
+            aggregate_values: vec![0.0; graph.aggregates.len()],
             waiting_points: IndexSet::new(n_points),
             monitored_events: IndexSet::new(n_points),
             active_nodes: IndexSet::new(n_controls),
@@ -266,17 +274,58 @@ impl<'g> Dispatcher<'g> {
             work: 0,
         };
         d.precompute_structure();
-        d.initial_estimates(state);
-        d.run(state);
+        // Without aggregates the state is read directly, as in `step`.
+        if graph.aggregates.is_empty() {
+            d.initial_estimates(state);
+            d.run(state);
+            return d;
+        }
+        // t = 0: every aggregate starts at its argument's value at the initial state,
+        // and the estimates and the start node's metrics see those values.
+        d.update_aggregates(state, true);
+        let values = std::mem::take(&mut d.aggregate_values);
+        let view = WithAggregates {
+            state,
+            values: &values,
+        };
+        d.initial_estimates(&view);
+        d.run(&view);
+        d.aggregate_values = values;
         d
     }
 
     /// One sampling instant at time `t` (t = k*dt, increasing): events first, then the
     /// active edges' re-predictions, then waiting control points, then outputs
     /// (eventgraph.md "Order inside one instant"; Algorithm 17).
+    ///
+    /// First of all, every running aggregate takes in this instant's state, so that the
+    /// conditions, predictions, metrics and primitive arguments of the instant (and the
+    /// objective, through [`Dispatcher::evaluate`]) all read the same values.
     pub fn step(&mut self, t: f64, state: &impl State) {
         self.now = t;
         self.work = 0;
+        if self.graph.aggregates.is_empty() {
+            // Nothing to keep: the state alone. Every expression read through the
+            // wrapper costs a little more (measured: about 20 instructions per step
+            // of the shipped example), so a graph without aggregates does not pay it.
+            self.step_with(t, state);
+            return;
+        }
+        self.update_aggregates(state, false);
+        // Lent out for the instant (no allocation): the steps below need `&mut self`.
+        let values = std::mem::take(&mut self.aggregate_values);
+        self.step_with(
+            t,
+            &WithAggregates {
+                state,
+                values: &values,
+            },
+        );
+        self.aggregate_values = values;
+    }
+
+    /// The instant proper, against the state and the aggregates' values.
+    fn step_with<S: State + ?Sized>(&mut self, t: f64, state: &S) {
         let g = self.graph;
 
         // Events: every monitored event whose condition holds occurs. One monitored
@@ -333,6 +382,40 @@ impl<'g> Dispatcher<'g> {
         }
 
         self.calc_outputs();
+    }
+
+    /// Fold the state of this instant into every aggregate (`first`: start from it), in
+    /// the graph's order, so an aggregate nested in another's argument is up to date
+    /// when the outer one reads it. Nothing at all for a graph without aggregates.
+    fn update_aggregates<S: State + ?Sized>(&mut self, state: &S, first: bool) {
+        for (i, a) in self.graph.aggregates.iter().enumerate() {
+            let v = a.arg.eval(
+                &self.params,
+                &WithAggregates {
+                    state,
+                    values: &self.aggregate_values,
+                },
+            );
+            let acc = &mut self.aggregate_values[i];
+            *acc = if first { v } else { a.kind.fold(*acc, v) };
+        }
+    }
+
+    /// Evaluate `expr` (of this graph) on `state`, the state of the last step, with the
+    /// running aggregates as of that step: how the objective is read.
+    pub fn evaluate(&self, expr: &Expr, state: &impl State) -> f64 {
+        expr.eval(
+            &self.params,
+            &WithAggregates {
+                state,
+                values: &self.aggregate_values,
+            },
+        )
+    }
+
+    /// The running values of the graph's aggregates as of the last step, by slot.
+    pub fn aggregate_values(&self) -> &[f64] {
+        &self.aggregate_values
     }
 
     /// Port outputs computed at the last step (`graph.ports` order): the torques to hold
@@ -1192,8 +1275,7 @@ fn root_event(
 
 /// One more than the largest parameter index any expression of the graph reads.
 fn graph_max_param(g: &EventGraph) -> usize {
-    fn walk(x: &crate::graph::Expr, max: &mut usize) {
-        use crate::graph::Expr;
+    fn walk(x: &Expr, max: &mut usize) {
         match x {
             Expr::Param(i) => *max = (*max).max(i + 1),
             Expr::Const(_) | Expr::Signal(_) | Expr::Contact(_) => {}
@@ -1203,6 +1285,7 @@ fn graph_max_param(g: &EventGraph) -> usize {
                 walk(b, max);
             }
             Expr::Call(_, args) => args.iter().for_each(|a| walk(a, max)),
+            Expr::Aggregate { arg, .. } => walk(arg, max),
         }
     }
     let mut max = 0;
@@ -1220,6 +1303,10 @@ fn graph_max_param(g: &EventGraph) -> usize {
         for x in c.primitive.widths.iter().chain(&c.primitive.values) {
             walk(x, &mut max);
         }
+    }
+    // The objective may not hold `learn`, but the dispatcher evaluates it too.
+    if let Some(o) = &g.objective {
+        walk(&o.expr, &mut max);
     }
     max
 }

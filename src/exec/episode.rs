@@ -114,7 +114,8 @@ pub fn run_episode(
             });
         }
         episode.final_time = t;
-        // The objective is read from the state at its event's occurrence.
+        // The objective is read from the state at its event's occurrence, with the
+        // aggregates as the dispatcher folded them at this instant.
         let occurred = dispatcher.occurred_events();
         // Without `at`, the objective is read when the end node occurs.
         if let Some(obj) = objective
@@ -123,7 +124,7 @@ pub fn run_episode(
                 .iter()
                 .any(|&(e, _)| e == obj.at.unwrap_or(graph.end))
         {
-            episode.objective = Some(obj.expr.eval(params, obs));
+            episode.objective = Some(dispatcher.evaluate(&obj.expr, obs));
             episode.objective_time = t;
             episode.objective_event_occurred = true;
             if options.stop_at_objective {
@@ -150,7 +151,9 @@ pub fn run_episode(
         && !matches!(episode.stop, StopReason::Diverged(_))
     {
         // No event (or it never occurred): read the objective at the end of the run.
-        episode.objective = Some(obj.expr.eval(params, sim.observation()));
+        // The loop only leaves without a divergence right after the dispatcher's step,
+        // so this is the state its aggregates have taken in last.
+        episode.objective = Some(dispatcher.evaluate(&obj.expr, sim.observation()));
         episode.objective_time = sim.time();
     }
     episode.events = dispatcher.occurred_events().to_vec();

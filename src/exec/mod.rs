@@ -18,11 +18,15 @@
 //! - `EX006` (from [`episode::run_episode`], not the dispatcher): a joint more than a quarter
 //!   turn past its range, once per joint and run: its limit spring does not hold.
 //!
-//! Order inside one instant ([`Dispatcher::step`]): monitored events whose condition
-//! holds occur; the active EE edges re-predict (Edge.CalcRest); waiting control points
-//! with t <= now occur, earliest first; the active C-nodes write their outputs. The
-//! re-predictions come before the control points so that a point they move into the
-//! past occurs at this instant.
+//! Order inside one instant ([`Dispatcher::step`]): the running aggregates (`ever`,
+//! `always`, `max_ever`, `min_ever`) take in the state, inner ones first; monitored
+//! events whose condition holds occur; the active EE edges re-predict (Edge.CalcRest);
+//! waiting control points with t <= now occur, earliest first; the active C-nodes write
+//! their outputs. The re-predictions come before the control points so that a point
+//! they move into the past occurs at this instant. The aggregates come first so that
+//! every expression of the instant, and the objective read at it
+//! ([`Dispatcher::evaluate`]), sees the run up to and including this instant; at t = 0
+//! each aggregate is its argument's value.
 //!
 //! Several executions of one graph share their est-metrics through [`Estimates`]:
 //! `Dispatcher::with_estimates(graph, params, state, estimates)`, then

@@ -37,6 +37,7 @@ impl GraphBuilder {
                 end: 0,
                 params: Vec::new(),
                 objective: None,
+                aggregates: Vec::new(),
             },
         };
         b.add_event("Es", EventKind::Start, None);
@@ -186,7 +187,9 @@ impl GraphBuilder {
         &self.g
     }
 
-    pub fn build(self) -> EventGraph {
+    /// The graph, with its aggregates numbered (written with any slot, e.g. 0).
+    pub fn build(mut self) -> EventGraph {
+        self.g.number_aggregates();
         self.g
     }
 }

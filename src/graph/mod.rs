@@ -5,7 +5,7 @@
 
 pub mod expr;
 
-pub use expr::{BinOp, Expr, Func, State};
+pub use expr::{AggKind, BinOp, Expr, Func, State, WithAggregates};
 
 use crate::sim::World;
 
@@ -177,6 +177,15 @@ pub struct Objective {
     pub at: Option<EventId>,
 }
 
+/// A running aggregate of the graph: slot `i` of [`EventGraph::aggregates`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Aggregate {
+    pub kind: AggKind,
+    /// The argument, as in the `Expr::Aggregate` node (aggregates nested in it have
+    /// lower slots).
+    pub arg: Expr,
+}
+
 /// The compiled EventGraph = (Points, Edges, E-nodes, C-nodes, start, end).
 #[derive(Clone, Debug, PartialEq)]
 pub struct EventGraph {
@@ -189,6 +198,10 @@ pub struct EventGraph {
     pub end: EventId,
     pub params: Vec<Param>,
     pub objective: Option<Objective>,
+    /// Every running aggregate of the expressions above, by slot, in update order:
+    /// an aggregate comes after every aggregate nested in its argument. Filled by
+    /// [`EventGraph::number_aggregates`].
+    pub aggregates: Vec<Aggregate>,
 }
 
 impl EventGraph {
@@ -203,6 +216,50 @@ impl EventGraph {
             PointOwner::Event(e) => Some(e),
             PointOwner::Control { .. } => None,
         }
+    }
+
+    /// Give every `Expr::Aggregate` of the graph its slot and list the aggregates in
+    /// update order (inner before outer). Two aggregates with the same kind and argument
+    /// share a slot: they have the same value at every instant, so one is kept once.
+    pub fn number_aggregates(&mut self) {
+        let mut list: Vec<Aggregate> = Vec::new();
+        let mut number = |x: &mut Expr| {
+            let Expr::Aggregate { kind, slot, arg } = x else {
+                return;
+            };
+            // The argument's own aggregates are numbered already (post-order), so equal
+            // arguments compare equal here.
+            *slot = match list.iter().position(|a| a.kind == *kind && a.arg == **arg) {
+                Some(i) => i,
+                None => {
+                    list.push(Aggregate {
+                        kind: *kind,
+                        arg: (**arg).clone(),
+                    });
+                    list.len() - 1
+                }
+            };
+        };
+        for ev in &mut self.events {
+            if let Some(c) = &mut ev.condition {
+                c.visit_aggregates_mut(&mut number);
+            }
+        }
+        for e in &mut self.edges {
+            for x in e.m0.iter_mut().chain(e.m.iter_mut()) {
+                x.visit_aggregates_mut(&mut number);
+            }
+        }
+        for c in &mut self.controls {
+            let p = &mut c.primitive;
+            for x in p.widths.iter_mut().chain(p.values.iter_mut()) {
+                x.visit_aggregates_mut(&mut number);
+            }
+        }
+        if let Some(o) = &mut self.objective {
+            o.expr.visit_aggregates_mut(&mut number);
+        }
+        self.aggregates = list;
     }
 
     /// The EE edge leading into event `e` (its previous event is that edge's `from`).

@@ -143,6 +143,14 @@ pub fn function_meaning(f: &str) -> Option<&'static str> {
         "clamp" => "`clamp(x, lo, hi)`: x kept inside [lo, hi]",
         "norm" => "Euclidean norm of the arguments",
         "contact" => "`contact(L)`: link L touches the trampoline; `contact()`: any link does",
+        "ever" => "`ever(c)`: c held at some instant of the run so far (from t = 0 to now)",
+        "always" => "`always(c)`: c held at every instant of the run so far (from t = 0 to now)",
+        "max_ever" => {
+            "`max_ever(x)`: the largest value x had in the run so far (from t = 0 to now)"
+        }
+        "min_ever" => {
+            "`min_ever(x)`: the smallest value x had in the run so far (from t = 0 to now)"
+        }
         _ => return None,
     })
 }
