@@ -275,7 +275,7 @@ fn both_editors_know_the_same_builtins_constants_and_statements() {
     // The builtin functions of the language reference, exactly.
     let functions: BTreeSet<String> = [
         "sqrt", "abs", "sin", "cos", "tan", "exp", "ln", "min", "max", "clamp", "norm", "contact",
-        "ever", "always", "max_ever", "min_ever",
+        "ever", "always", "max_ever", "min_ever", "if",
     ]
     .map(String::from)
     .into();

@@ -443,7 +443,10 @@ fn a_restart_starts_the_distribution_again_and_keeps_the_best() {
     let OptimizerState::Cma(c) = cma.state() else {
         panic!("a CMA-ES state")
     };
-    assert!(c.sigma() < 0.1 && c.mean().iter().all(|m| m.abs() < 1.0), "{c:?}");
+    assert!(
+        c.sigma() < 0.1 && c.mean().iter().all(|m| m.abs() < 1.0),
+        "{c:?}"
+    );
     // The batch that crosses 300 evaluations ends the search.
     let batch = cma.ask();
     let f: Vec<f64> = batch.iter().map(|x| sphere(x)).collect();
@@ -452,7 +455,11 @@ fn a_restart_starts_the_distribution_again_and_keeps_the_best() {
         panic!("a CMA-ES state")
     };
     assert_eq!(c.sigma(), 0.25);
-    assert!(c.mean().iter().all(|&m| (m - 2.0).abs() < 1e-12), "{:?}", c.mean());
+    assert!(
+        c.mean().iter().all(|&m| (m - 2.0).abs() < 1e-12),
+        "{:?}",
+        c.mean()
+    );
     assert!(cma.best().expect("kept").1 >= best_before);
     // The next search samples around INIT again, with a fresh random draw.
     let next = cma.ask();

@@ -86,7 +86,7 @@ fn state_names() -> Vec<String> {
 
 const FUNCTIONS: &[&str] = &[
     "sqrt", "abs", "sin", "cos", "tan", "exp", "ln", "min", "max", "clamp", "norm", "contact",
-    "ever", "always", "max_ever", "min_ever",
+    "if", "ever", "always", "max_ever", "min_ever",
 ];
 
 /// The running aggregates: name, kind, and the type of the argument (the result has
@@ -318,6 +318,23 @@ impl<'a> Lowerer<'a> {
                     None
                 }
             };
+        }
+        if name == "if" {
+            // if(c, a, b): a condition, then two numbers.
+            let mut lowered = Vec::with_capacity(args.len());
+            let mut ok = true;
+            for (i, a) in args.iter().enumerate() {
+                let ty = if i == 0 { Ty::Bool } else { Ty::Real };
+                match self.operand(a, ty, rule, "if") {
+                    Some(x) => lowered.push(x),
+                    None => ok = false,
+                }
+            }
+            if args.len() != 3 {
+                self.arity(f, span, "3", args.len());
+                return None;
+            }
+            return ok.then_some((Expr::Call(Func::If, lowered), Ty::Real));
         }
         if let Some(&(_, kind, ty)) = AGGREGATES.iter().find(|(n, _, _)| *n == name) {
             return self.aggregate(f, kind, ty, args, span, rule);

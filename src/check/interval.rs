@@ -202,6 +202,7 @@ pub fn range_with(e: &Expr, params: &[Interval], state: &dyn Fn(Signal) -> Inter
                         .hull(l)
                         .hull(h)
                 }
+                Func::If => a(1).hull(a(2)),
                 Func::Norm => {
                     let s = args
                         .iter()

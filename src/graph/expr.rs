@@ -90,6 +90,8 @@ pub enum Func {
     Min,
     Max,
     Clamp,
+    /// `if(c, a, b)`: a where c holds, else b (c is the first argument, a bool).
+    If,
     Norm,
 }
 
@@ -226,6 +228,13 @@ impl Expr {
                         .fold(f64::NEG_INFINITY, f64::max),
                     // Not `f64::clamp`, which panics when lo > hi or either is NaN.
                     Func::Clamp => v(0).max(v(1)).min(v(2)),
+                    Func::If => {
+                        if v(0) != 0.0 {
+                            v(1)
+                        } else {
+                            v(2)
+                        }
+                    }
                     Func::Norm => args
                         .iter()
                         .map(|a| {

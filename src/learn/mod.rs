@@ -424,6 +424,9 @@ pub trait Optimizer: Send {
 /// Every optimiser's state, as one serialisable value (checkpoints).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+// One value per run, held while it runs and written to its checkpoints: boxing the
+// larger variants would save nothing that matters.
+#[allow(clippy::large_enum_variant)]
 pub enum OptimizerState {
     MggSpx(Mgg),
     Cma(Cma),

@@ -16,7 +16,7 @@ pub const KEYWORDS: &[&str] = &[
 
 const FUNCTIONS: &[&str] = &[
     "sqrt", "abs", "sin", "cos", "tan", "exp", "ln", "min", "max", "clamp", "norm", "contact",
-    "ever", "always", "max_ever", "min_ever",
+    "ever", "always", "max_ever", "min_ever", "if",
 ];
 
 fn is_word(c: char) -> bool {

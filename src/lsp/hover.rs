@@ -151,6 +151,7 @@ pub fn function_meaning(f: &str) -> Option<&'static str> {
         "min_ever" => {
             "`min_ever(x)`: the smallest value x had in the run so far (from t = 0 to now)"
         }
+        "if" => "`if(c, a, b)`: the number a where the condition c holds, else b",
         _ => return None,
     })
 }

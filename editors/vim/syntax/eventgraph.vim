@@ -36,7 +36,7 @@ syn keyword egOff off
 
 " Built-in functions, constants and the primitive.
 syn keyword egBuiltin sqrt abs sin cos tan exp ln min max clamp norm contact
-syn keyword egBuiltin ever always max_ever min_ever
+syn keyword egBuiltin ever always max_ever min_ever if
 syn keyword egConstant pi g
 syn keyword egPrimitive bell
 
