@@ -315,6 +315,29 @@ mod tests {
     }
 
     #[test]
+    fn if_picks_its_second_argument_where_the_condition_holds() {
+        let pick = Expr::Call(
+            Func::If,
+            vec![
+                Expr::Contact(Some(3)),
+                Expr::Signal(Signal::Link(0, LinkQuantity::Z)),
+                Expr::Const(-1.0),
+            ],
+        );
+        assert_eq!(pick.eval(&[], &At { z: 1.5, foot: true }), 1.5);
+        assert_eq!(
+            pick.eval(
+                &[],
+                &At {
+                    z: 1.5,
+                    foot: false
+                }
+            ),
+            -1.0
+        );
+    }
+
+    #[test]
     fn without_history_an_aggregate_is_its_argument() {
         let z = Expr::Signal(Signal::Link(0, LinkQuantity::Z));
         let here = At { z: 1.5, foot: true };
