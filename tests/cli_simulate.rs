@@ -126,3 +126,54 @@ fn bad_input_exit_codes() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn json_says_what_the_motion_is() {
+    let o = egc()
+        .args([
+            "simulate",
+            "examples/hop.learned.egraph",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let m = &v["motion"];
+    let clean = m["clean_hop"].as_u64().expect("the learned hop is clean") as usize;
+    let flight = &m["flights"][clean];
+    // The flight spans the take-off and touch-down events the graph saw.
+    let event = |name: &str| {
+        v["events"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["name"] == name)
+            .and_then(|e| e["time"].as_f64())
+            .unwrap()
+    };
+    let take_off = flight["take_off"].as_f64().unwrap();
+    assert!(take_off <= event("E2") && event("E2") - take_off < 0.05);
+    assert_eq!(flight["touch_down"].as_f64(), Some(event("Ee")));
+    // The centre of mass' apex is the graph's apex event, to a step.
+    assert!((flight["apex"]["time"].as_f64().unwrap() - event("Ea")).abs() <= 1.5e-3);
+    assert!(flight["duration"].as_f64().unwrap() >= 0.3);
+    assert_eq!(m["contacts"].as_array().unwrap().len(), 4);
+    assert_eq!(m["excursions"].as_array().unwrap().len(), 3);
+    // Every state name's final value, by name.
+    let last = &v["final_state"];
+    assert!(last["com.z"].is_f64() && last["mom.wy"].is_f64() && last["J3.q"].is_f64());
+}
+
+#[test]
+fn the_human_summary_gives_the_verdict() {
+    let o = egc()
+        .args(["simulate", "examples/thesis/hop.egraph"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("motion:"), "{text}");
+    // The thesis' task at its initial values collapses: the verdict says why.
+    assert!(text.contains("not a clean hop: "), "{text}");
+}

@@ -437,6 +437,13 @@ fn make_plan(args: &LearnArgs, program: &Program, file_name: &str) -> Result<Pla
         return Err("`--runs` must be at least 1".into());
     }
     s.validate(optimizer).map_err(|e| e.to_string())?;
+    let cma = matches!(optimizer, OptimizerKind::CmaEs | OptimizerKind::SepCmaEs);
+    if !cma && (s.lambda.is_some() || s.sigma0.is_some() || s.restart_every.is_some()) {
+        eprintln!(
+            "note: `lambda`, `sigma0` and `restart_every` are CMA-ES settings; {} ignores them",
+            optimizer.name()
+        );
+    }
     Ok(Plan {
         version: 1,
         file: file_name.to_string(),
