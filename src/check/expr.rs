@@ -319,23 +319,6 @@ impl<'a> Lowerer<'a> {
                 }
             };
         }
-        if name == "if" {
-            // if(c, a, b): a condition, then two numbers.
-            let mut lowered = Vec::with_capacity(args.len());
-            let mut ok = true;
-            for (i, a) in args.iter().enumerate() {
-                let ty = if i == 0 { Ty::Bool } else { Ty::Real };
-                match self.operand(a, ty, rule, "if") {
-                    Some(x) => lowered.push(x),
-                    None => ok = false,
-                }
-            }
-            if args.len() != 3 {
-                self.arity(f, span, "3", args.len());
-                return None;
-            }
-            return ok.then_some((Expr::Call(Func::If, lowered), Ty::Real));
-        }
         if let Some(&(_, kind, ty)) = AGGREGATES.iter().find(|(n, _, _)| *n == name) {
             return self.aggregate(f, kind, ty, args, span, rule);
         }
@@ -350,6 +333,7 @@ impl<'a> Lowerer<'a> {
             "min" => (Func::Min, (2, usize::MAX)),
             "max" => (Func::Max, (2, usize::MAX)),
             "clamp" => (Func::Clamp, (3, 3)),
+            "if" => (Func::If, (3, 3)),
             "norm" => (Func::Norm, (1, usize::MAX)),
             _ => {
                 self.diagnostics.push(
@@ -381,8 +365,14 @@ impl<'a> Lowerer<'a> {
         };
         let mut lowered = Vec::with_capacity(args.len());
         let mut ok = true;
-        for a in args {
-            match self.operand(a, Ty::Real, rule, name) {
+        for (i, a) in args.iter().enumerate() {
+            // Every argument is a number, except the condition that `if(c, a, b)` starts with.
+            let ty = if func == Func::If && i == 0 {
+                Ty::Bool
+            } else {
+                Ty::Real
+            };
+            match self.operand(a, ty, rule, name) {
                 Some(x) => lowered.push(x),
                 None => ok = false,
             }

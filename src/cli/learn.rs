@@ -636,16 +636,8 @@ fn run_motion(program: &Program, learner: &Learner) -> Option<RunMotion> {
         stop_at_objective: false,
     };
     let ep = run_episode(program, x, options).ok()?;
-    let obs: Vec<_> = ep.trajectory.iter().map(|s| &s.obs).collect();
-    let m = crate::sim::motion::Motion::of(&program.world, &obs);
-    let flight = match m.clean_hop {
-        Some(i) => Some(m.flights[i]),
-        None => m
-            .flights
-            .iter()
-            .copied()
-            .max_by(|a, b| a.duration.total_cmp(&b.duration)),
-    };
+    let m = crate::sim::motion::Motion::of(&program.world, ep.trajectory.iter().map(|s| &s.obs));
+    let flight = m.telling_flight().copied();
     Some(RunMotion {
         clean_hop: m.clean_hop.is_some(),
         flight,

@@ -129,8 +129,7 @@ pub fn run(args: &SimulateArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     }
-    let observations: Vec<_> = episode.trajectory.iter().map(|s| &s.obs).collect();
-    let motion = Motion::of(&program.world, &observations);
+    let motion = Motion::of(&program.world, episode.trajectory.iter().map(|s| &s.obs));
     match args.format {
         SimFormat::Human => print_human(&args.file, &program, &episode, &motion),
         SimFormat::Json => {

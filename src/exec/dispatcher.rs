@@ -283,14 +283,10 @@ impl<'g> Dispatcher<'g> {
         // t = 0: every aggregate starts at its argument's value at the initial state,
         // and the estimates and the start node's metrics see those values.
         d.update_aggregates(state, true);
-        let values = std::mem::take(&mut d.aggregate_values);
-        let view = WithAggregates {
-            state,
-            values: &values,
-        };
-        d.initial_estimates(&view);
-        d.run(&view);
-        d.aggregate_values = values;
+        d.with_aggregates(state, |d, view| {
+            d.initial_estimates(view);
+            d.run(view);
+        });
         d
     }
 
@@ -312,10 +308,19 @@ impl<'g> Dispatcher<'g> {
             return;
         }
         self.update_aggregates(state, false);
-        // Lent out for the instant (no allocation): the steps below need `&mut self`.
+        self.with_aggregates(state, |d, view| d.step_with(t, view));
+    }
+
+    /// Run `f` against `state` together with the aggregates' running values, which are
+    /// lent out for the call (no allocation): `f` needs `&mut self`.
+    fn with_aggregates<S: State + ?Sized>(
+        &mut self,
+        state: &S,
+        f: impl FnOnce(&mut Self, &WithAggregates<'_, S>),
+    ) {
         let values = std::mem::take(&mut self.aggregate_values);
-        self.step_with(
-            t,
+        f(
+            self,
             &WithAggregates {
                 state,
                 values: &values,

@@ -86,7 +86,7 @@ pub fn extent(world: &World, obs: &Observation) -> f64 {
 
 impl Motion {
     /// Read the phases from every step of a run (`EpisodeOptions::record`).
-    pub fn of(world: &World, trajectory: &[&Observation]) -> Motion {
+    pub fn of<'a>(world: &World, trajectory: impl IntoIterator<Item = &'a Observation>) -> Motion {
         let mut contacts: Vec<Contacts> = (0..N_LINKS)
             .map(|k| Contacts {
                 link: format!("L{k}"),
@@ -105,7 +105,7 @@ impl Motion {
         // The flight under way: its take-off time and com.z, and its apex so far.
         let mut current: Option<(f64, f64, Apex)> = None;
         let mut previous: Option<&Observation> = None;
-        for &o in trajectory {
+        for o in trajectory {
             for (k, c) in contacts.iter_mut().enumerate() {
                 let was = previous.is_some_and(|p| p.contact[k]);
                 if o.contact[k] && !was {
@@ -181,6 +181,17 @@ impl Motion {
         }
     }
 
+    /// The flight that says what the motion is: the clean hop, else the longest flight.
+    pub fn telling_flight(&self) -> Option<&Flight> {
+        match self.clean_hop {
+            Some(i) => self.flights.get(i),
+            None => self
+                .flights
+                .iter()
+                .max_by(|a, b| a.duration.total_cmp(&b.duration)),
+        }
+    }
+
     /// Why no flight is a clean hop, in a few words ("no flight", "the trunk tilts 40°
     /// at the apex"), judged on the longest flight.
     pub fn shortfall(&self) -> Option<String> {
@@ -196,11 +207,7 @@ impl Motion {
                 clean::PAST_RANGE
             ));
         }
-        let Some(f) = self
-            .flights
-            .iter()
-            .max_by(|a, b| a.duration.total_cmp(&b.duration))
-        else {
+        let Some(f) = self.telling_flight() else {
             why.push("no flight after the first landing".to_string());
             return Some(why.join("; "));
         };
@@ -263,8 +270,7 @@ mod tests {
             sim.step([0.0; N_JOINTS]).unwrap();
             obs.push(*sim.observation());
         }
-        let refs: Vec<&Observation> = obs.iter().collect();
-        let m = Motion::of(&w, &refs);
+        let m = Motion::of(&w, &obs);
         // The foot lands first, at about 0.37 s (free fall from 0.67 m).
         let foot = &m.contacts[3].intervals[0];
         assert!((foot.0 - 0.371).abs() < 0.01, "{foot:?}");
@@ -287,8 +293,7 @@ mod tests {
             o.contact = [false, false, false, t <= 0.1 || t >= 0.5];
             obs.push(o);
         }
-        let refs: Vec<&Observation> = obs.iter().collect();
-        let m = Motion::of(&w, &refs);
+        let m = Motion::of(&w, &obs);
         assert_eq!(m.flights.len(), 1);
         let f = m.flights[0];
         assert!((f.take_off - 0.11).abs() < 1e-9 && f.touch_down == Some(0.5));
