@@ -1,7 +1,8 @@
 //! The shipped learned hop (`examples/hop.learned.egraph`) is a clean hop, judged from
 //! `egc simulate --out` alone, with the centre of mass computed here from the base pose
-//! and the joint angles (model.md's geometry and Table E.1's masses), independently of
-//! the simulator's kinematics and of `egc simulate`'s own motion summary.
+//! and the joint angles (the links' lengths and Table E.1's masses, the chain hanging
+//! along -z at q = 0), independently of the simulator's kinematics and of
+//! `egc simulate`'s own motion summary.
 
 use std::collections::HashMap;
 use std::f64::consts::PI;

@@ -75,7 +75,7 @@ pub struct Motion {
 }
 
 /// z of L0's top end minus z of L3's tip: each link's axis is its frame's z, with the
-/// top end at +l/2 (model.md, "Frames and geometry").
+/// top end at +l/2 (all links hang along -z in the reference posture).
 pub fn extent(world: &World, obs: &Observation) -> f64 {
     let end = |k: usize, sign: f64| {
         let l = &obs.links[k];
