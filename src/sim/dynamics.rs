@@ -8,6 +8,7 @@
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
+use super::aba::{self, Algebra, Chain};
 use super::spatial::{
     SpatialMatrix, SpatialVector, angular, cross_force, cross_motion, join, linear, solve_spd,
     spatial_inertia,
@@ -212,45 +213,55 @@ pub fn articulated_body(
     tau: &[f64; N_JOINTS],
     f_ext: &[SpatialVector; N_LINKS],
 ) -> Option<Acceleration> {
-    let mut ia = kin.inertia;
-    // Bias forces, eq. E.17: ξ ×* I^S ξ - F^E.
-    let mut pa = [SpatialVector::zeros(); N_LINKS];
-    for k in 0..N_LINKS {
-        pa[k] = cross_force(&kin.xi[k], &(kin.inertia[k] * kin.xi[k])) - f_ext[k];
-    }
-    let mut u_vec = [SpatialVector::zeros(); N_JOINTS];
-    let mut d_inv = [0.0; N_JOINTS];
-    let mut u_res = [0.0; N_JOINTS];
-    let mut c = [SpatialVector::zeros(); N_JOINTS];
-    for j in (1..N_LINKS).rev() {
-        let s = &kin.s[j - 1];
-        // ṡ_j q̇_j, eq. E.5 (ξ_j × s_j = ξ_{j-1} × s_j).
-        let cj = cross_motion(&kin.xi[j], s) * dq[j - 1];
-        let u = ia[j] * s;
-        let dinv = 1.0 / (s.dot(&u) + model.armature[j - 1]);
-        let res = tau[j - 1] - s.dot(&pa[j]);
-        // eqs. E.13, E.14
-        let ia_j = ia[j] - (u * u.transpose()) * dinv;
-        let pa_j = pa[j] + ia_j * cj + u * (res * dinv);
-        ia[j - 1] += ia_j;
-        pa[j - 1] += pa_j;
-        u_vec[j - 1] = u;
-        d_inv[j - 1] = dinv;
-        u_res[j - 1] = res;
-        c[j - 1] = cj;
-    }
-    // eq. E.18: the base is free, F_0 = 0.
-    let base = -solve_spd(&ia[0], &pa[0])?;
-    let mut a = base;
-    let mut qdd = [0.0; N_JOINTS];
-    for j in 0..N_JOINTS {
-        let a_pre = a + c[j];
-        // eq. E.15
-        qdd[j] = (u_res[j] - u_vec[j].dot(&a_pre)) * d_inv[j];
-        // eq. E.6
-        a = a_pre + kin.s[j] * qdd[j];
-    }
+    let chain = Chain::<Space> {
+        xi: &kin.xi,
+        inertia: &kin.inertia,
+        s: &kin.s,
+        armature: &model.armature,
+    };
+    let (base, qdd) = aba::articulated_body(chain, dq, tau, f_ext)?;
     Some(Acceleration { base, qdd })
+}
+
+/// The 6-D spatial algebra of E.2-E.18.
+struct Space;
+
+impl Algebra for Space {
+    type Vector = SpatialVector;
+    type Inertia = SpatialMatrix;
+
+    #[inline]
+    fn zero() -> SpatialVector {
+        SpatialVector::zeros()
+    }
+    #[inline]
+    fn dot(a: &SpatialVector, b: &SpatialVector) -> f64 {
+        a.dot(b)
+    }
+    #[inline]
+    fn cross_motion(xi: &SpatialVector, m: &SpatialVector) -> SpatialVector {
+        cross_motion(xi, m)
+    }
+    #[inline]
+    fn cross_force(xi: &SpatialVector, f: &SpatialVector) -> SpatialVector {
+        cross_force(xi, f)
+    }
+    #[inline]
+    fn apply(i: &SpatialMatrix, v: &SpatialVector) -> SpatialVector {
+        i * v
+    }
+    #[inline]
+    fn minus_outer(i: &SpatialMatrix, u: &SpatialVector, k: f64) -> SpatialMatrix {
+        i - (u * u.transpose()) * k
+    }
+    #[inline]
+    fn add_assign(i: &mut SpatialMatrix, other: &SpatialMatrix) {
+        *i += other;
+    }
+    #[inline]
+    fn solve(i: &SpatialMatrix, b: &SpatialVector) -> Option<SpatialVector> {
+        solve_spd(i, b)
+    }
 }
 
 /// Recursive Newton-Euler inverse dynamics (eqs. E.6, E.9, E.11): the generalised force

@@ -9,6 +9,7 @@
 //! components, taken while the state lies in it) and `simulator` (state vector, RK4,
 //! joint limits, divergence checks, observation).
 
+mod aba;
 pub mod dynamics;
 pub mod kinematics;
 pub mod motion;

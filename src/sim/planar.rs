@@ -16,7 +16,9 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
+use super::aba::{self, Algebra, Chain};
 use super::dynamics::Model;
+use super::trampoline::{Immersion, four_cases, immersion};
 use super::world::{N_JOINTS, N_LINKS, Trampoline};
 
 /// A planar spatial motion `[v_ox, v_oz, ω_y]` or force `[f_x, f_z, n_y]` (about the
@@ -252,44 +254,54 @@ pub fn articulated_body(
     tau: &[f64; N_JOINTS],
     f_ext: &[PlanarVector; N_LINKS],
 ) -> Option<(PlanarVector, [f64; N_JOINTS])> {
-    let mut ia = kin.inertia;
-    // eq. E.17
-    let mut pa = [PlanarVector::zeros(); N_LINKS];
-    for k in 0..N_LINKS {
-        pa[k] = cross_force(&kin.xi[k], &kin.inertia[k].mul(&kin.xi[k])) - f_ext[k];
+    let chain = Chain::<Plane> {
+        xi: &kin.xi,
+        inertia: &kin.inertia,
+        s: &kin.s,
+        armature: &model.armature,
+    };
+    aba::articulated_body(chain, dq, tau, f_ext)
+}
+
+/// The planar algebra: the x-z plane's three spatial components.
+struct Plane;
+
+impl Algebra for Plane {
+    type Vector = PlanarVector;
+    type Inertia = PlanarMatrix;
+
+    #[inline]
+    fn zero() -> PlanarVector {
+        PlanarVector::zeros()
     }
-    let mut u_vec = [PlanarVector::zeros(); N_JOINTS];
-    let mut d_inv = [0.0; N_JOINTS];
-    let mut u_res = [0.0; N_JOINTS];
-    let mut c = [PlanarVector::zeros(); N_JOINTS];
-    for j in (1..N_LINKS).rev() {
-        let s = &kin.s[j - 1];
-        // eq. E.5
-        let cj = cross_motion(&kin.xi[j], s) * dq[j - 1];
-        let u = ia[j].mul(s);
-        let dinv = 1.0 / (s.dot(&u) + model.armature[j - 1]);
-        let res = tau[j - 1] - s.dot(&pa[j]);
-        // eqs. E.13, E.14
-        let ia_j = ia[j].minus_outer(&u, dinv);
-        let pa_j = pa[j] + ia_j.mul(&cj) + u * (res * dinv);
-        ia[j - 1].add_assign(&ia_j);
-        pa[j - 1] += pa_j;
-        u_vec[j - 1] = u;
-        d_inv[j - 1] = dinv;
-        u_res[j - 1] = res;
-        c[j - 1] = cj;
+    #[inline]
+    fn dot(a: &PlanarVector, b: &PlanarVector) -> f64 {
+        a.dot(b)
     }
-    // eq. E.18
-    let base = -solve_spd3(&ia[0], &pa[0])?;
-    let mut a = base;
-    let mut qdd = [0.0; N_JOINTS];
-    for j in 0..N_JOINTS {
-        let a_pre = a + c[j];
-        // eqs. E.15, E.6
-        qdd[j] = (u_res[j] - u_vec[j].dot(&a_pre)) * d_inv[j];
-        a = a_pre + kin.s[j] * qdd[j];
+    #[inline]
+    fn cross_motion(xi: &PlanarVector, m: &PlanarVector) -> PlanarVector {
+        cross_motion(xi, m)
     }
-    Some((base, qdd))
+    #[inline]
+    fn cross_force(xi: &PlanarVector, f: &PlanarVector) -> PlanarVector {
+        cross_force(xi, f)
+    }
+    #[inline]
+    fn apply(i: &PlanarMatrix, v: &PlanarVector) -> PlanarVector {
+        i.mul(v)
+    }
+    #[inline]
+    fn minus_outer(i: &PlanarMatrix, u: &PlanarVector, k: f64) -> PlanarMatrix {
+        i.minus_outer(u, k)
+    }
+    #[inline]
+    fn add_assign(i: &mut PlanarMatrix, other: &PlanarMatrix) {
+        i.add_assign(other);
+    }
+    #[inline]
+    fn solve(i: &PlanarMatrix, b: &PlanarVector) -> Option<PlanarVector> {
+        solve_spd3(i, b)
+    }
 }
 
 /// Solves `a x = b` for a symmetric 3x3 `a` by its adjugate (one division); `None`
@@ -328,27 +340,7 @@ pub fn reaction(
     zs: f64,
     vzs: f64,
 ) -> Option<PlanarVector> {
-    // p1 is whichever end is lower now.
-    let (p1, p2) = if end_a.y <= end_b.y {
-        (*end_a, *end_b)
-    } else {
-        (*end_b, *end_a)
-    };
-    let immersed = p1.y < zs;
-    if !immersed {
-        return None;
-    }
-    let px = if p2.y <= zs {
-        p2
-    } else {
-        p1 + (p2 - p1) * ((zs - p1.y) / (p2.y - p1.y))
-    };
-    let r = px - p1;
-    let len = r.norm();
-    let has_length = len > 0.0;
-    if !has_length {
-        return None;
-    }
+    let Immersion { p1, px, r, len } = immersion(end_a, end_b, zs)?;
     let u_hat = r * (1.0 / len);
 
     // Restoring term, eq. E.24 with the effective area of model.md; d_xy = |r_x| (E.22).
@@ -373,23 +365,9 @@ pub fn reaction(
         dg: gx - g1,
     };
     let flat = |v: &Vector2<f64>| Vector2::new(v.x, 0.0);
-    // The four cases of E.41 (see the 3-D function).
-    let (f_d, t_d) = match (v1.y > 0.0, vx.y > 0.0) {
-        (false, false) => seg.integrate(0.0, 1.0, &v1, &vx),
-        (true, true) => seg.integrate(0.0, 1.0, &flat(&v1), &flat(&vx)),
-        (true, false) => {
-            let t0 = v1.y / (v1.y - vx.y);
-            let (fa, ta) = seg.integrate(0.0, t0, &flat(&v1), &flat(&vx));
-            let (fb, tb) = seg.integrate(t0, 1.0, &v1, &vx);
-            (fa + fb, ta + tb)
-        }
-        (false, true) => {
-            let t0 = v1.y / (v1.y - vx.y);
-            let (fa, ta) = seg.integrate(0.0, t0, &v1, &vx);
-            let (fb, tb) = seg.integrate(t0, 1.0, &flat(&v1), &flat(&vx));
-            (fa + fb, ta + tb)
-        }
-    };
+    let (f_d, t_d) = four_cases(v1.y, vx.y, &v1, &vx, flat, |ta, tb, a, b| {
+        seg.integrate(ta, tb, a, b)
+    });
     let scale = tramp.depth_damping * d * len;
     // eqs. E.42, E.43
     Some(PlanarVector::new(

@@ -6,7 +6,9 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::Vector3;
+use std::ops::Add;
+
+use nalgebra::{SVector, Vector3};
 
 use super::spatial::{SpatialVector, angular, join, linear};
 use super::world::Trampoline;
@@ -24,28 +26,7 @@ pub fn reaction(
     zs: f64,
     vzs: f64,
 ) -> Option<SpatialVector> {
-    // p1 is whichever end is lower now.
-    let (p1, p2) = if end_a.z <= end_b.z {
-        (*end_a, *end_b)
-    } else {
-        (*end_b, *end_a)
-    };
-    let immersed = p1.z < zs;
-    if !immersed {
-        return None;
-    }
-    // Where the axis crosses the surface; p2 itself when fully submerged.
-    let px = if p2.z <= zs {
-        p2
-    } else {
-        p1 + (p2 - p1) * ((zs - p1.z) / (p2.z - p1.z))
-    };
-    let r = px - p1;
-    let len = r.norm();
-    let has_length = len > 0.0;
-    if !has_length {
-        return None;
-    }
+    let Immersion { p1, px, r, len } = immersion(end_a, end_b, zs)?;
     let u_hat = r / len;
     let ez = Vector3::z();
 
@@ -74,29 +55,92 @@ pub fn reaction(
         dg: gx - g1,
     };
     let flat = |v: &Vector3<f64>| Vector3::new(v.x, v.y, 0.0);
-    // The four cases of E.41: where v_r.z > 0, no vertical viscous force. v_r is linear
-    // along the axis, so it changes sign at t0 = v1.z / (v1.z - vx.z) (χ0 / |p_x - p1|).
-    let (f_d, t_d) = match (v1.z > 0.0, vx.z > 0.0) {
-        (false, false) => seg.integrate(0.0, 1.0, &v1, &vx),
-        (true, true) => seg.integrate(0.0, 1.0, &flat(&v1), &flat(&vx)),
-        (true, false) => {
-            let t0 = v1.z / (v1.z - vx.z);
-            let (fa, ta) = seg.integrate(0.0, t0, &flat(&v1), &flat(&vx));
-            let (fb, tb) = seg.integrate(t0, 1.0, &v1, &vx);
-            (fa + fb, ta + tb)
-        }
-        (false, true) => {
-            let t0 = v1.z / (v1.z - vx.z);
-            let (fa, ta) = seg.integrate(0.0, t0, &v1, &vx);
-            let (fb, tb) = seg.integrate(t0, 1.0, &flat(&v1), &flat(&vx));
-            (fa + fb, ta + tb)
-        }
-    };
+    let (f_d, t_d) = four_cases(v1.z, vx.z, &v1, &vx, flat, |ta, tb, a, b| {
+        seg.integrate(ta, tb, a, b)
+    });
     let scale = tramp.depth_damping * d * len;
     // eqs. E.42, E.43
     let force = ez * f_k - f_d * scale;
     let moment = t_k - t_d * scale;
     Some(join(&force, &moment))
+}
+
+/// The immersed part of a link's axis: `p1` the lower end, `px` where the axis crosses
+/// the surface (`p2` itself when fully submerged), `r = px - p1` and its length. Written
+/// once for the 3-D points and the planar `(x, z)` ones: the last component is the height.
+pub(super) struct Immersion<const D: usize> {
+    pub p1: SVector<f64, D>,
+    pub px: SVector<f64, D>,
+    pub r: SVector<f64, D>,
+    pub len: f64,
+}
+
+/// The immersed part of the axis between `end_a` and `end_b` under a surface at `zs`;
+/// `None` while no part of it (of positive length) is below the surface.
+#[inline]
+pub(super) fn immersion<const D: usize>(
+    end_a: &SVector<f64, D>,
+    end_b: &SVector<f64, D>,
+    zs: f64,
+) -> Option<Immersion<D>> {
+    let h = D - 1;
+    // p1 is whichever end is lower now.
+    let (p1, p2) = if end_a[h] <= end_b[h] {
+        (*end_a, *end_b)
+    } else {
+        (*end_b, *end_a)
+    };
+    let immersed = p1[h] < zs;
+    if !immersed {
+        return None;
+    }
+    let px = if p2[h] <= zs {
+        p2
+    } else {
+        p1 + (p2 - p1) * ((zs - p1[h]) / (p2[h] - p1[h]))
+    };
+    let r = px - p1;
+    let len = r.norm();
+    let has_length = len > 0.0;
+    if !has_length {
+        return None;
+    }
+    Some(Immersion { p1, px, r, len })
+}
+
+/// The four cases of E.41: where v_r's vertical component (`v1z` at p1, `vxz` at p_x) is
+/// positive, that part of the axis gets no vertical viscous force. v_r is linear along
+/// the axis, so it changes sign at t0 = v1z / (v1z - vxz) (χ0 / |p_x - p1|); `integrate`
+/// is E.37/E.39 over `[ta, tb]`, `flat` drops a velocity's vertical component.
+#[inline]
+pub(super) fn four_cases<V, F, M>(
+    v1z: f64,
+    vxz: f64,
+    v1: &V,
+    vx: &V,
+    flat: impl Fn(&V) -> V,
+    integrate: impl Fn(f64, f64, &V, &V) -> (F, M),
+) -> (F, M)
+where
+    F: Add<Output = F>,
+    M: Add<Output = M>,
+{
+    match (v1z > 0.0, vxz > 0.0) {
+        (false, false) => integrate(0.0, 1.0, v1, vx),
+        (true, true) => integrate(0.0, 1.0, &flat(v1), &flat(vx)),
+        (true, false) => {
+            let t0 = v1z / (v1z - vxz);
+            let (fa, ta) = integrate(0.0, t0, &flat(v1), &flat(vx));
+            let (fb, tb) = integrate(t0, 1.0, v1, vx);
+            (fa + fb, ta + tb)
+        }
+        (false, true) => {
+            let t0 = v1z / (v1z - vxz);
+            let (fa, ta) = integrate(0.0, t0, v1, vx);
+            let (fb, tb) = integrate(t0, 1.0, &flat(v1), &flat(vx));
+            (fa + fb, ta + tb)
+        }
+    }
 }
 
 /// sin θ between v_r and the axis: |v × û| / |v| (E.33 with its missing square), 0 for v = 0.
