@@ -18,7 +18,7 @@ use nalgebra::{Matrix3, Vector2, Vector3};
 
 use super::aba::{self, Algebra, Chain};
 use super::dynamics::Model;
-use super::trampoline::{Immersion, four_cases, immersion};
+use super::trampoline::{Immersion, Segment, four_cases, immersion};
 use super::world::{N_JOINTS, N_LINKS, Trampoline};
 
 /// A planar spatial motion `[v_ox, v_oz, ω_y]` or force `[f_x, f_z, n_y]` (about the
@@ -393,15 +393,7 @@ fn sines_to_axis(v1: &Vector2<f64>, vx: &Vector2<f64>, u_hat: &Vector2<f64>) -> 
     }
 }
 
-/// The immersed part of the axis, as in the 3-D module.
-struct Segment {
-    p1: Vector2<f64>,
-    dr: Vector2<f64>,
-    g1: f64,
-    dg: f64,
-}
-
-impl Segment {
+impl Segment<2> {
     /// eqs. E.37 and E.39 over [ta, tb] (see the 3-D `Segment::integrate`).
     #[inline]
     fn integrate(

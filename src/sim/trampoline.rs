@@ -154,17 +154,18 @@ fn sin_to_axis(v: &Vector3<f64>, u_hat: &Vector3<f64>) -> f64 {
     }
 }
 
-/// The immersed part of the axis, parametrised by t = χ / |p_x - p1| in [0, 1].
-struct Segment {
-    p1: Vector3<f64>,
+/// The immersed part of the axis, parametrised by t = χ / |p_x - p1| in [0, 1]; the
+/// planar path integrates its `Segment<2>` in its own components.
+pub(super) struct Segment<const D: usize> {
+    pub p1: SVector<f64, D>,
     /// p_x - p1.
-    dr: Vector3<f64>,
-    g1: f64,
+    pub dr: SVector<f64, D>,
+    pub g1: f64,
     /// γ_x - γ_1 (eq. E.34).
-    dg: f64,
+    pub dg: f64,
 }
 
-impl Segment {
+impl Segment<3> {
     /// ∫ v(t) sinθ(t) dt and ∫ r(t) × v(t) sinθ(t) dt over [ta, tb], with v linear from
     /// `v1` (t = 0) to `vx` (t = 1): eqs. E.37 and E.39 in closed form, without the factor
     /// D_d d |p_x - p1|.
