@@ -10,6 +10,7 @@ pub mod check;
 pub mod cli;
 pub mod diag;
 pub mod exec;
+pub mod files;
 pub mod fmt;
 pub mod graph;
 pub mod learn;

@@ -71,7 +71,7 @@ pub fn run(args: &GraphArgs) -> ExitCode {
         },
     };
     let written = match &args.out {
-        Some(path) => std::fs::write(path, &bytes).map_err(|e| (path.as_path(), e)),
+        Some(path) => crate::files::write(path, &bytes).map_err(|e| (path.as_path(), e)),
         None => {
             let mut stdout = std::io::stdout().lock();
             stdout
