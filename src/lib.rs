@@ -16,5 +16,6 @@ pub mod graph;
 pub mod learn;
 pub mod lsp;
 pub mod plot;
+pub mod report;
 pub mod sim;
 pub mod syntax;

@@ -1,0 +1,219 @@
+//! What `egc simulate` reports of one run: the JSON summary (`--format json`) and the
+//! text people read, both from the [`Episode`] and its [`Motion`].
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::exec::episode::{Episode, StopReason};
+use crate::graph::Program;
+use crate::sim::motion::{Motion, clean};
+use crate::sim::names;
+
+#[derive(Serialize)]
+struct NamedTime {
+    name: String,
+    time: f64,
+}
+
+#[derive(Serialize)]
+pub struct SimJson {
+    events: Vec<NamedTime>,
+    points: Vec<NamedTime>,
+    end_reached: bool,
+    objective: Option<f64>,
+    objective_time: f64,
+    objective_event_occurred: bool,
+    stop: String,
+    final_time: f64,
+    warnings: Vec<RuntimeJson>,
+    /// Flights, apexes, contacts, joint excursions.
+    motion: Motion,
+    /// Every state name's value at the end of the run.
+    final_state: std::collections::BTreeMap<String, f64>,
+}
+
+#[derive(Serialize)]
+struct RuntimeJson {
+    code: String,
+    time: f64,
+    message: String,
+}
+
+pub fn stop_text(stop: &StopReason) -> String {
+    match stop {
+        StopReason::TimeLimit => "time limit".into(),
+        StopReason::GraphOver => "graph over".into(),
+        StopReason::Objective => "objective event".into(),
+        StopReason::Diverged(e) => format!("diverged: {e}"),
+    }
+}
+
+/// The JSON summary of a run.
+pub fn to_json(program: &Program, episode: &Episode, motion: Motion) -> SimJson {
+    let last = episode.trajectory.last().map(|s| s.obs).unwrap_or_default();
+    let final_state = names::all_names()
+        .into_iter()
+        .filter_map(|n| Some((n.clone(), last.get(names::resolve(&n)?))))
+        .collect();
+    let g = &program.graph;
+    SimJson {
+        events: episode
+            .events
+            .iter()
+            .map(|&(e, t)| NamedTime {
+                name: g.events[e].name.clone(),
+                time: t,
+            })
+            .collect(),
+        points: episode
+            .points
+            .iter()
+            .map(|&(p, t)| NamedTime {
+                name: g.points[p].name.clone(),
+                time: t,
+            })
+            .collect(),
+        end_reached: episode.end_reached,
+        objective: episode.objective.filter(|v| v.is_finite()),
+        objective_time: episode.objective_time,
+        objective_event_occurred: episode.objective_event_occurred,
+        stop: stop_text(&episode.stop),
+        final_time: episode.final_time,
+        warnings: episode
+            .diagnostics
+            .iter()
+            .map(|d| RuntimeJson {
+                code: d.code.to_string(),
+                time: d.time,
+                message: d.message.clone(),
+            })
+            .collect(),
+        motion,
+        final_state,
+    }
+}
+
+/// The run for people: events, objective, warnings, motion.
+pub fn human(file: &Path, program: &Program, episode: &Episode, motion: &Motion) -> String {
+    let mut out = String::new();
+    let g = &program.graph;
+    writeln!(
+        out,
+        "{}: simulated {:.3} s ({})",
+        file.display(),
+        episode.final_time,
+        stop_text(&episode.stop)
+    )
+    .unwrap();
+    writeln!(out, "events:").unwrap();
+    for &(e, t) in &episode.events {
+        let ev = &g.events[e];
+        let label = ev
+            .label
+            .as_deref()
+            .map(|l| format!(" \"{l}\""))
+            .unwrap_or_default();
+        writeln!(out, "  {:>8.3} s  {}{}", t, ev.name, label).unwrap();
+    }
+    let occurred: Vec<usize> = episode.events.iter().map(|&(e, _)| e).collect();
+    for (i, ev) in g.events.iter().enumerate() {
+        if !occurred.contains(&i) {
+            writeln!(out, "         -    {} never occurred", ev.name).unwrap();
+        }
+    }
+    let _ = match episode.objective {
+        Some(v) if episode.objective_event_occurred => {
+            writeln!(
+                out,
+                "objective: {v:.4} (at {:.3} s)",
+                episode.objective_time
+            )
+        }
+        Some(v) => writeln!(
+            out,
+            "objective: {v:.4} (read at the end of the run, {:.3} s: its event did not occur)",
+            episode.objective_time
+        ),
+        None => writeln!(out, "objective: none (the file has no `maximize`)"),
+    };
+    for d in &episode.diagnostics {
+        writeln!(out, "warning[{}] at {:.3} s: {}", d.code, d.time, d.message).unwrap();
+    }
+    motion_text(&mut out, motion);
+    out
+}
+
+/// The motion's phases, for people: flights with their apex, contacts, joints.
+fn motion_text(out: &mut String, m: &Motion) {
+    writeln!(out, "motion:").unwrap();
+    if m.flights.is_empty() {
+        writeln!(out, "  no flight after the first landing").unwrap();
+    }
+    for (i, f) in m.flights.iter().enumerate() {
+        let down = match f.touch_down {
+            Some(t) => format!("touch-down {t:.3} s"),
+            None => "still in the air at the end".to_string(),
+        };
+        writeln!(
+            out,
+            "  flight {}: take-off {:.3} s, {down}: {:.3} s in the air",
+            i + 1,
+            f.take_off,
+            f.duration
+        )
+        .unwrap();
+        let a = &f.apex;
+        writeln!(
+            out,
+            "    apex at {:.3} s: com.z {:.3} m, {:.3} m above take-off; trunk tilt {:.1}° (L0.R33 {:.3}); body spans {:.2} m",
+            a.time, a.height, a.rise, a.tilt_deg, a.r33, a.extent
+        )
+        .unwrap();
+    }
+    for c in &m.contacts {
+        let role = names::role(&c.link).unwrap_or("");
+        let when = if c.intervals.is_empty() {
+            "never".to_string()
+        } else {
+            c.intervals
+                .iter()
+                .map(|(a, b)| match b {
+                    Some(b) => format!("{a:.3}-{b:.3} s"),
+                    None => format!("from {a:.3} s"),
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        writeln!(out, "  {} ({role}) on the trampoline: {when}", c.link).unwrap();
+    }
+    for e in &m.excursions {
+        let role = names::role(&e.joint).unwrap_or("");
+        if e.past > 0.0 {
+            writeln!(
+                out,
+                "  {} ({role}) past its range by up to {:.3} rad (at {:.3} s)",
+                e.joint, e.past, e.time
+            )
+            .unwrap();
+        } else {
+            writeln!(out, "  {} ({role}) stayed within its range", e.joint).unwrap();
+        }
+    }
+    let _ = match (m.clean_hop, m.shortfall()) {
+        (Some(i), _) => writeln!(
+            out,
+            "a clean hop (flight {}): at least {} s in the air, the centre of mass {} m higher, \
+             upright (L0.R33 >= {}) and extended (>= {} m) at the apex, joints within {} rad of their ranges",
+            i + 1,
+            clean::FLIGHT,
+            clean::RISE,
+            clean::UPRIGHT,
+            clean::EXTENT,
+            clean::PAST_RANGE
+        ),
+        (None, Some(why)) => writeln!(out, "not a clean hop: {why}"),
+        (None, None) => Ok(()),
+    };
+}
