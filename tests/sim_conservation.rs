@@ -1,7 +1,7 @@
 //! Invariants of free flight: energy conservation, 4th-order convergence of RK4, and
 //! conservation of linear and angular momentum under internal torques.
 
-use egc::sim::{SimError, Simulator, State, World};
+use egc::sim::{SimError, Simulator, World, WorldState};
 
 /// Free flight: no trampoline, joint limits switched off (no spring, no damper).
 fn free_flight(gravity: f64, dt: f64) -> World {
@@ -21,7 +21,7 @@ fn free_flight(gravity: f64, dt: f64) -> World {
 /// A tumbling start: every velocity nonzero, the chain bent out of its plane.
 fn tumbling(sim: &mut Simulator) -> Result<(), SimError> {
     let s = sim.state();
-    sim.set_state(&State {
+    sim.set_state(&WorldState {
         base_orientation: [0.9, 0.2, -0.3, 0.1],
         q: [-0.4, 0.9, -0.7],
         base_velocity: [0.8, -0.3, 3.0],

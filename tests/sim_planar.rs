@@ -5,7 +5,7 @@
 use egc::sim::dynamics::{ChainState, Kinematics, Model, articulated_body};
 use egc::sim::planar::{self, PlanarKinematics, PlanarState, PlanarVector};
 use egc::sim::spatial::SpatialVector;
-use egc::sim::{Observation, Simulator, State, Trampoline, World, trampoline};
+use egc::sim::{Observation, Simulator, Trampoline, World, WorldState, trampoline};
 use nalgebra::{Matrix3, Vector2, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -189,7 +189,7 @@ fn planar_reaction_is_the_plane_of_the_spatial_one() {
     assert!(worst < 1e-12, "largest relative difference {worst:e}");
 }
 
-fn run(planar_path: bool, start: Option<State>, steps: usize) -> Vec<Observation> {
+fn run(planar_path: bool, start: Option<WorldState>, steps: usize) -> Vec<Observation> {
     let mut sim = Simulator::new(&World::default()).unwrap();
     sim.set_planar_path(planar_path);
     if let Some(state) = start {

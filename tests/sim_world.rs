@@ -2,7 +2,7 @@
 //! divergence, joint limits, free fall to the first contact and rest on the trampoline.
 
 use egc::sim::simulator::limit_torque;
-use egc::sim::{Observation, SimError, Simulator, State, World, initial_observation};
+use egc::sim::{Observation, SimError, Simulator, World, WorldState, initial_observation};
 
 fn assert_obs_close(a: &Observation, b: &Observation, tol: f64) {
     let close = |x: f64, y: f64, what: &str| {
@@ -167,7 +167,7 @@ fn joint_limits_act_only_outside_the_range() {
 
     // Inside the range (J2 at both ends and between; J1, J3 at their upper bound 0).
     for q2 in [lo, 0.5 * (lo + hi), hi] {
-        sim.set_state(&State {
+        sim.set_state(&WorldState {
             q: [0.0, q2, -0.3],
             ..rest
         })
@@ -184,7 +184,7 @@ fn joint_limits_act_only_outside_the_range() {
     // the same push applied as a commanded torque with the limit switched off gives the
     // same motion (up to the spring's change over one step, ~1e-7 relative).
     let delta = 0.2;
-    let past = State {
+    let past = WorldState {
         q: [0.0, lo - delta, 0.0],
         ..rest
     };

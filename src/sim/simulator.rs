@@ -47,7 +47,7 @@ pub enum SimError {
 
 /// The full dynamic state, in the integrator's coordinates.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct State {
+pub struct WorldState {
     /// L0's centre of mass, world frame [m].
     pub base_position: [f64; 3],
     /// L0's orientation as a quaternion `[w, x, y, z]` (normalised when set).
@@ -65,7 +65,7 @@ pub struct State {
     pub tramp_vz: f64,
 }
 
-impl State {
+impl WorldState {
     fn to_vector(self) -> StateVector {
         let mut x = StateVector::zeros();
         let parts: [(usize, &[f64]); 6] = [
@@ -86,9 +86,9 @@ impl State {
         x
     }
 
-    fn from_vector(x: &StateVector) -> State {
+    fn from_vector(x: &StateVector) -> WorldState {
         let three = |at: usize| [x[at], x[at + 1], x[at + 2]];
-        State {
+        WorldState {
             base_position: three(POS),
             base_orientation: [x[QUAT], x[QUAT + 1], x[QUAT + 2], x[QUAT + 3]],
             q: three(Q),
@@ -193,7 +193,7 @@ impl Simulator {
     pub fn new(world: &World) -> Result<Simulator, SimError> {
         validate(world)?;
         let half = world.robot.links[0].length / 2.0;
-        let state = State {
+        let state = WorldState {
             base_position: [0.0, 0.0, world.drop_height - half],
             base_orientation: [1.0, 0.0, 0.0, 0.0],
             q: world.robot.joints.map(|j| j.initial_angle()),
@@ -258,14 +258,14 @@ impl Simulator {
     }
 
     /// The current dynamic state.
-    pub fn state(&self) -> State {
-        State::from_vector(&self.x)
+    pub fn state(&self) -> WorldState {
+        WorldState::from_vector(&self.x)
     }
 
     /// Replaces the dynamic state (time is kept); the quaternion is normalised. Errors if
     /// a number is not finite or the quaternion is zero. Without a trampoline, z_s and
     /// ż_s are forced to 0.
-    pub fn set_state(&mut self, state: &State) -> Result<(), SimError> {
+    pub fn set_state(&mut self, state: &WorldState) -> Result<(), SimError> {
         let mut x = state.to_vector();
         if self.world.trampoline.is_none() {
             x[TRAMP_Z] = 0.0;
