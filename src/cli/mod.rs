@@ -71,6 +71,7 @@ pub const EXIT_ERRORS: u8 = 1;
 pub const EXIT_FAILURE: u8 = 2;
 
 pub fn main() -> ExitCode {
+    quiet_on_closed_stdout();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
@@ -92,4 +93,28 @@ pub fn main() -> ExitCode {
         Command::Graph(args) => graph::run(&args),
         Command::Lsp(args) => lsp::run(&args),
     }
+}
+
+/// `print!` panics when standard output fails. A reader that closes the pipe early
+/// (`egc simulate ... | head`) is normal on Unix: end quietly, as other tools do. Any
+/// other failure to write it (a full disk) is the tool failing: say so, exit 2. Every
+/// command prints through `print!`, so this one hook covers them all.
+fn quiet_on_closed_stdout() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let message = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if let Some(reason) = message.strip_prefix("failed printing to stdout: ") {
+            if reason.contains("Broken pipe") || reason.contains("os error 32") {
+                std::process::exit(0);
+            }
+            eprintln!("error: cannot write to standard output: {reason}");
+            std::process::exit(EXIT_FAILURE.into());
+        }
+        default(info)
+    }));
 }
