@@ -135,7 +135,7 @@ fn steps(c: &mut Bench) {
             BatchSize::SmallInput,
         )
     });
-    // 1 s after the drop every link is in the trampoline (model.md's folded landing).
+    // 1 s after the drop every link is in the trampoline (the folded landing of docs/robot.md, "Known weak spots").
     let mut contact = Simulator::new(&World::default()).unwrap();
     while contact.time() < 1.0 {
         contact.step([0.0; 3]).unwrap();

@@ -1,5 +1,5 @@
 //! The trampoline reaction against a direct numerical integration of the distributed
-//! model (model.md "Trampoline"), and the robot-surface coupling against Newton's third law.
+//! model (docs/robot.md, "Trampoline"), and the robot-surface coupling against Newton's third law.
 
 use egc::sim::spatial::{SpatialVector, angular, join, linear};
 use egc::sim::trampoline::reaction;

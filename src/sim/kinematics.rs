@@ -1,4 +1,4 @@
-//! Closed-form kinematics of the initial posture (model.md "Task and initial state").
+//! Closed-form kinematics of the initial posture (docs/robot.md, "Task and initial state").
 //!
 //! The checker needs the state at t = 0 (to evaluate est-metrics and to bound the
 //! first event's time for Constraint 7) without running the simulator; the simulator's

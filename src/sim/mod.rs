@@ -1,4 +1,4 @@
-//! The built-in world: the thesis' 4-link robot on a trampoline (`model.md`, appendix E).
+//! The built-in world: the thesis' 4-link robot on a trampoline (docs/robot.md; thesis appendix E).
 //!
 //! Knows nothing of EventGraphs: it takes joint torques and gives observations.
 //!

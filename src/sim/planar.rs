@@ -2,7 +2,7 @@
 //! components.
 //!
 //! Every joint axis of the hopper is its parent's y axis, gravity is along -z and the
-//! trampoline pushes in the x-z plane, so a state in that plane stays there (model.md
+//! trampoline pushes in the x-z plane, so a state in that plane stays there (docs/robot.md,
 //! "Frames and geometry"). While it does, every spatial vector of the 3-D algorithm has
 //! only three non-zero components: `[v_ox, v_oz, ω_y]` for a motion, `[f_x, f_z, n_y]`
 //! for a force, and a 6x6 inertia acts on them through its rows and columns {0, 2, 4}.
@@ -343,7 +343,7 @@ pub fn reaction(
     let Immersion { p1, px, r, len } = immersion(end_a, end_b, zs)?;
     let u_hat = r * (1.0 / len);
 
-    // Restoring term, eq. E.24 with the effective area of model.md; d_xy = |r_x| (E.22).
+    // Restoring term, eq. E.24 with the effective area of docs/robot.md; d_xy = |r_x| (E.22).
     let area = (d * r.x.abs()).max(PI * d * d / 4.0);
     let kda = tramp.depth_stiffness * area;
     let f_k = kda * (zs - 0.5 * px.y - 0.5 * p1.y);

@@ -1,5 +1,5 @@
 //! The simulator: state vector, RK4 integration, joint limits, trampoline coupling,
-//! divergence checks and the observation (model.md "Dynamics", "Task and initial state").
+//! divergence checks and the observation (docs/robot.md, "Dynamics", "Task and initial state").
 
 use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector2, Vector3};
 
@@ -173,7 +173,7 @@ pub fn validate(world: &World) -> Result<(), SimError> {
     Ok(())
 }
 
-/// Torque of J_j's limit spring/damper: zero inside the range (model.md "Joint limits").
+/// Torque of J_j's limit spring/damper: zero inside the range (docs/robot.md, "Joint limits").
 #[inline]
 pub fn limit_torque(joint: &JointParams, q: f64, dq: f64) -> f64 {
     let (lo, hi) = joint.range;
@@ -187,7 +187,7 @@ pub fn limit_torque(joint: &JointParams, q: f64, dq: f64) -> f64 {
 }
 
 impl Simulator {
-    /// Validates the world and sets the initial state of model.md "Task and initial
+    /// Validates the world and sets the initial state of docs/robot.md, "Task and initial
     /// state": at rest, base upright, joints at their initial angles, the top of L0 at
     /// `drop_height` above the unloaded surface z_s = 0.
     pub fn new(world: &World) -> Result<Simulator, SimError> {

@@ -1,4 +1,4 @@
-//! The trampoline's reaction on one link (thesis E.3.2, model.md "Trampoline").
+//! The trampoline's reaction on one link (thesis E.3.2; docs/robot.md, "Trampoline").
 //!
 //! Each link is a thin cylinder along its axis segment. The reaction has a restoring
 //! ("buoyancy") term (eqs. E.20-E.28) and a viscous term (eqs. E.29-E.41), both returned
@@ -30,7 +30,7 @@ pub fn reaction(
     let u_hat = r / len;
     let ez = Vector3::z();
 
-    // Restoring term. eq. E.24 with the effective area max(d d_xy, π d²/4) (model.md).
+    // Restoring term. eq. E.24 with the effective area max(d d_xy, π d²/4) (docs/robot.md, "The reaction on a link").
     let d_xy = (r.x * r.x + r.y * r.y).sqrt(); // eq. E.22
     let area = (d * d_xy).max(PI * d * d / 4.0);
     let kda = tramp.depth_stiffness * area;

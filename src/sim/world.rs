@@ -1,4 +1,4 @@
-//! The description of the built-in world (`model.md`): robot, trampoline, task settings.
+//! The description of the built-in world (docs/robot.md): robot, trampoline, task settings.
 //!
 //! Every number is overridable; the language's `world` block fills this struct.
 //! `Default` is the thesis' human-like robot on the trampoline (thesis 5.3.2, appendix E).
