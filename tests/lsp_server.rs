@@ -101,7 +101,7 @@ fn secondary_labels_become_related_information() {
         .iter()
         .find(|d| d.code == codes::DUPLICATE_NAME)
         .expect("the checker reports the duplicate");
-    let secondary: Vec<_> = duplicate.labels.iter().filter(|l| !l.primary).collect();
+    let secondary = &duplicate.secondary;
     assert!(!secondary.is_empty());
     let mut client = Client::start();
     let published = client.open(text);

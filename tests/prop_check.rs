@@ -21,9 +21,7 @@ fn examples() -> Vec<String> {
 fn assert_spans_inside(source: &str) {
     let checked = check_source(source);
     for d in &checked.diagnostics {
-        assert!(!d.labels.is_empty(), "{d:?}");
-        assert_eq!(d.labels.iter().filter(|l| l.primary).count(), 1, "{d:?}");
-        for l in &d.labels {
+        for l in d.labels() {
             assert!(
                 l.span.start <= l.span.end && l.span.end <= source.len(),
                 "{d:?} in {} bytes",

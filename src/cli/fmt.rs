@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::Args;
 
-use crate::diag::{self, Diagnostic, HumanStyle, Label, Severity};
+use crate::diag::{self, Diagnostic, HumanStyle};
 use crate::fmt::format_source;
 use crate::syntax::ast::SyntaxError;
 
@@ -183,11 +183,5 @@ fn report_syntax_errors(errors: &[SyntaxError], name: &str, source: &str) {
 }
 
 fn syntax_diagnostic(e: &SyntaxError) -> Diagnostic {
-    Diagnostic {
-        code: diag::codes::SYNTAX,
-        severity: Severity::Error,
-        message: e.message.clone(),
-        help: None,
-        labels: vec![Label::primary(e.span, "here")],
-    }
+    Diagnostic::error(diag::codes::SYNTAX, e.message.clone(), e.span, "here")
 }

@@ -31,36 +31,28 @@ impl Severity {
 pub struct Label {
     pub span: Span,
     pub message: String,
-    /// The offending place (exactly one per diagnostic); the others give context.
-    pub primary: bool,
 }
 
 impl Label {
-    pub fn primary(span: Span, message: impl Into<String>) -> Self {
+    pub fn new(span: Span, message: impl Into<String>) -> Self {
         Label {
             span,
             message: message.into(),
-            primary: true,
-        }
-    }
-    pub fn secondary(span: Span, message: impl Into<String>) -> Self {
-        Label {
-            span,
-            message: message.into(),
-            primary: false,
         }
     }
 }
 
 /// One problem: a stable code (see [`codes`]), a lower-case message without a final
-/// period, an optional help line, and at least one label (the first is primary).
+/// period, an optional help line, the primary label on the offending place and secondary
+/// labels that give context.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Diagnostic {
     pub code: &'static str,
     pub severity: Severity,
     pub message: String,
     pub help: Option<String>,
-    pub labels: Vec<Label>,
+    pub primary: Label,
+    pub secondary: Vec<Label>,
 }
 
 impl Diagnostic {
@@ -76,7 +68,8 @@ impl Diagnostic {
             severity: Severity::Error,
             message: message.into(),
             help: None,
-            labels: vec![Label::primary(span, label)],
+            primary: Label::new(span, label),
+            secondary: Vec::new(),
         }
     }
 
@@ -104,7 +97,7 @@ impl Diagnostic {
     }
 
     pub fn with_secondary(mut self, span: Span, message: impl Into<String>) -> Self {
-        self.labels.push(Label::secondary(span, message));
+        self.secondary.push(Label::new(span, message));
         self
     }
 
@@ -112,14 +105,24 @@ impl Diagnostic {
         self.severity == Severity::Error
     }
 
-    /// The primary label's span (the first label if none is marked primary).
+    /// The primary label's span.
     pub fn primary_span(&self) -> Span {
-        self.labels
-            .iter()
-            .find(|l| l.primary)
-            .or(self.labels.first())
-            .map(|l| l.span)
-            .unwrap_or_default()
+        self.primary.span
+    }
+
+    /// Every label, the primary one first.
+    pub fn labels(&self) -> impl Iterator<Item = &Label> {
+        std::iter::once(&self.primary).chain(&self.secondary)
+    }
+
+    /// `error[EG001]: message`, the head line of every rendering.
+    fn headline(&self) -> String {
+        format!(
+            "{}[{}]: {}",
+            self.severity.as_str(),
+            self.code,
+            self.message
+        )
     }
 }
 
@@ -175,7 +178,8 @@ fn clamp_span(source: &str, span: Span) -> Span {
 struct Report<'a> {
     diagnostic: &'a Diagnostic,
     source: miette::NamedSource<String>,
-    spans: Vec<Span>,
+    /// The primary label first, clamped into the source.
+    labels: Vec<miette::LabeledSpan>,
 }
 
 impl fmt::Debug for Report<'_> {
@@ -212,21 +216,19 @@ impl miette::Diagnostic for Report<'_> {
         Some(&self.source)
     }
     fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
-        Some(Box::new(
-            self.diagnostic
-                .labels
-                .iter()
-                .zip(&self.spans)
-                .map(|(l, s)| {
-                    let text = (!l.message.is_empty()).then(|| l.message.clone());
-                    let span = miette::SourceSpan::new(s.start.into(), s.len());
-                    if l.primary {
-                        miette::LabeledSpan::new_primary_with_span(text, span)
-                    } else {
-                        miette::LabeledSpan::new_with_span(text, span)
-                    }
-                }),
-        ))
+        Some(Box::new(self.labels.iter().cloned()))
+    }
+}
+
+/// One label as miette draws it, clamped into the source.
+fn miette_label(source: &str, label: &Label, primary: bool) -> miette::LabeledSpan {
+    let text = (!label.message.is_empty()).then(|| label.message.clone());
+    let s = clamp_span(source, label.span);
+    let span = miette::SourceSpan::new(s.start.into(), s.len());
+    if primary {
+        miette::LabeledSpan::new_primary_with_span(text, span)
+    } else {
+        miette::LabeledSpan::new_with_span(text, span)
     }
 }
 
@@ -259,20 +261,14 @@ pub fn render_human(
         let report = Report {
             diagnostic: d,
             source: miette::NamedSource::new(file_name, source.to_string()),
-            spans: d
-                .labels
-                .iter()
-                .map(|l| clamp_span(source, l.span))
+            labels: std::iter::once(miette_label(source, &d.primary, true))
+                .chain(d.secondary.iter().map(|l| miette_label(source, l, false)))
                 .collect(),
         };
         if handler.render_report(&mut out, &report).is_err() {
             // Rendering into a String cannot fail; keep the message if it ever does.
-            out.push_str(&format!(
-                "{}[{}]: {}\n",
-                d.severity.as_str(),
-                d.code,
-                d.message
-            ));
+            out.push_str(&d.headline());
+            out.push('\n');
         }
     }
     out
@@ -284,12 +280,7 @@ pub fn render_short(diagnostics: &[Diagnostic], file_name: &str, source: &str) -
     let mut out = String::new();
     for d in diagnostics {
         let (line, column) = index.line_column(d.primary_span().start);
-        out.push_str(&format!(
-            "{file_name}:{line}:{column}: {}[{}]: {}\n",
-            d.severity.as_str(),
-            d.code,
-            d.message
-        ));
+        out.push_str(&format!("{file_name}:{line}:{column}: {}\n", d.headline()));
     }
     out
 }
@@ -338,8 +329,7 @@ pub fn json_file(diagnostics: &[Diagnostic], file_name: &str, source: &str) -> J
                 message: d.message.clone(),
                 help: d.help.clone(),
                 labels: d
-                    .labels
-                    .iter()
+                    .labels()
                     .map(|l| {
                         let s = clamp_span(source, l.span);
                         let (line, column) = index.line_column(s.start);

@@ -338,7 +338,6 @@ pub fn diagnostics(uri: &Uri, doc: &Document) -> Vec<LspDiagnostic> {
 }
 
 fn to_lsp(uri: &Uri, doc: &Document, d: &diag::Diagnostic) -> LspDiagnostic {
-    let primary = d.labels.iter().find(|l| l.primary).or(d.labels.first());
     let range = doc.lines.range(&doc.text, d.primary_span());
     // The primary label's text is what an editor shows at the range: the message alone
     // reads whole (the checker writes it so), with the help line after it.
@@ -347,9 +346,8 @@ fn to_lsp(uri: &Uri, doc: &Document, d: &diag::Diagnostic) -> LspDiagnostic {
         message.push_str(&format!("\nhelp: {help}"));
     }
     let related: Vec<DiagnosticRelatedInformation> = d
-        .labels
+        .secondary
         .iter()
-        .filter(|l| !l.primary && Some(*l) != primary)
         .map(|l| DiagnosticRelatedInformation {
             location: Location::new(uri.clone(), doc.lines.range(&doc.text, l.span)),
             message: l.message.clone(),
