@@ -9,7 +9,7 @@ use crate::sim::{Signal, names};
 use crate::syntax::ast::{self, BinaryOp, ExprKind, Span, UnaryOp};
 
 use super::ParamSpans;
-use super::suggest::did_you_mean;
+use super::suggest::{self, Otherwise};
 
 /// The two types of the language.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -265,8 +265,10 @@ impl<'a> Lowerer<'a> {
         if found.is_none() {
             let written = text.join(".");
             let names = state_names();
-            let help = did_you_mean(&written, names.iter().map(String::as_str)).unwrap_or_else(
-                || "state names are `t`, `Lk.x`..`Lk.R33`, `Jk.q`, `Jk.dq`, `Jk.u`, `tramp.z`, `tramp.vz`, `height`, `top`, `clearance`, `com.x`..`com.vz`, `mom.wx`..`mom.wz`".to_string(),
+            let help = suggest::help(
+                &written,
+                names.iter().map(String::as_str),
+                Otherwise::Say("state names are `t`, `Lk.x`..`Lk.R33`, `Jk.q`, `Jk.dq`, `Jk.u`, `tramp.z`, `tramp.vz`, `height`, `top`, `clearance`, `com.x`..`com.vz`, `mom.wx`..`mom.wz`".to_string()),
             );
             self.diagnostics.push(
                 Diagnostic::error(
@@ -343,18 +345,11 @@ impl<'a> Lowerer<'a> {
                         f.span,
                         "not a function",
                     )
-                    .with_help(
-                        did_you_mean(name, FUNCTIONS.iter().copied()).unwrap_or_else(|| {
-                            format!(
-                                "the functions are {}",
-                                FUNCTIONS
-                                    .iter()
-                                    .map(|f| format!("`{f}`"))
-                                    .collect::<Vec<_>>()
-                                    .join(", ")
-                            )
-                        }),
-                    ),
+                    .with_help(suggest::help(
+                        name,
+                        FUNCTIONS.iter().copied(),
+                        Otherwise::List("the functions are"),
+                    )),
                 );
                 // Still check the arguments.
                 for a in args {

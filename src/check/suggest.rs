@@ -1,4 +1,5 @@
-//! "Did you mean": the closest known name to a misspelt one.
+//! "Did you mean": the help line for a misspelt name, with the closest known name or,
+//! failing that, what the valid names are.
 
 /// The candidate closest to `name`: an exact case-insensitive match first, otherwise the
 /// best normalised Damerau-Levenshtein similarity if it is at least 0.6.
@@ -17,12 +18,39 @@ pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
     best.map(|(_, c)| c)
 }
 
-/// A help line "did you mean `X`?", if a candidate is close enough.
-pub fn did_you_mean<'a>(
+/// What the help line says when no candidate is close enough.
+pub enum Otherwise<'a> {
+    /// This text, then every candidate in backticks: `the functions are` gives
+    /// "the functions are `sqrt`, `abs`, ...".
+    List(&'a str),
+    /// This text alone (the candidates are too many, or not what the user should read).
+    Say(String),
+}
+
+/// The help line for the unknown `name`: "did you mean `X`?" if a candidate is close
+/// enough, else what `otherwise` says.
+pub fn help<'a>(
     name: &str,
     candidates: impl IntoIterator<Item = &'a str>,
-) -> Option<String> {
-    closest(name, candidates).map(|c| format!("did you mean `{c}`?"))
+    otherwise: Otherwise<'_>,
+) -> String {
+    let candidates: Vec<&str> = candidates.into_iter().collect();
+    match closest(name, candidates.iter().copied()) {
+        Some(c) => format!("did you mean `{c}`?"),
+        None => match otherwise {
+            Otherwise::List(lead) => format!("{lead} {}", code_list(candidates)),
+            Otherwise::Say(text) => text,
+        },
+    }
+}
+
+/// Names in backticks, separated by commas: "`a`, `b`, `c`".
+pub fn code_list<T: std::fmt::Display>(names: impl IntoIterator<Item = T>) -> String {
+    names
+        .into_iter()
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 #[cfg(test)]
@@ -41,6 +69,23 @@ mod tests {
         assert_eq!(
             closest("widht_b", ["peak", "width_b", "width_f"]),
             Some("width_b")
+        );
+    }
+
+    #[test]
+    fn help_suggests_or_lists() {
+        let names = ["start", "peak", "end"];
+        assert_eq!(
+            help("paek", names, Otherwise::List("a `bell` has the points")),
+            "did you mean `peak`?"
+        );
+        assert_eq!(
+            help("top", names, Otherwise::List("a `bell` has the points")),
+            "a `bell` has the points `start`, `peak`, `end`"
+        );
+        assert_eq!(
+            help("top", names, Otherwise::Say("declare it".into())),
+            "declare it"
         );
     }
 }

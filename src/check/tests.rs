@@ -1,7 +1,7 @@
 //! Lowering: the compiled graph matches what the file says.
 
 use super::*;
-use crate::graph::{AggKind, BinOp, Func};
+use crate::graph::{AggKind, BinOp, Func, ParamSite};
 use crate::sim::{JointQuantity, LinkQuantity, Signal};
 
 const SOURCE: &str = r#"

@@ -1,9 +1,14 @@
-//! Timing analysis: the order in which point times are computed (cycles), Constraint 7
-//! (thesis appendix B) and the warnings about unpredicted events and idle nodes.
+//! Timing analysis: in which order the point times are computed, and how early each
+//! point can come.
 //!
-//! Every point's time is bounded relative to the event its control-only subgraph hangs
-//! from, by interval arithmetic over the metrics and the primitives' widths, placing
-//! unanchored points as Algorithm 13 does.
+//! A point's time follows from its reference (the from-point of its incoming edge) or,
+//! for a control point without one, from the anchors around it in its node (Algorithm
+//! 13). If these dependencies form a cycle, no time can be computed: EG132. Otherwise,
+//! in that order, every point's time is bounded relative to the event its control-only
+//! subgraph hangs from, by interval arithmetic over the metrics and the primitives'
+//! widths, over the `learn` bounds and at the initial values. From these bounds
+//! [`super::order`] checks Constraint 7, and a control node that cannot start before the
+//! world's `duration` is EG201 (a warning).
 
 use crate::diag::{Diagnostic, codes};
 use crate::graph::{Expr, Point, PointId, PointOwner};
@@ -11,7 +16,8 @@ use crate::sim::{World, initial_observation};
 use crate::syntax::ast::Span;
 
 use super::interval::{self, Interval};
-use super::{EdgeInfo, fmt_num};
+use super::suggest::code_list;
+use super::{Checker, EdgeInfo, fmt_num, order};
 
 /// What the timing analysis reads of the checked file.
 pub(crate) struct Model<'a> {
@@ -33,15 +39,36 @@ pub(crate) struct Model<'a> {
 /// A point's time relative to one event E: over all learnable values, and at the
 /// initial values.
 #[derive(Clone, Copy, Debug)]
-struct Rel {
-    root: usize,
-    bounds: Interval,
-    init: Interval,
+pub(super) struct Rel {
+    /// E, the event the point hangs from.
+    pub root: usize,
+    pub bounds: Interval,
+    pub init: Interval,
+}
+
+impl Rel {
+    /// Later by `(bounds, init)`.
+    fn plus(&self, (b, i): (Interval, Interval)) -> Rel {
+        Rel {
+            root: self.root,
+            bounds: self.bounds.plus(b),
+            init: self.init.plus(i),
+        }
+    }
+
+    /// Earlier by `(bounds, init)`.
+    fn minus(&self, (b, i): (Interval, Interval)) -> Rel {
+        Rel {
+            root: self.root,
+            bounds: self.bounds.minus(b),
+            init: self.init.minus(i),
+        }
+    }
 }
 
 /// What is known of the delay of the EE edge into an event.
 #[derive(Clone, Copy, Debug)]
-enum Delay {
+pub(super) enum Delay {
     /// Lower bounds of the delay: over the learnable values, and at the initial values.
     Known {
         lo: f64,
@@ -63,284 +90,244 @@ fn neighbours(m: &Model, node: usize, index: usize) -> (Option<usize>, Option<us
     (before, after)
 }
 
-pub(crate) fn analyse(m: &Model) -> Vec<Diagnostic> {
-    let n = m.points.len();
-    let mut out = Vec::new();
-    // The points each point's time is computed from.
-    let mut deps: Vec<Vec<PointId>> = vec![Vec::new(); n];
-    for (p, point) in m.points.iter().enumerate() {
-        if let Some(e) = point.incoming {
-            deps[p].push(m.edges[e].from);
-        } else if let PointOwner::Control { node, index } = point.owner {
-            let (a, b) = neighbours(m, node, index);
-            let pts = m.control_points[node];
-            deps[p].extend(a.map(|i| pts[i]));
-            deps[p].extend(b.map(|i| pts[i]));
-        }
-    }
-    // Kahn's algorithm: a topological order, or the points caught in a cycle.
-    let mut indegree: Vec<usize> = deps.iter().map(Vec::len).collect();
-    let mut dependents: Vec<Vec<PointId>> = vec![Vec::new(); n];
-    for (p, d) in deps.iter().enumerate() {
-        for &q in d {
-            dependents[q].push(p);
-        }
-    }
-    let mut order: Vec<PointId> = (0..n).filter(|&p| indegree[p] == 0).collect();
-    let mut head = 0;
-    while head < order.len() {
-        let p = order[head];
-        head += 1;
-        for &q in &dependents[p] {
-            indegree[q] -= 1;
-            if indegree[q] == 0 {
-                order.push(q);
+impl Checker {
+    /// The timing passes: EG132, then Constraint 7 ([`order`]) and EG201.
+    pub(super) fn check_timing(&mut self) {
+        let bounds = self.param_ranges();
+        let init: Vec<Interval> = self
+            .params
+            .iter()
+            .map(|p| Interval::point(p.init))
+            .collect();
+        let init_values: Vec<f64> = self.params.iter().map(|p| p.init).collect();
+        let model = Model {
+            points: &self.points,
+            edges: &self.edges,
+            control_widths: self.controls.iter().map(|c| c.widths.as_slice()).collect(),
+            control_points: self.controls.iter().map(|c| c.points.as_slice()).collect(),
+            control_spans: self
+                .controls
+                .iter()
+                .map(|c| (c.name.as_str(), c.name_span))
+                .collect(),
+            event_points: self.events.iter().map(|e| e.point).collect(),
+            event_names: self.events.iter().map(|e| e.name.as_str()).collect(),
+            start: self.start.unwrap_or(0),
+            bounds: &bounds,
+            init: &init,
+            init_values: &init_values,
+            world: &self.world,
+        };
+        let found = match Times::of(&model) {
+            Ok(times) => {
+                let mut found = order::check(&model, &times);
+                found.extend(never_active(&model, &times));
+                found
             }
-        }
+            Err(cycle) => vec![*cycle],
+        };
+        self.diagnostics.extend(found);
     }
-    if order.len() < n {
-        out.push(cycle(m, &deps, &indegree));
-        return out;
-    }
+}
 
-    let widths: Vec<Vec<(Interval, Interval)>> = m
-        .control_widths
-        .iter()
-        .map(|ws| {
-            ws.iter()
-                .map(|w| match w {
-                    Some(w) => (interval::range(w, m.bounds), interval::range(w, m.init)),
-                    None => (Interval::ALL, Interval::ALL),
-                })
-                .collect()
-        })
-        .collect();
-    let metric = |e: &EdgeInfo| match &e.m0 {
-        Some(x) => (interval::range(x, m.bounds), interval::range(x, m.init)),
-        None => (Interval::point(0.0), Interval::point(0.0)),
-    };
-    let obs = initial_observation(m.world);
+/// How early every point can come.
+pub(super) struct Times {
+    /// Per point: its time relative to each event it hangs from.
+    pub rel: Vec<Vec<Rel>>,
+    /// Per event: the lower bound of its absolute time.
+    pub event_abs: Vec<f64>,
+    /// Per event: the delay of its incoming EE edge, if it has one.
+    pub delays: Vec<Option<Delay>>,
+}
 
-    let mut rel: Vec<Vec<Rel>> = vec![Vec::new(); n];
-    // Absolute lower bound of each event's time, for "never active".
-    let mut event_abs: Vec<f64> = vec![0.0; m.event_points.len()];
-    let mut delays: Vec<Option<Delay>> = vec![None; m.event_points.len()];
-    for &p in &order {
-        match m.points[p].owner {
-            PointOwner::Event(ev) => {
-                rel[p] = vec![Rel {
-                    root: ev,
-                    bounds: Interval::point(0.0),
-                    init: Interval::point(0.0),
-                }];
-                if let Some(e) = m.points[p].incoming {
-                    let edge = &m.edges[e];
-                    let prev = match m.points[edge.from].owner {
-                        PointOwner::Event(pe) => event_abs[pe],
-                        PointOwner::Control { .. } => 0.0,
-                    };
-                    delays[ev] = Some(match (&edge.m0, &edge.m) {
-                        (Some(_), _) => {
-                            let (b, i) = metric(edge);
-                            event_abs[ev] = prev + b.lo.max(0.0);
-                            Delay::Known {
-                                lo: b.lo,
-                                init: i.lo,
-                                edge: e,
-                                predicted: false,
-                            }
-                        }
-                        (None, Some(pred)) => {
-                            // The est-metric before any execution: the prediction at t = 0.
-                            let v = pred.eval(m.init_values, &obs);
-                            event_abs[ev] = prev;
-                            Delay::Known {
-                                lo: v,
-                                init: v,
-                                edge: e,
-                                predicted: true,
-                            }
-                        }
-                        (None, None) => {
-                            event_abs[ev] = prev;
-                            Delay::Unpredicted { edge: e }
-                        }
-                    });
-                }
-            }
-            PointOwner::Control { node, index } => {
-                if let Some(e) = m.points[p].incoming {
-                    if m.edges[e].broken {
-                        continue; // reported already; nothing to say below it
-                    }
-                    let (b, i) = metric(&m.edges[e]);
-                    rel[p] = rel[m.edges[e].from]
-                        .iter()
-                        .map(|r| Rel {
-                            root: r.root,
-                            bounds: r.bounds.plus(b),
-                            init: r.init.plus(i),
-                        })
-                        .collect();
-                    continue;
-                }
-                // Algorithm 13: step back from the next anchor, forward from the
-                // previous one, or split the time between the two.
+impl Times {
+    /// The bounds of every point's time, or EG132 if the times depend on each other in a
+    /// cycle.
+    fn of(m: &Model) -> Result<Times, Box<Diagnostic>> {
+        let n = m.points.len();
+        // The points each point's time is computed from.
+        let mut deps: Vec<Vec<PointId>> = vec![Vec::new(); n];
+        for (p, point) in m.points.iter().enumerate() {
+            if let Some(e) = point.incoming {
+                deps[p].push(m.edges[e].from);
+            } else if let PointOwner::Control { node, index } = point.owner {
+                let (a, b) = neighbours(m, node, index);
                 let pts = m.control_points[node];
-                let w = &widths[node];
-                if m.control_widths[node].iter().any(Option::is_none) {
-                    continue; // a width is missing or wrong, reported already
-                }
-                let sum = |from: usize, to: usize| {
-                    (from..to).fold((Interval::point(0.0), Interval::point(0.0)), |acc, j| {
-                        let (b, i) = w.get(j).copied().unwrap_or((Interval::ALL, Interval::ALL));
-                        (acc.0.plus(b), acc.1.plus(i))
-                    })
-                };
-                rel[p] = match neighbours(m, node, index) {
-                    (None, Some(b)) => {
-                        let (sb, si) = sum(index, b);
-                        rel[pts[b]]
-                            .iter()
-                            .map(|r| Rel {
-                                root: r.root,
-                                bounds: r.bounds.minus(sb),
-                                init: r.init.minus(si),
-                            })
-                            .collect()
-                    }
-                    (Some(a), None) => {
-                        let (sb, si) = sum(a, index);
-                        rel[pts[a]]
-                            .iter()
-                            .map(|r| Rel {
-                                root: r.root,
-                                bounds: r.bounds.plus(sb),
-                                init: r.init.plus(si),
-                            })
-                            .collect()
-                    }
-                    (Some(a), Some(b)) => rel[pts[a]]
-                        .iter()
-                        .map(|ra| {
-                            match rel[pts[b]].iter().find(|rb| rb.root == ra.root) {
-                                Some(rb) => Rel {
-                                    root: ra.root,
-                                    bounds: ra.bounds.hull(rb.bounds),
-                                    init: ra.init.hull(rb.init),
-                                },
-                                // The later anchor hangs from another event: the point is
-                                // at least as late as the earlier anchor.
-                                None => Rel {
-                                    root: ra.root,
-                                    bounds: Interval::new(ra.bounds.lo, f64::INFINITY),
-                                    init: Interval::new(ra.init.lo, f64::INFINITY),
-                                },
-                            }
-                        })
-                        .collect(),
-                    (None, None) => Vec::new(),
-                };
+                deps[p].extend(a.map(|i| pts[i]));
+                deps[p].extend(b.map(|i| pts[i]));
             }
         }
+        // Kahn's algorithm: a topological order, or the points caught in a cycle.
+        let mut indegree: Vec<usize> = deps.iter().map(Vec::len).collect();
+        let mut dependents: Vec<Vec<PointId>> = vec![Vec::new(); n];
+        for (p, d) in deps.iter().enumerate() {
+            for &q in d {
+                dependents[q].push(p);
+            }
+        }
+        let mut order: Vec<PointId> = (0..n).filter(|&p| indegree[p] == 0).collect();
+        let mut head = 0;
+        while head < order.len() {
+            let p = order[head];
+            head += 1;
+            for &q in &dependents[p] {
+                indegree[q] -= 1;
+                if indegree[q] == 0 {
+                    order.push(q);
+                }
+            }
+        }
+        if order.len() < n {
+            return Err(Box::new(cycle(m, &deps, &indegree)));
+        }
+        Ok(Times::in_order(m, &order))
     }
 
-    let tol = 1e-9;
+    /// The bounds, computed point by point in a topological `order`.
+    fn in_order(m: &Model, order: &[PointId]) -> Times {
+        let n = m.points.len();
+        let widths: Vec<Vec<(Interval, Interval)>> = m
+            .control_widths
+            .iter()
+            .map(|ws| {
+                ws.iter()
+                    .map(|w| match w {
+                        Some(w) => (interval::range(w, m.bounds), interval::range(w, m.init)),
+                        None => (Interval::ALL, Interval::ALL),
+                    })
+                    .collect()
+            })
+            .collect();
+        let metric = |e: &EdgeInfo| match &e.m0 {
+            Some(x) => (interval::range(x, m.bounds), interval::range(x, m.init)),
+            None => (Interval::point(0.0), Interval::point(0.0)),
+        };
+        let obs = initial_observation(m.world);
+
+        let mut rel: Vec<Vec<Rel>> = vec![Vec::new(); n];
+        // Absolute lower bound of each event's time, for "never active".
+        let mut event_abs: Vec<f64> = vec![0.0; m.event_points.len()];
+        let mut delays: Vec<Option<Delay>> = vec![None; m.event_points.len()];
+        for &p in order {
+            match m.points[p].owner {
+                PointOwner::Event(ev) => {
+                    rel[p] = vec![Rel {
+                        root: ev,
+                        bounds: Interval::point(0.0),
+                        init: Interval::point(0.0),
+                    }];
+                    if let Some(e) = m.points[p].incoming {
+                        let edge = &m.edges[e];
+                        let prev = match m.points[edge.from].owner {
+                            PointOwner::Event(pe) => event_abs[pe],
+                            PointOwner::Control { .. } => 0.0,
+                        };
+                        delays[ev] = Some(match (&edge.m0, &edge.m) {
+                            (Some(_), _) => {
+                                let (b, i) = metric(edge);
+                                event_abs[ev] = prev + b.lo.max(0.0);
+                                Delay::Known {
+                                    lo: b.lo,
+                                    init: i.lo,
+                                    edge: e,
+                                    predicted: false,
+                                }
+                            }
+                            (None, Some(pred)) => {
+                                // The est-metric before any execution: the prediction at
+                                // t = 0.
+                                let v = pred.eval(m.init_values, &obs);
+                                event_abs[ev] = prev;
+                                Delay::Known {
+                                    lo: v,
+                                    init: v,
+                                    edge: e,
+                                    predicted: true,
+                                }
+                            }
+                            (None, None) => {
+                                event_abs[ev] = prev;
+                                Delay::Unpredicted { edge: e }
+                            }
+                        });
+                    }
+                }
+                PointOwner::Control { node, index } => {
+                    if let Some(e) = m.points[p].incoming {
+                        if m.edges[e].broken {
+                            continue; // reported already; nothing to say below it
+                        }
+                        let shift = metric(&m.edges[e]);
+                        rel[p] = rel[m.edges[e].from].iter().map(|r| r.plus(shift)).collect();
+                        continue;
+                    }
+                    // Algorithm 13: step back from the next anchor, forward from the
+                    // previous one, or split the time between the two.
+                    let pts = m.control_points[node];
+                    let w = &widths[node];
+                    if m.control_widths[node].iter().any(Option::is_none) {
+                        continue; // a width is missing or wrong, reported already
+                    }
+                    let sum = |from: usize, to: usize| {
+                        (from..to).fold((Interval::point(0.0), Interval::point(0.0)), |acc, j| {
+                            let (b, i) =
+                                w.get(j).copied().unwrap_or((Interval::ALL, Interval::ALL));
+                            (acc.0.plus(b), acc.1.plus(i))
+                        })
+                    };
+                    rel[p] = match neighbours(m, node, index) {
+                        (None, Some(b)) => {
+                            let shift = sum(index, b);
+                            rel[pts[b]].iter().map(|r| r.minus(shift)).collect()
+                        }
+                        (Some(a), None) => {
+                            let shift = sum(a, index);
+                            rel[pts[a]].iter().map(|r| r.plus(shift)).collect()
+                        }
+                        (Some(a), Some(b)) => rel[pts[a]]
+                            .iter()
+                            .map(|ra| {
+                                match rel[pts[b]].iter().find(|rb| rb.root == ra.root) {
+                                    Some(rb) => Rel {
+                                        root: ra.root,
+                                        bounds: ra.bounds.hull(rb.bounds),
+                                        init: ra.init.hull(rb.init),
+                                    },
+                                    // The later anchor hangs from another event: the point
+                                    // is at least as late as the earlier anchor.
+                                    None => Rel {
+                                        root: ra.root,
+                                        bounds: Interval::new(ra.bounds.lo, f64::INFINITY),
+                                        init: Interval::new(ra.init.lo, f64::INFINITY),
+                                    },
+                                }
+                            })
+                            .collect(),
+                        (None, None) => Vec::new(),
+                    };
+                }
+            }
+        }
+        Times {
+            rel,
+            event_abs,
+            delays,
+        }
+    }
+}
+
+/// EG201: control nodes whose earliest point comes after the world's `duration`.
+fn never_active(m: &Model, t: &Times) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
     for (node, pts) in m.control_points.iter().enumerate() {
         let (cname, cspan) = m.control_spans[node];
-        // Per root event: the earliest point over the bounds, and at the initial values.
-        let mut worst: Vec<(usize, PointId, f64, PointId, f64)> = Vec::new();
-        let mut earliest_abs = f64::INFINITY;
-        for &p in pts.iter() {
-            for r in &rel[p] {
-                earliest_abs = earliest_abs.min(event_abs[r.root] + r.bounds.lo);
-                match worst.iter_mut().find(|w| w.0 == r.root) {
-                    Some(w) => {
-                        if r.bounds.lo < w.2 {
-                            w.1 = p;
-                            w.2 = r.bounds.lo;
-                        }
-                        if r.init.hi < w.4 {
-                            w.3 = p;
-                            w.4 = r.init.hi;
-                        }
-                    }
-                    None => worst.push((r.root, p, r.bounds.lo, p, r.init.hi)),
-                }
-            }
-        }
-        for (root, p_lo, lo, p_init, init_hi) in worst {
-            let ev_name = m.event_names[root];
-            match delays[root] {
-                Some(Delay::Known {
-                    lo: d_lo,
-                    init: d_init,
-                    edge,
-                    predicted,
-                }) => {
-                    // Constraint 7: no earlier than the previous event.
-                    let prev = m.edges[edge].from;
-                    let prev_name = &m.points[prev].name;
-                    let edge_span = m.edges[edge].span;
-                    let after = |d: f64, may: &str| {
-                        if predicted {
-                            format!(
-                                "`{ev_name}` is predicted {} after `{prev_name}` at the start",
-                                seconds(d)
-                            )
-                        } else {
-                            format!("`{ev_name}` {may} {} after `{prev_name}`", seconds(d))
-                        }
-                    };
-                    if init_hi < -d_init - tol {
-                        out.push(
-                            Diagnostic::error(
-                                codes::BEFORE_PREVIOUS_EVENT,
-                                format!("`{}` comes before `{prev_name}`, the event before `{ev_name}`", m.points[p_init].name),
-                                cspan,
-                                format!("`{}` is at least {} before `{ev_name}`", m.points[p_init].name, seconds(-init_hi)),
-                            )
-                            .with_secondary(edge_span, after(d_init, "comes at least"))
-                            .with_help(format!("points hanging from `{ev_name}` must not come before `{prev_name}` (Constraint 7): shorten the lead or the widths of `{cname}`")),
-                        );
-                    } else if lo < -d_lo - tol {
-                        out.push(
-                            Diagnostic::warning(
-                                codes::BEFORE_PREVIOUS_EVENT,
-                                format!("`{}` can come before `{prev_name}`, the event before `{ev_name}`", m.points[p_lo].name),
-                                cspan,
-                                format!("`{}` can be {} before `{ev_name}`", m.points[p_lo].name, seconds(-lo)),
-                            )
-                            .with_secondary(edge_span, after(d_lo, "can come"))
-                            .with_help(format!("some learnable values within their bounds break Constraint 7; tighten the bounds of `{cname}` or of its edge so it stays after `{prev_name}`")),
-                        );
-                    }
-                }
-                Some(Delay::Unpredicted { edge }) => {
-                    // A direct lead from an unpredicted event is EG003 already.
-                    let direct_lead = pts.iter().any(|&q| {
-                        m.points[q].incoming.is_some_and(|e| {
-                            m.edges[e].is_lead && m.edges[e].from == m.event_points[root]
-                        })
-                    });
-                    if lo < -tol && !direct_lead {
-                        out.push(
-                            Diagnostic::warning(
-                                codes::BEFORE_UNPREDICTED_EVENT,
-                                format!("`{}` can be placed before `{ev_name}`, which is not predicted", m.points[p_lo].name),
-                                cspan,
-                                format!("`{}` can be {} before `{ev_name}`", m.points[p_lo].name, seconds(-lo)),
-                            )
-                            .with_secondary(m.edges[edge].span, "this edge has neither `by` nor `predict`")
-                            .with_help(format!("`{ev_name}` has no estimate until it occurs, so `{cname}` waits for it and then starts late; predict `{ev_name}` or anchor `{cname}` at its first point")),
-                        );
-                    }
-                }
-                None => {}
-            }
-        }
+        let earliest_abs = pts
+            .iter()
+            .flat_map(|&p| &t.rel[p])
+            .map(|r| t.event_abs[r.root] + r.bounds.lo)
+            .fold(f64::INFINITY, f64::min);
         if earliest_abs.is_finite()
-            && earliest_abs > m.world.duration + tol
+            && earliest_abs > m.world.duration + TOLERANCE
             && root_is_start_connected(m)
         {
             out.push(
@@ -362,14 +349,8 @@ pub(crate) fn analyse(m: &Model) -> Vec<Diagnostic> {
     out
 }
 
-/// A duration for messages; an unbounded one is "arbitrarily long".
-fn seconds(x: f64) -> String {
-    if x.is_infinite() {
-        "arbitrarily long".to_string()
-    } else {
-        format!("{} s", fmt_num(x))
-    }
-}
+/// How much earlier than a bound a time must be to break it [s].
+pub(super) const TOLERANCE: f64 = 1e-9;
 
 /// Absolute times are measured from the start node, which always has time 0.
 fn root_is_start_connected(m: &Model) -> bool {
@@ -424,11 +405,7 @@ fn cycle(m: &Model, deps: &[Vec<PointId>], indegree: &[usize]) -> Diagnostic {
         codes::CYCLE,
         format!(
             "the times of {} depend on each other in a cycle",
-            names
-                .iter()
-                .map(|n| format!("`{n}`"))
-                .collect::<Vec<_>>()
-                .join(", ")
+            code_list(&names)
         ),
         primary,
         "this edge closes a cycle",

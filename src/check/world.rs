@@ -9,7 +9,7 @@ use crate::sim::{N_JOINTS, N_LINKS, World};
 use crate::syntax::ast::{self, BinaryOp, ExprKind, Span, WorldValue};
 
 use super::expr::{Lowerer, joint_number, link_number};
-use super::suggest::did_you_mean;
+use super::suggest::{self, Otherwise};
 
 /// Every world key, for "did you mean".
 fn world_keys() -> Vec<String> {
@@ -97,10 +97,11 @@ pub fn lower_world(blocks: &[&ast::WorldBlock], diagnostics: &mut Vec<Diagnostic
                 block.name.span,
                 "not a built-in world",
             )
-            .with_help(
-                did_you_mean(&block.name.name, WORLDS.iter().copied())
-                    .unwrap_or_else(|| "the built-in world is `hopper`".to_string()),
-            ),
+            .with_help(suggest::help(
+                &block.name.name,
+                WORLDS.iter().copied(),
+                Otherwise::List("the built-in world is"),
+            )),
         );
     }
     let mut seen: HashMap<String, Span> = HashMap::new();
@@ -327,9 +328,13 @@ pub fn lower_world(blocks: &[&ast::WorldBlock], diagnostics: &mut Vec<Diagnostic
                 } else {
                     (
                         format!("unknown world setting `{key}`"),
-                        did_you_mean(&key, keys.iter().map(String::as_str)).unwrap_or_else(|| {
-                            "see the world's settings in the language reference".to_string()
-                        }),
+                        suggest::help(
+                            &key,
+                            keys.iter().map(String::as_str),
+                            Otherwise::Say(
+                                "see the world's settings in the language reference".to_string(),
+                            ),
+                        ),
                     )
                 };
                 lw.diagnostics.push(
@@ -413,18 +418,11 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
                     entry.key.span,
                     "unknown setting",
                 )
-                .with_help(
-                    did_you_mean(key, LEARN_KEYS.iter().copied()).unwrap_or_else(|| {
-                        format!(
-                            "the settings are {}",
-                            LEARN_KEYS
-                                .iter()
-                                .map(|k| format!("`{k}`"))
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        )
-                    }),
-                ),
+                .with_help(suggest::help(
+                    key,
+                    LEARN_KEYS.iter().copied(),
+                    Otherwise::List("the settings are"),
+                )),
             );
             continue;
         }
@@ -449,16 +447,14 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
             );
         };
         let choice = |lw: &mut Lowerer, options: &[&str]| -> Option<String> {
-            let listed = options
-                .iter()
-                .map(|o| format!("`{o}`"))
-                .collect::<Vec<_>>()
-                .join(", ");
             match name_value(&entry.value) {
                 Some(v) if options.contains(&v.as_str()) => Some(v),
                 Some(v) => {
-                    let help = did_you_mean(&v, options.iter().copied())
-                        .unwrap_or_else(|| format!("choose one of {listed}"));
+                    let help = suggest::help(
+                        &v,
+                        options.iter().copied(),
+                        Otherwise::List("choose one of"),
+                    );
                     bad(lw, format!("`{key}` cannot be `{v}`"), help);
                     None
                 }
@@ -466,7 +462,7 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
                     bad(
                         lw,
                         format!("`{key}` takes a name"),
-                        format!("choose one of {listed}"),
+                        format!("choose one of {}", suggest::code_list(options)),
                     );
                     None
                 }
