@@ -51,14 +51,16 @@ fn ui() {
     });
 }
 
-/// Every code the checker defines has a fixture directory with a file that reports it
-/// (the `ui` test checks the "reports it" part).
+/// Every code the checker finds has a fixture directory with a file that reports it
+/// (the `ui` test checks the "reports it" part). The codes found while a graph runs have
+/// their cases in `tests/exec_codes.rs`.
 #[test]
 fn every_code_has_a_fixture() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ui");
     let missing: Vec<&str> = codes::ALL
         .iter()
-        .map(|(c, _)| *c)
+        .filter(|c| c.stage == codes::Stage::Check)
+        .map(|c| c.code)
         .filter(|c| {
             std::fs::read_dir(root.join(c)).map_or(true, |mut d| {
                 !d.any(|e| e.is_ok_and(|e| e.path().extension().is_some_and(|x| x == "egraph")))
@@ -66,6 +68,24 @@ fn every_code_has_a_fixture() {
         })
         .collect();
     assert!(missing.is_empty(), "codes without a fixture: {missing:?}");
+}
+
+/// Every code, of the checker and of a running graph, is explained in
+/// `docs/diagnostics.md` under a heading with its code and title, in code order.
+#[test]
+fn every_code_is_documented() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/diagnostics.md");
+    let doc = std::fs::read_to_string(path).expect("docs/diagnostics.md is readable");
+    let headings: Vec<&str> = doc
+        .lines()
+        .filter_map(|l| l.strip_prefix("### "))
+        .filter(|h| h.starts_with("EG") || h.starts_with("EX"))
+        .collect();
+    let want: Vec<String> = codes::ALL
+        .iter()
+        .map(|c| format!("{}: {}", c.code, c.title))
+        .collect();
+    assert_eq!(headings, want);
 }
 
 /// The shipped examples check without any diagnostic, and lower to a program.

@@ -1,18 +1,39 @@
 //! Every diagnostic code, with a one-line title (`docs/diagnostics.md` explains each).
 //!
 //! EG001..EG008 are the eight constraints of the thesis' appendix B (fixed); EG1xx are
-//! syntax, name, type and value errors; EG2xx are warnings. While a graph runs, the
-//! dispatcher reports EG003 and EG007 again, and EX001..EX006 (`exec::codes`).
+//! syntax, name, type and value errors; EG2xx are warnings: all found by the checker.
+//! While a graph runs, the dispatcher reports EG003 and EG007 again, and EX001..EX006,
+//! which only execution can find.
+
+/// Who finds the problems of a code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// `egc check`, before anything runs (the dispatcher may report some again).
+    Check,
+    /// The dispatcher or the episode, while a graph runs.
+    Run,
+}
+
+/// One diagnostic code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Code {
+    pub code: &'static str,
+    pub title: &'static str,
+    pub stage: Stage,
+}
 
 macro_rules! codes {
-    ($($name:ident = $code:literal, $title:literal;)*) => {
-        $(#[doc = $title] pub const $name: &str = $code;)*
-        /// Every code the checker can report, with its title, in code order.
-        pub const ALL: &[(&str, &str)] = &[$(($code, $title)),*];
+    ($($stage:ident { $($name:ident = $code:literal, $title:literal;)* })*) => {
+        $($(#[doc = $title] pub const $name: &str = $code;)*)*
+        /// Every code, with its title and who finds it, in code order.
+        pub const ALL: &[Code] = &[
+            $($(Code { code: $code, title: $title, stage: Stage::$stage },)*)*
+        ];
     };
 }
 
 codes! {
+  Check {
     UNREACHABLE_NODE = "EG001", "a node is not reachable from the start node";
     END_UNREACHABLE = "EG002", "the end node is not reachable through events and event edges";
     EE_METRIC_NOT_POSITIVE = "EG003", "an event edge's metric is not positive, or a lead hangs on an unpredicted event";
@@ -64,11 +85,20 @@ codes! {
     UNUSED_PORT = "EG200", "a port is not written by any control node";
     NEVER_ACTIVE = "EG201", "a control node cannot become active before the time limit";
     BEFORE_UNPREDICTED_EVENT = "EG202", "a point can be placed before the unpredicted event it hangs from";
+  }
+  Run {
+    NAN_METRIC = "EX001", "a metric evaluates to NaN or an infinity";
+    NAN_WIDTH = "EX002", "a primitive width evaluates to NaN or an infinity";
+    TIMING_CYCLE = "EX003", "re-timing does not settle: the points' times depend on each other in a cycle";
+    PARAM_COUNT = "EX004", "the parameter vector does not match the graph's parameters";
+    UNANCHORED_NODE = "EX005", "a control node has no point that can be placed on the time axis";
+    LIMIT_OVERRUN = "EX006", "a joint is more than a quarter turn past its range";
+  }
 }
 
 /// The title of a code, if it is one.
 pub fn title(code: &str) -> Option<&'static str> {
-    ALL.iter().find(|(c, _)| *c == code).map(|(_, t)| *t)
+    ALL.iter().find(|c| c.code == code).map(|c| c.title)
 }
 
 #[cfg(test)]
@@ -78,7 +108,7 @@ mod tests {
     #[test]
     fn codes_are_unique_and_sorted() {
         for w in ALL.windows(2) {
-            assert!(w[0].0 < w[1].0, "{} then {}", w[0].0, w[1].0);
+            assert!(w[0].code < w[1].code, "{} then {}", w[0].code, w[1].code);
         }
     }
 }

@@ -6,101 +6,21 @@
 //! touches only the members of these sets and what an occurrence or an accepted
 //! re-prediction propagates to; nothing loops over the whole graph.
 
-use crate::exec::estimates::Estimates;
-use crate::exec::predict::{passes_update_condition, predict_event_time};
+use crate::diag::codes;
 use crate::graph::{
     ControlId, EdgeId, EventGraph, EventId, EventKind, Expr, PointId, PointOwner, State,
     WithAggregates,
 };
 
+use super::estimates::Estimates;
+use super::index_set::IndexSet;
+use super::placement::{self, Slot};
+use super::predict::{passes_update_condition, predict_event_time};
+use super::report::{RuntimeDiagnostic, before_previous_event, edge_name, width_name};
+use super::structure;
+
 /// Tolerance of "a point scheduled at t occurs at the first instant k*dt >= t".
-const INSTANT_TOLERANCE: f64 = 1e-9;
-
-/// Marks "not in this set" in the position tables.
-const ABSENT: usize = usize::MAX;
-
-/// A set of indices below a fixed bound with O(1) insert, remove and membership, and
-/// iteration over its members only (thesis 4.3's three sets: the waiting points, split into
-/// control points and monitored events, the active C-nodes and the active EE edges).
-/// Members keep insertion order, except that a removal moves the last member into the gap.
-#[derive(Clone, Debug)]
-struct IndexSet {
-    items: Vec<usize>,
-    /// `pos[i]`: where `i` stands in `items`, or `ABSENT`.
-    pos: Vec<usize>,
-}
-
-impl IndexSet {
-    fn new(bound: usize) -> Self {
-        IndexSet {
-            items: Vec::with_capacity(bound.min(16)),
-            pos: vec![ABSENT; bound],
-        }
-    }
-
-    fn items(&self) -> &[usize] {
-        &self.items
-    }
-
-    fn len(&self) -> usize {
-        self.items.len()
-    }
-
-    fn is_empty(&self) -> bool {
-        self.items.is_empty()
-    }
-
-    fn contains(&self, i: usize) -> bool {
-        self.pos[i] != ABSENT
-    }
-
-    fn insert(&mut self, i: usize) {
-        if self.pos[i] == ABSENT {
-            self.pos[i] = self.items.len();
-            self.items.push(i);
-        }
-    }
-
-    fn remove(&mut self, i: usize) {
-        let at = self.pos[i];
-        if at == ABSENT {
-            return;
-        }
-        self.items.swap_remove(at);
-        if let Some(&moved) = self.items.get(at) {
-            self.pos[moved] = at;
-        }
-        self.pos[i] = ABSENT;
-    }
-}
-
-/// A problem found while executing a graph. The run always goes on.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RuntimeDiagnostic {
-    /// `EG003`, `EG007` (the constraints checked at run time) or `EX0nn`.
-    pub code: &'static str,
-    /// The instant at which it was found [s].
-    pub time: f64,
-    pub message: String,
-    /// The name of the point or edge concerned (`C11.start`, `Es -> E1`).
-    pub subject: String,
-}
-
-/// Runtime diagnostic codes besides the constraints' `EG003` and `EG007`.
-pub mod codes {
-    /// A metric (m0, m or its est-metric) evaluated to NaN or an infinity.
-    pub const NAN_METRIC: &str = "EX001";
-    /// A primitive's width evaluated to NaN or an infinity.
-    pub const NAN_WIDTH: &str = "EX002";
-    /// Re-timing did not settle: the points' times depend on each other in a cycle.
-    pub const TIMING_CYCLE: &str = "EX003";
-    /// The parameter vector does not match the graph's parameters.
-    pub const PARAM_COUNT: &str = "EX004";
-    /// A C-node with no point that can be placed on the time axis.
-    pub const UNANCHORED_NODE: &str = "EX005";
-    /// A joint went far past its range (reported by the episode, not the dispatcher).
-    pub const LIMIT_OVERRUN: &str = "EX006";
-}
+pub(super) const INSTANT_TOLERANCE: f64 = 1e-9;
 
 /// Executes one EventGraph: borrows the graph, owns its run state.
 #[derive(Clone, Debug)]
@@ -160,6 +80,7 @@ pub struct Dispatcher<'g> {
     open_stack: Vec<ControlId>,
     fired: Vec<PointId>,
     times_buf: Vec<f64>,
+    placed: Vec<(usize, Option<f64>)>,
 
     // Results.
     port_outputs: Vec<f64>,
@@ -199,30 +120,8 @@ impl<'g> Dispatcher<'g> {
         } else {
             Estimates::new(graph)
         };
-        let mut diagnostics = Vec::new();
-        let mut full_params: Vec<f64> = graph.params.iter().map(|p| p.init).collect();
-        for (slot, &v) in full_params.iter_mut().zip(params) {
-            *slot = v;
-        }
-        if params.len() != graph.params.len() {
-            diagnostics.push(RuntimeDiagnostic {
-                code: codes::PARAM_COUNT,
-                time: 0.0,
-                message: format!(
-                    "the graph has {} parameters but {} values were given; missing ones \
-                     take their initial values",
-                    graph.params.len(),
-                    params.len()
-                ),
-                subject: String::new(),
-            });
-        }
-        // Expressions index the parameter vector; one that does not fit (a malformed
-        // graph) must not panic, so pad it.
-        let max_param = graph_max_param(graph);
-        if full_params.len() < max_param {
-            full_params.resize(max_param, 0.0);
-        }
+        let (full_params, wrong_length) = structure::parameter_vector(graph, params);
+        let diagnostics = Vec::from_iter(wrong_length);
 
         let mut d = Dispatcher {
             graph,
@@ -232,29 +131,17 @@ impl<'g> Dispatcher<'g> {
             occurred: vec![false; n_points],
             monitored_at: vec![f64::NAN; n_points],
             lead_ready: vec![false; n_points],
-            starting_point: vec![false; n_points],
-            root_previous: vec![None; n_points],
+            starting_point: structure::starting_points(graph),
+            root_previous: structure::root_previous(graph),
             r0: vec![0.0; n_edges],
             r_at_call: vec![0.0; n_edges],
             est_metric: vec![None; n_edges],
             prediction_reported: vec![false; n_edges],
             seen_metric: vec![None; n_edges],
             opened_node: vec![false; n_controls],
-            widths: graph
-                .controls
-                .iter()
-                .map(|c| vec![0.0; c.primitive.widths.len()])
-                .collect(),
-            values: graph
-                .controls
-                .iter()
-                .map(|c| vec![0.0; c.primitive.values.len()])
-                .collect(),
-            seen_widths: graph
-                .controls
-                .iter()
-                .map(|c| vec![None; c.primitive.widths.len()])
-                .collect(),
+            widths: structure::per_node(graph, |p| p.widths.len(), 0.0),
+            values: structure::per_node(graph, |p| p.values.len(), 0.0),
+            seen_widths: structure::per_node(graph, |p| p.widths.len(), None),
             opened_event: vec![false; graph.events.len()],
             aggregate_values: vec![0.0; graph.aggregates.len()],
             waiting_points: IndexSet::new(n_points),
@@ -265,6 +152,7 @@ impl<'g> Dispatcher<'g> {
             open_stack: Vec::with_capacity(16),
             fired: Vec::with_capacity(8),
             times_buf: Vec::with_capacity(4),
+            placed: Vec::with_capacity(4),
             port_outputs: vec![0.0; graph.ports.len()],
             occurred_events: Vec::with_capacity(graph.events.len()),
             occurred_points: Vec::with_capacity(n_points),
@@ -273,7 +161,15 @@ impl<'g> Dispatcher<'g> {
             estimates,
             work: 0,
         };
-        d.precompute_structure();
+        for c in structure::unanchored_nodes(graph) {
+            d.report(
+                codes::UNANCHORED_NODE,
+                graph.controls[c].name.clone(),
+                "no point of this node has an incoming edge; it can never be placed on the \
+                 time axis"
+                    .to_string(),
+            );
+        }
         // Without aggregates the state is read directly, as in `step`.
         if graph.aggregates.is_empty() {
             d.initial_estimates(state);
@@ -515,44 +411,6 @@ impl<'g> Dispatcher<'g> {
 
     // ----- construction -----
 
-    /// Starting Points (thesis 4.3) and each control point's root event (Constraint 7).
-    fn precompute_structure(&mut self) {
-        let g = self.graph;
-        for node in &g.controls {
-            let Some(&first) = node.points.first() else {
-                continue;
-            };
-            let waits_for_reference = g.points[first]
-                .incoming
-                .is_some_and(|e| !g.edges[e].is_lead);
-            let waits_for_lead_target = g.points[first]
-                .outgoing
-                .iter()
-                .any(|&e| g.edges[e].is_lead && g.event_of(g.edges[e].to).is_none());
-            self.starting_point[first] = !waits_for_reference && !waits_for_lead_target;
-        }
-        for (c, node) in g.controls.iter().enumerate() {
-            if node.points.iter().all(|&p| g.points[p].incoming.is_none()) {
-                let name = g.controls[c].name.clone();
-                self.report(
-                    codes::UNANCHORED_NODE,
-                    name,
-                    "no point of this node has an incoming edge; it can never be placed \
-                     on the time axis"
-                        .to_string(),
-                );
-            }
-        }
-        let mut memo: Vec<Option<Option<EventId>>> = vec![None; g.points.len()];
-        for p in 0..g.points.len() {
-            if g.event_of(p).is_some() {
-                continue;
-            }
-            let root = root_event(g, p, &mut memo, 0);
-            self.root_previous[p] = root.and_then(|e| g.incoming_ee(e)).map(|e| g.edges[e].from);
-        }
-    }
-
     /// est-metrics and estimated widths: the mean of earlier executions, else the
     /// expression on the state at start (C.1). Lead metrics are fixed now (EG004).
     fn initial_estimates<S: State + ?Sized>(&mut self, state: &S) {
@@ -562,19 +420,12 @@ impl<'g> Dispatcher<'g> {
                 if edge.m0.is_none() && edge.m.is_none() {
                     None
                 } else {
-                    let r0 = edge
-                        .m0
-                        .as_ref()
-                        .map_or(0.0, |x| x.eval(&self.params, state));
-                    let r = edge.m.as_ref().map_or(0.0, |x| x.eval(&self.params, state));
+                    let r0 = self.value(&edge.m0, state);
+                    let r = self.value(&edge.m, state);
                     Some(r0 + r)
                 }
             } else {
-                Some(
-                    edge.m0
-                        .as_ref()
-                        .map_or(0.0, |x| x.eval(&self.params, state)),
-                )
+                Some(self.value(&edge.m0, state))
             };
             if edge.is_lead {
                 let fixed = initial.unwrap_or(0.0);
@@ -586,7 +437,7 @@ impl<'g> Dispatcher<'g> {
                 Some(v) if !v.is_finite() => {
                     self.report(
                         codes::NAN_METRIC,
-                        self.edge_name(e),
+                        edge_name(self.graph, e),
                         format!("the est-metric is {v}; the edge gives no estimate"),
                     );
                     None
@@ -596,7 +447,7 @@ impl<'g> Dispatcher<'g> {
             if edge.is_lead && !self.r0[e].is_finite() {
                 self.report(
                     codes::NAN_METRIC,
-                    self.edge_name(e),
+                    edge_name(self.graph, e),
                     format!("the lead metric is {}; 0 is used", self.r0[e]),
                 );
                 self.r0[e] = 0.0;
@@ -613,7 +464,7 @@ impl<'g> Dispatcher<'g> {
                 } else {
                     self.report(
                         codes::NAN_WIDTH,
-                        self.width_name(c, j),
+                        width_name(self.graph, c, j),
                         format!("the estimated width is {v}; 0 is used"),
                     );
                     0.0
@@ -653,7 +504,7 @@ impl<'g> Dispatcher<'g> {
         }
         // The edge that predicted this event stops predicting.
         if let Some(e) = g.points[p].incoming {
-            self.remove_active_edge(e);
+            self.active_edges.remove(e);
         }
         // m0 of every edge leaving the event is evaluated now (eq. A.1).
         for &e in &g.points[p].outgoing {
@@ -663,11 +514,11 @@ impl<'g> Dispatcher<'g> {
             }
             let r0 = self.start_metric(e, state);
             if edge.is_ee {
-                let mut r = edge.m.as_ref().map_or(0.0, |x| x.eval(&self.params, state));
+                let mut r = self.value(&edge.m, state);
                 if !r.is_finite() {
                     // Fall back to the est-metric for the whole metric r0 + r.
                     let fallback = self.est_metric[e].unwrap_or(0.0) - r0;
-                    let name = self.edge_name(e);
+                    let name = edge_name(self.graph, e);
                     self.report(
                         codes::NAN_METRIC,
                         name,
@@ -721,7 +572,7 @@ impl<'g> Dispatcher<'g> {
         };
         self.set_time(to, predicted);
         self.propagate();
-        self.add_active_edge(e);
+        self.active_edges.insert(e);
         self.monitor(to);
         self.open_event(to);
     }
@@ -745,7 +596,7 @@ impl<'g> Dispatcher<'g> {
             // Reported once per edge and execution, like a non-positive prediction.
             if !self.prediction_reported[e] {
                 self.prediction_reported[e] = true;
-                let name = self.edge_name(e);
+                let name = edge_name(self.graph, e);
                 self.report(
                     codes::NAN_METRIC,
                     name,
@@ -787,7 +638,7 @@ impl<'g> Dispatcher<'g> {
         let node = &g.controls[c];
         if i == 0 {
             // Starting output: the primitive's parameters are determined now.
-            self.add_active_node(c);
+            self.active_nodes.insert(c);
             for (j, w) in node.primitive.widths.iter().enumerate() {
                 let v = w.eval(&self.params, state);
                 let v = if v.is_finite() {
@@ -796,7 +647,7 @@ impl<'g> Dispatcher<'g> {
                     let fallback = self.widths[c][j];
                     self.report(
                         codes::NAN_WIDTH,
-                        self.width_name(c, j),
+                        width_name(self.graph, c, j),
                         format!("the width is {v}; its estimate {fallback} is used"),
                     );
                     fallback
@@ -826,7 +677,7 @@ impl<'g> Dispatcher<'g> {
             self.try_wait(next);
         } else {
             // Finishing output.
-            self.remove_active_node(c);
+            self.active_nodes.remove(c);
         }
         for &e in &g.points[p].outgoing {
             if !g.edges[e].is_lead {
@@ -846,35 +697,21 @@ impl<'g> Dispatcher<'g> {
     /// Constraint 7 at run time: a point mapped before the previous event of the event
     /// it hangs from. Reported; the point occurs at once all the same.
     fn check_constraint7(&mut self, p: PointId, scheduled: Option<f64>) {
-        let g = self.graph;
         let Some(prev) = self.root_previous[p] else {
             return;
         };
-        let bound = if self.occurred[prev] {
+        let occurred_at = if self.occurred[prev] {
             self.time[prev]
         } else {
             None
         };
-        let violated = match (scheduled, bound) {
-            (Some(ts), Some(tb)) => ts < tb - INSTANT_TOLERANCE,
-            // The previous event has not even occurred.
-            (_, None) => true,
-            (None, Some(_)) => false,
-        };
-        if violated {
-            let when = scheduled.map_or("an unknown time".to_string(), |t| format!("{t:.6} s"));
-            let message = match bound {
-                Some(tb) => format!(
-                    "`{}` is mapped at {when}, before its root's previous event `{}` \
-                     ({tb:.6} s); it occurs at once",
-                    g.points[p].name, g.points[prev].name
-                ),
-                None => format!(
-                    "`{}` occurs before its root's previous event `{}` has occurred",
-                    g.points[p].name, g.points[prev].name
-                ),
-            };
-            self.report("EG007", g.points[p].name.clone(), message);
+        let g = self.graph;
+        if let Some(message) = before_previous_event(g, p, prev, scheduled, occurred_at) {
+            self.report(
+                codes::BEFORE_PREVIOUS_EVENT,
+                g.points[p].name.clone(),
+                message,
+            );
         }
     }
 
@@ -924,22 +761,6 @@ impl<'g> Dispatcher<'g> {
         } else {
             self.waiting_points.remove(p);
         }
-    }
-
-    fn add_active_node(&mut self, c: ControlId) {
-        self.active_nodes.insert(c);
-    }
-
-    fn remove_active_node(&mut self, c: ControlId) {
-        self.active_nodes.remove(c);
-    }
-
-    fn add_active_edge(&mut self, e: EdgeId) {
-        self.active_edges.insert(e);
-    }
-
-    fn remove_active_edge(&mut self, e: EdgeId) {
-        self.active_edges.remove(e);
     }
 
     /// E-Node.Open (Algorithm 11) and C-Node.Open (Algorithm 14): the C-nodes hanging
@@ -1050,78 +871,27 @@ impl<'g> Dispatcher<'g> {
         }
     }
 
-    /// C-Node.Update (Algorithm 13): the times of a node's points without an incoming
-    /// edge from its anchors (points with an incoming edge and a known time, and points
-    /// that have occurred, at their actual times). Before the first anchor: step back
-    /// by the widths; after the last: step forward; between two: split the interval in
-    /// proportion to the widths (eq. C.4).
-    #[expect(
-        clippy::needless_range_loop,
-        reason = "Algorithm 13 walks point indices forwards and backwards around anchors"
-    )]
+    /// C-Node.Update (Algorithm 13): place the node's points that have no incoming edge
+    /// from its anchors ([`placement`]).
     fn node_update(&mut self, c: ControlId) {
         let g = self.graph;
         let pts = &g.controls[c].points;
-        let n = pts.len();
-        let is_anchor = |d: &Self, i: usize| {
+        let mut placed = std::mem::take(&mut self.placed);
+        placed.clear();
+        let slot = |i: usize| {
             let p = pts[i];
-            d.occurred[p] || (g.points[p].incoming.is_some() && d.time[p].is_some())
+            match (self.occurred[p], g.points[p].incoming, self.time[p]) {
+                (true, _, t) => Slot::Anchor(t.unwrap_or(0.0)),
+                (false, Some(_), Some(t)) => Slot::Anchor(t),
+                (false, Some(_), None) => Slot::Waiting,
+                (false, None, _) => Slot::Free,
+            }
         };
-        let is_free = |d: &Self, i: usize| {
-            let p = pts[i];
-            !d.occurred[p] && g.points[p].incoming.is_none()
-        };
-        let width = |d: &Self, i: usize| d.widths[c].get(i).copied().unwrap_or(0.0);
-
-        let Some(first) = (0..n).find(|&i| is_anchor(self, i)) else {
-            // No anchor: the free points cannot be placed (yet).
-            for i in 0..n {
-                if is_free(self, i) {
-                    self.set_time(pts[i], None);
-                }
-            }
-            return;
-        };
-        // Before the first anchor.
-        let mut t = self.time[pts[first]].unwrap_or(0.0);
-        for i in (0..first).rev() {
-            t -= width(self, i);
-            if is_free(self, i) {
-                self.set_time(pts[i], Some(t));
-            }
+        placement::place(pts.len(), slot, &self.widths[c], &mut placed);
+        for &(i, t) in &placed {
+            self.set_time(pts[i], t);
         }
-        // Between consecutive anchors.
-        let mut a = first;
-        while let Some(b) = (a + 1..n).find(|&i| is_anchor(self, i)) {
-            if b > a + 1 {
-                let ta = self.time[pts[a]].unwrap_or(0.0);
-                let tb = self.time[pts[b]].unwrap_or(0.0);
-                let sum: f64 = (a..b).map(|i| width(self, i)).sum();
-                let span = tb - ta;
-                let mut t = ta;
-                for i in a + 1..b {
-                    let share = if sum > 0.0 {
-                        width(self, i - 1) / sum
-                    } else {
-                        // Degenerate widths: split evenly.
-                        1.0 / (b - a) as f64
-                    };
-                    t += span * share;
-                    if is_free(self, i) {
-                        self.set_time(pts[i], Some(t));
-                    }
-                }
-            }
-            a = b;
-        }
-        // After the last anchor.
-        let mut t = self.time[pts[a]].unwrap_or(0.0);
-        for i in a + 1..n {
-            t += width(self, i - 1);
-            if is_free(self, i) {
-                self.set_time(pts[i], Some(t));
-            }
-        }
+        self.placed = placed;
     }
 
     // ----- output -----
@@ -1160,6 +930,11 @@ impl<'g> Dispatcher<'g> {
         self.times_buf = times;
     }
 
+    /// The value of an optional metric part (m0 or m); 0 where there is none.
+    fn value<S: State + ?Sized>(&self, x: &Option<Expr>, state: &S) -> f64 {
+        x.as_ref().map_or(0.0, |x| x.eval(&self.params, state))
+    }
+
     // ----- diagnostics -----
 
     fn report(&mut self, code: &'static str, subject: String, message: String) {
@@ -1171,34 +946,13 @@ impl<'g> Dispatcher<'g> {
         });
     }
 
-    fn edge_name(&self, e: EdgeId) -> String {
-        let g = self.graph;
-        let edge = &g.edges[e];
-        format!("{} -> {}", g.points[edge.from].name, g.points[edge.to].name)
-    }
-
-    fn width_name(&self, c: ControlId, j: usize) -> String {
-        let node = &self.graph.controls[c];
-        let arg = node
-            .primitive
-            .kind
-            .width_names()
-            .get(j)
-            .copied()
-            .unwrap_or("width");
-        format!("{}.{arg}", node.name)
-    }
-
     /// A metric value that is not a number is replaced by the edge's est-metric (0 if
     /// that is not usable either), and reported.
     /// m0 of edge `e` evaluated on `state` as its from-point occurs (eq. A.1), checked
     /// (EX001) and kept as `r0[e]`.
     fn start_metric<S: State + ?Sized>(&mut self, e: EdgeId, state: &S) -> f64 {
         let g = self.graph;
-        let r0 = g.edges[e]
-            .m0
-            .as_ref()
-            .map_or(0.0, |x| x.eval(&self.params, state));
+        let r0 = self.value(&g.edges[e].m0, state);
         let r0 = self.checked_metric(e, r0);
         self.r0[e] = r0;
         r0
@@ -1209,7 +963,7 @@ impl<'g> Dispatcher<'g> {
             return v;
         }
         let fallback = self.est_metric[e].unwrap_or(0.0);
-        let name = self.edge_name(e);
+        let name = edge_name(self.graph, e);
         self.report(
             codes::NAN_METRIC,
             name,
@@ -1224,9 +978,9 @@ impl<'g> Dispatcher<'g> {
             return;
         }
         self.prediction_reported[e] = true;
-        let name = self.edge_name(e);
+        let name = edge_name(self.graph, e);
         self.report(
-            "EG003",
+            codes::EE_METRIC_NOT_POSITIVE,
             name,
             format!(
                 "the event prediction is not positive ({metric:.6} s after the reference); \
@@ -1242,76 +996,4 @@ impl<'g> Dispatcher<'g> {
             .filter(|m| m.is_finite() && *m > 0.0)
             .map(|m| t1 + m)
     }
-}
-
-/// The event a control point hangs from: up its incoming edge, or through its node's
-/// first point that has one. `depth` guards against cyclic graphs.
-fn root_event(
-    g: &EventGraph,
-    p: PointId,
-    memo: &mut Vec<Option<Option<EventId>>>,
-    depth: usize,
-) -> Option<EventId> {
-    if let Some(e) = g.event_of(p) {
-        return Some(e);
-    }
-    if let Some(known) = memo[p] {
-        return known;
-    }
-    if depth > 2 * g.points.len() {
-        return None;
-    }
-    // Provisional answer while this point is being resolved (breaks cycles).
-    memo[p] = Some(None);
-    let root = match g.points[p].incoming {
-        Some(e) => root_event(g, g.edges[e].from, memo, depth + 1),
-        None => match g.points[p].owner {
-            PointOwner::Control { node, .. } => g.controls[node]
-                .points
-                .iter()
-                .find(|&&q| g.points[q].incoming.is_some())
-                .and_then(|&q| root_event(g, q, memo, depth + 1)),
-            PointOwner::Event(e) => Some(e),
-        },
-    };
-    memo[p] = Some(root);
-    root
-}
-
-/// One more than the largest parameter index any expression of the graph reads.
-fn graph_max_param(g: &EventGraph) -> usize {
-    fn walk(x: &Expr, max: &mut usize) {
-        match x {
-            Expr::Param(i) => *max = (*max).max(i + 1),
-            Expr::Const(_) | Expr::Signal(_) | Expr::Contact(_) => {}
-            Expr::Neg(a) | Expr::Not(a) => walk(a, max),
-            Expr::Bin(_, a, b) => {
-                walk(a, max);
-                walk(b, max);
-            }
-            Expr::Call(_, args) => args.iter().for_each(|a| walk(a, max)),
-            Expr::Aggregate { arg, .. } => walk(arg, max),
-        }
-    }
-    let mut max = 0;
-    for e in &g.edges {
-        for x in e.m0.iter().chain(e.m.iter()) {
-            walk(x, &mut max);
-        }
-    }
-    for ev in &g.events {
-        if let Some(c) = &ev.condition {
-            walk(c, &mut max);
-        }
-    }
-    for c in &g.controls {
-        for x in c.primitive.widths.iter().chain(&c.primitive.values) {
-            walk(x, &mut max);
-        }
-    }
-    // The objective may not hold `learn`, but the dispatcher evaluates it too.
-    if let Some(o) = &g.objective {
-        walk(&o.expr, &mut max);
-    }
-    max
 }

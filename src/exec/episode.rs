@@ -3,7 +3,8 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use crate::exec::{Dispatcher, RuntimeDiagnostic, codes};
+use crate::diag::codes;
+use crate::exec::{Dispatcher, RuntimeDiagnostic};
 use crate::graph::{EventGraph, EventId, PointId, Program};
 use crate::sim::{N_JOINTS, Observation, SimError, Simulator, World};
 

@@ -1,7 +1,8 @@
 //! The dispatcher: executes a compiled EventGraph at every sampling instant and turns it
 //! into port outputs (thesis chapter 4, appendices A and C; eventgraph.md §4).
 //!
-//! What the run-time checks do (the run always goes on, nothing panics):
+//! What the run-time checks do (the run always goes on, nothing panics; the codes are
+//! those of [`crate::diag::codes`]):
 //! - `EG007` (Constraint 7): a control point mapped before the previous event of the
 //!   event it hangs from is reported when it occurs; it occurs at once all the same.
 //! - `EG003` (Constraint 3): a non-positive (or not-a-number) event prediction is
@@ -39,10 +40,15 @@
 mod dispatcher;
 pub mod episode;
 mod estimates;
+mod index_set;
+mod placement;
 mod predict;
+mod report;
+mod structure;
 #[doc(hidden)]
 pub mod testing;
 
-pub use dispatcher::{Dispatcher, RuntimeDiagnostic, codes};
+pub use dispatcher::Dispatcher;
 pub use estimates::{Estimates, Tally};
 pub use predict::{EPSILON, passes_update_condition, predict_event_time};
+pub use report::RuntimeDiagnostic;

@@ -1,0 +1,206 @@
+//! Every code a running graph reports has a case here that shows it: a file `egc check`
+//! accepts, with the warnings `egc simulate` prints for it, or, where no such file can
+//! show the code, a graph built by hand and run by the dispatcher. (The checker's codes
+//! have their fixtures under `tests/ui/`.)
+
+use std::process::Command;
+
+use assert_cmd::cargo::CommandCargoExt;
+use egc::diag::codes::{self, Stage};
+use egc::exec::Dispatcher;
+use egc::exec::testing::{GraphBuilder, ScriptedPlant, drive, trace};
+use egc::graph::Expr;
+
+/// How a case shows its code.
+enum Case {
+    /// A file `egc check` accepts; `egc simulate` reports the code while it runs.
+    Source(&'static str),
+    /// A graph built by hand, run by the dispatcher: its trace.
+    Built(fn() -> String),
+}
+
+/// (code, case name, case), in code order.
+const CASES: &[(&str, &str, Case)] = &[
+    (
+        "EX001",
+        "nan_metric",
+        Case::Source(
+            "// `sqrt` of a negative number: the metric is NaN when it is estimated and when
+// `Es` occurs.
+world hopper { duration = 0.3; }
+port u1 -> J1;
+start Es;
+end Ee when t > 0.2;
+Es -> Ee;
+control C1 on u1 = bell(width_b: 0.05, width_f: 0.05, peak: 1);
+Es -> C1.start by sqrt(L0.z - 100);
+",
+        ),
+    ),
+    (
+        "EX002",
+        "nan_width",
+        Case::Source(
+            "// The width is NaN when it is estimated and when `C1` starts.
+world hopper { duration = 0.3; }
+port u1 -> J1;
+start Es;
+end Ee when t > 0.2;
+Es -> Ee;
+control C1 on u1 = bell(width_b: 0.05 + sqrt(L0.z - 100), width_f: 0.05, peak: 1);
+Es -> C1.start by 0.01;
+",
+        ),
+    ),
+    ("EX003", "timing_cycle", Case::Built(timing_cycle)),
+    ("EX004", "param_count", Case::Built(param_count)),
+    ("EX005", "unanchored_node", Case::Built(unanchored_node)),
+    (
+        "EX006",
+        "limit_overrun",
+        Case::Source(
+            "// 60 Nm on the knee for 0.4 s: its limit spring (0.02 Nm/rad) does not hold.
+world hopper { duration = 1.0; }
+port u2 -> J2;
+start Es;
+end Ee when t > 0.9;
+Es -> Ee;
+control C on u2 = bell(width_b: 0.2, width_f: 0.2, peak: 60);
+Es -> C.start by 0.05;
+",
+        ),
+    ),
+];
+
+/// Re-timing that never settles: `C1.peak` is placed at `C1.end` (its `width_f` is 0),
+/// `C2` hangs from `C1.peak` and `C1.end` from `C2.peak`, each 0.1 s later: every round
+/// moves them all 0.1 s + `C2.width_b` further.
+fn timing_cycle() -> String {
+    let mut b = GraphBuilder::new();
+    let u1 = b.port("u1", 1);
+    let ee = b.end("Ee", Expr::Const(0.0));
+    b.ee(b.start(), ee, Some(Expr::Const(1.0)), None);
+    let c1 = b.bell(
+        "C1",
+        u1,
+        Expr::Const(0.1),
+        Expr::Const(0.0),
+        Expr::Const(1.0),
+    );
+    let c2 = b.bell(
+        "C2",
+        u1,
+        Expr::Const(0.1),
+        Expr::Const(0.1),
+        Expr::Const(1.0),
+    );
+    b.edge(b.ev(b.start()), b.cp(c1, 0), 0.1);
+    b.edge(b.cp(c1, 1), b.cp(c2, 0), 0.1);
+    b.edge(b.cp(c2, 1), b.cp(c1, 2), 0.1);
+    let g = b.build();
+    let d = Dispatcher::new(&g, &[], &ScriptedPlant::new());
+    trace(&d)
+}
+
+/// A graph with one parameter, given none: it runs with the initial value.
+fn param_count() -> String {
+    let mut b = GraphBuilder::new();
+    let u1 = b.port("u1", 1);
+    let ee = b.end("Ee", Expr::Const(0.0));
+    b.ee(b.start(), ee, Some(Expr::Const(1.0)), None);
+    let peak = b.param(
+        "C1.peak",
+        2.0,
+        0.0,
+        5.0,
+        egc::graph::ParamSite::PrimitiveArg { node: 0, arg: 2 },
+    );
+    let c1 = b.bell("C1", u1, Expr::Const(0.1), Expr::Const(0.1), peak);
+    b.edge(b.ev(b.start()), b.cp(c1, 0), 0.1);
+    let g = b.build();
+    let mut plant = ScriptedPlant::new();
+    let mut d = Dispatcher::new(&g, &[], &plant);
+    drive(&mut d, &mut plant, 0.01, 0.3, |_| {});
+    trace(&d)
+}
+
+/// A node none of whose points has an incoming edge.
+fn unanchored_node() -> String {
+    let mut b = GraphBuilder::new();
+    let u1 = b.port("u1", 1);
+    let ee = b.end("Ee", Expr::Const(0.0));
+    b.ee(b.start(), ee, Some(Expr::Const(0.1)), None);
+    b.bell(
+        "C1",
+        u1,
+        Expr::Const(0.1),
+        Expr::Const(0.1),
+        Expr::Const(1.0),
+    );
+    let g = b.build();
+    let mut plant = ScriptedPlant::new();
+    let mut d = Dispatcher::new(&g, &[], &plant);
+    drive(&mut d, &mut plant, 0.01, 0.2, |_| {});
+    trace(&d)
+}
+
+/// `egc simulate FILE --format json` of `source`: its warnings, one line each.
+fn simulate(name: &str, source: &str) -> String {
+    let checked = egc::check::check_source(source);
+    assert!(
+        checked.diagnostics.is_empty(),
+        "{name}: {:?}",
+        checked.diagnostics
+    );
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}.egraph"));
+    std::fs::write(&path, source).expect("the case is written");
+    let out = Command::cargo_bin("egc")
+        .expect("the binary is built")
+        .arg("simulate")
+        .arg(&path)
+        .args(["--format", "json"])
+        .output()
+        .expect("egc runs");
+    assert!(
+        out.status.success(),
+        "{name}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let warnings = v["warnings"].as_array().expect("a list of warnings");
+    let mut lines = String::new();
+    for w in warnings {
+        lines.push_str(&format!(
+            "{} at {:.4}: {}\n",
+            w["code"].as_str().unwrap_or("?"),
+            w["time"].as_f64().unwrap_or(f64::NAN),
+            w["message"].as_str().unwrap_or("?")
+        ));
+    }
+    format!("{source}\n==== egc simulate {name}.egraph --format json: warnings\n{lines}")
+}
+
+#[test]
+fn every_runtime_code_has_a_case() {
+    let have: Vec<&str> = CASES.iter().map(|(code, _, _)| *code).collect();
+    let want: Vec<&str> = codes::ALL
+        .iter()
+        .filter(|c| c.stage == Stage::Run)
+        .map(|c| c.code)
+        .collect();
+    assert_eq!(have, want);
+}
+
+#[test]
+fn each_case_reports_its_code() {
+    for (code, name, case) in CASES {
+        let shown = match case {
+            Case::Source(source) => simulate(name, source),
+            Case::Built(run) => run(),
+        };
+        // Source lines start with the code; trace lines too.
+        let reports = shown.lines().any(|l| l.starts_with(&format!("{code} at ")));
+        assert!(reports, "{name} does not report {code}:\n{shown}");
+        insta::assert_snapshot!(format!("{code}__{name}"), shown);
+    }
+}
