@@ -38,6 +38,12 @@ impl Checker {
                 },
             })
             .collect();
+        // Without an error every argument lowered; the default is never used.
+        let lowered = |xs: &[Option<Expr>]| -> Vec<Expr> {
+            xs.iter()
+                .map(|x| x.clone().unwrap_or(Expr::Const(0.0)))
+                .collect()
+        };
         let controls = self
             .controls
             .iter()
@@ -47,16 +53,8 @@ impl Checker {
                 port: c.port.unwrap_or(0),
                 primitive: Primitive {
                     kind: c.kind.unwrap_or(PrimitiveKind::Bell),
-                    widths: c
-                        .widths
-                        .iter()
-                        .map(|w| w.clone().unwrap_or(Expr::Const(0.0)))
-                        .collect(),
-                    values: c
-                        .values
-                        .iter()
-                        .map(|w| w.clone().unwrap_or(Expr::Const(0.0)))
-                        .collect(),
+                    widths: lowered(&c.widths),
+                    values: lowered(&c.values),
                 },
                 points: c.points.clone(),
             })

@@ -183,25 +183,17 @@ impl Checker {
                     .with_help("this statement is skipped; the rest of the file is still checked"),
             );
         }
-        let worlds: Vec<&ast::WorldBlock> = file
-            .items
-            .iter()
-            .filter_map(|i| match i {
-                Item::World(w) => Some(w),
-                _ => None,
-            })
-            .collect();
+        let (mut worlds, mut learns) = (Vec::new(), Vec::new());
+        for item in &file.items {
+            match item {
+                Item::World(w) => worlds.push(w),
+                Item::Learn(l) => learns.push(l),
+                _ => {}
+            }
+        }
         self.world = world::lower_world(&worlds, &mut self.diagnostics);
         self.declare(file);
         self.lower_items(file);
-        let learns: Vec<&ast::LearnBlock> = file
-            .items
-            .iter()
-            .filter_map(|i| match i {
-                Item::Learn(l) => Some(l),
-                _ => None,
-            })
-            .collect();
         {
             // Learning settings are constants: they never make parameters.
             let mut unused = Vec::new();

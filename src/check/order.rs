@@ -12,8 +12,9 @@
 //! When E is not predicted at all (neither `by` nor `predict`), a point that can come
 //! before E waits for it and then starts late: EG202, a warning.
 
-use crate::diag::{Diagnostic, codes};
+use crate::diag::{Diagnostic, Severity, codes};
 use crate::graph::PointId;
+use crate::syntax::ast::Span;
 
 use super::fmt_num;
 use super::timing::{Delay, Model, TOLERANCE, Times};
@@ -117,13 +118,7 @@ struct BeforePrevious<'a> {
 
 impl BeforePrevious<'_> {
     /// `point` comes `early` before the event, whose incoming edge delays it by `delay`.
-    fn diagnostic(
-        &self,
-        at: crate::syntax::ast::Span,
-        point: PointId,
-        early: f64,
-        delay: f64,
-    ) -> Diagnostic {
+    fn diagnostic(&self, at: Span, point: PointId, early: f64, delay: f64) -> Diagnostic {
         let (m, ev_name, cname) = (self.m, self.ev_name, self.cname);
         let prev_name = &m.points[m.edges[self.edge].from].name;
         let point = &m.points[point].name;
@@ -140,24 +135,31 @@ impl BeforePrevious<'_> {
             };
             format!("`{ev_name}` {may} {} after `{prev_name}`", seconds(delay))
         };
-        let d = if self.certain {
-            Diagnostic::error(
-                codes::BEFORE_PREVIOUS_EVENT,
+        let (severity, message, label, help) = if self.certain {
+            (
+                Severity::Error,
                 format!("`{point}` comes before `{prev_name}`, the event before `{ev_name}`"),
-                at,
-                format!("`{point}` is at least {} before `{ev_name}`", seconds(early)),
+                format!(
+                    "`{point}` is at least {} before `{ev_name}`",
+                    seconds(early)
+                ),
+                format!(
+                    "points hanging from `{ev_name}` must not come before `{prev_name}` (Constraint 7): shorten the lead or the widths of `{cname}`"
+                ),
             )
-            .with_help(format!("points hanging from `{ev_name}` must not come before `{prev_name}` (Constraint 7): shorten the lead or the widths of `{cname}`"))
         } else {
-            Diagnostic::warning(
-                codes::BEFORE_PREVIOUS_EVENT,
+            (
+                Severity::Warning,
                 format!("`{point}` can come before `{prev_name}`, the event before `{ev_name}`"),
-                at,
                 format!("`{point}` can be {} before `{ev_name}`", seconds(early)),
+                format!(
+                    "some learnable values within their bounds break Constraint 7; tighten the bounds of `{cname}` or of its edge so it stays after `{prev_name}`"
+                ),
             )
-            .with_help(format!("some learnable values within their bounds break Constraint 7; tighten the bounds of `{cname}` or of its edge so it stays after `{prev_name}`"))
         };
-        d.with_secondary(m.edges[self.edge].span, after)
+        Diagnostic::new(severity, codes::BEFORE_PREVIOUS_EVENT, message, at, label)
+            .with_help(help)
+            .with_secondary(m.edges[self.edge].span, after)
     }
 }
 

@@ -1,5 +1,5 @@
-//! The `world` block (settings of the built-in `hopper` world, `model.md`) and the
-//! `learn { }` block (defaults for the optimiser, `learning.md`).
+//! The `world` block (settings of the built-in `hopper` world) and the `learn { }` block
+//! (settings of the optimiser, with their defaults).
 
 use std::collections::HashMap;
 

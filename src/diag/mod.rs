@@ -56,8 +56,9 @@ pub struct Diagnostic {
 }
 
 impl Diagnostic {
-    /// An error whose primary label is `span`.
-    pub fn error(
+    /// A diagnostic whose primary label is `span`.
+    pub fn new(
+        severity: Severity,
         code: &'static str,
         message: impl Into<String>,
         span: Span,
@@ -65,12 +66,22 @@ impl Diagnostic {
     ) -> Self {
         Diagnostic {
             code,
-            severity: Severity::Error,
+            severity,
             message: message.into(),
             help: None,
             primary: Label::new(span, label),
             secondary: Vec::new(),
         }
+    }
+
+    /// An error whose primary label is `span`.
+    pub fn error(
+        code: &'static str,
+        message: impl Into<String>,
+        span: Span,
+        label: impl Into<String>,
+    ) -> Self {
+        Diagnostic::new(Severity::Error, code, message, span, label)
     }
 
     /// A warning whose primary label is `span`.
@@ -80,10 +91,7 @@ impl Diagnostic {
         span: Span,
         label: impl Into<String>,
     ) -> Self {
-        Diagnostic {
-            severity: Severity::Warning,
-            ..Diagnostic::error(code, message, span, label)
-        }
+        Diagnostic::new(Severity::Warning, code, message, span, label)
     }
 
     pub fn with_help(mut self, help: impl Into<String>) -> Self {

@@ -188,7 +188,7 @@ impl<'g> Dispatcher<'g> {
 
     /// One sampling instant at time `t` (t = k*dt, increasing): events first, then the
     /// active edges' re-predictions, then waiting control points, then outputs
-    /// (eventgraph.md "Order inside one instant"; Algorithm 17).
+    /// (the order inside one instant of the module docs; Algorithm 17).
     ///
     /// First of all, every running aggregate takes in this instant's state, so that the
     /// conditions, predictions, metrics and primitive arguments of the instant (and the
@@ -416,16 +416,11 @@ impl<'g> Dispatcher<'g> {
     fn initial_estimates<S: State + ?Sized>(&mut self, state: &S) {
         let g = self.graph;
         for (e, edge) in g.edges.iter().enumerate() {
-            let initial = if edge.is_ee {
-                if edge.m0.is_none() && edge.m.is_none() {
-                    None
-                } else {
-                    let r0 = self.value(&edge.m0, state);
-                    let r = self.value(&edge.m, state);
-                    Some(r0 + r)
-                }
-            } else {
-                Some(self.value(&edge.m0, state))
+            // An EE edge's est-metric is r0 + r; an unpredicted one has none.
+            let initial = match (edge.is_ee, edge.m0.is_some() || edge.m.is_some()) {
+                (false, _) => Some(self.value(&edge.m0, state)),
+                (true, true) => Some(self.value(&edge.m0, state) + self.value(&edge.m, state)),
+                (true, false) => None,
             };
             if edge.is_lead {
                 let fixed = initial.unwrap_or(0.0);
@@ -717,8 +712,10 @@ impl<'g> Dispatcher<'g> {
 
     // ----- the waiting set -----
 
-    /// Put a control point into the waiting set if it may occur next (eventgraph.md
-    /// "When a point may occur", "Delay edges wait for their reference").
+    /// Put a control point into the waiting set if it may occur next: the reference of
+    /// its incoming delay edge, if any, has occurred, and it comes next in its node (the
+    /// point before it has occurred; a first point: it is the Starting Point of an opened
+    /// node, or its reference has occurred, or the to-point of its lead has).
     fn try_wait(&mut self, p: PointId) {
         let g = self.graph;
         if self.occurred[p] || self.waiting_points.contains(p) {

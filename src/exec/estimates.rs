@@ -27,7 +27,7 @@ impl Tally {
 /// C-node the widths of its primitive (thesis C.1: the estimate is the mean).
 ///
 /// Before any execution every tally is empty and the dispatcher falls back to the
-/// expression evaluated on the state at start (eventgraph.md §4 rule 9).
+/// expression evaluated on the state at start (thesis C.1).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Estimates {
     edge_metrics: Vec<Tally>,

@@ -1,5 +1,5 @@
 //! The dispatcher: executes a compiled EventGraph at every sampling instant and turns it
-//! into port outputs (thesis chapter 4, appendices A and C; eventgraph.md §4).
+//! into port outputs (thesis chapter 4, appendices A and C).
 //!
 //! What the run-time checks do (the run always goes on, nothing panics; the codes are
 //! those of [`crate::diag::codes`]):

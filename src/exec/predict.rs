@@ -1,7 +1,6 @@
 //! Event-time prediction from an EE edge's metric (thesis appendix A, eq. A.1-A.9).
 
-/// The predicted time t2 of an EE edge's to-event (eq. A.9 and its special cases,
-/// eventgraph.md §4 rule 3).
+/// The predicted time t2 of an EE edge's to-event (eq. A.9 and its special cases).
 ///
 /// `t1` is the time the reference event occurred, `r0` = m0 evaluated then (eq. A.1),
 /// `t` the prediction instant and `r` = m evaluated at `t` (eq. A.2): the remaining time
