@@ -3,7 +3,7 @@
 //! The passes, in the order [`Checker::run`] calls them, each in its own module:
 //! - [`world`]: the `world` and `learn` blocks (settings and their values);
 //! - [`declare`]: every node, point and port name (duplicates, unknown primitives and
-//!   joints), and whether the file has one start and one end node;
+//!   joints), whether the file has one start and one end node, and one port a joint;
 //! - [`resolve`]: what a name in an edge or `maximize at` refers to;
 //! - [`lower`]: expressions ([`expr`]), primitive arguments, edges and the objective,
 //!   in source order, so that parameters are numbered in source order;
