@@ -3,12 +3,13 @@
 //! problem, and the JSON shape of the language reference).
 
 pub mod codes;
+mod span;
 
 use std::fmt;
 
 use serde::Serialize;
 
-use crate::syntax::ast::Span;
+pub use span::Span;
 
 /// How bad a problem is: an error stops the file from running, a warning does not.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

@@ -1,27 +1,8 @@
 //! The abstract syntax tree of an `.egraph` file. Every node carries its byte span.
 
-/// A byte range `[start, end)` in the source.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct Span {
-    pub start: usize,
-    pub end: usize,
-}
-
-impl Span {
-    pub fn new(start: usize, end: usize) -> Self {
-        Span { start, end }
-    }
-    pub fn len(&self) -> usize {
-        self.end - self.start
-    }
-    pub fn is_empty(&self) -> bool {
-        self.start == self.end
-    }
-    /// The smallest span covering both.
-    pub fn to(self, other: Span) -> Span {
-        Span::new(self.start.min(other.start), self.end.max(other.end))
-    }
-}
+// Spans belong to the diagnostics layer (labels point at them); the tree re-exports
+// them, as every node carries one.
+pub use crate::diag::Span;
 
 /// A name as written.
 #[derive(Clone, Debug, PartialEq)]
