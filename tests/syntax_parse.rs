@@ -1,6 +1,8 @@
 //! Parser tests: the shipped examples, precedence, recovery, messages and spans.
 
-use egc::syntax::ast::{BinaryOp, Expr, ExprKind, File, Item, UnaryOp, WorldValue};
+use egc::syntax::ast::{
+    BinaryOp, Expr, ExprKind, File, Item, Limit, SyntaxErrorKind, UnaryOp, Unclosed, WorldValue,
+};
 use egc::syntax::{parse, parse_expr};
 
 const HOP: &str = include_str!("../examples/thesis/hop.egraph");
@@ -200,6 +202,7 @@ fn number_literals() {
         panic!("overflow must be an error")
     };
     assert_eq!(e.message, "number `1e400` is too large");
+    assert_eq!(e.kind, SyntaxErrorKind::NumberTooLarge);
     assert_eq!((e.span.start, e.span.end), (0, 5));
 }
 
@@ -388,6 +391,7 @@ fn messages_are_human() {
         let f = parse(src);
         assert_eq!(f.errors.len(), 1, "{src}: {:?}", f.errors);
         let m = &f.errors[0].message;
+        assert_eq!(f.errors[0].kind, SyntaxErrorKind::Expected, "{src}: {m}");
         assert!(m.starts_with("expected "), "{src}: {m}");
         assert!(!m.ends_with('.'), "{src}: {m}");
         assert_eq!(m.to_lowercase(), *m, "{src}: {m}");
@@ -437,15 +441,13 @@ fn unterminated_comment_and_string() {
         "unterminated block comment: `/*` without a closing `*/`"
     );
     assert_eq!(text(src, f.errors[0].span), "/*");
+    let unclosed = SyntaxErrorKind::Unterminated(Unclosed::BlockComment);
+    assert_eq!(f.errors[0].kind, unclosed);
 
     let src = "port u1 -> J1 /* inside\n a statement;";
     let f = parse(src);
     assert_eq!(f.errors.len(), 1, "{:?}", f.errors);
-    assert!(
-        f.errors[0]
-            .message
-            .starts_with("unterminated block comment")
-    );
+    assert_eq!(f.errors[0].kind, unclosed);
 
     let src = "event E1 \"landing when contact(L3);\nport u2 -> J2;\n";
     let f = parse(src);
@@ -455,6 +457,10 @@ fn unterminated_comment_and_string() {
         "unterminated string: `\"` without a closing `\"` on its line"
     );
     assert_eq!(f.errors[0].span.start, 9);
+    assert_eq!(
+        f.errors[0].kind,
+        SyntaxErrorKind::Unterminated(Unclosed::String)
+    );
     assert_eq!(f.items.len(), 1);
 }
 
@@ -517,16 +523,16 @@ fn item_spans_slice_to_their_statements() {
 #[test]
 fn deep_nesting_is_an_error_not_a_crash() {
     let deep = format!("maximize: {}1{};", "(".repeat(5000), ")".repeat(5000));
-    let f = parse(&deep);
-    assert_eq!(f.errors.len(), 1);
-    assert!(
-        f.errors[0].message.contains("nested"),
-        "{}",
-        f.errors[0].message
+    let kinds = |f: &File| f.errors.iter().map(|e| e.kind).collect::<Vec<_>>();
+    assert_eq!(
+        kinds(&parse(&deep)),
+        [SyntaxErrorKind::TooDeep(Limit::Brackets)]
     );
     let long = format!("maximize: 1{};", " ^ 1".repeat(5000));
-    let f = parse(&long);
-    assert_eq!(f.errors.len(), 1);
+    assert_eq!(
+        kinds(&parse(&long)),
+        [SyntaxErrorKind::TooDeep(Limit::Operators)]
+    );
     let ok = format!("maximize: {}1{};", "(".repeat(60), ")".repeat(60));
     assert!(parse(&ok).errors.is_empty());
     let deep = format!("{}1{}", "(".repeat(5000), ")".repeat(5000));

@@ -171,10 +171,7 @@ impl Checker {
 
     fn run(&mut self, file: &ast::File) {
         for e in &file.errors {
-            self.push(
-                Diagnostic::error(codes::SYNTAX, e.message.clone(), e.span, "here")
-                    .with_help("this statement is skipped; the rest of the file is still checked"),
-            );
+            self.push(e.to_diagnostic());
         }
         let worlds: Vec<&ast::WorldBlock> = file
             .items

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::Args;
 
-use crate::diag::{self, Diagnostic, HumanStyle, Label, Severity};
+use crate::diag::{self, Diagnostic, HumanStyle};
 use crate::fmt::format_source;
 use crate::syntax::ast::SyntaxError;
 
@@ -160,16 +160,11 @@ fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
     result
 }
 
-/// Syntax errors as the checker reports them (miette's graphical report on stderr).
+/// Syntax errors as the checker reports them (miette's graphical report on stderr),
+/// from the parse alone.
 fn report_syntax_errors(errors: &[SyntaxError], name: &str, source: &str) {
-    let mut diagnostics: Vec<Diagnostic> = crate::check::check_source(source)
-        .diagnostics
-        .into_iter()
-        .filter(|d| d.code == diag::codes::SYNTAX)
-        .collect();
-    if diagnostics.is_empty() {
-        diagnostics = errors.iter().map(syntax_diagnostic).collect();
-    }
+    let mut diagnostics: Vec<Diagnostic> = errors.iter().map(SyntaxError::to_diagnostic).collect();
+    diag::sort(&mut diagnostics);
     let style = HumanStyle {
         color: super::common::use_color(),
         width: None,
@@ -180,14 +175,4 @@ fn report_syntax_errors(errors: &[SyntaxError], name: &str, source: &str) {
         "{name}: {n} syntax error{}; not formatted",
         if n == 1 { "" } else { "s" }
     );
-}
-
-fn syntax_diagnostic(e: &SyntaxError) -> Diagnostic {
-    Diagnostic {
-        code: diag::codes::SYNTAX,
-        severity: Severity::Error,
-        message: e.message.clone(),
-        help: None,
-        labels: vec![Label::primary(e.span, "here")],
-    }
 }

@@ -2,6 +2,7 @@
 
 // Spans belong to the diagnostics layer (labels point at them); the tree re-exports
 // them, as every node carries one.
+pub use super::error::{Limit, SyntaxError, SyntaxErrorKind, Unclosed};
 pub use crate::diag::Span;
 
 /// A name as written.
@@ -33,17 +34,6 @@ pub struct File {
 pub struct Comment {
     pub text: String,
     pub span: Span,
-}
-
-/// A statement that did not parse.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SyntaxError {
-    /// What the parser expected, in human words ("expected `;` or an operator").
-    pub message: String,
-    /// Where the parse failed (often a single position: length 0 or 1).
-    pub span: Span,
-    /// The whole skipped statement.
-    pub statement: Span,
 }
 
 #[derive(Clone, Debug, PartialEq)]

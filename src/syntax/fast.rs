@@ -14,7 +14,8 @@ use super::ast::{
     Arg, BinaryOp, ControlDecl, EdgeDecl, EventDecl, Expr, ExprKind, Ident, Item, MaximizeDecl,
     PointRef, PortDecl, Span, StartDecl, StrLit, UnaryOp,
 };
-use super::parser::{KEYWORDS, unescape};
+use super::keywords::is_keyword;
+use super::parser::unescape;
 
 /// Binding powers of the Pratt parser in `parser.rs` (pest gives each `.op(..)` level
 /// 10 more than the one before): `||` < `&&` < comparisons < `+ -` < `* /` < unary
@@ -136,7 +137,7 @@ impl<'s> Reader<'s> {
     /// `name` (also `node_name`, `arg_name`): an identifier that is not a keyword.
     fn name(&mut self) -> Option<Ident> {
         let (start, word) = self.word()?;
-        if KEYWORDS.contains(&word) {
+        if is_keyword(word) {
             return None;
         }
         Some(self.ident(start, word))
@@ -233,7 +234,7 @@ impl<'s> Reader<'s> {
                     span: self.span(start, self.pos),
                 })
             }
-            w if KEYWORDS.contains(&w) => return None,
+            w if is_keyword(w) => return None,
             _ => {
                 self.pos = start;
                 let from = self.point()?;
@@ -507,7 +508,7 @@ impl<'s> Reader<'s> {
                     hi: Box::new(hi),
                 }
             }
-            w if KEYWORDS.contains(&w) => return None,
+            w if is_keyword(w) => return None,
             w => {
                 let name = self.ident(start, w);
                 let after_name = self.pos;

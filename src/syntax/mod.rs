@@ -2,7 +2,9 @@
 //! per-statement recovery.
 
 pub mod ast;
+mod error;
 mod fast;
+mod keywords;
 mod parser;
 mod scan;
 

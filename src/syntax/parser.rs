@@ -10,10 +10,10 @@ use pest::pratt_parser::{Assoc, Op, PrattParser};
 
 use super::ast::{
     Arg, BinaryOp, ControlDecl, EdgeDecl, EventDecl, Expr, ExprKind, File, Ident, Item, LearnBlock,
-    LearnEntry, MaximizeDecl, PointRef, PortDecl, Span, StartDecl, StrLit, SyntaxError, UnaryOp,
-    WorldBlock, WorldEntry, WorldValue,
+    LearnEntry, Limit, MaximizeDecl, PointRef, PortDecl, Span, StartDecl, StrLit, SyntaxError,
+    SyntaxErrorKind, UnaryOp, Unclosed, WorldBlock, WorldEntry, WorldValue,
 };
-use super::{fast, scan};
+use super::{fast, keywords, scan};
 
 #[derive(pest_derive::Parser)]
 #[grammar = "grammar/eventgraph.pest"]
@@ -62,7 +62,7 @@ pub(super) fn parse_with(source: &str, fast_path: bool) -> File {
             let stop = block
                 .errors
                 .iter()
-                .any(|e| e.message.starts_with("unterminated block"));
+                .any(|e| e.kind == SyntaxErrorKind::Unterminated(Unclosed::BlockComment));
             file.errors.extend(block.errors);
             if stop {
                 break;
@@ -105,14 +105,8 @@ pub fn parse_expr(source: &str) -> Result<Expr, SyntaxError> {
     // The limits of a statement hold for a lone expression too (checked up to where
     // it would have to fail anyway: a `;` or a line starting a statement).
     let extent = scan::statement_extent(source, start);
-    if extent.max_depth > MAX_DEPTH || extent.operators > MAX_OPERATORS {
-        return Err(SyntaxError {
-            message: format!(
-                "expression too deep: more than {MAX_DEPTH} nested brackets or {MAX_OPERATORS} operators"
-            ),
-            span: Span::new(start, start),
-            statement: whole,
-        });
+    if let Some(limit) = broken_limit(&extent) {
+        return Err(too_deep(limit, start, whole));
     }
     let pairs = EventGraphParser::parse(Rule::expr_here, source)
         .map_err(|e| syntax_error(source, 0, whole, &[], e))?;
@@ -125,19 +119,65 @@ pub fn parse_expr(source: &str) -> Result<Expr, SyntaxError> {
 }
 
 fn unterminated_comment(source: &str, statement_start: usize, open: usize) -> SyntaxError {
-    SyntaxError {
-        message: "unterminated block comment: `/*` without a closing `*/`".to_string(),
-        span: Span::new(open, open + 2),
-        statement: Span::new(statement_start, source.len()),
-    }
+    SyntaxError::new(
+        SyntaxErrorKind::Unterminated(Unclosed::BlockComment),
+        "unterminated block comment: `/*` without a closing `*/`",
+        Span::new(open, open + 2),
+        Span::new(statement_start, source.len()),
+    )
+}
+
+fn unterminated_string(open: usize, statement: Span) -> SyntaxError {
+    SyntaxError::new(
+        SyntaxErrorKind::Unterminated(Unclosed::String),
+        "unterminated string: `\"` without a closing `\"` on its line",
+        Span::new(open, open + 1),
+        statement,
+    )
 }
 
 /// A parse that failed where the grammar says it cannot: reported, not panicked on.
 fn internal(span: Span) -> SyntaxError {
-    SyntaxError {
-        message: "this statement could not be read".to_string(),
+    SyntaxError::new(
+        SyntaxErrorKind::Internal,
+        "this statement could not be read",
         span,
-        statement: span,
+        span,
+    )
+}
+
+/// The first limit the statement the recovery scan measured breaks, if any. Every
+/// later pass walks expressions recursively, and the grammar itself recurses into
+/// brackets and `learn`: these bounds keep all of them far from the stack's end on
+/// any input.
+fn broken_limit(extent: &scan::Extent) -> Option<Limit> {
+    if extent.max_depth > MAX_DEPTH {
+        Some(Limit::Brackets)
+    } else if extent.max_learn_depth > MAX_DEPTH {
+        Some(Limit::Learn)
+    } else if extent.operators > MAX_OPERATORS {
+        Some(Limit::Operators)
+    } else {
+        None
+    }
+}
+
+/// The error for a statement, starting at `start`, that breaks `limit`.
+fn too_deep(limit: Limit, start: usize, statement: Span) -> SyntaxError {
+    SyntaxError::new(
+        SyntaxErrorKind::TooDeep(limit),
+        too_deep_message(limit),
+        Span::new(start, start),
+        statement,
+    )
+}
+
+fn too_deep_message(limit: Limit) -> String {
+    match limit {
+        Limit::Brackets => format!("brackets nested more than {MAX_DEPTH} deep"),
+        Limit::Learn => format!("`learn` nested more than {MAX_DEPTH} deep"),
+        Limit::Operators => format!("statement too long: more than {MAX_OPERATORS} operators"),
+        Limit::Engine => "statement nested too deeply".to_string(),
     }
 }
 
@@ -158,7 +198,7 @@ fn parse_block(
     extent: &scan::Extent,
     comments: &[super::ast::Comment],
 ) -> Option<Block> {
-    if extent.max_depth > MAX_DEPTH || extent.operators > MAX_OPERATORS {
+    if broken_limit(extent).is_some() {
         return None;
     }
     // pest sees the statement only, as the recovery scan found it: a `;` outside
@@ -205,11 +245,12 @@ fn parse_block(
                 .map_or_else(|| "the end of the file".to_string(), |t| format!("`{t}`"));
             // Nothing is skipped: the block is kept, so the error covers no statement
             // of its own (and never overlaps a broken entry's).
-            errors.push(SyntaxError {
-                message: format!("expected a key or `}}`, found {found}"),
-                span: Span::new(close, close),
-                statement: Span::new(close, close),
-            });
+            errors.push(SyntaxError::new(
+                SyntaxErrorKind::Expected,
+                format!("expected a key or `}}`, found {found}"),
+                Span::new(close, close),
+                Span::new(close, close),
+            ));
             break close;
         }
         let entry = scan::entry_extent(source, pos);
@@ -280,11 +321,7 @@ fn entry_error(
     rule: Rule,
 ) -> SyntaxError {
     if let Some(open) = entry.unterminated_string {
-        return SyntaxError {
-            message: "unterminated string: `\"` without a closing `\"` on its line".to_string(),
-            span: Span::new(open, open + 1),
-            statement,
-        };
+        return unterminated_string(open, statement);
     }
     match EventGraphParser::parse(rule, &source[pos..entry.end]) {
         Err(e) => {
@@ -313,19 +350,8 @@ fn parse_statement(
     if let Some(open) = extent.unterminated_comment {
         return Err(unterminated_comment(source, start, open));
     }
-    if extent.max_depth > MAX_DEPTH {
-        return Err(SyntaxError {
-            message: format!("brackets nested more than {MAX_DEPTH} deep"),
-            span: Span::new(start, start),
-            statement,
-        });
-    }
-    if extent.operators > MAX_OPERATORS {
-        return Err(SyntaxError {
-            message: format!("statement too long: more than {MAX_OPERATORS} operators"),
-            span: Span::new(start, start),
-            statement,
-        });
+    if let Some(limit) = broken_limit(extent) {
+        return Err(too_deep(limit, start, statement));
     }
     let rest = &source[start..extent.end];
     if fast_path && let Some(read) = fast::statement(rest, start) {
@@ -336,12 +362,7 @@ fn parse_statement(
         Ok(pairs) => pairs,
         Err(e) => {
             if let Some(open) = extent.unterminated_string {
-                return Err(SyntaxError {
-                    message: "unterminated string: `\"` without a closing `\"` on its line"
-                        .to_string(),
-                    span: Span::new(open, open + 1),
-                    statement,
-                });
+                return Err(unterminated_string(open, statement));
             }
             return Err(syntax_error(source, start, statement, comments, e));
         }
@@ -485,12 +506,6 @@ fn token_at(source: &str, pos: usize) -> Option<&str> {
     Some(&rest[..len])
 }
 
-/// The grammar's `keyword` rule: words that are not names.
-pub(super) const KEYWORDS: [&str; 17] = [
-    "world", "port", "start", "event", "end", "control", "on", "maximize", "at", "learn", "in",
-    "by", "predict", "when", "true", "false", "off",
-];
-
 /// Turn a pest error for the statement at `base` into a human `SyntaxError`.
 fn syntax_error(
     source: &str,
@@ -509,13 +524,14 @@ fn syntax_error(
         // The parse ran on into the statement on the next line (which the recovery
         // scan saw begin there): this one lacks its end.
         let found = token_at(source, next_statement).unwrap_or_default();
-        return SyntaxError {
-            message: format!("expected `;`, found `{found}`"),
-            span: Span::new(statement.end, statement.end),
+        return SyntaxError::new(
+            SyntaxErrorKind::Expected,
+            format!("expected `;`, found `{found}`"),
+            Span::new(statement.end, statement.end),
             statement,
-        };
+        );
     }
-    let message = match &error.variant {
+    let (kind, message) = match &error.variant {
         ErrorVariant::ParsingError { positives, .. } => {
             let mut wanted: Vec<&str> = positives.iter().map(|&r| describe(r)).collect();
             wanted.sort_by_key(|w| (rank(w), *w));
@@ -535,7 +551,7 @@ fn syntax_error(
             };
             match token_at(source, at) {
                 Some(tok)
-                    if KEYWORDS.contains(&tok)
+                    if keywords::is_keyword(tok)
                         && wanted.iter().any(|w| {
                             matches!(
                                 *w,
@@ -551,10 +567,13 @@ fn syntax_error(
                 _ if at >= source.len() => message.push_str(", found the end of the file"),
                 _ => {}
             }
-            message
+            (SyntaxErrorKind::Expected, message)
         }
         // pest's own resource limits ("call limit reached", "stack limit reached").
-        ErrorVariant::CustomError { .. } => "statement nested too deeply".to_string(),
+        ErrorVariant::CustomError { .. } => (
+            SyntaxErrorKind::TooDeep(Limit::Engine),
+            too_deep_message(Limit::Engine),
+        ),
     };
     // Something missing at the statement's end (a `;` at a line's end, say) is best
     // shown right after the last token, not on the next line or token.
@@ -569,11 +588,7 @@ fn syntax_error(
             .map_or(0, str::len);
         Span::new(at, (at + len).min(statement.end).max(at))
     };
-    SyntaxError {
-        message,
-        span,
-        statement,
-    }
+    SyntaxError::new(kind, message, span, statement)
 }
 
 // ---- AST building -----------------------------------------------------------------
@@ -863,11 +878,12 @@ fn number(pair: &Pair<'_, Rule>, base: usize) -> Built<f64> {
     let text = pair.as_str();
     match text.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(SyntaxError {
-            message: format!("number `{text}` is too large"),
+        _ => Err(SyntaxError::new(
+            SyntaxErrorKind::NumberTooLarge,
+            format!("number `{text}` is too large"),
             span,
-            statement: span,
-        }),
+            span,
+        )),
     }
 }
 

@@ -6,13 +6,7 @@
 //! char boundary.
 
 use super::ast::{Comment, Span};
-
-/// The keywords that begin a statement; a line starting with one ends a broken
-/// statement before it (`learn` only when a `{` follows, since `learn` also opens a
-/// learnable parameter inside expressions).
-const STATEMENT_KEYWORDS: [&str; 7] = [
-    "world", "port", "start", "event", "end", "control", "maximize",
-];
+use super::keywords::{self, Role};
 
 /// The whole-file scan.
 #[derive(Debug, Default)]
@@ -143,28 +137,32 @@ pub(crate) struct Extent {
     pub unterminated_comment: Option<usize>,
     /// Deepest bracket nesting seen.
     pub max_depth: usize,
+    /// Deepest nesting of `learn` expressions seen (`learn learn 1 in [0, 1] in
+    /// [0, 2]`): the grammar recurses into each, as into a bracket.
+    pub max_learn_depth: usize,
     /// Operator characters seen (a bound on the expression tree's depth).
     pub operators: usize,
 }
 
-/// Whether a statement keyword starts at `i` (the caller knows it begins a line).
+/// Whether a statement keyword starts at `i` (the caller knows it begins a line); a
+/// line starting with one ends a broken statement before it. `learn` begins one only
+/// when a `{` follows, since it also opens a learnable parameter inside expressions.
 fn statement_keyword_at(bytes: &[u8], i: usize) -> bool {
     let word_end = bytes[i..]
         .iter()
         .position(|&b| !is_ident_byte(b))
         .map_or(bytes.len(), |n| i + n);
-    let word = &bytes[i..word_end];
-    if STATEMENT_KEYWORDS.iter().any(|k| k.as_bytes() == word) {
-        return true;
-    }
-    if word == b"learn" {
-        let mut j = word_end;
-        while j < bytes.len() && bytes[j].is_ascii_whitespace() {
-            j += 1;
+    match keywords::role(&bytes[i..word_end]) {
+        Some(Role::Statement) => true,
+        Some(Role::BlockOrExpression) => {
+            let mut j = word_end;
+            while j < bytes.len() && bytes[j].is_ascii_whitespace() {
+                j += 1;
+            }
+            bytes.get(j) == Some(&b'{')
         }
-        return bytes.get(j) == Some(&b'{');
+        Some(Role::Inner) | None => false,
     }
-    false
 }
 
 /// Where the statement starting at `start` ends: after the first `;` outside brackets,
@@ -194,8 +192,12 @@ fn extent(source: &str, start: usize, in_block: bool) -> Extent {
         unterminated_string: None,
         unterminated_comment: None,
         max_depth: 0,
+        max_learn_depth: 0,
         operators: 0,
     };
+    // `learn`s whose `in` has not come yet. A member (`x.in`) is no keyword, and no
+    // `learn` expression spans a `;`.
+    let mut open_learns = 0usize;
     let mut i = start;
     // Only blanks since the last line break (the statement's own first line never
     // counts: it starts with the statement).
@@ -235,6 +237,25 @@ fn extent(source: &str, start: usize, in_block: bool) -> Extent {
             b';' if stack.is_empty() => {
                 out.end = i + 1;
                 return out;
+            }
+            b';' => open_learns = 0,
+            _ if is_ident_byte(b) => {
+                let word_end = bytes[i..]
+                    .iter()
+                    .position(|&b| !is_ident_byte(b))
+                    .map_or(bytes.len(), |n| i + n);
+                if i == 0 || bytes[i - 1] != b'.' {
+                    match &bytes[i..word_end] {
+                        b"learn" => {
+                            open_learns += 1;
+                            out.max_learn_depth = out.max_learn_depth.max(open_learns);
+                        }
+                        b"in" => open_learns = open_learns.saturating_sub(1),
+                        _ => {}
+                    }
+                }
+                i = word_end;
+                continue;
             }
             b'(' | b'[' | b'{' => {
                 stack.push(b);

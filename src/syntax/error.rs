@@ -1,0 +1,79 @@
+//! Syntax errors: what could not be read, of which kind, and the one diagnostic each
+//! becomes in every tool (`egc check`, `egc fmt`, the language server).
+
+use crate::diag::{Diagnostic, Span, codes};
+
+/// A statement (or block entry) that did not parse.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SyntaxError {
+    /// What went wrong, for tools that act on it (recovery stops at an unclosed
+    /// comment, say); the message is for people.
+    pub kind: SyntaxErrorKind,
+    /// What the parser expected, in human words ("expected `;` or an operator").
+    pub message: String,
+    /// Where the parse failed (often a single position: length 0 or 1).
+    pub span: Span,
+    /// The whole skipped statement.
+    pub statement: Span,
+}
+
+/// The kinds of syntax error the parser tells apart.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SyntaxErrorKind {
+    /// The grammar wanted something else here; the message says what.
+    Expected,
+    /// A comment or string without its closing delimiter.
+    Unterminated(Unclosed),
+    /// Nesting or length past a limit that keeps every later pass, all of them
+    /// recursive, far from the end of the stack.
+    TooDeep(Limit),
+    /// A number literal too large for an `f64`.
+    NumberTooLarge,
+    /// The grammar and the tree builder disagree: a bug, reported rather than panicked
+    /// on.
+    Internal,
+}
+
+/// What was left open.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Unclosed {
+    /// `/*` without `*/` (everything after it is comment).
+    BlockComment,
+    /// `"` without a closing `"` on its line.
+    String,
+}
+
+/// Which limit a statement broke.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Limit {
+    /// More than [`MAX_DEPTH`](super::MAX_DEPTH) nested brackets.
+    Brackets,
+    /// More than [`MAX_DEPTH`](super::MAX_DEPTH) `learn` expressions inside one another.
+    Learn,
+    /// More than [`MAX_OPERATORS`](super::MAX_OPERATORS) operators.
+    Operators,
+    /// The grammar engine's own resource limits.
+    Engine,
+}
+
+impl SyntaxError {
+    pub fn new(
+        kind: SyntaxErrorKind,
+        message: impl Into<String>,
+        span: Span,
+        statement: Span,
+    ) -> Self {
+        SyntaxError {
+            kind,
+            message: message.into(),
+            span,
+            statement,
+        }
+    }
+
+    /// The diagnostic (EG100) every tool reports for this error.
+    pub fn to_diagnostic(&self) -> Diagnostic {
+        Diagnostic::error(codes::SYNTAX, self.message.clone(), self.span, "here")
+            .with_help("this statement is skipped; the rest of the file is still checked")
+    }
+}
