@@ -359,6 +359,18 @@ mod tests {
     }
 
     #[test]
+    fn extent_measures_learn_nesting() {
+        let depth = |src: &str| statement_extent(src, 0).max_learn_depth;
+        assert_eq!(depth("maximize: 1;"), 0);
+        assert_eq!(depth("maximize: learn 1 in [0, 2] + learn 1 in [0, 2];"), 1);
+        assert_eq!(depth("maximize: learn learn 1 in [0, 1] in [0, 2];"), 2);
+        // A member is no keyword: `x.in` closes nothing, `x.learn` opens nothing.
+        assert_eq!(depth("maximize: learn x.in + learn x.learn;"), 2);
+        // No `learn` spans a `;` (here inside a block).
+        assert_eq!(depth("learn { a = learn 1; b = learn 2; }"), 2);
+    }
+
+    #[test]
     fn back_over_trivia_crosses_comments_and_lines() {
         let src = "a = 1 // c\n  /* d */ b";
         let s = scan(src);
