@@ -35,7 +35,7 @@ mod world;
 
 use std::collections::HashMap;
 
-use crate::diag::{self, Diagnostic, codes};
+use crate::diag::{self, Diagnostic};
 use crate::graph::{self, EventKind, Expr, Objective, Point, PointId, PrimitiveKind, Program};
 use crate::syntax::{self, ast};
 use ast::{Item, Span};
@@ -178,10 +178,7 @@ impl Checker {
     /// from; the program is built only when no pass found an error.
     fn run(&mut self, file: &ast::File) {
         for e in &file.errors {
-            self.push(
-                Diagnostic::error(codes::SYNTAX, e.message.clone(), e.span, "here")
-                    .with_help("this statement is skipped; the rest of the file is still checked"),
-            );
+            self.push(e.to_diagnostic());
         }
         let (mut worlds, mut learns) = (Vec::new(), Vec::new());
         for item in &file.items {

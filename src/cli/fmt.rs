@@ -122,7 +122,7 @@ fn run_file(path: &Path, check: bool) -> Outcome {
         println!("{name}");
         return Outcome::Changed;
     }
-    match write_atomically(path, &formatted) {
+    match crate::files::write(path, formatted.as_bytes()) {
         Ok(()) => Outcome::Changed,
         Err(e) => {
             eprintln!("error: cannot write `{name}`: {e}");
@@ -131,45 +131,11 @@ fn run_file(path: &Path, check: bool) -> Outcome {
     }
 }
 
-/// Write a temporary file next to `path`, then rename it over `path`: a reader sees
-/// the old text or the new one, never half of it. The file keeps its permissions, and
-/// a symbolic link stays a link (the file it points to is replaced).
-fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    let resolved = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-    let path = resolved.as_path();
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let file_name = path
-        .file_name()
-        .map_or_else(|| "egraph".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = dir.join(format!(".{file_name}.egc-fmt-{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(text.as_bytes())?;
-        f.sync_all()?;
-        if let Ok(meta) = std::fs::metadata(path) {
-            std::fs::set_permissions(&tmp, meta.permissions())?;
-        }
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
-}
-
-/// Syntax errors as the checker reports them (miette's graphical report on stderr).
+/// Syntax errors as the checker reports them (miette's graphical report on stderr),
+/// from the parse alone.
 fn report_syntax_errors(errors: &[SyntaxError], name: &str, source: &str) {
-    let mut diagnostics: Vec<Diagnostic> = crate::check::check_source(source)
-        .diagnostics
-        .into_iter()
-        .filter(|d| d.code == diag::codes::SYNTAX)
-        .collect();
-    if diagnostics.is_empty() {
-        diagnostics = errors.iter().map(syntax_diagnostic).collect();
-    }
+    let mut diagnostics: Vec<Diagnostic> = errors.iter().map(SyntaxError::to_diagnostic).collect();
+    diag::sort(&mut diagnostics);
     let style = HumanStyle {
         color: super::common::use_color(),
         width: None,
@@ -180,8 +146,4 @@ fn report_syntax_errors(errors: &[SyntaxError], name: &str, source: &str) {
         "{name}: {n} syntax error{}; not formatted",
         if n == 1 { "" } else { "s" }
     );
-}
-
-fn syntax_diagnostic(e: &SyntaxError) -> Diagnostic {
-    Diagnostic::error(diag::codes::SYNTAX, e.message.clone(), e.span, "here")
 }

@@ -1,27 +1,9 @@
 //! The abstract syntax tree of an `.egraph` file. Every node carries its byte span.
 
-/// A byte range `[start, end)` in the source.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct Span {
-    pub start: usize,
-    pub end: usize,
-}
-
-impl Span {
-    pub fn new(start: usize, end: usize) -> Self {
-        Span { start, end }
-    }
-    pub fn len(&self) -> usize {
-        self.end - self.start
-    }
-    pub fn is_empty(&self) -> bool {
-        self.start == self.end
-    }
-    /// The smallest span covering both.
-    pub fn to(self, other: Span) -> Span {
-        Span::new(self.start.min(other.start), self.end.max(other.end))
-    }
-}
+// Spans belong to the diagnostics layer (labels point at them); the tree re-exports
+// them, as every node carries one.
+pub use super::error::{Limit, SyntaxError, SyntaxErrorKind, Unclosed};
+pub use crate::diag::Span;
 
 /// A name as written.
 #[derive(Clone, Debug, PartialEq)]
@@ -52,17 +34,6 @@ pub struct File {
 pub struct Comment {
     pub text: String,
     pub span: Span,
-}
-
-/// A statement that did not parse.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SyntaxError {
-    /// What the parser expected, in human words ("expected `;` or an operator").
-    pub message: String,
-    /// Where the parse failed (often a single position: length 0 or 1).
-    pub span: Span,
-    /// The whole skipped statement.
-    pub statement: Span,
 }
 
 #[derive(Clone, Debug, PartialEq)]
