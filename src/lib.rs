@@ -6,6 +6,9 @@
 //! [`sim`] (the built-in world); [`learn`] tunes a graph's parameters on top;
 //! [`diag`] and [`cli`] sit at the edges.
 
+// The parser pest derives without its `std` feature (see Cargo.toml) names `alloc`.
+extern crate alloc;
+
 pub mod check;
 pub mod cli;
 pub mod diag;

@@ -3,7 +3,6 @@
 
 pub mod ast;
 mod error;
-mod fast;
 mod keywords;
 mod parser;
 mod scan;

@@ -13,7 +13,7 @@ use super::ast::{
     LearnEntry, Limit, MaximizeDecl, PointRef, PortDecl, Span, StartDecl, StrLit, SyntaxError,
     SyntaxErrorKind, UnaryOp, Unclosed, WorldBlock, WorldEntry, WorldValue,
 };
-use super::{fast, keywords, scan};
+use super::{keywords, scan};
 
 #[derive(pest_derive::Parser)]
 #[grammar = "grammar/eventgraph.pest"]
@@ -29,13 +29,6 @@ pub const MAX_OPERATORS: usize = 1000;
 /// Parse a whole file. Never panics; every broken statement becomes one
 /// `SyntaxError` in `File::errors`, and parsing resumes at the next statement.
 pub fn parse(source: &str) -> File {
-    parse_with(source, true)
-}
-
-/// [`parse`], with or without the hand-written fast path for well-formed statements
-/// (without it, pest reads every statement: the reference the fast path is tested
-/// against).
-pub(super) fn parse_with(source: &str, fast_path: bool) -> File {
     let scanned = scan::scan(source);
     let mut file = File {
         comments: scanned.comments,
@@ -70,7 +63,7 @@ pub(super) fn parse_with(source: &str, fast_path: bool) -> File {
             pos = advance(source, pos, block.end);
             continue;
         }
-        match parse_statement(source, pos, &extent, &file.comments, fast_path) {
+        match parse_statement(source, pos, &extent, &file.comments) {
             Ok((item, end)) => {
                 file.items.push(item);
                 pos = advance(source, pos, end);
@@ -344,7 +337,6 @@ fn parse_statement(
     start: usize,
     extent: &scan::Extent,
     comments: &[super::ast::Comment],
-    fast_path: bool,
 ) -> Result<(Item, usize), SyntaxError> {
     let statement = Span::new(start, trim_end(source, start, extent.end, comments));
     if let Some(open) = extent.unterminated_comment {
@@ -354,9 +346,6 @@ fn parse_statement(
         return Err(too_deep(limit, start, statement));
     }
     let rest = &source[start..extent.end];
-    if fast_path && let Some(read) = fast::statement(rest, start) {
-        return Ok(read);
-    }
     let result = EventGraphParser::parse(Rule::statement_here, rest);
     let pairs = match result {
         Ok(pairs) => pairs,
