@@ -294,7 +294,7 @@ pub fn render_short(diagnostics: &[Diagnostic], file_name: &str, source: &str) -
     out
 }
 
-/// The JSON document of `egc check --format json` (language.md, *fixed* shape).
+/// The JSON document of `egc check --format json` (docs/diagnostics.md, "Output formats of `egc check`"; outside tools rely on its shape).
 #[derive(Clone, Debug, Serialize)]
 pub struct JsonReport {
     pub version: u32,

@@ -377,7 +377,7 @@ fn trim_end(source: &str, start: usize, end: usize, comments: &[super::ast::Comm
 
 // ---- error messages ---------------------------------------------------------------
 
-/// What a rule stands for in a message (style.md: lower-case, user tokens in backticks).
+/// What a rule stands for in a message (lower-case, the user's tokens in backticks, as rustc writes them).
 fn describe(rule: Rule) -> &'static str {
     match rule {
         Rule::semi => "`;`",
