@@ -3,8 +3,8 @@
 
 use egc::learn::functions::{ellipsoid, rastrigin};
 use egc::learn::{
-    Bounds, Budget, GenerationReport, Learner, OptimizerKind, RunResult, Settings, run_learner,
-    run_many, run_seed,
+    Bounds, Budget, GenerationReport, Learner, OptimizerKind, RunObserver, RunResult, Settings,
+    run_learner, run_learners, run_many, run_seed,
 };
 use std::sync::Mutex;
 
@@ -104,7 +104,7 @@ fn checkpoint_and_resume_give_the_same_result() {
             ..Settings::default()
         };
         let mut whole = Learner::new(kind, &bounds(), &settings, 3).expect("valid setup");
-        let uninterrupted = run_learner(&mut whole, budget, ellipsoid, |_, _| {});
+        let uninterrupted = run_learner(&mut whole, budget, ellipsoid, ());
 
         // Run to generation 37, checkpoint through JSON from inside the observer,
         // throw the learner away and resume from the text.
@@ -114,7 +114,7 @@ fn checkpoint_and_resume_give_the_same_result() {
             &mut first,
             Budget::Generations(37),
             ellipsoid,
-            |report, learner| {
+            |report: &GenerationReport, learner: &Learner| {
                 if report.generation == 37 {
                     checkpoint = Some(serde_json::to_string(learner).expect("serialisable"));
                 }
@@ -124,7 +124,7 @@ fn checkpoint_and_resume_give_the_same_result() {
         let text = checkpoint.expect("generation 37 was reported");
         let mut resumed: Learner = serde_json::from_str(&text).expect("deserialisable");
         assert_eq!(resumed.history().len(), 38);
-        let result = run_learner(&mut resumed, budget, ellipsoid, |_, _| {});
+        let result = run_learner(&mut resumed, budget, ellipsoid, ());
         assert_eq!(bits(&result), bits(&uninterrupted), "{kind}");
         // and the resumed state serialises to the same text as the uninterrupted one
         assert_eq!(
@@ -161,7 +161,7 @@ fn damaged_checkpoints_are_errors_not_panics() {
     let settings = Settings::default();
     for kind in OptimizerKind::ALL {
         let mut learner = Learner::new(kind, &bounds(), &settings, 0).expect("valid setup");
-        run_learner(&mut learner, Budget::Generations(3), ellipsoid, |_, _| {});
+        run_learner(&mut learner, Budget::Generations(3), ellipsoid, ());
         let text = serde_json::to_string(&learner).expect("serialisable");
         assert!(serde_json::from_str::<Learner>(&text[..text.len() / 2]).is_err());
         // shorten every parameter vector in the state by one entry, wherever it is
@@ -188,7 +188,7 @@ fn damaged_checkpoints_are_errors_not_panics() {
     // a population smaller than the parents it is said to draw
     let mut learner =
         Learner::new(OptimizerKind::MggSpx, &bounds(), &settings, 0).expect("valid setup");
-    run_learner(&mut learner, Budget::Generations(2), ellipsoid, |_, _| {});
+    run_learner(&mut learner, Budget::Generations(2), ellipsoid, ());
     let mut value = serde_json::to_value(&learner).expect("serialisable");
     let population = value["optimizer"]["mgg-spx"]["population"]
         .as_array_mut()
@@ -199,4 +199,76 @@ fn damaged_checkpoints_are_errors_not_panics() {
         err.to_string().contains("inconsistent optimiser state"),
         "{err}"
     );
+}
+
+/// Stops a run once it has made `after` generations, and counts what it saw.
+struct StopAfter<'a> {
+    after: usize,
+    /// Generations seen, ends seen.
+    seen: &'a mut (usize, usize),
+}
+
+impl RunObserver for StopAfter<'_> {
+    fn proceed(&mut self, learner: &Learner) -> bool {
+        learner.history().len() < self.after
+    }
+    fn generation(&mut self, _report: &GenerationReport, _learner: &Learner) {
+        self.seen.0 += 1;
+    }
+    fn end(&mut self, _learner: &Learner) {
+        self.seen.1 += 1;
+    }
+}
+
+#[test]
+fn runs_stopped_by_their_observers_continue_to_the_uninterrupted_result() {
+    let settings = Settings {
+        seed: 5,
+        ..Settings::default()
+    };
+    let budget = Budget::Generations(30);
+    let fresh = |kind| -> Vec<Learner> {
+        (0..3)
+            .map(|r| Learner::new(kind, &bounds(), &settings, r).expect("valid setup"))
+            .collect()
+    };
+    for kind in OptimizerKind::ALL {
+        let mut whole = fresh(kind);
+        let uninterrupted = run_learners(&mut whole, budget, rastrigin, vec![(); 3]);
+
+        let mut cut = fresh(kind);
+        let mut seen = [(0, 0); 3];
+        let observers = seen
+            .iter_mut()
+            .enumerate()
+            .map(|(r, seen)| StopAfter {
+                after: 5 + 4 * r,
+                seen,
+            })
+            .collect();
+        let partial = run_learners(&mut cut, budget, rastrigin, observers);
+        for (r, p) in partial.iter().enumerate() {
+            assert_eq!(
+                p.history.len(),
+                5 + 4 * r,
+                "{kind}: run {r} stopped where asked"
+            );
+            assert_eq!(seen[r], (5 + 4 * r, 1), "{kind}: every generation, one end");
+        }
+        let resumed = run_learners(&mut cut, budget, rastrigin, vec![(); 3]);
+        for (a, b) in resumed.iter().zip(&uninterrupted) {
+            assert_eq!(bits(a), bits(b), "{kind} run {}", a.run);
+        }
+    }
+    // a run whose budget is already spent makes no generation, and still ends once
+    let mut learner =
+        Learner::new(OptimizerKind::MggSpx, &bounds(), &settings, 0).expect("valid setup");
+    run_learner(&mut learner, Budget::Generations(3), rastrigin, ());
+    let mut seen = (0, 0);
+    let watch = StopAfter {
+        after: usize::MAX,
+        seen: &mut seen,
+    };
+    run_learner(&mut learner, Budget::Generations(3), rastrigin, watch);
+    assert_eq!(seen, (0, 1));
 }

@@ -22,6 +22,15 @@ pub enum Budget {
     Evaluations(usize),
 }
 
+impl std::fmt::Display for Budget {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Generations(g) => write!(f, "{g} generations"),
+            Self::Evaluations(e) => write!(f, "{e} evaluations"),
+        }
+    }
+}
+
 /// What the observer sees after each generation: enough to redraw a learning curve and
 /// to log every evaluation (run, generation, fitness, parameters).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -200,9 +209,33 @@ impl Learner {
     }
 }
 
-/// Runs (or resumes) `learner` until the budget is spent. The observer is called after
-/// each generation with the report and the learner, which it may serialise as a
-/// checkpoint.
+/// Watches one run generation by generation, and may stop it between generations (an
+/// interruption, an error elsewhere): the learner it leaves behind can be resumed.
+/// A closure `FnMut(&GenerationReport, &Learner)` is an observer that never stops a run.
+pub trait RunObserver {
+    /// Before each generation the budget allows: `false` stops the run there.
+    fn proceed(&mut self, _learner: &Learner) -> bool {
+        true
+    }
+    /// After each generation, with its report and the learner (which it may serialise
+    /// as a checkpoint).
+    fn generation(&mut self, report: &GenerationReport, learner: &Learner);
+    /// Once, when the run stops: its budget spent, or stopped by [`Self::proceed`].
+    fn end(&mut self, _learner: &Learner) {}
+}
+
+impl<F: FnMut(&GenerationReport, &Learner)> RunObserver for F {
+    fn generation(&mut self, report: &GenerationReport, learner: &Learner) {
+        self(report, learner)
+    }
+}
+
+/// The observer that watches nothing.
+impl RunObserver for () {
+    fn generation(&mut self, _report: &GenerationReport, _learner: &Learner) {}
+}
+
+/// Runs (or resumes) `learner` until the budget is spent or the observer stops it.
 pub fn run_learner<E, O>(
     learner: &mut Learner,
     budget: Budget,
@@ -211,13 +244,36 @@ pub fn run_learner<E, O>(
 ) -> RunResult
 where
     E: Fn(&[f64]) -> f64 + Sync,
-    O: FnMut(&GenerationReport, &Learner),
+    O: RunObserver,
 {
-    while learner.has_budget(budget) {
+    while learner.has_budget(budget) && observer.proceed(learner) {
         let report = learner.step(&evaluate);
-        observer(&report, learner);
+        observer.generation(&report, learner);
     }
+    observer.end(learner);
     learner.result()
+}
+
+/// Runs (or resumes) every learner in parallel (rayon), each watched by its own
+/// observer (`observers[i]` watches `learners[i]`); results in the learners' order.
+/// This is the one parallel loop over runs: an experiment's runs are independent, so
+/// how they are scheduled changes nothing but the order the observers are called in.
+pub fn run_learners<E, O>(
+    learners: &mut [Learner],
+    budget: Budget,
+    evaluate: E,
+    observers: Vec<O>,
+) -> Vec<RunResult>
+where
+    E: Fn(&[f64]) -> f64 + Sync,
+    O: RunObserver + Send,
+{
+    assert_eq!(learners.len(), observers.len(), "one observer per learner");
+    learners
+        .par_iter_mut()
+        .zip(observers)
+        .map(|(learner, observer)| run_learner(learner, budget, &evaluate, observer))
+        .collect()
 }
 
 /// One run (run index 0 of master seed `settings.seed`).
@@ -234,9 +290,12 @@ where
     O: FnMut(&GenerationReport),
 {
     let mut learner = Learner::new(kind, bounds, settings, 0)?;
-    Ok(run_learner(&mut learner, budget, evaluate, |r, _| {
-        observer(r)
-    }))
+    Ok(run_learner(
+        &mut learner,
+        budget,
+        evaluate,
+        |r: &GenerationReport, _: &Learner| observer(r),
+    ))
 }
 
 /// `runs` independent runs in parallel, run r seeded with [`run_seed`]`(settings.seed,
@@ -258,8 +317,7 @@ where
     let mut learners = (0..runs)
         .map(|r| Learner::new(kind, bounds, settings, r))
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(learners
-        .par_iter_mut()
-        .map(|learner| run_learner(learner, budget, &evaluate, |r, _| observer(r)))
-        .collect())
+    let observer = &observer;
+    let observers = vec![move |r: &GenerationReport, _: &Learner| observer(r); runs];
+    Ok(run_learners(&mut learners, budget, evaluate, observers))
 }

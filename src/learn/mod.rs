@@ -24,8 +24,8 @@ use serde::{Deserialize, Serialize};
 
 pub use cma::Cma;
 pub use driver::{
-    Budget, GenerationReport, GenerationSummary, Learner, RunResult, run, run_learner, run_many,
-    run_seed,
+    Budget, GenerationReport, GenerationSummary, Learner, RunObserver, RunResult, run, run_learner,
+    run_learners, run_many, run_seed,
 };
 pub use mgg::Mgg;
 pub use random::RandomSearch;
