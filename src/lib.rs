@@ -3,14 +3,16 @@
 //! The modules follow the pipeline from text to torque:
 //! [`syntax`] (text -> AST with spans) -> [`check`] (semantic passes, Constraints 1-8,
 //! lowering) -> [`graph`] (the compiled EventGraph) -> [`exec`] (the dispatcher) <->
-//! [`sim`] (the built-in world); [`learn`] tunes a graph's parameters on top;
-//! [`diag`] and [`cli`] sit at the edges.
+//! [`sim`] (the built-in world); [`learn`] tunes a parameter vector and [`experiment`]
+//! a graph's parameters with it, on disk; [`diag`] and [`cli`] sit at the edges.
 
 pub mod check;
 pub mod cli;
 pub mod diag;
 pub mod exec;
+pub mod experiment;
 pub mod fmt;
+pub mod fsutil;
 pub mod graph;
 pub mod learn;
 pub mod lsp;

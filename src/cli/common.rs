@@ -1,11 +1,13 @@
 //! What several subcommands share: loading a checked program, writing files safely.
 
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::Path;
 
 use crate::check::{Checked, check_source};
 use crate::diag::{self, HumanStyle};
 use crate::graph::Program;
+
+pub use crate::fsutil::write_atomic;
 
 /// Colour only for a terminal, and never when `NO_COLOR` is set (to anything but "").
 pub fn use_color() -> bool {
@@ -42,29 +44,4 @@ pub fn load_program(path: &Path) -> Result<(Program, Checked, String), u8> {
             Err(super::EXIT_ERRORS)
         }
     }
-}
-
-/// Write a file so that it is either the old one or the complete new one: write a
-/// temporary file beside it, then rename it into place.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file name"))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp{}",
-        file_name.to_string_lossy(),
-        std::process::id()
-    ));
-    {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-    }
-    std::fs::rename(&tmp, path).inspect_err(|_| {
-        let _ = std::fs::remove_file(&tmp);
-    })
 }

@@ -5,7 +5,6 @@ mod common;
 mod compare;
 mod learn;
 mod params;
-pub mod rewrite;
 mod simulate;
 
 pub use common::{load_program, write_atomic};

@@ -1,0 +1,515 @@
+//! A learning experiment on disk: a file's `learn` values tuned in several independent
+//! runs of the [`learn`](crate::learn) driver, checkpointed so that an interrupted
+//! experiment can be resumed, and its results written.
+//!
+//! The experiment's directory holds:
+//! - `input.egraph`, `settings.json`: what is being learned, and how (for resuming);
+//! - `runs/run-NN.json`, `runs/run-NN.evals.csv`: each run's checkpoint (at the run's
+//!   end, its result) and log ([`RunFiles`]);
+//! - `curve.csv`, `curve.svg`: the learning curves (thesis Fig. 5.3);
+//! - `evaluations.csv`: every evaluation (run, generation, fitness, parameters);
+//! - `best.params.json`, `best.egraph`, `best-motion.svg`: the best candidate of all runs;
+//! - `summary.json`: settings, seeds, best fitness per run, wall time ([`Summary`]).
+//!
+//! A run depends only on the plan and its index (its seed is the one it has among all
+//! runs), and writes only its own files; the results are built from the runs' results
+//! alone. So [`Experiment::run_one`] and [`Experiment::write_results`] are separate
+//! steps, and [`Experiment::run`] is the two of them for every run at once.
+
+mod curve;
+mod params;
+mod plan;
+mod results;
+mod rewrite;
+mod run_files;
+mod summary;
+
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::Instant;
+
+use crate::exec::episode::{EpisodeOptions, run_episode};
+use crate::fsutil::write_atomic;
+use crate::graph::Program;
+use crate::learn::{self, Bounds, Budget, GenerationReport, LearnError, Learner, Optimizer};
+use crate::syntax::ast::Span;
+
+pub use curve::mean_curves_svg;
+pub use params::ParamsFile;
+pub use plan::{MissedObjective, Plan, Request};
+pub use results::{DrawMotion, Outcome, Results};
+pub use rewrite::with_values;
+pub use run_files::RunFiles;
+pub use summary::{Apex, FinalStats, Flight, RunMotion, RunSummary, Summary};
+
+use run_files::RunRecorder;
+
+/// What can go wrong. Messages follow the diagnostics style: lower-case, no final period.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error(transparent)]
+    Learn(#[from] LearnError),
+    #[error("`--runs` must be at least 1")]
+    NoRuns,
+    #[error("`--jobs` must be at least 1")]
+    NoJobs,
+    #[error("cannot start {jobs} worker threads: {reason}")]
+    Threads { jobs: usize, reason: String },
+    #[error("`{file}` has no `maximize` statement: there is nothing to learn for")]
+    NoObjective { file: String },
+    #[error("`{}` holds no experiment to resume: {source}", dir.display())]
+    NoExperiment {
+        dir: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("`{}` already holds an experiment: continue it with `--resume {}` or choose another `--out`", dir.display(), dir.display())]
+    Exists { dir: PathBuf },
+    #[error("`{}` holds no learning results: {source}", dir.display())]
+    NoResults {
+        dir: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot {action} `{path}`: {source}")]
+    File {
+        action: &'static str,
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("cannot read `{path}`: {reason}")]
+    Unreadable { path: String, reason: String },
+    #[error("`{path}` is damaged: {reason}")]
+    Damaged { path: String, reason: String },
+    #[error("cannot write into `{}`: {source}", dir.display())]
+    Layout {
+        dir: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot write the results into `{}`: {source}", dir.display())]
+    Results {
+        dir: PathBuf,
+        source: std::io::Error,
+    },
+}
+
+impl Error {
+    fn file(action: &'static str, path: &Path, source: std::io::Error) -> Self {
+        Error::File {
+            action,
+            path: path.display().to_string(),
+            source,
+        }
+    }
+}
+
+/// What an experiment tells its watcher as it goes (the command line draws a progress
+/// display). Runs go on in parallel, so it is called from several threads.
+pub trait Observer: Sync {
+    /// After each generation of any run.
+    fn generation(&self, report: &GenerationReport);
+    /// When run `learner.run()` has spent its budget: the `finished`-th of `runs`.
+    fn run_finished(&self, learner: &Learner, finished: usize, runs: usize);
+    /// When the runs have stopped, before the results are written.
+    fn runs_ended(&self) {}
+}
+
+/// The observer that watches nothing.
+impl Observer for () {
+    fn generation(&self, _report: &GenerationReport) {}
+    fn run_finished(&self, _learner: &Learner, _finished: usize, _runs: usize) {}
+}
+
+/// The stored experiment in a directory: its source and plan.
+pub struct Stored {
+    pub source: String,
+    pub plan: Plan,
+}
+
+impl Stored {
+    /// Read `input.egraph` and `settings.json` in `dir`.
+    pub fn read(dir: &Path) -> Result<Self, Error> {
+        let source =
+            std::fs::read_to_string(dir.join("input.egraph")).map_err(|e| Error::NoExperiment {
+                dir: dir.to_path_buf(),
+                source: e,
+            })?;
+        let path = format!("{}/settings.json", dir.display());
+        let text = std::fs::read_to_string(dir.join("settings.json")).map_err(|e| Error::File {
+            action: "read",
+            path: path.clone(),
+            source: e,
+        })?;
+        let plan = serde_json::from_str(&text).map_err(|e| Error::Damaged {
+            path,
+            reason: e.to_string(),
+        })?;
+        Ok(Stored { source, plan })
+    }
+}
+
+/// An experiment: a plan for a checked program, and the directory it lives in.
+pub struct Experiment {
+    dir: PathBuf,
+    plan: Plan,
+    source: String,
+    program: Program,
+    /// The span of each parameter's INIT in `source` (for `best.egraph`).
+    init_spans: Vec<Span>,
+    bounds: Bounds,
+}
+
+/// What the runs of one [`Experiment::run`] share.
+struct Shared<'a> {
+    budget: Budget,
+    param_count: usize,
+    runs: usize,
+    observer: &'a dyn Observer,
+    stop: &'a AtomicBool,
+    /// The first error of any run; it stops every run.
+    error: Mutex<Option<Error>>,
+    failed: AtomicBool,
+    finished: AtomicUsize,
+}
+
+impl Shared<'_> {
+    fn stopped(&self) -> bool {
+        self.stop.load(Ordering::SeqCst) || self.failed.load(Ordering::SeqCst)
+    }
+
+    fn fail(&self, e: Error) {
+        self.error
+            .lock()
+            .expect("no panics while holding it")
+            .get_or_insert(e);
+        self.failed.store(true, Ordering::SeqCst);
+    }
+
+    fn run_finished(&self, learner: &Learner) {
+        let n = self.finished.fetch_add(1, Ordering::SeqCst) + 1;
+        self.observer.run_finished(learner, n, self.runs);
+    }
+}
+
+/// A thread pool of `jobs` workers [default: all cores]. Results do not depend on it.
+pub fn workers(jobs: Option<usize>) -> Result<rayon::ThreadPool, Error> {
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if jobs == 0 {
+        return Err(Error::NoJobs);
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| Error::Threads {
+            jobs,
+            reason: e.to_string(),
+        })
+}
+
+impl Experiment {
+    /// The experiment `plan` for `program` (checked from `source`) in `dir`; the
+    /// program must have an objective and parameters with valid bounds.
+    pub fn new(
+        dir: PathBuf,
+        plan: Plan,
+        source: String,
+        program: Program,
+        init_spans: Vec<Span>,
+    ) -> Result<Self, Error> {
+        if program.graph.objective.is_none() {
+            return Err(Error::NoObjective { file: plan.file });
+        }
+        let params = &program.graph.params;
+        let bounds = Bounds::new(
+            params.iter().map(|p| p.lo).collect(),
+            params.iter().map(|p| p.hi).collect(),
+            program.graph.initial_params(),
+        )?;
+        Ok(Self {
+            dir,
+            plan,
+            source,
+            program,
+            init_spans,
+            bounds,
+        })
+    }
+
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    pub fn bounds(&self) -> &Bounds {
+        &self.bounds
+    }
+
+    fn runs_dir(&self) -> PathBuf {
+        self.dir.join("runs")
+    }
+
+    /// Lay out a new experiment's directory; one that holds an experiment already is
+    /// left alone.
+    pub fn create(&self) -> Result<(), Error> {
+        let dir = &self.dir;
+        if dir.join("settings.json").exists() {
+            return Err(Error::Exists { dir: dir.clone() });
+        }
+        let runs = self.runs_dir();
+        std::fs::create_dir_all(&runs).map_err(|e| Error::file("create", &runs, e))?;
+        let plan = serde_json::to_string_pretty(&self.plan).expect("plain data");
+        write_atomic(&dir.join("input.egraph"), self.source.as_bytes())
+            .and_then(|_| write_atomic(&dir.join("settings.json"), plan.as_bytes()))
+            .map_err(|e| Error::Layout {
+                dir: dir.clone(),
+                source: e,
+            })
+    }
+
+    /// Run `run` as last checkpointed, or from its start.
+    pub fn learner(&self, run: usize) -> Result<Learner, Error> {
+        let files = RunFiles::new(&self.runs_dir(), run);
+        match files.load()? {
+            Some(l) => Ok(l),
+            None => {
+                files.discard_log();
+                let plan = &self.plan;
+                Ok(Learner::new(
+                    plan.optimizer,
+                    &self.bounds,
+                    &plan.settings,
+                    run,
+                )?)
+            }
+        }
+    }
+
+    /// Every run, as last checkpointed or from its start, in run order.
+    pub fn learners(&self) -> Result<Vec<Learner>, Error> {
+        (0..self.plan.runs).map(|r| self.learner(r)).collect()
+    }
+
+    /// Evaluations one run makes in all.
+    pub fn evaluations_per_run(&self, learners: &[Learner]) -> usize {
+        learners.first().map_or(0, |l| {
+            self.plan.evaluations_per_run(l.optimizer().batch_size())
+        })
+    }
+
+    /// A candidate's fitness: the objective of one episode, stopped at the objective's
+    /// event; NaN (a failed evaluation) if the run diverges, or if the event never
+    /// occurs and the plan says such a candidate fails.
+    fn evaluate(&self, x: &[f64]) -> f64 {
+        let options = EpisodeOptions {
+            record: false,
+            stop_at_objective: true,
+        };
+        run_episode(&self.program, x, options).map_or(f64::NAN, |e| {
+            if self.plan.missed_objective == MissedObjective::Fail && !e.objective_event_occurred {
+                f64::NAN
+            } else {
+                e.fitness()
+            }
+        })
+    }
+
+    fn shared<'a>(
+        &self,
+        observer: &'a dyn Observer,
+        stop: &'a AtomicBool,
+        finished: usize,
+    ) -> Shared<'a> {
+        Shared {
+            budget: self.plan.budget,
+            param_count: self.bounds.dimension(),
+            runs: self.plan.runs,
+            observer,
+            stop,
+            error: Mutex::new(None),
+            failed: AtomicBool::new(false),
+            finished: AtomicUsize::new(finished),
+        }
+    }
+
+    /// Continue one run until its budget is spent or `stop` is set, logging and
+    /// checkpointing it into its own files (at its end, its checkpoint is its result).
+    pub fn run_one(
+        &self,
+        learner: &mut Learner,
+        stop: &AtomicBool,
+        observer: &dyn Observer,
+    ) -> Result<(), Error> {
+        let shared = self.shared(observer, stop, 0);
+        let files = RunFiles::new(&self.runs_dir(), learner.run());
+        let recorder = RunRecorder::new(files, &shared)?;
+        learn::run_learner(
+            learner,
+            self.plan.budget,
+            |x: &[f64]| self.evaluate(x),
+            recorder,
+        );
+        shared
+            .error
+            .into_inner()
+            .expect("no panics")
+            .map_or(Ok(()), Err)
+    }
+
+    /// Continue every run in parallel on `pool` until its budget is spent or `stop` is
+    /// set (or a run fails, which stops them all), then write the results. An
+    /// interrupted experiment's results are those of what has been done.
+    pub fn run(
+        &self,
+        learners: &mut [Learner],
+        pool: &rayon::ThreadPool,
+        stop: &AtomicBool,
+        observer: &dyn Observer,
+        draw_motion: DrawMotion,
+    ) -> Result<Outcome, Error> {
+        let budget = self.plan.budget;
+        let done = learners.iter().filter(|l| !l.has_budget(budget)).count();
+        let shared = self.shared(observer, stop, done);
+        let started = Instant::now();
+        let recorders = learners
+            .iter()
+            .map(|l| RunRecorder::new(RunFiles::new(&self.runs_dir(), l.run()), &shared))
+            .collect::<Result<Vec<_>, _>>()?;
+        pool.install(|| {
+            learn::run_learners(learners, budget, |x: &[f64]| self.evaluate(x), recorders)
+        });
+        observer.runs_ended();
+        let wall = started.elapsed().as_secs_f64();
+        if let Some(e) = shared.error.into_inner().expect("no panics") {
+            return Err(e);
+        }
+        self.write_results(learners, draw_motion, wall, pool.current_num_threads())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The hop example with a short time limit, so each evaluation is cheap.
+    fn experiment(dir: &Path) -> Experiment {
+        let source = std::fs::read_to_string("examples/thesis/hop.egraph")
+            .expect("the example")
+            .replace("duration = 4.0;", "duration = 0.9;");
+        let mut checked = crate::check::check_source(&source);
+        let program = checked.program.take().expect("the example checks");
+        let request = Request {
+            runs: Some(3),
+            generations: Some(2),
+            seed: Some(11),
+            optimizer: Some("random".into()),
+            ..Request::default()
+        };
+        let plan = Plan::new(&request, &program.learn, "hop.egraph").expect("a valid plan");
+        let spans = checked.param_spans.iter().map(|s| s.init).collect();
+        let exp = Experiment::new(dir.to_path_buf(), plan, source, program, spans).expect("valid");
+        exp.create().expect("a fresh directory");
+        exp
+    }
+
+    fn no_drawing(_: &Program, _: &crate::exec::episode::Episode) -> svg::Document {
+        svg::Document::new()
+    }
+
+    fn read(dir: &Path, name: &str) -> String {
+        std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+    }
+
+    /// Stops the experiment after the first generation it sees.
+    struct StopAtOnce<'a>(&'a AtomicBool);
+
+    impl Observer for StopAtOnce<'_> {
+        fn generation(&self, _report: &GenerationReport) {
+            self.0.store(true, Ordering::SeqCst);
+        }
+        fn run_finished(&self, _learner: &Learner, _finished: usize, _runs: usize) {}
+    }
+
+    /// Every file a run or the results leave, alike in two directories (but the wall
+    /// time in the summary).
+    fn assert_same_results(a: &Path, b: &Path, what: &str) {
+        for run in 0..3 {
+            let files = RunFiles::new(Path::new("runs"), run);
+            for f in [files.checkpoint, files.evals] {
+                let f = f.to_str().expect("a plain path");
+                assert_eq!(read(a, f), read(b, f), "{what}: {f}");
+            }
+        }
+        for f in [
+            "curve.csv",
+            "evaluations.csv",
+            "best.params.json",
+            "best.egraph",
+        ] {
+            assert_eq!(read(a, f), read(b, f), "{what}: {f}");
+        }
+        let summary = |d: &Path| -> Summary {
+            let mut s = Results::read(d).expect("results").summary;
+            s.wall_time_s = 0.0;
+            s
+        };
+        assert_eq!(summary(a), summary(b), "{what}: summary.json");
+    }
+
+    #[test]
+    fn runs_one_by_one_and_resumed_runs_give_the_results_of_all_runs_at_once() {
+        let tmp = tempfile::tempdir().expect("a temporary directory");
+        let dir = |name: &str| tmp.path().join(name);
+        let go = AtomicBool::new(false);
+        let pool = workers(Some(2)).expect("threads");
+
+        let whole = experiment(&dir("all"));
+        let mut learners = whole.learners().expect("fresh runs");
+        let outcome = whole
+            .run(&mut learners, &pool, &go, &(), no_drawing)
+            .expect("the runs");
+        let s = &outcome.summary;
+        assert!(!s.interrupted);
+        // Every run made its 20 + 2 x 8 evaluations, with its own seed.
+        let seeds: Vec<u64> = s.runs.iter().map(|r| r.seed).collect();
+        assert_eq!(
+            seeds,
+            (0..3).map(|r| learn::run_seed(11, r)).collect::<Vec<_>>()
+        );
+        assert!(s.runs.iter().all(|r| r.evaluations == 36 && r.finished));
+
+        // Each run on its own, in reverse order, then the results from the runs' files.
+        let single = experiment(&dir("each"));
+        for run in (0..3).rev() {
+            let mut learner = single.learner(run).expect("a fresh run");
+            single.run_one(&mut learner, &go, &()).expect("the run");
+        }
+        let learners = single.learners().expect("the runs' results");
+        single
+            .write_results(&learners, no_drawing, 0.0, 2)
+            .expect("the results");
+        assert_same_results(&dir("all"), &dir("each"), "run by run");
+
+        // Stopped after the first generation on one thread (one run has begun, the
+        // others have not), then resumed.
+        let cut = experiment(&dir("cut"));
+        let stop = AtomicBool::new(false);
+        let mut learners = cut.learners().expect("fresh runs");
+        let one = workers(Some(1)).expect("a thread");
+        let partial = cut
+            .run(&mut learners, &one, &stop, &StopAtOnce(&stop), no_drawing)
+            .expect("the runs so far");
+        assert!(partial.summary.interrupted);
+        let made: Vec<usize> = partial.summary.runs.iter().map(|r| r.evaluations).collect();
+        assert_eq!(made.iter().filter(|&&n| n == 20).count(), 1, "{made:?}");
+        assert_eq!(made.iter().filter(|&&n| n == 0).count(), 2, "{made:?}");
+        let stored = Stored::read(&dir("cut")).expect("the stored experiment");
+        assert_eq!(&stored.plan, cut.plan());
+        assert!(matches!(cut.create(), Err(Error::Exists { .. })));
+        let mut learners = cut.learners().expect("the checkpoints");
+        cut.run(&mut learners, &pool, &go, &(), no_drawing)
+            .expect("the rest");
+        assert_same_results(&dir("all"), &dir("cut"), "resumed");
+    }
+}

@@ -1,0 +1,270 @@
+//! The results of all runs, built from the runs' own results (their final learners and
+//! logs): `curve.csv`, `curve.svg`, `evaluations.csv`, `best.params.json`,
+//! `best.egraph`, `best-motion.svg` and `summary.json`; and reading them back.
+
+use std::path::Path;
+
+use crate::exec::RuntimeDiagnostic;
+use crate::exec::episode::{Episode, EpisodeOptions, run_episode};
+use crate::fsutil::write_atomic;
+use crate::graph::Program;
+use crate::learn::{Learner, Optimizer, stats};
+use crate::sim::motion::Motion;
+
+use super::summary::{FinalStats, RunMotion, RunSummary, Summary};
+use super::{Error, Experiment, ParamsFile, RunFiles, curve, rewrite};
+
+/// Draws a run of the program (`best-motion.svg`); the simulate command's drawing.
+pub type DrawMotion = fn(&Program, &Episode) -> svg::Document;
+
+/// What writing the results found out, besides the files.
+pub struct Outcome {
+    pub summary: Summary,
+    /// The runtime warnings of the best candidate's run: what only running it shows
+    /// (a joint past its range, say) is worth knowing before one trusts its number.
+    pub best_warnings: Vec<RuntimeDiagnostic>,
+}
+
+/// The best candidate over all runs (the lowest run index wins a tie, so the choice
+/// does not depend on scheduling).
+fn best_of(learners: &[Learner]) -> Option<(Vec<f64>, f64)> {
+    let mut best: Option<(Vec<f64>, f64)> = None;
+    for l in learners {
+        if let Some((x, f)) = l.optimizer().best()
+            && f.is_finite()
+            && best.as_ref().is_none_or(|(_, b)| f > *b)
+        {
+            best = Some((x.to_vec(), f));
+        }
+    }
+    best
+}
+
+/// A run of the program that keeps its trajectory, to the time limit.
+fn replay(program: &Program, x: &[f64]) -> Option<Episode> {
+    let options = EpisodeOptions {
+        record: true,
+        stop_at_objective: false,
+    };
+    run_episode(program, x, options).ok()
+}
+
+/// Run the best candidate of `learner` and say what its motion is.
+fn run_motion(program: &Program, learner: &Learner) -> Option<RunMotion> {
+    let (x, _) = learner.optimizer().best()?;
+    let ep = replay(program, x)?;
+    let m = Motion::of(&program.world, ep.trajectory.iter().map(|s| &s.obs));
+    Some(RunMotion {
+        clean_hop: m.clean_hop.is_some(),
+        flight: m.telling_flight().map(Into::into),
+    })
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+impl Experiment {
+    /// Write the results of `learners`, the runs of this experiment in run order (a
+    /// run that stopped early counts with what it reached).
+    pub fn write_results(
+        &self,
+        learners: &[Learner],
+        draw_motion: DrawMotion,
+        wall_time_s: f64,
+        jobs: usize,
+    ) -> Result<Outcome, Error> {
+        self.try_write_results(learners, draw_motion, wall_time_s, jobs)
+            .map_err(|source| Error::Results {
+                dir: self.dir.clone(),
+                source,
+            })
+    }
+
+    fn try_write_results(
+        &self,
+        learners: &[Learner],
+        draw_motion: DrawMotion,
+        wall_time_s: f64,
+        jobs: usize,
+    ) -> std::io::Result<Outcome> {
+        let (dir, plan, program) = (&self.dir, &self.plan, &self.program);
+        let names: Vec<String> = program
+            .graph
+            .params
+            .iter()
+            .map(|p| p.name.clone())
+            .collect();
+        let mut curve = String::from("run,generation,evaluations,population_best,best\n");
+        for l in learners {
+            for h in l.history() {
+                curve.push_str(&format!(
+                    "{},{},{},{:?},{:?}\n",
+                    l.run(),
+                    h.generation,
+                    h.evaluations,
+                    h.population_best,
+                    h.best
+                ));
+            }
+        }
+        write_atomic(&dir.join("curve.csv"), curve.as_bytes())?;
+        // evaluations.csv: the per-run logs, in run order.
+        let mut evals = String::from("run,generation,fitness");
+        for n in &names {
+            evals.push(',');
+            evals.push_str(&csv_field(n));
+        }
+        evals.push('\n');
+        for l in learners {
+            if let Ok(text) =
+                std::fs::read_to_string(RunFiles::new(&self.runs_dir(), l.run()).evals)
+            {
+                evals.push_str(&text);
+            }
+        }
+        write_atomic(&dir.join("evaluations.csv"), evals.as_bytes())?;
+        let chart = curve::curve_svg(plan, learners);
+        write_atomic(&dir.join("curve.svg"), chart.to_string().as_bytes())?;
+        // The best of all runs.
+        let best = best_of(learners);
+        let mut best_warnings = Vec::new();
+        if let Some((x, f)) = &best {
+            let params = ParamsFile::new(&program.graph, x, Some(*f));
+            let text = serde_json::to_string_pretty(&params).expect("plain data");
+            write_atomic(&dir.join("best.params.json"), text.as_bytes())?;
+            let best_source = rewrite::with_values(&self.source, &self.init_spans, x);
+            write_atomic(&dir.join("best.egraph"), best_source.as_bytes())?;
+            if let Some(ep) = replay(program, x) {
+                let doc = draw_motion(program, &ep);
+                write_atomic(&dir.join("best-motion.svg"), doc.to_string().as_bytes())?;
+                best_warnings = ep.diagnostics;
+            }
+        }
+        let finals: Vec<f64> = learners
+            .iter()
+            .filter_map(|l| l.optimizer().best().map(|(_, f)| f))
+            .filter(|f| f.is_finite())
+            .collect();
+        let final_best = (!finals.is_empty()).then(|| {
+            let s = stats::summary(&finals);
+            FinalStats {
+                mean: s.mean,
+                std_dev: s.std_dev,
+                min: s.min,
+                q1: s.q1,
+                median: s.median,
+                q3: s.q3,
+                max: s.max,
+            }
+        });
+        let best_run = learners
+            .iter()
+            .filter_map(|l| l.optimizer().best().map(|(_, f)| (l.run(), f)))
+            .filter(|(_, f)| f.is_finite())
+            .fold(None::<(usize, f64)>, |acc, (r, f)| match acc {
+                Some((_, b)) if b >= f => acc,
+                _ => Some((r, f)),
+            });
+        let runs = learners
+            .iter()
+            .map(|l| RunSummary {
+                run: l.run(),
+                seed: l.seed(),
+                evaluations: l.optimizer().evaluations(),
+                generations: l.history().len(),
+                best_fitness: l
+                    .optimizer()
+                    .best()
+                    .map(|(_, f)| f)
+                    .filter(|f| f.is_finite()),
+                motion: run_motion(program, l),
+                finished: !l.has_budget(plan.budget),
+            })
+            .collect();
+        let summary = Summary {
+            version: 1,
+            file: plan.file.clone(),
+            optimizer: plan.optimizer,
+            mutation_mode: plan.settings.mutation_mode,
+            missed_objective: plan.missed_objective,
+            settings: plan.settings.clone(),
+            budget: plan.budget,
+            master_seed: plan.settings.seed,
+            runs,
+            final_best,
+            best_run: best_run.map(|(r, _)| r),
+            best_fitness: best.as_ref().map(|(_, f)| *f),
+            parameters: names,
+            interrupted: learners.iter().any(|l| l.has_budget(plan.budget)),
+            wall_time_s,
+            jobs,
+        };
+        let text = serde_json::to_string_pretty(&summary).expect("plain data");
+        write_atomic(&dir.join("summary.json"), text.as_bytes())?;
+        Ok(Outcome {
+            summary,
+            best_warnings,
+        })
+    }
+}
+
+/// The results of an experiment as `compare` reads them.
+pub struct Results {
+    pub summary: Summary,
+    /// (evaluations, mean over runs of the population's best), per generation.
+    pub mean_curve: Vec<(f64, f64)>,
+}
+
+impl Results {
+    /// Read `summary.json` and `curve.csv` in `dir`.
+    pub fn read(dir: &Path) -> Result<Self, Error> {
+        let damaged = |name: &str, reason: String| Error::Damaged {
+            path: format!("{}/{name}", dir.display()),
+            reason,
+        };
+        let text =
+            std::fs::read_to_string(dir.join("summary.json")).map_err(|e| Error::NoResults {
+                dir: dir.to_path_buf(),
+                source: e,
+            })?;
+        let summary: Summary =
+            serde_json::from_str(&text).map_err(|e| damaged("summary.json", e.to_string()))?;
+        let mut reader =
+            csv::Reader::from_path(dir.join("curve.csv")).map_err(|e| Error::Unreadable {
+                path: format!("{}/curve.csv", dir.display()),
+                reason: e.to_string(),
+            })?;
+        // generation -> (evaluations, sum, count)
+        let mut rows: Vec<(f64, f64, usize)> = Vec::new();
+        for rec in reader.records() {
+            let rec = rec.map_err(|e| damaged("curve.csv", e.to_string()))?;
+            let num = |i: usize| rec.get(i).and_then(|s| s.parse::<f64>().ok());
+            let (Some(g), Some(evals), Some(best)) = (num(1), num(2), num(3)) else {
+                continue;
+            };
+            let g = g as usize;
+            if rows.len() <= g {
+                rows.resize(g + 1, (0.0, 0.0, 0));
+            }
+            if best.is_finite() {
+                rows[g].0 = rows[g].0.max(evals);
+                rows[g].1 += best;
+                rows[g].2 += 1;
+            }
+        }
+        let mean_curve = rows
+            .iter()
+            .filter(|r| r.2 > 0)
+            .map(|r| (r.0, r.1 / r.2 as f64))
+            .collect();
+        Ok(Results {
+            summary,
+            mean_curve,
+        })
+    }
+}

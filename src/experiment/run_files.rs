@@ -1,0 +1,169 @@
+//! One run's own files: `runs/run-NN.evals.csv`, the log of every evaluation, and
+//! `runs/run-NN.json`, its checkpoint (written atomically, and last at the run's end,
+//! so that it is also the run's result).
+
+use std::fs::{File, OpenOptions};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::fsutil::write_atomic;
+use crate::learn::{Budget, GenerationReport, Learner, RunObserver};
+
+use super::{Error, Shared};
+
+/// Generations between checkpoints (and always at a run's end or an interruption).
+const CHECKPOINT_EVERY: usize = 10;
+
+/// A run's checkpoint.
+#[derive(Serialize, Deserialize)]
+struct Checkpoint {
+    learner: Learner,
+    /// Length of `run-NN.evals.csv` that matches this state.
+    evals_bytes: u64,
+}
+
+/// Where run `run`'s files are in the directory `runs`.
+#[derive(Clone, Debug)]
+pub struct RunFiles {
+    pub checkpoint: PathBuf,
+    pub evals: PathBuf,
+}
+
+impl RunFiles {
+    pub fn new(runs: &Path, run: usize) -> Self {
+        Self {
+            checkpoint: runs.join(format!("run-{run:02}.json")),
+            evals: runs.join(format!("run-{run:02}.evals.csv")),
+        }
+    }
+
+    /// The run as last checkpointed, its log cut back to match; `None` if it has no
+    /// checkpoint yet.
+    pub fn load(&self) -> Result<Option<Learner>, Error> {
+        let path = &self.checkpoint;
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+            Err(e) => return Err(Error::file("read", path, e)),
+        };
+        let cp: Checkpoint = serde_json::from_str(&text).map_err(|e| Error::Damaged {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        // Drop log lines written after the checkpoint: they are evaluated again.
+        let f = OpenOptions::new()
+            .write(true)
+            .open(&self.evals)
+            .map_err(|e| Error::file("open", &self.evals, e))?;
+        f.set_len(cp.evals_bytes)
+            .map_err(|e| Error::file("truncate", &self.evals, e))?;
+        Ok(Some(cp.learner))
+    }
+
+    /// Forget a log that no checkpoint vouches for (the run starts afresh).
+    pub fn discard_log(&self) {
+        let _ = std::fs::remove_file(&self.evals);
+    }
+
+    /// Save `learner` with the length of its log so far.
+    fn checkpoint(&self, learner: &Learner, log: &File) -> Result<(), Error> {
+        log.sync_data()
+            .map_err(|e| Error::file("write", &self.evals, e))?;
+        let evals_bytes = log
+            .metadata()
+            .map_err(|e| Error::file("read", &self.evals, e))?
+            .len();
+        let cp = Checkpoint {
+            learner: learner.clone(),
+            evals_bytes,
+        };
+        let text = serde_json::to_string(&cp).expect("plain data");
+        write_atomic(&self.checkpoint, text.as_bytes())
+            .map_err(|e| Error::file("write", &self.checkpoint, e))
+    }
+}
+
+/// The observer of one run of an experiment: logs every evaluation, checkpoints every
+/// [`CHECKPOINT_EVERY`] generations and at the end, passes the generations on to the
+/// experiment's observer, and stops the run when the experiment is stopped.
+pub(super) struct RunRecorder<'a> {
+    files: RunFiles,
+    log: File,
+    since_checkpoint: usize,
+    /// Set when this run failed: no more checkpoints, its error is with `shared`.
+    failed: bool,
+    shared: &'a Shared<'a>,
+}
+
+impl<'a> RunRecorder<'a> {
+    pub(super) fn new(files: RunFiles, shared: &'a Shared<'a>) -> Result<Self, Error> {
+        let log = OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&files.evals)
+            .map_err(|e| Error::file("open", &files.evals, e))?;
+        Ok(Self {
+            files,
+            log,
+            since_checkpoint: 0,
+            failed: false,
+            shared,
+        })
+    }
+
+    fn record(&mut self, report: &GenerationReport, learner: &Learner) -> Result<(), Error> {
+        let mut lines = String::new();
+        for (x, f) in report.candidates.iter().zip(&report.fitness) {
+            lines.push_str(&format!("{},{},{:?}", report.run, report.generation, f));
+            for v in x.iter().take(self.shared.param_count) {
+                lines.push_str(&format!(",{v:?}"));
+            }
+            lines.push('\n');
+        }
+        self.log
+            .write_all(lines.as_bytes())
+            .map_err(|e| Error::file("write", &self.files.evals, e))?;
+        self.shared.observer.generation(report);
+        self.since_checkpoint += 1;
+        if self.since_checkpoint >= CHECKPOINT_EVERY || !learner.has_budget(self.budget()) {
+            self.files.checkpoint(learner, &self.log)?;
+            self.since_checkpoint = 0;
+        }
+        Ok(())
+    }
+
+    fn budget(&self) -> Budget {
+        self.shared.budget
+    }
+
+    fn fail(&mut self, e: Error) {
+        self.failed = true;
+        self.shared.fail(e);
+    }
+}
+
+impl RunObserver for RunRecorder<'_> {
+    fn proceed(&mut self, _learner: &Learner) -> bool {
+        !self.failed && !self.shared.stopped()
+    }
+
+    fn generation(&mut self, report: &GenerationReport, learner: &Learner) {
+        if let Err(e) = self.record(report, learner) {
+            self.fail(e);
+        }
+    }
+
+    fn end(&mut self, learner: &Learner) {
+        if !self.failed
+            && self.since_checkpoint > 0
+            && let Err(e) = self.files.checkpoint(learner, &self.log)
+        {
+            self.fail(e);
+        }
+        if !learner.has_budget(self.budget()) {
+            self.shared.run_finished(learner);
+        }
+    }
+}

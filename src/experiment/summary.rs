@@ -1,0 +1,123 @@
+//! `summary.json`: an experiment's results in brief, as `learn` writes them and
+//! `compare` reads them.
+
+use serde::{Deserialize, Serialize};
+
+use crate::learn::{Budget, MutationMode, OptimizerKind, Settings};
+use crate::sim::motion;
+
+use super::MissedObjective;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    pub version: u32,
+    /// The file as given.
+    pub file: String,
+    pub optimizer: OptimizerKind,
+    pub mutation_mode: MutationMode,
+    #[serde(default)]
+    pub missed_objective: MissedObjective,
+    pub settings: Settings,
+    pub budget: Budget,
+    pub master_seed: u64,
+    pub runs: Vec<RunSummary>,
+    /// Statistics of the runs' best values (those that are finite).
+    pub final_best: Option<FinalStats>,
+    /// The run with the best value (the lowest index among equals), and the value.
+    pub best_run: Option<usize>,
+    pub best_fitness: Option<f64>,
+    /// The parameters' names, in the order of every vector in the results.
+    pub parameters: Vec<String>,
+    /// Whether some run stopped before its budget was spent.
+    pub interrupted: bool,
+    pub wall_time_s: f64,
+    pub jobs: usize,
+}
+
+impl Summary {
+    /// The runs' best values that are finite, in run order.
+    pub fn finals(&self) -> Vec<f64> {
+        self.runs.iter().filter_map(|r| r.best_fitness).collect()
+    }
+
+    /// How many runs' best candidates make a clean hop.
+    pub fn clean_hops(&self) -> usize {
+        let clean = |r: &&RunSummary| r.motion.as_ref().is_some_and(|m| m.clean_hop);
+        self.runs.iter().filter(clean).count()
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    pub run: usize,
+    pub seed: u64,
+    pub evaluations: usize,
+    pub generations: usize,
+    /// `None` when no evaluation of the run had a finite value.
+    pub best_fitness: Option<f64>,
+    pub finished: bool,
+    /// What the run's best candidate does, as `egc simulate` reports it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motion: Option<RunMotion>,
+}
+
+/// A run's best motion in brief: whether it is a clean hop, and its clean (else its
+/// longest) flight.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunMotion {
+    pub clean_hop: bool,
+    pub flight: Option<Flight>,
+}
+
+/// A flight as the summary records it. The file keeps its own record so that its
+/// schema stays put when the simulator's motion analysis grows.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Flight {
+    pub take_off: f64,
+    /// `None`: the run ended in the air.
+    pub touch_down: Option<f64>,
+    pub duration: f64,
+    pub apex: Apex,
+}
+
+/// The centre of mass' highest point in a flight ([`motion::Apex`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Apex {
+    pub time: f64,
+    pub height: f64,
+    pub rise: f64,
+    pub r33: f64,
+    pub tilt_deg: f64,
+    pub extent: f64,
+}
+
+impl From<&motion::Flight> for Flight {
+    fn from(f: &motion::Flight) -> Self {
+        let a = &f.apex;
+        Flight {
+            take_off: f.take_off,
+            touch_down: f.touch_down,
+            duration: f.duration,
+            apex: Apex {
+                time: a.time,
+                height: a.height,
+                rise: a.rise,
+                r33: a.r33,
+                tilt_deg: a.tilt_deg,
+                extent: a.extent,
+            },
+        }
+    }
+}
+
+/// Statistics of the runs' final best values (`learn::stats::summary`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FinalStats {
+    pub mean: f64,
+    pub std_dev: f64,
+    pub min: f64,
+    pub q1: f64,
+    pub median: f64,
+    pub q3: f64,
+    pub max: f64,
+}
