@@ -3,8 +3,8 @@
 //! The modules follow the pipeline from text to torque:
 //! [`syntax`] (text -> AST with spans) -> [`check`] (semantic passes, Constraints 1-8,
 //! lowering) -> [`graph`] (the compiled EventGraph) -> [`exec`] (the dispatcher) <->
-//! [`sim`] (the built-in world); [`learn`] tunes a graph's parameters on top;
-//! [`diag`] and [`cli`] sit at the edges.
+//! [`sim`] (the built-in world); [`learn`] tunes a parameter vector and [`experiment`]
+//! a graph's parameters with it, on disk; [`diag`] and [`cli`] sit at the edges.
 
 // The parser pest derives without its `std` feature (see Cargo.toml) names `alloc`.
 extern crate alloc;
@@ -14,6 +14,7 @@ pub mod cli;
 pub mod diag;
 pub mod exec;
 pub mod files;
+pub mod experiment;
 pub mod fmt;
 pub mod graph;
 pub mod learn;

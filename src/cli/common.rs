@@ -7,6 +7,7 @@ use crate::check::{Checked, check_source};
 use crate::diag::{self, HumanStyle};
 use crate::graph::Program;
 
+
 /// Colour only for a terminal, and never when `NO_COLOR` is set (to anything but "").
 pub fn use_color() -> bool {
     let no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
@@ -43,6 +44,3 @@ pub fn load_program(path: &Path) -> Result<(Program, Checked, String), u8> {
         }
     }
 }
-
-/// Every file a command writes goes through [`crate::files::write`].
-pub use crate::files::write as write_atomic;

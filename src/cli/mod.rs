@@ -5,10 +5,9 @@ mod common;
 mod compare;
 mod learn;
 mod params;
-pub mod rewrite;
 mod simulate;
 
-pub use common::{load_program, write_atomic};
+pub use common::load_program;
 pub use params::ParamsFile;
 mod fmt;
 mod graph;

@@ -76,14 +76,14 @@ pub fn run(args: &SimulateArgs) -> ExitCode {
     };
     if let Some(path) = &args.out
         && let Err(e) = report::trajectory::csv(&program, &episode)
-            .and_then(|bytes| super::write_atomic(path, &bytes))
+            .and_then(|bytes| crate::files::write(path, &bytes))
     {
         eprintln!("error: cannot write `{}`: {e}", path.display());
         return ExitCode::from(2);
     }
     if let Some(path) = &args.svg {
         let doc = report::motion_svg(&program, &episode);
-        if let Err(e) = super::write_atomic(path, doc.to_string().as_bytes()) {
+        if let Err(e) = crate::files::write(path, doc.to_string().as_bytes()) {
             eprintln!("error: cannot write `{}`: {e}", path.display());
             return ExitCode::from(2);
         }
@@ -116,5 +116,3 @@ fn read_params(path: &Path, program: &Program) -> Result<Vec<f64>, String> {
         .map_err(|e| format!("`{}` is not a parameters file: {e}", path.display()))?;
     file.to_vector(&program.graph)
 }
-
-pub use crate::report::motion_svg;

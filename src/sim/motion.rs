@@ -2,7 +2,7 @@
 //! excursions, read from a recorded run. `egc simulate` prints this so that a user sees
 //! at a glance whether a motion is a hop, without reading the trajectory.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::observe::Observation;
 use super::world::{N_JOINTS, N_LINKS, World};
@@ -22,7 +22,7 @@ pub mod clean {
 }
 
 /// The centre of mass' highest point in a flight.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Apex {
     pub time: f64,
     /// `com.z` [m].
@@ -37,7 +37,7 @@ pub struct Apex {
 }
 
 /// One stretch with no link touching the trampoline, after the first landing.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Flight {
     pub take_off: f64,
     /// `None`: the run ended in the air.
