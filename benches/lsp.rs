@@ -1,6 +1,6 @@
 //! Time from `didChange` to `publishDiagnostics` for the shipped examples: the server
-//! runs on an in-memory connection in its own thread, as under an editor (minus the
-//! pipe), and each iteration sends a whole new text and waits for its diagnostics.
+//! runs in its own thread on a pair of pipes, as under an editor, and each iteration
+//! sends a whole new text and waits for its diagnostics.
 
 #[path = "../tests/lsp/client.rs"]
 mod client;

@@ -363,3 +363,127 @@ fn hover_and_completion_describe_the_running_aggregates() {
         );
     }
 }
+
+#[test]
+fn a_burst_of_changes_is_analysed_once_at_its_last_version() {
+    let mut client = Client::start();
+    client.open(HOP);
+    // 50 changes in one write, as an editor sends them while one types: all but the
+    // last are clean, the last misspells a state name.
+    let last = 51;
+    let burst: String = (2..=last)
+        .map(|version| {
+            let text = if version == last {
+                HOP.replace("when L0.vz <= 0", "when L0.vzz <= 0")
+            } else {
+                format!("{HOP}// {version}\n")
+            };
+            client::frame(&serde_json::json!({"jsonrpc": "2.0",
+                "method": "textDocument/didChange",
+                "params": {"textDocument": {"uri": client::URI, "version": version},
+                           "contentChanges": [{"text": text}]}}))
+        })
+        .collect();
+    client.send_raw(burst.as_bytes());
+    // A request after the burst is answered about the last text, after its diagnostics.
+    let symbols = client.request(
+        "textDocument/documentSymbol",
+        serde_json::json!({"textDocument": {"uri": client::URI}}),
+    );
+    assert!(symbols["result"].is_array(), "{symbols}");
+    let published: Vec<Value> = client
+        .notifications
+        .drain(..)
+        .filter(|n| n.method == "textDocument/publishDiagnostics")
+        .map(|n| n.params)
+        .collect();
+    eprintln!("50 changes, {} publishDiagnostics", published.len());
+    assert!(
+        !published.is_empty() && published.len() < 10,
+        "{} publishDiagnostics for 50 changes",
+        published.len()
+    );
+    let versions: Vec<i64> = published
+        .iter()
+        .map(|p| p["version"].as_i64().unwrap_or(0))
+        .collect();
+    assert!(versions.is_sorted(), "{versions:?}");
+    let final_one = published.last().cloned().unwrap_or(Value::Null);
+    assert_eq!(final_one["version"], last, "{versions:?}");
+    assert_eq!(
+        codes_of(&final_one),
+        vec![codes::UNKNOWN_NAME.to_string()],
+        "{final_one}"
+    );
+    client.shutdown();
+}
+
+/// Documents nested far deeper than anyone writes, each of which a recursive parser
+/// would take one stack frame (or more) per level for.
+fn deeply_nested(depth: usize) -> Vec<(&'static str, String)> {
+    vec![
+        (
+            "brackets",
+            format!(
+                "start Es;\nend Ee when {}L0.z{} > 0;\nEs -> Ee;\n",
+                "(".repeat(depth),
+                ")".repeat(depth)
+            ),
+        ),
+        (
+            "unclosed brackets",
+            format!("start Es;\nend Ee when {}\n", "(".repeat(depth)),
+        ),
+        (
+            "signs",
+            format!(
+                "start Es;\nend Ee when {}L0.z > 0;\nEs -> Ee;\n",
+                "-".repeat(depth)
+            ),
+        ),
+    ]
+}
+
+fn served_alive(documents: Vec<(&'static str, String)>) {
+    let mut client = Client::start();
+    for (what, text) in documents {
+        let published = client.open(&text);
+        assert_eq!(published["uri"], client::URI, "{what}: {published}");
+        assert!(published["diagnostics"].is_array(), "{what}: {published}");
+        if what.starts_with("unclosed") {
+            assert!(!codes_of(&published).is_empty(), "{what}: {published}");
+        }
+        // Alive: it answers.
+        let r = client.at("textDocument/hover", 1, 14);
+        assert!(r.get("result").is_some(), "{what}: {r}");
+    }
+    client.shutdown();
+}
+
+#[test]
+fn deeply_nested_brackets_get_diagnostics_and_the_server_lives() {
+    served_alive(deeply_nested(8_000));
+}
+
+#[test]
+#[ignore = "needs the parser depth limit"]
+fn deeply_nested_learn_prefixes_get_diagnostics_and_the_server_lives() {
+    let text = format!(
+        "start Es;\nend Ee when true;\nEs -> Ee by {}0.1 in [0, 1];\n",
+        "learn ".repeat(8_000)
+    );
+    served_alive(vec![("learn prefixes", text)]);
+}
+
+#[test]
+fn a_client_that_hangs_up_ends_the_session_without_shutdown() {
+    let mut client = Client::start();
+    // A body nested far beyond what serde_json reads: a parse error, not a stack overflow.
+    let deep = "[".repeat(100_000);
+    client.send_raw(format!("Content-Length: {}\r\n\r\n{deep}", deep.len()).as_bytes());
+    let refused = client.next_message();
+    assert_eq!(refused["id"], Value::Null, "{refused}");
+    assert_eq!(refused["error"]["code"], -32700, "{refused}");
+    client.open("start Es;\n");
+    assert_eq!(client.hang_up(), Ok(egc::lsp::Ended::WithoutShutdown));
+}

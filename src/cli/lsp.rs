@@ -3,9 +3,9 @@
 use std::process::ExitCode;
 
 use clap::Args;
-use lsp_server::Connection;
 
 use super::EXIT_FAILURE;
+use crate::lsp::Ended;
 
 #[derive(Debug, Args)]
 pub struct LspArgs {
@@ -15,19 +15,12 @@ pub struct LspArgs {
 }
 
 pub fn run(_args: &LspArgs) -> ExitCode {
-    let (connection, io_threads) = Connection::stdio();
-    let served = crate::lsp::run(&connection);
-    // The writer thread ends once every sender is gone.
-    drop(connection);
-    let joined = io_threads.join();
-    match (served, joined) {
-        (Ok(()), Ok(())) => ExitCode::SUCCESS,
-        (Err(e), _) => {
+    match crate::lsp::serve(std::io::stdin(), std::io::stdout().lock()) {
+        Ok(Ended::AfterShutdown) => ExitCode::SUCCESS,
+        // The protocol's status for an `exit` without `shutdown`.
+        Ok(Ended::WithoutShutdown) => ExitCode::from(1),
+        Err(e) => {
             eprintln!("error: language server: {e}");
-            ExitCode::from(EXIT_FAILURE)
-        }
-        (_, Err(e)) => {
-            eprintln!("error: language server i/o: {e}");
             ExitCode::from(EXIT_FAILURE)
         }
     }

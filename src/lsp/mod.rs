@@ -1,10 +1,21 @@
 //! `egc lsp`: a language server over stdio (diagnostics, hover, go to definition, find
-//! references, rename, completion, formatting) on top of the parser, the checker and
-//! `egc fmt`.
+//! references, rename, completion, document outline, formatting) on top of the parser,
+//! the checker and `egc fmt`.
 //!
-//! Synchronous: one loop reads a message, answers it, and reads the next; a change
+//! Synchronous: one loop takes a message, answers it, and takes the next; a change
 //! re-parses and re-checks the whole file, which takes about a millisecond for the
-//! thesis' graphs (see `benches/lsp.rs`).
+//! thesis' graphs (see `benches/lsp.rs`). A thread of its own reads the frames
+//! ([`transport`]), so the loop sees what is already waiting: a burst of `didChange`
+//! (an editor sends one a keystroke) is analysed once, at its last version, when
+//! nothing more is waiting or a request needs the document.
+//!
+//! The client may be careless or hostile: a frame or body that is not a message gets a
+//! JSON-RPC error and the server goes on ([`transport`] says how it finds the next
+//! frame); a body beyond [`transport::MAX_CONTENT_LENGTH`] (64 MiB) is skipped unread.
+//! The lifecycle is the protocol's: requests before `initialize` get -32002 (server
+//! not initialized), requests after `shutdown` -32600 (invalid request), and only
+//! `exit` (or the end of the input) ends the server, with exit status 0 after
+//! `shutdown` and 1 without.
 
 pub mod analysis;
 pub mod completion;
@@ -12,12 +23,15 @@ pub mod hover;
 pub mod rename;
 pub mod symbols;
 pub mod text;
+pub mod transport;
 
 use std::collections::HashMap;
 use std::error::Error;
+use std::io::{Read, Write};
 use std::panic::AssertUnwindSafe;
+use std::sync::mpsc::{self, Receiver, TryRecvError};
 
-use lsp_server::{Connection, ErrorCode, Message, Notification, Request, Response};
+use lsp_server::{ErrorCode, Message, Notification, Request, Response};
 use lsp_types::{
     CompletionOptions, CompletionResponse, Diagnostic as LspDiagnostic,
     DiagnosticRelatedInformation, DiagnosticSeverity, DidChangeTextDocumentParams,
@@ -28,21 +42,26 @@ use lsp_types::{
     ServerCapabilities, TextDocumentPositionParams, TextDocumentSyncCapability,
     TextDocumentSyncKind, TextEdit, Uri, WorkspaceEdit,
     notification::{
-        DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, Notification as _,
+        DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, Exit, Notification as _,
         PublishDiagnostics,
     },
     request::{
-        Completion, DocumentSymbolRequest, Formatting, GotoDefinition, HoverRequest,
-        PrepareRenameRequest, References, Rename, Request as _,
+        Completion, DocumentSymbolRequest, Formatting, GotoDefinition, HoverRequest, Initialize,
+        PrepareRenameRequest, References, Rename, Request as _, Shutdown,
     },
 };
-use serde_json::Value;
+use serde_json::{Value, json};
 
 use crate::diag::{self, Severity};
 use analysis::Document;
+use transport::{FrameReader, Incoming};
 
-/// Errors that end the server: the connection broke or the client broke the protocol.
+/// Errors that end the server: the client's end of the connection broke.
 pub type ServerError = Box<dyn Error + Send + Sync>;
+
+/// How many frames the reader reads ahead of the loop: enough to hold a burst of
+/// keystrokes, few enough that a flood waits in the pipe rather than in memory.
+const READ_AHEAD: usize = 1024;
 
 /// What the server offers, sent in answer to `initialize`.
 pub fn capabilities() -> ServerCapabilities {
@@ -66,50 +85,160 @@ pub fn capabilities() -> ServerCapabilities {
     }
 }
 
-/// Run the server on a connection until the client shuts it down (or the connection
-/// closes): the initialize handshake, then the main loop.
-pub fn run(connection: &Connection) -> Result<(), ServerError> {
-    let caps = serde_json::to_value(capabilities())?;
-    connection.initialize(caps)?;
-    let mut server = Server::default();
-    for message in &connection.receiver {
-        match message {
-            Message::Request(req) => {
-                if connection.handle_shutdown(&req)? {
-                    return Ok(());
-                }
-                let id = req.id.clone();
-                let method = req.method.clone();
-                // A bug in one answer must not end the session.
-                let response = std::panic::catch_unwind(AssertUnwindSafe(|| server.request(req)))
-                    .unwrap_or_else(|_| {
-                        Response::new_err(
-                            id,
-                            ErrorCode::InternalError as i32,
-                            format!("internal error while answering `{method}`"),
-                        )
-                    });
-                connection.sender.send(Message::Response(response))?;
-            }
-            Message::Notification(note) if note.method == "exit" => {
-                // `exit` without `shutdown`: stop all the same (the editor is leaving).
-                return Ok(());
-            }
-            Message::Notification(note) => {
-                for out in server.notification(note) {
-                    connection.sender.send(Message::Notification(out))?;
-                }
-            }
-            Message::Response(_) => {}
+/// How a session ended, which decides the exit status (the protocol's: 0 when
+/// `shutdown` came first, 1 when it did not).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ended {
+    /// `exit`, or the end of the input, after `shutdown`.
+    AfterShutdown,
+    /// `exit`, or the end of the input, without `shutdown`: the client went away.
+    WithoutShutdown,
+}
+
+/// Where the session is in the protocol's lifecycle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Phase {
+    /// Before `initialize`: requests are refused, notifications dropped.
+    Uninitialized,
+    Running,
+    /// After `shutdown`: requests are refused, notifications dropped, until `exit`.
+    ShutDown,
+}
+
+impl Phase {
+    fn ended(self) -> Ended {
+        match self {
+            Phase::ShutDown => Ended::AfterShutdown,
+            Phase::Uninitialized | Phase::Running => Ended::WithoutShutdown,
         }
+    }
+}
+
+/// Serve one session: frames are read from `input` (on a thread of their own), the
+/// answers written to `output`, until `exit` or the end of the input. An error is the
+/// output failing (the client is gone).
+pub fn serve(
+    input: impl Read + Send + 'static,
+    mut output: impl Write,
+) -> Result<Ended, ServerError> {
+    let incoming = spawn_reader(input)?;
+    let mut server = Server::default();
+    let mut phase = Phase::Uninitialized;
+    loop {
+        let next = match incoming.try_recv() {
+            Ok(next) => Some(next),
+            Err(TryRecvError::Empty) => {
+                // Nothing more is waiting: now the changes read so far are analysed.
+                publish_all(&mut output, server.analyse_changed())?;
+                incoming.recv().ok()
+            }
+            Err(TryRecvError::Disconnected) => None,
+        };
+        let Some(next) = next else {
+            return Ok(phase.ended());
+        };
+        match next {
+            Incoming::Refused(refusal) => transport::write_refusal(&mut output, &refusal)?,
+            Incoming::Message(Message::Request(req)) => {
+                let response = match (phase, req.method.as_str()) {
+                    (Phase::Uninitialized, Initialize::METHOD) => {
+                        phase = Phase::Running;
+                        Response::new_ok(req.id, json!({"capabilities": capabilities()}))
+                    }
+                    (Phase::Uninitialized, _) => Response::new_err(
+                        req.id,
+                        ErrorCode::ServerNotInitialized as i32,
+                        format!("`{}` before `initialize`", req.method),
+                    ),
+                    (Phase::ShutDown, _) => Response::new_err(
+                        req.id,
+                        ErrorCode::InvalidRequest as i32,
+                        format!("`{}` after `shutdown`: only `exit` is expected", req.method),
+                    ),
+                    (Phase::Running, Initialize::METHOD) => Response::new_err(
+                        req.id,
+                        ErrorCode::InvalidRequest as i32,
+                        "`initialize` a second time".into(),
+                    ),
+                    (Phase::Running, Shutdown::METHOD) => {
+                        phase = Phase::ShutDown;
+                        Response::new_ok(req.id, Value::Null)
+                    }
+                    (Phase::Running, _) => {
+                        // Answers are about the text as it is now.
+                        publish_all(&mut output, server.analyse_changed())?;
+                        answer(&mut server, req)
+                    }
+                };
+                transport::write_message(&mut output, &Message::Response(response))?;
+            }
+            Incoming::Message(Message::Notification(note)) if note.method == Exit::METHOD => {
+                return Ok(phase.ended());
+            }
+            Incoming::Message(Message::Notification(note)) => {
+                if phase == Phase::Running {
+                    publish_all(&mut output, server.notification(note))?;
+                }
+            }
+            // The server sends no requests, so no response is awaited.
+            Incoming::Message(Message::Response(_)) => {}
+        }
+    }
+}
+
+/// Answer a request; a bug in one answer must not end the session.
+fn answer(server: &mut Server, req: Request) -> Response {
+    let id = req.id.clone();
+    let method = req.method.clone();
+    std::panic::catch_unwind(AssertUnwindSafe(|| server.request(req))).unwrap_or_else(|_| {
+        Response::new_err(
+            id,
+            ErrorCode::InternalError as i32,
+            format!("internal error while answering `{method}`"),
+        )
+    })
+}
+
+fn publish_all(output: &mut impl Write, notes: Vec<Notification>) -> Result<(), ServerError> {
+    for note in notes {
+        transport::write_message(output, &Message::Notification(note))?;
     }
     Ok(())
 }
 
-/// The open documents, by URI.
+/// Read frames on a thread of their own, so that the loop can see what is already
+/// waiting without blocking. The thread ends at the end of the input, after `exit`,
+/// or when the loop is gone.
+fn spawn_reader(input: impl Read + Send + 'static) -> std::io::Result<Receiver<Incoming>> {
+    let (sender, receiver) = mpsc::sync_channel(READ_AHEAD);
+    std::thread::Builder::new()
+        .name("lsp-reader".into())
+        .spawn(move || {
+            let mut frames = FrameReader::new(std::io::BufReader::new(input));
+            while let Some(incoming) = frames.next_incoming() {
+                let exit = matches!(&incoming,
+                    Incoming::Message(Message::Notification(n)) if n.method == Exit::METHOD);
+                if sender.send(incoming).is_err() || exit {
+                    break;
+                }
+            }
+        })?;
+    Ok(receiver)
+}
+
+/// The open documents, by URI, and the texts changed since they were analysed.
 #[derive(Default)]
 pub struct Server {
     documents: HashMap<String, Document>,
+    /// Opened or changed, not yet analysed, in the order of their first change.
+    changed: Vec<Changed>,
+}
+
+/// A document's latest text, waiting to be analysed.
+struct Changed {
+    uri: Uri,
+    text: String,
+    version: i32,
 }
 
 impl Server {
@@ -259,52 +388,83 @@ impl Server {
         Ok(Some(WorkspaceEdit::new(HashMap::from([(uri, edits)]))))
     }
 
-    /// Handle one notification; returns the notifications to send back (diagnostics).
+    /// Handle one notification; returns the notifications to send back (a closed
+    /// document's cleared diagnostics). Opened and changed texts wait for
+    /// [`Server::analyse_changed`].
     pub fn notification(&mut self, note: Notification) -> Vec<Notification> {
         match note.method.as_str() {
             DidOpenTextDocument::METHOD => {
                 let Ok(p) = serde_json::from_value::<DidOpenTextDocumentParams>(note.params) else {
                     return Vec::new();
                 };
-                let doc = Document::new(p.text_document.text, p.text_document.version);
-                let out = publish(&p.text_document.uri, &doc);
-                self.documents
-                    .insert(p.text_document.uri.as_str().to_string(), doc);
-                vec![out]
+                let doc = p.text_document;
+                self.set_text(doc.uri, doc.text, doc.version);
+                Vec::new()
             }
             DidChangeTextDocument::METHOD => {
                 let Ok(p) = serde_json::from_value::<DidChangeTextDocumentParams>(note.params)
                 else {
                     return Vec::new();
                 };
-                let key = p.text_document.uri.as_str();
-                let mut text = self
-                    .documents
-                    .remove(key)
-                    .map(|d| d.text)
-                    .unwrap_or_default();
+                let mut text = self.take_text(&p.text_document.uri);
                 for change in p.content_changes {
                     text::apply_change(&mut text, change);
                 }
-                let doc = Document::new(text, p.text_document.version);
-                let out = publish(&p.text_document.uri, &doc);
-                self.documents.insert(key.to_string(), doc);
-                vec![out]
+                self.set_text(p.text_document.uri, text, p.text_document.version);
+                Vec::new()
             }
             DidCloseTextDocument::METHOD => {
                 let Ok(p) = serde_json::from_value::<DidCloseTextDocumentParams>(note.params)
                 else {
                     return Vec::new();
                 };
-                self.documents.remove(p.text_document.uri.as_str());
+                let uri = p.text_document.uri;
+                self.documents.remove(uri.as_str());
+                self.changed.retain(|c| c.uri != uri);
                 // Clear the closed file's problems in the client.
                 vec![Notification::new(
                     PublishDiagnostics::METHOD.to_string(),
-                    PublishDiagnosticsParams::new(p.text_document.uri, Vec::new(), None),
+                    PublishDiagnosticsParams::new(uri, Vec::new(), None),
                 )]
             }
             _ => Vec::new(),
         }
+    }
+
+    /// A document's latest text (changed or analysed), to be edited.
+    fn take_text(&mut self, uri: &Uri) -> String {
+        if let Some(i) = self.changed.iter().position(|c| &c.uri == uri) {
+            return self.changed.remove(i).text;
+        }
+        // The analysed document stays whole until its new text is analysed.
+        self.documents
+            .get(uri.as_str())
+            .map(|d| d.text.clone())
+            .unwrap_or_default()
+    }
+
+    fn set_text(&mut self, uri: Uri, text: String, version: i32) {
+        match self.changed.iter_mut().find(|c| c.uri == uri) {
+            Some(c) => {
+                c.text = text;
+                c.version = version;
+            }
+            None => self.changed.push(Changed { uri, text, version }),
+        }
+    }
+
+    /// Analyse every changed document at its latest version; returns their
+    /// diagnostics, one `publishDiagnostics` each.
+    pub fn analyse_changed(&mut self) -> Vec<Notification> {
+        std::mem::take(&mut self.changed)
+            .into_iter()
+            .map(|c| {
+                let doc = Document::new(c.text, c.version);
+                let out = publish(&c.uri, &doc);
+                self.documents.insert(c.uri.as_str().to_string(), doc);
+                out
+            })
+            .collect()
     }
 }
 

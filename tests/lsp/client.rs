@@ -1,12 +1,15 @@
-//! A test client: runs `egc::lsp::run` on an in-memory connection in a thread and
-//! speaks to it as an editor would.
+//! A test client: runs `egc::lsp::serve` in a thread on a pair of pipes and speaks to
+//! it as an editor would, in frames of bytes (so a test can also send broken ones).
 
 #![allow(dead_code, reason = "each test file uses a part of the client")]
 
+use std::io::{BufRead, BufReader, PipeWriter, Write};
+use std::sync::mpsc::{self, Receiver};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-use lsp_server::{Connection, Message, Notification, Request, RequestId};
+use egc::lsp::Ended;
+use lsp_server::Notification;
 use serde_json::{Value, json};
 
 /// How long a test waits for one message before it calls the server stuck.
@@ -15,8 +18,11 @@ const TIMEOUT: Duration = Duration::from_secs(20);
 pub const URI: &str = "file:///test.egraph";
 
 pub struct Client {
-    conn: Connection,
-    server: Option<JoinHandle<Result<(), String>>>,
+    /// The server's input; `None` once closed.
+    input: Option<PipeWriter>,
+    /// The server's messages, as JSON, in order.
+    output: Receiver<Value>,
+    server: Option<JoinHandle<Result<Ended, String>>>,
     next_id: i32,
     /// Notifications received while waiting for a response.
     pub notifications: Vec<Notification>,
@@ -25,50 +31,92 @@ pub struct Client {
 impl Client {
     /// Start a server and do the initialize handshake.
     pub fn start() -> Self {
-        let (server_side, client_side) = Connection::memory();
-        let server =
-            std::thread::spawn(move || egc::lsp::run(&server_side).map_err(|e| e.to_string()));
-        let mut client = Client {
-            conn: client_side,
-            server: Some(server),
-            next_id: 0,
-            notifications: Vec::new(),
-        };
+        let mut client = Client::unstarted();
         let init = client.request("initialize", json!({"capabilities": {}}));
         assert!(init.get("result").is_some(), "{init}");
         client.notify("initialized", json!({}));
         client
     }
 
+    /// Start a server without the handshake.
+    pub fn unstarted() -> Self {
+        let (server_in, input) = std::io::pipe().expect("a pipe");
+        let (output, server_out) = std::io::pipe().expect("a pipe");
+        // The stack of the binary's main thread, where `egc lsp` serves.
+        let server = std::thread::Builder::new()
+            .stack_size(8 << 20)
+            .spawn(move || egc::lsp::serve(server_in, server_out).map_err(|e| e.to_string()))
+            .expect("a thread");
+        let (sender, messages) = mpsc::channel();
+        std::thread::spawn(move || {
+            let mut output = BufReader::new(output);
+            while let Some(message) = read_frame(&mut output) {
+                if sender.send(message).is_err() {
+                    break;
+                }
+            }
+        });
+        Client {
+            input: Some(input),
+            output: messages,
+            server: Some(server),
+            next_id: 0,
+            notifications: Vec::new(),
+        }
+    }
+
+    /// Send bytes as they are, broken frames included.
+    pub fn send_raw(&mut self, bytes: &[u8]) {
+        let input = self.input.as_mut().expect("the input is open");
+        input.write_all(bytes).expect("server is gone");
+        input.flush().expect("server is gone");
+    }
+
+    /// Send one message as a frame.
+    pub fn send(&mut self, message: &Value) {
+        self.send_raw(frame(message).as_bytes());
+    }
+
+    /// The next message from the server, whatever it is.
+    pub fn next_message(&mut self) -> Value {
+        self.output
+            .recv_timeout(TIMEOUT)
+            .unwrap_or_else(|e| panic!("no message from the server: {e}"))
+    }
+
     /// Send a request and wait for its response (the whole JSON-RPC response).
     pub fn request(&mut self, method: &str, params: Value) -> Value {
         self.next_id += 1;
-        let id = RequestId::from(self.next_id);
-        let req = Request::new(id.clone(), method.to_string(), params);
-        self.conn
-            .sender
-            .send(Message::Request(req))
-            .expect("server is gone");
+        let id = self.next_id;
+        let mut request = json!({"jsonrpc": "2.0", "id": id, "method": method});
+        if !params.is_null() {
+            request["params"] = params;
+        }
+        self.send(&request);
+        self.response(id)
+    }
+
+    /// Wait for the response to request `id`, keeping notifications on the way.
+    pub fn response(&mut self, id: i32) -> Value {
         loop {
-            match self.conn.receiver.recv_timeout(TIMEOUT) {
-                Ok(Message::Response(r)) if r.id == id => {
-                    return serde_json::to_value(r).expect("response serialises");
-                }
-                Ok(Message::Notification(n)) => self.notifications.push(n),
-                Ok(other) => panic!("unexpected message {other:?}"),
-                Err(e) => panic!("no response to `{method}`: {e}"),
+            let message = self.next_message();
+            if message.get("method").is_some() {
+                let note = serde_json::from_value(message).expect("a notification");
+                self.notifications.push(note);
+            } else if message["id"] == id {
+                return message;
+            } else {
+                panic!("unexpected message {message}");
             }
         }
     }
 
-    pub fn notify(&self, method: &str, params: Value) {
-        self.conn
-            .sender
-            .send(Message::Notification(Notification::new(
-                method.to_string(),
-                params,
-            )))
-            .expect("server is gone");
+    pub fn notify(&mut self, method: &str, params: Value) {
+        let mut note = json!({"jsonrpc": "2.0", "method": method});
+        if !params.is_null() {
+            note["params"] = params;
+        }
+        self.send(&note);
     }
 
     /// The next notification (one received earlier first).
@@ -76,10 +124,9 @@ impl Client {
         if !self.notifications.is_empty() {
             return self.notifications.remove(0);
         }
-        match self.conn.receiver.recv_timeout(TIMEOUT) {
-            Ok(Message::Notification(n)) => n,
-            other => panic!("expected a notification, got {other:?}"),
-        }
+        let message = self.next_message();
+        serde_json::from_value(message.clone())
+            .unwrap_or_else(|_| panic!("expected a notification, got {message}"))
     }
 
     /// Open `text` as [`URI`] and return the diagnostics published for it.
@@ -117,6 +164,16 @@ impl Client {
         )
     }
 
+    /// Close the server's input and wait for it to end.
+    pub fn hang_up(mut self) -> Result<Ended, String> {
+        self.input = None;
+        self.server
+            .take()
+            .expect("the server runs")
+            .join()
+            .expect("server thread panicked")
+    }
+
     /// Shut the server down as an editor does and check that it ended cleanly.
     pub fn shutdown(mut self) {
         let r = self.request("shutdown", Value::Null);
@@ -124,9 +181,43 @@ impl Client {
         self.notify("exit", Value::Null);
         if let Some(server) = self.server.take() {
             let ended = server.join().expect("server thread panicked");
-            assert_eq!(ended, Ok(()));
+            assert_eq!(ended, Ok(Ended::AfterShutdown));
         }
     }
+}
+
+/// A message as a frame.
+pub fn frame(message: &Value) -> String {
+    let body = message.to_string();
+    format!("Content-Length: {}\r\n\r\n{body}", body.len())
+}
+
+/// The next message of the server's output, without its `jsonrpc` member (the same
+/// in every message); `None` when the output ends.
+fn read_frame(output: &mut impl BufRead) -> Option<Value> {
+    let mut length = None;
+    loop {
+        let mut line = String::new();
+        if output.read_line(&mut line).ok()? == 0 {
+            return None;
+        }
+        let line = line.trim_end();
+        if line.is_empty() {
+            break;
+        }
+        if let Some(n) = line.strip_prefix("Content-Length: ") {
+            length = Some(n.parse::<usize>().expect("the server sends a length"));
+        }
+    }
+    let mut body = vec![0; length.expect("the server sends a length")];
+    output.read_exact(&mut body).ok()?;
+    let mut message: Value = serde_json::from_slice(&body).expect("the server sends JSON");
+    let version = message
+        .as_object_mut()
+        .and_then(|m| m.remove("jsonrpc"))
+        .expect("every message says `jsonrpc`");
+    assert_eq!(version, "2.0");
+    Some(message)
 }
 
 /// The (line, UTF-16 character) of the `nth` character of the first `needle` in
