@@ -475,6 +475,83 @@ fn deeply_nested_learn_prefixes_get_diagnostics_and_the_server_lives() {
     served_alive(vec![("learn prefixes", text)]);
 }
 
+const COMPLETED: &str = "port u1 -> J1;\nstart Es;\nevent E1 \"landing\" when contact(L3);\n\
+                         end Ee when L0.vz <= 0;\n\
+                         control C11 on u1 = bell(width_b: 0.1, width_f: 0.1, peak: 5);\n\
+                         Es -> E1;\n";
+
+/// The labels offered with the cursor at the end of `COMPLETED` + `typed`.
+fn labels_after(typed: &str) -> Vec<String> {
+    let text = format!("{COMPLETED}{typed}");
+    let doc = Document::new(text.clone(), 1);
+    egc::lsp::completion::complete(&doc, text.len())
+        .into_iter()
+        .map(|c| c.label)
+        .collect()
+}
+
+#[test]
+fn completion_after_an_arrow_offers_what_an_edge_may_lead_to() {
+    let targets = ["E1", "Ee", "C11", "C11.start", "C11.peak", "C11.end"];
+    for typed in ["E1 -> ", "E1 ->", "E1->", "E1 -> C1", "E1 ->\n  "] {
+        assert_eq!(labels_after(typed), targets, "after `{typed}`");
+    }
+    // Not after the arrow: as before (everything where an expression may stand).
+    let metric = labels_after("E1 -> C11.peak by ");
+    for offered in ["L0.vz", "sqrt", "learn", "E1"] {
+        assert!(
+            metric.contains(&offered.to_string()),
+            "{offered}: {metric:?}"
+        );
+    }
+    // A port's arrow leads to a joint.
+    assert_eq!(labels_after("port u2 -> "), ["J1", "J2", "J3"]);
+    assert_eq!(labels_after("// u2\nport u2 -> J"), ["J1", "J2", "J3"]);
+}
+
+#[test]
+fn completion_inside_bell_offers_the_arguments_not_given() {
+    let control = "control C12 on u1 = bell(";
+    let all = ["width_b", "width_f", "peak"];
+    assert_eq!(labels_after(control), all);
+    assert_eq!(labels_after(&format!("{control}wid")), all);
+    assert_eq!(labels_after(&format!("{control}\n    ")), all);
+    assert_eq!(
+        labels_after(&format!("{control}width_b: 0.1, ")),
+        ["width_f", "peak"]
+    );
+    assert_eq!(
+        labels_after(&format!(
+            "{control}peak: max(1, 2), width_b: learn 0.1 in [0, 1], "
+        )),
+        ["width_f"]
+    );
+    // The arguments are the ones the checker knows.
+    let graph = egc::graph::PrimitiveKind::Bell;
+    let known: Vec<&str> = graph
+        .width_names()
+        .iter()
+        .chain(graph.value_names())
+        .copied()
+        .collect();
+    assert_eq!(known, all);
+    // Where a value stands, values are offered.
+    for typed in ["width_b: ", "width_b: max(1, ", "width_b: 0.1, peak: -"] {
+        let offered = labels_after(&format!("{control}{typed}"));
+        assert!(
+            offered.contains(&"L0.vz".to_string()),
+            "{typed}: {offered:?}"
+        );
+        assert!(
+            !offered.contains(&"width_f".to_string()),
+            "{typed}: {offered:?}"
+        );
+    }
+    // Other calls take no argument names.
+    let offered = labels_after("end E9 when max(");
+    assert!(offered.contains(&"L0.vz".to_string()), "{offered:?}");
+}
+
 #[test]
 fn a_client_that_hangs_up_ends_the_session_without_shutdown() {
     let mut client = Client::start();

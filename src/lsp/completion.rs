@@ -1,11 +1,14 @@
 //! Completion: after `C11.` a control node's points, after `L0.` / `J1.` / `tramp.` the
-//! quantities, after `on` the ports, after `at` the events; elsewhere keywords, node and
-//! port names, state names, functions and constants.
+//! quantities, after `on` the ports, after `at` the events, after an edge's `->` the
+//! points it may lead to, after `port u1 ->` the joints, where an argument name of
+//! `bell(` stands the arguments not yet given; elsewhere keywords, node and port names,
+//! state names, functions and constants.
 
 use lsp_types::{CompletionItem, CompletionItemKind};
 
-use super::analysis::{Document, NodeKind};
-use super::hover::{function_meaning, point_meaning};
+use super::analysis::{Document, NodeDecl, NodeKind};
+use super::hover::{argument_meaning, function_meaning, point_meaning};
+use crate::graph::PrimitiveKind;
 use crate::sim::names;
 
 /// The statement and expression keywords.
@@ -48,6 +51,31 @@ pub fn complete(doc: &Document, offset: usize) -> Vec<CompletionItem> {
     let head = &before[..word_start];
     if let Some(block) = enclosing_block(head) {
         return in_block(block, head);
+    }
+    if let Some(arguments) = arguments_to_give(head) {
+        return arguments
+            .into_iter()
+            .map(|a| {
+                item(
+                    a,
+                    CompletionItemKind::PROPERTY,
+                    argument_meaning(a).map(str::to_string),
+                )
+            })
+            .collect();
+    }
+    if head.trim_end().ends_with("->") {
+        let statement = &head[statement_start(head)..];
+        let first_word = statement
+            .lines()
+            .filter(|l| !l.trim_start().starts_with("//"))
+            .flat_map(|l| l.split(|c: char| !is_word(c)))
+            .find(|w| !w.is_empty());
+        return if first_word == Some("port") {
+            joints()
+        } else {
+            edge_targets(doc)
+        };
     }
     if let Some(owner_text) = head.strip_suffix('.') {
         let owner_start = owner_text
@@ -205,6 +233,107 @@ fn in_block(block: Block, head: &str) -> Vec<CompletionItem> {
     }
 }
 
+/// Where the statement the cursor is in starts (after the last `;`, `{` or `}`).
+fn statement_start(head: &str) -> usize {
+    head.rfind([';', '{', '}']).map_or(0, |i| i + 1)
+}
+
+/// The primitive a call's name stands for.
+fn primitive(name: &str) -> Option<PrimitiveKind> {
+    match name {
+        "bell" => Some(PrimitiveKind::Bell),
+        _ => None,
+    }
+}
+
+/// Inside a primitive's `(...)`, where an argument's name stands (after the `(` or a
+/// `,`, not after a `:`): the primitive's arguments not given yet, in the order the
+/// language reference lists them.
+fn arguments_to_give(head: &str) -> Option<Vec<&'static str>> {
+    // The innermost bracket still open in this statement.
+    let mut depth = 0usize;
+    let mut open = None;
+    for (i, c) in head.char_indices().rev() {
+        match c {
+            ')' | ']' => depth += 1,
+            '(' | '[' if depth == 0 => {
+                open = Some(i);
+                break;
+            }
+            '(' | '[' => depth -= 1,
+            ';' | '{' | '}' => return None,
+            _ => {}
+        }
+    }
+    let open = open?;
+    if !head[open..].starts_with('(') {
+        return None;
+    }
+    let callee = head[..open]
+        .trim_end()
+        .rsplit(|c: char| !is_word(c))
+        .next()?;
+    let kind = primitive(callee)?;
+    // The arguments written so far, split at the commas of this call.
+    let mut given: Vec<&str> = Vec::new();
+    let inside = &head[open + 1..];
+    let (mut depth, mut start) = (0usize, 0);
+    for (i, c) in inside.char_indices() {
+        match c {
+            '(' | '[' => depth += 1,
+            ')' | ']' => depth = depth.saturating_sub(1),
+            ',' if depth == 0 => {
+                given.push(&inside[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    if inside[start..].contains(':') {
+        // After `name:`: a value is being written.
+        return None;
+    }
+    let named: Vec<&str> = given
+        .iter()
+        .filter_map(|a| a.split_once(':').map(|(n, _)| n.trim()))
+        .collect();
+    Some(
+        kind.width_names()
+            .iter()
+            .chain(kind.value_names())
+            .copied()
+            .filter(|a| !named.contains(a))
+            .collect(),
+    )
+}
+
+/// What an edge may lead to: the events and the end node, and every control node with
+/// its points (`C11`, `C11.start`, `C11.peak`, `C11.end`), in the order declared. The
+/// start node, which nothing leads to, is left out.
+fn edge_targets(doc: &Document) -> Vec<CompletionItem> {
+    let mut items = Vec::new();
+    for d in declared(doc, |k| k != NodeKind::Start) {
+        items.push(node_item(d));
+        if d.kind == NodeKind::Control {
+            for p in PrimitiveKind::Bell.point_names() {
+                items.push(item(
+                    &format!("{}.{p}", d.name.name),
+                    CompletionItemKind::FIELD,
+                    point_meaning(p).map(str::to_string),
+                ));
+            }
+        }
+    }
+    items
+}
+
+fn joints() -> Vec<CompletionItem> {
+    names::JOINTS
+        .iter()
+        .map(|(j, role)| item(j, CompletionItemKind::MODULE, Some((*role).to_string())))
+        .collect()
+}
+
 fn item(label: &str, kind: CompletionItemKind, detail: Option<String>) -> CompletionItem {
     CompletionItem {
         label: label.to_string(),
@@ -220,7 +349,8 @@ fn after_dot(doc: &Document, owner: &str) -> Vec<CompletionItem> {
             return Vec::new();
         }
         // `bell` is the one primitive; its points are the ones offered.
-        return ["start", "peak", "end"]
+        return PrimitiveKind::Bell
+            .point_names()
             .iter()
             .map(|p| {
                 item(
@@ -259,25 +389,29 @@ fn ports(doc: &Document) -> Vec<CompletionItem> {
         .collect()
 }
 
-fn nodes(doc: &Document, keep: impl Fn(NodeKind) -> bool) -> Vec<CompletionItem> {
+/// The declared nodes of the kinds kept, in the order declared.
+fn declared(doc: &Document, keep: impl Fn(NodeKind) -> bool) -> Vec<&NodeDecl> {
     let mut decls: Vec<_> = doc.nodes.values().filter(|d| keep(d.kind)).collect();
     decls.sort_by_key(|d| d.name.span.start);
     decls
-        .into_iter()
-        .map(|d| {
-            let kind = match d.kind {
-                NodeKind::Start => "start node",
-                NodeKind::Event => "event",
-                NodeKind::End => "end node",
-                NodeKind::Control => "control node",
-            };
-            let detail = match &d.label {
-                Some(l) => format!("{kind} \"{l}\""),
-                None => kind.to_string(),
-            };
-            item(&d.name.name, CompletionItemKind::EVENT, Some(detail))
-        })
-        .collect()
+}
+
+fn nodes(doc: &Document, keep: impl Fn(NodeKind) -> bool) -> Vec<CompletionItem> {
+    declared(doc, keep).into_iter().map(node_item).collect()
+}
+
+fn node_item(d: &NodeDecl) -> CompletionItem {
+    let kind = match d.kind {
+        NodeKind::Start => "start node",
+        NodeKind::Event => "event",
+        NodeKind::End => "end node",
+        NodeKind::Control => "control node",
+    };
+    let detail = match &d.label {
+        Some(l) => format!("{kind} \"{l}\""),
+        None => kind.to_string(),
+    };
+    item(&d.name.name, CompletionItemKind::EVENT, Some(detail))
 }
 
 fn everything(doc: &Document) -> Vec<CompletionItem> {
