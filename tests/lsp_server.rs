@@ -475,6 +475,29 @@ fn deeply_nested_learn_prefixes_get_diagnostics_and_the_server_lives() {
     served_alive(vec![("learn prefixes", text)]);
 }
 
+#[test]
+fn formatting_keeps_crlf_line_endings() {
+    let lf = "// 跳躍\nport   u1->J1;\nstart Es;event E1 when contact( L3 );  /* a\nb */\n\
+              end Ee when L0.vz<=0;\nEs->E1;E1->Ee;\n";
+    let crlf = lf.replace('\n', "\r\n");
+    let want = egc::fmt::format_source(lf)
+        .expect("the text parses")
+        .replace('\n', "\r\n");
+    let mut client = Client::start();
+    client.open(&crlf);
+    let options = serde_json::json!({"textDocument": {"uri": client::URI},
+                                     "options": {"tabSize": 4, "insertSpaces": true}});
+    let r = client.request("textDocument/formatting", options.clone());
+    let edits = r["result"].as_array().cloned().unwrap_or_default();
+    let formatted = apply_edits(&crlf, &edits);
+    assert_eq!(formatted, want);
+    // The CRLF layout is the canonical one for a CRLF file: no edit.
+    client.change(2, &formatted);
+    let r = client.request("textDocument/formatting", options);
+    assert_eq!(r["result"], serde_json::json!([]), "{r}");
+    client.shutdown();
+}
+
 const COMPLETED: &str = "port u1 -> J1;\nstart Es;\nevent E1 \"landing\" when contact(L3);\n\
                          end Ee when L0.vz <= 0;\n\
                          control C11 on u1 = bell(width_b: 0.1, width_f: 0.1, peak: 5);\n\

@@ -328,13 +328,21 @@ impl Server {
 
     /// `egc fmt`'s layout as one edit over the whole text; none when the text is already
     /// canonical, and no answer (null) when it has syntax errors, which the formatter
-    /// refuses, as `egc fmt` does.
+    /// refuses, as `egc fmt` does. The layout's lines end as the document's first line
+    /// does: a CRLF file stays CRLF.
     fn format(&self, uri: &str) -> Option<Vec<TextEdit>> {
         let doc = self.documents.get(uri)?;
         if !doc.file.errors.is_empty() {
             return None;
         }
-        let formatted = crate::fmt::format_file(&doc.text, &doc.file);
+        let mut formatted = crate::fmt::format_file(&doc.text, &doc.file);
+        let crlf = doc
+            .text
+            .find('\n')
+            .is_some_and(|i| doc.text[..i].ends_with('\r'));
+        if crlf {
+            formatted = formatted.replace("\r\n", "\n").replace('\n', "\r\n");
+        }
         if formatted == doc.text {
             return Some(Vec::new());
         }
