@@ -278,3 +278,29 @@ fn requests_before_initialize_are_refused() {
     let init = messages.iter().find(|m| m["id"] == 2).expect("answered");
     assert!(init["result"]["capabilities"].is_object(), "{init}");
 }
+
+#[test]
+fn help_lists_what_the_server_offers() {
+    let out = Command::cargo_bin("egc")
+        .expect("the binary is built")
+        .args(["lsp", "--help"])
+        .output()
+        .expect("egc lsp --help runs");
+    assert!(out.status.success(), "{out:?}");
+    let help = String::from_utf8_lossy(&out.stdout);
+    for offered in [
+        "diagnostics",
+        "hover",
+        "go to definition",
+        "find references",
+        "rename",
+        "completion",
+        "formatting",
+        "outline",
+    ] {
+        assert!(help.contains(offered), "`{offered}` is not in:\n{help}");
+    }
+    let cap = format!("{} MiB", MAX_CONTENT_LENGTH >> 20);
+    assert!(help.contains(&cap), "the cap `{cap}` is not in:\n{help}");
+    assert!(help.contains("Exit status"), "{help}");
+}

@@ -61,8 +61,15 @@ pub enum Command {
     /// Exit status: 0 when written, 1 when the file has errors, 2 when a file cannot
     /// be read or written, or `--format svg` finds no Graphviz `dot`.
     Graph(graph::GraphArgs),
-    /// Run the language server on stdin/stdout (diagnostics, hover, go to definition,
-    /// completion, formatting), for editors.
+    /// Run the language server on stdin/stdout, for editors.
+    ///
+    /// It offers: diagnostics (the checker's, as you type), hover, go to definition,
+    /// find references, rename, completion, a document outline (symbols) and
+    /// formatting (`egc fmt`'s layout, CRLF kept). Texts are synchronised whole. A
+    /// message body beyond 64 MiB is refused and skipped; a frame or body that is not
+    /// JSON-RPC gets an error and the server goes on.
+    /// Exit status: 0 after `shutdown` and `exit`, 1 on `exit` (or the end of the
+    /// input) without `shutdown`, 2 when the answers cannot be written.
     Lsp(lsp::LspArgs),
 }
 
