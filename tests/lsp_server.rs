@@ -363,3 +363,227 @@ fn hover_and_completion_describe_the_running_aggregates() {
         );
     }
 }
+
+#[test]
+fn a_burst_of_changes_is_analysed_once_at_its_last_version() {
+    let mut client = Client::start();
+    client.open(HOP);
+    // 50 changes in one write, as an editor sends them while one types: all but the
+    // last are clean, the last misspells a state name.
+    let last = 51;
+    let burst: String = (2..=last)
+        .map(|version| {
+            let text = if version == last {
+                HOP.replace("when L0.vz <= 0", "when L0.vzz <= 0")
+            } else {
+                format!("{HOP}// {version}\n")
+            };
+            client::frame(&serde_json::json!({"jsonrpc": "2.0",
+                "method": "textDocument/didChange",
+                "params": {"textDocument": {"uri": client::URI, "version": version},
+                           "contentChanges": [{"text": text}]}}))
+        })
+        .collect();
+    client.send_raw(burst.as_bytes());
+    // A request after the burst is answered about the last text, after its diagnostics.
+    let symbols = client.request(
+        "textDocument/documentSymbol",
+        serde_json::json!({"textDocument": {"uri": client::URI}}),
+    );
+    assert!(symbols["result"].is_array(), "{symbols}");
+    let published: Vec<Value> = client
+        .notifications
+        .drain(..)
+        .filter(|n| n.method == "textDocument/publishDiagnostics")
+        .map(|n| n.params)
+        .collect();
+    eprintln!("50 changes, {} publishDiagnostics", published.len());
+    assert!(
+        !published.is_empty() && published.len() < 10,
+        "{} publishDiagnostics for 50 changes",
+        published.len()
+    );
+    let versions: Vec<i64> = published
+        .iter()
+        .map(|p| p["version"].as_i64().unwrap_or(0))
+        .collect();
+    assert!(versions.is_sorted(), "{versions:?}");
+    let final_one = published.last().cloned().unwrap_or(Value::Null);
+    assert_eq!(final_one["version"], last, "{versions:?}");
+    assert_eq!(
+        codes_of(&final_one),
+        vec![codes::UNKNOWN_NAME.to_string()],
+        "{final_one}"
+    );
+    client.shutdown();
+}
+
+/// Documents nested far deeper than anyone writes, each of which a recursive parser
+/// would take one stack frame (or more) per level for.
+fn deeply_nested(depth: usize) -> Vec<(&'static str, String)> {
+    vec![
+        (
+            "brackets",
+            format!(
+                "start Es;\nend Ee when {}L0.z{} > 0;\nEs -> Ee;\n",
+                "(".repeat(depth),
+                ")".repeat(depth)
+            ),
+        ),
+        (
+            "unclosed brackets",
+            format!("start Es;\nend Ee when {}\n", "(".repeat(depth)),
+        ),
+        (
+            "signs",
+            format!(
+                "start Es;\nend Ee when {}L0.z > 0;\nEs -> Ee;\n",
+                "-".repeat(depth)
+            ),
+        ),
+    ]
+}
+
+fn served_alive(documents: Vec<(&'static str, String)>) {
+    let mut client = Client::start();
+    for (what, text) in documents {
+        let published = client.open(&text);
+        assert_eq!(published["uri"], client::URI, "{what}: {published}");
+        assert!(published["diagnostics"].is_array(), "{what}: {published}");
+        if what.starts_with("unclosed") {
+            assert!(!codes_of(&published).is_empty(), "{what}: {published}");
+        }
+        // Alive: it answers.
+        let r = client.at("textDocument/hover", 1, 14);
+        assert!(r.get("result").is_some(), "{what}: {r}");
+    }
+    client.shutdown();
+}
+
+#[test]
+fn deeply_nested_brackets_get_diagnostics_and_the_server_lives() {
+    served_alive(deeply_nested(8_000));
+}
+
+#[test]
+#[ignore = "needs the parser depth limit"]
+fn deeply_nested_learn_prefixes_get_diagnostics_and_the_server_lives() {
+    let text = format!(
+        "start Es;\nend Ee when true;\nEs -> Ee by {}0.1 in [0, 1];\n",
+        "learn ".repeat(8_000)
+    );
+    served_alive(vec![("learn prefixes", text)]);
+}
+
+#[test]
+fn formatting_keeps_crlf_line_endings() {
+    let lf = "// 跳躍\nport   u1->J1;\nstart Es;event E1 when contact( L3 );  /* a\nb */\n\
+              end Ee when L0.vz<=0;\nEs->E1;E1->Ee;\n";
+    let crlf = lf.replace('\n', "\r\n");
+    let want = egc::fmt::format_source(lf)
+        .expect("the text parses")
+        .replace('\n', "\r\n");
+    let mut client = Client::start();
+    client.open(&crlf);
+    let options = serde_json::json!({"textDocument": {"uri": client::URI},
+                                     "options": {"tabSize": 4, "insertSpaces": true}});
+    let r = client.request("textDocument/formatting", options.clone());
+    let edits = r["result"].as_array().cloned().unwrap_or_default();
+    let formatted = apply_edits(&crlf, &edits);
+    assert_eq!(formatted, want);
+    // The CRLF layout is the canonical one for a CRLF file: no edit.
+    client.change(2, &formatted);
+    let r = client.request("textDocument/formatting", options);
+    assert_eq!(r["result"], serde_json::json!([]), "{r}");
+    client.shutdown();
+}
+
+const COMPLETED: &str = "port u1 -> J1;\nstart Es;\nevent E1 \"landing\" when contact(L3);\n\
+                         end Ee when L0.vz <= 0;\n\
+                         control C11 on u1 = bell(width_b: 0.1, width_f: 0.1, peak: 5);\n\
+                         Es -> E1;\n";
+
+/// The labels offered with the cursor at the end of `COMPLETED` + `typed`.
+fn labels_after(typed: &str) -> Vec<String> {
+    let text = format!("{COMPLETED}{typed}");
+    let doc = Document::new(text.clone(), 1);
+    egc::lsp::completion::complete(&doc, text.len())
+        .into_iter()
+        .map(|c| c.label)
+        .collect()
+}
+
+#[test]
+fn completion_after_an_arrow_offers_what_an_edge_may_lead_to() {
+    let targets = ["E1", "Ee", "C11", "C11.start", "C11.peak", "C11.end"];
+    for typed in ["E1 -> ", "E1 ->", "E1->", "E1 -> C1", "E1 ->\n  "] {
+        assert_eq!(labels_after(typed), targets, "after `{typed}`");
+    }
+    // Not after the arrow: as before (everything where an expression may stand).
+    let metric = labels_after("E1 -> C11.peak by ");
+    for offered in ["L0.vz", "sqrt", "learn", "E1"] {
+        assert!(
+            metric.contains(&offered.to_string()),
+            "{offered}: {metric:?}"
+        );
+    }
+    // A port's arrow leads to a joint.
+    assert_eq!(labels_after("port u2 -> "), ["J1", "J2", "J3"]);
+    assert_eq!(labels_after("// u2\nport u2 -> J"), ["J1", "J2", "J3"]);
+}
+
+#[test]
+fn completion_inside_bell_offers_the_arguments_not_given() {
+    let control = "control C12 on u1 = bell(";
+    let all = ["width_b", "width_f", "peak"];
+    assert_eq!(labels_after(control), all);
+    assert_eq!(labels_after(&format!("{control}wid")), all);
+    assert_eq!(labels_after(&format!("{control}\n    ")), all);
+    assert_eq!(
+        labels_after(&format!("{control}width_b: 0.1, ")),
+        ["width_f", "peak"]
+    );
+    assert_eq!(
+        labels_after(&format!(
+            "{control}peak: max(1, 2), width_b: learn 0.1 in [0, 1], "
+        )),
+        ["width_f"]
+    );
+    // The arguments are the ones the checker knows.
+    let graph = egc::graph::PrimitiveKind::Bell;
+    let known: Vec<&str> = graph
+        .width_names()
+        .iter()
+        .chain(graph.value_names())
+        .copied()
+        .collect();
+    assert_eq!(known, all);
+    // Where a value stands, values are offered.
+    for typed in ["width_b: ", "width_b: max(1, ", "width_b: 0.1, peak: -"] {
+        let offered = labels_after(&format!("{control}{typed}"));
+        assert!(
+            offered.contains(&"L0.vz".to_string()),
+            "{typed}: {offered:?}"
+        );
+        assert!(
+            !offered.contains(&"width_f".to_string()),
+            "{typed}: {offered:?}"
+        );
+    }
+    // Other calls take no argument names.
+    let offered = labels_after("end E9 when max(");
+    assert!(offered.contains(&"L0.vz".to_string()), "{offered:?}");
+}
+
+#[test]
+fn a_client_that_hangs_up_ends_the_session_without_shutdown() {
+    let mut client = Client::start();
+    // A body nested far beyond what serde_json reads: a parse error, not a stack overflow.
+    let deep = "[".repeat(100_000);
+    client.send_raw(format!("Content-Length: {}\r\n\r\n{deep}", deep.len()).as_bytes());
+    let refused = client.next_message();
+    assert_eq!(refused["id"], Value::Null, "{refused}");
+    assert_eq!(refused["error"]["code"], -32700, "{refused}");
+    client.open("start Es;\n");
+    assert_eq!(client.hang_up(), Ok(egc::lsp::Ended::WithoutShutdown));
+}
