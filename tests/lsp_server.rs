@@ -466,7 +466,6 @@ fn deeply_nested_brackets_get_diagnostics_and_the_server_lives() {
 }
 
 #[test]
-#[ignore = "needs the parser depth limit"]
 fn deeply_nested_learn_prefixes_get_diagnostics_and_the_server_lives() {
     let text = format!(
         "start Es;\nend Ee when true;\nEs -> Ee by {}0.1 in [0, 1];\n",
