@@ -1,4 +1,4 @@
-//! The comparison learning.md reports: the four optimisers on 40-dimensional test
+//! The comparison docs/optimizers.md reports ("Measured"): the four optimisers on 40-dimensional test
 //! functions at the thesis' budget (3,220 evaluations, 15 runs, INIT at the centre of
 //! the box), and the claims it makes, asserted with a rank-sum test (p < 0.01). `cargo test --release --test learn_compare --
 //! --nocapture` prints the table.

@@ -7,7 +7,6 @@ use crate::check::{Checked, check_source};
 use crate::diag::{self, HumanStyle};
 use crate::graph::Program;
 
-
 /// Colour only for a terminal, and never when `NO_COLOR` is set (to anything but "").
 pub fn use_color() -> bool {
     let no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());

@@ -461,9 +461,7 @@ mod tests {
 
         let whole = experiment(&dir("all"));
         let mut learners = whole.learners().expect("fresh runs");
-        let outcome = whole
-            .run(&mut learners, &pool, &go, &())
-            .expect("the runs");
+        let outcome = whole.run(&mut learners, &pool, &go, &()).expect("the runs");
         let s = &outcome.summary;
         assert!(!s.interrupted);
         // Every run made its 20 + 2 x 8 evaluations, with its own seed.
@@ -503,8 +501,7 @@ mod tests {
         assert_eq!(&stored.plan, cut.plan());
         assert!(matches!(cut.create(), Err(Error::Exists { .. })));
         let mut learners = cut.learners().expect("the checkpoints");
-        cut.run(&mut learners, &pool, &go, &())
-            .expect("the rest");
+        cut.run(&mut learners, &pool, &go, &()).expect("the rest");
         assert_same_results(&dir("all"), &dir("cut"), "resumed");
     }
 }

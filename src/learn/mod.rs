@@ -145,7 +145,7 @@ fn uniform(a: f64, b: f64, rng: &mut impl Rng) -> f64 {
     (a + u * (b - a)).clamp(a, b)
 }
 
-/// How MGG mutates a child (thesis D.2; learning.md step 2).
+/// How MGG mutates a child (thesis D.2; docs/optimizers.md, "MGG, minimal generation gap").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum MutationMode {
@@ -243,7 +243,7 @@ impl FromStr for OptimizerKind {
     }
 }
 
-/// Optimiser settings; the defaults are the thesis' (learning.md).
+/// Optimiser settings; the defaults are the thesis' (docs/optimizers.md, "MGG + SPX").
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Settings {
