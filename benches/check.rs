@@ -2,7 +2,8 @@
 //! of 1,000 and 10,000 control nodes: both should grow about linearly.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use egc::check::{check_file, check_source, testgen};
+use egc::check::{check_file, check_source};
+use egc::internals::testgen;
 
 fn bench_check(c: &mut Criterion) {
     let mut group = c.benchmark_group("check");

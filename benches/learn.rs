@@ -2,7 +2,7 @@
 //! thesis' size, 40 parameters: what a learning run spends outside the simulator.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use egc::learn::functions::sphere;
+use egc::internals::functions::sphere;
 use egc::learn::{Bounds, Optimizer, OptimizerKind, OptimizerState, Settings};
 use std::hint::black_box;
 

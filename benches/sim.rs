@@ -10,8 +10,8 @@ use std::hint::black_box;
 
 use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use egc::sim::dynamics::{ChainState, Kinematics, Model, articulated_body, unit_vector};
-use egc::sim::spatial::SpatialVector;
+use egc::internals::dynamics::{ChainState, Kinematics, Model, articulated_body, unit_vector};
+use egc::internals::spatial::SpatialVector;
 use egc::sim::{Simulator, World};
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -88,7 +88,7 @@ fn dynamics(c: &mut Bench) {
         base_omega: Vector3::new(1.5, -2.0, 0.7),
         dq,
     };
-    let ps = egc::sim::planar::PlanarState {
+    let ps = egc::internals::planar::PlanarState {
         base_position: nalgebra::Vector2::new(0.1, 1.5),
         base_pitch: (0.3f64.cos(), 0.3f64.sin()),
         q: [-0.4, 0.9, -0.7],
@@ -96,14 +96,20 @@ fn dynamics(c: &mut Bench) {
         base_omega: -2.0,
         dq,
     };
-    let pk = egc::sim::planar::PlanarKinematics::new(&model, &ps);
-    let pf = [egc::sim::planar::PlanarVector::new(1.0, 30.0, 0.1); 4];
+    let pk = egc::internals::planar::PlanarKinematics::new(&model, &ps);
+    let pf = [egc::internals::planar::PlanarVector::new(1.0, 30.0, 0.1); 4];
     c.bench_function("planar_kinematics", |b| {
-        b.iter(|| egc::sim::planar::PlanarKinematics::new(black_box(&model), black_box(&ps)))
+        b.iter(|| egc::internals::planar::PlanarKinematics::new(black_box(&model), black_box(&ps)))
     });
     c.bench_function("planar_aba", |b| {
         b.iter(|| {
-            egc::sim::planar::articulated_body(black_box(&model), black_box(&pk), &dq, &tau, &pf)
+            egc::internals::planar::articulated_body(
+                black_box(&model),
+                black_box(&pk),
+                &dq,
+                &tau,
+                &pf,
+            )
         })
     });
     let tramp = egc::sim::Trampoline::default();
@@ -111,10 +117,18 @@ fn dynamics(c: &mut Bench) {
         nalgebra::Vector2::new(0.1, -0.2),
         nalgebra::Vector2::new(0.5, 0.3),
     );
-    let xi = egc::sim::planar::PlanarVector::new(0.3, -1.0, 0.7);
+    let xi = egc::internals::planar::PlanarVector::new(0.3, -1.0, 0.7);
     c.bench_function("planar_reaction", |b| {
         b.iter(|| {
-            egc::sim::planar::reaction(&tramp, 0.1, black_box(&ea), black_box(&eb), &xi, 0.0, -0.1)
+            egc::internals::planar::reaction(
+                &tramp,
+                0.1,
+                black_box(&ea),
+                black_box(&eb),
+                &xi,
+                0.0,
+                -0.1,
+            )
         })
     });
     c.bench_function("kinematics", |b| {

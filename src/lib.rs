@@ -10,16 +10,57 @@
 extern crate alloc;
 
 pub mod check;
-pub mod cli;
+mod cli;
 pub mod diag;
 pub mod exec;
 pub mod experiment;
-pub mod files;
+mod files;
 pub mod fmt;
 pub mod graph;
 pub mod learn;
 pub mod lsp;
-pub mod plot;
+mod plot;
 pub mod report;
 pub mod sim;
 pub mod syntax;
+
+/// The `egc` command line (the binary is this one call).
+pub use cli::main as run_cli;
+
+/// What tests, benchmarks and fuzz targets reach beyond the public API: the
+/// simulator's internals, the scripted plant the dispatcher tests run on, generated
+/// inputs, the language server's parts. Not a stable interface.
+#[doc(hidden)]
+pub mod internals {
+    pub mod dynamics {
+        pub use crate::sim::dynamics::*;
+    }
+    pub mod planar {
+        pub use crate::sim::planar::*;
+    }
+    pub mod spatial {
+        pub use crate::sim::spatial::*;
+    }
+    pub mod trampoline {
+        pub use crate::sim::trampoline::*;
+    }
+    pub use crate::sim::simulator::limit_torque;
+    pub mod testing {
+        pub use crate::exec::testing::*;
+    }
+    pub mod testgen {
+        pub use crate::check::testgen::*;
+    }
+    pub mod functions {
+        pub use crate::learn::functions::*;
+    }
+    pub mod spx {
+        pub use crate::learn::spx::*;
+    }
+    pub mod lsp {
+        pub use crate::lsp::analysis::Document;
+        pub use crate::lsp::completion::complete;
+        pub use crate::lsp::hover::hover;
+        pub use crate::lsp::transport::MAX_CONTENT_LENGTH;
+    }
+}

@@ -1,5 +1,5 @@
 //! The `egc` command-line entry point.
 
 fn main() -> std::process::ExitCode {
-    egc::cli::main()
+    egc::run_cli()
 }

@@ -5,8 +5,8 @@
 use egc::check::check_source;
 use egc::exec::Dispatcher;
 use egc::exec::episode::{Episode, EpisodeOptions, run_episode};
-use egc::exec::testing::ScriptedPlant;
 use egc::graph::{AggKind, Program};
+use egc::internals::testing::ScriptedPlant;
 use egc::sim::{Observation, Signal, names};
 
 fn program(source: &str) -> Program {

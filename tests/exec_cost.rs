@@ -3,8 +3,8 @@
 //! work at every step.
 
 use egc::exec::Dispatcher;
-use egc::exec::testing::{ScriptedPlant, drive, sized_graph as graph, sized_graph_plant};
 use egc::graph::EventGraph;
+use egc::internals::testing::{ScriptedPlant, drive, sized_graph as graph, sized_graph_plant};
 
 fn plant() -> ScriptedPlant {
     sized_graph_plant()

@@ -1,8 +1,8 @@
 //! One execution in the real world: the loop of observe -> dispatch -> torque -> step.
 
 use egc::exec::episode::{EpisodeOptions, StopReason, run_episode};
-use egc::exec::testing::GraphBuilder;
 use egc::graph::{Expr, LearnSettings, Program};
+use egc::internals::testing::GraphBuilder;
 use egc::sim::{Signal, World, initial_observation};
 
 fn program(graph: egc::graph::EventGraph) -> Program {

@@ -4,8 +4,8 @@
 //! node is active.
 
 use egc::exec::Dispatcher;
-use egc::exec::testing::{GraphBuilder, ScriptedPlant, drive};
 use egc::graph::{EventGraph, Expr, PointOwner};
+use egc::internals::testing::{GraphBuilder, ScriptedPlant, drive};
 use egc::sim::Signal;
 use proptest::prelude::*;
 
@@ -129,6 +129,6 @@ proptest! {
         let events: Vec<_> = d.occurred_events().iter().map(|x| x.0).collect();
         prop_assert_eq!(&events[..], &[0, 1, 2, 3][..events.len()]);
         prop_assert!(d.end_reached());
-        prop_assert!(d.is_over(), "{}", egc::exec::testing::trace(&d));
+        prop_assert!(d.is_over(), "{}", egc::internals::testing::trace(&d));
     }
 }

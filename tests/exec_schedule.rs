@@ -1,9 +1,9 @@
 //! Dispatcher schedules against hand-computed times: a scripted plant drives hand-built
 //! graphs; each run is asserted against times worked out here and snapshot-tested.
 
-use egc::exec::testing::{GraphBuilder, ScriptedPlant, drive, trace};
 use egc::exec::{Dispatcher, Estimates};
 use egc::graph::{Expr, PointId, PrimitiveKind};
+use egc::internals::testing::{GraphBuilder, ScriptedPlant, drive, trace};
 use egc::sim::Signal;
 
 const TOL: f64 = 1e-9;

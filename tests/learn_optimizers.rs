@@ -1,8 +1,8 @@
 //! Behaviour of the optimisers on test functions: SPX's moments, MGG's invariants,
 //! convergence of MGG, CMA-ES and sep-CMA-ES, bounds, and MGG against random search.
 
-use egc::learn::functions::{rastrigin, rosenbrock, sphere};
-use egc::learn::spx::{default_expansion, spx_child};
+use egc::internals::functions::{rastrigin, rosenbrock, sphere};
+use egc::internals::spx::{default_expansion, spx_child};
 use egc::learn::stats::{mann_whitney_u, median};
 use egc::learn::{
     Bounds, Budget, MutationMode, Optimizer, OptimizerKind, OptimizerState, Settings,

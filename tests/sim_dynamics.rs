@@ -1,11 +1,11 @@
 //! Forward dynamics cross-checks: the articulated-body algorithm against the unit vector
 //! method, and against inverse dynamics, on random states, torques and external forces.
 
-use egc::sim::World;
-use egc::sim::dynamics::{
+use egc::internals::dynamics::{
     ChainState, Kinematics, Model, articulated_body, inverse_dynamics, unit_vector,
 };
-use egc::sim::spatial::SpatialVector;
+use egc::internals::spatial::SpatialVector;
+use egc::sim::World;
 use nalgebra::{UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -125,7 +125,7 @@ fn mass_matrix_is_symmetric_and_holds_the_total_mass() {
     for _ in 0..50 {
         let c = random_case(&mut rng);
         let kin = Kinematics::new(&c.model, &c.cs);
-        let h = egc::sim::dynamics::mass_matrix(&c.model, &kin);
+        let h = egc::internals::dynamics::mass_matrix(&c.model, &kin);
         assert!((h - h.transpose()).norm() <= 1e-12 * h.norm());
         let m = c.model.total_mass();
         for i in 0..3 {

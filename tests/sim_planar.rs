@@ -2,10 +2,11 @@
 //! articulated-body algorithm and the trampoline's reaction on random planar states, then
 //! whole simulations on both paths.
 
-use egc::sim::dynamics::{ChainState, Kinematics, Model, articulated_body};
-use egc::sim::planar::{self, PlanarKinematics, PlanarState, PlanarVector};
-use egc::sim::spatial::SpatialVector;
-use egc::sim::{Observation, Simulator, Trampoline, World, WorldState, trampoline};
+use egc::internals::dynamics::{ChainState, Kinematics, Model, articulated_body};
+use egc::internals::planar::{self, PlanarKinematics, PlanarState, PlanarVector};
+use egc::internals::spatial::SpatialVector;
+use egc::internals::trampoline;
+use egc::sim::{Observation, Simulator, Trampoline, World, WorldState};
 use nalgebra::{Matrix3, Vector2, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -1,8 +1,8 @@
 //! The trampoline reaction against a direct numerical integration of the distributed
 //! model (docs/robot.md, "Trampoline"), and the robot-surface coupling against Newton's third law.
 
-use egc::sim::spatial::{SpatialVector, angular, join, linear};
-use egc::sim::trampoline::reaction;
+use egc::internals::spatial::{SpatialVector, angular, join, linear};
+use egc::internals::trampoline::reaction;
 use egc::sim::{Simulator, Trampoline, World};
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};

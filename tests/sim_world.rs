@@ -1,7 +1,7 @@
 //! The simulator against the world's contract: initial state, world validation,
 //! divergence, joint limits, free fall to the first contact and rest on the trampoline.
 
-use egc::sim::simulator::limit_torque;
+use egc::internals::limit_torque;
 use egc::sim::{Observation, SimError, Simulator, World, WorldState, initial_observation};
 
 fn assert_obs_close(a: &Observation, b: &Observation, tol: f64) {

@@ -19,17 +19,17 @@
 
 mod build;
 mod declare;
-pub mod expr;
-pub mod interval;
+pub(crate) mod expr;
+pub(crate) mod interval;
 mod lower;
 mod metric_sign;
 mod order;
 mod reach;
 mod resolve;
 mod structure;
-pub mod suggest;
+pub(crate) mod suggest;
 #[doc(hidden)]
-pub mod testgen;
+pub(crate) mod testgen;
 mod timing;
 mod world;
 

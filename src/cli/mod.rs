@@ -4,11 +4,9 @@ mod check;
 mod common;
 mod compare;
 mod learn;
-mod params;
 mod simulate;
 
 pub use common::load_program;
-pub use params::ParamsFile;
 mod fmt;
 mod graph;
 mod lsp;

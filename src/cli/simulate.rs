@@ -8,7 +8,7 @@ use crate::graph::Program;
 use crate::report::{self, summary};
 use crate::sim::motion::Motion;
 
-use super::params::ParamsFile;
+use crate::experiment::ParamsFile;
 
 #[derive(clap::Args, Debug)]
 pub struct SimulateArgs {

@@ -46,7 +46,7 @@ mod predict;
 mod report;
 mod structure;
 #[doc(hidden)]
-pub mod testing;
+pub(crate) mod testing;
 
 pub use dispatcher::Dispatcher;
 pub use estimates::{Estimates, Tally};

@@ -8,10 +8,10 @@
 
 pub mod cma;
 pub mod driver;
-pub mod functions;
+pub(crate) mod functions;
 pub mod mgg;
 pub mod random;
-pub mod spx;
+pub(crate) mod spx;
 pub mod stats;
 
 mod score;

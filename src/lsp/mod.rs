@@ -17,13 +17,13 @@
 //! `exit` (or the end of the input) ends the server, with exit status 0 after
 //! `shutdown` and 1 without.
 
-pub mod analysis;
-pub mod completion;
-pub mod hover;
-pub mod rename;
-pub mod symbols;
-pub mod text;
-pub mod transport;
+pub(crate) mod analysis;
+pub(crate) mod completion;
+pub(crate) mod hover;
+pub(crate) mod rename;
+pub(crate) mod symbols;
+pub(crate) mod text;
+pub(crate) mod transport;
 
 use std::collections::HashMap;
 use std::error::Error;

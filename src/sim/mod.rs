@@ -10,15 +10,15 @@
 //! joint limits, divergence checks, observation).
 
 mod aba;
-pub mod dynamics;
-pub mod kinematics;
+pub(crate) mod dynamics;
+pub(crate) mod kinematics;
 pub mod motion;
 pub mod names;
-pub mod observe;
-pub mod planar;
-pub mod simulator;
-pub mod spatial;
-pub mod trampoline;
+pub(crate) mod observe;
+pub(crate) mod planar;
+pub(crate) mod simulator;
+pub(crate) mod spatial;
+pub(crate) mod trampoline;
 pub mod world;
 
 pub use kinematics::initial_observation;
