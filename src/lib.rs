@@ -23,6 +23,7 @@ mod plot;
 pub mod report;
 pub mod sim;
 pub mod syntax;
+mod testgen;
 
 /// The `egc` command line (the binary is this one call).
 pub use cli::main as run_cli;
@@ -49,7 +50,7 @@ pub mod internals {
         pub use crate::exec::testing::*;
     }
     pub mod testgen {
-        pub use crate::check::testgen::*;
+        pub use crate::testgen::*;
     }
     pub mod functions {
         pub use crate::learn::functions::*;

@@ -29,7 +29,6 @@ mod resolve;
 mod structure;
 pub(crate) mod suggest;
 #[doc(hidden)]
-pub(crate) mod testgen;
 mod timing;
 mod world;
 

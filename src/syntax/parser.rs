@@ -987,7 +987,7 @@ mod tests {
     fn write_generated_graph() {
         for n in [1_000, 10_000] {
             let path = std::env::temp_dir().join(format!("egc_graph_{n}.egraph"));
-            let source = crate::check::testgen::graph(n);
+            let source = crate::testgen::graph(n);
             assert!(parse(&source).errors.is_empty());
             assert!(std::fs::write(&path, source).is_ok());
             println!("{}", path.display());
