@@ -54,6 +54,11 @@ pub struct Chart {
     pub x_range: Option<(f64, f64)>,
 }
 
+/// The room left and right of a chart's plot area [px] (tick labels; the legend):
+/// panels drawn under a chart use it to share the chart's x axis.
+pub const PLOT_LEFT: f64 = 60.0;
+pub const PLOT_RIGHT: f64 = 130.0;
+
 /// Tick positions that a person would choose: steps of 1, 2 or 5 times a power of ten.
 pub fn nice_ticks(lo: f64, hi: f64, max_ticks: usize) -> Vec<f64> {
     if !(lo.is_finite() && hi.is_finite()) || hi <= lo || max_ticks == 0 {
@@ -136,7 +141,7 @@ impl Chart {
 
     /// Draw the chart into the box (x, y, width, height), in SVG user units.
     pub fn render(&self, x: f64, y: f64, width: f64, height: f64) -> Group {
-        let (left, right, top, bottom) = (60.0, 130.0, 28.0, 40.0);
+        let (left, right, top, bottom) = (PLOT_LEFT, PLOT_RIGHT, 28.0, 40.0);
         let (pw, ph) = (
             (width - left - right).max(10.0),
             (height - top - bottom).max(10.0),

@@ -1,7 +1,13 @@
-//! A film strip of the motion (thesis Fig. 5.4): stick figures over time, the
-//! trampoline surface under each, event frames highlighted.
+//! A film strip of the motion (thesis Fig. 5.4): stick figures side by side, the
+//! trampoline surface under each, event frames highlighted, a height scale in metres.
+//!
+//! Which frames to show is [`pick_frames`]' business; this module lays the chosen ones
+//! out ([`place`]) so that none overlaps its neighbour and all fit in the picture, and
+//! draws them ([`film_strip`]).
 
 use svg::node::element::{Circle, Group, Line, Text};
+
+use super::chart::nice_ticks;
 
 /// One frame: the links' axis segments in the x-z plane and the surface height.
 #[derive(Clone, Debug)]
@@ -17,91 +23,349 @@ pub struct Frame {
     pub events: Vec<String>,
 }
 
-/// Layout of the strip.
+impl Frame {
+    /// How far the pose has moved from `other`'s: the largest displacement of any
+    /// link end [m]. Translation counts, so a flight shows as motion.
+    pub fn change_from(&self, other: &Frame) -> f64 {
+        let d = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).hypot(a.1 - b.1);
+        self.links
+            .iter()
+            .zip(&other.links)
+            .map(|(&(a, b), &(c, e))| d(a, c).max(d(b, e)))
+            .fold(0.0, f64::max)
+    }
+
+    /// The horizontal extent of the figure [m], without stroke widths.
+    fn x_extent(&self) -> (f64, f64) {
+        self.links
+            .iter()
+            .flat_map(|&((xa, _), (xb, _))| [xa, xb])
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                (lo.min(x), hi.max(x))
+            })
+    }
+}
+
+/// Which frames a film strip shows.
+#[derive(Clone, Copy, Debug)]
+pub struct Pick {
+    /// A frame is drawn once the pose has moved this much since the last frame drawn
+    /// [m] ([`Frame::change_from`]).
+    pub min_change: f64,
+    /// At most this many frames; the change threshold rises until they fit. Event
+    /// frames and the first frame are always drawn, even past the cap.
+    pub max_frames: usize,
+}
+
+impl Default for Pick {
+    fn default() -> Self {
+        Pick {
+            min_change: 0.15,
+            max_frames: 36,
+        }
+    }
+}
+
+/// The frames [`pick_frames`] chose.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Picked {
+    /// Indices into the candidate frames, in order.
+    pub frames: Vec<usize>,
+    /// The change threshold that was used [m]: [`Pick::min_change`], or more if the cap
+    /// forced it up.
+    pub min_change: f64,
+}
+
+/// The frames to draw: the first, every event frame, each frame whose pose moved more
+/// than the threshold since the last one drawn, and the last if it moved half the
+/// threshold. A robot lying still gives no frames; a fast motion gives many, up to the
+/// cap.
+pub fn pick_frames(frames: &[Frame], pick: Pick) -> Picked {
+    let greedy = |threshold: f64| {
+        let mut kept: Vec<usize> = Vec::new();
+        for (i, f) in frames.iter().enumerate() {
+            let keep = match kept.last() {
+                None => true,
+                Some(&j) => {
+                    let change = f.change_from(&frames[j]);
+                    !f.events.is_empty()
+                        || change > threshold
+                        || (i + 1 == frames.len() && change > threshold / 2.0)
+                }
+            };
+            if keep {
+                kept.push(i);
+            }
+        }
+        kept
+    };
+    let picked = |frames, min_change| Picked { frames, min_change };
+    let mut lo = pick.min_change.max(1e-6);
+    let kept = greedy(lo);
+    if kept.len() <= pick.max_frames {
+        return picked(kept, lo);
+    }
+    // Double the threshold until the frames fit (or only the forced ones are left),
+    // then bisect for the smallest threshold that fits, so the cap is used well.
+    let cap = pick.max_frames.max(
+        1 + frames
+            .iter()
+            .skip(1)
+            .filter(|f| !f.events.is_empty())
+            .count(),
+    );
+    let mut hi = lo;
+    let mut best = None;
+    for _ in 0..40 {
+        hi *= 2.0;
+        let k = greedy(hi);
+        if k.len() <= cap {
+            best = Some(k);
+            break;
+        }
+        lo = hi;
+    }
+    let Some(mut best) = best else {
+        return picked(kept, lo);
+    };
+    for _ in 0..20 {
+        let mid = (lo + hi) / 2.0;
+        let k = greedy(mid);
+        if k.len() <= cap {
+            hi = mid;
+            best = k;
+        } else {
+            lo = mid;
+        }
+    }
+    picked(best, hi)
+}
+
+/// Sizes of the strip.
 #[derive(Clone, Copy, Debug)]
 pub struct FilmLayout {
-    pub frames_per_row: usize,
-    /// Width of one frame's cell [m].
-    pub cell_width: f64,
-    /// Pixels per metre.
+    /// Pixels per metre, the same across and up.
     pub scale: f64,
+    /// The widest a row may be [px]; frames wrap onto the next row past it.
+    pub max_width: f64,
+    /// Free space between neighbouring frames [px].
+    pub gap: f64,
 }
 
 impl Default for FilmLayout {
     fn default() -> Self {
         FilmLayout {
-            frames_per_row: 10,
-            cell_width: 0.8,
-            scale: 60.0,
+            scale: 70.0,
+            max_width: 1000.0,
+            gap: 6.0,
         }
     }
 }
 
-fn label(x: f64, y: f64, s: &str, size: f64) -> Text {
+/// Room left of the frames for the height scale [px].
+const AXIS_WIDTH: f64 = 48.0;
+/// Room above the rows for the caption [px].
+const CAPTION_HEIGHT: f64 = 22.0;
+/// Room under each row's figures for the time and event labels [px].
+const LABEL_HEIGHT: f64 = 34.0;
+const MARGIN: f64 = 10.0;
+const FONT: f64 = 10.0;
+
+/// Where one frame goes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cell {
+    pub row: usize,
+    /// The cell's horizontal extent [px]: the figure, its strokes and its labels.
+    pub x0: f64,
+    pub x1: f64,
+    /// The pixel x of world x = 0 in this cell (each frame is centred in its cell, so
+    /// a robot that drifts sideways does not walk into its neighbour).
+    pub origin: f64,
+}
+
+/// One row of the strip.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Row {
+    /// The pixel y of the row's top.
+    pub top: f64,
+    /// The heights the row shows [m]: its frames' links and surfaces and the surface's
+    /// rest level, with a margin. Every row has the same scale, so a row of a robot
+    /// lying down is low rather than mostly empty.
+    pub z_range: (f64, f64),
+}
+
+/// The strip's geometry: one cell per frame, in rows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Placement {
+    pub cells: Vec<Cell>,
+    pub rows: Vec<Row>,
+    pub width: f64,
+    pub height: f64,
+}
+
+impl Placement {
+    /// The pixel y of height `z` in row `row`.
+    pub fn y(&self, row: usize, z: f64, scale: f64) -> f64 {
+        let r = &self.rows[row];
+        r.top + (r.z_range.1 - z) * scale
+    }
+
+    /// The pixel y of the bottom of row `row`'s figures (its labels go below).
+    pub fn bottom(&self, row: usize, scale: f64) -> f64 {
+        self.y(row, self.rows[row].z_range.0, scale)
+    }
+}
+
+/// Widths of text in the strip's font, a little generous so labels never touch.
+fn text_width(s: &str) -> f64 {
+    s.chars().count() as f64 * FONT * 0.62
+}
+
+fn time_label(f: &Frame) -> String {
+    format!("{:.2} s", f.t)
+}
+
+/// The stroke width of a link of diameter `d` [m].
+fn stroke(d: f64, scale: f64) -> f64 {
+    (d * scale * 0.5).clamp(1.5, 8.0)
+}
+
+/// Lay the frames out left to right, wrapping rows at `layout.max_width`; each cell is
+/// as wide as its figure (with strokes) or its labels, whichever is wider.
+pub fn place(frames: &[Frame], layout: FilmLayout) -> Placement {
+    let s = layout.scale;
+    // Room for the thickest stroke's round caps above and below.
+    let pad = 0.1
+        + frames
+            .iter()
+            .flat_map(|f| f.diameters.iter())
+            .map(|&d| stroke(d, s) / s)
+            .fold(0.0, f64::max);
+    let left = MARGIN + AXIS_WIDTH;
+    let right_limit = layout.max_width.max(left + 1.0) - MARGIN;
+    let mut cells = Vec::with_capacity(frames.len());
+    // Each row's (lowest, highest) z so far; the rest level is always in view.
+    let mut z: Vec<(f64, f64)> = vec![(0.0, 0.0)];
+    let (mut row, mut x) = (0, left);
+    let mut widest: f64 = 0.0;
+    for f in frames {
+        let half_stroke = f
+            .diameters
+            .iter()
+            .map(|&d| stroke(d, s) / 2.0)
+            .fold(0.0, f64::max);
+        let (lo, hi) = f.x_extent();
+        let (lo, hi) = if lo <= hi { (lo, hi) } else { (0.0, 0.0) };
+        let figure = (hi - lo) * s + 2.0 * half_stroke + 8.0;
+        let labels = text_width(&time_label(f)).max(text_width(&f.events.join(" ")));
+        let w = figure.max(labels);
+        if x > left && x + w > right_limit {
+            row += 1;
+            x = left;
+            z.push((0.0, 0.0));
+        }
+        let zs = &mut z[row];
+        for &((_, za), (_, zb)) in &f.links {
+            *zs = (zs.0.min(za).min(zb), zs.1.max(za).max(zb));
+        }
+        if let Some(surface) = f.surface {
+            zs.0 = zs.0.min(surface);
+        }
+        let centre = x + w / 2.0;
+        cells.push(Cell {
+            row,
+            x0: x,
+            x1: x + w,
+            origin: centre - (lo + hi) / 2.0 * s,
+        });
+        x += w + layout.gap;
+        widest = widest.max(x - layout.gap);
+    }
+    let mut top = CAPTION_HEIGHT;
+    let rows = z
+        .into_iter()
+        .map(|(lo, hi)| {
+            let r = Row {
+                top,
+                z_range: (lo - pad, hi + pad),
+            };
+            top += (r.z_range.1 - r.z_range.0) * s + LABEL_HEIGHT;
+            r
+        })
+        .collect();
+    Placement {
+        cells,
+        rows,
+        width: widest.max(left) + MARGIN,
+        height: top + MARGIN,
+    }
+}
+
+fn label(x: f64, y: f64, s: &str, anchor: &str) -> Text {
     Text::new(s)
         .set("x", x)
         .set("y", y)
-        .set("font-size", size)
+        .set("font-size", FONT)
         .set("font-family", "sans-serif")
-        .set("text-anchor", "middle")
+        .set("text-anchor", anchor)
 }
 
-/// Draw the frames; returns the group and its (width, height) in pixels.
-pub fn film_strip(frames: &[Frame], layout: FilmLayout) -> (Group, f64, f64) {
-    let per_row = layout.frames_per_row.max(1);
+fn hline(x1: f64, x2: f64, y: f64, color: &str) -> Line {
+    Line::new()
+        .set("x1", x1)
+        .set("x2", x2)
+        .set("y1", y)
+        .set("y2", y)
+        .set("stroke", color)
+}
+
+/// Draw the frames under `caption`; returns the group and its (width, height) in pixels.
+pub fn film_strip(frames: &[Frame], layout: FilmLayout, caption: &str) -> (Group, f64, f64) {
     let s = layout.scale;
-    // One vertical range for every frame, so heights compare across the strip.
-    let (mut z_lo, mut z_hi) = (0.0_f64, 0.0_f64);
-    let x_ref = frames
-        .first()
-        .and_then(|f| f.links.first())
-        .map(|l| (l.0.0 + l.1.0) / 2.0)
-        .unwrap_or(0.0);
-    for f in frames {
-        for &((_, za), (_, zb)) in &f.links {
-            z_lo = z_lo.min(za).min(zb);
-            z_hi = z_hi.max(za).max(zb);
+    let p = place(frames, layout);
+    let left = MARGIN + AXIS_WIDTH;
+    let right = p.width - MARGIN;
+    let mut g = Group::new().add(label(left, 15.0, caption, "start").set("font-size", 12.0));
+    for (row, r) in p.rows.iter().enumerate() {
+        // The height scale: gridlines across the row, labels on the left, the rest
+        // level of the surface dashed.
+        // About one label per 30 px, so a low row is not crowded.
+        let most = ((r.z_range.1 - r.z_range.0) * s / 30.0).clamp(2.0, 6.0) as usize;
+        for z in nice_ticks(r.z_range.0, r.z_range.1, most) {
+            let y = p.y(row, z, s);
+            g = g
+                .add(hline(left, right, y, "#eee"))
+                .add(hline(left - 4.0, left, y, "#444"))
+                .add(label(left - 6.0, y + 3.5, &format!("{z:.1}"), "end"));
         }
-        if let Some(zs) = f.surface {
-            z_lo = z_lo.min(zs);
-        }
+        let (top, bottom) = (r.top, p.bottom(row, s));
+        g = g
+            .add(
+                Line::new()
+                    .set("x1", left)
+                    .set("x2", left)
+                    .set("y1", top)
+                    .set("y2", bottom)
+                    .set("stroke", "#444"),
+            )
+            .add(hline(left, right, p.y(row, 0.0, s), "#999").set("stroke-dasharray", "3 3"))
+            .add(label(0.0, 0.0, "z [m]", "middle").set(
+                "transform",
+                format!(
+                    "translate({},{}) rotate(-90)",
+                    MARGIN + 6.0,
+                    (top + bottom) / 2.0
+                ),
+            ));
     }
-    let (z_lo, z_hi) = (z_lo - 0.1, z_hi + 0.1);
-    let row_h = (z_hi - z_lo) * s + 34.0;
-    let cell_w = layout.cell_width * s;
-    let rows = frames.len().div_ceil(per_row).max(1);
-    let width = per_row as f64 * cell_w + 20.0;
-    let height = rows as f64 * row_h + 10.0;
-    let mut g = Group::new();
-    for (i, f) in frames.iter().enumerate() {
-        let (row, col) = (i / per_row, i % per_row);
-        let ox = 10.0 + col as f64 * cell_w + cell_w / 2.0;
-        let oy = 10.0 + row as f64 * row_h + (z_hi) * s;
-        let px = |x: f64| ox + (x - x_ref) * s;
-        let pz = |z: f64| oy - z * s;
+    for (f, c) in frames.iter().zip(&p.cells) {
+        let px = |x: f64| c.origin + x * s;
+        let pz = |z: f64| p.y(c.row, z, s);
         let highlighted = !f.events.is_empty();
         let ink = if highlighted { "#d62728" } else { "#222" };
         if let Some(zs) = f.surface {
-            g = g.add(
-                Line::new()
-                    .set("x1", ox - cell_w / 2.0 + 2.0)
-                    .set("x2", ox + cell_w / 2.0 - 2.0)
-                    .set("y1", pz(zs))
-                    .set("y2", pz(zs))
-                    .set("stroke", "#1f77b4")
-                    .set("stroke-width", 2),
-            );
+            g = g.add(hline(c.x0 + 1.0, c.x1 - 1.0, pz(zs), "#1f77b4").set("stroke-width", 2));
         }
-        // The unloaded surface level, for reference.
-        g = g.add(
-            Line::new()
-                .set("x1", ox - cell_w / 2.0 + 2.0)
-                .set("x2", ox + cell_w / 2.0 - 2.0)
-                .set("y1", pz(0.0))
-                .set("y2", pz(0.0))
-                .set("stroke", "#aaa")
-                .set("stroke-dasharray", "2 2"),
-        );
         for (k, &((xa, za), (xb, zb))) in f.links.iter().enumerate() {
             let d = f.diameters.get(k).copied().unwrap_or(0.1);
             g = g.add(
@@ -111,7 +375,7 @@ pub fn film_strip(frames: &[Frame], layout: FilmLayout) -> (Group, f64, f64) {
                     .set("x2", px(xb))
                     .set("y2", pz(zb))
                     .set("stroke", ink)
-                    .set("stroke-width", (d * s * 0.5).clamp(1.5, 8.0))
+                    .set("stroke-width", stroke(d, s))
                     .set("stroke-linecap", "round"),
             );
             if k > 0 {
@@ -125,11 +389,120 @@ pub fn film_strip(frames: &[Frame], layout: FilmLayout) -> (Group, f64, f64) {
                 );
             }
         }
-        let base_y = 10.0 + row as f64 * row_h + (z_hi - z_lo) * s + 14.0;
-        g = g.add(label(ox, base_y, &format!("{:.1} s", f.t), 10.0).set("fill", "#444"));
+        let centre = (c.x0 + c.x1) / 2.0;
+        let base_y = p.bottom(c.row, s) + 13.0;
+        g = g.add(label(centre, base_y, &time_label(f), "middle").set("fill", "#444"));
         if highlighted {
-            g = g.add(label(ox, base_y + 12.0, &f.events.join(" "), 10.0).set("fill", ink));
+            g = g.add(label(centre, base_y + 12.0, &f.events.join(" "), "middle").set("fill", ink));
         }
     }
-    (g, width, height)
+    (g, p.width, p.height)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A straight chain of `n` links of length 0.5 from (x, z) at angle `a` from the
+    /// vertical (0 = standing, π/2 = lying).
+    fn pose(t: f64, x: f64, z: f64, a: f64) -> Frame {
+        let (dx, dz) = (0.5 * a.sin(), -0.5 * a.cos());
+        let links = (0..4)
+            .map(|k| {
+                let k = k as f64;
+                (
+                    (x + k * dx, z + k * dz + 2.0),
+                    (x + (k + 1.0) * dx, z + (k + 1.0) * dz + 2.0),
+                )
+            })
+            .collect();
+        Frame {
+            t,
+            links,
+            diameters: vec![0.2, 0.1, 0.1, 0.1],
+            surface: Some(-0.1),
+            events: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn still_frames_are_not_repeated_and_events_always_show() {
+        let mut frames: Vec<Frame> = (0..100)
+            .map(|i| pose(i as f64 * 0.01, 0.0, 0.0, 1.5))
+            .collect();
+        frames[40].events.push("E1".into());
+        assert_eq!(pick_frames(&frames, Pick::default()).frames, vec![0, 40]);
+        // A fall from standing to lying: frames while it moves, none once it lies.
+        let frames: Vec<Frame> = (0..200)
+            .map(|i| pose(i as f64 * 0.01, 0.0, 0.0, (i as f64 / 100.0).min(1.0) * 1.5))
+            .collect();
+        let kept = pick_frames(&frames, Pick::default()).frames;
+        assert!(kept.len() > 5, "{kept:?}");
+        // Once it lies, only the last frame, which shows where it came to rest.
+        assert!(kept.iter().all(|&i| i <= 100 || i == 199), "{kept:?}");
+        assert_eq!(kept.last(), Some(&199));
+        for w in kept[..kept.len() - 1].windows(2) {
+            assert!(frames[w[1]].change_from(&frames[w[0]]) > Pick::default().min_change);
+        }
+    }
+
+    #[test]
+    fn the_cap_holds_and_is_used() {
+        let frames: Vec<Frame> = (0..1000)
+            .map(|i| {
+                pose(
+                    i as f64 * 0.01,
+                    i as f64 * 0.01,
+                    0.0,
+                    (i as f64 * 0.05).sin(),
+                )
+            })
+            .collect();
+        let pick = Pick {
+            min_change: 0.01,
+            max_frames: 20,
+        };
+        let picked = pick_frames(&frames, pick);
+        let kept = picked.frames;
+        assert!(picked.min_change > pick.min_change);
+        assert!(kept.len() <= 20 && kept.len() >= 15, "{}", kept.len());
+    }
+
+    #[test]
+    fn frames_neither_overlap_nor_leave_the_picture() {
+        // Lying and drifting figures: wide, and far from x = 0.
+        let frames: Vec<Frame> = (0..30)
+            .map(|i| {
+                pose(
+                    i as f64 * 0.1,
+                    i as f64 * 0.3,
+                    0.0,
+                    if i % 2 == 0 { 1.5 } else { 0.2 },
+                )
+            })
+            .collect();
+        let layout = FilmLayout::default();
+        let p = place(&frames, layout);
+        assert!(p.cells.last().unwrap().row > 0, "wide frames wrap");
+        for w in p.cells.windows(2) {
+            if w[0].row == w[1].row {
+                assert!(w[0].x1 + layout.gap <= w[1].x0 + 1e-9, "{w:?}");
+            } else {
+                assert_eq!(w[1].row, w[0].row + 1);
+            }
+        }
+        for (f, c) in frames.iter().zip(&p.cells) {
+            assert!(c.x0 >= 0.0 && c.x1 <= p.width, "{c:?}");
+            for &((xa, za), (xb, zb)) in &f.links {
+                for (x, z) in [(xa, za), (xb, zb)] {
+                    let px = c.origin + x * layout.scale;
+                    assert!(c.x0 < px && px < c.x1, "{c:?} {px}");
+                    let y = p.y(c.row, z, layout.scale);
+                    let row_top = p.rows[c.row].top;
+                    let row_bottom = p.bottom(c.row, layout.scale);
+                    assert!(row_top < y && y < row_bottom && row_bottom <= p.height);
+                }
+            }
+        }
+    }
 }

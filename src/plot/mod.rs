@@ -1,12 +1,14 @@
-//! Pictures for people: SVG charts and the motion's film strip.
+//! Pictures for people: SVG charts, activity lanes and the motion's film strip.
 //!
 //! Plain data in, SVG out; nothing here knows of EventGraphs or the simulator.
 
 pub mod chart;
 pub mod film;
+pub mod lanes;
 
 pub use chart::{Band, Chart, Marker, PALETTE, Series, Shade};
-pub use film::{FilmLayout, Frame, film_strip};
+pub use film::{FilmLayout, Frame, Pick, Picked, film_strip, pick_frames};
+pub use lanes::{Lane, Lanes, Span};
 
 use svg::Document;
 

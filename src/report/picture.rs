@@ -1,58 +1,139 @@
-//! The picture of a run (`egc simulate --svg`, `best-motion.svg`): the film strip over
-//! the port torques.
+//! The picture of a run (`egc simulate --svg`, `best-motion.svg`): the film strip, the
+//! C-nodes' active intervals, and the port torques.
 
 use crate::exec::episode::Episode;
-use crate::graph::{PointOwner, Program};
-use crate::plot::{self, Chart, FilmLayout, Frame, Marker, PALETTE, Series, Shade};
+use crate::graph::{OutputPort, PointOwner, Program};
+use crate::plot::{
+    self, Chart, FilmLayout, Frame, Lane, Lanes, Marker, PALETTE, Pick, Series, Span,
+};
+use crate::sim::names;
+use crate::sim::observe::Observation;
+use crate::sim::world::Robot;
 
-/// The film strip (one frame every 0.1 s, event frames in red) over the port torques
-/// with the C-nodes' active intervals shaded.
-pub fn motion_svg(program: &Program, episode: &Episode) -> svg::Document {
+/// Each link's axis in the x-z plane as (top end, bottom end), base first [m].
+pub fn link_segments(robot: &Robot, obs: &Observation) -> Vec<((f64, f64), (f64, f64))> {
+    obs.links
+        .iter()
+        .zip(&robot.links)
+        .map(|(l, p)| {
+            // The link's axis is its body z axis: the rotation's third column.
+            let half = p.length / 2.0;
+            let (ax, az) = (l.rot[0][2] * half, l.rot[2][2] * half);
+            (
+                (l.pos[0] + ax, l.pos[2] + az),
+                (l.pos[0] - ax, l.pos[2] - az),
+            )
+        })
+        .collect()
+}
+
+/// A port as the pictures name it: `u1 -> J1 (hip)`.
+pub fn port_label(port: &OutputPort) -> String {
+    let joint = format!("J{}", port.joint);
+    match names::role(&joint) {
+        Some(role) => format!("{} -> {joint} ({role})", port.name),
+        None => format!("{} -> {joint}", port.name),
+    }
+}
+
+/// Every recorded step as a frame, each event attached to the first step at or after
+/// its time.
+pub fn every_frame(program: &Program, episode: &Episode) -> Vec<Frame> {
     let g = &program.graph;
     let robot = &program.world.robot;
-    let dt = program.world.dt;
-    let every = ((0.1 / dt).round() as usize).max(1);
-    let mut frames = Vec::new();
+    let diameters: Vec<f64> = robot.links.iter().map(|l| l.diameter).collect();
     let mut next_event = 0;
-    for (k, s) in episode.trajectory.iter().enumerate() {
-        if k % every != 0 {
-            continue;
+    episode
+        .trajectory
+        .iter()
+        .map(|s| {
+            let o = &s.obs;
+            let mut events = Vec::new();
+            while next_event < episode.events.len() && episode.events[next_event].1 <= o.t + 1e-9 {
+                events.push(g.events[episode.events[next_event].0].name.clone());
+                next_event += 1;
+            }
+            Frame {
+                t: o.t,
+                links: link_segments(robot, o),
+                diameters: diameters.clone(),
+                surface: program.world.trampoline.map(|_| o.tramp_z),
+                events,
+            }
+        })
+        .collect()
+}
+
+/// Each C-node's row: active from its first point to its last (or to `t_end` if the
+/// run stopped first), its inner points as ticks; rows grouped by port, in file order
+/// within a port. A C-node that never started has an empty row.
+pub fn control_lanes(program: &Program, episode: &Episode, t_end: f64) -> Vec<Lane> {
+    let g = &program.graph;
+    let mut times: Vec<Vec<Option<f64>>> = g
+        .controls
+        .iter()
+        .map(|c| vec![None; c.points.len()])
+        .collect();
+    for &(p, t) in &episode.points {
+        if let PointOwner::Control { node, index } = g.points[p].owner {
+            times[node][index].get_or_insert(t);
         }
-        let o = &s.obs;
-        let links = o
-            .links
-            .iter()
-            .zip(&robot.links)
-            .map(|(l, p)| {
-                let half = p.length / 2.0;
-                let (ax, az) = (l.rot[0][2] * half, l.rot[2][2] * half);
-                (
-                    (l.pos[0] + ax, l.pos[2] + az),
-                    (l.pos[0] - ax, l.pos[2] - az),
-                )
-            })
-            .collect();
-        let mut events = Vec::new();
-        while next_event < episode.events.len() && episode.events[next_event].1 <= o.t + 1e-9 {
-            events.push(g.events[episode.events[next_event].0].name.clone());
-            next_event += 1;
-        }
-        frames.push(Frame {
-            t: o.t,
-            links,
-            diameters: robot.links.iter().map(|l| l.diameter).collect(),
-            surface: program.world.trampoline.map(|_| o.tramp_z),
-            events,
-        });
     }
-    let (film, fw, fh) = plot::film_strip(&frames, FilmLayout::default());
+    let mut order: Vec<usize> = (0..g.controls.len()).collect();
+    order.sort_by_key(|&c| g.controls[c].port);
+    order
+        .into_iter()
+        .map(|c| {
+            let node = &g.controls[c];
+            let t = &times[c];
+            let spans = match t.first().copied().flatten() {
+                None => Vec::new(),
+                Some(start) => {
+                    let n = t.len();
+                    vec![Span {
+                        x0: start,
+                        x1: t.last().copied().flatten().unwrap_or(t_end),
+                        ticks: t
+                            .iter()
+                            .skip(1)
+                            .take(n.saturating_sub(2))
+                            .flatten()
+                            .copied()
+                            .collect(),
+                    }]
+                }
+            };
+            Lane {
+                label: node.name.clone(),
+                note: node.label.clone().unwrap_or_default(),
+                spans,
+                color: PALETTE[node.port % PALETTE.len()].to_string(),
+            }
+        })
+        .collect()
+}
+
+/// The film strip (frames where the motion is, event frames in red) over the C-nodes'
+/// active intervals and the port torques.
+pub fn motion_svg(program: &Program, episode: &Episode) -> svg::Document {
+    let g = &program.graph;
+    let dt = program.world.dt;
+    let all = every_frame(program, episode);
+    let picked = plot::pick_frames(&all, Pick::default());
+    let frames: Vec<Frame> = picked.frames.iter().map(|&i| all[i].clone()).collect();
+    let caption = format!(
+        "motion: a frame whenever the pose has moved {:.2} m since the last, and at each event (red)",
+        picked.min_change
+    );
+    let (film, fw, fh) = plot::film_strip(&frames, FilmLayout::default(), &caption);
     let t_end = episode.trajectory.last().map(|s| s.obs.t).unwrap_or(0.0);
+    let x_range = (0.0, t_end.max(dt));
     let series = g
         .ports
         .iter()
         .enumerate()
         .map(|(i, p)| Series {
-            name: format!("{} -> J{}", p.name, p.joint),
+            name: port_label(p),
             points: episode
                 .trajectory
                 .iter()
@@ -61,31 +142,7 @@ pub fn motion_svg(program: &Program, episode: &Episode) -> svg::Document {
             color: PALETTE[i % PALETTE.len()].to_string(),
         })
         .collect();
-    let mut first_last: Vec<(Option<f64>, Option<f64>)> = vec![(None, None); g.controls.len()];
-    for &(p, t) in &episode.points {
-        if let PointOwner::Control { node, index } = g.points[p].owner {
-            if index == 0 {
-                first_last[node].0 = Some(t);
-            }
-            if index + 1 == g.controls[node].points.len() {
-                first_last[node].1 = Some(t);
-            }
-        }
-    }
-    let shades = g
-        .controls
-        .iter()
-        .zip(&first_last)
-        .filter_map(|(c, &(a, b))| {
-            Some(Shade {
-                x0: a?,
-                x1: b.unwrap_or(t_end),
-                label: c.name.clone(),
-                color: PALETTE[c.port % PALETTE.len()].to_string(),
-            })
-        })
-        .collect();
-    let markers = episode
+    let markers: Vec<Marker> = episode
         .events
         .iter()
         .map(|&(e, t)| Marker {
@@ -93,20 +150,26 @@ pub fn motion_svg(program: &Program, episode: &Episode) -> svg::Document {
             label: g.events[e].name.clone(),
         })
         .collect();
+    let lanes = Lanes {
+        title: "active C-nodes".into(),
+        lanes: control_lanes(program, episode, t_end),
+        markers: markers.clone(),
+        x_range,
+    };
     let chart = Chart {
-        title: "port torques and active C-nodes".into(),
+        title: "port torques".into(),
         x_label: "time [s]".into(),
         y_label: "torque [Nm]".into(),
         series,
-        shades,
         markers,
-        x_range: Some((0.0, t_end.max(dt))),
+        x_range: Some(x_range),
         ..Chart::default()
     };
     let cw = fw.max(700.0);
-    let ch = 360.0;
+    let (lh, ch) = (lanes.height(), 360.0);
     plot::stack(vec![
         (film, fw, fh),
+        (lanes.render(cw), cw, lh),
         (chart.render(0.0, 0.0, cw, ch), cw, ch),
     ])
 }
