@@ -177,3 +177,155 @@ fn the_human_summary_gives_the_verdict() {
     // The thesis' task at its initial values collapses: the verdict says why.
     assert!(text.contains("not a clean hop: "), "{text}");
 }
+
+/// The JSON the page embeds for its player.
+fn page_data(page: &str) -> serde_json::Value {
+    let open = r#"<script id="motion-data" type="application/json">"#;
+    let start = page.find(open).expect("the page embeds its data") + open.len();
+    let len = page[start..].find("</script>").unwrap();
+    serde_json::from_str(&page[start..start + len]).expect("the embedded data is JSON")
+}
+
+#[test]
+fn the_motion_page_is_self_contained_and_carries_the_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let html = tmp.path().join("motion.html");
+    let o = egc()
+        .args(["simulate", "examples/hop.learned.egraph", "--html"])
+        .arg(&html)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let page = std::fs::read_to_string(&html).unwrap();
+    assert!(page.starts_with("<!doctype html>"));
+    // Nothing is fetched: no address, no external script, style sheet or image.
+    for needle in ["http://", "https://", "src=", "<link", "@import", "url("] {
+        assert!(
+            !page.contains(needle),
+            "the page refers outside itself: `{needle}`"
+        );
+    }
+    assert!(page.contains("<title>examples/hop.learned.egraph: motion</title>"));
+    assert!(page.len() < 150_000, "{} bytes", page.len());
+
+    let d = page_data(&page);
+    // Every 10th step of 1 ms, and the last instant.
+    let t: Vec<f64> = d["t"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let final_time = summary["final_time"].as_f64().unwrap();
+    assert_eq!(t.len(), (final_time / 0.01).floor() as usize + 2);
+    assert!(
+        t.windows(2)
+            .rev()
+            .skip(1)
+            .all(|w| (w[1] - w[0] - 0.01).abs() < 1e-9)
+    );
+    assert!((t.last().unwrap() - final_time).abs() < 1e-4);
+    for key in ["links", "com", "contact"] {
+        assert_eq!(d[key].as_array().unwrap().len(), t.len(), "{key}");
+    }
+    assert!(
+        d["links"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|f| f.as_array().unwrap().len() == 16)
+    );
+    // The events are the run's own, to the page's four decimals.
+    let events = |v: &serde_json::Value, time: &str| -> Vec<(String, f64)> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|e| {
+                (
+                    e["name"].as_str().unwrap().to_owned(),
+                    e[time].as_f64().unwrap(),
+                )
+            })
+            .collect()
+    };
+    let run = events(&summary["events"], "time");
+    let shown = events(&d["events"], "t");
+    assert_eq!(run.len(), shown.len());
+    for ((a, ta), (b, tb)) in run.iter().zip(&shown) {
+        assert_eq!(a, b);
+        assert!((ta - tb).abs() <= 0.5e-4, "{a}: {ta} vs {tb}");
+    }
+    let ports: Vec<&str> = d["ports"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        ports,
+        ["u1 -> J1 (hip)", "u2 -> J2 (knee)", "u3 -> J3 (ankle)"]
+    );
+    // Numbers are rounded to four decimals: no digit string after a point is longer.
+    let data_text = serde_json::to_string(&d).unwrap();
+    let longest_fraction = data_text
+        .split('.')
+        .skip(1)
+        .map(|s| s.chars().take_while(char::is_ascii_digit).count())
+        .max()
+        .unwrap();
+    assert!(longest_fraction <= 4, "{longest_fraction} decimals");
+}
+
+#[test]
+fn the_picture_names_joints_by_role_and_gives_c_nodes_their_own_lanes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let svg = tmp.path().join("motion.svg");
+    let o = egc()
+        .args(["simulate", "examples/hop.learned.egraph", "--svg"])
+        .arg(&svg)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let texts = svg_texts(&text);
+    let count = |s: &str| texts.iter().filter(|t| **t == s).count();
+    for name in [
+        "u1 -&gt; J1 (hip)",
+        "u2 -&gt; J2 (knee)",
+        "u3 -&gt; J3 (ankle)",
+    ] {
+        assert_eq!(count(name), 1, "no series `{name}`");
+    }
+    assert_eq!(count("active C-nodes"), 1);
+    assert!(count("z [m]") >= 1);
+    // One lane label per C-node, each exactly once.
+    for c in ["C11", "C12", "C13", "C14", "C21", "C24", "C31", "C34"] {
+        assert_eq!(count(c), 1, "{c}");
+    }
+    // Frames where the motion is: fewer than one per 0.1 s, every event among them.
+    let frames = texts
+        .iter()
+        .filter(|t| {
+            t.strip_suffix(" s")
+                .is_some_and(|n| n.parse::<f64>().is_ok())
+        })
+        .count();
+    assert!((10..=36).contains(&frames), "{frames} frames");
+    for e in ["Es", "E1", "E2", "Ea", "Ee"] {
+        // Under its frame in the film, and at its marker in the torque chart.
+        assert_eq!(count(e), 2, "{e}");
+    }
+}
+
+/// The contents of an SVG's `<text>` elements, trimmed.
+fn svg_texts(svg: &str) -> Vec<&str> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let body = &t[t.find('>')? + 1..];
+            Some(body[..body.find("</text>")?].trim())
+        })
+        .collect()
+}

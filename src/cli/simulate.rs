@@ -24,6 +24,10 @@ pub struct SimulateArgs {
     /// Write a film strip of the motion and a plot of the port torques as SVG.
     #[arg(long, value_name = "SVG")]
     pub svg: Option<PathBuf>,
+    /// Write a page that plays the motion: one self-contained HTML file, with a time
+    /// slider, the events and the port torques; `FILE.html#t=1.25` opens it at 1.25 s.
+    #[arg(long, value_name = "HTML")]
+    pub html: Option<PathBuf>,
     /// Output format of the summary on stdout.
     #[arg(long, value_enum, default_value_t = SimFormat::Human)]
     pub format: SimFormat,
@@ -84,6 +88,13 @@ pub fn run(args: &SimulateArgs) -> ExitCode {
     if let Some(path) = &args.svg {
         let doc = report::motion_svg(&program, &episode);
         if let Err(e) = super::write_atomic(path, doc.to_string().as_bytes()) {
+            eprintln!("error: cannot write `{}`: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    }
+    if let Some(path) = &args.html {
+        let page = report::motion_html(&args.file.display().to_string(), &program, &episode);
+        if let Err(e) = super::write_atomic(path, page.as_bytes()) {
             eprintln!("error: cannot write `{}`: {e}", path.display());
             return ExitCode::from(2);
         }
