@@ -1,9 +1,9 @@
 //! A film strip of the motion (thesis Fig. 5.4): stick figures side by side, the
 //! trampoline surface under each, event frames highlighted, a height scale in metres.
 //!
-//! Which frames to show is [`pick_frames`]' business; this module lays the chosen ones
-//! out ([`place`]) so that none overlaps its neighbour and all fit in the picture, and
-//! draws them ([`film_strip`]).
+//! [`pick_frames`] chooses the frames where the motion is, [`place`] lays them out so
+//! that none overlaps its neighbour and all fit in the picture, [`film_strip`] draws
+//! them.
 
 use svg::node::element::{Circle, Group, Line, Text};
 
