@@ -58,6 +58,9 @@ pub mod internals {
     pub mod spx {
         pub use crate::learn::spx::*;
     }
+    pub mod film {
+        pub use crate::plot::film::*;
+    }
     pub mod lsp {
         pub use crate::lsp::analysis::Document;
         pub use crate::lsp::completion::complete;

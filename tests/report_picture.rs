@@ -3,7 +3,7 @@
 //! picture.
 
 use egc::exec::episode::{EpisodeOptions, run_episode};
-use egc::plot::film::{FilmLayout, Pick, pick_frames, place};
+use egc::internals::film::{FilmLayout, Pick, pick_frames, place};
 use egc::report::picture::every_frame;
 
 #[test]

@@ -94,7 +94,7 @@ pub fn run(args: &SimulateArgs) -> ExitCode {
     }
     if let Some(path) = &args.html {
         let page = report::motion_html(&args.file.display().to_string(), &program, &episode);
-        if let Err(e) = super::write_atomic(path, page.as_bytes()) {
+        if let Err(e) = crate::files::write(path, page.as_bytes()) {
             eprintln!("error: cannot write `{}`: {e}", path.display());
             return ExitCode::from(2);
         }

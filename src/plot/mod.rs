@@ -6,8 +6,8 @@ pub mod chart;
 pub mod film;
 pub mod lanes;
 
-pub use chart::{Band, Chart, Marker, PALETTE, Series, Shade};
-pub use film::{FilmLayout, Frame, Pick, Picked, film_strip, pick_frames};
+pub use chart::{Band, Chart, Marker, PALETTE, Series};
+pub use film::{FilmLayout, Frame, Pick, film_strip, pick_frames};
 pub use lanes::{Lane, Lanes, Span};
 
 use svg::Document;
