@@ -178,6 +178,55 @@ fn the_human_summary_gives_the_verdict() {
     assert!(text.contains("not a clean hop: "), "{text}");
 }
 
+#[test]
+fn a_diverged_run_says_where_and_why_and_that_the_objective_was_not_read() {
+    // A hip pulse of 1e300 Nm: the state leaves the numbers.
+    let broken = "world hopper { duration = 1.0; }
+port u1 -> J1;
+start Es;
+end Ee when t > 0.9;
+Es -> Ee;
+control C on u1 = bell(width_b: 0.05, width_f: 0.05, peak: 1e300);
+Es -> C.start by 0.1;
+maximize at Ee: L0.z;
+";
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("diverges.egraph");
+    std::fs::write(&path, broken).unwrap();
+    let o = egc().arg("simulate").arg(&path).output().unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    let first = text.lines().next().unwrap();
+    // The instants agree: the last one simulated, and the step that failed after it.
+    let simulated: f64 = first
+        .split("simulated ")
+        .nth(1)
+        .and_then(|r| r.split(" s").next())
+        .and_then(|v| v.parse().ok())
+        .expect("the simulated time");
+    let failed: f64 = first
+        .split("in the step to ")
+        .nth(1)
+        .and_then(|r| r.split(" s").next())
+        .and_then(|v| v.parse().ok())
+        .expect("the failed step's time");
+    assert!((failed - simulated - 0.001).abs() < 1e-9, "{first}");
+    assert!(
+        first.contains("became NaN") || first.contains("became inf"),
+        "{first}"
+    );
+    assert!(text.contains("torques over that step: u1 -> J1 "), "{text}");
+    assert!(
+        text.contains("e299 Nm") || text.contains("e300 Nm"),
+        "{text}"
+    );
+    assert!(
+        text.contains("objective: not read: the run diverged first"),
+        "{text}"
+    );
+    assert!(!text.contains("has no `maximize`"), "{text}");
+}
+
 /// The JSON the page embeds for its player.
 fn page_data(page: &str) -> serde_json::Value {
     let open = r#"<script id="motion-data" type="application/json">"#;

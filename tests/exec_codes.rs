@@ -70,6 +70,37 @@ Es -> C.start by 0.05;
 ",
         ),
     ),
+    (
+        "EX007",
+        "nan_value",
+        Case::Source(
+            "// The peak is NaN when `C` starts: an error, and the node outputs nothing.
+world hopper { duration = 0.3; }
+port u1 -> J1;
+start Es;
+end Ee when t > 0.2;
+Es -> Ee;
+control C on u1 = bell(width_b: 0.05, width_f: 0.05, peak: sqrt(L0.z - 100));
+Es -> C.start by 0.01;
+",
+        ),
+    ),
+    (
+        "EX008",
+        "nan_objective",
+        Case::Source(
+            "// The objective is NaN when `Ee` occurs: the run has no score.
+world hopper { duration = 0.3; }
+port u1 -> J1;
+start Es;
+end Ee when t > 0.2;
+Es -> Ee;
+control C on u1 = bell(width_b: 0.05, width_f: 0.05, peak: 1);
+Es -> C.start by 0.01;
+maximize at Ee: sqrt(L0.z - 100);
+",
+        ),
+    ),
 ];
 
 /// Re-timing that never settles: `C1.peak` is placed at `C1.end` (its `width_f` is 0),
@@ -145,7 +176,8 @@ fn unanchored_node() -> String {
 }
 
 /// `egc simulate FILE --format json` of `source`: its warnings, one line each.
-fn simulate(name: &str, source: &str) -> String {
+/// An error-level code makes `egc simulate` exit 1; a warning leaves it 0.
+fn simulate(code: &str, name: &str, source: &str) -> String {
     let checked = egc::check::check_source(source);
     assert!(
         checked.diagnostics.is_empty(),
@@ -161,8 +193,14 @@ fn simulate(name: &str, source: &str) -> String {
         .args(["--format", "json"])
         .output()
         .expect("egc runs");
-    assert!(
-        out.status.success(),
+    let want = if codes::RUN_ERRORS.contains(&code) {
+        1
+    } else {
+        0
+    };
+    assert_eq!(
+        out.status.code(),
+        Some(want),
         "{name}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
@@ -195,7 +233,7 @@ fn every_runtime_code_has_a_case() {
 fn each_case_reports_its_code() {
     for (code, name, case) in CASES {
         let shown = match case {
-            Case::Source(source) => simulate(name, source),
+            Case::Source(source) => simulate(code, name, source),
             Case::Built(run) => run(),
         };
         // Source lines start with the code; trace lines too.

@@ -113,7 +113,8 @@ pub fn run(args: &SimulateArgs) -> ExitCode {
             );
         }
     }
-    if matches!(episode.stop, StopReason::Diverged(_)) {
+    let run_errors = episode.diagnostics.iter().any(|d| d.is_error());
+    if matches!(episode.stop, StopReason::Diverged(_)) || run_errors {
         ExitCode::from(1)
     } else {
         ExitCode::SUCCESS

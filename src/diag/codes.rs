@@ -93,8 +93,14 @@ codes! {
     PARAM_COUNT = "EX004", "the parameter vector does not match the graph's parameters";
     UNANCHORED_NODE = "EX005", "a control node has no point that can be placed on the time axis";
     LIMIT_OVERRUN = "EX006", "a joint is more than a quarter turn past its range";
+    NAN_VALUE = "EX007", "a primitive's value (a bell's peak) evaluates to NaN or an infinity";
+    NAN_OBJECTIVE = "EX008", "the objective evaluates to NaN or an infinity";
   }
 }
+
+/// The run-time codes that are errors, not warnings: the run's result cannot be trusted
+/// (`egc simulate` exits 1 on them).
+pub const RUN_ERRORS: &[&str] = &[NAN_VALUE, NAN_OBJECTIVE];
 
 /// The title of a code, if it is one.
 pub fn title(code: &str) -> Option<&'static str> {

@@ -652,7 +652,16 @@ impl<'g> Dispatcher<'g> {
             }
             for (j, x) in node.primitive.values.iter().enumerate() {
                 let v = x.eval(&self.params, state);
-                self.values[c][j] = if v.is_finite() { v } else { 0.0 };
+                self.values[c][j] = if v.is_finite() {
+                    v
+                } else {
+                    self.report(
+                        codes::NAN_VALUE,
+                        format!("{}.{}", node.name, node.primitive.kind.value_names()[j]),
+                        format!("the value is {v}; the node outputs nothing"),
+                    );
+                    0.0
+                };
             }
         }
         for &e in &g.points[p].outgoing {

@@ -127,6 +127,7 @@ pub fn run_episode(
         {
             episode.objective = Some(dispatcher.evaluate(&obj.expr, obs));
             episode.objective_time = t;
+            objective_check(&mut episode);
             episode.objective_event_occurred = true;
             if options.stop_at_objective {
                 episode.stop = StopReason::Objective;
@@ -156,17 +157,34 @@ pub fn run_episode(
         // so this is the state its aggregates have taken in last.
         episode.objective = Some(dispatcher.evaluate(&obj.expr, sim.observation()));
         episode.objective_time = sim.time();
+        objective_check(&mut episode);
     }
     episode.events = dispatcher.occurred_events().to_vec();
     episode.points = dispatcher.occurred_points().to_vec();
     episode.end_reached = dispatcher.end_reached();
+    let objective_reports = std::mem::take(&mut episode.diagnostics);
     episode.diagnostics = dispatcher.diagnostics().to_vec();
     episode.diagnostics.extend(limits.found);
+    episode.diagnostics.extend(objective_reports);
     // In time order; the sort is stable, so the dispatcher's come first within an instant.
     episode
         .diagnostics
         .sort_by(|a, b| a.time.total_cmp(&b.time));
     Ok(episode)
+}
+
+/// EX008: an objective that is not a number is an error of the run, not a score.
+fn objective_check(episode: &mut Episode) {
+    if let Some(v) = episode.objective
+        && !v.is_finite()
+    {
+        episode.diagnostics.push(RuntimeDiagnostic {
+            code: codes::NAN_OBJECTIVE,
+            time: episode.objective_time,
+            message: format!("the objective is {v}: the run has no score"),
+            subject: "maximize".into(),
+        });
+    }
 }
 
 /// How far past its range (rad) a joint may go before EX006 says its limit does not hold.

@@ -2,6 +2,7 @@
 //! see `diag::codes`) and the constraints the dispatcher checks again (EG003, EG007).
 //! The run always goes on.
 
+use crate::diag::codes;
 use crate::graph::{ControlId, EdgeId, EventGraph, PointId};
 
 use super::dispatcher::INSTANT_TOLERANCE;
@@ -16,6 +17,13 @@ pub struct RuntimeDiagnostic {
     pub message: String,
     /// The name of the point or edge concerned (`C11.start`, `Es -> E1`).
     pub subject: String,
+}
+
+impl RuntimeDiagnostic {
+    /// Whether the run's result cannot be trusted ([`codes::RUN_ERRORS`]).
+    pub fn is_error(&self) -> bool {
+        codes::RUN_ERRORS.contains(&self.code)
+    }
 }
 
 /// An edge as diagnostics name it: `Es -> E1`.

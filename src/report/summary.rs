@@ -107,6 +107,26 @@ pub fn human(file: &Path, program: &Program, episode: &Episode, motion: &Motion)
         stop_text(&episode.stop)
     )
     .unwrap();
+    if let (StopReason::Diverged(_), Some(last)) = (&episode.stop, episode.trajectory.last()) {
+        // What drove the state away: the torques held over the step that failed.
+        let torques = g
+            .ports
+            .iter()
+            .zip(&last.ports)
+            .map(|(p, &u)| {
+                let value = if u.abs() < 1e6 {
+                    format!("{u:.2}")
+                } else {
+                    format!("{u:.3e}")
+                };
+                format!("{} -> J{} {value} Nm", p.name, p.joint)
+            })
+            .collect::<Vec<_>>()
+            .join(", ");
+        if !torques.is_empty() {
+            writeln!(out, "  torques over that step: {torques}").unwrap();
+        }
+    }
     writeln!(out, "events:").unwrap();
     for &(e, t) in &episode.events {
         let ev = &g.events[e];
@@ -136,10 +156,19 @@ pub fn human(file: &Path, program: &Program, episode: &Episode, motion: &Motion)
             "objective: {v:.4} (read at the end of the run, {:.3} s: its event did not occur)",
             episode.objective_time
         ),
+        None if program.graph.objective.is_some() => {
+            writeln!(out, "objective: not read: the run diverged first")
+        }
         None => writeln!(out, "objective: none (the file has no `maximize`)"),
     };
     for d in &episode.diagnostics {
-        writeln!(out, "warning[{}] at {:.3} s: {}", d.code, d.time, d.message).unwrap();
+        let severity = if d.is_error() { "error" } else { "warning" };
+        writeln!(
+            out,
+            "{severity}[{}] at {:.3} s: {}",
+            d.code, d.time, d.message
+        )
+        .unwrap();
     }
     motion_text(&mut out, motion);
     out

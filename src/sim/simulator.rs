@@ -34,7 +34,7 @@ const MAX_DISTANCE: f64 = 1e6;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
     /// The state became non-finite or absurd; `quantity` is a state name such as `L0.vz`.
-    #[error("simulation diverged at time {time} s: `{quantity}` = {value}")]
+    #[error("simulation diverged in the step to {time:.3} s: `{quantity}` became {value}")]
     Diverged {
         time: f64,
         quantity: String,
