@@ -8,8 +8,10 @@ asserted TextMate scope shows as the matching Vim syntax group (and that each
 excluded one does not), so one set of annotated samples tests both editors.
 Assertions on scopes Vim does not distinguish (punctuation, meta scopes) are
 skipped. It also checks file type detection, the ftplugin's comment settings,
-and the indent plugin: `indent.egraph`, laid out by hand, re-indented from flush-left
-lines must come out as written.
+and the indent plugin: `gg=G` must leave `indent.egraph` (laid out by hand) and every
+example under `examples/` (laid out by `egc fmt`) as they are, and must also give them
+back from flush-left lines (all but the continued lines of block comments, which the
+indent plugin keeps as written).
 """
 
 import glob
@@ -22,6 +24,7 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 VIM_DIR = os.path.dirname(HERE)
 TESTS = os.path.join(os.path.dirname(VIM_DIR), "vscode", "tests")
+EXAMPLES = os.path.join(os.path.dirname(os.path.dirname(VIM_DIR)), "examples")
 
 # TextMate scope (prefix match, most specific first) -> Vim syntax group.
 # "" is plain text: no group, or only the enclosing world/learn block.
@@ -154,17 +157,68 @@ def vim_run(text, script_text):
             return f.read().split("\n")
 
 
-def check_indent():
-    """Failures of re-indenting the hand-laid-out sample."""
-    with open(os.path.join(HERE, "indent.egraph"), encoding="utf-8") as f:
-        want = f.read().rstrip("\n").split("\n")
-    flush = "\n".join(line.lstrip() for line in want) + "\n"
-    got = vim_run(flush, INDENT_VIM)
+def block_comment_lines(lines):
+    """Per line, whether it starts inside a `/* */` comment, read as egc's scanner reads
+    them: block comments do not nest, `//` and strings hide `/*`, a string ends at the
+    end of its line."""
+    flags, inside = [], False
+    for line in lines:
+        flags.append(inside)
+        i = 0
+        while i < len(line):
+            if inside:
+                end = line.find("*/", i)
+                if end < 0:
+                    break
+                inside, i = False, end + 2
+            elif line.startswith("//", i):
+                break
+            elif line.startswith("/*", i):
+                inside, i = True, i + 2
+            elif line[i] == '"':
+                i += 1
+                while i < len(line) and line[i] != '"':
+                    i += 2 if line[i] == "\\" else 1
+                i += 1
+            else:
+                i += 1
+    return flags
+
+
+def reindent_failures(name, want):
+    """Failures of `gg=G` on the lines `want`, as they are and from flush-left lines."""
+    kept = block_comment_lines(want)
+    flush = [line if keep else line.lstrip() for line, keep in zip(want, kept)]
     failures = []
-    for n, (w, g) in enumerate(zip(want, got), start=1):
-        if w != g:
-            failures.append(f"indent.egraph:{n}: re-indented as `{g}`, laid out as `{w}`")
+    for how, lines in (("as laid out", want), ("from flush-left lines", flush)):
+        got = vim_run("\n".join(lines) + "\n", INDENT_VIM)
+        if got and got[-1] == "":
+            got.pop()
+        if len(got) != len(want):
+            failures.append(f"{name}: re-indented {how}, {len(got)} lines come out of {len(want)}")
+            continue
+        wrong = [(n, w, g) for n, (w, g) in enumerate(zip(want, got), start=1) if w != g]
+        for n, w, g in wrong[:5]:
+            failures.append(f"{name}:{n}: re-indented {how}: `{g}`, want `{w}`")
+        if len(wrong) > 5:
+            failures.append(f"{name}: re-indented {how}, {len(wrong) - 5} more lines differ")
     return failures
+
+
+def check_indent():
+    """Failures of re-indenting the hand-laid-out sample and the examples, and how many
+    files were re-indented."""
+    files = [os.path.join(HERE, "indent.egraph")]
+    files += sorted(glob.glob(os.path.join(EXAMPLES, "**", "*.egraph"), recursive=True))
+    if len(files) == 1:
+        return [f"no examples in {EXAMPLES}"], 0
+    failures = []
+    for path in files:
+        with open(path, encoding="utf-8") as f:
+            want = f.read().rstrip("\n").split("\n")
+        name = os.path.relpath(path, os.path.dirname(os.path.dirname(VIM_DIR)))
+        failures += reindent_failures(name, want)
+    return failures, len(files)
 
 
 def main():
@@ -207,14 +261,14 @@ def main():
             failures.append(f"&{key} is `{settings.get(key)}`, want `{value}`")
     if "://" not in settings.get("comments", "").split(","):
         failures.append(f"&comments `{settings.get('comments')}` lacks `//` line comments")
-    indent_failures = check_indent()
+    indent_failures, reindented = check_indent()
     failures += indent_failures
     for failure in failures:
         print(failure)
     status = "FAILED" if failures else "ok"
     print(f"vim syntax: {status}: {checked} assertions checked, {skipped} skipped "
-          f"(no Vim counterpart), indent sample {'ok' if not indent_failures else 'FAILED'}, "
-          f"{len(failures)} failures, {len(files)} files")
+          f"(no Vim counterpart), re-indent {'ok' if not indent_failures else 'FAILED'} "
+          f"on {reindented} files, {len(failures)} failures, {len(files)} files")
     return 1 if failures else 0
 
 
