@@ -1,0 +1,160 @@
+//! What the commands do to the files and streams they are given: a FIFO or a device is
+//! written into, a symbolic link stays a link, `fmt` keeps a file's permissions and hard
+//! links, a closed pipe ends a command quietly and a full disk is exit 2.
+
+#![cfg(unix)]
+
+use std::io::Read;
+use std::os::unix::fs::{FileTypeExt, MetadataExt, PermissionsExt};
+use std::process::{Command, Stdio};
+
+use assert_cmd::cargo::CommandCargoExt;
+
+fn egc() -> Command {
+    Command::cargo_bin("egc").expect("the binary is built")
+}
+
+fn mkfifo(path: &std::path::Path) -> bool {
+    Command::new("mkfifo")
+        .arg(path)
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
+#[test]
+fn simulate_writes_into_a_fifo_and_through_a_link() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("trajectory.csv");
+    if !mkfifo(&fifo) {
+        eprintln!("skipped: mkfifo is not available");
+        return;
+    }
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    let target = dir.path().join("motion.svg");
+    let link = dir.path().join("link.svg");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let out = egc()
+        .args(["simulate", "examples/hop.learned.egraph", "--out"])
+        .arg(&fifo)
+        .arg("--svg")
+        .arg(&link)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = reader.join().unwrap();
+    assert!(csv.starts_with("t,L0.x,"), "{}", &csv[..csv.len().min(80)]);
+    // Still a FIFO, still a link, and the link's target holds the picture.
+    assert!(
+        std::fs::symlink_metadata(&fifo)
+            .unwrap()
+            .file_type()
+            .is_fifo()
+    );
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert!(
+        std::fs::read_to_string(&target)
+            .unwrap()
+            .starts_with("<svg")
+    );
+}
+
+#[test]
+fn fmt_keeps_permissions_and_hard_links() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("messy.egraph");
+    let other = dir.path().join("same.egraph");
+    std::fs::write(&file, "start   Es;\nend Ee when t>1;\nEs->Ee;\n").unwrap();
+    std::fs::set_permissions(&file, std::fs::Permissions::from_mode(0o640)).unwrap();
+    std::fs::hard_link(&file, &other).unwrap();
+    let out = egc().arg("fmt").arg(&file).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let formatted = std::fs::read_to_string(&file).unwrap();
+    assert!(formatted.contains("start Es;"), "{formatted}");
+    // The other name sees the new text: it is the same file.
+    assert_eq!(std::fs::read_to_string(&other).unwrap(), formatted);
+    let meta = std::fs::metadata(&file).unwrap();
+    assert_eq!(meta.nlink(), 2);
+    assert_eq!(meta.mode() & 0o777, 0o640);
+}
+
+#[test]
+fn a_closed_pipe_ends_a_command_quietly() {
+    for args in [
+        &[
+            "simulate",
+            "examples/hop.learned.egraph",
+            "--format",
+            "json",
+        ][..],
+        &["simulate", "examples/hop.learned.egraph"][..],
+        &["graph", "examples/hop.egraph"][..],
+    ] {
+        let mut child = egc()
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Read one byte, then close the pipe, as `| head -c 1` does.
+        let mut stdout = child.stdout.take().unwrap();
+        let mut byte = [0u8; 1];
+        stdout.read_exact(&mut byte).unwrap();
+        drop(stdout);
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {stderr}");
+    }
+}
+
+#[test]
+fn a_full_disk_is_exit_2_with_a_message() {
+    let full = std::path::Path::new("/dev/full");
+    if !full.exists() {
+        eprintln!("skipped: no /dev/full");
+        return;
+    }
+    let out = egc()
+        .args(["simulate", "examples/hop.learned.egraph"])
+        .stdout(std::fs::File::create(full).unwrap())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("cannot write to standard output"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+
+    let out = egc()
+        .args([
+            "simulate",
+            "examples/hop.learned.egraph",
+            "--out",
+            "/dev/full",
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("cannot write `/dev/full`"), "{stderr}");
+    // The device is still a device.
+    assert!(!std::fs::metadata(full).unwrap().is_file());
+}
