@@ -19,6 +19,7 @@ pub mod fmt;
 pub mod graph;
 pub mod learn;
 pub mod lsp;
+mod ops;
 mod plot;
 pub mod report;
 pub mod sim;

@@ -19,6 +19,9 @@ use super::predict::{passes_update_condition, predict_event_time};
 use super::report::{RuntimeDiagnostic, before_previous_event, edge_name, width_name};
 use super::structure;
 
+// The dispatcher's reports: a child module, so that it sees the dispatcher's state.
+mod diagnostics;
+
 /// Tolerance of "a point scheduled at t occurs at the first instant k*dt >= t".
 pub(super) const INSTANT_TOLERANCE: f64 = 1e-9;
 
@@ -635,33 +638,26 @@ impl<'g> Dispatcher<'g> {
             // Starting output: the primitive's parameters are determined now.
             self.active_nodes.insert(c);
             for (j, w) in node.primitive.widths.iter().enumerate() {
-                let v = w.eval(&self.params, state);
-                let v = if v.is_finite() {
-                    v
-                } else {
-                    let fallback = self.widths[c][j];
-                    self.report(
-                        codes::NAN_WIDTH,
-                        width_name(self.graph, c, j),
-                        format!("the width is {v}; its estimate {fallback} is used"),
-                    );
-                    fallback
-                };
+                let (v, old) = (w.eval(&self.params, state), self.widths[c][j]);
+                let v = self.finite_or(
+                    v,
+                    old,
+                    codes::NAN_WIDTH,
+                    |g| width_name(g, c, j),
+                    || format!("the width is {v}; its estimate {old} is used"),
+                );
                 self.widths[c][j] = v;
                 self.seen_widths[c][j] = Some(v);
             }
             for (j, x) in node.primitive.values.iter().enumerate() {
                 let v = x.eval(&self.params, state);
-                self.values[c][j] = if v.is_finite() {
-                    v
-                } else {
-                    self.report(
-                        codes::NAN_VALUE,
-                        format!("{}.{}", node.name, node.primitive.kind.value_names()[j]),
-                        format!("the value is {v}; the node outputs nothing"),
-                    );
-                    0.0
+                let arg = |g: &EventGraph| {
+                    let node = &g.controls[c];
+                    format!("{}.{}", node.name, node.primitive.kind.value_names()[j])
                 };
+                self.values[c][j] = self.finite_or(v, 0.0, codes::NAN_VALUE, arg, || {
+                    format!("the value is {v}; the node outputs nothing")
+                });
             }
         }
         for &e in &g.points[p].outgoing {
@@ -939,67 +935,5 @@ impl<'g> Dispatcher<'g> {
     /// The value of an optional metric part (m0 or m); 0 where there is none.
     fn value<S: State + ?Sized>(&self, x: &Option<Expr>, state: &S) -> f64 {
         x.as_ref().map_or(0.0, |x| x.eval(&self.params, state))
-    }
-
-    // ----- diagnostics -----
-
-    fn report(&mut self, code: &'static str, subject: String, message: String) {
-        self.diagnostics.push(RuntimeDiagnostic {
-            code,
-            time: self.now,
-            message,
-            subject,
-        });
-    }
-
-    /// A metric value that is not a number is replaced by the edge's est-metric (0 if
-    /// that is not usable either), and reported.
-    /// m0 of edge `e` evaluated on `state` as its from-point occurs (eq. A.1), checked
-    /// (EX001) and kept as `r0[e]`.
-    fn start_metric<S: State + ?Sized>(&mut self, e: EdgeId, state: &S) -> f64 {
-        let g = self.graph;
-        let r0 = self.value(&g.edges[e].m0, state);
-        let r0 = self.checked_metric(e, r0);
-        self.r0[e] = r0;
-        r0
-    }
-
-    fn checked_metric(&mut self, e: EdgeId, v: f64) -> f64 {
-        if v.is_finite() {
-            return v;
-        }
-        let fallback = self.est_metric[e].unwrap_or(0.0);
-        let name = edge_name(self.graph, e);
-        self.report(
-            codes::NAN_METRIC,
-            name,
-            format!("the metric is {v}; its est-metric {fallback} is used"),
-        );
-        fallback
-    }
-
-    /// Constraint 3 at run time, once per edge and execution: the prediction is ignored.
-    fn report_bad_prediction(&mut self, e: EdgeId, metric: f64) {
-        if self.prediction_reported[e] {
-            return;
-        }
-        self.prediction_reported[e] = true;
-        let name = edge_name(self.graph, e);
-        self.report(
-            codes::EE_METRIC_NOT_POSITIVE,
-            name,
-            format!(
-                "the event prediction is not positive ({metric:.6} s after the reference); \
-                 it is ignored"
-            ),
-        );
-    }
-
-    /// After an ignored prediction at the reference's occurrence: the est-metric if it
-    /// is positive, else no estimate (dependants wait for the event).
-    fn fallback_prediction(&self, e: EdgeId, t1: f64) -> Option<f64> {
-        self.est_metric[e]
-            .filter(|m| m.is_finite() && *m > 0.0)
-            .map(|m| t1 + m)
     }
 }
