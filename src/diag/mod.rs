@@ -130,7 +130,7 @@ impl Diagnostic {
             "{}[{}]: {}",
             self.severity.as_str(),
             self.code,
-            self.message
+            escape_controls(&self.message)
         )
     }
 }
@@ -143,7 +143,8 @@ pub fn sort(diagnostics: &mut [Diagnostic]) {
     });
 }
 
-/// Byte offset -> 1-based line and column (columns count characters).
+/// Byte offset -> 1-based line and column (columns count characters). A line ends at
+/// `\n`, `\r\n` or a lone `\r`, as in the scanner, in every rendering.
 pub struct LineIndex<'a> {
     source: &'a str,
     /// Byte offset of the start of every line.
@@ -152,15 +153,36 @@ pub struct LineIndex<'a> {
 
 impl<'a> LineIndex<'a> {
     pub fn new(source: &'a str) -> Self {
+        let bytes = source.as_bytes();
         let mut starts = vec![0];
-        starts.extend(source.match_indices('\n').map(|(i, _)| i + 1));
+        for (i, &b) in bytes.iter().enumerate() {
+            let lone_cr = b == b'\r' && bytes.get(i + 1) != Some(&b'\n');
+            if b == b'\n' || lone_cr {
+                starts.push(i + 1);
+            }
+        }
         LineIndex { source, starts }
+    }
+
+    /// 0-based line of a byte offset (clamped into the source).
+    fn line_of(&self, offset: usize) -> usize {
+        self.starts
+            .partition_point(|&s| s <= offset.min(self.source.len()))
+            - 1
+    }
+
+    /// Byte offset just past line `line` (0-based), its line break included.
+    fn line_end(&self, line: usize) -> usize {
+        self.starts
+            .get(line + 1)
+            .copied()
+            .unwrap_or(self.source.len())
     }
 
     /// 1-based (line, column) of a byte offset, clamped into the source.
     pub fn line_column(&self, offset: usize) -> (usize, usize) {
         let offset = offset.min(self.source.len());
-        let line = self.starts.partition_point(|&s| s <= offset) - 1;
+        let line = self.line_of(offset);
         let start = self.starts[line];
         let column = self
             .source
@@ -183,41 +205,130 @@ fn clamp_span(source: &str, span: Span) -> Span {
     Span::new(start, fix(span.end).max(start))
 }
 
+/// Whether a character of a message is shown escaped: every control character, so
+/// that a name, label or token quoted from a hostile file can neither move the cursor
+/// nor colour the terminal, nor break the one-line-per-problem short format.
+fn is_escaped(c: char) -> bool {
+    c.is_control()
+}
+
+/// `text` with every control character written as a Rust escape (`\u{1b}`, `\0`,
+/// `\n`); the text itself when it has none.
+pub fn escape_controls(text: &str) -> std::borrow::Cow<'_, str> {
+    if !text.chars().any(is_escaped) {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 8);
+    for c in text.chars() {
+        match c {
+            '\0' => out.push_str("\\0"),
+            c if is_escaped(c) => out.extend(c.escape_default()),
+            c => out.push(c),
+        }
+    }
+    std::borrow::Cow::Owned(out)
+}
+
+/// The source as miette draws it: a lone `\r` becomes `\n` (miette reads it as a line
+/// break in one place and not in another), and every other control character but a tab
+/// becomes `?`, so the snippet cannot drive the terminal. Both keep every byte offset.
+fn display_source(source: &str) -> std::borrow::Cow<'_, str> {
+    let bytes = source.as_bytes();
+    let shown = |i: usize, c: char| match c {
+        '\r' if bytes.get(i + 1) != Some(&b'\n') => Some("\n".to_string()),
+        '\t' | '\n' | '\r' => None,
+        c if c.is_control() => Some("?".repeat(c.len_utf8())),
+        _ => None,
+    };
+    if !source.char_indices().any(|(i, c)| shown(i, c).is_some()) {
+        return std::borrow::Cow::Borrowed(source);
+    }
+    let mut out = String::with_capacity(source.len());
+    for (i, c) in source.char_indices() {
+        match shown(i, c) {
+            Some(s) => out.push_str(&s),
+            None => out.push(c),
+        }
+    }
+    std::borrow::Cow::Owned(out)
+}
+
+/// The source as miette reads it: every read goes to the few lines around the span,
+/// found through the line index, so drawing one report costs the size of its snippet,
+/// not of the file (miette's own `str` source scans from the file's start each time).
+struct Window<'a> {
+    name: &'a str,
+    text: &'a str,
+    index: &'a LineIndex<'a>,
+}
+
+impl miette::SourceCode for Window<'_> {
+    fn read_span<'b>(
+        &'b self,
+        span: &miette::SourceSpan,
+        before: usize,
+        after: usize,
+    ) -> Result<Box<dyn miette::SpanContents<'b> + 'b>, miette::MietteError> {
+        let first = self.index.line_of(span.offset()).saturating_sub(before);
+        let last_byte = (span.offset() + span.len())
+            .saturating_sub(1)
+            .max(span.offset());
+        let last = (self.index.line_of(last_byte) + after).min(self.index.starts.len() - 1);
+        let base = self.index.starts[first];
+        let end = self.index.line_end(last).max(base);
+        let window = self.text.get(base..end).unwrap_or("");
+        let local = miette::SourceSpan::new(span.offset().saturating_sub(base).into(), span.len());
+        let contents = miette::SourceCode::read_span(window, &local, before, after)?;
+        Ok(Box::new(miette::MietteSpanContents::new_named(
+            self.name.to_string(),
+            contents.data(),
+            miette::SourceSpan::new(
+                (contents.span().offset() + base).into(),
+                contents.span().len(),
+            ),
+            contents.line() + first,
+            contents.column(),
+            // miette's own `str` source counts the lines from the file's start, and
+            // merges two labels' snippets by that count: keep its count, and its merging.
+            contents.line_count() + first,
+        )))
+    }
+}
+
 /// A diagnostic with its source, as miette wants it.
 struct Report<'a> {
-    diagnostic: &'a Diagnostic,
-    source: miette::NamedSource<String>,
+    headline: String,
+    help: Option<String>,
+    severity: Severity,
+    source: Window<'a>,
     /// The primary label first, clamped into the source.
     labels: Vec<miette::LabeledSpan>,
 }
 
 impl fmt::Debug for Report<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        fmt::Debug::fmt(self.diagnostic, f)
+        f.write_str(&self.headline)
     }
 }
 
 impl fmt::Display for Report<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.diagnostic.message)
+        f.write_str(&self.headline)
     }
 }
 
 impl std::error::Error for Report<'_> {}
 
 impl miette::Diagnostic for Report<'_> {
-    fn code<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
-        Some(Box::new(self.diagnostic.code))
-    }
+    // No `code`: the headline carries it, `error[EG101]: ...`, as rustc writes it.
     fn severity(&self) -> Option<miette::Severity> {
-        Some(match self.diagnostic.severity {
+        Some(match self.severity {
             Severity::Error => miette::Severity::Error,
             Severity::Warning => miette::Severity::Warning,
         })
     }
     fn help<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
-        self.diagnostic
-            .help
+        self.help
             .as_ref()
             .map(|h| Box::new(h) as Box<dyn fmt::Display>)
     }
@@ -229,16 +340,41 @@ impl miette::Diagnostic for Report<'_> {
     }
 }
 
-/// One label as miette draws it, clamped into the source.
-fn miette_label(source: &str, label: &Label, primary: bool) -> miette::LabeledSpan {
-    let text = (!label.message.is_empty()).then(|| label.message.clone());
-    let s = clamp_span(source, label.span);
-    let span = miette::SourceSpan::new(s.start.into(), s.len());
-    if primary {
-        miette::LabeledSpan::new_primary_with_span(text, span)
-    } else {
-        miette::LabeledSpan::new_with_span(text, span)
-    }
+/// The spans the labels of `d` are drawn on. miette draws the labels of one line left
+/// to right and cannot nest them: a label around another one is pushed past its span.
+/// So a one-line label that contains others is drawn on its part outside them (the
+/// longer side, the left one on a tie), e.g. `E1 -> Ee by` around `-0.2`.
+fn drawn_spans(source: &str, d: &Diagnostic) -> Vec<Span> {
+    let spans: Vec<Span> = d.labels().map(|l| clamp_span(source, l.span)).collect();
+    spans
+        .iter()
+        .enumerate()
+        .map(|(i, &outer)| {
+            let text = &source[outer.start..outer.end];
+            if text.contains(['\n', '\r']) {
+                return outer;
+            }
+            let inner = spans.iter().enumerate().filter(|&(j, s)| {
+                j != i && *s != outer && outer.start <= s.start && s.end <= outer.end
+            });
+            let Some((lo, hi)) = inner.fold(None, |acc: Option<(usize, usize)>, (_, s)| {
+                Some(acc.map_or((s.start, s.end), |(a, b)| (a.min(s.start), b.max(s.end))))
+            }) else {
+                return outer;
+            };
+            let left = &source[outer.start..lo];
+            let right = &source[hi..outer.end];
+            let left = Span::new(outer.start, outer.start + left.trim_end().len());
+            let right = Span::new(hi + (right.len() - right.trim_start().len()), outer.end);
+            match (left.is_empty(), right.is_empty()) {
+                (true, true) => outer,
+                (false, true) => left,
+                (true, false) => right,
+                (false, false) if left.len() >= right.len() => left,
+                (false, false) => right,
+            }
+        })
+        .collect()
 }
 
 /// How to draw human-readable reports.
@@ -249,35 +385,83 @@ pub struct HumanStyle {
     pub width: Option<usize>,
 }
 
-/// miette's graphical report of every diagnostic, one after the other.
+/// miette's graphical report of every diagnostic, one after the other, each under a
+/// headline `error[EG101]: message` (a blank line between two). The source is indexed
+/// once, so the work is linear in the number of diagnostics and their snippets.
 pub fn render_human(
     diagnostics: &[Diagnostic],
     file_name: &str,
     source: &str,
     style: HumanStyle,
 ) -> String {
-    let theme = if style.color {
+    let mut theme = if style.color {
         miette::GraphicalTheme::unicode()
     } else {
         miette::GraphicalTheme::unicode_nocolor()
     };
+    // The headline says the severity in words; no icon before it.
+    theme.characters.error = String::new();
+    theme.characters.warning = String::new();
     let mut handler = miette::GraphicalReportHandler::new_themed(theme).with_links(false);
     if let Some(w) = style.width {
         handler = handler.with_width(w);
     }
+    let text = display_source(source);
+    let index = LineIndex::new(&text);
     let mut out = String::new();
-    for d in diagnostics {
+    for (n, d) in diagnostics.iter().enumerate() {
+        let labels = d
+            .labels()
+            .zip(drawn_spans(&text, d))
+            .enumerate()
+            .map(|(i, (l, s))| {
+                let message =
+                    (!l.message.is_empty()).then(|| escape_controls(&l.message).into_owned());
+                let span = miette::SourceSpan::new(s.start.into(), s.len());
+                if i == 0 {
+                    miette::LabeledSpan::new_primary_with_span(message, span)
+                } else {
+                    miette::LabeledSpan::new_with_span(message, span)
+                }
+            })
+            .collect();
+        let headline = d.headline();
         let report = Report {
-            diagnostic: d,
-            source: miette::NamedSource::new(file_name, source.to_string()),
-            labels: std::iter::once(miette_label(source, &d.primary, true))
-                .chain(d.secondary.iter().map(|l| miette_label(source, l, false)))
-                .collect(),
+            headline: headline.clone(),
+            help: d.help.as_deref().map(|h| escape_controls(h).into_owned()),
+            severity: d.severity,
+            source: Window {
+                name: file_name,
+                text: &text,
+                index: &index,
+            },
+            labels,
         };
-        if handler.render_report(&mut out, &report).is_err() {
-            // Rendering into a String cannot fail; keep the message if it ever does.
-            out.push_str(&d.headline());
+        if n > 0 {
             out.push('\n');
+        }
+        let mut drawn = String::new();
+        if handler.render_report(&mut drawn, &report).is_err() {
+            // Rendering into a String cannot fail; keep the message if it ever does.
+            drawn = format!("{headline}\n");
+        }
+        // miette indents the headline past the (empty) icon: start it at the margin.
+        let word = d.severity.as_str();
+        let at = drawn.find(word).filter(|&i| !drawn[..i].contains('\n'));
+        let drawn = at.map_or(drawn.as_str(), |i| &drawn[i..]);
+        if style.color {
+            let colour = match d.severity {
+                Severity::Error => "\u{1b}[1;31m",
+                Severity::Warning => "\u{1b}[1;33m",
+            };
+            let head = word.len() + d.code.len() + 2;
+            out.push_str(&format!(
+                "{colour}{}\u{1b}[0m",
+                &drawn[..head.min(drawn.len())]
+            ));
+            out.push_str(&drawn[head.min(drawn.len())..]);
+        } else {
+            out.push_str(drawn);
         }
     }
     out
@@ -381,6 +565,94 @@ mod tests {
         assert_eq!(idx.line_column(8), (3, 1));
         assert_eq!(idx.line_column(7), (2, 4));
         assert_eq!(idx.line_column(5), (2, 3));
+    }
+
+    #[test]
+    fn a_lone_carriage_return_ends_a_line() {
+        let idx = LineIndex::new("a\rb\r\nc\nd");
+        assert_eq!(idx.line_column(2), (2, 1));
+        assert_eq!(idx.line_column(5), (3, 1));
+        assert_eq!(idx.line_column(7), (4, 1));
+    }
+
+    /// The window gives miette what its own `str` source gives (the same bytes, span,
+    /// line and column), from the few lines around the span only.
+    #[test]
+    fn a_window_reads_what_the_whole_source_reads() {
+        use miette::SourceCode;
+        let source: String = (0..3_000).map(|i| format!("line {i} é\n")).collect();
+        let index = LineIndex::new(&source);
+        let window = Window {
+            name: "f",
+            text: &source,
+            index: &index,
+        };
+        for (at, len, ctx) in [
+            (0, 4, 1),
+            (30, 0, 2),
+            (20_000, 30, 1),
+            (source.len() - 5, 5, 3),
+        ] {
+            let at = (0..=at)
+                .rev()
+                .find(|&i| source.is_char_boundary(i))
+                .unwrap_or(0);
+            let span = miette::SourceSpan::new(at.into(), len);
+            let (Ok(w), Ok(full)) = (
+                window.read_span(&span, ctx, ctx),
+                source.read_span(&span, ctx, ctx),
+            ) else {
+                panic!("both read {at}");
+            };
+            assert_eq!(w.data(), full.data(), "{at}");
+            assert_eq!(w.span(), full.span(), "{at}");
+            assert_eq!((w.line(), w.column()), (full.line(), full.column()), "{at}");
+            assert!(
+                w.data().len() <= 20 * (2 * ctx + 3),
+                "{at}: read {}",
+                w.data().len()
+            );
+        }
+    }
+
+    #[test]
+    fn control_characters_are_escaped_in_messages() {
+        assert_eq!(escape_controls("a\u{1b}[31mb\0c\n"), "a\\u{1b}[31mb\\0c\\n");
+        assert!(matches!(
+            escape_controls("plain `x`"),
+            std::borrow::Cow::Borrowed(_)
+        ));
+        let d = Diagnostic::error("EG100", "found `\u{7}`", Span::new(0, 1), "here\u{1b}");
+        let short = render_short(std::slice::from_ref(&d), "f", "\u{7}");
+        assert_eq!(short, "f:1:1: error[EG100]: found `\\u{7}`\n");
+        let style = HumanStyle {
+            color: false,
+            width: Some(80),
+        };
+        let human = render_human(&[d], "f", "\u{7}\u{1b}", style);
+        assert!(!human.contains(['\u{7}', '\u{1b}']), "{human}");
+        assert!(
+            human.starts_with("error[EG100]: found `\\u{7}`\n"),
+            "{human}"
+        );
+    }
+
+    /// A label around another one on the same line is drawn beside it.
+    #[test]
+    fn nested_labels_are_drawn_apart() {
+        let source = "E1 -> Ee by -0.2;";
+        let d = Diagnostic::error("EG003", "m", Span::new(12, 16), "low")
+            .with_secondary(Span::new(0, 16), "edge");
+        assert_eq!(
+            drawn_spans(source, &d),
+            [Span::new(12, 16), Span::new(0, 11)]
+        );
+        let d = Diagnostic::error("EG112", "m", Span::new(0, 9), "called")
+            .with_secondary(Span::new(0, 4), "fn");
+        assert_eq!(
+            drawn_spans("sqrt(1, 2)", &d),
+            [Span::new(4, 9), Span::new(0, 4)]
+        );
     }
 
     #[test]
