@@ -2,7 +2,9 @@
 
 // Spans belong to the diagnostics layer (labels point at them); the tree re-exports
 // them, as every node carries one.
-pub use super::error::{Limit, SyntaxError, SyntaxErrorKind, Unclosed};
+pub use super::error::{
+    DeclKind, Declared, Limit, Salvaged, SyntaxError, SyntaxErrorKind, Unclosed,
+};
 pub use crate::diag::Span;
 
 /// A name as written.

@@ -3,6 +3,8 @@
 
 use crate::diag::{Diagnostic, Span, codes};
 
+use super::ast::{Ident, PointRef};
+
 /// A statement (or block entry) that did not parse.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SyntaxError {
@@ -15,6 +17,39 @@ pub struct SyntaxError {
     pub span: Span,
     /// The whole skipped statement.
     pub statement: Span,
+    /// What the checker can still use of the skipped statement, read from its start
+    /// (boxed: most errors have none, and every parse result carries the error type).
+    pub salvaged: Option<Box<Salvaged>>,
+}
+
+/// What is read from the start of a statement that did not parse, so that its error
+/// is not followed by others that only repeat it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Salvaged {
+    /// `event E1 ...`: the name it declares.
+    Declares(Declared),
+    /// `E1 -> C11.peak ...`: the point the edge would time, which is then not reported
+    /// as unreachable.
+    EdgeTo(PointRef),
+}
+
+/// What a statement that did not parse still declares, read from its leading keyword
+/// and name (`event E1 ...`, `port u1 ...`): the checker knows the name, not what it
+/// stands for, so a later use of it is no error, and nothing is reported about it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Declared {
+    pub kind: DeclKind,
+    pub name: Ident,
+}
+
+/// Which declaration a broken statement began.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DeclKind {
+    Port,
+    Start,
+    Event,
+    End,
+    Control,
 }
 
 /// The kinds of syntax error the parser tells apart.
@@ -29,6 +64,8 @@ pub enum SyntaxErrorKind {
     TooDeep(Limit),
     /// A number literal too large for an `f64`.
     NumberTooLarge,
+    /// A non-zero number literal so small that it would read as zero.
+    NumberTooSmall,
     /// The grammar and the tree builder disagree: a bug, reported rather than panicked
     /// on.
     Internal,
@@ -68,6 +105,7 @@ impl SyntaxError {
             message: message.into(),
             span,
             statement,
+            salvaged: None,
         }
     }
 

@@ -9,9 +9,10 @@ use pest::iterators::Pair;
 use pest::pratt_parser::{Assoc, Op, PrattParser};
 
 use super::ast::{
-    Arg, BinaryOp, ControlDecl, EdgeDecl, EventDecl, Expr, ExprKind, File, Ident, Item, LearnBlock,
-    LearnEntry, Limit, MaximizeDecl, PointRef, PortDecl, Span, StartDecl, StrLit, SyntaxError,
-    SyntaxErrorKind, UnaryOp, Unclosed, WorldBlock, WorldEntry, WorldValue,
+    Arg, BinaryOp, ControlDecl, DeclKind, Declared, EdgeDecl, EventDecl, Expr, ExprKind, File,
+    Ident, Item, LearnBlock, LearnEntry, Limit, MaximizeDecl, PointRef, PortDecl, Salvaged, Span,
+    StartDecl, StrLit, SyntaxError, SyntaxErrorKind, UnaryOp, Unclosed, WorldBlock, WorldEntry,
+    WorldValue,
 };
 use super::{keywords, scan};
 
@@ -68,8 +69,9 @@ pub fn parse(source: &str) -> File {
                 file.items.push(item);
                 pos = advance(source, pos, end);
             }
-            Err(error) => {
+            Err(mut error) => {
                 let stop = extent.unterminated_comment.is_some();
+                error.salvaged = salvage(source, pos, extent.end);
                 file.errors.push(error);
                 if stop {
                     break;
@@ -79,6 +81,73 @@ pub fn parse(source: &str) -> File {
         }
     }
     file
+}
+
+/// What the start of the broken statement at `start` (ending at `end`) still says: the
+/// name it declares, or the to-point of an edge.
+fn salvage(source: &str, start: usize, end: usize) -> Option<Box<Salvaged>> {
+    let salvaged = declared(source, start, end)
+        .map(Salvaged::Declares)
+        .or_else(|| edge_to(&source[..end.min(source.len())], start).map(Salvaged::EdgeTo))?;
+    Some(Box::new(salvaged))
+}
+
+/// The to-point of an edge statement at `start` that breaks after `FROM -> TO`.
+fn edge_to(source: &str, start: usize) -> Option<PointRef> {
+    let point_at = |at: usize| {
+        let pair = EventGraphParser::parse(Rule::point, &source[at..])
+            .ok()?
+            .next()?;
+        let end = at + pair.as_span().end();
+        Some((build_point(pair, at), end))
+    };
+    let (_, from_end) = point_at(start)?;
+    let arrow = scan::skip_trivia(source, from_end);
+    let rest = source[arrow..].strip_prefix("->")?;
+    let to = scan::skip_trivia(source, source.len() - rest.len());
+    point_at(to).map(|(p, _)| p)
+}
+
+/// The declaration a broken statement at `start` (ending at `end`) begins, from its
+/// first two words: a declaring keyword and a name (`event E1 "landing" when ...`).
+fn declared(source: &str, start: usize, end: usize) -> Option<Declared> {
+    let bytes = &source.as_bytes()[..end.min(source.len())];
+    let word_end = |from: usize| {
+        bytes[from..]
+            .iter()
+            .position(|&b| !(b.is_ascii_alphanumeric() || b == b'_'))
+            .map_or(bytes.len(), |n| from + n)
+    };
+    let kw_end = word_end(start);
+    let kind = match &source[start..kw_end] {
+        "port" => DeclKind::Port,
+        "start" => DeclKind::Start,
+        "event" => DeclKind::Event,
+        "end" => DeclKind::End,
+        "control" => DeclKind::Control,
+        _ => return None,
+    };
+    let at = scan::skip_trivia(source, kw_end);
+    if at == kw_end || at >= bytes.len() || !(bytes[at].is_ascii_alphabetic() || bytes[at] == b'_')
+    {
+        return None;
+    }
+    let name_end = word_end(at);
+    // A name runs up to a character that cannot be part of one (`E1é` is no name).
+    let next_is_letter = source[name_end..]
+        .chars()
+        .next()
+        .is_some_and(char::is_alphanumeric);
+    if next_is_letter || keywords::is_keyword(&source[at..name_end]) {
+        return None;
+    }
+    Some(Declared {
+        kind,
+        name: Ident {
+            name: source[at..name_end].to_string(),
+            span: Span::new(at, name_end),
+        },
+    })
 }
 
 /// `end` if it lies past `pos`, else the next char boundary: progress, always on a
@@ -495,6 +564,24 @@ fn token_at(source: &str, pos: usize) -> Option<&str> {
     Some(&rest[..len])
 }
 
+/// The first escape the grammar does not know in the string opening at `at`, if a
+/// string opens there: the position of its `\\` and the character after it.
+fn unknown_escape(source: &str, at: usize) -> Option<(usize, char)> {
+    let mut chars = source.get(at..)?.strip_prefix('"')?.char_indices();
+    while let Some((i, c)) = chars.next() {
+        match c {
+            '"' | '\n' | '\r' => return None,
+            '\\' => match chars.next() {
+                Some((_, '"' | '\\' | 'n' | 't')) => {}
+                Some((_, other)) => return Some((at + 1 + i, other)),
+                None => return None,
+            },
+            _ => {}
+        }
+    }
+    None
+}
+
 /// Turn a pest error for the statement at `base` into a human `SyntaxError`.
 fn syntax_error(
     source: &str,
@@ -555,6 +642,21 @@ fn syntax_error(
                 }
                 _ if at >= source.len() => message.push_str(", found the end of the file"),
                 _ => {}
+            }
+            let rest = &source[at..];
+            if let Some((pos, escaped)) = unknown_escape(source, at) {
+                // The grammar rejects the whole string; the escape it lacks is the cause.
+                let message = format!(
+                    "unknown escape `\\{escaped}` in a string: the escapes are `\\\"`, `\\\\`, `\\n` and `\\t`"
+                );
+                let span = Span::new(pos, pos + 1 + escaped.len_utf8());
+                return SyntaxError::new(SyntaxErrorKind::Expected, message, span, statement);
+            } else if rest
+                .chars()
+                .next()
+                .is_some_and(|c| !c.is_ascii() && c.is_alphanumeric())
+            {
+                message.push_str(": names are ASCII (letters, digits and `_`)");
             }
             (SyntaxErrorKind::Expected, message)
         }
@@ -865,7 +967,16 @@ pub(super) fn unescape(raw: &str) -> String {
 fn number(pair: &Pair<'_, Rule>, base: usize) -> Built<f64> {
     let span = span_of(pair, base);
     let text = pair.as_str();
+    // A mantissa with a non-zero digit names a non-zero number, which must not read as 0.
+    let mantissa = text.split(['e', 'E']).next().unwrap_or(text);
+    let nonzero = mantissa.bytes().any(|b| matches!(b, b'1'..=b'9'));
     match text.parse::<f64>() {
+        Ok(v) if v == 0.0 && nonzero => Err(SyntaxError::new(
+            SyntaxErrorKind::NumberTooSmall,
+            format!("number `{text}` is too small: it would be read as 0"),
+            span,
+            span,
+        )),
         Ok(v) if v.is_finite() => Ok(v),
         _ => Err(SyntaxError::new(
             SyntaxErrorKind::NumberTooLarge,

@@ -27,10 +27,10 @@ fn string_end(bytes: &[u8], open: usize) -> (usize, bool) {
     while i < bytes.len() {
         match bytes[i] {
             b'"' => return (i + 1, true),
-            b'\n' => return (i, false),
-            // An escape: the next byte can never close the string; a newline still
-            // ends it (handled on the next round if it is `\n`).
-            b'\\' if i + 1 < bytes.len() && bytes[i + 1] != b'\n' => i += 2,
+            b'\n' | b'\r' => return (i, false),
+            // An escape: the next byte can never close the string; a line break still
+            // ends it (handled on the next round).
+            b'\\' if i + 1 < bytes.len() && !matches!(bytes[i + 1], b'\n' | b'\r') => i += 2,
             _ => i += 1,
         }
     }
@@ -45,9 +45,10 @@ fn comment_at(bytes: &[u8], i: usize) -> Option<(usize, bool)> {
     }
     match bytes.get(i + 1) {
         Some(b'/') => {
+            // A line comment ends at any line break, a lone `\r` included.
             let end = bytes[i..]
                 .iter()
-                .position(|&b| b == b'\n')
+                .position(|&b| matches!(b, b'\n' | b'\r'))
                 .map_or(bytes.len(), |n| i + n);
             Some((end, true))
         }
@@ -110,7 +111,7 @@ pub(crate) fn back_over_trivia(source: &str, comments: &[Comment], mut i: usize)
     let mut crossed_line = false;
     loop {
         if i > 0 && bytes[i - 1].is_ascii_whitespace() {
-            crossed_line |= bytes[i - 1] == b'\n';
+            crossed_line |= matches!(bytes[i - 1], b'\n' | b'\r');
             i -= 1;
         } else if let Ok(k) = comments.binary_search_by_key(&i, |c| c.span.end) {
             // INVARIANT: comments are in order and disjoint, so their ends increase.
@@ -204,12 +205,12 @@ fn extent(source: &str, start: usize, in_block: bool) -> Extent {
     let mut line_blank = false;
     while i < bytes.len() {
         let b = bytes[i];
-        if b == b'\n' {
+        if b == b'\n' || b == b'\r' {
             line_blank = true;
             i += 1;
             continue;
         }
-        if line_blank && !matches!(b, b' ' | b'\t' | b'\r') {
+        if line_blank && !matches!(b, b' ' | b'\t') {
             line_blank = false;
             if is_ident_byte(b) && statement_keyword_at(bytes, i) {
                 out.end = i;
