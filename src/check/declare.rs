@@ -9,7 +9,7 @@ use std::collections::HashMap;
 
 use crate::diag::{Diagnostic, codes};
 use crate::graph::{EventKind, Point, PointOwner, PrimitiveKind};
-use crate::syntax::ast::{self, Item, Span};
+use crate::syntax::ast::{self, DeclKind, Item, Salvaged, Span};
 
 use super::suggest::{self, Otherwise};
 use super::{Checker, ControlInfo, EventInfo, NodeRef, PortInfo, expr};
@@ -119,6 +119,32 @@ impl Checker {
                 _ => {}
             }
         }
+        // The names of statements that did not parse, where no statement that did
+        // declares them: known, with unknown contents, and never reported on.
+        let declared = file
+            .errors
+            .iter()
+            .filter_map(|e| match e.salvaged.as_deref() {
+                Some(Salvaged::Declares(d)) => Some(d),
+                _ => None,
+            });
+        for declared in declared {
+            let name = &declared.name.name;
+            match declared.kind {
+                DeclKind::Port => {
+                    if !self.port_names.contains_key(name) {
+                        self.unknown_ports.insert(name.clone());
+                    }
+                }
+                kind => {
+                    self.nodes
+                        .entry(name.clone())
+                        .or_insert((NodeRef::Unknown, declared.name.span));
+                    self.unknown_start |= kind == DeclKind::Start;
+                    self.unknown_end |= kind == DeclKind::End;
+                }
+            }
+        }
     }
 
     pub(super) fn duplicate(&mut self, name: &ast::Ident, first: Span, what: &str) {
@@ -204,7 +230,7 @@ impl Checker {
         let span = file.items.first().map_or(Span::new(0, 0), |i| {
             Span::new(i.span().start, i.span().start)
         });
-        if self.start.is_none() {
+        if self.start.is_none() && !self.unknown_start {
             self.push(
                 Diagnostic::error(
                     codes::MISSING_START_END,
@@ -215,7 +241,7 @@ impl Checker {
                 .with_help("add `start Es;` and connect the first event from it: `Es -> E1;`"),
             );
         }
-        if self.end.is_none() {
+        if self.end.is_none() && !self.unknown_end {
             self.push(
                 Diagnostic::error(codes::MISSING_START_END, "the graph has no end node", span, "expected `end NAME when ...;` in this file")
                     .with_help("add an end node, e.g. `end Ee \"apex\" when L0.vz <= 0;`, and connect it from the last event"),

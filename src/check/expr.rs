@@ -216,37 +216,26 @@ impl<'a> Lowerer<'a> {
     ) -> Option<(Expr, Ty)> {
         let sym = op.symbol();
         let (bop, operand_ty, result_ty) = match op {
-            BinaryOp::Or => (BinOp::Or, Some(Ty::Bool), Ty::Bool),
-            BinaryOp::And => (BinOp::And, Some(Ty::Bool), Ty::Bool),
-            BinaryOp::Eq => (BinOp::Eq, None, Ty::Bool),
-            BinaryOp::Ne => (BinOp::Ne, None, Ty::Bool),
-            BinaryOp::Lt => (BinOp::Lt, Some(Ty::Real), Ty::Bool),
-            BinaryOp::Le => (BinOp::Le, Some(Ty::Real), Ty::Bool),
-            BinaryOp::Gt => (BinOp::Gt, Some(Ty::Real), Ty::Bool),
-            BinaryOp::Ge => (BinOp::Ge, Some(Ty::Real), Ty::Bool),
-            BinaryOp::Add => (BinOp::Add, Some(Ty::Real), Ty::Real),
-            BinaryOp::Sub => (BinOp::Sub, Some(Ty::Real), Ty::Real),
-            BinaryOp::Mul => (BinOp::Mul, Some(Ty::Real), Ty::Real),
-            BinaryOp::Div => (BinOp::Div, Some(Ty::Real), Ty::Real),
-            BinaryOp::Pow => (BinOp::Pow, Some(Ty::Real), Ty::Real),
+            BinaryOp::Or => (BinOp::Or, Ty::Bool, Ty::Bool),
+            BinaryOp::And => (BinOp::And, Ty::Bool, Ty::Bool),
+            // Comparisons take numbers (language.md), so `a == b == c` and
+            // `(x > 0) == (y > 0)` are type errors: a condition is combined with `&&`,
+            // `||` and `!`.
+            BinaryOp::Eq => (BinOp::Eq, Ty::Real, Ty::Bool),
+            BinaryOp::Ne => (BinOp::Ne, Ty::Real, Ty::Bool),
+            BinaryOp::Lt => (BinOp::Lt, Ty::Real, Ty::Bool),
+            BinaryOp::Le => (BinOp::Le, Ty::Real, Ty::Bool),
+            BinaryOp::Gt => (BinOp::Gt, Ty::Real, Ty::Bool),
+            BinaryOp::Ge => (BinOp::Ge, Ty::Real, Ty::Bool),
+            BinaryOp::Add => (BinOp::Add, Ty::Real, Ty::Real),
+            BinaryOp::Sub => (BinOp::Sub, Ty::Real, Ty::Real),
+            BinaryOp::Mul => (BinOp::Mul, Ty::Real, Ty::Real),
+            BinaryOp::Div => (BinOp::Div, Ty::Real, Ty::Real),
+            BinaryOp::Pow => (BinOp::Pow, Ty::Real, Ty::Real),
         };
-        let x = match operand_ty {
-            Some(t) => {
-                let x = self.operand(a, t, rule, sym);
-                let y = self.operand(b, t, rule, sym);
-                (x?, y?)
-            }
-            None => {
-                let x = self.lower(a, rule);
-                let y = self.lower(b, rule);
-                let ((x, tx), (y, ty)) = (x?, y?);
-                if tx != ty {
-                    self.mismatch(b.span, tx, ty, &format!("the right side of `{sym}`"));
-                    return None;
-                }
-                (x, y)
-            }
-        };
+        let x = self.operand(a, operand_ty, rule, sym);
+        let y = self.operand(b, operand_ty, rule, sym);
+        let x = (x?, y?);
         // Fold constants so `pi / 2` and `-0.1 * 2` stay plain numbers.
         let folded = Expr::Bin(bop, Box::new(x.0), Box::new(x.1));
         if is_constant(&folded) && result_ty == Ty::Real {
@@ -451,7 +440,8 @@ impl<'a> Lowerer<'a> {
                 span,
                 format!("called with {got}"),
             )
-            .with_secondary(f.span, "this function"),
+            .with_secondary(f.span, "this function")
+            .with_help(format!("call `{}` with {want} argument{plural}", f.name)),
         );
     }
 
@@ -482,6 +472,22 @@ impl<'a> Lowerer<'a> {
         let v_lo = self.constant(lo, "a `learn` bound");
         let v_hi = self.constant(hi, "a `learn` bound");
         let (v_init, v_lo, v_hi) = (v_init?, v_lo?, v_hi?);
+        if v_lo.is_infinite() || v_hi.is_infinite() {
+            self.diagnostics.push(
+                Diagnostic::error(
+                    codes::INFINITE_LEARN_RANGE,
+                    format!(
+                        "the `learn` range [{}, {}] is not finite",
+                        super::fmt_num(v_lo),
+                        super::fmt_num(v_hi)
+                    ),
+                    lo.span.to(hi.span),
+                    "an infinite bound",
+                )
+                .with_help("the optimiser samples within the bounds: give both as finite numbers"),
+            );
+            return None;
+        }
         if v_lo
             .partial_cmp(&v_hi)
             .is_none_or(|o| o == std::cmp::Ordering::Greater)

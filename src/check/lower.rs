@@ -65,6 +65,7 @@ impl Checker {
                         None => None,
                         Some(name) => match self.node(name) {
                             Some(NodeRef::Event(e)) => Some(e),
+                            Some(NodeRef::Unknown) => None,
                             Some(NodeRef::Control(_)) => {
                                 self.push(
                                     Diagnostic::error(
@@ -120,6 +121,8 @@ impl Checker {
                 self.controls[id].port = Some(p);
                 self.ports[p].used = true;
             }
+            // Declared by a statement that did not parse.
+            None if self.unknown_ports.contains(&c.port.name) => {}
             None => {
                 let help = suggest::help(
                     &c.port.name,
@@ -266,6 +269,18 @@ impl Checker {
         self.controls[id].widths = lowered;
     }
 
+    /// The to-point of every edge statement that did not parse is excused from
+    /// reachability, as is that of an edge left out for an error.
+    pub(super) fn excuse_broken_edges(&mut self, file: &ast::File) {
+        for e in &file.errors {
+            if let Some(ast::Salvaged::EdgeTo(to)) = e.salvaged.as_deref()
+                && let Some(p) = self.quiet_point(to)
+            {
+                self.excused.push(p);
+            }
+        }
+    }
+
     pub(super) fn lower_edge(&mut self, e: &ast::EdgeDecl) {
         let from = self.point(&e.from);
         let to = self.point(&e.to);
@@ -292,12 +307,14 @@ impl Checker {
             )
         });
         let (Some(from), Some(to)) = (from, to) else {
+            self.excused.extend(to);
             return;
         };
         if !self.edge_fits(e, &name, from, to, is_ee) {
+            self.excused.push(to);
             return;
         }
-        let broken = e.by.is_some() && m0.is_none();
+        let broken = (e.by.is_some() && m0.is_none()) || (e.predict.is_some() && m.is_none());
         self.points[to].incoming = Some(id);
         self.points[from].outgoing.push(id);
         self.edges.push(EdgeInfo {
@@ -307,6 +324,7 @@ impl Checker {
             m0,
             m,
             by_span: e.by.as_ref().map(|b| b.span),
+            predict_written: e.predict.is_some(),
             is_ee,
             is_lead: false,
             broken,

@@ -92,15 +92,22 @@ impl Checker {
             );
         }
         // Constraint 3, second part: a lead needs a prediction of its reference event.
+        // An event whose incoming edge had an error may well be predicted once it is
+        // fixed: that error is enough.
+        let mut excused = vec![false; self.points.len()];
+        for &p in &self.excused {
+            excused[p] = true;
+        }
         for e in &self.edges {
-            if !e.is_lead {
+            if !e.is_lead || excused[e.from] {
                 continue;
             }
             let PointOwner::Event(ev) = self.points[e.from].owner else {
                 continue;
             };
             let incoming = self.points[e.from].incoming.map(|i| &self.edges[i]);
-            let predicted = incoming.is_some_and(|i| i.m.is_some() || i.m0.is_some());
+            // A `by` or `predict` that failed to lower was reported; it still predicts.
+            let predicted = incoming.is_some_and(|i| i.by_span.is_some() || i.predict_written);
             if !predicted {
                 let mut d = Diagnostic::error(
                     codes::EE_METRIC_NOT_POSITIVE,

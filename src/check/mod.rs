@@ -33,7 +33,7 @@ pub mod testgen;
 mod timing;
 mod world;
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use crate::diag::{self, Diagnostic};
 use crate::graph::{self, EventKind, Expr, Objective, Point, PointId, PrimitiveKind, Program};
@@ -100,6 +100,9 @@ pub fn check_file(file: &ast::File) -> (Vec<Diagnostic>, Option<Program>, Vec<Pa
 enum NodeRef {
     Event(usize),
     Control(usize),
+    /// Declared by a statement that did not parse: the name is known, what it stands
+    /// for is not, so nothing that uses it is checked or reported.
+    Unknown,
 }
 
 struct EventInfo {
@@ -140,6 +143,8 @@ pub(crate) struct EdgeInfo {
     pub m0: Option<Expr>,
     pub m: Option<Expr>,
     pub by_span: Option<Span>,
+    /// The edge has a `predict` clause (which may have failed to lower).
+    pub predict_written: bool,
     pub is_ee: bool,
     pub is_lead: bool,
     /// The metric failed to lower or its sign is wrong: timing below it is not analysed.
@@ -160,6 +165,15 @@ struct Checker {
     controls: Vec<ControlInfo>,
     ports: Vec<PortInfo>,
     port_names: HashMap<String, usize>,
+    /// Ports declared by statements that did not parse (their joints are unknown).
+    unknown_ports: HashSet<String>,
+    /// Start and end nodes declared by statements that did not parse.
+    unknown_start: bool,
+    unknown_end: bool,
+    /// To-points of edges left out of the graph because of an error: reachability
+    /// counts them as reached, so that one error is not followed by an EG001 for
+    /// everything behind it.
+    excused: Vec<PointId>,
     points: Vec<Point>,
     edges: Vec<EdgeInfo>,
     start: Option<usize>,
@@ -191,6 +205,7 @@ impl Checker {
         self.world = world::lower_world(&worlds, &mut self.diagnostics);
         self.declare(file);
         self.lower_items(file);
+        self.excuse_broken_edges(file);
         {
             // Learning settings are constants: they never make parameters.
             let mut unused = Vec::new();

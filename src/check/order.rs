@@ -71,10 +71,24 @@ pub(super) fn check(m: &Model, t: &Times) -> Vec<Diagnostic> {
                         certain,
                     };
                     let (p_init, init_hi) = w.at_init;
-                    if init_hi < -d_init - TOLERANCE {
-                        out.push(before(true).diagnostic(cspan, p_init, -init_hi, d_init));
+                    // The edge that places the node is the one to fix (its lead, or
+                    // the chain it hangs from); the node itself is context.
+                    let anchor = pts.iter().find_map(|&q| m.points[q].incoming);
+                    let at = anchor.map_or(cspan, |e| m.edges[e].span);
+                    let d = if init_hi < -d_init - TOLERANCE {
+                        Some(before(true).diagnostic(at, p_init, -init_hi, d_init))
                     } else if lo < -d_lo - TOLERANCE {
-                        out.push(before(false).diagnostic(cspan, p_lo, -lo, d_lo));
+                        Some(before(false).diagnostic(at, p_lo, -lo, d_lo))
+                    } else {
+                        None
+                    };
+                    if let Some(d) = d {
+                        let widths = format!("the widths of `{cname}`");
+                        out.push(if anchor.is_some() {
+                            d.with_secondary(cspan, widths)
+                        } else {
+                            d
+                        });
                     }
                 }
                 Some(Delay::Unpredicted { edge }) => {

@@ -20,6 +20,14 @@ impl Checker {
         let mut ee_seen = vec![false; n];
         let mut stack = vec![self.events[start].point];
         ee_seen[self.events[start].point] = true;
+        // The to-point of an edge left out for an error counts as reached (it may well
+        // be, once the error is fixed): one error, not one more per node behind it.
+        for &p in &self.excused {
+            if self.event_of(p).is_some() && !ee_seen[p] {
+                ee_seen[p] = true;
+                stack.push(p);
+            }
+        }
         while let Some(p) = stack.pop() {
             for &e in &self.points[p].outgoing {
                 let to = self.edges[e].to;
@@ -34,6 +42,12 @@ impl Checker {
         let mut node_seen = vec![false; self.controls.len()];
         let mut stack = vec![self.events[start].point];
         seen[self.events[start].point] = true;
+        for &p in &self.excused {
+            if !seen[p] {
+                seen[p] = true;
+                stack.push(p);
+            }
+        }
         while let Some(p) = stack.pop() {
             if let PointOwner::Control { node, .. } = self.points[p].owner
                 && !node_seen[node]

@@ -44,6 +44,8 @@ impl Checker {
     /// Resolve `E1` or `C11.peak` to a point.
     pub(super) fn point(&mut self, r: &ast::PointRef) -> Option<PointId> {
         match (self.node(&r.node)?, &r.point) {
+            // Declared by a broken statement: its points are unknown, and so is this.
+            (NodeRef::Unknown, _) => None,
             (NodeRef::Event(e), None) => Some(self.events[e].point),
             (NodeRef::Event(_), Some(p)) => {
                 self.push(
@@ -98,6 +100,19 @@ impl Checker {
                 );
                 None
             }
+        }
+    }
+
+    /// The point `r` names, if it names one; nothing is reported.
+    pub(super) fn quiet_point(&self, r: &ast::PointRef) -> Option<PointId> {
+        match (self.nodes.get(&r.node.name)?.0, &r.point) {
+            (NodeRef::Event(e), None) => Some(self.events[e].point),
+            (NodeRef::Control(c), Some(p)) => {
+                let names = self.controls[c].kind?.point_names();
+                let i = names.iter().position(|n| *n == p.name)?;
+                Some(self.controls[c].points[i])
+            }
+            _ => None,
         }
     }
 

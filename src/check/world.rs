@@ -9,6 +9,7 @@ use crate::sim::{N_JOINTS, N_LINKS, World};
 use crate::syntax::ast::{self, BinaryOp, ExprKind, Span, WorldValue};
 
 use super::expr::{Lowerer, joint_number, link_number};
+use super::fmt_num;
 use super::suggest::{self, Otherwise};
 
 /// Every world key, for "did you mean".
@@ -390,6 +391,31 @@ fn keyword(block: Span) -> Span {
 }
 
 /// Read the `learn { }` block.
+/// The largest value of a count of the `learn` block (docs/language.md): far above
+/// any sensible learning, low enough that a slip of the keyboard is caught at `check`.
+fn most(key: &str) -> Option<usize> {
+    match key {
+        "runs" => Some(10_000),
+        "population" | "children" | "lambda" => Some(100_000),
+        "generations" => Some(10_000_000),
+        "evaluations" | "restart_every" => Some(1_000_000_000),
+        _ => None,
+    }
+}
+
+/// `1000000000` as `1,000,000,000`.
+fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
 pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettings {
     let mut s = LearnSettings::default();
     let Some(block) = blocks.first() else {
@@ -537,6 +563,22 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
                     );
                     continue;
                 }
+                if let Some(max) = most(key)
+                    && x > max as f64
+                {
+                    bad(
+                        lw,
+                        format!(
+                            "`{key}` must be at most {}, not {}",
+                            thousands(max),
+                            fmt_num(x)
+                        ),
+                        format!(
+                            "`{key}` is capped so that a typo cannot start a learning that never ends"
+                        ),
+                    );
+                    continue;
+                }
                 let n = x as usize;
                 match key {
                     "population" => s.population = Some(n),
@@ -551,6 +593,45 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
                 }
             }
         }
+    }
+    // One budget: generations or evaluations, as on the command line.
+    if let (Some(&g), Some(&e)) = (seen.get("generations"), seen.get("evaluations")) {
+        let (second, first) = if g.start > e.start { (g, e) } else { (e, g) };
+        lw.diagnostics.push(
+            Diagnostic::error(
+                codes::BAD_LEARN_VALUE,
+                "`generations` and `evaluations` both set the budget of a run",
+                second,
+                "a second budget",
+            )
+            .with_secondary(first, "the first budget")
+            .with_help("keep one of them"),
+        );
+    }
+    // A run evaluates at least one population (or CMA-ES generation) first.
+    let group = [("population", s.population), ("lambda", s.lambda)];
+    if let Some(e) = s.evaluations
+        && let Some(&(key, Some(n))) = group
+            .iter()
+            .filter(|(_, n)| n.is_some_and(|n| e < n))
+            .max_by_key(|(_, n)| *n)
+        && let Some(&span) = seen.get("evaluations")
+    {
+        lw.diagnostics.push(
+            Diagnostic::error(
+                codes::BAD_LEARN_VALUE,
+                format!("a budget of {e} evaluations is less than one `{key}` of {n}"),
+                span,
+                "below one population",
+            )
+            .with_secondary(
+                seen.get(key).copied().unwrap_or(span),
+                format!("`{key}` is set here"),
+            )
+            .with_help(format!(
+                "give `evaluations` at least {n}, or a smaller `{key}`"
+            )),
+        );
     }
     if let (Some(p), Some(n)) = (s.parents, s.population)
         && p > n

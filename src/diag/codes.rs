@@ -81,6 +81,7 @@ codes! {
     BAD_CONTACT_ARGUMENT = "EG135", "`contact` takes a link";
     EDGE_INTO_START = "EG136", "the start node is the to-point of an edge";
     DUPLICATE_LEARN_BLOCK = "EG137", "more than one `learn` block";
+    INFINITE_LEARN_RANGE = "EG138", "a `learn` range is not finite";
 
     UNUSED_PORT = "EG200", "a port is not written by any control node";
     NEVER_ACTIVE = "EG201", "a control node cannot become active before the time limit";

@@ -1,0 +1,170 @@
+//! One mistake, one diagnostic: each test makes a mistake in a copy of
+//! `examples/hop.egraph` and counts what `check` reports. Also the renderings of files
+//! with lone carriage returns and control characters.
+
+use std::path::Path;
+
+use egc::check::check_source;
+use egc::diag::{self, Diagnostic, HumanStyle};
+
+fn hop() -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/hop.egraph"))
+        .expect("examples/hop.egraph")
+}
+
+/// hop.egraph with `from` replaced by `to` (exactly once).
+fn hop_with(from: &str, to: &str) -> String {
+    let source = hop();
+    assert_eq!(source.matches(from).count(), 1, "`{from}` is not unique");
+    source.replacen(from, to, 1)
+}
+
+fn errors(source: &str) -> Vec<Diagnostic> {
+    check_source(source)
+        .diagnostics
+        .into_iter()
+        .filter(Diagnostic::is_error)
+        .collect()
+}
+
+fn codes(ds: &[Diagnostic]) -> Vec<&'static str> {
+    ds.iter().map(|d| d.code).collect()
+}
+
+#[test]
+fn the_example_is_clean() {
+    assert!(check_source(&hop()).diagnostics.is_empty());
+}
+
+/// Today's worst case: 23 errors (EG100, 8 EG101, 13 EG001, EG002) for one `;`.
+#[test]
+fn a_declaration_without_its_semicolon_is_one_error() {
+    let source = hop_with(
+        "event E1 \"landing\" when contact(L3);",
+        "event E1 \"landing\" when contact(L3)",
+    );
+    let found = errors(&source);
+    assert!(found.len() <= 2, "{:?}", codes(&found));
+    assert_eq!(found[0].code, "EG100", "{:?}", codes(&found));
+    assert!(
+        found.iter().all(|d| d.code == "EG100"),
+        "{:?}",
+        codes(&found)
+    );
+}
+
+/// Every kind of broken statement declares its name (or times its to-point): one
+/// syntax error, nothing else.
+#[test]
+fn every_broken_statement_is_one_error() {
+    for (from, to) in [
+        ("port u1 -> J1;", "port u1 -> J1"),
+        ("start Es;", "start Es"),
+        (
+            "event E2 \"take-off\" when",
+            "event E2 \"take-off\" when when",
+        ),
+        (
+            "end Ee \"touch-down\" when contact();",
+            "end Ee \"touch-down\" when contact() +;",
+        ),
+        (
+            "control C11 \"hip bend\" on u1 = bell(",
+            "control C11 \"hip bend\" on u1 = bell((",
+        ),
+        ("E1 -> E2;", "E1 -> E2 by;"),
+        ("Es -> E1 predict", "Es -> E1 predict predict"),
+        ("C12.end -> C13.start by", "C12.end -> C13.start by by"),
+    ] {
+        let found = errors(&hop_with(from, to));
+        assert_eq!(codes(&found), ["EG100"], "{to}");
+    }
+}
+
+/// A misspelt reference is EG101 alone: the node it places is not also unreachable.
+#[test]
+fn a_misspelt_reference_is_one_error() {
+    let found = errors(&hop_with(
+        "E1 -> C11.peak by learn -0.10",
+        "E7 -> C11.peak by learn -0.10",
+    ));
+    assert_eq!(codes(&found), ["EG101"]);
+}
+
+/// An edge left out for an error does not make what it places unreachable.
+#[test]
+fn an_edge_rejected_for_its_form_is_one_error() {
+    let found = errors(&hop_with("E2 -> Ea predict", "E2.peak -> Ea predict"));
+    assert_eq!(codes(&found), ["EG104"]);
+}
+
+/// `learn` in a prediction is EG116; the prediction is still there, so the leads from
+/// its event are not reported as leading an unpredicted event (EG003).
+#[test]
+fn learn_in_a_prediction_is_one_error() {
+    let found = errors(&hop_with(
+        "Es -> E1 predict (sqrt(2 * g * clearance + L0.vz^2) + L0.vz) / g;",
+        "Es -> E1 predict learn 0.3 in [0.1, 0.5];",
+    ));
+    assert_eq!(codes(&found), ["EG116"]);
+}
+
+fn short(source: &str) -> String {
+    diag::render_short(&check_source(source).diagnostics, "f", source)
+}
+
+fn json(source: &str) -> String {
+    let d = check_source(source).diagnostics;
+    diag::render_json(vec![diag::json_file(&d, "f", source)], false)
+}
+
+fn human(source: &str) -> String {
+    let style = HumanStyle {
+        color: false,
+        width: Some(100),
+    };
+    diag::render_human(&check_source(source).diagnostics, "f", source, style)
+}
+
+/// A file whose lines end in a lone `\r` reads as the same file with `\n`: `//`
+/// comments end at the `\r`, and every rendering counts the same lines and columns.
+#[test]
+fn a_lone_carriage_return_is_a_line_break() {
+    let lf = hop_with("E1 -> E2;", "E9 -> E2;");
+    let cr = lf.replace('\n', "\r");
+    assert_eq!(short(&cr), short(&lf));
+    assert_eq!(short(&lf), "f:61:1: error[EG101]: unknown node `E9`\n");
+    assert_eq!(json(&cr), json(&lf));
+    assert_eq!(human(&cr), human(&lf));
+    assert!(
+        check_source(&hop().replace('\n', "\r"))
+            .diagnostics
+            .is_empty()
+    );
+}
+
+/// Control characters read from the file never reach the terminal raw.
+#[test]
+fn control_characters_are_escaped_in_every_rendering() {
+    let source = hop_with("E1 -> E2;", "E1 -> E2 \u{1b}\u{7};");
+    let found = check_source(&source).diagnostics;
+    assert!(!found.is_empty());
+    assert!(found[0].message.contains('\u{1b}'), "{}", found[0].message);
+    for (what, out) in [
+        ("short", short(&source)),
+        ("human", human(&source)),
+        ("json", json(&source)),
+    ] {
+        assert!(!out.contains(['\u{1b}', '\u{7}']), "{what}: {out}");
+    }
+    assert!(
+        short(&source).contains("found `\\u{1b}`"),
+        "{}",
+        short(&source)
+    );
+    assert!(
+        json(&source).contains("found `\\u001b`"),
+        "{}",
+        json(&source)
+    );
+}
