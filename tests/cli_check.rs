@@ -196,3 +196,51 @@ fn no_color_env_is_honoured() {
         .expect("runs");
     assert!(!text(&out.stderr).contains('\u{1b}'));
 }
+
+#[test]
+fn a_dash_reads_standard_input() {
+    let source = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ui/EG006/two_references.egraph"),
+    )
+    .expect("fixture");
+    let out = egc()
+        .args(["check", "--format", "short", "-"])
+        .write_stdin(source)
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(1));
+    let from_file = egc()
+        .args(["check", "--format", "short", "EG006/two_references.egraph"])
+        .output()
+        .expect("runs");
+    let want = text(&from_file.stdout).replace("EG006/two_references.egraph", "<stdin>");
+    assert_eq!(text(&out.stdout), want);
+}
+
+/// An unreadable file is listed in the JSON with its error, beside the files that
+/// were read; the other fields keep their shape.
+#[test]
+fn json_lists_an_unreadable_file_with_its_error() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let latin1 = dir.path().join("latin1.egraph");
+    std::fs::write(&latin1, b"start Es;\n// caf\xe9\n").expect("write");
+    let out = egc()
+        .args(["check", "--format", "json", "EG006/two_references.egraph"])
+        .arg(&latin1)
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let files = json["files"].as_array().expect("files");
+    assert_eq!(files.len(), 2);
+    assert!(files[0].get("error").is_none(), "{json}");
+    assert_eq!(files[0]["diagnostics"].as_array().map(Vec::len), Some(1));
+    assert_eq!(files[1]["file"], latin1.display().to_string());
+    assert_eq!(files[1]["diagnostics"], serde_json::json!([]));
+    // The invalid byte is the 17th: `start Es;\n// caf` is 16 bytes.
+    assert_eq!(
+        files[1]["error"],
+        "invalid UTF-8 at byte 16: the file must be UTF-8 text"
+    );
+    assert!(text(&out.stderr).contains("invalid UTF-8 at byte 16"));
+}

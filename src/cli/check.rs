@@ -24,7 +24,7 @@ pub enum Format {
 
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// The `.egraph` files to check.
+    /// The `.egraph` files to check; `-` reads standard input.
     #[arg(required = true, value_name = "FILE")]
     pub files: Vec<PathBuf>,
     /// Output format.
@@ -42,11 +42,19 @@ pub fn run(args: &CheckArgs) -> ExitCode {
     let mut json_files = Vec::new();
     let mut stdout = std::io::stdout().lock();
     for path in &args.files {
-        let name = path.display().to_string();
-        let source = match std::fs::read_to_string(path) {
+        let stdin = path.as_os_str() == "-";
+        let name = if stdin {
+            "<stdin>".to_string()
+        } else {
+            path.display().to_string()
+        };
+        let source = match read_source(path, stdin) {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("error: cannot read `{name}`: {e}");
+                if args.format == Format::Json {
+                    json_files.push(diag::json_unreadable(&name, e));
+                }
                 io_failed = true;
                 continue;
             }
@@ -93,6 +101,17 @@ pub fn run(args: &CheckArgs) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
+}
+
+/// The text of `path`, or of standard input.
+fn read_source(path: &std::path::Path, stdin: bool) -> Result<String, String> {
+    let bytes = if stdin {
+        let mut bytes = Vec::new();
+        std::io::Read::read_to_end(&mut std::io::stdin(), &mut bytes).map(|_| bytes)
+    } else {
+        std::fs::read(path)
+    };
+    diag::source_text(bytes.map_err(|e| e.to_string())?)
 }
 
 fn summary(errors: usize, warnings: usize) -> String {

@@ -17,7 +17,10 @@ pub fn use_color() -> bool {
 /// return: 2 when the file cannot be read, 1 when it has errors.
 pub fn load_program(path: &Path) -> Result<(Program, Checked, String), u8> {
     let name = path.display().to_string();
-    let source = match std::fs::read_to_string(path) {
+    let source = match std::fs::read(path)
+        .map_err(|e| e.to_string())
+        .and_then(diag::source_text)
+    {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: cannot read `{name}`: {e}");

@@ -489,6 +489,27 @@ pub struct JsonReport {
 pub struct JsonFile {
     pub file: String,
     pub diagnostics: Vec<JsonDiagnostic>,
+    /// Why the file could not be read (then it has no diagnostics); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// The JSON entry of a file that could not be read.
+pub fn json_unreadable(file_name: &str, error: impl Into<String>) -> JsonFile {
+    JsonFile {
+        file: file_name.to_string(),
+        diagnostics: Vec::new(),
+        error: Some(error.into()),
+    }
+}
+
+/// A file's bytes as text, or why they are not UTF-8, with the byte position of the
+/// first invalid byte ("invalid UTF-8 at byte 12").
+pub fn source_text(bytes: Vec<u8>) -> Result<String, String> {
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        format!("invalid UTF-8 at byte {at}: the file must be UTF-8 text")
+    })
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -514,6 +535,7 @@ pub fn json_file(diagnostics: &[Diagnostic], file_name: &str, source: &str) -> J
     let index = LineIndex::new(source);
     JsonFile {
         file: file_name.to_string(),
+        error: None,
         diagnostics: diagnostics
             .iter()
             .map(|d| JsonDiagnostic {

@@ -169,7 +169,9 @@ fn has_learn(e: &Expr) -> bool {
     }
 }
 
-/// A DOT string literal: `"` and `\` escaped, line breaks as `\n`.
+/// A DOT string literal: `"` and `\` escaped, line breaks as `\n`, and every other
+/// control character but a tab shown as its Rust escape (`\u{1b}`), so that neither
+/// the DOT nor the SVG made from it (XML forbids them) carries one.
 fn quote(s: &str) -> String {
     let mut q = String::with_capacity(s.len() + 2);
     q.push('"');
@@ -179,9 +181,34 @@ fn quote(s: &str) -> String {
             '\\' => q.push_str("\\\\"),
             '\n' => q.push_str("\\n"),
             '\r' => {}
+            c if c.is_control() && c != '\t' => {
+                for e in c.escape_default() {
+                    // A backslash is DOT's own escape: write it as `\\`.
+                    if e == '\\' {
+                        q.push_str("\\\\");
+                    } else {
+                        q.push(e);
+                    }
+                }
+            }
             c => q.push(c),
         }
     }
     q.push('"');
     q
+}
+
+#[cfg(test)]
+mod tests {
+    use super::quote;
+
+    #[test]
+    fn quote_escapes_control_characters() {
+        assert_eq!(quote("a\"b\\c\nd"), "\"a\\\"b\\\\c\\nd\"");
+        assert_eq!(
+            quote("x\u{1b}[31m\u{7}\0"),
+            "\"x\\\\u{1b}[31m\\\\u{7}\\\\u{0}\""
+        );
+        assert_eq!(quote("tab\there"), "\"tab\there\"");
+    }
 }
