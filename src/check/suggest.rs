@@ -4,46 +4,60 @@
 /// The candidate closest to `name`: an exact case-insensitive match first, otherwise the
 /// best similarity ([`similarity`]) if it is at least 0.6 (the first of equals wins).
 pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    const LEAST: f64 = 0.6;
     let lower = name.to_lowercase();
+    let chars: Vec<char> = name.chars().collect();
     let mut best: Option<(f64, &'a str)> = None;
     for c in candidates {
         if c.to_lowercase() == lower {
             return Some(c);
         }
-        let s = similarity(name, c);
-        if s >= 0.6 && best.is_none_or(|(b, _)| s > b) {
+        let other: Vec<char> = c.chars().collect();
+        // Each character of difference in length costs at least one edit (a half for
+        // `rn`/`m`): a candidate too long or too short cannot reach `LEAST`.
+        let longest = chars.len().max(other.len()) as f64;
+        if (chars.len().abs_diff(other.len()) as f64) / 2.0 > (1.0 - LEAST) * longest {
+            continue;
+        }
+        let s = similarity_of(&chars, &other);
+        if s >= LEAST && best.is_none_or(|(b, _)| s > b) {
             best = Some((s, c));
         }
     }
     best.map(|(_, c)| c)
 }
 
-/// Characters that are easily typed or read for one another: a substitution between
-/// them costs half of another one.
-const LOOK_ALIKE: [(char, char); 10] = [
-    ('O', '0'),
-    ('o', '0'),
-    ('l', '1'),
-    ('I', '1'),
-    ('l', 'I'),
-    ('S', '5'),
-    ('s', '5'),
-    ('B', '8'),
-    ('Z', '2'),
-    ('z', '2'),
-];
+/// Whether `a` and `b` are easily typed or read for one another (`O`/`0`, `l`/`1`/`I`,
+/// `S`/`5`, `B`/`8`, `Z`/`2`, in either order): a substitution between them costs half
+/// of another one.
+fn look_alike(a: char, b: char) -> bool {
+    let pair = |x: char, y: char| {
+        matches!(
+            (x, y),
+            ('O' | 'o', '0')
+                | ('l' | 'I', '1')
+                | ('l', 'I')
+                | ('S' | 's', '5')
+                | ('B', '8')
+                | ('Z' | 'z', '2')
+        )
+    };
+    pair(a, b) || pair(b, a)
+}
 
-/// What replacing `a` by `b` costs: nothing for the same character, a quarter for a
-/// change of case, a half for look-alikes ([`LOOK_ALIKE`]), one otherwise.
-fn substitution(a: char, b: char) -> f64 {
+/// What replacing `a` by `b` costs, in quarters of an edit: nothing for the same
+/// character, a quarter for a change of case, a half for look-alikes
+/// ([`look_alike`]), a whole edit otherwise.
+fn substitution(a: char, b: char) -> u32 {
     if a == b {
-        0.0
-    } else if a.to_lowercase().eq(b.to_lowercase()) {
-        0.25
-    } else if LOOK_ALIKE.contains(&(a, b)) || LOOK_ALIKE.contains(&(b, a)) {
-        0.5
+        0
+    } else if a.eq_ignore_ascii_case(&b) || (!a.is_ascii() && a.to_lowercase().eq(b.to_lowercase()))
+    {
+        1
+    } else if look_alike(a, b) {
+        2
     } else {
-        1.0
+        4
     }
 }
 
@@ -52,35 +66,40 @@ fn substitution(a: char, b: char) -> f64 {
 /// and `rn` for `m` (or back) a half.
 pub fn similarity(a: &str, b: &str) -> f64 {
     let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    similarity_of(&a, &b)
+}
+
+fn similarity_of(a: &[char], b: &[char]) -> f64 {
     let longest = a.len().max(b.len());
     if longest == 0 {
         return 1.0;
     }
+    // Costs in quarters of an edit, so the table is whole numbers.
     let width = b.len() + 1;
-    let mut d = vec![0.0f64; (a.len() + 1) * width];
+    let mut d = vec![0u32; (a.len() + 1) * width];
     for i in 0..=a.len() {
         for j in 0..=b.len() {
             let at = i * width + j;
             if i == 0 || j == 0 {
-                d[at] = (i + j) as f64;
+                d[at] = 4 * (i + j) as u32;
                 continue;
             }
-            let mut best = (d[at - width] + 1.0)
-                .min(d[at - 1] + 1.0)
+            let mut best = (d[at - width] + 4)
+                .min(d[at - 1] + 4)
                 .min(d[at - width - 1] + substitution(a[i - 1], b[j - 1]));
             if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                best = best.min(d[at - 2 * width - 2] + 1.0);
+                best = best.min(d[at - 2 * width - 2] + 4);
             }
-            if i > 1 && a[i - 2..i] == ['r', 'n'] && b[j - 1] == 'm' {
-                best = best.min(d[at - 2 * width - 1] + 0.5);
+            if b[j - 1] == 'm' && i > 1 && a[i - 1] == 'n' && a[i - 2] == 'r' {
+                best = best.min(d[at - 2 * width - 1] + 2);
             }
-            if j > 1 && b[j - 2..j] == ['r', 'n'] && a[i - 1] == 'm' {
-                best = best.min(d[at - width - 2] + 0.5);
+            if a[i - 1] == 'm' && j > 1 && b[j - 1] == 'n' && b[j - 2] == 'r' {
+                best = best.min(d[at - width - 2] + 2);
             }
             d[at] = best;
         }
     }
-    1.0 - d[a.len() * width + b.len()] / longest as f64
+    1.0 - f64::from(d[a.len() * width + b.len()]) / (4 * longest) as f64
 }
 
 /// What the help line says when no candidate is close enough.
