@@ -2,7 +2,7 @@
 //! failing that, what the valid names are.
 
 /// The candidate closest to `name`: an exact case-insensitive match first, otherwise the
-/// best similarity ([`similarity`]) if it is at least 0.6 (the first of equals wins).
+/// best similarity (the weighted similarity of `similarity_of`) if it is at least 0.6 (the first of equals wins).
 pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     const LEAST: f64 = 0.6;
     let lower = name.to_lowercase();
@@ -64,7 +64,8 @@ fn substitution(a: char, b: char) -> u32 {
 /// 1 minus the weighted optimal-string-alignment distance over the longer length:
 /// insertions, deletions and transpositions cost 1, substitutions [`substitution`],
 /// and `rn` for `m` (or back) a half.
-pub fn similarity(a: &str, b: &str) -> f64 {
+#[cfg(test)]
+fn similarity(a: &str, b: &str) -> f64 {
     let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
     similarity_of(&a, &b)
 }

@@ -2,6 +2,7 @@
 //! per-statement recovery.
 
 pub mod ast;
+mod build;
 mod error;
 mod keywords;
 mod parser;
