@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use crate::diag::{Diagnostic, codes};
 use crate::graph::LearnSettings;
-use crate::sim::{N_JOINTS, N_LINKS, World};
+use crate::sim::{self, N_JOINTS, N_LINKS, SimError, World};
 use crate::syntax::ast::{self, BinaryOp, ExprKind, Span, WorldValue};
 
 use super::expr::{Lowerer, joint_number, link_number};
@@ -349,6 +349,22 @@ pub fn lower_world(blocks: &[&ast::WorldBlock], diagnostics: &mut Vec<Diagnostic
                 );
             }
         }
+    }
+    // How many steps a run takes, as the simulator will count them: none, or too many
+    // to finish, is a mistake in `dt` or `duration`.
+    if let Err(SimError::InvalidWorld(why)) = sim::steps(&world) {
+        let span = seen
+            .get("dt")
+            .or_else(|| seen.get("duration"))
+            .copied()
+            .unwrap_or(block.name.span);
+        let help = if world.dt > world.duration {
+            "make `dt` a small fraction of `duration` (the default `dt` is 0.001 s)"
+        } else {
+            "take a larger `dt` (the default is 0.001 s) or a shorter `duration`"
+        };
+        lw.diagnostics
+            .push(Diagnostic::error(codes::BAD_WORLD_VALUE, why, span, "here").with_help(help));
     }
     world
 }

@@ -86,7 +86,7 @@ pub fn run_episode(
     let world = &program.world;
     let mut sim = Simulator::new(world)?;
     let mut dispatcher = Dispatcher::new(graph, params, sim.observation());
-    let steps = (world.duration / world.dt).round() as usize;
+    let steps = crate::sim::steps(world)?;
     let objective = graph.objective.as_ref();
     let mut episode = Episode {
         events: Vec::new(),

@@ -23,5 +23,5 @@ pub mod world;
 
 pub use kinematics::initial_observation;
 pub use observe::{BodyQuantity, JointQuantity, LinkQuantity, Observation, Signal};
-pub use simulator::{SimError, Simulator, WorldState};
+pub use simulator::{MAX_STEPS, SimError, Simulator, WorldState, steps};
 pub use world::{JointParams, LinkParams, N_JOINTS, N_LINKS, Robot, Trampoline, World};

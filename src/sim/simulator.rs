@@ -170,7 +170,29 @@ pub fn validate(world: &World) -> Result<(), SimError> {
     finite("drop_height", world.drop_height)?;
     positive("dt", world.dt)?;
     non_negative("duration", world.duration)?;
-    Ok(())
+    steps(world).map(|_| ())
+}
+
+/// Most steps one run may take: 10^7, 10,000 s at the default 1 ms (several minutes of
+/// computing). A `dt` so small that a run would take longer is a mistake, not a wish.
+pub const MAX_STEPS: f64 = 1e7;
+
+/// The number of steps a run of `world` takes, or why it cannot be run: `dt` larger
+/// than `duration` (no step at all), or more than [`MAX_STEPS`] of them.
+pub fn steps(world: &World) -> Result<usize, SimError> {
+    let n = (world.duration / world.dt).round();
+    if world.dt > world.duration {
+        return Err(SimError::InvalidWorld(format!(
+            "`dt` ({} s) is larger than `duration` ({} s): the run would have no step",
+            world.dt, world.duration
+        )));
+    }
+    if n > MAX_STEPS {
+        return Err(SimError::InvalidWorld(format!(
+            "`duration` / `dt` is {n:.3e} steps, more than the {MAX_STEPS:.0e} one run may take"
+        )));
+    }
+    Ok(n as usize)
 }
 
 /// Torque of J_j's limit spring/damper: zero inside the range (docs/robot.md, "Joint limits").
