@@ -101,7 +101,11 @@ fn dot_structure_matches_the_source() {
                 );
             }
         }
-        assert_eq!(dot.matches("subgraph cluster_").count(), controls.len());
+        // A cluster per C-node, and one around each layer.
+        assert_eq!(dot.matches("subgraph cluster_").count(), controls.len() + 2);
+        assert!(
+            dot.contains("subgraph cluster_events {") && dot.contains("subgraph cluster_control {")
+        );
         assert_eq!(dot.matches("shape=doublecircle").count(), events);
         // Edges between nodes, plus two width edges inside every bell cluster.
         assert_eq!(
@@ -121,7 +125,8 @@ fn dot_structure_matches_the_source() {
             path.display()
         );
         assert!(leads > 0 && ee > 0);
-        // Every edge's `by` metric appears as written in its label.
+        // Every edge's `by` metric appears as written in its label or, where the label
+        // shortens it, in its tooltip.
         for e in &edges {
             if let Some(by) = &e.by {
                 let written = &source[by.span.start..by.span.end];
@@ -129,6 +134,117 @@ fn dot_structure_matches_the_source() {
             }
         }
     }
+}
+
+/// The line of `dot` that writes the edge `a -> b`, if any.
+fn edge_line<'d>(dot: &'d str, a: &str, b: &str) -> Option<&'d str> {
+    let head = format!("\"{a}\" -> \"{b}\" [");
+    dot.lines().find(|l| l.trim_start().starts_with(&head))
+}
+
+/// For the hop, the DOT's layout follows time: every lead edge is written from its
+/// to-point to its reference with `dir=back` (so that the to-point, which comes
+/// first, is laid out first and the arrowhead still points at it), every other edge
+/// forwards; and the C-node clusters come in the order of their earliest point's time
+/// as the dispatcher estimates it when the execution starts.
+#[test]
+fn hop_dot_follows_time() {
+    use egc::exec::Dispatcher;
+    use egc::sim::Simulator;
+
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/hop.egraph");
+    let source = std::fs::read_to_string(&path).expect("read");
+    let checked = egc::check::check_source(&source);
+    let program = checked.program.as_ref().expect("checks");
+    let graph = &program.graph;
+    let dot = dot_of(&path);
+
+    let mut leads = 0;
+    for edge in &graph.edges {
+        let from = &graph.points[edge.from].name;
+        let to = &graph.points[edge.to].name;
+        if edge.is_lead {
+            leads += 1;
+            let line =
+                edge_line(&dot, to, from).unwrap_or_else(|| panic!("{from} -> {to} reversed"));
+            assert!(
+                line.contains("dir=back") && line.contains("style=dashed"),
+                "{line}"
+            );
+            assert!(edge_line(&dot, from, to).is_none(), "{from} -> {to}");
+        } else {
+            let line = edge_line(&dot, from, to).unwrap_or_else(|| panic!("{from} -> {to}"));
+            assert!(!line.contains("dir=back"), "{line}");
+        }
+    }
+    assert_eq!(leads, 3);
+    assert_eq!(dot.matches("dir=back").count(), leads);
+
+    let sim = Simulator::new(&program.world).expect("world");
+    let dispatcher = Dispatcher::new(graph, &graph.initial_params(), sim.observation());
+    // The earliest estimated time of a C-node's points; a C-node placed from the
+    // take-off, which nothing predicts, has none yet and counts as last.
+    let earliest = |name: &str| -> f64 {
+        let control = graph
+            .controls
+            .iter()
+            .find(|c| c.name == name)
+            .expect("C-node");
+        control
+            .points
+            .iter()
+            .filter_map(|&p| dispatcher.point_time(p))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let written: Vec<&str> = dot
+        .lines()
+        .filter_map(|l| l.trim_start().strip_prefix("subgraph cluster_C"))
+        .map(|l| l.trim_end_matches(" {"))
+        .collect();
+    assert_eq!(written.len(), graph.controls.len());
+    let times: Vec<(String, f64)> = written
+        .iter()
+        .map(|n| (format!("C{n}"), earliest(&format!("C{n}"))))
+        .collect();
+    for pair in times.windows(2) {
+        assert!(pair[0].1 <= pair[1].1, "{times:?}");
+    }
+    assert_eq!(
+        times.iter().filter(|t| t.1.is_finite()).count(),
+        9,
+        "{times:?}"
+    );
+    // The bends lead the landing: their clusters come first, and before it.
+    assert_eq!(&written[..3], ["11", "21", "31"]);
+    let landing = graph
+        .events
+        .iter()
+        .find(|e| e.name == "E1")
+        .expect("E1")
+        .point;
+    assert!(times[2].1 < dispatcher.point_time(landing).expect("estimated"));
+}
+
+/// Clusters follow time, not the order of declaration: a C-node declared first but
+/// placed after the landing is written after one that leads the landing.
+#[test]
+fn clusters_follow_time_not_declaration() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("order.egraph");
+    std::fs::write(
+        &path,
+        "port u1 -> J1;\nstart Es;\nevent E1 when contact(L3);\nend Ee when t > 1.5;\n\
+         Es -> E1 predict 0.4;\nE1 -> Ee;\n\
+         control After on u1 = bell(width_b: 0.05, width_f: 0.05, peak: 1);\n\
+         control Before on u1 = bell(width_b: 0.05, width_f: 0.05, peak: 1);\n\
+         E1 -> After.start by 0.1;\nE1 -> Before.peak by -0.1;\n",
+    )
+    .expect("write");
+    let dot = dot_of(&path);
+    let before = dot.find("subgraph cluster_Before {").expect("Before");
+    let after = dot.find("subgraph cluster_After {").expect("After");
+    assert!(before < after, "{dot}");
+    assert!(edge_line(&dot, "Before.peak", "E1").is_some_and(|l| l.contains("dir=back")));
 }
 
 fn dot_available() -> bool {

@@ -1,15 +1,18 @@
 //! Graphviz DOT of a checked EventGraph (`egc graph`), in the thesis' two layers
-//! (Fig. 3.4): the event layer (E-nodes and EE edges) on one rank, the control layer
-//! below it (one cluster per C-node, holding its points).
+//! (Fig. 3.4), with time running left to right: the event layer (E-nodes and EE
+//! edges) as a chain along the top, the control layer below it (one cluster per C-node,
+//! its points in a row), the clusters written in time order.
 //!
 //! The structure (which edges are EE edges, which lead) comes from the compiled graph;
-//! names and metrics are printed as written, from the AST.
+//! names and metrics are printed as written, from the AST, with `learn` ranges moved
+//! into tooltips so that labels stay short.
 
-use std::collections::HashMap;
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, HashMap};
 use std::fmt::Write as _;
 
-use crate::graph::{EventKind, Program};
-use crate::syntax::ast::{self, Expr, ExprKind, Item};
+use crate::graph::{EventGraph, EventKind, PointId, Program};
+use crate::syntax::ast::{self, Expr, ExprKind, Item, UnaryOp};
 
 use super::expr_to_string;
 
@@ -32,12 +35,16 @@ pub fn to_dot(name: &str, source: &str, file: &ast::File, program: &Program) -> 
     }
     let mut out = String::new();
     let _ = writeln!(out, "digraph {} {{", quote(name));
-    out.push_str("    graph [fontname=\"Helvetica\", newrank=true, nodesep=0.4, ranksep=0.6];\n");
+    out.push_str(
+        "    graph [fontname=\"Helvetica\", rankdir=LR, newrank=true, nodesep=0.15, ranksep=0.2];\n",
+    );
     out.push_str("    node [fontname=\"Helvetica\", fontsize=11];\n");
     out.push_str("    edge [fontname=\"Helvetica\", fontsize=9];\n");
 
-    // The event layer: every E-node on one rank, as a double circle.
-    out.push_str("\n    // event layer\n    {\n        rank=same;\n");
+    // The event layer: the E-nodes as double circles. The two layers are clusters
+    // without a frame, so that Graphviz keeps the events together, as a chain along
+    // the top, above the control layer.
+    out.push_str("\n    // event layer\n    subgraph cluster_events {\n        peripheries=0;\n");
     for event in &graph.events {
         let mut label = event.name.clone();
         if let Some(l) = &event.label {
@@ -56,11 +63,23 @@ pub fn to_dot(name: &str, source: &str, file: &ast::File, program: &Program) -> 
             quote(&label)
         );
     }
-    out.push_str("    }\n");
 
-    // The control layer: a cluster per C-node, its points joined by its widths.
-    out.push_str("\n    // control layer\n");
-    for control in &graph.controls {
+    // The control layer: a cluster per C-node, in time order, its points joined by its
+    // widths.
+    out.push_str(
+        "    }\n\n    // control layer\n    subgraph cluster_control {\n        peripheries=0;\n",
+    );
+    let order = time_order(graph);
+    let mut clusters: Vec<usize> = (0..graph.controls.len()).collect();
+    clusters.sort_by_key(|&c| {
+        graph.controls[c]
+            .points
+            .iter()
+            .map(|&p| order[p])
+            .min()
+            .unwrap_or(usize::MAX)
+    });
+    for control in clusters.into_iter().map(|c| &graph.controls[c]) {
         let decl = controls.get(control.name.as_str());
         let port = graph
             .ports
@@ -73,14 +92,14 @@ pub fn to_dot(name: &str, source: &str, file: &ast::File, program: &Program) -> 
         let primitive = decl.map_or("bell", |d| d.primitive.name.as_str());
         let _ = write!(label, "\n{primitive} on {port}");
         // C-node names are identifiers, valid DOT IDs as they are.
-        let _ = writeln!(out, "    subgraph cluster_{} {{", control.name);
-        let _ = writeln!(out, "        label={};", quote(&label));
-        out.push_str("        style=rounded; color=\"#888888\";\n");
+        let _ = writeln!(out, "        subgraph cluster_{} {{", control.name);
+        let _ = writeln!(out, "            label={};", quote(&label));
+        out.push_str("            style=rounded; peripheries=1; color=\"#888888\";\n");
         let kind = control.primitive.kind;
         for (&p, member) in control.points.iter().zip(kind.point_names()) {
             let _ = writeln!(
                 out,
-                "        {} [shape=circle, width=0.3, fixedsize=false, label={}];",
+                "            {} [shape=circle, width=0.3, margin=0.02, fontsize=8, label={}];",
                 quote(&graph.points[p].name),
                 quote(member)
             );
@@ -89,67 +108,258 @@ pub fn to_dot(name: &str, source: &str, file: &ast::File, program: &Program) -> 
             let (Some(&a), Some(&b)) = (control.points.get(i), control.points.get(i + 1)) else {
                 continue;
             };
-            let value = decl
-                .and_then(|d| d.args.iter().find(|arg| arg.name.name == *width))
-                .map(|arg| format!("{width}: {}", expr_to_string(source, &arg.value)))
-                .unwrap_or_else(|| (*width).to_string());
+            let value = decl.and_then(|d| d.args.iter().find(|arg| arg.name.name == *width));
+            let metric = Metric::new(source, width, value.map(|arg| &arg.value));
             let _ = writeln!(
                 out,
-                "        {} -> {} [label={}, style=dotted, arrowhead=none, color=\"#888888\", fontcolor=\"#555555\"];",
+                "            {} -> {} [{}, style=dotted, arrowhead=none, color=\"#888888\", fontcolor=\"#555555\", fontsize=8];",
                 quote(&graph.points[a].name),
                 quote(&graph.points[b].name),
-                quote(&value)
+                metric.width_attrs()
             );
         }
-        out.push_str("    }\n");
+        out.push_str("        }\n");
     }
+    out.push_str("    }\n");
 
-    // The edges, labelled with their metrics as written.
+    // The edges, labelled with their metrics.
     out.push_str("\n    // edges\n");
     for edge in &graph.edges {
         let from = &graph.points[edge.from].name;
         let to = &graph.points[edge.to].name;
         let decl = by_name.get(&(from.clone(), to.clone()));
-        let mut label = String::new();
-        let mut learnable = false;
+        let mut metrics = Vec::new();
         if let Some(d) = decl {
-            if let Some(by) = &d.by {
-                label.push_str(&format!("by {}", expr_to_string(source, by)));
-                learnable |= has_learn(by);
-            }
-            if let Some(predict) = &d.predict {
-                if !label.is_empty() {
-                    label.push('\n');
-                }
-                label.push_str(&format!("predict {}", expr_to_string(source, predict)));
-                learnable |= has_learn(predict);
-            }
+            metrics.extend(d.by.as_ref().map(|by| Metric::new(source, "by", Some(by))));
+            metrics.extend(
+                d.predict
+                    .as_ref()
+                    .map(|p| Metric::new(source, "predict", Some(p))),
+            );
         }
-        let mut attrs = vec![format!("label={}", quote(&label))];
+        let mut attrs = vec![Metric::edge_attrs(&metrics)];
         if edge.is_ee {
-            // EE edges: the order of events.
+            // EE edges: the order of events, kept straight and short.
             attrs.push("color=\"#1f4fbf\"".into());
             attrs.push("fontcolor=\"#1f4fbf\"".into());
             attrs.push("penwidth=2.2".into());
+            attrs.push("weight=10".into());
         }
-        if edge.is_lead {
-            // A lead: the to-point comes before its reference.
-            attrs.push("style=dashed".into());
-        }
-        if learnable {
+        if metrics.iter().any(|m| m.learnable) {
             // `learn` metrics are tuned by the optimiser: shown in green.
             attrs.push("fontcolor=\"#1a7f37\"".into());
         }
-        let _ = writeln!(
-            out,
-            "    {} -> {} [{}];",
-            quote(from),
-            quote(to),
-            attrs.join(", ")
-        );
+        if edge.is_lead {
+            // A lead: the to-point comes before its reference. Laid out from the
+            // to-point, so that it is drawn before the reference, with the arrowhead
+            // still at the to-point.
+            attrs.push("style=dashed".into());
+            attrs.push("dir=back".into());
+            let _ = writeln!(
+                out,
+                "    {} -> {} [{}];",
+                quote(to),
+                quote(from),
+                attrs.join(", ")
+            );
+        } else {
+            let _ = writeln!(
+                out,
+                "    {} -> {} [{}];",
+                quote(from),
+                quote(to),
+                attrs.join(", ")
+            );
+        }
     }
     out.push_str("}\n");
     out
+}
+
+/// Each point's position in an order of time: a topological order of the points along
+/// the C-nodes' widths and the edges, a lead taken from its to-point to its reference
+/// (the to-point comes first). Points the edges leave unordered keep the order of the
+/// compiled graph.
+fn time_order(graph: &EventGraph) -> Vec<usize> {
+    let n = graph.points.len();
+    let mut after: Vec<Vec<PointId>> = vec![Vec::new(); n];
+    for control in &graph.controls {
+        for pair in control.points.windows(2) {
+            after[pair[0]].push(pair[1]);
+        }
+    }
+    for edge in &graph.edges {
+        let (first, second) = if edge.is_lead {
+            (edge.to, edge.from)
+        } else {
+            (edge.from, edge.to)
+        };
+        after[first].push(second);
+    }
+    let mut before = vec![0usize; n];
+    for &q in after.iter().flatten() {
+        before[q] += 1;
+    }
+    let mut ready: BinaryHeap<Reverse<PointId>> =
+        (0..n).filter(|&p| before[p] == 0).map(Reverse).collect();
+    let mut order = vec![usize::MAX; n];
+    let mut next = 0;
+    while let Some(Reverse(p)) = ready.pop() {
+        order[p] = next;
+        next += 1;
+        for &q in &after[p] {
+            before[q] -= 1;
+            if before[q] == 0 {
+                ready.push(Reverse(q));
+            }
+        }
+    }
+    // A checked graph has no cycles (Constraint 7); should one slip through, its points
+    // go last rather than nowhere.
+    for slot in order.iter_mut().filter(|o| **o == usize::MAX) {
+        *slot = next;
+        next += 1;
+    }
+    order
+}
+
+/// One metric of an edge or width, for its label: its expression in full, and
+/// shortened with every `learn INIT in [LO, HI]` written `learn INIT`, a numeric INIT
+/// of more than six characters to three significant digits (learned files carry all
+/// seventeen).
+struct Metric {
+    name: &'static str,
+    short: String,
+    full: Option<String>,
+    learnable: bool,
+}
+
+/// Label lines longer than this many characters are broken at spaces.
+const LINE: usize = 24;
+
+impl Metric {
+    fn new(source: &str, name: &'static str, expr: Option<&Expr>) -> Metric {
+        let Some(expr) = expr else {
+            return Metric {
+                name,
+                short: String::new(),
+                full: None,
+                learnable: false,
+            };
+        };
+        let full = expr_to_string(source, expr);
+        let mut short = full.clone();
+        let mut learns = Vec::new();
+        collect_learns(expr, &mut learns);
+        // Replace each `learn` in turn, searching on from the last replacement.
+        let mut at = 0;
+        for (learn, init) in learns {
+            let written = expr_to_string(source, learn);
+            let init_text = expr_to_string(source, init);
+            let brief = match literal(init) {
+                // Short literals stay as written (`-0.10`).
+                Some(v) if init_text.len() > 6 => format!("learn {}", brief_number(v)),
+                _ => format!("learn {init_text}"),
+            };
+            if let Some(i) = short[at..].find(&written) {
+                short.replace_range(at + i..at + i + written.len(), &brief);
+                at += i + brief.len();
+            }
+        }
+        Metric {
+            name,
+            short,
+            full: Some(full),
+            learnable: has_learn(expr),
+        }
+    }
+
+    /// `label` and `tooltip` of an edge: `by X` and `predict Y`, a line each (long
+    /// ones broken), and in the tooltip as written wherever the label shortened them.
+    fn edge_attrs(metrics: &[Metric]) -> String {
+        let written = |m: &Metric| format!("{} {}", m.name, m.full.as_deref().unwrap_or(""));
+        let short: Vec<String> = metrics
+            .iter()
+            .map(|m| wrap(&format!("{} {}", m.name, m.short)))
+            .collect();
+        let full: Vec<String> = metrics.iter().map(written).collect();
+        let mut attrs = format!("label={}", quote(&short.join("\n")));
+        if short != full {
+            let _ = write!(attrs, ", tooltip={}", quote(&full.join("\n")));
+        }
+        attrs
+    }
+
+    /// `label` and `tooltip` of a width: the value alone (the points it joins name
+    /// it), and `width_b: X` as written in the tooltip.
+    fn width_attrs(&self) -> String {
+        match &self.full {
+            Some(full) => format!(
+                "label={}, tooltip={}",
+                quote(&wrap(&self.short)),
+                quote(&format!("{}: {full}", self.name))
+            ),
+            None => format!("label={}", quote(self.name)),
+        }
+    }
+}
+
+/// The value of a number literal, negated or in parentheses: `0.1`, `-0.1`, `(-2)`.
+fn literal(e: &Expr) -> Option<f64> {
+    match &e.kind {
+        ExprKind::Number(v) => Some(*v),
+        ExprKind::Unary(UnaryOp::Neg, x) => literal(x).map(|v| -v),
+        ExprKind::Paren(x) => literal(x),
+        _ => None,
+    }
+}
+
+/// `v` to three significant digits, without trailing zeros: `0.0405`, `-0.1`, `12.3`;
+/// numbers of more than three integer digits to a whole number.
+fn brief_number(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    // Digits after the point that leave three significant ones.
+    let decimals = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// `s` broken at spaces into lines of at most [`LINE`] characters where it can be.
+fn wrap(s: &str) -> String {
+    let mut out = String::new();
+    let mut line = 0;
+    for word in s.split(' ') {
+        if line > 0 && line + 1 + word.chars().count() > LINE {
+            out.push('\n');
+            line = 0;
+        } else if line > 0 {
+            out.push(' ');
+            line += 1;
+        }
+        out.push_str(word);
+        line += word.chars().count();
+    }
+    out
+}
+
+/// The outermost `learn` sub-expressions of `e`, in source order, with their INIT.
+fn collect_learns<'e>(e: &'e Expr, out: &mut Vec<(&'e Expr, &'e Expr)>) {
+    match &e.kind {
+        ExprKind::Learn { init, .. } => out.push((e, init)),
+        ExprKind::Number(_) | ExprKind::Bool(_) | ExprKind::Name(_) => {}
+        ExprKind::Unary(_, x) | ExprKind::Paren(x) => collect_learns(x, out),
+        ExprKind::Binary(_, a, b) => {
+            collect_learns(a, out);
+            collect_learns(b, out);
+        }
+        ExprKind::Call(_, args) => args.iter().for_each(|a| collect_learns(a, out)),
+    }
 }
 
 fn point_name(p: &ast::PointRef) -> String {
@@ -200,7 +410,31 @@ fn quote(s: &str) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::quote;
+    use super::{brief_number, quote, wrap};
+
+    #[test]
+    fn brief_numbers_keep_three_significant_digits() {
+        assert_eq!(brief_number(0.040469464694954306), "0.0405");
+        assert_eq!(brief_number(-0.10), "-0.1");
+        assert_eq!(brief_number(0.0), "0");
+        assert_eq!(brief_number(12.345), "12.3");
+        assert_eq!(brief_number(-59.99), "-60");
+        assert_eq!(brief_number(1234.4), "1234");
+    }
+
+    #[test]
+    fn wrap_breaks_long_labels_at_spaces() {
+        assert_eq!(wrap("by learn 0.1"), "by learn 0.1");
+        assert_eq!(
+            wrap("predict (sqrt(2 * g * clearance + L0.vz^2) + L0.vz) / g"),
+            "predict (sqrt(2 * g *\nclearance + L0.vz^2) +\nL0.vz) / g"
+        );
+        // A word longer than a line stays whole.
+        assert_eq!(
+            wrap("x 0123456789012345678901234567"),
+            "x\n0123456789012345678901234567"
+        );
+    }
 
     #[test]
     fn quote_escapes_control_characters() {
