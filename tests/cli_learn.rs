@@ -253,3 +253,111 @@ fn compare_reports_both_experiments_and_a_rank_sum_test() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// Start `egc learn` with `args` and wait until it has logged an evaluation into `out`
+/// (by then it holds its locks, and its Ctrl-C handler is in place).
+fn start_learning(file: &Path, out: &Path, args: &[&str], log: &str) -> std::process::Child {
+    let child = egc()
+        .arg("learn")
+        .arg(file)
+        .arg("--out")
+        .arg(out)
+        .args(["--quiet", "--seed", "7", "--jobs", "1"])
+        .args(args)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let log = out.join("runs").join(log);
+    let t0 = Instant::now();
+    while std::fs::metadata(&log).map_or(true, |m| m.len() == 0) {
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "no evaluation logged"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child
+}
+
+fn interrupt(mut child: std::process::Child) {
+    // SAFETY: sending a signal to our own child process.
+    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
+    assert_eq!(child.wait().unwrap().code(), Some(130));
+}
+
+fn refused(o: &std::process::Output, says: &str) {
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains(says), "{err}");
+}
+
+#[test]
+fn a_directory_being_written_refuses_a_second_writer_but_shards_share_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = short_hop(tmp.path());
+    let long = ["--runs", "2", "--generations", "400"];
+    let busy = tmp.path().join("busy");
+    let first = start_learning(&file, &busy, &long, "run-00.evals.csv");
+    let merge = |dir: &Path| egc().arg("merge").arg(dir).output().unwrap();
+    let locked = "is locked by another `learn`, `--resume`, `merge` or shard writing it";
+    refused(&learn(&file, &busy, &long), locked);
+    refused(&merge(&busy), locked);
+    let shard = |run: &'static str| [&long[..], &["--run-index", run]].concat();
+    refused(
+        &learn(&file, &busy, &shard("1")),
+        "is locked by a `learn`, `--resume` or `merge` writing it",
+    );
+    interrupt(first);
+
+    // Shards of two runs learn at once; a second shard of one run, or a merge, is
+    // refused meanwhile.
+    let shared = tmp.path().join("shared");
+    let zero = start_learning(&file, &shared, &shard("0"), "run-00.evals.csv");
+    let one = start_learning(&file, &shared, &shard("1"), "run-01.evals.csv");
+    refused(
+        &learn(&file, &shared, &shard("0")),
+        "is being learned by another shard",
+    );
+    refused(&merge(&shared), locked);
+    interrupt(zero);
+    interrupt(one);
+}
+
+#[test]
+fn resuming_refuses_a_directory_whose_input_or_settings_changed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = short_hop(tmp.path());
+    let out = tmp.path().join("o");
+    assert!(
+        learn(&file, &out, &["--runs", "2", "--generations", "2"])
+            .status
+            .success()
+    );
+    let resume = || {
+        egc()
+            .args(["learn", "--quiet", "--resume"])
+            .arg(&out)
+            .output()
+            .unwrap()
+    };
+    let input = out.join("input.egraph");
+    let original = read(&input);
+    // A graph with more parameters in place of the one learned.
+    let more = read(Path::new("examples/thesis/hop_loose_hip_balance.egraph"));
+    std::fs::write(&input, &more).unwrap();
+    let o = resume();
+    refused(&o, "`input.egraph` is not the file run 0 was learned from");
+    refused(&o, "`input.egraph` has 60 parameters, run 0's state 48");
+    std::fs::write(&input, &original).unwrap();
+
+    let settings = out.join("settings.json");
+    let plan = read(&settings);
+    std::fs::write(&settings, plan.replace("\"runs\": 2", "\"runs\": 3")).unwrap();
+    refused(
+        &resume(),
+        "`settings.json` is not what run 0 was learned with: `runs` is 3 in `settings.json`, 2 in the run",
+    );
+    std::fs::write(&settings, plan).unwrap();
+    let o = resume();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}

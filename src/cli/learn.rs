@@ -1,7 +1,8 @@
 //! `egc learn`: tune a file's `learn` values with MGG + SPX (or CMA-ES, random search),
 //! several independent runs in parallel, checkpointed so an interrupted experiment can
-//! be resumed. The experiment itself, and what it writes, is [`crate::experiment`];
-//! this command reads the flags, compiles the file and reports.
+//! be resumed; or, with `--run-index`, one run of them as a shard for `egc merge`. The
+//! experiment itself, and what it writes, is [`crate::experiment`]; this command reads
+//! the flags, compiles the file and reports.
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -9,12 +10,13 @@ use std::process::ExitCode;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use clap::builder::PossibleValue;
-
-use crate::check::{Checked, check_source};
-use crate::experiment::{self, Experiment, MissedObjective, Plan, Request, Stored};
+use crate::check::check_source;
+use crate::experiment::{
+    self, Access, Experiment, MissedObjective, Outcome, Plan, Request, Stored,
+};
 use crate::graph::Program;
 use crate::learn::{GenerationReport, Learner, Optimizer};
+use crate::syntax::ast::Span;
 
 use super::{EXIT_ERRORS, EXIT_FAILURE};
 
@@ -74,26 +76,16 @@ pub struct LearnArgs {
     /// [default: the file's `learn { missed_objective }`, else end].
     #[arg(long, value_enum)]
     pub missed_objective: Option<MissedObjective>,
+    /// Learn only run I (from 0) of the `--runs` runs, with the seed it has among them,
+    /// into `--out` beside the other runs' shards; `egc merge DIR` writes the results.
+    #[arg(long, value_name = "I", conflicts_with = "resume")]
+    pub run_index: Option<usize>,
     /// No progress display.
     #[arg(long, short = 'q')]
     pub quiet: bool,
 }
 
-impl clap::ValueEnum for MissedObjective {
-    fn value_variants<'a>() -> &'a [Self] {
-        &[Self::End, Self::Fail]
-    }
-
-    fn to_possible_value(&self) -> Option<PossibleValue> {
-        Some(match self {
-            Self::End => PossibleValue::new("end").help("The objective read at the time limit"),
-            Self::Fail => PossibleValue::new("fail")
-                .help("A failed evaluation: below every candidate whose event occurred"),
-        })
-    }
-}
-
-fn fail(msg: impl std::fmt::Display) -> ExitCode {
+pub(super) fn fail(msg: impl std::fmt::Display) -> ExitCode {
     eprintln!("error: {msg}");
     ExitCode::from(EXIT_FAILURE)
 }
@@ -143,16 +135,21 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         (None, Some(f)) => f.display().to_string(),
         (None, None) => unreachable!("clap requires FILE without --resume"),
     };
-    let (program, checked) = compile(&file_name, &source)?;
+    let (program, init_spans) = compile(&file_name, &source)?;
     let fresh = plan.is_none();
     let plan = match plan {
         Some(p) => p,
         None => new_plan(args, &program, &file_name).map_err(fail)?,
     };
-    let init_spans = checked.param_spans.iter().map(|s| s.init).collect();
     let exp = Experiment::new(dir, plan, source, program, init_spans).map_err(fail)?;
-    if fresh {
-        exp.create().map_err(fail)?;
+    if let Some(run) = args.run_index {
+        return shard(exp, run, args);
+    }
+    // Held until the command ends: no other egc writes the directory meanwhile.
+    let _lock = exp.lock(Access::Exclusive).map_err(fail)?;
+    match fresh {
+        true => exp.create().map_err(fail)?,
+        false => exp.verify_runs().map_err(fail)?,
     }
     let mut learners = exp.learners().map_err(fail)?;
     let pool = experiment::workers(args.jobs).map_err(fail)?;
@@ -181,25 +178,80 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         return Ok(ExitCode::from(130));
     }
     eprintln!(
-        "done in {:.1} s: best objective {:.4}; results in `{dir}`",
+        "done in {:.1} s: {}",
         summary.wall_time_s,
-        summary.best_fitness.unwrap_or(f64::NAN)
+        results(&outcome, &dir)
     );
-    eprintln!(
-        "clean hops: {} of {} runs' best motions (`egc simulate` says why for each)",
-        summary.clean_hops(),
-        plan.runs
-    );
-    for d in &outcome.best_warnings {
-        eprintln!(
-            "the best candidate's run: warning[{}] at {:.3} s: {}",
-            d.code, d.time, d.message
-        );
-    }
     Ok(ExitCode::SUCCESS)
 }
 
-fn compile(file_name: &str, source: &str) -> Result<(Program, Checked), ExitCode> {
+/// Learn run `run` of the experiment as a shard.
+fn shard(mut exp: Experiment, run: usize, args: &LearnArgs) -> Result<ExitCode, ExitCode> {
+    let mut shard = exp.join(run).map_err(fail)?;
+    let (plan, dir) = (exp.plan(), exp.dir().display());
+    if shard.already_there {
+        eprintln!(
+            "run {run} is in `{dir}` already (same input, settings and index): nothing to do"
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let pool = experiment::workers(args.jobs).map_err(fail)?;
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+    let per_run = exp.evaluations_per_run(std::slice::from_ref(&shard.learner));
+    let done = shard.learner.optimizer().evaluations();
+    let progress = Progress::new(args.quiet, per_run, done);
+    eprintln!(
+        "learning `{}`: run {run} of {} (seed {}), {} parameters, {} with {} ({per_run} evaluations), {} threads -> {dir}",
+        plan.file,
+        plan.runs,
+        shard.learner.seed(),
+        exp.bounds().dimension(),
+        plan.budget,
+        plan.optimizer_text(),
+        pool.current_num_threads(),
+    );
+    let wall = exp
+        .run_shard(&mut shard, &pool, &INTERRUPTED, &progress)
+        .map_err(fail)?;
+    if shard.learner.has_budget(plan.budget) {
+        eprintln!(
+            "interrupted: run {run} is checkpointed in `{dir}`; the same command continues it"
+        );
+        return Ok(ExitCode::from(130));
+    }
+    let best = shard
+        .learner
+        .optimizer()
+        .best()
+        .map_or(f64::NAN, |(_, f)| f);
+    eprintln!(
+        "run {run} done in {wall:.1} s: best objective {best:.4}; once all {} runs are there, `egc merge {dir}` writes the results",
+        plan.runs
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Report the results just written into `dir`: the best objective and, on the lines
+/// after, the clean hops and the best run's warnings.
+pub(super) fn results(outcome: &Outcome, dir: &impl std::fmt::Display) -> String {
+    let s = &outcome.summary;
+    let mut text = format!(
+        "best objective {:.4}; results in `{dir}`\nclean hops: {} of {} runs' best motions (`egc simulate` says why for each)",
+        s.best_fitness.unwrap_or(f64::NAN),
+        s.clean_hops(),
+        s.runs.len()
+    );
+    for d in &outcome.best_warnings {
+        text.push_str(&format!(
+            "\nthe best candidate's run: warning[{}] at {:.3} s: {}",
+            d.code, d.time, d.message
+        ));
+    }
+    text
+}
+
+/// Check and compile `source`; the program and its parameters' INIT spans.
+pub(super) fn compile(file_name: &str, source: &str) -> Result<(Program, Vec<Span>), ExitCode> {
     let mut checked = check_source(source);
     if checked.has_errors() {
         let style = crate::diag::HumanStyle {
@@ -211,8 +263,9 @@ fn compile(file_name: &str, source: &str) -> Result<(Program, Checked), ExitCode
         eprintln!("error: `{file_name}` has errors; nothing was learned");
         return Err(ExitCode::from(EXIT_ERRORS));
     }
+    let spans = checked.param_spans.iter().map(|s| s.init).collect();
     match checked.program.take() {
-        Some(program) => Ok((program, checked)),
+        Some(program) => Ok((program, spans)),
         None => Err(fail(format!("`{file_name}` could not be compiled"))),
     }
 }

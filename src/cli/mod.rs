@@ -4,6 +4,7 @@ mod check;
 mod common;
 mod compare;
 mod learn;
+mod merge;
 mod params;
 mod simulate;
 
@@ -46,6 +47,12 @@ pub enum Command {
     /// Exit status: 0 when done, 1 if the file has errors, 2 on usage or I/O errors,
     /// 130 when interrupted.
     Learn(learn::LearnArgs),
+    /// Write the results of an experiment learned as shards (`learn --run-index`).
+    ///
+    /// Exit status: 0 when written, 1 when runs are missing (listed, with the job array
+    /// that learns just those) or the file has errors, 2 on I/O errors or when another
+    /// egc writes the directory.
+    Merge(merge::MergeArgs),
     /// Compare learning experiments: final results, rank-sum tests, mean curves.
     Compare(compare::CompareArgs),
     /// Rewrite files in the canonical layout (in place; `-` or no file: stdin to stdout).
@@ -94,6 +101,7 @@ pub fn main() -> ExitCode {
         Command::Check(args) => check::run(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::Learn(args) => learn::run(&args),
+        Command::Merge(args) => merge::run(&args),
         Command::Compare(args) => compare::run(&args),
         Command::Fmt(args) => fmt::run(&args),
         Command::Graph(args) => graph::run(&args),

@@ -4,8 +4,10 @@
 //!
 //! The experiment's directory holds:
 //! - `input.egraph`, `settings.json`: what is being learned, and how (for resuming);
+//! - `.lock`: the file whose advisory lock says who writes the directory ([`lock`]);
 //! - `runs/run-NN.json`, `runs/run-NN.evals.csv`: each run's checkpoint (at the run's
-//!   end, its result) and log ([`RunFiles`]);
+//!   end, its result), stamped with what it was learned from ([`Stamp`]), and log
+//!   ([`RunFiles`]);
 //! - `curve.csv`, `curve.svg`: the learning curves (thesis Fig. 5.3);
 //! - `evaluations.csv`: every evaluation (run, generation, fitness, parameters);
 //! - `best.params.json`, `best.egraph`, `best-motion.svg`: the best candidate of all runs;
@@ -14,14 +16,21 @@
 //! A run depends only on the plan and its index (its seed is the one it has among all
 //! runs), and writes only its own files; the results are built from the runs' results
 //! alone. So [`Experiment::run_one`] and [`Experiment::write_results`] are separate
-//! steps, and [`Experiment::run`] is the two of them for every run at once.
+//! steps, and [`Experiment::run`] is the two of them for every run at once. A shard
+//! ([`Experiment::join`], [`Experiment::run_shard`]) is one run learned by its own
+//! process, perhaps on another machine, and [`Experiment::merge`] writes the results
+//! once all are there.
 
 mod curve;
+pub mod lock;
+mod merge;
 mod params;
 mod plan;
 mod results;
 mod rewrite;
 mod run_files;
+mod shard;
+mod stamp;
 mod summary;
 
 use std::path::{Path, PathBuf};
@@ -36,14 +45,18 @@ use crate::learn::{self, Bounds, Budget, GenerationReport, LearnError, Learner, 
 use crate::syntax::ast::Span;
 
 pub use curve::mean_curves_svg;
+pub use lock::{Access, DirLock};
+pub use merge::{Merged, array_spec};
 pub use params::ParamsFile;
 pub use plan::{MissedObjective, Plan, Request};
 pub use results::{Outcome, Results};
 pub use rewrite::with_values;
 pub use run_files::RunFiles;
+pub use shard::Shard;
+pub use stamp::{EGC_VERSION, Stamp, plan_differences, sha256_hex};
 pub use summary::{FinalStats, RunMotion, RunSummary, Summary};
 
-use run_files::RunRecorder;
+use run_files::{Checkpoint, RunRecorder};
 
 /// What can go wrong. Messages follow the diagnostics style: lower-case, no final period.
 #[derive(Debug, thiserror::Error)]
@@ -90,6 +103,16 @@ pub enum Error {
         dir: PathBuf,
         source: std::io::Error,
     },
+    #[error("`{}` is locked by {by} writing it: wait until it ends, or choose another directory", dir.display())]
+    Locked { dir: PathBuf, by: &'static str },
+    #[error("run {run} of `{}` is being learned by another shard", dir.display())]
+    RunBusy { dir: PathBuf, run: usize },
+    #[error("`--run-index {run}` is not a run of this experiment: its {runs} runs are 0 to {}", runs - 1)]
+    RunIndex { run: usize, runs: usize },
+    #[error("`{}` holds another experiment: {what}; nothing was learned", dir.display())]
+    Differs { dir: PathBuf, what: String },
+    #[error("`{}` does not hold what its runs were learned from: {what}", dir.display())]
+    Disagrees { dir: PathBuf, what: String },
 }
 
 impl Error {
@@ -156,6 +179,8 @@ pub struct Experiment {
     /// The span of each parameter's INIT in `source` (for `best.egraph`).
     init_spans: Vec<Span>,
     bounds: Bounds,
+    /// SHA-256 of `source`, for the runs' stamps.
+    input_sha256: String,
 }
 
 /// What the runs of one [`Experiment::run`] share.
@@ -227,6 +252,7 @@ impl Experiment {
         Ok(Self {
             dir,
             plan,
+            input_sha256: sha256_hex(source.as_bytes()),
             source,
             program,
             init_spans,
@@ -274,7 +300,7 @@ impl Experiment {
         match files.load()? {
             Some(l) => Ok(l),
             None => {
-                files.discard_log();
+                files.discard_log()?;
                 let plan = &self.plan;
                 Ok(Learner::new(
                     plan.optimizer,
@@ -283,6 +309,67 @@ impl Experiment {
                     run,
                 )?)
             }
+        }
+    }
+
+    /// What run `run`'s results are stamped with.
+    fn stamp(&self, run: usize) -> Stamp {
+        Stamp {
+            egc: EGC_VERSION.to_string(),
+            input_sha256: self.input_sha256.clone(),
+            plan: self.plan.clone(),
+            run,
+        }
+    }
+
+    /// Check that every run checkpointed so far was learned from this directory's input
+    /// and settings (an experiment to resume or merge), naming what differs.
+    pub fn verify_runs(&self) -> Result<(), Error> {
+        for run in 0..self.plan.runs {
+            if let Some(cp) = RunFiles::new(&self.runs_dir(), run).read()? {
+                self.verify(run, &cp)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Check run `run`'s checkpoint against this experiment. A checkpoint written before
+    /// runs were stamped can show only its number of parameters.
+    fn verify(&self, run: usize, cp: &Checkpoint) -> Result<(), Error> {
+        let mut what = Vec::new();
+        if let Some(stamp) = &cp.stamp {
+            if stamp.input_sha256 != self.input_sha256 {
+                what.push(format!(
+                    "`input.egraph` is not the file run {run} was learned from (SHA-256 {:.12}..., the run's {:.12}...)",
+                    self.input_sha256, stamp.input_sha256
+                ));
+            }
+            let names = ["in `settings.json`", "in the run"];
+            let differ = plan_differences(&self.plan, &stamp.plan, names);
+            if !differ.is_empty() {
+                what.push(format!(
+                    "`settings.json` is not what run {run} was learned with: {}",
+                    differ.join(", ")
+                ));
+            }
+        }
+        let dimension = cp.learner.optimizer().best().map(|(x, _)| x.len());
+        if let Some(n) = dimension.filter(|&n| n != self.bounds.dimension()) {
+            what.push(format!(
+                "`input.egraph` has {} parameters, run {run}'s state {n}",
+                self.bounds.dimension()
+            ));
+        }
+        let index = cp.stamp.as_ref().map_or(cp.learner.run(), |s| s.run);
+        if index != run || cp.learner.run() != run {
+            what.push(format!("`runs/run-{run:02}.json` holds run {index}"));
+        }
+        match what.is_empty() {
+            true => Ok(()),
+            false => Err(Error::Disagrees {
+                dir: self.dir.clone(),
+                what: what.join("; "),
+            }),
         }
     }
 
@@ -341,9 +428,11 @@ impl Experiment {
         stop: &AtomicBool,
         observer: &dyn Observer,
     ) -> Result<(), Error> {
-        let shared = self.shared(observer, stop, 0);
+        let mut shared = self.shared(observer, stop, 0);
+        // The observer hears of this run alone: the first of one.
+        shared.runs = 1;
         let files = RunFiles::new(&self.runs_dir(), learner.run());
-        let recorder = RunRecorder::new(files, &shared)?;
+        let recorder = RunRecorder::new(files, self.stamp(learner.run()), &shared)?;
         learn::run_learner(
             learner,
             self.plan.budget,
@@ -373,7 +462,10 @@ impl Experiment {
         let started = Instant::now();
         let recorders = learners
             .iter()
-            .map(|l| RunRecorder::new(RunFiles::new(&self.runs_dir(), l.run()), &shared))
+            .map(|l| {
+                let files = RunFiles::new(&self.runs_dir(), l.run());
+                RunRecorder::new(files, self.stamp(l.run()), &shared)
+            })
             .collect::<Result<Vec<_>, _>>()?;
         pool.install(|| {
             learn::run_learners(learners, budget, |x: &[f64]| self.evaluate(x), recorders)
@@ -392,7 +484,7 @@ mod tests {
     use super::*;
 
     /// The hop example with a short time limit, so each evaluation is cheap.
-    fn experiment(dir: &Path) -> Experiment {
+    pub(super) fn experiment(dir: &Path) -> Experiment {
         let source = std::fs::read_to_string("examples/thesis/hop.egraph")
             .expect("the example")
             .replace("duration = 4.0;", "duration = 0.9;");

@@ -8,8 +8,8 @@ use crate::learn::{Budget, MutationMode, OptimizerKind, Settings};
 
 use super::Error;
 
-/// The value of a candidate whose objective event did not occur.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+/// The value of a candidate whose objective event did not occur (`--missed-objective`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum MissedObjective {
     /// The objective read at the time limit.

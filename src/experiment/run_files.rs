@@ -1,6 +1,9 @@
 //! One run's own files: `runs/run-NN.evals.csv`, the log of every evaluation, and
 //! `runs/run-NN.json`, its checkpoint (written atomically, and last at the run's end,
-//! so that it is also the run's result).
+//! so that it is also the run's result), stamped with what it was learned from.
+//!
+//! The log is appended to and cut back, never removed or replaced: a shard's lock on it
+//! ([`RunFiles::lock`]) must stay on the one file every learner of the run opens.
 
 use std::fs::{File, OpenOptions};
 use std::io::Write;
@@ -11,17 +14,22 @@ use serde::{Deserialize, Serialize};
 use crate::files;
 use crate::learn::{Budget, GenerationReport, Learner, RunObserver};
 
-use super::{Error, Shared};
+use super::lock::RunLock;
+use super::{Error, Shared, Stamp};
 
 /// Generations between checkpoints (and always at a run's end or an interruption).
 const CHECKPOINT_EVERY: usize = 10;
 
 /// A run's checkpoint.
 #[derive(Serialize, Deserialize)]
-struct Checkpoint {
-    learner: Learner,
+pub(super) struct Checkpoint {
+    /// What the run was learned from; absent in checkpoints written before runs were
+    /// stamped.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stamp: Option<Stamp>,
+    pub learner: Learner,
     /// Length of `run-NN.evals.csv` that matches this state.
-    evals_bytes: u64,
+    pub evals_bytes: u64,
 }
 
 /// Where run `run`'s files are in the directory `runs`.
@@ -39,36 +47,82 @@ impl RunFiles {
         }
     }
 
-    /// The run as last checkpointed, its log cut back to match; `None` if it has no
-    /// checkpoint yet.
-    pub fn load(&self) -> Result<Option<Learner>, Error> {
+    /// The run's checkpoint as it is, changing nothing; `None` if it has none yet.
+    pub(super) fn read(&self) -> Result<Option<Checkpoint>, Error> {
         let path = &self.checkpoint;
         let text = match std::fs::read_to_string(path) {
             Ok(t) => t,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
             Err(e) => return Err(Error::file("read", path, e)),
         };
-        let cp: Checkpoint = serde_json::from_str(&text).map_err(|e| Error::Damaged {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        })?;
+        serde_json::from_str(&text)
+            .map(Some)
+            .map_err(|e| Error::Damaged {
+                path: path.display().to_string(),
+                reason: e.to_string(),
+            })
+    }
+
+    /// The run as last checkpointed, its log cut back to match; `None` if it has no
+    /// checkpoint yet.
+    pub fn load(&self) -> Result<Option<Learner>, Error> {
+        let Some(cp) = self.read()? else {
+            return Ok(None);
+        };
         // Drop log lines written after the checkpoint: they are evaluated again.
-        let f = OpenOptions::new()
-            .write(true)
-            .open(&self.evals)
-            .map_err(|e| Error::file("open", &self.evals, e))?;
-        f.set_len(cp.evals_bytes)
-            .map_err(|e| Error::file("truncate", &self.evals, e))?;
+        self.cut_log(cp.evals_bytes)?;
         Ok(Some(cp.learner))
     }
 
     /// Forget a log that no checkpoint vouches for (the run starts afresh).
-    pub fn discard_log(&self) {
-        let _ = std::fs::remove_file(&self.evals);
+    pub fn discard_log(&self) -> Result<(), Error> {
+        match std::fs::metadata(&self.evals) {
+            Ok(_) => self.cut_log(0),
+            Err(_) => Ok(()),
+        }
+    }
+
+    fn cut_log(&self, len: u64) -> Result<(), Error> {
+        let f = OpenOptions::new()
+            .write(true)
+            .open(&self.evals)
+            .map_err(|e| Error::file("open", &self.evals, e))?;
+        f.set_len(len)
+            .map_err(|e| Error::file("truncate", &self.evals, e))
+    }
+
+    /// Whether the log holds exactly what checkpoint `cp` vouches for (at a run's end,
+    /// nothing is written after its last checkpoint).
+    pub(super) fn log_matches(&self, cp: &Checkpoint) -> Result<(), Error> {
+        let len = std::fs::metadata(&self.evals)
+            .map_err(|e| Error::file("read", &self.evals, e))?
+            .len();
+        if len == cp.evals_bytes {
+            Ok(())
+        } else {
+            Err(Error::Damaged {
+                path: self.evals.display().to_string(),
+                reason: format!(
+                    "it holds {len} bytes, its run's checkpoint vouches for {}",
+                    cp.evals_bytes
+                ),
+            })
+        }
+    }
+
+    /// Take the run for this process alone: an exclusive advisory lock on its log, so
+    /// that two shards of one run refuse each other (shards of different runs do not).
+    pub(super) fn lock(&self, dir: &Path, run: usize) -> Result<RunLock, Error> {
+        let log = OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&self.evals)
+            .map_err(|e| Error::file("open", &self.evals, e))?;
+        RunLock::take(log, dir, run)
     }
 
     /// Save `learner` with the length of its log so far.
-    fn checkpoint(&self, learner: &Learner, log: &File) -> Result<(), Error> {
+    fn checkpoint(&self, learner: &Learner, log: &File, stamp: &Stamp) -> Result<(), Error> {
         log.sync_data()
             .map_err(|e| Error::file("write", &self.evals, e))?;
         let evals_bytes = log
@@ -76,6 +130,7 @@ impl RunFiles {
             .map_err(|e| Error::file("read", &self.evals, e))?
             .len();
         let cp = Checkpoint {
+            stamp: Some(stamp.clone()),
             learner: learner.clone(),
             evals_bytes,
         };
@@ -90,6 +145,7 @@ impl RunFiles {
 /// experiment's observer, and stops the run when the experiment is stopped.
 pub(super) struct RunRecorder<'a> {
     files: RunFiles,
+    stamp: Stamp,
     log: File,
     since_checkpoint: usize,
     /// Set when this run failed: no more checkpoints, its error is with `shared`.
@@ -98,7 +154,11 @@ pub(super) struct RunRecorder<'a> {
 }
 
 impl<'a> RunRecorder<'a> {
-    pub(super) fn new(files: RunFiles, shared: &'a Shared<'a>) -> Result<Self, Error> {
+    pub(super) fn new(
+        files: RunFiles,
+        stamp: Stamp,
+        shared: &'a Shared<'a>,
+    ) -> Result<Self, Error> {
         let log = OpenOptions::new()
             .create(true)
             .append(true)
@@ -106,6 +166,7 @@ impl<'a> RunRecorder<'a> {
             .map_err(|e| Error::file("open", &files.evals, e))?;
         Ok(Self {
             files,
+            stamp,
             log,
             since_checkpoint: 0,
             failed: false,
@@ -128,7 +189,7 @@ impl<'a> RunRecorder<'a> {
         self.shared.observer.generation(report);
         self.since_checkpoint += 1;
         if self.since_checkpoint >= CHECKPOINT_EVERY || !learner.has_budget(self.budget()) {
-            self.files.checkpoint(learner, &self.log)?;
+            self.files.checkpoint(learner, &self.log, &self.stamp)?;
             self.since_checkpoint = 0;
         }
         Ok(())
@@ -158,7 +219,7 @@ impl RunObserver for RunRecorder<'_> {
     fn end(&mut self, learner: &Learner) {
         if !self.failed
             && self.since_checkpoint > 0
-            && let Err(e) = self.files.checkpoint(learner, &self.log)
+            && let Err(e) = self.files.checkpoint(learner, &self.log, &self.stamp)
         {
             self.fail(e);
         }

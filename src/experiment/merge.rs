@@ -1,0 +1,110 @@
+//! `merge`: the results of an experiment whose runs were learned as shards, written as
+//! one `learn` of all runs writes them, once every run is there.
+//!
+//! The results are built from the runs' files alone, so they are those of a single
+//! `learn` byte for byte, but for two figures of `summary.json` that describe the
+//! machines rather than the learning: `wall_time_s` is the wall time the shards spent
+//! learning, added up over the shards (the machine time the experiment took, not how
+//! long one waited for it), and `jobs` is the most worker threads a shard had. Each
+//! shard's time is in `runs/run-NN.shard.json` until a merge folds it into the summary
+//! and removes it; a later merge starts from the summary's figures, so merging again,
+//! or after a shard found its run done, changes nothing.
+
+use super::lock::Access;
+use super::shard::ShardTime;
+use super::{Error, Experiment, Outcome, RunFiles, Summary};
+
+/// What a merge did.
+pub enum Merged {
+    /// Wrote the results.
+    Written(Box<Outcome>),
+    /// Wrote nothing: these runs (in order) are not finished.
+    Missing(Vec<usize>),
+}
+
+impl Experiment {
+    /// Write the results of every run, if all are finished; holds the directory
+    /// exclusively meanwhile.
+    pub fn merge(&self) -> Result<Merged, Error> {
+        let _lock = self.lock(Access::Exclusive)?;
+        let runs = self.runs_dir();
+        let mut learners = Vec::new();
+        let mut missing = Vec::new();
+        for run in 0..self.plan.runs {
+            let files = RunFiles::new(&runs, run);
+            match files.read()? {
+                Some(cp) => {
+                    self.verify(run, &cp)?;
+                    if cp.learner.has_budget(self.plan.budget) {
+                        missing.push(run);
+                    } else {
+                        files.log_matches(&cp)?;
+                        learners.push(cp.learner);
+                    }
+                }
+                None => missing.push(run),
+            }
+        }
+        if !missing.is_empty() {
+            return Ok(Merged::Missing(missing));
+        }
+        let mut spent = self.summarised_time();
+        let mut records = Vec::new();
+        for run in 0..self.plan.runs {
+            if let Some(t) = ShardTime::read(&runs, run)? {
+                spent.wall_time_s += t.wall_time_s;
+                spent.jobs = spent.jobs.max(t.jobs);
+                records.push(ShardTime::path(&runs, run));
+            }
+        }
+        let outcome = self.write_results(&learners, spent.wall_time_s, spent.jobs)?;
+        for path in records {
+            std::fs::remove_file(&path).map_err(|e| Error::file("remove", &path, e))?;
+        }
+        Ok(Merged::Written(Box::new(outcome)))
+    }
+
+    /// The time in the directory's summary, if it has one: what earlier merges (or a
+    /// single `learn`) have counted.
+    fn summarised_time(&self) -> ShardTime {
+        std::fs::read_to_string(self.dir.join("summary.json"))
+            .ok()
+            .and_then(|text| serde_json::from_str::<Summary>(&text).ok())
+            .map_or_else(ShardTime::default, |s| ShardTime {
+                wall_time_s: s.wall_time_s,
+                jobs: s.jobs,
+            })
+    }
+}
+
+/// Runs as a job array's index list, consecutive runs as ranges: `3-5,7` (the form
+/// of Slurm's `--array`).
+pub fn array_spec(runs: &[usize]) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < runs.len() {
+        let mut j = i;
+        while j + 1 < runs.len() && runs[j + 1] == runs[j] + 1 {
+            j += 1;
+        }
+        parts.push(match j - i {
+            0 => runs[i].to_string(),
+            _ => format!("{}-{}", runs[i], runs[j]),
+        });
+        i = j + 1;
+    }
+    parts.join(",")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn consecutive_runs_make_ranges() {
+        assert_eq!(array_spec(&[]), "");
+        assert_eq!(array_spec(&[3]), "3");
+        assert_eq!(array_spec(&[3, 7]), "3,7");
+        assert_eq!(array_spec(&[0, 1, 2, 5, 7, 8]), "0-2,5,7-8");
+    }
+}

@@ -1,0 +1,184 @@
+//! One run of an experiment learned on its own (`egc learn --run-index`), beside the
+//! other runs' shards, on this machine or on others sharing the directory.
+//!
+//! The first shard lays out the directory's shared files; every later one checks that
+//! they are its own. Each is created whole or not at all, and never replaced: it is
+//! written to a temporary file that is then linked to its name, which fails if a file
+//! of that name is there already (also over NFS, where `link` is atomic at the server).
+//! A shard writes only its run's files, the result stamped as in a single `learn`, and
+//! `runs/run-NN.shard.json`, the time it spent, which `merge` folds into the summary.
+
+use std::io::Write;
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use crate::files;
+use crate::learn::Learner;
+
+use super::lock::{Access, DirLock, RunLock};
+use super::stamp::plan_differences;
+use super::{Error, Experiment, Observer, Plan, RunFiles};
+
+/// A shard that has joined its experiment's directory, holding its locks.
+pub struct Shard {
+    /// The run, as last checkpointed or from its start.
+    pub learner: Learner,
+    /// Whether the run's result was there already (same input, settings and index).
+    pub already_there: bool,
+    /// What earlier shards of this run spent on it (one that was stopped, then resumed).
+    spent: ShardTime,
+    _dir: DirLock,
+    _run: RunLock,
+}
+
+/// `runs/run-NN.shard.json`: what the shards of one run have spent on it.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
+pub(super) struct ShardTime {
+    /// Wall time of learning the run, summed over the shards that learned part of it.
+    pub wall_time_s: f64,
+    /// The most worker threads any of them had.
+    pub jobs: usize,
+}
+
+impl ShardTime {
+    pub(super) fn path(runs: &Path, run: usize) -> std::path::PathBuf {
+        runs.join(format!("run-{run:02}.shard.json"))
+    }
+
+    /// The run's record, if it has one.
+    pub(super) fn read(runs: &Path, run: usize) -> Result<Option<Self>, Error> {
+        let path = Self::path(runs, run);
+        match std::fs::read_to_string(&path) {
+            Ok(text) => serde_json::from_str(&text)
+                .map(Some)
+                .map_err(|e| Error::Damaged {
+                    path: path.display().to_string(),
+                    reason: e.to_string(),
+                }),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+            Err(e) => Err(Error::file("read", &path, e)),
+        }
+    }
+}
+
+/// Create `path` holding `bytes` if there is no such file; else leave it and return
+/// what it holds.
+fn create_or_read(path: &Path, bytes: &[u8]) -> std::io::Result<Option<Vec<u8>>> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let name = path.file_name().map_or("".into(), |n| n.to_string_lossy());
+    // Shards on several machines may have the same process id: a random name.
+    let tmp = dir.join(format!(".{name}.{:016x}.new", rand::random::<u64>()));
+    let linked = (|| {
+        let mut f = std::fs::File::create_new(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::hard_link(&tmp, path)
+    })();
+    let _ = std::fs::remove_file(&tmp);
+    match linked {
+        Ok(()) => Ok(None),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => std::fs::read(path).map(Some),
+        Err(e) => Err(e),
+    }
+}
+
+impl Experiment {
+    /// Join the directory as the shard of run `run`: lay out the shared files or check
+    /// them, and take the run. A directory that holds another experiment is refused and
+    /// left as it was; so is a run that another shard is learning.
+    pub fn join(&mut self, run: usize) -> Result<Shard, Error> {
+        let runs = self.plan.runs;
+        if run >= runs {
+            return Err(Error::RunIndex { run, runs });
+        }
+        let dir_lock = self.lock(Access::Shared)?;
+        self.lay_out_shared()?;
+        let files = RunFiles::new(&self.runs_dir(), run);
+        let run_lock = files.lock(&self.dir, run)?;
+        let spent = ShardTime::read(&self.runs_dir(), run)?.unwrap_or_default();
+        let (learner, already_there) = match files.read()? {
+            Some(cp) => {
+                self.verify(run, &cp)?;
+                match cp.learner.has_budget(self.plan.budget) {
+                    true => (self.learner(run)?, false),
+                    false => (cp.learner, true),
+                }
+            }
+            None => (self.learner(run)?, false),
+        };
+        Ok(Shard {
+            learner,
+            already_there,
+            spent,
+            _dir: dir_lock,
+            _run: run_lock,
+        })
+    }
+
+    /// `input.egraph` and `settings.json`, created by the first shard and checked by
+    /// every other. The input comes first: a shard writes settings only into a directory
+    /// whose input is its own, so the two always belong together.
+    fn lay_out_shared(&mut self) -> Result<(), Error> {
+        let dir = self.dir.clone();
+        let runs = self.runs_dir();
+        std::fs::create_dir_all(&runs).map_err(|e| Error::file("create", &runs, e))?;
+        let layout = |e| Error::Layout {
+            dir: dir.clone(),
+            source: e,
+        };
+        if let Some(held) =
+            create_or_read(&dir.join("input.egraph"), self.source.as_bytes()).map_err(layout)?
+            && held != self.source.as_bytes()
+        {
+            return Err(Error::Differs {
+                dir,
+                what: format!("its `input.egraph` is not `{}`", self.plan.file),
+            });
+        }
+        let plan = serde_json::to_string_pretty(&self.plan).expect("plain data");
+        let Some(held) =
+            create_or_read(&dir.join("settings.json"), plan.as_bytes()).map_err(layout)?
+        else {
+            return Ok(());
+        };
+        let held: Plan = serde_json::from_slice(&held).map_err(|e| Error::Damaged {
+            path: dir.join("settings.json").display().to_string(),
+            reason: e.to_string(),
+        })?;
+        let differ = plan_differences(&held, &self.plan, ["there", "here"]);
+        if !differ.is_empty() {
+            return Err(Error::Differs {
+                dir,
+                what: format!("its settings differ: {}", differ.join(", ")),
+            });
+        }
+        // The same experiment, its file perhaps named another way: the directory's
+        // plan is the one every run is stamped with.
+        self.plan = held;
+        Ok(())
+    }
+
+    /// Learn the shard's run until its budget is spent or `stop` is set, on `pool`, and
+    /// record the time it took; returns the time all shards of the run have spent.
+    pub fn run_shard(
+        &self,
+        shard: &mut Shard,
+        pool: &rayon::ThreadPool,
+        stop: &AtomicBool,
+        observer: &dyn Observer,
+    ) -> Result<f64, Error> {
+        let started = Instant::now();
+        pool.install(|| self.run_one(&mut shard.learner, stop, observer))?;
+        let time = ShardTime {
+            wall_time_s: shard.spent.wall_time_s + started.elapsed().as_secs_f64(),
+            jobs: shard.spent.jobs.max(pool.current_num_threads()),
+        };
+        let path = ShardTime::path(&self.runs_dir(), shard.learner.run());
+        let text = serde_json::to_string_pretty(&time).expect("plain data");
+        files::write(&path, text.as_bytes()).map_err(|e| Error::file("write", &path, e))?;
+        Ok(time.wall_time_s)
+    }
+}

@@ -1,0 +1,121 @@
+//! What identifies a run's result: the egc that learned it, the input and the plan it
+//! was learned from, and its index. Every checkpoint carries one, so that a result found
+//! in a directory can be told from one of another experiment (by shards, `merge` and
+//! `--resume`).
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use super::Plan;
+
+/// egc's version, as its stamps record it.
+pub const EGC_VERSION: &str = env!("CARGO_PKG_VERSION");
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Stamp {
+    /// The version of egc that learned the run.
+    pub egc: String,
+    /// SHA-256 of `input.egraph`, in hex.
+    pub input_sha256: String,
+    /// The experiment's plan (`settings.json`).
+    pub plan: Plan,
+    pub run: usize,
+}
+
+/// SHA-256 of `bytes`, in lower-case hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// The settings in which plans `a` and `b` differ, each named with both values, the
+/// plans called by `names`: ``"`budget.evaluations` is 60 there, 40 here"``. The file's
+/// name as given is no setting: shards on different machines may spell its path
+/// differently, and the input itself is compared by content.
+pub fn plan_differences(a: &Plan, b: &Plan, names: [&str; 2]) -> Vec<String> {
+    let value = |p: &Plan| {
+        let mut v = serde_json::to_value(p).expect("plain data");
+        if let Some(o) = v.as_object_mut() {
+            o.remove("file");
+        }
+        v
+    };
+    let mut out = Vec::new();
+    differences("", &value(a), &value(b), &mut out);
+    out.into_iter()
+        .map(|(path, a, b)| format!("`{path}` is {a} {}, {b} {}", names[0], names[1]))
+        .collect()
+}
+
+/// A differing value: its path, and the value in each plan.
+type Difference = (String, serde_json::Value, serde_json::Value);
+
+/// Walk two JSON values: objects with the same keys field by field, anything else whole.
+fn differences(
+    path: &str,
+    a: &serde_json::Value,
+    b: &serde_json::Value,
+    out: &mut Vec<Difference>,
+) {
+    use serde_json::Value::Object;
+    match (a, b) {
+        (Object(x), Object(y)) if x.keys().eq(y.keys()) => {
+            for (key, va) in x {
+                let name = if path.is_empty() {
+                    key.clone()
+                } else {
+                    format!("{path}.{key}")
+                };
+                differences(&name, va, &y[key], out);
+            }
+        }
+        _ if a != b => out.push((path.to_string(), a.clone(), b.clone())),
+        _ => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::Request;
+
+    fn plan(request: &Request, file: &str) -> Plan {
+        Plan::new(request, &crate::graph::LearnSettings::default(), file).expect("a plan")
+    }
+
+    #[test]
+    fn the_hash_is_sha256() {
+        // FIPS 180-2's example.
+        assert_eq!(
+            sha256_hex(b"abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+    }
+
+    #[test]
+    fn differences_name_each_setting_with_both_values_and_ignore_the_file_name() {
+        let a = plan(&Request::default(), "hop.egraph");
+        let b = plan(
+            &Request {
+                seed: Some(2),
+                evaluations: Some(60),
+                ..Request::default()
+            },
+            "/elsewhere/hop.egraph",
+        );
+        let names = ["there", "here"];
+        assert!(plan_differences(&a, &a, names).is_empty());
+        let mut renamed = a.clone();
+        renamed.file = "other.egraph".into();
+        assert!(plan_differences(&a, &renamed, names).is_empty());
+        assert_eq!(
+            plan_differences(&a, &b, names),
+            [
+                r#"`budget` is {"generations":400} there, {"evaluations":60} here"#,
+                "`settings.seed` is 1 there, 2 here",
+            ]
+        );
+    }
+}
