@@ -15,7 +15,7 @@ use std::path::Path;
 use super::{Error, Experiment};
 
 /// The lock file in an experiment's directory: empty, only ever opened to be locked.
-pub const LOCK_FILE: &str = ".lock";
+const LOCK_FILE: &str = ".lock";
 
 /// What a writer needs of the directory.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -4,7 +4,7 @@
 //!
 //! The experiment's directory holds:
 //! - `input.egraph`, `settings.json`: what is being learned, and how (for resuming);
-//! - `.lock`: the file whose advisory lock says who writes the directory ([`lock`]);
+//! - `.lock`: the file whose advisory lock says who writes the directory ([`DirLock`]);
 //! - `runs/run-NN.json`, `runs/run-NN.evals.csv`: each run's checkpoint (at the run's
 //!   end, its result), stamped with what it was learned from ([`Stamp`]), and log
 //!   ([`RunFiles`]);
@@ -22,7 +22,7 @@
 //! once all are there.
 
 mod curve;
-pub mod lock;
+mod lock;
 mod merge;
 mod params;
 mod plan;
@@ -56,7 +56,7 @@ pub use shard::Shard;
 pub use stamp::{EGC_VERSION, Stamp, plan_differences, sha256_hex};
 pub use summary::{FinalStats, RunMotion, RunSummary, Summary};
 
-use run_files::{Checkpoint, RunRecorder};
+use run_files::RunRecorder;
 
 /// What can go wrong. Messages follow the diagnostics style: lower-case, no final period.
 #[derive(Debug, thiserror::Error)]
@@ -319,57 +319,6 @@ impl Experiment {
             input_sha256: self.input_sha256.clone(),
             plan: self.plan.clone(),
             run,
-        }
-    }
-
-    /// Check that every run checkpointed so far was learned from this directory's input
-    /// and settings (an experiment to resume or merge), naming what differs.
-    pub fn verify_runs(&self) -> Result<(), Error> {
-        for run in 0..self.plan.runs {
-            if let Some(cp) = RunFiles::new(&self.runs_dir(), run).read()? {
-                self.verify(run, &cp)?;
-            }
-        }
-        Ok(())
-    }
-
-    /// Check run `run`'s checkpoint against this experiment. A checkpoint written before
-    /// runs were stamped can show only its number of parameters.
-    fn verify(&self, run: usize, cp: &Checkpoint) -> Result<(), Error> {
-        let mut what = Vec::new();
-        if let Some(stamp) = &cp.stamp {
-            if stamp.input_sha256 != self.input_sha256 {
-                what.push(format!(
-                    "`input.egraph` is not the file run {run} was learned from (SHA-256 {:.12}..., the run's {:.12}...)",
-                    self.input_sha256, stamp.input_sha256
-                ));
-            }
-            let names = ["in `settings.json`", "in the run"];
-            let differ = plan_differences(&self.plan, &stamp.plan, names);
-            if !differ.is_empty() {
-                what.push(format!(
-                    "`settings.json` is not what run {run} was learned with: {}",
-                    differ.join(", ")
-                ));
-            }
-        }
-        let dimension = cp.learner.optimizer().best().map(|(x, _)| x.len());
-        if let Some(n) = dimension.filter(|&n| n != self.bounds.dimension()) {
-            what.push(format!(
-                "`input.egraph` has {} parameters, run {run}'s state {n}",
-                self.bounds.dimension()
-            ));
-        }
-        let index = cp.stamp.as_ref().map_or(cp.learner.run(), |s| s.run);
-        if index != run || cp.learner.run() != run {
-            what.push(format!("`runs/run-{run:02}.json` holds run {index}"));
-        }
-        match what.is_empty() {
-            true => Ok(()),
-            false => Err(Error::Disagrees {
-                dir: self.dir.clone(),
-                what: what.join("; "),
-            }),
         }
     }
 

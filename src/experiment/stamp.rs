@@ -6,7 +6,10 @@
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use super::Plan;
+use crate::learn::Optimizer;
+
+use super::run_files::Checkpoint;
+use super::{Error, Experiment, Plan, RunFiles};
 
 /// egc's version, as its stamps record it.
 pub const EGC_VERSION: &str = env!("CARGO_PKG_VERSION");
@@ -73,6 +76,59 @@ fn differences(
         }
         _ if a != b => out.push((path.to_string(), a.clone(), b.clone())),
         _ => {}
+    }
+}
+
+impl Experiment {
+    /// Check that every run checkpointed so far was learned from this directory's input
+    /// and settings (an experiment to resume or merge), naming what differs.
+    pub fn verify_runs(&self) -> Result<(), Error> {
+        for run in 0..self.plan.runs {
+            if let Some(cp) = RunFiles::new(&self.runs_dir(), run).read()? {
+                self.verify(run, &cp)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Check run `run`'s checkpoint against this experiment. A checkpoint written before
+    /// runs were stamped can show only its number of parameters.
+    pub(super) fn verify(&self, run: usize, cp: &Checkpoint) -> Result<(), Error> {
+        let mut what = Vec::new();
+        if let Some(stamp) = &cp.stamp {
+            if stamp.input_sha256 != self.input_sha256 {
+                what.push(format!(
+                    "`input.egraph` is not the file run {run} was learned from (SHA-256 {:.12}..., the run's {:.12}...)",
+                    self.input_sha256, stamp.input_sha256
+                ));
+            }
+            let names = ["in `settings.json`", "in the run"];
+            let differ = plan_differences(&self.plan, &stamp.plan, names);
+            if !differ.is_empty() {
+                what.push(format!(
+                    "`settings.json` is not what run {run} was learned with: {}",
+                    differ.join(", ")
+                ));
+            }
+        }
+        let dimension = cp.learner.optimizer().best().map(|(x, _)| x.len());
+        if let Some(n) = dimension.filter(|&n| n != self.bounds.dimension()) {
+            what.push(format!(
+                "`input.egraph` has {} parameters, run {run}'s state {n}",
+                self.bounds.dimension()
+            ));
+        }
+        let index = cp.stamp.as_ref().map_or(cp.learner.run(), |s| s.run);
+        if index != run || cp.learner.run() != run {
+            what.push(format!("`runs/run-{run:02}.json` holds run {index}"));
+        }
+        match what.is_empty() {
+            true => Ok(()),
+            false => Err(Error::Disagrees {
+                dir: self.dir.clone(),
+                what: what.join("; "),
+            }),
+        }
     }
 }
 
