@@ -361,3 +361,25 @@ fn resuming_refuses_a_directory_whose_input_or_settings_changed() {
     let o = resume();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+#[test]
+fn counts_that_overflow_or_make_no_sense_are_refused_before_anything_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = short_hop(dir.path());
+    for flags in [
+        &["--runs", "18446744073709551615"][..],
+        &["--jobs", "100000"][..],
+        &["--generations", "18446744073709551615"][..],
+        &["--evaluations", "99999999999"][..],
+        &["--runs", "0"][..],
+        &["--jobs", "0"][..],
+    ] {
+        let out = dir.path().join("refused");
+        let o = learn(&file, &out, flags);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{flags:?}: {stderr}");
+        assert!(stderr.contains(flags[0]), "{flags:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{flags:?}: {stderr}");
+        assert!(!out.exists(), "{flags:?} wrote {}", out.display());
+    }
+}

@@ -407,17 +407,6 @@ fn keyword(block: Span) -> Span {
 }
 
 /// Read the `learn { }` block.
-/// The largest value of a count of the `learn` block (docs/language.md): far above
-/// any sensible learning, low enough that a slip of the keyboard is caught at `check`.
-fn most(key: &str) -> Option<usize> {
-    match key {
-        "runs" => Some(10_000),
-        "population" | "children" | "lambda" => Some(100_000),
-        "generations" => Some(10_000_000),
-        "evaluations" | "restart_every" => Some(1_000_000_000),
-        _ => None,
-    }
-}
 
 /// `1000000000` as `1,000,000,000`.
 fn thousands(n: usize) -> String {
@@ -579,7 +568,7 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
                     );
                     continue;
                 }
-                if let Some(max) = most(key)
+                if let Some(max) = crate::learn::most(key)
                     && x > max as f64
                 {
                     bad(

@@ -142,8 +142,10 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         None => new_plan(args, &program, &file_name).map_err(fail)?,
     };
     let exp = Experiment::new(dir, plan, source, program, init_spans).map_err(fail)?;
+    // Every flag is checked before anything is written.
+    let pool = experiment::workers(args.jobs).map_err(fail)?;
     if let Some(run) = args.run_index {
-        return shard(exp, run, args);
+        return shard(exp, run, &pool, args);
     }
     // Held until the command ends: no other egc writes the directory meanwhile.
     let _lock = exp.lock(Access::Exclusive).map_err(fail)?;
@@ -152,7 +154,6 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         false => exp.verify_runs().map_err(fail)?,
     }
     let mut learners = exp.learners().map_err(fail)?;
-    let pool = experiment::workers(args.jobs).map_err(fail)?;
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
 
     let (plan, dir) = (exp.plan(), exp.dir().display());
@@ -186,7 +187,12 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
 }
 
 /// Learn run `run` of the experiment as a shard.
-fn shard(mut exp: Experiment, run: usize, args: &LearnArgs) -> Result<ExitCode, ExitCode> {
+fn shard(
+    mut exp: Experiment,
+    run: usize,
+    pool: &rayon::ThreadPool,
+    args: &LearnArgs,
+) -> Result<ExitCode, ExitCode> {
     let mut shard = exp.join(run).map_err(fail)?;
     let (plan, dir) = (exp.plan(), exp.dir().display());
     if shard.already_there {
@@ -195,7 +201,6 @@ fn shard(mut exp: Experiment, run: usize, args: &LearnArgs) -> Result<ExitCode, 
         );
         return Ok(ExitCode::SUCCESS);
     }
-    let pool = experiment::workers(args.jobs).map_err(fail)?;
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
     let per_run = exp.evaluations_per_run(std::slice::from_ref(&shard.learner));
     let done = shard.learner.optimizer().evaluations();
@@ -211,7 +216,7 @@ fn shard(mut exp: Experiment, run: usize, args: &LearnArgs) -> Result<ExitCode, 
         pool.current_num_threads(),
     );
     let wall = exp
-        .run_shard(&mut shard, &pool, &INTERRUPTED, &progress)
+        .run_shard(&mut shard, pool, &INTERRUPTED, &progress)
         .map_err(fail)?;
     if shard.learner.has_budget(plan.budget) {
         eprintln!(

@@ -67,6 +67,12 @@ pub enum Error {
     NoRuns,
     #[error("`--jobs` must be at least 1")]
     NoJobs,
+    #[error("`{flag}` is {value}, more than the {most} it may be")]
+    TooMany {
+        flag: String,
+        value: usize,
+        most: usize,
+    },
     #[error("cannot start {jobs} worker threads: {reason}")]
     Threads { jobs: usize, reason: String },
     #[error("`{file}` has no `maximize` statement: there is nothing to learn for")]
@@ -220,6 +226,13 @@ pub fn workers(jobs: Option<usize>) -> Result<rayon::ThreadPool, Error> {
     let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if jobs == 0 {
         return Err(Error::NoJobs);
+    }
+    if jobs > crate::learn::MAX_JOBS {
+        return Err(Error::TooMany {
+            flag: "--jobs".into(),
+            value: jobs,
+            most: crate::learn::MAX_JOBS,
+        });
     }
     rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)

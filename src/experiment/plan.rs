@@ -53,6 +53,25 @@ pub struct Plan {
 impl Plan {
     /// The request over the file's `learn { }` block over the thesis' defaults.
     pub fn new(request: &Request, file: &LearnSettings, file_name: &str) -> Result<Self, Error> {
+        let flags = [
+            ("runs", request.runs),
+            ("generations", request.generations),
+            ("evaluations", request.evaluations),
+            ("lambda", request.lambda),
+            ("restart_every", request.restart_every),
+        ];
+        for (setting, value) in flags {
+            if let (Some(v), Some(most)) = (value, crate::learn::most(setting))
+                && v > most
+            {
+                let flag = format!("--{}", setting.replace('_', "-"));
+                return Err(Error::TooMany {
+                    flag,
+                    value: v,
+                    most,
+                });
+            }
+        }
         let mut s = Settings::default();
         if let Some(v) = file.population {
             s.population = v;

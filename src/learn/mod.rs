@@ -243,6 +243,23 @@ impl FromStr for OptimizerKind {
     }
 }
 
+/// The largest value of a count setting (`runs`, `population`, `children`, `lambda`,
+/// `generations`, `evaluations`, `restart_every`), in a file's `learn { }` block and on
+/// the command line alike (docs/language.md): far above any sensible learning, low
+/// enough that a slip of the keyboard is caught before it allocates or runs for ever.
+pub fn most(setting: &str) -> Option<usize> {
+    match setting {
+        "runs" => Some(10_000),
+        "population" | "children" | "lambda" => Some(100_000),
+        "generations" => Some(10_000_000),
+        "evaluations" | "restart_every" => Some(1_000_000_000),
+        _ => None,
+    }
+}
+
+/// Most worker threads a command starts: more than this only adds scheduling.
+pub const MAX_JOBS: usize = 1024;
+
 /// Optimiser settings; the defaults are the thesis' (docs/optimizers.md, "MGG + SPX").
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
