@@ -383,3 +383,28 @@ fn counts_that_overflow_or_make_no_sense_are_refused_before_anything_is_written(
         assert!(!out.exists(), "{flags:?} wrote {}", out.display());
     }
 }
+
+#[test]
+fn learning_where_every_candidate_fails_exits_1_and_says_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("no_score.egraph");
+    std::fs::write(
+        &file,
+        "world hopper { duration = 0.3; }
+port u1 -> J1;
+start Es;
+end Ee when t > 0.2;
+Es -> Ee;
+control C on u1 = bell(width_b: 0.05, width_f: 0.05, peak: learn 1 in [0, 2]);
+Es -> C.start by 0.01;
+maximize at Ee: sqrt(L0.z - 100);
+learn { runs = 2; evaluations = 20; optimizer = random; }
+",
+    )
+    .unwrap();
+    let o = learn(&file, &dir.path().join("out"), &[]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("every candidate failed"), "{stderr}");
+    assert!(stderr.contains("EX008"), "{stderr}");
+}

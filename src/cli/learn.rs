@@ -183,7 +183,18 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         summary.wall_time_s,
         results(&outcome, &dir)
     );
-    Ok(ExitCode::SUCCESS)
+    Ok(failed(&outcome))
+}
+
+/// Exit 1, saying why, when no candidate of any run got a score.
+pub(super) fn failed(outcome: &Outcome) -> ExitCode {
+    match &outcome.failure {
+        Some(why) => {
+            eprintln!("error: every candidate failed: {why}");
+            ExitCode::from(EXIT_ERRORS)
+        }
+        None => ExitCode::SUCCESS,
+    }
 }
 
 /// Learn run `run` of the experiment as a shard.

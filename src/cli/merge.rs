@@ -36,7 +36,7 @@ fn run_inner(args: &MergeArgs) -> Result<ExitCode, ExitCode> {
                 s.jobs,
                 results(&outcome, &dir.display())
             );
-            Ok(ExitCode::SUCCESS)
+            Ok(super::learn::failed(&outcome))
         }
         Merged::Missing(missing) => {
             let list: Vec<String> = missing.iter().map(|r| r.to_string()).collect();

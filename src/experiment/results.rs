@@ -5,14 +5,14 @@
 use std::path::Path;
 
 use crate::exec::RuntimeDiagnostic;
-use crate::exec::episode::{Episode, EpisodeOptions, run_episode};
+use crate::exec::episode::{Episode, EpisodeOptions, StopReason, run_episode};
 use crate::files;
 use crate::graph::Program;
 use crate::learn::{Learner, Optimizer, stats};
 use crate::sim::motion::Motion;
 
 use super::summary::{FinalStats, RunMotion, RunSummary, Summary};
-use super::{Error, Experiment, ParamsFile, RunFiles, curve, rewrite};
+use super::{Error, Experiment, MissedObjective, ParamsFile, RunFiles, curve, rewrite};
 
 /// What writing the results found out, besides the files.
 pub struct Outcome {
@@ -20,6 +20,34 @@ pub struct Outcome {
     /// The runtime warnings of the best candidate's run: what only running it shows
     /// (a joint past its range, say) is worth knowing before one trusts its number.
     pub best_warnings: Vec<RuntimeDiagnostic>,
+    /// Why no candidate of any run got a score, when none did: learning found nothing.
+    pub failure: Option<String>,
+}
+
+/// Why every candidate failed, as the run at the initial values shows it: a divergence,
+/// an error of the run (a NaN objective, say), or an objective event that never came.
+fn why_nothing_scored(program: &Program, missed_fails: bool) -> String {
+    let x = program.graph.initial_params();
+    let at_init = "at the initial values";
+    match replay(program, &x) {
+        None => format!("the world cannot be run {at_init}"),
+        Some(ep) => {
+            if let StopReason::Diverged(e) = &ep.stop {
+                format!("{at_init}, {e}")
+            } else if let Some(d) = ep.diagnostics.iter().find(|d| d.is_error()) {
+                format!(
+                    "{at_init}, error[{}] at {:.3} s: {}",
+                    d.code, d.time, d.message
+                )
+            } else if missed_fails && !ep.objective_event_occurred {
+                format!(
+                    "{at_init}, the objective's event never occurred, and `missed_objective = fail`"
+                )
+            } else {
+                "no evaluation gave a number".to_string()
+            }
+        }
+    }
 }
 
 /// The best candidate over all runs (the lowest run index wins a tie, so the choice
@@ -201,9 +229,13 @@ impl Experiment {
         };
         let text = serde_json::to_string_pretty(&summary).expect("plain data");
         files::write(&dir.join("summary.json"), text.as_bytes())?;
+        let scored = summary.best_fitness.is_some_and(f64::is_finite);
+        let failure = (!scored)
+            .then(|| why_nothing_scored(program, plan.missed_objective == MissedObjective::Fail));
         Ok(Outcome {
             summary,
             best_warnings,
+            failure,
         })
     }
 }
