@@ -89,6 +89,12 @@ fn best_graph_and_parameters_reproduce_the_best_objective() {
         .arg(out.join("best.egraph"))
         .assert()
         .success();
+    // It is written in the canonical layout.
+    egc()
+        .args(["fmt", "--check"])
+        .arg(out.join("best.egraph"))
+        .assert()
+        .success();
     let run = |args: &[&std::ffi::OsStr]| -> f64 {
         let o = egc()
             .arg("simulate")

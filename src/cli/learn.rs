@@ -259,8 +259,8 @@ pub(super) fn results(outcome: &Outcome, dir: &impl std::fmt::Display) -> String
     );
     for d in &outcome.best_warnings {
         text.push_str(&format!(
-            "\nthe best candidate's run: warning[{}] at {:.3} s: {}",
-            d.code, d.time, d.message
+            "\nthe best candidate's run: warning[{}] at {:.3} s: `{}`: {}",
+            d.code, d.time, d.subject, d.message
         ));
     }
     text

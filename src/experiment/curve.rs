@@ -32,7 +32,10 @@ pub fn curve_svg(plan: &Plan, learners: &[Learner]) -> svg::Document {
     let chart = |x_of: &dyn Fn(&Row) -> f64, x_label: &str| Chart {
         title: format!(
             "{}: best in population over {} runs ({})",
-            plan.file,
+            // The file's name only: a picture carries no path of the machine it was made on.
+            std::path::Path::new(&plan.file)
+                .file_name()
+                .map_or(plan.file.clone(), |n| n.to_string_lossy().into_owned()),
             learners.len(),
             plan.optimizer.name()
         ),

@@ -161,6 +161,8 @@ impl Experiment {
             let text = serde_json::to_string_pretty(&params).expect("plain data");
             files::write(&dir.join("best.params.json"), text.as_bytes())?;
             let best_source = rewrite::with_values(&self.source, &self.init_spans, x);
+            // In the canonical layout: the learned values are longer than the INITs.
+            let best_source = crate::fmt::format_source(&best_source).unwrap_or(best_source);
             files::write(&dir.join("best.egraph"), best_source.as_bytes())?;
             if let Some(ep) = replay(program, x) {
                 let doc = crate::report::motion_svg(program, &ep);

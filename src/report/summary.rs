@@ -39,6 +39,8 @@ struct RuntimeJson {
     code: String,
     time: f64,
     message: String,
+    /// The point, edge or argument concerned (`Es -> C1.start`).
+    subject: String,
 }
 
 pub fn stop_text(stop: &StopReason) -> String {
@@ -86,6 +88,7 @@ pub fn to_json(program: &Program, episode: &Episode, motion: Motion) -> SimJson 
             .iter()
             .map(|d| RuntimeJson {
                 code: d.code.to_string(),
+                subject: d.subject.clone(),
                 time: d.time,
                 message: d.message.clone(),
             })
@@ -165,8 +168,8 @@ pub fn human(file: &Path, program: &Program, episode: &Episode, motion: &Motion)
         let severity = if d.is_error() { "error" } else { "warning" };
         writeln!(
             out,
-            "{severity}[{}] at {:.3} s: {}",
-            d.code, d.time, d.message
+            "{severity}[{}] at {:.3} s: `{}`: {}",
+            d.code, d.time, d.subject, d.message
         )
         .unwrap();
     }
