@@ -406,8 +406,6 @@ fn keyword(block: Span) -> Span {
     Span::new(block.start, (block.start + 5).min(block.end))
 }
 
-/// Read the `learn { }` block.
-
 /// `1000000000` as `1,000,000,000`.
 fn thousands(n: usize) -> String {
     let digits = n.to_string();
@@ -421,6 +419,7 @@ fn thousands(n: usize) -> String {
     out
 }
 
+/// Read the `learn { }` block.
 pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettings {
     let mut s = LearnSettings::default();
     let Some(block) = blocks.first() else {
