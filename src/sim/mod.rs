@@ -14,6 +14,7 @@ pub(crate) mod dynamics;
 pub(crate) mod kinematics;
 pub mod motion;
 pub mod names;
+pub mod robot;
 pub(crate) mod observe;
 pub(crate) mod planar;
 pub(crate) mod simulator;

@@ -1,0 +1,248 @@
+//! A robot as data: a tree of rigid links joined by joints, on a floating or a fixed base.
+//!
+//! The conventions are URDF's, so that a URDF file maps onto this one to one:
+//! - every link has its own frame; its centre of mass, inertia and contact shapes are
+//!   given in it;
+//! - a joint's `origin` places the child link's frame in the parent link's frame at
+//!   q = 0; the joint then turns (or slides) the child about (along) `axis`, a unit
+//!   vector in the child's frame;
+//! - the root link is `links[0]`; with [`Base::Floating`] its frame moves freely (six
+//!   degrees of freedom), with [`Base::Fixed`] it is fixed to the world.
+//!
+//! The order is topological and one-to-one: link `k >= 1` is the child of `joints[k - 1]`,
+//! whose `parent` is a link before it. So a tree of n links has n - 1 joints, and the
+//! articulated-body recursions run over plain index ranges. Builders (the `robot` block,
+//! the URDF reader) sort into this order.
+
+use nalgebra::{Matrix3, Rotation3, Vector3};
+
+/// How the root link is held.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Base {
+    /// Six degrees of freedom: the root link flies, falls and lands.
+    Floating,
+    /// Bolted to the world at its initial pose.
+    Fixed,
+}
+
+/// A rigid transform: a point `p` of the child frame is `translation + rotation p` in
+/// the parent frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    pub translation: Vector3<f64>,
+    pub rotation: Matrix3<f64>,
+}
+
+impl Pose {
+    pub const IDENTITY: Pose = Pose {
+        translation: Vector3::new(0.0, 0.0, 0.0),
+        rotation: Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+    };
+
+    /// A pure translation.
+    pub fn at(x: f64, y: f64, z: f64) -> Pose {
+        Pose {
+            translation: Vector3::new(x, y, z),
+            ..Pose::IDENTITY
+        }
+    }
+
+    /// URDF's `<origin xyz rpy>`: roll about x, then pitch about y, then yaw about z, all
+    /// about the parent's fixed axes (R = Rz(yaw) Ry(pitch) Rx(roll)).
+    pub fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Pose {
+        Pose {
+            translation: Vector3::from(xyz),
+            rotation: *Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]).matrix(),
+        }
+    }
+}
+
+/// The shape of a contact body, centred on its pose's origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Geometry {
+    Sphere { radius: f64 },
+    /// Along the shape frame's z axis.
+    Cylinder { radius: f64, length: f64 },
+    /// A cylinder with hemispherical caps; `length` is the distance between the caps'
+    /// centres, along z.
+    Capsule { radius: f64, length: f64 },
+    /// Full edge lengths along x, y, z.
+    Box { size: Vector3<f64> },
+}
+
+/// One contact body of a link.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shape {
+    /// The shape's frame in the link's frame.
+    pub pose: Pose,
+    pub geometry: Geometry,
+}
+
+/// One rigid link.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Link {
+    /// An identifier: state names are `NAME.x`, `NAME.vz`, ... .
+    pub name: String,
+    /// What the link is for ("trunk", "foot"), shown next to its name in pictures.
+    pub role: Option<String>,
+    /// Mass [kg], > 0.
+    pub mass: f64,
+    /// Centre of mass in the link frame [m].
+    pub com: Vector3<f64>,
+    /// Rotational inertia about the centre of mass, link-frame axes [kg m^2]: symmetric
+    /// positive definite.
+    pub inertia: Matrix3<f64>,
+    /// Contact geometry (may be empty: the link then touches nothing).
+    pub shapes: Vec<Shape>,
+}
+
+/// How a joint moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    /// Turns about `axis`, limited to `range`.
+    Revolute,
+    /// Turns about `axis` without limits.
+    Continuous,
+    /// Slides along `axis`, limited to `range`.
+    Prismatic,
+    /// Welds the child to the parent: no degree of freedom.
+    Fixed,
+}
+
+/// One joint: between `parent` and the link after it in the order (see the module comment).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    /// An identifier: state names are `NAME.q`, `NAME.dq`, `NAME.u`; ports drive it by it.
+    pub name: String,
+    pub role: Option<String>,
+    pub kind: JointKind,
+    /// Index of the parent link.
+    pub parent: usize,
+    /// The child link's frame in the parent's at q = 0.
+    pub origin: Pose,
+    /// Unit axis in the child's frame.
+    pub axis: Vector3<f64>,
+    /// Allowed range `[lo, hi]` [rad or m]; beyond it the limit spring and damper act.
+    /// `(-inf, inf)` for a continuous joint.
+    pub range: (f64, f64),
+    /// Limit stiffness [Nm/rad or N/m].
+    pub stiffness: f64,
+    /// Limit damping [Nms/rad or Ns/m].
+    pub damping: f64,
+    /// Armature (rotor inertia) [kg m^2 or kg], added to the joint's own acceleration
+    /// only (thesis eq. E.11).
+    pub armature: f64,
+    /// Viscous friction acting everywhere in the range [Nms/rad or Ns/m].
+    pub friction: f64,
+    /// Initial position; `None` = the in-range value nearest to zero.
+    pub q0: Option<f64>,
+}
+
+/// A robot: links, joints and how its base is held.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Robot {
+    /// The name `world NAME { }` selects it by.
+    pub name: String,
+    pub base: Base,
+    pub links: Vec<Link>,
+    pub joints: Vec<Joint>,
+}
+
+impl Joint {
+    /// The initial position: `q0`, or the in-range value nearest to zero.
+    pub fn initial_position(&self) -> f64 {
+        self.q0
+            .unwrap_or_else(|| 0.0_f64.clamp(self.range.0, self.range.1))
+    }
+
+    /// Whether the joint has a degree of freedom.
+    pub fn moves(&self) -> bool {
+        self.kind != JointKind::Fixed
+    }
+}
+
+impl Robot {
+    /// The index of the link called `name`.
+    pub fn link(&self, name: &str) -> Option<usize> {
+        self.links.iter().position(|l| l.name == name)
+    }
+
+    /// The index of the joint called `name`.
+    pub fn joint(&self, name: &str) -> Option<usize> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+
+    /// The parent link of link `k >= 1`.
+    pub fn parent(&self, k: usize) -> usize {
+        self.joints[k - 1].parent
+    }
+
+    /// Total mass [kg].
+    pub fn total_mass(&self) -> f64 {
+        self.links.iter().map(|l| l.mass).sum()
+    }
+
+    /// Why this is not a well-formed tree, if it is not: the order of the module comment,
+    /// finite numbers, positive masses, symmetric positive definite inertias, unit axes.
+    /// Names are the builders' concern (they have the spans); this checks the numbers a
+    /// simulator relies on.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.links.is_empty() {
+            return Err("a robot needs at least one link".into());
+        }
+        if self.joints.len() + 1 != self.links.len() {
+            return Err(format!(
+                "{} links need {} joints, not {}",
+                self.links.len(),
+                self.links.len() - 1,
+                self.joints.len()
+            ));
+        }
+        for (k, link) in self.links.iter().enumerate() {
+            let name = &link.name;
+            if !(link.mass.is_finite() && link.mass > 0.0) {
+                return Err(format!("link `{name}`: the mass must be > 0"));
+            }
+            if !link.com.iter().all(|x| x.is_finite()) {
+                return Err(format!("link `{name}`: the centre of mass must be finite"));
+            }
+            let i = &link.inertia;
+            let symmetric = (i - i.transpose()).amax() <= 1e-9 * i.amax().max(1e-300);
+            if !i.iter().all(|x| x.is_finite()) || !symmetric || i.cholesky().is_none() {
+                return Err(format!(
+                    "link `{name}`: the inertia must be symmetric and positive definite"
+                ));
+            }
+            if k > 0 && self.joints[k - 1].parent >= k {
+                return Err(format!(
+                    "joint `{}`: its parent must come before its child",
+                    self.joints[k - 1].name
+                ));
+            }
+        }
+        for joint in &self.joints {
+            let name = &joint.name;
+            if (joint.axis.norm() - 1.0).abs() > 1e-9 {
+                return Err(format!("joint `{name}`: the axis must be a unit vector"));
+            }
+            let (lo, hi) = joint.range;
+            if lo.is_nan() || hi.is_nan() || lo > hi {
+                return Err(format!("joint `{name}`: the range must have lo <= hi"));
+            }
+            for (what, v) in [
+                ("stiffness", joint.stiffness),
+                ("damping", joint.damping),
+                ("armature", joint.armature),
+                ("friction", joint.friction),
+            ] {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(format!("joint `{name}`: the {what} must be >= 0"));
+                }
+            }
+            if !joint.initial_position().is_finite() {
+                return Err(format!("joint `{name}`: the initial position must be finite"));
+            }
+        }
+        Ok(())
+    }
+}
