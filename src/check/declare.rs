@@ -12,7 +12,7 @@ use crate::graph::{EventKind, Point, PointOwner, PrimitiveKind};
 use crate::syntax::ast::{self, DeclKind, Item, Salvaged, Span};
 
 use super::suggest::{self, Otherwise};
-use super::{Checker, ControlInfo, EventInfo, NodeRef, PortInfo, expr};
+use super::{Checker, ControlInfo, EventInfo, NodeRef, PortInfo};
 
 impl Checker {
     /// Pass 1: every node, point and port name.
@@ -25,7 +25,7 @@ impl Checker {
                         self.duplicate(&p.name, first_span, "port");
                         continue;
                     }
-                    let joint = expr::joint_number(&p.joint.name);
+                    let joint = self.names.joint(&p.joint.name);
                     if joint.is_none() {
                         self.push(
                             Diagnostic::error(

@@ -5,7 +5,8 @@ use std::collections::HashMap;
 
 use crate::diag::{Diagnostic, codes};
 use crate::graph::{AggKind, BinOp, Expr, Func, ParamSite, State};
-use crate::sim::{Signal, names};
+use crate::sim::Signal;
+use crate::sim::names::Names;
 use crate::syntax::ast::{self, BinaryOp, ExprKind, Span, UnaryOp};
 
 use super::ParamSpans;
@@ -78,8 +79,8 @@ pub fn eval_constant(e: &Expr) -> f64 {
 }
 
 /// Every state name, and the constants, for "did you mean".
-fn state_names() -> Vec<String> {
-    let mut v = names::all_names();
+fn state_names(names: &Names) -> Vec<String> {
+    let mut v = names.all_names();
     v.extend(["pi".to_string(), "g".to_string()]);
     v
 }
@@ -98,14 +99,14 @@ const AGGREGATES: &[(&str, AggKind, Ty)] = &[
     ("min_ever", AggKind::MinEver, Ty::Real),
 ];
 
-pub use crate::sim::names::{joint_number, link_number};
-
 /// Lowers expressions, reporting every problem into `diagnostics`.
 pub struct Lowerer<'a> {
     pub diagnostics: &'a mut Vec<Diagnostic>,
     pub params: &'a mut Vec<LearnParam>,
     /// `g`, from the world.
     pub gravity: f64,
+    /// The state names of the world's robot.
+    pub names: &'a Names,
     /// How many parameters each base name has had (the second is `name#2`).
     name_counts: HashMap<String, usize>,
 }
@@ -115,11 +116,13 @@ impl<'a> Lowerer<'a> {
         diagnostics: &'a mut Vec<Diagnostic>,
         params: &'a mut Vec<LearnParam>,
         gravity: f64,
+        names: &'a Names,
     ) -> Self {
         Lowerer {
             diagnostics,
             params,
             gravity,
+            names,
             name_counts: HashMap::new(),
         }
     }
@@ -249,11 +252,11 @@ impl<'a> Lowerer<'a> {
         let found = match text.as_slice() {
             ["pi"] => Some(Expr::Const(std::f64::consts::PI)),
             ["g"] => Some(Expr::Const(self.gravity)),
-            _ => names::resolve(&text.join(".")).map(Expr::Signal),
+            _ => self.names.resolve(&text.join(".")).map(Expr::Signal),
         };
         if found.is_none() {
             let written = text.join(".");
-            let names = state_names();
+            let names = state_names(self.names);
             let help = suggest::help(
                 &written,
                 names.iter().map(String::as_str),
@@ -285,7 +288,7 @@ impl<'a> Lowerer<'a> {
                 [] => Some((Expr::Contact(None), Ty::Bool)),
                 [a] => {
                     let link = match &a.kind {
-                        ExprKind::Name(p) if p.len() == 1 => link_number(&p[0].name),
+                        ExprKind::Name(p) if p.len() == 1 => self.names.link(&p[0].name),
                         _ => None,
                     };
                     match link {

@@ -32,8 +32,12 @@ impl Checker {
                     if self.events[id].decl_span != e.span {
                         continue; // a duplicate, reported
                     }
-                    let mut lw =
-                        Lowerer::new(&mut self.diagnostics, &mut self.params, self.world.gravity);
+                    let mut lw = Lowerer::new(
+                        &mut self.diagnostics,
+                        &mut self.params,
+                        self.world.gravity,
+                        &self.names,
+                    );
                     let c = lw.expect(
                         &e.condition,
                         Ty::Bool,
@@ -93,8 +97,12 @@ impl Checker {
                             }
                         },
                     };
-                    let mut lw =
-                        Lowerer::new(&mut self.diagnostics, &mut self.params, self.world.gravity);
+                    let mut lw = Lowerer::new(
+                        &mut self.diagnostics,
+                        &mut self.params,
+                        self.world.gravity,
+                        &self.names,
+                    );
                     if let Some(x) = lw.expect(
                         &m.expr,
                         Ty::Real,
@@ -143,8 +151,12 @@ impl Checker {
         let Some(kind) = self.controls[id].kind else {
             // Unknown primitive: still check the argument expressions.
             for a in &c.args {
-                let mut lw =
-                    Lowerer::new(&mut self.diagnostics, &mut self.params, self.world.gravity);
+                let mut lw = Lowerer::new(
+                    &mut self.diagnostics,
+                    &mut self.params,
+                    self.world.gravity,
+                    &self.names,
+                );
                 let rule = LearnRule::Allowed {
                     name: format!("{}.{}", c.name.name, a.name.name),
                     site: ParamSite::PrimitiveArg { node: id, arg: 0 },
@@ -201,7 +213,12 @@ impl Checker {
                 name: format!("{}.{}", c.name.name, a.name.name),
                 site: ParamSite::PrimitiveArg { node: id, arg: i },
             };
-            let mut lw = Lowerer::new(&mut self.diagnostics, &mut self.params, self.world.gravity);
+            let mut lw = Lowerer::new(
+                &mut self.diagnostics,
+                &mut self.params,
+                self.world.gravity,
+                &self.names,
+            );
             let what = if i < n_widths {
                 "a primitive width"
             } else {
@@ -294,7 +311,12 @@ impl Checker {
             name: name.clone(),
             site: ParamSite::EdgeMetric(id),
         };
-        let mut lw = Lowerer::new(&mut self.diagnostics, &mut self.params, self.world.gravity);
+        let mut lw = Lowerer::new(
+            &mut self.diagnostics,
+            &mut self.params,
+            self.world.gravity,
+            &self.names,
+        );
         let m0 =
             e.by.as_ref()
                 .and_then(|b| lw.expect(b, Ty::Real, &rule, "a metric"));

@@ -26,6 +26,7 @@ mod metric_sign;
 mod order;
 mod reach;
 mod resolve;
+pub(crate) mod robot;
 mod structure;
 pub(crate) mod suggest;
 #[doc(hidden)]
@@ -159,6 +160,10 @@ struct Checker {
     /// `params`' ranges, as far as computed.
     param_bounds: Vec<Interval>,
     world: crate::sim::World,
+    /// The state names of the world's robot.
+    names: crate::sim::names::Names,
+    /// The robots the file declares (`None`: one with an error).
+    robots: Vec<(ast::Ident, Option<crate::sim::robot::Robot>)>,
     nodes: HashMap<String, (NodeRef, Span)>,
     events: Vec<EventInfo>,
     controls: Vec<ControlInfo>,
@@ -198,6 +203,7 @@ impl Checker {
             match item {
                 Item::World(w) => worlds.push(w),
                 Item::Learn(l) => learns.push(l),
+                Item::Robot(r) => self.declare_robot(r),
                 _ => {}
             }
         }
@@ -208,7 +214,12 @@ impl Checker {
         {
             // Learning settings are constants: they never make parameters.
             let mut unused = Vec::new();
-            let mut lw = Lowerer::new(&mut self.diagnostics, &mut unused, self.world.gravity);
+            let mut lw = Lowerer::new(
+                &mut self.diagnostics,
+                &mut unused,
+                self.world.gravity,
+                &self.names,
+            );
             self.learn = world::lower_learn(&learns, &mut lw);
         }
         self.check_start_end(file);
@@ -221,6 +232,43 @@ impl Checker {
         if !self.diagnostics.iter().any(Diagnostic::is_error) {
             self.program = Some(self.build());
         }
+    }
+
+    /// A `robot` statement: lowered now, as the world block selects one by its name.
+    fn declare_robot(&mut self, r: &ast::RobotDecl) {
+        if let Some((first, _)) = self.robots.iter().find(|(n, _)| n.name == r.name.name) {
+            let first = first.span;
+            self.duplicate(&r.name, first, "robot");
+            return;
+        }
+        let robot = match &r.body {
+            ast::RobotBody::Block(entries) => {
+                let mut unused = Vec::new();
+                let mut lw = Lowerer::new(
+                    &mut self.diagnostics,
+                    &mut unused,
+                    self.world.gravity,
+                    &self.names,
+                );
+                robot::lower_block(&r.name, entries, &mut lw)
+            }
+            ast::RobotBody::Import(path) => {
+                self.push(
+                    Diagnostic::error(
+                        diag::codes::ROBOT_IMPORT,
+                        format!(
+                            "cannot read robot `{}` from \"{}\"",
+                            r.name.name, path.value
+                        ),
+                        path.span,
+                        "URDF import is not available here",
+                    )
+                    .with_help("declare the robot in a `robot NAME { ... }` block"),
+                );
+                None
+            }
+        };
+        self.robots.push((r.name.clone(), robot));
     }
 
     /// Every parameter's range, over its `learn` bounds.

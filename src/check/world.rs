@@ -8,7 +8,16 @@ use crate::graph::LearnSettings;
 use crate::sim::{self, N_JOINTS, N_LINKS, SimError, World};
 use crate::syntax::ast::{self, BinaryOp, ExprKind, Span, WorldValue};
 
-use super::expr::{Lowerer, joint_number, link_number};
+use super::expr::Lowerer;
+use crate::sim::names::Names;
+
+fn joint_number(name: &str) -> Option<u8> {
+    Names::hopper().joint(name)
+}
+
+fn link_number(name: &str) -> Option<u8> {
+    Names::hopper().link(name)
+}
 use super::fmt_num;
 use super::suggest::{self, Otherwise};
 
@@ -108,7 +117,7 @@ pub fn lower_world(blocks: &[&ast::WorldBlock], diagnostics: &mut Vec<Diagnostic
     let mut seen: HashMap<String, Span> = HashMap::new();
     let keys = world_keys();
     // World values are constants: they never create parameters, so the vector stays empty.
-    let mut lw = Lowerer::new(diagnostics, &mut params, world.gravity);
+    let mut lw = Lowerer::new(diagnostics, &mut params, world.gravity, Names::hopper());
     // `g` in later values means the gravity set here, so read `gravity` first.
     let mut entries: Vec<&ast::WorldEntry> = block.entries.iter().collect();
     entries.sort_by_key(|e| e.key_text() != "gravity");

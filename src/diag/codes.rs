@@ -82,10 +82,15 @@ codes! {
     EDGE_INTO_START = "EG136", "the start node is the to-point of an edge";
     DUPLICATE_LEARN_BLOCK = "EG137", "more than one `learn` block";
     INFINITE_LEARN_RANGE = "EG138", "a `learn` range is not finite";
+    UNKNOWN_ROBOT_PROPERTY = "EG139", "a link, joint or robot has no such property";
+    BAD_ROBOT_VALUE = "EG140", "a robot property has a bad value";
+    ROBOT_NOT_TREE = "EG141", "a robot's links and joints do not form a tree";
+    ROBOT_IMPORT = "EG142", "a robot file cannot be read";
 
     UNUSED_PORT = "EG200", "a port is not written by any control node";
     NEVER_ACTIVE = "EG201", "a control node cannot become active before the time limit";
     BEFORE_UNPREDICTED_EVENT = "EG202", "a point can be placed before the unpredicted event it hangs from";
+    ROBOT_IMPORT_PARTIAL = "EG203", "part of a robot file is not simulated";
   }
   Run {
     NAN_METRIC = "EX001", "a metric evaluates to NaN or an infinity";

@@ -8,6 +8,8 @@ use crate::syntax::ast::{
 
 use super::{INDENT, MAX_WIDTH};
 
+mod robot;
+
 /// One output line: its code, and a one-line trailing comment to align.
 #[derive(Default)]
 struct Line {
@@ -445,6 +447,7 @@ impl<'a> Printer<'a> {
     fn item(&mut self, item: &Item) {
         match item {
             Item::World(w) => self.world(w),
+            Item::Robot(r) => self.robot(r),
             Item::Port(p) => {
                 self.token(p.span.start, "port");
                 self.space();

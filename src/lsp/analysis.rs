@@ -153,7 +153,9 @@ impl Document {
                 }
                 Target::Point(node.to_string(), point.to_string())
             }
-            _ if crate::sim::names::describe(word).is_some() => Target::Name(word.to_string()),
+            _ if crate::sim::names::Names::hopper().describe(word).is_some() => {
+                Target::Name(word.to_string())
+            }
             _ => return None,
         };
         Some((span, target))
@@ -198,7 +200,7 @@ impl Document {
         let mut occ = Vec::new();
         for item in &self.file.items {
             match item {
-                Item::World(_) => {}
+                Item::World(_) | Item::Robot(_) => {}
                 Item::Port(p) => {
                     self.ports
                         .entry(p.name.name.clone())

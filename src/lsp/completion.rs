@@ -361,7 +361,8 @@ fn after_dot(doc: &Document, owner: &str) -> Vec<CompletionItem> {
             })
             .collect();
     }
-    names::quantities_of(owner)
+    names::Names::hopper()
+        .quantities_of(owner)
         .into_iter()
         .map(|q| {
             let meaning = q.meaning.replace("{}", owner);
@@ -417,8 +418,10 @@ fn node_item(d: &NodeDecl) -> CompletionItem {
 fn everything(doc: &Document) -> Vec<CompletionItem> {
     let mut items = nodes(doc, |_| true);
     items.extend(ports(doc));
-    for name in names::all_names() {
-        let detail = names::describe(&name).map(|(m, u)| format!("{m} [{u}]"));
+    for name in names::Names::hopper().all_names() {
+        let detail = names::Names::hopper()
+            .describe(&name)
+            .map(|(m, u)| format!("{m} [{u}]"));
         items.push(item(&name, CompletionItemKind::VARIABLE, detail));
     }
     for f in FUNCTIONS {

@@ -31,14 +31,16 @@ pub fn describe(doc: &Document, target: &Target) -> Option<String> {
         Target::Port(p) => {
             let decl = doc.ports.get(p)?;
             let joint = &decl.joint.name;
-            Some(match names::role(joint) {
+            Some(match names::Names::hopper().role(joint) {
                 Some(role) => format!("port `{p}` -> joint `{joint}` ({role})"),
                 None => format!("port `{p}` -> `{joint}` (not a joint of the hopper)"),
             })
         }
         Target::Name(n) => describe_name(n),
         Target::Link(l) => {
-            let role = names::role(l).filter(|_| l.starts_with('L'))?;
+            let role = names::Names::hopper()
+                .role(l)
+                .filter(|_| l.starts_with('L'))?;
             Some(format!("link `{l}` ({role})"))
         }
         Target::Primitive(p) => (p == "bell").then(|| {
@@ -102,7 +104,7 @@ fn describe_name(name: &str) -> Option<String> {
                 .into(),
         ),
         _ => {
-            let (meaning, unit) = names::describe(name)?;
+            let (meaning, unit) = names::Names::hopper().describe(name)?;
             Some(format!("`{name}`: {meaning} [{unit}]"))
         }
     }

@@ -18,6 +18,12 @@ pub fn outline(doc: &Document) -> Vec<DocumentSymbol> {
                 SymbolKind::NAMESPACE,
                 w.name.span,
             ),
+            Item::Robot(r) => (
+                r.name.name.clone(),
+                "robot",
+                SymbolKind::STRUCT,
+                r.name.span,
+            ),
             Item::Port(p) => (
                 p.name.name.clone(),
                 "port",

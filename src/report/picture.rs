@@ -30,7 +30,7 @@ pub fn link_segments(robot: &Robot, obs: &Observation) -> Vec<((f64, f64), (f64,
 /// A port as the pictures name it: `u1 -> J1 (hip)`.
 pub fn port_label(port: &OutputPort) -> String {
     let joint = format!("J{}", port.joint);
-    match names::role(&joint) {
+    match names::Names::hopper().role(&joint) {
         Some(role) => format!("{} -> {joint} ({role})", port.name),
         None => format!("{} -> {joint}", port.name),
     }

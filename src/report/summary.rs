@@ -55,9 +55,10 @@ pub fn stop_text(stop: &StopReason) -> String {
 /// The JSON summary of a run.
 pub fn to_json(program: &Program, episode: &Episode, motion: Motion) -> SimJson {
     let last = episode.trajectory.last().map(|s| s.obs).unwrap_or_default();
-    let final_state = names::all_names()
+    let final_state = names::Names::hopper()
+        .all_names()
         .into_iter()
-        .filter_map(|n| Some((n.clone(), last.get(names::resolve(&n)?))))
+        .filter_map(|n| Some((n.clone(), last.get(names::Names::hopper().resolve(&n)?))))
         .collect();
     let g = &program.graph;
     SimJson {
@@ -205,7 +206,7 @@ fn motion_text(out: &mut String, m: &Motion) {
         .unwrap();
     }
     for c in &m.contacts {
-        let role = names::role(&c.link).unwrap_or("");
+        let role = names::Names::hopper().role(&c.link).unwrap_or("");
         let when = if c.intervals.is_empty() {
             "never".to_string()
         } else {
@@ -221,7 +222,7 @@ fn motion_text(out: &mut String, m: &Motion) {
         writeln!(out, "  {} ({role}) on the trampoline: {when}", c.link).unwrap();
     }
     for e in &m.excursions {
-        let role = names::role(&e.joint).unwrap_or("");
+        let role = names::Names::hopper().role(&e.joint).unwrap_or("");
         if e.past > 0.0 {
             writeln!(
                 out,

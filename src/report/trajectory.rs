@@ -44,7 +44,11 @@ pub fn csv(program: &Program, episode: &Episode) -> std::io::Result<Vec<u8>> {
     let signals: Vec<Signal> = STATE_COLUMNS
         .iter()
         .chain(LATER_COLUMNS)
-        .map(|n| names::resolve(n).expect("the columns are state names"))
+        .map(|n| {
+            names::Names::hopper()
+                .resolve(n)
+                .expect("the columns are state names")
+        })
         .collect();
     let (first, later) = signals.split_at(STATE_COLUMNS.len());
     let mut buf = Vec::new();

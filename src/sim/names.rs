@@ -4,7 +4,9 @@
 //! values through it, and a test holds docs/language.md to it.
 
 use super::observe::{BodyQuantity, JointQuantity, LinkQuantity, Signal};
-use super::world::{N_JOINTS, N_LINKS};
+use std::sync::LazyLock;
+
+use super::robot::Robot;
 
 /// Who a state name belongs to: what is written before the dot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -142,94 +144,158 @@ pub const TRAMPOLINE: &str = "tramp";
 pub const COM: &str = "com";
 pub const MOMENTUM: &str = "mom";
 
-/// `Lk` -> k when k is a link number.
-pub fn link_number(name: &str) -> Option<u8> {
-    let k: usize = name.strip_prefix('L')?.parse().ok()?;
-    (k < N_LINKS && name.len() == 2).then_some(k as u8)
+/// One link or joint: its name and role.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Part {
+    pub name: String,
+    pub role: Option<String>,
 }
 
-/// `Jk` -> k when k is a joint number (1-based).
-pub fn joint_number(name: &str) -> Option<u8> {
-    let k: usize = name.strip_prefix('J')?.parse().ok()?;
-    ((1..=N_JOINTS).contains(&k) && name.len() == 2).then_some(k as u8)
+/// The state names of one robot: the rows of [`QUANTITIES`] for each of its links and
+/// joints. Link `k` is `Signal::Link(k, ..)`; joint `k` (1-based: the joint above link
+/// `k`, `robot.joints[k - 1]`) is `Signal::Joint(k, ..)`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Names {
+    pub links: Vec<Part>,
+    pub joints: Vec<Part>,
 }
 
-/// The owner written before a dot (`L0`, `J2`, `tramp`, `com`, `mom`).
-fn owner_of(who: &str) -> Option<Owner> {
-    Some(if link_number(who).is_some() {
-        Link
-    } else if joint_number(who).is_some() {
-        Joint
-    } else {
-        match who {
+impl Default for Names {
+    fn default() -> Self {
+        Names::hopper().clone()
+    }
+}
+
+impl Names {
+    /// The names of `robot`'s links and joints.
+    pub fn of(robot: &Robot) -> Names {
+        let part = |name: &str, role: &Option<String>| Part {
+            name: name.to_string(),
+            role: role.clone(),
+        };
+        Names {
+            links: robot.links.iter().map(|l| part(&l.name, &l.role)).collect(),
+            joints: robot
+                .joints
+                .iter()
+                .map(|j| part(&j.name, &j.role))
+                .collect(),
+        }
+    }
+
+    /// The thesis' hopper: L0..L3 and J1..J3.
+    pub fn hopper() -> &'static Names {
+        static HOPPER: LazyLock<Names> = LazyLock::new(|| {
+            let parts = |list: &[(&str, &str)]| {
+                list.iter()
+                    .map(|(n, r)| Part {
+                        name: n.to_string(),
+                        role: Some(r.to_string()),
+                    })
+                    .collect()
+            };
+            Names {
+                links: parts(LINKS),
+                joints: parts(JOINTS),
+            }
+        });
+        &HOPPER
+    }
+
+    /// The index of the link called `name`.
+    pub fn link(&self, name: &str) -> Option<u8> {
+        let k = self.links.iter().position(|p| p.name == name)?;
+        u8::try_from(k).ok()
+    }
+
+    /// The 1-based number of the joint called `name`.
+    pub fn joint(&self, name: &str) -> Option<u8> {
+        let k = self.joints.iter().position(|p| p.name == name)?;
+        u8::try_from(k + 1).ok()
+    }
+
+    /// The owner written before a dot (`L0`, `J2`, `tramp`, `com`, `mom`).
+    fn owner_of(&self, who: &str) -> Option<Owner> {
+        Some(match who {
             TRAMPOLINE => Trampoline,
             COM => Com,
             MOMENTUM => Momentum,
+            _ if self.link(who).is_some() => Link,
+            _ if self.joint(who).is_some() => Joint,
             _ => return None,
-        }
-    })
-}
-
-/// Split a full name into its owner, the text before the dot, and its row.
-fn lookup(name: &str) -> Option<(&str, &'static Quantity)> {
-    let (owner, who, quantity) = match name.split_once('.') {
-        None => (Global, "", name),
-        Some((who, quantity)) => (owner_of(who)?, who, quantity),
-    };
-    let row = QUANTITIES
-        .iter()
-        .find(|r| r.owner == owner && r.name == quantity)?;
-    Some((who, row))
-}
-
-/// The signal a full state name reads: `L0.vz` -> `Signal::Link(0, Vz)`.
-pub fn resolve(name: &str) -> Option<Signal> {
-    let (who, row) = lookup(name)?;
-    Some(match row.reads {
-        Reads::Fixed(s) => s,
-        Reads::Link(q) => Signal::Link(link_number(who)?, q),
-        Reads::Joint(q) => Signal::Joint(joint_number(who)?, q),
-    })
-}
-
-/// A state name's meaning and unit: `L0.vz` -> ("vertical velocity of link L0's centre
-/// of mass", "m/s").
-pub fn describe(name: &str) -> Option<(String, &'static str)> {
-    let (who, row) = lookup(name)?;
-    Some((row.meaning.replace("{}", who), row.unit))
-}
-
-/// The quantities after `who.`: a link's, a joint's, the trampoline's, `com`'s or `mom`'s.
-pub fn quantities_of(who: &str) -> Vec<&'static Quantity> {
-    match owner_of(who) {
-        Some(owner) => QUANTITIES.iter().filter(|r| r.owner == owner).collect(),
-        None => Vec::new(),
+        })
     }
-}
 
-/// Every full state name (`t`, `L0.x`, ..., `tramp.vz`, `com.x`, ..., `mom.wz`).
-pub fn all_names() -> Vec<String> {
-    let mut names = Vec::new();
-    for row in QUANTITIES {
-        match row.owner {
-            Global => names.push(row.name.to_string()),
-            Link => names.extend(LINKS.iter().map(|(l, _)| format!("{l}.{}", row.name))),
-            Joint => names.extend(JOINTS.iter().map(|(j, _)| format!("{j}.{}", row.name))),
-            Trampoline => names.push(format!("{TRAMPOLINE}.{}", row.name)),
-            Com => names.push(format!("{COM}.{}", row.name)),
-            Momentum => names.push(format!("{MOMENTUM}.{}", row.name)),
+    /// Split a full name into the text before the dot and its row.
+    fn lookup<'n>(&self, name: &'n str) -> Option<(&'n str, &'static Quantity)> {
+        let (owner, who, quantity) = match name.split_once('.') {
+            None => (Global, "", name),
+            Some((who, quantity)) => (self.owner_of(who)?, who, quantity),
+        };
+        let row = QUANTITIES
+            .iter()
+            .find(|r| r.owner == owner && r.name == quantity)?;
+        Some((who, row))
+    }
+
+    /// The signal a full state name reads: `L0.vz` -> `Signal::Link(0, Vz)`.
+    pub fn resolve(&self, name: &str) -> Option<Signal> {
+        let (who, row) = self.lookup(name)?;
+        Some(match row.reads {
+            Reads::Fixed(s) => s,
+            Reads::Link(q) => Signal::Link(self.link(who)?, q),
+            Reads::Joint(q) => Signal::Joint(self.joint(who)?, q),
+        })
+    }
+
+    /// A state name's meaning and unit: `L0.vz` -> ("vertical velocity of link L0's
+    /// centre of mass", "m/s").
+    pub fn describe(&self, name: &str) -> Option<(String, &'static str)> {
+        let (who, row) = self.lookup(name)?;
+        Some((row.meaning.replace("{}", who), row.unit))
+    }
+
+    /// The quantities after `who.`: a link's, a joint's, the trampoline's, `com`'s or
+    /// `mom`'s.
+    pub fn quantities_of(&self, who: &str) -> Vec<&'static Quantity> {
+        match self.owner_of(who) {
+            Some(owner) => QUANTITIES.iter().filter(|r| r.owner == owner).collect(),
+            None => Vec::new(),
         }
     }
-    names
-}
 
-/// A link's or joint's role (`L3` -> "foot", `J1` -> "hip").
-pub fn role(who: &str) -> Option<&'static str> {
-    LINKS
-        .iter()
-        .chain(JOINTS)
-        .find(|(n, _)| *n == who)
-        .map(|(_, r)| *r)
+    /// Every full state name (`t`, `L0.x`, ..., `tramp.vz`, `com.x`, ..., `mom.wz`).
+    pub fn all_names(&self) -> Vec<String> {
+        let mut names = Vec::new();
+        for row in QUANTITIES {
+            match row.owner {
+                Global => names.push(row.name.to_string()),
+                Link => names.extend(
+                    self.links
+                        .iter()
+                        .map(|l| format!("{}.{}", l.name, row.name)),
+                ),
+                Joint => names.extend(
+                    self.joints
+                        .iter()
+                        .map(|j| format!("{}.{}", j.name, row.name)),
+                ),
+                Trampoline => names.push(format!("{TRAMPOLINE}.{}", row.name)),
+                Com => names.push(format!("{COM}.{}", row.name)),
+                Momentum => names.push(format!("{MOMENTUM}.{}", row.name)),
+            }
+        }
+        names
+    }
+
+    /// A link's or joint's role (`L3` -> "foot", `J1` -> "hip").
+    pub fn role(&self, who: &str) -> Option<&str> {
+        self.links
+            .iter()
+            .chain(&self.joints)
+            .find(|p| p.name == who)
+            .and_then(|p| p.role.as_deref())
+    }
 }
 
 #[cfg(test)]
@@ -238,15 +304,18 @@ mod tests {
 
     #[test]
     fn every_name_resolves_to_a_distinct_signal() {
-        let names = all_names();
+        let h = Names::hopper();
+        let names = h.all_names();
         let mut seen = std::collections::HashSet::new();
         for n in &names {
-            let s = resolve(n).unwrap_or_else(|| panic!("`{n}` does not resolve"));
+            let s = h
+                .resolve(n)
+                .unwrap_or_else(|| panic!("`{n}` does not resolve"));
             assert!(
                 seen.insert(s),
                 "`{n}` reads the same signal as another name"
             );
-            assert!(describe(n).is_some(), "`{n}` has no meaning");
+            assert!(h.describe(n).is_some(), "`{n}` has no meaning");
         }
         assert_eq!(names.len(), 4 + 4 * 18 + 3 * 3 + 2 + 6 + 3);
     }
@@ -256,7 +325,7 @@ mod tests {
         for n in [
             "L4.x", "J0.q", "J4.q", "L0.q", "J1.x", "tramp.x", "com.q", "mom.x", "L00.x", "x",
         ] {
-            assert_eq!(resolve(n), None, "{n}");
+            assert_eq!(Names::hopper().resolve(n), None, "{n}");
         }
     }
 }

@@ -60,14 +60,62 @@ impl Pose {
 /// The shape of a contact body, centred on its pose's origin.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Geometry {
-    Sphere { radius: f64 },
+    Sphere {
+        radius: f64,
+    },
     /// Along the shape frame's z axis.
-    Cylinder { radius: f64, length: f64 },
+    Cylinder {
+        radius: f64,
+        length: f64,
+    },
     /// A cylinder with hemispherical caps; `length` is the distance between the caps'
     /// centres, along z.
-    Capsule { radius: f64, length: f64 },
+    Capsule {
+        radius: f64,
+        length: f64,
+    },
     /// Full edge lengths along x, y, z.
-    Box { size: Vector3<f64> },
+    Box {
+        size: Vector3<f64>,
+    },
+}
+
+impl Geometry {
+    /// The inertia of a solid of this shape and `mass` about its centre, shape axes.
+    /// The cylinder is thesis eq. E.1 (with d = 2r).
+    pub fn solid_inertia(&self, mass: f64) -> Matrix3<f64> {
+        let m = mass;
+        let d = match *self {
+            Geometry::Sphere { radius } => {
+                let i = 0.4 * m * radius * radius;
+                Vector3::new(i, i, i)
+            }
+            Geometry::Cylinder { radius, length } => {
+                let d = 2.0 * radius;
+                let across = m * (0.75 * d * d + length * length) / 12.0;
+                Vector3::new(across, across, m * d * d / 8.0)
+            }
+            Geometry::Capsule { radius, length } => {
+                // A cylinder of `length` and two hemispheres, sharing the mass by volume.
+                let r = radius;
+                let (vc, vs) = (
+                    std::f64::consts::PI * r * r * length,
+                    4.0 / 3.0 * std::f64::consts::PI * r * r * r,
+                );
+                let (mc, ms) = (m * vc / (vc + vs), m * vs / (vc + vs));
+                let axial = mc * r * r / 2.0 + 0.4 * ms * r * r;
+                let h = length / 2.0;
+                let across = mc * (3.0 * r * r + length * length) / 12.0
+                    + ms * (0.4 * r * r + h * h + 0.75 * h * r);
+                Vector3::new(across, across, axial)
+            }
+            Geometry::Box { size } => {
+                let (x, y, z) = (size.x * size.x, size.y * size.y, size.z * size.z);
+                Vector3::new(m * (y + z) / 12.0, m * (x + z) / 12.0, m * (x + y) / 12.0)
+            }
+        };
+        Matrix3::from_diagonal(&d)
+    }
 }
 
 /// One contact body of a link.
@@ -240,7 +288,9 @@ impl Robot {
                 }
             }
             if !joint.initial_position().is_finite() {
-                return Err(format!("joint `{name}`: the initial position must be finite"));
+                return Err(format!(
+                    "joint `{name}`: the initial position must be finite"
+                ));
             }
         }
         Ok(())

@@ -41,6 +41,7 @@ pub struct Comment {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Item {
     World(WorldBlock),
+    Robot(RobotDecl),
     Port(PortDecl),
     Start(StartDecl),
     Event(EventDecl),
@@ -55,6 +56,7 @@ impl Item {
     pub fn span(&self) -> Span {
         match self {
             Item::World(x) => x.span,
+            Item::Robot(x) => x.span,
             Item::Port(x) => x.span,
             Item::Start(x) => x.span,
             Item::Event(x) | Item::End(x) => x.span,
@@ -104,6 +106,93 @@ pub enum WorldValue {
     Range(Expr, Expr, Span),
     /// `off`
     Off(Span),
+}
+
+/// `robot NAME from "PATH";` or `robot NAME { ENTRY ... }`
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotDecl {
+    pub name: Ident,
+    pub body: RobotBody,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum RobotBody {
+    /// `from "PATH.urdf"`: the path as written, relative to the file.
+    Import(StrLit),
+    /// `{ ... }`
+    Block(Vec<RobotEntry>),
+}
+
+/// One entry of a robot block.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RobotEntry {
+    /// `base = fixed;`
+    Setting(WorldEntry),
+    /// `link NAME ["role"] (PROPERTY, ...);`
+    Link(LinkEntry),
+    /// `joint NAME ["role"]: PARENT -> CHILD (PROPERTY, ...);`
+    Joint(JointEntry),
+}
+
+impl RobotEntry {
+    pub fn span(&self) -> Span {
+        match self {
+            RobotEntry::Setting(e) => e.span,
+            RobotEntry::Link(e) => e.span,
+            RobotEntry::Joint(e) => e.span,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkEntry {
+    pub name: Ident,
+    pub label: Option<StrLit>,
+    pub properties: Vec<Property>,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointEntry {
+    pub name: Ident,
+    pub label: Option<StrLit>,
+    pub parent: Ident,
+    pub child: Ident,
+    pub properties: Vec<Property>,
+    pub span: Span,
+}
+
+/// `mass: 2.1`, `axis: [0, 1, 0]`, `shape: cylinder(0.05, 0.7) at [0, 0, -0.35]`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Property {
+    pub name: Ident,
+    pub value: PropertyValue,
+    /// `at [x, y, z]`
+    pub at: Option<Vector>,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum PropertyValue {
+    Expr(Expr),
+    Vector(Vector),
+}
+
+impl PropertyValue {
+    pub fn span(&self) -> Span {
+        match self {
+            PropertyValue::Expr(e) => e.span,
+            PropertyValue::Vector(v) => v.span,
+        }
+    }
+}
+
+/// `[e, e, ...]`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Vector {
+    pub items: Vec<Expr>,
+    pub span: Span,
 }
 
 /// `port NAME -> JOINT;`

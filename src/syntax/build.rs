@@ -7,9 +7,10 @@ use pest::iterators::Pair;
 use pest::pratt_parser::{Assoc, Op, PrattParser};
 
 use super::ast::{
-    Arg, BinaryOp, ControlDecl, EdgeDecl, EventDecl, Expr, ExprKind, Ident, Item, LearnBlock,
-    LearnEntry, MaximizeDecl, PointRef, PortDecl, Span, StartDecl, StrLit, SyntaxError,
-    SyntaxErrorKind, UnaryOp, WorldBlock, WorldEntry, WorldValue,
+    Arg, BinaryOp, ControlDecl, EdgeDecl, EventDecl, Expr, ExprKind, Ident, Item, JointEntry,
+    LearnBlock, LearnEntry, LinkEntry, MaximizeDecl, PointRef, PortDecl, Property, PropertyValue,
+    RobotBody, RobotDecl, RobotEntry, Span, StartDecl, StrLit, SyntaxError, SyntaxErrorKind,
+    UnaryOp, Vector, WorldBlock, WorldEntry, WorldValue,
 };
 use super::parser::{Rule, internal};
 
@@ -62,6 +63,10 @@ fn parts<'i>(pair: Pair<'i, Rule>) -> impl Iterator<Item = Pair<'i, Rule>> {
                 | Rule::lbrace
                 | Rule::rbrace
                 | Rule::kw_world
+                | Rule::kw_robot
+                | Rule::kw_from
+                | Rule::kw_link
+                | Rule::kw_joint
                 | Rule::kw_port
                 | Rule::kw_start
                 | Rule::kw_event
@@ -98,6 +103,26 @@ pub(super) fn build_item(pair: Pair<'_, Rule>, base: usize) -> Built<Item> {
             Item::World(WorldBlock {
                 name,
                 entries,
+                span,
+            })
+        }
+        Rule::robot_import => {
+            let name = ident(&next(&mut it, span)?, base);
+            let path = build_label(next(&mut it, span)?, base);
+            Item::Robot(RobotDecl {
+                name,
+                body: RobotBody::Import(path),
+                span,
+            })
+        }
+        Rule::robot_block => {
+            let name = ident(&next(&mut it, span)?, base);
+            let entries = it
+                .map(|e| build_robot_entry(e, base))
+                .collect::<Built<Vec<_>>>()?;
+            Item::Robot(RobotDecl {
+                name,
+                body: RobotBody::Block(entries),
                 span,
             })
         }
@@ -247,6 +272,76 @@ pub(super) fn build_world_entry(pair: Pair<'_, Rule>, base: usize) -> Built<Worl
         _ => WorldValue::Expr(build_expr(v, base)?),
     };
     Ok(WorldEntry { key, value, span })
+}
+
+/// One entry of a robot block (the `robot_entry` pair).
+pub(super) fn build_robot_entry(pair: Pair<'_, Rule>, base: usize) -> Built<RobotEntry> {
+    let outer = span_of(&pair, base);
+    let pair = next(&mut pair.into_inner(), outer)?;
+    let span = span_of(&pair, base);
+    let rule = pair.as_rule();
+    if rule == Rule::world_entry {
+        return build_world_entry(pair, base).map(RobotEntry::Setting);
+    }
+    let mut it = parts(pair).peekable();
+    let name = ident(&next(&mut it, span)?, base);
+    let label = match it.peek() {
+        Some(p) if p.as_rule() == Rule::label => Some(build_label(next(&mut it, span)?, base)),
+        _ => None,
+    };
+    let ends = if rule == Rule::joint_entry {
+        let parent = ident(&next(&mut it, span)?, base);
+        let child = ident(&next(&mut it, span)?, base);
+        Some((parent, child))
+    } else {
+        None
+    };
+    let properties = parts(next(&mut it, span)?)
+        .map(|p| build_property(p, base))
+        .collect::<Built<Vec<_>>>()?;
+    Ok(match ends {
+        Some((parent, child)) => RobotEntry::Joint(JointEntry {
+            name,
+            label,
+            parent,
+            child,
+            properties,
+            span,
+        }),
+        None => RobotEntry::Link(LinkEntry {
+            name,
+            label,
+            properties,
+            span,
+        }),
+    })
+}
+
+fn build_property(pair: Pair<'_, Rule>, base: usize) -> Built<Property> {
+    let span = span_of(&pair, base);
+    let mut it = parts(pair);
+    let name = ident(&next(&mut it, span)?, base);
+    let v = next(&mut it, span)?;
+    let value = if v.as_rule() == Rule::vector {
+        PropertyValue::Vector(build_vector(v, base)?)
+    } else {
+        PropertyValue::Expr(build_expr(v, base)?)
+    };
+    let at = it.next().map(|v| build_vector(v, base)).transpose()?;
+    Ok(Property {
+        name,
+        value,
+        at,
+        span,
+    })
+}
+
+fn build_vector(pair: Pair<'_, Rule>, base: usize) -> Built<Vector> {
+    let span = span_of(&pair, base);
+    let items = parts(pair)
+        .map(|e| build_expr(e, base))
+        .collect::<Built<Vec<_>>>()?;
+    Ok(Vector { items, span })
 }
 
 pub(super) fn build_point(pair: Pair<'_, Rule>, base: usize) -> PointRef {

@@ -16,8 +16,10 @@ pub(crate) enum Role {
 }
 
 /// Every word that is not a name.
-pub(crate) const KEYWORDS: [(&str, Role); 17] = [
+pub(crate) const KEYWORDS: [(&str, Role); 19] = [
     ("world", Role::Statement),
+    ("robot", Role::Statement),
+    ("from", Role::Inner),
     ("port", Role::Statement),
     ("start", Role::Statement),
     ("event", Role::Statement),

@@ -6,11 +6,12 @@ use pest::Parser as _;
 use pest::error::{ErrorVariant, InputLocation};
 
 use super::ast::{
-    DeclKind, Declared, Expr, File, Ident, Item, LearnBlock, Limit, PointRef, Salvaged, Span,
-    SyntaxError, SyntaxErrorKind, Unclosed, WorldBlock,
+    DeclKind, Declared, Expr, File, Ident, Item, LearnBlock, Limit, PointRef, RobotBody, RobotDecl,
+    Salvaged, Span, SyntaxError, SyntaxErrorKind, Unclosed, WorldBlock,
 };
 use super::build::{
-    build_expr, build_item, build_learn_entry, build_point, build_world_entry, ident,
+    build_expr, build_item, build_learn_entry, build_point, build_robot_entry, build_world_entry,
+    ident,
 };
 use super::{keywords, scan};
 
@@ -252,6 +253,31 @@ struct Block {
 /// `world NAME { ... }` or `learn { ... }` at `start`, entry by entry. `None` when no
 /// block header is there (or the statement breaks a limit): the caller then reports
 /// the statement as a whole.
+/// The statements parsed entry by entry.
+#[derive(Clone, Copy)]
+enum BlockKind {
+    World,
+    Learn,
+    Robot,
+}
+
+impl BlockKind {
+    fn head(self) -> Rule {
+        match self {
+            BlockKind::World => Rule::world_head_here,
+            BlockKind::Learn => Rule::learn_head_here,
+            BlockKind::Robot => Rule::robot_head_here,
+        }
+    }
+    fn entry(self) -> Rule {
+        match self {
+            BlockKind::World => Rule::world_entry_here,
+            BlockKind::Learn => Rule::learn_entry_here,
+            BlockKind::Robot => Rule::robot_entry_here,
+        }
+    }
+}
+
 fn parse_block(
     source: &str,
     start: usize,
@@ -265,19 +291,16 @@ fn parse_block(
     // brackets ends every statement, and an error is then found in time linear in
     // the statement, not in the rest of the file.
     let rest = &source[start..extent.end];
-    let (is_world, head) = if rest.starts_with("world") {
-        (
-            true,
-            EventGraphParser::parse(Rule::world_head_here, rest).ok()?,
-        )
+    let kind = if rest.starts_with("world") {
+        BlockKind::World
     } else if rest.starts_with("learn") {
-        (
-            false,
-            EventGraphParser::parse(Rule::learn_head_here, rest).ok()?,
-        )
+        BlockKind::Learn
+    } else if rest.starts_with("robot") {
+        BlockKind::Robot
     } else {
         return None;
     };
+    let head = EventGraphParser::parse(kind.head(), rest).ok()?;
     let head = head.into_iter().next()?;
     let name = head
         .clone()
@@ -288,6 +311,7 @@ fn parse_block(
     let mut errors = Vec::new();
     let mut world_entries = Vec::new();
     let mut learn_entries = Vec::new();
+    let mut robot_entries = Vec::new();
     let end = loop {
         let before = pos;
         pos = scan::skip_trivia(source, pos);
@@ -315,11 +339,7 @@ fn parse_block(
         }
         let entry = scan::entry_extent(source, pos);
         let statement = Span::new(pos, trim_end(source, pos, entry.end, comments));
-        let rule = if is_world {
-            Rule::world_entry_here
-        } else {
-            Rule::learn_entry_here
-        };
+        let rule = kind.entry();
         let parsed = EventGraphParser::parse(rule, &source[pos..entry.end])
             .ok()
             .and_then(|pairs| pairs.into_iter().next())
@@ -331,10 +351,10 @@ fn parse_block(
         let built = match parsed {
             Some(pair) => {
                 let end = pos + pair.as_span().end();
-                let result = if is_world {
-                    build_world_entry(pair, pos).map(|e| world_entries.push(e))
-                } else {
-                    build_learn_entry(pair, pos).map(|e| learn_entries.push(e))
+                let result = match kind {
+                    BlockKind::World => build_world_entry(pair, pos).map(|e| world_entries.push(e)),
+                    BlockKind::Learn => build_learn_entry(pair, pos).map(|e| learn_entries.push(e)),
+                    BlockKind::Robot => build_robot_entry(pair, pos).map(|e| robot_entries.push(e)),
                 };
                 result.map(|()| end).map_err(|mut e| {
                     e.statement = statement;
@@ -356,14 +376,19 @@ fn parse_block(
         pos = advance(source, pos, end);
     };
     let span = Span::new(start, end);
-    let item = match (is_world, name) {
-        (true, Some(name)) => Item::World(WorldBlock {
+    let item = match (kind, name) {
+        (BlockKind::World, Some(name)) => Item::World(WorldBlock {
             name,
             entries: world_entries,
             span,
         }),
-        (true, None) => return None,
-        (false, _) => Item::Learn(LearnBlock {
+        (BlockKind::Robot, Some(name)) => Item::Robot(RobotDecl {
+            name,
+            body: RobotBody::Block(robot_entries),
+            span,
+        }),
+        (BlockKind::World | BlockKind::Robot, None) => return None,
+        (BlockKind::Learn, _) => Item::Learn(LearnBlock {
             entries: learn_entries,
             span,
         }),
@@ -459,6 +484,10 @@ fn describe(rule: Rule) -> &'static str {
         Rule::lbrace => "`{`",
         Rule::rbrace => "`}`",
         Rule::kw_world => "`world`",
+        Rule::kw_robot => "`robot`",
+        Rule::kw_from => "`from`",
+        Rule::kw_link => "`link`",
+        Rule::kw_joint => "`joint`",
         Rule::kw_port => "`port`",
         Rule::kw_start => "`start`",
         Rule::kw_event => "`event`",
@@ -479,6 +508,9 @@ fn describe(rule: Rule) -> &'static str {
         Rule::arg => "an argument (`name: value`)",
         Rule::label | Rule::string_inner => "a label string",
         Rule::range => "a range `[lo, hi]`",
+        Rule::vector => "a vector `[x, y, z]`",
+        Rule::property => "a property (`name: value`)",
+        Rule::properties => "`(`",
         Rule::off => "`off`",
         Rule::word => "a value",
         Rule::expr
@@ -515,8 +547,14 @@ fn describe(rule: Rule) -> &'static str {
         | Rule::maximize_decl
         | Rule::learn_block
         | Rule::world_head_here
-        | Rule::learn_head_here => "a statement",
+        | Rule::learn_head_here
+        | Rule::robot_head_here
+        | Rule::robot_import
+        | Rule::robot_block => "a statement",
         Rule::world_entry_here | Rule::learn_entry_here => "a key",
+        Rule::robot_entry_here | Rule::robot_entry => "`link`, `joint` or a key",
+        Rule::link_entry => "a link",
+        Rule::joint_entry => "a joint",
         Rule::EOI => "the end of the file",
         // Silent rules never appear in errors; named for completeness.
         Rule::WHITESPACE | Rule::COMMENT | Rule::line_comment | Rule::block_comment => "a comment",
