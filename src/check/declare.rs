@@ -35,12 +35,15 @@ impl Checker {
                                     p.name.name, p.joint.name
                                 ),
                                 p.joint.span,
-                                "not a joint of the hopper",
+                                format!("not a joint of {}", self.names.robot_phrase()),
                             )
                             .with_help(suggest::help(
                                 &p.joint.name,
-                                ["J1", "J2", "J3"],
-                                Otherwise::List("the hopper's joints are"),
+                                self.names.joints.iter().map(|j| j.name.as_str()),
+                                Otherwise::List(&format!(
+                                    "{}'s joints are",
+                                    self.names.robot_phrase()
+                                )),
                             )),
                         );
                     }

@@ -85,6 +85,21 @@ fn state_names(names: &Names) -> Vec<String> {
     v
 }
 
+/// What the state names are, in one line, for a help.
+fn state_name_summary(names: &Names) -> String {
+    if names == Names::hopper() {
+        return "state names are `t`, `Lk.x`..`Lk.R33`, `Jk.q`, `Jk.dq`, `Jk.u`, `tramp.z`, `tramp.vz`, `height`, `top`, `clearance`, `com.x`..`com.vz`, `mom.wx`..`mom.wz`".to_string();
+    }
+    let list = |parts: &[crate::sim::names::Part]| {
+        parts.iter().map(|p| format!("`{}`", p.name)).collect::<Vec<_>>().join(", ")
+    };
+    format!(
+        "state names are `t`, `LINK.x`..`LINK.R33`, `JOINT.q`, `JOINT.dq`, `JOINT.u`, `tramp.z`, `tramp.vz`, `height`, `top`, `clearance`, `com.x`..`com.vz`, `mom.wx`..`mom.wz`, for the links {} and the joints {}",
+        list(&names.links),
+        list(&names.joints)
+    )
+}
+
 const FUNCTIONS: &[&str] = &[
     "sqrt", "abs", "sin", "cos", "tan", "exp", "ln", "min", "max", "clamp", "norm", "contact",
     "if", "ever", "always", "max_ever", "min_ever",
@@ -260,7 +275,7 @@ impl<'a> Lowerer<'a> {
             let help = suggest::help(
                 &written,
                 names.iter().map(String::as_str),
-                Otherwise::Say("state names are `t`, `Lk.x`..`Lk.R33`, `Jk.q`, `Jk.dq`, `Jk.u`, `tramp.z`, `tramp.vz`, `height`, `top`, `clearance`, `com.x`..`com.vz`, `mom.wx`..`mom.wz`".to_string()),
+                Otherwise::Say(state_name_summary(self.names)),
             );
             self.diagnostics.push(
                 Diagnostic::error(

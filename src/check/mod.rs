@@ -207,7 +207,17 @@ impl Checker {
                 _ => {}
             }
         }
-        self.world = world::lower_world(&worlds, &mut self.diagnostics);
+        let robots: Vec<&str> = self.robots.iter().map(|(n, _)| n.name.as_str()).collect();
+        self.world = world::lower_world(&worlds, &robots, &mut self.diagnostics);
+        let selected = worlds.first().and_then(|w| self.robots.iter().find(|(n, _)| n.name == w.name.name));
+        if let Some((_, robot)) = selected {
+            // A robot with an error has no names yet: every later name error would be
+            // a cascade of it, so it keeps the hopper's (never simulated: the file has
+            // an error).
+            if let Some(robot) = robot {
+                self.names = crate::sim::names::Names::of(robot);
+            }
+        }
         self.declare(file);
         self.lower_items(file);
         self.excuse_broken_edges(file);

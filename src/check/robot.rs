@@ -509,6 +509,8 @@ fn lower_link(l: &LinkEntry, lw: &mut Lowerer) -> Link {
     match (inertia, first) {
         (Some(i), _) => link.inertia = i,
         (None, Some(s)) => link.inertia = s.geometry.solid_inertia(link.mass),
+        // A shape that did not lower has been reported already.
+        (None, None) if l.properties.iter().any(|p| p.name.name == "shape") => {}
         (None, None) => lw.diagnostics.push(
             Diagnostic::error(codes::BAD_ROBOT_VALUE, format!("link `{}` has neither a shape nor an inertia", l.name.name), l.name.span, "its inertia is unknown")
                 .with_help("give it a `shape: ...` (its inertia is then the solid shape's) or `inertia: [ixx, iyy, izz]`"),

@@ -81,7 +81,12 @@ impl Need {
 const WORLDS: &[&str] = &["hopper"];
 
 /// Fill a [`World`] from the file's world block (the default world if there is none).
-pub fn lower_world(blocks: &[&ast::WorldBlock], diagnostics: &mut Vec<Diagnostic>) -> World {
+/// `robots` are the names of the robots the file declares: a world may run one of them.
+pub fn lower_world(
+    blocks: &[&ast::WorldBlock],
+    robots: &[&str],
+    diagnostics: &mut Vec<Diagnostic>,
+) -> World {
     let mut params = Vec::new();
     let mut world = World::default();
     let Some(block) = blocks.first() else {
@@ -98,6 +103,9 @@ pub fn lower_world(blocks: &[&ast::WorldBlock], diagnostics: &mut Vec<Diagnostic
             .with_secondary(block.name.span, "first world")
             .with_help("a file runs in one world; merge the settings into the first block"),
         );
+    }
+    if robots.contains(&block.name.name.as_str()) {
+        return world;
     }
     if !WORLDS.contains(&block.name.name.as_str()) {
         diagnostics.push(

@@ -156,6 +156,8 @@ pub struct Part {
 /// `k`, `robot.joints[k - 1]`) is `Signal::Joint(k, ..)`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Names {
+    /// The robot's name (`hopper`).
+    pub robot: String,
     pub links: Vec<Part>,
     pub joints: Vec<Part>,
 }
@@ -174,6 +176,7 @@ impl Names {
             role: role.clone(),
         };
         Names {
+            robot: robot.name.clone(),
             links: robot.links.iter().map(|l| part(&l.name, &l.role)).collect(),
             joints: robot
                 .joints
@@ -195,11 +198,21 @@ impl Names {
                     .collect()
             };
             Names {
+                robot: "hopper".to_string(),
                 links: parts(LINKS),
                 joints: parts(JOINTS),
             }
         });
         &HOPPER
+    }
+
+    /// "the hopper", "robot `arm`": the robot as a message names it.
+    pub fn robot_phrase(&self) -> String {
+        if self.robot == "hopper" {
+            "the hopper".to_string()
+        } else {
+            format!("robot `{}`", self.robot)
+        }
     }
 
     /// The index of the link called `name`.
