@@ -25,6 +25,7 @@ pub mod report;
 pub mod sim;
 pub mod syntax;
 mod testgen;
+pub mod urdf;
 
 /// The `egc` command line (the binary is this one call).
 pub use cli::main as run_cli;

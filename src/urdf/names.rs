@@ -1,0 +1,36 @@
+//! Link and joint names become state names (`LINK.x`, `JOINT.q`), so they must be names
+//! of the EventGraph language: `[A-Za-z_][A-Za-z0-9_]*` and not a keyword. The parser
+//! decides, so that this stays the language's one definition of a name.
+
+use crate::syntax::ast::ExprKind;
+use crate::syntax::parse_expr;
+
+/// Whether `word` is a name in the EventGraph language.
+pub(super) fn is_name(word: &str) -> bool {
+    let mut chars = word.chars();
+    let well_spelled = chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
+    // A keyword does not parse as a lone name (`true` is a literal, `end` an error).
+    well_spelled
+        && parse_expr(word).is_ok_and(
+            |e| matches!(&e.kind, ExprKind::Name(parts) if parts.len() == 1 && parts[0].name == word),
+        )
+}
+
+/// A name close to `word`: other characters become `_`, a leading digit gets a `_`
+/// before it, a keyword gets one after it.
+pub(super) fn suggest(word: &str) -> String {
+    let mut name: String = word
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    if !name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
+        name.insert(0, '_');
+    }
+    if !is_name(&name) {
+        name.push('_');
+    }
+    name
+}

@@ -1,0 +1,524 @@
+//! The URDF text as an XML tree with positions: where each link and joint is written,
+//! the checks that give `urdf-rs`'s rejections a place in the file, and the warnings for
+//! what the simulator leaves out.
+
+use std::ops::Range;
+
+use roxmltree::{Document, Node};
+
+use super::UrdfDiagnostic;
+
+/// Parses the XML (not yet the URDF); a malformed file is an error at the place the XML
+/// parser stopped.
+pub(super) fn parse(text: &str) -> Result<Document<'_>, UrdfDiagnostic> {
+    let options = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..roxmltree::ParsingOptions::default()
+    };
+    Document::parse_with_options(text, options).map_err(|e| {
+        let pos = e.pos();
+        let at = byte_offset(text, pos.row, pos.col);
+        let end = text[at..].chars().next().map_or(at, |c| at + c.len_utf8());
+        UrdfDiagnostic::new(format!("malformed XML: {e}"), at..end, "here")
+    })
+}
+
+/// The byte offset of a 1-based row and column (counted in characters), clamped to the
+/// text.
+fn byte_offset(text: &str, row: u32, col: u32) -> usize {
+    let line_start: usize = text
+        .split_inclusive('\n')
+        .take(row.saturating_sub(1) as usize)
+        .map(str::len)
+        .sum();
+    let line = &text[line_start.min(text.len())..];
+    let within = line
+        .char_indices()
+        .nth(col.saturating_sub(1) as usize)
+        .map_or(line.len(), |(i, _)| i);
+    (line_start + within).min(text.len())
+}
+
+/// The robot element and its links and joints in document order (the order `urdf-rs`
+/// lists them in), once the checks below have passed.
+pub(super) struct File<'a, 'input> {
+    pub robot: Node<'a, 'input>,
+    pub links: Vec<Node<'a, 'input>>,
+    pub joints: Vec<Node<'a, 'input>>,
+}
+
+impl<'a, 'input> File<'a, 'input> {
+    pub(super) fn new(doc: &'a Document<'input>) -> Result<Self, Vec<UrdfDiagnostic>> {
+        let robot = doc.root_element();
+        if !robot.has_tag_name("robot") {
+            return Err(vec![UrdfDiagnostic::new(
+                format!(
+                    "a URDF file holds a `<robot>`, not a `<{}>`",
+                    robot.tag_name().name()
+                ),
+                tag_span(robot),
+                "expected `robot`",
+            )]);
+        }
+        let version_1_2 = robot
+            .attribute("version")
+            .and_then(|v| v.trim().split_once('.'))
+            .and_then(|(major, minor)| Some((major.parse::<u32>().ok()?, minor.parse().ok()?)))
+            .is_some_and(|v| v >= (1, 2));
+        let mut check = Checker {
+            errors: Vec::new(),
+            version_1_2,
+        };
+        let links: Vec<_> = elements(robot, "link").collect();
+        let joints: Vec<_> = elements(robot, "joint").collect();
+        for &link in &links {
+            check.link(link);
+        }
+        for &joint in &joints {
+            check.joint(joint);
+        }
+        for material in elements(robot, "material") {
+            check.material(material);
+        }
+        if check.errors.is_empty() {
+            Ok(File {
+                robot,
+                links,
+                joints,
+            })
+        } else {
+            Err(check.errors)
+        }
+    }
+}
+
+/// The child elements of `node` called `tag`.
+pub(super) fn elements<'a, 'input>(
+    node: Node<'a, 'input>,
+    tag: &'static str,
+) -> impl Iterator<Item = Node<'a, 'input>> {
+    node.children().filter(move |c| c.has_tag_name(tag))
+}
+
+/// The first child element of `node` called `tag`.
+pub(super) fn element<'a, 'input>(
+    node: Node<'a, 'input>,
+    tag: &'static str,
+) -> Option<Node<'a, 'input>> {
+    elements(node, tag).next()
+}
+
+/// The element's tag name after its `<`: short, and where the element begins.
+pub(super) fn tag_span(node: Node<'_, '_>) -> Range<usize> {
+    let start = node.range().start + 1;
+    start..start + node.tag_name().name().len()
+}
+
+/// The value of the attribute `name`, or the element's tag when it has none.
+pub(super) fn attr_span(node: Node<'_, '_>, name: &str) -> Range<usize> {
+    node.attribute_node(name)
+        .map_or_else(|| tag_span(node), |a| a.range_value())
+}
+
+/// What a number may be.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Number {
+    /// Any finite number.
+    Finite,
+    /// A finite number > 0 (sizes).
+    Positive,
+    /// A number that may be infinite (limits), but not NaN.
+    Extended,
+}
+
+/// The checks of the tree, collecting every error.
+struct Checker {
+    errors: Vec<UrdfDiagnostic>,
+    /// URDF >= 1.2 defaults a `<limit>`'s `velocity`.
+    version_1_2: bool,
+}
+
+impl Checker {
+    fn error(&mut self, diagnostic: UrdfDiagnostic) {
+        self.errors.push(diagnostic);
+    }
+
+    /// An attribute the element must have.
+    fn required<'a>(&mut self, node: Node<'a, '_>, attr: &str) -> Option<&'a str> {
+        let value = node.attribute(attr);
+        if value.is_none() {
+            self.error(UrdfDiagnostic::new(
+                format!("`<{}>` needs a `{attr}` attribute", node.tag_name().name()),
+                tag_span(node),
+                format!("no `{attr}`"),
+            ));
+        }
+        value
+    }
+
+    /// `count` numbers, if the attribute is there.
+    fn numbers(&mut self, node: Node<'_, '_>, attr: &str, count: usize, kind: Number) {
+        let Some(value) = node.attribute(attr) else {
+            return;
+        };
+        let parsed: Vec<Option<f64>> = value
+            .split_whitespace()
+            .map(|w| w.parse::<f64>().ok())
+            .collect();
+        let what = if count == 1 {
+            "a number".to_string()
+        } else {
+            format!("{count} numbers separated by spaces")
+        };
+        let well_formed = parsed.len() == count && parsed.iter().all(Option::is_some);
+        let numbers = parsed.iter().flatten();
+        let problem = if !well_formed {
+            Some(format!("`{attr}` must be {what}"))
+        } else if numbers.clone().any(|x| x.is_nan()) {
+            Some(format!("`{attr}` must not be NaN"))
+        } else if kind != Number::Extended && numbers.clone().any(|x| x.is_infinite()) {
+            Some(format!("`{attr}` must be finite"))
+        } else if kind == Number::Positive && numbers.clone().any(|&x| x <= 0.0) {
+            Some(format!("`{attr}` must be > 0"))
+        } else {
+            None
+        };
+        if let Some(message) = problem {
+            self.error(UrdfDiagnostic::new(
+                message,
+                attr_span(node, attr),
+                format!("`{value}`"),
+            ));
+        }
+    }
+
+    /// The children of `node` that may appear once, do.
+    fn at_most_once(&mut self, node: Node<'_, '_>, tags: &[&'static str]) {
+        for &tag in tags {
+            if let Some(again) = elements(node, tag).nth(1) {
+                self.error(UrdfDiagnostic::new(
+                    format!("`<{}>` has more than one `<{tag}>`", node.tag_name().name()),
+                    tag_span(again),
+                    "again here",
+                ));
+            }
+        }
+    }
+
+    fn origin(&mut self, node: Node<'_, '_>) {
+        if let Some(origin) = element(node, "origin") {
+            self.numbers(origin, "xyz", 3, Number::Finite);
+            self.numbers(origin, "rpy", 3, Number::Finite);
+            self.numbers(origin, "quat_xyzw", 4, Number::Finite);
+        }
+    }
+
+    fn link(&mut self, link: Node<'_, '_>) {
+        self.required(link, "name");
+        self.at_most_once(link, &["inertial"]);
+        if let Some(inertial) = element(link, "inertial") {
+            self.at_most_once(inertial, &["origin", "mass", "inertia"]);
+            self.origin(inertial);
+            match element(inertial, "mass") {
+                Some(mass) => {
+                    if self.required(mass, "value").is_some() {
+                        self.numbers(mass, "value", 1, Number::Finite);
+                    }
+                }
+                None => self.error(missing(inertial, "mass")),
+            }
+            match element(inertial, "inertia") {
+                Some(inertia) => {
+                    for attr in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"] {
+                        if self.required(inertia, attr).is_some() {
+                            self.numbers(inertia, attr, 1, Number::Finite);
+                        }
+                    }
+                }
+                None => self.error(missing(inertial, "inertia")),
+            }
+        }
+        for collision in elements(link, "collision") {
+            self.body(collision, Number::Positive);
+        }
+        for visual in elements(link, "visual") {
+            // Ignored, but `urdf-rs` reads it all the same.
+            self.body(visual, Number::Finite);
+            if let Some(material) = element(visual, "material") {
+                self.material(material);
+            }
+        }
+    }
+
+    /// A `<collision>` or `<visual>`: an origin and one geometry.
+    fn body(&mut self, body: Node<'_, '_>, size: Number) {
+        self.at_most_once(body, &["origin", "geometry"]);
+        self.origin(body);
+        let Some(geometry) = element(body, "geometry") else {
+            self.error(missing(body, "geometry"));
+            return;
+        };
+        let mut shapes = geometry.children().filter(Node::is_element);
+        let Some(shape) = shapes.next() else {
+            self.error(
+                UrdfDiagnostic::new(
+                    "`<geometry>` is empty",
+                    tag_span(geometry),
+                    "no shape in it",
+                )
+                .with_help("give it one `<sphere>`, `<box>`, `<cylinder>` or `<capsule>`"),
+            );
+            return;
+        };
+        if let Some(extra) = shapes.next() {
+            self.error(UrdfDiagnostic::new(
+                "`<geometry>` holds one shape",
+                tag_span(extra),
+                "a second shape",
+            ));
+        }
+        let attrs: &[(&str, usize)] = match shape.tag_name().name() {
+            "sphere" => &[("radius", 1)],
+            "box" => &[("size", 3)],
+            "cylinder" | "capsule" => &[("radius", 1), ("length", 1)],
+            "mesh" => {
+                self.required(shape, "filename");
+                self.numbers(shape, "scale", 3, Number::Finite);
+                &[]
+            }
+            other => {
+                self.error(
+                    UrdfDiagnostic::new(
+                        format!("unknown geometry `<{other}>`"),
+                        tag_span(shape),
+                        "not a URDF shape",
+                    )
+                    .with_help("the shapes are `<sphere>`, `<box>`, `<cylinder>`, `<capsule>` and `<mesh>`"),
+                );
+                &[]
+            }
+        };
+        for &(attr, count) in attrs {
+            if self.required(shape, attr).is_some() {
+                self.numbers(shape, attr, count, size);
+            }
+        }
+    }
+
+    fn material(&mut self, material: Node<'_, '_>) {
+        if let Some(color) = element(material, "color") {
+            self.numbers(color, "rgba", 4, Number::Finite);
+        }
+    }
+
+    fn joint(&mut self, joint: Node<'_, '_>) {
+        self.required(joint, "name");
+        if let Some(kind) = self.required(joint, "type") {
+            match kind {
+                "revolute" | "continuous" | "prismatic" | "fixed" => {}
+                "floating" | "planar" | "spherical" => self.error(
+                    UrdfDiagnostic::new(
+                        format!("joints of type `{kind}` are not supported"),
+                        attr_span(joint, "type"),
+                        "not supported",
+                    )
+                    .with_help(
+                        "a joint here is revolute, continuous, prismatic or fixed; a \
+                         free-flying root needs no joint (the root link floats)",
+                    ),
+                ),
+                other => self.error(
+                    UrdfDiagnostic::new(
+                        format!("unknown joint type `{other}`"),
+                        attr_span(joint, "type"),
+                        "not a URDF joint type",
+                    )
+                    .with_help("the types are revolute, continuous, prismatic and fixed"),
+                ),
+            }
+        }
+        self.at_most_once(
+            joint,
+            &[
+                "origin", "parent", "child", "axis", "limit", "dynamics", "mimic",
+            ],
+        );
+        self.origin(joint);
+        for end in ["parent", "child"] {
+            match element(joint, end) {
+                Some(node) => {
+                    self.required(node, "link");
+                }
+                None => self.error(missing(joint, end)),
+            }
+        }
+        if let Some(axis) = element(joint, "axis") {
+            if self.required(axis, "xyz").is_some() {
+                self.numbers(axis, "xyz", 3, Number::Finite);
+            }
+        }
+        if let Some(limit) = element(joint, "limit") {
+            for attr in ["lower", "upper", "effort", "velocity"] {
+                self.numbers(limit, attr, 1, Number::Extended);
+            }
+            if !self.version_1_2 {
+                self.required(limit, "velocity");
+            }
+        }
+        if let Some(dynamics) = element(joint, "dynamics") {
+            for attr in ["damping", "friction"] {
+                self.numbers(dynamics, attr, 1, Number::Finite);
+            }
+        }
+        if let Some(mimic) = element(joint, "mimic") {
+            self.required(mimic, "joint");
+            for attr in ["multiplier", "offset"] {
+                self.numbers(mimic, attr, 1, Number::Finite);
+            }
+        }
+        if let Some(safety) = element(joint, "safety_controller") {
+            self.required(safety, "k_velocity");
+            for attr in [
+                "soft_lower_limit",
+                "soft_upper_limit",
+                "k_position",
+                "k_velocity",
+            ] {
+                self.numbers(safety, attr, 1, Number::Extended);
+            }
+        }
+        if let Some(calibration) = element(joint, "calibration") {
+            for attr in ["rising", "falling"] {
+                self.numbers(calibration, attr, 1, Number::Finite);
+            }
+        }
+    }
+}
+
+/// `<parent>` lacks the child element `<tag>`.
+fn missing(parent: Node<'_, '_>, tag: &str) -> UrdfDiagnostic {
+    UrdfDiagnostic::new(
+        format!("`<{}>` needs a `<{tag}>`", parent.tag_name().name()),
+        tag_span(parent),
+        format!("no `<{tag}>` in it"),
+    )
+}
+
+/// The warnings for what is read but has no part in the simulation. (Visual elements
+/// and materials are left out without one: they only draw the robot.)
+pub(super) fn unsupported(file: &File<'_, '_>) -> Vec<UrdfDiagnostic> {
+    let mut warnings = Vec::new();
+    for child in file.robot.children().filter(Node::is_element) {
+        match child.tag_name().name() {
+            "link" | "joint" | "material" => {}
+            "transmission" => warnings.push(
+                UrdfDiagnostic::new("`<transmission>` is ignored", tag_span(child), "ignored")
+                    .with_help("the EventGraph's ports drive the joints directly (`JOINT.u`)"),
+            ),
+            "gazebo" => warnings.push(UrdfDiagnostic::new(
+                "`<gazebo>` extensions are ignored",
+                tag_span(child),
+                "ignored",
+            )),
+            other => warnings.push(unknown(child, other)),
+        }
+    }
+    for &link in &file.links {
+        let name = link.attribute("name").unwrap_or_default();
+        for child in link.children().filter(Node::is_element) {
+            match child.tag_name().name() {
+                "inertial" | "visual" => {}
+                "collision" => {
+                    let mesh = element(child, "geometry").and_then(|g| element(g, "mesh"));
+                    if let Some(mesh) = mesh {
+                        warnings.push(
+                            UrdfDiagnostic::new(
+                                format!("link `{name}`: mesh collision geometry is ignored"),
+                                tag_span(mesh),
+                                "gives no contact",
+                            )
+                            .with_help(
+                                "approximate the mesh with spheres, boxes, cylinders or \
+                                 capsules",
+                            ),
+                        );
+                    }
+                }
+                other => warnings.push(unknown(child, other)),
+            }
+        }
+    }
+    let mut limits = file.joints.iter().filter_map(|&j| {
+        element(j, "limit").filter(|l| l.has_attribute("effort") || l.has_attribute("velocity"))
+    });
+    if let Some(first) = limits.next() {
+        let others = limits.count();
+        let label = match others {
+            0 => "here".to_string(),
+            1 => "here and in 1 more joint".to_string(),
+            n => format!("here and in {n} more joints"),
+        };
+        warnings.push(
+            UrdfDiagnostic::new(
+                "`effort` and `velocity` limits are ignored",
+                tag_span(first),
+                label,
+            )
+            .with_help("the torques a controller applies are not clipped to them"),
+        );
+    }
+    for &joint in &file.joints {
+        let name = joint.attribute("name").unwrap_or_default();
+        for child in joint.children().filter(Node::is_element) {
+            match child.tag_name().name() {
+                "origin" | "parent" | "child" | "axis" | "limit" => {}
+                "dynamics" => {
+                    let friction = child
+                        .attribute("friction")
+                        .and_then(|f| f.trim().parse::<f64>().ok());
+                    if friction.is_some_and(|f| f != 0.0) {
+                        warnings.push(
+                            UrdfDiagnostic::new(
+                                format!("joint `{name}`: Coulomb friction is ignored"),
+                                attr_span(child, "friction"),
+                                "ignored",
+                            )
+                            .with_help("only `damping` (viscous friction) acts on the joint"),
+                        );
+                    }
+                }
+                "mimic" => warnings.push(
+                    UrdfDiagnostic::new(
+                        format!("joint `{name}`: `<mimic>` is ignored"),
+                        tag_span(child),
+                        "ignored",
+                    )
+                    .with_help(format!("`{name}` moves on its own, driven by `{name}.u`")),
+                ),
+                "safety_controller" => warnings.push(
+                    UrdfDiagnostic::new(
+                        format!("joint `{name}`: `<safety_controller>` is ignored"),
+                        tag_span(child),
+                        "ignored",
+                    )
+                    .with_help("the range's limit spring and damper bound the motion"),
+                ),
+                "calibration" => warnings.push(UrdfDiagnostic::new(
+                    format!("joint `{name}`: `<calibration>` is ignored"),
+                    tag_span(child),
+                    "ignored",
+                )),
+                other => warnings.push(unknown(child, other)),
+            }
+        }
+    }
+    warnings
+}
+
+fn unknown(node: Node<'_, '_>, tag: &str) -> UrdfDiagnostic {
+    UrdfDiagnostic::new(
+        format!("unknown element `<{tag}>` is ignored"),
+        tag_span(node),
+        "ignored",
+    )
+}
