@@ -4,7 +4,7 @@
 use std::collections::BTreeSet;
 use std::path::Path;
 
-use egc::check::check_source;
+use egc::check::check_source_at;
 use egc::diag::{self, HumanStyle, codes};
 
 fn fixture_name(path: &Path) -> String {
@@ -22,25 +22,44 @@ fn ui() {
     insta::glob!("ui/**/*.egraph", |path| {
         let source = std::fs::read_to_string(path).expect("fixture is readable");
         let name = fixture_name(path);
-        let checked = check_source(&source);
-        let human = diag::render_human(
-            &checked.diagnostics,
-            &name,
-            &source,
-            HumanStyle {
-                color: false,
-                width: Some(100),
-            },
-        );
+        let checked = check_source_at(&source, Some(path));
+        // Imported files (a robot's URDF) are named as the fixture is, from `tests/ui/`.
+        let root = path
+            .parent()
+            .and_then(Path::parent)
+            .expect("fixtures sit in a directory");
+        let shown = |file: &str| {
+            Path::new(file)
+                .strip_prefix(root)
+                .map_or(file.to_string(), |p| p.display().to_string())
+        };
+        let style = HumanStyle {
+            color: false,
+            width: Some(100),
+        };
+        let reports: Vec<_> = checked
+            .reports(&name, &source)
+            .map(|(file, text, diagnostics)| (shown(file), text, diagnostics))
+            .collect();
+        let human: String = reports
+            .iter()
+            .map(|(file, text, d)| diag::render_human(d, file, text, style))
+            .collect();
         insta::assert_snapshot!("human", format!("{source}\n==== egc check {name}\n{human}"));
         let json = diag::render_json(
-            vec![diag::json_file(&checked.diagnostics, &name, &source)],
+            reports
+                .iter()
+                .map(|(file, text, d)| diag::json_file(d, file, text))
+                .collect(),
             true,
         );
         insta::assert_snapshot!("json", json);
         // The directory names the code the fixture is about; `ok` files are clean.
         let dir = name.split('/').next().unwrap_or("");
-        let found: BTreeSet<&str> = checked.diagnostics.iter().map(|d| d.code).collect();
+        let found: BTreeSet<&str> = reports
+            .iter()
+            .flat_map(|(_, _, d)| d.iter().map(|d| d.code))
+            .collect();
         if dir == "ok" {
             assert!(found.is_empty(), "{name}: {found:?}");
         } else {
@@ -103,7 +122,7 @@ fn examples_are_clean() {
         }
         n += 1;
         let source = std::fs::read_to_string(&path).expect("readable");
-        let checked = check_source(&source);
+        let checked = check_source_at(&source, Some(&path));
         let name = path.display().to_string();
         let report = diag::render_short(&checked.diagnostics, &name, &source);
         assert!(checked.diagnostics.is_empty(), "{report}");

@@ -26,7 +26,7 @@ impl Checker {
                         continue;
                     }
                     let joint = self.names.joint(&p.joint.name);
-                    if joint.is_none() {
+                    if joint.is_none() && !self.names.unknown {
                         self.push(
                             Diagnostic::error(
                                 codes::UNKNOWN_JOINT,

@@ -91,7 +91,11 @@ fn state_name_summary(names: &Names) -> String {
         return "state names are `t`, `Lk.x`..`Lk.R33`, `Jk.q`, `Jk.dq`, `Jk.u`, `tramp.z`, `tramp.vz`, `height`, `top`, `clearance`, `com.x`..`com.vz`, `mom.wx`..`mom.wz`".to_string();
     }
     let list = |parts: &[crate::sim::names::Part]| {
-        parts.iter().map(|p| format!("`{}`", p.name)).collect::<Vec<_>>().join(", ")
+        parts
+            .iter()
+            .map(|p| format!("`{}`", p.name))
+            .collect::<Vec<_>>()
+            .join(", ")
     };
     format!(
         "state names are `t`, `LINK.x`..`LINK.R33`, `JOINT.q`, `JOINT.dq`, `JOINT.u`, `tramp.z`, `tramp.vz`, `height`, `top`, `clearance`, `com.x`..`com.vz`, `mom.wx`..`mom.wz`, for the links {} and the joints {}",
@@ -269,7 +273,7 @@ impl<'a> Lowerer<'a> {
             ["g"] => Some(Expr::Const(self.gravity)),
             _ => self.names.resolve(&text.join(".")).map(Expr::Signal),
         };
-        if found.is_none() {
+        if found.is_none() && !self.names.unknown {
             let written = text.join(".");
             let names = state_names(self.names);
             let help = suggest::help(
@@ -308,6 +312,7 @@ impl<'a> Lowerer<'a> {
                     };
                     match link {
                         Some(k) => Some((Expr::Contact(Some(k)), Ty::Bool)),
+                        None if self.names.unknown => None,
                         None => {
                             self.diagnostics.push(
                                 Diagnostic::error(

@@ -34,6 +34,7 @@ mod timing;
 mod world;
 
 use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
 
 use crate::diag::{self, Diagnostic};
 use crate::graph::{self, EventKind, Expr, Objective, Point, PointId, PrimitiveKind, Program};
@@ -55,11 +56,35 @@ pub struct Checked {
     /// is written: the whole `learn ...` expression span and the INIT expression span,
     /// so `learn` can write `best.egraph` with the learned values filled in.
     pub param_spans: Vec<ParamSpans>,
+    /// The files the file imports, with their own diagnostics.
+    pub imports: Vec<ImportedFile>,
 }
 
 impl Checked {
     pub fn has_errors(&self) -> bool {
         self.diagnostics.iter().any(Diagnostic::is_error)
+    }
+
+    /// Every diagnostic of the file and of its imports: (file name, text, diagnostics),
+    /// the file first.
+    pub fn reports<'a>(
+        &'a self,
+        name: &'a str,
+        source: &'a str,
+    ) -> impl Iterator<Item = (&'a str, &'a str, &'a [Diagnostic])> {
+        std::iter::once((name, source, self.diagnostics.as_slice())).chain(
+            self.imports
+                .iter()
+                .map(|i| (i.name.as_str(), i.text.as_str(), i.diagnostics.as_slice())),
+        )
+    }
+
+    /// The human rendering of [`Checked::reports`].
+    pub fn render_human(&self, name: &str, source: &str, style: diag::HumanStyle) -> String {
+        self.reports(name, source)
+            .filter(|(_, _, d)| !d.is_empty())
+            .map(|(n, s, d)| diag::render_human(d, n, s, style))
+            .collect()
     }
 }
 
@@ -70,29 +95,64 @@ pub struct ParamSpans {
     pub init: Span,
 }
 
-/// Parse, check and lower one file.
+/// A file another file reads (a robot's URDF), with the problems found in it.
+#[derive(Clone, Debug)]
+pub struct ImportedFile {
+    /// Its path as messages show it: the importing file's directory joined with the path
+    /// as written.
+    pub name: String,
+    pub text: String,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+/// Parse, check and lower one file; the files it imports are read relative to the
+/// current directory.
 pub fn check_source(source: &str) -> Checked {
+    check_source_at(source, None)
+}
+
+/// Parse, check and lower the file at `path` (whose text is `source`): the files it
+/// imports are read relative to its directory (the current one for `None`).
+pub fn check_source_at(source: &str, path: Option<&Path>) -> Checked {
     let file = syntax::parse(source);
-    let (diagnostics, program, param_spans) = check_file(&file);
+    let dir = path.and_then(Path::parent).map(Path::to_path_buf);
+    let (diagnostics, program, param_spans, imports) = check_parsed(&file, dir);
     Checked {
         file,
         diagnostics,
         program,
         param_spans,
+        imports,
     }
 }
 
 /// Check and lower a parsed file: (sorted diagnostics, program iff no error, parameter
 /// spans).
 pub fn check_file(file: &ast::File) -> (Vec<Diagnostic>, Option<Program>, Vec<ParamSpans>) {
-    let mut cx = Checker::default();
+    let (diagnostics, program, spans, _) = check_parsed(file, None);
+    (diagnostics, program, spans)
+}
+
+type Outcome = (
+    Vec<Diagnostic>,
+    Option<Program>,
+    Vec<ParamSpans>,
+    Vec<ImportedFile>,
+);
+
+fn check_parsed(file: &ast::File, dir: Option<PathBuf>) -> Outcome {
+    let mut cx = Checker {
+        dir,
+        ..Checker::default()
+    };
     cx.run(file);
     let mut diagnostics = cx.diagnostics;
     diag::sort(&mut diagnostics);
     let ok = !diagnostics.iter().any(Diagnostic::is_error);
     let spans = cx.params.iter().map(|p| p.spans).collect();
     let program = if ok { cx.program } else { None };
-    (diagnostics, program, if ok { spans } else { Vec::new() })
+    let spans = if ok { spans } else { Vec::new() };
+    (diagnostics, program, spans, cx.imports)
 }
 
 /// A node name's meaning.
@@ -162,6 +222,9 @@ struct Checker {
     world: crate::sim::World,
     /// The state names of the world's robot.
     names: crate::sim::names::Names,
+    /// The directory imports are read from (`None`: the current one).
+    dir: Option<PathBuf>,
+    imports: Vec<ImportedFile>,
     /// The robots the file declares (`None`: one with an error).
     robots: Vec<(ast::Ident, Option<crate::sim::robot::Robot>)>,
     nodes: HashMap<String, (NodeRef, Span)>,
@@ -209,14 +272,15 @@ impl Checker {
         }
         let robots: Vec<&str> = self.robots.iter().map(|(n, _)| n.name.as_str()).collect();
         self.world = world::lower_world(&worlds, &robots, &mut self.diagnostics);
-        let selected = worlds.first().and_then(|w| self.robots.iter().find(|(n, _)| n.name == w.name.name));
+        let selected = worlds
+            .first()
+            .and_then(|w| self.robots.iter().find(|(n, _)| n.name == w.name.name));
         if let Some((_, robot)) = selected {
-            // A robot with an error has no names yet: every later name error would be
-            // a cascade of it, so it keeps the hopper's (never simulated: the file has
-            // an error).
-            if let Some(robot) = robot {
-                self.names = crate::sim::names::Names::of(robot);
-            }
+            // A robot with an error has no names: a name error would be a cascade of it.
+            self.names = match robot {
+                Some(robot) => crate::sim::names::Names::of(robot),
+                None => crate::sim::names::Names::unknown(&worlds[0].name.name),
+            };
         }
         self.declare(file);
         self.lower_items(file);
@@ -262,21 +326,7 @@ impl Checker {
                 );
                 robot::lower_block(&r.name, entries, &mut lw)
             }
-            ast::RobotBody::Import(path) => {
-                self.push(
-                    Diagnostic::error(
-                        diag::codes::ROBOT_IMPORT,
-                        format!(
-                            "cannot read robot `{}` from \"{}\"",
-                            r.name.name, path.value
-                        ),
-                        path.span,
-                        "URDF import is not available here",
-                    )
-                    .with_help("declare the robot in a `robot NAME { ... }` block"),
-                );
-                None
-            }
+            ast::RobotBody::Import(path) => self.import_robot(&r.name, path),
         };
         self.robots.push((r.name.clone(), robot));
     }

@@ -46,6 +46,92 @@ const JOINT_PROPERTIES: &[&str] = &[
 const SHAPES: &[&str] = &["sphere", "cylinder", "capsule", "box"];
 const KINDS: &[&str] = &["revolute", "continuous", "prismatic", "fixed"];
 
+impl super::Checker {
+    /// `robot NAME from "PATH";`: the URDF file read, relative to the file's directory.
+    /// Its problems are reported on the URDF file itself; the statement gets one error
+    /// if there are any errors there.
+    pub(super) fn import_robot(&mut self, name: &ast::Ident, path: &ast::StrLit) -> Option<Robot> {
+        let full = match &self.dir {
+            Some(dir) => dir.join(&path.value),
+            None => std::path::PathBuf::from(&path.value),
+        };
+        let shown = full.display().to_string();
+        let text = match std::fs::read(&full)
+            .map_err(|e| e.to_string())
+            .and_then(crate::diag::source_text)
+        {
+            Ok(text) => text,
+            Err(e) => {
+                self.diagnostics.push(
+                    Diagnostic::error(
+                        codes::ROBOT_IMPORT,
+                        format!("cannot read robot `{}` from `{}`", name.name, path.value),
+                        path.span,
+                        e,
+                    )
+                    .with_help("the path is relative to the directory of this file"),
+                );
+                return None;
+            }
+        };
+        let defaults = crate::urdf::Defaults {
+            limit_stiffness: LIMIT_STIFFNESS,
+            limit_damping: LIMIT_DAMPING,
+            armature: 0.0,
+        };
+        let to_diagnostic = |d: crate::urdf::UrdfDiagnostic, error: bool| {
+            let span = Span::new(d.span.start, d.span.end);
+            let out = if error {
+                Diagnostic::error(codes::ROBOT_IMPORT, d.message, span, d.label)
+            } else {
+                Diagnostic::warning(codes::ROBOT_IMPORT_PARTIAL, d.message, span, d.label)
+            };
+            out.with_help_opt(d.help)
+        };
+        let (robot, diagnostics) = match crate::urdf::read(&text, &defaults) {
+            Ok(imported) => {
+                let mut robot = imported.robot;
+                robot.name = name.name.clone();
+                let warnings = imported
+                    .warnings
+                    .into_iter()
+                    .map(|d| to_diagnostic(d, false))
+                    .collect();
+                (Some(robot), warnings)
+            }
+            Err(errors) => {
+                let n = errors.len();
+                self.diagnostics.push(
+                    Diagnostic::error(
+                        codes::ROBOT_IMPORT,
+                        format!(
+                            "robot `{}`: `{}` has {n} error{}",
+                            name.name,
+                            path.value,
+                            if n == 1 { "" } else { "s" }
+                        ),
+                        path.span,
+                        "read from here",
+                    )
+                    .with_help("the errors are reported on the URDF file"),
+                );
+                (
+                    None,
+                    errors.into_iter().map(|d| to_diagnostic(d, true)).collect(),
+                )
+            }
+        };
+        let mut diagnostics: Vec<Diagnostic> = diagnostics;
+        crate::diag::sort(&mut diagnostics);
+        self.imports.push(super::ImportedFile {
+            name: shown,
+            text,
+            diagnostics,
+        });
+        robot
+    }
+}
+
 /// The robots every file may select by name without declaring them.
 const BUILTIN: &[(&str, &str)] = &[("hopper", include_str!("../../robots/hopper.egraph"))];
 
@@ -167,7 +253,7 @@ fn lower_setting(s: &ast::WorldEntry, lw: &mut Lowerer) -> Option<Base> {
             )
             .with_help(suggest::help(
                 &key,
-                ["base"].into_iter(),
+                ["base"],
                 Otherwise::List("a robot block sets"),
             )),
         );
@@ -348,20 +434,20 @@ fn check_names(properties: &[Property], known: &[&str], what: &str, lw: &mut Low
                 );
                 return false;
             }
-            if n != "shape" {
-                if let Some(first) = seen.insert(n, p.name.span) {
-                    lw.diagnostics.push(
-                        Diagnostic::error(
-                            codes::DUPLICATE_KEY,
-                            format!("`{n}` is given twice"),
-                            p.name.span,
-                            "given again here",
-                        )
-                        .with_secondary(first, "first given here")
-                        .with_help("remove one of them"),
-                    );
-                    return false;
-                }
+            if n != "shape"
+                && let Some(first) = seen.insert(n, p.name.span)
+            {
+                lw.diagnostics.push(
+                    Diagnostic::error(
+                        codes::DUPLICATE_KEY,
+                        format!("`{n}` is given twice"),
+                        p.name.span,
+                        "given again here",
+                    )
+                    .with_secondary(first, "first given here")
+                    .with_help("remove one of them"),
+                );
+                return false;
             }
             true
         })
@@ -620,15 +706,15 @@ fn lower_joint(j: &JointEntry, lw: &mut Lowerer) -> Joint {
     if rpy != [0.0; 3] {
         joint.origin.rotation = Pose::from_xyz_rpy([0.0; 3], rpy).rotation;
     }
-    if joint.kind == JointKind::Continuous {
-        if let Some(span) = range_span {
-            bad(
-                lw,
-                span,
-                "a continuous joint has no range".into(),
-                "remove the range, or make the joint `revolute`",
-            );
-        }
+    if joint.kind == JointKind::Continuous
+        && let Some(span) = range_span
+    {
+        bad(
+            lw,
+            span,
+            "a continuous joint has no range".into(),
+            "remove the range, or make the joint `revolute`",
+        );
     }
     joint
 }

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
 
-use crate::check::check_source;
+use crate::check::check_source_at;
 use crate::diag::{self, HumanStyle, Severity};
 
 use super::{EXIT_ERRORS, EXIT_FAILURE};
@@ -59,32 +59,26 @@ pub fn run(args: &CheckArgs) -> ExitCode {
                 continue;
             }
         };
-        let checked = check_source(&source);
-        let errors = checked
-            .diagnostics
-            .iter()
-            .filter(|d| d.severity == Severity::Error)
-            .count();
-        let warnings = checked.diagnostics.len() - errors;
-        any_error |= errors > 0;
-        match args.format {
-            Format::Human => {
-                eprint!(
-                    "{}",
-                    diag::render_human(&checked.diagnostics, &name, &source, style)
-                );
-                if errors + warnings > 0 {
-                    eprintln!("{name}: {}", summary(errors, warnings));
+        let checked = check_source_at(&source, (!stdin).then_some(path.as_path()));
+        for (file, text, diagnostics) in checked.reports(&name, &source) {
+            let errors = diagnostics
+                .iter()
+                .filter(|d| d.severity == Severity::Error)
+                .count();
+            let warnings = diagnostics.len() - errors;
+            any_error |= errors > 0;
+            match args.format {
+                Format::Human => {
+                    eprint!("{}", diag::render_human(diagnostics, file, text, style));
+                    if errors + warnings > 0 {
+                        eprintln!("{file}: {}", summary(errors, warnings));
+                    }
                 }
+                Format::Short => {
+                    let _ = write!(stdout, "{}", diag::render_short(diagnostics, file, text));
+                }
+                Format::Json => json_files.push(diag::json_file(diagnostics, file, text)),
             }
-            Format::Short => {
-                let _ = write!(
-                    stdout,
-                    "{}",
-                    diag::render_short(&checked.diagnostics, &name, &source)
-                );
-            }
-            Format::Json => json_files.push(diag::json_file(&checked.diagnostics, &name, &source)),
         }
         // The process ends soon: freeing a large file's syntax tree and program node by
         // node would cost a tenth of the check's time, and the operating system takes the

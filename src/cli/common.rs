@@ -3,7 +3,7 @@
 use std::io::IsTerminal;
 use std::path::Path;
 
-use crate::check::{Checked, check_source};
+use crate::check::{Checked, check_source_at};
 use crate::diag::{self, HumanStyle};
 use crate::graph::Program;
 
@@ -27,17 +27,12 @@ pub fn load_program(path: &Path) -> Result<(Program, Checked, String), u8> {
             return Err(super::EXIT_FAILURE);
         }
     };
-    let mut checked = check_source(&source);
+    let mut checked = check_source_at(&source, Some(path));
     let style = HumanStyle {
         color: use_color(),
         width: None,
     };
-    if !checked.diagnostics.is_empty() {
-        eprint!(
-            "{}",
-            diag::render_human(&checked.diagnostics, &name, &source, style)
-        );
-    }
+    eprint!("{}", checked.render_human(&name, &source, style));
     match checked.program.take() {
         Some(program) => Ok((program, checked, source)),
         None => {

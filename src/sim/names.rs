@@ -160,6 +160,9 @@ pub struct Names {
     pub robot: String,
     pub links: Vec<Part>,
     pub joints: Vec<Part>,
+    /// The robot has errors: its links and joints are not known, and a name that does
+    /// not resolve is no mistake of its own.
+    pub unknown: bool,
 }
 
 impl Default for Names {
@@ -183,6 +186,17 @@ impl Names {
                 .iter()
                 .map(|j| part(&j.name, &j.role))
                 .collect(),
+            unknown: false,
+        }
+    }
+
+    /// A robot whose declaration has errors.
+    pub fn unknown(robot: &str) -> Names {
+        Names {
+            robot: robot.to_string(),
+            links: Vec::new(),
+            joints: Vec::new(),
+            unknown: true,
         }
     }
 
@@ -201,6 +215,7 @@ impl Names {
                 robot: "hopper".to_string(),
                 links: parts(LINKS),
                 joints: parts(JOINTS),
+                unknown: false,
             }
         });
         &HOPPER
