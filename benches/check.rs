@@ -24,7 +24,7 @@ fn bench_check(c: &mut Criterion) {
         // The checker's own share: the same on an already parsed file.
         let file = egc::syntax::parse(&source);
         group.bench_with_input(BenchmarkId::new("check+lower", n), &file, |b, f| {
-            b.iter(|| check_file(f))
+            b.iter(|| check_file(f, None))
         });
     }
     group.finish();

@@ -24,7 +24,7 @@ fn recorded(p: &Program) -> Episode {
 }
 
 fn sig(name: &str) -> Signal {
-    names::resolve(name).expect("a state name")
+    names::Names::hopper().resolve(name).expect("a state name")
 }
 
 /// The observations from t = 0 up to and including `t`.

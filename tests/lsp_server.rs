@@ -32,7 +32,7 @@ fn published_codes_are_the_checkers() {
                 event E1 when true;\nend Ee when L0.vz <= 0;\nEs -> E1;\nE1 -> Ee;\n\
                 E1 -> Ee predict 1;\n";
     let file = syntax::parse(text);
-    let (expected, _, _) = check::check_file(&file);
+    let expected = check::check_file(&file, None).diagnostics;
     assert!(!expected.is_empty());
     let mut client = Client::start();
     let published = client.open(text);
@@ -96,7 +96,7 @@ fn positions_count_utf16_units_after_non_ascii_text() {
 fn secondary_labels_become_related_information() {
     let text = "start Es;\nevent E1 when true;\nevent E1 when false;\n";
     let file = syntax::parse(text);
-    let (expected, _, _) = check::check_file(&file);
+    let expected = check::check_file(&file, None).diagnostics;
     let duplicate = expected
         .iter()
         .find(|d| d.code == codes::DUPLICATE_NAME)
@@ -126,33 +126,38 @@ fn secondary_labels_become_related_information() {
 
 #[test]
 fn every_state_name_in_the_table_is_one_the_checker_accepts() {
-    for name in names::all_names() {
+    for name in names::Names::hopper().all_names() {
         let text = format!("start Es;\nend Ee when {name} > 0;\nEs -> Ee;\n");
-        let (diagnostics, _, _) = check::check_file(&syntax::parse(&text));
+        let diagnostics = check::check_file(&syntax::parse(&text), None).diagnostics;
         assert!(
             diagnostics.iter().all(|d| d.code != codes::UNKNOWN_NAME),
             "`{name}`: {diagnostics:?}"
         );
-        assert!(names::describe(&name).is_some());
+        assert!(names::Names::hopper().describe(&name).is_some());
     }
     // Names the checker rejects have no entry either.
     for name in [
         "L4.vz", "L0.q", "J0.q", "J1.vz", "tramp.x", "speed", "L0.R34",
     ] {
         let text = format!("start Es;\nend Ee when {name} > 0;\nEs -> Ee;\n");
-        let (diagnostics, _, _) = check::check_file(&syntax::parse(&text));
+        let diagnostics = check::check_file(&syntax::parse(&text), None).diagnostics;
         assert!(
             diagnostics.iter().any(|d| d.code == codes::UNKNOWN_NAME),
             "`{name}` is accepted by the checker"
         );
-        assert!(names::describe(name).is_none(), "`{name}`");
+        assert!(names::Names::hopper().describe(name).is_none(), "`{name}`");
     }
 }
 
 #[test]
 fn learn_hover_names_the_checkers_parameters() {
     let file = syntax::parse(HOP);
-    let (diagnostics, program, spans) = check::check_file(&file);
+    let check::Report {
+        diagnostics,
+        program,
+        param_spans: spans,
+        ..
+    } = check::check_file(&file, None);
     assert!(diagnostics.iter().all(|d| !d.is_error()), "{diagnostics:?}");
     let program = program.expect("hop.egraph lowers");
     assert_eq!(program.graph.params.len(), spans.len());
@@ -325,12 +330,12 @@ fn documented_states() -> Vec<(String, String)> {
 fn the_state_table_is_the_references() {
     let documented = documented_states();
     let mut want: Vec<&str> = documented.iter().map(|(n, _)| n.as_str()).collect();
-    let mut have = names::all_names();
+    let mut have = names::Names::hopper().all_names();
     want.sort_unstable();
     have.sort_unstable();
     assert_eq!(have, want);
     for (name, unit) in &documented {
-        let (_, u) = names::describe(name).expect("described");
+        let (_, u) = names::Names::hopper().describe(name).expect("described");
         assert_eq!(u, unit, "`{name}`");
     }
 }

@@ -58,6 +58,8 @@ pub struct Checked {
     pub param_spans: Vec<ParamSpans>,
     /// The files the file imports, with their own diagnostics.
     pub imports: Vec<ImportedFile>,
+    /// The state names of the robot the file's world runs.
+    pub names: crate::sim::names::Names,
 }
 
 impl Checked {
@@ -115,34 +117,36 @@ pub fn check_source(source: &str) -> Checked {
 /// imports are read relative to its directory (the current one for `None`).
 pub fn check_source_at(source: &str, path: Option<&Path>) -> Checked {
     let file = syntax::parse(source);
-    let dir = path.and_then(Path::parent).map(Path::to_path_buf);
-    let (diagnostics, program, param_spans, imports) = check_parsed(&file, dir);
+    let report = check_file(&file, path.and_then(Path::parent));
     Checked {
         file,
-        diagnostics,
-        program,
-        param_spans,
-        imports,
+        diagnostics: report.diagnostics,
+        program: report.program,
+        param_spans: report.param_spans,
+        imports: report.imports,
+        names: report.names,
     }
 }
 
-/// Check and lower a parsed file: (sorted diagnostics, program iff no error, parameter
-/// spans).
-pub fn check_file(file: &ast::File) -> (Vec<Diagnostic>, Option<Program>, Vec<ParamSpans>) {
-    let (diagnostics, program, spans, _) = check_parsed(file, None);
-    (diagnostics, program, spans)
+/// What checking a parsed file found.
+#[derive(Clone, Debug)]
+pub struct Report {
+    /// Sorted by position.
+    pub diagnostics: Vec<Diagnostic>,
+    /// Some iff there is no error.
+    pub program: Option<Program>,
+    /// As [`Checked::param_spans`].
+    pub param_spans: Vec<ParamSpans>,
+    pub imports: Vec<ImportedFile>,
+    /// The state names of the robot the file's world runs.
+    pub names: crate::sim::names::Names,
 }
 
-type Outcome = (
-    Vec<Diagnostic>,
-    Option<Program>,
-    Vec<ParamSpans>,
-    Vec<ImportedFile>,
-);
-
-fn check_parsed(file: &ast::File, dir: Option<PathBuf>) -> Outcome {
+/// Check and lower a parsed file; the files it imports are read relative to `dir` (the
+/// current directory for `None`).
+pub fn check_file(file: &ast::File, dir: Option<&Path>) -> Report {
     let mut cx = Checker {
-        dir,
+        dir: dir.map(Path::to_path_buf),
         ..Checker::default()
     };
     cx.run(file);
@@ -150,9 +154,13 @@ fn check_parsed(file: &ast::File, dir: Option<PathBuf>) -> Outcome {
     diag::sort(&mut diagnostics);
     let ok = !diagnostics.iter().any(Diagnostic::is_error);
     let spans = cx.params.iter().map(|p| p.spans).collect();
-    let program = if ok { cx.program } else { None };
-    let spans = if ok { spans } else { Vec::new() };
-    (diagnostics, program, spans, cx.imports)
+    Report {
+        diagnostics,
+        program: if ok { cx.program } else { None },
+        param_spans: if ok { spans } else { Vec::new() },
+        imports: cx.imports,
+        names: cx.names,
+    }
 }
 
 /// A node name's meaning.

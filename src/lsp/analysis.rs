@@ -81,6 +81,8 @@ pub struct Document {
     pub lines: LineIndex,
     pub file: ast::File,
     pub diagnostics: Vec<Diagnostic>,
+    /// The state names of the robot the document's world runs.
+    pub names: crate::sim::names::Names,
     /// The parser or the checker failed on this text (a bug, reported to the user).
     pub internal_error: bool,
     pub nodes: HashMap<String, NodeDecl>,
@@ -95,11 +97,11 @@ impl Document {
         // the document is kept (without its problems) and the failure is reported.
         let analysed = std::panic::catch_unwind(|| {
             let file = syntax::parse(&text);
-            let (diagnostics, _, _) = check::check_file(&file);
-            (file, diagnostics)
+            let report = check::check_file(&file, None);
+            (file, report.diagnostics, report.names)
         });
         let internal_error = analysed.is_err();
-        let (file, diagnostics) = analysed.unwrap_or_default();
+        let (file, diagnostics, names) = analysed.unwrap_or_default();
         let lines = LineIndex::new(&text);
         let mut doc = Document {
             text,
@@ -107,6 +109,7 @@ impl Document {
             lines,
             file,
             diagnostics,
+            names,
             internal_error,
             nodes: HashMap::new(),
             ports: HashMap::new(),
@@ -153,9 +156,7 @@ impl Document {
                 }
                 Target::Point(node.to_string(), point.to_string())
             }
-            _ if crate::sim::names::Names::hopper().describe(word).is_some() => {
-                Target::Name(word.to_string())
-            }
+            _ if self.names.describe(word).is_some() => Target::Name(word.to_string()),
             _ => return None,
         };
         Some((span, target))

@@ -72,7 +72,7 @@ pub fn complete(doc: &Document, offset: usize) -> Vec<CompletionItem> {
             .flat_map(|l| l.split(|c: char| !is_word(c)))
             .find(|w| !w.is_empty());
         return if first_word == Some("port") {
-            joints()
+            joints(doc)
         } else {
             edge_targets(doc)
         };
@@ -327,10 +327,11 @@ fn edge_targets(doc: &Document) -> Vec<CompletionItem> {
     items
 }
 
-fn joints() -> Vec<CompletionItem> {
-    names::JOINTS
+fn joints(doc: &Document) -> Vec<CompletionItem> {
+    doc.names
+        .joints
         .iter()
-        .map(|(j, role)| item(j, CompletionItemKind::MODULE, Some((*role).to_string())))
+        .map(|j| item(&j.name, CompletionItemKind::MODULE, j.role.clone()))
         .collect()
 }
 
@@ -361,7 +362,7 @@ fn after_dot(doc: &Document, owner: &str) -> Vec<CompletionItem> {
             })
             .collect();
     }
-    names::Names::hopper()
+    doc.names
         .quantities_of(owner)
         .into_iter()
         .map(|q| {
@@ -418,10 +419,8 @@ fn node_item(d: &NodeDecl) -> CompletionItem {
 fn everything(doc: &Document) -> Vec<CompletionItem> {
     let mut items = nodes(doc, |_| true);
     items.extend(ports(doc));
-    for name in names::Names::hopper().all_names() {
-        let detail = names::Names::hopper()
-            .describe(&name)
-            .map(|(m, u)| format!("{m} [{u}]"));
+    for name in doc.names.all_names() {
+        let detail = doc.names.describe(&name).map(|(m, u)| format!("{m} [{u}]"));
         items.push(item(&name, CompletionItemKind::VARIABLE, detail));
     }
     for f in FUNCTIONS {

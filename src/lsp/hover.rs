@@ -4,7 +4,6 @@
 use lsp_types::{Hover, HoverContents, MarkupContent, MarkupKind};
 
 use super::analysis::{Document, NodeKind, Target};
-use crate::sim::names;
 
 /// The hover text at a byte offset, if the offset is on something with a meaning.
 pub fn hover(doc: &Document, offset: usize) -> Option<Hover> {
@@ -31,17 +30,23 @@ pub fn describe(doc: &Document, target: &Target) -> Option<String> {
         Target::Port(p) => {
             let decl = doc.ports.get(p)?;
             let joint = &decl.joint.name;
-            Some(match names::Names::hopper().role(joint) {
-                Some(role) => format!("port `{p}` -> joint `{joint}` ({role})"),
-                None => format!("port `{p}` -> `{joint}` (not a joint of the hopper)"),
+            let names = &doc.names;
+            Some(match (names.joint(joint), names.role(joint)) {
+                (Some(_), Some(role)) => format!("port `{p}` -> joint `{joint}` ({role})"),
+                (Some(_), None) => format!("port `{p}` -> joint `{joint}`"),
+                (None, _) => format!(
+                    "port `{p}` -> `{joint}` (not a joint of {})",
+                    names.robot_phrase()
+                ),
             })
         }
-        Target::Name(n) => describe_name(n),
+        Target::Name(n) => describe_name(doc, n),
         Target::Link(l) => {
-            let role = names::Names::hopper()
-                .role(l)
-                .filter(|_| l.starts_with('L'))?;
-            Some(format!("link `{l}` ({role})"))
+            doc.names.link(l)?;
+            Some(match doc.names.role(l) {
+                Some(role) => format!("link `{l}` ({role})"),
+                None => format!("link `{l}`"),
+            })
         }
         Target::Primitive(p) => (p == "bell").then(|| {
             "primitive `bell`: one bell-shaped torque pulse, points `start`, `peak`, `end`; \
@@ -96,7 +101,7 @@ fn describe_node(doc: &Document, name: &str) -> Option<String> {
     })
 }
 
-fn describe_name(name: &str) -> Option<String> {
+fn describe_name(doc: &Document, name: &str) -> Option<String> {
     match name {
         "pi" => Some("`pi`: the constant π = 3.14159…".into()),
         "g" => Some(
@@ -104,7 +109,7 @@ fn describe_name(name: &str) -> Option<String> {
                 .into(),
         ),
         _ => {
-            let (meaning, unit) = names::Names::hopper().describe(name)?;
+            let (meaning, unit) = doc.names.describe(name)?;
             Some(format!("`{name}`: {meaning} [{unit}]"))
         }
     }
