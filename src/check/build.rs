@@ -94,7 +94,7 @@ impl Checker {
         graph.number_aggregates();
         Program {
             graph,
-            world: self.world,
+            world: self.world.clone(),
             learn: self.learn.clone(),
         }
     }

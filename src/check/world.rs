@@ -74,9 +74,9 @@ const WORLDS: &[&str] = &["hopper"];
 /// Fill a [`World`] from the file's world block (the default world if there is none).
 pub fn lower_world(blocks: &[&ast::WorldBlock], diagnostics: &mut Vec<Diagnostic>) -> World {
     let mut params = Vec::new();
-    let mut world = World::default();
+    let mut world = sim::HopperWorld::default();
     let Some(block) = blocks.first() else {
-        return world;
+        return world.world();
     };
     for extra in &blocks[1..] {
         diagnostics.push(
@@ -352,7 +352,7 @@ pub fn lower_world(blocks: &[&ast::WorldBlock], diagnostics: &mut Vec<Diagnostic
     }
     // How many steps a run takes, as the simulator will count them: none, or too many
     // to finish, is a mistake in `dt` or `duration`.
-    if let Err(SimError::InvalidWorld(why)) = sim::steps(&world) {
+    if let Err(SimError::InvalidWorld(why)) = sim::steps_of(world.dt, world.duration) {
         let span = seen
             .get("dt")
             .or_else(|| seen.get("duration"))
@@ -366,7 +366,7 @@ pub fn lower_world(blocks: &[&ast::WorldBlock], diagnostics: &mut Vec<Diagnostic
         lw.diagnostics
             .push(Diagnostic::error(codes::BAD_WORLD_VALUE, why, span, "here").with_help(help));
     }
-    world
+    world.world()
 }
 
 const LEARN_KEYS: &[&str] = &[

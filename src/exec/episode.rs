@@ -6,7 +6,7 @@ use std::f64::consts::FRAC_PI_2;
 use crate::diag::codes;
 use crate::exec::{Dispatcher, RuntimeDiagnostic};
 use crate::graph::{EventGraph, EventId, PointId, Program};
-use crate::sim::{N_JOINTS, Observation, SimError, Simulator, World};
+use crate::sim::{Observation, SimError, Simulator, World};
 
 /// What to keep of a run.
 #[derive(Clone, Copy, Debug, Default)]
@@ -67,13 +67,12 @@ impl Episode {
     }
 }
 
-/// Sum the port outputs into joint torques (J1..J3).
-fn joint_torques(graph: &EventGraph, ports: &[f64]) -> [f64; N_JOINTS] {
-    let mut u = [0.0; N_JOINTS];
+/// Sum the port outputs into joint torques, one per moving joint (J1..J3), into `u`.
+fn joint_torques(graph: &EventGraph, ports: &[f64], u: &mut [f64]) {
+    u.fill(0.0);
     for (port, &value) in graph.ports.iter().zip(ports) {
         u[port.joint as usize - 1] += value;
     }
-    u
 }
 
 /// Run the program once with the given parameter vector.
@@ -102,6 +101,7 @@ pub fn run_episode(
     };
     let mut seen_events = 0;
     let mut limits = LimitWatch::default();
+    let mut torques = vec![0.0; sim.observation().joints.len()];
     for k in 0..=steps {
         let t = k as f64 * world.dt;
         let obs = sim.observation();
@@ -110,7 +110,7 @@ pub fn run_episode(
         let ports = dispatcher.port_outputs();
         if options.record {
             episode.trajectory.push(Sample {
-                obs: *obs,
+                obs: obs.clone(),
                 ports: ports.to_vec(),
             });
         }
@@ -142,8 +142,8 @@ pub fn run_episode(
         if k == steps {
             break;
         }
-        let torques = joint_torques(graph, ports);
-        if let Err(e) = sim.step(torques) {
+        joint_torques(graph, ports, &mut torques);
+        if let Err(e) = sim.step(&torques) {
             episode.stop = StopReason::Diverged(e);
             break;
         }
@@ -195,19 +195,21 @@ const LIMIT_OVERRUN: f64 = FRAC_PI_2;
 /// EX006: a joint far past its range, once per joint and run.
 #[derive(Default)]
 struct LimitWatch {
-    reported: [bool; N_JOINTS],
+    reported: Vec<bool>,
     found: Vec<RuntimeDiagnostic>,
 }
 
 impl LimitWatch {
     fn watch(&mut self, world: &World, obs: &Observation, t: f64) {
-        for (j, joint) in world.robot.joints.iter().enumerate() {
+        let moving = world.robot.joints.iter().filter(|j| j.moves());
+        self.reported.resize(obs.joints.len(), false);
+        for (j, joint) in moving.enumerate() {
             let q = obs.joints[j].q;
             let (lo, hi) = joint.range;
             let past = (lo - q).max(q - hi);
             if past > LIMIT_OVERRUN && !self.reported[j] {
                 self.reported[j] = true;
-                let name = format!("J{}", j + 1);
+                let name = joint.name.clone();
                 self.found.push(RuntimeDiagnostic {
                     code: codes::LIMIT_OVERRUN,
                     time: t,

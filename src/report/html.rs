@@ -131,7 +131,7 @@ fn page_data(program: &Program, episode: &Episode) -> PageData {
             })
             .collect(),
         surface: world
-            .trampoline
+            .trampoline()
             .map(|_| samples.iter().map(|s| r4(s.obs.tramp_z)).collect()),
         com: samples
             .iter()
@@ -151,7 +151,12 @@ fn page_data(program: &Program, episode: &Episode) -> PageData {
             .iter()
             .map(|(name, role)| format!("{name} ({role})"))
             .collect(),
-        diameters: world.robot.links.iter().map(|l| l.diameter).collect(),
+        diameters: world
+            .robot
+            .links
+            .iter()
+            .map(|l| l.cylinder().map_or(0.0, |c| c.1))
+            .collect(),
         events: episode
             .events
             .iter()

@@ -8,16 +8,17 @@ use crate::plot::{
 };
 use crate::sim::names;
 use crate::sim::observe::Observation;
-use crate::sim::world::Robot;
+use crate::sim::robot::Robot;
 
-/// Each link's axis in the x-z plane as (top end, bottom end), base first [m].
+/// Each link's cylinder axis in the x-z plane as (top end, bottom end), base first [m]
+/// (a link without a cylinder is a point).
 pub fn link_segments(robot: &Robot, obs: &Observation) -> Vec<((f64, f64), (f64, f64))> {
     obs.links
         .iter()
         .zip(&robot.links)
         .map(|(l, p)| {
             // The link's axis is its body z axis: the rotation's third column.
-            let half = p.length / 2.0;
+            let half = p.cylinder().map_or(0.0, |c| c.2) / 2.0;
             let (ax, az) = (l.rot[0][2] * half, l.rot[2][2] * half);
             (
                 (l.pos[0] + ax, l.pos[2] + az),
@@ -41,7 +42,11 @@ pub fn port_label(port: &OutputPort) -> String {
 pub fn every_frame(program: &Program, episode: &Episode) -> Vec<Frame> {
     let g = &program.graph;
     let robot = &program.world.robot;
-    let diameters: Vec<f64> = robot.links.iter().map(|l| l.diameter).collect();
+    let diameters: Vec<f64> = robot
+        .links
+        .iter()
+        .map(|l| l.cylinder().map_or(0.0, |c| c.1))
+        .collect();
     let mut next_event = 0;
     episode
         .trajectory
@@ -57,7 +62,7 @@ pub fn every_frame(program: &Program, episode: &Episode) -> Vec<Frame> {
                 t: o.t,
                 links: link_segments(robot, o),
                 diameters: diameters.clone(),
-                surface: program.world.trampoline.map(|_| o.tramp_z),
+                surface: program.world.trampoline().map(|_| o.tramp_z),
                 events,
             }
         })

@@ -1,13 +1,16 @@
-//! Featherstone's articulated-body algorithm (thesis eqs. E.13-E.18), written once for
-//! the two algebras the simulator runs it in: 6-D spatial vectors ([`super::dynamics`])
-//! and the three planar components `[x, z, θ_y]` of the planar fast path
-//! ([`super::planar`]). Each algebra supplies its vector and inertia types and the few
-//! products the algorithm needs; the recursion itself, and so the order of every
+//! Featherstone's articulated-body algorithm (thesis eqs. E.13-E.18) on a tree, written
+//! once for the two algebras the simulator runs it in: 6-D spatial vectors
+//! ([`super::dynamics`]) and the three planar components `[x, z, θ_y]` of the planar fast
+//! path ([`super::planar`]). Each algebra supplies its vector and inertia types and the
+//! few products the algorithm needs; the recursion itself, and so the order of every
 //! floating-point operation in it, is the same for both.
+//!
+//! The tree is given by parent indices in topological order (link `k >= 1` hangs from
+//! joint `k - 1`, see [`super::robot`]), so the inward pass runs over `(1..n).rev()` and
+//! the outward pass over `1..n`; a joint without a degree of freedom passes its child's
+//! articulated inertia and bias on unchanged.
 
 use std::ops::{Add, AddAssign, Mul, Neg, Sub};
-
-use super::world::{N_JOINTS, N_LINKS};
 
 /// A spatial algebra: motion and force vectors share one type (as in the thesis' E.2
 /// layout), and an inertia maps motions to forces.
@@ -21,6 +24,7 @@ pub trait Algebra {
     type Inertia: Copy;
 
     fn zero() -> Self::Vector;
+    fn zero_inertia() -> Self::Inertia;
     fn dot(a: &Self::Vector, b: &Self::Vector) -> f64;
     /// `ξ × m` (eq. E.5).
     fn cross_motion(xi: &Self::Vector, m: &Self::Vector) -> Self::Vector;
@@ -35,63 +39,121 @@ pub trait Algebra {
     fn solve(i: &Self::Inertia, b: &Self::Vector) -> Option<Self::Vector>;
 }
 
-/// What the algorithm reads of a chain's kinematics: each link's spatial velocity and
-/// inertia about the origin, and each joint's motion subspace.
-pub struct Chain<'a, A: Algebra> {
-    pub xi: &'a [A::Vector; N_LINKS],
-    pub inertia: &'a [A::Inertia; N_LINKS],
-    pub s: &'a [A::Vector; N_JOINTS],
-    pub armature: &'a [f64; N_JOINTS],
+/// What the algorithm reads of a tree's kinematics: each link's spatial velocity and
+/// inertia about the origin, and each joint's motion subspace (indexed by its child link).
+pub struct Tree<'a, A: Algebra> {
+    /// `parent[k]` for `k >= 1` (`parent[0]` is unused).
+    pub parent: &'a [usize],
+    /// The degree of freedom of the joint above link `k >= 1`, `None` for a fixed joint.
+    pub dof: &'a [Option<usize>],
+    /// Whether the root link moves freely (else it is bolted to the world).
+    pub floating: bool,
+    pub xi: &'a [A::Vector],
+    pub inertia: &'a [A::Inertia],
+    /// `s[k]`: the motion subspace of the joint above link `k >= 1`.
+    pub s: &'a [A::Vector],
+    /// Per degree of freedom (eq. E.11).
+    pub armature: &'a [f64],
+}
+
+/// The algorithm's storage, sized once for a tree of `n` links.
+#[derive(Clone, Debug)]
+pub struct Workspace<A: Algebra> {
+    ia: Vec<A::Inertia>,
+    pa: Vec<A::Vector>,
+    u: Vec<A::Vector>,
+    c: Vec<A::Vector>,
+    a: Vec<A::Vector>,
+    d_inv: Vec<f64>,
+    u_res: Vec<f64>,
+}
+
+impl<A: Algebra> Workspace<A> {
+    pub fn new(n: usize) -> Workspace<A> {
+        Workspace {
+            ia: vec![A::zero_inertia(); n],
+            pa: vec![A::zero(); n],
+            u: vec![A::zero(); n],
+            c: vec![A::zero(); n],
+            a: vec![A::zero(); n],
+            d_inv: vec![0.0; n],
+            u_res: vec![0.0; n],
+        }
+    }
 }
 
 /// The articulated-body algorithm with one external force per link (`f_ext`, about the
-/// origin) and the joint armature: the base's acceleration and the joint accelerations
-/// for the total joint torques `tau`, or `None` if the base's articulated inertia is not
-/// positive definite (non-finite input). O(N).
+/// origin) and the joint armature: writes the joint accelerations for the total joint
+/// torques `tau` (both per degree of freedom) to `qdd` and returns the root's
+/// acceleration (zero for a fixed base), or `None` if the root's articulated inertia is
+/// not positive definite (non-finite input). O(N).
 #[inline]
 pub fn articulated_body<A: Algebra>(
-    chain: Chain<'_, A>,
-    dq: &[f64; N_JOINTS],
-    tau: &[f64; N_JOINTS],
-    f_ext: &[A::Vector; N_LINKS],
-) -> Option<(A::Vector, [f64; N_JOINTS])> {
-    let mut ia = *chain.inertia;
+    tree: Tree<'_, A>,
+    ws: &mut Workspace<A>,
+    dq: &[f64],
+    tau: &[f64],
+    f_ext: &[A::Vector],
+    qdd: &mut [f64],
+) -> Option<A::Vector> {
+    let n = tree.xi.len();
+    let Workspace {
+        ia,
+        pa,
+        u: u_vec,
+        c,
+        a,
+        d_inv,
+        u_res,
+    } = ws;
+    ia[..n].copy_from_slice(&tree.inertia[..n]);
     // Bias forces, eq. E.17: ξ ×* I^S ξ - F^E.
-    let mut pa = [A::zero(); N_LINKS];
-    for k in 0..N_LINKS {
-        pa[k] = A::cross_force(&chain.xi[k], &A::apply(&chain.inertia[k], &chain.xi[k])) - f_ext[k];
+    for k in 0..n {
+        pa[k] = A::cross_force(&tree.xi[k], &A::apply(&tree.inertia[k], &tree.xi[k])) - f_ext[k];
     }
-    let mut u_vec = [A::zero(); N_JOINTS];
-    let mut d_inv = [0.0; N_JOINTS];
-    let mut u_res = [0.0; N_JOINTS];
-    let mut c = [A::zero(); N_JOINTS];
-    for j in (1..N_LINKS).rev() {
-        let s = &chain.s[j - 1];
-        // ṡ_j q̇_j, eq. E.5 (ξ_j × s_j = ξ_{j-1} × s_j).
-        let cj = A::cross_motion(&chain.xi[j], s) * dq[j - 1];
+    for j in (1..n).rev() {
+        let p = tree.parent[j];
+        let Some(d) = tree.dof[j] else {
+            // A weld: the child's articulated body is part of the parent's.
+            let (ia_j, pa_j) = (ia[j], pa[j]);
+            A::add_assign(&mut ia[p], &ia_j);
+            pa[p] += pa_j;
+            continue;
+        };
+        let s = &tree.s[j];
+        // ṡ_j q̇_j, eq. E.5 (ξ_j × s_j = ξ_parent × s_j).
+        let cj = A::cross_motion(&tree.xi[j], s) * dq[d];
         let u = A::apply(&ia[j], s);
-        let dinv = 1.0 / (A::dot(s, &u) + chain.armature[j - 1]);
-        let res = tau[j - 1] - A::dot(s, &pa[j]);
+        let dinv = 1.0 / (A::dot(s, &u) + tree.armature[d]);
+        let res = tau[d] - A::dot(s, &pa[j]);
         // eqs. E.13, E.14
         let ia_j = A::minus_outer(&ia[j], &u, dinv);
         let pa_j = pa[j] + A::apply(&ia_j, &cj) + u * (res * dinv);
-        A::add_assign(&mut ia[j - 1], &ia_j);
-        pa[j - 1] += pa_j;
-        u_vec[j - 1] = u;
-        d_inv[j - 1] = dinv;
-        u_res[j - 1] = res;
-        c[j - 1] = cj;
+        A::add_assign(&mut ia[p], &ia_j);
+        pa[p] += pa_j;
+        u_vec[j] = u;
+        d_inv[j] = dinv;
+        u_res[j] = res;
+        c[j] = cj;
     }
-    // eq. E.18: the base is free, F_0 = 0.
-    let base = -A::solve(&ia[0], &pa[0])?;
-    let mut a = base;
-    let mut qdd = [0.0; N_JOINTS];
-    for j in 0..N_JOINTS {
-        let a_pre = a + c[j];
+    // eq. E.18: a free base has F_0 = 0; a fixed one does not accelerate.
+    let base = if tree.floating {
+        -A::solve(&ia[0], &pa[0])?
+    } else {
+        A::zero()
+    };
+    a[0] = base;
+    for j in 1..n {
+        let ap = a[tree.parent[j]];
+        let Some(d) = tree.dof[j] else {
+            a[j] = ap;
+            continue;
+        };
+        let a_pre = ap + c[j];
         // eq. E.15
-        qdd[j] = (u_res[j] - A::dot(&u_vec[j], &a_pre)) * d_inv[j];
+        qdd[d] = (u_res[j] - A::dot(&u_vec[j], &a_pre)) * d_inv[j];
         // eq. E.6
-        a = a_pre + chain.s[j] * qdd[j];
+        a[j] = a_pre + tree.s[j] * qdd[d];
     }
-    Some((base, qdd))
+    Some(base)
 }

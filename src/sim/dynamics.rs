@@ -1,171 +1,164 @@
 //! Kinematics, forward dynamics (articulated-body algorithm and the unit vector method)
-//! and inverse dynamics (RNEA) of the free-floating chain L0-J1-L1-J2-L2-J3-L3 (thesis E.2).
+//! and inverse dynamics (RNEA) of a tree of links on a floating or a fixed base (thesis E.2).
 //!
 //! Everything is in world-frame spatial vectors about the world origin, as in the thesis
-//! (E.2-E.18). The base's generalised velocity is L0's spatial velocity `ξ_0 = [v_o; ω_0]`
-//! and its generalised acceleration is `ξ̇_0`; both forward-dynamics paths and the
-//! inverse dynamics use these same coordinates, so their results compare directly.
+//! (E.2-E.18). A floating base's generalised velocity is the root link's spatial velocity
+//! `ξ_0 = [v_o; ω_0]` and its generalised acceleration is `ξ̇_0`; both forward-dynamics
+//! paths and the inverse dynamics use these same coordinates, so their results compare
+//! directly. A fixed base has no generalised coordinates: generalised vectors are then
+//! the joints' alone.
 
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
-use super::aba::{self, Algebra, Chain};
+use super::aba::{self, Algebra, Tree, Workspace};
+use super::model::{Axis, Model, Motion};
 use super::spatial::{
     SpatialMatrix, SpatialVector, angular, cross_force, cross_motion, join, linear, solve_spd,
     spatial_inertia,
 };
-use super::world::{N_JOINTS, N_LINKS, Robot};
 
-/// Degrees of freedom of the chain: 6 for the free-floating base, one per joint.
-pub const N_DOF: usize = 6 + N_JOINTS;
-
-/// A generalised (base + joint) vector: `[base spatial part (6); joints (3)]`.
-pub type GeneralisedVector = SVector<f64, N_DOF>;
-
-/// The robot's mass properties, precomputed once from [`Robot`].
+/// Configuration and velocity of the tree in the coordinates the state vector uses.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Model {
-    pub mass: [f64; N_LINKS],
-    pub length: [f64; N_LINKS],
-    pub diameter: [f64; N_LINKS],
-    /// Principal moments about the centre of mass in the link frame, z along the axis
-    /// (eq. E.1).
-    pub principal_inertia: [Vector3<f64>; N_LINKS],
-    /// Armature μ_j of J1..J3 (eq. E.11).
-    pub armature: [f64; N_JOINTS],
-}
-
-impl Model {
-    pub fn new(robot: &Robot) -> Model {
-        let mut principal_inertia = [Vector3::zeros(); N_LINKS];
-        for (inertia, link) in principal_inertia.iter_mut().zip(&robot.links) {
-            let (m, l, d) = (link.mass, link.length, link.diameter);
-            // eq. E.1
-            let across = m * (0.75 * d * d + l * l) / 12.0;
-            *inertia = Vector3::new(across, across, m * d * d / 8.0);
-        }
-        Model {
-            mass: robot.links.map(|l| l.mass),
-            length: robot.links.map(|l| l.length),
-            diameter: robot.links.map(|l| l.diameter),
-            principal_inertia,
-            armature: robot.joints.map(|j| j.armature),
-        }
-    }
-
-    /// Total mass of the robot.
-    pub fn total_mass(&self) -> f64 {
-        self.mass.iter().sum()
-    }
-}
-
-/// Configuration and velocity of the chain in the coordinates the state vector uses.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ChainState {
-    /// L0's centre of mass, world frame.
+pub struct TreeState<'a> {
+    /// The root link's frame origin, world frame.
     pub base_position: Vector3<f64>,
-    /// L0's rotation matrix (link frame -> world).
+    /// The root link's rotation matrix (link frame -> world).
     pub base_rotation: Matrix3<f64>,
-    /// Joint angles q_1..q_3.
-    pub q: [f64; N_JOINTS],
-    /// L0's centre-of-mass velocity, world frame.
+    /// Joint positions, per degree of freedom.
+    pub q: &'a [f64],
+    /// The root frame origin's velocity, world frame (zero for a fixed base).
     pub base_velocity: Vector3<f64>,
-    /// L0's angular velocity, world frame.
+    /// The root's angular velocity, world frame.
     pub base_omega: Vector3<f64>,
     /// Joint rates.
-    pub dq: [f64; N_JOINTS],
+    pub dq: &'a [f64],
 }
 
-/// Everything about one configuration that the dynamics and the observation need.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Everything about one configuration that the dynamics and the observation need, per
+/// link `k` (and for the joint above it, `k >= 1`).
+#[derive(Clone, Debug, PartialEq)]
 pub struct Kinematics {
-    /// Rotation matrix of each link (link frame -> world).
-    pub rot: [Matrix3<f64>; N_LINKS],
-    /// Centre of mass of each link.
-    pub com: [Vector3<f64>; N_LINKS],
-    /// Upper (+z in the link frame) and lower end of each link's axis.
-    pub top: [Vector3<f64>; N_LINKS],
-    pub bottom: [Vector3<f64>; N_LINKS],
-    /// Joint motion subspace s_j = [p_j × a_j; a_j] of J1..J3 (eq. E.4).
-    pub s: [SpatialVector; N_JOINTS],
-    /// Spatial velocity ξ_k of each link (eq. E.2).
-    pub xi: [SpatialVector; N_LINKS],
-    /// Spatial inertia I^S_k of each link about the origin (eq. E.7).
-    pub inertia: [SpatialMatrix; N_LINKS],
+    /// Rotation matrix (link frame -> world).
+    pub rot: Vec<Matrix3<f64>>,
+    /// The link frame's origin.
+    pub origin: Vec<Vector3<f64>>,
+    /// Centre of mass.
+    pub com: Vec<Vector3<f64>>,
+    /// Joint motion subspace: s = [p × a; a] for a turning joint at p with axis a
+    /// (eq. E.4), [a; 0] for a sliding one, zero for a weld (and for the root).
+    pub s: Vec<SpatialVector>,
+    /// Spatial velocity ξ_k (eq. E.2).
+    pub xi: Vec<SpatialVector>,
+    /// Spatial inertia I^S_k about the origin (eq. E.7).
+    pub inertia: Vec<SpatialMatrix>,
     /// Rotational inertia about the centre of mass, world axes: R Ī Rᵀ.
-    pub inertia_com: [Matrix3<f64>; N_LINKS],
+    pub inertia_com: Vec<Matrix3<f64>>,
+    /// Per cylinder of the model (`Model::segments`): its axis' two ends.
+    pub ends: Vec<(Vector3<f64>, Vector3<f64>)>,
 }
 
 impl Kinematics {
-    #[inline]
-    pub fn new(model: &Model, cs: &ChainState) -> Kinematics {
-        Self::compute(model, cs, true)
+    /// Storage for `model`, all zero.
+    pub fn new(model: &Model) -> Kinematics {
+        let n = model.n_links();
+        Kinematics {
+            rot: vec![Matrix3::identity(); n],
+            origin: vec![Vector3::zeros(); n],
+            com: vec![Vector3::zeros(); n],
+            s: vec![SpatialVector::zeros(); n],
+            xi: vec![SpatialVector::zeros(); n],
+            inertia: vec![SpatialMatrix::zeros(); n],
+            inertia_com: vec![Matrix3::zeros(); n],
+            ends: vec![(Vector3::zeros(), Vector3::zeros()); model.segments.len()],
+        }
     }
 
-    /// Poses and velocities only: `inertia` and `inertia_com` are left zero (for the
-    /// observation, which needs no mass properties).
-    #[inline]
-    pub fn geometry(model: &Model, cs: &ChainState) -> Kinematics {
-        Self::compute(model, cs, false)
+    /// The kinematics of `cs`, with the mass properties.
+    pub fn of(model: &Model, cs: &TreeState<'_>) -> Kinematics {
+        let mut k = Kinematics::new(model);
+        k.update(model, cs, true);
+        k
     }
 
+    /// Recomputes everything for `cs`; with `with_inertia = false` the poses and
+    /// velocities only (`inertia` and `inertia_com` keep what they held).
     #[inline]
-    fn compute(model: &Model, cs: &ChainState, with_inertia: bool) -> Kinematics {
-        let mut k = Kinematics {
-            rot: [Matrix3::identity(); N_LINKS],
-            com: [Vector3::zeros(); N_LINKS],
-            top: [Vector3::zeros(); N_LINKS],
-            bottom: [Vector3::zeros(); N_LINKS],
-            s: [SpatialVector::zeros(); N_JOINTS],
-            xi: [SpatialVector::zeros(); N_LINKS],
-            inertia: [SpatialMatrix::zeros(); N_LINKS],
-            inertia_com: [Matrix3::zeros(); N_LINKS],
-        };
+    pub fn update(&mut self, model: &Model, cs: &TreeState<'_>, with_inertia: bool) {
+        let k = self;
         let r0 = cs.base_rotation;
-        let half = r0.column(2) * (0.5 * model.length[0]);
         k.rot[0] = r0;
-        k.com[0] = cs.base_position;
-        k.top[0] = cs.base_position + half;
-        k.bottom[0] = cs.base_position - half;
+        k.origin[0] = cs.base_position;
+        k.com[0] = model.com[0].place(&cs.base_position, &r0);
         let w0 = cs.base_omega;
         // v_o: velocity of the body point at the origin.
         k.xi[0] = join(&(cs.base_velocity - w0.cross(&cs.base_position)), &w0);
-        for j in 1..N_LINKS {
-            // J_j sits at the bottom of L_{j-1}, its axis is L_{j-1}'s y axis.
-            let p = k.bottom[j - 1];
-            let a: Vector3<f64> = k.rot[j - 1].column(1).into();
-            let (sn, cn) = cs.q[j - 1].sin_cos();
-            // R_j = R_{j-1} R_y(q_j), written out to skip a full matrix product.
-            let prev = k.rot[j - 1];
-            let c0 = prev.column(0) * cn - prev.column(2) * sn;
-            let c2 = prev.column(0) * sn + prev.column(2) * cn;
-            let mut r = prev;
-            r.set_column(0, &c0);
-            r.set_column(2, &c2);
+        for j in 1..model.n_links() {
+            let joint = &model.joints[j];
+            let p_link = joint.parent;
+            let prev = match &joint.rotation {
+                None => k.rot[p_link],
+                Some(r) => k.rot[p_link] * r,
+            };
+            let mut p = joint.translation.place(&k.origin[p_link], &k.rot[p_link]);
+            let q = joint.dof.map_or(0.0, |d| cs.q[d]);
+            let (r, a) = match (joint.motion, joint.axis) {
+                (Motion::Turn, Axis::Y) => {
+                    let (sn, cn) = q.sin_cos();
+                    // R_j = R_prev R_y(q_j), written out to skip a full matrix product.
+                    let c0 = prev.column(0) * cn - prev.column(2) * sn;
+                    let c2 = prev.column(0) * sn + prev.column(2) * cn;
+                    let mut r = prev;
+                    r.set_column(0, &c0);
+                    r.set_column(2, &c2);
+                    (r, prev.column(1).into())
+                }
+                (Motion::Turn, Axis::General(axis)) => {
+                    let rq = nalgebra::Rotation3::from_axis_angle(
+                        &nalgebra::Unit::new_unchecked(axis),
+                        q,
+                    );
+                    (prev * rq.matrix(), prev * axis)
+                }
+                (Motion::Slide, axis) => {
+                    let a = match axis {
+                        Axis::Y => prev.column(1).into(),
+                        Axis::General(axis) => prev * axis,
+                    };
+                    p += a * q;
+                    (prev, a)
+                }
+                (Motion::Weld, _) => (prev, Vector3::zeros()),
+            };
             k.rot[j] = r;
-            let axis_len = c2 * model.length[j];
-            k.top[j] = p;
-            k.bottom[j] = p - axis_len;
-            k.com[j] = p - axis_len * 0.5;
-            let s = join(&p.cross(&a), &a);
-            k.s[j - 1] = s;
-            k.xi[j] = k.xi[j - 1] + s * cs.dq[j - 1];
+            k.origin[j] = p;
+            k.com[j] = model.com[j].place(&p, &r);
+            k.xi[j] = k.xi[p_link];
+            match (joint.motion, joint.dof) {
+                (Motion::Turn, Some(d)) => {
+                    let s = join(&p.cross(&a), &a);
+                    k.s[j] = s;
+                    k.xi[j] = k.xi[p_link] + s * cs.dq[d];
+                }
+                (Motion::Slide, Some(d)) => {
+                    let s = join(&a, &Vector3::zeros());
+                    k.s[j] = s;
+                    k.xi[j] = k.xi[p_link] + s * cs.dq[d];
+                }
+                _ => k.s[j] = SpatialVector::zeros(),
+            }
+        }
+        for (ends, seg) in k.ends.iter_mut().zip(&model.segments) {
+            let (o, r) = (&k.origin[seg.link], &k.rot[seg.link]);
+            *ends = (seg.end_a.place(o, r), seg.end_b.place(o, r));
         }
         if !with_inertia {
-            return k;
+            return;
         }
-        for i in 0..N_LINKS {
-            // R Ī Rᵀ = Σ_a Ī_a r_a r_aᵀ over the columns r_a of R.
-            let r = &k.rot[i];
-            let pi = &model.principal_inertia[i];
-            let mut ic = Matrix3::zeros();
-            for a in 0..3 {
-                let col = r.column(a);
-                ic += (col * col.transpose()) * pi[a];
-            }
+        for i in 0..model.n_links() {
+            let ic = model.inertia[i].rotated(&k.rot[i]);
             k.inertia_com[i] = ic;
             k.inertia[i] = spatial_inertia(model.mass[i], &k.com[i], &ic);
         }
-        k
     }
 
     /// Velocity of the material point of link `k` at world position `r`.
@@ -181,50 +174,46 @@ impl Kinematics {
     }
 }
 
-/// Result of forward dynamics: L0's spatial acceleration ξ̇_0 and the joint accelerations.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Acceleration {
-    pub base: SpatialVector,
-    pub qdd: [f64; N_JOINTS],
-}
+/// The storage forward dynamics needs, sized once for a model.
+pub type AbaWorkspace = Workspace<Space>;
 
-impl Acceleration {
-    /// As one generalised vector `[ξ̇_0; q̈]`.
-    pub fn to_generalised(&self) -> GeneralisedVector {
-        let mut x = GeneralisedVector::zeros();
-        x.fixed_rows_mut::<6>(0).copy_from(&self.base);
-        for j in 0..N_JOINTS {
-            x[6 + j] = self.qdd[j];
-        }
-        x
-    }
+/// A workspace for `model`.
+pub fn workspace(model: &Model) -> AbaWorkspace {
+    Workspace::new(model.n_links())
 }
 
 /// Featherstone's articulated-body algorithm, extended with one external spatial force per
 /// link (`f_ext`, about the origin) and the joint armature (eqs. E.13-E.18). O(N).
 ///
-/// `tau` are the total joint torques. Returns `None` only if the base's articulated
-/// inertia is not positive definite (non-finite input).
+/// `tau` are the total joint torques (per degree of freedom); the joint accelerations go
+/// to `qdd`; returns the root's spatial acceleration ξ̇_0 (zero for a fixed base), or
+/// `None` only if the root's articulated inertia is not positive definite (non-finite
+/// input).
 #[inline]
 pub fn articulated_body(
     model: &Model,
     kin: &Kinematics,
-    dq: &[f64; N_JOINTS],
-    tau: &[f64; N_JOINTS],
-    f_ext: &[SpatialVector; N_LINKS],
-) -> Option<Acceleration> {
-    let chain = Chain::<Space> {
+    ws: &mut AbaWorkspace,
+    dq: &[f64],
+    tau: &[f64],
+    f_ext: &[SpatialVector],
+    qdd: &mut [f64],
+) -> Option<SpatialVector> {
+    let tree = Tree::<Space> {
+        parent: &model.parent,
+        dof: &model.dof,
+        floating: model.floating,
         xi: &kin.xi,
         inertia: &kin.inertia,
         s: &kin.s,
         armature: &model.armature,
     };
-    let (base, qdd) = aba::articulated_body(chain, dq, tau, f_ext)?;
-    Some(Acceleration { base, qdd })
+    aba::articulated_body(tree, ws, dq, tau, f_ext, qdd)
 }
 
 /// The 6-D spatial algebra of E.2-E.18.
-struct Space;
+#[derive(Clone, Copy, Debug)]
+pub struct Space;
 
 impl Algebra for Space {
     type Vector = SpatialVector;
@@ -233,6 +222,10 @@ impl Algebra for Space {
     #[inline]
     fn zero() -> SpatialVector {
         SpatialVector::zeros()
+    }
+    #[inline]
+    fn zero_inertia() -> SpatialMatrix {
+        SpatialMatrix::zeros()
     }
     #[inline]
     fn dot(a: &SpatialVector, b: &SpatialVector) -> f64 {
@@ -265,60 +258,76 @@ impl Algebra for Space {
 }
 
 /// Recursive Newton-Euler inverse dynamics (eqs. E.6, E.9, E.11): the generalised force
-/// `[F_0; u]` that produces the accelerations `base_acc`, `qdd`: F_0 is the spatial force
-/// the free base would need from outside (zero for a physical motion), u the joint torques.
+/// `[F_0; u]` (`u` alone for a fixed base) that produces the accelerations `base_acc`,
+/// `qdd`: F_0 is the spatial force the free base would need from outside (zero for a
+/// physical motion), u the joint torques. A fixed base's `base_acc` is ignored.
 ///
 /// With `velocity_terms = false` the velocity products and `f_ext` are left out, which is
 /// what the unit vector method needs for the columns of the mass matrix.
-#[inline]
 pub fn inverse_dynamics(
     model: &Model,
     kin: &Kinematics,
-    dq: &[f64; N_JOINTS],
+    dq: &[f64],
     base_acc: &SpatialVector,
-    qdd: &[f64; N_JOINTS],
-    f_ext: &[SpatialVector; N_LINKS],
+    qdd: &[f64],
+    f_ext: &[SpatialVector],
     velocity_terms: bool,
-) -> GeneralisedVector {
-    let mut f = [SpatialVector::zeros(); N_LINKS];
-    let mut a = *base_acc;
-    for k in 0..N_LINKS {
+) -> DVector<f64> {
+    let n = model.n_links();
+    let nb = model.n_base_dofs();
+    let mut f = vec![SpatialVector::zeros(); n];
+    let mut a = vec![SpatialVector::zeros(); n];
+    a[0] = if model.floating {
+        *base_acc
+    } else {
+        SpatialVector::zeros()
+    };
+    for k in 0..n {
         if k > 0 {
-            let s = &kin.s[k - 1];
-            if velocity_terms {
-                a += cross_motion(&kin.xi[k], s) * dq[k - 1];
+            a[k] = a[model.parent[k]];
+            if let Some(d) = model.dof[k] {
+                let s = &kin.s[k];
+                if velocity_terms {
+                    a[k] += cross_motion(&kin.xi[k], s) * dq[d];
+                }
+                a[k] += s * qdd[d];
             }
-            a += s * qdd[k - 1];
         }
-        f[k] = kin.inertia[k] * a;
+        f[k] = kin.inertia[k] * a[k];
         if velocity_terms {
             f[k] += cross_force(&kin.xi[k], &(kin.inertia[k] * kin.xi[k])) - f_ext[k];
         }
     }
-    let mut out = GeneralisedVector::zeros();
-    for k in (1..N_LINKS).rev() {
-        // eq. E.11: u_j = s_jᵀ F_j + μ_j q̈_j, F_j carrying everything below J_j.
-        out[6 + k - 1] = kin.s[k - 1].dot(&f[k]) + model.armature[k - 1] * qdd[k - 1];
+    let mut out = DVector::zeros(nb + model.n_joint_dofs());
+    for k in (1..n).rev() {
+        if let Some(d) = model.dof[k] {
+            // eq. E.11: u_j = s_jᵀ F_j + μ_j q̈_j, F_j carrying everything below J_j.
+            out[nb + d] = kin.s[k].dot(&f[k]) + model.armature[d] * qdd[d];
+        }
         let fk = f[k];
-        f[k - 1] += fk;
+        f[model.parent[k]] += fk;
     }
-    out.fixed_rows_mut::<6>(0).copy_from(&f[0]);
+    if model.floating {
+        out.rows_mut(0, 6).copy_from(&f[0]);
+    }
     out
 }
 
-/// The joint-space mass matrix H (N_DOF x N_DOF), column by column from inverse dynamics
-/// with unit accelerations (the unit vector method).
-pub fn mass_matrix(model: &Model, kin: &Kinematics) -> SMatrix<f64, N_DOF, N_DOF> {
-    let zero_f = [SpatialVector::zeros(); N_LINKS];
-    let zero_dq = [0.0; N_JOINTS];
-    let mut h = SMatrix::<f64, N_DOF, N_DOF>::zeros();
-    for i in 0..N_DOF {
+/// The joint-space mass matrix H, column by column from inverse dynamics with unit
+/// accelerations (the unit vector method).
+pub fn mass_matrix(model: &Model, kin: &Kinematics) -> DMatrix<f64> {
+    let n = model.n_links();
+    let (nb, nj) = (model.n_base_dofs(), model.n_joint_dofs());
+    let zero_f = vec![SpatialVector::zeros(); n];
+    let zero_dq = vec![0.0; nj];
+    let mut h = DMatrix::zeros(nb + nj, nb + nj);
+    for i in 0..nb + nj {
         let mut base = SpatialVector::zeros();
-        let mut qdd = [0.0; N_JOINTS];
-        if i < 6 {
+        let mut qdd = vec![0.0; nj];
+        if i < nb {
             base[i] = 1.0;
         } else {
-            qdd[i - 6] = 1.0;
+            qdd[i - nb] = 1.0;
         }
         let col = inverse_dynamics(model, kin, &zero_dq, &base, &qdd, &zero_f, false);
         h.set_column(i, &col);
@@ -328,31 +337,29 @@ pub fn mass_matrix(model: &Model, kin: &Kinematics) -> SMatrix<f64, N_DOF, N_DOF
 
 /// Forward dynamics by the unit vector method: H from [`mass_matrix`], the bias from
 /// inverse dynamics at zero acceleration, then a Cholesky solve of H ẍ = [0; u] - C.
-/// O(N^3); it exists to check [`articulated_body`].
+/// O(N^3); it exists to check [`articulated_body`]. Returns the generalised acceleration
+/// `[ξ̇_0; q̈]` (`q̈` alone for a fixed base).
 pub fn unit_vector(
     model: &Model,
     kin: &Kinematics,
-    dq: &[f64; N_JOINTS],
-    tau: &[f64; N_JOINTS],
-    f_ext: &[SpatialVector; N_LINKS],
-) -> Option<Acceleration> {
+    dq: &[f64],
+    tau: &[f64],
+    f_ext: &[SpatialVector],
+) -> Option<DVector<f64>> {
+    let nj = model.n_joint_dofs();
+    let nb = model.n_base_dofs();
     let bias = inverse_dynamics(
         model,
         kin,
         dq,
         &SpatialVector::zeros(),
-        &[0.0; N_JOINTS],
+        &vec![0.0; nj],
         f_ext,
         true,
     );
     let mut rhs = -bias;
-    for j in 0..N_JOINTS {
-        rhs[6 + j] += tau[j];
+    for j in 0..nj {
+        rhs[nb + j] += tau[j];
     }
-    let x = mass_matrix(model, kin).cholesky()?.solve(&rhs);
-    let base: SpatialVector = x.fixed_rows::<6>(0).into();
-    Some(Acceleration {
-        base,
-        qdd: [x[6], x[7], x[8]],
-    })
+    Some(mass_matrix(model, kin).cholesky()?.solve(&rhs))
 }

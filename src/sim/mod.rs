@@ -1,17 +1,22 @@
-//! The built-in world: the thesis' 4-link robot on a trampoline (docs/robot.md; thesis appendix E).
+//! The simulator: any robot tree ([`robot::Robot`]) on a ground, the thesis' 4-link
+//! hopper on a trampoline by default (docs/robot.md; thesis appendix E).
 //!
 //! Knows nothing of EventGraphs: it takes joint torques and gives observations.
 //!
-//! [`Simulator`] is the entry point: `new(&world)`, then `step(torques)` and read
-//! `observation()`. Below it: `spatial` (6-D vector algebra), `dynamics` (kinematics,
-//! the articulated-body algorithm, inverse dynamics and the unit vector method),
-//! `trampoline` (the reaction on one link), `planar` (the same dynamics on the x-z plane's
-//! components, taken while the state lies in it) and `simulator` (state vector, RK4,
-//! joint limits, divergence checks, observation).
+//! [`Simulator`] is the entry point: `new(&world)`, then `step(&torques)` (one per
+//! moving joint) and read `observation()`. Below it: `robot` (a robot as data), `world`
+//! (the robot, its ground and the task settings; the hopper's parameters), `model` (a
+//! robot's numbers as the dynamics read them), `spatial` (6-D vector algebra), `aba`
+//! (the articulated-body algorithm on a tree, for either algebra), `dynamics`
+//! (kinematics, inverse dynamics and the unit vector method), `trampoline` (the reaction
+//! on one cylinder), `planar` (the same dynamics on the x-z plane's components, taken
+//! while the state lies in it, for robots that keep it there) and `simulator` (state
+//! vector, RK4, joint limits, divergence checks, observation).
 
 mod aba;
 pub(crate) mod dynamics;
 pub(crate) mod kinematics;
+pub(crate) mod model;
 pub mod motion;
 pub mod names;
 pub mod robot;
@@ -24,5 +29,8 @@ pub mod world;
 
 pub use kinematics::initial_observation;
 pub use observe::{BodyQuantity, JointQuantity, LinkQuantity, Observation, Signal};
-pub use simulator::{MAX_STEPS, SimError, Simulator, WorldState, steps};
-pub use world::{JointParams, LinkParams, N_JOINTS, N_LINKS, Robot, Trampoline, World};
+pub use simulator::{MAX_STEPS, SimError, Simulator, WorldState, steps, steps_of};
+pub use world::{
+    Floor, Ground, Hopper, HopperWorld, JointParams, LinkParams, N_JOINTS, N_LINKS, Trampoline,
+    World,
+};

@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::observe::Observation;
-use super::world::{N_JOINTS, N_LINKS, World};
+use super::world::World;
 
 /// What a *clean hop* needs (docs/language.md, "What a motion is").
 pub mod clean {
@@ -74,28 +74,35 @@ pub struct Motion {
     pub clean_hop: Option<usize>,
 }
 
-/// z of L0's top end minus z of L3's tip: each link's axis is its frame's z, with the
-/// top end at +l/2 (all links hang along -z in the reference posture).
+/// z of the root's top end minus z of the last link's tip: each link's cylinder axis is
+/// its frame's z, centred on its centre of mass, with the top end at +l/2 (the hopper's
+/// links hang along -z in the reference posture). A link without a cylinder is a point.
 pub fn extent(world: &World, obs: &Observation) -> f64 {
     let end = |k: usize, sign: f64| {
         let l = &obs.links[k];
-        l.pos[2] + sign * l.rot[2][2] * world.robot.links[k].length / 2.0
+        let length = world.robot.links[k].cylinder().map_or(0.0, |c| c.2);
+        l.pos[2] + sign * l.rot[2][2] * length / 2.0
     };
-    end(0, 1.0) - end(N_LINKS - 1, -1.0)
+    end(0, 1.0) - end(obs.links.len() - 1, -1.0)
 }
 
 impl Motion {
     /// Read the phases from every step of a run (`EpisodeOptions::record`).
     pub fn of<'a>(world: &World, trajectory: impl IntoIterator<Item = &'a Observation>) -> Motion {
-        let mut contacts: Vec<Contacts> = (0..N_LINKS)
-            .map(|k| Contacts {
-                link: format!("L{k}"),
+        let robot = &world.robot;
+        let mut contacts: Vec<Contacts> = robot
+            .links
+            .iter()
+            .map(|l| Contacts {
+                link: l.name.clone(),
                 intervals: Vec::new(),
             })
             .collect();
-        let mut excursions: Vec<Excursion> = (0..N_JOINTS)
+        let moving: Vec<_> = robot.joints.iter().filter(|j| j.moves()).collect();
+        let mut excursions: Vec<Excursion> = moving
+            .iter()
             .map(|j| Excursion {
-                joint: format!("J{}", j + 1),
+                joint: j.name.clone(),
                 past: 0.0,
                 time: 0.0,
             })
@@ -118,7 +125,7 @@ impl Motion {
                 }
             }
             for (j, e) in excursions.iter_mut().enumerate() {
-                let (lo, hi) = world.robot.joints[j].range;
+                let (lo, hi) = moving[j].range;
                 let q = o.joints[j].q;
                 let past = (lo - q).max(q - hi).max(0.0);
                 if past > e.past {
@@ -265,10 +272,10 @@ mod tests {
             ..World::default()
         };
         let mut sim = Simulator::new(&w).unwrap();
-        let mut obs = vec![*sim.observation()];
+        let mut obs = vec![sim.observation().clone()];
         while sim.time() < w.duration {
-            sim.step([0.0; N_JOINTS]).unwrap();
-            obs.push(*sim.observation());
+            sim.step(&[0.0; 3]).unwrap();
+            obs.push(sim.observation().clone());
         }
         let m = Motion::of(&w, &obs);
         // The foot lands first, at about 0.37 s (free fall from 0.67 m).
@@ -286,11 +293,11 @@ mod tests {
         let mut obs = Vec::new();
         for k in 0..=100 {
             let t = k as f64 * 0.01;
-            let mut o = base;
+            let mut o = base.clone();
             o.t = t;
             let up = (t - 0.1).max(0.0);
             o.com[2] = 1.0 + 2.0 * up - 4.9 * up * up;
-            o.contact = [false, false, false, t <= 0.1 || t >= 0.5];
+            o.contact = vec![false, false, false, t <= 0.1 || t >= 0.5];
             obs.push(o);
         }
         let m = Motion::of(&w, &obs);

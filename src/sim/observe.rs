@@ -3,8 +3,7 @@
 //! The simulator fills an [`Observation`] after every step; [`Signal`] names one real
 //! quantity of it without any text, so compiled expressions index it directly.
 
-use super::dynamics::Model;
-use super::world::{N_JOINTS, N_LINKS};
+use super::model::{Inertia, Model};
 
 /// A real-valued quantity of a link.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -96,20 +95,22 @@ pub struct JointObservation {
     pub u: f64,
 }
 
-/// Everything the controller can read at one instant.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// Everything the controller can read at one instant, sized by the robot.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Observation {
     pub t: f64,
-    pub links: [LinkObservation; N_LINKS],
-    /// `joints[0]` is J1.
-    pub joints: [JointObservation; N_JOINTS],
+    /// In the robot's link order.
+    pub links: Vec<LinkObservation>,
+    /// One per moving joint, in the robot's joint order (`joints[0]` is the hopper's J1).
+    pub joints: Vec<JointObservation>,
     pub tramp_z: f64,
     pub tramp_vz: f64,
     pub height: f64,
     pub top: f64,
     pub clearance: f64,
-    /// `contact[k]`: some part of link k's axis is below the trampoline surface.
-    pub contact: [bool; N_LINKS],
+    /// `contact[k]`: link k touches the ground (for the trampoline: some part of one of
+    /// its cylinders' axes is below the surface).
+    pub contact: Vec<bool>,
     /// The robot's centre of mass [m] and its velocity [m/s].
     pub com: [f64; 3],
     pub com_vel: [f64; 3],
@@ -118,6 +119,16 @@ pub struct Observation {
 }
 
 impl Observation {
+    /// All zero, for a robot of `links` links and `joints` moving joints.
+    pub fn sized(links: usize, joints: usize) -> Observation {
+        Observation {
+            links: vec![LinkObservation::default(); links],
+            joints: vec![JointObservation::default(); joints],
+            contact: vec![false; links],
+            ..Observation::default()
+        }
+    }
+
     /// The value of one real quantity.
     pub fn get(&self, signal: Signal) -> f64 {
         match signal {
@@ -167,9 +178,9 @@ impl Observation {
     /// Fill the whole-body quantities from the links': the centre of mass c = Σ m_k p_k / M,
     /// its velocity, and the angular momentum about it,
     /// h = Σ (R_k I_k R_kᵀ ω_k + m_k (p_k - c) × (v_k - v_c)),
-    /// with I_k the principal moments of link k in its own frame (eq. E.1).
+    /// with I_k link k's inertia in its own frame (eq. E.1 for a cylinder).
     pub fn fill_whole_body(&mut self, model: &Model) {
-        let (mass, principal_inertia) = (&model.mass, &model.principal_inertia);
+        let (mass, inertias) = (&model.mass, &model.inertia);
         let total = model.total_mass();
         let (mut c, mut v) = ([0.0; 3], [0.0; 3]);
         for (l, &m) in self.links.iter().zip(mass) {
@@ -183,14 +194,20 @@ impl Observation {
             v[i] /= total;
         }
         let mut h = [0.0; 3];
-        for ((l, &m), inertia) in self.links.iter().zip(mass).zip(principal_inertia) {
+        for ((l, &m), inertia) in self.links.iter().zip(mass).zip(inertias) {
             let r = &l.rot;
-            // ω in the link frame (Rᵀ ω), scaled by the principal moments, back to world.
-            let mut local = [0.0; 3];
-            for (j, lj) in local.iter_mut().enumerate() {
-                *lj = inertia[j]
-                    * (r[0][j] * l.omega[0] + r[1][j] * l.omega[1] + r[2][j] * l.omega[2]);
+            // ω in the link frame (Rᵀ ω), times the inertia, back to world.
+            let mut body = [0.0; 3];
+            for (j, bj) in body.iter_mut().enumerate() {
+                *bj = r[0][j] * l.omega[0] + r[1][j] * l.omega[1] + r[2][j] * l.omega[2];
             }
+            let local = match inertia {
+                Inertia::Diagonal(d) => [d[0] * body[0], d[1] * body[1], d[2] * body[2]],
+                Inertia::Full(i) => {
+                    let v = i * nalgebra::Vector3::from(body);
+                    [v.x, v.y, v.z]
+                }
+            };
             let d = [l.pos[0] - c[0], l.pos[1] - c[1], l.pos[2] - c[2]];
             let u = [l.vel[0] - v[0], l.vel[1] - v[1], l.vel[2] - v[2]];
             let cross = [

@@ -1,9 +1,10 @@
 //! The simulator's planar fast path: the same dynamics on the x-z plane's three spatial
 //! components.
 //!
-//! Every joint axis of the hopper is its parent's y axis, gravity is along -z and the
-//! trampoline pushes in the x-z plane, so a state in that plane stays there (docs/robot.md,
-//! "Frames and geometry"). While it does, every spatial vector of the 3-D algorithm has
+//! When every joint of a robot turns about its frame's y axis and every link's mass and
+//! cylinders lie in its frame's x-z plane ([`keeps_plane`]; the hopper's case), gravity
+//! is along -z and the trampoline pushes in the x-z plane, so a state in that plane stays
+//! there (docs/robot.md, "Frames and geometry"). While it does, every spatial vector of the 3-D algorithm has
 //! only three non-zero components: `[v_ox, v_oz, ω_y]` for a motion, `[f_x, f_z, n_y]`
 //! for a force, and a 6x6 inertia acts on them through its rows and columns {0, 2, 4}.
 //! This module is the 3-D algorithm (eqs. E.2-E.18 and E.20-E.43) written on those three
@@ -16,10 +17,10 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
-use super::aba::{self, Algebra, Chain};
-use super::dynamics::Model;
+use super::aba::{self, Algebra, Tree, Workspace};
+use super::model::{Axis, Model, Motion, Offset};
 use super::trampoline::{Immersion, Segment, four_cases, immersion};
-use super::world::{N_JOINTS, N_LINKS, Trampoline};
+use super::world::Trampoline;
 
 /// A planar spatial motion `[v_ox, v_oz, ω_y]` or force `[f_x, f_z, n_y]` (about the
 /// world origin, like the 3-D ones).
@@ -114,56 +115,119 @@ fn spatial_inertia(m: f64, c: &Vector2<f64>, iyy: f64) -> PlanarMatrix {
     }
 }
 
-/// Configuration and velocity of a planar chain.
+/// Configuration and velocity of a planar tree.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PlanarState {
-    /// L0's centre of mass `(x, z)`.
+pub struct PlanarState<'a> {
+    /// The root frame's origin `(x, z)`.
     pub base_position: Vector2<f64>,
-    /// `(cos θ, sin θ)` of L0's pitch θ: its rotation is R_y(θ).
+    /// `(cos θ, sin θ)` of the root's pitch θ: its rotation is R_y(θ).
     pub base_pitch: (f64, f64),
-    pub q: [f64; N_JOINTS],
-    /// L0's centre-of-mass velocity `(v_x, v_z)`.
+    pub q: &'a [f64],
+    /// The root frame origin's velocity `(v_x, v_z)`.
     pub base_velocity: Vector2<f64>,
-    /// L0's angular velocity about y.
+    /// The root's angular velocity about y.
     pub base_omega: f64,
-    pub dq: [f64; N_JOINTS],
+    pub dq: &'a [f64],
+}
+
+/// Whether `model` keeps a motion in the x-z plane in the plane: every joint turns about
+/// its child's y axis (or is a weld) and sits in the parent's x-z plane without turning
+/// it, every centre of mass and cylinder lies in its link's x-z plane, and no inertia
+/// couples y rotations to the others. (A sliding joint, a joint axis of -y or an origin
+/// that pitches also would; they take the 3-D path for now.)
+pub fn keeps_plane(model: &Model) -> bool {
+    let in_plane = |o: &Offset| match o {
+        Offset::Zero | Offset::Z(_) => true,
+        Offset::General(v) => v.y == 0.0,
+    };
+    let joints = model.joints[1..].iter().all(|j| {
+        in_plane(&j.translation)
+            && j.rotation.is_none()
+            && match j.motion {
+                Motion::Turn => j.axis == Axis::Y,
+                Motion::Weld => true,
+                Motion::Slide => false,
+            }
+    });
+    let links = model.com.iter().all(in_plane)
+        && model.inertia.iter().all(|i| {
+            let m = i.matrix();
+            m[(0, 1)] == 0.0 && m[(1, 2)] == 0.0 && m[(1, 0)] == 0.0 && m[(2, 1)] == 0.0
+        });
+    let segments = model
+        .segments
+        .iter()
+        .all(|s| in_plane(&s.end_a) && in_plane(&s.end_b));
+    joints && links && segments
+}
+
+/// `origin + R v` in the plane, for a frame of pitch `(c, s)`: R's columns 0 and 2 are
+/// `(c, -s)` and `(s, c)` in `(x, z)`.
+#[inline]
+fn place(o: &Offset, origin: &Vector2<f64>, (c, s): (f64, f64)) -> Vector2<f64> {
+    match o {
+        Offset::Zero => *origin,
+        Offset::Z(z) => origin + Vector2::new(s, c) * *z,
+        Offset::General(v) => origin + Vector2::new(c, -s) * v.x + Vector2::new(s, c) * v.z,
+    }
 }
 
 /// The planar counterpart of [`super::dynamics::Kinematics`].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PlanarKinematics {
     /// `(cos θ_k, sin θ_k)` of each link's pitch.
-    pub pitch: [(f64, f64); N_LINKS],
-    pub com: [Vector2<f64>; N_LINKS],
-    /// Upper and lower end of each link's axis.
-    pub top: [Vector2<f64>; N_LINKS],
-    pub bottom: [Vector2<f64>; N_LINKS],
-    /// Joint motion subspaces (eq. E.4).
-    pub s: [PlanarVector; N_JOINTS],
+    pub pitch: Vec<(f64, f64)>,
+    /// Each link frame's origin.
+    pub origin: Vec<Vector2<f64>>,
+    pub com: Vec<Vector2<f64>>,
+    /// Joint motion subspaces (eq. E.4), by child link.
+    pub s: Vec<PlanarVector>,
     /// Spatial velocity of each link (eq. E.2).
-    pub xi: [PlanarVector; N_LINKS],
+    pub xi: Vec<PlanarVector>,
     /// Spatial inertia of each link about the origin (eq. E.7).
-    pub inertia: [PlanarMatrix; N_LINKS],
-    /// The joint angles and their `(sin, cos)`, for [`PlanarKinematics::near`].
-    pub q: [f64; N_JOINTS],
-    pub joint_sin_cos: [(f64, f64); N_JOINTS],
+    pub inertia: Vec<PlanarMatrix>,
+    /// Per cylinder of the model: its axis' two ends.
+    pub ends: Vec<(Vector2<f64>, Vector2<f64>)>,
+    /// The joint positions and their `(sin, cos)`, for [`PlanarKinematics::near`].
+    pub q: Vec<f64>,
+    pub joint_sin_cos: Vec<(f64, f64)>,
 }
 
 impl PlanarKinematics {
+    /// Storage for `model`.
+    pub fn new(model: &Model) -> PlanarKinematics {
+        let n = model.n_links();
+        let nj = model.n_joint_dofs();
+        PlanarKinematics {
+            pitch: vec![(1.0, 0.0); n],
+            origin: vec![Vector2::zeros(); n],
+            com: vec![Vector2::zeros(); n],
+            s: vec![PlanarVector::zeros(); n],
+            xi: vec![PlanarVector::zeros(); n],
+            inertia: vec![PlanarMatrix { upper: [0.0; 6] }; n],
+            ends: vec![(Vector2::zeros(), Vector2::zeros()); model.segments.len()],
+            q: vec![0.0; nj],
+            joint_sin_cos: vec![(0.0, 0.0); nj],
+        }
+    }
+
+    /// The kinematics of `cs`.
     #[inline]
-    pub fn new(model: &Model, cs: &PlanarState) -> PlanarKinematics {
-        Self::compute(model, cs, cs.q.map(f64::sin_cos))
+    pub fn update(&mut self, model: &Model, cs: &PlanarState<'_>) {
+        for (sc, q) in self.joint_sin_cos.iter_mut().zip(cs.q) {
+            *sc = q.sin_cos();
+        }
+        self.compute(model, cs);
     }
 
     /// The kinematics of `cs`, a state close to the one `base` was computed for: the
     /// joints' sines and cosines come from `base`'s by the angle-addition formulas when
     /// the angles moved by less than [`NEAR`] (as in the stages of one RK4 step), which
     /// keeps the slow `sin_cos` off the step's critical path. Agrees with
-    /// [`Self::new`] to a few ulps.
+    /// [`Self::update`] to a few ulps.
     #[inline]
-    pub fn near(model: &Model, cs: &PlanarState, base: &PlanarKinematics) -> PlanarKinematics {
-        let mut sc = [(0.0, 0.0); N_JOINTS];
-        for (j, sc_j) in sc.iter_mut().enumerate() {
+    pub fn near(&mut self, model: &Model, cs: &PlanarState<'_>, base: &PlanarKinematics) {
+        for (j, sc_j) in self.joint_sin_cos.iter_mut().enumerate() {
             let delta = cs.q[j] - base.q[j];
             *sc_j = if delta.abs() < NEAR {
                 let (s, c) = base.joint_sin_cos[j];
@@ -173,30 +237,18 @@ impl PlanarKinematics {
                 cs.q[j].sin_cos()
             };
         }
-        Self::compute(model, cs, sc)
+        self.compute(model, cs);
     }
 
     #[inline]
-    fn compute(model: &Model, cs: &PlanarState, sc: [(f64, f64); N_JOINTS]) -> PlanarKinematics {
-        let mut k = PlanarKinematics {
-            pitch: [(1.0, 0.0); N_LINKS],
-            com: [Vector2::zeros(); N_LINKS],
-            top: [Vector2::zeros(); N_LINKS],
-            bottom: [Vector2::zeros(); N_LINKS],
-            s: [PlanarVector::zeros(); N_JOINTS],
-            xi: [PlanarVector::zeros(); N_LINKS],
-            inertia: [PlanarMatrix { upper: [0.0; 6] }; N_LINKS],
-            q: cs.q,
-            joint_sin_cos: sc,
-        };
+    fn compute(&mut self, model: &Model, cs: &PlanarState<'_>) {
+        let k = self;
+        k.q.copy_from_slice(cs.q);
         let (c0, s0) = cs.base_pitch;
-        // A link's axis (its frame's z column) is (sin θ, cos θ) in the plane.
-        let half = Vector2::new(s0, c0) * (0.5 * model.length[0]);
         let p0 = cs.base_position;
         k.pitch[0] = (c0, s0);
-        k.com[0] = p0;
-        k.top[0] = p0 + half;
-        k.bottom[0] = p0 - half;
+        k.origin[0] = p0;
+        k.com[0] = place(&model.com[0], &p0, (c0, s0));
         let w0 = cs.base_omega;
         // v_o = v - ω × p (E.2).
         k.xi[0] = PlanarVector::new(
@@ -204,28 +256,40 @@ impl PlanarKinematics {
             cs.base_velocity.y + w0 * p0.x,
             w0,
         );
-        for j in 1..N_LINKS {
-            let p = k.bottom[j - 1];
-            let (sn, cn) = sc[j - 1];
-            let (c, s) = k.pitch[j - 1];
-            // R_j = R_{j-1} R_y(q_j): pitches add.
-            let (cj, sj) = (c * cn - s * sn, c * sn + s * cn);
-            k.pitch[j] = (cj, sj);
-            let axis_len = Vector2::new(sj, cj) * model.length[j];
-            k.top[j] = p;
-            k.bottom[j] = p - axis_len;
-            k.com[j] = p - axis_len * 0.5;
-            // s_j = [p × a; a] with a = y (eq. E.4).
-            let s = PlanarVector::new(-p.y, p.x, 1.0);
-            k.s[j - 1] = s;
-            k.xi[j] = k.xi[j - 1] + s * cs.dq[j - 1];
+        for j in 1..model.n_links() {
+            let joint = &model.joints[j];
+            let parent = joint.parent;
+            let p = place(&joint.translation, &k.origin[parent], k.pitch[parent]);
+            let (c, s) = k.pitch[parent];
+            k.origin[j] = p;
+            match joint.dof {
+                Some(d) => {
+                    let (sn, cn) = k.joint_sin_cos[d];
+                    // R_j = R_parent R_y(q_j): pitches add.
+                    k.pitch[j] = (c * cn - s * sn, c * sn + s * cn);
+                    // s_j = [p × a; a] with a = y (eq. E.4).
+                    let sj = PlanarVector::new(-p.y, p.x, 1.0);
+                    k.s[j] = sj;
+                    k.xi[j] = k.xi[parent] + sj * cs.dq[d];
+                }
+                None => {
+                    k.pitch[j] = (c, s);
+                    k.s[j] = PlanarVector::zeros();
+                    k.xi[j] = k.xi[parent];
+                }
+            }
+            k.com[j] = place(&model.com[j], &p, k.pitch[j]);
         }
-        for i in 0..N_LINKS {
-            // A rotation about y leaves the y principal moment (E.1) as it is.
-            let iyy = model.principal_inertia[i][1];
+        for (ends, seg) in k.ends.iter_mut().zip(&model.segments) {
+            let (o, pitch) = (&k.origin[seg.link], k.pitch[seg.link]);
+            *ends = (place(&seg.end_a, o, pitch), place(&seg.end_b, o, pitch));
+        }
+        for i in 0..model.n_links() {
+            // A rotation about y leaves the y moment as it is (no product of inertia
+            // with y, `keeps_plane`).
+            let iyy = model.inertia[i].matrix()[(1, 1)];
             k.inertia[i] = spatial_inertia(model.mass[i], &k.com[i], iyy);
         }
-        k
     }
 }
 
@@ -243,28 +307,42 @@ fn small_sin_cos(d: f64) -> (f64, f64) {
     (sin, cos)
 }
 
-/// The articulated-body algorithm (eqs. E.13-E.18) in the plane: returns
-/// `[v̇_ox, v̇_oz, ω̇_y]` of L0 and the joint accelerations, or `None` if the base's
-/// articulated inertia is not positive definite.
+/// The storage the planar ABA needs.
+pub type PlanarWorkspace = Workspace<Plane>;
+
+/// A workspace for `model`.
+pub fn workspace(model: &Model) -> PlanarWorkspace {
+    Workspace::new(model.n_links())
+}
+
+/// The articulated-body algorithm (eqs. E.13-E.18) in the plane: writes the joint
+/// accelerations to `qdd` and returns `[v̇_ox, v̇_oz, ω̇_y]` of the root, or `None` if
+/// the root's articulated inertia is not positive definite.
 #[inline]
 pub fn articulated_body(
     model: &Model,
     kin: &PlanarKinematics,
-    dq: &[f64; N_JOINTS],
-    tau: &[f64; N_JOINTS],
-    f_ext: &[PlanarVector; N_LINKS],
-) -> Option<(PlanarVector, [f64; N_JOINTS])> {
-    let chain = Chain::<Plane> {
+    ws: &mut PlanarWorkspace,
+    dq: &[f64],
+    tau: &[f64],
+    f_ext: &[PlanarVector],
+    qdd: &mut [f64],
+) -> Option<PlanarVector> {
+    let tree = Tree::<Plane> {
+        parent: &model.parent,
+        dof: &model.dof,
+        floating: model.floating,
         xi: &kin.xi,
         inertia: &kin.inertia,
         s: &kin.s,
         armature: &model.armature,
     };
-    aba::articulated_body(chain, dq, tau, f_ext)
+    aba::articulated_body(tree, ws, dq, tau, f_ext, qdd)
 }
 
 /// The planar algebra: the x-z plane's three spatial components.
-struct Plane;
+#[derive(Clone, Copy, Debug)]
+pub struct Plane;
 
 impl Algebra for Plane {
     type Vector = PlanarVector;
@@ -273,6 +351,10 @@ impl Algebra for Plane {
     #[inline]
     fn zero() -> PlanarVector {
         PlanarVector::zeros()
+    }
+    #[inline]
+    fn zero_inertia() -> PlanarMatrix {
+        PlanarMatrix { upper: [0.0; 6] }
     }
     #[inline]
     fn dot(a: &PlanarVector, b: &PlanarVector) -> f64 {

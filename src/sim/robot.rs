@@ -70,6 +70,51 @@ pub enum Geometry {
     Box { size: Vector3<f64> },
 }
 
+impl Geometry {
+    /// The rotational inertia of a solid of this shape and `mass` [kg], uniform density,
+    /// about its centre, in the shape frame's axes [kg m^2]. The cylinder is thesis eq.
+    /// E.1, written as the thesis writes it (with the diameter d = 2r).
+    pub fn solid_inertia(&self, mass: f64) -> Matrix3<f64> {
+        let m = mass;
+        let (across, along) = match *self {
+            Geometry::Sphere { radius } => {
+                let i = 0.4 * m * radius * radius;
+                (i, i)
+            }
+            Geometry::Cylinder { radius, length } => {
+                let (d, l) = (2.0 * radius, length);
+                // eq. E.1
+                (m * (0.75 * d * d + l * l) / 12.0, m * d * d / 8.0)
+            }
+            Geometry::Capsule { radius, length } => {
+                // A cylinder of `length` and two hemispheres, each of their mass in
+                // proportion to their volume; the hemispheres' centres of mass sit
+                // 3r/8 beyond the cylinder's ends (parallel-axis theorem).
+                let (r, l) = (radius, length);
+                let (v_cyl, v_caps) = (l, 4.0 / 3.0 * r);
+                let m_cyl = m * v_cyl / (v_cyl + v_caps);
+                let m_caps = m - m_cyl;
+                let cyl_across = m_cyl * (3.0 * r * r + l * l) / 12.0;
+                let caps_across =
+                    m_caps * (0.4 * r * r + l * l / 4.0 + 3.0 * l * r / 8.0);
+                (
+                    cyl_across + caps_across,
+                    m_cyl * r * r / 2.0 + 0.4 * m_caps * r * r,
+                )
+            }
+            Geometry::Box { size } => {
+                let (x2, y2, z2) = (size.x * size.x, size.y * size.y, size.z * size.z);
+                return Matrix3::from_diagonal(&Vector3::new(
+                    m * (y2 + z2) / 12.0,
+                    m * (x2 + z2) / 12.0,
+                    m * (x2 + y2) / 12.0,
+                ));
+            }
+        };
+        Matrix3::from_diagonal(&Vector3::new(across, across, along))
+    }
+}
+
 /// One contact body of a link.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Shape {

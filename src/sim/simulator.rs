@@ -1,29 +1,57 @@
 //! The simulator: state vector, RK4 integration, joint limits, trampoline coupling,
 //! divergence checks and the observation (docs/robot.md, "Dynamics", "Task and initial state").
 
-use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector2, Vector3};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector2, Vector3, Vector4};
 
-use super::dynamics::{ChainState, Kinematics, Model, articulated_body};
+use super::dynamics::{self, AbaWorkspace, Kinematics, TreeState, articulated_body};
+use super::model::Model;
 use super::observe::{JointObservation, LinkObservation, Observation};
-use super::planar::{self, PlanarKinematics, PlanarState, PlanarVector};
+use super::planar::{self, PlanarKinematics, PlanarState, PlanarVector, PlanarWorkspace};
+use super::robot::{Joint, Robot};
 use super::spatial::{SpatialVector, force_at};
 use super::trampoline;
-use super::world::{JointParams, N_JOINTS, N_LINKS, Trampoline, World};
+use super::world::{Trampoline, World};
 
-/// Length of the RK4 state vector: base position (3), unit quaternion (4), joint angles
-/// (3), base linear velocity (3) and angular velocity (3), joint rates (3), z_s, ż_s.
-const N_STATE: usize = 21;
-type StateVector = SVector<f64, N_STATE>;
+/// Where each part of the RK4 state vector sits. A floating base: its frame origin (3),
+/// unit quaternion (4), the joint positions (n), its linear velocity (3) and angular
+/// velocity (3), the joint rates (n); a fixed base: the joints' alone. Then z_s, ż_s.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Layout {
+    /// `Some((POS, QUAT, VEL, OMEGA))` for a floating base.
+    base: Option<(usize, usize, usize, usize)>,
+    q: usize,
+    dq: usize,
+    tramp_z: usize,
+    tramp_vz: usize,
+    len: usize,
+    n: usize,
+}
 
-// Offsets into the state vector.
-const POS: usize = 0;
-const QUAT: usize = 3;
-const Q: usize = 7;
-const VEL: usize = 10;
-const OMEGA: usize = 13;
-const DQ: usize = 16;
-const TRAMP_Z: usize = 19;
-const TRAMP_VZ: usize = 20;
+impl Layout {
+    fn new(floating: bool, n: usize) -> Layout {
+        if floating {
+            Layout {
+                base: Some((0, 3, 7 + n, 10 + n)),
+                q: 7,
+                dq: 13 + n,
+                tramp_z: 13 + 2 * n,
+                tramp_vz: 14 + 2 * n,
+                len: 15 + 2 * n,
+                n,
+            }
+        } else {
+            Layout {
+                base: None,
+                q: 0,
+                dq: n,
+                tramp_z: 2 * n,
+                tramp_vz: 2 * n + 1,
+                len: 2 * n + 2,
+                n,
+            }
+        }
+    }
+}
 
 /// Speeds (m/s, rad/s) beyond which a run is declared diverged.
 const MAX_SPEED: f64 = 1e3;
@@ -45,78 +73,156 @@ pub enum SimError {
     InvalidWorld(String),
 }
 
+
 /// The full dynamic state, in the integrator's coordinates.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct WorldState {
-    /// L0's centre of mass, world frame [m].
+    /// The root link's frame origin, world frame [m] (ignored for a fixed base).
     pub base_position: [f64; 3],
-    /// L0's orientation as a quaternion `[w, x, y, z]` (normalised when set).
+    /// The root's orientation as a quaternion `[w, x, y, z]` (normalised when set).
     pub base_orientation: [f64; 4],
-    /// Joint angles q_1..q_3 [rad].
-    pub q: [f64; N_JOINTS],
-    /// L0's centre-of-mass velocity, world frame [m/s].
+    /// Joint positions, per moving joint [rad or m].
+    pub q: Vec<f64>,
+    /// The root frame origin's velocity, world frame [m/s].
     pub base_velocity: [f64; 3],
-    /// L0's angular velocity, world frame [rad/s].
+    /// The root's angular velocity, world frame [rad/s].
     pub base_angular_velocity: [f64; 3],
-    /// Joint rates [rad/s].
-    pub dq: [f64; N_JOINTS],
+    /// Joint rates [rad/s or m/s].
+    pub dq: Vec<f64>,
     /// Trampoline surface height z_s [m] and speed [m/s].
     pub tramp_z: f64,
     pub tramp_vz: f64,
 }
 
-impl WorldState {
-    fn to_vector(self) -> StateVector {
-        let mut x = StateVector::zeros();
-        let parts: [(usize, &[f64]); 6] = [
-            (POS, &self.base_position),
-            (QUAT, &self.base_orientation),
-            (Q, &self.q),
-            (VEL, &self.base_velocity),
-            (OMEGA, &self.base_angular_velocity),
-            (DQ, &self.dq),
-        ];
-        for (at, values) in parts {
-            for (i, v) in values.iter().enumerate() {
-                x[at + i] = *v;
-            }
+impl Layout {
+    fn write(&self, state: &WorldState, x: &mut [f64]) {
+        if let Some((pos, quat, vel, omega)) = self.base {
+            x[pos..pos + 3].copy_from_slice(&state.base_position);
+            x[quat..quat + 4].copy_from_slice(&state.base_orientation);
+            x[vel..vel + 3].copy_from_slice(&state.base_velocity);
+            x[omega..omega + 3].copy_from_slice(&state.base_angular_velocity);
         }
-        x[TRAMP_Z] = self.tramp_z;
-        x[TRAMP_VZ] = self.tramp_vz;
-        x
+        x[self.q..self.q + self.n].copy_from_slice(&state.q);
+        x[self.dq..self.dq + self.n].copy_from_slice(&state.dq);
+        x[self.tramp_z] = state.tramp_z;
+        x[self.tramp_vz] = state.tramp_vz;
     }
 
-    fn from_vector(x: &StateVector) -> WorldState {
+    fn read(&self, x: &[f64], fixed_base: &[f64; 3]) -> WorldState {
         let three = |at: usize| [x[at], x[at + 1], x[at + 2]];
+        let (position, orientation, velocity, omega) = match self.base {
+            Some((pos, quat, vel, omega)) => (
+                three(pos),
+                [x[quat], x[quat + 1], x[quat + 2], x[quat + 3]],
+                three(vel),
+                three(omega),
+            ),
+            None => (*fixed_base, [1.0, 0.0, 0.0, 0.0], [0.0; 3], [0.0; 3]),
+        };
         WorldState {
-            base_position: three(POS),
-            base_orientation: [x[QUAT], x[QUAT + 1], x[QUAT + 2], x[QUAT + 3]],
-            q: three(Q),
-            base_velocity: three(VEL),
-            base_angular_velocity: three(OMEGA),
-            dq: three(DQ),
-            tramp_z: x[TRAMP_Z],
-            tramp_vz: x[TRAMP_VZ],
+            base_position: position,
+            base_orientation: orientation,
+            q: x[self.q..self.q + self.n].to_vec(),
+            base_velocity: velocity,
+            base_angular_velocity: omega,
+            dq: x[self.dq..self.dq + self.n].to_vec(),
+            tramp_z: x[self.tramp_z],
+            tramp_vz: x[self.tramp_vz],
         }
+    }
+
+    /// Names of the state vector's entries (the language's state names where it has one).
+    fn names(&self, robot: &Robot, moving: &[usize]) -> Vec<String> {
+        let mut names = vec![String::new(); self.len];
+        let root = &robot.links[0].name;
+        if let Some((pos, quat, vel, omega)) = self.base {
+            for (at, parts) in [
+                (pos, &["x", "y", "z"][..]),
+                (quat, &["qw", "qx", "qy", "qz"][..]),
+                (vel, &["vx", "vy", "vz"][..]),
+                (omega, &["wx", "wy", "wz"][..]),
+            ] {
+                for (i, part) in parts.iter().enumerate() {
+                    names[at + i] = format!("{root}.{part}");
+                }
+            }
+        }
+        for (d, &j) in moving.iter().enumerate() {
+            let name = &robot.joints[j].name;
+            names[self.q + d] = format!("{name}.q");
+            names[self.dq + d] = format!("{name}.dq");
+        }
+        names[self.tramp_z] = "tramp.z".into();
+        names[self.tramp_vz] = "tramp.vz".into();
+        names
+    }
+
+    /// Bound on the magnitude of each entry: positions and angles within
+    /// [`MAX_DISTANCE`], quaternion entries within 2, speeds within [`MAX_SPEED`].
+    fn bounds(&self) -> Vec<f64> {
+        let mut b = vec![MAX_SPEED; self.len];
+        if let Some((pos, quat, _, _)) = self.base {
+            b[pos..pos + 3].fill(MAX_DISTANCE);
+            b[quat..quat + 4].fill(2.0);
+        }
+        b[self.q..self.q + self.n].fill(MAX_DISTANCE);
+        b[self.tramp_z] = MAX_DISTANCE;
+        b
     }
 }
 
-/// The built-in world's simulator: one RK4 step of `world.dt` at a time.
+/// What does not change over a run: the world, the model and the state's layout.
 #[derive(Clone, Debug)]
-pub struct Simulator {
+struct Plant {
     world: World,
     model: Model,
+    layout: Layout,
+    /// The moving joints (`Robot::joints` indices), per degree of freedom.
+    moving: Vec<usize>,
+    /// Whether the robot keeps a planar motion planar (`planar::keeps_plane`).
+    keeps_plane: bool,
+}
+
+/// Storage the derivative needs, allocated once.
+#[derive(Clone, Debug)]
+struct Buffers {
+    kin: Kinematics,
+    ws: AbaWorkspace,
+    planar_ws: PlanarWorkspace,
+    f_ext: Vec<SpatialVector>,
+    planar_f_ext: Vec<PlanarVector>,
+    tau: Vec<f64>,
+    qdd: Vec<f64>,
+}
+
+/// A world's simulator: one RK4 step of `world.dt` at a time.
+#[derive(Clone, Debug)]
+pub struct Simulator {
+    plant: Plant,
+    buf: Buffers,
     /// The state `new` set, for `reset`.
-    initial: StateVector,
-    x: StateVector,
+    initial: Vec<f64>,
+    x: Vec<f64>,
     steps: u64,
-    torques: [f64; N_JOINTS],
+    torques: Vec<f64>,
     obs: Observation,
-    /// The planar kinematics of `x` when it takes the planar path: the observation
-    /// computes them, and the next step's first RK4 stage reuses them.
-    kinematics: Option<PlanarKinematics>,
-    /// Whether a state in the x-z plane takes the planar path (`planar`).
+    /// The planar kinematics of `x`, valid when `x_planar`: the observation computes
+    /// them, and the next step's first RK4 stage reuses them.
+    x_kin: PlanarKinematics,
+    x_planar: bool,
+    /// Whether states in the x-z plane take the planar path (`planar`).
     planar_path: bool,
+    /// RK4's stage derivatives, the stage state and the next state; the next
+    /// observation and its planar kinematics, kept only if the step succeeds.
+    k: [Vec<f64>; 4],
+    stage: Vec<f64>,
+    next: Vec<f64>,
+    next_obs: Observation,
+    next_kin: PlanarKinematics,
+    stage_kin: PlanarKinematics,
+    /// Per state entry: its bound and its name (`first_bad`).
+    bounds: Vec<f64>,
+    names: Vec<String>,
 }
 
 /// Checks every number of `world`; the message names the offending key.
@@ -140,34 +246,53 @@ pub fn validate(world: &World) -> Result<(), SimError> {
             Err(SimError::InvalidWorld(format!("`{key}` must be finite")))
         }
     }
-    for (k, link) in world.robot.links.iter().enumerate() {
-        positive(&format!("L{k}.mass"), link.mass)?;
-        positive(&format!("L{k}.length"), link.length)?;
-        positive(&format!("L{k}.diameter"), link.diameter)?;
+    let robot = &world.robot;
+    robot.validate().map_err(SimError::InvalidWorld)?;
+    for link in &robot.links {
+        for shape in &link.shapes {
+            use super::robot::Geometry;
+            let sizes = match shape.geometry {
+                Geometry::Sphere { radius } => vec![radius],
+                Geometry::Cylinder { radius, length } | Geometry::Capsule { radius, length } => {
+                    vec![radius, length]
+                }
+                Geometry::Box { size } => size.iter().copied().collect(),
+            };
+            for v in sizes {
+                positive(&format!("{}'s shape size", link.name), v)?;
+            }
+        }
     }
-    for (j, joint) in world.robot.joints.iter().enumerate() {
-        let name = format!("J{}", j + 1);
+    for joint in &robot.joints {
         let (lo, hi) = joint.range;
         // An infinite end is allowed: that side has no limit.
-        if lo.is_nan() || hi.is_nan() || lo > hi || lo == f64::INFINITY || hi == f64::NEG_INFINITY {
+        if lo == f64::INFINITY || hi == f64::NEG_INFINITY {
             return Err(SimError::InvalidWorld(format!(
-                "`{name}.range` must be an interval [lo, hi] with lo <= hi"
+                "`{}.range` must be an interval [lo, hi] with lo <= hi",
+                joint.name
             )));
         }
-        non_negative(&format!("{name}.stiffness"), joint.stiffness)?;
-        non_negative(&format!("{name}.damping"), joint.damping)?;
-        non_negative(&format!("{name}.armature"), joint.armature)?;
-        finite(&format!("{name}.q0"), joint.initial_angle())?;
     }
-    if let Some(t) = &world.trampoline {
-        positive("trampoline.mass", t.mass)?;
-        non_negative("trampoline.stiffness", t.stiffness)?;
-        non_negative("trampoline.damping", t.damping)?;
-        non_negative("trampoline.depth_stiffness", t.depth_stiffness)?;
-        non_negative("trampoline.depth_damping", t.depth_damping)?;
+    match &world.ground {
+        super::world::Ground::None => {}
+        super::world::Ground::Trampoline(t) => {
+            positive("trampoline.mass", t.mass)?;
+            non_negative("trampoline.stiffness", t.stiffness)?;
+            non_negative("trampoline.damping", t.damping)?;
+            non_negative("trampoline.depth_stiffness", t.depth_stiffness)?;
+            non_negative("trampoline.depth_damping", t.depth_damping)?;
+        }
+        super::world::Ground::Floor(f) => {
+            non_negative("floor.stiffness", f.stiffness)?;
+            non_negative("floor.damping", f.damping)?;
+            non_negative("floor.friction", f.friction)?;
+            positive("floor.slip_speed", f.slip_speed)?;
+        }
     }
     finite("gravity", world.gravity)?;
-    finite("drop_height", world.drop_height)?;
+    for v in world.base_position {
+        finite("base_position", v)?;
+    }
     positive("dt", world.dt)?;
     non_negative("duration", world.duration)?;
     steps(world).map(|_| ())
@@ -180,11 +305,15 @@ pub const MAX_STEPS: f64 = 1e7;
 /// The number of steps a run of `world` takes, or why it cannot be run: `dt` larger
 /// than `duration` (no step at all), or more than [`MAX_STEPS`] of them.
 pub fn steps(world: &World) -> Result<usize, SimError> {
-    let n = (world.duration / world.dt).round();
-    if world.dt > world.duration {
+    steps_of(world.dt, world.duration)
+}
+
+/// [`steps`] for a step `dt` and a `duration`.
+pub fn steps_of(dt: f64, duration: f64) -> Result<usize, SimError> {
+    let n = (duration / dt).round();
+    if dt > duration {
         return Err(SimError::InvalidWorld(format!(
-            "`dt` ({} s) is larger than `duration` ({} s): the run would have no step",
-            world.dt, world.duration
+            "`dt` ({dt} s) is larger than `duration` ({duration} s): the run would have no step"
         )));
     }
     if n > MAX_STEPS {
@@ -195,49 +324,91 @@ pub fn steps(world: &World) -> Result<usize, SimError> {
     Ok(n as usize)
 }
 
-/// Torque of J_j's limit spring/damper: zero inside the range (docs/robot.md, "Joint limits").
+/// Torque (force) of a joint's limit spring/damper, zero inside the range
+/// (docs/robot.md, "Joint limits"), plus its viscous friction.
 #[inline]
-pub fn limit_torque(joint: &JointParams, q: f64, dq: f64) -> f64 {
+pub fn limit_torque(joint: &Joint, q: f64, dq: f64) -> f64 {
     let (lo, hi) = joint.range;
-    if q < lo {
+    let limit = if q < lo {
         -joint.stiffness * (q - lo) - joint.damping * dq
     } else if q > hi {
         -joint.stiffness * (q - hi) - joint.damping * dq
     } else {
         0.0
+    };
+    if joint.friction == 0.0 {
+        limit
+    } else {
+        limit - joint.friction * dq
     }
 }
 
 impl Simulator {
-    /// Validates the world and sets the initial state of docs/robot.md, "Task and initial
-    /// state": at rest, base upright, joints at their initial angles, the top of L0 at
-    /// `drop_height` above the unloaded surface z_s = 0.
+    /// Validates the world and sets the initial state (docs/robot.md, "Task and initial
+    /// state"): at rest, the root's frame at `base_position` with the identity
+    /// orientation, joints at their initial positions, the trampoline at z_s = 0.
     pub fn new(world: &World) -> Result<Simulator, SimError> {
         validate(world)?;
-        let half = world.robot.links[0].length / 2.0;
+        let model = Model::new(&world.robot);
+        let moving: Vec<usize> = (0..world.robot.joints.len())
+            .filter(|&j| world.robot.joints[j].moves())
+            .collect();
+        let n = moving.len();
+        let layout = Layout::new(model.floating, n);
         let state = WorldState {
-            base_position: [0.0, 0.0, world.drop_height - half],
+            base_position: world.base_position,
             base_orientation: [1.0, 0.0, 0.0, 0.0],
-            q: world.robot.joints.map(|j| j.initial_angle()),
+            q: moving
+                .iter()
+                .map(|&j| world.robot.joints[j].initial_position())
+                .collect(),
             base_velocity: [0.0; 3],
             base_angular_velocity: [0.0; 3],
-            dq: [0.0; N_JOINTS],
+            dq: vec![0.0; n],
             tramp_z: 0.0,
             tramp_vz: 0.0,
         };
+        let links = model.n_links();
+        let buf = Buffers {
+            kin: Kinematics::new(&model),
+            ws: dynamics::workspace(&model),
+            planar_ws: planar::workspace(&model),
+            f_ext: vec![SpatialVector::zeros(); links],
+            planar_f_ext: vec![PlanarVector::zeros(); links],
+            tau: vec![0.0; n],
+            qdd: vec![0.0; n],
+        };
+        let pk = PlanarKinematics::new(&model);
+        let plant = Plant {
+            world: world.clone(),
+            keeps_plane: planar::keeps_plane(&model),
+            model,
+            layout,
+            moving,
+        };
+        let obs = Observation::sized(links, n);
         let mut sim = Simulator {
-            world: *world,
-            model: Model::new(&world.robot),
-            initial: StateVector::zeros(),
-            x: StateVector::zeros(),
+            bounds: layout.bounds(),
+            names: layout.names(&world.robot, &plant.moving),
+            plant,
+            buf,
+            initial: vec![0.0; layout.len],
+            x: vec![0.0; layout.len],
             steps: 0,
-            torques: [0.0; N_JOINTS],
-            obs: Observation::default(),
-            kinematics: None,
+            torques: vec![0.0; n],
+            next_obs: obs.clone(),
+            obs,
+            x_kin: pk.clone(),
+            next_kin: pk.clone(),
+            stage_kin: pk,
+            x_planar: false,
             planar_path: true,
+            k: std::array::from_fn(|_| vec![0.0; layout.len]),
+            stage: vec![0.0; layout.len],
+            next: vec![0.0; layout.len],
         };
         sim.set_state(&state)?;
-        sim.initial = sim.x;
+        sim.initial.clone_from(&sim.x);
         Ok(sim)
     }
 
@@ -245,14 +416,14 @@ impl Simulator {
     /// new simulator: the world is not validated again).
     pub fn reset(&mut self) {
         self.steps = 0;
-        self.torques = [0.0; N_JOINTS];
-        self.x = self.initial;
-        (self.obs, self.kinematics) = self.observe(&self.initial);
+        self.torques.fill(0.0);
+        self.x.clone_from(&self.initial);
+        self.observe_current();
     }
 
     /// Simulated time [s]: the number of steps times `dt`.
     pub fn time(&self) -> f64 {
-        self.steps as f64 * self.world.dt
+        self.steps as f64 * self.plant.world.dt
     }
 
     /// The observed state at `time()`; `joints[i].u` is the torque applied over the last
@@ -263,182 +434,340 @@ impl Simulator {
 
     /// The world this simulator runs.
     pub fn world(&self) -> &World {
-        &self.world
+        &self.plant.world
     }
 
     /// Whether states lying exactly in the x-z plane are integrated by the planar
-    /// fast path (the default; `planar`). Both paths implement the same equations; the
-    /// switch exists so that tests and benchmarks can compare them.
+    /// fast path (the default, for a robot that keeps such states planar; `planar`).
+    /// Both paths implement the same equations; the switch exists so that tests and
+    /// benchmarks can compare them.
     pub fn set_planar_path(&mut self, on: bool) {
         self.planar_path = on;
-        (self.obs, self.kinematics) = self.observe(&self.x);
+        self.observe_current();
     }
 
     /// The robot's mass properties.
     pub fn model(&self) -> &Model {
-        &self.model
+        &self.plant.model
     }
 
     /// The current dynamic state.
     pub fn state(&self) -> WorldState {
-        WorldState::from_vector(&self.x)
+        self.plant
+            .layout
+            .read(&self.x, &self.plant.world.base_position)
     }
 
     /// Replaces the dynamic state (time is kept); the quaternion is normalised. Errors if
-    /// a number is not finite or the quaternion is zero. Without a trampoline, z_s and
-    /// ż_s are forced to 0.
+    /// a number is not finite, the quaternion is zero or the joint vectors have the wrong
+    /// length. Without a trampoline, z_s and ż_s are forced to 0.
     pub fn set_state(&mut self, state: &WorldState) -> Result<(), SimError> {
-        let mut x = state.to_vector();
-        if self.world.trampoline.is_none() {
-            x[TRAMP_Z] = 0.0;
-            x[TRAMP_VZ] = 0.0;
+        let layout = self.plant.layout;
+        if state.q.len() != layout.n || state.dq.len() != layout.n {
+            return Err(SimError::InvalidWorld(format!(
+                "the state needs {} joint positions and rates",
+                layout.n
+            )));
+        }
+        let mut x = vec![0.0; layout.len];
+        layout.write(state, &mut x);
+        if self.plant.world.trampoline().is_none() {
+            x[layout.tramp_z] = 0.0;
+            x[layout.tramp_vz] = 0.0;
         }
         if let Some((i, value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            let quantity = STATE_NAMES[i];
+            let quantity = &self.names[i];
             return Err(SimError::InvalidWorld(format!(
                 "state `{quantity}` must be finite, got {value}"
             )));
         }
-        let n = x.fixed_rows::<4>(QUAT).norm();
-        if n == 0.0 {
-            return Err(SimError::InvalidWorld(
-                "state orientation must be a non-zero quaternion".into(),
-            ));
+        if let Some((_, quat, _, _)) = layout.base {
+            let n = quat_norm(&x, quat);
+            if n == 0.0 {
+                return Err(SimError::InvalidWorld(
+                    "state orientation must be a non-zero quaternion".into(),
+                ));
+            }
+            for v in &mut x[quat..quat + 4] {
+                *v /= n;
+            }
         }
-        x.fixed_rows_mut::<4>(QUAT).unscale_mut(n);
         self.x = x;
-        (self.obs, self.kinematics) = self.observe(&x);
+        self.observe_current();
         Ok(())
     }
 
-    /// One RK4 step of `world.dt` with the joint torques (J1..J3) held over the step.
-    /// On divergence the state is left as it was before the step.
-    pub fn step(&mut self, torques: [f64; N_JOINTS]) -> Result<(), SimError> {
-        let h = self.world.dt;
-        let x = self.x;
-        let (k1, k2, k3, k4) = if let Some(kin) = &self.kinematics {
+    /// One RK4 step of `world.dt` with the joint torques (one per moving joint, in the
+    /// robot's order) held over the step. On divergence the state is left as it was
+    /// before the step.
+    pub fn step(&mut self, torques: &[f64]) -> Result<(), SimError> {
+        assert_eq!(torques.len(), self.plant.layout.n, "one torque per moving joint");
+        let h = self.plant.world.dt;
+        let Simulator {
+            plant,
+            buf,
+            x,
+            k,
+            stage,
+            next,
+            x_kin,
+            stage_kin,
+            x_planar,
+            ..
+        } = self;
+        let [k1, k2, k3, k4] = k;
+        let offsets = [(h / 2.0), (h / 2.0), h];
+        if *x_planar {
             // x is planar, so every stage is: the planar derivatives' out-of-plane parts
             // are exactly zero. The stages start from x's kinematics.
-            let stage = |xs: &StateVector| {
-                let near = PlanarKinematics::near(&self.model, &planar_state(xs), kin);
-                self.planar_derivative_at(xs, &near, &torques)
-            };
-            let k1 = self.planar_derivative_at(&x, kin, &torques);
-            let k2 = stage(&(x + k1 * (h / 2.0)));
-            let k3 = stage(&(x + k2 * (h / 2.0)));
-            let k4 = stage(&(x + k3 * h));
-            (k1, k2, k3, k4)
+            plant.planar_derivative_at(buf, x, x_kin, torques, k1);
+            let mut previous: &Vec<f64> = k1;
+            for (kk, &dt) in [&mut *k2, &mut *k3, &mut *k4].into_iter().zip(&offsets) {
+                for ((s, xi), ki) in stage.iter_mut().zip(x.iter()).zip(previous.iter()) {
+                    *s = xi + ki * dt;
+                }
+                stage_kin.near(&plant.model, &plant.planar_state(stage), x_kin);
+                plant.planar_derivative_at(buf, stage, stage_kin, torques, kk);
+                previous = kk;
+            }
         } else {
-            let k1 = self.spatial_derivative(&x, &torques);
-            let k2 = self.spatial_derivative(&(x + k1 * (h / 2.0)), &torques);
-            let k3 = self.spatial_derivative(&(x + k2 * (h / 2.0)), &torques);
-            let k4 = self.spatial_derivative(&(x + k3 * h), &torques);
-            (k1, k2, k3, k4)
-        };
-        let mut next = x + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
-        let n = next.fixed_rows::<4>(QUAT).norm();
-        next.fixed_rows_mut::<4>(QUAT).unscale_mut(n);
+            plant.spatial_derivative(buf, x, torques, k1);
+            let mut previous: &Vec<f64> = k1;
+            for (kk, &dt) in [&mut *k2, &mut *k3, &mut *k4].into_iter().zip(&offsets) {
+                for ((s, xi), ki) in stage.iter_mut().zip(x.iter()).zip(previous.iter()) {
+                    *s = xi + ki * dt;
+                }
+                plant.spatial_derivative(buf, stage, torques, kk);
+                previous = kk;
+            }
+        }
+        let h6 = h / 6.0;
+        for i in 0..next.len() {
+            next[i] = x[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * h6;
+        }
+        if let Some((_, quat, _, _)) = plant.layout.base {
+            let n = quat_norm(next, quat);
+            for v in &mut next[quat..quat + 4] {
+                *v /= n;
+            }
+        }
         let time = (self.steps + 1) as f64 * h;
-        if let Some((quantity, value)) = first_bad(&next) {
+        if let Some((i, value)) = first_bad(&self.next, &self.bounds) {
             return Err(SimError::Diverged {
                 time,
-                quantity: quantity.into(),
+                quantity: self.names[i].clone(),
                 value,
             });
         }
-        let prev_torques = self.torques;
-        self.torques = torques;
-        let (obs, kinematics) = self.observe(&next);
-        if let Some((quantity, value)) = first_bad_link(&obs) {
-            self.torques = prev_torques;
+        let next_planar = self.plant.observe(
+            &mut self.buf.kin,
+            &self.next,
+            torques,
+            self.planar_path,
+            &mut self.next_obs,
+            &mut self.next_kin,
+        );
+        if let Some((quantity, value)) = first_bad_link(&self.plant.world.robot, &self.next_obs) {
             return Err(SimError::Diverged {
                 time,
                 quantity,
                 value,
             });
         }
-        self.x = next;
+        self.torques.copy_from_slice(torques);
+        std::mem::swap(&mut self.x, &mut self.next);
         self.steps += 1;
-        self.obs = obs;
+        std::mem::swap(&mut self.obs, &mut self.next_obs);
         self.obs.t = time;
-        self.kinematics = kinematics;
+        std::mem::swap(&mut self.x_kin, &mut self.next_kin);
+        self.x_planar = next_planar;
         Ok(())
+    }
+}
+
+impl Simulator {
+    /// Observes `x` into `obs` (and the planar kinematics), at the current time.
+    fn observe_current(&mut self) {
+        self.x_planar = self.plant.observe(
+            &mut self.buf.kin,
+            &self.x,
+            &self.torques,
+            self.planar_path,
+            &mut self.obs,
+            &mut self.x_kin,
+        );
+        self.obs.t = self.time();
+    }
+
+    /// The 3-D kinematics of the current state.
+    fn kinematics(&self) -> Kinematics {
+        let mut kin = Kinematics::new(&self.plant.model);
+        let x = &self.x;
+        kin.update(&self.plant.model, &self.plant.tree_state(x), true);
+        kin
     }
 
     /// Kinetic energy of the links (with the armature's ½ μ q̇²) plus their gravitational
     /// potential energy [J]. Conserved in free flight without limits or damping.
     pub fn energy(&self) -> f64 {
-        let kin = self.kinematics(&self.x);
+        let kin = self.kinematics();
+        let model = &self.plant.model;
         let mut e = 0.0;
-        for k in 0..N_LINKS {
-            let m = self.model.mass[k];
+        for k in 0..model.n_links() {
+            let m = model.mass[k];
             let v = kin.com_velocity(k);
             let w = super::spatial::angular(&kin.xi[k]);
             e += 0.5 * m * v.norm_squared() + 0.5 * w.dot(&(kin.inertia_com[k] * w));
-            e += m * self.world.gravity * kin.com[k].z;
+            e += m * self.plant.world.gravity * kin.com[k].z;
         }
-        for j in 0..N_JOINTS {
-            e += 0.5 * self.model.armature[j] * self.x[DQ + j].powi(2);
+        let dq = self.plant.layout.dq;
+        for (j, mu) in model.armature.iter().enumerate() {
+            e += 0.5 * mu * self.x[dq + j].powi(2);
         }
         e
     }
 
     /// Total linear momentum of the links [kg m/s].
     pub fn linear_momentum(&self) -> [f64; 3] {
-        let kin = self.kinematics(&self.x);
+        let kin = self.kinematics();
         let mut p = Vector3::zeros();
-        for k in 0..N_LINKS {
-            p += kin.com_velocity(k) * self.model.mass[k];
+        for (k, m) in self.plant.model.mass.iter().enumerate() {
+            p += kin.com_velocity(k) * *m;
         }
         p.into()
     }
 
     /// The robot's centre of mass [m].
     pub fn centre_of_mass(&self) -> [f64; 3] {
-        let kin = self.kinematics(&self.x);
+        let kin = self.kinematics();
         let mut c = Vector3::zeros();
-        for k in 0..N_LINKS {
-            c += kin.com[k] * self.model.mass[k];
+        for (k, m) in self.plant.model.mass.iter().enumerate() {
+            c += kin.com[k] * *m;
         }
-        (c / self.model.total_mass()).into()
+        (c / self.plant.model.total_mass()).into()
     }
 
     /// Angular momentum about the robot's centre of mass [kg m^2/s] (armature rotors
     /// not included: eq. E.11 gives them no angular momentum of their own).
     pub fn angular_momentum_about_com(&self) -> [f64; 3] {
-        let kin = self.kinematics(&self.x);
+        let kin = self.kinematics();
         let c = Vector3::from(self.centre_of_mass());
         let mut l = Vector3::zeros();
-        for k in 0..N_LINKS {
+        for (k, m) in self.plant.model.mass.iter().enumerate() {
             let w = super::spatial::angular(&kin.xi[k]);
-            l += kin.inertia_com[k] * w
-                + (kin.com[k] - c).cross(&(kin.com_velocity(k) * self.model.mass[k]));
+            l += kin.inertia_com[k] * w + (kin.com[k] - c).cross(&(kin.com_velocity(k) * *m));
         }
         l.into()
     }
+}
 
+/// The norm of the quaternion at `at` in `x`.
+#[inline]
+fn quat_norm(x: &[f64], at: usize) -> f64 {
+    Vector4::new(x[at], x[at + 1], x[at + 2], x[at + 3]).norm()
+}
+
+impl Plant {
     #[inline]
-    fn chain_state(x: &StateVector) -> ChainState {
-        let quat = UnitQuaternion::from_quaternion(Quaternion::new(
-            x[QUAT],
-            x[QUAT + 1],
-            x[QUAT + 2],
-            x[QUAT + 3],
-        ));
-        let base_rotation: Matrix3<f64> = quat.to_rotation_matrix().into_inner();
-        ChainState {
-            base_position: x.fixed_rows::<3>(POS).into(),
-            base_rotation,
-            q: [x[Q], x[Q + 1], x[Q + 2]],
-            base_velocity: x.fixed_rows::<3>(VEL).into(),
-            base_omega: x.fixed_rows::<3>(OMEGA).into(),
-            dq: [x[DQ], x[DQ + 1], x[DQ + 2]],
+    fn tree_state<'a>(&self, x: &'a [f64]) -> TreeState<'a> {
+        let l = &self.layout;
+        let (q, dq) = (&x[l.q..l.q + l.n], &x[l.dq..l.dq + l.n]);
+        match l.base {
+            Some((pos, quat, vel, omega)) => {
+                let unit = UnitQuaternion::from_quaternion(Quaternion::new(
+                    x[quat],
+                    x[quat + 1],
+                    x[quat + 2],
+                    x[quat + 3],
+                ));
+                let base_rotation: Matrix3<f64> = unit.to_rotation_matrix().into_inner();
+                TreeState {
+                    base_position: Vector3::new(x[pos], x[pos + 1], x[pos + 2]),
+                    base_rotation,
+                    q,
+                    base_velocity: Vector3::new(x[vel], x[vel + 1], x[vel + 2]),
+                    base_omega: Vector3::new(x[omega], x[omega + 1], x[omega + 2]),
+                    dq,
+                }
+            }
+            None => TreeState {
+                base_position: Vector3::from(self.world.base_position),
+                base_rotation: Matrix3::identity(),
+                q,
+                base_velocity: Vector3::zeros(),
+                base_omega: Vector3::zeros(),
+                dq,
+            },
         }
     }
 
+    /// The planar tree of a planar state `x` (see [`Plant::is_planar`]).
     #[inline]
-    fn kinematics(&self, x: &StateVector) -> Kinematics {
-        Kinematics::new(&self.model, &Self::chain_state(x))
+    fn planar_state<'a>(&self, x: &'a [f64]) -> PlanarState<'a> {
+        let l = &self.layout;
+        let (q, dq) = (&x[l.q..l.q + l.n], &x[l.dq..l.dq + l.n]);
+        match l.base {
+            Some((pos, quat, vel, omega)) => {
+                // The unit quaternion (w, 0, y, 0) is a pitch θ with cos θ = 1 - 2y²,
+                // sin θ = 2wy.
+                let n = (x[quat] * x[quat] + x[quat + 2] * x[quat + 2]).sqrt();
+                let (qw, qy) = (x[quat] / n, x[quat + 2] / n);
+                PlanarState {
+                    base_position: Vector2::new(x[pos], x[pos + 2]),
+                    base_pitch: (1.0 - 2.0 * qy * qy, 2.0 * qw * qy),
+                    q,
+                    base_velocity: Vector2::new(x[vel], x[vel + 2]),
+                    base_omega: x[omega + 1],
+                    dq,
+                }
+            }
+            None => {
+                let p = &self.world.base_position;
+                PlanarState {
+                    base_position: Vector2::new(p[0], p[2]),
+                    base_pitch: (1.0, 0.0),
+                    q,
+                    base_velocity: Vector2::zeros(),
+                    base_omega: 0.0,
+                    dq,
+                }
+            }
+        }
+    }
+
+    /// Whether `x` lies exactly in the x-z plane: no y position or speed, and a base
+    /// orientation and angular velocity about y only (a fixed base must sit at y = 0).
+    #[inline]
+    fn is_planar(&self, x: &[f64]) -> bool {
+        self.keeps_plane
+            && match self.layout.base {
+                Some((pos, quat, vel, omega)) => {
+                    x[pos + 1] == 0.0
+                        && x[quat + 1] == 0.0
+                        && x[quat + 3] == 0.0
+                        && x[vel + 1] == 0.0
+                        && x[omega] == 0.0
+                        && x[omega + 2] == 0.0
+                }
+                None => self.world.base_position[1] == 0.0,
+            }
+    }
+
+    /// The commanded torques plus each joint's limit torque, into `tau`.
+    #[inline]
+    fn with_limits(&self, torques: &[f64], q: &[f64], dq: &[f64], tau: &mut [f64]) {
+        for (d, t) in tau.iter_mut().enumerate() {
+            let joint = &self.world.robot.joints[self.moving[d]];
+            *t = torques[d] + limit_torque(joint, q[d], dq[d]);
+        }
+    }
+
+    /// The surface's acceleration for a total vertical reaction `f_z` on the robot
+    /// (eq. E.19, weight taken by the preload).
+    #[inline]
+    fn surface_acceleration(tramp: &Trampoline, zs: f64, vzs: f64, f_z: f64) -> f64 {
+        // M_f z̈_s = -K_f z_s - D_f ż_s - F_z
+        (-tramp.stiffness * zs - tramp.damping * vzs - f_z) / tramp.mass
     }
 
     /// ẋ = f(x, u) for a state in the x-z plane whose kinematics are `kin`: the same
@@ -447,166 +776,180 @@ impl Simulator {
     #[inline]
     fn planar_derivative_at(
         &self,
-        x: &StateVector,
+        buf: &mut Buffers,
+        x: &[f64],
         kin: &PlanarKinematics,
-        torques: &[f64; N_JOINTS],
-    ) -> StateVector {
-        let (position, velocity, w) = (kin.com[0], Vector2::new(x[VEL], x[VEL + 2]), x[OMEGA + 1]);
-        let (q, dq) = ([x[Q], x[Q + 1], x[Q + 2]], [x[DQ], x[DQ + 1], x[DQ + 2]]);
-        let mut f_ext = [PlanarVector::zeros(); N_LINKS];
+        torques: &[f64],
+        dx: &mut [f64],
+    ) {
+        let l = &self.layout;
+        let model = &self.model;
+        let f_ext = &mut buf.planar_f_ext;
         for (k, f) in f_ext.iter_mut().enumerate() {
-            let weight = Vector2::new(0.0, -self.world.gravity * self.model.mass[k]);
+            let weight = Vector2::new(0.0, -self.world.gravity * model.mass[k]);
             *f = planar::force_at(&weight, &kin.com[k]);
         }
-        let (zs, vzs) = (x[TRAMP_Z], x[TRAMP_VZ]);
-        let tramp_acc = self.add_trampoline(&mut f_ext, zs, vzs, |tramp, k| {
-            let d = self.model.diameter[k];
-            planar::reaction(tramp, d, &kin.top[k], &kin.bottom[k], &kin.xi[k], zs, vzs)
-                .map(|r| (r, r[1]))
-        });
-        let tau = self.with_limits(torques, &q, &dq);
-        let mut dx = StateVector::zeros();
-        let Some((base, qdd)) = planar::articulated_body(&self.model, kin, &dq, &tau, &f_ext)
-        else {
-            dx.fill(f64::NAN);
-            return dx;
-        };
-        let dw = base[2];
-        // a_c = v̇_o + ω̇ × p + ω × v in the plane.
-        dx[VEL] = base[0] + dw * position.y + w * velocity.y;
-        dx[VEL + 2] = base[1] - dw * position.x - w * velocity.x;
-        dx[OMEGA + 1] = dw;
-        // q̇ = ½ (0, ω) ⊗ q (ω × q_v = 0 for two y vectors).
-        dx[QUAT] = -0.5 * w * x[QUAT + 2];
-        dx[QUAT + 2] = 0.5 * w * x[QUAT];
-        dx[POS] = velocity.x;
-        dx[POS + 2] = velocity.y;
-        for j in 0..N_JOINTS {
-            dx[Q + j] = dq[j];
-            dx[DQ + j] = qdd[j];
-        }
-        dx[TRAMP_Z] = vzs;
-        dx[TRAMP_VZ] = tramp_acc;
-        dx
-    }
-
-    /// Adds the trampoline's reaction on each link to `f_ext` (`reaction` gives a link's
-    /// force and its vertical component) and returns the surface's acceleration; 0 and
-    /// nothing added without a trampoline.
-    #[inline]
-    fn add_trampoline<V: Copy + std::ops::AddAssign>(
-        &self,
-        f_ext: &mut [V; N_LINKS],
-        zs: f64,
-        vzs: f64,
-        reaction: impl Fn(&Trampoline, usize) -> Option<(V, f64)>,
-    ) -> f64 {
-        let Some(tramp) = &self.world.trampoline else {
-            return 0.0;
-        };
-        let mut f_z = 0.0;
-        for (k, f) in f_ext.iter_mut().enumerate() {
-            if let Some((r, vertical)) = reaction(tramp, k) {
-                *f += r;
-                f_z += vertical;
+        let (zs, vzs) = (x[l.tramp_z], x[l.tramp_vz]);
+        let mut tramp_acc = 0.0;
+        if let Some(tramp) = self.world.trampoline() {
+            let mut f_z = 0.0;
+            for (seg, (a, b)) in model.segments.iter().zip(&kin.ends) {
+                let k = seg.link;
+                if let Some(r) = planar::reaction(tramp, seg.diameter, a, b, &kin.xi[k], zs, vzs)
+                {
+                    f_ext[k] += r;
+                    f_z += r[1];
+                }
             }
+            tramp_acc = Self::surface_acceleration(tramp, zs, vzs, f_z);
         }
-        // M_f z̈_s = -K_f z_s - D_f ż_s - F_z (eq. E.19, weight taken by the preload).
-        (-tramp.stiffness * zs - tramp.damping * vzs - f_z) / tramp.mass
-    }
-
-    /// The commanded torques plus each joint's limit torque.
-    #[inline]
-    fn with_limits(
-        &self,
-        torques: &[f64; N_JOINTS],
-        q: &[f64; N_JOINTS],
-        dq: &[f64; N_JOINTS],
-    ) -> [f64; N_JOINTS] {
-        let mut tau = *torques;
-        for (j, t) in tau.iter_mut().enumerate() {
-            *t += limit_torque(&self.world.robot.joints[j], q[j], dq[j]);
+        let (q, dq) = (&x[l.q..l.q + l.n], &x[l.dq..l.dq + l.n]);
+        self.with_limits(torques, q, dq, &mut buf.tau);
+        dx.fill(0.0);
+        let Some(base) = planar::articulated_body(
+            model,
+            kin,
+            &mut buf.planar_ws,
+            dq,
+            &buf.tau,
+            f_ext,
+            &mut buf.qdd,
+        ) else {
+            dx.fill(f64::NAN);
+            return;
+        };
+        if let Some((pos, quat, vel, omega)) = l.base {
+            let (position, velocity, w) = (kin.origin[0], Vector2::new(x[vel], x[vel + 2]), x[omega + 1]);
+            let dw = base[2];
+            // a = v̇_o + ω̇ × p + ω × v in the plane, for the root frame's origin p.
+            dx[vel] = base[0] + dw * position.y + w * velocity.y;
+            dx[vel + 2] = base[1] - dw * position.x - w * velocity.x;
+            dx[omega + 1] = dw;
+            // q̇ = ½ (0, ω) ⊗ q (ω × q_v = 0 for two y vectors).
+            dx[quat] = -0.5 * w * x[quat + 2];
+            dx[quat + 2] = 0.5 * w * x[quat];
+            dx[pos] = velocity.x;
+            dx[pos + 2] = velocity.y;
         }
-        tau
+        for j in 0..l.n {
+            dx[l.q + j] = dq[j];
+            dx[l.dq + j] = buf.qdd[j];
+        }
+        dx[l.tramp_z] = vzs;
+        dx[l.tramp_vz] = tramp_acc;
     }
 
     /// ẋ = f(x, u) in full 3-D: the ODE the RK4 step integrates when the state is not
     /// planar (or the planar path is off).
     #[inline]
-    fn spatial_derivative(&self, x: &StateVector, torques: &[f64; N_JOINTS]) -> StateVector {
-        let cs = Self::chain_state(x);
-        let kin = Kinematics::new(&self.model, &cs);
+    fn spatial_derivative(&self, buf: &mut Buffers, x: &[f64], torques: &[f64], dx: &mut [f64]) {
+        let l = &self.layout;
+        let model = &self.model;
+        let cs = self.tree_state(x);
+        buf.kin.update(model, &cs, true);
+        let kin = &buf.kin;
         let gravity = Vector3::new(0.0, 0.0, -self.world.gravity);
-        let mut f_ext = [SpatialVector::zeros(); N_LINKS];
+        let f_ext = &mut buf.f_ext;
         for (k, f) in f_ext.iter_mut().enumerate() {
-            *f = force_at(&(gravity * self.model.mass[k]), &kin.com[k]);
+            *f = force_at(&(gravity * model.mass[k]), &kin.com[k]);
         }
-        let (zs, vzs) = (x[TRAMP_Z], x[TRAMP_VZ]);
-        let tramp_acc = self.add_trampoline(&mut f_ext, zs, vzs, |tramp, k| {
-            let d = self.model.diameter[k];
-            trampoline::reaction(tramp, d, &kin.top[k], &kin.bottom[k], &kin.xi[k], zs, vzs)
-                .map(|r| (r, r[2]))
-        });
-        let tau = self.with_limits(torques, &cs.q, &cs.dq);
-        let mut dx = StateVector::zeros();
-        let Some(acc) = articulated_body(&self.model, &kin, &cs.dq, &tau, &f_ext) else {
+        let (zs, vzs) = (x[l.tramp_z], x[l.tramp_vz]);
+        let mut tramp_acc = 0.0;
+        if let Some(tramp) = self.world.trampoline() {
+            let mut f_z = 0.0;
+            for (seg, (a, b)) in model.segments.iter().zip(&kin.ends) {
+                let k = seg.link;
+                if let Some(r) =
+                    trampoline::reaction(tramp, seg.diameter, a, b, &kin.xi[k], zs, vzs)
+                {
+                    f_ext[k] += r;
+                    f_z += r[2];
+                }
+            }
+            tramp_acc = Self::surface_acceleration(tramp, zs, vzs, f_z);
+        }
+        self.with_limits(torques, cs.q, cs.dq, &mut buf.tau);
+        dx.fill(0.0);
+        let Some(acc) =
+            articulated_body(model, kin, &mut buf.ws, cs.dq, &buf.tau, f_ext, &mut buf.qdd)
+        else {
             dx.fill(f64::NAN);
-            return dx;
+            return;
         };
-        let w = cs.base_omega;
-        let dw = super::spatial::angular(&acc.base);
-        let dvo = super::spatial::linear(&acc.base);
-        // Classical acceleration of L0's centre of mass from the spatial one.
-        let a_c = dvo + dw.cross(&cs.base_position) + w.cross(&cs.base_velocity);
-        // q̇ = ½ (0, ω) ⊗ q with ω in world axes.
-        let (qw, qv) = (x[QUAT], Vector3::new(x[QUAT + 1], x[QUAT + 2], x[QUAT + 3]));
-        let dqv = (w * qw + w.cross(&qv)) * 0.5;
-        dx.fixed_rows_mut::<3>(POS).copy_from(&cs.base_velocity);
-        dx[QUAT] = -0.5 * w.dot(&qv);
-        dx.fixed_rows_mut::<3>(QUAT + 1).copy_from(&dqv);
-        for j in 0..N_JOINTS {
-            dx[Q + j] = cs.dq[j];
-            dx[DQ + j] = acc.qdd[j];
+        if let Some((pos, quat, vel, omega)) = l.base {
+            let w = cs.base_omega;
+            let dw = super::spatial::angular(&acc);
+            let dvo = super::spatial::linear(&acc);
+            // Classical acceleration of the root frame's origin from the spatial one.
+            let a_c = dvo + dw.cross(&cs.base_position) + w.cross(&cs.base_velocity);
+            // q̇ = ½ (0, ω) ⊗ q with ω in world axes.
+            let (qw, qv) = (x[quat], Vector3::new(x[quat + 1], x[quat + 2], x[quat + 3]));
+            let dqv = (w * qw + w.cross(&qv)) * 0.5;
+            dx[pos..pos + 3].copy_from_slice(cs.base_velocity.as_slice());
+            dx[quat] = -0.5 * w.dot(&qv);
+            dx[quat + 1..quat + 4].copy_from_slice(dqv.as_slice());
+            dx[vel..vel + 3].copy_from_slice(a_c.as_slice());
+            dx[omega..omega + 3].copy_from_slice(dw.as_slice());
         }
-        dx.fixed_rows_mut::<3>(VEL).copy_from(&a_c);
-        dx.fixed_rows_mut::<3>(OMEGA).copy_from(&dw);
-        dx[TRAMP_Z] = vzs;
-        dx[TRAMP_VZ] = tramp_acc;
-        dx
+        for j in 0..l.n {
+            dx[l.q + j] = cs.dq[j];
+            dx[l.dq + j] = buf.qdd[j];
+        }
+        dx[l.tramp_z] = vzs;
+        dx[l.tramp_vz] = tramp_acc;
     }
 
-    /// The observation of state `x` (time not set), and its planar kinematics if `x`
-    /// takes the planar path.
-    fn observe(&self, x: &StateVector) -> (Observation, Option<PlanarKinematics>) {
-        let zs = x[TRAMP_Z];
-        let mut obs = Observation {
-            t: self.time(),
-            tramp_z: zs,
-            tramp_vz: x[TRAMP_VZ],
-            ..Observation::default()
+    /// The observation of state `x` into `obs` (time not set), with `torques` as the
+    /// joints' `u`; returns whether `x` takes the planar path, whose kinematics are then
+    /// in `pk`.
+    fn observe(
+        &self,
+        kin: &mut Kinematics,
+        x: &[f64],
+        torques: &[f64],
+        planar_path: bool,
+        obs: &mut Observation,
+        pk: &mut PlanarKinematics,
+    ) -> bool {
+        let l = &self.layout;
+        let model = &self.model;
+        let zs = x[l.tramp_z];
+        obs.tramp_z = zs;
+        obs.tramp_vz = x[l.tramp_vz];
+        let planar = planar_path && self.is_planar(x);
+        // The lowest and highest z of each cylinder's axis.
+        let (mut lowest, mut highest) = (f64::INFINITY, f64::NEG_INFINITY);
+        obs.contact.fill(false);
+        let tramp = self.world.trampoline().is_some();
+        let mut ends = |k: usize, a: f64, b: f64| {
+            let (low, high) = (a.min(b), a.max(b));
+            lowest = lowest.min(low);
+            highest = highest.max(high);
+            obs.contact[k] |= tramp && low < zs;
         };
-        // The z of each link's two axis ends.
-        let mut ends = [(0.0, 0.0); N_LINKS];
-        let mut planar_kinematics = None;
-        if self.planar_path && is_planar(x) {
-            let kin = PlanarKinematics::new(&self.model, &planar_state(x));
-            planar_kinematics = Some(kin);
-            for (k, end) in ends.iter_mut().enumerate() {
-                let ((c, s), com, xi) = (kin.pitch[k], kin.com[k], kin.xi[k]);
-                obs.links[k] = LinkObservation {
+        if planar {
+            pk.update(model, &self.planar_state(x));
+            for (seg, (a, b)) in model.segments.iter().zip(&pk.ends) {
+                ends(seg.link, a.y, b.y);
+            }
+            for (k, link) in obs.links.iter_mut().enumerate() {
+                let ((c, s), com, xi) = (pk.pitch[k], pk.com[k], pk.xi[k]);
+                *link = LinkObservation {
                     pos: [com.x, 0.0, com.y],
                     // v_o + ω × c in the plane.
                     vel: [xi[0] + xi[2] * com.y, 0.0, xi[1] - xi[2] * com.x],
                     omega: [0.0, xi[2], 0.0],
                     rot: [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]],
                 };
-                *end = (kin.top[k].y, kin.bottom[k].y);
             }
         } else {
-            let kin = Kinematics::geometry(&self.model, &Self::chain_state(x));
-            for (k, end) in ends.iter_mut().enumerate() {
+            kin.update(model, &self.tree_state(x), false);
+            for (seg, (a, b)) in model.segments.iter().zip(&kin.ends) {
+                ends(seg.link, a.z, b.z);
+            }
+            for (k, link) in obs.links.iter_mut().enumerate() {
                 let r = &kin.rot[k];
-                obs.links[k] = LinkObservation {
+                *link = LinkObservation {
                     pos: kin.com[k].into(),
                     vel: kin.com_velocity(k).into(),
                     omega: super::spatial::angular(&kin.xi[k]).into(),
@@ -616,98 +959,46 @@ impl Simulator {
                         [r[(2, 0)], r[(2, 1)], r[(2, 2)]],
                     ],
                 };
-                *end = (kin.top[k].z, kin.bottom[k].z);
             }
         }
-        let (mut lowest, mut highest) = (f64::INFINITY, f64::NEG_INFINITY);
-        for (k, (top, bottom)) in ends.into_iter().enumerate() {
-            let (low, high) = (top.min(bottom), top.max(bottom));
-            lowest = lowest.min(low);
-            highest = highest.max(high);
-            obs.contact[k] = self.world.trampoline.is_some() && low < zs;
+        // A link without cylinders counts by its centre of mass (the hopper's lie between
+        // its axis' ends, so they change nothing there).
+        for link in &obs.links {
+            lowest = lowest.min(link.pos[2]);
+            highest = highest.max(link.pos[2]);
         }
-        for j in 0..N_JOINTS {
-            obs.joints[j] = JointObservation {
-                q: x[Q + j],
-                dq: x[DQ + j],
-                u: self.torques[j],
+        for (j, joint) in obs.joints.iter_mut().enumerate() {
+            *joint = JointObservation {
+                q: x[l.q + j],
+                dq: x[l.dq + j],
+                u: torques[j],
             };
         }
         obs.height = lowest;
         obs.top = highest;
         obs.clearance = lowest - zs;
-        obs.fill_whole_body(&self.model);
-        (obs, planar_kinematics)
+        obs.fill_whole_body(model);
+        planar
     }
 }
 
-/// The chain of a planar state `x` (see [`is_planar`]).
-#[inline]
-fn planar_state(x: &StateVector) -> PlanarState {
-    // The unit quaternion (w, 0, y, 0) is a pitch θ with cos θ = 1 - 2y², sin θ = 2wy.
-    let n = (x[QUAT] * x[QUAT] + x[QUAT + 2] * x[QUAT + 2]).sqrt();
-    let (qw, qy) = (x[QUAT] / n, x[QUAT + 2] / n);
-    PlanarState {
-        base_position: Vector2::new(x[POS], x[POS + 2]),
-        base_pitch: (1.0 - 2.0 * qy * qy, 2.0 * qw * qy),
-        q: [x[Q], x[Q + 1], x[Q + 2]],
-        base_velocity: Vector2::new(x[VEL], x[VEL + 2]),
-        base_omega: x[OMEGA + 1],
-        dq: [x[DQ], x[DQ + 1], x[DQ + 2]],
-    }
-}
-
-/// Whether `x` lies exactly in the x-z plane: no y position or speed, and a base
-/// orientation and angular velocity about y only.
-#[inline]
-fn is_planar(x: &StateVector) -> bool {
-    x[POS + 1] == 0.0
-        && x[QUAT + 1] == 0.0
-        && x[QUAT + 3] == 0.0
-        && x[VEL + 1] == 0.0
-        && x[OMEGA] == 0.0
-        && x[OMEGA + 2] == 0.0
-}
-
-/// The first non-finite or absurd entry of a state vector, by its state name.
-fn first_bad(x: &StateVector) -> Option<(&'static str, f64)> {
+/// The first non-finite or absurd entry of a state vector, by its index.
+fn first_bad(x: &[f64], bounds: &[f64]) -> Option<(usize, f64)> {
     // One pass without branches for the usual case (`|v| <= bound` is false for NaN),
-    // then the search for the name: about 1 % of a step against a loop with a `match`.
+    // then the search for the index: about 1 % of a step against a loop with a `match`.
     let all_fine = x
         .iter()
-        .zip(&STATE_BOUNDS)
+        .zip(bounds)
         .fold(true, |fine, (v, bound)| fine & (v.abs() <= *bound));
     if all_fine {
         return None;
     }
-    let i = (0..N_STATE).find(|&i| x[i].is_nan() || x[i].abs() > STATE_BOUNDS[i])?;
-    Some((STATE_NAMES[i], x[i]))
+    let i = (0..x.len()).find(|&i| x[i].is_nan() || x[i].abs() > bounds[i])?;
+    Some((i, x[i]))
 }
 
-/// Bound on the magnitude of each state vector entry: positions and angles within
-/// [`MAX_DISTANCE`], quaternion entries within 2, speeds within [`MAX_SPEED`].
-const STATE_BOUNDS: [f64; N_STATE] = {
-    let mut b = [MAX_SPEED; N_STATE];
-    let mut i = 0;
-    while i < N_STATE {
-        if i < QUAT || (i >= Q && i < VEL) || i == TRAMP_Z {
-            b[i] = MAX_DISTANCE;
-        } else if i < Q {
-            b[i] = 2.0;
-        }
-        i += 1;
-    }
-    b
-};
-
-/// Names of the state vector's entries (the language's state names where it has one).
-const STATE_NAMES: [&str; N_STATE] = [
-    "L0.x", "L0.y", "L0.z", "L0.qw", "L0.qx", "L0.qy", "L0.qz", "J1.q", "J2.q", "J3.q", "L0.vx",
-    "L0.vy", "L0.vz", "L0.wx", "L0.wy", "L0.wz", "J1.dq", "J2.dq", "J3.dq", "tramp.z", "tramp.vz",
-];
-
 /// The first link speed beyond [`MAX_SPEED`] (the base's is checked in the state).
-fn first_bad_link(obs: &Observation) -> Option<(String, f64)> {
+fn first_bad_link(robot: &Robot, obs: &Observation) -> Option<(String, f64)> {
     let all_fine = obs.links.iter().fold(true, |fine, l| {
         l.vel
             .iter()
@@ -717,15 +1008,16 @@ fn first_bad_link(obs: &Observation) -> Option<(String, f64)> {
     if all_fine {
         return None;
     }
-    for (k, l) in obs.links.iter().enumerate() {
+    for (l, link) in obs.links.iter().zip(&robot.links) {
+        let name = &link.name;
         for (axis, v) in ["x", "y", "z"].iter().zip(l.vel) {
             if v.is_nan() || v.abs() > MAX_SPEED {
-                return Some((format!("L{k}.v{axis}"), v));
+                return Some((format!("{name}.v{axis}"), v));
             }
         }
         for (axis, w) in ["x", "y", "z"].iter().zip(l.omega) {
             if w.is_nan() || w.abs() > MAX_SPEED {
-                return Some((format!("L{k}.w{axis}"), w));
+                return Some((format!("{name}.w{axis}"), w));
             }
         }
     }
