@@ -57,7 +57,7 @@ fn episode(c: &mut Criterion) {
         b.iter(|| {
             let mut sim = Simulator::new(&p.world).expect("valid world");
             for u in &torques[..steps - 1] {
-                sim.step(*u).expect("no divergence");
+                sim.step(u).expect("no divergence");
             }
             black_box(sim.time())
         })

@@ -37,6 +37,9 @@ pub mod internals {
     pub mod dynamics {
         pub use crate::sim::dynamics::*;
     }
+    pub mod model {
+        pub use crate::sim::model::*;
+    }
     pub mod planar {
         pub use crate::sim::planar::*;
     }

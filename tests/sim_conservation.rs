@@ -1,21 +1,21 @@
 //! Invariants of free flight: energy conservation, 4th-order convergence of RK4, and
 //! conservation of linear and angular momentum under internal torques.
 
-use egc::sim::{SimError, Simulator, World, WorldState};
+use egc::sim::{HopperWorld, SimError, Simulator, World, WorldState};
 
 /// Free flight: no trampoline, joint limits switched off (no spring, no damper).
 fn free_flight(gravity: f64, dt: f64) -> World {
-    let mut w = World {
+    let mut w = HopperWorld {
         trampoline: None,
         gravity,
         dt,
-        ..World::default()
+        ..HopperWorld::default()
     };
     for j in &mut w.robot.joints {
         j.stiffness = 0.0;
         j.damping = 0.0;
     }
-    w
+    w.world()
 }
 
 /// A tumbling start: every velocity nonzero, the chain bent out of its plane.
@@ -23,10 +23,10 @@ fn tumbling(sim: &mut Simulator) -> Result<(), SimError> {
     let s = sim.state();
     sim.set_state(&WorldState {
         base_orientation: [0.9, 0.2, -0.3, 0.1],
-        q: [-0.4, 0.9, -0.7],
+        q: vec![-0.4, 0.9, -0.7],
         base_velocity: [0.8, -0.3, 3.0],
         base_angular_velocity: [1.5, -2.0, 0.7],
-        dq: [2.0, -3.0, 4.0],
+        dq: vec![2.0, -3.0, 4.0],
         ..s
     })
 }
@@ -35,7 +35,7 @@ fn run(sim: &mut Simulator, seconds: f64, torque: impl Fn(f64) -> [f64; 3]) {
     let n = (seconds / sim.world().dt).round() as usize;
     for _ in 0..n {
         let u = torque(sim.time());
-        sim.step(u).expect("free flight does not diverge");
+        sim.step(&u).expect("free flight does not diverge");
     }
 }
 
@@ -46,7 +46,7 @@ fn energy_is_conserved_in_free_flight() {
     let e0 = sim.energy();
     let mut worst = 0.0_f64;
     for _ in 0..2000 {
-        sim.step([0.0; 3]).unwrap();
+        sim.step(&[0.0; 3]).unwrap();
         worst = worst.max((sim.energy() - e0).abs());
     }
     assert!(worst <= 1e-8 * e0.abs(), "drift {worst:e} of {e0}");
@@ -97,7 +97,7 @@ fn momentum_is_conserved_under_internal_torques() {
     let (mut dp, mut dl) = (0.0_f64, 0.0_f64);
     for _ in 0..2000 {
         let t = sim.time();
-        sim.step([0.5 * (3.0 * t).sin(), -0.4 * (2.0 * t).cos(), 0.3])
+        sim.step(&[0.5 * (3.0 * t).sin(), -0.4 * (2.0 * t).cos(), 0.3])
             .unwrap();
         dp = dp.max(diff(sim.linear_momentum(), p0));
         dl = dl.max(diff(sim.angular_momentum_about_com(), l0));
@@ -117,7 +117,7 @@ fn whole_body_names_agree_with_the_spatial_momentum() {
     let mut worst = 0.0_f64;
     for k in 0..500 {
         let t = sim.time();
-        sim.step([2.0 * (3.0 * t).sin(), -1.5, 1.0]).unwrap();
+        sim.step(&[2.0 * (3.0 * t).sin(), -1.5, 1.0]).unwrap();
         if k % 50 != 0 {
             continue;
         }

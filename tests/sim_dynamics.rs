@@ -2,10 +2,12 @@
 //! method, and against inverse dynamics, on random states, torques and external forces.
 
 use egc::internals::dynamics::{
-    ChainState, Kinematics, Model, articulated_body, inverse_dynamics, unit_vector,
+    Kinematics, TreeState, articulated_body, inverse_dynamics, unit_vector, workspace,
 };
+use egc::internals::model::Model;
 use egc::internals::spatial::SpatialVector;
-use egc::sim::World;
+use egc::sim::Hopper;
+use nalgebra::{DVector, Matrix3, SVector};
 use nalgebra::{UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -24,6 +26,29 @@ fn vec3(rng: &mut ChaCha8Rng, scale: f64) -> Vector3<f64> {
     )
 }
 
+/// A hopper configuration (the thesis' chain, through the generic tree code).
+struct ChainState {
+    base_position: Vector3<f64>,
+    base_rotation: Matrix3<f64>,
+    q: [f64; 3],
+    base_velocity: Vector3<f64>,
+    base_omega: Vector3<f64>,
+    dq: [f64; 3],
+}
+
+impl ChainState {
+    fn tree(&self) -> TreeState<'_> {
+        TreeState {
+            base_position: self.base_position,
+            base_rotation: self.base_rotation,
+            q: &self.q,
+            base_velocity: self.base_velocity,
+            base_omega: self.base_omega,
+            dq: &self.dq,
+        }
+    }
+}
+
 struct Case {
     model: Model,
     cs: ChainState,
@@ -31,17 +56,31 @@ struct Case {
     f_ext: [SpatialVector; 4],
 }
 
+/// The ABA's generalised acceleration `[ξ̇_0; q̈]` and its root acceleration and q̈.
+fn aba(c: &Case, kin: &Kinematics) -> (SVector<f64, 9>, SpatialVector, Vec<f64>) {
+    let mut ws = workspace(&c.model);
+    let mut qdd = vec![0.0; 3];
+    let base = articulated_body(&c.model, kin, &mut ws, &c.cs.dq, &c.tau, &c.f_ext, &mut qdd)
+        .expect("positive-definite base inertia");
+    let mut x = SVector::<f64, 9>::zeros();
+    x.fixed_rows_mut::<6>(0).copy_from(&base);
+    for j in 0..3 {
+        x[6 + j] = qdd[j];
+    }
+    (x, base, qdd)
+}
+
 fn random_case(rng: &mut ChaCha8Rng) -> Case {
     // Half the cases use the thesis' robot, half a random one (other masses, lengths,
     // armatures), so that nothing depends on the default numbers.
-    let mut world = World::default();
+    let mut hopper = Hopper::default();
     if rng.random_bool(0.5) {
-        for link in &mut world.robot.links {
+        for link in &mut hopper.links {
             link.mass = rng.random_range(0.2..5.0);
             link.length = rng.random_range(0.1..1.0);
             link.diameter = rng.random_range(0.02..0.3);
         }
-        for joint in &mut world.robot.joints {
+        for joint in &mut hopper.joints {
             joint.armature = rng.random_range(0.0..0.01);
         }
     }
@@ -62,7 +101,7 @@ fn random_case(rng: &mut ChaCha8Rng) -> Case {
         }
     }
     Case {
-        model: Model::new(&world.robot),
+        model: Model::new(&hopper.robot()),
         cs,
         tau: [uniform(rng, 30.0), uniform(rng, 30.0), uniform(rng, 30.0)],
         f_ext,
@@ -75,14 +114,11 @@ fn articulated_body_agrees_with_unit_vector_method() {
     let mut worst = 0.0_f64;
     for _ in 0..CASES {
         let c = random_case(&mut rng);
-        let kin = Kinematics::new(&c.model, &c.cs);
-        let aba = articulated_body(&c.model, &kin, &c.cs.dq, &c.tau, &c.f_ext)
-            .expect("positive-definite base inertia")
-            .to_generalised();
+        let kin = Kinematics::of(&c.model, &c.cs.tree());
+        let aba = DVector::from_column_slice(aba(&c, &kin).0.as_slice());
         let uvm = unit_vector(&c.model, &kin, &c.cs.dq, &c.tau, &c.f_ext)
-            .expect("positive-definite mass matrix")
-            .to_generalised();
-        let rel = (aba - uvm).norm() / uvm.norm().max(1.0);
+            .expect("positive-definite mass matrix");
+        let rel = (aba - &uvm).norm() / uvm.norm().max(1.0);
         worst = worst.max(rel);
     }
     assert!(worst <= 1e-11, "worst relative difference {worst:e}");
@@ -94,12 +130,9 @@ fn inverse_dynamics_of_forward_dynamics_returns_the_torques() {
     let mut worst = 0.0_f64;
     for _ in 0..CASES {
         let c = random_case(&mut rng);
-        let kin = Kinematics::new(&c.model, &c.cs);
-        let acc = articulated_body(&c.model, &kin, &c.cs.dq, &c.tau, &c.f_ext)
-            .expect("positive-definite base inertia");
-        let gen_force = inverse_dynamics(
-            &c.model, &kin, &c.cs.dq, &acc.base, &acc.qdd, &c.f_ext, true,
-        );
+        let kin = Kinematics::of(&c.model, &c.cs.tree());
+        let (_, base, qdd) = aba(&c, &kin);
+        let gen_force = inverse_dynamics(&c.model, &kin, &c.cs.dq, &base, &qdd, &c.f_ext, true);
         // Free base: no force from outside; joints: the torques we put in.
         // The residual is a difference of terms as large as the applied torques and forces.
         let scale = c
@@ -124,9 +157,9 @@ fn mass_matrix_is_symmetric_and_holds_the_total_mass() {
     let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_0003);
     for _ in 0..50 {
         let c = random_case(&mut rng);
-        let kin = Kinematics::new(&c.model, &c.cs);
+        let kin = Kinematics::of(&c.model, &c.cs.tree());
         let h = egc::internals::dynamics::mass_matrix(&c.model, &kin);
-        assert!((h - h.transpose()).norm() <= 1e-12 * h.norm());
+        assert!((&h - h.transpose()).norm() <= 1e-12 * h.norm());
         let m = c.model.total_mass();
         for i in 0..3 {
             for j in 0..3 {

@@ -2,11 +2,12 @@
 //! articulated-body algorithm and the trampoline's reaction on random planar states, then
 //! whole simulations on both paths.
 
-use egc::internals::dynamics::{ChainState, Kinematics, Model, articulated_body};
+use egc::internals::dynamics::{Kinematics, TreeState, articulated_body, workspace};
+use egc::internals::model::Model;
 use egc::internals::planar::{self, PlanarKinematics, PlanarState, PlanarVector};
 use egc::internals::spatial::SpatialVector;
 use egc::internals::trampoline;
-use egc::sim::{Observation, Simulator, Trampoline, World, WorldState};
+use egc::sim::{HopperWorld, Observation, Simulator, Trampoline, World, WorldState};
 use nalgebra::{Matrix3, Vector2, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -31,10 +32,54 @@ fn point(p: &Vector2<f64>) -> Vector3<f64> {
     Vector3::new(p.x, 0.0, p.y)
 }
 
-/// A random planar chain state, and the same state in 3-D.
-fn random_state(rng: &mut ChaCha8Rng) -> (PlanarState, ChainState) {
+/// A hopper state in the plane's coordinates (owned; `planar()` and `tree()` borrow it).
+#[derive(Clone, Copy)]
+struct Chain {
+    base_position: Vector2<f64>,
+    base_pitch: (f64, f64),
+    q: [f64; 3],
+    base_velocity: Vector2<f64>,
+    base_omega: f64,
+    dq: [f64; 3],
+}
+
+impl Chain {
+    fn planar(&self) -> PlanarState<'_> {
+        PlanarState {
+            base_position: self.base_position,
+            base_pitch: self.base_pitch,
+            q: &self.q,
+            base_velocity: self.base_velocity,
+            base_omega: self.base_omega,
+            dq: &self.dq,
+        }
+    }
+
+    /// The same state in 3-D.
+    fn tree(&self) -> TreeState<'_> {
+        let (c, s) = self.base_pitch;
+        TreeState {
+            base_position: point(&self.base_position),
+            // R_y(θ)
+            base_rotation: Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
+            q: &self.q,
+            base_velocity: point(&self.base_velocity),
+            base_omega: Vector3::new(0.0, self.base_omega, 0.0),
+            dq: &self.dq,
+        }
+    }
+}
+
+fn planar_kinematics(model: &Model, ps: &PlanarState<'_>) -> PlanarKinematics {
+    let mut pk = PlanarKinematics::new(model);
+    pk.update(model, ps);
+    pk
+}
+
+/// A random planar chain state.
+fn random_state(rng: &mut ChaCha8Rng) -> (Chain, Chain) {
     let pitch = uniform(rng, 3.0);
-    let ps = PlanarState {
+    let ps = Chain {
         base_position: Vector2::new(uniform(rng, 3.0), uniform(rng, 3.0)),
         base_pitch: (pitch.cos(), pitch.sin()),
         q: [uniform(rng, 3.0), uniform(rng, 3.0), uniform(rng, 3.0)],
@@ -42,21 +87,11 @@ fn random_state(rng: &mut ChaCha8Rng) -> (PlanarState, ChainState) {
         base_omega: uniform(rng, 5.0),
         dq: [uniform(rng, 8.0), uniform(rng, 8.0), uniform(rng, 8.0)],
     };
-    let (c, s) = ps.base_pitch;
-    let cs = ChainState {
-        base_position: point(&ps.base_position),
-        // R_y(θ)
-        base_rotation: Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
-        q: ps.q,
-        base_velocity: point(&ps.base_velocity),
-        base_omega: Vector3::new(0.0, ps.base_omega, 0.0),
-        dq: ps.dq,
-    };
-    (ps, cs)
+    (ps, ps)
 }
 
 fn model() -> Model {
-    Model::new(&World::default().robot)
+    Model::new(&HopperWorld::default().robot.robot())
 }
 
 #[test]
@@ -66,13 +101,13 @@ fn planar_kinematics_are_the_plane_of_the_spatial_ones() {
     let mut worst = 0.0_f64;
     for _ in 0..CASES {
         let (ps, cs) = random_state(&mut rng);
-        let pk = PlanarKinematics::new(&model, &ps);
-        let k = Kinematics::new(&model, &cs);
+        let pk = planar_kinematics(&model, &ps.planar());
+        let k = Kinematics::of(&model, &cs.tree());
         for i in 0..4 {
-            for (a, b) in [(pk.com[i], k.com[i]), (pk.top[i], k.top[i])] {
+            for (a, b) in [(pk.com[i], k.com[i]), (pk.ends[i].0, k.ends[i].0)] {
                 worst = worst.max((point(&a) - b).norm());
             }
-            worst = worst.max((point(&pk.bottom[i]) - k.bottom[i]).norm());
+            worst = worst.max((point(&pk.ends[i].1) - k.ends[i].1).norm());
             worst = worst.max((to_space(&pk.xi[i]) - k.xi[i]).norm());
             let full = k.inertia[i];
             let rows = [0, 2, 4];
@@ -85,7 +120,7 @@ fn planar_kinematics_are_the_plane_of_the_spatial_ones() {
             let (c, s) = pk.pitch[i];
             worst = worst.max((c - k.rot[i][(0, 0)]).abs() + (s - k.rot[i][(0, 2)]).abs());
         }
-        for j in 0..3 {
+        for j in 1..4 {
             worst = worst.max((to_space(&pk.s[j]) - k.s[j]).norm());
         }
     }
@@ -102,14 +137,15 @@ fn angle_addition_agrees_with_sin_cos() {
     let mut worst = 0.0_f64;
     for _ in 0..CASES {
         let (ps, _) = random_state(&mut rng);
-        let base = PlanarKinematics::new(&model, &ps);
+        let base = planar_kinematics(&model, &ps.planar());
         let mut moved = ps;
         let reach = if rng.random_bool(0.8) { 0.05 } else { 0.5 };
         for q in &mut moved.q {
             *q += uniform(&mut rng, reach);
         }
-        let near = PlanarKinematics::near(&model, &moved, &base);
-        let direct = PlanarKinematics::new(&model, &moved);
+        let mut near = PlanarKinematics::new(&model);
+        near.near(&model, &moved.planar(), &base);
+        let direct = planar_kinematics(&model, &moved.planar());
         for j in 0..3 {
             let (a, b) = (near.joint_sin_cos[j], direct.joint_sin_cos[j]);
             worst = worst.max((a.0 - b.0).abs()).max((a.1 - b.1).abs());
@@ -143,13 +179,18 @@ fn planar_articulated_body_is_the_plane_of_the_spatial_one() {
             );
         }
         let sf = pf.map(|f| to_space(&f));
-        let pk = PlanarKinematics::new(&model, &ps);
-        let k = Kinematics::new(&model, &cs);
-        let (base, qdd) = planar::articulated_body(&model, &pk, &ps.dq, &tau, &pf).unwrap();
-        let full = articulated_body(&model, &k, &cs.dq, &tau, &sf).unwrap();
-        let scale = 1.0 + full.base.norm();
-        worst = worst.max((to_space(&base) - full.base).norm() / scale);
-        for (a, b) in qdd.iter().zip(&full.qdd) {
+        let pk = planar_kinematics(&model, &ps.planar());
+        let k = Kinematics::of(&model, &cs.tree());
+        let (mut qdd, mut full_qdd) = ([0.0; 3], [0.0; 3]);
+        let mut pws = planar::workspace(&model);
+        let base =
+            planar::articulated_body(&model, &pk, &mut pws, &ps.dq, &tau, &pf, &mut qdd).unwrap();
+        let mut ws = workspace(&model);
+        let full_base =
+            articulated_body(&model, &k, &mut ws, &cs.dq, &tau, &sf, &mut full_qdd).unwrap();
+        let scale = 1.0 + full_base.norm();
+        worst = worst.max((to_space(&base) - full_base).norm() / scale);
+        for (a, b) in qdd.iter().zip(&full_qdd) {
             worst = worst.max((a - b).abs() / (1.0 + b.abs()));
         }
     }
@@ -205,8 +246,8 @@ fn run(planar_path: bool, start: Option<WorldState>, steps: usize) -> Vec<Observ
             40.0 * (4.0 * t).cos(),
             -20.0 * (9.0 * t).sin(),
         ];
-        sim.step(torques).unwrap();
-        out.push(*sim.observation());
+        sim.step(&torques).unwrap();
+        out.push(sim.observation().clone());
     }
     out
 }
@@ -264,7 +305,7 @@ fn a_state_out_of_the_plane_takes_the_spatial_path() {
     let sim = Simulator::new(&World::default()).unwrap();
     let mut state = sim.state();
     state.base_angular_velocity = [0.3, 0.0, 0.1];
-    let a = run(true, Some(state), 800);
+    let a = run(true, Some(state.clone()), 800);
     let b = run(false, Some(state), 800);
     assert_eq!(max_difference(&a, &b), 0.0);
     assert!(a.last().unwrap().links[3].pos[1].abs() > 1e-6);

@@ -3,7 +3,7 @@
 
 use egc::internals::spatial::{SpatialVector, angular, join, linear};
 use egc::internals::trampoline::reaction;
-use egc::sim::{Simulator, Trampoline, World};
+use egc::sim::{HopperWorld, Simulator, Trampoline, World};
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -104,15 +104,15 @@ fn surface_gets_the_reaction_the_robot_gets() {
     // Robot + surface: the total vertical momentum changes only by gravity on the robot
     // and the surface's spring and damper; the contact forces cancel. Checked over the
     // first landing with Simpson's rule on the step samples.
-    let w = World {
+    let w = HopperWorld {
         dt: 2.5e-4,
-        ..World::default()
+        ..HopperWorld::default()
     };
     let tramp = w.trampoline.unwrap();
     let total_mass: f64 = w.robot.links.iter().map(|l| l.mass).sum();
-    let mut sim = Simulator::new(&w).unwrap();
+    let mut sim = Simulator::new(&w.world()).unwrap();
     while !sim.observation().contact[3] {
-        sim.step([0.0; 3]).unwrap();
+        sim.step(&[0.0; 3]).unwrap();
     }
     let momentum = |s: &Simulator| s.linear_momentum()[2] + tramp.mass * s.observation().tramp_vz;
     let external = |s: &Simulator| {
@@ -123,7 +123,7 @@ fn surface_gets_the_reaction_the_robot_gets() {
     let mut samples = vec![external(&sim)];
     // 0.3 s of contact, an even number of intervals for Simpson's rule.
     for _ in 0..1200 {
-        sim.step([2.0, -3.0, 1.0]).unwrap();
+        sim.step(&[2.0, -3.0, 1.0]).unwrap();
         samples.push(external(&sim));
     }
     let n = samples.len() - 1;

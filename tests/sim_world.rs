@@ -2,7 +2,9 @@
 //! divergence, joint limits, free fall to the first contact and rest on the trampoline.
 
 use egc::internals::limit_torque;
-use egc::sim::{Observation, SimError, Simulator, World, WorldState, initial_observation};
+use egc::sim::{
+    HopperWorld, Observation, SimError, Simulator, World, WorldState, initial_observation,
+};
 
 fn assert_obs_close(a: &Observation, b: &Observation, tol: f64) {
     let close = |x: f64, y: f64, what: &str| {
@@ -35,41 +37,41 @@ fn assert_obs_close(a: &Observation, b: &Observation, tol: f64) {
 
 #[test]
 fn initial_observation_matches_closed_form_kinematics() {
-    let mut worlds = vec![World::default()];
-    let mut w = World::default();
+    let mut worlds = vec![HopperWorld::default()];
+    let mut w = HopperWorld::default();
     w.robot.joints[0].q0 = Some(-0.6);
     w.robot.joints[1].q0 = Some(1.2);
     w.robot.joints[2].q0 = Some(-0.9);
     worlds.push(w);
     for h in [0.5, 1.0, 4.0] {
-        worlds.push(World {
+        worlds.push(HopperWorld {
             drop_height: h,
-            ..World::default()
+            ..HopperWorld::default()
         });
     }
-    let mut w = World {
+    let mut w = HopperWorld {
         trampoline: None,
         drop_height: 1.2,
-        ..World::default()
+        ..HopperWorld::default()
     };
     w.robot.links[2].length = 1.1;
     w.robot.joints[0].range = (-std::f64::consts::PI / 2.0, std::f64::consts::PI / 2.0);
     w.robot.joints[0].q0 = Some(0.8);
     worlds.push(w);
     for w in &worlds {
-        let sim = Simulator::new(w).unwrap();
-        assert_obs_close(sim.observation(), &initial_observation(w), 1e-12);
+        let sim = Simulator::new(&w.world()).unwrap();
+        assert_obs_close(sim.observation(), &initial_observation(&w.world()), 1e-12);
         assert_eq!(sim.time(), 0.0);
     }
 }
 
 #[test]
 fn reset_returns_to_the_initial_state() {
-    let w = World::default();
-    let mut sim = Simulator::new(&w).unwrap();
-    let start = *sim.observation();
+    let w = HopperWorld::default();
+    let mut sim = Simulator::new(&w.world()).unwrap();
+    let start = sim.observation().clone();
     for _ in 0..500 {
-        sim.step([1.0, -1.0, 0.5]).unwrap();
+        sim.step(&[1.0, -1.0, 0.5]).unwrap();
     }
     assert_ne!(sim.observation(), &start);
     sim.reset();
@@ -79,37 +81,37 @@ fn reset_returns_to_the_initial_state() {
 
 #[test]
 fn invalid_worlds_are_errors_naming_the_key() {
-    let check = |w: World, expected: &str| match Simulator::new(&w) {
+    let check = |w: HopperWorld, expected: &str| match Simulator::new(&w.world()) {
         Err(SimError::InvalidWorld(msg)) => assert_eq!(msg, expected),
         other => panic!("expected an invalid world, got {other:?}"),
     };
-    let mut w = World::default();
+    let mut w = HopperWorld::default();
     w.robot.links[1].mass = 0.0;
-    check(w, "`L1.mass` must be > 0");
-    let mut w = World::default();
+    check(w, "link `L1`: the mass must be > 0");
+    let mut w = HopperWorld::default();
     w.robot.links[3].length = f64::NAN;
-    check(w, "`L3.length` must be > 0");
-    let mut w = World::default();
+    check(w, "link `L3`: the centre of mass must be finite");
+    let mut w = HopperWorld::default();
     w.robot.joints[1].damping = -1.0;
-    check(w, "`J2.damping` must be >= 0");
-    let mut w = World::default();
+    check(w, "joint `J2`: the damping must be >= 0");
+    let mut w = HopperWorld::default();
     w.robot.joints[0].range = (0.5, -0.5);
-    check(w, "`J1.range` must be an interval [lo, hi] with lo <= hi");
+    check(w, "joint `J1`: the range must have lo <= hi");
     check(
-        World {
+        HopperWorld {
             dt: -1e-3,
-            ..World::default()
+            ..HopperWorld::default()
         },
         "`dt` must be > 0",
     );
     check(
-        World {
+        HopperWorld {
             drop_height: f64::INFINITY,
-            ..World::default()
+            ..HopperWorld::default()
         },
-        "`drop_height` must be finite",
+        "`base_position` must be finite",
     );
-    let mut w = World::default();
+    let mut w = HopperWorld::default();
     if let Some(t) = &mut w.trampoline {
         t.mass = 0.0;
     }
@@ -119,9 +121,9 @@ fn invalid_worlds_are_errors_naming_the_key() {
 #[test]
 fn divergence_is_an_error_not_a_panic() {
     let mut sim = Simulator::new(&World::default()).unwrap();
-    sim.step([0.0; 3]).unwrap();
-    let before = *sim.observation();
-    match sim.step([f64::NAN, 0.0, 0.0]) {
+    sim.step(&[0.0; 3]).unwrap();
+    let before = sim.observation().clone();
+    match sim.step(&[f64::NAN, 0.0, 0.0]) {
         Err(SimError::Diverged { time, quantity, .. }) => {
             assert!((time - 2e-3).abs() < 1e-15);
             assert!(!quantity.is_empty());
@@ -135,7 +137,7 @@ fn divergence_is_an_error_not_a_panic() {
     let mut sim = Simulator::new(&World::default()).unwrap();
     let mut result = Ok(());
     for _ in 0..100 {
-        result = sim.step([1e9, -1e9, 1e9]);
+        result = sim.step(&[1e9, -1e9, 1e9]);
         if result.is_err() {
             break;
         }
@@ -156,26 +158,26 @@ fn divergence_is_an_error_not_a_panic() {
 #[test]
 fn joint_limits_act_only_outside_the_range() {
     // Zero gravity, no trampoline, at rest: only limit torques can move anything.
-    let w = World {
+    let w = HopperWorld {
         trampoline: None,
         gravity: 0.0,
-        ..World::default()
+        ..HopperWorld::default()
     };
     let (lo, hi) = w.robot.joints[1].range;
-    let mut sim = Simulator::new(&w).unwrap();
+    let mut sim = Simulator::new(&w.world()).unwrap();
     let rest = sim.state();
 
     // Inside the range (J2 at both ends and between; J1, J3 at their upper bound 0).
     for q2 in [lo, 0.5 * (lo + hi), hi] {
         sim.set_state(&WorldState {
-            q: [0.0, q2, -0.3],
-            ..rest
+            q: vec![0.0, q2, -0.3],
+            ..rest.clone()
         })
         .unwrap();
         for _ in 0..10 {
-            sim.step([0.0; 3]).unwrap();
+            sim.step(&[0.0; 3]).unwrap();
         }
-        for j in sim.observation().joints {
+        for j in &sim.observation().joints {
             assert_eq!(j.dq, 0.0);
         }
     }
@@ -185,25 +187,25 @@ fn joint_limits_act_only_outside_the_range() {
     // same motion (up to the spring's change over one step, ~1e-7 relative).
     let delta = 0.2;
     let past = WorldState {
-        q: [0.0, lo - delta, 0.0],
-        ..rest
+        q: vec![0.0, lo - delta, 0.0],
+        ..rest.clone()
     };
     sim.set_state(&past).unwrap();
-    sim.step([0.0; 3]).unwrap();
+    sim.step(&[0.0; 3]).unwrap();
     assert!(sim.observation().joints[1].dq > 0.0);
 
     let mut spring_only = w;
     spring_only.robot.joints[1].damping = 0.0;
-    let mut sim = Simulator::new(&spring_only).unwrap();
+    let mut sim = Simulator::new(&spring_only.world()).unwrap();
     sim.set_state(&past).unwrap();
-    sim.step([0.0; 3]).unwrap();
+    sim.step(&[0.0; 3]).unwrap();
     let pushed = sim.observation().joints[1].dq;
     let mut free = spring_only;
     free.robot.joints[1].stiffness = 0.0;
-    let mut other = Simulator::new(&free).unwrap();
+    let mut other = Simulator::new(&free.world()).unwrap();
     other.set_state(&past).unwrap();
     let k = w.robot.joints[1].stiffness;
-    other.step([0.0, k * delta, 0.0]).unwrap();
+    other.step(&[0.0, k * delta, 0.0]).unwrap();
     let commanded = other.observation().joints[1].dq;
     assert!(
         (pushed - commanded).abs() <= 1e-6 * commanded.abs(),
@@ -211,7 +213,7 @@ fn joint_limits_act_only_outside_the_range() {
     );
 
     // And the torque itself: zero inside, spring + damper outside at either end.
-    let j2 = &w.robot.joints[1];
+    let j2 = &w.robot.robot().joints[1];
     assert_eq!(limit_torque(j2, 0.5 * (lo + hi), 3.0), 0.0);
     let above = limit_torque(j2, hi + 0.1, 0.0);
     assert!(above < 0.0);
@@ -221,16 +223,16 @@ fn joint_limits_act_only_outside_the_range() {
 
 #[test]
 fn free_fall_reaches_contact_at_the_ballistic_time() {
-    let w = World::default();
-    let h = initial_observation(&w).clearance;
+    let w = HopperWorld::default();
+    let h = initial_observation(&w.world()).clearance;
     let t_expected = (2.0 * h / w.gravity).sqrt();
-    let mut sim = Simulator::new(&w).unwrap();
+    let mut sim = Simulator::new(&w.world()).unwrap();
     while !sim.observation().contact[3] {
         assert!(
             !sim.observation().contact.iter().any(|&c| c),
             "another link touched first"
         );
-        sim.step([0.0; 3]).unwrap();
+        sim.step(&[0.0; 3]).unwrap();
         assert!(sim.time() < 2.0 * t_expected, "never touched down");
     }
     let t = sim.time();
@@ -243,11 +245,11 @@ fn free_fall_reaches_contact_at_the_ballistic_time() {
 
 #[test]
 fn passive_drop_comes_to_rest_on_the_spring() {
-    let w = World::default();
+    let w = HopperWorld::default();
     let tramp = w.trampoline.unwrap();
-    let mut sim = Simulator::new(&w).unwrap();
+    let mut sim = Simulator::new(&w.world()).unwrap();
     for _ in 0..8000 {
-        sim.step([0.0; 3]).unwrap();
+        sim.step(&[0.0; 3]).unwrap();
     }
     let total_mass: f64 = w.robot.links.iter().map(|l| l.mass).sum();
     let expected = -total_mass * w.gravity / tramp.stiffness;

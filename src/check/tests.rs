@@ -39,7 +39,7 @@ fn world_and_learn_settings() {
     assert_eq!(p.world.dt, 0.002);
     assert_eq!(p.world.duration, 3.0);
     assert_eq!(p.world.gravity, 10.0);
-    assert!(p.world.trampoline.is_none());
+    assert!(p.world.trampoline().is_none());
     assert_eq!(
         p.world.robot.joints[0].range,
         (-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2)

@@ -54,7 +54,11 @@ pub fn stop_text(stop: &StopReason) -> String {
 
 /// The JSON summary of a run.
 pub fn to_json(program: &Program, episode: &Episode, motion: Motion) -> SimJson {
-    let last = episode.trajectory.last().map(|s| s.obs.clone()).unwrap_or_default();
+    let last = episode
+        .trajectory
+        .last()
+        .map(|s| s.obs.clone())
+        .unwrap_or_default();
     let final_state = names::all_names()
         .into_iter()
         .filter_map(|n| Some((n.clone(), last.get(names::resolve(&n)?))))

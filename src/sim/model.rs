@@ -23,7 +23,11 @@ pub enum Offset {
 impl Offset {
     pub fn new(v: &Vector3<f64>) -> Offset {
         if v.x == 0.0 && v.y == 0.0 {
-            if v.z == 0.0 { Offset::Zero } else { Offset::Z(v.z) }
+            if v.z == 0.0 {
+                Offset::Zero
+            } else {
+                Offset::Z(v.z)
+            }
         } else {
             Offset::General(*v)
         }

@@ -60,14 +60,24 @@ impl Pose {
 /// The shape of a contact body, centred on its pose's origin.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Geometry {
-    Sphere { radius: f64 },
+    Sphere {
+        radius: f64,
+    },
     /// Along the shape frame's z axis.
-    Cylinder { radius: f64, length: f64 },
+    Cylinder {
+        radius: f64,
+        length: f64,
+    },
     /// A cylinder with hemispherical caps; `length` is the distance between the caps'
     /// centres, along z.
-    Capsule { radius: f64, length: f64 },
+    Capsule {
+        radius: f64,
+        length: f64,
+    },
     /// Full edge lengths along x, y, z.
-    Box { size: Vector3<f64> },
+    Box {
+        size: Vector3<f64>,
+    },
 }
 
 impl Geometry {
@@ -95,8 +105,7 @@ impl Geometry {
                 let m_cyl = m * v_cyl / (v_cyl + v_caps);
                 let m_caps = m - m_cyl;
                 let cyl_across = m_cyl * (3.0 * r * r + l * l) / 12.0;
-                let caps_across =
-                    m_caps * (0.4 * r * r + l * l / 4.0 + 3.0 * l * r / 8.0);
+                let caps_across = m_caps * (0.4 * r * r + l * l / 4.0 + 3.0 * l * r / 8.0);
                 (
                     cyl_across + caps_across,
                     m_cyl * r * r / 2.0 + 0.4 * m_caps * r * r,
@@ -285,7 +294,9 @@ impl Robot {
                 }
             }
             if !joint.initial_position().is_finite() {
-                return Err(format!("joint `{name}`: the initial position must be finite"));
+                return Err(format!(
+                    "joint `{name}`: the initial position must be finite"
+                ));
             }
         }
         Ok(())

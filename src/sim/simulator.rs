@@ -73,7 +73,6 @@ pub enum SimError {
     InvalidWorld(String),
 }
 
-
 /// The full dynamic state, in the integrator's coordinates.
 #[derive(Clone, Debug, PartialEq)]
 pub struct WorldState {
@@ -258,8 +257,11 @@ pub fn validate(world: &World) -> Result<(), SimError> {
                 }
                 Geometry::Box { size } => size.iter().copied().collect(),
             };
-            for v in sizes {
-                positive(&format!("{}'s shape size", link.name), v)?;
+            if !sizes.iter().all(|v| v.is_finite() && *v > 0.0) {
+                return Err(SimError::InvalidWorld(format!(
+                    "link `{}`: a shape's sizes must be > 0",
+                    link.name
+                )));
             }
         }
     }
@@ -501,7 +503,11 @@ impl Simulator {
     /// robot's order) held over the step. On divergence the state is left as it was
     /// before the step.
     pub fn step(&mut self, torques: &[f64]) -> Result<(), SimError> {
-        assert_eq!(torques.len(), self.plant.layout.n, "one torque per moving joint");
+        assert_eq!(
+            torques.len(),
+            self.plant.layout.n,
+            "one torque per moving joint"
+        );
         let h = self.plant.world.dt;
         let Simulator {
             plant,
@@ -795,8 +801,7 @@ impl Plant {
             let mut f_z = 0.0;
             for (seg, (a, b)) in model.segments.iter().zip(&kin.ends) {
                 let k = seg.link;
-                if let Some(r) = planar::reaction(tramp, seg.diameter, a, b, &kin.xi[k], zs, vzs)
-                {
+                if let Some(r) = planar::reaction(tramp, seg.diameter, a, b, &kin.xi[k], zs, vzs) {
                     f_ext[k] += r;
                     f_z += r[1];
                 }
@@ -819,7 +824,11 @@ impl Plant {
             return;
         };
         if let Some((pos, quat, vel, omega)) = l.base {
-            let (position, velocity, w) = (kin.origin[0], Vector2::new(x[vel], x[vel + 2]), x[omega + 1]);
+            let (position, velocity, w) = (
+                kin.origin[0],
+                Vector2::new(x[vel], x[vel + 2]),
+                x[omega + 1],
+            );
             let dw = base[2];
             // a = v̇_o + ω̇ × p + ω × v in the plane, for the root frame's origin p.
             dx[vel] = base[0] + dw * position.y + w * velocity.y;
@@ -870,9 +879,15 @@ impl Plant {
         }
         self.with_limits(torques, cs.q, cs.dq, &mut buf.tau);
         dx.fill(0.0);
-        let Some(acc) =
-            articulated_body(model, kin, &mut buf.ws, cs.dq, &buf.tau, f_ext, &mut buf.qdd)
-        else {
+        let Some(acc) = articulated_body(
+            model,
+            kin,
+            &mut buf.ws,
+            cs.dq,
+            &buf.tau,
+            f_ext,
+            &mut buf.qdd,
+        ) else {
             dx.fill(f64::NAN);
             return;
         };

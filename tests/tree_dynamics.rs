@@ -1,0 +1,241 @@
+//! Forward dynamics on random robot trees: the articulated-body algorithm against the
+//! unit vector method (mass matrix H and RNEA bias, Cholesky solve) and against inverse
+//! dynamics, for floating and fixed bases with fixed and prismatic joints; and the
+//! simulator's conservation of momentum and energy on such trees.
+
+use std::sync::Arc;
+
+use egc::internals::dynamics::{
+    Kinematics, TreeState, articulated_body, inverse_dynamics, mass_matrix, unit_vector, workspace,
+};
+use egc::internals::model::Model;
+use egc::internals::spatial::SpatialVector;
+use egc::sim::robot::{Base, Geometry, Joint, JointKind, Link, Pose, Robot, Shape};
+use egc::sim::{Ground, Simulator, World};
+use nalgebra::{DVector, Matrix3, UnitQuaternion, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn uniform(rng: &mut ChaCha8Rng, scale: f64) -> f64 {
+    rng.random_range(-scale..scale)
+}
+
+fn vec3(rng: &mut ChaCha8Rng, scale: f64) -> Vector3<f64> {
+    Vector3::new(
+        uniform(rng, scale),
+        uniform(rng, scale),
+        uniform(rng, scale),
+    )
+}
+
+fn rotation(rng: &mut ChaCha8Rng) -> Matrix3<f64> {
+    UnitQuaternion::from_scaled_axis(vec3(rng, 3.0))
+        .to_rotation_matrix()
+        .into_inner()
+}
+
+/// A random tree of `n` links: random parents, unit axes, origin poses, offset centres of
+/// mass and SPD inertias; about one joint in six fixed and one in six prismatic; every
+/// moving joint unlimited and undamped.
+fn random_robot(rng: &mut ChaCha8Rng, n: usize, base: Base) -> Robot {
+    let links = (0..n)
+        .map(|k| {
+            let r = rotation(rng);
+            let principal = Vector3::new(
+                rng.random_range(0.01..0.3),
+                rng.random_range(0.01..0.3),
+                rng.random_range(0.01..0.3),
+            );
+            Link {
+                name: format!("B{k}"),
+                role: None,
+                mass: rng.random_range(0.2..5.0),
+                com: vec3(rng, 0.3),
+                inertia: r * Matrix3::from_diagonal(&principal) * r.transpose(),
+                shapes: vec![Shape {
+                    pose: Pose::IDENTITY,
+                    geometry: Geometry::Sphere { radius: 0.05 },
+                }],
+            }
+        })
+        .collect();
+    let joints = (1..n)
+        .map(|k| {
+            let kind = match rng.random_range(0..6) {
+                0 => JointKind::Fixed,
+                1 => JointKind::Prismatic,
+                _ => JointKind::Continuous,
+            };
+            Joint {
+                name: format!("Q{k}"),
+                role: None,
+                kind,
+                parent: rng.random_range(0..k),
+                origin: Pose {
+                    translation: vec3(rng, 0.5),
+                    rotation: rotation(rng),
+                },
+                axis: vec3(rng, 1.0).normalize(),
+                range: (f64::NEG_INFINITY, f64::INFINITY),
+                stiffness: 0.0,
+                damping: 0.0,
+                armature: rng.random_range(0.0..0.01),
+                friction: 0.0,
+                q0: Some(uniform(rng, 1.0)),
+            }
+        })
+        .collect();
+    let robot = Robot {
+        name: "random".into(),
+        base,
+        links,
+        joints,
+    };
+    robot.validate().expect("a well-formed tree");
+    robot
+}
+
+fn relative(a: &DVector<f64>, b: &DVector<f64>) -> f64 {
+    (a - b).norm() / b.norm().max(1.0)
+}
+
+#[test]
+fn articulated_body_agrees_with_mass_matrix_and_bias_on_random_trees() {
+    let mut rng = ChaCha8Rng::seed_from_u64(0x7eee_0001);
+    let mut worst = 0.0_f64;
+    for case in 0..400 {
+        let base = if case % 2 == 0 {
+            Base::Floating
+        } else {
+            Base::Fixed
+        };
+        let n = rng.random_range(1..9);
+        let model = Model::new(&random_robot(&mut rng, n, base));
+        let nj = model.n_joint_dofs();
+        let q: Vec<f64> = (0..nj).map(|_| uniform(&mut rng, 3.0)).collect();
+        let dq: Vec<f64> = (0..nj).map(|_| uniform(&mut rng, 5.0)).collect();
+        let tau: Vec<f64> = (0..nj).map(|_| uniform(&mut rng, 20.0)).collect();
+        let f_ext: Vec<SpatialVector> = (0..n)
+            .map(|_| SpatialVector::from_fn(|_, _| uniform(&mut rng, 30.0)))
+            .collect();
+        let cs = TreeState {
+            base_position: vec3(&mut rng, 2.0),
+            base_rotation: rotation(&mut rng),
+            q: &q,
+            base_velocity: if base == Base::Floating {
+                vec3(&mut rng, 3.0)
+            } else {
+                Vector3::zeros()
+            },
+            base_omega: if base == Base::Floating {
+                vec3(&mut rng, 4.0)
+            } else {
+                Vector3::zeros()
+            },
+            dq: &dq,
+        };
+        let kin = Kinematics::of(&model, &cs);
+        let mut ws = workspace(&model);
+        let mut qdd = vec![0.0; nj];
+        let acc = articulated_body(&model, &kin, &mut ws, &dq, &tau, &f_ext, &mut qdd)
+            .expect("positive-definite root inertia");
+        let mut aba = DVector::zeros(model.n_base_dofs() + nj);
+        if base == Base::Floating {
+            aba.rows_mut(0, 6).copy_from(&acc);
+        }
+        aba.rows_mut(model.n_base_dofs(), nj).copy_from_slice(&qdd);
+        let h = mass_matrix(&model, &kin);
+        assert!(
+            (&h - h.transpose()).amax() <= 1e-12 * h.amax(),
+            "H is symmetric"
+        );
+        let uvm = unit_vector(&model, &kin, &dq, &tau, &f_ext).expect("H positive definite");
+        let d = relative(&aba, &uvm);
+        worst = worst.max(d);
+        assert!(d < 1e-9, "case {case}: ABA {aba} vs unit vector {uvm}");
+        // Inverse dynamics of the ABA's accelerations gives back [0; tau].
+        let back = inverse_dynamics(&model, &kin, &dq, &acc, &qdd, &f_ext, true);
+        let mut expected = DVector::zeros(back.len());
+        expected
+            .rows_mut(model.n_base_dofs(), nj)
+            .copy_from_slice(&tau);
+        assert!(
+            relative(&back, &expected) < 1e-9,
+            "case {case}: {back} vs {expected}"
+        );
+    }
+    eprintln!("worst relative difference ABA vs unit vector: {worst:.2e}");
+}
+
+fn free_world(robot: Robot) -> World {
+    World {
+        robot: Arc::new(robot),
+        ground: Ground::None,
+        gravity: 0.0,
+        base_position: [0.1, -0.2, 1.0],
+        dt: 1e-3,
+        duration: 2.0,
+    }
+}
+
+#[test]
+fn a_free_floating_tree_conserves_momentum_and_energy() {
+    let mut rng = ChaCha8Rng::seed_from_u64(0x7eee_0002);
+    for case in 0..3 {
+        let world = free_world(random_robot(&mut rng, 6, Base::Floating));
+        let mut sim = Simulator::new(&world).unwrap();
+        let mut state = sim.state();
+        state.base_velocity = vec3(&mut rng, 1.0).into();
+        state.base_angular_velocity = vec3(&mut rng, 1.0).into();
+        for v in &mut state.dq {
+            *v = uniform(&mut rng, 1.0);
+        }
+        sim.set_state(&state).unwrap();
+        let n = state.dq.len();
+        let (p0, l0, e0) = (
+            Vector3::from(sim.linear_momentum()),
+            Vector3::from(sim.angular_momentum_about_com()),
+            sim.energy(),
+        );
+        // Internal torques change neither momentum; with them the energy is not kept.
+        let torques: Vec<f64> = (0..n).map(|_| uniform(&mut rng, 0.5)).collect();
+        for _ in 0..2000 {
+            sim.step(&torques).unwrap();
+        }
+        let p = Vector3::from(sim.linear_momentum());
+        let l = Vector3::from(sim.angular_momentum_about_com());
+        assert!(
+            (p - p0).norm() < 1e-9 * (1.0 + p0.norm()),
+            "case {case}: {p} vs {p0}"
+        );
+        assert!(
+            (l - l0).norm() < 1e-6 * (1.0 + l0.norm()),
+            "case {case}: {l} vs {l0}"
+        );
+        // Without torques, the energy too.
+        sim.set_state(&state).unwrap();
+        for _ in 0..2000 {
+            sim.step(&vec![0.0; n]).unwrap();
+        }
+        let e = sim.energy();
+        assert!(
+            (e - e0).abs() < 1e-6 * e0.abs().max(1.0),
+            "case {case}: {e} vs {e0}"
+        );
+    }
+}
+
+#[test]
+fn a_fixed_base_tree_under_gravity_conserves_energy() {
+    let mut rng = ChaCha8Rng::seed_from_u64(0x7eee_0003);
+    let mut world = free_world(random_robot(&mut rng, 5, Base::Fixed));
+    world.gravity = 9.8;
+    let mut sim = Simulator::new(&world).unwrap();
+    let n = sim.state().dq.len();
+    let e0 = sim.energy();
+    for _ in 0..2000 {
+        sim.step(&vec![0.0; n]).unwrap();
+    }
+    let e = sim.energy();
+    assert!((e - e0).abs() < 1e-6 * e0.abs().max(1.0), "{e} vs {e0}");
+}
