@@ -485,6 +485,7 @@ fn item_spans_slice_to_their_statements() {
         let first = t.split_whitespace().next().unwrap_or("");
         match item {
             Item::World(_) => assert_eq!(first, "world"),
+            Item::Robot(_) => assert_eq!(first, "robot"),
             Item::Port(_) => assert_eq!(first, "port"),
             Item::Start(_) => assert_eq!(first, "start"),
             Item::Event(_) => assert_eq!(first, "event"),

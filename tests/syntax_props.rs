@@ -84,6 +84,13 @@ fn check_file(src: &str, f: &File) {
             }
             Item::Maximize(m) => check_expr(src, &m.expr),
             Item::Learn(l) => l.entries.iter().for_each(|e| check_expr(src, &e.value)),
+            Item::Robot(r) => {
+                if let egc::syntax::ast::RobotBody::Block(entries) = &r.body {
+                    for en in entries {
+                        check_span(src, en.span(), "robot entry");
+                    }
+                }
+            }
             Item::Port(_) | Item::Start(_) => {}
         }
     }
@@ -101,7 +108,7 @@ fn check_file(src: &str, f: &File) {
         for item in &f.items {
             let s = item.span();
             let apart = e.statement.end <= s.start || s.end <= e.statement.start;
-            let inside = matches!(item, Item::World(_) | Item::Learn(_))
+            let inside = matches!(item, Item::World(_) | Item::Learn(_) | Item::Robot(_))
                 && s.start <= e.statement.start
                 && e.statement.end <= s.end;
             assert!(apart || inside, "{:?} overlaps {s:?}", e.statement);

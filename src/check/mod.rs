@@ -21,6 +21,7 @@ mod build;
 mod declare;
 pub(crate) mod expr;
 pub(crate) mod interval;
+mod learn;
 mod lower;
 mod metric_sign;
 mod order;
@@ -234,7 +235,7 @@ struct Checker {
     dir: Option<PathBuf>,
     imports: Vec<ImportedFile>,
     /// The robots the file declares (`None`: one with an error).
-    robots: Vec<(ast::Ident, Option<crate::sim::robot::Robot>)>,
+    robots: Vec<world::DeclaredRobot>,
     nodes: HashMap<String, (NodeRef, Span)>,
     events: Vec<EventInfo>,
     controls: Vec<ControlInfo>,
@@ -278,18 +279,7 @@ impl Checker {
                 _ => {}
             }
         }
-        let robots: Vec<&str> = self.robots.iter().map(|(n, _)| n.name.as_str()).collect();
-        self.world = world::lower_world(&worlds, &robots, &mut self.diagnostics);
-        let selected = worlds
-            .first()
-            .and_then(|w| self.robots.iter().find(|(n, _)| n.name == w.name.name));
-        if let Some((_, robot)) = selected {
-            // A robot with an error has no names: a name error would be a cascade of it.
-            self.names = match robot {
-                Some(robot) => crate::sim::names::Names::of(robot),
-                None => crate::sim::names::Names::unknown(&worlds[0].name.name),
-            };
-        }
+        (self.world, self.names) = world::lower_world(&worlds, &self.robots, &mut self.diagnostics);
         self.declare(file);
         self.lower_items(file);
         self.excuse_broken_edges(file);
@@ -302,7 +292,7 @@ impl Checker {
                 self.world.gravity,
                 &self.names,
             );
-            self.learn = world::lower_learn(&learns, &mut lw);
+            self.learn = learn::lower_learn(&learns, &mut lw);
         }
         self.check_start_end(file);
         self.check_ports();
@@ -318,8 +308,8 @@ impl Checker {
 
     /// A `robot` statement: lowered now, as the world block selects one by its name.
     fn declare_robot(&mut self, r: &ast::RobotDecl) {
-        if let Some((first, _)) = self.robots.iter().find(|(n, _)| n.name == r.name.name) {
-            let first = first.span;
+        if let Some(first) = self.robots.iter().find(|d| d.name.name == r.name.name) {
+            let first = first.name.span;
             self.duplicate(&r.name, first, "robot");
             return;
         }
@@ -332,11 +322,19 @@ impl Checker {
                     self.world.gravity,
                     &self.names,
                 );
-                robot::lower_block(&r.name, entries, &mut lw)
+                robot::lower_block(&r.name, entries, &mut lw).map(|robot| (robot, [0.0; 3]))
             }
             ast::RobotBody::Import(path) => self.import_robot(&r.name, path),
         };
-        self.robots.push((r.name.clone(), robot));
+        let (robot, base_position) = match robot {
+            Some((robot, at)) => (Some(robot), at),
+            None => (None, [0.0; 3]),
+        };
+        self.robots.push(world::DeclaredRobot {
+            name: r.name.clone(),
+            robot,
+            base_position,
+        });
     }
 
     /// Every parameter's range, over its `learn` bounds.

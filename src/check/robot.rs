@@ -50,7 +50,11 @@ impl super::Checker {
     /// `robot NAME from "PATH";`: the URDF file read, relative to the file's directory.
     /// Its problems are reported on the URDF file itself; the statement gets one error
     /// if there are any errors there.
-    pub(super) fn import_robot(&mut self, name: &ast::Ident, path: &ast::StrLit) -> Option<Robot> {
+    pub(super) fn import_robot(
+        &mut self,
+        name: &ast::Ident,
+        path: &ast::StrLit,
+    ) -> Option<(Robot, [f64; 3])> {
         let full = match &self.dir {
             Some(dir) => dir.join(&path.value),
             None => std::path::PathBuf::from(&path.value),
@@ -92,12 +96,14 @@ impl super::Checker {
             Ok(imported) => {
                 let mut robot = imported.robot;
                 robot.name = name.name.clone();
+                // A fixed base starts where the URDF bolts it to the world.
+                let at = imported.mount.map_or([0.0; 3], |m| m.translation.into());
                 let warnings = imported
                     .warnings
                     .into_iter()
                     .map(|d| to_diagnostic(d, false))
                     .collect();
-                (Some(robot), warnings)
+                (Some((robot, at)), warnings)
             }
             Err(errors) => {
                 let n = errors.len();
@@ -160,11 +166,6 @@ pub fn builtin(name: &str) -> Option<&'static Robot> {
             .collect()
     });
     LOWERED.iter().find(|(n, _)| *n == name).map(|(_, r)| r)
-}
-
-/// The names of the built-in robots.
-pub fn builtin_names() -> impl Iterator<Item = &'static str> {
-    BUILTIN.iter().map(|(n, _)| *n)
 }
 
 /// A robot block, lowered: `None` after an error in it.
@@ -910,5 +911,14 @@ mod tests {
         let names: Vec<&str> = hopper.joints.iter().map(|j| j.name.as_str()).collect();
         assert_eq!(names, ["J1", "J2", "J3"]);
         assert_eq!(Names::of(hopper), *Names::hopper());
+    }
+
+    /// The shipped text and the thesis' parameters are one robot, to the last bit.
+    #[test]
+    fn the_shipped_hopper_is_the_thesis_hopper() {
+        let shipped = builtin("hopper").expect("the hopper lowers");
+        let thesis = crate::sim::Hopper::default().robot();
+        assert_eq!(format!("{shipped:?}"), format!("{thesis:?}"));
+        assert_eq!(*shipped, thesis);
     }
 }

@@ -11,7 +11,7 @@ use serde::Serialize;
 use crate::exec::episode::Episode;
 use crate::graph::Program;
 use crate::plot::PALETTE;
-use crate::sim::names;
+use crate::sim::names::Names;
 
 use super::picture::{control_lanes, link_segments, port_label};
 use super::summary::stop_text;
@@ -33,8 +33,9 @@ struct PageData {
     surface: Option<Vec<f64>>,
     /// Per frame, the centre of mass as (x, z) [m].
     com: Vec<[f64; 2]>,
-    /// Per frame, which links touch the trampoline: bit k for link k.
-    contact: Vec<u8>,
+    /// Per frame, which links touch the ground: bit k for link k (the first 31 links: the
+    /// page reads the bits as a 32-bit integer).
+    contact: Vec<u32>,
     /// Per link: its name with its role (`L0 (trunk)`) and diameter [m].
     link_names: Vec<String>,
     diameters: Vec<f64>,
@@ -131,7 +132,7 @@ fn page_data(program: &Program, episode: &Episode) -> PageData {
             })
             .collect(),
         surface: world
-            .trampoline
+            .trampoline()
             .map(|_| samples.iter().map(|s| r4(s.obs.tramp_z)).collect()),
         com: samples
             .iter()
@@ -144,14 +145,27 @@ fn page_data(program: &Program, episode: &Episode) -> PageData {
                     .contact
                     .iter()
                     .enumerate()
-                    .fold(0u8, |bits, (k, &c)| bits | (u8::from(c) << k))
+                    .take(31)
+                    .fold(0u32, |bits, (k, &c)| bits | (u32::from(c) << k))
             })
             .collect(),
-        link_names: names::LINKS
+        link_names: {
+            let names = Names::of(&world.robot);
+            names
+                .links
+                .iter()
+                .map(|l| match &l.role {
+                    Some(role) => format!("{} ({role})", l.name),
+                    None => l.name.clone(),
+                })
+                .collect()
+        },
+        diameters: world
+            .robot
+            .links
             .iter()
-            .map(|(name, role)| format!("{name} ({role})"))
+            .map(|l| l.cylinder().map_or(0.0, |c| c.1))
             .collect(),
-        diameters: world.robot.links.iter().map(|l| l.diameter).collect(),
         events: episode
             .events
             .iter()
@@ -166,7 +180,7 @@ fn page_data(program: &Program, episode: &Episode) -> PageData {
             .iter()
             .enumerate()
             .map(|(i, p)| PagePort {
-                name: port_label(p),
+                name: port_label(p, &Names::of(&program.world.robot)),
                 color: PALETTE[i % PALETTE.len()],
                 u: samples.iter().map(|s| r4(s.ports[i])).collect(),
             })

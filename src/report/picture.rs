@@ -6,18 +6,19 @@ use crate::graph::{OutputPort, PointOwner, Program};
 use crate::plot::{
     self, Chart, FilmLayout, Frame, Lane, Lanes, Marker, PALETTE, Pick, Series, Span,
 };
-use crate::sim::names;
+use crate::sim::names::Names;
 use crate::sim::observe::Observation;
-use crate::sim::world::Robot;
+use crate::sim::robot::Robot;
 
-/// Each link's axis in the x-z plane as (top end, bottom end), base first [m].
+/// Each link's cylinder axis in the x-z plane as (top end, bottom end), base first [m]
+/// (a link without a cylinder is a point).
 pub fn link_segments(robot: &Robot, obs: &Observation) -> Vec<((f64, f64), (f64, f64))> {
     obs.links
         .iter()
         .zip(&robot.links)
         .map(|(l, p)| {
             // The link's axis is its body z axis: the rotation's third column.
-            let half = p.length / 2.0;
+            let half = p.cylinder().map_or(0.0, |c| c.2) / 2.0;
             let (ax, az) = (l.rot[0][2] * half, l.rot[2][2] * half);
             (
                 (l.pos[0] + ax, l.pos[2] + az),
@@ -28,9 +29,12 @@ pub fn link_segments(robot: &Robot, obs: &Observation) -> Vec<((f64, f64), (f64,
 }
 
 /// A port as the pictures name it: `u1 -> J1 (hip)`.
-pub fn port_label(port: &OutputPort) -> String {
-    let joint = format!("J{}", port.joint);
-    match names::Names::hopper().role(&joint) {
+pub fn port_label(port: &OutputPort, names: &Names) -> String {
+    let joint = names
+        .joints
+        .get(usize::from(port.joint).wrapping_sub(1))
+        .map_or_else(|| format!("J{}", port.joint), |j| j.name.clone());
+    match names.role(&joint) {
         Some(role) => format!("{} -> {joint} ({role})", port.name),
         None => format!("{} -> {joint}", port.name),
     }
@@ -41,7 +45,11 @@ pub fn port_label(port: &OutputPort) -> String {
 pub fn every_frame(program: &Program, episode: &Episode) -> Vec<Frame> {
     let g = &program.graph;
     let robot = &program.world.robot;
-    let diameters: Vec<f64> = robot.links.iter().map(|l| l.diameter).collect();
+    let diameters: Vec<f64> = robot
+        .links
+        .iter()
+        .map(|l| l.cylinder().map_or(0.0, |c| c.1))
+        .collect();
     let mut next_event = 0;
     episode
         .trajectory
@@ -57,7 +65,7 @@ pub fn every_frame(program: &Program, episode: &Episode) -> Vec<Frame> {
                 t: o.t,
                 links: link_segments(robot, o),
                 diameters: diameters.clone(),
-                surface: program.world.trampoline.map(|_| o.tramp_z),
+                surface: program.world.trampoline().map(|_| o.tramp_z),
                 events,
             }
         })
@@ -133,7 +141,7 @@ pub fn motion_svg(program: &Program, episode: &Episode) -> svg::Document {
         .iter()
         .enumerate()
         .map(|(i, p)| Series {
-            name: port_label(p),
+            name: port_label(p, &Names::of(&program.world.robot)),
             points: episode
                 .trajectory
                 .iter()

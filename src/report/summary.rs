@@ -8,8 +8,9 @@ use serde::Serialize;
 
 use crate::exec::episode::{Episode, StopReason};
 use crate::graph::Program;
+use crate::sim::Ground;
 use crate::sim::motion::{Motion, clean};
-use crate::sim::names;
+use crate::sim::names::Names;
 
 #[derive(Serialize)]
 struct NamedTime {
@@ -54,11 +55,16 @@ pub fn stop_text(stop: &StopReason) -> String {
 
 /// The JSON summary of a run.
 pub fn to_json(program: &Program, episode: &Episode, motion: Motion) -> SimJson {
-    let last = episode.trajectory.last().map(|s| s.obs).unwrap_or_default();
-    let final_state = names::Names::hopper()
+    let last = episode
+        .trajectory
+        .last()
+        .map(|s| s.obs.clone())
+        .unwrap_or_default();
+    let names = Names::of(&program.world.robot);
+    let final_state = names
         .all_names()
         .into_iter()
-        .filter_map(|n| Some((n.clone(), last.get(names::Names::hopper().resolve(&n)?))))
+        .filter_map(|n| Some((n.clone(), last.get(names.resolve(&n)?))))
         .collect();
     let g = &program.graph;
     SimJson {
@@ -174,12 +180,27 @@ pub fn human(file: &Path, program: &Program, episode: &Episode, motion: &Motion)
         )
         .unwrap();
     }
-    motion_text(&mut out, motion);
+    motion_text(&mut out, motion, program);
     out
 }
 
+/// A link or joint as the summary names it: `L3 (foot)`, or `upper` without a role.
+fn named(names: &Names, who: &str) -> String {
+    match names.role(who) {
+        Some(role) => format!("{who} ({role})"),
+        None => who.to_string(),
+    }
+}
+
 /// The motion's phases, for people: flights with their apex, contacts, joints.
-fn motion_text(out: &mut String, m: &Motion) {
+fn motion_text(out: &mut String, m: &Motion, program: &Program) {
+    let names = Names::of(&program.world.robot);
+    let root = names.links.first().map_or("L0", |l| l.name.as_str());
+    let ground = match program.world.ground {
+        Ground::Trampoline(_) => "on the trampoline",
+        Ground::Floor(_) => "on the floor",
+        Ground::None => "in contact",
+    };
     writeln!(out, "motion:").unwrap();
     if m.flights.is_empty() {
         writeln!(out, "  no flight after the first landing").unwrap();
@@ -200,13 +221,12 @@ fn motion_text(out: &mut String, m: &Motion) {
         let a = &f.apex;
         writeln!(
             out,
-            "    apex at {:.3} s: com.z {:.3} m, {:.3} m above take-off; trunk tilt {:.1}° (L0.R33 {:.3}); body spans {:.2} m",
+            "    apex at {:.3} s: com.z {:.3} m, {:.3} m above take-off; trunk tilt {:.1}° ({root}.R33 {:.3}); body spans {:.2} m",
             a.time, a.height, a.rise, a.tilt_deg, a.r33, a.extent
         )
         .unwrap();
     }
     for c in &m.contacts {
-        let role = names::Names::hopper().role(&c.link).unwrap_or("");
         let when = if c.intervals.is_empty() {
             "never".to_string()
         } else {
@@ -219,26 +239,26 @@ fn motion_text(out: &mut String, m: &Motion) {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        writeln!(out, "  {} ({role}) on the trampoline: {when}", c.link).unwrap();
+        writeln!(out, "  {} {ground}: {when}", named(&names, &c.link)).unwrap();
     }
     for e in &m.excursions {
-        let role = names::Names::hopper().role(&e.joint).unwrap_or("");
+        let joint = named(&names, &e.joint);
         if e.past > 0.0 {
             writeln!(
                 out,
-                "  {} ({role}) past its range by up to {:.3} rad (at {:.3} s)",
-                e.joint, e.past, e.time
+                "  {joint} past its range by up to {:.3} rad (at {:.3} s)",
+                e.past, e.time
             )
             .unwrap();
         } else {
-            writeln!(out, "  {} ({role}) stayed within its range", e.joint).unwrap();
+            writeln!(out, "  {joint} stayed within its range").unwrap();
         }
     }
     let _ = match (m.clean_hop, m.shortfall()) {
         (Some(i), _) => writeln!(
             out,
             "a clean hop (flight {}): at least {} s in the air, the centre of mass {} m higher, \
-             upright (L0.R33 >= {}) and extended (>= {} m) at the apex, joints within {} rad of their ranges",
+             upright ({root}.R33 >= {}) and extended (>= {} m) at the apex, joints within {} rad of their ranges",
             i + 1,
             clean::FLIGHT,
             clean::RISE,

@@ -81,40 +81,46 @@ pub enum Geometry {
 }
 
 impl Geometry {
-    /// The inertia of a solid of this shape and `mass` about its centre, shape axes.
-    /// The cylinder is thesis eq. E.1 (with d = 2r).
+    /// The rotational inertia of a solid of this shape and `mass` [kg], uniform density,
+    /// about its centre, in the shape frame's axes [kg m^2]. The cylinder is thesis eq.
+    /// E.1, written as the thesis writes it (with the diameter d = 2r).
     pub fn solid_inertia(&self, mass: f64) -> Matrix3<f64> {
         let m = mass;
-        let d = match *self {
+        let (across, along) = match *self {
             Geometry::Sphere { radius } => {
                 let i = 0.4 * m * radius * radius;
-                Vector3::new(i, i, i)
+                (i, i)
             }
             Geometry::Cylinder { radius, length } => {
-                let d = 2.0 * radius;
-                let across = m * (0.75 * d * d + length * length) / 12.0;
-                Vector3::new(across, across, m * d * d / 8.0)
+                let (d, l) = (2.0 * radius, length);
+                // eq. E.1
+                (m * (0.75 * d * d + l * l) / 12.0, m * d * d / 8.0)
             }
             Geometry::Capsule { radius, length } => {
-                // A cylinder of `length` and two hemispheres, sharing the mass by volume.
-                let r = radius;
-                let (vc, vs) = (
-                    std::f64::consts::PI * r * r * length,
-                    4.0 / 3.0 * std::f64::consts::PI * r * r * r,
-                );
-                let (mc, ms) = (m * vc / (vc + vs), m * vs / (vc + vs));
-                let axial = mc * r * r / 2.0 + 0.4 * ms * r * r;
-                let h = length / 2.0;
-                let across = mc * (3.0 * r * r + length * length) / 12.0
-                    + ms * (0.4 * r * r + h * h + 0.75 * h * r);
-                Vector3::new(across, across, axial)
+                // A cylinder of `length` and two hemispheres, each of their mass in
+                // proportion to their volume; the hemispheres' centres of mass sit
+                // 3r/8 beyond the cylinder's ends (parallel-axis theorem).
+                let (r, l) = (radius, length);
+                let (v_cyl, v_caps) = (l, 4.0 / 3.0 * r);
+                let m_cyl = m * v_cyl / (v_cyl + v_caps);
+                let m_caps = m - m_cyl;
+                let cyl_across = m_cyl * (3.0 * r * r + l * l) / 12.0;
+                let caps_across = m_caps * (0.4 * r * r + l * l / 4.0 + 3.0 * l * r / 8.0);
+                (
+                    cyl_across + caps_across,
+                    m_cyl * r * r / 2.0 + 0.4 * m_caps * r * r,
+                )
             }
             Geometry::Box { size } => {
-                let (x, y, z) = (size.x * size.x, size.y * size.y, size.z * size.z);
-                Vector3::new(m * (y + z) / 12.0, m * (x + z) / 12.0, m * (x + y) / 12.0)
+                let (x2, y2, z2) = (size.x * size.x, size.y * size.y, size.z * size.z);
+                return Matrix3::from_diagonal(&Vector3::new(
+                    m * (y2 + z2) / 12.0,
+                    m * (x2 + z2) / 12.0,
+                    m * (x2 + y2) / 12.0,
+                ));
             }
         };
-        Matrix3::from_diagonal(&d)
+        Matrix3::from_diagonal(&Vector3::new(across, across, along))
     }
 }
 

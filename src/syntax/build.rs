@@ -65,8 +65,8 @@ fn parts<'i>(pair: Pair<'i, Rule>) -> impl Iterator<Item = Pair<'i, Rule>> {
                 | Rule::kw_world
                 | Rule::kw_robot
                 | Rule::kw_from
-                | Rule::kw_link
-                | Rule::kw_joint
+                | Rule::ctx_link
+                | Rule::ctx_joint
                 | Rule::kw_port
                 | Rule::kw_start
                 | Rule::kw_event
