@@ -10,9 +10,11 @@ use std::hint::black_box;
 
 use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use egc::internals::dynamics::{ChainState, Kinematics, Model, articulated_body, unit_vector};
+use egc::internals::dynamics::{Kinematics, TreeState, articulated_body, unit_vector, workspace};
+use egc::internals::model::Model;
+use egc::internals::planar;
 use egc::internals::spatial::SpatialVector;
-use egc::sim::{Simulator, World};
+use egc::sim::{Hopper, HopperWorld, Simulator, World};
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// CPU time of the calling thread, in nanoseconds (formatted like wall-clock time).
@@ -55,60 +57,81 @@ impl Measurement for ThreadCpuTime {
 
 type Bench = Criterion<ThreadCpuTime>;
 
-fn sample() -> (Model, Kinematics, [f64; 3], [f64; 3], [SpatialVector; 4]) {
-    let model = Model::new(&World::default().robot);
-    let cs = ChainState {
+const Q: [f64; 3] = [-0.4, 0.9, -0.7];
+const DQ: [f64; 3] = [2.0, -3.0, 4.0];
+
+fn sample() -> (Model, Kinematics, [f64; 3], [SpatialVector; 4]) {
+    let model = Model::new(&Hopper::default().robot());
+    let cs = TreeState {
         base_position: Vector3::new(0.1, -0.2, 1.5),
         base_rotation: UnitQuaternion::from_scaled_axis(Vector3::new(0.3, -0.5, 0.2))
             .to_rotation_matrix()
             .into_inner(),
-        q: [-0.4, 0.9, -0.7],
+        q: &Q,
         base_velocity: Vector3::new(0.8, -0.3, 3.0),
         base_omega: Vector3::new(1.5, -2.0, 0.7),
-        dq: [2.0, -3.0, 4.0],
+        dq: &DQ,
     };
-    let kin = Kinematics::new(&model, &cs);
+    let kin = Kinematics::of(&model, &cs);
     let f_ext = [SpatialVector::new(1.0, -2.0, 30.0, 0.5, 0.1, -0.3); 4];
-    (model, kin, cs.dq, [1.0, -2.0, 0.5], f_ext)
+    (model, kin, [1.0, -2.0, 0.5], f_ext)
 }
 
 fn dynamics(c: &mut Bench) {
-    let (model, kin, dq, tau, f_ext) = sample();
+    let (model, kin, tau, f_ext) = sample();
+    let dq = DQ;
+    let mut ws = workspace(&model);
+    let mut qdd = [0.0; 3];
     c.bench_function("aba", |b| {
-        b.iter(|| articulated_body(black_box(&model), black_box(&kin), &dq, &tau, &f_ext))
+        b.iter(|| {
+            articulated_body(
+                black_box(&model),
+                black_box(&kin),
+                &mut ws,
+                &dq,
+                &tau,
+                &f_ext,
+                &mut qdd,
+            )
+        })
     });
     c.bench_function("unit_vector", |b| {
         b.iter(|| unit_vector(black_box(&model), black_box(&kin), &dq, &tau, &f_ext))
     });
-    let cs = ChainState {
+    let cs = TreeState {
         base_position: Vector3::new(0.1, -0.2, 1.5),
         base_rotation: nalgebra::Matrix3::identity(),
-        q: [-0.4, 0.9, -0.7],
+        q: &Q,
         base_velocity: Vector3::new(0.8, -0.3, 3.0),
         base_omega: Vector3::new(1.5, -2.0, 0.7),
-        dq,
+        dq: &dq,
     };
-    let ps = egc::internals::planar::PlanarState {
+    let ps = planar::PlanarState {
         base_position: nalgebra::Vector2::new(0.1, 1.5),
         base_pitch: (0.3f64.cos(), 0.3f64.sin()),
-        q: [-0.4, 0.9, -0.7],
+        q: &Q,
         base_velocity: nalgebra::Vector2::new(0.8, 3.0),
         base_omega: -2.0,
-        dq,
+        dq: &dq,
     };
-    let pk = egc::internals::planar::PlanarKinematics::new(&model, &ps);
-    let pf = [egc::internals::planar::PlanarVector::new(1.0, 30.0, 0.1); 4];
+    let mut pk = planar::PlanarKinematics::new(&model);
+    pk.update(&model, &ps);
+    let pf = [planar::PlanarVector::new(1.0, 30.0, 0.1); 4];
+    let mut scratch = planar::PlanarKinematics::new(&model);
     c.bench_function("planar_kinematics", |b| {
-        b.iter(|| egc::internals::planar::PlanarKinematics::new(black_box(&model), black_box(&ps)))
+        b.iter(|| scratch.update(black_box(&model), black_box(&ps)))
     });
+    let mut pws = planar::workspace(&model);
     c.bench_function("planar_aba", |b| {
         b.iter(|| {
-            egc::internals::planar::articulated_body(
+            planar::articulated_body(
                 black_box(&model),
                 black_box(&pk),
+                &mut pws,
                 &dq,
                 &tau,
                 &pf,
+                &mut qdd,
             )
         })
     });
@@ -117,48 +140,39 @@ fn dynamics(c: &mut Bench) {
         nalgebra::Vector2::new(0.1, -0.2),
         nalgebra::Vector2::new(0.5, 0.3),
     );
-    let xi = egc::internals::planar::PlanarVector::new(0.3, -1.0, 0.7);
+    let xi = planar::PlanarVector::new(0.3, -1.0, 0.7);
     c.bench_function("planar_reaction", |b| {
-        b.iter(|| {
-            egc::internals::planar::reaction(
-                &tramp,
-                0.1,
-                black_box(&ea),
-                black_box(&eb),
-                &xi,
-                0.0,
-                -0.1,
-            )
-        })
+        b.iter(|| planar::reaction(&tramp, 0.1, black_box(&ea), black_box(&eb), &xi, 0.0, -0.1))
     });
+    let mut k3 = Kinematics::new(&model);
     c.bench_function("kinematics", |b| {
-        b.iter(|| Kinematics::new(black_box(&model), black_box(&cs)))
+        b.iter(|| k3.update(black_box(&model), black_box(&cs), true))
     });
 }
 
 fn steps(c: &mut Bench) {
-    let flight_world = World {
+    let flight_world = HopperWorld {
         trampoline: None,
-        ..World::default()
+        ..HopperWorld::default()
     };
-    let flight = Simulator::new(&flight_world).unwrap();
+    let flight = Simulator::new(&flight_world.world()).unwrap();
     c.bench_function("step_flight", |b| {
         b.iter_batched_ref(
             || flight.clone(),
-            |s| s.step(black_box([1.0, -1.0, 0.5])),
+            |s| s.step(black_box(&[1.0, -1.0, 0.5])),
             BatchSize::SmallInput,
         )
     });
     // 1 s after the drop every link is in the trampoline (the folded landing of docs/robot.md, "Known weak spots").
     let mut contact = Simulator::new(&World::default()).unwrap();
     while contact.time() < 1.0 {
-        contact.step([0.0; 3]).unwrap();
+        contact.step(&[0.0; 3]).unwrap();
     }
     assert!(contact.observation().contact.iter().all(|&c| c));
     c.bench_function("step_contact", |b| {
         b.iter_batched_ref(
             || contact.clone(),
-            |s| s.step(black_box([1.0, -1.0, 0.5])),
+            |s| s.step(black_box(&[1.0, -1.0, 0.5])),
             BatchSize::SmallInput,
         )
     });
@@ -168,7 +182,7 @@ fn steps(c: &mut Bench) {
     c.bench_function("step_contact_spatial", |b| {
         b.iter_batched_ref(
             || spatial.clone(),
-            |s| s.step(black_box([1.0, -1.0, 0.5])),
+            |s| s.step(black_box(&[1.0, -1.0, 0.5])),
             BatchSize::SmallInput,
         )
     });
@@ -176,9 +190,9 @@ fn steps(c: &mut Bench) {
     group.sample_size(10);
     group.bench_function("free_flight_20s", |b| {
         b.iter(|| {
-            let mut s = Simulator::new(&flight_world).unwrap();
+            let mut s = Simulator::new(&flight_world.world()).unwrap();
             for _ in 0..20_000 {
-                s.step([0.0; 3]).unwrap();
+                s.step(&[0.0; 3]).unwrap();
             }
             s.observation().height
         })

@@ -3,7 +3,7 @@
 
 use egc::internals::spatial::{SpatialVector, angular, join, linear};
 use egc::internals::trampoline::reaction;
-use egc::sim::{HopperWorld, Simulator, Trampoline, World};
+use egc::sim::{HopperWorld, Simulator, Trampoline};
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
