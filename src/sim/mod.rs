@@ -10,8 +10,9 @@
 //! (the articulated-body algorithm on a tree, for either algebra), `dynamics`
 //! (kinematics, inverse dynamics and the unit vector method), `trampoline` (the reaction
 //! on one cylinder), `planar` (the same dynamics on the x-z plane's components, taken
-//! while the state lies in it, for robots that keep it there) and `simulator` (state
-//! vector, RK4, joint limits, divergence checks, observation).
+//! while the state lies in it, for robots that keep it there) `state` (the state
+//! vector's layout, names and bounds) and `simulator` (RK4, joint limits, divergence
+//! checks, observation).
 
 mod aba;
 pub(crate) mod dynamics;
@@ -24,6 +25,7 @@ pub(crate) mod planar;
 pub mod robot;
 pub(crate) mod simulator;
 pub(crate) mod spatial;
+mod state;
 pub(crate) mod trampoline;
 pub mod world;
 
