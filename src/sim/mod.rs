@@ -10,7 +10,7 @@
 //! (the articulated-body algorithm on a tree, for either algebra), `dynamics`
 //! (kinematics, inverse dynamics and the unit vector method), `trampoline` (the reaction
 //! on one cylinder), `planar` (the same dynamics on the x-z plane's components, taken
-//! while the state lies in it, for robots that keep it there) `state` (the state
+//! while the state lies in it, for robots that keep it there), `state` (the state
 //! vector's layout, names and bounds) and `simulator` (RK4, joint limits, divergence
 //! checks, observation).
 

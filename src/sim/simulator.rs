@@ -143,11 +143,11 @@ pub fn validate(world: &World) -> Result<(), SimError> {
             non_negative("trampoline.depth_stiffness", t.depth_stiffness)?;
             non_negative("trampoline.depth_damping", t.depth_damping)?;
         }
-        super::world::Ground::Floor(f) => {
-            non_negative("floor.stiffness", f.stiffness)?;
-            non_negative("floor.damping", f.damping)?;
-            non_negative("floor.friction", f.friction)?;
-            positive("floor.slip_speed", f.slip_speed)?;
+        // The floor's contact model is not written yet: refuse rather than fall through it.
+        super::world::Ground::Floor(_) => {
+            return Err(SimError::InvalidWorld(
+                "`ground = floor` is not simulated yet".into(),
+            ));
         }
     }
     finite("gravity", world.gravity)?;
