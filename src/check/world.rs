@@ -288,10 +288,10 @@ pub fn lower_world(
                 }
             }
             [joint, field]
-                if names.joint(joint).is_some()
+                if joint_index(&subject, joint).is_some()
                     && (JOINT_KEYS.contains(field) || MORE_JOINT_KEYS.contains(field)) =>
             {
-                let j = names.joint(joint).map_or(0, |j| j as usize - 1);
+                let j = joint_index(&subject, joint).unwrap_or(0);
                 if *field == "range" {
                     if let Some((a, b)) = value.range(&mut lw) {
                         edits.push((j, JointEdit::Range(a, b)));
@@ -460,6 +460,15 @@ impl Settings {
             dt: self.dt,
             duration: self.duration,
         }
+    }
+}
+
+/// The index in the robot's `joints` of the joint called `name` (fixed ones included:
+/// they have a range and the rest as well, if nothing to move).
+fn joint_index(subject: &Subject, name: &str) -> Option<usize> {
+    match subject {
+        Subject::Hopper(_) => Names::hopper().joint(name).map(|j| j as usize - 1),
+        Subject::Robot { robot, .. } => robot.joint(name),
     }
 }
 

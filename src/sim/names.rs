@@ -152,8 +152,9 @@ pub struct Part {
 }
 
 /// The state names of one robot: the rows of [`QUANTITIES`] for each of its links and
-/// joints. Link `k` is `Signal::Link(k, ..)`; joint `k` (1-based: the joint above link
-/// `k`, `robot.joints[k - 1]`) is `Signal::Joint(k, ..)`.
+/// moving joints. Link `k` is `Signal::Link(k, ..)`; the `k`-th moving joint (1-based,
+/// in the robot's joint order: the hopper's `Jk`) is `Signal::Joint(k, ..)`, and a
+/// port that drives it adds to the simulator's `k`-th torque.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Names {
     /// The robot's name (`hopper`).
@@ -181,9 +182,11 @@ impl Names {
         Names {
             robot: robot.name.clone(),
             links: robot.links.iter().map(|l| part(&l.name, &l.role)).collect(),
+            // A fixed joint has no angle, rate or torque: it owns no state names.
             joints: robot
                 .joints
                 .iter()
+                .filter(|j| j.moves())
                 .map(|j| part(&j.name, &j.role))
                 .collect(),
             unknown: false,
