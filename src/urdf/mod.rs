@@ -25,8 +25,11 @@
 //! - A link without `<inertial>` has no mass and cannot be simulated: if a fixed joint
 //!   welds it to its parent, it is merged into the parent (its shapes and child joints
 //!   move over, with a warning), otherwise it is an error.
-//! - Names must be EventGraph names, because they become state names (`LINK.x`,
-//!   `JOINT.q`); a link and a joint may not share one.
+//! - Link and joint names must be EventGraph names, because they become state names
+//!   (`LINK.x`, `JOINT.q`), and not the names of whole-body state (`com`, `base`, ...);
+//!   a link and a joint may not share one. The robot's own name is kept as written
+//!   ([`Robot::name`]): the `robot NAME from "FILE"` statement gives it its EventGraph
+//!   name.
 //! - What the simulator has no use for is named in a warning, never dropped silently:
 //!   mesh collision geometry, `<transmission>`, `<gazebo>`, `<mimic>`,
 //!   `<safety_controller>`, `<calibration>`, Coulomb friction, `effort` and `velocity`
@@ -107,6 +110,8 @@ pub fn read(text: &str, defaults: &Defaults) -> Result<Imported, Vec<UrdfDiagnos
     })?;
     let mut warnings = xml::unsupported(&file);
     let (robot, mount) = tree::build(&file, &model, defaults, &mut warnings)?;
+    // In the order of the file, as a reader meets them.
+    warnings.sort_by_key(|w| w.span.start);
     Ok(Imported {
         robot,
         mount,

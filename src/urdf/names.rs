@@ -1,6 +1,7 @@
 //! Link and joint names become state names (`LINK.x`, `JOINT.q`), so they must be names
-//! of the EventGraph language: `[A-Za-z_][A-Za-z0-9_]*` and not a keyword. The parser
-//! decides, so that this stays the language's one definition of a name.
+//! of the EventGraph language: `[A-Za-z_][A-Za-z0-9_]*` and not a keyword (the parser
+//! decides, so that this stays the language's one definition of a name), and not one of
+//! the names that own whole-body state names (the robot block's table).
 
 use crate::syntax::ast::ExprKind;
 use crate::syntax::parse_expr;
@@ -17,6 +18,12 @@ pub(super) fn is_name(word: &str) -> bool {
         && parse_expr(word).is_ok_and(
             |e| matches!(&e.kind, ExprKind::Name(parts) if parts.len() == 1 && parts[0].name == word),
         )
+}
+
+/// Whether `word` owns whole-body state names (`com.x`), so that no link or joint may
+/// take it: the robot block's table.
+pub(super) fn is_reserved(word: &str) -> bool {
+    crate::check::robot::RESERVED.contains(&word)
 }
 
 /// A name close to `word`: other characters become `_`, a leading digit gets a `_`

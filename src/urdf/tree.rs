@@ -304,11 +304,13 @@ fn again(what: &str, name: &str, first: Node<'_, '_>, second: Node<'_, '_>) -> U
 
 /// One link to visit: reached through `joint` (`None` for the root), to be hung on the
 /// robot's link `parent` at `offset` (the pose of the joint's parent frame in that link's
-/// frame: the identity unless massless links were merged on the way).
+/// frame: the identity unless massless links were merged on the way). `parent` is `None`
+/// for the root, and below a link that could not be read: that part of the tree is
+/// still checked, so that every error is reported at once.
 struct Visit {
     link: usize,
     joint: Option<usize>,
-    parent: usize,
+    parent: Option<usize>,
     offset: Pose,
 }
 
@@ -372,13 +374,11 @@ impl Builder<'_, '_, '_, '_> {
         let mut stack = vec![Visit {
             link: root,
             joint: None,
-            parent: 0,
+            parent: None,
             offset: Pose::IDENTITY,
         }];
         while let Some(visit) = stack.pop() {
-            let Some((parent, offset)) = self.visit(&visit) else {
-                continue;
-            };
+            let (parent, offset) = self.visit(&visit);
             for &j in self.tree.children[visit.link].iter().rev() {
                 stack.push(Visit {
                     link: self.tree.child(j),
@@ -391,8 +391,8 @@ impl Builder<'_, '_, '_, '_> {
     }
 
     /// Adds the link (or merges it into its parent); returns the robot link and offset
-    /// its children hang on, or `None` when it could not be read.
-    fn visit(&mut self, visit: &Visit) -> Option<(usize, Pose)> {
+    /// its children hang on (no link when it could not be read).
+    fn visit(&mut self, visit: &Visit) -> (Option<usize>, Pose) {
         let node = self.file.links[visit.link];
         let link = &self.model.links[visit.link];
         let origin = visit
@@ -402,12 +402,19 @@ impl Builder<'_, '_, '_, '_> {
         if element(node, "inertial").is_none() {
             return self.merge(visit, origin, shapes);
         }
-        let (mass, com, inertia) = self.inertial(visit.link)?;
+        let inertial = self.inertial(visit.link);
+        let joint = match (visit.joint, origin) {
+            (Some(j), Some(origin)) => match (self.joint(j, origin), visit.parent) {
+                (Some(joint), Some(parent)) => Some(Joint { parent, ..joint }),
+                _ => return (None, Pose::IDENTITY),
+            },
+            _ => None,
+        };
+        let Some((mass, com, inertia)) = inertial else {
+            return (None, Pose::IDENTITY);
+        };
         let k = self.links.len();
-        if let (Some(j), Some(origin)) = (visit.joint, origin) {
-            let joint = self.joint(j, visit.parent, origin)?;
-            self.joints.push(joint);
-        }
+        self.joints.extend(joint);
         self.links.push(Link {
             name: link.name.clone(),
             role: None,
@@ -417,7 +424,7 @@ impl Builder<'_, '_, '_, '_> {
             shapes,
         });
         self.origin_of.push(visit.link);
-        Some((k, Pose::IDENTITY))
+        (Some(k), Pose::IDENTITY)
     }
 
     /// A link without `<inertial>`: merged into its parent if a fixed joint welds it
@@ -427,7 +434,7 @@ impl Builder<'_, '_, '_, '_> {
         visit: &Visit,
         origin: Option<Pose>,
         shapes: Vec<Shape>,
-    ) -> Option<(usize, Pose)> {
+    ) -> (Option<usize>, Pose) {
         let node = self.file.links[visit.link];
         let name = &self.model.links[visit.link].name;
         let (Some(j), Some(origin)) = (visit.joint, origin) else {
@@ -442,7 +449,7 @@ impl Builder<'_, '_, '_, '_> {
                      link called `world` by a fixed joint",
                 ),
             );
-            return None;
+            return (None, Pose::IDENTITY);
         };
         let joint = &self.model.joints[j];
         if joint.joint_type != urdf_rs::JointType::Fixed {
@@ -457,9 +464,12 @@ impl Builder<'_, '_, '_, '_> {
                 )
                 .with_help("a massless link cannot be simulated: give it an `<inertial>`"),
             );
-            return None;
+            return (None, Pose::IDENTITY);
         }
-        let parent = &mut self.links[visit.parent];
+        let Some(parent) = visit.parent else {
+            return (None, origin);
+        };
+        let parent = &mut self.links[parent];
         parent.shapes.extend(shapes.into_iter().map(|s| Shape {
             pose: compose(&origin, &s.pose),
             geometry: s.geometry,
@@ -479,7 +489,7 @@ impl Builder<'_, '_, '_, '_> {
                 parent.name, joint.name
             )),
         );
-        Some((visit.parent, origin))
+        (visit.parent, origin)
     }
 
     /// Mass, centre of mass and inertia in the link's axes.
@@ -550,8 +560,8 @@ impl Builder<'_, '_, '_, '_> {
             .collect()
     }
 
-    /// File joint `j`, hung on robot link `parent` at `origin`.
-    fn joint(&mut self, j: usize, parent: usize, origin: Pose) -> Option<Joint> {
+    /// File joint `j` at `origin` (its parent to be set by the caller).
+    fn joint(&mut self, j: usize, origin: Pose) -> Option<Joint> {
         let joint = &self.model.joints[j];
         let node = self.file.joints[j];
         let name = &joint.name;
@@ -630,7 +640,7 @@ impl Builder<'_, '_, '_, '_> {
             name: name.clone(),
             role: None,
             kind,
-            parent,
+            parent: 0,
             origin,
             axis,
             range,
@@ -643,7 +653,8 @@ impl Builder<'_, '_, '_, '_> {
     }
 }
 
-/// Every name the robot keeps is an EventGraph name; the robot's own too.
+/// Every name the robot keeps is an EventGraph name that owns no whole-body state names.
+/// (The robot's own name is not: the `robot NAME from` statement names it.)
 fn names_are_names(
     file: &File<'_, '_>,
     model: &urdf_rs::Robot,
@@ -653,11 +664,12 @@ fn names_are_names(
     errors: &mut Vec<UrdfDiagnostic>,
 ) {
     let mut check = |what: &str, name: &str, node: Node<'_, '_>| {
+        let span = attr_span(node, "name");
         if !names::is_name(name) {
             errors.push(
                 UrdfDiagnostic::new(
                     format!("{what} `{name}` is not a name in EventGraph"),
-                    attr_span(node, "name"),
+                    span,
                     "not a name",
                 )
                 .with_help(format!(
@@ -666,9 +678,20 @@ fn names_are_names(
                     names::suggest(name)
                 )),
             );
+        } else if names::is_reserved(name) {
+            errors.push(
+                UrdfDiagnostic::new(
+                    format!("`{name}` cannot name a link or a joint"),
+                    span,
+                    "a reserved name",
+                )
+                .with_help(format!(
+                    "`{name}.…` reads the whole robot or the world; rename it, e.g. \
+                     `{name}_{what}`"
+                )),
+            );
         }
     };
-    check("robot", &model.name, file.robot);
     for (link, &k) in links.iter().zip(origin_of) {
         check("link", &link.name, file.links[k]);
     }
