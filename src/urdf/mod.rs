@@ -53,7 +53,8 @@ pub struct Defaults {
     pub limit_stiffness: f64,
     /// Limit damping [Nms/rad or Ns/m], beyond a joint's range.
     pub limit_damping: f64,
-    /// Armature (rotor inertia) of every moving joint [kg m^2 or kg].
+    /// Armature (rotor inertia) [kg m^2 or kg], of every joint (a fixed one has no motion
+    /// for it to act on).
     pub armature: f64,
 }
 

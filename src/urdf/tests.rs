@@ -833,6 +833,9 @@ fn no_input_panics() {
     ] {
         assert!(read(garbage, &DEFAULTS).is_err(), "{garbage:?}");
     }
+    let n = 100_000;
+    let deep = format!("<robot>{}{}</robot>", "<x>".repeat(n), "</x>".repeat(n));
+    assert!(read(&deep, &DEFAULTS).is_err());
 }
 
 #[test]
@@ -858,4 +861,56 @@ fn errors_below_a_link_that_cannot_be_read_are_reported_too() {
             ("joint `spin`: the axis is zero", "0 0 0"),
         ]
     );
+}
+
+#[test]
+fn quat_xyzw_is_read_from_urdf_1_1_and_named_in_a_warning_before() {
+    // A quarter turn about z: (x, y, z, w) = (0, 0, sin 45°, cos 45°).
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    let parts = [
+        link("a", ""),
+        link("b", ""),
+        joint(
+            "j",
+            "fixed",
+            "a",
+            "b",
+            &format!(r#"<origin xyz="0 0 0" quat_xyzw="0 0 {h} {h}"/>"#),
+        ),
+    ];
+    let new = robot(&parts).replace(
+        "<robot name=\"bot\">",
+        "<robot name=\"bot\" version=\"1.1\">",
+    );
+    let turned = ok(&new);
+    let rotation = turned.robot.joints[0].origin.rotation;
+    assert!(
+        close_v(&(rotation * Vector3::x()), &Vector3::y()),
+        "{rotation}"
+    );
+    assert!(turned.warnings.is_empty(), "{:#?}", turned.warnings);
+    let old = robot(&parts);
+    let ignored = ok(&old);
+    assert_eq!(ignored.robot.joints[0].origin.rotation, Matrix3::identity());
+    assert_eq!(
+        warnings(&old, &ignored, "quat_xyzw"),
+        [(
+            "`quat_xyzw` is ignored before URDF 1.1".to_string(),
+            &format!("0 0 {h} {h}")[..]
+        )]
+    );
+}
+
+#[test]
+fn elements_nested_too_deep_are_an_error() {
+    let depth = 100;
+    let text = format!(
+        "<robot name=\"bot\">{}{}{}</robot>",
+        link("a", ""),
+        "<x>".repeat(depth),
+        "</x>".repeat(depth)
+    );
+    let (e, at) = error(&text);
+    assert_eq!(e.message, "elements are nested more than 64 deep");
+    assert_eq!(at, "x");
 }

@@ -23,6 +23,40 @@ pub(super) fn parse(text: &str) -> Result<Document<'_>, UrdfDiagnostic> {
     })
 }
 
+/// How deep elements may nest. A URDF file needs about six levels; the bound keeps
+/// `urdf-rs`, which walks the tree recursively, within its stack on any input.
+const MAX_DEPTH: usize = 64;
+
+/// The first element nested deeper than [`MAX_DEPTH`], as an error.
+fn too_deep(doc: &Document<'_>) -> Option<UrdfDiagnostic> {
+    // Depths by node id: a node's parent comes before it in document order.
+    let mut depth = vec![0_usize; doc.descendants().count() + 1];
+    for node in doc.descendants() {
+        let d = node
+            .parent()
+            .map_or(0, |p| depth[p.id().get() as usize] + 1);
+        depth[node.id().get() as usize] = d;
+        if d > MAX_DEPTH && node.is_element() {
+            return Some(UrdfDiagnostic::new(
+                format!("elements are nested more than {MAX_DEPTH} deep"),
+                tag_span(node),
+                "too deep",
+            ));
+        }
+    }
+    None
+}
+
+/// The URDF version of `<robot version="MAJOR.MINOR">`; 1.0 when it is absent or
+/// malformed, as `urdf-rs` and urdfdom read it.
+fn version(robot: Node<'_, '_>) -> (u32, u32) {
+    robot
+        .attribute("version")
+        .and_then(|v| v.trim().split_once('.'))
+        .and_then(|(major, minor)| Some((major.parse().ok()?, minor.parse().ok()?)))
+        .unwrap_or((1, 0))
+}
+
 /// The byte offset of a 1-based row and column (counted in characters), clamped to the
 /// text.
 fn byte_offset(text: &str, row: u32, col: u32) -> usize {
@@ -60,14 +94,12 @@ impl<'a, 'input> File<'a, 'input> {
                 "expected `robot`",
             )]);
         }
-        let version_1_2 = robot
-            .attribute("version")
-            .and_then(|v| v.trim().split_once('.'))
-            .and_then(|(major, minor)| Some((major.parse::<u32>().ok()?, minor.parse().ok()?)))
-            .is_some_and(|v| v >= (1, 2));
+        if let Some(deep) = too_deep(doc) {
+            return Err(vec![deep]);
+        }
         let mut check = Checker {
             errors: Vec::new(),
-            version_1_2,
+            version_1_2: version(robot) >= (1, 2),
         };
         let links: Vec<_> = elements(robot, "link").collect();
         let joints: Vec<_> = elements(robot, "joint").collect();
@@ -352,10 +384,10 @@ impl Checker {
                 None => self.error(missing(joint, end)),
             }
         }
-        if let Some(axis) = element(joint, "axis") {
-            if self.required(axis, "xyz").is_some() {
-                self.numbers(axis, "xyz", 3, Number::Finite);
-            }
+        if let Some(axis) = element(joint, "axis")
+            && self.required(axis, "xyz").is_some()
+        {
+            self.numbers(axis, "xyz", 3, Number::Finite);
         }
         if let Some(limit) = element(joint, "limit") {
             for attr in ["lower", "upper", "effort", "velocity"] {
@@ -408,6 +440,22 @@ fn missing(parent: Node<'_, '_>, tag: &str) -> UrdfDiagnostic {
 /// and materials are left out without one: they only draw the robot.)
 pub(super) fn unsupported(file: &File<'_, '_>) -> Vec<UrdfDiagnostic> {
     let mut warnings = Vec::new();
+    if version(file.robot) < (1, 1) {
+        let quaternions = file
+            .robot
+            .descendants()
+            .filter(|n| n.has_tag_name("origin") && n.has_attribute("quat_xyzw"));
+        for origin in quaternions {
+            warnings.push(
+                UrdfDiagnostic::new(
+                    "`quat_xyzw` is ignored before URDF 1.1",
+                    attr_span(origin, "quat_xyzw"),
+                    "ignored",
+                )
+                .with_help("write `<robot version=\"1.1\" ...>`, or give the orientation as `rpy`"),
+            );
+        }
+    }
     for child in file.robot.children().filter(Node::is_element) {
         match child.tag_name().name() {
             "link" | "joint" | "material" => {}

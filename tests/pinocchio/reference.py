@@ -32,8 +32,9 @@ The model is egc's reading of the URDF (see `egc::urdf`):
 - every moving joint has the armature --armature (`model.armature`);
 - gravity --gravity [m/s^2] along -z; no contact.
 Initial state: the root frame at --root-xyz with orientation --root-rpy (URDF's fixed-axis
-roll, pitch, yaw), root velocities in the world frame, joints at --q0 (default: the
-in-range value nearest to zero) with rates --dq0 (default 0).
+roll, pitch, yaw), root velocities in the world frame (a fixed base ignores these four:
+the joint from `world` places it), joints at --q0 (default: the in-range value nearest to
+zero) with rates --dq0 (default 0).
 
 Integration: the classic RK4 step egc takes, on egc's state vector in world-frame
 coordinates: root frame origin p, unit quaternion (w, x, y, z), joint positions, root
@@ -237,8 +238,9 @@ class Robot:
             lo, hi = j["range"]
             q.append(q0.pop(j["name"], min(max(0.0, lo), hi)))
         dq = [dq0.pop(j["name"], 0.0) for j in self.joints]
-        for extra in list(q0) + list(dq0):
-            raise SystemExit(f"no moving joint `{extra}`")
+        unknown = sorted(set(q0) | set(dq0))
+        if unknown:
+            raise SystemExit(f"no moving joint called {', '.join(unknown)}")
         # URDF rpy: R = Rz(yaw) Ry(pitch) Rx(roll).
         rot = pin.rpy.rpyToMatrix(*rpy)
         quat = pin.Quaternion(rot)
