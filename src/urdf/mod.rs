@@ -76,6 +76,9 @@ pub struct UrdfDiagnostic {
     pub span: Range<usize>,
     /// What the span shows, said next to it.
     pub label: String,
+    /// Other places the problem involves (the first of two definitions), each with its
+    /// label.
+    pub related: Vec<(Range<usize>, String)>,
     pub help: Option<String>,
 }
 
@@ -85,8 +88,14 @@ impl UrdfDiagnostic {
             message: message.into(),
             span,
             label: label.into(),
+            related: Vec::new(),
             help: None,
         }
+    }
+
+    fn with_related(mut self, span: Range<usize>, label: impl Into<String>) -> Self {
+        self.related.push((span, label.into()));
+        self
     }
 
     fn with_help(mut self, help: impl Into<String>) -> Self {

@@ -680,6 +680,33 @@ fn a_name_given_twice_is_an_error() {
             "`b` names both a link and a joint"
         ]
     );
+    // Each points at the second name and relates the first.
+    let places: Vec<_> = errors
+        .iter()
+        .map(|e| {
+            let related = &e.related[0];
+            (e.span.start, related.0.start, related.1.as_str())
+        })
+        .collect();
+    let name_at = |n: usize, name: &str| {
+        let pattern = format!("name=\"{name}\"");
+        text.match_indices(&pattern).nth(n).map(|(i, _)| i + 6)
+    };
+    assert_eq!(
+        places,
+        [
+            (
+                name_at(1, "a").unwrap_or(0),
+                name_at(0, "a").unwrap_or(0),
+                "first here"
+            ),
+            (
+                name_at(1, "b").unwrap_or(0),
+                name_at(0, "b").unwrap_or(0),
+                "this link"
+            ),
+        ]
+    );
     let joints = robot(&[
         link("a", ""),
         link("b", ""),

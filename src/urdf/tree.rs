@@ -123,11 +123,8 @@ impl Tree {
                         attr_span(file.joints[j], "name"),
                         "this joint",
                     )
-                    .with_help(format!(
-                        "state names would be ambiguous: rename the joint or the link at \
-                         byte {}",
-                        attr_span(file.links[k], "name").start
-                    )),
+                    .with_related(attr_span(file.links[k], "name"), "this link")
+                    .with_help("state names would be ambiguous: rename the joint or the link"),
                 );
             }
         }
@@ -173,6 +170,13 @@ impl Tree {
                         ),
                         attr_span(element(node, "child").unwrap_or(node), "link"),
                         "a second parent",
+                    )
+                    .with_related(
+                        attr_span(
+                            element(file.joints[first], "child").unwrap_or(file.joints[first]),
+                            "link",
+                        ),
+                        "the first",
                     )
                     .with_help(
                         "a URDF robot is a tree: every link but the root has one parent joint",
@@ -296,10 +300,8 @@ fn again(what: &str, name: &str, first: Node<'_, '_>, second: Node<'_, '_>) -> U
         attr_span(second, "name"),
         "again here",
     )
-    .with_help(format!(
-        "the first is at byte {}; give each {what} its own name",
-        attr_span(first, "name").start
-    ))
+    .with_related(attr_span(first, "name"), "first here")
+    .with_help(format!("give each {what} its own name"))
 }
 
 /// One link to visit: reached through `joint` (`None` for the root), to be hung on the
