@@ -941,3 +941,25 @@ fn elements_nested_too_deep_are_an_error() {
     assert_eq!(e.message, "elements are nested more than 64 deep");
     assert_eq!(at, "x");
 }
+
+#[test]
+fn urdf_1_2_limits_without_bounds_are_unbounded() {
+    // From URDF 1.2 an omitted bound means no bound (and `velocity` may be left out).
+    let text = robot(&[
+        link("a", ""),
+        link("b", ""),
+        joint(
+            "j",
+            "revolute",
+            "a",
+            "b",
+            r#"<limit upper="1" effort="1"/>"#,
+        ),
+    ])
+    .replace(
+        "<robot name=\"bot\">",
+        "<robot name=\"bot\" version=\"1.2\">",
+    );
+    let robot = ok(&text).robot;
+    assert_eq!(robot.joints[0].range, (f64::NEG_INFINITY, 1.0));
+}
