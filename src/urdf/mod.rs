@@ -25,8 +25,11 @@
 //! - A link without `<inertial>` has no mass and cannot be simulated: if a fixed joint
 //!   welds it to its parent, it is merged into the parent (its shapes and child joints
 //!   move over, with a warning), otherwise it is an error.
-//! - Names must be EventGraph names, because they become state names (`LINK.x`,
-//!   `JOINT.q`); a link and a joint may not share one.
+//! - Link and joint names must be EventGraph names, because they become state names
+//!   (`LINK.x`, `JOINT.q`), and not the names of whole-body state (`com`, `base`, ...);
+//!   a link and a joint may not share one. The robot's own name is kept as written
+//!   ([`Robot::name`]): the `robot NAME from "FILE"` statement gives it its EventGraph
+//!   name.
 //! - What the simulator has no use for is named in a warning, never dropped silently:
 //!   mesh collision geometry, `<transmission>`, `<gazebo>`, `<mimic>`,
 //!   `<safety_controller>`, `<calibration>`, Coulomb friction, `effort` and `velocity`
@@ -50,7 +53,8 @@ pub struct Defaults {
     pub limit_stiffness: f64,
     /// Limit damping [Nms/rad or Ns/m], beyond a joint's range.
     pub limit_damping: f64,
-    /// Armature (rotor inertia) of every moving joint [kg m^2 or kg].
+    /// Armature (rotor inertia) [kg m^2 or kg], of every joint (a fixed one has no motion
+    /// for it to act on).
     pub armature: f64,
 }
 
@@ -72,6 +76,9 @@ pub struct UrdfDiagnostic {
     pub span: Range<usize>,
     /// What the span shows, said next to it.
     pub label: String,
+    /// Other places the problem involves (the first of two definitions), each with its
+    /// label.
+    pub related: Vec<(Range<usize>, String)>,
     pub help: Option<String>,
 }
 
@@ -81,8 +88,14 @@ impl UrdfDiagnostic {
             message: message.into(),
             span,
             label: label.into(),
+            related: Vec::new(),
             help: None,
         }
+    }
+
+    fn with_related(mut self, span: Range<usize>, label: impl Into<String>) -> Self {
+        self.related.push((span, label.into()));
+        self
     }
 
     fn with_help(mut self, help: impl Into<String>) -> Self {
@@ -107,6 +120,8 @@ pub fn read(text: &str, defaults: &Defaults) -> Result<Imported, Vec<UrdfDiagnos
     })?;
     let mut warnings = xml::unsupported(&file);
     let (robot, mount) = tree::build(&file, &model, defaults, &mut warnings)?;
+    // In the order of the file, as a reader meets them.
+    warnings.sort_by_key(|w| w.span.start);
     Ok(Imported {
         robot,
         mount,
