@@ -6,11 +6,11 @@
 //!
 //! What is compared: the links' centres of mass in the world at given joint positions
 //! (the robot's origins, axes, centres of mass, merges and mount, against Pinocchio's
-//! kinematics), and the reference trajectory's columns against the robot's state
-//! names. Comparing the motion itself takes a simulator that runs a `Robot`: the
-//! reference side is [`reference`] with the torques of [`torques`]; the egc side is to
-//! run the same robot from the same state with the same torques and compare each
-//! `JOINT.q` and `LINK.x/y/z` column.
+//! kinematics), the reference trajectory's columns against the robot's state names,
+//! and the motion itself: `egc simulate` runs the robot's EventGraph (bell pulses on
+//! every joint) for 1 s, and Pinocchio integrates the same URDF from the same state
+//! under the torques egc recorded (its `JOINT.u` columns); every joint angle and every
+//! link's centre of mass agree to 1e-6.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -20,10 +20,12 @@ use egc::sim::robot::{JointKind, Pose, Robot};
 use egc::urdf::{Defaults, read};
 use nalgebra::{Rotation3, Unit, Vector3};
 
+/// The defaults `robot NAME from "x.urdf";` reads a URDF file with (the limit spring and
+/// damper of the robot block, no armature).
 const DEFAULTS: Defaults = Defaults {
     limit_stiffness: 100.0,
     limit_damping: 1.0,
-    armature: 0.01,
+    armature: 0.0,
 };
 
 fn root() -> PathBuf {
@@ -311,4 +313,131 @@ fn the_reference_motion_has_a_column_per_state_name_and_a_row_per_step() {
         (fall - free).abs() < 0.05 * free,
         "fell {fall}, free fall {free}"
     );
+}
+
+/// A CSV file's columns by name.
+fn read_csv(path: &Path) -> Reference {
+    let mut reader = csv::Reader::from_path(path).expect("a CSV file");
+    let header = reader
+        .headers()
+        .expect("a header")
+        .iter()
+        .map(String::from)
+        .collect();
+    let rows = reader
+        .records()
+        .map(|r| {
+            r.expect("a row")
+                .iter()
+                .map(|v| v.parse().expect("a number"))
+                .collect()
+        })
+        .collect();
+    Reference { header, rows }
+}
+
+/// `egc simulate` on the robot's EventGraph, then Pinocchio under egc's torques: the
+/// largest difference of any joint angle [rad] and any link's centre of mass [m].
+fn motion_match(graph: &str, urdf: &str) {
+    let Some(python) = python() else { return };
+    let (path, imported) = read_robot(urdf);
+    let robot = &imported.robot;
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let ours_csv = dir.path().join("egc.csv");
+    let out = Command::new(env!("CARGO_BIN_EXE_egc"))
+        .arg("simulate")
+        .arg(root().join("tests/robots").join(graph))
+        .arg("--out")
+        .arg(&ours_csv)
+        .output()
+        .expect("egc runs");
+    assert!(
+        out.status.success(),
+        "egc simulate failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let ours = read_csv(&ours_csv);
+    let t = ours.column("t");
+    let dt = t[1] - t[0];
+    let steps = t.len() - 1;
+    assert!(
+        steps as f64 * dt >= 1.0 - 1e-9,
+        "the run lasts 1 s, not {}",
+        steps as f64 * dt
+    );
+    // Row i holds the state at t_i and the torque of the step that ended there: the
+    // step from t_i to t_i + dt ran with row i + 1's.
+    let u = dir.path().join("u.csv");
+    {
+        let mut w = csv::Writer::from_path(&u).expect("a torque file");
+        let joints: Vec<&str> = robot
+            .joints
+            .iter()
+            .filter(|j| j.moves())
+            .map(|j| j.name.as_str())
+            .collect();
+        let mut header = vec!["t".to_string()];
+        header.extend(joints.iter().map(|j| format!("{j}.u")));
+        w.write_record(&header).expect("written");
+        let columns: Vec<Vec<f64>> = joints
+            .iter()
+            .map(|j| ours.column(&format!("{j}.u")))
+            .collect();
+        for i in 0..steps {
+            let mut row = vec![format!("{:?}", t[i])];
+            row.extend(columns.iter().map(|c| format!("{:?}", c[i + 1])));
+            w.write_record(&row).expect("written");
+        }
+        w.flush().expect("written");
+    }
+    let root_link = &robot.links[0];
+    let start = Start {
+        // The root's frame origin: its centre of mass less the offset (upright at t = 0).
+        root_xyz: match imported.mount {
+            Some(m) => m.translation.into(),
+            None => {
+                let com =
+                    ["x", "y", "z"].map(|a| ours.column(&format!("{}.{a}", root_link.name))[0]);
+                [
+                    com[0] - root_link.com.x,
+                    com[1] - root_link.com.y,
+                    com[2] - root_link.com.z,
+                ]
+            }
+        },
+        root_rpy: [0.0; 3],
+        q0: robot
+            .joints
+            .iter()
+            .filter(|j| j.moves())
+            .map(|j| (j.name.clone(), ours.column(&format!("{}.q", j.name))[0]))
+            .collect(),
+    };
+    let theirs = reference(&python, &path, &start, dt, steps as f64 * dt, Some(&u));
+    assert_eq!(theirs.rows.len(), steps + 1);
+    let mut worst = (0.0_f64, String::new());
+    for name in theirs.header.iter().filter(|h| *h != "t") {
+        let (a, b) = (ours.column(name), theirs.column(name));
+        for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+            let d = (x - y).abs();
+            if d > worst.0 {
+                worst = (
+                    d,
+                    format!("{name} at t = {:.3} s: egc {x}, Pinocchio {y}", t[i]),
+                );
+            }
+        }
+    }
+    eprintln!("{graph}: largest difference {:.3e} ({})", worst.0, worst.1);
+    assert!(worst.0 < 1e-6, "{graph}: {}", worst.1);
+}
+
+#[test]
+fn the_floating_trees_motion_matches_pinocchios() {
+    motion_match("tree.egraph", "tree.urdf");
+}
+
+#[test]
+fn the_fixed_arms_motion_matches_pinocchios() {
+    motion_match("arm.egraph", "arm.urdf");
 }

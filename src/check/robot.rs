@@ -90,14 +90,24 @@ impl super::Checker {
             } else {
                 Diagnostic::warning(codes::ROBOT_IMPORT_PARTIAL, d.message, span, d.label)
             };
-            out.with_help_opt(d.help)
+            d.related
+                .into_iter()
+                .fold(out, |out, (r, label)| {
+                    out.with_secondary(Span::new(r.start, r.end), label)
+                })
+                .with_help_opt(d.help)
         };
         let (robot, diagnostics) = match crate::urdf::read(&text, &defaults) {
             Ok(imported) => {
                 let mut robot = imported.robot;
                 robot.name = name.name.clone();
-                // A fixed base starts where the URDF bolts it to the world.
+                // A fixed base starts where the URDF bolts it to the world, turned as the
+                // mount turns it: the turn is folded into the root link, whose frame then
+                // stays parallel to the world's.
                 let at = imported.mount.map_or([0.0; 3], |m| m.translation.into());
+                if let Some(mount) = imported.mount {
+                    turn_root(&mut robot, &mount.rotation);
+                }
                 let warnings = imported
                     .warnings
                     .into_iter()
@@ -135,6 +145,29 @@ impl super::Checker {
             diagnostics,
         });
         robot
+    }
+}
+
+/// Express the root link in a frame turned by `r` (the root's old frame is `r` in the
+/// new one): its centre of mass, inertia and shapes, and the origins of the joints on it.
+fn turn_root(robot: &mut Robot, r: &Matrix3<f64>) {
+    if *r == Matrix3::identity() {
+        return;
+    }
+    let root = &mut robot.links[0];
+    root.com = r * root.com;
+    root.inertia = r * root.inertia * r.transpose();
+    for shape in &mut root.shapes {
+        shape.pose = Pose {
+            translation: r * shape.pose.translation,
+            rotation: r * shape.pose.rotation,
+        };
+    }
+    for joint in robot.joints.iter_mut().filter(|j| j.parent == 0) {
+        joint.origin = Pose {
+            translation: r * joint.origin.translation,
+            rotation: r * joint.origin.rotation,
+        };
     }
 }
 
