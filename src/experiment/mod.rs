@@ -221,6 +221,24 @@ impl Shared<'_> {
     }
 }
 
+/// A candidate's fitness: the objective of one episode of `program` at `x`, stopped at
+/// the objective's event; NaN (a failed evaluation) if the run diverges, or if the
+/// event never occurs and `missed` says such a candidate fails. Every search that
+/// scores candidates (`learn`, `evolve`) scores them with this.
+pub fn fitness(program: &Program, missed: MissedObjective, x: &[f64]) -> f64 {
+    let options = EpisodeOptions {
+        record: false,
+        stop_at_objective: true,
+    };
+    run_episode(program, x, options).map_or(f64::NAN, |e| {
+        if missed == MissedObjective::Fail && !e.objective_event_occurred {
+            f64::NAN
+        } else {
+            e.fitness()
+        }
+    })
+}
+
 /// A thread pool of `jobs` workers [default: all cores]. Results do not depend on it.
 pub fn workers(jobs: Option<usize>) -> Result<rayon::ThreadPool, Error> {
     let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -351,17 +369,7 @@ impl Experiment {
     /// event; NaN (a failed evaluation) if the run diverges, or if the event never
     /// occurs and the plan says such a candidate fails.
     fn evaluate(&self, x: &[f64]) -> f64 {
-        let options = EpisodeOptions {
-            record: false,
-            stop_at_objective: true,
-        };
-        run_episode(&self.program, x, options).map_or(f64::NAN, |e| {
-            if self.plan.missed_objective == MissedObjective::Fail && !e.objective_event_occurred {
-                f64::NAN
-            } else {
-                e.fitness()
-            }
-        })
+        fitness(&self.program, self.plan.missed_objective, x)
     }
 
     fn shared<'a>(
