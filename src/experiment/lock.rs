@@ -55,7 +55,14 @@ impl Experiment {
     /// Lock the directory (creating it if need be) for `access`, for as long as the
     /// returned lock is held.
     pub fn lock(&self, access: Access) -> Result<DirLock, Error> {
-        let dir = &self.dir;
+        DirLock::take(&self.dir, access)
+    }
+}
+
+impl DirLock {
+    /// Lock `dir` (creating it if need be) for `access`: any command that writes a
+    /// results directory (`learn`, `merge`, `evolve`) takes it so.
+    pub fn take(dir: &Path, access: Access) -> Result<DirLock, Error> {
         std::fs::create_dir_all(dir).map_err(|e| Error::file("create", dir, e))?;
         let path = dir.join(LOCK_FILE);
         // Read and write: NFS's byte-range locks want the one for a shared lock and the
@@ -74,7 +81,7 @@ impl Experiment {
         match taken {
             Ok(()) => Ok(DirLock { _file: file }),
             Err(TryLockError::WouldBlock) => Err(Error::Locked {
-                dir: dir.clone(),
+                dir: dir.to_path_buf(),
                 by: match access {
                     Access::Shared => "a `learn`, `--resume` or `merge`",
                     Access::Exclusive => "another `learn`, `--resume`, `merge` or shard",
