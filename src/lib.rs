@@ -13,6 +13,7 @@ pub mod check;
 mod cli;
 pub mod diag;
 pub mod exec;
+pub mod evolve;
 pub mod experiment;
 mod files;
 pub mod fmt;

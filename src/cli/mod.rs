@@ -3,6 +3,7 @@
 mod check;
 mod common;
 mod compare;
+mod evolve;
 mod learn;
 mod merge;
 mod simulate;
@@ -45,6 +46,16 @@ pub enum Command {
     /// Exit status: 0 when done, 1 if the file has errors, 2 on usage or I/O errors,
     /// 130 when interrupted.
     Learn(learn::LearnArgs),
+    /// Learn a file's structure: mutated graphs, each tuned by the learner (EANT2, NEAT).
+    ///
+    /// Grows from the given graph: adds control nodes tied to events or points,
+    /// removes nodes, re-anchors edges; every candidate passes the checker before it
+    /// is simulated. Writes the best graph, its picture, the lineage of every structure
+    /// tried, a chart and a summary into the output directory. Ctrl-C stops after the
+    /// current generation; `--resume DIR` continues.
+    /// Exit status: 0 when done, 1 if the file has errors, 2 on usage or I/O errors,
+    /// 130 when interrupted.
+    Evolve(evolve::EvolveArgs),
     /// Write the results of an experiment learned as shards (`learn --run-index`).
     ///
     /// Exit status: 0 when written, 1 when runs are missing (listed, with the job array
@@ -99,6 +110,7 @@ pub fn main() -> ExitCode {
         Command::Check(args) => check::run(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::Learn(args) => learn::run(&args),
+        Command::Evolve(args) => evolve::run(&args),
         Command::Merge(args) => merge::run(&args),
         Command::Compare(args) => compare::run(&args),
         Command::Fmt(args) => fmt::run(&args),

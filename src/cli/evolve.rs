@@ -1,0 +1,309 @@
+//! `egc evolve`: structure learning. The search over graph structures and what it
+//! writes is [`crate::evolve`]; this command reads the flags, checks the file and
+//! reports, as `egc learn` does (progress display, Ctrl-C, `--resume`).
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use crate::evolve::{self, Evolution, Status, Structure};
+use crate::experiment::{self, Access, DirLock, MissedObjective, Request};
+
+use super::learn::{compile, fail};
+
+/// Set by Ctrl-C: every run stops after its current generation.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+#[derive(clap::Args, Debug)]
+pub struct EvolveArgs {
+    /// The `.egraph` file to grow structures from (not needed with `--resume`).
+    #[arg(required_unless_present = "resume")]
+    pub file: Option<PathBuf>,
+    /// Independent evolution runs, each with its own seed [default: the file's
+    /// `learn { runs }`, else 15].
+    #[arg(long)]
+    pub runs: Option<usize>,
+    /// Evaluations per run, over all its structures [default: the file's
+    /// `learn { evaluations }`, else 6000].
+    #[arg(long)]
+    pub evaluations: Option<usize>,
+    /// Mutated structures per run: half the evaluations tune the given graph, the
+    /// other half is shared equally by these [default: 3].
+    #[arg(long, value_name = "K")]
+    pub structures: Option<usize>,
+    /// Initial step size of a mutated structure's search, as a fraction of each range
+    /// (it starts at its parent's tuned values) [default: 0.1].
+    #[arg(long, value_name = "S")]
+    pub child_sigma0: Option<f64>,
+    /// Master seed; run r's seed derives from it [default: file, else 1].
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Worker threads [default: all cores]. Results do not depend on it.
+    #[arg(long, short = 'j')]
+    pub jobs: Option<usize>,
+    /// The inner loop's optimiser: `cmaes`, `sep-cmaes`, `mgg-spx` or `random`
+    /// [default: file, else cmaes].
+    #[arg(long)]
+    pub optimizer: Option<String>,
+    /// What a candidate whose objective event never occurs is worth, as for `learn`
+    /// [default: the file's `learn { missed_objective }`, else end].
+    #[arg(long, value_enum)]
+    pub missed_objective: Option<MissedObjective>,
+    /// Output directory [default: `<file stem>.evolve`].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Continue the interrupted evolution in DIR, with its own settings.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "runs", "evaluations", "structures", "child_sigma0", "seed", "optimizer", "missed_objective"])]
+    pub resume: Option<PathBuf>,
+    /// No progress display.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+}
+
+pub fn run(args: &EvolveArgs) -> ExitCode {
+    run_inner(args).unwrap_or_else(|code| code)
+}
+
+fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
+    let read = |file: &PathBuf| {
+        std::fs::read_to_string(file)
+            .map_err(|e| fail(format!("cannot read `{}`: {e}", file.display())))
+    };
+    let (evolution, fresh) = match &args.resume {
+        Some(dir) => {
+            let evolution = Evolution::read(dir).map_err(fail)?;
+            if let Some(file) = &args.file
+                && read(file)? != evolution.source()
+            {
+                return Err(fail(format!(
+                    "`{}` differs from the file the evolution in `{}` grows from; resume without FILE, or start a new evolution",
+                    file.display(),
+                    dir.display()
+                )));
+            }
+            (evolution, false)
+        }
+        None => {
+            let file = args.file.as_ref().expect("clap requires FILE without --resume");
+            let source = read(file)?;
+            let name = file.display().to_string();
+            let (program, _) = compile(&name, &source)?;
+            if program.graph.objective.is_none() {
+                return Err(fail(experiment::Error::NoObjective { file: name }));
+            }
+            let plan = new_plan(args, &program, &name).map_err(fail)?;
+            let dir = args.out.clone().unwrap_or_else(|| {
+                let stem = file.file_stem().map(|s| s.to_string_lossy().into_owned());
+                PathBuf::from(format!("{}.evolve", stem.unwrap_or_else(|| "egc".into())))
+            });
+            (Evolution::new(dir, plan, source), true)
+        }
+    };
+    // Every flag is checked before anything is written.
+    let pool = experiment::workers(args.jobs).map_err(fail)?;
+    let dir = evolution.dir().to_path_buf();
+    let _lock = DirLock::take(&dir, Access::Exclusive).map_err(fail)?;
+    if fresh {
+        evolution.create().map_err(fail)?;
+    }
+    let mut runs = evolution.runs().map_err(fail)?;
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+
+    let plan = evolution.plan();
+    let done: usize = runs.iter().map(|r| r.evaluations()).sum();
+    let progress = Progress::new(args.quiet, plan.total() * plan.learn.runs, done);
+    let shown = dir.display();
+    eprintln!(
+        "evolving `{}`: {} runs of {} evaluations each (half for the given graph, the rest shared by {} mutated structures), inner loop {}, {} threads -> {shown}",
+        plan.learn.file,
+        plan.learn.runs,
+        plan.total(),
+        plan.structures,
+        plan.learn.optimizer_text(),
+        pool.current_num_threads(),
+    );
+    let outcome = evolution
+        .run(&mut runs, &pool, &INTERRUPTED, &progress)
+        .map_err(fail)?;
+    if let Some(dot) = &outcome.best_dot {
+        match super::graph::render_svg(dot) {
+            Ok(svg) => crate::files::write(&dir.join("best.svg"), &svg)
+                .map_err(|e| fail(format!("cannot write `{shown}/best.svg`: {e}")))?,
+            Err(why) => eprintln!("note: no `best.svg` ({why}); `best.dot` is there"),
+        }
+    }
+    let s = &outcome.summary;
+    if s.summary.interrupted {
+        eprintln!(
+            "interrupted: what has been done is in `{shown}`; continue with `egc evolve --resume {shown}`"
+        );
+        return Ok(ExitCode::from(130));
+    }
+    let changed = s
+        .evolve
+        .runs
+        .iter()
+        .filter(|r| !r.best_mutations.is_empty())
+        .count();
+    eprintln!(
+        "done in {:.1} s: best objective {:.4}; {} structures tried, {} rejected by the checker; {changed} of {} runs' best graphs differ from the given one; results in `{shown}`",
+        s.summary.wall_time_s,
+        s.summary.best_fitness.unwrap_or(f64::NAN),
+        s.evolve.tried,
+        s.evolve.rejected,
+        s.evolve.runs.len(),
+    );
+    if s.summary.best_fitness.is_none() {
+        eprintln!("error: every candidate failed");
+        return Ok(ExitCode::from(super::EXIT_ERRORS));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The command line over the file's `learn { }` block over evolve's defaults.
+fn new_plan(
+    args: &EvolveArgs,
+    program: &crate::graph::Program,
+    file_name: &str,
+) -> Result<evolve::Plan, String> {
+    let request = Request {
+        runs: args.runs,
+        evaluations: Some(args.evaluations.or(program.learn.evaluations).unwrap_or(6000)),
+        seed: args.seed,
+        optimizer: Some(
+            args.optimizer
+                .clone()
+                .or(program.learn.optimizer.clone())
+                .unwrap_or_else(|| "cmaes".into()),
+        ),
+        missed_objective: args.missed_objective,
+        ..Request::default()
+    };
+    let learn = experiment::Plan::new(&request, &program.learn, file_name).map_err(|e| e.to_string())?;
+    let structures = args.structures.unwrap_or(3);
+    if structures == 0 {
+        return Err("`--structures` must be at least 1 (with none, `egc learn` is the command)".into());
+    }
+    let child_sigma0 = args.child_sigma0.unwrap_or(0.1);
+    if !(child_sigma0 > 0.0 && child_sigma0 <= 1.0) {
+        return Err(format!(
+            "`--child-sigma0` is {child_sigma0}; it is a fraction of each range, in (0, 1]"
+        ));
+    }
+    let plan = evolve::Plan {
+        version: 1,
+        learn,
+        structures,
+        child_sigma0,
+    };
+    let share = plan.allotted(1) - plan.allotted(0);
+    if share == 0 {
+        return Err(format!(
+            "`--evaluations {}` leaves no evaluation for each of the {structures} mutated structures",
+            plan.total()
+        ));
+    }
+    Ok(plan)
+}
+
+/// The progress display: a bar on a terminal, plain lines otherwise.
+struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    plain: bool,
+    total: usize,
+    done: AtomicUsize,
+    next_line: AtomicUsize,
+    best: Mutex<f64>,
+}
+
+impl Progress {
+    fn new(quiet: bool, total: usize, done: usize) -> Self {
+        let terminal = std::io::stderr().is_terminal();
+        let bar = (!quiet && terminal).then(|| {
+            let template =
+                "{elapsed_precise} [{bar:30.cyan/blue}] {pos}/{len} evaluations  {msg}  ETA {eta}";
+            let style = indicatif::ProgressStyle::with_template(template)
+                .expect("a valid template")
+                .progress_chars("=> ");
+            let bar = indicatif::ProgressBar::new(total as u64).with_style(style);
+            bar.set_position(done as u64);
+            bar
+        });
+        Progress {
+            bar,
+            plain: !quiet && !terminal,
+            total,
+            done: AtomicUsize::new(done),
+            next_line: AtomicUsize::new(0),
+            best: Mutex::new(f64::NEG_INFINITY),
+        }
+    }
+
+    fn say(&self, line: String) {
+        match &self.bar {
+            Some(bar) => bar.println(line),
+            None if self.plain => eprintln!("{line}"),
+            None => {}
+        }
+    }
+}
+
+impl evolve::Observer for Progress {
+    fn generation(&self, run: usize, evaluations: usize, best: Option<f64>) {
+        let done = self.done.fetch_add(evaluations, Ordering::SeqCst) + evaluations;
+        let best = {
+            let mut b = self.best.lock().expect("no panics while holding it");
+            *b = b.max(best.unwrap_or(f64::NEG_INFINITY));
+            *b
+        };
+        if let Some(bar) = &self.bar {
+            bar.set_position(done as u64);
+            bar.set_message(format!("run {run}  best {best:.3}"));
+        } else if self.plain && self.total > 0 {
+            let tenth = done * 10 / self.total;
+            if tenth > self.next_line.load(Ordering::SeqCst) {
+                self.next_line.store(tenth, Ordering::SeqCst);
+                eprintln!(
+                    "{:>3}% ({done}/{} evaluations), best so far {best:.4}",
+                    tenth * 10,
+                    self.total
+                );
+            }
+        }
+    }
+
+    fn structure_done(&self, run: usize, s: &Structure) {
+        let what = s
+            .mutation
+            .as_ref()
+            .map_or("the given graph".to_string(), |m| m.describe());
+        let line = match s.status {
+            Status::Rejected => format!(
+                "run {run} structure {}: {what}: rejected ({})",
+                s.id,
+                s.rejection.as_deref().unwrap_or("")
+            ),
+            _ => format!(
+                "run {run} structure {}: {what}: best {:.4}",
+                s.id,
+                s.best_fitness.unwrap_or(f64::NAN)
+            ),
+        };
+        self.say(line);
+    }
+
+    fn run_finished(&self, run: usize, best: Option<f64>, n: usize, runs: usize) {
+        self.say(format!(
+            "run {run} finished ({n}/{runs}): best {:.4}",
+            best.unwrap_or(f64::NAN)
+        ));
+    }
+
+    fn runs_ended(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}

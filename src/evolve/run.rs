@@ -1,0 +1,413 @@
+//! One evolution run: structures tried one after another, each tuned by the learner
+//! for its share of the run's evaluations (EANT2's two timescales: a slow one of
+//! structures, a fast one of values), its state checkpointed after every generation.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::check::check_source;
+use crate::experiment::{self, Error, with_values};
+use crate::graph::Program;
+use crate::learn::{Bounds, Budget, Learner, Optimizer, Settings, run_seed};
+
+use super::facts::Facts;
+use super::mutation::{self, Mutation};
+use super::niche::{self, Innovations, Member};
+use super::{Observer, Plan};
+
+/// Draws of mutations in a row that give no valid structure before a run gives up
+/// looking (its remaining evaluations stay unspent).
+const MAX_FAILED_DRAWS: usize = 1000;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Status {
+    /// The checker found errors in it: never evaluated.
+    Rejected,
+    /// Its values are being tuned.
+    Tuning,
+    /// Its share of evaluations is spent.
+    Tuned,
+}
+
+impl Status {
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Rejected => "rejected",
+            Status::Tuning => "tuning",
+            Status::Tuned => "tuned",
+        }
+    }
+}
+
+/// One structure tried by a run: a row of the lineage file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Structure {
+    pub id: usize,
+    pub parent: Option<usize>,
+    /// What made it from its parent; `None` for the given graph.
+    pub mutation: Option<Mutation>,
+    pub status: Status,
+    /// Why the checker refused it: its first error.
+    pub rejection: Option<String>,
+    pub niche: Option<usize>,
+    /// Its genes' innovation numbers, sorted.
+    pub genes: Vec<usize>,
+    pub nodes: usize,
+    pub edges: usize,
+    pub parameters: usize,
+    pub evaluations: usize,
+    /// Its best value, when some evaluation gave a number.
+    pub best_fitness: Option<f64>,
+    pub best_x: Vec<f64>,
+    /// Its source; each INIT is the value its search started from (its parent's).
+    pub source: String,
+}
+
+/// A point of a run's curve: after a generation of structure `structure`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CurvePoint {
+    pub structure: usize,
+    /// The run's evaluations so far.
+    pub evaluations: usize,
+    /// The run's best value so far.
+    pub best: Option<f64>,
+}
+
+/// Everything a run is: its checkpoint.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct RunState {
+    pub run: usize,
+    pub seed: u64,
+    pub innovations: Innovations,
+    pub structures: Vec<Structure>,
+    /// The search of the last structure, while it is tuned.
+    pub learner: Option<Learner>,
+    pub curve: Vec<CurvePoint>,
+    /// Mutations drawn so far (each draws from its own stream).
+    pub draws: usize,
+    /// Draws since the last valid structure.
+    pub failed_draws: usize,
+    /// Bytes of the evaluation log that belong to this state.
+    pub log_len: u64,
+    pub finished: bool,
+}
+
+/// What tells a run to stop after its current generation.
+pub trait Stop {
+    fn stopped(&self) -> bool;
+}
+
+/// A run: its state, and the compiled program of the structure being tuned.
+pub struct Run {
+    pub state: RunState,
+    program: Option<Program>,
+    files: RunPaths,
+}
+
+struct RunPaths {
+    checkpoint: PathBuf,
+    log: PathBuf,
+}
+
+impl RunPaths {
+    fn new(runs: &Path, run: usize) -> Self {
+        RunPaths {
+            checkpoint: runs.join(format!("run-{run:02}.json")),
+            log: runs.join(format!("run-{run:02}.evals.csv")),
+        }
+    }
+}
+
+fn compile(source: &str) -> Option<(Program, Vec<crate::syntax::ast::Span>)> {
+    let mut checked = check_source(source);
+    let spans = checked.param_spans.iter().map(|s| s.init).collect();
+    checked.program.take().map(|p| (p, spans))
+}
+
+/// `source` with the values `x` as its INITs, in the `egc fmt` layout.
+pub fn seeded_source(source: &str, x: &[f64]) -> String {
+    let Some((_, spans)) = compile(source) else {
+        return source.to_string();
+    };
+    let text = with_values(source, &spans, x);
+    crate::fmt::format_source(&text).unwrap_or(text)
+}
+
+impl Run {
+    /// Run `run` of `plan` as last checkpointed in `runs_dir`, or from its start.
+    pub fn load_or_new(runs_dir: &Path, plan: &Plan, run: usize) -> Result<Run, Error> {
+        let files = RunPaths::new(runs_dir, run);
+        let state = match std::fs::read_to_string(&files.checkpoint) {
+            Ok(text) => {
+                let state: RunState =
+                    serde_json::from_str(&text).map_err(|e| Error::Damaged {
+                        path: files.checkpoint.display().to_string(),
+                        reason: e.to_string(),
+                    })?;
+                // The log may hold a generation the checkpoint does not: cut it off.
+                let log = std::fs::OpenOptions::new()
+                    .write(true)
+                    .create(true)
+                    .truncate(false)
+                    .open(&files.log)
+                    .map_err(|e| file_error("open", &files.log, e))?;
+                log.set_len(state.log_len)
+                    .map_err(|e| file_error("truncate", &files.log, e))?;
+                state
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                let _ = std::fs::remove_file(&files.log);
+                RunState {
+                    run,
+                    seed: run_seed(plan.learn.settings.seed, run),
+                    innovations: Innovations::default(),
+                    structures: Vec::new(),
+                    learner: None,
+                    curve: Vec::new(),
+                    draws: 0,
+                    failed_draws: 0,
+                    log_len: 0,
+                    finished: false,
+                }
+            }
+            Err(e) => return Err(file_error("read", &files.checkpoint, e)),
+        };
+        let program = state
+            .learner
+            .as_ref()
+            .and_then(|_| state.structures.last())
+            .and_then(|s| compile(&s.source))
+            .map(|(p, _)| p);
+        Ok(Run {
+            state,
+            program,
+            files,
+        })
+    }
+
+    /// The run's evaluations so far.
+    pub fn evaluations(&self) -> usize {
+        self.state.structures.iter().map(|s| s.evaluations).sum()
+    }
+
+    /// The run's best structure: the highest value, the earliest among equals.
+    pub fn best(&self) -> Option<&Structure> {
+        let mut best: Option<&Structure> = None;
+        for s in &self.state.structures {
+            if let Some(f) = s.best_fitness
+                && best.is_none_or(|b| b.best_fitness.is_some_and(|bf| f > bf))
+            {
+                best = Some(s);
+            }
+        }
+        best
+    }
+
+    fn checkpoint(&self) -> Result<(), Error> {
+        let text = serde_json::to_string(&self.state).expect("plain data");
+        crate::files::write(&self.files.checkpoint, text.as_bytes())
+            .map_err(|e| file_error("write", &self.files.checkpoint, e))
+    }
+
+    fn log(&mut self, lines: &str) -> Result<(), Error> {
+        let mut f = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&self.files.log)
+            .map_err(|e| file_error("open", &self.files.log, e))?;
+        f.write_all(lines.as_bytes())
+            .map_err(|e| file_error("write", &self.files.log, e))?;
+        self.state.log_len += lines.len() as u64;
+        Ok(())
+    }
+
+    /// Go on until the run's budget is spent, no valid structure can be found, or
+    /// `stop` is set.
+    pub fn advance(
+        &mut self,
+        plan: &Plan,
+        input: &str,
+        stop: &dyn Stop,
+        observer: &dyn Observer,
+    ) -> Result<(), Error> {
+        while !self.state.finished && !stop.stopped() {
+            match self.state.learner.is_some() {
+                true => self.tune(plan, observer)?,
+                false => self.next_structure(plan, input, observer)?,
+            }
+        }
+        Ok(())
+    }
+
+    /// One generation of the structure being tuned, or its end.
+    fn tune(&mut self, plan: &Plan, observer: &dyn Observer) -> Result<(), Error> {
+        let id = self.state.structures.len() - 1;
+        let tuned_before = self.state.structures[..id]
+            .iter()
+            .filter(|s| s.status == Status::Tuned)
+            .count();
+        let spent_before: usize = self.state.structures[..id]
+            .iter()
+            .map(|s| s.evaluations)
+            .sum();
+        let budget = Budget::Evaluations(plan.allotted(tuned_before).saturating_sub(spent_before));
+        let learner = self.state.learner.as_mut().expect("a structure being tuned");
+        if learner.has_budget(budget) {
+            let program = self.program.as_ref().expect("compiled with its learner");
+            let missed = plan.learn.missed_objective;
+            let report = learner.step(&|x: &[f64]| experiment::fitness(program, missed, x));
+            let evaluations = learner.optimizer().evaluations();
+            let s = &mut self.state.structures[id];
+            s.evaluations = evaluations;
+            if let Some((x, f)) = learner.optimizer().best().filter(|(_, f)| f.is_finite()) {
+                s.best_fitness = Some(f);
+                s.best_x = x.to_vec();
+            }
+            let mut lines = String::new();
+            for f in &report.fitness {
+                lines.push_str(&format!("{id},{},{f:?}\n", report.generation));
+            }
+            self.log(&lines)?;
+            let best = self.best().and_then(|b| b.best_fitness);
+            let point = CurvePoint {
+                structure: id,
+                evaluations: self.evaluations(),
+                best,
+            };
+            self.state.curve.push(point);
+            observer.generation(self.state.run, report.fitness.len(), best);
+        } else {
+            self.state.structures[id].status = Status::Tuned;
+            self.state.learner = None;
+            self.program = None;
+            observer.structure_done(self.state.run, &self.state.structures[id]);
+            if tuned_before + 1 > plan.structures {
+                self.state.finished = true;
+            }
+        }
+        self.checkpoint()
+    }
+
+    /// The members niche sorting and parent choice see.
+    fn members(&self) -> Vec<Member<'_>> {
+        self.state
+            .structures
+            .iter()
+            .map(|s| Member {
+                genes: &s.genes,
+                niche: s.niche,
+                best: (s.status == Status::Tuned).then_some(s.best_fitness).flatten(),
+            })
+            .collect()
+    }
+
+    /// Start tuning the given graph, or draw a mutation of a parent: a structure the
+    /// checker refuses is recorded as rejected and never evaluated.
+    fn next_structure(
+        &mut self,
+        plan: &Plan,
+        input: &str,
+        observer: &dyn Observer,
+    ) -> Result<(), Error> {
+        let id = self.state.structures.len();
+        let (parent, mutation, source) = if id == 0 {
+            (None, None, input.to_string())
+        } else {
+            if self.state.failed_draws >= MAX_FAILED_DRAWS {
+                self.state.finished = true;
+                return self.checkpoint();
+            }
+            // Each draw has its own stream, so a resumed run draws what it would have.
+            let mut rng = ChaCha8Rng::seed_from_u64(run_seed(self.state.seed, self.state.draws));
+            self.state.draws += 1;
+            self.state.failed_draws += 1;
+            let Some(p) = niche::choose_parent(&self.members(), &mut rng) else {
+                // Nothing tuned has a value: no parent to grow from.
+                self.state.finished = true;
+                return self.checkpoint();
+            };
+            let parent = &self.state.structures[p];
+            let seeded = seeded_source(&parent.source, &parent.best_x);
+            let Some(facts) = Facts::of(&seeded) else {
+                return Ok(());
+            };
+            let innovations = &mut self.state.innovations;
+            let mut name_of = |key: &str| format!("X{}", innovations.number(key));
+            let Some(m) = mutation::propose(&facts, &mut rng, &mut name_of) else {
+                return Ok(());
+            };
+            let Some(child) = mutation::apply(&seeded, &facts, &m, id) else {
+                return Ok(());
+            };
+            (Some(p), Some(m), child)
+        };
+        let checked = check_source(&source);
+        let facts = Facts::of(&source).unwrap_or_default();
+        let genes = self.state.innovations.numbers(&facts.genes());
+        let (nodes, edges) = facts.size();
+        let mut s = Structure {
+            id,
+            parent,
+            mutation,
+            status: Status::Rejected,
+            rejection: None,
+            niche: None,
+            genes,
+            nodes,
+            edges,
+            parameters: 0,
+            evaluations: 0,
+            best_fitness: None,
+            best_x: Vec::new(),
+            source,
+        };
+        let program = match checked.program {
+            Some(p) if !checked.has_errors() => p,
+            _ => {
+                let first = checked.diagnostics.iter().find(|d| d.is_error());
+                s.rejection = Some(first.map_or_else(
+                    || "it cannot be compiled".to_string(),
+                    |d| format!("{}: {}", d.code, d.message),
+                ));
+                observer.structure_done(self.state.run, &s);
+                self.state.structures.push(s);
+                return self.checkpoint();
+            }
+        };
+        let params = &program.graph.params;
+        let bounds = Bounds::new(
+            params.iter().map(|p| p.lo).collect(),
+            params.iter().map(|p| p.hi).collect(),
+            program.graph.initial_params(),
+        )?;
+        let mut settings = Settings {
+            seed: self.state.seed,
+            ..plan.learn.settings.clone()
+        };
+        if id > 0 {
+            settings.sigma0 = Some(plan.child_sigma0);
+        }
+        let learner = Learner::new(plan.learn.optimizer, &bounds, &settings, id)?;
+        s.parameters = bounds.dimension();
+        s.status = Status::Tuning;
+        s.niche = Some(niche::niche_of(&s.genes, &self.members()));
+        self.state.failed_draws = 0;
+        self.state.structures.push(s);
+        self.state.learner = Some(learner);
+        self.program = Some(program);
+        self.checkpoint()
+    }
+}
+
+fn file_error(action: &'static str, path: &Path, source: std::io::Error) -> Error {
+    Error::File {
+        action,
+        path: path.display().to_string(),
+        source,
+    }
+}
