@@ -86,7 +86,10 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
             (evolution, false)
         }
         None => {
-            let file = args.file.as_ref().expect("clap requires FILE without --resume");
+            let file = args
+                .file
+                .as_ref()
+                .expect("clap requires FILE without --resume");
             let source = read(file)?;
             let name = file.display().to_string();
             let (program, _) = compile(&name, &source)?;
@@ -170,7 +173,11 @@ fn new_plan(
 ) -> Result<evolve::Plan, String> {
     let request = Request {
         runs: args.runs,
-        evaluations: Some(args.evaluations.or(program.learn.evaluations).unwrap_or(6000)),
+        evaluations: Some(
+            args.evaluations
+                .or(program.learn.evaluations)
+                .unwrap_or(6000),
+        ),
         seed: args.seed,
         optimizer: Some(
             args.optimizer
@@ -181,10 +188,13 @@ fn new_plan(
         missed_objective: args.missed_objective,
         ..Request::default()
     };
-    let learn = experiment::Plan::new(&request, &program.learn, file_name).map_err(|e| e.to_string())?;
+    let learn =
+        experiment::Plan::new(&request, &program.learn, file_name).map_err(|e| e.to_string())?;
     let structures = args.structures.unwrap_or(3);
     if structures == 0 {
-        return Err("`--structures` must be at least 1 (with none, `egc learn` is the command)".into());
+        return Err(
+            "`--structures` must be at least 1 (with none, `egc learn` is the command)".into(),
+        );
     }
     let child_sigma0 = args.child_sigma0.unwrap_or(0.1);
     if !(child_sigma0 > 0.0 && child_sigma0 <= 1.0) {

@@ -226,7 +226,10 @@ impl Facts {
     /// one per edge (`FROM->TO`), so that re-anchoring an edge makes a new gene.
     pub fn genes(&self) -> Vec<String> {
         let nodes = self.nodes.iter().map(|n| format!("node {}", n.name));
-        let edges = self.edges.iter().map(|e| format!("edge {}->{}", e.from, e.to));
+        let edges = self
+            .edges
+            .iter()
+            .map(|e| format!("edge {}->{}", e.from, e.to));
         nodes.chain(edges).collect()
     }
 }

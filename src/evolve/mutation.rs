@@ -243,7 +243,10 @@ fn whole_lines(source: &str, span: Span) -> (usize, usize) {
     let mut start = line_start;
     while start > 0 {
         let above = source[..start - 1].rfind('\n').map_or(0, |i| i + 1);
-        if source[above..start].trim_start().starts_with(super::COMMENT) {
+        if source[above..start]
+            .trim_start()
+            .starts_with(super::COMMENT)
+        {
             start = above;
         } else {
             break;
@@ -293,7 +296,11 @@ pub fn apply(source: &str, facts: &Facts, mutation: &Mutation, id: usize) -> Opt
             let node = facts.nodes.iter().find(|n| n.name == *name)?;
             let (a, b) = whole_lines(source, node.span);
             edits.push((a, b, String::new()));
-            for e in facts.edges.iter().filter(|e| e.to_node.as_ref() == Some(name)) {
+            for e in facts
+                .edges
+                .iter()
+                .filter(|e| e.to_node.as_ref() == Some(name))
+            {
                 let (a, b) = whole_lines(source, e.span);
                 edits.push((a, b, String::new()));
             }

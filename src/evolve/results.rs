@@ -13,9 +13,9 @@ use crate::files;
 use crate::learn::stats;
 use crate::plot::{self, Band, Chart, PALETTE, Series};
 
+use super::Evolution;
 use super::lineage::lineage_csv;
 use super::run::{Run, Status, seeded_source};
-use super::Evolution;
 
 /// `summary.json`: `learn`'s summary (so `compare` reads it), and evolve's part.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -175,7 +175,12 @@ impl Evolution {
             files::write(&dir.join("best.egraph"), text.as_bytes())?;
             let checked = check_source(&text);
             if let Some(program) = &checked.program {
-                parameters = program.graph.params.iter().map(|p| p.name.clone()).collect();
+                parameters = program
+                    .graph
+                    .params
+                    .iter()
+                    .map(|p| p.name.clone())
+                    .collect();
                 let dot = crate::fmt::dot::to_dot("best", &text, &checked.file, program);
                 files::write(&dir.join("best.dot"), dot.as_bytes())?;
                 best_dot = Some(dot);

@@ -144,11 +144,10 @@ impl Run {
         let files = RunPaths::new(runs_dir, run);
         let state = match std::fs::read_to_string(&files.checkpoint) {
             Ok(text) => {
-                let state: RunState =
-                    serde_json::from_str(&text).map_err(|e| Error::Damaged {
-                        path: files.checkpoint.display().to_string(),
-                        reason: e.to_string(),
-                    })?;
+                let state: RunState = serde_json::from_str(&text).map_err(|e| Error::Damaged {
+                    path: files.checkpoint.display().to_string(),
+                    reason: e.to_string(),
+                })?;
                 // The log may hold a generation the checkpoint does not: cut it off.
                 let log = std::fs::OpenOptions::new()
                     .write(true)
@@ -256,7 +255,11 @@ impl Run {
             .map(|s| s.evaluations)
             .sum();
         let budget = Budget::Evaluations(plan.allotted(tuned_before).saturating_sub(spent_before));
-        let learner = self.state.learner.as_mut().expect("a structure being tuned");
+        let learner = self
+            .state
+            .learner
+            .as_mut()
+            .expect("a structure being tuned");
         if learner.has_budget(budget) {
             let program = self.program.as_ref().expect("compiled with its learner");
             let missed = plan.learn.missed_objective;
@@ -301,7 +304,9 @@ impl Run {
             .map(|s| Member {
                 genes: &s.genes,
                 niche: s.niche,
-                best: (s.status == Status::Tuned).then_some(s.best_fitness).flatten(),
+                best: (s.status == Status::Tuned)
+                    .then_some(s.best_fitness)
+                    .flatten(),
             })
             .collect()
     }
