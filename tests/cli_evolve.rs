@@ -155,10 +155,22 @@ fn the_best_graph_is_clean_changed_reproduces_its_value_and_threads_change_nothi
     }
 }
 
+/// The loose-hip flagship with a short time limit: its apex `Ea` is predicted (0 s
+/// after the take-off at the start), so a lead hung on it places a point before the
+/// take-off, which the checker refuses (EG007); the apex is not reached in the short
+/// time, so a candidate is worth the objective at the time limit.
+fn short_loose_hip(dir: &Path) -> PathBuf {
+    let src = std::fs::read_to_string("docs/results/flagship/hop_loose_hip.egraph").unwrap();
+    assert!(src.contains("duration = 2.0;"));
+    let path = dir.join("loose_hip_short.egraph");
+    std::fs::write(&path, src.replace("duration = 2.0;", "duration = 0.9;")).unwrap();
+    path
+}
+
 #[test]
 fn a_structure_the_checker_refuses_is_counted_and_never_evaluated() {
     let tmp = tempfile::tempdir().unwrap();
-    let file = short_hop(tmp.path());
+    let file = short_loose_hip(tmp.path());
     let out = tmp.path().join("o");
     // Many structures on a tiny budget: most mutated ones get no evaluation, so the
     // run draws many mutations cheaply.
@@ -169,11 +181,13 @@ fn a_structure_the_checker_refuses_is_counted_and_never_evaluated() {
             "--runs",
             "1",
             "--evaluations",
-            "32",
+            "60",
             "--structures",
             "12",
+            "--missed-objective",
+            "end",
             "--seed",
-            "3",
+            "1",
         ],
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

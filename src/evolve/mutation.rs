@@ -14,7 +14,7 @@
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use super::facts::{Facts, Range};
+use super::facts::{Facts, Node, Range};
 use crate::syntax::ast::Span;
 
 /// How a new node is tied to its reference.
@@ -177,16 +177,32 @@ pub fn propose(
     }
 }
 
-/// The `learn` ranges of a new node on `port`: those of the port's nodes joined (of all
-/// nodes when the port has none), the peak starting at 0 so that the new node adds no
-/// torque until it is tuned, and its tie's from the edges of the same kind.
+/// The `learn` ranges of a new node on `port` tied by `tie`: its widths those of the
+/// nodes tied the same way joined (on the port, else anywhere, else the port's nodes),
+/// so that a lead's pulse fits where the file's leads do (EG007: the file's own leads
+/// keep their start after the previous event); its peak's range that of the port's
+/// nodes (of all nodes when the port has none), starting at 0 so that the new node adds
+/// no torque until it is tuned; its tie's range from the edges of the same kind.
 fn new_node_ranges(facts: &Facts, port: &str, tie: Tie) -> [Range; 4] {
-    let on_port: Vec<_> = facts.nodes.iter().filter(|n| n.port == port).collect();
-    let nodes = match on_port.is_empty() {
-        true => facts.nodes.iter().collect(),
-        false => on_port,
+    fn first<'a>(sets: [Vec<&'a Node>; 2]) -> Option<Vec<&'a Node>> {
+        sets.into_iter().find(|s| !s.is_empty())
+    }
+    let lead = tie == Tie::Lead;
+    let tied_so = |n: &Node| {
+        facts
+            .edges
+            .iter()
+            .any(|e| e.to_node.as_deref() == Some(n.name.as_str()) && e.is_lead() == lead)
     };
-    let join = |get: &dyn Fn(&super::facts::Node) -> Option<Range>, default: Range| {
+    let all: Vec<&Node> = facts.nodes.iter().collect();
+    let on_port: Vec<&Node> = all.iter().copied().filter(|n| n.port == port).collect();
+    let port_tied: Vec<&Node> = on_port.iter().copied().filter(|n| tied_so(n)).collect();
+    let all_tied: Vec<&Node> = all.iter().copied().filter(|n| tied_so(n)).collect();
+    let shaped = first([port_tied, all_tied])
+        .or_else(|| first([on_port.clone(), all.clone()]))
+        .unwrap_or_default();
+    let sized = first([on_port, all]).unwrap_or_default();
+    let join = |nodes: &[&Node], get: &dyn Fn(&Node) -> Option<Range>, default: Range| {
         let rs: Vec<Range> = nodes.iter().filter_map(|n| get(n)).collect();
         Range::union(&rs).unwrap_or(default)
     };
@@ -195,9 +211,10 @@ fn new_node_ranges(facts: &Facts, port: &str, tie: Tie) -> [Range; 4] {
         hi: 0.3,
         init: 0.1,
     };
-    let width_b = join(&|n| n.width_b, width);
-    let width_f = join(&|n| n.width_f, width);
+    let width_b = join(&shaped, &|n| n.width_b, width);
+    let width_f = join(&shaped, &|n| n.width_f, width);
     let mut peak = join(
+        &sized,
         &|n| n.peak,
         Range {
             lo: -10.0,
