@@ -147,7 +147,7 @@ fn the_best_graph_is_clean_changed_reproduces_its_value_and_threads_change_nothi
     for r in s["runs"].as_array().unwrap() {
         let spent: usize = rows
             .iter()
-            .filter(|l| l["run"] == r["run"].to_string())
+            .filter(|l| l["run"].parse::<u64>().ok() == r["run"].as_u64())
             .map(|l| l["evaluations"].parse::<usize>().unwrap())
             .sum();
         assert_eq!(r["evaluations"].as_u64().unwrap() as usize, spent);

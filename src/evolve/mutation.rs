@@ -184,7 +184,7 @@ pub fn propose(
 /// nodes (of all nodes when the port has none), starting at 0 so that the new node adds
 /// no torque until it is tuned; its tie's range from the edges of the same kind.
 fn new_node_ranges(facts: &Facts, port: &str, tie: Tie) -> [Range; 4] {
-    fn first<'a>(sets: [Vec<&'a Node>; 2]) -> Option<Vec<&'a Node>> {
+    fn first(sets: [Vec<&Node>; 2]) -> Option<Vec<&Node>> {
         sets.into_iter().find(|s| !s.is_empty())
     }
     let lead = tie == Tie::Lead;
