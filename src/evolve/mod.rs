@@ -11,8 +11,8 @@
 //! ([`Plan::allotted`]; what a structure leaves unspent goes to the next). Each next
 //! structure is a mutation ([`mutation`]) of a parent chosen by [`niche`], written with
 //! the parent's best values as its INITs, so that its search starts where the parent's
-//! ended; a new node starts with no torque (peak 0), so the child starts as good as its
-//! parent. Every candidate structure passes the checker before it is simulated; one
+//! ended; a new node starts with no torque (peak 0), so the child's search starts at its
+//! parent's best motion. Every candidate structure passes the checker before it is simulated; one
 //! that does not is recorded as rejected and never evaluated.
 //!
 //! The directory holds `input.egraph` and `settings.json` (the [`Plan`]), `.lock`,
