@@ -12,6 +12,7 @@ extern crate alloc;
 pub mod check;
 mod cli;
 pub mod diag;
+pub mod evolve;
 pub mod exec;
 pub mod experiment;
 mod files;
