@@ -11,6 +11,7 @@ use crate::graph::Program;
 use crate::sim::Ground;
 use crate::sim::motion::{Motion, clean};
 use crate::sim::names::Names;
+use crate::sim::robot::Base;
 
 #[derive(Serialize)]
 struct NamedTime {
@@ -202,10 +203,12 @@ fn motion_text(out: &mut String, m: &Motion, program: &Program) {
         Ground::None => "in contact",
     };
     writeln!(out, "motion:").unwrap();
-    if m.flights.is_empty() {
+    // Flights and hops are a floating robot's on a ground; contacts need a ground.
+    let hops = program.world.robot.base == Base::Floating && program.world.ground != Ground::None;
+    if hops && m.flights.is_empty() {
         writeln!(out, "  no flight after the first landing").unwrap();
     }
-    for (i, f) in m.flights.iter().enumerate() {
+    for (i, f) in m.flights.iter().enumerate().filter(|_| hops) {
         let down = match f.touch_down {
             Some(t) => format!("touch-down {t:.3} s"),
             None => "still in the air at the end".to_string(),
@@ -226,7 +229,11 @@ fn motion_text(out: &mut String, m: &Motion, program: &Program) {
         )
         .unwrap();
     }
-    for c in &m.contacts {
+    for c in m
+        .contacts
+        .iter()
+        .filter(|_| program.world.ground != Ground::None)
+    {
         let when = if c.intervals.is_empty() {
             "never".to_string()
         } else {
@@ -253,6 +260,9 @@ fn motion_text(out: &mut String, m: &Motion, program: &Program) {
         } else {
             writeln!(out, "  {joint} stayed within its range").unwrap();
         }
+    }
+    if !hops {
+        return;
     }
     let _ = match (m.clean_hop, m.shortfall()) {
         (Some(i), _) => writeln!(
