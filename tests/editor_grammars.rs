@@ -284,6 +284,107 @@ fn both_editors_know_the_same_builtins_constants_and_statements() {
     assert_eq!(vim_words(&vim, Some("egConstant")), constants);
 }
 
+/// The body of the pest rule `name`: from the `{` after `name =` to the next `}`.
+fn pest_rule<'a>(pest: &'a str, name: &str) -> &'a str {
+    let head = pest
+        .lines()
+        .find(|l| l.split_whitespace().next() == Some(name) && l.contains('{'))
+        .unwrap_or_else(|| panic!("no rule `{name}` in {PEST}"));
+    let start = pest.find(head).unwrap_or(0) + head.find('{').unwrap_or(0) + 1;
+    let end = start + pest[start..].find('}').unwrap_or(0);
+    &pest[start..end]
+}
+
+/// The keywords that begin a statement: the first `kw_*` of each alternative of the
+/// `statement` rule (`world_block = { kw_world ~ ...`), without the `kw_`.
+fn statement_keywords(pest: &str) -> BTreeSet<String> {
+    pest_rule(pest, "statement")
+        .split('|')
+        .filter_map(|alt| pest_rule(pest, alt.trim()).split_whitespace().next())
+        .filter_map(|first| first.strip_prefix("kw_"))
+        .map(str::to_owned)
+        .collect()
+}
+
+#[test]
+fn a_statement_keyword_first_on_a_line_ends_every_block_of_both_editors() {
+    let statements = statement_keywords(&read(PEST));
+    for word in ["world", "robot", "port", "control", "learn", "maximize"] {
+        assert!(
+            statements.contains(word),
+            "`{word}` not found as a statement of {PEST}: {statements:?}"
+        );
+    }
+    let tm = read_json(TM_GRAMMAR);
+    let repository = tm["repository"]
+        .as_object()
+        .unwrap_or_else(|| panic!("no repository in {TM_GRAMMAR}"));
+    let blocks: Vec<_> = repository
+        .iter()
+        .filter(|(_, rule)| {
+            rule["name"]
+                .as_str()
+                .is_some_and(|n| n.starts_with("meta.block."))
+        })
+        .collect();
+    assert!(blocks.len() >= 3, "only {} block rules", blocks.len());
+    for (name, rule) in blocks {
+        let end = regex_words(as_str(&rule["end"], "end"));
+        assert!(
+            missing(&statements, &end).is_empty(),
+            "statements that do not end `{name}` of {TM_GRAMMAR}: {:?}",
+            missing(&statements, &end)
+        );
+    }
+    let vim = read(VIM_SYNTAX);
+    let regions: Vec<&str> = vim
+        .lines()
+        .filter(|l| l.starts_with("syn region eg") && l.contains("Block "))
+        .collect();
+    assert!(regions.len() >= 3, "only {} block regions", regions.len());
+    for region in regions {
+        // The end pattern that is not the `}`.
+        let end = region
+            .split(" end=\"")
+            .skip(1)
+            .find(|e| !e.starts_with('}'))
+            .and_then(|e| e.split_once('"'))
+            .map(|(pattern, _)| regex_words(pattern))
+            .unwrap_or_default();
+        assert!(
+            missing(&statements, &end).is_empty(),
+            "statements that do not end this block of {VIM_SYNTAX}: {:?}\n{region}",
+            missing(&statements, &end)
+        );
+    }
+}
+
+/// The files whose re-indentation by Vim `editors/vim/test/check.py` compares with
+/// their layout by `egc fmt` (besides `examples/`, which tests/fmt_layout.rs keeps
+/// canonical): they must be in that layout, or the comparison would prove nothing.
+#[test]
+fn the_files_vim_reindents_as_egc_fmt_lays_them_out_are_canonical() {
+    let mut files = vec![root().join("editors/vim/test/robot.egraph")];
+    let robots = std::fs::read_dir(root().join("robots")).expect("robots/ exists");
+    files.extend(
+        robots
+            .map(|entry| entry.expect("directory entry").path())
+            .filter(|path| path.extension().is_some_and(|e| e == "egraph")),
+    );
+    assert!(files.len() >= 2, "no robots in robots/");
+    for path in files {
+        let source = std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+        let formatted = egc::fmt::format_source(&source)
+            .unwrap_or_else(|e| panic!("{} does not parse: {e:?}", path.display()));
+        assert!(
+            formatted == source,
+            "{} is not as `egc fmt` lays it out: run `egc fmt` on it",
+            path.display()
+        );
+    }
+}
+
 fn as_str<'a>(value: &'a Value, what: &str) -> &'a str {
     value
         .as_str()

@@ -1,12 +1,13 @@
 " indent/eventgraph.vim: indentation for EventGraph, as `egc fmt` lays files out.
 "
-" Statements start at the left margin, the entries of `world { }` and `learn { }`
-" one level in, and a closing bracket first on its line where its opening line's
-" statement starts. Inside `( )` and `[ ]` a line is aligned after the bracket when
-" text follows it on its line (as in `bell(width_b: ...,` / `width_f: ...`), else
-" one level in from the bracket's line. A statement continued on the next line
-" (`Es -> E1 predict`) goes one level in from its first line. The terms of a
-" broken objective line up one level in, after their `+` or `-`:
+" Statements start at the left margin, the entries of `world { }`, `robot { }` and
+" `learn { }` one level in, and a closing bracket first on its line where its
+" opening line's statement starts. Inside `( )` and `[ ]` a line is aligned after
+" the bracket when text follows it on its line (as in `bell(width_b: ...,` /
+" `width_f: ...`, or a link's `(mass: 2.1,` / `shape: ...`), else one level in from
+" the bracket's line. A statement continued on the next line (`Es -> E1 predict`)
+" goes one level in from its first line. The terms of a broken objective line up
+" one level in, after their `+` or `-`:
 "
 "     maximize at Ea:
 "         10 * com.z
@@ -16,7 +17,8 @@
 " lines of a `/* */` comment: `egc fmt` writes those as they are, so they keep
 " their indentation. A line that a line comment broke (`egc fmt` breaks there, and
 " only there, inside an expression) continues where `egc fmt` continues it: one
-" level in from the statement, or in a control node at its arguments' column.
+" level in from the statement, or at the arguments' column of a control node and
+" at the properties' column of a robot's link or joint.
 if exists("b:did_indent")
   finish
 endif
@@ -254,8 +256,10 @@ function! EventGraphIndent(lnum) abort
       return s:Inside(open[-1])
     endif
     " Broken by a line comment: `egc fmt` goes on at its arguments' column in a
-    " control node, else one level in from the statement.
-    return s:Code(start) =~ '^\s*control\>' ? s:Inside(open[0]) : level
+    " control node and at its properties' column in a robot's link or joint, else
+    " one level in from the statement.
+    let listed = s:Code(start) =~ '^\s*\%(control\|link\|joint\)\s\+\h'
+    return listed ? s:Inside(open[0]) : level
   endif
   " The objective: the first term one level in; the later ones, and the comments
   " between terms, two columns less so that the terms after `+ ` line up.

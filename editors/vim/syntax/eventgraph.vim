@@ -14,17 +14,19 @@ syn iskeyword @,48-57,_
 
 " Statements, each naming what it declares.
 syn keyword egDeclaration world nextgroup=egWorldName skipwhite skipnl
+syn keyword egDeclaration robot nextgroup=egRobotName skipwhite skipnl
 syn keyword egDeclaration port nextgroup=egPortName skipwhite skipnl
 syn keyword egDeclaration start event end nextgroup=egEventName skipwhite skipnl
 syn keyword egDeclaration control nextgroup=egControlName skipwhite skipnl
 syn match egWorldName contained "\h\w*" nextgroup=egWorldBlock skipwhite skipnl
+syn match egRobotName contained "\h\w*" nextgroup=egRobotBlock skipwhite skipnl
 syn match egPortName contained "\h\w*"
 syn match egEventName contained "\h\w*"
 syn match egControlName contained "\h\w*"
 
 " Other keywords. `on PORT` and `at EVENT` name what they refer to; `learn` is a
 " match, not a keyword, so that `learn {` (the settings block) can win over it.
-syn keyword egKeyword when by predict in maximize
+syn keyword egKeyword when by predict in maximize from
 syn keyword egOn on nextgroup=egPortRef skipwhite skipnl
 syn keyword egAt at nextgroup=egEventRef skipwhite skipnl
 syn match egPortRef contained "\h\w*"
@@ -61,14 +63,26 @@ syn match egPointSuffix contained "\.\%(start\|peak\|end\)\>"
 syn match egPrimitiveName "\%(\%(^\|[^=!<>]\)=\s*\)\@<=\h\w*\ze\s*("
 syn match egArgName "\<\h\w*\ze\s*:"
 
-" world NAME { KEY = EXPR; ... } and learn { KEY = VALUE; ... }: the key is the
-" (dotted) name before a lone `=`.
+" world NAME { KEY = EXPR; ... }, robot NAME { ... } and learn { KEY = VALUE; ... }:
+" the key is the (dotted) name before a lone `=`.
 syn cluster egExpr contains=egLineComment,egBlockComment,egString,egKeyword,egBoolean,egOff,egBuiltin,egConstant,egPrimitive,egNumber,egOperator,egRobotPart,egState,egPoint
 " A statement keyword first on a line ends a block that is missing its `}`.
-syn region egWorldBlock contained matchgroup=egBrace start="{" end="}" end="^\ze\s*\%(world\|port\|start\|event\|end\|control\|maximize\|learn\)\>" contains=@egExpr,egWorldKey
-syn region egLearnBlock contained matchgroup=egBrace start="{" end="}" end="^\ze\s*\%(world\|port\|start\|event\|end\|control\|maximize\|learn\)\>" contains=@egExpr,egLearnKey,egLearnWord
+syn region egWorldBlock contained matchgroup=egBrace start="{" end="}" end="^\ze\s*\%(world\|robot\|port\|start\|event\|end\|control\|maximize\|learn\)\>" contains=@egExpr,egWorldKey
+syn region egRobotBlock contained matchgroup=egBrace start="{" end="}" end="^\ze\s*\%(world\|robot\|port\|start\|event\|end\|control\|maximize\|learn\)\>" contains=@egExpr,egWorldKey,egEntryKeyword,egLinkRef,egPropertyName,egShape,egAt
+syn region egLearnBlock contained matchgroup=egBrace start="{" end="}" end="^\ze\s*\%(world\|robot\|port\|start\|event\|end\|control\|maximize\|learn\)\>" contains=@egExpr,egLearnKey,egLearnWord
 syn match egWorldKey contained "\<\h\w*\%(\.\h\w*\)*\ze\s*=\%(=\)\@!"
 syn match egLearnKey contained "\<\h\w*\ze\s*=\%(=\)\@!"
+" In a robot block: `link NAME "LABEL" (PROPERTY: VALUE, ...);` and `joint NAME
+" "LABEL": PARENT -> CHILD (...);` (`link` and `joint` are keywords only there), the
+" shapes of `shape: cylinder(0.05, 0.7) at [0, 0, -0.35]`.
+syn match egEntryKeyword contained "\<link\ze\s\+\h" nextgroup=egLinkName skipwhite
+syn match egEntryKeyword contained "\<joint\ze\s\+\h" nextgroup=egJointName skipwhite
+syn match egLinkName contained "\h\w*"
+syn match egJointName contained "\h\w*"
+syn match egLinkRef contained "\%(:\s*\)\@<=\h\w*\ze\s*->"
+syn match egLinkRef contained "\%(->\s*\)\@<=\h\w*"
+syn match egPropertyName contained "\<\h\w*\ze\s*:"
+syn match egShape contained "\<\%(sphere\|cylinder\|capsule\|box\)\ze\s*("
 " A bare hyphenated word value: `optimizer = mgg-spx;`.
 syn match egLearnWord contained "\<\h\w*\%(-\h\w*\)\+\ze\s*;"
 
@@ -88,6 +102,13 @@ hi def link egEscape SpecialChar
 hi def link egEscapeError Error
 hi def link egDeclaration Structure
 hi def link egWorldName Function
+hi def link egRobotName Function
+hi def link egLinkName Function
+hi def link egJointName Function
+hi def link egEntryKeyword Structure
+hi def link egLinkRef Identifier
+hi def link egPropertyName Identifier
+hi def link egShape Function
 hi def link egPortName Function
 hi def link egEventName Function
 hi def link egControlName Function

@@ -8,9 +8,9 @@ asserted TextMate scope shows as the matching Vim syntax group (and that each
 excluded one does not), so one set of annotated samples tests both editors.
 Assertions on scopes Vim does not distinguish (punctuation, meta scopes) are
 skipped. It also checks file type detection, the ftplugin's comment settings,
-and the indent plugin: `gg=G` must leave `indent.egraph` (laid out by hand) and every
-example under `examples/` (laid out by `egc fmt`) as they are, and must also give them
-back from flush-left lines (all but the continued lines of block comments, which the
+and the indent plugin: `gg=G` must leave `indent.egraph` (laid out by hand), and
+`robot.egraph`, every example under `examples/` and every robot under `robots/` (laid
+out by `egc fmt`) as they are, and must also give them back from flush-left lines (all but the continued lines of block comments, which the
 indent plugin keeps as written).
 """
 
@@ -24,18 +24,25 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 VIM_DIR = os.path.dirname(HERE)
 TESTS = os.path.join(os.path.dirname(VIM_DIR), "vscode", "tests")
-EXAMPLES = os.path.join(os.path.dirname(os.path.dirname(VIM_DIR)), "examples")
+ROOT = os.path.dirname(os.path.dirname(VIM_DIR))
+EXAMPLES = os.path.join(ROOT, "examples")
+ROBOTS = os.path.join(ROOT, "robots")
 
 # TextMate scope (prefix match, most specific first) -> Vim syntax group.
-# "" is plain text: no group, or only the enclosing world/learn block.
+# "" is plain text: no group, or only the enclosing world/robot/learn block.
 SCOPE_TO_GROUP = [
     ("constant.character.escape.eventgraph", "egEscape"),
     ("invalid.illegal.escape.eventgraph", "egEscapeError"),
     ("string.quoted.double.eventgraph", "egString"),
     ("comment.line.double-slash.eventgraph", "egLineComment"),
     ("comment.block.eventgraph", "egBlockComment"),
+    ("storage.type.link.", "egEntryKeyword"),
+    ("storage.type.joint.", "egEntryKeyword"),
     ("storage.type.", "egDeclaration"),
     ("entity.name.type.world.", "egWorldName"),
+    ("entity.name.type.robot.", "egRobotName"),
+    ("entity.name.type.link.", "egLinkName"),
+    ("entity.name.type.joint.", "egJointName"),
     ("entity.name.type.port.", "egPortName"),
     ("entity.name.type.event.", "egEventName"),
     ("entity.name.type.control.", "egControlName"),
@@ -46,11 +53,13 @@ SCOPE_TO_GROUP = [
     ("keyword.operator.", "egOperator"),
     ("variable.other.port.", "egPortRef"),
     ("variable.other.event.", "egEventRef"),
+    ("variable.other.link.", "egLinkRef"),
     ("constant.language.boolean.", "egBoolean"),
     ("constant.language.off.", "egOff"),
     ("constant.language.", "egConstant"),
     ("support.function.builtin.", "egBuiltin"),
     ("support.function.primitive.", "egPrimitive"),
+    ("support.function.shape.", "egShape"),
     ("entity.name.function.primitive.", "egPrimitiveName"),
     ("constant.other.value.", "egLearnWord"),
     ("constant.numeric.", "egNumber"),
@@ -59,12 +68,13 @@ SCOPE_TO_GROUP = [
     ("variable.language.joint.", "egRobotPart"),
     ("variable.other.member.point.", "egPointSuffix"),
     ("variable.other.node.", "egPoint"),
+    ("variable.parameter.property.", "egPropertyName"),
     ("variable.parameter.", "egArgName"),
     ("variable.other.property.world.", "egWorldKey"),
     ("variable.other.property.learn.", "egLearnKey"),
     ("variable.other.eventgraph", ""),
 ]
-PLAIN = {"", "egWorldBlock", "egLearnBlock"}
+PLAIN = {"", "egWorldBlock", "egRobotBlock", "egLearnBlock"}
 
 # `//`, carets or `<~~--`, then the required scopes, then ` - ` and the excluded ones.
 ASSERTION = re.compile(r"^//(\s*)(\^+|<(~*)(-+))(.*)$")
@@ -206,17 +216,19 @@ def reindent_failures(name, want):
 
 
 def check_indent():
-    """Failures of re-indenting the hand-laid-out sample and the examples, and how many
+    """Failures of re-indenting the samples, the examples and the robots, and how many
     files were re-indented."""
-    files = [os.path.join(HERE, "indent.egraph")]
-    files += sorted(glob.glob(os.path.join(EXAMPLES, "**", "*.egraph"), recursive=True))
-    if len(files) == 1:
-        return [f"no examples in {EXAMPLES}"], 0
+    files = [os.path.join(HERE, "indent.egraph"), os.path.join(HERE, "robot.egraph")]
     failures = []
+    for where in (EXAMPLES, ROBOTS):
+        found = sorted(glob.glob(os.path.join(where, "**", "*.egraph"), recursive=True))
+        if not found:
+            failures.append(f"no .egraph files in {where}")
+        files += found
     for path in files:
         with open(path, encoding="utf-8") as f:
             want = f.read().rstrip("\n").split("\n")
-        name = os.path.relpath(path, os.path.dirname(os.path.dirname(VIM_DIR)))
+        name = os.path.relpath(path, ROOT)
         failures += reindent_failures(name, want)
     return failures, len(files)
 

@@ -17,6 +17,8 @@ const foldEnd = new RegExp(config.folding.markers.end);
 test("blocks and open brackets indent the next line", () => {
   for (const line of [
     "world hopper {",
+    "robot hopper {",
+    '    link L0 "trunk" (mass: 2.75,',
     "learn {   // settings",
     "control C11 on u1 = bell(width_b: learn 0.10 in [0.01, 0.40],",
     "    J1.range = [-pi/2,",
@@ -29,6 +31,7 @@ test("blocks and open brackets indent the next line", () => {
     "// a { in a comment",
     'event E2 "a ( in a label" when true;',
     "    J1.range = [-pi/2, pi/2];",
+    "    link L1 (mass: 2.1, shape: cylinder(0.05, 0.7) at [0, 0, -0.35]);",
   ]) {
     assert.doesNotMatch(line, increase, line);
   }
