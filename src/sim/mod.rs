@@ -9,13 +9,14 @@
 //! robot's numbers as the dynamics read them), `spatial` (6-D vector algebra), `aba`
 //! (the articulated-body algorithm on a tree, for either algebra), `dynamics`
 //! (kinematics, inverse dynamics and the unit vector method), `trampoline` (the reaction
-//! on one cylinder), `planar` (the same dynamics on the x-z plane's components, taken
+//! on one cylinder), `floor` (penalty contact with a rigid floor), `planar` (the same dynamics on the x-z plane's components, taken
 //! while the state lies in it, for robots that keep it there), `state` (the state
 //! vector's layout, names and bounds) and `simulator` (RK4, joint limits, divergence
 //! checks, observation).
 
 mod aba;
 pub(crate) mod dynamics;
+pub(crate) mod floor;
 pub(crate) mod kinematics;
 pub(crate) mod model;
 pub mod motion;

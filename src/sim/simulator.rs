@@ -4,6 +4,7 @@
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector2, Vector3, Vector4};
 
 use super::dynamics::{self, AbaWorkspace, Kinematics, TreeState, articulated_body};
+use super::floor::FloorContact;
 use super::model::Model;
 use super::observe::{JointObservation, LinkObservation, Observation};
 use super::planar::{self, PlanarKinematics, PlanarState, PlanarVector, PlanarWorkspace};
@@ -12,7 +13,7 @@ use super::spatial::{SpatialVector, force_at};
 pub use super::state::WorldState;
 use super::state::{Layout, MAX_SPEED};
 use super::trampoline;
-use super::world::{Trampoline, World};
+use super::world::{Ground, Trampoline, World};
 
 /// Why a simulation cannot start or cannot go on.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -39,6 +40,8 @@ struct Plant {
     moving: Vec<usize>,
     /// Whether the robot keeps a planar motion planar (`planar::keeps_plane`).
     keeps_plane: bool,
+    /// The floor and the robot's contact points, if the ground is a floor.
+    floor: Option<FloorContact>,
 }
 
 /// Storage the derivative needs, allocated once.
@@ -143,11 +146,11 @@ pub fn validate(world: &World) -> Result<(), SimError> {
             non_negative("trampoline.depth_stiffness", t.depth_stiffness)?;
             non_negative("trampoline.depth_damping", t.depth_damping)?;
         }
-        // The floor's contact model is not written yet: refuse rather than fall through it.
-        super::world::Ground::Floor(_) => {
-            return Err(SimError::InvalidWorld(
-                "`ground = floor` is not simulated yet".into(),
-            ));
+        super::world::Ground::Floor(f) => {
+            non_negative("floor.stiffness", f.stiffness)?;
+            non_negative("floor.damping", f.damping)?;
+            non_negative("floor.friction", f.friction)?;
+            positive("floor.slip_speed", f.slip_speed)?;
         }
     }
     finite("gravity", world.gravity)?;
@@ -240,9 +243,16 @@ impl Simulator {
             qdd: vec![0.0; n],
         };
         let pk = PlanarKinematics::new(&model);
+        let floor = match world.ground {
+            Ground::Floor(f) => Some(FloorContact::new(f, &world.robot)),
+            _ => None,
+        };
+        // The planar path drops the floor's out-of-plane parts: exact for mirrored points.
+        let floor_in_plane = floor.as_ref().is_none_or(FloorContact::mirror_symmetric);
         let plant = Plant {
             world: world.clone(),
-            keeps_plane: planar::keeps_plane(&model),
+            keeps_plane: planar::keeps_plane(&model) && floor_in_plane,
+            floor,
             model,
             layout,
             moving,
@@ -667,6 +677,9 @@ impl Plant {
             }
             tramp_acc = Self::surface_acceleration(tramp, zs, vzs, f_z);
         }
+        if let Some(floor) = &self.floor {
+            floor.add_planar_forces(kin, f_ext);
+        }
         let (q, dq) = (&x[l.q..l.q + l.n], &x[l.dq..l.dq + l.n]);
         self.with_limits(torques, q, dq, &mut buf.tau);
         dx.fill(0.0);
@@ -735,6 +748,9 @@ impl Plant {
                 }
             }
             tramp_acc = Self::surface_acceleration(tramp, zs, vzs, f_z);
+        }
+        if let Some(floor) = &self.floor {
+            floor.add_forces(kin, f_ext);
         }
         self.with_limits(torques, cs.q, cs.dq, &mut buf.tau);
         dx.fill(0.0);
@@ -806,6 +822,9 @@ impl Plant {
             for (seg, (a, b)) in model.segments.iter().zip(&pk.ends) {
                 ends(seg.link, a.y, b.y);
             }
+            if let Some(floor) = &self.floor {
+                floor.touching_planar(pk, &mut obs.contact);
+            }
             for (k, link) in obs.links.iter_mut().enumerate() {
                 let ((c, s), com, xi) = (pk.pitch[k], pk.com[k], pk.xi[k]);
                 *link = LinkObservation {
@@ -820,6 +839,9 @@ impl Plant {
             kin.update(model, &self.tree_state(x), false);
             for (seg, (a, b)) in model.segments.iter().zip(&kin.ends) {
                 ends(seg.link, a.z, b.z);
+            }
+            if let Some(floor) = &self.floor {
+                floor.touching(kin, &mut obs.contact);
             }
             for (k, link) in obs.links.iter_mut().enumerate() {
                 let r = &kin.rot[k];

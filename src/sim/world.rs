@@ -132,13 +132,15 @@ impl Default for Trampoline {
 }
 
 impl Default for Floor {
-    /// Stiff enough that a 1 kg sphere sinks 0.1 mm, damped near critically for it.
+    /// Stiff enough that a 1 kg sphere sinks 0.1 mm (m g / k), damped at ζ ≈ 0.3 for it.
+    /// RK4 at dt = 1 ms stays stable while c n dt / m ≲ 2 (n points of a link of mass m
+    /// touching) and μ g dt / v_slip ≲ 0.7 (docs/robots.md, "Contact").
     fn default() -> Self {
         Floor {
             stiffness: 1.0e5,
-            damping: 1.0e3,
+            damping: 200.0,
             friction: 0.8,
-            slip_speed: 0.01,
+            slip_speed: 0.02,
         }
     }
 }
