@@ -262,3 +262,26 @@ fn floor_parameters_are_checked() {
     let e = Simulator::new(&w).unwrap_err().to_string();
     assert!(e.contains("floor.stiffness"), "{e}");
 }
+
+#[test]
+fn the_hopper_dropped_on_the_floor_lands_without_sinking() {
+    // The thesis' robot of cylinders (rim points only), limp, its top end from 2.5 m (its foot about 0.4 m up).
+    let mut w = egc::sim::HopperWorld {
+        drop_height: 2.5,
+        ..Default::default()
+    }
+    .world();
+    w.ground = Ground::Floor(Floor::default());
+    let mut sim = Simulator::new(&w).unwrap();
+    run_for(&mut sim, 4.0);
+    let obs = sim.observation();
+    let speed = fastest_link(&sim);
+    eprintln!(
+        "hopper after 4 s: fastest link {speed:.3e} m/s, lowest axis point {:.4} m, contact {:?}",
+        obs.height, obs.contact
+    );
+    assert!(speed < 0.02, "{speed}");
+    assert!(obs.contact.iter().any(|&c| c));
+    // Cylinders of diameter 0.1 m or more lying on the floor: no axis below 5 cm less a mm.
+    assert!(obs.height > 0.049, "{}", obs.height);
+}
