@@ -232,7 +232,7 @@ mod tests {
         for (c, r) in &cylinder {
             assert_eq!(*r, 0.0);
             assert!(((c.x * c.x + c.y * c.y).sqrt() - 0.1).abs() < 1e-15);
-            assert!((c.z - 1.0).abs() == 0.2);
+            assert!(((c.z - 1.0).abs() - 0.2).abs() < 1e-15);
         }
         let cube = points(Geometry::Box {
             size: Vector3::new(0.2, 0.4, 0.6),
