@@ -71,7 +71,7 @@ const GROUNDS: &[&str] = &["none", "floor", "trampoline"];
 
 /// The world being lowered: the hopper's parameters, or any robot as data.
 enum Subject {
-    Hopper(HopperWorld),
+    Hopper(Box<HopperWorld>),
     Robot {
         robot: Robot,
         base_position: [f64; 3],
@@ -182,7 +182,7 @@ pub fn lower_world(
                     .with_help(help),
                 );
             }
-            Subject::Hopper(HopperWorld::default())
+            Subject::Hopper(Box::default())
         }
     };
     let names = match &subject {
