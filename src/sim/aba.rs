@@ -42,10 +42,7 @@ pub trait Algebra {
 /// What the algorithm reads of a tree's kinematics: each link's spatial velocity and
 /// inertia about the origin, and each joint's motion subspace (indexed by its child link).
 pub struct Tree<'a, A: Algebra> {
-    /// `parent[k]` for `k >= 1` (`parent[0]` is unused).
-    pub parent: &'a [usize],
-    /// The degree of freedom of the joint above link `k >= 1`, `None` for a fixed joint.
-    pub dof: &'a [Option<usize>],
+    pub topology: Topology<'a>,
     /// Whether the root link moves freely (else it is bolted to the world).
     pub floating: bool,
     pub xi: &'a [A::Vector],
@@ -54,6 +51,114 @@ pub struct Tree<'a, A: Algebra> {
     pub s: &'a [A::Vector],
     /// Per degree of freedom (eq. E.11).
     pub armature: &'a [f64],
+}
+
+/// How a robot's links hang together, as the recursions walk them.
+#[derive(Clone, Copy, Debug)]
+pub struct Topology<'a> {
+    /// `parent[k]` for `k >= 1` (`parent[0]` is unused).
+    pub parent: &'a [usize],
+    /// The degree of freedom of the joint above link `k >= 1`, `None` for a fixed joint.
+    pub dof: &'a [Option<usize>],
+    /// Degrees of freedom of the joints.
+    pub n_dofs: usize,
+    /// Whether the tree is a plain chain ([`is_chain`]).
+    pub chain: bool,
+}
+
+/// Whether `parent[k] = k - 1` and `dof[k] = Some(k - 1)` for every link `k >= 1`.
+pub fn is_chain(parent: &[usize], dof: &[Option<usize>]) -> bool {
+    (1..parent.len()).all(|k| parent[k] == k - 1 && dof[k] == Some(k - 1))
+}
+
+impl Topology<'_> {
+    /// Runs `f` on the links' shape: a [`Chain`] of a length known at compile time for
+    /// the short chains (the hopper's four links among them), whose loops the compiler
+    /// unrolls without bounds checks or branches, else the [`Links`] as given.
+    #[inline]
+    pub fn visit<R>(self, f: impl ShapeVisitor<Output = R>) -> R {
+        if self.chain {
+            match self.parent.len() {
+                2 => return f.visit(Chain::<2>),
+                3 => return f.visit(Chain::<3>),
+                4 => return f.visit(Chain::<4>),
+                5 => return f.visit(Chain::<5>),
+                6 => return f.visit(Chain::<6>),
+                _ => {}
+            }
+        }
+        f.visit(Links {
+            parent: self.parent,
+            dof: self.dof,
+            n_dofs: self.n_dofs,
+        })
+    }
+}
+
+/// The parent and degree of freedom of each link `k >= 1`: one iteration of the
+/// recursions for every shape of tree.
+pub trait Shape: Copy {
+    fn n_links(&self) -> usize;
+    fn n_dofs(&self) -> usize;
+    fn parent(&self, k: usize) -> usize;
+    fn dof(&self, k: usize) -> Option<usize>;
+}
+
+/// A chain of `N` links joined by `N - 1` moving joints: link `k` hangs from `k - 1` by
+/// degree of freedom `k - 1`.
+#[derive(Clone, Copy, Debug)]
+pub struct Chain<const N: usize>;
+
+impl<const N: usize> Shape for Chain<N> {
+    #[inline(always)]
+    fn n_links(&self) -> usize {
+        N
+    }
+    #[inline(always)]
+    fn n_dofs(&self) -> usize {
+        N - 1
+    }
+    #[inline(always)]
+    fn parent(&self, k: usize) -> usize {
+        k - 1
+    }
+    #[inline(always)]
+    fn dof(&self, k: usize) -> Option<usize> {
+        Some(k - 1)
+    }
+}
+
+/// Any tree, by its parent indices and degrees of freedom.
+#[derive(Clone, Copy, Debug)]
+pub struct Links<'a> {
+    pub parent: &'a [usize],
+    pub dof: &'a [Option<usize>],
+    pub n_dofs: usize,
+}
+
+impl Shape for Links<'_> {
+    #[inline(always)]
+    fn n_links(&self) -> usize {
+        self.parent.len()
+    }
+    #[inline(always)]
+    fn n_dofs(&self) -> usize {
+        self.n_dofs
+    }
+    #[inline(always)]
+    fn parent(&self, k: usize) -> usize {
+        self.parent[k]
+    }
+    #[inline(always)]
+    fn dof(&self, k: usize) -> Option<usize> {
+        self.dof[k]
+    }
+}
+
+/// A computation generic over the [`Shape`] of the tree (a closure cannot be).
+pub trait ShapeVisitor {
+    type Output;
+    fn visit<S: Shape>(self, shape: S) -> Self::Output;
 }
 
 /// The algorithm's storage, sized once for a tree of `n` links.
@@ -96,7 +201,50 @@ pub fn articulated_body<A: Algebra>(
     f_ext: &[A::Vector],
     qdd: &mut [f64],
 ) -> Option<A::Vector> {
-    let n = tree.xi.len();
+    struct Run<'t, 'w, A: Algebra> {
+        tree: Tree<'t, A>,
+        ws: &'w mut Workspace<A>,
+        dq: &'w [f64],
+        tau: &'w [f64],
+        f_ext: &'w [A::Vector],
+        qdd: &'w mut [f64],
+    }
+    impl<A: Algebra> ShapeVisitor for Run<'_, '_, A> {
+        type Output = Option<A::Vector>;
+        #[inline]
+        fn visit<S: Shape>(self, shape: S) -> Option<A::Vector> {
+            recursion(
+                shape, self.tree, self.ws, self.dq, self.tau, self.f_ext, self.qdd,
+            )
+        }
+    }
+    tree.topology.visit(Run {
+        tree,
+        ws,
+        dq,
+        tau,
+        f_ext,
+        qdd,
+    })
+}
+
+/// [`articulated_body`] on a tree of shape `shape`. Every slice is cut to the tree's
+/// size first, so that for a [`Chain`] the indices are constants the compiler checks once.
+#[inline]
+fn recursion<A: Algebra, S: Shape>(
+    shape: S,
+    tree: Tree<'_, A>,
+    ws: &mut Workspace<A>,
+    dq: &[f64],
+    tau: &[f64],
+    f_ext: &[A::Vector],
+    qdd: &mut [f64],
+) -> Option<A::Vector> {
+    let n = shape.n_links();
+    let (xi, inertia, s_all) = (&tree.xi[..n], &tree.inertia[..n], &tree.s[..n]);
+    let f_ext = &f_ext[..n];
+    let nd = shape.n_dofs();
+    let (dq, tau, armature, qdd) = (&dq[..nd], &tau[..nd], &tree.armature[..nd], &mut qdd[..nd]);
     let Workspace {
         ia,
         pa,
@@ -106,25 +254,33 @@ pub fn articulated_body<A: Algebra>(
         d_inv,
         u_res,
     } = ws;
-    ia[..n].copy_from_slice(&tree.inertia[..n]);
+    let (ia, pa, u_vec, c, a) = (
+        &mut ia[..n],
+        &mut pa[..n],
+        &mut u_vec[..n],
+        &mut c[..n],
+        &mut a[..n],
+    );
+    let (d_inv, u_res) = (&mut d_inv[..n], &mut u_res[..n]);
+    ia.copy_from_slice(inertia);
     // Bias forces, eq. E.17: ξ ×* I^S ξ - F^E.
-    for k in 0..n {
-        pa[k] = A::cross_force(&tree.xi[k], &A::apply(&tree.inertia[k], &tree.xi[k])) - f_ext[k];
+    for (((pa, xi), i), f) in pa.iter_mut().zip(xi).zip(inertia).zip(f_ext) {
+        *pa = A::cross_force(xi, &A::apply(i, xi)) - *f;
     }
     for j in (1..n).rev() {
-        let p = tree.parent[j];
-        let Some(d) = tree.dof[j] else {
+        let p = shape.parent(j);
+        let Some(d) = shape.dof(j) else {
             // A weld: the child's articulated body is part of the parent's.
             let (ia_j, pa_j) = (ia[j], pa[j]);
             A::add_assign(&mut ia[p], &ia_j);
             pa[p] += pa_j;
             continue;
         };
-        let s = &tree.s[j];
+        let s = &s_all[j];
         // ṡ_j q̇_j, eq. E.5 (ξ_j × s_j = ξ_parent × s_j).
-        let cj = A::cross_motion(&tree.xi[j], s) * dq[d];
+        let cj = A::cross_motion(&xi[j], s) * dq[d];
         let u = A::apply(&ia[j], s);
-        let dinv = 1.0 / (A::dot(s, &u) + tree.armature[d]);
+        let dinv = 1.0 / (A::dot(s, &u) + armature[d]);
         let res = tau[d] - A::dot(s, &pa[j]);
         // eqs. E.13, E.14
         let ia_j = A::minus_outer(&ia[j], &u, dinv);
@@ -144,8 +300,8 @@ pub fn articulated_body<A: Algebra>(
     };
     a[0] = base;
     for j in 1..n {
-        let ap = a[tree.parent[j]];
-        let Some(d) = tree.dof[j] else {
+        let ap = a[shape.parent(j)];
+        let Some(d) = shape.dof(j) else {
             a[j] = ap;
             continue;
         };
@@ -153,7 +309,7 @@ pub fn articulated_body<A: Algebra>(
         // eq. E.15
         qdd[d] = (u_res[j] - A::dot(&u_vec[j], &a_pre)) * d_inv[j];
         // eq. E.6
-        a[j] = a_pre + tree.s[j] * qdd[d];
+        a[j] = a_pre + s_all[j] * qdd[d];
     }
     Some(base)
 }

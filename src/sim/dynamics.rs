@@ -200,8 +200,7 @@ pub fn articulated_body(
     qdd: &mut [f64],
 ) -> Option<SpatialVector> {
     let tree = Tree::<Space> {
-        parent: &model.parent,
-        dof: &model.dof,
+        topology: model.topology(),
         floating: model.floating,
         xi: &kin.xi,
         inertia: &kin.inertia,

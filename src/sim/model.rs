@@ -9,6 +9,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::aba::{Topology, is_chain};
 use super::robot::{Base, Geometry, JointKind, Robot};
 
 /// A vector given in a link's frame.
@@ -137,6 +138,8 @@ pub struct Model {
     /// `parent[k]` (0 for the root) and `dof[k]` (None for the root), for the ABA.
     pub parent: Vec<usize>,
     pub dof: Vec<Option<usize>>,
+    /// Whether the links form a plain chain without welds ([`is_chain`]).
+    pub chain: bool,
     /// Per degree of freedom: the index of its joint in `Robot::joints`, and its armature.
     pub dof_joint: Vec<usize>,
     pub armature: Vec<f64>,
@@ -208,7 +211,10 @@ impl Model {
                 }
             }
         }
+        let parent: Vec<usize> = joints.iter().map(|j| j.parent).collect();
+        let dof: Vec<Option<usize>> = joints.iter().map(|j| j.dof).collect();
         Model {
+            chain: is_chain(&parent, &dof),
             floating: robot.base == Base::Floating,
             mass: robot.links.iter().map(|l| l.mass).collect(),
             com: robot.links.iter().map(|l| Offset::new(&l.com)).collect(),
@@ -224,12 +230,22 @@ impl Model {
                     }
                 })
                 .collect(),
-            parent: joints.iter().map(|j| j.parent).collect(),
-            dof: joints.iter().map(|j| j.dof).collect(),
+            parent,
+            dof,
             joints,
             dof_joint,
             armature,
             segments,
+        }
+    }
+
+    /// The links' shape, as the recursions walk it.
+    pub fn topology(&self) -> Topology<'_> {
+        Topology {
+            parent: &self.parent,
+            dof: &self.dof,
+            n_dofs: self.n_joint_dofs(),
+            chain: self.chain,
         }
     }
 

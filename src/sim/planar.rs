@@ -17,7 +17,7 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
-use super::aba::{self, Algebra, Tree, Workspace};
+use super::aba::{self, Algebra, Shape, ShapeVisitor, Tree, Workspace};
 use super::model::{Axis, Model, Motion, Offset};
 use super::trampoline::{Immersion, Segment, four_cases, immersion};
 use super::world::Trampoline;
@@ -227,14 +227,21 @@ impl PlanarKinematics {
     /// [`Self::update`] to a few ulps.
     #[inline]
     pub fn near(&mut self, model: &Model, cs: &PlanarState<'_>, base: &PlanarKinematics) {
-        for (j, sc_j) in self.joint_sin_cos.iter_mut().enumerate() {
-            let delta = cs.q[j] - base.q[j];
+        let nj = self.joint_sin_cos.len();
+        let (q, base_q, base_sc) = (&cs.q[..nj], &base.q[..nj], &base.joint_sin_cos[..nj]);
+        for (((sc_j, &q), &q_base), &(s, c)) in self
+            .joint_sin_cos
+            .iter_mut()
+            .zip(q)
+            .zip(base_q)
+            .zip(base_sc)
+        {
+            let delta = q - q_base;
             *sc_j = if delta.abs() < NEAR {
-                let (s, c) = base.joint_sin_cos[j];
                 let (sd, cd) = small_sin_cos(delta);
                 (s * cd + c * sd, c * cd - s * sd)
             } else {
-                cs.q[j].sin_cos()
+                q.sin_cos()
             };
         }
         self.compute(model, cs);
@@ -242,53 +249,91 @@ impl PlanarKinematics {
 
     #[inline]
     fn compute(&mut self, model: &Model, cs: &PlanarState<'_>) {
+        struct Compute<'k, 'm, 's> {
+            kin: &'k mut PlanarKinematics,
+            model: &'m Model,
+            cs: &'k PlanarState<'s>,
+        }
+        impl ShapeVisitor for Compute<'_, '_, '_> {
+            type Output = ();
+            #[inline]
+            fn visit<S: Shape>(self, shape: S) {
+                self.kin.compute_shaped(shape, self.model, self.cs);
+            }
+        }
+        model.topology().visit(Compute {
+            kin: self,
+            model,
+            cs,
+        });
+    }
+
+    /// [`Self::compute`] on a tree of shape `shape`, every slice cut to its size first
+    /// (see [`aba`]'s recursion).
+    #[inline]
+    fn compute_shaped<S: Shape>(&mut self, shape: S, model: &Model, cs: &PlanarState<'_>) {
+        let (n, nd) = (shape.n_links(), shape.n_dofs());
         let k = self;
-        k.q.copy_from_slice(cs.q);
+        let (pitch, origin, com, s_all, xi) = (
+            &mut k.pitch[..n],
+            &mut k.origin[..n],
+            &mut k.com[..n],
+            &mut k.s[..n],
+            &mut k.xi[..n],
+        );
+        let (joints, model_com) = (&model.joints[..n], &model.com[..n]);
+        let (sin_cos, dq) = (&k.joint_sin_cos[..nd], &cs.dq[..nd]);
+        k.q[..nd].copy_from_slice(&cs.q[..nd]);
         let (c0, s0) = cs.base_pitch;
         let p0 = cs.base_position;
-        k.pitch[0] = (c0, s0);
-        k.origin[0] = p0;
-        k.com[0] = place(&model.com[0], &p0, (c0, s0));
+        pitch[0] = (c0, s0);
+        origin[0] = p0;
+        com[0] = place(&model_com[0], &p0, (c0, s0));
         let w0 = cs.base_omega;
         // v_o = v - ω × p (E.2).
-        k.xi[0] = PlanarVector::new(
+        xi[0] = PlanarVector::new(
             cs.base_velocity.x - w0 * p0.y,
             cs.base_velocity.y + w0 * p0.x,
             w0,
         );
-        for j in 1..model.n_links() {
-            let joint = &model.joints[j];
-            let parent = joint.parent;
-            let p = place(&joint.translation, &k.origin[parent], k.pitch[parent]);
-            let (c, s) = k.pitch[parent];
-            k.origin[j] = p;
-            match joint.dof {
+        for j in 1..n {
+            let joint = &joints[j];
+            let parent = shape.parent(j);
+            let p = place(&joint.translation, &origin[parent], pitch[parent]);
+            let (c, s) = pitch[parent];
+            origin[j] = p;
+            match shape.dof(j) {
                 Some(d) => {
-                    let (sn, cn) = k.joint_sin_cos[d];
+                    let (sn, cn) = sin_cos[d];
                     // R_j = R_parent R_y(q_j): pitches add.
-                    k.pitch[j] = (c * cn - s * sn, c * sn + s * cn);
+                    pitch[j] = (c * cn - s * sn, c * sn + s * cn);
                     // s_j = [p × a; a] with a = y (eq. E.4).
                     let sj = PlanarVector::new(-p.y, p.x, 1.0);
-                    k.s[j] = sj;
-                    k.xi[j] = k.xi[parent] + sj * cs.dq[d];
+                    s_all[j] = sj;
+                    xi[j] = xi[parent] + sj * dq[d];
                 }
                 None => {
-                    k.pitch[j] = (c, s);
-                    k.s[j] = PlanarVector::zeros();
-                    k.xi[j] = k.xi[parent];
+                    pitch[j] = (c, s);
+                    s_all[j] = PlanarVector::zeros();
+                    xi[j] = xi[parent];
                 }
             }
-            k.com[j] = place(&model.com[j], &p, k.pitch[j]);
+            com[j] = place(&model_com[j], &p, pitch[j]);
         }
         for (ends, seg) in k.ends.iter_mut().zip(&model.segments) {
-            let (o, pitch) = (&k.origin[seg.link], k.pitch[seg.link]);
+            let (o, pitch) = (&origin[seg.link], pitch[seg.link]);
             *ends = (place(&seg.end_a, o, pitch), place(&seg.end_b, o, pitch));
         }
-        for i in 0..model.n_links() {
+        for (((inertia, i), &m), c) in k.inertia[..n]
+            .iter_mut()
+            .zip(&model.inertia[..n])
+            .zip(&model.mass[..n])
+            .zip(&*com)
+        {
             // A rotation about y leaves the y moment as it is (no product of inertia
             // with y, `keeps_plane`).
-            let iyy = model.inertia[i].matrix()[(1, 1)];
-            k.inertia[i] = spatial_inertia(model.mass[i], &k.com[i], iyy);
+            let iyy = i.matrix()[(1, 1)];
+            *inertia = spatial_inertia(m, c, iyy);
         }
     }
 }
@@ -329,8 +374,7 @@ pub fn articulated_body(
     qdd: &mut [f64],
 ) -> Option<PlanarVector> {
     let tree = Tree::<Plane> {
-        parent: &model.parent,
-        dof: &model.dof,
+        topology: model.topology(),
         floating: model.floating,
         xi: &kin.xi,
         inertia: &kin.inertia,
