@@ -28,7 +28,7 @@ pub const LIMIT_STIFFNESS: f64 = 100.0;
 pub const LIMIT_DAMPING: f64 = 1.0;
 
 /// Names a link or joint may not take: they own whole-body state names.
-pub const RESERVED: &[&str] = &["com", "mom", "tramp", "floor", "base", "ground"];
+pub const RESERVED: &[&str] = &["com", "mom", "tramp", "floor", "trampoline"];
 
 const LINK_PROPERTIES: &[&str] = &["mass", "shape", "com", "inertia"];
 const JOINT_PROPERTIES: &[&str] = &[

@@ -26,7 +26,7 @@
 //!   welds it to its parent, it is merged into the parent (its shapes and child joints
 //!   move over, with a warning), otherwise it is an error.
 //! - Link and joint names must be EventGraph names, because they become state names
-//!   (`LINK.x`, `JOINT.q`), and not the names of whole-body state (`com`, `base`, ...);
+//!   (`LINK.x`, `JOINT.q`), and not the names of whole-body state (`com`, `floor`, ...);
 //!   a link and a joint may not share one. The robot's own name is kept as written
 //!   ([`Robot::name`]): the `robot NAME from "FILE"` statement gives it its EventGraph
 //!   name.

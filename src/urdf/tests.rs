@@ -756,7 +756,7 @@ fn names_that_own_whole_body_state_names_are_errors() {
     let text = robot(&[
         link("com", ""),
         link("b", ""),
-        joint("base", "fixed", "com", "b", ""),
+        joint("floor", "fixed", "com", "b", ""),
     ]);
     let errors = errors(&text);
     let found: Vec<_> = errors
@@ -773,9 +773,9 @@ fn names_that_own_whole_body_state_names_are_errors() {
     assert_eq!(found[0].0, "`com` cannot name a link or a joint");
     assert_eq!(found[0].1, "com");
     assert!(found[0].2.contains("`com_link`"), "{}", found[0].2);
-    assert_eq!(found[1].0, "`base` cannot name a link or a joint");
-    assert_eq!(found[1].1, "base");
-    assert!(found[1].2.contains("`base_joint`"), "{}", found[1].2);
+    assert_eq!(found[1].0, "`floor` cannot name a link or a joint");
+    assert_eq!(found[1].1, "floor");
+    assert!(found[1].2.contains("`floor_joint`"), "{}", found[1].2);
 }
 
 #[test]
