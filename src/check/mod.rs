@@ -129,6 +129,85 @@ pub fn check_source_at(source: &str, path: Option<&Path>) -> Checked {
     }
 }
 
+/// `source`, a file in `from`, as a file in `to` says it: every `robot NAME from "PATH";`
+/// rewritten to name the same file from `to` (so that a copy of the file in an
+/// experiment's directory still finds its robots).
+pub fn rebase_imports(source: &str, from: &Path, to: &Path) -> String {
+    let file = syntax::parse(source);
+    let mut out = source.to_string();
+    let mut paths: Vec<&ast::StrLit> = file
+        .items
+        .iter()
+        .filter_map(|item| match item {
+            Item::Robot(ast::RobotDecl {
+                body: ast::RobotBody::Import(path),
+                ..
+            }) => Some(path),
+            _ => None,
+        })
+        .collect();
+    // From the end, so that earlier spans stay valid.
+    paths.sort_by_key(|p| std::cmp::Reverse(p.span.start));
+    for p in paths {
+        let target = from.join(&p.value);
+        let Some(rel) = relative(to, &target) else {
+            continue;
+        };
+        let text = rel
+            .to_string_lossy()
+            .replace('\\', "\\\\")
+            .replace('"', "\\\"");
+        out.replace_range(p.span.start..p.span.end, &format!("\"{text}\""));
+    }
+    out
+}
+
+/// `path` without `.` and with each `..` taking away the component before it.
+pub(crate) fn lexical(path: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for c in path.components() {
+        match c {
+            std::path::Component::CurDir => {}
+            std::path::Component::ParentDir
+                if out.file_name().is_some() && !out.ends_with("..") =>
+            {
+                out.pop();
+            }
+            c => out.push(c.as_os_str()),
+        }
+    }
+    out
+}
+
+/// `target` as a path relative to the directory `dir` (both made absolute first).
+fn relative(dir: &Path, target: &Path) -> Option<PathBuf> {
+    let dir = std::path::absolute(dir).ok()?;
+    let target = std::path::absolute(target).ok()?;
+    fn normal(p: &Path) -> Vec<std::path::Component<'_>> {
+        let mut v = Vec::new();
+        for c in p.components() {
+            match c {
+                std::path::Component::CurDir => {}
+                std::path::Component::ParentDir if v.len() > 1 => {
+                    v.pop();
+                }
+                c => v.push(c),
+            }
+        }
+        v
+    }
+    let (d, t) = (normal(&dir), normal(&target));
+    let common = d.iter().zip(&t).take_while(|(a, b)| a == b).count();
+    let mut rel = PathBuf::new();
+    for _ in common..d.len() {
+        rel.push("..");
+    }
+    for c in &t[common..] {
+        rel.push(c.as_os_str());
+    }
+    Some(rel)
+}
+
 /// What checking a parsed file found.
 #[derive(Clone, Debug)]
 pub struct Report {

@@ -55,8 +55,10 @@ impl super::Checker {
         name: &ast::Ident,
         path: &ast::StrLit,
     ) -> Option<(Robot, [f64; 3])> {
-        let full = match &self.dir {
-            Some(dir) => dir.join(&path.value),
+        // `..` taken away lexically: the importing file's directory need not exist yet
+        // (an experiment's copy is checked before its directory is made).
+        let full: std::path::PathBuf = match &self.dir {
+            Some(dir) => super::lexical(&dir.join(&path.value)),
             None => std::path::PathBuf::from(&path.value),
         };
         let shown = full.display().to_string();

@@ -92,7 +92,11 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
                 .expect("clap requires FILE without --resume");
             let source = read(file)?;
             let name = file.display().to_string();
-            let (program, _) = compile(&name, &source)?;
+            let (program, _) = compile(
+                &name,
+                &source,
+                file.parent().unwrap_or(std::path::Path::new("")),
+            )?;
             if program.graph.objective.is_none() {
                 return Err(fail(experiment::Error::NoObjective { file: name }));
             }

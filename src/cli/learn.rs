@@ -5,12 +5,12 @@
 //! the flags, compiles the file and reports.
 
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use crate::check::check_source;
+use crate::check::check_source_at;
 use crate::experiment::{
     self, Access, Experiment, MissedObjective, Outcome, Plan, Request, Stored,
 };
@@ -127,7 +127,13 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
                 let stem = file.file_stem().map(|s| s.to_string_lossy().into_owned());
                 PathBuf::from(format!("{}.learn", stem.unwrap_or_else(|| "egc".into())))
             });
-            (dir, read(file)?, None)
+            // The copy in `dir` names its robot files from there.
+            let source = crate::check::rebase_imports(
+                &read(file)?,
+                file.parent().unwrap_or(Path::new("")),
+                &dir,
+            );
+            (dir, source, None)
         }
     };
     let file_name = match (&plan, &args.file) {
@@ -135,7 +141,7 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         (None, Some(f)) => f.display().to_string(),
         (None, None) => unreachable!("clap requires FILE without --resume"),
     };
-    let (program, init_spans) = compile(&file_name, &source)?;
+    let (program, init_spans) = compile(&file_name, &source, &dir)?;
     let fresh = plan.is_none();
     let plan = match plan {
         Some(p) => p,
@@ -266,15 +272,20 @@ pub(super) fn results(outcome: &Outcome, dir: &impl std::fmt::Display) -> String
     text
 }
 
-/// Check and compile `source`; the program and its parameters' INIT spans.
-pub(super) fn compile(file_name: &str, source: &str) -> Result<(Program, Vec<Span>), ExitCode> {
-    let mut checked = check_source(source);
+/// Check and compile `source`, the experiment's copy in `dir`; the program and its
+/// parameters' INIT spans.
+pub(super) fn compile(
+    file_name: &str,
+    source: &str,
+    dir: &Path,
+) -> Result<(Program, Vec<Span>), ExitCode> {
+    let mut checked = check_source_at(source, Some(&dir.join("input.egraph")));
     if checked.has_errors() {
         let style = crate::diag::HumanStyle {
             color: super::common::use_color(),
             width: None,
         };
-        let text = crate::diag::render_human(&checked.diagnostics, file_name, source, style);
+        let text = checked.render_human(file_name, source, style);
         eprint!("{text}");
         eprintln!("error: `{file_name}` has errors; nothing was learned");
         return Err(ExitCode::from(EXIT_ERRORS));

@@ -24,7 +24,7 @@ pub fn run(args: &MergeArgs) -> ExitCode {
 fn run_inner(args: &MergeArgs) -> Result<ExitCode, ExitCode> {
     let dir = &args.dir;
     let Stored { source, plan } = Stored::read(dir).map_err(fail)?;
-    let (program, spans) = compile(&plan.file, &source)?;
+    let (program, spans) = compile(&plan.file, &source, dir)?;
     let runs = plan.runs;
     let exp = Experiment::new(dir.clone(), plan, source, program, spans).map_err(fail)?;
     match exp.merge().map_err(fail)? {
