@@ -120,23 +120,7 @@ fn reference(
         "reference.py failed:\n{}",
         String::from_utf8_lossy(&status.stderr)
     );
-    let mut reader = csv::Reader::from_path(&out).expect("reference.py wrote its CSV");
-    let header = reader
-        .headers()
-        .expect("a header")
-        .iter()
-        .map(String::from)
-        .collect();
-    let rows = reader
-        .records()
-        .map(|r| {
-            r.expect("a row")
-                .iter()
-                .map(|v| v.parse().expect("a number"))
-                .collect()
-        })
-        .collect();
-    Reference { header, rows }
+    read_csv(&out)
 }
 
 /// Writes the torque CSV reference.py reads: `JOINT.u` of every moving joint, one row
