@@ -215,7 +215,10 @@ maximize at Ee: L0.z;
         first.contains("became NaN") || first.contains("became inf"),
         "{first}"
     );
-    assert!(text.contains("torques over that step: u1 -> J1 "), "{text}");
+    assert!(
+        text.contains("torques over that step: u1 -> J1 (hip) "),
+        "{text}"
+    );
     assert!(
         text.contains("e299 Nm") || text.contains("e300 Nm"),
         "{text}"

@@ -8,24 +8,45 @@ use crate::plot::{
 };
 use crate::sim::names::Names;
 use crate::sim::observe::Observation;
-use crate::sim::robot::Robot;
+use crate::sim::robot::{Geometry, Link, Robot};
+use nalgebra::{Matrix3, Vector3};
 
-/// Each link's cylinder axis in the x-z plane as (top end, bottom end), base first [m]
-/// (a link without a cylinder is a point).
+/// Each link as a segment in the x-z plane, (one end, other end), base first [m]: the
+/// axis of its first cylinder or capsule, or the longest side of its first box, through
+/// that shape's centre; a link with none of these (a sphere, or no shape) is a point at
+/// its centre of mass.
 pub fn link_segments(robot: &Robot, obs: &Observation) -> Vec<((f64, f64), (f64, f64))> {
     obs.links
         .iter()
         .zip(&robot.links)
-        .map(|(l, p)| {
-            // The link's axis is its body z axis: the rotation's third column.
-            let half = p.cylinder().map_or(0.0, |c| c.2) / 2.0;
-            let (ax, az) = (l.rot[0][2] * half, l.rot[2][2] * half);
-            (
-                (l.pos[0] + ax, l.pos[2] + az),
-                (l.pos[0] - ax, l.pos[2] - az),
-            )
+        .map(|(l, link)| {
+            let rot = Matrix3::from_fn(|i, j| l.rot[i][j]);
+            let (centre, half) = drawn_axis(link).unwrap_or((link.com, Vector3::zeros()));
+            // The observation places the centre of mass; the shape sits at `centre`.
+            let mid = Vector3::from(l.pos) + rot * (centre - link.com);
+            let h = rot * half;
+            ((mid.x + h.x, mid.z + h.z), (mid.x - h.x, mid.z - h.z))
         })
         .collect()
+}
+
+/// The centre and half-axis (link frame) that stand for a link in the pictures.
+fn drawn_axis(link: &Link) -> Option<(Vector3<f64>, Vector3<f64>)> {
+    link.shapes.iter().find_map(|s| {
+        let half = match s.geometry {
+            Geometry::Cylinder { length, .. } | Geometry::Capsule { length, .. } => {
+                Vector3::new(0.0, 0.0, length / 2.0)
+            }
+            Geometry::Box { size } => {
+                let k = (0..3).max_by(|&a, &b| size[a].total_cmp(&size[b]))?;
+                let mut v = Vector3::zeros();
+                v[k] = size[k] / 2.0;
+                v
+            }
+            Geometry::Sphere { .. } => return None,
+        };
+        Some((s.pose.translation, s.pose.rotation * half))
+    })
 }
 
 /// A port as the pictures name it: `u1 -> J1 (hip)`.

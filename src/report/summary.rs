@@ -120,6 +120,7 @@ pub fn human(file: &Path, program: &Program, episode: &Episode, motion: &Motion)
     .unwrap();
     if let (StopReason::Diverged(_), Some(last)) = (&episode.stop, episode.trajectory.last()) {
         // What drove the state away: the torques held over the step that failed.
+        let names = Names::of(&program.world.robot);
         let torques = g
             .ports
             .iter()
@@ -130,7 +131,7 @@ pub fn human(file: &Path, program: &Program, episode: &Episode, motion: &Motion)
                 } else {
                     format!("{u:.3e}")
                 };
-                format!("{} -> J{} {value} Nm", p.name, p.joint)
+                format!("{} {value} Nm", super::picture::port_label(p, &names))
             })
             .collect::<Vec<_>>()
             .join(", ");
@@ -273,7 +274,7 @@ fn motion_text(out: &mut String, m: &Motion, program: &Program) {
             clean::FLIGHT,
             clean::RISE,
             clean::UPRIGHT,
-            clean::EXTENT,
+            m.extent_needed_cm(),
             clean::PAST_RANGE
         ),
         (None, Some(why)) => writeln!(out, "not a clean hop: {why}"),

@@ -272,64 +272,106 @@ pub fn inverse_dynamics(
     f_ext: &[SpatialVector],
     velocity_terms: bool,
 ) -> DVector<f64> {
-    let n = model.n_links();
-    let nb = model.n_base_dofs();
-    let mut f = vec![SpatialVector::zeros(); n];
-    let mut a = vec![SpatialVector::zeros(); n];
-    a[0] = if model.floating {
-        *base_acc
-    } else {
-        SpatialVector::zeros()
-    };
-    for k in 0..n {
-        if k > 0 {
-            a[k] = a[model.parent[k]];
-            if let Some(d) = model.dof[k] {
-                let s = &kin.s[k];
-                if velocity_terms {
-                    a[k] += cross_motion(&kin.xi[k], s) * dq[d];
+    let mut out = DVector::zeros(model.n_base_dofs() + model.n_joint_dofs());
+    let mut work = Rnea::new(model);
+    let terms = velocity_terms.then_some(VelocityTerms { dq, f_ext });
+    work.run(model, kin, terms, base_acc, qdd, out.as_mut_slice());
+    out
+}
+
+/// The velocity products and external forces of [`inverse_dynamics`].
+#[derive(Clone, Copy)]
+struct VelocityTerms<'a> {
+    dq: &'a [f64],
+    f_ext: &'a [SpatialVector],
+}
+
+/// The link accelerations and forces of one inverse-dynamics pass, allocated once for
+/// all the columns of the mass matrix.
+struct Rnea {
+    a: Vec<SpatialVector>,
+    f: Vec<SpatialVector>,
+}
+
+impl Rnea {
+    fn new(model: &Model) -> Rnea {
+        let n = model.n_links();
+        Rnea {
+            a: vec![SpatialVector::zeros(); n],
+            f: vec![SpatialVector::zeros(); n],
+        }
+    }
+
+    /// [`inverse_dynamics`] into `out` (`[F_0; u]`, every entry written).
+    fn run(
+        &mut self,
+        model: &Model,
+        kin: &Kinematics,
+        terms: Option<VelocityTerms<'_>>,
+        base_acc: &SpatialVector,
+        qdd: &[f64],
+        out: &mut [f64],
+    ) {
+        let n = model.n_links();
+        let nb = model.n_base_dofs();
+        let Rnea { a, f } = self;
+        a[0] = if model.floating {
+            *base_acc
+        } else {
+            SpatialVector::zeros()
+        };
+        for k in 0..n {
+            if k > 0 {
+                a[k] = a[model.parent[k]];
+                if let Some(d) = model.dof[k] {
+                    let s = &kin.s[k];
+                    if let Some(t) = terms {
+                        a[k] += cross_motion(&kin.xi[k], s) * t.dq[d];
+                    }
+                    a[k] += s * qdd[d];
                 }
-                a[k] += s * qdd[d];
+            }
+            f[k] = kin.inertia[k] * a[k];
+            if let Some(t) = terms {
+                f[k] += cross_force(&kin.xi[k], &(kin.inertia[k] * kin.xi[k])) - t.f_ext[k];
             }
         }
-        f[k] = kin.inertia[k] * a[k];
-        if velocity_terms {
-            f[k] += cross_force(&kin.xi[k], &(kin.inertia[k] * kin.xi[k])) - f_ext[k];
+        out.fill(0.0);
+        for k in (1..n).rev() {
+            if let Some(d) = model.dof[k] {
+                // eq. E.11: u_j = s_jᵀ F_j + μ_j q̈_j, F_j carrying everything below J_j.
+                out[nb + d] = kin.s[k].dot(&f[k]) + model.armature[d] * qdd[d];
+            }
+            let fk = f[k];
+            f[model.parent[k]] += fk;
+        }
+        if model.floating {
+            out[..6].copy_from_slice(f[0].as_slice());
         }
     }
-    let mut out = DVector::zeros(nb + model.n_joint_dofs());
-    for k in (1..n).rev() {
-        if let Some(d) = model.dof[k] {
-            // eq. E.11: u_j = s_jᵀ F_j + μ_j q̈_j, F_j carrying everything below J_j.
-            out[nb + d] = kin.s[k].dot(&f[k]) + model.armature[d] * qdd[d];
-        }
-        let fk = f[k];
-        f[model.parent[k]] += fk;
-    }
-    if model.floating {
-        out.rows_mut(0, 6).copy_from(&f[0]);
-    }
-    out
 }
 
 /// The joint-space mass matrix H, column by column from inverse dynamics with unit
 /// accelerations (the unit vector method).
 pub fn mass_matrix(model: &Model, kin: &Kinematics) -> DMatrix<f64> {
-    let n = model.n_links();
     let (nb, nj) = (model.n_base_dofs(), model.n_joint_dofs());
-    let zero_f = vec![SpatialVector::zeros(); n];
-    let zero_dq = vec![0.0; nj];
-    let mut h = DMatrix::zeros(nb + nj, nb + nj);
-    for i in 0..nb + nj {
+    let size = nb + nj;
+    let mut h = DMatrix::zeros(size, size);
+    let mut work = Rnea::new(model);
+    let mut qdd = vec![0.0; nj];
+    for i in 0..size {
         let mut base = SpatialVector::zeros();
-        let mut qdd = vec![0.0; nj];
         if i < nb {
             base[i] = 1.0;
         } else {
             qdd[i - nb] = 1.0;
         }
-        let col = inverse_dynamics(model, kin, &zero_dq, &base, &qdd, &zero_f, false);
-        h.set_column(i, &col);
+        // A DMatrix is stored column by column.
+        let column = &mut h.as_mut_slice()[i * size..(i + 1) * size];
+        work.run(model, kin, None, &base, &qdd, column);
+        if i >= nb {
+            qdd[i - nb] = 0.0;
+        }
     }
     h
 }
@@ -345,18 +387,19 @@ pub fn unit_vector(
     tau: &[f64],
     f_ext: &[SpatialVector],
 ) -> Option<DVector<f64>> {
-    let nj = model.n_joint_dofs();
-    let nb = model.n_base_dofs();
-    let bias = inverse_dynamics(
+    let (nb, nj) = (model.n_base_dofs(), model.n_joint_dofs());
+    let mut rhs = DVector::zeros(nb + nj);
+    let terms = VelocityTerms { dq, f_ext };
+    let zero = vec![0.0; nj];
+    Rnea::new(model).run(
         model,
         kin,
-        dq,
+        Some(terms),
         &SpatialVector::zeros(),
-        &vec![0.0; nj],
-        f_ext,
-        true,
+        &zero,
+        rhs.as_mut_slice(),
     );
-    let mut rhs = -bias;
+    rhs.neg_mut();
     for j in 0..nj {
         rhs[nb + j] += tau[j];
     }

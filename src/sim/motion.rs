@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::kinematics::initial_observation;
 use super::observe::Observation;
 use super::world::World;
 
@@ -13,10 +14,11 @@ pub mod clean {
     pub const FLIGHT: f64 = 0.3;
     /// Least rise of the centre of mass above its take-off height [m].
     pub const RISE: f64 = 0.1;
-    /// Least `L0.R33` at the apex (the trunk within about 26° of upright).
+    /// Least `R33` of the root link at the apex (the trunk within about 26° of upright).
     pub const UPRIGHT: f64 = 0.9;
-    /// Least vertical span from the top of L0 to the tip of L3 at the apex [m].
-    pub const EXTENT: f64 = 1.5;
+    /// Least vertical span of the body at the apex ([`super::extent`]), as a share of
+    /// its span with every joint at zero: the hopper's 1.5 m of 2.05 m.
+    pub const EXTENT_SHARE: f64 = 1.5 / 2.05;
     /// Largest excursion of a joint past its range at any time [rad].
     pub const PAST_RANGE: f64 = 0.3;
 }
@@ -72,6 +74,12 @@ pub struct Motion {
     pub excursions: Vec<Excursion>,
     /// The first flight that makes the motion a clean hop, by [`clean`]'s criteria.
     pub clean_hop: Option<usize>,
+    /// The least span at the apex for this robot [m] ([`clean::EXTENT_SHARE`]).
+    #[serde(skip)]
+    pub extent_needed: f64,
+    /// The root link's name, for the shortfall's words.
+    #[serde(skip)]
+    root: String,
 }
 
 /// z of the root's top end minus z of the last link's tip: each link's cylinder axis is
@@ -84,6 +92,19 @@ pub fn extent(world: &World, obs: &Observation) -> f64 {
         l.pos[2] + sign * l.rot[2][2] * length / 2.0
     };
     end(0, 1.0) - end(obs.links.len() - 1, -1.0)
+}
+
+/// [`extent`] with every moving joint at zero: the robot stretched out.
+pub fn straight_extent(world: &World) -> f64 {
+    let mut robot = (*world.robot).clone();
+    for j in robot.joints.iter_mut().filter(|j| j.moves()) {
+        j.q0 = Some(0.0);
+    }
+    let straight = World {
+        robot: std::sync::Arc::new(robot),
+        ..world.clone()
+    };
+    extent(&straight, &initial_observation(&straight))
 }
 
 impl Motion {
@@ -173,19 +194,27 @@ impl Motion {
             });
         }
         let joints_fine = excursions.iter().all(|e| e.past <= clean::PAST_RANGE);
+        let extent_needed = clean::EXTENT_SHARE * straight_extent(world);
         let clean_hop = flights.iter().position(|f| {
             joints_fine
                 && f.duration >= clean::FLIGHT
                 && f.apex.rise >= clean::RISE
                 && f.apex.r33 >= clean::UPRIGHT
-                && f.apex.extent >= clean::EXTENT
+                && f.apex.extent >= extent_needed
         });
         Motion {
             flights,
             contacts,
             excursions,
             clean_hop,
+            extent_needed,
+            root: robot.links[0].name.clone(),
         }
+    }
+
+    /// [`Motion::extent_needed`] to the centimetre, as the summaries print it (`1.5`).
+    pub fn extent_needed_cm(&self) -> f64 {
+        (self.extent_needed * 100.0).round() / 100.0
     }
 
     /// The flight that says what the motion is: the clean hop, else the longest flight.
@@ -234,17 +263,18 @@ impl Motion {
         }
         if f.apex.r33 < clean::UPRIGHT {
             why.push(format!(
-                "the trunk tilts {:.0}° at the apex (L0.R33 {:.3}, at least {})",
+                "the trunk tilts {:.0}° at the apex ({}.R33 {:.3}, at least {})",
                 f.apex.tilt_deg,
+                self.root,
                 f.apex.r33,
                 clean::UPRIGHT
             ));
         }
-        if f.apex.extent < clean::EXTENT {
+        if f.apex.extent < self.extent_needed {
             why.push(format!(
                 "the body spans {:.2} m at the apex (at least {})",
                 f.apex.extent,
-                clean::EXTENT
+                self.extent_needed_cm()
             ));
         }
         Some(why.join("; "))
@@ -263,6 +293,16 @@ mod tests {
         let o = initial_observation(&w);
         let expect = 0.25 + 0.7 + 1.1 * (std::f64::consts::PI / 15.0).cos();
         assert!((extent(&w, &o) - expect).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_span_a_clean_hop_needs_is_the_hoppers_1_5_m() {
+        // Stretched out, the hopper spans its four links: 0.25 + 0.7 + 0.7 + 0.4 m.
+        let w = World::default();
+        assert!((straight_extent(&w) - 2.05).abs() < 1e-12);
+        let m = Motion::of(&w, std::iter::empty());
+        assert!((m.extent_needed - 1.5).abs() < 1e-12);
+        assert_eq!(m.extent_needed_cm(), 1.5);
     }
 
     #[test]
