@@ -91,6 +91,27 @@ fn a_misspelt_reference_is_one_error() {
     assert_eq!(codes(&found), ["EG101"]);
 }
 
+/// Comparing two conditions is one mistake, whatever the operator: one EG110 on the
+/// comparison, none more where a chain repeats it.
+#[test]
+fn a_comparison_of_two_conditions_is_one_error() {
+    for to in [
+        "contact(L3) == true",
+        "contact(L3) != false",
+        "false == contact(L3)",
+        "contact(L3) >= contact()",
+        "(L3.z < 0.1) == contact(L3)",
+        "contact(L3) == true == true",
+    ] {
+        let found = errors(&hop_with("when contact(L3);", &format!("when {to};")));
+        assert_eq!(codes(&found), ["EG110"], "{to}");
+        assert!(
+            found[0].message.contains("both sides are conditions"),
+            "{to}"
+        );
+    }
+}
+
 /// An edge left out for an error does not make what it places unreachable.
 #[test]
 fn an_edge_rejected_for_its_form_is_one_error() {

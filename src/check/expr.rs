@@ -118,6 +118,78 @@ const AGGREGATES: &[(&str, AggKind, Ty)] = &[
     ("min_ever", AggKind::MinEver, Ty::Real),
 ];
 
+/// What `op` lowers to, the type of its operands, and the type of its result.
+fn signature(op: BinaryOp) -> (BinOp, Ty, Ty) {
+    match op {
+        BinaryOp::Or => (BinOp::Or, Ty::Bool, Ty::Bool),
+        BinaryOp::And => (BinOp::And, Ty::Bool, Ty::Bool),
+        // Comparisons take numbers (language.md), so `a == b == c` and
+        // `(x > 0) == (y > 0)` are type errors: a condition is combined with `&&`,
+        // `||` and `!`.
+        BinaryOp::Eq => (BinOp::Eq, Ty::Real, Ty::Bool),
+        BinaryOp::Ne => (BinOp::Ne, Ty::Real, Ty::Bool),
+        BinaryOp::Lt => (BinOp::Lt, Ty::Real, Ty::Bool),
+        BinaryOp::Le => (BinOp::Le, Ty::Real, Ty::Bool),
+        BinaryOp::Gt => (BinOp::Gt, Ty::Real, Ty::Bool),
+        BinaryOp::Ge => (BinOp::Ge, Ty::Real, Ty::Bool),
+        BinaryOp::Add => (BinOp::Add, Ty::Real, Ty::Real),
+        BinaryOp::Sub => (BinOp::Sub, Ty::Real, Ty::Real),
+        BinaryOp::Mul => (BinOp::Mul, Ty::Real, Ty::Real),
+        BinaryOp::Div => (BinOp::Div, Ty::Real, Ty::Real),
+        BinaryOp::Pow => (BinOp::Pow, Ty::Real, Ty::Real),
+    }
+}
+
+/// The type `e` has as written, whatever errors lowering it finds (`None`: a call of
+/// an unknown function). The same types as [`Lowerer::lower`] gives.
+fn written_type(e: &ast::Expr) -> Option<Ty> {
+    match &e.kind {
+        ExprKind::Number(_) | ExprKind::Name(_) | ExprKind::Learn { .. } => Some(Ty::Real),
+        ExprKind::Bool(_) => Some(Ty::Bool),
+        ExprKind::Paren(inner) => written_type(inner),
+        ExprKind::Unary(UnaryOp::Neg, _) => Some(Ty::Real),
+        ExprKind::Unary(UnaryOp::Not, _) => Some(Ty::Bool),
+        ExprKind::Binary(op, _, _) => Some(signature(*op).2),
+        ExprKind::Call(f, _) => match f.name.as_str() {
+            "contact" => Some(Ty::Bool),
+            name => match AGGREGATES.iter().find(|(n, _, _)| *n == name) {
+                Some(&(_, _, ty)) => Some(ty),
+                None => FUNCTIONS.contains(&name).then_some(Ty::Real),
+            },
+        },
+    }
+}
+
+/// The literal `true` or `false` that `e` is, parentheses aside.
+fn bool_literal(e: &ast::Expr) -> Option<bool> {
+    match &e.kind {
+        ExprKind::Bool(b) => Some(*b),
+        ExprKind::Paren(inner) => bool_literal(inner),
+        _ => None,
+    }
+}
+
+/// How to write `a == b` or `a != b` of two conditions without comparing them.
+fn equality_help(op: BinaryOp, a: &ast::Expr, b: &ast::Expr) -> String {
+    let sym = op.symbol();
+    let written = match (bool_literal(a), bool_literal(b)) {
+        (_, Some(lit)) => Some((format!("`{sym} {lit}`"), lit)),
+        (Some(lit), None) => Some((format!("`{lit} {sym}`"), lit)),
+        (None, None) => None,
+    };
+    match written {
+        // `c == true`, `c != false`: the condition itself.
+        Some((part, lit)) if lit == (op == BinaryOp::Eq) => {
+            format!("a condition holds or not by itself: drop {part} and write the condition alone")
+        }
+        Some((part, _)) => {
+            format!("a condition holds or not by itself: drop {part} and write `!` before the condition")
+        }
+        None if op == BinaryOp::Eq => "conditions are combined with `&&`, `||` and `!`: both or neither is `(a && b) || (!a && !b)`".to_string(),
+        None => "conditions are combined with `&&`, `||` and `!`: exactly one is `(a && !b) || (!a && b)`".to_string(),
+    }
+}
+
 /// Lowers expressions, reporting every problem into `diagnostics`.
 pub struct Lowerer<'a> {
     pub diagnostics: &'a mut Vec<Diagnostic>,
@@ -223,7 +295,7 @@ impl<'a> Lowerer<'a> {
                 let x = self.operand(a, Ty::Bool, rule, "!")?;
                 Some((Expr::Not(Box::new(x)), Ty::Bool))
             }
-            ExprKind::Binary(op, a, b) => self.binary(*op, a, b, rule),
+            ExprKind::Binary(op, a, b) => self.binary(*op, a, b, e.span, rule),
             ExprKind::Call(f, args) => self.call(f, args, e.span, rule),
             ExprKind::Learn { init, lo, hi } => self.learn(e.span, init, lo, hi, rule),
         }
@@ -234,36 +306,82 @@ impl<'a> Lowerer<'a> {
         op: BinaryOp,
         a: &ast::Expr,
         b: &ast::Expr,
+        span: Span,
         rule: &LearnRule,
     ) -> Option<(Expr, Ty)> {
-        let sym = op.symbol();
-        let (bop, operand_ty, result_ty) = match op {
-            BinaryOp::Or => (BinOp::Or, Ty::Bool, Ty::Bool),
-            BinaryOp::And => (BinOp::And, Ty::Bool, Ty::Bool),
-            // Comparisons take numbers (language.md), so `a == b == c` and
-            // `(x > 0) == (y > 0)` are type errors: a condition is combined with `&&`,
-            // `||` and `!`.
-            BinaryOp::Eq => (BinOp::Eq, Ty::Real, Ty::Bool),
-            BinaryOp::Ne => (BinOp::Ne, Ty::Real, Ty::Bool),
-            BinaryOp::Lt => (BinOp::Lt, Ty::Real, Ty::Bool),
-            BinaryOp::Le => (BinOp::Le, Ty::Real, Ty::Bool),
-            BinaryOp::Gt => (BinOp::Gt, Ty::Real, Ty::Bool),
-            BinaryOp::Ge => (BinOp::Ge, Ty::Real, Ty::Bool),
-            BinaryOp::Add => (BinOp::Add, Ty::Real, Ty::Real),
-            BinaryOp::Sub => (BinOp::Sub, Ty::Real, Ty::Real),
-            BinaryOp::Mul => (BinOp::Mul, Ty::Real, Ty::Real),
-            BinaryOp::Div => (BinOp::Div, Ty::Real, Ty::Real),
-            BinaryOp::Pow => (BinOp::Pow, Ty::Real, Ty::Real),
+        let (bop, operand_ty, result_ty) = signature(op);
+        let x = self.lower(a, rule);
+        let y = self.lower(b, rule);
+        // The type of each side as written, also where lowering it failed.
+        let wrong = |lowered: &Option<(Expr, Ty)>, e: &ast::Expr| {
+            lowered
+                .as_ref()
+                .map(|&(_, t)| t)
+                .or_else(|| written_type(e))
+                .is_some_and(|t| t != operand_ty)
         };
-        let x = self.operand(a, operand_ty, rule, sym);
-        let y = self.operand(b, operand_ty, rule, sym);
-        let x = (x?, y?);
+        let (wrong_x, wrong_y) = (wrong(&x, a), wrong(&y, b));
+        if wrong_x && wrong_y {
+            // One mistake (`contact(L3) == true`, `L0.vz && t`), one message on the
+            // whole. A side that failed to lower has said its own, of the same kind
+            // (the inner `==` of `c == true == false`): nothing more.
+            if x.is_some() && y.is_some() {
+                self.both_sides_wrong(op, a, b, span, operand_ty);
+            }
+            return None;
+        }
+        let sym = op.symbol();
+        for (wrong, lowered, e) in [(wrong_x, &x, a), (wrong_y, &y, b)] {
+            if let (true, Some((_, t))) = (wrong, lowered) {
+                self.mismatch(e.span, operand_ty, *t, &format!("an operand of `{sym}`"));
+            }
+        }
+        if wrong_x || wrong_y {
+            return None;
+        }
+        let ((x, _), (y, _)) = (x?, y?);
         // Fold constants so `pi / 2` and `-0.1 * 2` stay plain numbers.
-        let folded = Expr::Bin(bop, Box::new(x.0), Box::new(x.1));
+        let folded = Expr::Bin(bop, Box::new(x), Box::new(y));
         if is_constant(&folded) && result_ty == Ty::Real {
             return Some((Expr::Const(eval_constant(&folded)), result_ty));
         }
         Some((folded, result_ty))
+    }
+
+    /// Both operands of `op` are of the type it does not take.
+    fn both_sides_wrong(
+        &mut self,
+        op: BinaryOp,
+        a: &ast::Expr,
+        b: &ast::Expr,
+        span: Span,
+        want: Ty,
+    ) {
+        let sym = op.symbol();
+        let (message, label, help) = match (want, op) {
+            (Ty::Bool, _) => (
+                format!("`{sym}` combines conditions; both sides are numbers"),
+                "two numbers",
+                "compare the values, e.g. `L0.vz <= 0`".to_string(),
+            ),
+            (Ty::Real, BinaryOp::Eq | BinaryOp::Ne) => (
+                format!("`{sym}` compares numbers; both sides are conditions"),
+                "two conditions",
+                equality_help(op, a, b),
+            ),
+            (Ty::Real, BinaryOp::Lt | BinaryOp::Le | BinaryOp::Gt | BinaryOp::Ge) => (
+                format!("`{sym}` compares numbers; both sides are conditions"),
+                "two conditions",
+                "conditions have no order: combine them with `&&`, `||` and `!`".to_string(),
+            ),
+            (Ty::Real, _) => (
+                format!("`{sym}` takes numbers; both sides are conditions"),
+                "two conditions",
+                "a condition has no numeric value; `if(c, 1, 0)` is 1 where `c` holds and 0 elsewhere".to_string(),
+            ),
+        };
+        self.diagnostics
+            .push(Diagnostic::error(codes::TYPE_MISMATCH, message, span, label).with_help(help));
     }
 
     fn name(&mut self, parts: &[ast::Ident], span: Span) -> Option<Expr> {
