@@ -91,6 +91,25 @@ fn a_misspelt_reference_is_one_error() {
     assert_eq!(codes(&found), ["EG101"]);
 }
 
+/// A misspelt to-point is one error too, wherever it stands: what the edge was meant to
+/// reach (the name "did you mean" offers) is not also unreachable.
+#[test]
+fn a_misspelt_to_point_is_one_error() {
+    for (from, to, code) in [
+        ("E1 -> E2;", "E1 -> e2;", "EG101"),
+        ("E2 -> Ea predict", "E2 -> EA predict", "EG101"),
+        ("E1 -> C11.peak by", "E1 -> C1l.peak by", "EG101"),
+        ("C12.end -> C13.start", "C12.end -> Cl3.start", "EG101"),
+        ("E1 -> C11.peak by", "E1 -> C11.paek by", "EG103"),
+        ("E1 -> C11.peak by", "E1 -> C11 by", "EG104"),
+        // In a statement that does not parse, the syntax error alone.
+        ("E1 -> C21.peak by", "E1 -> C2l.peak by by", "EG100"),
+    ] {
+        let found = errors(&hop_with(from, to));
+        assert_eq!(codes(&found), [code], "{to}");
+    }
+}
+
 /// Comparing two conditions is one mistake, whatever the operator: one EG110 on the
 /// comparison, none more where a chain repeats it.
 #[test]
@@ -110,6 +129,16 @@ fn a_comparison_of_two_conditions_is_one_error() {
             "{to}"
         );
     }
+}
+
+/// A control node that does not parse may be written `on` any port: no port is unused
+/// (EG200) for it.
+#[test]
+fn a_broken_control_node_leaves_the_ports_alone() {
+    let source = "world hopper { }\nport u1 -> J1;\nstart Es;\nend Ee when t > 1;\nEs -> Ee;\n\
+                  control C1 on u1 = bell(width_b: 0.1, width_f: 0.1, peak: 1 +);\n\
+                  Es -> C1.start;\nmaximize at Ee: height;\n";
+    assert_eq!(codes(&check_source(source).diagnostics), ["EG100"]);
 }
 
 /// An edge left out for an error does not make what it places unreachable.

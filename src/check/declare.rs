@@ -145,6 +145,7 @@ impl Checker {
                         .or_insert((NodeRef::Unknown, declared.name.span));
                     self.unknown_start |= kind == DeclKind::Start;
                     self.unknown_end |= kind == DeclKind::End;
+                    self.unknown_control |= kind == DeclKind::Control;
                 }
             }
         }
@@ -272,7 +273,8 @@ impl Checker {
                     by_joint.insert(j, i);
                 }
             }
-            if !p.used {
+            // A control node that did not parse may well be written `on` this port.
+            if !p.used && !self.unknown_control {
                 found.push(
                     Diagnostic::warning(
                         codes::UNUSED_PORT,

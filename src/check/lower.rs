@@ -287,11 +287,12 @@ impl Checker {
     }
 
     /// The to-point of every edge statement that did not parse is excused from
-    /// reachability, as is that of an edge left out for an error.
+    /// reachability, as is that of an edge left out for an error (a misspelt to-point
+    /// included: the one it was meant to name).
     pub(super) fn excuse_broken_edges(&mut self, file: &ast::File) {
         for e in &file.errors {
             if let Some(ast::Salvaged::EdgeTo(to)) = e.salvaged.as_deref()
-                && let Some(p) = self.quiet_point(to)
+                && let Some(p) = self.meant_point(to)
             {
                 self.excused.push(p);
             }
@@ -329,7 +330,7 @@ impl Checker {
             )
         });
         let (Some(from), Some(to)) = (from, to) else {
-            self.excused.extend(to);
+            self.excused.extend(to.or_else(|| self.meant_point(&e.to)));
             return;
         };
         if !self.edge_fits(e, &name, from, to, is_ee) {

@@ -325,6 +325,9 @@ struct Checker {
     /// Start and end nodes declared by statements that did not parse.
     unknown_start: bool,
     unknown_end: bool,
+    /// A control node was declared by a statement that did not parse (its port is
+    /// unknown).
+    unknown_control: bool,
     /// To-points of edges left out of the graph because of an error: reachability
     /// counts them as reached, so that one error is not followed by an EG001 for
     /// everything behind it.

@@ -26,7 +26,7 @@ impl Checker {
         }
         let help = suggest::help(
             &name.name,
-            self.nodes.keys().map(String::as_str),
+            self.node_names(),
             Otherwise::Say("declare it with `event`, `start`, `end` or `control`".into()),
         );
         self.push(
@@ -103,16 +103,30 @@ impl Checker {
         }
     }
 
-    /// The point `r` names, if it names one; nothing is reported.
-    pub(super) fn quiet_point(&self, r: &ast::PointRef) -> Option<PointId> {
-        match (self.nodes.get(&r.node.name)?.0, &r.point) {
-            (NodeRef::Event(e), None) => Some(self.events[e].point),
-            (NodeRef::Control(c), Some(p)) => {
-                let names = self.controls[c].kind?.point_names();
-                let i = names.iter().position(|n| *n == p.name)?;
-                Some(self.controls[c].points[i])
+    /// The declared node names, in order (so that "did you mean" picks the same one
+    /// on every run).
+    fn node_names(&self) -> Vec<&str> {
+        let mut names: Vec<&str> = self.nodes.keys().map(String::as_str).collect();
+        names.sort_unstable();
+        names
+    }
+
+    /// A point of the node `r` names, or of the node "did you mean" suggests for it,
+    /// nothing reported: what an edge end that did not resolve was meant to reach.
+    /// Reachability reaches a control node through any of its points, so the first
+    /// one stands for a misspelt point.
+    pub(super) fn meant_point(&self, r: &ast::PointRef) -> Option<PointId> {
+        let node = match self.nodes.get(&r.node.name) {
+            Some(&(node, _)) => node,
+            None => {
+                let meant = suggest::closest(&r.node.name, self.node_names())?;
+                self.nodes[meant].0
             }
-            _ => None,
+        };
+        match node {
+            NodeRef::Event(e) => Some(self.events[e].point),
+            NodeRef::Control(c) => self.controls[c].points.first().copied(),
+            NodeRef::Unknown => None,
         }
     }
 
