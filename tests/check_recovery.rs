@@ -73,6 +73,7 @@ fn every_broken_statement_is_one_error() {
             "control C11 \"hip bend\" on u1 = bell((",
         ),
         ("E1 -> E2;", "E1 -> E2 by;"),
+        ("E1 -> E2;", "E1 -> E2"),
         ("Es -> E1 predict", "Es -> E1 predict predict"),
         ("C12.end -> C13.start by", "C12.end -> C13.start by by"),
     ] {
@@ -89,6 +90,31 @@ fn a_misspelt_reference_is_one_error() {
         "E7 -> C11.peak by learn -0.10",
     ));
     assert_eq!(codes(&found), ["EG101"]);
+}
+
+/// A stray bracket breaks its own statement only: the scan for the statement's end
+/// stops at the line that starts the next one, an edge or a block entry included.
+#[test]
+fn a_stray_bracket_is_one_error() {
+    for (from, to) in [
+        (
+            "event E1 \"landing\" when contact(L3);",
+            "event E1 \"landing\" when contact(L3) [;",
+        ),
+        ("E1 -> E2;", "E1 -> E2 [;"),
+        ("E1 -> E2;", "E1 -> E2 (;"),
+        ("Es -> E1 predict (sqrt", "Es -> E1 predict [(sqrt"),
+        ("E1 -> C11.peak by learn", "E1 -> C11.peak by [learn"),
+        (
+            "E2 -> C34.start by learn 0.05 in [0, 0.50];",
+            "E2 -> C34.start by learn 0.05 in [0, 0.50;",
+        ),
+        ("    J3.stiffness = 10000;", "    J3.stiffness = [10000;"),
+        ("    J1.stiffness = 10000;", "    J1.stiffness = (10000;"),
+    ] {
+        let found = errors(&hop_with(from, to));
+        assert_eq!(codes(&found), ["EG100"], "{to}");
+    }
 }
 
 /// A misspelt to-point is one error too, wherever it stands: what the edge was meant to

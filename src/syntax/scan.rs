@@ -166,23 +166,78 @@ fn statement_keyword_at(bytes: &[u8], i: usize) -> bool {
     }
 }
 
+/// Whether an edge (`NAME ->` or `NAME.MEMBER ->`) starts at `i` (the caller knows it
+/// begins a line). No expression has `->` in it, so such a line is always a statement
+/// of its own.
+fn edge_at(bytes: &[u8], i: usize) -> bool {
+    let word_end = |from: usize| {
+        bytes[from..]
+            .iter()
+            .position(|&b| !is_ident_byte(b))
+            .map_or(bytes.len(), |n| from + n)
+    };
+    let mut j = word_end(i);
+    if bytes.get(j) == Some(&b'.') && bytes.get(j + 1).copied().is_some_and(is_ident_byte) {
+        j = word_end(j + 1);
+    }
+    while j < bytes.len() && matches!(bytes[j], b' ' | b'\t') {
+        j += 1;
+    }
+    bytes[j..].starts_with(b"->")
+}
+
+/// Whether a block entry starts at `i` (the caller knows it begins a line): `KEY =`,
+/// `link NAME` or `joint NAME`. No expression has a lone `=` or two names in a row, so
+/// such a line never goes on an entry.
+fn entry_at(bytes: &[u8], i: usize) -> bool {
+    let word_end = |from: usize| {
+        bytes[from..]
+            .iter()
+            .position(|&b| !is_ident_byte(b))
+            .map_or(bytes.len(), |n| from + n)
+    };
+    let blanks_from = |mut j: usize| {
+        while j < bytes.len() && matches!(bytes[j], b' ' | b'\t') {
+            j += 1;
+        }
+        j
+    };
+    let first = word_end(i);
+    if matches!(&bytes[i..first], b"link" | b"joint") {
+        let j = blanks_from(first);
+        if j > first && bytes.get(j).copied().is_some_and(is_ident_byte) {
+            return true;
+        }
+    }
+    let mut j = first;
+    while bytes.get(j) == Some(&b'.') && bytes.get(j + 1).copied().is_some_and(is_ident_byte) {
+        j = word_end(j + 1);
+    }
+    let j = blanks_from(j);
+    bytes.get(j) == Some(&b'=') && bytes.get(j + 1) != Some(&b'=')
+}
+
 /// Where the statement starting at `start` ends: after the first `;` outside brackets,
 /// after the `}` that closes its block, or before a line that starts another statement.
+/// A line that starts a statement ends it even inside an unclosed `(` or `[`, so that
+/// a stray bracket loses only its own statement.
 pub(crate) fn statement_extent(source: &str, start: usize) -> Extent {
     extent(source, start, false)
 }
 
 /// Where the block entry starting at `start` ends: as a statement, but before the `}`
-/// that closes the enclosing block.
+/// that closes the enclosing block or a line that starts another entry.
 pub(crate) fn entry_extent(source: &str, start: usize) -> Extent {
     extent(source, start, true)
 }
 
-/// Whether a statement keyword begins at `i`: where a broken block entry gives up,
-/// and where an unclosed block ends.
+/// Whether a statement keyword or an edge begins at `i`: where a broken block entry
+/// gives up, and where an unclosed block ends.
 pub(crate) fn starts_statement(source: &str, i: usize) -> bool {
     let bytes = source.as_bytes();
-    i < bytes.len() && (i == 0 || !is_ident_byte(bytes[i - 1])) && statement_keyword_at(bytes, i)
+    i < bytes.len()
+        && (i == 0 || !is_ident_byte(bytes[i - 1]))
+        && (statement_keyword_at(bytes, i) || is_ident_byte(bytes[i]) && edge_at(bytes, i))
 }
 
 fn extent(source: &str, start: usize, in_block: bool) -> Extent {
@@ -199,6 +254,10 @@ fn extent(source: &str, start: usize, in_block: bool) -> Extent {
     // `learn`s whose `in` has not come yet. A member (`x.in`) is no keyword, and no
     // `learn` expression spans a `;`.
     let mut open_learns = 0usize;
+    // A port has an arrow of its own, which may start a line (`port u1` then
+    // `u1 -> J1;` is no edge).
+    let is_port = bytes[start..].starts_with(b"port")
+        && !bytes.get(start + 4).copied().is_some_and(is_ident_byte);
     let mut i = start;
     // Only blanks since the last line break (the statement's own first line never
     // counts: it starts with the statement).
@@ -212,7 +271,14 @@ fn extent(source: &str, start: usize, in_block: bool) -> Extent {
         }
         if line_blank && !matches!(b, b' ' | b'\t') {
             line_blank = false;
-            if is_ident_byte(b) && statement_keyword_at(bytes, i) {
+            // Inside a block a line may go on an entry (`joint J1:` then `L0 -> L1
+            // (...)`): no edge starts there, but another entry may.
+            let starts = if in_block {
+                entry_at(bytes, i)
+            } else {
+                !is_port && !stack.contains(&b'{') && edge_at(bytes, i)
+            };
+            if is_ident_byte(b) && (statement_keyword_at(bytes, i) || starts) {
                 out.end = i;
                 return out;
             }
@@ -349,6 +415,32 @@ mod tests {
         assert!(!starts_statement("a export", 4));
         assert!(starts_statement("learn {", 0));
         assert!(!starts_statement("learn 1", 0));
+    }
+
+    /// An unclosed bracket does not carry a statement past the line that starts the
+    /// next one, an edge included; an entry ends before the next entry's line.
+    #[test]
+    fn a_stray_bracket_ends_at_the_next_statement() {
+        let src = "E1 -> E2 [;\nE2 -> Ea;";
+        assert_eq!(statement_extent(src, 0).end, 12);
+        let src = "E1 -> C1.peak by (1;\n  C1.end -> C2.start;";
+        assert_eq!(statement_extent(src, 0).end, 23);
+        let src = "r = [0, 1;\n  dt = 1;\n}";
+        assert_eq!(entry_extent(src, 0).end, 13);
+        let src = "link L0 (mass: [1;\n  link L1 (mass: 1);";
+        assert_eq!(entry_extent(src, 0).end, 21);
+        // A line going on the statement or entry does not end it: an arrow inside a
+        // block, a comparison, a name alone.
+        let src = "robot r {\n  joint J1:\n    L0 -> L1 (axis: [0, 1, 0]);\n}";
+        assert_eq!(statement_extent(src, 0).end, src.len());
+        let src = "joint J1:\n  L0 -> L1 (axis: [0, 1, 0]);";
+        assert_eq!(entry_extent(src, 0).end, src.len());
+        let src = "r = f(1,\n  b == 1);";
+        assert_eq!(entry_extent(src, 0).end, src.len());
+        let src = "maximize: (1 +\n  height);";
+        assert_eq!(statement_extent(src, 0).end, src.len());
+        let src = "port\nu1 -> J1;";
+        assert_eq!(statement_extent(src, 0).end, src.len());
     }
 
     #[test]
