@@ -1,6 +1,7 @@
 //! What the commands do to the files and streams they are given: a FIFO or a device is
 //! written into, a symbolic link stays a link, `fmt` keeps a file's permissions and hard
-//! links, a closed pipe ends a command quietly and a full disk is exit 2.
+//! links, a closed pipe ends a command quietly, a full disk is exit 2, and a file that
+//! is not UTF-8 is refused alike by every command.
 
 #![cfg(unix)]
 
@@ -157,4 +158,50 @@ fn a_full_disk_is_exit_2_with_a_message() {
     assert!(stderr.contains("cannot write `/dev/full`"), "{stderr}");
     // The device is still a device.
     assert!(!std::fs::metadata(full).unwrap().is_file());
+}
+
+/// Every command that reads an `.egraph` file reads it the one way: a file that is not
+/// UTF-8 is refused, exit 2, with the position of its first invalid byte.
+#[test]
+fn every_command_names_the_first_byte_that_is_not_utf8() {
+    let dir = tempfile::tempdir().unwrap();
+    let latin1 = dir.path().join("latin1.egraph");
+    // `start Es;\n// caf` is 16 bytes: the invalid one is at byte 16.
+    let bytes = b"start Es;\n// caf\xe9\n";
+    std::fs::write(&latin1, bytes).unwrap();
+    let want = format!(
+        "error: cannot read `{}`: invalid UTF-8 at byte 16",
+        latin1.display()
+    );
+    for args in [
+        &["check"][..],
+        &["graph"][..],
+        &["graph", "--format", "svg"][..],
+        &["simulate"][..],
+        &["fmt"][..],
+        &["fmt", "--check"][..],
+    ] {
+        let out = egc().args(args).arg(&latin1).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(&want), "{args:?}: {stderr}");
+    }
+    // Standard input, where a command reads it.
+    for args in [&["check", "-"][..], &["fmt"][..]] {
+        let mut child = egc()
+            .args(args)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::io::Write::write_all(&mut child.stdin.take().unwrap(), bytes).unwrap();
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("invalid UTF-8 at byte 16"),
+            "{args:?}: {stderr}"
+        );
+    }
 }

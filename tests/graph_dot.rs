@@ -343,3 +343,24 @@ fn out_writes_the_dot_file() {
         dot_of(path)
     );
 }
+
+/// A robot is imported from beside the file, wherever `egc graph` runs (as `egc check`
+/// reads it).
+#[test]
+fn imports_are_read_from_the_files_directory() {
+    let elsewhere = tempfile::tempdir().expect("temp dir");
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/robots/monopod.egraph");
+    let out = Command::cargo_bin("egc")
+        .expect("binary")
+        .arg("graph")
+        .arg(&file)
+        .current_dir(elsewhere.path())
+        .output()
+        .expect("runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(
+        String::from_utf8_lossy(&out.stdout).starts_with("digraph \"monopod\""),
+        "{err}"
+    );
+}

@@ -48,7 +48,12 @@ pub fn run(args: &CheckArgs) -> ExitCode {
         } else {
             path.display().to_string()
         };
-        let source = match read_source(path, stdin) {
+        let read = if stdin {
+            super::common::read_stdin()
+        } else {
+            super::common::read_source(path)
+        };
+        let source = match read {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("error: cannot read `{name}`: {e}");
@@ -95,17 +100,6 @@ pub fn run(args: &CheckArgs) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
-}
-
-/// The text of `path`, or of standard input.
-fn read_source(path: &std::path::Path, stdin: bool) -> Result<String, String> {
-    let bytes = if stdin {
-        let mut bytes = Vec::new();
-        std::io::Read::read_to_end(&mut std::io::stdin(), &mut bytes).map(|_| bytes)
-    } else {
-        std::fs::read(path)
-    };
-    diag::source_text(bytes.map_err(|e| e.to_string())?)
 }
 
 fn summary(errors: usize, warnings: usize) -> String {

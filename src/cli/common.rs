@@ -1,4 +1,4 @@
-//! What several subcommands share: loading a checked program, writing files safely.
+//! What several subcommands share: reading a source file, loading a checked program, colour.
 
 use std::io::IsTerminal;
 use std::path::Path;
@@ -13,14 +13,25 @@ pub fn use_color() -> bool {
     !no_color && std::io::stderr().is_terminal()
 }
 
+/// The text of the `.egraph` file at `path`, or why it cannot be read: every command
+/// reads its file here, so that each says the same of a missing file or of one that is
+/// not UTF-8 ("invalid UTF-8 at byte 12").
+pub fn read_source(path: &Path) -> Result<String, String> {
+    diag::source_text(std::fs::read(path).map_err(|e| e.to_string())?)
+}
+
+/// The text on standard input, read as [`read_source`] reads a file.
+pub fn read_stdin() -> Result<String, String> {
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut std::io::stdin(), &mut bytes).map_err(|e| e.to_string())?;
+    diag::source_text(bytes)
+}
+
 /// Read and check a file. Diagnostics go to stderr; `Err(code)` is the exit code to
 /// return: 2 when the file cannot be read, 1 when it has errors.
 pub fn load_program(path: &Path) -> Result<(Program, Checked, String), u8> {
     let name = path.display().to_string();
-    let source = match std::fs::read(path)
-        .map_err(|e| e.to_string())
-        .and_then(diag::source_text)
-    {
+    let source = match read_source(path) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: cannot read `{name}`: {e}");

@@ -1,6 +1,6 @@
 //! `egc fmt [FILE...]`: rewrite files in the canonical layout, or check that they are.
 
-use std::io::{Read, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -65,11 +65,13 @@ pub fn run(args: &FmtArgs) -> ExitCode {
 }
 
 fn run_stdin(check: bool) -> Outcome {
-    let mut source = String::new();
-    if let Err(e) = std::io::stdin().read_to_string(&mut source) {
-        eprintln!("error: cannot read standard input: {e}");
-        return Outcome::Failed;
-    }
+    let source = match super::common::read_stdin() {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: cannot read standard input: {e}");
+            return Outcome::Failed;
+        }
+    };
     let formatted = match format_source(&source) {
         Ok(f) => f,
         Err(errors) => {
@@ -101,7 +103,7 @@ fn run_stdin(check: bool) -> Outcome {
 
 fn run_file(path: &Path, check: bool) -> Outcome {
     let name = path.display().to_string();
-    let source = match std::fs::read_to_string(path) {
+    let source = match super::common::read_source(path) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: cannot read `{name}`: {e}");

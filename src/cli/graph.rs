@@ -6,8 +6,8 @@ use std::process::{Command, ExitCode, Stdio};
 
 use clap::{Args, ValueEnum};
 
-use crate::check::check_source;
-use crate::diag::{self, HumanStyle};
+use crate::check::check_source_at;
+use crate::diag::HumanStyle;
 use crate::fmt::dot::to_dot;
 
 use super::{EXIT_ERRORS, EXIT_FAILURE};
@@ -35,23 +35,22 @@ pub struct GraphArgs {
 
 pub fn run(args: &GraphArgs) -> ExitCode {
     let name = args.file.display().to_string();
-    let source = match std::fs::read_to_string(&args.file) {
+    let source = match super::common::read_source(&args.file) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: cannot read `{name}`: {e}");
             return ExitCode::from(EXIT_FAILURE);
         }
     };
-    let checked = check_source(&source);
+    // Checked as `egc check` checks it: imports are read from the file's directory,
+    // and their own diagnostics are shown.
+    let checked = check_source_at(&source, Some(&args.file));
     let Some(program) = checked.program.as_ref().filter(|_| !checked.has_errors()) else {
         let style = HumanStyle {
             color: super::common::use_color(),
             width: None,
         };
-        eprint!(
-            "{}",
-            diag::render_human(&checked.diagnostics, &name, &source, style)
-        );
+        eprint!("{}", checked.render_human(&name, &source, style));
         eprintln!("{name}: has errors; no graph");
         return ExitCode::from(EXIT_ERRORS);
     };
