@@ -73,6 +73,7 @@ fn every_broken_statement_is_one_error() {
             "control C11 \"hip bend\" on u1 = bell((",
         ),
         ("E1 -> E2;", "E1 -> E2 by;"),
+        ("E1 -> E2;", "E1 -> E2"),
         ("Es -> E1 predict", "Es -> E1 predict predict"),
         ("C12.end -> C13.start by", "C12.end -> C13.start by by"),
     ] {
@@ -89,6 +90,81 @@ fn a_misspelt_reference_is_one_error() {
         "E7 -> C11.peak by learn -0.10",
     ));
     assert_eq!(codes(&found), ["EG101"]);
+}
+
+/// A stray bracket breaks its own statement only: the scan for the statement's end
+/// stops at the line that starts the next one, an edge or a block entry included.
+#[test]
+fn a_stray_bracket_is_one_error() {
+    for (from, to) in [
+        (
+            "event E1 \"landing\" when contact(L3);",
+            "event E1 \"landing\" when contact(L3) [;",
+        ),
+        ("E1 -> E2;", "E1 -> E2 [;"),
+        ("E1 -> E2;", "E1 -> E2 (;"),
+        ("Es -> E1 predict (sqrt", "Es -> E1 predict [(sqrt"),
+        ("E1 -> C11.peak by learn", "E1 -> C11.peak by [learn"),
+        (
+            "E2 -> C34.start by learn 0.05 in [0, 0.50];",
+            "E2 -> C34.start by learn 0.05 in [0, 0.50;",
+        ),
+        ("    J3.stiffness = 10000;", "    J3.stiffness = [10000;"),
+        ("    J1.stiffness = 10000;", "    J1.stiffness = (10000;"),
+    ] {
+        let found = errors(&hop_with(from, to));
+        assert_eq!(codes(&found), ["EG100"], "{to}");
+    }
+}
+
+/// A misspelt to-point is one error too, wherever it stands: what the edge was meant to
+/// reach (the name "did you mean" offers) is not also unreachable.
+#[test]
+fn a_misspelt_to_point_is_one_error() {
+    for (from, to, code) in [
+        ("E1 -> E2;", "E1 -> e2;", "EG101"),
+        ("E2 -> Ea predict", "E2 -> EA predict", "EG101"),
+        ("E1 -> C11.peak by", "E1 -> C1l.peak by", "EG101"),
+        ("C12.end -> C13.start", "C12.end -> Cl3.start", "EG101"),
+        ("E1 -> C11.peak by", "E1 -> C11.paek by", "EG103"),
+        ("E1 -> C11.peak by", "E1 -> C11 by", "EG104"),
+        // In a statement that does not parse, the syntax error alone.
+        ("E1 -> C21.peak by", "E1 -> C2l.peak by by", "EG100"),
+    ] {
+        let found = errors(&hop_with(from, to));
+        assert_eq!(codes(&found), [code], "{to}");
+    }
+}
+
+/// Comparing two conditions is one mistake, whatever the operator: one EG110 on the
+/// comparison, none more where a chain repeats it.
+#[test]
+fn a_comparison_of_two_conditions_is_one_error() {
+    for to in [
+        "contact(L3) == true",
+        "contact(L3) != false",
+        "false == contact(L3)",
+        "contact(L3) >= contact()",
+        "(L3.z < 0.1) == contact(L3)",
+        "contact(L3) == true == true",
+    ] {
+        let found = errors(&hop_with("when contact(L3);", &format!("when {to};")));
+        assert_eq!(codes(&found), ["EG110"], "{to}");
+        assert!(
+            found[0].message.contains("both sides are conditions"),
+            "{to}"
+        );
+    }
+}
+
+/// A control node that does not parse may be written `on` any port: no port is unused
+/// (EG200) for it.
+#[test]
+fn a_broken_control_node_leaves_the_ports_alone() {
+    let source = "world hopper { }\nport u1 -> J1;\nstart Es;\nend Ee when t > 1;\nEs -> Ee;\n\
+                  control C1 on u1 = bell(width_b: 0.1, width_f: 0.1, peak: 1 +);\n\
+                  Es -> C1.start;\nmaximize at Ee: height;\n";
+    assert_eq!(codes(&check_source(source).diagnostics), ["EG100"]);
 }
 
 /// An edge left out for an error does not make what it places unreachable.
