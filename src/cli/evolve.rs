@@ -2,29 +2,21 @@
 //! writes is [`crate::evolve`]; this command reads the flags, checks the file and
 //! reports, as `egc learn` does (progress display, Ctrl-C, `--resume`).
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use crate::evolve::{self, Evolution, Status, Structure};
-use crate::experiment::{self, Access, DirLock, MissedObjective, Request};
+use crate::experiment::{self, Access, DirLock, Request};
 
 use super::learn::{compile, fail};
-
-/// Set by Ctrl-C: every run stops after its current generation.
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+use super::progress::{Board, Progress, RunNo};
+use super::runs::{RunsArgs, stop_on_ctrl_c};
 
 #[derive(clap::Args, Debug)]
 pub struct EvolveArgs {
     /// The `.egraph` file to grow structures from (not needed with `--resume`).
     #[arg(required_unless_present = "resume")]
     pub file: Option<PathBuf>,
-    /// Independent evolution runs, each with its own seed [default: the file's
-    /// `learn { runs }`, else 15].
-    #[arg(long)]
-    pub runs: Option<usize>,
     /// Evaluations per run, over all its structures [default: the file's
     /// `learn { evaluations }`, else 6000].
     #[arg(long)]
@@ -37,29 +29,18 @@ pub struct EvolveArgs {
     /// (it starts at its parent's tuned values) [default: 0.1].
     #[arg(long, value_name = "S")]
     pub child_sigma0: Option<f64>,
-    /// Master seed; run r's seed derives from it [default: file, else 1].
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Worker threads [default: all cores]. Results do not depend on it.
-    #[arg(long, short = 'j')]
-    pub jobs: Option<usize>,
     /// The inner loop's optimiser: `cmaes`, `sep-cmaes`, `mgg-spx` or `random`
     /// [default: file, else cmaes].
     #[arg(long)]
     pub optimizer: Option<String>,
-    /// What a candidate whose objective event never occurs is worth, as for `learn`
-    /// [default: the file's `learn { missed_objective }`, else end].
-    #[arg(long, value_enum)]
-    pub missed_objective: Option<MissedObjective>,
     /// Output directory [default: `<file stem>.evolve`].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Continue the interrupted evolution in DIR, with its own settings.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "runs", "evaluations", "structures", "child_sigma0", "seed", "optimizer", "missed_objective"])]
     pub resume: Option<PathBuf>,
-    /// No progress display.
-    #[arg(long, short = 'q')]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub common: RunsArgs,
 }
 
 pub fn run(args: &EvolveArgs) -> ExitCode {
@@ -109,18 +90,20 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
         }
     };
     // Every flag is checked before anything is written.
-    let pool = experiment::workers(args.jobs).map_err(fail)?;
+    let pool = experiment::workers(args.common.jobs).map_err(fail)?;
     let dir = evolution.dir().to_path_buf();
     let _lock = DirLock::take(&dir, Access::Exclusive).map_err(fail)?;
     if fresh {
         evolution.create().map_err(fail)?;
     }
     let mut runs = evolution.runs().map_err(fail)?;
-    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+    let stop = stop_on_ctrl_c();
 
     let plan = evolution.plan();
-    let done: usize = runs.iter().map(|r| r.evaluations()).sum();
-    let progress = Progress::new(args.quiet, plan.total() * plan.learn.runs, done);
+    let earlier = runs.iter().map(|r| (r.state.run, r.evaluations()));
+    let finished = runs.iter().filter(|r| r.state.finished).count();
+    let board = Board::new(plan.learn.runs, plan.total(), earlier, finished);
+    let progress = Progress::new(args.common.quiet, board);
     let shown = dir.display();
     eprintln!(
         "evolving `{}`: {} runs of {} evaluations each (half for the given graph, the rest shared by {} mutated structures), inner loop {}, {} threads -> {shown}",
@@ -132,7 +115,7 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
         pool.current_num_threads(),
     );
     let outcome = evolution
-        .run(&mut runs, &pool, &INTERRUPTED, &progress)
+        .run(&mut runs, &pool, stop, &progress)
         .map_err(fail)?;
     if let Some(dot) = &outcome.best_dot {
         match super::graph::render_svg(dot) {
@@ -176,20 +159,20 @@ fn new_plan(
     file_name: &str,
 ) -> Result<evolve::Plan, String> {
     let request = Request {
-        runs: args.runs,
+        runs: args.common.runs,
         evaluations: Some(
             args.evaluations
                 .or(program.learn.evaluations)
                 .unwrap_or(6000),
         ),
-        seed: args.seed,
+        seed: args.common.seed,
         optimizer: Some(
             args.optimizer
                 .clone()
                 .or(program.learn.optimizer.clone())
                 .unwrap_or_else(|| "cmaes".into()),
         ),
-        missed_objective: args.missed_objective,
+        missed_objective: args.common.missed_objective,
         ..Request::default()
     };
     let learn =
@@ -222,70 +205,10 @@ fn new_plan(
     Ok(plan)
 }
 
-/// The progress display: a bar on a terminal, plain lines otherwise.
-struct Progress {
-    bar: Option<indicatif::ProgressBar>,
-    plain: bool,
-    total: usize,
-    done: AtomicUsize,
-    next_line: AtomicUsize,
-    best: Mutex<f64>,
-}
-
-impl Progress {
-    fn new(quiet: bool, total: usize, done: usize) -> Self {
-        let terminal = std::io::stderr().is_terminal();
-        let bar = (!quiet && terminal).then(|| {
-            let template =
-                "{elapsed_precise} [{bar:30.cyan/blue}] {pos}/{len} evaluations  {msg}  ETA {eta}";
-            let style = indicatif::ProgressStyle::with_template(template)
-                .expect("a valid template")
-                .progress_chars("=> ");
-            let bar = indicatif::ProgressBar::new(total as u64).with_style(style);
-            bar.set_position(done as u64);
-            bar
-        });
-        Progress {
-            bar,
-            plain: !quiet && !terminal,
-            total,
-            done: AtomicUsize::new(done),
-            next_line: AtomicUsize::new(0),
-            best: Mutex::new(f64::NEG_INFINITY),
-        }
-    }
-
-    fn say(&self, line: String) {
-        match &self.bar {
-            Some(bar) => bar.println(line),
-            None if self.plain => eprintln!("{line}"),
-            None => {}
-        }
-    }
-}
-
+/// The progress display watches the evolution's runs.
 impl evolve::Observer for Progress {
     fn generation(&self, run: usize, evaluations: usize, best: Option<f64>) {
-        let done = self.done.fetch_add(evaluations, Ordering::SeqCst) + evaluations;
-        let best = {
-            let mut b = self.best.lock().expect("no panics while holding it");
-            *b = b.max(best.unwrap_or(f64::NEG_INFINITY));
-            *b
-        };
-        if let Some(bar) = &self.bar {
-            bar.set_position(done as u64);
-            bar.set_message(format!("run {run}  best {best:.3}"));
-        } else if self.plain && self.total > 0 {
-            let tenth = done * 10 / self.total;
-            if tenth > self.next_line.load(Ordering::SeqCst) {
-                self.next_line.store(tenth, Ordering::SeqCst);
-                eprintln!(
-                    "{:>3}% ({done}/{} evaluations), best so far {best:.4}",
-                    tenth * 10,
-                    self.total
-                );
-            }
-        }
+        self.advance(run, None, evaluations, best);
     }
 
     fn structure_done(&self, run: usize, s: &Structure) {
@@ -293,31 +216,28 @@ impl evolve::Observer for Progress {
             .mutation
             .as_ref()
             .map_or("the given graph".to_string(), |m| m.describe());
+        let runs = self.runs();
+        let no = RunNo { index: run, runs };
         let line = match s.status {
             Status::Rejected => format!(
-                "run {run} structure {}: {what}: rejected ({})",
+                "{no} structure {}: {what}: rejected ({})",
                 s.id,
                 s.rejection.as_deref().unwrap_or("")
             ),
             _ => format!(
-                "run {run} structure {}: {what}: best {:.4}",
+                "{no} structure {}: {what}: best {:.4}",
                 s.id,
                 s.best_fitness.unwrap_or(f64::NAN)
             ),
         };
-        self.say(line);
+        self.say(&line);
     }
 
-    fn run_finished(&self, run: usize, best: Option<f64>, n: usize, runs: usize) {
-        self.say(format!(
-            "run {run} finished ({n}/{runs}): best {:.4}",
-            best.unwrap_or(f64::NAN)
-        ));
+    fn run_finished(&self, run: usize, best: Option<f64>, finished: usize, _runs: usize) {
+        self.finish(run, best, finished);
     }
 
     fn runs_ended(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish_and_clear();
-        }
+        self.end();
     }
 }

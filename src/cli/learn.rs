@@ -4,45 +4,30 @@
 //! experiment itself, and what it writes, is [`crate::experiment`]; this command reads
 //! the flags, compiles the file and reports.
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use crate::check::check_source_at;
-use crate::experiment::{
-    self, Access, Experiment, MissedObjective, Outcome, Plan, Request, Stored,
-};
+use crate::experiment::{self, Access, Experiment, Outcome, Plan, Request, Stored};
 use crate::graph::Program;
 use crate::learn::{GenerationReport, Learner, Optimizer};
 use crate::syntax::ast::Span;
 
+use super::progress::{Board, Progress, RunNo};
+use super::runs::{RunsArgs, stop_on_ctrl_c};
 use super::{EXIT_ERRORS, EXIT_FAILURE};
-
-/// Set by Ctrl-C: every run stops after its current generation.
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
 #[derive(clap::Args, Debug)]
 pub struct LearnArgs {
     /// The `.egraph` file whose `learn` values to tune (not needed with `--resume`).
     #[arg(required_unless_present = "resume")]
     pub file: Option<PathBuf>,
-    /// Independent learning runs [default: the file's `learn { runs }`, else 15].
-    #[arg(long)]
-    pub runs: Option<usize>,
     /// Generations per run after the initial population [default: file, else 400].
     #[arg(long, conflicts_with = "evaluations")]
     pub generations: Option<usize>,
     /// Evaluations per run instead of generations (compares optimisers fairly).
     #[arg(long)]
     pub evaluations: Option<usize>,
-    /// Master seed; run r's seed derives from it [default: file, else 1].
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Worker threads [default: all cores]. Results do not depend on it.
-    #[arg(long, short = 'j')]
-    pub jobs: Option<usize>,
     /// `mgg-spx` (the thesis' GA), `cmaes`, `sep-cmaes` or `random` [default: file,
     /// else mgg-spx].
     #[arg(long)]
@@ -70,19 +55,13 @@ pub struct LearnArgs {
     /// Continue the interrupted experiment in DIR, with its own settings.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "runs", "generations", "evaluations", "seed", "optimizer", "mutation_mode", "init_spread", "lambda", "sigma0", "restart_every"])]
     pub resume: Option<PathBuf>,
-    /// What a candidate whose objective event never occurs is worth: `end` reads the
-    /// objective at the time limit (as `simulate` does); `fail` ranks it below every
-    /// candidate whose event occurred (the thesis evaluates at the apex only)
-    /// [default: the file's `learn { missed_objective }`, else end].
-    #[arg(long, value_enum)]
-    pub missed_objective: Option<MissedObjective>,
-    /// Learn only run I (from 0) of the `--runs` runs, with the seed it has among them,
-    /// into `--out` beside the other runs' shards; `egc merge DIR` writes the results.
+    /// Learn only the run of index I (0 to `--runs` - 1: index 2 is run 3), with the seed
+    /// it has among them, into `--out` beside the other runs' shards; `egc merge DIR`
+    /// writes the results.
     #[arg(long, value_name = "I", conflicts_with = "resume")]
     pub run_index: Option<usize>,
-    /// No progress display.
-    #[arg(long, short = 'q')]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub common: RunsArgs,
 }
 
 pub(super) fn fail(msg: impl std::fmt::Display) -> ExitCode {
@@ -101,7 +80,7 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
     };
     let (dir, source, plan) = match &args.resume {
         Some(dir) => {
-            if args.missed_objective.is_some() {
+            if args.common.missed_objective.is_some() {
                 return Err(fail(
                     "`--resume` continues with the experiment's own settings; drop `--missed-objective`",
                 ));
@@ -149,7 +128,7 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
     };
     let exp = Experiment::new(dir, plan, source, program, init_spans).map_err(fail)?;
     // Every flag is checked before anything is written.
-    let pool = experiment::workers(args.jobs).map_err(fail)?;
+    let pool = experiment::workers(args.common.jobs).map_err(fail)?;
     if let Some(run) = args.run_index {
         return shard(exp, run, &pool, args);
     }
@@ -160,12 +139,19 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         false => exp.verify_runs().map_err(fail)?,
     }
     let mut learners = exp.learners().map_err(fail)?;
-    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+    let stop = stop_on_ctrl_c();
 
     let (plan, dir) = (exp.plan(), exp.dir().display());
     let per_run = exp.evaluations_per_run(&learners);
-    let done: usize = learners.iter().map(|l| l.optimizer().evaluations()).sum();
-    let progress = Progress::new(args.quiet, per_run * plan.runs, done);
+    let earlier = learners
+        .iter()
+        .map(|l| (l.run(), l.optimizer().evaluations()));
+    let finished = learners
+        .iter()
+        .filter(|l| !l.has_budget(plan.budget))
+        .count();
+    let board = Board::new(plan.runs, per_run, earlier, finished);
+    let progress = Progress::new(args.common.quiet, board);
     eprintln!(
         "learning `{file_name}`: {} parameters, {} x {} with {} ({per_run} evaluations per run), {} threads -> {dir}",
         exp.bounds().dimension(),
@@ -175,7 +161,7 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         pool.current_num_threads(),
     );
     let outcome = exp
-        .run(&mut learners, &pool, &INTERRUPTED, &progress)
+        .run(&mut learners, &pool, stop, &progress)
         .map_err(fail)?;
     let summary = &outcome.summary;
     if summary.interrupted {
@@ -212,20 +198,24 @@ fn shard(
 ) -> Result<ExitCode, ExitCode> {
     let mut shard = exp.join(run).map_err(fail)?;
     let (plan, dir) = (exp.plan(), exp.dir().display());
+    let no = RunNo {
+        index: run,
+        runs: plan.runs,
+    };
     if shard.already_there {
         eprintln!(
-            "run {run} is in `{dir}` already (same input, settings and index): nothing to do"
+            "{no} (`--run-index {run}`) is in `{dir}` already (same input, settings and index): nothing to do"
         );
         return Ok(ExitCode::SUCCESS);
     }
-    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+    let stop = stop_on_ctrl_c();
     let per_run = exp.evaluations_per_run(std::slice::from_ref(&shard.learner));
     let done = shard.learner.optimizer().evaluations();
-    let progress = Progress::new(args.quiet, per_run, done);
+    let board = Board::new(plan.runs, per_run, [(run, done)], 0);
+    let progress = Progress::new(args.common.quiet, board);
     eprintln!(
-        "learning `{}`: run {run} of {} (seed {}), {} parameters, {} with {} ({per_run} evaluations), {} threads -> {dir}",
+        "learning `{}`: {no} (`--run-index {run}`, seed {}), {} parameters, {} with {} ({per_run} evaluations), {} threads -> {dir}",
         plan.file,
-        plan.runs,
         shard.learner.seed(),
         exp.bounds().dimension(),
         plan.budget,
@@ -233,12 +223,10 @@ fn shard(
         pool.current_num_threads(),
     );
     let wall = exp
-        .run_shard(&mut shard, pool, &INTERRUPTED, &progress)
+        .run_shard(&mut shard, pool, stop, &progress)
         .map_err(fail)?;
     if shard.learner.has_budget(plan.budget) {
-        eprintln!(
-            "interrupted: run {run} is checkpointed in `{dir}`; the same command continues it"
-        );
+        eprintln!("interrupted: {no} is checkpointed in `{dir}`; the same command continues it");
         return Ok(ExitCode::from(130));
     }
     let best = shard
@@ -247,7 +235,7 @@ fn shard(
         .best()
         .map_or(f64::NAN, |(_, f)| f);
     eprintln!(
-        "run {run} done in {wall:.1} s: best objective {best:.4}; once all {} runs are there, `egc merge {dir}` writes the results",
+        "{no} done in {wall:.1} s: best objective {best:.4}; once all {} runs are there, `egc merge {dir}` writes the results",
         plan.runs
     );
     Ok(ExitCode::SUCCESS)
@@ -304,17 +292,17 @@ fn new_plan(
     file_name: &str,
 ) -> Result<Plan, experiment::Error> {
     let request = Request {
-        runs: args.runs,
+        runs: args.common.runs,
         generations: args.generations,
         evaluations: args.evaluations,
-        seed: args.seed,
+        seed: args.common.seed,
         optimizer: args.optimizer.clone(),
         mutation_mode: args.mutation_mode.clone(),
         init_spread: args.init_spread,
         lambda: args.lambda,
         sigma0: args.sigma0,
         restart_every: args.restart_every,
-        missed_objective: args.missed_objective,
+        missed_objective: args.common.missed_objective,
     };
     let plan = Plan::new(&request, &program.learn, file_name)?;
     if plan.ignores_cma_settings() {
@@ -326,85 +314,24 @@ fn new_plan(
     Ok(plan)
 }
 
-/// The progress display: a bar on a terminal, plain lines otherwise.
-struct Progress {
-    bar: Option<indicatif::ProgressBar>,
-    plain: bool,
-    total: usize,
-    done: AtomicUsize,
-    next_line: AtomicUsize,
-    best: Mutex<f64>,
-}
-
-impl Progress {
-    fn new(quiet: bool, total: usize, done: usize) -> Self {
-        let terminal = std::io::stderr().is_terminal();
-        let bar = (!quiet && terminal).then(|| {
-            let template =
-                "{elapsed_precise} [{bar:30.cyan/blue}] {pos}/{len} evaluations  {msg}  ETA {eta}";
-            let style = indicatif::ProgressStyle::with_template(template)
-                .expect("a valid template")
-                .progress_chars("=> ");
-            let bar = indicatif::ProgressBar::new(total as u64).with_style(style);
-            bar.set_position(done as u64);
-            bar
-        });
-        Progress {
-            bar,
-            plain: !quiet && !terminal,
-            total,
-            done: AtomicUsize::new(done),
-            next_line: AtomicUsize::new(0),
-            best: Mutex::new(f64::NEG_INFINITY),
-        }
-    }
-}
-
+/// The progress display watches the experiment's runs.
 impl experiment::Observer for Progress {
     fn generation(&self, report: &GenerationReport) {
-        let n = report.candidates.len();
-        let done = self.done.fetch_add(n, Ordering::SeqCst) + n;
-        let best = {
-            let mut b = self.best.lock().expect("no panics while holding it");
-            *b = b.max(report.best);
-            *b
-        };
-        if let Some(bar) = &self.bar {
-            bar.set_position(done as u64);
-            bar.set_message(format!(
-                "run {} gen {}  best {best:.3}",
-                report.run, report.generation
-            ));
-        } else if self.plain && self.total > 0 {
-            // A line at every tenth of the work.
-            let tenth = done * 10 / self.total;
-            if tenth > self.next_line.load(Ordering::SeqCst) {
-                self.next_line.store(tenth, Ordering::SeqCst);
-                let total = self.total;
-                eprintln!(
-                    "{:>3}% ({done}/{total} evaluations), best so far {best:.4}",
-                    tenth * 10
-                );
-            }
-        }
+        let best = Some(report.best);
+        self.advance(
+            report.run,
+            Some(report.generation),
+            report.candidates.len(),
+            best,
+        );
     }
 
-    fn run_finished(&self, learner: &Learner, n: usize, runs: usize) {
-        let best = learner.optimizer().best().map_or(f64::NAN, |(_, f)| f);
-        let line = format!(
-            "run {} finished ({n}/{runs}): best {best:.4}",
-            learner.run()
-        );
-        match &self.bar {
-            Some(bar) => bar.println(line),
-            None if self.plain => eprintln!("{line}"),
-            None => {}
-        }
+    fn run_finished(&self, learner: &Learner, finished: usize, _runs: usize) {
+        let best = learner.optimizer().best().map(|(_, f)| f);
+        self.finish(learner.run(), best, finished);
     }
 
     fn runs_ended(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish_and_clear();
-        }
+        self.end();
     }
 }

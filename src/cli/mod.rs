@@ -6,6 +6,8 @@ mod compare;
 mod evolve;
 mod learn;
 mod merge;
+mod progress;
+mod runs;
 mod simulate;
 
 pub use common::load_program;

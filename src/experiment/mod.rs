@@ -488,6 +488,48 @@ mod tests {
         fn run_finished(&self, _learner: &Learner, _finished: usize, _runs: usize) {}
     }
 
+    /// Records what `run_finished` was told.
+    #[derive(Default)]
+    struct Finished(Mutex<Vec<(usize, usize, usize)>>);
+
+    impl Observer for Finished {
+        fn generation(&self, _report: &GenerationReport) {}
+        fn run_finished(&self, learner: &Learner, finished: usize, runs: usize) {
+            let mut heard = self.0.lock().expect("no panics");
+            heard.push((learner.run(), finished, runs));
+        }
+    }
+
+    #[test]
+    fn a_resumed_experiment_counts_each_finished_run_once() {
+        let tmp = tempfile::tempdir().expect("a temporary directory");
+        let (go, stop) = (AtomicBool::new(false), AtomicBool::new(false));
+        let one = workers(Some(1)).expect("a thread");
+        let exp = experiment(tmp.path());
+        // Run 0 alone to its end, the others not begun.
+        let mut first = exp.learner(0).expect("a fresh run");
+        exp.run_one(&mut first, &go, &()).expect("the run");
+        let mut learners = exp.learners().expect("the runs");
+        let heard = Finished::default();
+        exp.run(&mut learners, &one, &stop, &heard)
+            .expect("the rest");
+        let mut heard = heard.0.into_inner().expect("no panics");
+        heard.sort();
+        // Runs 1 and 2 end in this session, as the 2nd and 3rd of 3; run 0 is not heard
+        // of again.
+        let mut counts: Vec<usize> = heard.iter().map(|h| h.1).collect();
+        counts.sort();
+        assert_eq!(heard.iter().map(|h| h.0).collect::<Vec<_>>(), [1, 2]);
+        assert_eq!(counts, [2, 3]);
+        assert!(heard.iter().all(|h| h.2 == 3));
+        // Resumed once more, nothing is left to finish.
+        let heard = Finished::default();
+        let mut learners = exp.learners().expect("the runs");
+        exp.run(&mut learners, &one, &stop, &heard)
+            .expect("nothing to do");
+        assert_eq!(heard.0.into_inner().expect("no panics"), []);
+    }
+
     /// Every file a run or the results leave, alike in two directories (but the wall
     /// time in the summary).
     fn assert_same_results(a: &Path, b: &Path, what: &str) {

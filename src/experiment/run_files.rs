@@ -150,6 +150,9 @@ pub(super) struct RunRecorder<'a> {
     since_checkpoint: usize,
     /// Set when this run failed: no more checkpoints, its error is with `shared`.
     failed: bool,
+    /// Set by this session's first generation: a run that ended before (`--resume`)
+    /// is counted among the finished runs already, and must not be counted again.
+    stepped: bool,
     shared: &'a Shared<'a>,
 }
 
@@ -170,6 +173,7 @@ impl<'a> RunRecorder<'a> {
             log,
             since_checkpoint: 0,
             failed: false,
+            stepped: false,
             shared,
         })
     }
@@ -211,6 +215,7 @@ impl RunObserver for RunRecorder<'_> {
     }
 
     fn generation(&mut self, report: &GenerationReport, learner: &Learner) {
+        self.stepped = true;
         if let Err(e) = self.record(report, learner) {
             self.fail(e);
         }
@@ -223,7 +228,7 @@ impl RunObserver for RunRecorder<'_> {
         {
             self.fail(e);
         }
-        if !learner.has_budget(self.budget()) {
+        if self.stepped && !learner.has_budget(self.budget()) {
             self.shared.run_finished(learner);
         }
     }
