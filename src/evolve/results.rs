@@ -8,10 +8,12 @@
 use serde::{Deserialize, Serialize};
 
 use crate::check::check_source;
-use crate::experiment::{Error, FinalStats, RunSummary, Summary};
+use crate::experiment::{
+    Error, FinalStats, RunCurve, RunSummary, Summary, file_name, panels, runs_chart,
+};
 use crate::files;
 use crate::learn::stats;
-use crate::plot::{self, Band, Chart, PALETTE, Series};
+use crate::plot::{Band, Chart, PALETTE, Series};
 
 use super::Evolution;
 use super::lineage::lineage_csv;
@@ -71,7 +73,8 @@ fn ancestry(run: &Run, id: usize) -> Vec<String> {
     out
 }
 
-/// The runs' best so far against evaluations, on a grid of 100 steps of the budget.
+/// Each run's best so far against evaluations, and over all runs on a grid of 100
+/// steps of the budget.
 fn curve_svg(file: &str, runs: &[Run], total: usize) -> svg::Document {
     let steps = 100;
     let mut rows: Vec<(f64, stats::Summary)> = Vec::new();
@@ -92,10 +95,23 @@ fn curve_svg(file: &str, runs: &[Run], total: usize) -> svg::Document {
             rows.push((at as f64, stats::summary(&values)));
         }
     }
-    let name = std::path::Path::new(file)
-        .file_name()
-        .map_or(file.to_string(), |n| n.to_string_lossy().into_owned());
-    let chart = Chart {
+    let name = file_name(file);
+    let curves: Vec<RunCurve> = runs
+        .iter()
+        .map(|r| RunCurve {
+            run: r.state.run,
+            best_so_far: r
+                .state
+                .curve
+                .iter()
+                .filter_map(|p| Some((p.evaluations as f64, p.best?)))
+                .collect(),
+            // A run keeps its best so far only.
+            population_best: None,
+        })
+        .collect();
+    let each = runs_chart(format!("{name}: each evolution run"), &curves);
+    let over_runs = Chart {
         title: format!("{name}: best so far over {} evolution runs", runs.len()),
         x_label: "evaluations".into(),
         y_label: "objective".into(),
@@ -103,6 +119,7 @@ fn curve_svg(file: &str, runs: &[Run], total: usize) -> svg::Document {
             name: "median".into(),
             points: rows.iter().map(|r| (r.0, r.1.median)).collect(),
             color: PALETTE[1].into(),
+            ..Series::default()
         }],
         bands: vec![
             Band {
@@ -118,8 +135,7 @@ fn curve_svg(file: &str, runs: &[Run], total: usize) -> svg::Document {
         ],
         ..Chart::default()
     };
-    let (w, h) = (760.0, 340.0);
-    plot::stack(vec![(chart.render(0.0, 0.0, w, h), w, h)])
+    panels(&[each, over_runs])
 }
 
 impl Evolution {

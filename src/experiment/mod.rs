@@ -44,7 +44,7 @@ use crate::graph::Program;
 use crate::learn::{self, Bounds, Budget, GenerationReport, LearnError, Learner, Optimizer};
 use crate::syntax::ast::Span;
 
-pub use curve::mean_curves_svg;
+pub use curve::{MeanCurves, RunCurve, file_name, mean_curves_svg, panels, runs_chart};
 pub use lock::{Access, DirLock};
 pub use merge::{Merged, array_spec};
 pub use params::ParamsFile;

@@ -242,11 +242,15 @@ impl Experiment {
     }
 }
 
-/// The results of an experiment as `compare` reads them.
+/// The results of an experiment (or an evolution) as `compare` reads them.
 pub struct Results {
     pub summary: Summary,
+    /// (evaluations, mean over runs of the best so far), per generation.
+    pub mean_best_so_far: Vec<(f64, f64)>,
     /// (evaluations, mean over runs of the population's best), per generation.
-    pub mean_curve: Vec<(f64, f64)>,
+    pub mean_population_best: Vec<(f64, f64)>,
+    /// Written by `egc evolve` (its summary has evolve's part), not `egc learn`.
+    pub evolved: bool,
 }
 
 impl Results {
@@ -263,37 +267,52 @@ impl Results {
             })?;
         let summary: Summary =
             serde_json::from_str(&text).map_err(|e| damaged("summary.json", e.to_string()))?;
+        let evolved = serde_json::from_str::<serde_json::Value>(&text)
+            .is_ok_and(|v| v.get("evolve").is_some());
         let mut reader =
             csv::Reader::from_path(dir.join("curve.csv")).map_err(|e| Error::Unreadable {
                 path: format!("{}/curve.csv", dir.display()),
                 reason: e.to_string(),
             })?;
-        // generation -> (evaluations, sum, count)
-        let mut rows: Vec<(f64, f64, usize)> = Vec::new();
+        /// One generation over runs: its evaluations, and the sum and count of each
+        /// curve's finite values.
+        #[derive(Clone, Default)]
+        struct Sums {
+            evaluations: f64,
+            population: (f64, usize),
+            best: (f64, usize),
+        }
+        let mut rows: Vec<Sums> = Vec::new();
         for rec in reader.records() {
             let rec = rec.map_err(|e| damaged("curve.csv", e.to_string()))?;
             let num = |i: usize| rec.get(i).and_then(|s| s.parse::<f64>().ok());
-            let (Some(g), Some(evals), Some(best)) = (num(1), num(2), num(3)) else {
+            let (Some(g), Some(evals)) = (num(1), num(2)) else {
                 continue;
             };
             let g = g as usize;
             if rows.len() <= g {
-                rows.resize(g + 1, (0.0, 0.0, 0));
+                rows.resize(g + 1, Sums::default());
             }
-            if best.is_finite() {
-                rows[g].0 = rows[g].0.max(evals);
-                rows[g].1 += best;
-                rows[g].2 += 1;
+            let row = &mut rows[g];
+            for (value, sum) in [(num(3), &mut row.population), (num(4), &mut row.best)] {
+                if let Some(v) = value.filter(|v| v.is_finite()) {
+                    row.evaluations = row.evaluations.max(evals);
+                    sum.0 += v;
+                    sum.1 += 1;
+                }
             }
         }
-        let mean_curve = rows
-            .iter()
-            .filter(|r| r.2 > 0)
-            .map(|r| (r.0, r.1 / r.2 as f64))
-            .collect();
+        let mean = |of: fn(&Sums) -> (f64, usize)| {
+            rows.iter()
+                .filter(|r| of(r).1 > 0)
+                .map(|r| (r.evaluations, of(r).0 / of(r).1 as f64))
+                .collect()
+        };
         Ok(Results {
+            mean_best_so_far: mean(|r| r.best),
+            mean_population_best: mean(|r| r.population),
             summary,
-            mean_curve,
+            evolved,
         })
     }
 }

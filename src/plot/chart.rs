@@ -7,12 +7,40 @@ pub const PALETTE: [&str; 8] = [
     "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
 ];
 
+/// `n` colours, each distinct from the others: the palette's while it lasts, else
+/// hues spaced evenly around the colour wheel.
+pub fn colors(n: usize) -> Vec<String> {
+    if n <= PALETTE.len() {
+        return PALETTE[..n].iter().map(|c| c.to_string()).collect();
+    }
+    (0..n)
+        .map(|i| {
+            format!(
+                "hsl({:.1},70%,{}%)",
+                360.0 * i as f64 / n as f64,
+                35 + 15 * (i % 2)
+            )
+        })
+        .collect()
+}
+
+/// How a line is drawn: two lines of one colour (one run's two curves) differ in it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Stroke {
+    #[default]
+    Solid,
+    /// Thinner, and dashed.
+    Dashed,
+}
+
 /// One line.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct Series {
+    /// Its legend entry; none when empty.
     pub name: String,
     pub points: Vec<(f64, f64)>,
     pub color: String,
+    pub stroke: Stroke,
 }
 
 /// A filled area between two curves sampled at the same x (e.g. quartiles).
@@ -50,6 +78,9 @@ pub struct Chart {
     pub bands: Vec<Band>,
     pub shades: Vec<Shade>,
     pub markers: Vec<Marker>,
+    /// Legend entries that say what each stroke means (e.g. solid: best so far), drawn
+    /// after the series' and bands' in grey.
+    pub strokes: Vec<(String, Stroke)>,
     /// Fixed x range; `None` = fit the data.
     pub x_range: Option<(f64, f64)>,
 }
@@ -274,13 +305,13 @@ impl Chart {
                 };
                 pen_down = true;
             }
-            g = g.add(
+            g = g.add(stroked(
                 Path::new()
                     .set("d", d)
                     .set("fill", "none")
-                    .set("stroke", s.color.as_str())
-                    .set("stroke-width", 1.5),
-            );
+                    .set("stroke", s.color.as_str()),
+                s.stroke,
+            ));
         }
         // Labels of markers that stand close together go on separate lines.
         let mut last_label: Option<(f64, f64)> = None;
@@ -312,6 +343,12 @@ impl Chart {
             ));
         }
         let mut ly = top + 6.0;
+        let named = |s: &&Series| !s.name.is_empty();
+        let entries = self.series.iter().filter(named).count()
+            + self.bands.iter().filter(|b| !b.name.is_empty()).count()
+            + self.strokes.len();
+        // Many entries stand closer, so that all fit beside the plot.
+        let step = (ph / entries.max(1) as f64).clamp(9.0, 16.0);
         for (name, color) in self
             .series
             .iter()
@@ -330,10 +367,35 @@ impl Chart {
                     .set("fill", color.as_str()),
             );
             g = g.add(text(left + pw + 28.0, ly + 8.0, name, 11.0, "start"));
-            ly += 16.0;
+            ly += step;
+        }
+        for (name, stroke) in &self.strokes {
+            g = g.add(stroked(
+                Line::new()
+                    .set("x1", left + pw + 10.0)
+                    .set("x2", left + pw + 24.0)
+                    .set("y1", ly + 4.0)
+                    .set("y2", ly + 4.0)
+                    .set("stroke", "#555"),
+                *stroke,
+            ));
+            g = g.add(text(left + pw + 28.0, ly + 8.0, name, 11.0, "start"));
+            ly += step;
         }
         g
     }
+}
+
+/// `element` drawn with `stroke`.
+fn stroked<T: svg::Node>(mut element: T, stroke: Stroke) -> T {
+    match stroke {
+        Stroke::Solid => element.assign("stroke-width", 1.5),
+        Stroke::Dashed => {
+            element.assign("stroke-width", 1.0);
+            element.assign("stroke-dasharray", "5 3");
+        }
+    }
+    element
 }
 
 #[cfg(test)]

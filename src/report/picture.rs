@@ -148,6 +148,7 @@ pub fn motion_svg(program: &Program, episode: &Episode) -> svg::Document {
                 .map(|s| (s.obs.t, s.ports[i]))
                 .collect(),
             color: PALETTE[i % PALETTE.len()].to_string(),
+            ..Series::default()
         })
         .collect();
     let markers: Vec<Marker> = episode
