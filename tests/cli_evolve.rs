@@ -3,24 +3,13 @@
 //! refuses is counted and never evaluated; an interrupted evolution resumes to the
 //! same result; bad flags are refused with clear errors.
 
+mod cli_common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-use assert_cmd::cargo::CommandCargoExt;
-
-fn egc() -> Command {
-    Command::cargo_bin("egc").expect("the binary is built")
-}
-
-/// The hop example with a short time limit, so each evaluation is cheap.
-fn short_hop(dir: &Path) -> PathBuf {
-    let src = std::fs::read_to_string("examples/thesis/hop.egraph").unwrap();
-    assert!(src.contains("duration = 4.0;"));
-    let path = dir.join("hop_short.egraph");
-    std::fs::write(&path, src.replace("duration = 4.0;", "duration = 0.9;")).unwrap();
-    path
-}
+use cli_common::{egc, read, short_hop};
 
 fn evolve(file: &Path, out: &Path, extra: &[&str]) -> Output {
     egc()
@@ -32,10 +21,6 @@ fn evolve(file: &Path, out: &Path, extra: &[&str]) -> Output {
         .args(extra)
         .output()
         .unwrap()
-}
-
-fn read(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
 fn summary(dir: &Path) -> serde_json::Value {

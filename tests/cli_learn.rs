@@ -1,25 +1,13 @@
 //! `egc learn` end to end: determinism across thread counts, interruption and resume,
 //! and the files it writes (best graph, parameters) reproducing the learned objective.
 
+mod cli_common;
+
 use std::path::Path;
-use std::process::Command;
 use std::time::{Duration, Instant};
 
 use assert_cmd::assert::OutputAssertExt;
-use assert_cmd::cargo::CommandCargoExt;
-
-fn egc() -> Command {
-    Command::cargo_bin("egc").expect("the binary is built")
-}
-
-/// The hop example with a short time limit, so each evaluation is cheap.
-fn short_hop(dir: &Path) -> std::path::PathBuf {
-    let src = std::fs::read_to_string("examples/thesis/hop.egraph").unwrap();
-    assert!(src.contains("duration = 4.0;"));
-    let path = dir.join("hop_short.egraph");
-    std::fs::write(&path, src.replace("duration = 4.0;", "duration = 0.9;")).unwrap();
-    path
-}
+use cli_common::{egc, read, short_hop};
 
 fn learn(file: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     egc()
@@ -31,10 +19,6 @@ fn learn(file: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
         .args(extra)
         .output()
         .unwrap()
-}
-
-fn read(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
 #[test]
@@ -214,50 +198,6 @@ fn an_existing_experiment_is_not_overwritten() {
     let o = learn(&file, &out, &["--runs", "1", "--generations", "1"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--resume"));
-}
-
-#[test]
-fn compare_reports_both_experiments_and_a_rank_sum_test() {
-    let tmp = tempfile::tempdir().unwrap();
-    let file = short_hop(tmp.path());
-    let (a, b) = (tmp.path().join("mgg"), tmp.path().join("rnd"));
-    assert!(
-        learn(&file, &a, &["--runs", "3", "--generations", "2"])
-            .status
-            .success()
-    );
-    assert!(
-        learn(
-            &file,
-            &b,
-            &["--runs", "3", "--generations", "2", "--optimizer", "random"]
-        )
-        .status
-        .success()
-    );
-    let svg = tmp.path().join("cmp.svg");
-    let o = egc()
-        .arg("compare")
-        .arg(&a)
-        .arg(&b)
-        .arg("--svg")
-        .arg(&svg)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let out = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        out.contains("mgg (mgg-spx)") && out.contains("rnd (random)"),
-        "{out}"
-    );
-    assert!(out.contains("p = "), "{out}");
-    assert!(read(&svg).starts_with("<svg"));
-    let o = egc()
-        .arg("compare")
-        .arg(tmp.path().join("nothing"))
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2));
 }
 
 /// Start `egc learn` with `args` and wait until it has logged an evaluation into `out`

@@ -1,53 +1,174 @@
-//! `egc compare DIR...`: the final results of learning experiments side by side, the
-//! rank-sum test between each pair, and their mean curves against evaluations in one
-//! plot.
+//! `egc compare DIR...`: the final results of learning experiments (or evolutions)
+//! side by side, the rank-sum test between each pair, and their mean curves against
+//! evaluations in one plot. It warns when the experiments had different budgets, or
+//! one of them is unfinished: their results are not comparable as they stand.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::experiment::{self, Results};
+use crate::experiment::{self, MeanCurves, Results};
 use crate::learn::stats::{self, mann_whitney_u};
 
 use super::EXIT_FAILURE;
 
 #[derive(clap::Args, Debug)]
 pub struct CompareArgs {
-    /// Output directories of `egc learn` runs.
+    /// Output directories of `egc learn` or `egc evolve`.
     #[arg(required = true, num_args = 1.., value_name = "DIR")]
     pub dirs: Vec<PathBuf>,
-    /// Also plot the mean best-so-far of each against evaluations (SVG).
+    /// Also plot each one's mean best so far (solid) and mean best in population
+    /// (dashed) against evaluations (SVG).
     #[arg(long, value_name = "SVG")]
     pub svg: Option<PathBuf>,
 }
 
-/// An experiment as the table and the plot name it: its directory and optimiser.
+/// A difference between two experiments' final values is called significant below
+/// this p-value of the rank-sum test.
+const SIGNIFICANT: f64 = 0.05;
+
+/// An experiment as the table, the warnings and the plot name it.
 struct Experiment {
+    /// Its directory's name and its optimiser.
     name: String,
+    /// Its directory as given.
+    dir: String,
     finals: Vec<f64>,
-    curve: Vec<(f64, f64)>,
+    runs: usize,
+    finished: usize,
+    interrupted: bool,
+    /// The fewest and the most evaluations a run made.
+    evaluations: (usize, usize),
+    evolved: bool,
+    best_so_far: Vec<(f64, f64)>,
+    population_best: Vec<(f64, f64)>,
 }
 
-fn load(dir: &Path) -> Result<Experiment, experiment::Error> {
-    let results = Results::read(dir)?;
-    let name = format!(
-        "{} ({})",
-        dir.file_name().map_or_else(
-            || dir.display().to_string(),
-            |n| n.to_string_lossy().into_owned()
-        ),
-        results.summary.optimizer.name()
+impl Experiment {
+    fn load(dir: &Path) -> Result<Self, experiment::Error> {
+        let results = Results::read(dir)?;
+        let s = &results.summary;
+        let name = format!(
+            "{} ({})",
+            dir.file_name().map_or_else(
+                || dir.display().to_string(),
+                |n| n.to_string_lossy().into_owned()
+            ),
+            s.optimizer.name()
+        );
+        let evaluations = s.runs.iter().map(|r| r.evaluations);
+        Ok(Experiment {
+            name,
+            dir: dir.display().to_string(),
+            finals: s.finals(),
+            runs: s.runs.len(),
+            finished: s.runs.iter().filter(|r| r.finished).count(),
+            interrupted: s.interrupted,
+            evaluations: (
+                evaluations.clone().min().unwrap_or(0),
+                evaluations.max().unwrap_or(0),
+            ),
+            evolved: results.evolved,
+            best_so_far: results.mean_best_so_far,
+            population_best: results.mean_population_best,
+        })
+    }
+
+    /// Its budget as the warnings name it: runs, and evaluations per run.
+    fn budget(&self) -> String {
+        format!("{} runs x {} evaluations", self.runs, self.evaluations.1)
+    }
+
+    fn evaluations_text(&self) -> String {
+        match self.evaluations {
+            (lo, hi) if lo == hi => hi.to_string(),
+            (lo, hi) => format!("{lo}-{hi}"),
+        }
+    }
+}
+
+/// What makes the comparison unfair, one line each: unfinished experiments, unequal
+/// budgets.
+fn warnings(exps: &[Experiment]) -> Vec<String> {
+    let mut out = Vec::new();
+    for e in exps {
+        if e.finished < e.runs || e.interrupted {
+            let command = if e.evolved { "evolve" } else { "learn" };
+            out.push(format!(
+                "`{}` is unfinished: {} of its {} runs spent their budget; `egc {command} --resume {}` continues it",
+                e.dir, e.finished, e.runs, e.dir
+            ));
+        }
+    }
+    let budgets: Vec<(usize, usize)> = exps.iter().map(|e| (e.runs, e.evaluations.1)).collect();
+    if budgets.windows(2).any(|w| w[0] != w[1]) {
+        let each: Vec<String> = exps
+            .iter()
+            .map(|e| format!("{}: {}", e.name, e.budget()))
+            .collect();
+        out.push(format!(
+            "the budgets differ ({}); compare at equal `--runs` and `--evaluations`",
+            each.join(", ")
+        ));
+    }
+    out
+}
+
+/// The table of final values, then the rank-sum test of each pair.
+fn report(exps: &[Experiment]) -> String {
+    let mut out = format!(
+        "{:<40} {:>4} {:>11} {:>9} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9}\n",
+        "experiment", "runs", "evals/run", "mean", "std", "min", "q1", "median", "q3", "max"
     );
-    Ok(Experiment {
-        name,
-        finals: results.summary.finals(),
-        curve: results.mean_curve,
-    })
+    for e in exps {
+        let s = stats::summary(&e.finals);
+        out.push_str(&format!(
+            "{:<40} {:>4} {:>11} {:>9.4} {:>8.4} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>9.4}\n",
+            e.name,
+            s.n,
+            e.evaluations_text(),
+            s.mean,
+            s.std_dev,
+            s.min,
+            s.q1,
+            s.median,
+            s.q3,
+            s.max
+        ));
+    }
+    if exps.len() > 1 {
+        out.push_str("\nrank-sum test (Mann-Whitney U, two-sided) of the final best values:\n");
+        for (i, a) in exps.iter().enumerate() {
+            for b in &exps[i + 1..] {
+                let Some(r) = mann_whitney_u(&a.finals, &b.finals) else {
+                    continue;
+                };
+                let (ma, mb) = (stats::median(&a.finals), stats::median(&b.finals));
+                let verdict = if ma == mb {
+                    "equal medians".to_string()
+                } else if r.p_value >= SIGNIFICANT {
+                    format!("no significant difference (p >= {SIGNIFICANT})")
+                } else {
+                    let higher = if ma > mb { a } else { b };
+                    format!("higher median: {}", higher.name)
+                };
+                out.push_str(&format!(
+                    "  {} vs {}: U = {}, p = {:.4}{}: {verdict}\n",
+                    a.name,
+                    b.name,
+                    r.u,
+                    r.p_value,
+                    if r.exact { " exact" } else { "" },
+                ));
+            }
+        }
+    }
+    out
 }
 
 pub fn run(args: &CompareArgs) -> ExitCode {
     let mut exps = Vec::new();
     for d in &args.dirs {
-        match load(d) {
+        match Experiment::load(d) {
             Ok(e) => exps.push(e),
             Err(msg) => {
                 eprintln!("error: {msg}");
@@ -55,45 +176,18 @@ pub fn run(args: &CompareArgs) -> ExitCode {
             }
         }
     }
-    println!(
-        "{:<40} {:>4} {:>9} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9}",
-        "experiment", "runs", "mean", "std", "min", "q1", "median", "q3", "max"
-    );
-    for e in &exps {
-        let s = stats::summary(&e.finals);
-        println!(
-            "{:<40} {:>4} {:>9.4} {:>8.4} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>9.4}",
-            e.name, s.n, s.mean, s.std_dev, s.min, s.q1, s.median, s.q3, s.max
-        );
+    for w in warnings(&exps) {
+        eprintln!("warning: {w}");
     }
-    if exps.len() > 1 {
-        println!("\nrank-sum test (Mann-Whitney U, two-sided) of the final best values:");
-        for i in 0..exps.len() {
-            for j in i + 1..exps.len() {
-                if let Some(r) = mann_whitney_u(&exps[i].finals, &exps[j].finals) {
-                    let higher = if stats::median(&exps[i].finals) >= stats::median(&exps[j].finals)
-                    {
-                        &exps[i].name
-                    } else {
-                        &exps[j].name
-                    };
-                    println!(
-                        "  {} vs {}: U = {}, p = {:.4}{} (higher median: {})",
-                        exps[i].name,
-                        exps[j].name,
-                        r.u,
-                        r.p_value,
-                        if r.exact { " exact" } else { "" },
-                        higher
-                    );
-                }
-            }
-        }
-    }
+    print!("{}", report(&exps));
     if let Some(path) = &args.svg {
-        let curves: Vec<_> = exps
+        let curves: Vec<MeanCurves> = exps
             .iter()
-            .map(|e| (e.name.as_str(), &e.curve[..]))
+            .map(|e| MeanCurves {
+                name: &e.name,
+                best_so_far: &e.best_so_far,
+                population_best: (!e.evolved).then_some(&e.population_best[..]),
+            })
             .collect();
         let doc = experiment::mean_curves_svg(&curves);
         if let Err(e) = crate::files::write(path, doc.to_string().as_bytes()) {

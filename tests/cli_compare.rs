@@ -1,0 +1,111 @@
+//! `egc compare` end to end: its table (each experiment's evaluations), its rank-sum
+//! verdicts (nothing is "higher" among equals), its warnings (unequal budgets, an
+//! unfinished experiment) and its picture (best so far beside the population's best,
+//! no machine paths).
+
+mod cli_common;
+
+use std::path::Path;
+use std::process::Command;
+
+use cli_common::{egc, read, short_hop};
+
+/// Learn `file` into `dir` (under `root`) with `args`.
+fn learn(root: &Path, file: &Path, dir: &str, args: &[&str]) {
+    let o = egc()
+        .current_dir(root)
+        .arg("learn")
+        .arg(file)
+        .args(["--out", dir, "--quiet", "--seed", "7"])
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// A copy of experiment `from` as `to`, its summary changed by `edit`.
+fn copy(root: &Path, from: &str, to: &str, edit: impl Fn(&mut serde_json::Value)) {
+    std::fs::create_dir(root.join(to)).unwrap();
+    for f in ["summary.json", "curve.csv"] {
+        std::fs::copy(root.join(from).join(f), root.join(to).join(f)).unwrap();
+    }
+    let path = root.join(to).join("summary.json");
+    let mut summary: serde_json::Value = serde_json::from_str(&read(&path)).unwrap();
+    edit(&mut summary);
+    std::fs::write(&path, summary.to_string()).unwrap();
+}
+
+/// What `egc compare` prints for `dirs` (run in `root`): stderr, then stdout.
+fn compare(root: &Path, dirs: &[&str], svg: Option<&str>) -> String {
+    let mut c: Command = egc();
+    c.current_dir(root).arg("compare").args(dirs);
+    if let Some(svg) = svg {
+        c.args(["--svg", svg]);
+    }
+    let o = c.output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    format!(
+        "$ egc compare {}\n{}{}",
+        dirs.join(" "),
+        String::from_utf8_lossy(&o.stderr),
+        String::from_utf8_lossy(&o.stdout)
+    )
+}
+
+#[test]
+fn compare_reports_equal_results_unequal_budgets_and_unfinished_experiments() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path();
+    // An absolute path: no picture may show it.
+    let file = short_hop(root);
+    learn(root, &file, "mgg", &["--runs", "3", "--generations", "1"]);
+    let random = ["--runs", "2", "--generations", "2", "--optimizer", "random"];
+    learn(root, &file, "rnd", &random);
+    copy(root, "mgg", "same", |_| {});
+    copy(root, "mgg", "cut", |s| {
+        s["interrupted"] = true.into();
+        s["runs"][2]["finished"] = false.into();
+    });
+
+    let equal = compare(root, &["mgg", "same"], None);
+    assert!(
+        !equal.contains("higher") && !equal.contains("warning"),
+        "{equal}"
+    );
+    insta::assert_snapshot!("equal_results", equal);
+
+    let budgets = compare(root, &["mgg", "rnd"], Some("cmp.svg"));
+    assert!(budgets.contains("warning: the budgets differ"), "{budgets}");
+    insta::assert_snapshot!("unequal_budgets", budgets);
+
+    let unfinished = compare(root, &["mgg", "cut"], None);
+    assert!(
+        unfinished.contains("warning: `cut` is unfinished"),
+        "{unfinished}"
+    );
+    insta::assert_snapshot!("unfinished_experiment", unfinished);
+
+    // The picture draws each one's mean best so far (solid) and mean best in
+    // population (dashed), in its own colour.
+    let svg = read(&root.join("cmp.svg"));
+    assert!(svg.starts_with("<svg"));
+    assert!(svg.contains("\nbest so far\n") && svg.contains("\nbest in population\n"));
+    assert_eq!(
+        svg.matches(r#"stroke-dasharray="5 3""#).count(),
+        3,
+        "two dashed curves and their legend key"
+    );
+    for dir in ["mgg", "rnd"] {
+        let curve = read(&root.join(dir).join("curve.svg"));
+        let shown = root.display().to_string();
+        assert!(!curve.contains(&shown), "{dir}/curve.svg names `{shown}`");
+        assert!(curve.contains("\nhop_short.egraph: each run ("), "{dir}");
+    }
+
+    let o = egc()
+        .arg("compare")
+        .arg(root.join("nothing"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}
