@@ -292,8 +292,11 @@ fn resuming_refuses_a_directory_whose_input_or_settings_changed() {
     let more = read(Path::new("examples/thesis/hop_loose_hip_balance.egraph"));
     std::fs::write(&input, &more).unwrap();
     let o = resume();
-    refused(&o, "`input.egraph` is not the file run 0 was learned from");
-    refused(&o, "`input.egraph` has 60 parameters, run 0's state 48");
+    refused(
+        &o,
+        "`input.egraph` is not the file run 1/2 was learned from",
+    );
+    refused(&o, "`input.egraph` has 60 parameters, run 1/2's state 48");
     std::fs::write(&input, &original).unwrap();
 
     let settings = out.join("settings.json");
@@ -301,7 +304,7 @@ fn resuming_refuses_a_directory_whose_input_or_settings_changed() {
     std::fs::write(&settings, plan.replace("\"runs\": 2", "\"runs\": 3")).unwrap();
     refused(
         &resume(),
-        "`settings.json` is not what run 0 was learned with: `runs` is 3 in `settings.json`, 2 in the run",
+        "`settings.json` is not what run 1/3 was learned with: `runs` is 3 in `settings.json`, 2 in the run",
     );
     std::fs::write(&settings, plan).unwrap();
     let o = resume();

@@ -6,10 +6,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use crate::evolve::{self, Evolution, Status, Structure};
-use crate::experiment::{self, Access, DirLock, Request};
+use crate::experiment::{self, Access, DirLock, Request, RunNo};
 
 use super::learn::{compile, fail};
-use super::progress::{Board, Progress, RunNo};
+use super::progress::{Board, Progress};
 use super::runs::{RunsArgs, stop_on_ctrl_c};
 
 #[derive(clap::Args, Debug)]

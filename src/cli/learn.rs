@@ -8,12 +8,12 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use crate::check::check_source_at;
-use crate::experiment::{self, Access, Experiment, Outcome, Plan, Request, Stored};
+use crate::experiment::{self, Access, Experiment, Outcome, Plan, Request, RunNo, Stored};
 use crate::graph::Program;
 use crate::learn::{GenerationReport, Learner, Optimizer};
 use crate::syntax::ast::Span;
 
-use super::progress::{Board, Progress, RunNo};
+use super::progress::{Board, Progress};
 use super::runs::{RunsArgs, stop_on_ctrl_c};
 use super::{EXIT_ERRORS, EXIT_FAILURE};
 

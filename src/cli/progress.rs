@@ -11,24 +11,13 @@ use std::io::IsTerminal;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
+use crate::experiment::RunNo;
+
 /// The widest line the display draws: it fits an 80-column terminal.
 pub const WIDTH: usize = 80;
 
 /// Runs drawn one line each; more active runs than this are summed up in one line.
 const RUN_LINES: usize = 8;
-
-/// A run as people count them: `run 3/15` is the third of fifteen (index 2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct RunNo {
-    pub index: usize,
-    pub runs: usize,
-}
-
-impl std::fmt::Display for RunNo {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "run {}/{}", self.index + 1, self.runs)
-    }
-}
 
 /// A run under way, as last heard of.
 #[derive(Clone, Debug, PartialEq)]
@@ -451,10 +440,5 @@ mod tests {
                 "  run 5/15          40%  gen 2         best 1.5000",
             ]
         );
-    }
-
-    #[test]
-    fn runs_are_counted_from_one() {
-        assert_eq!(RunNo { index: 2, runs: 15 }.to_string(), "run 3/15");
     }
 }

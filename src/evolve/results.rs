@@ -206,18 +206,7 @@ impl Evolution {
             .iter()
             .filter_map(|r| r.best().and_then(|s| s.best_fitness))
             .collect();
-        let final_best = (!finals.is_empty()).then(|| {
-            let s = stats::summary(&finals);
-            FinalStats {
-                mean: s.mean,
-                std_dev: s.std_dev,
-                min: s.min,
-                q1: s.q1,
-                median: s.median,
-                q3: s.q3,
-                max: s.max,
-            }
-        });
+        let final_best = FinalStats::of(&finals);
         let run_summaries = runs
             .iter()
             .map(|r| RunSummary {

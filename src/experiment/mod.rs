@@ -7,7 +7,8 @@
 //! - `.lock`: the file whose advisory lock says who writes the directory ([`DirLock`]);
 //! - `runs/run-NN.json`, `runs/run-NN.evals.csv`: each run's checkpoint (at the run's
 //!   end, its result), stamped with what it was learned from ([`Stamp`]), and log
-//!   ([`RunFiles`]);
+//!   ([`RunFiles`]); NN is the run's index, from 00 (run 1/15's files are `run-00`,
+//!   [`RunNo`]);
 //! - `curve.csv`, `curve.svg`: the learning curves (thesis Fig. 5.3);
 //! - `evaluations.csv`: every evaluation (run, generation, fitness, parameters);
 //! - `best.params.json`, `best.egraph`, `best-motion.svg`: the best candidate of all runs;
@@ -29,6 +30,7 @@ mod plan;
 mod results;
 mod rewrite;
 mod run_files;
+mod run_no;
 mod shard;
 mod stamp;
 mod summary;
@@ -52,6 +54,7 @@ pub use plan::{MissedObjective, Plan, Request};
 pub use results::{Outcome, Results};
 pub use rewrite::with_values;
 pub use run_files::RunFiles;
+pub use run_no::RunNo;
 pub use shard::Shard;
 pub use stamp::{EGC_VERSION, Stamp, plan_differences, sha256_hex};
 pub use summary::{FinalStats, RunMotion, RunSummary, Summary};
@@ -111,7 +114,7 @@ pub enum Error {
     },
     #[error("`{}` is locked by {by} writing it: wait until it ends, or choose another directory", dir.display())]
     Locked { dir: PathBuf, by: &'static str },
-    #[error("run {run} of `{}` is being learned by another shard", dir.display())]
+    #[error("`--run-index {run}` of `{}` is being learned by another shard", dir.display())]
     RunBusy { dir: PathBuf, run: usize },
     #[error("`--run-index {run}` is not a run of this experiment: its {runs} runs are 0 to {}", runs - 1)]
     RunIndex { run: usize, runs: usize },

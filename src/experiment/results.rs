@@ -8,7 +8,7 @@ use crate::exec::RuntimeDiagnostic;
 use crate::exec::episode::{Episode, EpisodeOptions, StopReason, run_episode};
 use crate::files;
 use crate::graph::Program;
-use crate::learn::{Learner, Optimizer, stats};
+use crate::learn::{Learner, Optimizer};
 use crate::sim::motion::Motion;
 
 use super::summary::{FinalStats, RunMotion, RunSummary, Summary};
@@ -175,18 +175,7 @@ impl Experiment {
             .filter_map(|l| l.optimizer().best().map(|(_, f)| f))
             .filter(|f| f.is_finite())
             .collect();
-        let final_best = (!finals.is_empty()).then(|| {
-            let s = stats::summary(&finals);
-            FinalStats {
-                mean: s.mean,
-                std_dev: s.std_dev,
-                min: s.min,
-                q1: s.q1,
-                median: s.median,
-                q3: s.q3,
-                max: s.max,
-            }
-        });
+        let final_best = FinalStats::of(&finals);
         let best_run = learners
             .iter()
             .filter_map(|l| l.optimizer().best().map(|(_, f)| (l.run(), f)))

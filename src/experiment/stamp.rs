@@ -95,10 +95,14 @@ impl Experiment {
     /// runs were stamped can show only its number of parameters.
     pub(super) fn verify(&self, run: usize, cp: &Checkpoint) -> Result<(), Error> {
         let mut what = Vec::new();
+        let no = super::RunNo {
+            index: run,
+            runs: self.plan.runs,
+        };
         if let Some(stamp) = &cp.stamp {
             if stamp.input_sha256 != self.input_sha256 {
                 what.push(format!(
-                    "`input.egraph` is not the file run {run} was learned from (SHA-256 {:.12}..., the run's {:.12}...)",
+                    "`input.egraph` is not the file {no} was learned from (SHA-256 {:.12}..., the run's {:.12}...)",
                     self.input_sha256, stamp.input_sha256
                 ));
             }
@@ -106,7 +110,7 @@ impl Experiment {
             let differ = plan_differences(&self.plan, &stamp.plan, names);
             if !differ.is_empty() {
                 what.push(format!(
-                    "`settings.json` is not what run {run} was learned with: {}",
+                    "`settings.json` is not what {no} was learned with: {}",
                     differ.join(", ")
                 ));
             }
@@ -114,13 +118,19 @@ impl Experiment {
         let dimension = cp.learner.optimizer().best().map(|(x, _)| x.len());
         if let Some(n) = dimension.filter(|&n| n != self.bounds.dimension()) {
             what.push(format!(
-                "`input.egraph` has {} parameters, run {run}'s state {n}",
+                "`input.egraph` has {} parameters, {no}'s state {n}",
                 self.bounds.dimension()
             ));
         }
         let index = cp.stamp.as_ref().map_or(cp.learner.run(), |s| s.run);
         if index != run || cp.learner.run() != run {
-            what.push(format!("`runs/run-{run:02}.json` holds run {index}"));
+            let held = super::RunNo {
+                index,
+                runs: self.plan.runs,
+            };
+            what.push(format!(
+                "`runs/run-{run:02}.json`, {no}'s file, holds {held}"
+            ));
         }
         match what.is_empty() {
             true => Ok(()),

@@ -80,3 +80,21 @@ pub struct FinalStats {
     pub q3: f64,
     pub max: f64,
 }
+
+impl FinalStats {
+    /// The statistics of `finals`, the runs' final best values; none without any.
+    pub fn of(finals: &[f64]) -> Option<Self> {
+        (!finals.is_empty()).then(|| {
+            let s = crate::learn::stats::summary(finals);
+            FinalStats {
+                mean: s.mean,
+                std_dev: s.std_dev,
+                min: s.min,
+                q1: s.q1,
+                median: s.median,
+                q3: s.q3,
+                max: s.max,
+            }
+        })
+    }
+}
