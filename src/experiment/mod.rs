@@ -7,7 +7,8 @@
 //! - `.lock`: the file whose advisory lock says who writes the directory ([`DirLock`]);
 //! - `runs/run-NN.json`, `runs/run-NN.evals.csv`: each run's checkpoint (at the run's
 //!   end, its result), stamped with what it was learned from ([`Stamp`]), and log
-//!   ([`RunFiles`]);
+//!   ([`RunFiles`]); NN is the run's index, from 00 (run 1/15's files are `run-00`,
+//!   [`RunNo`]);
 //! - `curve.csv`, `curve.svg`: the learning curves (thesis Fig. 5.3);
 //! - `evaluations.csv`: every evaluation (run, generation, fitness, parameters);
 //! - `best.params.json`, `best.egraph`, `best-motion.svg`: the best candidate of all runs;
@@ -29,6 +30,7 @@ mod plan;
 mod results;
 mod rewrite;
 mod run_files;
+mod run_no;
 mod shard;
 mod stamp;
 mod summary;
@@ -44,7 +46,7 @@ use crate::graph::Program;
 use crate::learn::{self, Bounds, Budget, GenerationReport, LearnError, Learner, Optimizer};
 use crate::syntax::ast::Span;
 
-pub use curve::mean_curves_svg;
+pub use curve::{MeanCurves, RunCurve, file_name, mean_curves_svg, panels, runs_chart};
 pub use lock::{Access, DirLock};
 pub use merge::{Merged, array_spec};
 pub use params::ParamsFile;
@@ -52,6 +54,7 @@ pub use plan::{MissedObjective, Plan, Request};
 pub use results::{Outcome, Results};
 pub use rewrite::with_values;
 pub use run_files::RunFiles;
+pub use run_no::RunNo;
 pub use shard::Shard;
 pub use stamp::{EGC_VERSION, Stamp, plan_differences, sha256_hex};
 pub use summary::{FinalStats, RunMotion, RunSummary, Summary};
@@ -111,7 +114,7 @@ pub enum Error {
     },
     #[error("`{}` is locked by {by} writing it: wait until it ends, or choose another directory", dir.display())]
     Locked { dir: PathBuf, by: &'static str },
-    #[error("run {run} of `{}` is being learned by another shard", dir.display())]
+    #[error("`--run-index {run}` of `{}` is being learned by another shard", dir.display())]
     RunBusy { dir: PathBuf, run: usize },
     #[error("`--run-index {run}` is not a run of this experiment: its {runs} runs are 0 to {}", runs - 1)]
     RunIndex { run: usize, runs: usize },
@@ -486,6 +489,48 @@ mod tests {
             self.0.store(true, Ordering::SeqCst);
         }
         fn run_finished(&self, _learner: &Learner, _finished: usize, _runs: usize) {}
+    }
+
+    /// Records what `run_finished` was told.
+    #[derive(Default)]
+    struct Finished(Mutex<Vec<(usize, usize, usize)>>);
+
+    impl Observer for Finished {
+        fn generation(&self, _report: &GenerationReport) {}
+        fn run_finished(&self, learner: &Learner, finished: usize, runs: usize) {
+            let mut heard = self.0.lock().expect("no panics");
+            heard.push((learner.run(), finished, runs));
+        }
+    }
+
+    #[test]
+    fn a_resumed_experiment_counts_each_finished_run_once() {
+        let tmp = tempfile::tempdir().expect("a temporary directory");
+        let (go, stop) = (AtomicBool::new(false), AtomicBool::new(false));
+        let one = workers(Some(1)).expect("a thread");
+        let exp = experiment(tmp.path());
+        // Run 0 alone to its end, the others not begun.
+        let mut first = exp.learner(0).expect("a fresh run");
+        exp.run_one(&mut first, &go, &()).expect("the run");
+        let mut learners = exp.learners().expect("the runs");
+        let heard = Finished::default();
+        exp.run(&mut learners, &one, &stop, &heard)
+            .expect("the rest");
+        let mut heard = heard.0.into_inner().expect("no panics");
+        heard.sort();
+        // Runs 1 and 2 end in this session, as the 2nd and 3rd of 3; run 0 is not heard
+        // of again.
+        let mut counts: Vec<usize> = heard.iter().map(|h| h.1).collect();
+        counts.sort();
+        assert_eq!(heard.iter().map(|h| h.0).collect::<Vec<_>>(), [1, 2]);
+        assert_eq!(counts, [2, 3]);
+        assert!(heard.iter().all(|h| h.2 == 3));
+        // Resumed once more, nothing is left to finish.
+        let heard = Finished::default();
+        let mut learners = exp.learners().expect("the runs");
+        exp.run(&mut learners, &one, &stop, &heard)
+            .expect("nothing to do");
+        assert_eq!(heard.0.into_inner().expect("no panics"), []);
     }
 
     /// Every file a run or the results leave, alike in two directories (but the wall
