@@ -316,3 +316,55 @@ impl AssertSuccess for Command {
         );
     }
 }
+
+/// A robot imported from a URDF file beside the `.egraph` file: evolving it from another
+/// directory finds the robot for every structure, and the experiment's own copies
+/// (`input.egraph`, `best.egraph`) find it from the experiment's directory. Resuming with
+/// the file given again is accepted (the file is what the experiment grows from).
+#[test]
+fn a_urdf_robot_evolves_from_anywhere_and_resumes_with_its_file() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let file = root.join("examples/robots/monopod.egraph");
+    let elsewhere = tempfile::tempdir().unwrap();
+    let out = elsewhere.path().join("evo");
+    let run = |extra: &[&str]| {
+        egc()
+            .current_dir(elsewhere.path())
+            .arg("evolve")
+            .args(extra)
+            .arg("--quiet")
+            .output()
+            .unwrap()
+    };
+    let o = run(&[
+        file.to_str().unwrap(),
+        "--out",
+        "evo",
+        "--evaluations",
+        "120",
+        "--runs",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let lineage = lineage(&out);
+    assert!(
+        lineage
+            .iter()
+            .any(|row| row["status"] != "rejected" && row["parent"] != ""),
+        "no mutated structure was evaluated: {lineage:?}"
+    );
+    for copy in ["input.egraph", "best.egraph"] {
+        let c = egc().arg("check").arg(out.join(copy)).output().unwrap();
+        assert!(
+            c.status.success(),
+            "{copy}: {}",
+            String::from_utf8_lossy(&c.stderr)
+        );
+    }
+    let again = run(&["--resume", "evo", file.to_str().unwrap()]);
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+}

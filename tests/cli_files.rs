@@ -180,8 +180,15 @@ fn every_command_names_the_first_byte_that_is_not_utf8() {
         &["simulate"][..],
         &["fmt"][..],
         &["fmt", "--check"][..],
+        &["learn", "--out", "never-written"][..],
+        &["evolve", "--out", "never-written"][..],
     ] {
-        let out = egc().args(args).arg(&latin1).output().unwrap();
+        let out = egc()
+            .current_dir(dir.path())
+            .args(args)
+            .arg(&latin1)
+            .output()
+            .unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
         assert!(stderr.contains(&want), "{args:?}: {stderr}");
@@ -204,4 +211,5 @@ fn every_command_names_the_first_byte_that_is_not_utf8() {
             "{args:?}: {stderr}"
         );
     }
+    assert!(!dir.path().join("never-written").exists());
 }

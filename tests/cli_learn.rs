@@ -357,3 +357,47 @@ learn { runs = 2; evaluations = 20; optimizer = random; }
     assert!(stderr.contains("every candidate failed"), "{stderr}");
     assert!(stderr.contains("EX008"), "{stderr}");
 }
+
+/// A robot imported from a URDF file beside the `.egraph` file: learning it from another
+/// directory writes copies that find the robot from the experiment's directory, and
+/// resuming with the file given again is accepted.
+#[test]
+fn a_urdf_robot_learns_from_anywhere_and_resumes_with_its_file() {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let file = root.join("examples/robots/monopod.egraph");
+    let elsewhere = tempfile::tempdir().unwrap();
+    let run = |extra: &[&str]| {
+        egc()
+            .current_dir(elsewhere.path())
+            .arg("learn")
+            .args(extra)
+            .arg("--quiet")
+            .output()
+            .unwrap()
+    };
+    let o = run(&[
+        file.to_str().unwrap(),
+        "--out",
+        "exp",
+        "--evaluations",
+        "60",
+        "--runs",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for copy in ["input.egraph", "best.egraph"] {
+        let path = elsewhere.path().join("exp").join(copy);
+        let c = egc().arg("check").arg(&path).output().unwrap();
+        assert!(
+            c.status.success(),
+            "{copy}: {}",
+            String::from_utf8_lossy(&c.stderr)
+        );
+    }
+    let again = run(&["--resume", "exp", file.to_str().unwrap()]);
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+}

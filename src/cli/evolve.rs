@@ -2,7 +2,7 @@
 //! writes is [`crate::evolve`]; this command reads the flags, checks the file and
 //! reports, as `egc learn` does (progress display, Ctrl-C, `--resume`).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use crate::evolve::{self, Evolution, Status, Structure};
@@ -48,15 +48,20 @@ pub fn run(args: &EvolveArgs) -> ExitCode {
 }
 
 fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
-    let read = |file: &PathBuf| {
-        std::fs::read_to_string(file)
+    // The file as its copy in the evolution's directory `dir` says it: naming its
+    // robot files from there, as every structure grown from it does.
+    let read = |file: &PathBuf, dir: &Path| {
+        super::common::read_source(file)
+            .map(|text| {
+                crate::check::rebase_imports(&text, file.parent().unwrap_or(Path::new("")), dir)
+            })
             .map_err(|e| fail(format!("cannot read `{}`: {e}", file.display())))
     };
     let (evolution, fresh) = match &args.resume {
         Some(dir) => {
             let evolution = Evolution::read(dir).map_err(fail)?;
             if let Some(file) = &args.file
-                && read(file)? != evolution.source()
+                && read(file, dir)? != evolution.source()
             {
                 return Err(fail(format!(
                     "`{}` differs from the file the evolution in `{}` grows from; resume without FILE, or start a new evolution",
@@ -71,21 +76,17 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
                 .file
                 .as_ref()
                 .expect("clap requires FILE without --resume");
-            let source = read(file)?;
             let name = file.display().to_string();
-            let (program, _) = compile(
-                &name,
-                &source,
-                file.parent().unwrap_or(std::path::Path::new("")),
-            )?;
-            if program.graph.objective.is_none() {
-                return Err(fail(experiment::Error::NoObjective { file: name }));
-            }
-            let plan = new_plan(args, &program, &name).map_err(fail)?;
             let dir = args.out.clone().unwrap_or_else(|| {
                 let stem = file.file_stem().map(|s| s.to_string_lossy().into_owned());
                 PathBuf::from(format!("{}.evolve", stem.unwrap_or_else(|| "egc".into())))
             });
+            let source = read(file, &dir)?;
+            let (program, _) = compile(&name, &source, &dir)?;
+            if program.graph.objective.is_none() {
+                return Err(fail(experiment::Error::NoObjective { file: name }));
+            }
+            let plan = new_plan(args, &program, &name).map_err(fail)?;
             (Evolution::new(dir, plan, source), true)
         }
     };

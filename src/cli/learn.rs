@@ -74,8 +74,13 @@ pub fn run(args: &LearnArgs) -> ExitCode {
 }
 
 fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
-    let read = |file: &PathBuf| {
-        std::fs::read_to_string(file)
+    // The file as its copy in the experiment's directory `dir` says it: naming its
+    // robot files from there.
+    let read = |file: &PathBuf, dir: &Path| {
+        super::common::read_source(file)
+            .map(|text| {
+                crate::check::rebase_imports(&text, file.parent().unwrap_or(Path::new("")), dir)
+            })
             .map_err(|e| fail(format!("cannot read `{}`: {e}", file.display())))
     };
     let (dir, source, plan) = match &args.resume {
@@ -87,7 +92,7 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
             }
             let Stored { source, plan } = Stored::read(dir).map_err(fail)?;
             if let Some(file) = &args.file
-                && read(file)? != source
+                && read(file, dir)? != source
             {
                 return Err(fail(format!(
                     "`{}` differs from the file the experiment in `{}` learns; resume without FILE, or start a new experiment",
@@ -106,12 +111,7 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
                 let stem = file.file_stem().map(|s| s.to_string_lossy().into_owned());
                 PathBuf::from(format!("{}.learn", stem.unwrap_or_else(|| "egc".into())))
             });
-            // The copy in `dir` names its robot files from there.
-            let source = crate::check::rebase_imports(
-                &read(file)?,
-                file.parent().unwrap_or(Path::new("")),
-                &dir,
-            );
+            let source = read(file, &dir)?;
             (dir, source, None)
         }
     };

@@ -7,7 +7,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::check::check_source;
 use crate::experiment::{
     Error, FinalStats, RunCurve, RunSummary, Summary, file_name, panels, runs_chart,
 };
@@ -17,7 +16,7 @@ use crate::plot::{Band, Chart, PALETTE, Series};
 
 use super::Evolution;
 use super::lineage::lineage_csv;
-use super::run::{Run, Status, seeded_source};
+use super::run::{Run, Status, check_in, seeded_source};
 
 /// `summary.json`: `learn`'s summary (so `compare` reads it), and evolve's part.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -187,9 +186,9 @@ impl Evolution {
         let mut best_dot = None;
         let mut parameters = Vec::new();
         if let Some((_, s)) = best {
-            let text = seeded_source(&s.source, &s.best_x);
+            let text = seeded_source(&s.source, &s.best_x, dir);
             files::write(&dir.join("best.egraph"), text.as_bytes())?;
-            let checked = check_source(&text);
+            let checked = check_in(&text, dir);
             if let Some(program) = &checked.program {
                 parameters = program
                     .graph

@@ -9,7 +9,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::check::check_source;
+use crate::check::check_source_at;
 use crate::experiment::{self, Error, with_values};
 use crate::graph::Program;
 use crate::learn::{Bounds, Budget, Learner, Optimizer, Settings, run_seed};
@@ -107,6 +107,9 @@ pub struct Run {
     pub state: RunState,
     program: Option<Program>,
     files: RunPaths,
+    /// The evolution's directory: its structures name their robot files from there,
+    /// as its `input.egraph` does.
+    dir: PathBuf,
 }
 
 struct RunPaths {
@@ -123,15 +126,20 @@ impl RunPaths {
     }
 }
 
-fn compile(source: &str) -> Option<(Program, Vec<crate::syntax::ast::Span>)> {
-    let mut checked = check_source(source);
+/// Check a structure of the evolution in `dir` (its robot files named from there).
+pub fn check_in(source: &str, dir: &Path) -> crate::check::Checked {
+    check_source_at(source, Some(&dir.join("input.egraph")))
+}
+
+fn compile(source: &str, dir: &Path) -> Option<(Program, Vec<crate::syntax::ast::Span>)> {
+    let mut checked = check_in(source, dir);
     let spans = checked.param_spans.iter().map(|s| s.init).collect();
     checked.program.take().map(|p| (p, spans))
 }
 
 /// `source` with the values `x` as its INITs, in the `egc fmt` layout.
-pub fn seeded_source(source: &str, x: &[f64]) -> String {
-    let Some((_, spans)) = compile(source) else {
+pub fn seeded_source(source: &str, x: &[f64], dir: &Path) -> String {
+    let Some((_, spans)) = compile(source, dir) else {
         return source.to_string();
     };
     let text = with_values(source, &spans, x);
@@ -142,6 +150,7 @@ impl Run {
     /// Run `run` of `plan` as last checkpointed in `runs_dir`, or from its start.
     pub fn load_or_new(runs_dir: &Path, plan: &Plan, run: usize) -> Result<Run, Error> {
         let files = RunPaths::new(runs_dir, run);
+        let dir = runs_dir.parent().unwrap_or(Path::new("")).to_path_buf();
         let state = match std::fs::read_to_string(&files.checkpoint) {
             Ok(text) => {
                 let state: RunState = serde_json::from_str(&text).map_err(|e| Error::Damaged {
@@ -180,12 +189,13 @@ impl Run {
             .learner
             .as_ref()
             .and_then(|_| state.structures.last())
-            .and_then(|s| compile(&s.source))
+            .and_then(|s| compile(&s.source, &dir))
             .map(|(p, _)| p);
         Ok(Run {
             state,
             program,
             files,
+            dir,
         })
     }
 
@@ -337,7 +347,7 @@ impl Run {
                 return self.checkpoint();
             };
             let parent = &self.state.structures[p];
-            let seeded = seeded_source(&parent.source, &parent.best_x);
+            let seeded = seeded_source(&parent.source, &parent.best_x, &self.dir);
             let Some(facts) = Facts::of(&seeded) else {
                 return Ok(());
             };
@@ -351,7 +361,7 @@ impl Run {
             };
             (Some(p), Some(m), child)
         };
-        let checked = check_source(&source);
+        let checked = check_in(&source, &self.dir);
         let facts = Facts::of(&source).unwrap_or_default();
         let genes = self.state.innovations.numbers(&facts.genes());
         let (nodes, edges) = facts.size();
