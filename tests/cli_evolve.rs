@@ -350,7 +350,7 @@ fn a_urdf_robot_evolves_from_anywhere_and_resumes_with_its_file() {
     assert!(
         lineage
             .iter()
-            .any(|row| row["status"] != "rejected" && row["parent"] != ""),
+            .any(|row| row["status"] != "rejected" && !row["parent"].is_empty()),
         "no mutated structure was evaluated: {lineage:?}"
     );
     for copy in ["input.egraph", "best.egraph"] {
