@@ -141,19 +141,19 @@ pub fn curve_svg(plan: &Plan, learners: &[Learner]) -> svg::Document {
         y_label: "objective".into(),
         series: vec![
             line(
-                "median best so far",
+                "median best",
                 |r| r.best_so_far.median,
                 PALETTE[2],
                 Stroke::Solid,
             ),
             line(
-                "mean in population",
+                "pop. mean",
                 |r| r.population.mean,
                 PALETTE[0],
                 Stroke::Dashed,
             ),
             line(
-                "median in population",
+                "pop. median",
                 |r| r.population.median,
                 PALETTE[1],
                 Stroke::Dashed,
@@ -161,12 +161,12 @@ pub fn curve_svg(plan: &Plan, learners: &[Learner]) -> svg::Document {
         ],
         bands: vec![
             band(
-                "quartiles in population",
+                "pop. quartiles",
                 |r| (r.population.q1, r.population.q3),
                 PALETTE[1],
             ),
             band(
-                "min-max in population",
+                "pop. min-max",
                 |r| (r.population.min, r.population.max),
                 PALETTE[0],
             ),
