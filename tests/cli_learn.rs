@@ -401,3 +401,30 @@ fn a_urdf_robot_learns_from_anywhere_and_resumes_with_its_file() {
         String::from_utf8_lossy(&again.stderr)
     );
 }
+
+/// What `learn` prints besides the live display and the runs' own diagnostics fits 80
+/// columns, even with MGG's long description (the header spread over lines; the file and
+/// directory names are short).
+#[test]
+fn what_learn_prints_fits_80_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = short_hop(dir.path());
+    let o = egc()
+        .current_dir(dir.path())
+        .arg("learn")
+        .arg(&file)
+        .args(["--out", "x", "--generations", "1", "--runs", "2"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    assert!(stderr.contains("with mgg-spx"), "{stderr}");
+    for line in stderr
+        .lines()
+        .filter(|l| !l.contains("warning[") && !l.contains("error["))
+    {
+        // The file's name, given as an absolute path, is the one long part.
+        let line = line.replace(&file.display().to_string(), "hop_short.egraph");
+        assert!(line.chars().count() <= 80, "{} columns: {line}", line.len());
+    }
+}

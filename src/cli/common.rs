@@ -52,3 +52,41 @@ pub fn load_program(path: &Path) -> Result<(Program, Checked, String), u8> {
         }
     }
 }
+
+/// `text` as lines of at most `width` columns, each indented by two spaces, broken after
+/// commas (a longer piece stays whole): for the headers `learn` and `evolve` print.
+pub fn indented(text: &str, width: usize) -> String {
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::from(" ");
+    for piece in text.split_inclusive(", ") {
+        if line.len() > 1 && line.len() + piece.trim_end().len() + 1 > width {
+            lines.push(line.trim_end().to_string());
+            line = String::from(" ");
+        }
+        line.push(' ');
+        line.push_str(piece.trim_end());
+    }
+    lines.push(line);
+    lines.join("\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::indented;
+
+    #[test]
+    fn indented_lines_fit_and_keep_every_word() {
+        let text =
+            "with mgg-spx (population 20, 8 children, 11 parents, mutation 0.01 per individual)";
+        let out = indented(text, 60);
+        assert!(
+            out.lines().all(|l| l.len() <= 60 && l.starts_with("  ")),
+            "{out}"
+        );
+        assert_eq!(
+            out.split_whitespace().collect::<Vec<_>>(),
+            text.split_whitespace().collect::<Vec<_>>()
+        );
+        assert_eq!(indented("with cma-es", 80), "  with cma-es");
+    }
+}

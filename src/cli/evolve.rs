@@ -107,13 +107,13 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
     let progress = Progress::new(args.common.quiet, board);
     let shown = dir.display();
     eprintln!(
-        "evolving `{}`: {} runs of {} evaluations each (half for the given graph, the rest shared by {} mutated structures), inner loop {}, {} threads -> {shown}",
+        "evolving `{}` -> {shown}\n  {} runs x {} evaluations, {} threads: half for the given graph,\n  the rest shared by {} mutated structures\n{}",
         plan.learn.file,
         plan.learn.runs,
         plan.total(),
-        plan.structures,
-        plan.learn.optimizer_text(),
         pool.current_num_threads(),
+        plan.structures,
+        super::common::indented(&format!("inner loop {}", plan.learn.optimizer_text()), 80),
     );
     let outcome = evolution
         .run(&mut runs, &pool, stop, &progress)

@@ -153,12 +153,12 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
     let board = Board::new(plan.runs, per_run, earlier, finished);
     let progress = Progress::new(args.common.quiet, board);
     eprintln!(
-        "learning `{file_name}`: {} parameters, {} x {} with {} ({per_run} evaluations per run), {} threads -> {dir}",
-        exp.bounds().dimension(),
+        "learning `{file_name}` -> {dir}\n  {} runs x {} ({per_run} evaluations per run), {} parameters, {} threads\n{}",
         plan.runs,
         plan.budget,
-        plan.optimizer_text(),
+        exp.bounds().dimension(),
         pool.current_num_threads(),
+        super::common::indented(&format!("with {}", plan.optimizer_text()), 80),
     );
     let outcome = exp
         .run(&mut learners, &pool, stop, &progress)
@@ -214,13 +214,13 @@ fn shard(
     let board = Board::new(plan.runs, per_run, [(run, done)], 0);
     let progress = Progress::new(args.common.quiet, board);
     eprintln!(
-        "learning `{}`: {no} (`--run-index {run}`, seed {}), {} parameters, {} with {} ({per_run} evaluations), {} threads -> {dir}",
+        "learning `{}` -> {dir}\n  {no} (`--run-index {run}`, seed {})\n  {} ({per_run} evaluations), {} parameters, {} threads\n{}",
         plan.file,
         shard.learner.seed(),
-        exp.bounds().dimension(),
         plan.budget,
-        plan.optimizer_text(),
+        exp.bounds().dimension(),
         pool.current_num_threads(),
+        super::common::indented(&format!("with {}", plan.optimizer_text()), 80),
     );
     let wall = exp
         .run_shard(&mut shard, pool, stop, &progress)
