@@ -143,7 +143,7 @@ pub struct Model {
     /// Per degree of freedom: the index of its joint in `Robot::joints`, and its armature.
     pub dof_joint: Vec<usize>,
     pub armature: Vec<f64>,
-    /// Every cylinder shape.
+    /// Every shape, as the trampoline sees it ([`trampoline_axis`]).
     pub segments: Vec<Segment>,
 }
 
@@ -190,10 +190,11 @@ impl Model {
         let mut segments = Vec::new();
         for (k, link) in robot.links.iter().enumerate() {
             for shape in &link.shapes {
-                if let Geometry::Cylinder { radius, length } = shape.geometry {
-                    let (t, r) = (shape.pose.translation, shape.pose.rotation);
-                    let half = r.column(2) * (length / 2.0);
-                    let (end_a, end_b) = if r == Matrix3::identity() && t.x == 0.0 && t.y == 0.0 {
+                let (axis, length, diameter) = trampoline_axis(&shape.geometry);
+                let (t, r) = (shape.pose.translation, shape.pose.rotation);
+                let half = r.column(axis) * (length / 2.0);
+                let (end_a, end_b) =
+                    if axis == 2 && r == Matrix3::identity() && t.x == 0.0 && t.y == 0.0 {
                         // Along z: the ends as numbers on the axis.
                         (
                             Offset::new(&Vector3::new(0.0, 0.0, t.z + length / 2.0)),
@@ -202,13 +203,12 @@ impl Model {
                     } else {
                         (Offset::new(&(t + half)), Offset::new(&(t - half)))
                     };
-                    segments.push(Segment {
-                        link: k,
-                        end_a,
-                        end_b,
-                        diameter: 2.0 * radius,
-                    });
-                }
+                segments.push(Segment {
+                    link: k,
+                    end_a,
+                    end_b,
+                    diameter,
+                });
             }
         }
         let parent: Vec<usize> = joints.iter().map(|j| j.parent).collect();
@@ -266,5 +266,28 @@ impl Model {
     /// Total mass of the robot.
     pub fn total_mass(&self) -> f64 {
         self.mass.iter().sum()
+    }
+}
+
+/// A shape as the trampoline's thin-cylinder model (thesis E.3) sees it: the axis (0, 1
+/// or 2 of the shape's frame), length and diameter of a cylinder. A cylinder is itself;
+/// a capsule is the cylinder from cap tip to cap tip; a box is the cylinder along its
+/// longest side with the area of its cross-section; a sphere is a cylinder along its z
+/// axis as long and as wide as the sphere.
+fn trampoline_axis(geometry: &Geometry) -> (usize, f64, f64) {
+    match *geometry {
+        Geometry::Cylinder { radius, length } => (2, length, 2.0 * radius),
+        Geometry::Capsule { radius, length } => (2, length + 2.0 * radius, 2.0 * radius),
+        Geometry::Sphere { radius } => (2, 2.0 * radius, 2.0 * radius),
+        Geometry::Box { size } => {
+            // The longest side; among equals the last, so that a cube stands along z.
+            let axis = (0..3).fold(0, |best, k| if size[k] >= size[best] { k } else { best });
+            let (a, b) = (size[(axis + 1) % 3], size[(axis + 2) % 3]);
+            (
+                axis,
+                size[axis],
+                2.0 * (a * b / std::f64::consts::PI).sqrt(),
+            )
+        }
     }
 }
