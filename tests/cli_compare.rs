@@ -74,6 +74,20 @@ fn compare_reports_equal_results_unequal_budgets_and_unfinished_experiments() {
     );
     insta::assert_snapshot!("equal_results", equal);
 
+    // A run ends with the generation that reaches its budget: a few evaluations more or
+    // less (here 3,996 against 4,000 per run) are the same budget.
+    let per_run = |n: u64| {
+        move |s: &mut serde_json::Value| {
+            for run in s["runs"].as_array_mut().unwrap() {
+                run["evaluations"] = n.into();
+            }
+        }
+    };
+    copy(root, "mgg", "big", per_run(4000));
+    copy(root, "mgg", "near", per_run(3996));
+    let near = compare(root, &["big", "near"], None);
+    assert!(!near.contains("warning"), "{near}");
+
     let budgets = compare(root, &["mgg", "rnd"], Some("cmp.svg"));
     assert!(budgets.contains("warning: the budgets differ"), "{budgets}");
     insta::assert_snapshot!("unequal_budgets", budgets);

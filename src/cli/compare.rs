@@ -99,8 +99,14 @@ fn warnings(exps: &[Experiment]) -> Vec<String> {
             ));
         }
     }
-    let budgets: Vec<(usize, usize)> = exps.iter().map(|e| (e.runs, e.evaluations.1)).collect();
-    if budgets.windows(2).any(|w| w[0] != w[1]) {
+    // A run stops at the end of the generation that reaches its budget, so equal
+    // budgets can end a few evaluations apart (6,000 against 5,996): only a difference
+    // of more than 1% is unequal.
+    let unequal = |a: &Experiment, b: &Experiment| {
+        let (x, y) = (a.evaluations.1 as f64, b.evaluations.1 as f64);
+        a.runs != b.runs || (x - y).abs() > 0.01 * x.max(y)
+    };
+    if exps.windows(2).any(|w| unequal(&w[0], &w[1])) {
         let each: Vec<String> = exps
             .iter()
             .map(|e| format!("{}: {}", e.name, e.budget()))
