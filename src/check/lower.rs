@@ -291,10 +291,11 @@ impl Checker {
     /// included: the one it was meant to name).
     pub(super) fn excuse_broken_edges(&mut self, file: &ast::File) {
         for e in &file.errors {
-            if let Some(ast::Salvaged::EdgeTo(to)) = e.salvaged.as_deref()
-                && let Some(p) = self.meant_point(to)
-            {
-                self.excused.push(p);
+            if let Some(ast::Salvaged::EdgeTo(to)) = e.salvaged.as_deref() {
+                match self.meant_point(to) {
+                    Some(p) => self.excused.push(p),
+                    None => self.unknown_target = true,
+                }
             }
         }
     }
@@ -330,7 +331,10 @@ impl Checker {
             )
         });
         let (Some(from), Some(to)) = (from, to) else {
-            self.excused.extend(to.or_else(|| self.meant_point(&e.to)));
+            match to.or_else(|| self.meant_point(&e.to)) {
+                Some(p) => self.excused.push(p),
+                None => self.unknown_target = true,
+            }
             return;
         };
         if !self.edge_fits(e, &name, from, to, is_ee) {

@@ -332,6 +332,9 @@ struct Checker {
     /// counts them as reached, so that one error is not followed by an EG001 for
     /// everything behind it.
     excused: Vec<PointId>,
+    /// An edge left out for a to-point that names no node, not even nearly: which node
+    /// it was meant to reach is unknown, so every node that no edge reaches is excused.
+    unknown_target: bool,
     points: Vec<Point>,
     edges: Vec<EdgeInfo>,
     start: Option<usize>,

@@ -16,6 +16,15 @@ impl Checker {
     pub(super) fn check_reachability(&mut self) {
         let Some(start) = self.start else { return };
         let n = self.points.len();
+        if self.unknown_target {
+            // Any node no edge reaches may be the one the broken edge meant.
+            let mut reached = vec![false; n];
+            for e in &self.edges {
+                reached[e.to] = true;
+            }
+            let orphans = (0..n).filter(|&p| !reached[p] && p != self.events[start].point);
+            self.excused.extend(orphans.collect::<Vec<_>>());
+        }
         // Constraint 2: events and EE edges only.
         let mut ee_seen = vec![false; n];
         let mut stack = vec![self.events[start].point];
