@@ -301,7 +301,10 @@ fn extent(source: &str, start: usize, in_block: bool) -> Extent {
                 i = end;
                 continue;
             }
-            b';' if stack.is_empty() => {
+            // No expression spans a `;`: one inside an open `(` or `[` (outside any
+            // block) ends the statement all the same, so that a stray bracket costs
+            // no more than its own statement, on its line as on the lines after it.
+            b';' if !stack.contains(&b'{') => {
                 out.end = i + 1;
                 return out;
             }
@@ -382,9 +385,12 @@ mod tests {
     }
 
     #[test]
-    fn extent_stops_after_semicolon_outside_brackets() {
+    fn extent_stops_after_semicolon_outside_blocks() {
+        let src = "a = f(x); b;";
+        assert_eq!(statement_extent(src, 0).end, 9);
+        // Inside brackets too: no expression spans a `;`.
         let src = "a = f(x; y); b;";
-        assert_eq!(statement_extent(src, 0).end, 12);
+        assert_eq!(statement_extent(src, 0).end, 8);
     }
 
     #[test]
@@ -410,7 +416,7 @@ mod tests {
         let src = "dt = 1 } port p -> J1;";
         assert_eq!(entry_extent(src, 0).end, 7);
         let src = "r = [0, 1; } x";
-        assert_eq!(entry_extent(src, 0).end, 11);
+        assert_eq!(entry_extent(src, 0).end, 10);
         assert!(starts_statement("a port", 2));
         assert!(!starts_statement("a export", 4));
         assert!(starts_statement("learn {", 0));
@@ -420,15 +426,29 @@ mod tests {
     /// An unclosed bracket does not carry a statement past the line that starts the
     /// next one, an edge included; an entry ends before the next entry's line.
     #[test]
+    fn a_semicolon_ends_a_statement_with_a_bracket_open() {
+        let src = "E1 -> E2 [; E2 -> Ea;";
+        assert_eq!(statement_extent(src, 0).end, "E1 -> E2 [;".len());
+        let src = "C1.peak -> E2 by (1 + 2; E2 -> Ea;";
+        assert_eq!(
+            statement_extent(src, 0).end,
+            "C1.peak -> E2 by (1 + 2;".len()
+        );
+        // Inside a block a `;` separates entries.
+        let src = "world hopper { dt = (0.001; duration = 2; }";
+        assert_eq!(statement_extent(src, 0).end, src.len());
+    }
+
+    #[test]
     fn a_stray_bracket_ends_at_the_next_statement() {
-        let src = "E1 -> E2 [;\nE2 -> Ea;";
-        assert_eq!(statement_extent(src, 0).end, 12);
-        let src = "E1 -> C1.peak by (1;\n  C1.end -> C2.start;";
-        assert_eq!(statement_extent(src, 0).end, 23);
-        let src = "r = [0, 1;\n  dt = 1;\n}";
-        assert_eq!(entry_extent(src, 0).end, 13);
-        let src = "link L0 (mass: [1;\n  link L1 (mass: 1);";
-        assert_eq!(entry_extent(src, 0).end, 21);
+        let src = "E1 -> E2 [\nE2 -> Ea;";
+        assert_eq!(statement_extent(src, 0).end, 11);
+        let src = "E1 -> C1.peak by (1\n  C1.end -> C2.start;";
+        assert_eq!(statement_extent(src, 0).end, 22);
+        let src = "r = [0, 1\n  dt = 1;\n}";
+        assert_eq!(entry_extent(src, 0).end, 12);
+        let src = "link L0 (mass: [1\n  link L1 (mass: 1);";
+        assert_eq!(entry_extent(src, 0).end, 20);
         // A line going on the statement or entry does not end it: an arrow inside a
         // block, a comparison, a name alone.
         let src = "robot r {\n  joint J1:\n    L0 -> L1 (axis: [0, 1, 0]);\n}";
