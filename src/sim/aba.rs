@@ -102,14 +102,6 @@ pub trait Shape: Copy {
     fn n_dofs(&self) -> usize;
     fn parent(&self, k: usize) -> usize;
     fn dof(&self, k: usize) -> Option<usize>;
-    /// Runs `run` on working arrays of [`Self::n_links`] entries: a [`Chain`]'s live on
-    /// the stack, where the compiler keeps them in registers (stored to the heap
-    /// workspace, the hopper's planar step took 25% longer); other trees use `ws`.
-    fn scratch<A: Algebra, R>(
-        &self,
-        ws: &mut Workspace<A>,
-        run: impl FnOnce(Scratch<'_, A>) -> R,
-    ) -> R;
 }
 
 /// A chain of `N` links joined by `N - 1` moving joints: link `k` hangs from `k - 1` by
@@ -133,25 +125,6 @@ impl<const N: usize> Shape for Chain<N> {
     #[inline(always)]
     fn dof(&self, k: usize) -> Option<usize> {
         Some(k - 1)
-    }
-    #[inline(always)]
-    fn scratch<A: Algebra, R>(
-        &self,
-        _: &mut Workspace<A>,
-        run: impl FnOnce(Scratch<'_, A>) -> R,
-    ) -> R {
-        let mut ia = [A::zero_inertia(); N];
-        let [mut pa, mut u, mut c, mut a] = [[A::zero(); N]; 4];
-        let [mut d_inv, mut u_res] = [[0.0; N]; 2];
-        run(Scratch {
-            ia: &mut ia,
-            pa: &mut pa,
-            u: &mut u,
-            c: &mut c,
-            a: &mut a,
-            d_inv: &mut d_inv,
-            u_res: &mut u_res,
-        })
     }
 }
 
@@ -180,23 +153,6 @@ impl Shape for Links<'_> {
     fn dof(&self, k: usize) -> Option<usize> {
         self.dof[k]
     }
-    #[inline(always)]
-    fn scratch<A: Algebra, R>(
-        &self,
-        ws: &mut Workspace<A>,
-        run: impl FnOnce(Scratch<'_, A>) -> R,
-    ) -> R {
-        let n = self.n_links();
-        run(Scratch {
-            ia: &mut ws.ia[..n],
-            pa: &mut ws.pa[..n],
-            u: &mut ws.u[..n],
-            c: &mut ws.c[..n],
-            a: &mut ws.a[..n],
-            d_inv: &mut ws.d_inv[..n],
-            u_res: &mut ws.u_res[..n],
-        })
-    }
 }
 
 /// A computation generic over the [`Shape`] of the tree (a closure cannot be).
@@ -205,19 +161,7 @@ pub trait ShapeVisitor {
     fn visit<S: Shape>(self, shape: S) -> Self::Output;
 }
 
-/// The working arrays of one run of the algorithm, one entry per link.
-pub struct Scratch<'s, A: Algebra> {
-    ia: &'s mut [A::Inertia],
-    pa: &'s mut [A::Vector],
-    u: &'s mut [A::Vector],
-    c: &'s mut [A::Vector],
-    a: &'s mut [A::Vector],
-    d_inv: &'s mut [f64],
-    u_res: &'s mut [f64],
-}
-
-/// The algorithm's storage for trees that are not short chains, sized once for a tree
-/// of `n` links.
+/// The algorithm's storage, sized once for a tree of `n` links.
 #[derive(Clone, Debug)]
 pub struct Workspace<A: Algebra> {
     ia: Vec<A::Inertia>,
@@ -269,17 +213,9 @@ pub fn articulated_body<A: Algebra>(
         type Output = Option<A::Vector>;
         #[inline]
         fn visit<S: Shape>(self, shape: S) -> Option<A::Vector> {
-            let Run {
-                tree,
-                ws,
-                dq,
-                tau,
-                f_ext,
-                qdd,
-            } = self;
-            shape.scratch(ws, |scratch| {
-                recursion(shape, tree, scratch, dq, tau, f_ext, qdd)
-            })
+            recursion(
+                shape, self.tree, self.ws, self.dq, self.tau, self.f_ext, self.qdd,
+            )
         }
     }
     tree.topology.visit(Run {
@@ -298,7 +234,7 @@ pub fn articulated_body<A: Algebra>(
 fn recursion<A: Algebra, S: Shape>(
     shape: S,
     tree: Tree<'_, A>,
-    scratch: Scratch<'_, A>,
+    ws: &mut Workspace<A>,
     dq: &[f64],
     tau: &[f64],
     f_ext: &[A::Vector],
@@ -309,7 +245,7 @@ fn recursion<A: Algebra, S: Shape>(
     let f_ext = &f_ext[..n];
     let nd = shape.n_dofs();
     let (dq, tau, armature, qdd) = (&dq[..nd], &tau[..nd], &tree.armature[..nd], &mut qdd[..nd]);
-    let Scratch {
+    let Workspace {
         ia,
         pa,
         u: u_vec,
@@ -317,7 +253,7 @@ fn recursion<A: Algebra, S: Shape>(
         a,
         d_inv,
         u_res,
-    } = scratch;
+    } = ws;
     let (ia, pa, u_vec, c, a) = (
         &mut ia[..n],
         &mut pa[..n],
