@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-use cli_common::{egc, read, short_hop};
+use cli_common::{egc, imported_robot_from_elsewhere, read, short_hop};
 
 fn evolve(file: &Path, out: &Path, extra: &[&str]) -> Output {
     egc()
@@ -318,53 +318,18 @@ impl AssertSuccess for Command {
 }
 
 /// A robot imported from a URDF file beside the `.egraph` file: evolving it from another
-/// directory finds the robot for every structure, and the experiment's own copies
-/// (`input.egraph`, `best.egraph`) find it from the experiment's directory. Resuming with
-/// the file given again is accepted (the file is what the experiment grows from).
+/// directory finds the robot for every structure (a mutated one is evaluated), its copies
+/// find it from the experiment's directory, and `--resume` with the file is accepted.
 #[test]
 fn a_urdf_robot_evolves_from_anywhere_and_resumes_with_its_file() {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let file = root.join("examples/robots/monopod.egraph");
-    let elsewhere = tempfile::tempdir().unwrap();
-    let out = elsewhere.path().join("evo");
-    let run = |extra: &[&str]| {
-        egc()
-            .current_dir(elsewhere.path())
-            .arg("evolve")
-            .args(extra)
-            .arg("--quiet")
-            .output()
-            .unwrap()
-    };
-    let o = run(&[
-        file.to_str().unwrap(),
-        "--out",
-        "evo",
-        "--evaluations",
-        "120",
-        "--runs",
-        "1",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let temp = tempfile::tempdir().unwrap();
+    let budget = ["--evaluations", "120", "--runs", "1"];
+    let out = imported_robot_from_elsewhere("evolve", &budget, temp.path());
     let lineage = lineage(&out);
     assert!(
         lineage
             .iter()
             .any(|row| row["status"] != "rejected" && !row["parent"].is_empty()),
         "no mutated structure was evaluated: {lineage:?}"
-    );
-    for copy in ["input.egraph", "best.egraph"] {
-        let c = egc().arg("check").arg(out.join(copy)).output().unwrap();
-        assert!(
-            c.status.success(),
-            "{copy}: {}",
-            String::from_utf8_lossy(&c.stderr)
-        );
-    }
-    let again = run(&["--resume", "evo", file.to_str().unwrap()]);
-    assert!(
-        again.status.success(),
-        "{}",
-        String::from_utf8_lossy(&again.stderr)
     );
 }

@@ -7,7 +7,7 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use assert_cmd::assert::OutputAssertExt;
-use cli_common::{egc, read, short_hop};
+use cli_common::{egc, imported_robot_from_elsewhere, read, short_hop};
 
 fn learn(file: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     egc()
@@ -363,42 +363,11 @@ learn { runs = 2; evaluations = 20; optimizer = random; }
 /// resuming with the file given again is accepted.
 #[test]
 fn a_urdf_robot_learns_from_anywhere_and_resumes_with_its_file() {
-    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let file = root.join("examples/robots/monopod.egraph");
-    let elsewhere = tempfile::tempdir().unwrap();
-    let run = |extra: &[&str]| {
-        egc()
-            .current_dir(elsewhere.path())
-            .arg("learn")
-            .args(extra)
-            .arg("--quiet")
-            .output()
-            .unwrap()
-    };
-    let o = run(&[
-        file.to_str().unwrap(),
-        "--out",
-        "exp",
-        "--evaluations",
-        "60",
-        "--runs",
-        "1",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    for copy in ["input.egraph", "best.egraph"] {
-        let path = elsewhere.path().join("exp").join(copy);
-        let c = egc().arg("check").arg(&path).output().unwrap();
-        assert!(
-            c.status.success(),
-            "{copy}: {}",
-            String::from_utf8_lossy(&c.stderr)
-        );
-    }
-    let again = run(&["--resume", "exp", file.to_str().unwrap()]);
-    assert!(
-        again.status.success(),
-        "{}",
-        String::from_utf8_lossy(&again.stderr)
+    let temp = tempfile::tempdir().unwrap();
+    imported_robot_from_elsewhere(
+        "learn",
+        &["--evaluations", "60", "--runs", "1"],
+        temp.path(),
     );
 }
 

@@ -20,6 +20,15 @@ pub fn read_source(path: &Path) -> Result<String, String> {
     diag::source_text(std::fs::read(path).map_err(|e| e.to_string())?)
 }
 
+/// The file at `path` as its copy in the experiment directory `dir` says it (naming its
+/// robot files from there), as `learn` and `evolve` store it and compare it on
+/// `--resume`; the error names the file.
+pub fn read_copy(path: &Path, dir: &Path) -> Result<String, String> {
+    let text = read_source(path).map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
+    let from = path.parent().unwrap_or(Path::new(""));
+    Ok(crate::check::rebase_imports(&text, from, dir))
+}
+
 /// The text on standard input, read as [`read_source`] reads a file.
 pub fn read_stdin() -> Result<String, String> {
     let mut bytes = Vec::new();

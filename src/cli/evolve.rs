@@ -48,15 +48,7 @@ pub fn run(args: &EvolveArgs) -> ExitCode {
 }
 
 fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
-    // The file as its copy in the evolution's directory `dir` says it: naming its
-    // robot files from there, as every structure grown from it does.
-    let read = |file: &PathBuf, dir: &Path| {
-        super::common::read_source(file)
-            .map(|text| {
-                crate::check::rebase_imports(&text, file.parent().unwrap_or(Path::new("")), dir)
-            })
-            .map_err(|e| fail(format!("cannot read `{}`: {e}", file.display())))
-    };
+    let read = |file: &PathBuf, dir: &Path| super::common::read_copy(file, dir).map_err(fail);
     let (evolution, fresh) = match &args.resume {
         Some(dir) => {
             let evolution = Evolution::read(dir).map_err(fail)?;

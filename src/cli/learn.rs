@@ -74,15 +74,7 @@ pub fn run(args: &LearnArgs) -> ExitCode {
 }
 
 fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
-    // The file as its copy in the experiment's directory `dir` says it: naming its
-    // robot files from there.
-    let read = |file: &PathBuf, dir: &Path| {
-        super::common::read_source(file)
-            .map(|text| {
-                crate::check::rebase_imports(&text, file.parent().unwrap_or(Path::new("")), dir)
-            })
-            .map_err(|e| fail(format!("cannot read `{}`: {e}", file.display())))
-    };
+    let read = |file: &PathBuf, dir: &Path| super::common::read_copy(file, dir).map_err(fail);
     let (dir, source, plan) = match &args.resume {
         Some(dir) => {
             if args.common.missed_objective.is_some() {

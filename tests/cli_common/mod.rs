@@ -24,3 +24,38 @@ pub fn short_hop(dir: &Path) -> PathBuf {
 pub fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
+
+/// `egc COMMAND` on the monopod example (a robot imported from a URDF file beside it),
+/// run from another directory with `budget`, then checked: the experiment's copies
+/// (`input.egraph`, `best.egraph`) find the robot from the experiment's directory, and
+/// `--resume` with the file given again is accepted. Returns that directory (in `temp`).
+pub fn imported_robot_from_elsewhere(command: &str, budget: &[&str], temp: &Path) -> PathBuf {
+    let file = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/robots/monopod.egraph");
+    let file = file.to_str().unwrap();
+    let run = |args: &[&str]| {
+        let o = egc()
+            .current_dir(temp)
+            .arg(command)
+            .args(args)
+            .arg("--quiet")
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    };
+    run(&[&[file, "--out", "exp"][..], budget].concat());
+    let dir = temp.join("exp");
+    for copy in ["input.egraph", "best.egraph"] {
+        let c = egc().arg("check").arg(dir.join(copy)).output().unwrap();
+        assert!(
+            c.status.success(),
+            "{copy}: {}",
+            String::from_utf8_lossy(&c.stderr)
+        );
+    }
+    run(&["--resume", "exp", file]);
+    dir
+}
