@@ -8,9 +8,9 @@
 //! directly. A fixed base has no generalised coordinates: generalised vectors are then
 //! the joints' alone.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, SVector, Vector3};
 
-use super::aba::{self, Algebra, Tree, Workspace};
+use super::aba::{self, Algebra, Shape, ShapeVisitor, Tree, Workspace};
 use super::model::{Axis, Model, Motion};
 use super::spatial::{
     SpatialMatrix, SpatialVector, angular, cross_force, cross_motion, join, linear, solve_spd,
@@ -289,16 +289,14 @@ struct VelocityTerms<'a> {
 /// The link accelerations and forces of one inverse-dynamics pass, allocated once for
 /// all the columns of the mass matrix.
 struct Rnea {
-    a: Vec<SpatialVector>,
-    f: Vec<SpatialVector>,
+    /// The accelerations, then the forces: one allocation.
+    a_f: Vec<SpatialVector>,
 }
 
 impl Rnea {
     fn new(model: &Model) -> Rnea {
-        let n = model.n_links();
         Rnea {
-            a: vec![SpatialVector::zeros(); n],
-            f: vec![SpatialVector::zeros(); n],
+            a_f: vec![SpatialVector::zeros(); 2 * model.n_links()],
         }
     }
 
@@ -312,9 +310,59 @@ impl Rnea {
         qdd: &[f64],
         out: &mut [f64],
     ) {
-        let n = model.n_links();
+        struct Run<'r, 'k, 't> {
+            work: &'r mut Rnea,
+            model: &'k Model,
+            kin: &'k Kinematics,
+            terms: Option<VelocityTerms<'t>>,
+            base_acc: &'k SpatialVector,
+            qdd: &'k [f64],
+            out: &'k mut [f64],
+        }
+        impl ShapeVisitor for Run<'_, '_, '_> {
+            type Output = ();
+            #[inline]
+            fn visit<S: Shape>(self, shape: S) {
+                self.work.recursion(
+                    shape,
+                    self.model,
+                    self.kin,
+                    self.terms,
+                    self.base_acc,
+                    self.qdd,
+                    self.out,
+                );
+            }
+        }
+        // On the tree's shape, as the ABA: a short chain's loops unroll (the unit vector
+        // method runs this once per column of H).
+        model.topology().visit(Run {
+            work: self,
+            model,
+            kin,
+            terms,
+            base_acc,
+            qdd,
+            out,
+        });
+    }
+
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn recursion<S: Shape>(
+        &mut self,
+        shape: S,
+        model: &Model,
+        kin: &Kinematics,
+        terms: Option<VelocityTerms<'_>>,
+        base_acc: &SpatialVector,
+        qdd: &[f64],
+        out: &mut [f64],
+    ) {
+        let n = shape.n_links();
         let nb = model.n_base_dofs();
-        let Rnea { a, f } = self;
+        let (a, f) = self.a_f.split_at_mut(n);
+        let (s_all, xi, inertia) = (&kin.s[..n], &kin.xi[..n], &kin.inertia[..n]);
         a[0] = if model.floating {
             *base_acc
         } else {
@@ -322,28 +370,28 @@ impl Rnea {
         };
         for k in 0..n {
             if k > 0 {
-                a[k] = a[model.parent[k]];
-                if let Some(d) = model.dof[k] {
-                    let s = &kin.s[k];
+                a[k] = a[shape.parent(k)];
+                if let Some(d) = shape.dof(k) {
+                    let s = &s_all[k];
                     if let Some(t) = terms {
-                        a[k] += cross_motion(&kin.xi[k], s) * t.dq[d];
+                        a[k] += cross_motion(&xi[k], s) * t.dq[d];
                     }
                     a[k] += s * qdd[d];
                 }
             }
-            f[k] = kin.inertia[k] * a[k];
+            f[k] = inertia[k] * a[k];
             if let Some(t) = terms {
-                f[k] += cross_force(&kin.xi[k], &(kin.inertia[k] * kin.xi[k])) - t.f_ext[k];
+                f[k] += cross_force(&xi[k], &(inertia[k] * xi[k])) - t.f_ext[k];
             }
         }
         out.fill(0.0);
         for k in (1..n).rev() {
-            if let Some(d) = model.dof[k] {
+            if let Some(d) = shape.dof(k) {
                 // eq. E.11: u_j = s_jᵀ F_j + μ_j q̈_j, F_j carrying everything below J_j.
-                out[nb + d] = kin.s[k].dot(&f[k]) + model.armature[d] * qdd[d];
+                out[nb + d] = s_all[k].dot(&f[k]) + model.armature[d] * qdd[d];
             }
             let fk = f[k];
-            f[model.parent[k]] += fk;
+            f[shape.parent(k)] += fk;
         }
         if model.floating {
             out[..6].copy_from_slice(f[0].as_slice());
@@ -354,26 +402,46 @@ impl Rnea {
 /// The joint-space mass matrix H, column by column from inverse dynamics with unit
 /// accelerations (the unit vector method).
 pub fn mass_matrix(model: &Model, kin: &Kinematics) -> DMatrix<f64> {
-    let (nb, nj) = (model.n_base_dofs(), model.n_joint_dofs());
-    let size = nb + nj;
+    let size = model.n_base_dofs() + model.n_joint_dofs();
     let mut h = DMatrix::zeros(size, size);
-    let mut work = Rnea::new(model);
-    let mut qdd = vec![0.0; nj];
-    for i in 0..size {
+    let mut qdd = vec![0.0; model.n_joint_dofs()];
+    mass_matrix_into(
+        model,
+        kin,
+        &mut Rnea::new(model),
+        &mut qdd,
+        h.as_mut_slice(),
+    );
+    h
+}
+
+/// [`mass_matrix`] into `h`, column by column (column-major, as nalgebra stores
+/// matrices), with the caller's storage; `qdd` (one per joint degree of freedom) must be
+/// zero, and is zero again on return.
+fn mass_matrix_into(
+    model: &Model,
+    kin: &Kinematics,
+    work: &mut Rnea,
+    qdd: &mut [f64],
+    h: &mut [f64],
+) {
+    let nb = model.n_base_dofs();
+    let size = nb + model.n_joint_dofs();
+    if size == 0 {
+        return;
+    }
+    for (i, column) in h.chunks_exact_mut(size).enumerate() {
         let mut base = SpatialVector::zeros();
         if i < nb {
             base[i] = 1.0;
         } else {
             qdd[i - nb] = 1.0;
         }
-        // A DMatrix is stored column by column.
-        let column = &mut h.as_mut_slice()[i * size..(i + 1) * size];
-        work.run(model, kin, None, &base, &qdd, column);
+        work.run(model, kin, None, &base, qdd, column);
         if i >= nb {
             qdd[i - nb] = 0.0;
         }
     }
-    h
 }
 
 /// Forward dynamics by the unit vector method: H from [`mass_matrix`], the bias from
@@ -390,18 +458,53 @@ pub fn unit_vector(
     let (nb, nj) = (model.n_base_dofs(), model.n_joint_dofs());
     let mut rhs = DVector::zeros(nb + nj);
     let terms = VelocityTerms { dq, f_ext };
-    let zero = vec![0.0; nj];
-    Rnea::new(model).run(
+    // One inverse-dynamics workspace and one zero acceleration for the bias and every
+    // column of H: a third of this function's time went to allocating them apiece.
+    let mut work = Rnea::new(model);
+    let mut qdd = vec![0.0; nj];
+    work.run(
         model,
         kin,
         Some(terms),
         &SpatialVector::zeros(),
-        &zero,
+        &qdd,
         rhs.as_mut_slice(),
     );
     rhs.neg_mut();
     for j in 0..nj {
         rhs[nb + j] += tau[j];
     }
-    Some(mass_matrix(model, kin).cholesky()?.solve(&rhs))
+    /// H and its Cholesky solve in fixed-size matrices, on the stack: for the hopper's
+    /// 9 x 9 about a third faster than the dynamic ones (`benches/sim.rs`, `unit_vector`).
+    fn fixed<const N: usize>(
+        model: &Model,
+        kin: &Kinematics,
+        work: &mut Rnea,
+        qdd: &mut [f64],
+        rhs: &mut [f64],
+    ) -> Option<()> {
+        let mut h = SMatrix::<f64, N, N>::zeros();
+        mass_matrix_into(model, kin, work, qdd, h.as_mut_slice());
+        let mut b = SVector::<f64, N>::from_column_slice(rhs);
+        h.cholesky()?.solve_mut(&mut b);
+        rhs.copy_from_slice(b.as_slice());
+        Some(())
+    }
+    let (w, q, b) = (&mut work, &mut qdd[..], rhs.as_mut_slice());
+    match nb + nj {
+        // A floating base with up to six joints (the hopper is 9).
+        6 => fixed::<6>(model, kin, w, q, b)?,
+        7 => fixed::<7>(model, kin, w, q, b)?,
+        8 => fixed::<8>(model, kin, w, q, b)?,
+        9 => fixed::<9>(model, kin, w, q, b)?,
+        10 => fixed::<10>(model, kin, w, q, b)?,
+        11 => fixed::<11>(model, kin, w, q, b)?,
+        12 => fixed::<12>(model, kin, w, q, b)?,
+        size => {
+            let mut h = DMatrix::zeros(size, size);
+            mass_matrix_into(model, kin, w, q, h.as_mut_slice());
+            h.cholesky()?.solve_mut(&mut rhs);
+        }
+    }
+    Some(rhs)
 }
