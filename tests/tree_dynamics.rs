@@ -239,3 +239,75 @@ fn a_fixed_base_tree_under_gravity_conserves_energy() {
     let e = sim.energy();
     assert!((e - e0).abs() < 1e-6 * e0.abs().max(1.0), "{e} vs {e0}");
 }
+
+/// Every observation of `steps` steps of `sim` under [`trace_of_one`]'s torques, as bits.
+fn trace_of(sim: &mut Simulator, steps: usize) -> Vec<u64> {
+    (0..steps).flat_map(|_| trace_of_one(sim)).collect()
+}
+
+#[test]
+fn simulators_stepped_in_turn_on_one_thread_agree_bit_for_bit_with_each_alone() {
+    // A step's working memory is per thread and per robot shape, and a thread keeps a
+    // few shapes at a time: more robots than that, of different sizes and bases, plus
+    // the hopper (the planar path), stepped in turn must not disturb one another.
+    let mut rng = ChaCha8Rng::seed_from_u64(0x7eee_0004);
+    let mut worlds: Vec<World> = (2..8)
+        .map(|n| {
+            let base = if n % 2 == 0 {
+                Base::Floating
+            } else {
+                Base::Fixed
+            };
+            let mut world = free_world(random_robot(&mut rng, n, base));
+            world.gravity = 9.8;
+            world
+        })
+        .collect();
+    worlds.push(egc::sim::HopperWorld::default().world());
+    let steps = 300;
+    // Each alone, on a thread of its own.
+    let alone: Vec<Vec<u64>> = worlds
+        .iter()
+        .map(|w| {
+            let w = w.clone();
+            std::thread::spawn(move || trace_of(&mut Simulator::new(&w).unwrap(), steps))
+                .join()
+                .unwrap()
+        })
+        .collect();
+    // All in turn, one step each, on this thread.
+    let mut sims: Vec<Simulator> = worlds.iter().map(|w| Simulator::new(w).unwrap()).collect();
+    let mut traces = vec![Vec::new(); sims.len()];
+    for _ in 0..steps {
+        for (sim, trace) in sims.iter_mut().zip(&mut traces) {
+            // A clone steps as the original does: clones share nothing a step changes.
+            let mut clone = sim.clone();
+            let step = trace_of_one(sim);
+            assert!(trace_of_one(&mut clone) == step);
+            trace.extend(step);
+        }
+    }
+    for (k, (a, b)) in alone.iter().zip(&traces).enumerate() {
+        assert_eq!(a.len(), b.len(), "robot {k}");
+        assert!(
+            a == b,
+            "robot {k}: stepped in turn differs from stepped alone"
+        );
+    }
+}
+
+/// One step of `sim` with torques that depend on the step number and the joint, and
+/// its observation's positions, velocities and joint angles, as bits.
+fn trace_of_one(sim: &mut Simulator) -> Vec<u64> {
+    let n = sim.state().dq.len();
+    let i = (sim.time() / sim.world().dt).round() as usize;
+    let torques: Vec<f64> = (0..n).map(|j| ((i + j) as f64 * 0.1).sin()).collect();
+    sim.step(&torques).unwrap();
+    let obs = sim.observation();
+    let mut bits = Vec::new();
+    for link in &obs.links {
+        bits.extend(link.pos.iter().chain(&link.vel).map(|v| v.to_bits()));
+    }
+    bits.extend(obs.joints.iter().map(|j| j.q.to_bits()));
+    bits
+}

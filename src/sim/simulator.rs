@@ -1,6 +1,8 @@
 //! The simulator: state vector, RK4 integration, joint limits, trampoline coupling,
 //! divergence checks and the observation (docs/robot.md, "Dynamics", "Task and initial state").
 
+use std::sync::Arc;
+
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector2, Vector3, Vector4};
 
 use super::dynamics::{self, AbaWorkspace, Kinematics, TreeState, articulated_body};
@@ -31,7 +33,9 @@ pub enum SimError {
 }
 
 /// What does not change over a run: the world, the model and the state's layout.
-#[derive(Clone, Debug)]
+/// Clones of a simulator share it, so that a clone copies only the state and buffers
+/// (a copy of the world and the state's names was most of a clone's allocations).
+#[derive(Debug)]
 struct Plant {
     world: World,
     model: Model,
@@ -42,10 +46,82 @@ struct Plant {
     keeps_plane: bool,
     /// The floor and the robot's contact points, if the ground is a floor.
     floor: Option<FloorContact>,
+    /// The state `new` set, for `reset`.
+    initial: Vec<f64>,
+    /// Per state entry: its bound and its name (`first_bad`).
+    bounds: Vec<f64>,
+    names: Vec<String>,
 }
 
-/// Storage the derivative needs, allocated once.
-#[derive(Clone, Debug)]
+/// Storage a step works in and keeps nothing in: the derivative's buffers, RK4's
+/// stage derivatives and stage state. Every entry is written before it is read, so one
+/// set per thread serves every simulator of the same shape ([`with_scratch`]): a
+/// simulator is only its state, a clone copies that alone, and the step's working
+/// memory stays in cache whichever simulator the thread steps.
+#[derive(Debug)]
+struct Scratch {
+    buf: Buffers,
+    k: [Vec<f64>; 4],
+    stage: Vec<f64>,
+    stage_kin: PlanarKinematics,
+}
+
+impl Scratch {
+    fn new(plant: &Plant) -> Scratch {
+        let model = &plant.model;
+        let (links, n, len) = (model.n_links(), plant.layout.n, plant.layout.len);
+        Scratch {
+            buf: Buffers {
+                kin: Kinematics::new(model),
+                ws: dynamics::workspace(model),
+                planar_ws: planar::workspace(model),
+                f_ext: vec![SpatialVector::zeros(); links],
+                planar_f_ext: vec![PlanarVector::zeros(); links],
+                tau: vec![0.0; n],
+                qdd: vec![0.0; n],
+            },
+            k: std::array::from_fn(|_| vec![0.0; len]),
+            stage: vec![0.0; len],
+            stage_kin: PlanarKinematics::new(model),
+        }
+    }
+
+    /// Whether this scratch has `plant`'s sizes (every buffer's follows from these).
+    fn fits(&self, plant: &Plant) -> bool {
+        self.buf.f_ext.len() == plant.model.n_links()
+            && self.buf.kin.ends.len() == plant.model.segments.len()
+            && self.buf.tau.len() == plant.layout.n
+            && self.stage.len() == plant.layout.len
+    }
+}
+
+/// Robot shapes whose scratch a thread keeps at a time.
+const SCRATCH_SHAPES: usize = 4;
+
+/// Runs `f` with this thread's scratch for `plant`'s shape, made on first use; a thread
+/// keeps up to [`SCRATCH_SHAPES`] of them (the oldest goes first).
+fn with_scratch<R>(plant: &Plant, f: impl FnOnce(&mut Scratch) -> R) -> R {
+    use std::cell::RefCell;
+    thread_local! {
+        static SCRATCH: RefCell<Vec<Scratch>> = const { RefCell::new(Vec::new()) };
+    }
+    SCRATCH.with_borrow_mut(|all| {
+        let i = match all.iter().position(|s| s.fits(plant)) {
+            Some(i) => i,
+            None => {
+                if all.len() == SCRATCH_SHAPES {
+                    all.remove(0);
+                }
+                all.push(Scratch::new(plant));
+                all.len() - 1
+            }
+        };
+        f(&mut all[i])
+    })
+}
+
+/// The derivative's buffers.
+#[derive(Debug)]
 struct Buffers {
     kin: Kinematics,
     ws: AbaWorkspace,
@@ -59,10 +135,7 @@ struct Buffers {
 /// A world's simulator: one RK4 step of `world.dt` at a time.
 #[derive(Clone, Debug)]
 pub struct Simulator {
-    plant: Plant,
-    buf: Buffers,
-    /// The state `new` set, for `reset`.
-    initial: Vec<f64>,
+    plant: Arc<Plant>,
     x: Vec<f64>,
     steps: u64,
     torques: Vec<f64>,
@@ -73,17 +146,11 @@ pub struct Simulator {
     x_planar: bool,
     /// Whether states in the x-z plane take the planar path (`planar`).
     planar_path: bool,
-    /// RK4's stage derivatives, the stage state and the next state; the next
-    /// observation and its planar kinematics, kept only if the step succeeds.
-    k: [Vec<f64>; 4],
-    stage: Vec<f64>,
+    /// The next state, its observation and its planar kinematics, kept only if the
+    /// step succeeds.
     next: Vec<f64>,
     next_obs: Observation,
     next_kin: PlanarKinematics,
-    stage_kin: PlanarKinematics,
-    /// Per state entry: its bound and its name (`first_bad`).
-    bounds: Vec<f64>,
-    names: Vec<String>,
 }
 
 /// Checks every number of `world`; the message names the offending key.
@@ -233,15 +300,6 @@ impl Simulator {
             tramp_vz: 0.0,
         };
         let links = model.n_links();
-        let buf = Buffers {
-            kin: Kinematics::new(&model),
-            ws: dynamics::workspace(&model),
-            planar_ws: planar::workspace(&model),
-            f_ext: vec![SpatialVector::zeros(); links],
-            planar_f_ext: vec![PlanarVector::zeros(); links],
-            tau: vec![0.0; n],
-            qdd: vec![0.0; n],
-        };
         let pk = PlanarKinematics::new(&model);
         let floor = match world.ground {
             Ground::Floor(f) => Some(FloorContact::new(f, &world.robot)),
@@ -249,37 +307,34 @@ impl Simulator {
         };
         // The planar path drops the floor's out-of-plane parts: exact for mirrored points.
         let floor_in_plane = floor.as_ref().is_none_or(FloorContact::mirror_symmetric);
-        let plant = Plant {
+        let mut plant = Plant {
             world: world.clone(),
             keeps_plane: planar::keeps_plane(&model) && floor_in_plane,
             floor,
             model,
             layout,
+            bounds: layout.bounds(),
+            names: layout.names(&world.robot, &moving),
             moving,
+            initial: Vec::new(),
         };
+        // The initial state, normalised and checked as `set_state` does it.
+        plant.initial = plant.state_vector(&state)?;
         let obs = Observation::sized(links, n);
         let mut sim = Simulator {
-            bounds: layout.bounds(),
-            names: layout.names(&world.robot, &plant.moving),
-            plant,
-            buf,
-            initial: vec![0.0; layout.len],
-            x: vec![0.0; layout.len],
+            x: plant.initial.clone(),
+            plant: Arc::new(plant),
             steps: 0,
             torques: vec![0.0; n],
             next_obs: obs.clone(),
             obs,
             x_kin: pk.clone(),
-            next_kin: pk.clone(),
-            stage_kin: pk,
+            next_kin: pk,
             x_planar: false,
             planar_path: true,
-            k: std::array::from_fn(|_| vec![0.0; layout.len]),
-            stage: vec![0.0; layout.len],
             next: vec![0.0; layout.len],
         };
-        sim.set_state(&state)?;
-        sim.initial.clone_from(&sim.x);
+        sim.observe_current();
         Ok(sim)
     }
 
@@ -288,7 +343,7 @@ impl Simulator {
     pub fn reset(&mut self) {
         self.steps = 0;
         self.torques.fill(0.0);
-        self.x.clone_from(&self.initial);
+        self.x.clone_from(&self.plant.initial);
         self.observe_current();
     }
 
@@ -333,37 +388,7 @@ impl Simulator {
     /// a number is not finite, the quaternion is zero or the joint vectors have the wrong
     /// length. Without a trampoline, z_s and ż_s are forced to 0.
     pub fn set_state(&mut self, state: &WorldState) -> Result<(), SimError> {
-        let layout = self.plant.layout;
-        if state.q.len() != layout.n || state.dq.len() != layout.n {
-            return Err(SimError::InvalidWorld(format!(
-                "the state needs {} joint positions and rates",
-                layout.n
-            )));
-        }
-        let mut x = vec![0.0; layout.len];
-        layout.write(state, &mut x);
-        if self.plant.world.trampoline().is_none() {
-            x[layout.tramp_z] = 0.0;
-            x[layout.tramp_vz] = 0.0;
-        }
-        if let Some((i, value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            let quantity = &self.names[i];
-            return Err(SimError::InvalidWorld(format!(
-                "state `{quantity}` must be finite, got {value}"
-            )));
-        }
-        if let Some((_, quat, _, _)) = layout.base {
-            let n = quat_norm(&x, quat);
-            if n == 0.0 {
-                return Err(SimError::InvalidWorld(
-                    "state orientation must be a non-zero quaternion".into(),
-                ));
-            }
-            for v in &mut x[quat..quat + 4] {
-                *v /= n;
-            }
-        }
-        self.x = x;
+        self.x = self.plant.state_vector(state)?;
         self.observe_current();
         Ok(())
     }
@@ -378,70 +403,78 @@ impl Simulator {
             "one torque per moving joint"
         );
         let h = self.plant.world.dt;
+        let time = (self.steps + 1) as f64 * h;
         let Simulator {
             plant,
-            buf,
             x,
-            k,
-            stage,
             next,
             x_kin,
-            stage_kin,
             x_planar,
+            next_obs,
+            next_kin,
+            planar_path,
             ..
         } = self;
-        let [k1, k2, k3, k4] = k;
-        let offsets = [(h / 2.0), (h / 2.0), h];
-        if *x_planar {
-            // x is planar, so every stage is: the planar derivatives' out-of-plane parts
-            // are exactly zero. The stages start from x's kinematics.
-            plant.planar_derivative_at(buf, x, x_kin, torques, k1);
-            let mut previous: &Vec<f64> = k1;
-            for (kk, &dt) in [&mut *k2, &mut *k3, &mut *k4].into_iter().zip(&offsets) {
-                for ((s, xi), ki) in stage.iter_mut().zip(x.iter()).zip(previous.iter()) {
-                    *s = xi + ki * dt;
+        let plant = &**plant;
+        let next_planar = with_scratch(plant, |scratch| {
+            let Scratch {
+                buf,
+                k,
+                stage,
+                stage_kin,
+            } = scratch;
+            let [k1, k2, k3, k4] = k;
+            let offsets = [(h / 2.0), (h / 2.0), h];
+            if *x_planar {
+                // x is planar, so every stage is: the planar derivatives' out-of-plane
+                // parts are exactly zero. The stages start from x's kinematics.
+                plant.planar_derivative_at(buf, x, x_kin, torques, k1);
+                let mut previous: &Vec<f64> = k1;
+                for (kk, &dt) in [&mut *k2, &mut *k3, &mut *k4].into_iter().zip(&offsets) {
+                    for ((s, xi), ki) in stage.iter_mut().zip(x.iter()).zip(previous.iter()) {
+                        *s = xi + ki * dt;
+                    }
+                    stage_kin.near(&plant.model, &plant.planar_state(stage), x_kin);
+                    plant.planar_derivative_at(buf, stage, stage_kin, torques, kk);
+                    previous = kk;
                 }
-                stage_kin.near(&plant.model, &plant.planar_state(stage), x_kin);
-                plant.planar_derivative_at(buf, stage, stage_kin, torques, kk);
-                previous = kk;
-            }
-        } else {
-            plant.spatial_derivative(buf, x, torques, k1);
-            let mut previous: &Vec<f64> = k1;
-            for (kk, &dt) in [&mut *k2, &mut *k3, &mut *k4].into_iter().zip(&offsets) {
-                for ((s, xi), ki) in stage.iter_mut().zip(x.iter()).zip(previous.iter()) {
-                    *s = xi + ki * dt;
+            } else {
+                plant.spatial_derivative(buf, x, torques, k1);
+                let mut previous: &Vec<f64> = k1;
+                for (kk, &dt) in [&mut *k2, &mut *k3, &mut *k4].into_iter().zip(&offsets) {
+                    for ((s, xi), ki) in stage.iter_mut().zip(x.iter()).zip(previous.iter()) {
+                        *s = xi + ki * dt;
+                    }
+                    plant.spatial_derivative(buf, stage, torques, kk);
+                    previous = kk;
                 }
-                plant.spatial_derivative(buf, stage, torques, kk);
-                previous = kk;
             }
-        }
-        let h6 = h / 6.0;
-        for i in 0..next.len() {
-            next[i] = x[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * h6;
-        }
-        if let Some((_, quat, _, _)) = plant.layout.base {
-            let n = quat_norm(next, quat);
-            for v in &mut next[quat..quat + 4] {
-                *v /= n;
+            let h6 = h / 6.0;
+            for i in 0..next.len() {
+                next[i] = x[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * h6;
             }
-        }
-        let time = (self.steps + 1) as f64 * h;
-        if let Some((i, value)) = first_bad(&self.next, &self.bounds) {
-            return Err(SimError::Diverged {
-                time,
-                quantity: self.names[i].clone(),
-                value,
-            });
-        }
-        let next_planar = self.plant.observe(
-            &mut self.buf.kin,
-            &self.next,
-            torques,
-            self.planar_path,
-            &mut self.next_obs,
-            &mut self.next_kin,
-        );
+            if let Some((_, quat, _, _)) = plant.layout.base {
+                let n = quat_norm(next, quat);
+                for v in &mut next[quat..quat + 4] {
+                    *v /= n;
+                }
+            }
+            if let Some((i, value)) = first_bad(next, &plant.bounds) {
+                return Err(SimError::Diverged {
+                    time,
+                    quantity: plant.names[i].clone(),
+                    value,
+                });
+            }
+            Ok(plant.observe(
+                &mut buf.kin,
+                next,
+                torques,
+                *planar_path,
+                next_obs,
+                next_kin,
+            ))
+        })?;
         if let Some((quantity, value)) = first_bad_link(&self.plant.world.robot, &self.next_obs) {
             return Err(SimError::Diverged {
                 time,
@@ -463,14 +496,17 @@ impl Simulator {
 impl Simulator {
     /// Observes `x` into `obs` (and the planar kinematics), at the current time.
     fn observe_current(&mut self) {
-        self.x_planar = self.plant.observe(
-            &mut self.buf.kin,
-            &self.x,
-            &self.torques,
-            self.planar_path,
-            &mut self.obs,
-            &mut self.x_kin,
-        );
+        let plant = &*self.plant;
+        self.x_planar = with_scratch(plant, |scratch| {
+            plant.observe(
+                &mut scratch.buf.kin,
+                &self.x,
+                &self.torques,
+                self.planar_path,
+                &mut self.obs,
+                &mut self.x_kin,
+            )
+        });
         self.obs.t = self.time();
     }
 
@@ -543,6 +579,42 @@ fn quat_norm(x: &[f64], at: usize) -> f64 {
 }
 
 impl Plant {
+    /// `state` as a state vector: the quaternion normalised, every number checked (see
+    /// [`Simulator::set_state`]).
+    fn state_vector(&self, state: &WorldState) -> Result<Vec<f64>, SimError> {
+        let layout = self.layout;
+        if state.q.len() != layout.n || state.dq.len() != layout.n {
+            return Err(SimError::InvalidWorld(format!(
+                "the state needs {} joint positions and rates",
+                layout.n
+            )));
+        }
+        let mut x = vec![0.0; layout.len];
+        layout.write(state, &mut x);
+        if self.world.trampoline().is_none() {
+            x[layout.tramp_z] = 0.0;
+            x[layout.tramp_vz] = 0.0;
+        }
+        if let Some((i, value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            let quantity = &self.names[i];
+            return Err(SimError::InvalidWorld(format!(
+                "state `{quantity}` must be finite, got {value}"
+            )));
+        }
+        if let Some((_, quat, _, _)) = layout.base {
+            let n = quat_norm(&x, quat);
+            if n == 0.0 {
+                return Err(SimError::InvalidWorld(
+                    "state orientation must be a non-zero quaternion".into(),
+                ));
+            }
+            for v in &mut x[quat..quat + 4] {
+                *v /= n;
+            }
+        }
+        Ok(x)
+    }
+
     #[inline]
     fn tree_state<'a>(&self, x: &'a [f64]) -> TreeState<'a> {
         let l = &self.layout;
