@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use crate::diag::count;
 use crate::evolve::{self, Evolution, Status, Structure};
 use crate::experiment::{self, Access, DirLock, Request, RunNo};
 
@@ -99,12 +100,12 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
     let progress = Progress::new(args.common.quiet, board);
     let shown = dir.display();
     eprintln!(
-        "evolving `{}` -> {shown}\n  {} runs x {} evaluations, {} threads: half for the given graph,\n  the rest shared by {} mutated structures\n{}",
+        "evolving `{}` -> {shown}\n  {} x {} evaluations, {}: half for the given graph,\n  the rest shared by {}\n{}",
         plan.learn.file,
-        plan.learn.runs,
+        count(plan.learn.runs, "run"),
         plan.total(),
-        pool.current_num_threads(),
-        plan.structures,
+        count(pool.current_num_threads(), "thread"),
+        count(plan.structures, "mutated structure"),
         super::common::indented(&format!("inner loop {}", plan.learn.optimizer_text()), 80),
     );
     let outcome = evolution
@@ -131,12 +132,16 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
         .filter(|r| !r.best_mutations.is_empty())
         .count();
     eprintln!(
-        "done in {:.1} s: best objective {:.4}; {} structures tried, {} rejected by the checker; {changed} of {} runs' best graphs differ from the given one; results in `{shown}`",
+        "done in {:.1} s: best objective {:.4}; results in `{shown}`\n  {} tried, {} rejected by the checker\n  {}",
         s.summary.wall_time_s,
         s.summary.best_fitness.unwrap_or(f64::NAN),
-        s.evolve.tried,
+        count(s.evolve.tried, "structure"),
         s.evolve.rejected,
-        s.evolve.runs.len(),
+        match (s.evolve.runs.len(), changed) {
+            (1, 1) => "the best graph differs from the given one".to_string(),
+            (1, _) => "the best graph is the given one".to_string(),
+            (n, _) => format!("{changed} of the {n} runs' best graphs differ from the given one"),
+        },
     );
     if s.summary.best_fitness.is_none() {
         eprintln!("error: every candidate failed");

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use crate::check::check_source_at;
+use crate::diag::count;
 use crate::experiment::{self, Access, Experiment, Outcome, Plan, Request, RunNo, Stored};
 use crate::graph::Program;
 use crate::learn::{GenerationReport, Learner, Optimizer};
@@ -145,11 +146,11 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
     let board = Board::new(plan.runs, per_run, earlier, finished);
     let progress = Progress::new(args.common.quiet, board);
     eprintln!(
-        "learning `{file_name}` -> {dir}\n  {} runs x {} ({per_run} evaluations per run), {} parameters, {} threads\n{}",
-        plan.runs,
+        "learning `{file_name}` -> {dir}\n  {} x {} ({per_run} evaluations per run), {}, {}\n{}",
+        count(plan.runs, "run"),
         plan.budget,
-        exp.bounds().dimension(),
-        pool.current_num_threads(),
+        count(exp.bounds().dimension(), "parameter"),
+        count(pool.current_num_threads(), "thread"),
         super::common::indented(&format!("with {}", plan.optimizer_text()), 80),
     );
     let outcome = exp
@@ -227,8 +228,8 @@ fn shard(
         .best()
         .map_or(f64::NAN, |(_, f)| f);
     eprintln!(
-        "{no} done in {wall:.1} s: best objective {best:.4}; once all {} runs are there, `egc merge {dir}` writes the results",
-        plan.runs
+        "{no} done in {wall:.1} s: best objective {best:.4}\n  once all {} are there, `egc merge {dir}` writes the results",
+        count(plan.runs, "run")
     );
     Ok(ExitCode::SUCCESS)
 }
@@ -237,11 +238,17 @@ fn shard(
 /// after, the clean hops and the best run's warnings.
 pub(super) fn results(outcome: &Outcome, dir: &impl std::fmt::Display) -> String {
     let s = &outcome.summary;
+    let hops = match s.runs.len() {
+        1 if s.clean_hops() == 1 => "the best motion is a clean hop".to_string(),
+        1 => "the best motion is not a clean hop (`egc simulate` says why)".to_string(),
+        n => format!(
+            "clean hops: {} of the {n} runs' best motions (`egc simulate` says why for each)",
+            s.clean_hops()
+        ),
+    };
     let mut text = format!(
-        "best objective {:.4}; results in `{dir}`\nclean hops: {} of {} runs' best motions (`egc simulate` says why for each)",
+        "best objective {:.4}; results in `{dir}`\n{hops}",
         s.best_fitness.unwrap_or(f64::NAN),
-        s.clean_hops(),
-        s.runs.len()
     );
     for d in &outcome.best_warnings {
         text.push_str(&format!(

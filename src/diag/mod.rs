@@ -135,6 +135,16 @@ impl Diagnostic {
     }
 }
 
+/// `n` things in a message: "1 run", "2 runs", "0 runs" (`noun` is the singular, and
+/// its plural takes an `s`).
+pub fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
 /// Sort diagnostics by position (primary span), then by code, for stable output.
 pub fn sort(diagnostics: &mut [Diagnostic]) {
     diagnostics.sort_by(|a, b| {

@@ -22,10 +22,12 @@ pub(super) fn parameter_vector(
         code: codes::PARAM_COUNT,
         time: 0.0,
         message: format!(
-            "the graph has {} parameters but {} values were given; missing ones \
-             take their initial values",
-            g.params.len(),
-            params.len()
+            "the graph has {} but {} given; missing ones take their initial values",
+            crate::diag::count(g.params.len(), "parameter"),
+            match params.len() {
+                1 => "1 value was".to_string(),
+                n => format!("{n} values were"),
+            }
         ),
         subject: String::new(),
     });
