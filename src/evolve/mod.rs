@@ -115,20 +115,7 @@ impl Evolution {
 
     /// The evolution stored in `dir` (for `--resume`).
     pub fn read(dir: &Path) -> Result<Self, Error> {
-        let source =
-            std::fs::read_to_string(dir.join("input.egraph")).map_err(|e| Error::NoExperiment {
-                dir: dir.to_path_buf(),
-                source: e,
-            })?;
-        let path = dir.join("settings.json");
-        let text = std::fs::read_to_string(&path).map_err(|e| Error::NoExperiment {
-            dir: dir.to_path_buf(),
-            source: e,
-        })?;
-        let plan = serde_json::from_str(&text).map_err(|e| Error::Damaged {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        })?;
+        let (source, plan) = experiment::read_layout(dir)?;
         Ok(Evolution::new(dir.to_path_buf(), plan, source))
     }
 
@@ -148,25 +135,9 @@ impl Evolution {
         self.dir.join("runs")
     }
 
-    /// Lay out a new evolution's directory; one that holds one already is left alone.
+    /// Lay out a new evolution's directory ([`experiment::lay_out`]).
     pub fn create(&self) -> Result<(), Error> {
-        let dir = &self.dir;
-        if dir.join("settings.json").exists() {
-            return Err(Error::Exists { dir: dir.clone() });
-        }
-        let runs = self.runs_dir();
-        std::fs::create_dir_all(&runs).map_err(|e| Error::File {
-            action: "create",
-            path: runs.display().to_string(),
-            source: e,
-        })?;
-        let plan = serde_json::to_string_pretty(&self.plan).expect("plain data");
-        crate::files::write(&dir.join("input.egraph"), self.source.as_bytes())
-            .and_then(|_| crate::files::write(&dir.join("settings.json"), plan.as_bytes()))
-            .map_err(|e| Error::Layout {
-                dir: dir.clone(),
-                source: e,
-            })
+        experiment::lay_out(&self.dir, &self.source, &self.plan)
     }
 
     /// Every run, as last checkpointed or from its start, in run order.

@@ -394,12 +394,7 @@ impl Run {
                 return self.checkpoint();
             }
         };
-        let params = &program.graph.params;
-        let bounds = Bounds::new(
-            params.iter().map(|p| p.lo).collect(),
-            params.iter().map(|p| p.hi).collect(),
-            program.graph.initial_params(),
-        )?;
+        let bounds = Bounds::of_graph(&program.graph)?;
         let mut settings = Settings {
             seed: self.state.seed,
             ..plan.learn.settings.clone()

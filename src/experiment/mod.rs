@@ -160,23 +160,49 @@ pub struct Stored {
 impl Stored {
     /// Read `input.egraph` and `settings.json` in `dir`.
     pub fn read(dir: &Path) -> Result<Self, Error> {
-        let source =
-            std::fs::read_to_string(dir.join("input.egraph")).map_err(|e| Error::NoExperiment {
-                dir: dir.to_path_buf(),
-                source: e,
-            })?;
-        let path = format!("{}/settings.json", dir.display());
-        let text = std::fs::read_to_string(dir.join("settings.json")).map_err(|e| Error::File {
-            action: "read",
-            path: path.clone(),
-            source: e,
-        })?;
-        let plan = serde_json::from_str(&text).map_err(|e| Error::Damaged {
-            path,
-            reason: e.to_string(),
-        })?;
+        let (source, plan) = read_layout(dir)?;
         Ok(Stored { source, plan })
     }
+}
+
+/// Lay out a new experiment directory (of `learn` or `evolve`): `runs/`, the file as
+/// given (`input.egraph`) and the plan (`settings.json`). A directory that holds an
+/// experiment already is left alone.
+pub fn lay_out(dir: &Path, source: &str, plan: &impl serde::Serialize) -> Result<(), Error> {
+    if dir.join("settings.json").exists() {
+        return Err(Error::Exists {
+            dir: dir.to_path_buf(),
+        });
+    }
+    let runs = dir.join("runs");
+    std::fs::create_dir_all(&runs).map_err(|e| Error::file("create", &runs, e))?;
+    let plan = serde_json::to_string_pretty(plan).expect("plain data");
+    files::write(&dir.join("input.egraph"), source.as_bytes())
+        .and_then(|_| files::write(&dir.join("settings.json"), plan.as_bytes()))
+        .map_err(|e| Error::Layout {
+            dir: dir.to_path_buf(),
+            source: e,
+        })
+}
+
+/// The file and the plan of the experiment directory `dir` ([`lay_out`]).
+pub fn read_layout<P: serde::de::DeserializeOwned>(dir: &Path) -> Result<(String, P), Error> {
+    let source =
+        std::fs::read_to_string(dir.join("input.egraph")).map_err(|e| Error::NoExperiment {
+            dir: dir.to_path_buf(),
+            source: e,
+        })?;
+    let path = format!("{}/settings.json", dir.display());
+    let text = std::fs::read_to_string(dir.join("settings.json")).map_err(|e| Error::File {
+        action: "read",
+        path: path.clone(),
+        source: e,
+    })?;
+    let plan = serde_json::from_str(&text).map_err(|e| Error::Damaged {
+        path,
+        reason: e.to_string(),
+    })?;
+    Ok((source, plan))
 }
 
 /// An experiment: a plan for a checked program, and the directory it lives in.
@@ -277,12 +303,7 @@ impl Experiment {
         if program.graph.objective.is_none() {
             return Err(Error::NoObjective { file: plan.file });
         }
-        let params = &program.graph.params;
-        let bounds = Bounds::new(
-            params.iter().map(|p| p.lo).collect(),
-            params.iter().map(|p| p.hi).collect(),
-            program.graph.initial_params(),
-        )?;
+        let bounds = Bounds::of_graph(&program.graph)?;
         Ok(Self {
             dir,
             plan,
@@ -310,22 +331,9 @@ impl Experiment {
         self.dir.join("runs")
     }
 
-    /// Lay out a new experiment's directory; one that holds an experiment already is
-    /// left alone.
+    /// Lay out a new experiment's directory ([`lay_out`]).
     pub fn create(&self) -> Result<(), Error> {
-        let dir = &self.dir;
-        if dir.join("settings.json").exists() {
-            return Err(Error::Exists { dir: dir.clone() });
-        }
-        let runs = self.runs_dir();
-        std::fs::create_dir_all(&runs).map_err(|e| Error::file("create", &runs, e))?;
-        let plan = serde_json::to_string_pretty(&self.plan).expect("plain data");
-        files::write(&dir.join("input.egraph"), self.source.as_bytes())
-            .and_then(|_| files::write(&dir.join("settings.json"), plan.as_bytes()))
-            .map_err(|e| Error::Layout {
-                dir: dir.clone(),
-                source: e,
-            })
+        lay_out(&self.dir, &self.source, &self.plan)
     }
 
     /// Run `run` as last checkpointed, or from its start.

@@ -47,6 +47,17 @@ impl Bounds {
         Ok(bounds)
     }
 
+    /// The box of a compiled graph's `learn` parameters, each starting at its initial
+    /// value (checked as [`Bounds::new`]).
+    pub fn of_graph(graph: &crate::graph::EventGraph) -> Result<Self, LearnError> {
+        let params = &graph.params;
+        Self::new(
+            params.iter().map(|p| p.lo).collect(),
+            params.iter().map(|p| p.hi).collect(),
+            graph.initial_params(),
+        )
+    }
+
     /// What [`Bounds::new`] checks, for bounds built field by field.
     pub fn validate(&self) -> Result<(), LearnError> {
         let n = self.lo.len();
