@@ -207,12 +207,12 @@ fn shard(
     let board = Board::new(plan.runs, per_run, [(run, done)], 0);
     let progress = Progress::new(args.common.quiet, board);
     eprintln!(
-        "learning `{}` -> {dir}\n  {no} (`--run-index {run}`, seed {})\n  {} ({per_run} evaluations), {} parameters, {} threads\n{}",
+        "learning `{}` -> {dir}\n  {no} (`--run-index {run}`, seed {})\n  {} ({per_run} evaluations), {}, {}\n{}",
         plan.file,
         shard.learner.seed(),
         plan.budget,
-        exp.bounds().dimension(),
-        pool.current_num_threads(),
+        count(exp.bounds().dimension(), "parameter"),
+        count(pool.current_num_threads(), "thread"),
         super::common::indented(&format!("with {}", plan.optimizer_text()), 80),
     );
     let wall = exp

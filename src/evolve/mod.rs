@@ -132,7 +132,7 @@ impl Evolution {
     }
 
     fn runs_dir(&self) -> PathBuf {
-        self.dir.join("runs")
+        experiment::runs_dir(&self.dir)
     }
 
     /// Lay out a new evolution's directory ([`experiment::lay_out`]).

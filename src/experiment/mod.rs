@@ -174,7 +174,7 @@ pub fn lay_out(dir: &Path, source: &str, plan: &impl serde::Serialize) -> Result
             dir: dir.to_path_buf(),
         });
     }
-    let runs = dir.join("runs");
+    let runs = runs_dir(dir);
     std::fs::create_dir_all(&runs).map_err(|e| Error::file("create", &runs, e))?;
     let plan = serde_json::to_string_pretty(plan).expect("plain data");
     files::write(&dir.join("input.egraph"), source.as_bytes())
@@ -185,6 +185,11 @@ pub fn lay_out(dir: &Path, source: &str, plan: &impl serde::Serialize) -> Result
         })
 }
 
+/// Where the experiment directory `dir` keeps its runs' files.
+pub fn runs_dir(dir: &Path) -> PathBuf {
+    dir.join("runs")
+}
+
 /// The file and the plan of the experiment directory `dir` ([`lay_out`]).
 pub fn read_layout<P: serde::de::DeserializeOwned>(dir: &Path) -> Result<(String, P), Error> {
     let source =
@@ -192,14 +197,10 @@ pub fn read_layout<P: serde::de::DeserializeOwned>(dir: &Path) -> Result<(String
             dir: dir.to_path_buf(),
             source: e,
         })?;
-    let path = format!("{}/settings.json", dir.display());
-    let text = std::fs::read_to_string(dir.join("settings.json")).map_err(|e| Error::File {
-        action: "read",
-        path: path.clone(),
-        source: e,
-    })?;
+    let settings = dir.join("settings.json");
+    let text = std::fs::read_to_string(&settings).map_err(|e| Error::file("read", &settings, e))?;
     let plan = serde_json::from_str(&text).map_err(|e| Error::Damaged {
-        path,
+        path: settings.display().to_string(),
         reason: e.to_string(),
     })?;
     Ok((source, plan))
@@ -328,7 +329,7 @@ impl Experiment {
     }
 
     fn runs_dir(&self) -> PathBuf {
-        self.dir.join("runs")
+        runs_dir(&self.dir)
     }
 
     /// Lay out a new experiment's directory ([`lay_out`]).

@@ -286,6 +286,17 @@ struct VelocityTerms<'a> {
     f_ext: &'a [SpatialVector],
 }
 
+/// One [`Rnea::run`]: its storage and arguments, for the tree's shape to visit.
+struct Run<'r, 'k, 't> {
+    work: &'r mut Rnea,
+    model: &'k Model,
+    kin: &'k Kinematics,
+    terms: Option<VelocityTerms<'t>>,
+    base_acc: &'k SpatialVector,
+    qdd: &'k [f64],
+    out: &'k mut [f64],
+}
+
 /// The link accelerations and forces of one inverse-dynamics pass, allocated once for
 /// all the columns of the mass matrix.
 struct Rnea {
@@ -310,30 +321,6 @@ impl Rnea {
         qdd: &[f64],
         out: &mut [f64],
     ) {
-        struct Run<'r, 'k, 't> {
-            work: &'r mut Rnea,
-            model: &'k Model,
-            kin: &'k Kinematics,
-            terms: Option<VelocityTerms<'t>>,
-            base_acc: &'k SpatialVector,
-            qdd: &'k [f64],
-            out: &'k mut [f64],
-        }
-        impl ShapeVisitor for Run<'_, '_, '_> {
-            type Output = ();
-            #[inline]
-            fn visit<S: Shape>(self, shape: S) {
-                self.work.recursion(
-                    shape,
-                    self.model,
-                    self.kin,
-                    self.terms,
-                    self.base_acc,
-                    self.qdd,
-                    self.out,
-                );
-            }
-        }
         // On the tree's shape, as the ABA: a short chain's loops unroll (the unit vector
         // method runs this once per column of H).
         model.topology().visit(Run {
@@ -346,22 +333,25 @@ impl Rnea {
             out,
         });
     }
+}
 
+impl ShapeVisitor for Run<'_, '_, '_> {
+    type Output = ();
+    /// [`Rnea::run`] on a tree of shape `shape`.
     #[inline]
-    #[allow(clippy::too_many_arguments)]
-    fn recursion<S: Shape>(
-        &mut self,
-        shape: S,
-        model: &Model,
-        kin: &Kinematics,
-        terms: Option<VelocityTerms<'_>>,
-        base_acc: &SpatialVector,
-        qdd: &[f64],
-        out: &mut [f64],
-    ) {
+    fn visit<S: Shape>(self, shape: S) {
+        let Run {
+            work,
+            model,
+            kin,
+            terms,
+            base_acc,
+            qdd,
+            out,
+        } = self;
         let n = shape.n_links();
         let nb = model.n_base_dofs();
-        let (a, f) = self.a_f.split_at_mut(n);
+        let (a, f) = work.a_f.split_at_mut(n);
         let (s_all, xi, inertia) = (&kin.s[..n], &kin.xi[..n], &kin.inertia[..n]);
         a[0] = if model.floating {
             *base_acc
@@ -474,8 +464,9 @@ pub fn unit_vector(
     for j in 0..nj {
         rhs[nb + j] += tau[j];
     }
-    /// H and its Cholesky solve in fixed-size matrices, on the stack: for the hopper's
-    /// 9 x 9 about a third faster than the dynamic ones (`benches/sim.rs`, `unit_vector`).
+    /// H and its Cholesky solve in fixed-size matrices, on the stack: with the hopper's
+    /// 9 x 9 this function took 842 ns against 911 ns with dynamic ones (`benches/sim.rs`,
+    /// `unit_vector`, best of three).
     fn fixed<const N: usize>(
         model: &Model,
         kin: &Kinematics,

@@ -33,8 +33,8 @@ pub enum SimError {
 }
 
 /// What does not change over a run: the world, the model and the state's layout.
-/// Clones of a simulator share it, so that a clone copies only the state and buffers
-/// (a copy of the world and the state's names was most of a clone's allocations).
+/// Clones of a simulator share it, so that a clone copies only the state (a copy of
+/// the world and the state's names was most of a clone's allocations).
 #[derive(Debug)]
 struct Plant {
     world: World,

@@ -423,8 +423,6 @@ mod tests {
         assert!(!starts_statement("learn 1", 0));
     }
 
-    /// An unclosed bracket does not carry a statement past the line that starts the
-    /// next one, an edge included; an entry ends before the next entry's line.
     #[test]
     fn a_semicolon_ends_a_statement_with_a_bracket_open() {
         let src = "E1 -> E2 [; E2 -> Ea;";
@@ -439,6 +437,8 @@ mod tests {
         assert_eq!(statement_extent(src, 0).end, src.len());
     }
 
+    /// An unclosed bracket does not carry a statement past the line that starts the
+    /// next one, an edge included; an entry ends before the next entry's line.
     #[test]
     fn a_stray_bracket_ends_at_the_next_statement() {
         let src = "E1 -> E2 [\nE2 -> Ea;";
