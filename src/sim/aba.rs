@@ -79,11 +79,11 @@ impl Topology<'_> {
     pub fn visit<R>(self, f: impl ShapeVisitor<Output = R>) -> R {
         if self.chain {
             match self.parent.len() {
-                2 => return f.visit(Chain::<2>),
-                3 => return f.visit(Chain::<3>),
-                4 => return f.visit(Chain::<4>),
-                5 => return f.visit(Chain::<5>),
-                6 => return f.visit(Chain::<6>),
+                2 => return f.visit_chain::<2>(),
+                3 => return f.visit_chain::<3>(),
+                4 => return f.visit_chain::<4>(),
+                5 => return f.visit_chain::<5>(),
+                6 => return f.visit_chain::<6>(),
                 _ => {}
             }
         }
@@ -102,6 +102,20 @@ pub trait Shape: Copy {
     fn n_dofs(&self) -> usize;
     fn parent(&self, k: usize) -> usize;
     fn dof(&self, k: usize) -> Option<usize>;
+    /// Calls `f.step(k)` for `k` in `1..n_links()`, in order.
+    #[inline(always)]
+    fn outward(&self, f: &mut impl LinkStep) {
+        for k in 1..self.n_links() {
+            f.step(k);
+        }
+    }
+    /// Calls `f.step(k)` for `k` in `(1..n_links()).rev()`.
+    #[inline(always)]
+    fn inward(&self, f: &mut impl LinkStep) {
+        for k in (1..self.n_links()).rev() {
+            f.step(k);
+        }
+    }
 }
 
 /// A chain of `N` links joined by `N - 1` moving joints: link `k` hangs from `k - 1` by
@@ -126,7 +140,39 @@ impl<const N: usize> Shape for Chain<N> {
     fn dof(&self, k: usize) -> Option<usize> {
         Some(k - 1)
     }
+    /// Unrolled by hand: LLVM keeps the ABA's inward pass a loop (its body is over the
+    /// unroll threshold), which keeps the working arrays in memory.
+    #[inline(always)]
+    fn outward(&self, f: &mut impl LinkStep) {
+        if N > 7 {
+            (1..N).for_each(|k| f.step(k));
+            return;
+        }
+        for_consts!(f, N, 1 2 3 4 5 6);
+    }
+    #[inline(always)]
+    fn inward(&self, f: &mut impl LinkStep) {
+        if N > 7 {
+            (1..N).rev().for_each(|k| f.step(k));
+            return;
+        }
+        for_consts!(f, N, 6 5 4 3 2 1);
+    }
 }
+
+/// One link's work in a pass over the tree ([`Shape::inward`], [`Shape::outward`]).
+/// A trait rather than a closure so that it can be `#[inline(always)]`.
+pub trait LinkStep {
+    fn step(&mut self, k: usize);
+}
+
+/// `f.step(k)` for each listed constant `k < n`, each call inlined on its own.
+macro_rules! for_consts {
+    ($f:ident, $n:ident, $($k:literal)*) => {
+        $(if $k < $n { $f.step($k); })*
+    };
+}
+use for_consts;
 
 /// Any tree, by its parent indices and degrees of freedom.
 #[derive(Clone, Copy, Debug)]
@@ -156,9 +202,15 @@ impl Shape for Links<'_> {
 }
 
 /// A computation generic over the [`Shape`] of the tree (a closure cannot be).
-pub trait ShapeVisitor {
+pub trait ShapeVisitor: Sized {
     type Output;
     fn visit<S: Shape>(self, shape: S) -> Self::Output;
+    /// [`Self::visit`] on a [`Chain`] of `N` links, for a visitor that sizes its own
+    /// working arrays by `N`.
+    #[inline]
+    fn visit_chain<const N: usize>(self) -> Self::Output {
+        self.visit(Chain::<N>)
+    }
 }
 
 /// The algorithm's storage, sized once for a tree of `n` links.
@@ -173,7 +225,33 @@ pub struct Workspace<A: Algebra> {
     u_res: Vec<f64>,
 }
 
+/// The algorithm's working arrays, borrowed from a [`Workspace`] or, for a [`Chain`],
+/// from arrays on the stack: those the compiler keeps in registers, where a workspace's
+/// must go through memory between the iterations of a pass.
+struct Storage<'a, A: Algebra> {
+    ia: &'a mut [A::Inertia],
+    pa: &'a mut [A::Vector],
+    u: &'a mut [A::Vector],
+    c: &'a mut [A::Vector],
+    a: &'a mut [A::Vector],
+    d_inv: &'a mut [f64],
+    u_res: &'a mut [f64],
+}
+
 impl<A: Algebra> Workspace<A> {
+    #[inline]
+    fn storage(&mut self) -> Storage<'_, A> {
+        Storage {
+            ia: &mut self.ia,
+            pa: &mut self.pa,
+            u: &mut self.u,
+            c: &mut self.c,
+            a: &mut self.a,
+            d_inv: &mut self.d_inv,
+            u_res: &mut self.u_res,
+        }
+    }
+
     pub fn new(n: usize) -> Workspace<A> {
         Workspace {
             ia: vec![A::zero_inertia(); n],
@@ -213,8 +291,32 @@ pub fn articulated_body<A: Algebra>(
         type Output = Option<A::Vector>;
         #[inline]
         fn visit<S: Shape>(self, shape: S) -> Option<A::Vector> {
+            let ws = self.ws.storage();
             recursion(
-                shape, self.tree, self.ws, self.dq, self.tau, self.f_ext, self.qdd,
+                shape, self.tree, ws, self.dq, self.tau, self.f_ext, self.qdd,
+            )
+        }
+        #[inline]
+        fn visit_chain<const N: usize>(self) -> Option<A::Vector> {
+            let mut ia = [A::zero_inertia(); N];
+            let (mut pa, mut u, mut c, mut a) = (
+                [A::zero(); N],
+                [A::zero(); N],
+                [A::zero(); N],
+                [A::zero(); N],
+            );
+            let (mut d_inv, mut u_res) = ([0.0; N], [0.0; N]);
+            let ws = Storage {
+                ia: &mut ia,
+                pa: &mut pa,
+                u: &mut u,
+                c: &mut c,
+                a: &mut a,
+                d_inv: &mut d_inv,
+                u_res: &mut u_res,
+            };
+            recursion(
+                Chain::<N>, self.tree, ws, self.dq, self.tau, self.f_ext, self.qdd,
             )
         }
     }
@@ -234,7 +336,7 @@ pub fn articulated_body<A: Algebra>(
 fn recursion<A: Algebra, S: Shape>(
     shape: S,
     tree: Tree<'_, A>,
-    ws: &mut Workspace<A>,
+    ws: Storage<'_, A>,
     dq: &[f64],
     tau: &[f64],
     f_ext: &[A::Vector],
@@ -245,7 +347,7 @@ fn recursion<A: Algebra, S: Shape>(
     let f_ext = &f_ext[..n];
     let nd = shape.n_dofs();
     let (dq, tau, armature, qdd) = (&dq[..nd], &tau[..nd], &tree.armature[..nd], &mut qdd[..nd]);
-    let Workspace {
+    let Storage {
         ia,
         pa,
         u: u_vec,
@@ -267,31 +369,11 @@ fn recursion<A: Algebra, S: Shape>(
     for (((pa, xi), i), f) in pa.iter_mut().zip(xi).zip(inertia).zip(f_ext) {
         *pa = A::cross_force(xi, &A::apply(i, xi)) - *f;
     }
-    for j in (1..n).rev() {
-        let p = shape.parent(j);
-        let Some(d) = shape.dof(j) else {
-            // A weld: the child's articulated body is part of the parent's.
-            let (ia_j, pa_j) = (ia[j], pa[j]);
-            A::add_assign(&mut ia[p], &ia_j);
-            pa[p] += pa_j;
-            continue;
-        };
-        let s = &s_all[j];
-        // ṡ_j q̇_j, eq. E.5 (ξ_j × s_j = ξ_parent × s_j).
-        let cj = A::cross_motion(&xi[j], s) * dq[d];
-        let u = A::apply(&ia[j], s);
-        let dinv = 1.0 / (A::dot(s, &u) + armature[d]);
-        let res = tau[d] - A::dot(s, &pa[j]);
-        // eqs. E.13, E.14
-        let ia_j = A::minus_outer(&ia[j], &u, dinv);
-        let pa_j = pa[j] + A::apply(&ia_j, &cj) + u * (res * dinv);
-        A::add_assign(&mut ia[p], &ia_j);
-        pa[p] += pa_j;
-        u_vec[j] = u;
-        d_inv[j] = dinv;
-        u_res[j] = res;
-        c[j] = cj;
-    }
+    shape.inward(&mut Inward::<A, S> {
+        shape,
+        inputs: (xi, s_all, dq, tau, armature),
+        out: (ia, pa, u_vec, c, d_inv, u_res),
+    });
     // eq. E.18: a free base has F_0 = 0; a fixed one does not accelerate.
     let base = if tree.floating {
         -A::solve(&ia[0], &pa[0])?
@@ -299,17 +381,129 @@ fn recursion<A: Algebra, S: Shape>(
         A::zero()
     };
     a[0] = base;
-    for j in 1..n {
-        let ap = a[shape.parent(j)];
-        let Some(d) = shape.dof(j) else {
-            a[j] = ap;
-            continue;
-        };
-        let a_pre = ap + c[j];
-        // eq. E.15
-        qdd[d] = (u_res[j] - A::dot(&u_vec[j], &a_pre)) * d_inv[j];
-        // eq. E.6
-        a[j] = a_pre + s_all[j] * qdd[d];
-    }
+    shape.outward(&mut Outward::<A, S> {
+        shape,
+        inputs: (s_all, u_vec, c, d_inv, u_res),
+        out: (a, qdd),
+    });
     Some(base)
+}
+
+type Inputs<'a, A> = (
+    &'a [<A as Algebra>::Vector],
+    &'a [<A as Algebra>::Vector],
+    &'a [f64],
+    &'a [f64],
+    &'a [f64],
+);
+type Articulated<'a, A> = (
+    &'a mut [<A as Algebra>::Inertia],
+    &'a mut [<A as Algebra>::Vector],
+    &'a mut [<A as Algebra>::Vector],
+    &'a mut [<A as Algebra>::Vector],
+    &'a mut [f64],
+    &'a mut [f64],
+);
+
+struct Inward<'a, A: Algebra, S> {
+    shape: S,
+    inputs: Inputs<'a, A>,
+    out: Articulated<'a, A>,
+}
+
+impl<A: Algebra, S: Shape> LinkStep for Inward<'_, A, S> {
+    #[inline(always)]
+    fn step(&mut self, j: usize) {
+        let (xi, s_all, dq, tau, armature) = self.inputs;
+        let (ia, pa, u_vec, c, d_inv, u_res) = &mut self.out;
+        inward_step::<A>(
+            j,
+            self.shape.parent(j),
+            self.shape.dof(j),
+            (xi, s_all, dq, tau, armature),
+            (ia, pa, u_vec, c, d_inv, u_res),
+        )
+    }
+}
+
+#[allow(clippy::type_complexity)]
+struct Outward<'a, A: Algebra, S> {
+    shape: S,
+    inputs: (
+        &'a [A::Vector],
+        &'a [A::Vector],
+        &'a [A::Vector],
+        &'a [f64],
+        &'a [f64],
+    ),
+    out: (&'a mut [A::Vector], &'a mut [f64]),
+}
+
+impl<A: Algebra, S: Shape> LinkStep for Outward<'_, A, S> {
+    #[inline(always)]
+    fn step(&mut self, j: usize) {
+        let (a, qdd) = &mut self.out;
+        outward_step::<A>(
+            j,
+            self.shape.parent(j),
+            self.shape.dof(j),
+            self.inputs,
+            (a, qdd),
+        )
+    }
+}
+
+/// One link of the inward pass (eqs. E.13, E.14).
+#[inline(always)]
+fn inward_step<A: Algebra>(
+    j: usize,
+    p: usize,
+    dof: Option<usize>,
+    (xi, s_all, dq, tau, armature): Inputs<'_, A>,
+    (ia, pa, u_vec, c, d_inv, u_res): Articulated<'_, A>,
+) {
+    let Some(d) = dof else {
+        // A weld: the child's articulated body is part of the parent's.
+        let (ia_j, pa_j) = (ia[j], pa[j]);
+        A::add_assign(&mut ia[p], &ia_j);
+        pa[p] += pa_j;
+        return;
+    };
+    let s = &s_all[j];
+    // ṡ_j q̇_j, eq. E.5 (ξ_j × s_j = ξ_parent × s_j).
+    let cj = A::cross_motion(&xi[j], s) * dq[d];
+    let u = A::apply(&ia[j], s);
+    let dinv = 1.0 / (A::dot(s, &u) + armature[d]);
+    let res = tau[d] - A::dot(s, &pa[j]);
+    // eqs. E.13, E.14
+    let ia_j = A::minus_outer(&ia[j], &u, dinv);
+    let pa_j = pa[j] + A::apply(&ia_j, &cj) + u * (res * dinv);
+    A::add_assign(&mut ia[p], &ia_j);
+    pa[p] += pa_j;
+    u_vec[j] = u;
+    d_inv[j] = dinv;
+    u_res[j] = res;
+    c[j] = cj;
+}
+
+/// One link of the outward pass (eqs. E.15, E.6).
+#[inline(always)]
+#[allow(clippy::type_complexity)]
+fn outward_step<A: Algebra>(
+    j: usize,
+    p: usize,
+    dof: Option<usize>,
+    (s_all, u_vec, c, d_inv, u_res): (&[A::Vector], &[A::Vector], &[A::Vector], &[f64], &[f64]),
+    (a, qdd): (&mut [A::Vector], &mut [f64]),
+) {
+    let ap = a[p];
+    let Some(d) = dof else {
+        a[j] = ap;
+        return;
+    };
+    let a_pre = ap + c[j];
+    // eq. E.15
+    qdd[d] = (u_res[j] - A::dot(&u_vec[j], &a_pre)) * d_inv[j];
+    // eq. E.6
+    a[j] = a_pre + s_all[j] * qdd[d];
 }
