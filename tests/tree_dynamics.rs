@@ -1,7 +1,8 @@
 //! Forward dynamics on random robot trees: the articulated-body algorithm against the
 //! unit vector method (mass matrix H and RNEA bias, Cholesky solve) and against inverse
-//! dynamics, for floating and fixed bases with fixed and prismatic joints; and the
-//! simulator's conservation of momentum and energy on such trees.
+//! dynamics, for floating and fixed bases with fixed and prismatic joints; chains on
+//! their compile-time path against the general one, bit for bit; and the simulator's
+//! conservation of momentum and energy on such trees.
 
 use std::sync::Arc;
 
@@ -310,4 +311,114 @@ fn trace_of_one(sim: &mut Simulator) -> Vec<u64> {
     }
     bits.extend(obs.joints.iter().map(|j| j.q.to_bits()));
     bits
+}
+
+/// The recursions run a plain chain of up to six links on a shape known at compile time
+/// (unrolled, its working arrays on the stack) and any other tree on its parent list:
+/// the two must give the same bits. Random chains of 2-8 links (beyond six they take the
+/// general path either way), each also run with its chain flag cleared; and the
+/// hopper's planar ABA likewise.
+#[test]
+fn chains_give_the_same_bits_on_the_chain_path_and_the_general_one() {
+    use egc::internals::planar;
+    let mut rng = ChaCha8Rng::seed_from_u64(0x7eee_0004);
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    for case in 0..140 {
+        let base = if case % 2 == 0 {
+            Base::Floating
+        } else {
+            Base::Fixed
+        };
+        let n = 2 + case % 7;
+        let mut robot = random_robot(&mut rng, n, base);
+        for (k, joint) in robot.joints.iter_mut().enumerate() {
+            joint.parent = k;
+            if joint.kind == JointKind::Fixed {
+                joint.kind = JointKind::Continuous;
+            }
+        }
+        robot.validate().expect("a chain");
+        let chain = Model::new(&robot);
+        assert!(chain.chain, "case {case}: a chain of {n} links");
+        let mut general = chain.clone();
+        general.chain = false;
+        let nj = chain.n_joint_dofs();
+        let q: Vec<f64> = (0..nj).map(|_| uniform(&mut rng, 3.0)).collect();
+        let dq: Vec<f64> = (0..nj).map(|_| uniform(&mut rng, 5.0)).collect();
+        let tau: Vec<f64> = (0..nj).map(|_| uniform(&mut rng, 20.0)).collect();
+        let f_ext: Vec<SpatialVector> = (0..n)
+            .map(|_| SpatialVector::from_fn(|_, _| uniform(&mut rng, 30.0)))
+            .collect();
+        let cs = TreeState {
+            base_position: vec3(&mut rng, 2.0),
+            base_rotation: rotation(&mut rng),
+            q: &q,
+            base_velocity: vec3(&mut rng, 3.0),
+            base_omega: vec3(&mut rng, 4.0),
+            dq: &dq,
+        };
+        let kin = Kinematics::of(&chain, &cs);
+        assert_eq!(
+            kin,
+            Kinematics::of(&general, &cs),
+            "case {case}: kinematics"
+        );
+        let run = |model: &Model| {
+            let mut qdd = vec![0.0; nj];
+            let acc = articulated_body(
+                model,
+                &kin,
+                &mut workspace(model),
+                &dq,
+                &tau,
+                &f_ext,
+                &mut qdd,
+            )
+            .expect("positive-definite root inertia");
+            let uvm = unit_vector(model, &kin, &dq, &tau, &f_ext).expect("H positive definite");
+            (bits(acc.as_slice()), bits(&qdd), bits(uvm.as_slice()))
+        };
+        assert_eq!(
+            run(&chain),
+            run(&general),
+            "case {case}: {n} links, {base:?}"
+        );
+    }
+
+    let chain = Model::new(&egc::sim::Hopper::default().robot());
+    assert!(chain.chain && planar::keeps_plane(&chain));
+    let mut general = chain.clone();
+    general.chain = false;
+    let (q, dq, tau) = ([-0.4, 0.9, -0.7], [2.0, -3.0, 4.0], [1.0, -2.0, 0.5]);
+    let ps = planar::PlanarState {
+        base_position: nalgebra::Vector2::new(0.1, 1.5),
+        base_pitch: (0.3f64.cos(), 0.3f64.sin()),
+        q: &q,
+        base_velocity: nalgebra::Vector2::new(0.8, 3.0),
+        base_omega: -2.0,
+        dq: &dq,
+    };
+    let f_ext = [
+        planar::PlanarVector::new(1.0, 30.0, 0.1),
+        planar::PlanarVector::new(-4.0, 2.0, 0.3),
+        planar::PlanarVector::new(0.5, -1.0, -0.2),
+        planar::PlanarVector::new(2.0, 7.0, 0.0),
+    ];
+    let run = |model: &Model| {
+        let mut kin = planar::PlanarKinematics::new(model);
+        kin.update(model, &ps);
+        let mut qdd = [0.0; 3];
+        let acc = planar::articulated_body(
+            model,
+            &kin,
+            &mut planar::workspace(model),
+            &dq,
+            &tau,
+            &f_ext,
+            &mut qdd,
+        )
+        .expect("positive-definite root inertia");
+        (bits(acc.as_slice()), bits(&qdd))
+    };
+    assert_eq!(run(&chain), run(&general), "the hopper's planar ABA");
 }

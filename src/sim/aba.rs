@@ -141,7 +141,10 @@ impl<const N: usize> Shape for Chain<N> {
         Some(k - 1)
     }
     /// Unrolled by hand: LLVM keeps the ABA's inward pass a loop (its body is over the
-    /// unroll threshold), which keeps the working arrays in memory.
+    /// unroll threshold), and then its working arrays stay in memory. Unrolled, with the
+    /// arrays on the stack ([`ShapeVisitor::visit_chain`]), the hopper's planar ABA
+    /// took 72 ns against 91 ns rolled (`benches/sim.rs`, `planar_aba`); either change
+    /// alone gained nothing (98 ns unrolled on a workspace's arrays).
     #[inline(always)]
     fn outward(&self, f: &mut impl LinkStep) {
         if N > 7 {
