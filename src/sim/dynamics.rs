@@ -359,22 +359,29 @@ impl ShapeVisitor for Run<'_, '_, '_> {
             SpatialVector::zeros()
         };
         for k in 0..n {
+            // Each link's acceleration and force are summed in locals, then stored once:
+            // summed in place, the unit vector method took 771 ns against 707 ns.
+            let mut ak = a[0];
             if k > 0 {
-                a[k] = a[shape.parent(k)];
+                ak = a[shape.parent(k)];
                 if let Some(d) = shape.dof(k) {
                     let s = &s_all[k];
                     if let Some(t) = terms {
-                        a[k] += cross_motion(&xi[k], s) * t.dq[d];
+                        ak += cross_motion(&xi[k], s) * t.dq[d];
                     }
-                    a[k] += s * qdd[d];
+                    ak += s * qdd[d];
                 }
+                a[k] = ak;
             }
-            f[k] = inertia[k] * a[k];
+            let mut fk = inertia[k] * ak;
             if let Some(t) = terms {
-                f[k] += cross_force(&xi[k], &(inertia[k] * xi[k])) - t.f_ext[k];
+                fk += cross_force(&xi[k], &(inertia[k] * xi[k])) - t.f_ext[k];
             }
+            f[k] = fk;
         }
-        out.fill(0.0);
+        // Every entry of `out` is written below (each degree of freedom belongs to one
+        // joint), so it is not cleared first: with a `memset` call per column of H the
+        // unit vector method took 803 ns against 770 ns (`benches/sim.rs`).
         for k in (1..n).rev() {
             if let Some(d) = shape.dof(k) {
                 // eq. E.11: u_j = s_jᵀ F_j + μ_j q̈_j, F_j carrying everything below J_j.
