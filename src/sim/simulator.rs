@@ -450,8 +450,15 @@ impl Simulator {
                 }
             }
             let h6 = h / 6.0;
-            for i in 0..next.len() {
-                next[i] = x[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * h6;
+            let k23 = k2.iter().zip(k3.iter());
+            for ((((n, x), a), (b, c)), d) in next
+                .iter_mut()
+                .zip(x.iter())
+                .zip(k1.iter())
+                .zip(k23)
+                .zip(k4.iter())
+            {
+                *n = x + (a + (b + c) * 2.0 + d) * h6;
             }
             if let Some((_, quat, _, _)) = plant.layout.base {
                 let n = quat_norm(next, quat);
@@ -754,7 +761,6 @@ impl Plant {
         }
         let (q, dq) = (&x[l.q..l.q + l.n], &x[l.dq..l.dq + l.n]);
         self.with_limits(torques, q, dq, &mut buf.tau);
-        dx.fill(0.0);
         let Some(base) = planar::articulated_body(
             model,
             kin,
@@ -783,6 +789,11 @@ impl Plant {
             dx[quat + 2] = 0.5 * w * x[quat];
             dx[pos] = velocity.x;
             dx[pos + 2] = velocity.y;
+            // The out-of-plane parts, and with them every entry of dx, written without a
+            // `memset` call per derivative.
+            for i in [pos + 1, quat + 1, quat + 3, vel + 1, omega, omega + 2] {
+                dx[i] = 0.0;
+            }
         }
         for j in 0..l.n {
             dx[l.q + j] = dq[j];
