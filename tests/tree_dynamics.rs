@@ -96,6 +96,25 @@ fn random_robot(rng: &mut ChaCha8Rng, n: usize, base: Base) -> Robot {
     robot
 }
 
+/// Joint positions, rates and torques and one external force per link, at random.
+struct Inputs {
+    q: Vec<f64>,
+    dq: Vec<f64>,
+    tau: Vec<f64>,
+    f_ext: Vec<SpatialVector>,
+}
+
+fn random_inputs(rng: &mut ChaCha8Rng, n_links: usize, n_dofs: usize) -> Inputs {
+    Inputs {
+        q: (0..n_dofs).map(|_| uniform(rng, 3.0)).collect(),
+        dq: (0..n_dofs).map(|_| uniform(rng, 5.0)).collect(),
+        tau: (0..n_dofs).map(|_| uniform(rng, 20.0)).collect(),
+        f_ext: (0..n_links)
+            .map(|_| SpatialVector::from_fn(|_, _| uniform(rng, 30.0)))
+            .collect(),
+    }
+}
+
 fn relative(a: &DVector<f64>, b: &DVector<f64>) -> f64 {
     (a - b).norm() / b.norm().max(1.0)
 }
@@ -113,12 +132,7 @@ fn articulated_body_agrees_with_mass_matrix_and_bias_on_random_trees() {
         let n = rng.random_range(1..9);
         let model = Model::new(&random_robot(&mut rng, n, base));
         let nj = model.n_joint_dofs();
-        let q: Vec<f64> = (0..nj).map(|_| uniform(&mut rng, 3.0)).collect();
-        let dq: Vec<f64> = (0..nj).map(|_| uniform(&mut rng, 5.0)).collect();
-        let tau: Vec<f64> = (0..nj).map(|_| uniform(&mut rng, 20.0)).collect();
-        let f_ext: Vec<SpatialVector> = (0..n)
-            .map(|_| SpatialVector::from_fn(|_, _| uniform(&mut rng, 30.0)))
-            .collect();
+        let Inputs { q, dq, tau, f_ext } = random_inputs(&mut rng, n, nj);
         let cs = TreeState {
             base_position: vec3(&mut rng, 2.0),
             base_rotation: rotation(&mut rng),
@@ -343,12 +357,7 @@ fn chains_give_the_same_bits_on_the_chain_path_and_the_general_one() {
         let mut general = chain.clone();
         general.chain = false;
         let nj = chain.n_joint_dofs();
-        let q: Vec<f64> = (0..nj).map(|_| uniform(&mut rng, 3.0)).collect();
-        let dq: Vec<f64> = (0..nj).map(|_| uniform(&mut rng, 5.0)).collect();
-        let tau: Vec<f64> = (0..nj).map(|_| uniform(&mut rng, 20.0)).collect();
-        let f_ext: Vec<SpatialVector> = (0..n)
-            .map(|_| SpatialVector::from_fn(|_, _| uniform(&mut rng, 30.0)))
-            .collect();
+        let Inputs { q, dq, tau, f_ext } = random_inputs(&mut rng, n, nj);
         let cs = TreeState {
             base_position: vec3(&mut rng, 2.0),
             base_rotation: rotation(&mut rng),
