@@ -374,8 +374,17 @@ fn recursion<A: Algebra, S: Shape>(
     }
     shape.inward(&mut Inward::<A, S> {
         shape,
-        inputs: (xi, s_all, dq, tau, armature),
-        out: (ia, pa, u_vec, c, d_inv, u_res),
+        xi,
+        s_all,
+        dq,
+        tau,
+        armature,
+        ia,
+        pa,
+        u: u_vec,
+        c,
+        d_inv,
+        u_res,
     });
     // eq. E.18: a free base has F_0 = 0; a fixed one does not accelerate.
     let base = if tree.floating {
@@ -386,127 +395,90 @@ fn recursion<A: Algebra, S: Shape>(
     a[0] = base;
     shape.outward(&mut Outward::<A, S> {
         shape,
-        inputs: (s_all, u_vec, c, d_inv, u_res),
-        out: (a, qdd),
+        s_all,
+        u: u_vec,
+        c,
+        d_inv,
+        u_res,
+        a,
+        qdd,
     });
     Some(base)
 }
 
-type Inputs<'a, A> = (
-    &'a [<A as Algebra>::Vector],
-    &'a [<A as Algebra>::Vector],
-    &'a [f64],
-    &'a [f64],
-    &'a [f64],
-);
-type Articulated<'a, A> = (
-    &'a mut [<A as Algebra>::Inertia],
-    &'a mut [<A as Algebra>::Vector],
-    &'a mut [<A as Algebra>::Vector],
-    &'a mut [<A as Algebra>::Vector],
-    &'a mut [f64],
-    &'a mut [f64],
-);
-
+/// The inward pass (eqs. E.13, E.14), one link at a time: its inputs, and the
+/// articulated inertias and biases it sums into each parent.
 struct Inward<'a, A: Algebra, S> {
     shape: S,
-    inputs: Inputs<'a, A>,
-    out: Articulated<'a, A>,
+    xi: &'a [A::Vector],
+    s_all: &'a [A::Vector],
+    dq: &'a [f64],
+    tau: &'a [f64],
+    armature: &'a [f64],
+    ia: &'a mut [A::Inertia],
+    pa: &'a mut [A::Vector],
+    u: &'a mut [A::Vector],
+    c: &'a mut [A::Vector],
+    d_inv: &'a mut [f64],
+    u_res: &'a mut [f64],
 }
 
 impl<A: Algebra, S: Shape> LinkStep for Inward<'_, A, S> {
     #[inline(always)]
     fn step(&mut self, j: usize) {
-        let (xi, s_all, dq, tau, armature) = self.inputs;
-        let (ia, pa, u_vec, c, d_inv, u_res) = &mut self.out;
-        inward_step::<A>(
-            j,
-            self.shape.parent(j),
-            self.shape.dof(j),
-            (xi, s_all, dq, tau, armature),
-            (ia, pa, u_vec, c, d_inv, u_res),
-        )
+        let p = self.shape.parent(j);
+        let (ia, pa) = (&mut *self.ia, &mut *self.pa);
+        let Some(d) = self.shape.dof(j) else {
+            // A weld: the child's articulated body is part of the parent's.
+            let (ia_j, pa_j) = (ia[j], pa[j]);
+            A::add_assign(&mut ia[p], &ia_j);
+            pa[p] += pa_j;
+            return;
+        };
+        let s = &self.s_all[j];
+        // ṡ_j q̇_j, eq. E.5 (ξ_j × s_j = ξ_parent × s_j).
+        let cj = A::cross_motion(&self.xi[j], s) * self.dq[d];
+        let u = A::apply(&ia[j], s);
+        let dinv = 1.0 / (A::dot(s, &u) + self.armature[d]);
+        let res = self.tau[d] - A::dot(s, &pa[j]);
+        // eqs. E.13, E.14
+        let ia_j = A::minus_outer(&ia[j], &u, dinv);
+        let pa_j = pa[j] + A::apply(&ia_j, &cj) + u * (res * dinv);
+        A::add_assign(&mut ia[p], &ia_j);
+        pa[p] += pa_j;
+        self.u[j] = u;
+        self.d_inv[j] = dinv;
+        self.u_res[j] = res;
+        self.c[j] = cj;
     }
 }
 
-#[allow(clippy::type_complexity)]
+/// The outward pass (eqs. E.15, E.6), one link at a time: the inward pass' results,
+/// and the link and joint accelerations it writes.
 struct Outward<'a, A: Algebra, S> {
     shape: S,
-    inputs: (
-        &'a [A::Vector],
-        &'a [A::Vector],
-        &'a [A::Vector],
-        &'a [f64],
-        &'a [f64],
-    ),
-    out: (&'a mut [A::Vector], &'a mut [f64]),
+    s_all: &'a [A::Vector],
+    u: &'a [A::Vector],
+    c: &'a [A::Vector],
+    d_inv: &'a [f64],
+    u_res: &'a [f64],
+    a: &'a mut [A::Vector],
+    qdd: &'a mut [f64],
 }
 
 impl<A: Algebra, S: Shape> LinkStep for Outward<'_, A, S> {
     #[inline(always)]
     fn step(&mut self, j: usize) {
-        let (a, qdd) = &mut self.out;
-        outward_step::<A>(
-            j,
-            self.shape.parent(j),
-            self.shape.dof(j),
-            self.inputs,
-            (a, qdd),
-        )
+        let ap = self.a[self.shape.parent(j)];
+        let Some(d) = self.shape.dof(j) else {
+            self.a[j] = ap;
+            return;
+        };
+        let a_pre = ap + self.c[j];
+        // eq. E.15
+        let qdd = (self.u_res[j] - A::dot(&self.u[j], &a_pre)) * self.d_inv[j];
+        self.qdd[d] = qdd;
+        // eq. E.6
+        self.a[j] = a_pre + self.s_all[j] * qdd;
     }
-}
-
-/// One link of the inward pass (eqs. E.13, E.14).
-#[inline(always)]
-fn inward_step<A: Algebra>(
-    j: usize,
-    p: usize,
-    dof: Option<usize>,
-    (xi, s_all, dq, tau, armature): Inputs<'_, A>,
-    (ia, pa, u_vec, c, d_inv, u_res): Articulated<'_, A>,
-) {
-    let Some(d) = dof else {
-        // A weld: the child's articulated body is part of the parent's.
-        let (ia_j, pa_j) = (ia[j], pa[j]);
-        A::add_assign(&mut ia[p], &ia_j);
-        pa[p] += pa_j;
-        return;
-    };
-    let s = &s_all[j];
-    // ṡ_j q̇_j, eq. E.5 (ξ_j × s_j = ξ_parent × s_j).
-    let cj = A::cross_motion(&xi[j], s) * dq[d];
-    let u = A::apply(&ia[j], s);
-    let dinv = 1.0 / (A::dot(s, &u) + armature[d]);
-    let res = tau[d] - A::dot(s, &pa[j]);
-    // eqs. E.13, E.14
-    let ia_j = A::minus_outer(&ia[j], &u, dinv);
-    let pa_j = pa[j] + A::apply(&ia_j, &cj) + u * (res * dinv);
-    A::add_assign(&mut ia[p], &ia_j);
-    pa[p] += pa_j;
-    u_vec[j] = u;
-    d_inv[j] = dinv;
-    u_res[j] = res;
-    c[j] = cj;
-}
-
-/// One link of the outward pass (eqs. E.15, E.6).
-#[inline(always)]
-#[allow(clippy::type_complexity)]
-fn outward_step<A: Algebra>(
-    j: usize,
-    p: usize,
-    dof: Option<usize>,
-    (s_all, u_vec, c, d_inv, u_res): (&[A::Vector], &[A::Vector], &[A::Vector], &[f64], &[f64]),
-    (a, qdd): (&mut [A::Vector], &mut [f64]),
-) {
-    let ap = a[p];
-    let Some(d) = dof else {
-        a[j] = ap;
-        return;
-    };
-    let a_pre = ap + c[j];
-    // eq. E.15
-    qdd[d] = (u_res[j] - A::dot(&u_vec[j], &a_pre)) * d_inv[j];
-    // eq. E.6
-    a[j] = a_pre + s_all[j] * qdd[d];
 }

@@ -361,9 +361,10 @@ impl ShapeVisitor for Run<'_, '_, '_> {
         for k in 0..n {
             // Each link's acceleration and force are summed in locals, then stored once:
             // summed in place, the unit vector method took 771 ns against 707 ns.
-            let mut ak = a[0];
-            if k > 0 {
-                ak = a[shape.parent(k)];
+            let ak = if k == 0 {
+                a[0]
+            } else {
+                let mut ak = a[shape.parent(k)];
                 if let Some(d) = shape.dof(k) {
                     let s = &s_all[k];
                     if let Some(t) = terms {
@@ -372,7 +373,8 @@ impl ShapeVisitor for Run<'_, '_, '_> {
                     ak += s * qdd[d];
                 }
                 a[k] = ak;
-            }
+                ak
+            };
             let mut fk = inertia[k] * ak;
             if let Some(t) = terms {
                 fk += cross_force(&xi[k], &(inertia[k] * xi[k])) - t.f_ext[k];
