@@ -559,7 +559,7 @@ fn outputs_of_overlapping_nodes_sum_on_their_port() {
     });
     assert_eq!(checked, 121);
     // The library's bell agrees with eq. 5.5 as written here.
-    let f = PrimitiveKind::Bell.output(0.55, &[0.5, 0.6, 0.8], &[10.0]);
+    let f = PrimitiveKind::Bell.output(0.55, &[0.5, 0.6, 0.8], &[10.0], &[]);
     assert!((f - bell(0.55, 0.5, 0.6, 0.8, 10.0)).abs() < 1e-12);
 }
 

@@ -30,6 +30,10 @@ fn sexpr(e: &Expr) -> String {
             format!("(learn {} {} {})", sexpr(init), sexpr(lo), sexpr(hi))
         }
         ExprKind::Paren(x) => sexpr(x),
+        ExprKind::Sampled { state, event } => {
+            let state: Vec<_> = state.iter().map(|p| p.name.as_str()).collect();
+            format!("(@ {} {})", state.join("."), event.name)
+        }
     }
 }
 

@@ -30,6 +30,10 @@ fn check_expr(src: &str, e: &Expr) {
         ExprKind::Number(v) => assert!(v.is_finite()),
         ExprKind::Bool(_) => {}
         ExprKind::Name(parts) => parts.iter().for_each(|p| check_span(src, p.span, "name")),
+        ExprKind::Sampled { state, event } => {
+            state.iter().for_each(|p| check_span(src, p.span, "name"));
+            check_span(src, event.span, "sampled event");
+        }
         ExprKind::Unary(_, x) | ExprKind::Paren(x) => check_expr(src, x),
         ExprKind::Binary(_, a, b) => {
             check_expr(src, a);

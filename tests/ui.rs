@@ -46,13 +46,19 @@ fn ui() {
             .map(|(file, text, d)| diag::render_human(d, file, text, style))
             .collect();
         insta::assert_snapshot!("human", format!("{source}\n==== egc check {name}\n{human}"));
-        let json = diag::render_json(
-            reports
+        let mut files: Vec<_> = reports
+            .iter()
+            .map(|(file, text, d)| diag::json_file(d, file, text))
+            .collect();
+        // As `egc check --format json` gives them: the file's loops on its own entry.
+        if let Some(first) = files.first_mut() {
+            first.loops = checked
+                .loops
                 .iter()
-                .map(|(file, text, d)| diag::json_file(d, file, text))
-                .collect(),
-            true,
-        );
+                .map(|l| serde_json::to_value(l).expect("a loop's bound serialises"))
+                .collect();
+        }
+        let json = diag::render_json(files, true);
         insta::assert_snapshot!("json", json);
         // The directory names the code the fixture is about; `ok` files are clean.
         let dir = name.split('/').next().unwrap_or("");

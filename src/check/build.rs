@@ -21,6 +21,8 @@ impl Checker {
                 m: e.m.take(),
                 is_ee: e.is_ee,
                 is_lead: e.is_lead,
+                hold_off: e.hold_off.take(),
+                is_back: e.is_back,
             })
             .collect();
         let events = self
@@ -55,6 +57,7 @@ impl Checker {
                     kind: c.kind.unwrap_or(PrimitiveKind::Bell),
                     widths: lowered(&c.widths),
                     values: lowered(&c.values),
+                    signals: lowered(&c.signals),
                 },
                 points: c.points.clone(),
             })
@@ -89,7 +92,18 @@ impl Checker {
             params,
             objective: self.objective.clone(),
             aggregates: Vec::new(),
+            loops: self.lowered_loops(),
+            samples: self
+                .samples
+                .iter()
+                .map(|&(signal, event)| crate::graph::Sample {
+                    signal,
+                    event,
+                    index: 0,
+                })
+                .collect(),
         };
+        graph.number_samples();
         // Lowering leaves every aggregate at slot 0; the slots are the graph's.
         graph.number_aggregates();
         Program {

@@ -74,9 +74,10 @@ impl Checker {
                         self.duplicate(&c.name, first, "node");
                         continue;
                     }
-                    let kind = match c.primitive.name.as_str() {
-                        "bell" => Some(PrimitiveKind::Bell),
-                        other => {
+                    let kind = match PrimitiveKind::from_name(&c.primitive.name) {
+                        Some(kind) => Some(kind),
+                        None => {
+                            let other = c.primitive.name.as_str();
                             self.push(
                                 Diagnostic::error(
                                     codes::UNKNOWN_PRIMITIVE,
@@ -86,8 +87,8 @@ impl Checker {
                                 )
                                 .with_help(suggest::help(
                                     other,
-                                    ["bell"],
-                                    Otherwise::List("the built-in primitive is"),
+                                    PrimitiveKind::ALL.iter().map(|(n, _)| *n),
+                                    Otherwise::List("the built-in primitives are"),
                                 )),
                             );
                             None
@@ -116,6 +117,7 @@ impl Checker {
                         kind,
                         widths: Vec::new(),
                         values: Vec::new(),
+                        signals: Vec::new(),
                         points,
                     });
                 }

@@ -69,7 +69,7 @@ pub fn is_constant(e: &Expr) -> bool {
         Expr::Bin(_, a, b) => is_constant(a) && is_constant(b),
         Expr::Call(_, args) => args.iter().all(is_constant),
         // A value of the run so far, never a setting.
-        Expr::Aggregate { .. } => false,
+        Expr::Aggregate { .. } | Expr::Sampled { .. } => false,
     }
 }
 
@@ -144,7 +144,10 @@ fn signature(op: BinaryOp) -> (BinOp, Ty, Ty) {
 /// an unknown function). The same types as [`Lowerer::lower`] gives.
 fn written_type(e: &ast::Expr) -> Option<Ty> {
     match &e.kind {
-        ExprKind::Number(_) | ExprKind::Name(_) | ExprKind::Learn { .. } => Some(Ty::Real),
+        ExprKind::Number(_)
+        | ExprKind::Name(_)
+        | ExprKind::Learn { .. }
+        | ExprKind::Sampled { .. } => Some(Ty::Real),
         ExprKind::Bool(_) => Some(Ty::Bool),
         ExprKind::Paren(inner) => written_type(inner),
         ExprKind::Unary(UnaryOp::Neg, _) => Some(Ty::Real),
@@ -200,6 +203,16 @@ pub struct Lowerer<'a> {
     pub names: &'a Names,
     /// How many parameters each base name has had (the second is `name#2`).
     name_counts: HashMap<String, usize>,
+    /// Where `X@E` may stand (a graph's expressions): the events it may name and the
+    /// samples made so far. `None` elsewhere (settings).
+    sampling: Option<Sampling<'a>>,
+}
+
+/// What lowering `X@E` needs: the file's nodes, and the sampled values so far, as
+/// (signal, event), a slot each.
+pub(super) struct Sampling<'a> {
+    pub nodes: &'a HashMap<String, (super::NodeRef, Span)>,
+    pub samples: &'a mut Vec<(Signal, usize)>,
 }
 
 impl<'a> Lowerer<'a> {
@@ -215,6 +228,99 @@ impl<'a> Lowerer<'a> {
             gravity,
             names,
             name_counts: HashMap::new(),
+            sampling: None,
+        }
+    }
+
+    /// Allow `X@E` in what this lowerer lowers.
+    pub(super) fn sampling(
+        mut self,
+        nodes: &'a HashMap<String, (super::NodeRef, Span)>,
+        samples: &'a mut Vec<(Signal, usize)>,
+    ) -> Self {
+        self.sampling = Some(Sampling { nodes, samples });
+        self
+    }
+
+    /// `X@E`: a slot of the samples, for a state name and an event.
+    fn sampled(&mut self, state: &[ast::Ident], event: &ast::Ident, span: Span) -> Option<Expr> {
+        let x = self.name(state, span)?;
+        let Expr::Signal(signal) = x else {
+            let written: Vec<&str> = state.iter().map(|i| i.name.as_str()).collect();
+            self.diagnostics.push(
+                Diagnostic::error(
+                    codes::BAD_SAMPLE,
+                    format!("`{}` is a constant, not a state name to sample", written.join(".")),
+                    span,
+                    "not a state name",
+                )
+                .with_help("`X@E` is the value the state name X had when the event E last occurred, such as `com.vx@E2`"),
+            );
+            return None;
+        };
+        let Some(sampling) = self.sampling.as_mut() else {
+            self.diagnostics.push(
+                Diagnostic::error(
+                    codes::BAD_SAMPLE,
+                    "a sampled value cannot stand in a setting",
+                    span,
+                    "a value of the run",
+                )
+                .with_help("`X@E` is known only while the graph runs: use it in a condition, a metric, a primitive's argument or the objective"),
+            );
+            return None;
+        };
+        match sampling.nodes.get(&event.name) {
+            Some((super::NodeRef::Event(ev), _)) => {
+                let key = (signal, *ev);
+                let slot = match sampling.samples.iter().position(|s| *s == key) {
+                    Some(i) => i,
+                    None => {
+                        sampling.samples.push(key);
+                        sampling.samples.len() - 1
+                    }
+                };
+                Some(Expr::Sampled {
+                    signal,
+                    slot,
+                    index: 0,
+                })
+            }
+            Some((super::NodeRef::Unknown, _)) => None,
+            Some((super::NodeRef::Control(_), _)) => {
+                self.diagnostics.push(
+                    Diagnostic::error(
+                        codes::BAD_SAMPLE,
+                        format!("`@` needs an event, and `{}` is a control node", event.name),
+                        event.span,
+                        "a control node",
+                    )
+                    .with_help("a value is sampled when an event occurs: name the event, such as `com.vx@E2`"),
+                );
+                None
+            }
+            None => {
+                let events = sampling
+                    .nodes
+                    .iter()
+                    .filter(|(_, (r, _))| matches!(r, super::NodeRef::Event(_)))
+                    .map(|(n, _)| n.as_str());
+                let help = suggest::help(
+                    &event.name,
+                    events,
+                    Otherwise::Say("name an event declared with `event`, `start` or `end`".into()),
+                );
+                self.diagnostics.push(
+                    Diagnostic::error(
+                        codes::BAD_SAMPLE,
+                        format!("`@{}` names no event", event.name),
+                        event.span,
+                        "not declared",
+                    )
+                    .with_help(help),
+                );
+                None
+            }
         }
     }
 
@@ -298,6 +404,9 @@ impl<'a> Lowerer<'a> {
             ExprKind::Binary(op, a, b) => self.binary(*op, a, b, e.span, rule),
             ExprKind::Call(f, args) => self.call(f, args, e.span, rule),
             ExprKind::Learn { init, lo, hi } => self.learn(e.span, init, lo, hi, rule),
+            ExprKind::Sampled { state, event } => {
+                self.sampled(state, event, e.span).map(|x| (x, Ty::Real))
+            }
         }
     }
 

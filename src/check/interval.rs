@@ -124,6 +124,9 @@ pub fn signal_range(s: Signal) -> Interval {
         Signal::Time => Interval::non_negative(),
         // Elements of a rotation matrix.
         Signal::Link(_, LinkQuantity::R(_, _)) => Interval::new(-1.0, 1.0),
+        Signal::Link(_, LinkQuantity::Pitch) => {
+            Interval::new(-std::f64::consts::PI, std::f64::consts::PI)
+        }
         _ => Interval::ALL,
     }
 }
@@ -218,6 +221,8 @@ pub fn range_with(e: &Expr, params: &[Interval], state: &dyn Fn(Signal) -> Inter
             AggKind::Ever | AggKind::Always => Interval::BOOL,
             AggKind::MaxEver | AggKind::MinEver => r(arg),
         },
+        // A value the signal had at some instant lies in its range.
+        Expr::Sampled { signal, .. } => state(*signal),
     }
 }
 
@@ -231,7 +236,11 @@ fn never_nan(e: &Expr, params: &[Interval], state: &dyn Fn(Signal) -> Interval) 
     match e {
         Expr::Const(c) => !c.is_nan(),
         // Parameters, state values and conditions are numbers.
-        Expr::Param(_) | Expr::Signal(_) | Expr::Contact(_) | Expr::Not(_) => true,
+        Expr::Param(_)
+        | Expr::Signal(_)
+        | Expr::Contact(_)
+        | Expr::Not(_)
+        | Expr::Sampled { .. } => true,
         Expr::Neg(a) => never_nan(a, params, state),
         Expr::Bin(op, a, b) => match op {
             BinOp::Add | BinOp::Sub | BinOp::Mul => finite(a) && finite(b),

@@ -9,7 +9,7 @@
 //! event (EG127).
 
 use crate::diag::{Diagnostic, codes};
-use crate::graph::{Expr, Objective, ParamSite};
+use crate::graph::{Expr, Objective, ParamSite, PrimitiveKind};
 use crate::syntax::ast::{self, Item, Span};
 
 use super::expr::{LearnRule, Lowerer, Ty};
@@ -37,7 +37,8 @@ impl Checker {
                         &mut self.params,
                         self.world.gravity,
                         &self.names,
-                    );
+                    )
+                    .sampling(&self.nodes, &mut self.samples);
                     let c = lw.expect(
                         &e.condition,
                         Ty::Bool,
@@ -102,7 +103,8 @@ impl Checker {
                         &mut self.params,
                         self.world.gravity,
                         &self.names,
-                    );
+                    )
+                    .sampling(&self.nodes, &mut self.samples);
                     if let Some(x) = lw.expect(
                         &m.expr,
                         Ty::Real,
@@ -165,12 +167,7 @@ impl Checker {
             }
             return;
         };
-        let arg_names: Vec<&str> = kind
-            .width_names()
-            .iter()
-            .chain(kind.value_names())
-            .copied()
-            .collect();
+        let arg_names: Vec<&str> = kind.arg_names().collect();
         let mut lowered: Vec<Option<Expr>> = vec![None; arg_names.len()];
         let mut given: Vec<Option<Span>> = vec![None; arg_names.len()];
         let n_widths = kind.width_names().len();
@@ -179,7 +176,10 @@ impl Checker {
                 let help = suggest::help(
                     &a.name.name,
                     arg_names.iter().copied(),
-                    Otherwise::List("a `bell` takes"),
+                    Otherwise::List(match kind {
+                        PrimitiveKind::Bell => "a `bell` takes",
+                        PrimitiveKind::Servo => "a `servo` takes",
+                    }),
                 );
                 self.push(
                     Diagnostic::error(
@@ -218,7 +218,8 @@ impl Checker {
                 &mut self.params,
                 self.world.gravity,
                 &self.names,
-            );
+            )
+            .sampling(&self.nodes, &mut self.samples);
             let what = if i < n_widths {
                 "a primitive width"
             } else {
@@ -282,6 +283,8 @@ impl Checker {
                 )),
             );
         }
+        let n_values = kind.value_names().len();
+        self.controls[id].signals = lowered.split_off(n_widths + n_values);
         self.controls[id].values = lowered.split_off(n_widths);
         self.controls[id].widths = lowered;
     }
@@ -318,7 +321,8 @@ impl Checker {
             &mut self.params,
             self.world.gravity,
             &self.names,
-        );
+        )
+        .sampling(&self.nodes, &mut self.samples);
         let m0 =
             e.by.as_ref()
                 .and_then(|b| lw.expect(b, Ty::Real, &rule, "a metric"));
@@ -330,6 +334,14 @@ impl Checker {
                 "a prediction",
             )
         });
+        let hold_rule = LearnRule::Allowed {
+            name: format!("{name}.after"),
+            site: ParamSite::EdgeHoldOff(id),
+        };
+        let hold_off = e
+            .after
+            .as_ref()
+            .and_then(|a| lw.expect(a, Ty::Real, &hold_rule, "a hold-off"));
         let (Some(from), Some(to)) = (from, to) else {
             match to.or_else(|| self.meant_point(&e.to)) {
                 Some(p) => self.excused.push(p),
@@ -342,7 +354,20 @@ impl Checker {
             return;
         }
         let broken = (e.by.is_some() && m0.is_none()) || (e.predict.is_some() && m.is_none());
-        self.points[to].incoming = Some(id);
+        let is_back = e.repeat.is_some();
+        if let Some(after) = &e.after
+            && !self.hold_off_fits(after.span, &name, is_ee, hold_off.as_ref())
+        {
+            self.excused.push(to);
+            return;
+        }
+        if let Some(repeat) = &e.repeat {
+            if !self.repeat_fits(e, repeat, &name, is_ee, to) {
+                return;
+            }
+        } else {
+            self.points[to].incoming = Some(id);
+        }
         self.points[from].outgoing.push(id);
         self.edges.push(EdgeInfo {
             span: e.span,
@@ -356,6 +381,9 @@ impl Checker {
             is_lead: false,
             broken,
             name,
+            hold_off,
+            after_span: e.after.as_ref().map(|a| a.span),
+            is_back,
         });
     }
 }

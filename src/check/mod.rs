@@ -18,6 +18,7 @@
 //! into one list and goes on; the list is sorted by position at the end.
 
 mod build;
+pub(crate) mod cycles;
 mod declare;
 pub(crate) mod expr;
 pub(crate) mod interval;
@@ -61,6 +62,8 @@ pub struct Checked {
     pub imports: Vec<ImportedFile>,
     /// The state names of the robot the file's world runs.
     pub names: crate::sim::names::Names,
+    /// What is proven of each loop (`repeat` edge) that checked clean.
+    pub loops: Vec<cycles::LoopBound>,
 }
 
 impl Checked {
@@ -126,6 +129,7 @@ pub fn check_source_at(source: &str, path: Option<&Path>) -> Checked {
         param_spans: report.param_spans,
         imports: report.imports,
         names: report.names,
+        loops: report.loops,
     }
 }
 
@@ -220,6 +224,8 @@ pub struct Report {
     pub imports: Vec<ImportedFile>,
     /// The state names of the robot the file's world runs.
     pub names: crate::sim::names::Names,
+    /// As [`Checked::loops`].
+    pub loops: Vec<cycles::LoopBound>,
 }
 
 /// Check and lower a parsed file; the files it imports are read relative to `dir` (the
@@ -230,11 +236,13 @@ pub fn check_file(file: &ast::File, dir: Option<&Path>) -> Report {
         ..Checker::default()
     };
     cx.run(file);
+    let loops = cx.loop_bounds();
     let mut diagnostics = cx.diagnostics;
     diag::sort(&mut diagnostics);
     let ok = !diagnostics.iter().any(Diagnostic::is_error);
     let spans = cx.params.iter().map(|p| p.spans).collect();
     Report {
+        loops,
         diagnostics,
         program: if ok { cx.program } else { None },
         param_spans: if ok { spans } else { Vec::new() },
@@ -273,6 +281,7 @@ struct ControlInfo {
     /// Lowered widths and values; `None` where an argument is missing or wrong.
     widths: Vec<Option<Expr>>,
     values: Vec<Option<Expr>>,
+    signals: Vec<Option<Expr>>,
     points: Vec<PointId>,
 }
 
@@ -299,6 +308,11 @@ pub(crate) struct EdgeInfo {
     pub broken: bool,
     /// The text `E1->C11.peak`.
     pub name: String,
+    /// The lowered hold-off (`after`), and where it is written.
+    pub hold_off: Option<Expr>,
+    pub after_span: Option<Span>,
+    /// A `repeat` edge: it closes a loop and is not its to-point's `incoming`.
+    pub is_back: bool,
 }
 
 #[derive(Default)]
@@ -342,6 +356,10 @@ struct Checker {
     objective: Option<Objective>,
     learn: graph::LearnSettings,
     program: Option<Program>,
+    /// The `repeat` edges, as lowered ([`cycles`]).
+    loops: Vec<cycles::LoopInfo>,
+    /// The sampled values `X@E` the expressions read: (signal, event), by slot.
+    samples: Vec<(crate::sim::Signal, usize)>,
 }
 
 impl Checker {
@@ -384,6 +402,7 @@ impl Checker {
         if self.start.is_some() {
             self.check_signs();
             self.check_reachability();
+            self.check_loops();
             self.check_timing();
         }
         if !self.diagnostics.iter().any(Diagnostic::is_error) {

@@ -40,7 +40,8 @@ impl Checker {
                 .with_help("only an event edge predicts its to-event's time; give a control point's offset with `by`"),
             );
         }
-        if from == to {
+        let is_back = e.repeat.is_some();
+        if from == to && !is_back {
             self.push(
                 Diagnostic::error(
                     codes::SELF_EDGE,
@@ -82,9 +83,18 @@ impl Checker {
                 return false;
             }
         }
-        if let Some(first) = self.points[to].incoming {
+        if let Some(first) = self.points[to].incoming.filter(|_| !is_back) {
             // Constraint 6.
             let first_span = self.edges[first].span;
+            let help = if is_ee && self.event_reaches(to, from) {
+                format!(
+                    "this edge leads back to an earlier event, closing a loop: to repeat the lap, write `repeat {name_arrow} ...` (one way into a lap's first event, and one back)",
+                    name_arrow = name.replace("->", " -> ")
+                )
+            } else {
+                "a point's time has one reference (Constraint 6); remove one edge or chain them"
+                    .to_string()
+            };
             self.push(
                 Diagnostic::error(
                     codes::TWO_INCOMING_EDGES,
@@ -93,7 +103,7 @@ impl Checker {
                     "second edge into it",
                 )
                 .with_secondary(first_span, "first edge into it")
-                .with_help("a point's time has one reference (Constraint 6); remove one edge or chain them"),
+                .with_help(help),
             );
             return false;
         }

@@ -65,6 +65,11 @@ pub fn run(args: &CheckArgs) -> ExitCode {
             }
         };
         let checked = check_source_at(&source, (!stdin).then_some(path.as_path()));
+        let mut loops: Vec<serde_json::Value> = checked
+            .loops
+            .iter()
+            .filter_map(|l| serde_json::to_value(l).ok())
+            .collect();
         for (file, text, diagnostics) in checked.reports(&name, &source) {
             let errors = diagnostics
                 .iter()
@@ -82,7 +87,12 @@ pub fn run(args: &CheckArgs) -> ExitCode {
                 Format::Short => {
                     let _ = write!(stdout, "{}", diag::render_short(diagnostics, file, text));
                 }
-                Format::Json => json_files.push(diag::json_file(diagnostics, file, text)),
+                Format::Json => {
+                    let mut entry = diag::json_file(diagnostics, file, text);
+                    // The loops are the file's own (the first report), not its imports'.
+                    entry.loops = std::mem::take(&mut loops);
+                    json_files.push(entry);
+                }
             }
         }
         // The process ends soon: freeing a large file's syntax tree and program node by

@@ -86,11 +86,18 @@ codes! {
     BAD_ROBOT_VALUE = "EG140", "a robot property has a bad value";
     ROBOT_NOT_TREE = "EG141", "a robot's links and joints do not form a tree";
     ROBOT_IMPORT = "EG142", "a robot file cannot be read";
+    ZENO_LOOP = "EG150", "a loop can run a lap in no time";
+    NOT_A_LOOP = "EG151", "a `repeat` edge does not lead back to an earlier event";
+    LOOP_WITHOUT_EXIT = "EG152", "a loop does not say when it ends";
+    NESTED_LOOP = "EG153", "a loop inside another loop's lap";
+    BAD_HOLD_OFF = "EG154", "an `after` hold-off on an edge that is not an event edge, or one that can be negative";
+    BAD_SAMPLE = "EG155", "a sampled value `X@E` names no event or no state name";
 
     UNUSED_PORT = "EG200", "a port is not written by any control node";
     NEVER_ACTIVE = "EG201", "a control node cannot become active before the time limit";
     BEFORE_UNPREDICTED_EVENT = "EG202", "a point can be placed before the unpredicted event it hangs from";
     ROBOT_IMPORT_PARTIAL = "EG203", "part of a robot file is not simulated";
+    LAP_OVERLAP = "EG210", "two pulses on one port may overlap within a lap";
   }
   Run {
     NAN_METRIC = "EX001", "a metric evaluates to NaN or an infinity";

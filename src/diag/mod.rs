@@ -502,11 +502,16 @@ pub struct JsonFile {
     /// Why the file could not be read (then it has no diagnostics); absent otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
+    /// What the checker proved of the file's loops (their lap-time and lap-count
+    /// bounds); absent for a file without loops.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub loops: Vec<serde_json::Value>,
 }
 
 /// The JSON entry of a file that could not be read.
 pub fn json_unreadable(file_name: &str, error: impl Into<String>) -> JsonFile {
     JsonFile {
+        loops: Vec::new(),
         file: file_name.to_string(),
         diagnostics: Vec::new(),
         error: Some(error.into()),
@@ -544,6 +549,7 @@ pub struct JsonLabel {
 pub fn json_file(diagnostics: &[Diagnostic], file_name: &str, source: &str) -> JsonFile {
     let index = LineIndex::new(source);
     JsonFile {
+        loops: Vec::new(),
         file: file_name.to_string(),
         error: None,
         diagnostics: diagnostics

@@ -67,6 +67,32 @@ pub struct Dispatcher<'g> {
     // Per event.
     opened_event: Vec<bool>,
 
+    // Loops (none in a one-shot graph, where none of this is touched).
+    /// Event points: the edge that last made the event monitored (its entry, or the
+    /// `repeat` edge of a loop), whose from-point is its previous event in this lap.
+    armed_by: Vec<Option<EdgeId>>,
+    /// Event points: the condition is not checked before this time (a hold-off).
+    watch_from: Vec<f64>,
+    /// EE edges: the hold-off's value, fixed when the reference occurred.
+    hold: Vec<f64>,
+    /// Per loop: the laps begun, and whether an exit event has occurred.
+    laps: Vec<u64>,
+    exited: Vec<bool>,
+    /// Per edge: the loop whose `repeat` edge it is.
+    loop_of_edge: Vec<Option<usize>>,
+    /// Per event: the loop it heads.
+    loop_of_head: Vec<Option<usize>>,
+    /// Per control point: the event it hangs from (Constraint 7 per lap).
+    root_event: Vec<Option<EventId>>,
+    /// C-nodes reached by the next lap while still active: re-armed when they finish.
+    rearm_pending: Vec<bool>,
+    /// Per C-node: the loop whose lap it belongs to, and the lap it was last opened in.
+    loop_of_node: Vec<Option<usize>>,
+    opened_lap: Vec<u64>,
+    /// Scratch for opening: C-nodes visited in this call.
+    open_mark: Vec<bool>,
+    opened_list: Vec<ControlId>,
+
     /// Per aggregate slot (`graph.aggregates`): its value over the run so far, folded
     /// at every instant before anything else of the instant is evaluated.
     aggregate_values: Vec<f64>,
@@ -83,6 +109,7 @@ pub struct Dispatcher<'g> {
     open_stack: Vec<ControlId>,
     fired: Vec<PointId>,
     times_buf: Vec<f64>,
+    signals_buf: Vec<f64>,
     placed: Vec<(usize, Option<f64>)>,
 
     // Results.
@@ -123,7 +150,15 @@ impl<'g> Dispatcher<'g> {
         } else {
             Estimates::new(graph)
         };
-        let (full_params, wrong_length) = structure::parameter_vector(graph, params);
+        let (mut full_params, wrong_length) = structure::parameter_vector(graph, params);
+        // The sampled values `X@E` live after the parameters: before E occurs, the
+        // value at the start (as the checker's initial state reads them).
+        for s in &graph.samples {
+            if full_params.len() <= s.index {
+                full_params.resize(s.index + 1, 0.0);
+            }
+            full_params[s.index] = state.signal(s.signal);
+        }
         let diagnostics = Vec::from_iter(wrong_length);
 
         let mut d = Dispatcher {
@@ -146,6 +181,23 @@ impl<'g> Dispatcher<'g> {
             values: structure::per_node(graph, |p| p.values.len(), 0.0),
             seen_widths: structure::per_node(graph, |p| p.widths.len(), None),
             opened_event: vec![false; graph.events.len()],
+            armed_by: vec![None; n_points],
+            watch_from: vec![f64::NEG_INFINITY; n_points],
+            hold: vec![0.0; n_edges],
+            laps: vec![0; graph.loops.len()],
+            exited: vec![false; graph.loops.len()],
+            loop_of_edge: structure::loop_of_edge(graph),
+            loop_of_head: structure::loop_of_head(graph),
+            root_event: if graph.loops.is_empty() {
+                Vec::new()
+            } else {
+                structure::root_events(graph)
+            },
+            rearm_pending: vec![false; n_controls],
+            loop_of_node: structure::loop_of_node(graph),
+            opened_lap: vec![0; n_controls],
+            open_mark: vec![false; n_controls],
+            opened_list: Vec::new(),
             aggregate_values: vec![0.0; graph.aggregates.len()],
             waiting_points: IndexSet::new(n_points),
             monitored_events: IndexSet::new(n_points),
@@ -155,6 +207,7 @@ impl<'g> Dispatcher<'g> {
             open_stack: Vec::with_capacity(16),
             fired: Vec::with_capacity(8),
             times_buf: Vec::with_capacity(4),
+            signals_buf: Vec::with_capacity(2),
             placed: Vec::with_capacity(4),
             port_outputs: vec![0.0; graph.ports.len()],
             occurred_events: Vec::with_capacity(graph.events.len()),
@@ -238,7 +291,9 @@ impl<'g> Dispatcher<'g> {
         fired.clear();
         for &p in self.monitored_events.items() {
             self.work += 1;
-            if self.monitored_at[p] >= t - INSTANT_TOLERANCE {
+            if self.monitored_at[p] >= t - INSTANT_TOLERANCE
+                || self.watch_from[p] > t + INSTANT_TOLERANCE
+            {
                 continue;
             }
             let Some(e) = g.event_of(p) else { continue };
@@ -285,7 +340,7 @@ impl<'g> Dispatcher<'g> {
             }
         }
 
-        self.calc_outputs();
+        self.calc_outputs(state);
     }
 
     /// Fold the state of this instant into every aggregate (`first`: start from it), in
@@ -495,13 +550,25 @@ impl<'g> Dispatcher<'g> {
         self.occurred[p] = true;
         self.time[p] = Some(now);
         if let Some(e) = g.event_of(p) {
+            // `X@E`: what the state is now, before anything of E reads it.
+            for s in &g.samples {
+                if s.event == e {
+                    self.params[s.index] = state.signal(s.signal);
+                }
+            }
             self.occurred_events.push((e, now));
             if g.events[e].kind == EventKind::End {
                 self.end_reached = true;
             }
+            // `until EVENT`: no lap of the loop begins from now on.
+            for (l, lp) in g.loops.iter().enumerate() {
+                if lp.exits.contains(&e) {
+                    self.exited[l] = true;
+                }
+            }
         }
         // The edge that predicted this event stops predicting.
-        if let Some(e) = g.points[p].incoming {
+        if let Some(e) = self.armed_by[p].or(g.points[p].incoming) {
             self.active_edges.remove(e);
         }
         // m0 of every edge leaving the event is evaluated now (eq. A.1).
@@ -528,6 +595,11 @@ impl<'g> Dispatcher<'g> {
                 if edge.m0.is_some() || edge.m.is_some() {
                     self.seen_metric[e] = Some(r0 + r);
                 }
+                if let Some(h) = &edge.hold_off {
+                    // EG154 keeps it at least 0 over its bounds; a NaN holds nothing.
+                    let v = h.eval(&self.params, state);
+                    self.hold[e] = if v.is_finite() { v.max(0.0) } else { 0.0 };
+                }
             } else {
                 self.seen_metric[e] = Some(r0);
             }
@@ -553,9 +625,29 @@ impl<'g> Dispatcher<'g> {
         let edge = &g.edges[e];
         let t1 = self.now;
         let to = edge.to;
-        if self.occurred[to] {
+        if let Some(l) = self.loop_of_edge.get(e).copied().flatten()
+            && !self.lap_may_begin(l)
+        {
             return;
         }
+        if self.occurred[to] {
+            if g.loops.is_empty() {
+                return;
+            }
+            // A new lap reaches the event: it is re-armed, with what hangs from it.
+            self.rearm_event(to);
+        }
+        if let Some(ev) = g.event_of(to)
+            && let Some(l) = self.loop_of_head.get(ev).copied().flatten()
+        {
+            self.laps[l] += 1;
+        }
+        self.armed_by[to] = Some(e);
+        self.watch_from[to] = if edge.hold_off.is_some() {
+            t1 + self.hold[e]
+        } else {
+            f64::NEG_INFINITY
+        };
         let predicted = if edge.m0.is_none() && edge.m.is_none() {
             // Unpredicted: no estimate until it occurs.
             None
@@ -678,6 +770,11 @@ impl<'g> Dispatcher<'g> {
         } else {
             // Finishing output.
             self.active_nodes.remove(c);
+            if self.rearm_pending[c] {
+                // The next lap reached this node while it was active: its turn now.
+                self.rearm_pending[c] = false;
+                self.rearm_nodes_now(&[c]);
+            }
         }
         for &e in &g.points[p].outgoing {
             if !g.edges[e].is_lead {
@@ -697,7 +794,15 @@ impl<'g> Dispatcher<'g> {
     /// Constraint 7 at run time: a point mapped before the previous event of the event
     /// it hangs from. Reported; the point occurs at once all the same.
     fn check_constraint7(&mut self, p: PointId, scheduled: Option<f64>) {
-        let Some(prev) = self.root_previous[p] else {
+        // In a loop, the previous event is the one that armed the root in this lap.
+        let lap_previous = self
+            .root_event
+            .get(p)
+            .copied()
+            .flatten()
+            .and_then(|ev| self.armed_by[self.graph.events[ev].point])
+            .map(|e| self.graph.edges[e].from);
+        let Some(prev) = lap_previous.or(self.root_previous[p]) else {
             return;
         };
         let occurred_at = if self.occurred[prev] {
@@ -775,6 +880,10 @@ impl<'g> Dispatcher<'g> {
             return;
         }
         self.opened_event[ev] = true;
+        if !g.loops.is_empty() {
+            self.open_event_in_lap(p);
+            return;
+        }
         let mut stack = std::mem::take(&mut self.open_stack);
         stack.clear();
         for &e in &g.points[p].outgoing {
@@ -802,6 +911,116 @@ impl<'g> Dispatcher<'g> {
             }
         }
         self.open_stack = stack;
+    }
+
+    // ----- laps -----
+
+    /// Whether loop `l` may begin another lap: no exit event has occurred and its lap
+    /// count is not reached.
+    fn lap_may_begin(&self, l: usize) -> bool {
+        let lp = &self.graph.loops[l];
+        !self.exited[l] && lp.max_laps.is_none_or(|n| self.laps[l] < n)
+    }
+
+    /// A new lap reaches event point `p`, which occurred in the last one: it waits to
+    /// occur again, and the C-nodes hanging from it are opened afresh.
+    fn rearm_event(&mut self, p: PointId) {
+        let g = self.graph;
+        self.occurred[p] = false;
+        self.time[p] = None;
+        self.monitored_events.remove(p);
+        if let Some(ev) = g.event_of(p) {
+            self.opened_event[ev] = false;
+        }
+    }
+
+    /// E-Node.Open and C-Node.Open in a graph with loops. A node already used by an
+    /// earlier lap is re-armed: at once if it has finished (or never started), or when
+    /// it finishes if it is still active, so that a node is active once per lap and a
+    /// pulse is never cut short.
+    fn open_event_in_lap(&mut self, p: PointId) {
+        let g = self.graph;
+        let mut stack = std::mem::take(&mut self.open_stack);
+        let mut list = std::mem::take(&mut self.opened_list);
+        stack.clear();
+        list.clear();
+        for &e in &g.points[p].outgoing {
+            if let PointOwner::Control { node, .. } = g.points[g.edges[e].to].owner {
+                stack.push(node);
+            }
+        }
+        while let Some(c) = stack.pop() {
+            self.work += 1;
+            if self.open_mark[c] {
+                continue;
+            }
+            self.open_mark[c] = true;
+            list.push(c);
+            for &q in &g.controls[c].points {
+                for &e in &g.points[q].outgoing {
+                    if let PointOwner::Control { node, .. } = g.points[g.edges[e].to].owner
+                        && !self.open_mark[node]
+                    {
+                        stack.push(node);
+                    }
+                }
+            }
+        }
+        let mut rearm = Vec::new();
+        for &c in &list {
+            self.open_mark[c] = false;
+            let lap = self.loop_of_node[c].map(|l| self.laps[l]);
+            if self.opened_node[c] && lap.is_none_or(|k| self.opened_lap[c] == k) {
+                // Opened in this lap already (or outside every loop: once per run).
+                continue;
+            }
+            self.opened_lap[c] = lap.unwrap_or(0);
+            let pts = &g.controls[c].points;
+            let started = pts.first().is_some_and(|&q| self.occurred[q]);
+            let finished = pts.last().is_some_and(|&q| self.occurred[q]);
+            if started && !finished {
+                self.rearm_pending[c] = true;
+            } else if started || self.opened_node[c] {
+                rearm.push(c);
+            } else {
+                self.opened_node[c] = true;
+                if let Some(&first) = pts.first() {
+                    self.try_wait(first);
+                }
+            }
+        }
+        self.open_stack = stack;
+        self.opened_list = list;
+        self.rearm_nodes_now(&rearm);
+    }
+
+    /// Re-arm C-nodes for a new lap: every point back to not occurred, re-timed from its
+    /// references as they stand, and the nodes opened.
+    fn rearm_nodes_now(&mut self, nodes: &[ControlId]) {
+        let g = self.graph;
+        for &c in nodes {
+            self.active_nodes.remove(c);
+            for &q in &g.controls[c].points {
+                self.occurred[q] = false;
+                self.time[q] = None;
+                self.lead_ready[q] = false;
+                self.waiting_points.remove(q);
+            }
+        }
+        for &c in nodes {
+            for &q in &g.controls[c].points {
+                if let Some(e) = g.points[q].incoming {
+                    self.retime_stack.push(g.edges[e].from);
+                }
+            }
+        }
+        self.propagate();
+        for &c in nodes {
+            self.opened_node[c] = true;
+            if let Some(&first) = g.controls[c].points.first() {
+                self.try_wait(first);
+            }
+        }
     }
 
     // ----- re-timing -----
@@ -856,6 +1075,10 @@ impl<'g> Dispatcher<'g> {
                 if self.occurred[to] {
                     continue;
                 }
+                if edge.is_back {
+                    // Predicted by Edge.Call when the lap ends, never estimated ahead.
+                    continue;
+                }
                 let from_occurred = self.occurred[p];
                 let new_t = if edge.is_ee {
                     if from_occurred {
@@ -900,12 +1123,13 @@ impl<'g> Dispatcher<'g> {
 
     /// C-Node.CalcOutput (Algorithm 15) for every active node; each port sums its
     /// inputs (eq. 5.5).
-    fn calc_outputs(&mut self) {
+    fn calc_outputs<S: State + ?Sized>(&mut self, state: &S) {
         let g = self.graph;
         for out in &mut self.port_outputs {
             *out = 0.0;
         }
         let mut times = std::mem::take(&mut self.times_buf);
+        let mut signals = std::mem::take(&mut self.signals_buf);
         for &c in self.active_nodes.items() {
             self.work += 1;
             let node = &g.controls[c];
@@ -919,10 +1143,15 @@ impl<'g> Dispatcher<'g> {
                 });
                 times.push(t);
             }
+            // A servo's state and rate, read now (a bell has none).
+            signals.clear();
+            for x in &node.primitive.signals {
+                signals.push(x.eval(&self.params, state));
+            }
             let f = node
                 .primitive
                 .kind
-                .output(self.now, &times, &self.values[c]);
+                .output(self.now, &times, &self.values[c], &signals);
             if let Some(out) = self.port_outputs.get_mut(node.port)
                 && f.is_finite()
             {
@@ -930,6 +1159,7 @@ impl<'g> Dispatcher<'g> {
             }
         }
         self.times_buf = times;
+        self.signals_buf = signals;
     }
 
     /// The value of an optional metric part (m0 or m); 0 where there is none.

@@ -131,6 +131,85 @@ fn root_event(
     root
 }
 
+/// Per edge: the loop whose `repeat` edge it is.
+pub(super) fn loop_of_edge(g: &EventGraph) -> Vec<Option<usize>> {
+    let mut out = vec![None; g.edges.len()];
+    for (l, lp) in g.loops.iter().enumerate() {
+        if let Some(slot) = out.get_mut(lp.back_edge) {
+            *slot = Some(l);
+        }
+    }
+    out
+}
+
+/// Per event: the loop it is the head of.
+pub(super) fn loop_of_head(g: &EventGraph) -> Vec<Option<usize>> {
+    let mut out = vec![None; g.events.len()];
+    for (l, lp) in g.loops.iter().enumerate() {
+        if let Some(slot) = out.get_mut(lp.head) {
+            *slot = Some(l);
+        }
+    }
+    out
+}
+
+/// Per event: the loop whose lap it belongs to (the head, and every event its event
+/// edges lead to, not along `repeat` edges).
+pub(super) fn lap_of_event(g: &EventGraph) -> Vec<Option<usize>> {
+    let mut out = vec![None; g.events.len()];
+    for (l, lp) in g.loops.iter().enumerate() {
+        let mut stack = vec![lp.head];
+        while let Some(ev) = stack.pop() {
+            if ev >= out.len() || out[ev] == Some(l) {
+                continue;
+            }
+            out[ev] = Some(l);
+            for &e in &g.points[g.events[ev].point].outgoing {
+                let edge = &g.edges[e];
+                if edge.is_ee
+                    && !edge.is_back
+                    && let Some(next) = g.event_of(edge.to)
+                {
+                    stack.push(next);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Per C-node: the loop whose lap its root event belongs to.
+pub(super) fn loop_of_node(g: &EventGraph) -> Vec<Option<usize>> {
+    if g.loops.is_empty() {
+        return vec![None; g.controls.len()];
+    }
+    let laps = lap_of_event(g);
+    let roots = root_events(g);
+    g.controls
+        .iter()
+        .map(|c| {
+            c.points
+                .iter()
+                .find_map(|&p| roots[p])
+                .and_then(|ev| laps[ev])
+        })
+        .collect()
+}
+
+/// Per point: the event a control point hangs from (`None` for events and unrooted
+/// points).
+pub(super) fn root_events(g: &EventGraph) -> Vec<Option<EventId>> {
+    let mut memo: Vec<Option<Option<EventId>>> = vec![None; g.points.len()];
+    (0..g.points.len())
+        .map(|p| {
+            if g.event_of(p).is_some() {
+                return None;
+            }
+            root_event(g, p, &mut memo, 0)
+        })
+        .collect()
+}
+
 /// One more than the largest parameter index any expression of the graph reads.
 fn max_param(g: &EventGraph) -> usize {
     fn walk(x: &Expr, max: &mut usize) {
@@ -144,11 +223,12 @@ fn max_param(g: &EventGraph) -> usize {
             }
             Expr::Call(_, args) => args.iter().for_each(|a| walk(a, max)),
             Expr::Aggregate { arg, .. } => walk(arg, max),
+            Expr::Sampled { index, .. } => *max = (*max).max(index + 1),
         }
     }
     let mut max = 0;
     for e in &g.edges {
-        for x in e.m0.iter().chain(e.m.iter()) {
+        for x in e.m0.iter().chain(e.m.iter()).chain(e.hold_off.iter()) {
             walk(x, &mut max);
         }
     }
@@ -158,7 +238,8 @@ fn max_param(g: &EventGraph) -> usize {
         }
     }
     for c in &g.controls {
-        for x in c.primitive.widths.iter().chain(&c.primitive.values) {
+        let p = &c.primitive;
+        for x in p.widths.iter().chain(&p.values).chain(&p.signals) {
             walk(x, &mut max);
         }
     }

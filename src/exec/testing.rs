@@ -38,6 +38,8 @@ impl GraphBuilder {
                 params: Vec::new(),
                 objective: None,
                 aggregates: Vec::new(),
+                loops: Vec::new(),
+                samples: Vec::new(),
             },
         };
         b.add_event("Es", EventKind::Start, None);
@@ -130,6 +132,44 @@ impl GraphBuilder {
                 kind,
                 widths: vec![width_b, width_f],
                 values: vec![peak],
+                signals: Vec::new(),
+            },
+            points,
+        });
+        id
+    }
+
+    /// A servo C-node on `port` (points `NAME.start`, `NAME.end`): `values` are target,
+    /// kp, kd, limit; `signals` state and rate.
+    pub fn servo(
+        &mut self,
+        name: &str,
+        port: PortId,
+        width: Expr,
+        values: [Expr; 4],
+        signals: [Expr; 2],
+    ) -> ControlId {
+        let id = self.g.controls.len();
+        let kind = PrimitiveKind::Servo;
+        let mut points = Vec::new();
+        for (index, pname) in kind.point_names().iter().enumerate() {
+            points.push(self.g.points.len());
+            self.g.points.push(Point {
+                name: format!("{name}.{pname}"),
+                owner: PointOwner::Control { node: id, index },
+                incoming: None,
+                outgoing: Vec::new(),
+            });
+        }
+        self.g.controls.push(ControlNode {
+            name: name.to_string(),
+            label: None,
+            port,
+            primitive: Primitive {
+                kind,
+                widths: vec![width],
+                values: values.into(),
+                signals: signals.into(),
             },
             points,
         });
@@ -165,10 +205,50 @@ impl GraphBuilder {
             m,
             is_ee,
             is_lead,
+            hold_off: None,
+            is_back: false,
         });
         self.g.points[from].outgoing.push(id);
         self.g.points[to].incoming = Some(id);
         id
+    }
+
+    /// A loop: the `repeat` edge `from -> head` (with optional `by` and `predict`),
+    /// at most `max_laps` laps, ending once one of `exits` has occurred.
+    pub fn repeat(
+        &mut self,
+        from: EventId,
+        head: EventId,
+        m0: Option<Expr>,
+        m: Option<Expr>,
+        max_laps: Option<u64>,
+        exits: Vec<EventId>,
+    ) -> EdgeId {
+        let id = self.g.edges.len();
+        let (f, t) = (self.ev(from), self.ev(head));
+        self.g.edges.push(Edge {
+            from: f,
+            to: t,
+            m0,
+            m,
+            is_ee: true,
+            is_lead: false,
+            hold_off: None,
+            is_back: true,
+        });
+        self.g.points[f].outgoing.push(id);
+        self.g.loops.push(crate::graph::Loop {
+            head,
+            back_edge: id,
+            max_laps,
+            exits,
+        });
+        id
+    }
+
+    /// Give edge `e` a constant hold-off (`after`).
+    pub fn hold_off(&mut self, e: EdgeId, seconds: f64) {
+        self.g.edges[e].hold_off = Some(Expr::Const(seconds));
     }
 
     /// An edge with a constant offset `by` (a lead when negative).

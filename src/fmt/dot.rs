@@ -352,7 +352,7 @@ fn wrap(s: &str) -> String {
 fn collect_learns<'e>(e: &'e Expr, out: &mut Vec<(&'e Expr, &'e Expr)>) {
     match &e.kind {
         ExprKind::Learn { init, .. } => out.push((e, init)),
-        ExprKind::Number(_) | ExprKind::Bool(_) | ExprKind::Name(_) => {}
+        ExprKind::Number(_) | ExprKind::Bool(_) | ExprKind::Name(_) | ExprKind::Sampled { .. } => {}
         ExprKind::Unary(_, x) | ExprKind::Paren(x) => collect_learns(x, out),
         ExprKind::Binary(_, a, b) => {
             collect_learns(a, out);
@@ -372,7 +372,9 @@ fn point_name(p: &ast::PointRef) -> String {
 fn has_learn(e: &Expr) -> bool {
     match &e.kind {
         ExprKind::Learn { .. } => true,
-        ExprKind::Number(_) | ExprKind::Bool(_) | ExprKind::Name(_) => false,
+        ExprKind::Number(_) | ExprKind::Bool(_) | ExprKind::Name(_) | ExprKind::Sampled { .. } => {
+            false
+        }
         ExprKind::Unary(_, x) | ExprKind::Paren(x) => has_learn(x),
         ExprKind::Binary(_, a, b) => has_learn(a) || has_learn(b),
         ExprKind::Call(_, args) => args.iter().any(has_learn),

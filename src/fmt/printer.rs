@@ -523,6 +523,10 @@ impl<'a> Printer<'a> {
     }
 
     fn edge(&mut self, e: &EdgeDecl) {
+        if let Some(r) = &e.repeat {
+            self.token(r.span.start, "repeat");
+            self.space();
+        }
         self.point(&e.from);
         self.space();
         self.sym(e.from.span.end, e.to.span.start, "->");
@@ -541,6 +545,31 @@ impl<'a> Printer<'a> {
             self.sym(after, predict.span.start, "predict");
             self.space();
             self.expr(predict);
+            after = predict.span.end;
+        }
+        if let Some(hold) = &e.after {
+            self.space();
+            self.sym(after, hold.span.start, "after");
+            self.space();
+            self.expr(hold);
+            after = hold.span.end;
+        }
+        if let Some(until) = e.repeat.as_ref().and_then(|r| r.until.as_ref()) {
+            self.space();
+            self.token(until.span.start, "until");
+            for (i, exit) in until.exits.iter().enumerate() {
+                let span = exit.span();
+                if i > 0 {
+                    self.space();
+                    self.sym(after, span.start, "or");
+                }
+                self.space();
+                // As written (`20 laps`), with its spacing made one space.
+                let written = self.src.get(span.start..span.end).unwrap_or_default();
+                let text = written.split_whitespace().collect::<Vec<_>>().join(" ");
+                self.token(span.start, &text);
+                after = span.end;
+            }
         }
         self.semi();
     }
@@ -873,6 +902,14 @@ impl<'a> Printer<'a> {
                     .collect::<Vec<_>>()
                     .join(".");
                 self.token(e.span.start, &text);
+            }
+            ExprKind::Sampled { state, event } => {
+                let text = state
+                    .iter()
+                    .map(|i| i.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(".");
+                self.token(e.span.start, &format!("{text}@{}", event.name));
             }
             ExprKind::Unary(op, inner) => {
                 self.token(e.span.start, if *op == UnaryOp::Neg { "-" } else { "!" });

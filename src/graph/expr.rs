@@ -139,6 +139,17 @@ pub enum Expr {
         slot: usize,
         arg: Box<Expr>,
     },
+    /// `X@E`: the value of `signal` when event E last occurred, kept by the executor in
+    /// the parameter vector at `index` (after the `learn` parameters; numbered by
+    /// [`EventGraph::number_samples`]). Where the vector does not hold it (the checker's
+    /// initial state), the signal now: its value at the start, before E occurs.
+    ///
+    /// [`EventGraph::number_samples`]: crate::graph::EventGraph::number_samples
+    Sampled {
+        signal: Signal,
+        slot: usize,
+        index: usize,
+    },
 }
 
 fn truth(b: bool) -> f64 {
@@ -231,6 +242,10 @@ impl Expr {
                 }
             }
             Expr::Aggregate { slot, arg, .. } => aggregate_value(*slot, arg, params, state),
+            Expr::Sampled { signal, index, .. } => match params.get(*index) {
+                Some(v) => *v,
+                None => state.signal(*signal),
+            },
         }
     }
 
@@ -248,7 +263,22 @@ impl Expr {
             Expr::Bin(_, a, b) => a.is_state_free() && b.is_state_free(),
             Expr::Call(_, args) => args.iter().all(Expr::is_state_free),
             // Even of a constant: its value is the run's history, not known at the start.
-            Expr::Aggregate { .. } => false,
+            Expr::Aggregate { .. } | Expr::Sampled { .. } => false,
+        }
+    }
+
+    /// Every `X@E` in this expression, with mutable access to number them.
+    pub fn visit_samples_mut(&mut self, f: &mut impl FnMut(&mut Expr)) {
+        match self {
+            Expr::Const(_) | Expr::Param(_) | Expr::Signal(_) | Expr::Contact(_) => {}
+            Expr::Sampled { .. } => f(self),
+            Expr::Neg(a) | Expr::Not(a) => a.visit_samples_mut(f),
+            Expr::Bin(_, a, b) => {
+                a.visit_samples_mut(f);
+                b.visit_samples_mut(f);
+            }
+            Expr::Call(_, args) => args.iter_mut().for_each(|a| a.visit_samples_mut(f)),
+            Expr::Aggregate { arg, .. } => arg.visit_samples_mut(f),
         }
     }
 
@@ -256,7 +286,11 @@ impl Expr {
     /// them (post-order), with mutable access to number their slots.
     pub fn visit_aggregates_mut(&mut self, f: &mut impl FnMut(&mut Expr)) {
         match self {
-            Expr::Const(_) | Expr::Param(_) | Expr::Signal(_) | Expr::Contact(_) => {}
+            Expr::Const(_)
+            | Expr::Param(_)
+            | Expr::Signal(_)
+            | Expr::Contact(_)
+            | Expr::Sampled { .. } => {}
             Expr::Neg(a) | Expr::Not(a) => a.visit_aggregates_mut(f),
             Expr::Bin(_, a, b) => {
                 a.visit_aggregates_mut(f);

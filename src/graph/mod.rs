@@ -7,7 +7,7 @@ pub mod expr;
 
 pub use expr::{AggKind, BinOp, Expr, Func, State, WithAggregates};
 
-use crate::sim::World;
+use crate::sim::{Signal, World};
 
 pub type PointId = usize;
 pub type EdgeId = usize;
@@ -52,6 +52,28 @@ pub struct Edge {
     pub is_ee: bool,
     /// The metric is negative (a lead); fixed when execution starts (Constraint 8).
     pub is_lead: bool,
+    /// EE edges: the hold-off [s] (`after`): the to-event is watched for only from this
+    /// long after `from` occurred. Evaluated when `from` occurs.
+    pub hold_off: Option<Expr>,
+    /// The `repeat` edge of a [`Loop`]: from a lap's last event back to its head. It is
+    /// not the head's `incoming` edge (that is the loop's way in), and nothing is timed
+    /// along it before `from` occurs.
+    pub is_back: bool,
+}
+
+/// A loop (`repeat FROM -> HEAD ...`): its lap is the head event, every event after it
+/// (up to the back edge's `from`, and the branches on the way) and the C-nodes hanging
+/// from them. Every node of a lap is re-armed when the next lap reaches it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Loop {
+    /// The lap's first event.
+    pub head: EventId,
+    /// The `repeat` edge, from the lap's last event to `head`.
+    pub back_edge: EdgeId,
+    /// `until N laps`: no more than this many laps (the first counts).
+    pub max_laps: Option<u64>,
+    /// `until EVENT`: no lap begins once one of these events has occurred.
+    pub exits: Vec<EventId>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -77,13 +99,38 @@ pub struct EventNode {
 pub enum PrimitiveKind {
     /// Points start, peak, end; widths width_b, width_f; value peak (eq. 5.5).
     Bell,
+    /// A saturated PD servo (the closed-loop primitive beside the bell, thesis chapter
+    /// 6's "primitives beyond the bell"): points start, end; width `width`; values
+    /// target, kp, kd, limit (fixed when it starts); signals state, rate (read at every
+    /// instant). Output: clamp(kp (target - state) - kd rate, -|limit|, |limit|).
+    Servo,
 }
 
 impl PrimitiveKind {
+    /// Every primitive, by the name a file calls it.
+    pub const ALL: [(&'static str, PrimitiveKind); 2] = [
+        ("bell", PrimitiveKind::Bell),
+        ("servo", PrimitiveKind::Servo),
+    ];
+
+    /// The primitive a file names `name`.
+    pub fn from_name(name: &str) -> Option<PrimitiveKind> {
+        Self::ALL.iter().find(|(n, _)| *n == name).map(|&(_, k)| k)
+    }
+
+    /// How a file names it.
+    pub fn name(self) -> &'static str {
+        match self {
+            PrimitiveKind::Bell => "bell",
+            PrimitiveKind::Servo => "servo",
+        }
+    }
+
     /// The names of the control points, in time order.
     pub fn point_names(self) -> &'static [&'static str] {
         match self {
             PrimitiveKind::Bell => &["start", "peak", "end"],
+            PrimitiveKind::Servo => &["start", "end"],
         }
     }
 
@@ -91,18 +138,40 @@ impl PrimitiveKind {
     pub fn width_names(self) -> &'static [&'static str] {
         match self {
             PrimitiveKind::Bell => &["width_b", "width_f"],
+            PrimitiveKind::Servo => &["width"],
         }
     }
 
-    /// The names of the value arguments.
+    /// The names of the value arguments, evaluated when the node starts.
     pub fn value_names(self) -> &'static [&'static str] {
         match self {
             PrimitiveKind::Bell => &["peak"],
+            PrimitiveKind::Servo => &["target", "kp", "kd", "limit"],
         }
     }
 
-    /// The signal at `t`, given the points' current times and the value arguments.
-    pub fn output(self, t: f64, times: &[f64], values: &[f64]) -> f64 {
+    /// The names of the signal arguments, evaluated at every instant the node is active.
+    pub fn signal_names(self) -> &'static [&'static str] {
+        match self {
+            PrimitiveKind::Bell => &[],
+            PrimitiveKind::Servo => &["state", "rate"],
+        }
+    }
+
+    /// Every argument name: widths, values, signals (the order of [`Primitive`]'s
+    /// vectors, and of a parameter's `arg` index).
+    pub fn arg_names(self) -> impl Iterator<Item = &'static str> {
+        let k = self;
+        k.width_names()
+            .iter()
+            .chain(k.value_names())
+            .chain(k.signal_names())
+            .copied()
+    }
+
+    /// The signal at `t`, given the points' current times, the value arguments and the
+    /// signal arguments' values now.
+    pub fn output(self, t: f64, times: &[f64], values: &[f64], signals: &[f64]) -> f64 {
         match self {
             PrimitiveKind::Bell => {
                 // eq. 5.5: two half-Gaussians meeting at the peak; a half of zero width
@@ -115,11 +184,23 @@ impl PrimitiveKind {
                 let d = t - t2;
                 peak * (-(d * d) / (2.0 * sigma * sigma)).exp()
             }
+            PrimitiveKind::Servo => {
+                let (target, kp, kd, limit) = (values[0], values[1], values[2], values[3]);
+                let (x, v) = (signals[0], signals[1]);
+                let u = kp * (target - x) - kd * v;
+                let limit = limit.abs();
+                // NaN stays NaN (the port skips it) rather than being clamped to a bound.
+                if u.is_nan() {
+                    u
+                } else {
+                    u.clamp(-limit, limit)
+                }
+            }
         }
     }
 }
 
-/// A primitive: its kind, widths Δt_j and value arguments, each an expression.
+/// A primitive: its kind, widths Δt_j, value and signal arguments, each an expression.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Primitive {
     pub kind: PrimitiveKind,
@@ -127,6 +208,8 @@ pub struct Primitive {
     pub widths: Vec<Expr>,
     /// `kind.value_names()` order.
     pub values: Vec<Expr>,
+    /// `kind.signal_names()` order.
+    pub signals: Vec<Expr>,
 }
 
 /// A C-node: the points of one primitive and the port input it writes.
@@ -155,6 +238,8 @@ pub enum ParamSite {
     EdgeMetric(EdgeId),
     /// Argument `arg` (name from the primitive's width then value names) of a C-node.
     PrimitiveArg { node: ControlId, arg: usize },
+    /// The hold-off (`after`) of an EE edge.
+    EdgeHoldOff(EdgeId),
 }
 
 /// One entry of the parameter vector X (thesis eq. 5.2-5.4).
@@ -202,6 +287,19 @@ pub struct EventGraph {
     /// an aggregate comes after every aggregate nested in its argument. Filled by
     /// [`EventGraph::number_aggregates`].
     pub aggregates: Vec<Aggregate>,
+    /// The loops (`repeat` edges); empty for a one-shot graph.
+    pub loops: Vec<Loop>,
+    /// The sampled values (`X@E`) the expressions read, by slot.
+    pub samples: Vec<Sample>,
+}
+
+/// One sampled value `X@E`: what the executor records when E occurs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sample {
+    pub signal: Signal,
+    pub event: EventId,
+    /// Where the executor keeps it in the parameter vector (after the `learn` ones).
+    pub index: usize,
 }
 
 impl EventGraph {
@@ -246,13 +344,22 @@ impl EventGraph {
             }
         }
         for e in &mut self.edges {
-            for x in e.m0.iter_mut().chain(e.m.iter_mut()) {
+            for x in
+                e.m0.iter_mut()
+                    .chain(e.m.iter_mut())
+                    .chain(e.hold_off.iter_mut())
+            {
                 x.visit_aggregates_mut(&mut number);
             }
         }
         for c in &mut self.controls {
             let p = &mut c.primitive;
-            for x in p.widths.iter_mut().chain(p.values.iter_mut()) {
+            for x in p
+                .widths
+                .iter_mut()
+                .chain(p.values.iter_mut())
+                .chain(p.signals.iter_mut())
+            {
                 x.visit_aggregates_mut(&mut number);
             }
         }
@@ -260,6 +367,51 @@ impl EventGraph {
             o.expr.visit_aggregates_mut(&mut number);
         }
         self.aggregates = list;
+    }
+
+    /// Give every `Expr::Sampled` its place in the parameter vector: slot `i` of
+    /// [`EventGraph::samples`] at `params.len() + i`.
+    pub fn number_samples(&mut self) {
+        let base = self.params.len();
+        let mut visit = |x: &mut Expr| {
+            if let Expr::Sampled { slot, index, .. } = x {
+                *index = base + *slot;
+            }
+        };
+        for ev in &mut self.events {
+            if let Some(c) = &mut ev.condition {
+                c.visit_samples_mut(&mut visit);
+            }
+        }
+        for e in &mut self.edges {
+            for x in
+                e.m0.iter_mut()
+                    .chain(e.m.iter_mut())
+                    .chain(e.hold_off.iter_mut())
+            {
+                x.visit_samples_mut(&mut visit);
+            }
+        }
+        for c in &mut self.controls {
+            let p = &mut c.primitive;
+            for x in p
+                .widths
+                .iter_mut()
+                .chain(&mut p.values)
+                .chain(&mut p.signals)
+            {
+                x.visit_samples_mut(&mut visit);
+            }
+        }
+        if let Some(o) = &mut self.objective {
+            o.expr.visit_samples_mut(&mut visit);
+        }
+        for a in &mut self.aggregates {
+            a.arg.visit_samples_mut(&mut visit);
+        }
+        for (i, s) in self.samples.iter_mut().enumerate() {
+            s.index = base + i;
+        }
     }
 
     /// The EE edge leading into event `e` (its previous event is that edge's `from`).

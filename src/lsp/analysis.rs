@@ -83,6 +83,8 @@ pub struct Document {
     pub diagnostics: Vec<Diagnostic>,
     /// The state names of the robot the document's world runs.
     pub names: crate::sim::names::Names,
+    /// What the checker proved of the document's loops.
+    pub loops: Vec<check::cycles::LoopBound>,
     /// The parser or the checker failed on this text (a bug, reported to the user).
     pub internal_error: bool,
     pub nodes: HashMap<String, NodeDecl>,
@@ -98,10 +100,10 @@ impl Document {
         let analysed = std::panic::catch_unwind(|| {
             let file = syntax::parse(&text);
             let report = check::check_file(&file, None);
-            (file, report.diagnostics, report.names)
+            (file, report.diagnostics, report.names, report.loops)
         });
         let internal_error = analysed.is_err();
-        let (file, diagnostics, names) = analysed.unwrap_or_default();
+        let (file, diagnostics, names, loops) = analysed.unwrap_or_default();
         let lines = LineIndex::new(&text);
         let mut doc = Document {
             text,
@@ -110,6 +112,7 @@ impl Document {
             file,
             diagnostics,
             names,
+            loops,
             internal_error,
             nodes: HashMap::new(),
             ports: HashMap::new(),
@@ -392,6 +395,23 @@ fn expr_occurrences(e: &ast::Expr, param: Option<&str>, out: &mut Vec<Occurrence
                     target: Target::Name(text),
                 });
             }
+        }
+        ExprKind::Sampled { state, event } => {
+            if let (Some(first), Some(last)) = (state.first(), state.last()) {
+                let text = state
+                    .iter()
+                    .map(|p| p.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(".");
+                out.push(Occurrence {
+                    span: first.span.to(last.span),
+                    target: Target::Name(text),
+                });
+            }
+            out.push(Occurrence {
+                span: event.span,
+                target: Target::Node(event.name.clone()),
+            });
         }
         ExprKind::Unary(_, x) | ExprKind::Paren(x) => expr_occurrences(x, param, out),
         ExprKind::Binary(_, a, b) => {

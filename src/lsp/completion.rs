@@ -14,7 +14,7 @@ use crate::sim::names;
 /// The statement and expression keywords.
 pub const KEYWORDS: &[&str] = &[
     "world", "port", "start", "event", "end", "control", "when", "on", "by", "predict", "maximize",
-    "at", "learn", "in", "off", "true", "false", "bell",
+    "at", "learn", "in", "off", "true", "false", "bell", "servo", "repeat", "after", "until",
 ];
 
 const FUNCTIONS: &[&str] = &[
@@ -240,10 +240,15 @@ fn statement_start(head: &str) -> usize {
 
 /// The primitive a call's name stands for.
 fn primitive(name: &str) -> Option<PrimitiveKind> {
-    match name {
-        "bell" => Some(PrimitiveKind::Bell),
-        _ => None,
-    }
+    PrimitiveKind::from_name(name)
+}
+
+/// The primitive of a declared control node (a bell where it is not known).
+fn node_primitive(d: &super::analysis::NodeDecl) -> PrimitiveKind {
+    d.primitive
+        .as_ref()
+        .and_then(|p| PrimitiveKind::from_name(&p.name))
+        .unwrap_or(PrimitiveKind::Bell)
 }
 
 /// Inside a primitive's `(...)`, where an argument's name stands (after the `(` or a
@@ -297,14 +302,7 @@ fn arguments_to_give(head: &str) -> Option<Vec<&'static str>> {
         .iter()
         .filter_map(|a| a.split_once(':').map(|(n, _)| n.trim()))
         .collect();
-    Some(
-        kind.width_names()
-            .iter()
-            .chain(kind.value_names())
-            .copied()
-            .filter(|a| !named.contains(a))
-            .collect(),
-    )
+    Some(kind.arg_names().filter(|a| !named.contains(a)).collect())
 }
 
 /// What an edge may lead to: the events and the end node, and every control node with
@@ -315,7 +313,7 @@ fn edge_targets(doc: &Document) -> Vec<CompletionItem> {
     for d in declared(doc, |k| k != NodeKind::Start) {
         items.push(node_item(d));
         if d.kind == NodeKind::Control {
-            for p in PrimitiveKind::Bell.point_names() {
+            for p in node_primitive(d).point_names() {
                 items.push(item(
                     &format!("{}.{p}", d.name.name),
                     CompletionItemKind::FIELD,
@@ -349,8 +347,8 @@ fn after_dot(doc: &Document, owner: &str) -> Vec<CompletionItem> {
         if node.kind != NodeKind::Control {
             return Vec::new();
         }
-        // `bell` is the one primitive; its points are the ones offered.
-        return PrimitiveKind::Bell
+        // The points of the node's own primitive.
+        return node_primitive(node)
             .point_names()
             .iter()
             .map(|p| {

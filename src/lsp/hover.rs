@@ -48,12 +48,22 @@ pub fn describe(doc: &Document, target: &Target) -> Option<String> {
                 None => format!("link `{l}`"),
             })
         }
-        Target::Primitive(p) => (p == "bell").then(|| {
-            "primitive `bell`: one bell-shaped torque pulse, points `start`, `peak`, `end`; \
-             arguments `width_b` (start -> peak [s]), `width_f` (peak -> end [s]), `peak` \
-             (torque at the peak [Nm])"
-                .to_string()
-        }),
+        Target::Primitive(p) => match p.as_str() {
+            "bell" => Some(
+                "primitive `bell`: one bell-shaped torque pulse, points `start`, `peak`, `end`; \
+                 arguments `width_b` (start -> peak [s]), `width_f` (peak -> end [s]), `peak` \
+                 (torque at the peak [Nm])"
+                    .to_string(),
+            ),
+            "servo" => Some(
+                "primitive `servo`: a PD servo between its points `start` and `end`, the \
+                 torque `kp * (target - state) - kd * rate` held within `limit`; arguments \
+                 `width` (start -> end [s]), `target`, `kp`, `kd`, `limit` (fixed when it \
+                 starts) and `state`, `rate` (read at every instant)"
+                    .to_string(),
+            ),
+            _ => None,
+        },
         Target::Argument(a) => argument_meaning(a).map(|m| format!("`{a}`: {m}")),
         Target::Function(f) => function_meaning(f).map(|m| format!("`{f}`: {m}")),
         Target::Learn {
@@ -85,10 +95,19 @@ fn describe_node(doc: &Document, name: &str) -> Option<String> {
     let when = d
         .condition
         .map_or(String::new(), |c| format!("\n\nwhen `{}`", doc.slice(c)));
+    // The loops whose lap this event is on, with what the checker proved of them.
+    let laps: String = doc
+        .loops
+        .iter()
+        .filter(|l| l.cycle.iter().any(|e| e == name))
+        .map(|l| format!("\n\n{}", l.describe()))
+        .collect();
     Some(match d.kind {
         NodeKind::Start => format!("start node `{name}`{label}: occurs at t = 0"),
-        NodeKind::Event => format!("event `{name}`{label}{when}"),
-        NodeKind::End => format!("end node `{name}`{label}: reaching it finishes the graph{when}"),
+        NodeKind::Event => format!("event `{name}`{label}{when}{laps}"),
+        NodeKind::End => {
+            format!("end node `{name}`{label}: reaching it finishes the graph{when}{laps}")
+        }
         NodeKind::Control => {
             let port = d.port.as_ref().map_or("?", |p| p.name.as_str());
             let joint = doc
@@ -115,7 +134,8 @@ fn describe_name(doc: &Document, name: &str) -> Option<String> {
     }
 }
 
-/// The points of a `bell` (thesis 3.2: a C-node's points).
+/// The points of a `bell` (thesis 3.2: a C-node's points); a `servo` has `start` and
+/// `end`.
 pub fn point_meaning(point: &str) -> Option<&'static str> {
     match point {
         "start" => Some("the pulse begins (torque 0)"),
@@ -131,6 +151,13 @@ pub fn argument_meaning(arg: &str) -> Option<&'static str> {
         "width_b" => Some("time from `start` to `peak` [s]"),
         "width_f" => Some("time from `peak` to `end` [s]"),
         "peak" => Some("torque at the peak [Nm]"),
+        "width" => Some("time from `start` to `end` of a `servo` [s]"),
+        "target" => Some("the value a `servo` drives `state` toward, fixed when it starts"),
+        "kp" => Some("a `servo`'s stiffness: torque per unit of `target - state`"),
+        "kd" => Some("a `servo`'s damping: torque per unit of `rate`"),
+        "limit" => Some("the most torque a `servo` gives, either way [Nm]"),
+        "state" => Some("what a `servo` reads at every instant (a state name or expression)"),
+        "rate" => Some("the rate of a `servo`'s `state`, read at every instant (damped by `kd`)"),
         _ => None,
     }
 }

@@ -103,6 +103,7 @@ pub const QUANTITIES: &[Quantity] = &[
     link("wx", "angular velocity of link {} about the world x axis", "rad/s", LinkQuantity::Wx),
     link("wy", "angular velocity of link {} about the world y axis", "rad/s", LinkQuantity::Wy),
     link("wz", "angular velocity of link {} about the world z axis", "rad/s", LinkQuantity::Wz),
+    link("pitch", "angle of link {} about the world y axis, in the x-z plane: atan2(R13, R33), 0 when upright", "rad", LinkQuantity::Pitch),
     rot("R11", "rotation matrix of link {} (link -> world), row 1 column 1", 0, 0),
     rot("R12", "rotation matrix of link {} (link -> world), row 1 column 2", 0, 1),
     rot("R13", "rotation matrix of link {} (link -> world), row 1 column 3", 0, 2),
@@ -348,7 +349,7 @@ mod tests {
             );
             assert!(h.describe(n).is_some(), "`{n}` has no meaning");
         }
-        assert_eq!(names.len(), 4 + 4 * 18 + 3 * 3 + 2 + 6 + 3);
+        assert_eq!(names.len(), 4 + 4 * 19 + 3 * 3 + 2 + 6 + 3);
     }
 
     #[test]

@@ -22,6 +22,9 @@ pub enum LinkQuantity {
     Wz,
     /// Element (row, column) of the rotation matrix (link frame -> world), 0-based.
     R(u8, u8),
+    /// The angle of the link about the world y axis, seen in the x-z plane:
+    /// atan2(R13, R33) [rad], 0 upright, in (-π, π]; its rate is `Wy` in the plane.
+    Pitch,
 }
 
 /// A real-valued quantity of a joint.
@@ -146,6 +149,7 @@ impl Observation {
                     LinkQuantity::Wy => l.omega[1],
                     LinkQuantity::Wz => l.omega[2],
                     LinkQuantity::R(r, c) => l.rot[r as usize][c as usize],
+                    LinkQuantity::Pitch => l.rot[0][2].atan2(l.rot[2][2]),
                 }
             }
             Signal::Joint(k, q) => {

@@ -246,14 +246,55 @@ pub struct PointRef {
     pub span: Span,
 }
 
-/// `FROM -> TO [by EXPR] [predict EXPR];`
+/// `[repeat] FROM -> TO [by EXPR] [predict EXPR] [after EXPR] [until EXIT or ...];`
 #[derive(Clone, Debug, PartialEq)]
 pub struct EdgeDecl {
     pub from: PointRef,
     pub to: PointRef,
     pub by: Option<Expr>,
     pub predict: Option<Expr>,
+    /// A hold-off [s]: the to-event is watched for only from this long after the
+    /// reference occurred (event edges only).
+    pub after: Option<Box<Expr>>,
+    /// `repeat`: the edge closes a loop back to an earlier event.
+    pub repeat: Option<Box<Repeat>>,
     pub span: Span,
+}
+
+/// The `repeat` of an edge that closes a loop, with its `until` clause.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Repeat {
+    /// The word `repeat`.
+    pub span: Span,
+    /// The `until ...` clause, if written.
+    pub until: Option<Until>,
+}
+
+/// `until EXIT or EXIT ...`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Until {
+    pub exits: Vec<LoopExit>,
+    pub span: Span,
+}
+
+/// How a loop may end.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LoopExit {
+    /// `until E9`: no lap begins once the event has occurred.
+    Event(Ident),
+    /// `until 20 laps`: at most this many laps (the number as written).
+    Laps { count: f64, span: Span },
+    /// `until duration`: laps go on to the end of the run.
+    Duration(Span),
+}
+
+impl LoopExit {
+    pub fn span(&self) -> Span {
+        match self {
+            LoopExit::Event(name) => name.span,
+            LoopExit::Laps { span, .. } | LoopExit::Duration(span) => *span,
+        }
+    }
 }
 
 /// `maximize [at EVENT]: EXPR;`
@@ -313,4 +354,9 @@ pub enum ExprKind {
     },
     /// `(e)`, kept so spans and the formatter see the parentheses.
     Paren(Box<Expr>),
+    /// `com.vx@E2`: the state name's value when the event last occurred.
+    Sampled {
+        state: Vec<Ident>,
+        event: Ident,
+    },
 }

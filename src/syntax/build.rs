@@ -8,9 +8,9 @@ use pest::pratt_parser::{Assoc, Op, PrattParser};
 
 use super::ast::{
     Arg, BinaryOp, ControlDecl, EdgeDecl, EventDecl, Expr, ExprKind, Ident, Item, JointEntry,
-    LearnBlock, LearnEntry, LinkEntry, MaximizeDecl, PointRef, PortDecl, Property, PropertyValue,
-    RobotBody, RobotDecl, RobotEntry, Span, StartDecl, StrLit, SyntaxError, SyntaxErrorKind,
-    UnaryOp, Vector, WorldBlock, WorldEntry, WorldValue,
+    LearnBlock, LearnEntry, LinkEntry, LoopExit, MaximizeDecl, PointRef, PortDecl, Property,
+    PropertyValue, Repeat, RobotBody, RobotDecl, RobotEntry, Span, StartDecl, StrLit, SyntaxError,
+    SyntaxErrorKind, UnaryOp, Until, Vector, WorldBlock, WorldEntry, WorldValue,
 };
 use super::parser::{Rule, internal};
 
@@ -67,6 +67,10 @@ fn parts<'i>(pair: Pair<'i, Rule>) -> impl Iterator<Item = Pair<'i, Rule>> {
                 | Rule::kw_from
                 | Rule::ctx_link
                 | Rule::ctx_joint
+                | Rule::ctx_until
+                | Rule::ctx_or
+                | Rule::ctx_laps
+                | Rule::ctx_after
                 | Rule::kw_port
                 | Rule::kw_start
                 | Rule::kw_event
@@ -189,18 +193,33 @@ pub(super) fn build_item(pair: Pair<'_, Rule>, base: usize) -> Built<Item> {
             })
         }
         Rule::edge_decl => {
-            let from = build_point(next(&mut it, span)?, base);
+            let mut first = next(&mut it, span)?;
+            let mut repeat = None;
+            if first.as_rule() == Rule::ctx_repeat {
+                repeat = Some(Box::new(Repeat {
+                    span: span_of(&first, base),
+                    until: None,
+                }));
+                first = next(&mut it, span)?;
+            }
+            let from = build_point(first, base);
             let to = build_point(next(&mut it, span)?, base);
-            let mut by = None;
-            let mut predict = None;
+            let (mut by, mut predict, mut after) = (None, None, None);
             for clause in it {
                 let cspan = span_of(&clause, base);
                 let crule = clause.as_rule();
+                if crule == Rule::until_clause {
+                    let until = build_until(clause, base)?;
+                    if let Some(r) = repeat.as_mut() {
+                        r.until = Some(until);
+                    }
+                    continue;
+                }
                 let e = build_expr(next(&mut parts(clause), cspan)?, base)?;
-                if crule == Rule::by_clause {
-                    by = Some(e);
-                } else {
-                    predict = Some(e);
+                match crule {
+                    Rule::by_clause => by = Some(e),
+                    Rule::after_clause => after = Some(Box::new(e)),
+                    _ => predict = Some(e),
                 }
             }
             Item::Edge(EdgeDecl {
@@ -208,6 +227,8 @@ pub(super) fn build_item(pair: Pair<'_, Rule>, base: usize) -> Built<Item> {
                 to,
                 by,
                 predict,
+                after,
+                repeat,
                 span,
             })
         }
@@ -344,6 +365,28 @@ fn build_vector(pair: Pair<'_, Rule>, base: usize) -> Built<Vector> {
     Ok(Vector { items, span })
 }
 
+/// `until EXIT or EXIT ...` of a `repeat` edge.
+fn build_until(pair: Pair<'_, Rule>, base: usize) -> Built<Until> {
+    let span = span_of(&pair, base);
+    let mut exits = Vec::new();
+    for exit in parts(pair) {
+        let espan = span_of(&exit, base);
+        let inner = next(&mut exit.into_inner(), espan)?;
+        exits.push(match inner.as_rule() {
+            Rule::until_duration => LoopExit::Duration(espan),
+            Rule::lap_count => {
+                let number = next(&mut parts(inner), espan)?;
+                LoopExit::Laps {
+                    count: number.as_str().parse().unwrap_or(f64::INFINITY),
+                    span: espan,
+                }
+            }
+            _ => LoopExit::Event(ident(&inner, base)),
+        });
+    }
+    Ok(Until { exits, span })
+}
+
 pub(super) fn build_point(pair: Pair<'_, Rule>, base: usize) -> PointRef {
     let span = span_of(&pair, base);
     let mut it = pair.into_inner();
@@ -458,6 +501,13 @@ fn build_primary(pair: Pair<'_, Rule>, base: usize) -> Built<Expr> {
         Rule::number => ExprKind::Number(number(&pair, base)?),
         Rule::boolean => ExprKind::Bool(pair.as_str() == "true"),
         Rule::dotted => ExprKind::Name(pair.into_inner().map(|p| ident(&p, base)).collect()),
+        Rule::sampled => {
+            let mut inner = pair.into_inner();
+            let dotted = next(&mut inner, span)?;
+            let state = dotted.into_inner().map(|p| ident(&p, base)).collect();
+            let event = ident(&next(&mut inner, span)?, base);
+            ExprKind::Sampled { state, event }
+        }
         Rule::paren => ExprKind::Paren(Box::new(build_expr(next(&mut parts(pair), span)?, base)?)),
         Rule::call => {
             let mut it = parts(pair);

@@ -501,7 +501,16 @@ fn describe(rule: Rule) -> &'static str {
         Rule::kw_by | Rule::by_clause => "`by`",
         Rule::kw_predict | Rule::predict_clause => "`predict`",
         Rule::kw_when => "`when`",
+        Rule::ctx_repeat => "`repeat`",
+        Rule::edge_clauses => "`by`, `predict` or `after`",
+        Rule::ctx_after | Rule::after_clause => "`after`",
+        Rule::ctx_until | Rule::until_clause => "`until`",
+        Rule::ctx_or => "`or`",
+        Rule::ctx_laps => "`laps`",
+        Rule::until_duration => "`duration`",
+        Rule::loop_exit | Rule::lap_count => "an event, `N laps` or `duration`",
         Rule::name | Rule::member | Rule::dotted | Rule::call => "a name",
+        Rule::sampled => "a sampled value (`com.vx@E2`)",
         Rule::key | Rule::world_entry | Rule::learn_entry => "a key",
         Rule::point | Rule::node_name => "an event or a control point",
         Rule::arg_name => "an argument name",
@@ -651,6 +660,12 @@ fn syntax_error(
             // Whatever can begin an expression is already said by "an expression".
             if wanted.contains(&"an expression") {
                 wanted.retain(|w| !matches!(*w, "a name" | "`(`" | "`learn`" | "a value"));
+            }
+            // An edge's optional `after` (and a loop's `until`) are named only when
+            // nothing else would do: after a metric, `;` and `predict` are what people
+            // write next, and the message stays short.
+            if wanted.len() > 1 {
+                wanted.retain(|w| !matches!(*w, "`after`" | "`until`"));
             }
             // "a statement" says it all when the statement could not even begin.
             if wanted.first() == Some(&"a statement") {

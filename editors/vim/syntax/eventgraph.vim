@@ -27,6 +27,9 @@ syn match egControlName contained "\h\w*"
 " Other keywords. `on PORT` and `at EVENT` name what they refer to; `learn` is a
 " match, not a keyword, so that `learn {` (the settings block) can win over it.
 syn keyword egKeyword when by predict in maximize from
+" Loops: words of their own only in an edge (`repeat A -> B after T until E or 3 laps`).
+syn keyword egKeyword repeat after until or laps lap
+syn match egKeyword "\%(\<until\|\<or\)\_s\+\zsduration\>"
 syn keyword egOn on nextgroup=egPortRef skipwhite skipnl
 syn keyword egAt at nextgroup=egEventRef skipwhite skipnl
 syn match egPortRef contained "\h\w*"
@@ -40,7 +43,7 @@ syn keyword egOff off
 syn keyword egBuiltin sqrt abs sin cos tan exp ln min max clamp norm contact
 syn keyword egBuiltin ever always max_ever min_ever if
 syn keyword egConstant pi g
-syn keyword egPrimitive bell
+syn keyword egPrimitive bell servo
 
 " Numbers: 0.1, .5, 5e-3, 1.5E+2.
 syn match egNumber "\%(\w\|\.\)\@<!\%(\d\+\%(\.\d\+\)\=\|\.\d\+\)\%([eE][+-]\=\d\+\)\=\>"

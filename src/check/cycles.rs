@@ -1,0 +1,625 @@
+//! Loops: `repeat` edges, their laps, and what the checker proves of them.
+//!
+//! A loop is written as a `repeat` edge from the last event of a lap back to its first
+//! (the head): `repeat Ap -> Td predict FALL until 20 laps;`. The head keeps its one way
+//! in (its `incoming` edge, the entry) and gains this one way back, the only second
+//! reference a point may have (Constraint 6 per lap). Every event after the head, and
+//! every C-node hanging from those events, belongs to the lap.
+//!
+//! Checked here, for each loop:
+//! - EG151: the edge joins two events, and its to-event is an earlier event of its
+//!   from-event's path (or the same event: a lap of one event);
+//! - EG152: `until` says how the loop ends: an event, `N laps` (a whole number of at
+//!   least 1) or `duration`;
+//! - EG153: no loop lies inside another's lap;
+//! - EG150 (no Zeno loop): the lap's event edges hold a hold-off (`after`) whose lower
+//!   bound is positive in sum, so that laps take a minimum time and the number of laps
+//!   within `duration` is bounded. The dispatcher's one-instant wait between events is
+//!   the sampler's, not the motion's (a chattering contact would lap every few steps),
+//!   so it does not count;
+//! - EG154: a hold-off only on an event edge, and never negative;
+//! - EG210 (a warning): two pulses on one port, hanging from one event of the lap, whose
+//!   active intervals can overlap.
+//!
+//! For each loop the checker reports its [`LoopBound`]: the proven minimum lap time, the
+//! proven maximum number of laps, and the lap time the estimates give before a run (the
+//! cycle time of the lap's timed event graph, thesis C.1's est-metrics as its delays).
+
+use serde::Serialize;
+
+use crate::diag::{Diagnostic, codes};
+use crate::graph::{self, PointId, PointOwner};
+use crate::sim::initial_observation;
+use crate::syntax::ast::{self, Span};
+
+use super::interval::{self, Interval};
+use super::{Checker, NodeRef, fmt_num};
+
+/// A `repeat` edge as lowered, before the loop passes.
+pub(crate) struct LoopInfo {
+    /// Index into the checker's edges.
+    pub edge: usize,
+    pub span: Span,
+    pub until: Option<ast::Until>,
+    /// The head's event, and the resolved exits, once [`Checker::check_loops`] ran.
+    pub head: usize,
+    pub max_laps: Option<u64>,
+    pub exits: Vec<usize>,
+    pub bound: Option<LoopBound>,
+}
+
+/// What is proven of one loop, for `check --format json` and hover.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LoopBound {
+    /// The lap's first event.
+    pub head: String,
+    /// The `repeat` edge, `Ap->Td`.
+    pub edge: String,
+    /// The events of the cycle, head first.
+    pub cycle: Vec<String>,
+    /// The shortest a lap can take [s]: the sum of the cycle's hold-off lower bounds.
+    pub min_lap_time: f64,
+    /// The most laps a run can hold: `until N laps`, and within `duration`,
+    /// 1 + floor(duration / min_lap_time).
+    pub max_laps: u64,
+    /// The lap time the estimates give before any run [s]: the sum of the cycle's
+    /// est-metrics at the initial state and values; `None` where an edge is unpredicted.
+    pub estimated_lap_time: Option<f64>,
+    /// Where the `repeat` edge is written.
+    #[serde(skip)]
+    pub span: Span,
+}
+
+impl LoopBound {
+    /// One line for people: hover and `egc check`'s notes.
+    pub fn describe(&self) -> String {
+        let est = match self.estimated_lap_time {
+            Some(t) => format!("; about {} s a lap by the estimates", fmt_num(t)),
+            None => String::new(),
+        };
+        format!(
+            "loop `{}` ({}): a lap takes at least {} s, so at most {} laps{est}",
+            self.edge,
+            self.cycle.join(" -> "),
+            fmt_num(self.min_lap_time),
+            self.max_laps
+        )
+    }
+}
+
+impl Checker {
+    /// Whether the `repeat` edge `e` may join the graph; if so, it is recorded as a loop
+    /// (its head keeps its entry as `incoming`).
+    pub(super) fn repeat_fits(
+        &mut self,
+        e: &ast::EdgeDecl,
+        repeat: &ast::Repeat,
+        name: &str,
+        is_ee: bool,
+        to: PointId,
+    ) -> bool {
+        if !is_ee {
+            self.push(
+                Diagnostic::error(
+                    codes::NOT_A_LOOP,
+                    format!("the `repeat` edge `{name}` does not join two events"),
+                    e.span,
+                    "a `repeat` edge",
+                )
+                .with_help("a loop goes from the last event of a lap back to its first event; control points follow the events they hang from"),
+            );
+            return false;
+        }
+        if let Some(first) = self.loops.iter().find(|l| self.edges[l.edge].to == to) {
+            let first_span = first.span;
+            self.push(
+                Diagnostic::error(
+                    codes::TWO_INCOMING_EDGES,
+                    format!("`{}` is the to-point of two `repeat` edges", ref_name(&e.to)),
+                    e.span,
+                    "second `repeat` edge into it",
+                )
+                .with_secondary(first_span, "first `repeat` edge into it")
+                .with_help("a lap's first event has one way in and one way back (Constraint 6 per lap); remove one `repeat` edge"),
+            );
+            return false;
+        }
+        self.loops.push(LoopInfo {
+            edge: self.edges.len(),
+            span: e.span,
+            until: repeat.until.clone(),
+            head: 0,
+            max_laps: None,
+            exits: Vec::new(),
+            bound: None,
+        });
+        true
+    }
+
+    /// Whether an `after` clause may stand on the edge `name`.
+    pub(super) fn hold_off_fits(
+        &mut self,
+        span: Span,
+        name: &str,
+        is_ee: bool,
+        lowered: Option<&graph::Expr>,
+    ) -> bool {
+        if !is_ee {
+            self.push(
+                Diagnostic::error(
+                    codes::BAD_HOLD_OFF,
+                    format!("`after` on `{name}`, which is not an edge between two events"),
+                    span,
+                    "a hold-off",
+                )
+                .with_help("`after` keeps an event from being watched for too early; a control point's offset is its `by`"),
+            );
+            return false;
+        }
+        lowered.is_some()
+    }
+
+    /// Whether the event point `ancestor` lies on the chain of event edges that leads to
+    /// the point `p` (or is `p`), over the edges lowered so far.
+    pub(super) fn event_reaches(&self, ancestor: PointId, p: PointId) -> bool {
+        let mut at = p;
+        for _ in 0..=self.points.len() {
+            if at == ancestor {
+                return true;
+            }
+            match self.points[at].incoming {
+                Some(e) if self.edges[e].is_ee => at = self.edges[e].from,
+                _ => return false,
+            }
+        }
+        false
+    }
+
+    /// The loop passes (module docs): EG150-EG154 and EG210, and each loop's bound.
+    pub(super) fn check_loops(&mut self) {
+        self.check_hold_off_signs();
+        if self.loops.is_empty() {
+            return;
+        }
+        let loops = std::mem::take(&mut self.loops);
+        let mut kept = Vec::with_capacity(loops.len());
+        for mut l in loops {
+            let edge = &self.edges[l.edge];
+            let (from, to) = (edge.from, edge.to);
+            let Some(head) = self.event_of(to) else {
+                continue;
+            };
+            l.head = head;
+            if !self.event_reaches(to, from) {
+                let (f, h) = (self.points[from].name.clone(), self.points[to].name.clone());
+                let name = edge.name.clone();
+                self.push(
+                    Diagnostic::error(
+                        codes::NOT_A_LOOP,
+                        format!("`repeat {}` does not lead back to an earlier event", name.replace("->", " -> ")),
+                        l.span,
+                        format!("`{h}` does not come before `{f}`"),
+                    )
+                    .with_help(format!("a `repeat` edge goes from the last event of a lap back to its first: `{h}` must be on the chain of event edges that leads to `{f}`")),
+                );
+                continue;
+            }
+            if self.lower_until(&mut l) {
+                kept.push(l);
+            }
+        }
+        self.check_nesting(&mut kept);
+        for l in &mut kept {
+            l.bound = self.bound(l);
+        }
+        self.check_overlaps(&kept);
+        self.loops = kept;
+    }
+
+    /// Resolve `until`: its events and lap count (EG152, EG101).
+    fn lower_until(&mut self, l: &mut LoopInfo) -> bool {
+        let name = self.edges[l.edge].name.replace("->", " -> ");
+        let Some(until) = l.until.clone() else {
+            self.push(
+                Diagnostic::error(
+                    codes::LOOP_WITHOUT_EXIT,
+                    format!("the loop `repeat {name}` does not say when it ends"),
+                    l.span,
+                    "no `until`",
+                )
+                .with_help("end it with `until EVENT` (no lap begins once the event has occurred), `until N laps`, or `until duration` (laps to the end of the run); several may be joined with `or`"),
+            );
+            return false;
+        };
+        let mut ok = true;
+        for exit in &until.exits {
+            match exit {
+                ast::LoopExit::Duration(_) => {}
+                ast::LoopExit::Laps { count, span } => {
+                    if !(count.is_finite() && *count >= 1.0 && count.fract() == 0.0) {
+                        self.push(
+                            Diagnostic::error(
+                                codes::LOOP_WITHOUT_EXIT,
+                                format!("a loop's lap count must be a whole number of at least 1, not {}", fmt_num(*count)),
+                                *span,
+                                "not a lap count",
+                            )
+                            .with_help("the first lap counts: `until 1 lap` runs the lap once"),
+                        );
+                        ok = false;
+                    } else if count > &(u64::MAX as f64) {
+                        l.max_laps = Some(u64::MAX);
+                    } else {
+                        let n = *count as u64;
+                        l.max_laps = Some(l.max_laps.map_or(n, |m| m.min(n)));
+                    }
+                }
+                ast::LoopExit::Event(ident) => match self.node(ident) {
+                    Some(NodeRef::Event(e)) => l.exits.push(e),
+                    Some(NodeRef::Unknown) => ok = false,
+                    Some(NodeRef::Control(_)) => {
+                        self.push(
+                            Diagnostic::error(
+                                codes::LOOP_WITHOUT_EXIT,
+                                format!("`until` needs an event, and `{}` is a control node", ident.name),
+                                ident.span,
+                                "a control node",
+                            )
+                            .with_help("a loop ends at an event: name one that marks when no lap should begin"),
+                        );
+                        ok = false;
+                    }
+                    None => ok = false, // `node` reported EG101
+                },
+            }
+        }
+        ok
+    }
+
+    /// The events of the lap of the loop whose head is `head`: the head and every event
+    /// its event edges lead to (not along `repeat` edges).
+    fn lap_events(&self, head: usize) -> Vec<usize> {
+        let mut seen = vec![false; self.events.len()];
+        let mut stack = vec![head];
+        seen[head] = true;
+        let mut out = Vec::new();
+        while let Some(ev) = stack.pop() {
+            out.push(ev);
+            for &e in &self.points[self.events[ev].point].outgoing {
+                let edge = &self.edges[e];
+                if edge.is_ee
+                    && !edge.is_back
+                    && let Some(next) = self.event_of(edge.to)
+                    && !seen[next]
+                {
+                    seen[next] = true;
+                    stack.push(next);
+                }
+            }
+        }
+        out
+    }
+
+    /// EG153: a loop whose head lies in another loop's lap.
+    fn check_nesting(&mut self, loops: &mut Vec<LoopInfo>) {
+        let laps: Vec<Vec<usize>> = loops.iter().map(|l| self.lap_events(l.head)).collect();
+        let mut nested = vec![false; loops.len()];
+        for (i, inner) in loops.iter().enumerate() {
+            for (j, outer) in loops.iter().enumerate() {
+                if i != j && !nested[j] && laps[j].contains(&inner.head) {
+                    nested[i] = true;
+                    let (iname, oname) = (
+                        self.edges[inner.edge].name.replace("->", " -> "),
+                        self.edges[outer.edge].name.replace("->", " -> "),
+                    );
+                    self.push(
+                        Diagnostic::error(
+                            codes::NESTED_LOOP,
+                            format!("the loop `repeat {iname}` lies inside the lap of `repeat {oname}`"),
+                            inner.span,
+                            "an inner loop",
+                        )
+                        .with_secondary(outer.span, "the outer loop")
+                        .with_help("loops inside loops are not supported: write the inner lap's events out in the outer lap, or make the loops follow each other"),
+                    );
+                    break;
+                }
+            }
+        }
+        let mut i = 0;
+        loops.retain(|_| {
+            i += 1;
+            !nested[i - 1]
+        });
+    }
+
+    /// The cycle of a loop, as edges head first (the entry chain from the head to the
+    /// back edge's `from`, then the back edge).
+    fn cycle_edges(&self, l: &LoopInfo) -> Vec<usize> {
+        let mut chain = Vec::new();
+        let head = self.events[l.head].point;
+        let mut at = self.edges[l.edge].from;
+        while at != head {
+            let Some(e) = self.points[at].incoming else {
+                break;
+            };
+            chain.push(e);
+            at = self.edges[e].from;
+        }
+        chain.reverse();
+        chain.push(l.edge);
+        chain
+    }
+
+    /// EG150, and the bound of a loop that has a minimum lap time.
+    fn bound(&mut self, l: &LoopInfo) -> Option<LoopBound> {
+        let cycle = self.cycle_edges(l);
+        let bounds = self.param_ranges();
+        let min_lap: f64 = cycle
+            .iter()
+            .filter_map(|&e| self.edges[e].hold_off.as_ref())
+            .map(|h| interval::range(h, &bounds).lo.max(0.0))
+            .sum();
+        let name = self.edges[l.edge].name.clone();
+        let events: Vec<String> = std::iter::once(self.events[l.head].name.clone())
+            .chain(
+                cycle
+                    .iter()
+                    .take(cycle.len() - 1)
+                    .map(|&e| self.points[self.edges[e].to].name.clone()),
+            )
+            .collect();
+        // NaN bounds count as no minimum.
+        if min_lap.is_nan() || min_lap <= 0.0 {
+            let mut d = Diagnostic::error(
+                codes::ZENO_LOOP,
+                format!("the loop `repeat {}` can run a lap in no time", name.replace("->", " -> ")),
+                l.span,
+                "no minimum lap time",
+            )
+            .with_help(format!(
+                "give an event edge of the lap ({}) a hold-off with a positive lower bound, such as `after 0.05`: its to-event is watched for only that long after its reference, so laps cannot follow each other without end",
+                events.join(" -> ")
+            ));
+            for &e in cycle.iter().take(cycle.len() - 1).take(4) {
+                d = d.with_secondary(
+                    self.edges[e].span,
+                    "part of the lap, without a positive hold-off",
+                );
+            }
+            self.push(d);
+            return None;
+        }
+        let duration = self.world.duration;
+        let by_time = (duration / min_lap).floor();
+        let by_time = if by_time >= (u64::MAX - 1) as f64 {
+            u64::MAX
+        } else {
+            by_time as u64 + 1
+        };
+        let max_laps = l.max_laps.map_or(by_time, |n| n.min(by_time));
+        // The cycle time before any run: the est-metrics at the initial state (C.1).
+        let obs = initial_observation(&self.world);
+        let init: Vec<f64> = self.params.iter().map(|p| p.init).collect();
+        let estimated = cycle.iter().try_fold(0.0, |acc, &e| {
+            let edge = &self.edges[e];
+            if edge.m0.is_none() && edge.m.is_none() {
+                return None;
+            }
+            let part = |x: &Option<graph::Expr>| x.as_ref().map_or(0.0, |x| x.eval(&init, &obs));
+            let v = part(&edge.m0) + part(&edge.m);
+            v.is_finite().then_some(acc + v)
+        });
+        Some(LoopBound {
+            head: self.events[l.head].name.clone(),
+            edge: name,
+            cycle: events,
+            min_lap_time: min_lap,
+            max_laps,
+            estimated_lap_time: estimated,
+            span: l.span,
+        })
+    }
+
+    /// EG154: a hold-off whose lower bound is negative.
+    fn check_hold_off_signs(&mut self) {
+        let bounds = self.param_ranges();
+        let mut found = Vec::new();
+        for e in &self.edges {
+            let (Some(h), Some(span)) = (&e.hold_off, e.after_span) else {
+                continue;
+            };
+            let r = interval::range(h, &bounds);
+            if r.lo.is_nan() || r.lo < 0.0 {
+                found.push(
+                    Diagnostic::error(
+                        codes::BAD_HOLD_OFF,
+                        format!("the hold-off of `{}` can be negative", e.name),
+                        span,
+                        format!("can be as low as {}", fmt_num(r.lo)),
+                    )
+                    .with_help("a hold-off is how long the to-event is not watched for: a constant or `learn` value of at least 0"),
+                );
+            }
+        }
+        self.diagnostics.extend(found);
+    }
+
+    /// EG210: pulses on one port, hanging from one event of a lap, that may overlap.
+    fn check_overlaps(&mut self, loops: &[LoopInfo]) {
+        let mut in_lap = vec![false; self.events.len()];
+        for l in loops {
+            for ev in self.lap_events(l.head) {
+                in_lap[ev] = true;
+            }
+        }
+        let bounds = self.param_ranges();
+        // Per C-node: the event it hangs from and its active interval relative to it.
+        let spans: Vec<Option<(usize, Interval)>> = (0..self.controls.len())
+            .map(|c| self.activity(c, &bounds))
+            .collect();
+        let mut found = Vec::new();
+        for a in 0..self.controls.len() {
+            for b in a + 1..self.controls.len() {
+                let (ca, cb) = (&self.controls[a], &self.controls[b]);
+                if ca.port.is_none() || ca.port != cb.port {
+                    continue;
+                }
+                let (Some((ra, ia)), Some((rb, ib))) = (spans[a], spans[b]) else {
+                    continue;
+                };
+                if ra != rb || !in_lap[ra] {
+                    continue;
+                }
+                if self.ordered(a, b) || self.ordered(b, a) {
+                    continue;
+                }
+                if ia.hi > ib.lo + 1e-9 && ib.hi > ia.lo + 1e-9 {
+                    let ev = &self.events[ra].name;
+                    let port = &self.ports[ca.port.unwrap_or(0)].name;
+                    found.push(
+                        Diagnostic::warning(
+                            codes::LAP_OVERLAP,
+                            format!("`{}` and `{}` may overlap on `{port}` within a lap", ca.name, cb.name),
+                            cb.name_span,
+                            format!("active {} s after `{ev}`", span_text(ib)),
+                        )
+                        .with_secondary(ca.name_span, format!("active {} s after `{ev}`", span_text(ia)))
+                        .with_help(format!("their torques add on `{port}`; chain one to the other's end (`{}.end -> {}.start`), or bound their offsets and widths apart", ca.name, cb.name)),
+                    );
+                }
+            }
+        }
+        self.diagnostics.extend(found);
+    }
+
+    /// The event a C-node hangs from and the interval in which it can be active,
+    /// relative to that event: from the earliest its first point can come to the latest
+    /// its last can, over the `learn` bounds. `None` when not bounded.
+    fn activity(&self, c: usize, bounds: &[Interval]) -> Option<(usize, Interval)> {
+        let node = &self.controls[c];
+        let widths: Vec<Interval> = node
+            .widths
+            .iter()
+            .map(|w| w.as_ref().map(|w| interval::range(w, bounds)))
+            .collect::<Option<_>>()?;
+        // The anchored point with its offset from its root event.
+        let (index, root, at) = node.points.iter().enumerate().find_map(|(i, &p)| {
+            let (root, at) = self.offset_from_event(p, bounds)?;
+            Some((i, root, at))
+        })?;
+        let before: Interval = widths[..index]
+            .iter()
+            .fold(Interval::point(0.0), |a, &w| a.plus(w));
+        let after: Interval = widths[index..]
+            .iter()
+            .fold(Interval::point(0.0), |a, &w| a.plus(w));
+        let first = at.minus(before);
+        let last = at.plus(after);
+        Some((root, Interval::new(first.lo, last.hi)))
+    }
+
+    /// A control point's time relative to the event it hangs from, along its incoming
+    /// edges and the anchors of the nodes on the way.
+    fn offset_from_event(&self, p: PointId, bounds: &[Interval]) -> Option<(usize, Interval)> {
+        let mut at = p;
+        let mut total = Interval::point(0.0);
+        for _ in 0..=self.points.len() {
+            if let PointOwner::Event(ev) = self.points[at].owner {
+                return Some((ev, total));
+            }
+            let e = self.points[at].incoming?;
+            let edge = &self.edges[e];
+            let m = edge
+                .m0
+                .as_ref()
+                .map_or(Interval::point(0.0), |x| interval::range(x, bounds));
+            total = total.plus(m);
+            let from = edge.from;
+            if let PointOwner::Control { node, index } = self.points[from].owner {
+                // Through the reference's node: from its anchored point.
+                let (i, q) = self.controls[node]
+                    .points
+                    .iter()
+                    .enumerate()
+                    .find(|(_, q)| self.points[**q].incoming.is_some())?;
+                let widths: Vec<Interval> = self.controls[node]
+                    .widths
+                    .iter()
+                    .map(|w| w.as_ref().map(|w| interval::range(w, bounds)))
+                    .collect::<Option<_>>()?;
+                let (lo, hi) = (i.min(index), i.max(index));
+                let gap = widths[lo..hi]
+                    .iter()
+                    .fold(Interval::point(0.0), |a, &w| a.plus(w));
+                total = if index >= i {
+                    total.plus(gap)
+                } else {
+                    total.minus(gap)
+                };
+                at = *q;
+            } else {
+                at = from;
+            }
+        }
+        None
+    }
+
+    /// Whether node `b` starts after node `a` has ended, by a chain of edges with
+    /// non-negative offsets from `a`'s last point to `b`'s first.
+    fn ordered(&self, a: usize, b: usize) -> bool {
+        let (Some(&a_end), Some(&b_start)) = (
+            self.controls[a].points.last(),
+            self.controls[b].points.first(),
+        ) else {
+            return false;
+        };
+        let bounds = self.param_ranges();
+        let mut at = b_start;
+        let mut lo = 0.0;
+        for _ in 0..=self.points.len() {
+            if at == a_end {
+                return lo >= 0.0;
+            }
+            let Some(e) = self.points[at].incoming else {
+                return false;
+            };
+            let edge = &self.edges[e];
+            lo += edge
+                .m0
+                .as_ref()
+                .map_or(0.0, |x| interval::range(x, &bounds).lo);
+            at = edge.from;
+        }
+        false
+    }
+
+    /// The loops for the compiled graph.
+    pub(super) fn lowered_loops(&self) -> Vec<graph::Loop> {
+        self.loops
+            .iter()
+            .map(|l| graph::Loop {
+                head: l.head,
+                back_edge: l.edge,
+                max_laps: l.max_laps,
+                exits: l.exits.clone(),
+            })
+            .collect()
+    }
+
+    /// Every loop's bound, in source order.
+    pub(super) fn loop_bounds(&self) -> Vec<LoopBound> {
+        self.loops.iter().filter_map(|l| l.bound.clone()).collect()
+    }
+}
+
+fn span_text(i: Interval) -> String {
+    format!("{}..{}", fmt_num(i.lo), fmt_num(i.hi))
+}
+
+fn ref_name(p: &ast::PointRef) -> String {
+    match &p.point {
+        Some(m) => format!("{}.{}", p.node.name, m.name),
+        None => p.node.name.clone(),
+    }
+}
