@@ -336,7 +336,7 @@ fn a_sampled_value_is_the_state_at_the_events_last_occurrence_lap_by_lap() {
     let cpeak = b.cp(c, 1);
     let mut g = b.build();
     g.samples.push(egc::graph::Sample {
-        signal: Signal::Time,
+        recorded: egc::graph::Recorded::Value(Signal::Time),
         event: td,
         index: 0,
     });

@@ -93,11 +93,12 @@ impl Checker {
             objective: self.objective.clone(),
             aggregates: Vec::new(),
             loops: self.lowered_loops(),
+            stop: self.stop.clone(),
             samples: self
                 .samples
                 .iter()
-                .map(|&(signal, event)| crate::graph::Sample {
-                    signal,
+                .map(|&(recorded, event)| crate::graph::Sample {
+                    recorded,
                     event,
                     index: 0,
                 })

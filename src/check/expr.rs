@@ -4,7 +4,7 @@
 use std::collections::HashMap;
 
 use crate::diag::{Diagnostic, codes};
-use crate::graph::{AggKind, BinOp, Expr, Func, ParamSite, State};
+use crate::graph::{AggKind, BinOp, Expr, Func, ParamSite, Recorded, State};
 use crate::sim::Signal;
 use crate::sim::names::Names;
 use crate::syntax::ast::{self, BinaryOp, ExprKind, Span, UnaryOp};
@@ -69,7 +69,7 @@ pub fn is_constant(e: &Expr) -> bool {
         Expr::Bin(_, a, b) => is_constant(a) && is_constant(b),
         Expr::Call(_, args) => args.iter().all(is_constant),
         // A value of the run so far, never a setting.
-        Expr::Aggregate { .. } | Expr::Sampled { .. } => false,
+        Expr::Aggregate { .. } | Expr::Sampled { .. } | Expr::Count { .. } => false,
     }
 }
 
@@ -106,7 +106,7 @@ fn state_name_summary(names: &Names) -> String {
 
 const FUNCTIONS: &[&str] = &[
     "sqrt", "abs", "sin", "cos", "tan", "exp", "ln", "min", "max", "clamp", "norm", "contact",
-    "if", "ever", "always", "max_ever", "min_ever",
+    "if", "ever", "always", "max_ever", "min_ever", "integral", "count",
 ];
 
 /// The running aggregates: name, kind, and the type of the argument (the result has
@@ -116,6 +116,7 @@ const AGGREGATES: &[(&str, AggKind, Ty)] = &[
     ("always", AggKind::Always, Ty::Bool),
     ("max_ever", AggKind::MaxEver, Ty::Real),
     ("min_ever", AggKind::MinEver, Ty::Real),
+    ("integral", AggKind::Integral, Ty::Real),
 ];
 
 /// What `op` lowers to, the type of its operands, and the type of its result.
@@ -208,11 +209,25 @@ pub struct Lowerer<'a> {
     sampling: Option<Sampling<'a>>,
 }
 
+impl Sampling<'_> {
+    /// The slot recording `what` at `event`, made on first use.
+    fn slot(&mut self, what: Recorded, event: usize) -> usize {
+        let key = (what, event);
+        match self.samples.iter().position(|s| *s == key) {
+            Some(i) => i,
+            None => {
+                self.samples.push(key);
+                self.samples.len() - 1
+            }
+        }
+    }
+}
+
 /// What lowering `X@E` needs: the file's nodes, and the sampled values so far, as
-/// (signal, event), a slot each.
+/// (what is recorded, event), a slot each.
 pub(super) struct Sampling<'a> {
     pub nodes: &'a HashMap<String, (super::NodeRef, Span)>,
-    pub samples: &'a mut Vec<(Signal, usize)>,
+    pub samples: &'a mut Vec<(Recorded, usize)>,
 }
 
 impl<'a> Lowerer<'a> {
@@ -236,10 +251,47 @@ impl<'a> Lowerer<'a> {
     pub(super) fn sampling(
         mut self,
         nodes: &'a HashMap<String, (super::NodeRef, Span)>,
-        samples: &'a mut Vec<(Signal, usize)>,
+        samples: &'a mut Vec<(Recorded, usize)>,
     ) -> Self {
         self.sampling = Some(Sampling { nodes, samples });
         self
+    }
+
+    /// `count(E)`: how many times the event E has occurred so far.
+    fn count(&mut self, args: &[ast::Expr], span: Span) -> Option<Expr> {
+        let event = match args {
+            [a] => match &a.kind {
+                ExprKind::Name(p) if p.len() == 1 => Some(&p[0]),
+                _ => None,
+            },
+            _ => None,
+        };
+        let found = event.and_then(|ev| {
+            let sampling = self.sampling.as_ref()?;
+            match sampling.nodes.get(&ev.name) {
+                Some((super::NodeRef::Event(e), _)) => Some(*e),
+                _ => None,
+            }
+        });
+        match (event, found, self.sampling.as_mut()) {
+            (Some(_), Some(e), Some(sampling)) => {
+                let slot = sampling.slot(Recorded::Count, e);
+                Some(Expr::Count { slot, index: 0 })
+            }
+            _ => {
+                let what = event.map_or("its argument".to_string(), |e| format!("`{}`", e.name));
+                self.diagnostics.push(
+                    Diagnostic::error(
+                        codes::BAD_SAMPLE,
+                        format!("`count` takes one event, and {what} is not one"),
+                        span,
+                        "not an event",
+                    )
+                    .with_help("`count(E)` is how many times the event E has occurred so far, such as `count(To)` for the take-offs"),
+                );
+                None
+            }
+        }
     }
 
     /// `X@E`: a slot of the samples, for a state name and an event.
@@ -272,14 +324,7 @@ impl<'a> Lowerer<'a> {
         };
         match sampling.nodes.get(&event.name) {
             Some((super::NodeRef::Event(ev), _)) => {
-                let key = (signal, *ev);
-                let slot = match sampling.samples.iter().position(|s| *s == key) {
-                    Some(i) => i,
-                    None => {
-                        sampling.samples.push(key);
-                        sampling.samples.len() - 1
-                    }
-                };
+                let slot = sampling.slot(Recorded::Value(signal), *ev);
                 Some(Expr::Sampled {
                     signal,
                     slot,
@@ -529,6 +574,9 @@ impl<'a> Lowerer<'a> {
         rule: &LearnRule,
     ) -> Option<(Expr, Ty)> {
         let name = f.name.as_str();
+        if name == "count" {
+            return self.count(args, span).map(|x| (x, Ty::Real));
+        }
         if name == "contact" {
             return match args {
                 [] => Some((Expr::Contact(None), Ty::Bool)),

@@ -220,9 +220,12 @@ pub fn range_with(e: &Expr, params: &[Interval], state: &dyn Fn(Signal) -> Inter
         Expr::Aggregate { kind, arg, .. } => match kind {
             AggKind::Ever | AggKind::Always => Interval::BOOL,
             AggKind::MaxEver | AggKind::MinEver => r(arg),
+            // Over a run of unknown length.
+            AggKind::Integral => Interval::ALL,
         },
         // A value the signal had at some instant lies in its range.
         Expr::Sampled { signal, .. } => state(*signal),
+        Expr::Count { .. } => Interval::non_negative(),
     }
 }
 
@@ -240,7 +243,8 @@ fn never_nan(e: &Expr, params: &[Interval], state: &dyn Fn(Signal) -> Interval) 
         | Expr::Signal(_)
         | Expr::Contact(_)
         | Expr::Not(_)
-        | Expr::Sampled { .. } => true,
+        | Expr::Sampled { .. }
+        | Expr::Count { .. } => true,
         Expr::Neg(a) => never_nan(a, params, state),
         Expr::Bin(op, a, b) => match op {
             BinOp::Add | BinOp::Sub | BinOp::Mul => finite(a) && finite(b),
@@ -258,6 +262,7 @@ fn never_nan(e: &Expr, params: &[Interval], state: &dyn Fn(Signal) -> Interval) 
         Expr::Aggregate { kind, arg, .. } => match kind {
             AggKind::Ever | AggKind::Always => true,
             AggKind::MaxEver | AggKind::MinEver => never_nan(arg, params, state),
+            AggKind::Integral => false,
         },
     }
 }

@@ -49,6 +49,7 @@ impl Checker {
                 }
                 Item::Control(c) => self.lower_control(c),
                 Item::Edge(e) => self.lower_edge(e),
+                Item::Stop(s) => self.lower_stop(s),
                 Item::Maximize(m) => {
                     if let Some(first) = maximize {
                         self.push(
@@ -111,7 +112,11 @@ impl Checker {
                         &LearnRule::Forbidden("the objective"),
                         "the objective",
                     ) {
-                        self.objective = Some(Objective { expr: x, at });
+                        self.objective = Some(Objective {
+                            expr: x,
+                            at,
+                            at_stop: m.at_stop.is_some(),
+                        });
                     }
                 }
                 _ => {}
@@ -301,6 +306,37 @@ impl Checker {
                 }
             }
         }
+    }
+
+    /// `stop when COND;`: one per file, a condition on the state (EG156).
+    fn lower_stop(&mut self, s: &ast::StopDecl) {
+        if let Some(first) = self.stop_span {
+            self.push(
+                Diagnostic::error(
+                    codes::DUPLICATE_STOP,
+                    "more than one `stop` rule",
+                    s.span,
+                    "second rule",
+                )
+                .with_secondary(first, "first rule")
+                .with_help("a run stops at the first instant one condition holds: join the conditions with `||`"),
+            );
+            return;
+        }
+        self.stop_span = Some(s.span);
+        let mut lw = Lowerer::new(
+            &mut self.diagnostics,
+            &mut self.params,
+            self.world.gravity,
+            &self.names,
+        )
+        .sampling(&self.nodes, &mut self.samples);
+        self.stop = lw.expect(
+            &s.condition,
+            Ty::Bool,
+            &LearnRule::Forbidden("a `stop` rule"),
+            "a `stop` rule",
+        );
     }
 
     pub(super) fn lower_edge(&mut self, e: &ast::EdgeDecl) {

@@ -359,7 +359,10 @@ struct Checker {
     /// The `repeat` edges, as lowered ([`cycles`]).
     loops: Vec<cycles::LoopInfo>,
     /// The sampled values `X@E` the expressions read: (signal, event), by slot.
-    samples: Vec<(crate::sim::Signal, usize)>,
+    samples: Vec<(graph::Recorded, usize)>,
+    /// `stop when COND;`, lowered, and where the first one is written.
+    stop: Option<Expr>,
+    stop_span: Option<Span>,
 }
 
 impl Checker {

@@ -91,7 +91,8 @@ codes! {
     LOOP_WITHOUT_EXIT = "EG152", "a loop does not say when it ends";
     NESTED_LOOP = "EG153", "a loop inside another loop's lap";
     BAD_HOLD_OFF = "EG154", "an `after` hold-off on an edge that is not an event edge, or one that can be negative";
-    BAD_SAMPLE = "EG155", "a sampled value `X@E` names no event or no state name";
+    BAD_SAMPLE = "EG155", "a sampled value `X@E` or a `count(E)` names no event or no state name";
+    DUPLICATE_STOP = "EG156", "more than one `stop` rule";
 
     UNUSED_PORT = "EG200", "a port is not written by any control node";
     NEVER_ACTIVE = "EG201", "a control node cannot become active before the time limit";

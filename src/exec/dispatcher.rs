@@ -8,7 +8,7 @@
 
 use crate::diag::codes;
 use crate::graph::{
-    ControlId, EdgeId, EventGraph, EventId, EventKind, Expr, PointId, PointOwner, State,
+    ControlId, EdgeId, EventGraph, EventId, EventKind, Expr, PointId, PointOwner, Recorded, State,
     WithAggregates,
 };
 
@@ -96,6 +96,9 @@ pub struct Dispatcher<'g> {
     /// Per aggregate slot (`graph.aggregates`): its value over the run so far, folded
     /// at every instant before anything else of the instant is evaluated.
     aggregate_values: Vec<f64>,
+    /// Per aggregate slot: its argument at the last instant, and that instant's time.
+    aggregate_last: Vec<f64>,
+    aggregate_time: f64,
 
     // The three sets.
     /// Waiting control points, and monitored events (the events' part of the waiting set).
@@ -157,7 +160,10 @@ impl<'g> Dispatcher<'g> {
             if full_params.len() <= s.index {
                 full_params.resize(s.index + 1, 0.0);
             }
-            full_params[s.index] = state.signal(s.signal);
+            full_params[s.index] = match s.recorded {
+                Recorded::Value(signal) => state.signal(signal),
+                Recorded::Count => 0.0,
+            };
         }
         let diagnostics = Vec::from_iter(wrong_length);
 
@@ -199,6 +205,8 @@ impl<'g> Dispatcher<'g> {
             open_mark: vec![false; n_controls],
             opened_list: Vec::new(),
             aggregate_values: vec![0.0; graph.aggregates.len()],
+            aggregate_last: vec![f64::NAN; graph.aggregates.len()],
+            aggregate_time: 0.0,
             waiting_points: IndexSet::new(n_points),
             monitored_events: IndexSet::new(n_points),
             active_nodes: IndexSet::new(n_controls),
@@ -347,6 +355,13 @@ impl<'g> Dispatcher<'g> {
     /// the graph's order, so an aggregate nested in another's argument is up to date
     /// when the outer one reads it. Nothing at all for a graph without aggregates.
     fn update_aggregates<S: State + ?Sized>(&mut self, state: &S, first: bool) {
+        // An integral holds the last instant's argument over the time since then.
+        let held = if first {
+            0.0
+        } else {
+            self.now - self.aggregate_time
+        };
+        self.aggregate_time = self.now;
         for (i, a) in self.graph.aggregates.iter().enumerate() {
             let v = a.arg.eval(
                 &self.params,
@@ -356,7 +371,13 @@ impl<'g> Dispatcher<'g> {
                 },
             );
             let acc = &mut self.aggregate_values[i];
-            *acc = if first { v } else { a.kind.fold(*acc, v) };
+            let prev = &mut self.aggregate_last[i];
+            *acc = if first {
+                a.kind.initial(v)
+            } else {
+                a.kind.fold_over(*acc, v, *prev, held)
+            };
+            *prev = v;
         }
     }
 
@@ -553,7 +574,10 @@ impl<'g> Dispatcher<'g> {
             // `X@E`: what the state is now, before anything of E reads it.
             for s in &g.samples {
                 if s.event == e {
-                    self.params[s.index] = state.signal(s.signal);
+                    self.params[s.index] = match s.recorded {
+                        Recorded::Value(signal) => state.signal(signal),
+                        Recorded::Count => self.params[s.index] + 1.0,
+                    };
                 }
             }
             self.occurred_events.push((e, now));

@@ -26,6 +26,8 @@ pub enum StopReason {
     GraphOver,
     /// The objective's event occurred and the options asked to stop there.
     Objective,
+    /// The file's `stop when` rule held.
+    StopRule,
     /// The simulation diverged.
     Diverged(SimError),
 }
@@ -118,8 +120,10 @@ pub fn run_episode(
         // The objective is read from the state at its event's occurrence, with the
         // aggregates as the dispatcher folded them at this instant.
         let occurred = dispatcher.occurred_events();
-        // Without `at`, the objective is read when the end node occurs.
+        // Without `at`, the objective is read when the end node occurs; `at stop`
+        // reads it after the loop.
         if let Some(obj) = objective
+            && !obj.at_stop
             && episode.objective.is_none()
             && occurred[seen_events..]
                 .iter()
@@ -135,6 +139,13 @@ pub fn run_episode(
             }
         }
         seen_events = occurred.len();
+        // `stop when COND;`: the run ends at this instant (its state is the last).
+        if let Some(rule) = &graph.stop
+            && dispatcher.evaluate(rule, obs) != 0.0
+        {
+            episode.stop = StopReason::StopRule;
+            break;
+        }
         if dispatcher.end_reached() && dispatcher.is_over() {
             episode.stop = StopReason::GraphOver;
             break;
@@ -158,6 +169,8 @@ pub fn run_episode(
         episode.objective = Some(dispatcher.evaluate(&obj.expr, sim.observation()));
         episode.objective_time = sim.time();
         objective_check(&mut episode);
+        // `maximize at stop:` is read where it is meant to be: not a missed event.
+        episode.objective_event_occurred = obj.at_stop;
     }
     episode.events = dispatcher.occurred_events().to_vec();
     episode.points = dispatcher.occurred_points().to_vec();

@@ -223,7 +223,7 @@ fn max_param(g: &EventGraph) -> usize {
             }
             Expr::Call(_, args) => args.iter().for_each(|a| walk(a, max)),
             Expr::Aggregate { arg, .. } => walk(arg, max),
-            Expr::Sampled { index, .. } => *max = (*max).max(index + 1),
+            Expr::Sampled { index, .. } | Expr::Count { index, .. } => *max = (*max).max(index + 1),
         }
     }
     let mut max = 0;
@@ -246,6 +246,9 @@ fn max_param(g: &EventGraph) -> usize {
     // The objective may not hold `learn`, but the dispatcher evaluates it too.
     if let Some(o) = &g.objective {
         walk(&o.expr, &mut max);
+    }
+    if let Some(s) = &g.stop {
+        walk(s, &mut max);
     }
     max
 }

@@ -40,6 +40,7 @@ impl GraphBuilder {
                 aggregates: Vec::new(),
                 loops: Vec::new(),
                 samples: Vec::new(),
+                stop: None,
             },
         };
         b.add_event("Es", EventKind::Start, None);

@@ -470,6 +470,14 @@ impl<'a> Printer<'a> {
             Item::Edge(e) => self.edge(e),
             Item::Maximize(m) => self.maximize(m, item),
             Item::Learn(l) => self.learn(l),
+            Item::Stop(s) => {
+                self.token(s.span.start, "stop");
+                self.space();
+                self.sym(s.span.start + "stop".len(), s.condition.span.start, "when");
+                self.space();
+                self.expr(&s.condition);
+                self.semi();
+            }
         }
     }
 
@@ -822,6 +830,13 @@ impl<'a> Printer<'a> {
             self.space();
             self.ident(at);
             after = at.span.end;
+        }
+        if let Some(stop) = m.at_stop {
+            self.space();
+            self.sym(after, stop.start, "at");
+            self.space();
+            self.token(stop.start, "stop");
+            after = stop.end;
         }
         let colon = self.find(after, m.expr.span.start, ":");
         self.token(colon, ":");

@@ -91,6 +91,9 @@ pub enum AggKind {
     MaxEver,
     /// `min_ever(x)`: the smallest value of `x` so far.
     MinEver,
+    /// `integral(x)`: the integral of `x` over the run so far [unit of x times s], by
+    /// the rectangle rule over the instants (each value held over the step after it).
+    Integral,
 }
 
 impl AggKind {
@@ -101,6 +104,17 @@ impl AggKind {
             AggKind::Always => "always",
             AggKind::MaxEver => "max_ever",
             AggKind::MinEver => "min_ever",
+            AggKind::Integral => "integral",
+        }
+    }
+
+    /// The value at the first instant, where the argument is `v`: an integral starts
+    /// at 0, every other kind at its argument.
+    #[inline]
+    pub fn initial(self, v: f64) -> f64 {
+        match self {
+            AggKind::Integral => 0.0,
+            _ => v,
         }
     }
 
@@ -109,9 +123,30 @@ impl AggKind {
     /// twice, like t = 0 at the start of a run and at its first step, counts once.
     /// `max_ever`/`min_ever` skip a NaN, as `max`/`min` do: one bad instant does not
     /// poison the rest of the run.
+    ///
+    /// `held` is how long the previous instant's value was held (the step, 0 when the
+    /// same instant is seen again): only the integral reads it, and adds the previous
+    /// value `prev` times it (rectangle rule), so that an instant seen twice adds 0.
+    #[inline]
+    pub fn fold_over(self, acc: f64, v: f64, prev: f64, held: f64) -> f64 {
+        match self {
+            AggKind::Integral => {
+                if prev.is_nan() {
+                    acc
+                } else {
+                    acc + prev * held
+                }
+            }
+            _ => self.fold(acc, v),
+        }
+    }
+
+    /// [`AggKind::fold_over`] for the kinds that keep no time (every kind but the
+    /// integral, which this leaves unchanged).
     #[inline]
     pub fn fold(self, acc: f64, v: f64) -> f64 {
         match self {
+            AggKind::Integral => acc,
             AggKind::Ever => truth(acc != 0.0 || v != 0.0),
             AggKind::Always => truth(acc != 0.0 && v != 0.0),
             AggKind::MaxEver => acc.max(v),
@@ -147,6 +182,12 @@ pub enum Expr {
     /// [`EventGraph::number_samples`]: crate::graph::EventGraph::number_samples
     Sampled {
         signal: Signal,
+        slot: usize,
+        index: usize,
+    },
+    /// `count(E)`: how many times event E has occurred so far, kept as `Sampled` is
+    /// (0 where the vector does not hold it).
+    Count {
         slot: usize,
         index: usize,
     },
@@ -246,6 +287,7 @@ impl Expr {
                 Some(v) => *v,
                 None => state.signal(*signal),
             },
+            Expr::Count { index, .. } => params.get(*index).copied().unwrap_or(0.0),
         }
     }
 
@@ -263,7 +305,7 @@ impl Expr {
             Expr::Bin(_, a, b) => a.is_state_free() && b.is_state_free(),
             Expr::Call(_, args) => args.iter().all(Expr::is_state_free),
             // Even of a constant: its value is the run's history, not known at the start.
-            Expr::Aggregate { .. } | Expr::Sampled { .. } => false,
+            Expr::Aggregate { .. } | Expr::Sampled { .. } | Expr::Count { .. } => false,
         }
     }
 
@@ -271,7 +313,7 @@ impl Expr {
     pub fn visit_samples_mut(&mut self, f: &mut impl FnMut(&mut Expr)) {
         match self {
             Expr::Const(_) | Expr::Param(_) | Expr::Signal(_) | Expr::Contact(_) => {}
-            Expr::Sampled { .. } => f(self),
+            Expr::Sampled { .. } | Expr::Count { .. } => f(self),
             Expr::Neg(a) | Expr::Not(a) => a.visit_samples_mut(f),
             Expr::Bin(_, a, b) => {
                 a.visit_samples_mut(f);
@@ -290,7 +332,8 @@ impl Expr {
             | Expr::Param(_)
             | Expr::Signal(_)
             | Expr::Contact(_)
-            | Expr::Sampled { .. } => {}
+            | Expr::Sampled { .. }
+            | Expr::Count { .. } => {}
             Expr::Neg(a) | Expr::Not(a) => a.visit_aggregates_mut(f),
             Expr::Bin(_, a, b) => {
                 a.visit_aggregates_mut(f);

@@ -260,6 +260,9 @@ pub struct Objective {
     /// Evaluated at this event's occurrence (`None`: the end node's), or at the end of
     /// the run if it never occurs.
     pub at: Option<EventId>,
+    /// `maximize at stop:`: evaluated when the run ends, however it ends (`at` is then
+    /// `None` and not read).
+    pub at_stop: bool,
 }
 
 /// A running aggregate of the graph: slot `i` of [`EventGraph::aggregates`].
@@ -289,14 +292,24 @@ pub struct EventGraph {
     pub aggregates: Vec<Aggregate>,
     /// The loops (`repeat` edges); empty for a one-shot graph.
     pub loops: Vec<Loop>,
-    /// The sampled values (`X@E`) the expressions read, by slot.
+    /// The values recorded at events (`X@E`, `count(E)`) the expressions read, by slot.
     pub samples: Vec<Sample>,
+    /// `stop when COND;`: the run ends at the first instant COND holds.
+    pub stop: Option<Expr>,
 }
 
-/// One sampled value `X@E`: what the executor records when E occurs.
+/// What the executor records when an event occurs: a sampled value `X@E`, or the
+/// number of times it has occurred, `count(E)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Recorded {
+    Value(Signal),
+    Count,
+}
+
+/// One recorded value of an event.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sample {
-    pub signal: Signal,
+    pub recorded: Recorded,
     pub event: EventId,
     /// Where the executor keeps it in the parameter vector (after the `learn` ones).
     pub index: usize,
@@ -366,6 +379,9 @@ impl EventGraph {
         if let Some(o) = &mut self.objective {
             o.expr.visit_aggregates_mut(&mut number);
         }
+        if let Some(s) = &mut self.stop {
+            s.visit_aggregates_mut(&mut number);
+        }
         self.aggregates = list;
     }
 
@@ -374,7 +390,7 @@ impl EventGraph {
     pub fn number_samples(&mut self) {
         let base = self.params.len();
         let mut visit = |x: &mut Expr| {
-            if let Expr::Sampled { slot, index, .. } = x {
+            if let Expr::Sampled { slot, index, .. } | Expr::Count { slot, index } = x {
                 *index = base + *slot;
             }
         };
@@ -408,6 +424,9 @@ impl EventGraph {
         }
         for a in &mut self.aggregates {
             a.arg.visit_samples_mut(&mut visit);
+        }
+        if let Some(s) = &mut self.stop {
+            s.visit_samples_mut(&mut visit);
         }
         for (i, s) in self.samples.iter_mut().enumerate() {
             s.index = base + i;

@@ -307,6 +307,7 @@ impl Document {
                     }
                     expr_occurrences(&m.expr, None, &mut occ);
                 }
+                Item::Stop(s) => expr_occurrences(&s.condition, None, &mut occ),
                 Item::Learn(_) => {}
             }
         }

@@ -15,11 +15,12 @@ use crate::sim::names;
 pub const KEYWORDS: &[&str] = &[
     "world", "port", "start", "event", "end", "control", "when", "on", "by", "predict", "maximize",
     "at", "learn", "in", "off", "true", "false", "bell", "servo", "repeat", "after", "until",
+    "stop",
 ];
 
 const FUNCTIONS: &[&str] = &[
     "sqrt", "abs", "sin", "cos", "tan", "exp", "ln", "min", "max", "clamp", "norm", "contact",
-    "ever", "always", "max_ever", "min_ever", "if",
+    "ever", "always", "max_ever", "min_ever", "if", "integral", "count",
 ];
 
 fn is_word(c: char) -> bool {

@@ -186,6 +186,10 @@ pub fn function_meaning(f: &str) -> Option<&'static str> {
             "`min_ever(x)`: the smallest value x had in the run so far (from t = 0 to now)"
         }
         "if" => "`if(c, a, b)`: the number a where the condition c holds, else b",
+        "integral" => {
+            "`integral(x)`: the integral of x over the run so far (from t = 0 to now), [unit of x] s"
+        }
+        "count" => "`count(E)`: how many times the event E has occurred so far",
         _ => return None,
     })
 }

@@ -52,6 +52,12 @@ pub fn outline(doc: &Document) -> Vec<DocumentSymbol> {
                 SymbolKind::NAMESPACE,
                 Span::new(l.span.start, l.span.start),
             ),
+            Item::Stop(s) => (
+                "stop".to_string(),
+                "when the run ends",
+                SymbolKind::PROPERTY,
+                Span::new(s.span.start, s.span.start),
+            ),
             Item::Edge(_) => continue,
         };
         let label = match item {

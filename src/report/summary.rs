@@ -50,6 +50,7 @@ pub fn stop_text(stop: &StopReason) -> String {
         StopReason::TimeLimit => "time limit".into(),
         StopReason::GraphOver => "graph over".into(),
         StopReason::Objective => "objective event".into(),
+        StopReason::StopRule => "stop rule".into(),
         StopReason::Diverged(e) => format!("diverged: {e}"),
     }
 }

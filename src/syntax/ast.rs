@@ -50,6 +50,7 @@ pub enum Item {
     Edge(EdgeDecl),
     Maximize(MaximizeDecl),
     Learn(LearnBlock),
+    Stop(StopDecl),
 }
 
 impl Item {
@@ -63,6 +64,7 @@ impl Item {
             Item::Control(x) => x.span,
             Item::Edge(x) => x.span,
             Item::Maximize(x) => x.span,
+            Item::Stop(x) => x.span,
             Item::Learn(x) => x.span,
         }
     }
@@ -301,7 +303,16 @@ impl LoopExit {
 #[derive(Clone, Debug, PartialEq)]
 pub struct MaximizeDecl {
     pub at: Option<Ident>,
+    /// `maximize at stop:`: read when the run ends (where the word `stop` is).
+    pub at_stop: Option<Span>,
     pub expr: Expr,
+    pub span: Span,
+}
+
+/// `stop when COND;`
+#[derive(Clone, Debug, PartialEq)]
+pub struct StopDecl {
+    pub condition: Expr,
     pub span: Span,
 }
 

@@ -9,8 +9,8 @@ use pest::pratt_parser::{Assoc, Op, PrattParser};
 use super::ast::{
     Arg, BinaryOp, ControlDecl, EdgeDecl, EventDecl, Expr, ExprKind, Ident, Item, JointEntry,
     LearnBlock, LearnEntry, LinkEntry, LoopExit, MaximizeDecl, PointRef, PortDecl, Property,
-    PropertyValue, Repeat, RobotBody, RobotDecl, RobotEntry, Span, StartDecl, StrLit, SyntaxError,
-    SyntaxErrorKind, UnaryOp, Until, Vector, WorldBlock, WorldEntry, WorldValue,
+    PropertyValue, Repeat, RobotBody, RobotDecl, RobotEntry, Span, StartDecl, StopDecl, StrLit,
+    SyntaxError, SyntaxErrorKind, UnaryOp, Until, Vector, WorldBlock, WorldEntry, WorldValue,
 };
 use super::parser::{Rule, internal};
 
@@ -68,6 +68,7 @@ fn parts<'i>(pair: Pair<'i, Rule>) -> impl Iterator<Item = Pair<'i, Rule>> {
                 | Rule::ctx_link
                 | Rule::ctx_joint
                 | Rule::ctx_until
+                | Rule::ctx_stop
                 | Rule::ctx_or
                 | Rule::ctx_laps
                 | Rule::ctx_after
@@ -234,17 +235,22 @@ pub(super) fn build_item(pair: Pair<'_, Rule>, base: usize) -> Built<Item> {
         }
         Rule::maximize_decl => {
             let first = next(&mut it, span)?;
-            let (at, expr) = if first.as_rule() == Rule::name {
-                (Some(ident(&first, base)), next(&mut it, span)?)
-            } else {
-                (None, first)
+            let (at, at_stop, expr) = match first.as_rule() {
+                Rule::name => (Some(ident(&first, base)), None, next(&mut it, span)?),
+                Rule::at_stop => (None, Some(span_of(&first, base)), next(&mut it, span)?),
+                _ => (None, None, first),
             };
             Item::Maximize(MaximizeDecl {
                 at,
+                at_stop,
                 expr: build_expr(expr, base)?,
                 span,
             })
         }
+        Rule::stop_decl => Item::Stop(StopDecl {
+            condition: build_expr(next(&mut it, span)?, base)?,
+            span,
+        }),
         Rule::learn_block => {
             let entries = it
                 .map(|e| build_learn_entry(e, base))

@@ -502,6 +502,7 @@ fn describe(rule: Rule) -> &'static str {
         Rule::kw_predict | Rule::predict_clause => "`predict`",
         Rule::kw_when => "`when`",
         Rule::ctx_repeat => "`repeat`",
+        Rule::ctx_stop | Rule::at_stop => "`stop`",
         Rule::edge_clauses => "`by`, `predict` or `after`",
         Rule::ctx_after | Rule::after_clause => "`after`",
         Rule::ctx_until | Rule::until_clause => "`until`",
@@ -554,6 +555,7 @@ fn describe(rule: Rule) -> &'static str {
         | Rule::control_decl
         | Rule::edge_decl
         | Rule::maximize_decl
+        | Rule::stop_decl
         | Rule::learn_block
         | Rule::world_head_here
         | Rule::learn_head_here

@@ -29,6 +29,8 @@ syn match egControlName contained "\h\w*"
 syn keyword egKeyword when by predict in maximize from
 " Loops: words of their own only in an edge (`repeat A -> B after T until E or 3 laps`).
 syn keyword egKeyword repeat after until or laps lap
+" `stop when COND;` and `maximize at stop:`.
+syn match egKeyword "\<stop\ze\_s*\%(when\>\|:\)"
 syn match egKeyword "\%(\<until\|\<or\)\_s\+\zsduration\>"
 syn keyword egOn on nextgroup=egPortRef skipwhite skipnl
 syn keyword egAt at nextgroup=egEventRef skipwhite skipnl
