@@ -86,6 +86,7 @@ fn landing_event_and_objective_in_free_fall() {
     g.objective = Some(egc::graph::Objective {
         expr: Expr::Signal(Signal::Time),
         at: Some(ee),
+        at_stop: false,
     });
     let p = program(g);
     let ep = run_episode(
@@ -136,6 +137,7 @@ fn objective_without_event_is_read_when_the_end_node_occurs() {
     g.objective = Some(egc::graph::Objective {
         expr: Expr::Signal(Signal::Time),
         at: None,
+        at_stop: false,
     });
     let p = program(g);
     let ep = run_episode(

@@ -497,6 +497,7 @@ fn item_spans_slice_to_their_statements() {
             Item::Control(_) => assert_eq!(first, "control"),
             Item::Maximize(_) => assert_eq!(first, "maximize"),
             Item::Learn(_) => assert_eq!(first, "learn"),
+            Item::Stop(_) => assert_eq!(first, "stop"),
             Item::Edge(e) => {
                 assert_eq!(first, text(HOP, e.from.span));
                 assert!(t.contains(text(HOP, e.to.span)));
