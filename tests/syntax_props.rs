@@ -84,9 +84,11 @@ fn check_file(src: &str, f: &File) {
                 check_span(src, e.to.span, "to");
                 e.by.iter()
                     .chain(e.predict.iter())
+                    .chain(e.after.as_deref())
                     .for_each(|x| check_expr(src, x));
             }
             Item::Maximize(m) => check_expr(src, &m.expr),
+            Item::Stop(s) => check_expr(src, &s.condition),
             Item::Learn(l) => l.entries.iter().for_each(|e| check_expr(src, &e.value)),
             Item::Robot(r) => {
                 if let egc::syntax::ast::RobotBody::Block(entries) = &r.body {
