@@ -32,6 +32,10 @@ pub struct SimJson {
     warnings: Vec<RuntimeJson>,
     /// Flights, apexes, contacts, joint excursions.
     motion: Motion,
+    /// For a graph with loops: every flight judged as a hop, and the longest run of
+    /// clean hops landed on the foot alone.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    hops: Option<crate::sim::motion::Hops>,
     /// Every state name's value at the end of the run.
     final_state: std::collections::BTreeMap<String, f64>,
 }
@@ -69,7 +73,9 @@ pub fn to_json(program: &Program, episode: &Episode, motion: Motion) -> SimJson 
         .filter_map(|n| Some((n.clone(), last.get(names.resolve(&n)?))))
         .collect();
     let g = &program.graph;
+    let hops = (!g.loops.is_empty()).then(|| motion.hops());
     SimJson {
+        hops,
         events: episode
             .events
             .iter()
@@ -265,6 +271,29 @@ fn motion_text(out: &mut String, m: &Motion, program: &Program) {
     }
     if !hops {
         return;
+    }
+    if !program.graph.loops.is_empty() {
+        // A motion that lasts: every flight as a hop, and the longest clean run.
+        let h = m.hops();
+        let marks: Vec<String> = h
+            .verdicts
+            .iter()
+            .map(|v| match (v.clean, v.foot_alone) {
+                (true, true) => "clean".to_string(),
+                (true, false) => "clean, not on the foot alone".to_string(),
+                (false, true) => "not clean".to_string(),
+                (false, false) => "not clean, not on the foot alone".to_string(),
+            })
+            .collect();
+        for (i, mark) in marks.iter().enumerate() {
+            writeln!(out, "  hop {}: {mark}", i + 1).unwrap();
+        }
+        let _ = writeln!(
+            out,
+            "clean hops in a row, each landed on the foot alone: {} (of {})",
+            h.in_a_row,
+            crate::diag::count(h.verdicts.len(), "flight")
+        );
     }
     let _ = match (m.clean_hop, m.shortfall()) {
         (Some(i), _) => writeln!(

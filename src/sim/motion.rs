@@ -82,6 +82,32 @@ pub struct Motion {
     root: String,
 }
 
+/// Whether a flight meets [`clean`]'s criteria of its own (the joints are judged over
+/// the run).
+fn clean_flight(f: &Flight, extent_needed: f64) -> bool {
+    f.duration >= clean::FLIGHT
+        && f.apex.rise >= clean::RISE
+        && f.apex.r33 >= clean::UPRIGHT
+        && f.apex.extent >= extent_needed
+}
+
+/// One flight as a hop of a lasting motion ([`Motion::hops`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Hop {
+    /// [`clean`]'s criteria, the joints judged over the whole run.
+    pub clean: bool,
+    /// No link but the foot touched from the landing before the flight to its take-off.
+    pub foot_alone: bool,
+}
+
+/// Every flight as a hop, and the longest run of consecutive hops that are clean and
+/// land on the foot alone.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Hops {
+    pub verdicts: Vec<Hop>,
+    pub in_a_row: usize,
+}
+
 /// z of the root's top end minus z of the last link's tip: each link's cylinder axis is
 /// its frame's z, centred on its centre of mass, with the top end at +l/2 (the hopper's
 /// links hang along -z in the reference posture). A link without a cylinder is a point.
@@ -195,13 +221,9 @@ impl Motion {
         }
         let joints_fine = excursions.iter().all(|e| e.past <= clean::PAST_RANGE);
         let extent_needed = clean::EXTENT_SHARE * straight_extent(world);
-        let clean_hop = flights.iter().position(|f| {
-            joints_fine
-                && f.duration >= clean::FLIGHT
-                && f.apex.rise >= clean::RISE
-                && f.apex.r33 >= clean::UPRIGHT
-                && f.apex.extent >= extent_needed
-        });
+        let clean_hop = flights
+            .iter()
+            .position(|f| joints_fine && clean_flight(f, extent_needed));
         Motion {
             flights,
             contacts,
@@ -210,6 +232,50 @@ impl Motion {
             extent_needed,
             root: robot.links[0].name.clone(),
         }
+    }
+
+    /// Every flight judged as a hop of a motion that lasts: [`clean`]'s criteria, and a
+    /// landing on the last link (the foot) alone, no other link touching from the
+    /// touch-down before the flight (or the first landing) to its take-off.
+    pub fn hops(&self) -> Hops {
+        let joints_fine = self.excursions.iter().all(|e| e.past <= clean::PAST_RANGE);
+        let foot = self.contacts.len().saturating_sub(1);
+        let first_landing = self
+            .contacts
+            .iter()
+            .filter_map(|c| c.intervals.first().map(|i| i.0))
+            .fold(f64::INFINITY, f64::min);
+        let mut verdicts = Vec::with_capacity(self.flights.len());
+        let mut stance_from = first_landing;
+        for f in &self.flights {
+            let (from, to) = (stance_from, f.take_off);
+            let others_touch = self
+                .contacts
+                .iter()
+                .enumerate()
+                .filter(|&(k, _)| k != foot)
+                .any(|(_, c)| {
+                    c.intervals
+                        .iter()
+                        .any(|&(a, b)| a < to && b.is_none_or(|b| b > from))
+                });
+            verdicts.push(Hop {
+                clean: joints_fine && clean_flight(f, self.extent_needed),
+                foot_alone: !others_touch,
+            });
+            stance_from = f.touch_down.unwrap_or(f64::INFINITY);
+        }
+        let mut in_a_row = 0;
+        let mut streak = 0;
+        for v in &verdicts {
+            streak = if v.clean && v.foot_alone {
+                streak + 1
+            } else {
+                0
+            };
+            in_a_row = in_a_row.max(streak);
+        }
+        Hops { verdicts, in_a_row }
     }
 
     /// [`Motion::extent_needed`] to the centimetre, as the summaries print it (`1.5`).
@@ -323,6 +389,45 @@ mod tests {
         assert!((foot.0 - 0.371).abs() < 0.01, "{foot:?}");
         assert_eq!(m.clean_hop, None);
         assert!(m.shortfall().is_some());
+    }
+
+    /// Three hops of 0.4 s each, from stances of 0.2 s; in `shank_in`'s stance the
+    /// shank touches too.
+    fn three_hops(shank_in: Option<usize>) -> Motion {
+        let w = World::default();
+        let base = initial_observation(&w);
+        let mut obs = Vec::new();
+        for k in 0..=180 {
+            let t = k as f64 * 0.01;
+            let lap = (t / 0.6).floor() as usize;
+            let phase = t - 0.6 * lap as f64;
+            let stance = phase < 0.2 - 1e-9;
+            let mut o = base.clone();
+            o.t = t;
+            let up = if stance { 0.0 } else { phase - 0.2 };
+            o.com[2] = 1.0 + 2.0 * up - 4.9 * up * up;
+            let shank = stance && shank_in == Some(lap);
+            o.contact = vec![false, false, shank, stance];
+            obs.push(o);
+        }
+        Motion::of(&w, &obs)
+    }
+
+    #[test]
+    fn hops_in_a_row_count_clean_flights_landed_on_the_foot_alone() {
+        let all = three_hops(None).hops();
+        assert_eq!(all.verdicts.len(), 3, "{all:?}");
+        assert!(
+            all.verdicts.iter().all(|v| v.clean && v.foot_alone),
+            "{all:?}"
+        );
+        assert_eq!(all.in_a_row, 3);
+        // The shank touches in the stance before the second flight: that hop does not
+        // count, and the longest run is one hop.
+        let broken = three_hops(Some(1)).hops();
+        let alone: Vec<bool> = broken.verdicts.iter().map(|v| v.foot_alone).collect();
+        assert_eq!(alone, [true, false, true]);
+        assert_eq!(broken.in_a_row, 1);
     }
 
     #[test]
