@@ -3,7 +3,7 @@
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use egc::check::{check_file, check_source};
-use egc::internals::testgen;
+use egc_syntax::testgen;
 
 fn bench_check(c: &mut Criterion) {
     let mut group = c.benchmark_group("check");

@@ -3,7 +3,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use egc::exec::Dispatcher;
-use egc::internals::testing::{sized_graph, sized_graph_plant};
+use egc_exec::testing::{sized_graph, sized_graph_plant};
 use std::hint::black_box;
 
 const DT: f64 = 0.001;

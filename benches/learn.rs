@@ -2,8 +2,8 @@
 //! thesis' size, 40 parameters: what a learning run spends outside the simulator.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use egc::internals::functions::sphere;
 use egc::learn::{Bounds, Optimizer, OptimizerKind, OptimizerState, Settings};
+use egc_learn::functions::sphere;
 use std::hint::black_box;
 
 fn generation(c: &mut Criterion) {

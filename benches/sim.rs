@@ -10,11 +10,11 @@ use std::hint::black_box;
 
 use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use egc::internals::dynamics::{Kinematics, TreeState, articulated_body, unit_vector, workspace};
-use egc::internals::model::Model;
-use egc::internals::planar;
-use egc::internals::spatial::SpatialVector;
 use egc::sim::{Hopper, HopperWorld, Simulator, World};
+use egc_sim::dynamics::{Kinematics, TreeState, articulated_body, unit_vector, workspace};
+use egc_sim::model::Model;
+use egc_sim::planar;
+use egc_sim::spatial::SpatialVector;
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// CPU time of the calling thread, in nanoseconds (formatted like wall-clock time).

@@ -6,8 +6,8 @@ use egc::check::check_source;
 use egc::exec::Dispatcher;
 use egc::exec::episode::{Episode, EpisodeOptions, run_episode};
 use egc::graph::{AggKind, Program};
-use egc::internals::testing::ScriptedPlant;
 use egc::sim::{Observation, Signal, names};
+use egc_exec::testing::ScriptedPlant;
 
 fn program(source: &str) -> Program {
     let checked = check_source(source);

@@ -9,7 +9,7 @@ use assert_cmd::cargo::CommandCargoExt;
 use egc::diag::codes::{self, Stage};
 use egc::exec::Dispatcher;
 use egc::graph::Expr;
-use egc::internals::testing::{GraphBuilder, ScriptedPlant, drive, trace};
+use egc_exec::testing::{GraphBuilder, ScriptedPlant, drive, trace};
 
 /// How a case shows its code.
 enum Case {

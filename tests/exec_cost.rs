@@ -4,7 +4,7 @@
 
 use egc::exec::Dispatcher;
 use egc::graph::EventGraph;
-use egc::internals::testing::{ScriptedPlant, drive, sized_graph as graph, sized_graph_plant};
+use egc_exec::testing::{ScriptedPlant, drive, sized_graph as graph, sized_graph_plant};
 
 fn plant() -> ScriptedPlant {
     sized_graph_plant()

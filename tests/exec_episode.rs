@@ -2,8 +2,8 @@
 
 use egc::exec::episode::{EpisodeOptions, StopReason, run_episode};
 use egc::graph::{Expr, LearnSettings, Program};
-use egc::internals::testing::GraphBuilder;
 use egc::sim::{Signal, World, initial_observation};
+use egc_exec::testing::GraphBuilder;
 
 fn program(graph: egc::graph::EventGraph) -> Program {
     Program {

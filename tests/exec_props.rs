@@ -5,8 +5,8 @@
 
 use egc::exec::Dispatcher;
 use egc::graph::{EventGraph, Expr, PointOwner};
-use egc::internals::testing::{GraphBuilder, ScriptedPlant, drive};
 use egc::sim::Signal;
+use egc_exec::testing::{GraphBuilder, ScriptedPlant, drive};
 use proptest::prelude::*;
 
 #[derive(Clone, Debug)]
@@ -129,6 +129,6 @@ proptest! {
         let events: Vec<_> = d.occurred_events().iter().map(|x| x.0).collect();
         prop_assert_eq!(&events[..], &[0, 1, 2, 3][..events.len()]);
         prop_assert!(d.end_reached());
-        prop_assert!(d.is_over(), "{}", egc::internals::testing::trace(&d));
+        prop_assert!(d.is_over(), "{}", egc_exec::testing::trace(&d));
     }
 }

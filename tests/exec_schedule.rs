@@ -3,8 +3,8 @@
 
 use egc::exec::{Dispatcher, Estimates};
 use egc::graph::{Expr, PointId, PrimitiveKind};
-use egc::internals::testing::{GraphBuilder, ScriptedPlant, drive, trace};
 use egc::sim::Signal;
+use egc_exec::testing::{GraphBuilder, ScriptedPlant, drive, trace};
 
 const TOL: f64 = 1e-9;
 

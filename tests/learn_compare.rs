@@ -3,9 +3,9 @@
 //! the box), and the claims it makes, asserted with a rank-sum test (p < 0.01). `cargo test --release --test learn_compare --
 //! --nocapture` prints the table.
 
-use egc::internals::functions::{ellipsoid, rastrigin, rosenbrock, sphere};
 use egc::learn::stats::{mann_whitney_u, summary};
 use egc::learn::{Bounds, Budget, OptimizerKind, RunResult, Settings, run_many};
+use egc_learn::functions::{ellipsoid, rastrigin, rosenbrock, sphere};
 
 const RUNS: usize = 15;
 const BUDGET: Budget = Budget::Evaluations(3_220);

@@ -1,11 +1,11 @@
 //! The driver: histories bit-identical whatever the thread count, and a run
 //! checkpointed after generation k and resumed ends exactly like an uninterrupted one.
 
-use egc::internals::functions::{ellipsoid, rastrigin};
 use egc::learn::{
     Bounds, Budget, GenerationReport, Learner, OptimizerKind, RunObserver, RunResult, Settings,
     run_learner, run_learners, run_many, run_seed,
 };
+use egc_learn::functions::{ellipsoid, rastrigin};
 use std::sync::Mutex;
 
 fn bounds() -> Bounds {

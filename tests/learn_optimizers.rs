@@ -1,13 +1,13 @@
 //! Behaviour of the optimisers on test functions: SPX's moments, MGG's invariants,
 //! convergence of MGG, CMA-ES and sep-CMA-ES, bounds, and MGG against random search.
 
-use egc::internals::functions::{rastrigin, rosenbrock, sphere};
-use egc::internals::spx::{default_expansion, spx_child};
 use egc::learn::stats::{mann_whitney_u, median};
 use egc::learn::{
     Bounds, Budget, MutationMode, Optimizer, OptimizerKind, OptimizerState, Settings,
     make_optimizer, run,
 };
+use egc_learn::functions::{rastrigin, rosenbrock, sphere};
+use egc_learn::spx::{default_expansion, spx_child};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 

@@ -8,7 +8,7 @@ mod client;
 use client::{Client, position_of};
 use egc::check;
 use egc::diag::codes;
-use egc::internals::lsp::Document;
+use egc::lsp::Document;
 use egc::sim::names;
 use egc::syntax;
 use serde_json::Value;
@@ -164,7 +164,7 @@ fn learn_hover_names_the_checkers_parameters() {
     assert!(!spans.is_empty());
     let doc = Document::new(HOP.to_string(), 1);
     for (param, span) in program.graph.params.iter().zip(&spans) {
-        let hover = egc::internals::lsp::hover(&doc, span.learn.start).expect("a hover on `learn`");
+        let hover = egc::lsp::hover(&doc, span.learn.start).expect("a hover on `learn`");
         let lsp_types::HoverContents::Markup(m) = hover.contents else {
             panic!("markdown expected");
         };
@@ -346,12 +346,12 @@ fn hover_and_completion_describe_the_running_aggregates() {
                 maximize: max_ever(J2.q) - min_ever(L0.z) + m;\n";
     // The cursor on the `m` being typed, where every function is offered.
     let doc = Document::new(text.to_string(), 1);
-    let completions = egc::internals::lsp::complete(&doc, text.len() - 2);
+    let completions = egc::lsp::complete(&doc, text.len() - 2);
     for f in ["ever", "always", "max_ever", "min_ever"] {
         let at = text
             .find(&format!("{f}("))
             .expect("the call is in the text");
-        let hover = egc::internals::lsp::hover(&doc, at + 1).expect("a hover on the function");
+        let hover = egc::lsp::hover(&doc, at + 1).expect("a hover on the function");
         let lsp_types::HoverContents::Markup(m) = hover.contents else {
             panic!("markdown expected");
         };
@@ -511,7 +511,7 @@ const COMPLETED: &str = "port u1 -> J1;\nstart Es;\nevent E1 \"landing\" when co
 fn labels_after(typed: &str) -> Vec<String> {
     let text = format!("{COMPLETED}{typed}");
     let doc = Document::new(text.clone(), 1);
-    egc::internals::lsp::complete(&doc, text.len())
+    egc::lsp::complete(&doc, text.len())
         .into_iter()
         .map(|c| c.label)
         .collect()

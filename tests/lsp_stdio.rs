@@ -6,7 +6,7 @@
 use std::process::Output;
 
 use assert_cmd::Command;
-use egc::internals::lsp::MAX_CONTENT_LENGTH;
+use egc::lsp::MAX_CONTENT_LENGTH;
 use serde_json::{Value, json};
 
 fn frame(message: &Value) -> String {

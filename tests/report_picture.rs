@@ -3,8 +3,8 @@
 //! picture.
 
 use egc::exec::episode::{EpisodeOptions, run_episode};
-use egc::internals::film::{FilmLayout, Pick, pick_frames, place};
 use egc::report::picture::every_frame;
+use egc_plot::film::{FilmLayout, Pick, pick_frames, place};
 
 #[test]
 fn the_learned_hop_film_shows_the_motion_and_fits() {

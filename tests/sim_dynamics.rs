@@ -1,12 +1,12 @@
 //! Forward dynamics cross-checks: the articulated-body algorithm against the unit vector
 //! method, and against inverse dynamics, on random states, torques and external forces.
 
-use egc::internals::dynamics::{
+use egc::sim::Hopper;
+use egc_sim::dynamics::{
     Kinematics, TreeState, articulated_body, inverse_dynamics, unit_vector, workspace,
 };
-use egc::internals::model::Model;
-use egc::internals::spatial::SpatialVector;
-use egc::sim::Hopper;
+use egc_sim::model::Model;
+use egc_sim::spatial::SpatialVector;
 use nalgebra::{DVector, Matrix3, SVector};
 use nalgebra::{UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
@@ -158,7 +158,7 @@ fn mass_matrix_is_symmetric_and_holds_the_total_mass() {
     for _ in 0..50 {
         let c = random_case(&mut rng);
         let kin = Kinematics::of(&c.model, &c.cs.tree());
-        let h = egc::internals::dynamics::mass_matrix(&c.model, &kin);
+        let h = egc_sim::dynamics::mass_matrix(&c.model, &kin);
         assert!((&h - h.transpose()).norm() <= 1e-12 * h.norm());
         let m = c.model.total_mass();
         for i in 0..3 {

@@ -2,12 +2,12 @@
 //! articulated-body algorithm and the trampoline's reaction on random planar states, then
 //! whole simulations on both paths.
 
-use egc::internals::dynamics::{Kinematics, TreeState, articulated_body, workspace};
-use egc::internals::model::Model;
-use egc::internals::planar::{self, PlanarKinematics, PlanarState, PlanarVector};
-use egc::internals::spatial::SpatialVector;
-use egc::internals::trampoline;
 use egc::sim::{HopperWorld, Observation, Simulator, Trampoline, World, WorldState};
+use egc_sim::dynamics::{Kinematics, TreeState, articulated_body, workspace};
+use egc_sim::model::Model;
+use egc_sim::planar::{self, PlanarKinematics, PlanarState, PlanarVector};
+use egc_sim::spatial::SpatialVector;
+use egc_sim::trampoline;
 use nalgebra::{Matrix3, Vector2, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -1,9 +1,9 @@
 //! The trampoline reaction against a direct numerical integration of the distributed
 //! model (docs/robot.md, "Trampoline"), and the robot-surface coupling against Newton's third law.
 
-use egc::internals::spatial::{SpatialVector, angular, join, linear};
-use egc::internals::trampoline::reaction;
 use egc::sim::{HopperWorld, Simulator, Trampoline};
+use egc_sim::spatial::{SpatialVector, angular, join, linear};
+use egc_sim::trampoline::reaction;
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

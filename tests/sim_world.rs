@@ -1,10 +1,10 @@
 //! The simulator against the world's contract: initial state, world validation,
 //! divergence, joint limits, free fall to the first contact and rest on the trampoline.
 
-use egc::internals::limit_torque;
 use egc::sim::{
     HopperWorld, Observation, SimError, Simulator, World, WorldState, initial_observation,
 };
+use egc_sim::limit_torque;
 
 fn assert_obs_close(a: &Observation, b: &Observation, tol: f64) {
     let close = |x: f64, y: f64, what: &str| {

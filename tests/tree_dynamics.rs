@@ -6,13 +6,13 @@
 
 use std::sync::Arc;
 
-use egc::internals::dynamics::{
-    Kinematics, TreeState, articulated_body, inverse_dynamics, mass_matrix, unit_vector, workspace,
-};
-use egc::internals::model::Model;
-use egc::internals::spatial::SpatialVector;
 use egc::sim::robot::{Base, Geometry, Joint, JointKind, Link, Pose, Robot, Shape};
 use egc::sim::{Ground, Simulator, World};
+use egc_sim::dynamics::{
+    Kinematics, TreeState, articulated_body, inverse_dynamics, mass_matrix, unit_vector, workspace,
+};
+use egc_sim::model::Model;
+use egc_sim::spatial::SpatialVector;
 use nalgebra::{DVector, Matrix3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -334,7 +334,7 @@ fn trace_of_one(sim: &mut Simulator) -> Vec<u64> {
 /// hopper's planar ABA likewise.
 #[test]
 fn chains_give_the_same_bits_on_the_chain_path_and_the_general_one() {
-    use egc::internals::planar;
+    use egc_sim::planar;
     let mut rng = ChaCha8Rng::seed_from_u64(0x7eee_0004);
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     for case in 0..140 {

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::check::check_source_at;
 use crate::experiment::{self, Error, with_values};
 use crate::graph::Program;
-use crate::learn::{Bounds, Budget, Learner, Optimizer, Settings, run_seed};
+use crate::learn::{Budget, Learner, Optimizer, Settings, run_seed};
 
 use super::facts::Facts;
 use super::mutation::{self, Mutation};
@@ -394,7 +394,7 @@ impl Run {
                 return self.checkpoint();
             }
         };
-        let bounds = Bounds::of_graph(&program.graph)?;
+        let bounds = experiment::bounds_of(&program.graph)?;
         let mut settings = Settings {
             seed: self.state.seed,
             ..plan.learn.settings.clone()

@@ -42,7 +42,7 @@ use std::time::Instant;
 
 use crate::exec::episode::{EpisodeOptions, run_episode};
 use crate::files;
-use crate::graph::Program;
+use crate::graph::{EventGraph, Program};
 use crate::learn::{self, Bounds, Budget, GenerationReport, LearnError, Learner, Optimizer};
 use crate::syntax::ast::Span;
 
@@ -251,6 +251,19 @@ impl Shared<'_> {
     }
 }
 
+/// The box of a compiled graph's `learn` parameters, each starting at its initial value
+/// (checked as [`Bounds::new`]). Here, not in `learn`, because the optimisers know
+/// nothing of graphs: every search over a graph's parameters (`learn`, `evolve`) takes
+/// its box from this.
+pub fn bounds_of(graph: &EventGraph) -> Result<Bounds, LearnError> {
+    let params = &graph.params;
+    Bounds::new(
+        params.iter().map(|p| p.lo).collect(),
+        params.iter().map(|p| p.hi).collect(),
+        graph.initial_params(),
+    )
+}
+
 /// A candidate's fitness: the objective of one episode of `program` at `x`, stopped at
 /// the objective's event; NaN (a failed evaluation) if the run diverges, or if the
 /// event never occurs and `missed` says such a candidate fails. Every search that
@@ -304,7 +317,7 @@ impl Experiment {
         if program.graph.objective.is_none() {
             return Err(Error::NoObjective { file: plan.file });
         }
-        let bounds = Bounds::of_graph(&program.graph)?;
+        let bounds = bounds_of(&program.graph)?;
         Ok(Self {
             dir,
             plan,

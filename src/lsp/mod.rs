@@ -53,8 +53,14 @@ use lsp_types::{
 use serde_json::{Value, json};
 
 use crate::diag::{self, Severity};
-use analysis::Document;
 use transport::{FrameReader, Incoming};
+
+// What a caller without a client uses (the tests, an embedder): a document's analysis,
+// its completions and hovers, and the largest body the framing reads.
+pub use analysis::Document;
+pub use completion::complete;
+pub use hover::hover;
+pub use transport::MAX_CONTENT_LENGTH;
 
 /// Errors that end the server: the client's end of the connection broke.
 pub type ServerError = Box<dyn Error + Send + Sync>;

@@ -6,8 +6,8 @@ use crate::graph::{OutputPort, PointOwner, Program};
 use crate::plot::{
     self, Chart, FilmLayout, Frame, Lane, Lanes, Marker, PALETTE, Pick, Series, Span,
 };
+use crate::sim::Observation;
 use crate::sim::names::Names;
-use crate::sim::observe::Observation;
 use crate::sim::robot::{Geometry, Link, Robot};
 use nalgebra::{Matrix3, Vector3};
 

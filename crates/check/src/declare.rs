@@ -1,0 +1,291 @@
+//! Pass 1, declarations: every node, point and port name, before any name is used.
+//!
+//! A name is declared once (EG102); a graph has one start node and one end node (EG125,
+//! EG126); a control node's primitive is a known one (EG105), which gives it its points;
+//! a port drives a joint of the hopper (EG122), one port a joint (EG123), and a port no
+//! control node writes is a warning (EG200).
+
+use std::collections::HashMap;
+
+use egc_diag::{Diagnostic, codes};
+use egc_graph::{EventKind, Point, PointOwner, PrimitiveKind};
+use egc_syntax::ast::{self, DeclKind, Item, Salvaged, Span};
+
+use super::suggest::{self, Otherwise};
+use super::{Checker, ControlInfo, EventInfo, NodeRef, PortInfo};
+
+impl Checker {
+    /// Pass 1: every node, point and port name.
+    pub(super) fn declare(&mut self, file: &ast::File) {
+        for item in &file.items {
+            match item {
+                Item::Port(p) => {
+                    if let Some(&first) = self.port_names.get(&p.name.name) {
+                        let first_span = self.ports[first].name_span;
+                        self.duplicate(&p.name, first_span, "port");
+                        continue;
+                    }
+                    let joint = self.names.joint(&p.joint.name);
+                    if joint.is_none() && !self.names.unknown {
+                        self.push(
+                            Diagnostic::error(
+                                codes::UNKNOWN_JOINT,
+                                format!(
+                                    "port `{}` drives an unknown joint `{}`",
+                                    p.name.name, p.joint.name
+                                ),
+                                p.joint.span,
+                                format!("not a joint of {}", self.names.robot_phrase()),
+                            )
+                            .with_help(suggest::help(
+                                &p.joint.name,
+                                self.names.joints.iter().map(|j| j.name.as_str()),
+                                Otherwise::List(&format!(
+                                    "{}'s joints are",
+                                    self.names.robot_phrase()
+                                )),
+                            )),
+                        );
+                    }
+                    self.port_names
+                        .insert(p.name.name.clone(), self.ports.len());
+                    self.ports.push(PortInfo {
+                        name: p.name.name.clone(),
+                        name_span: p.name.span,
+                        joint,
+                        used: false,
+                    });
+                }
+                Item::Start(s) => self.declare_event(&s.name, s.span, None, EventKind::Start),
+                Item::Event(e) => self.declare_event(
+                    &e.name,
+                    e.span,
+                    e.label.as_ref().map(|l| l.value.clone()),
+                    EventKind::Event,
+                ),
+                Item::End(e) => self.declare_event(
+                    &e.name,
+                    e.span,
+                    e.label.as_ref().map(|l| l.value.clone()),
+                    EventKind::End,
+                ),
+                Item::Control(c) => {
+                    if let Some(&(_, first)) = self.nodes.get(&c.name.name) {
+                        self.duplicate(&c.name, first, "node");
+                        continue;
+                    }
+                    let kind = match c.primitive.name.as_str() {
+                        "bell" => Some(PrimitiveKind::Bell),
+                        other => {
+                            self.push(
+                                Diagnostic::error(
+                                    codes::UNKNOWN_PRIMITIVE,
+                                    format!("unknown primitive `{other}`"),
+                                    c.primitive.span,
+                                    "not a primitive",
+                                )
+                                .with_help(suggest::help(
+                                    other,
+                                    ["bell"],
+                                    Otherwise::List("the built-in primitive is"),
+                                )),
+                            );
+                            None
+                        }
+                    };
+                    let id = self.controls.len();
+                    let mut points = Vec::new();
+                    for (index, pn) in kind.map_or(&[][..], |k| k.point_names()).iter().enumerate()
+                    {
+                        points.push(self.points.len());
+                        self.points.push(Point {
+                            name: format!("{}.{pn}", c.name.name),
+                            owner: PointOwner::Control { node: id, index },
+                            incoming: None,
+                            outgoing: Vec::new(),
+                        });
+                    }
+                    self.nodes
+                        .insert(c.name.name.clone(), (NodeRef::Control(id), c.name.span));
+                    self.controls.push(ControlInfo {
+                        name: c.name.name.clone(),
+                        name_span: c.name.span,
+                        decl_span: c.span,
+                        label: c.label.as_ref().map(|l| l.value.clone()),
+                        port: None,
+                        kind,
+                        widths: Vec::new(),
+                        values: Vec::new(),
+                        points,
+                    });
+                }
+                _ => {}
+            }
+        }
+        // The names of statements that did not parse, where no statement that did
+        // declares them: known, with unknown contents, and never reported on.
+        let declared = file
+            .errors
+            .iter()
+            .filter_map(|e| match e.salvaged.as_deref() {
+                Some(Salvaged::Declares(d)) => Some(d),
+                _ => None,
+            });
+        for declared in declared {
+            let name = &declared.name.name;
+            match declared.kind {
+                DeclKind::Port => {
+                    if !self.port_names.contains_key(name) {
+                        self.unknown_ports.insert(name.clone());
+                    }
+                }
+                kind => {
+                    self.nodes
+                        .entry(name.clone())
+                        .or_insert((NodeRef::Unknown, declared.name.span));
+                    self.unknown_start |= kind == DeclKind::Start;
+                    self.unknown_end |= kind == DeclKind::End;
+                    self.unknown_control |= kind == DeclKind::Control;
+                }
+            }
+        }
+    }
+
+    pub(super) fn duplicate(&mut self, name: &ast::Ident, first: Span, what: &str) {
+        self.push(
+            Diagnostic::error(
+                codes::DUPLICATE_NAME,
+                format!("the {what} `{}` is declared twice", name.name),
+                name.span,
+                "declared again here",
+            )
+            .with_secondary(first, "first declared here")
+            .with_help(format!("give each {what} its own name")),
+        );
+    }
+
+    pub(super) fn declare_event(
+        &mut self,
+        name: &ast::Ident,
+        span: Span,
+        label: Option<String>,
+        kind: EventKind,
+    ) {
+        if let Some(&(_, first)) = self.nodes.get(&name.name) {
+            self.duplicate(name, first, "node");
+            return;
+        }
+        let id = self.events.len();
+        match kind {
+            EventKind::Start | EventKind::End => {
+                let slot = if kind == EventKind::Start {
+                    self.start
+                } else {
+                    self.end
+                };
+                if let Some(first) = slot {
+                    let word = if kind == EventKind::Start {
+                        "start"
+                    } else {
+                        "end"
+                    };
+                    let first_span = self.events[first].name_span;
+                    self.push(
+                        Diagnostic::error(
+                            codes::DUPLICATE_START_END,
+                            format!("more than one {word} node"),
+                            name.span,
+                            format!("second {word} node"),
+                        )
+                        .with_secondary(first_span, format!("first {word} node"))
+                        .with_help(format!(
+                            "a graph has exactly one {word} node; make this one an `event`"
+                        )),
+                    );
+                } else if kind == EventKind::Start {
+                    self.start = Some(id);
+                } else {
+                    self.end = Some(id);
+                }
+            }
+            EventKind::Event => {}
+        }
+        self.nodes
+            .insert(name.name.clone(), (NodeRef::Event(id), name.span));
+        let point = self.points.len();
+        self.points.push(Point {
+            name: name.name.clone(),
+            owner: PointOwner::Event(id),
+            incoming: None,
+            outgoing: Vec::new(),
+        });
+        self.events.push(EventInfo {
+            name: name.name.clone(),
+            name_span: name.span,
+            decl_span: span,
+            label,
+            kind,
+            point,
+            condition: None,
+        });
+    }
+
+    pub(super) fn check_start_end(&mut self, file: &ast::File) {
+        let span = file.items.first().map_or(Span::new(0, 0), |i| {
+            Span::new(i.span().start, i.span().start)
+        });
+        if self.start.is_none() && !self.unknown_start {
+            self.push(
+                Diagnostic::error(
+                    codes::MISSING_START_END,
+                    "the graph has no start node",
+                    span,
+                    "expected `start NAME;` in this file",
+                )
+                .with_help("add `start Es;` and connect the first event from it: `Es -> E1;`"),
+            );
+        }
+        if self.end.is_none() && !self.unknown_end {
+            self.push(
+                Diagnostic::error(codes::MISSING_START_END, "the graph has no end node", span, "expected `end NAME when ...;` in this file")
+                    .with_help("add an end node, e.g. `end Ee \"apex\" when L0.vz <= 0;`, and connect it from the last event"),
+            );
+        }
+    }
+
+    pub(super) fn check_ports(&mut self) {
+        let mut by_joint: HashMap<u8, usize> = HashMap::new();
+        let mut found = Vec::new();
+        for (i, p) in self.ports.iter().enumerate() {
+            if let Some(j) = p.joint {
+                if let Some(&first) = by_joint.get(&j) {
+                    found.push(
+                        Diagnostic::error(
+                            codes::JOINT_TWO_PORTS,
+                            format!("the ports `{}` and `{}` both drive `J{j}`", self.ports[first].name, p.name),
+                            p.name_span,
+                            "second port on this joint",
+                        )
+                        .with_secondary(self.ports[first].name_span, "first port on this joint")
+                        .with_help("a port already sums its inputs: write every control node for this joint `on` one port"),
+                    );
+                } else {
+                    by_joint.insert(j, i);
+                }
+            }
+            // A control node that did not parse may well be written `on` this port.
+            if !p.used && !self.unknown_control {
+                found.push(
+                    Diagnostic::warning(
+                        codes::UNUSED_PORT,
+                        format!("the port `{}` is not written by any control node", p.name),
+                        p.name_span,
+                        "unused",
+                    )
+                    .with_help("remove it, or write a control node `on` it"),
+                );
+            }
+        }
+        self.diagnostics.extend(found);
+    }
+}

@@ -1,0 +1,361 @@
+//! Pass 2, lowering, in source order (so that parameters are numbered in source order):
+//! event conditions, primitive arguments, edges and the objective become expressions of
+//! the compiled graph ([`super::expr`] checks names and types).
+//!
+//! A primitive takes each of its arguments once (EG106, EG107, EG108), and its widths,
+//! the times between its points, must be provably positive over the `learn` bounds
+//! (EG133). An edge's ends are resolved and its metrics lowered; whether it may join the
+//! graph is [`super::structure`]'s question. There is one objective (EG128), read at an
+//! event (EG127).
+
+use egc_diag::{Diagnostic, codes};
+use egc_graph::{Expr, Objective, ParamSite};
+use egc_syntax::ast::{self, Item, Span};
+
+use super::expr::{LearnRule, Lowerer, Ty};
+use super::interval::{self, Interval};
+use super::resolve::ref_text;
+use super::suggest::{self, Otherwise};
+use super::{Checker, EdgeInfo, NodeRef, fmt_num};
+
+impl Checker {
+    /// Pass 2, in source order (so parameters come in source order): conditions,
+    /// primitive arguments, edges, the objective.
+    pub(super) fn lower_items(&mut self, file: &ast::File) {
+        let mut maximize: Option<Span> = None;
+        for item in &file.items {
+            match item {
+                Item::Event(e) | Item::End(e) => {
+                    let Some(&(NodeRef::Event(id), _)) = self.nodes.get(&e.name.name) else {
+                        continue;
+                    };
+                    if self.events[id].decl_span != e.span {
+                        continue; // a duplicate, reported
+                    }
+                    let mut lw = Lowerer::new(
+                        &mut self.diagnostics,
+                        &mut self.params,
+                        self.world.gravity,
+                        &self.names,
+                    );
+                    let c = lw.expect(
+                        &e.condition,
+                        Ty::Bool,
+                        &LearnRule::Forbidden("an event condition"),
+                        "an event condition",
+                    );
+                    self.events[id].condition = c;
+                }
+                Item::Control(c) => self.lower_control(c),
+                Item::Edge(e) => self.lower_edge(e),
+                Item::Maximize(m) => {
+                    if let Some(first) = maximize {
+                        self.push(
+                            Diagnostic::error(
+                                codes::DUPLICATE_MAXIMIZE,
+                                "more than one `maximize`",
+                                m.span,
+                                "second objective",
+                            )
+                            .with_secondary(first, "first objective")
+                            .with_help(
+                                "a file has one objective; combine the terms into one expression",
+                            ),
+                        );
+                        continue;
+                    }
+                    maximize = Some(m.span);
+                    let at = match &m.at {
+                        None => None,
+                        Some(name) => match self.node(name) {
+                            Some(NodeRef::Event(e)) => Some(e),
+                            Some(NodeRef::Unknown) => None,
+                            Some(NodeRef::Control(_)) => {
+                                self.push(
+                                    Diagnostic::error(
+                                        codes::BAD_OBJECTIVE_EVENT,
+                                        format!("`maximize at` needs an event, and `{}` is a control node", name.name),
+                                        name.span,
+                                        "a control node",
+                                    )
+                                    .with_help("name the event at whose occurrence the objective is read"),
+                                );
+                                None
+                            }
+                            None => {
+                                // `node` reported EG101; say what `at` needs as well.
+                                if let Some(d) = self.diagnostics.last_mut()
+                                    && d.code == codes::UNKNOWN_NODE
+                                {
+                                    d.code = codes::BAD_OBJECTIVE_EVENT;
+                                    d.message = format!(
+                                        "`maximize at` names an unknown event `{}`",
+                                        name.name
+                                    );
+                                }
+                                None
+                            }
+                        },
+                    };
+                    let mut lw = Lowerer::new(
+                        &mut self.diagnostics,
+                        &mut self.params,
+                        self.world.gravity,
+                        &self.names,
+                    );
+                    if let Some(x) = lw.expect(
+                        &m.expr,
+                        Ty::Real,
+                        &LearnRule::Forbidden("the objective"),
+                        "the objective",
+                    ) {
+                        self.objective = Some(Objective { expr: x, at });
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+
+    pub(super) fn lower_control(&mut self, c: &ast::ControlDecl) {
+        let Some(&(NodeRef::Control(id), _)) = self.nodes.get(&c.name.name) else {
+            return;
+        };
+        if self.controls[id].decl_span != c.span {
+            return; // a duplicate, reported
+        }
+        match self.port_names.get(&c.port.name) {
+            Some(&p) => {
+                self.controls[id].port = Some(p);
+                self.ports[p].used = true;
+            }
+            // Declared by a statement that did not parse.
+            None if self.unknown_ports.contains(&c.port.name) => {}
+            None => {
+                let help = suggest::help(
+                    &c.port.name,
+                    self.port_names.keys().map(String::as_str),
+                    Otherwise::Say(format!("declare it: `port {} -> J1;`", c.port.name)),
+                );
+                self.push(
+                    Diagnostic::error(
+                        codes::UNKNOWN_PORT,
+                        format!("unknown port `{}`", c.port.name),
+                        c.port.span,
+                        "not declared",
+                    )
+                    .with_help(help),
+                );
+            }
+        }
+        let Some(kind) = self.controls[id].kind else {
+            // Unknown primitive: still check the argument expressions.
+            for a in &c.args {
+                let mut lw = Lowerer::new(
+                    &mut self.diagnostics,
+                    &mut self.params,
+                    self.world.gravity,
+                    &self.names,
+                );
+                let rule = LearnRule::Allowed {
+                    name: format!("{}.{}", c.name.name, a.name.name),
+                    site: ParamSite::PrimitiveArg { node: id, arg: 0 },
+                };
+                lw.lower(&a.value, &rule);
+            }
+            return;
+        };
+        let arg_names: Vec<&str> = kind
+            .width_names()
+            .iter()
+            .chain(kind.value_names())
+            .copied()
+            .collect();
+        let mut lowered: Vec<Option<Expr>> = vec![None; arg_names.len()];
+        let mut given: Vec<Option<Span>> = vec![None; arg_names.len()];
+        let n_widths = kind.width_names().len();
+        for a in &c.args {
+            let Some(i) = arg_names.iter().position(|n| *n == a.name.name) else {
+                let help = suggest::help(
+                    &a.name.name,
+                    arg_names.iter().copied(),
+                    Otherwise::List("a `bell` takes"),
+                );
+                self.push(
+                    Diagnostic::error(
+                        codes::UNKNOWN_ARGUMENT,
+                        format!(
+                            "the primitive `{}` has no argument `{}`",
+                            c.primitive.name, a.name.name
+                        ),
+                        a.name.span,
+                        "unknown argument",
+                    )
+                    .with_help(help),
+                );
+                continue;
+            };
+            if let Some(first) = given[i] {
+                self.push(
+                    Diagnostic::error(
+                        codes::DUPLICATE_ARGUMENT,
+                        format!("the argument `{}` is given twice", a.name.name),
+                        a.name.span,
+                        "given again here",
+                    )
+                    .with_secondary(first, "first given here")
+                    .with_help("remove one of them"),
+                );
+                continue;
+            }
+            given[i] = Some(a.name.span);
+            let rule = LearnRule::Allowed {
+                name: format!("{}.{}", c.name.name, a.name.name),
+                site: ParamSite::PrimitiveArg { node: id, arg: i },
+            };
+            let mut lw = Lowerer::new(
+                &mut self.diagnostics,
+                &mut self.params,
+                self.world.gravity,
+                &self.names,
+            );
+            let what = if i < n_widths {
+                "a primitive width"
+            } else {
+                "a primitive argument"
+            };
+            let x = lw.expect(&a.value, Ty::Real, &rule, what);
+            if i < n_widths
+                && let Some(x) = &x
+            {
+                // Extend the cached bounds by the parameters made since (no rescans).
+                let known = self.param_bounds.len();
+                self.param_bounds.extend(
+                    self.params[known..]
+                        .iter()
+                        .map(|p| Interval::new(p.lo, p.hi)),
+                );
+                let r = interval::range(x, &self.param_bounds);
+                if r.lo <= 0.0 {
+                    let certain = r.hi <= 0.0;
+                    let msg = if certain {
+                        format!(
+                            "the width `{}` of `{}` is never positive",
+                            a.name.name, c.name.name
+                        )
+                    } else {
+                        format!(
+                            "the width `{}` of `{}` can be zero or negative",
+                            a.name.name, c.name.name
+                        )
+                    };
+                    self.push(
+                        Diagnostic::error(codes::WIDTH_NOT_POSITIVE, msg, a.value.span, format!("can be as low as {}", fmt_num(r.lo)))
+                            .with_help("a width is the time between two points of the primitive and must be > 0, e.g. `learn 0.1 in [0.01, 0.4]`"),
+                    );
+                }
+            }
+            lowered[i] = x;
+        }
+        let missing: Vec<&str> = arg_names
+            .iter()
+            .zip(&given)
+            .filter(|(_, g)| g.is_none())
+            .map(|(n, _)| *n)
+            .collect();
+        if !missing.is_empty() {
+            let list = suggest::code_list(&missing);
+            let plural = if missing.len() == 1 { "" } else { "s" };
+            self.push(
+                Diagnostic::error(
+                    codes::MISSING_ARGUMENT,
+                    format!(
+                        "the control node `{}` is missing the argument{plural} {list}",
+                        c.name.name
+                    ),
+                    c.primitive.span,
+                    format!("`{}` needs {list}", c.primitive.name),
+                )
+                .with_help(format!(
+                    "add {}",
+                    suggest::code_list(missing.iter().map(|n| format!("{n}: ...")))
+                )),
+            );
+        }
+        self.controls[id].values = lowered.split_off(n_widths);
+        self.controls[id].widths = lowered;
+    }
+
+    /// The to-point of every edge statement that did not parse is excused from
+    /// reachability, as is that of an edge left out for an error (a misspelt to-point
+    /// included: the one it was meant to name).
+    pub(super) fn excuse_broken_edges(&mut self, file: &ast::File) {
+        for e in &file.errors {
+            if let Some(ast::Salvaged::EdgeTo(to)) = e.salvaged.as_deref() {
+                match self.meant_point(to) {
+                    Some(p) => self.excused.push(p),
+                    None => self.unknown_target = true,
+                }
+            }
+        }
+    }
+
+    pub(super) fn lower_edge(&mut self, e: &ast::EdgeDecl) {
+        let from = self.point(&e.from);
+        let to = self.point(&e.to);
+        let name = format!("{}->{}", ref_text(&e.from), ref_text(&e.to));
+        let id = self.edges.len();
+        let is_ee = match (from, to) {
+            (Some(f), Some(t)) => self.event_of(f).is_some() && self.event_of(t).is_some(),
+            _ => false,
+        };
+        let rule = LearnRule::Allowed {
+            name: name.clone(),
+            site: ParamSite::EdgeMetric(id),
+        };
+        let mut lw = Lowerer::new(
+            &mut self.diagnostics,
+            &mut self.params,
+            self.world.gravity,
+            &self.names,
+        );
+        let m0 =
+            e.by.as_ref()
+                .and_then(|b| lw.expect(b, Ty::Real, &rule, "a metric"));
+        let m = e.predict.as_ref().and_then(|p| {
+            lw.expect(
+                p,
+                Ty::Real,
+                &LearnRule::Forbidden("a prediction"),
+                "a prediction",
+            )
+        });
+        let (Some(from), Some(to)) = (from, to) else {
+            match to.or_else(|| self.meant_point(&e.to)) {
+                Some(p) => self.excused.push(p),
+                None => self.unknown_target = true,
+            }
+            return;
+        };
+        if !self.edge_fits(e, &name, from, to, is_ee) {
+            self.excused.push(to);
+            return;
+        }
+        let broken = (e.by.is_some() && m0.is_none()) || (e.predict.is_some() && m.is_none());
+        self.points[to].incoming = Some(id);
+        self.points[from].outgoing.push(id);
+        self.edges.push(EdgeInfo {
+            span: e.span,
+            from,
+            to,
+            m0,
+            m,
+            by_span: e.by.as_ref().map(|b| b.span),
+            predict_written: e.predict.is_some(),
+            is_ee,
+            is_lead: false,
+            broken,
+            name,
+        });
+    }
+}

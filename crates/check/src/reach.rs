@@ -1,0 +1,141 @@
+//! What the start node reaches.
+//!
+//! Constraint 1 (EG001): every node is reachable from the start node, following edges
+//! forward; a control node counts as reached when any of its points is, and then all
+//! its points are. A node never reached is never placed on the time axis.
+//! Constraint 2 (EG002): the end node is reachable from the start node along events and
+//! event edges alone.
+
+use egc_diag::{Diagnostic, codes};
+use egc_graph::{EventKind, PointOwner};
+
+use super::Checker;
+
+impl Checker {
+    /// Constraints 1 and 2.
+    pub(super) fn check_reachability(&mut self) {
+        let Some(start) = self.start else { return };
+        let n = self.points.len();
+        if self.unknown_target {
+            // Any node no edge reaches may be the one the broken edge meant.
+            let mut reached = vec![false; n];
+            for e in &self.edges {
+                reached[e.to] = true;
+            }
+            let orphans = (0..n).filter(|&p| !reached[p] && p != self.events[start].point);
+            self.excused.extend(orphans.collect::<Vec<_>>());
+        }
+        // Constraint 2: events and EE edges only.
+        let mut ee_seen = vec![false; n];
+        let mut stack = vec![self.events[start].point];
+        ee_seen[self.events[start].point] = true;
+        // The to-point of an edge left out for an error counts as reached (it may well
+        // be, once the error is fixed): one error, not one more per node behind it.
+        for &p in &self.excused {
+            if self.event_of(p).is_some() && !ee_seen[p] {
+                ee_seen[p] = true;
+                stack.push(p);
+            }
+        }
+        while let Some(p) = stack.pop() {
+            for &e in &self.points[p].outgoing {
+                let to = self.edges[e].to;
+                if self.edges[e].is_ee && !ee_seen[to] {
+                    ee_seen[to] = true;
+                    stack.push(to);
+                }
+            }
+        }
+        // Constraint 1: every edge, and every point of a reached C-node.
+        let mut seen = vec![false; n];
+        let mut node_seen = vec![false; self.controls.len()];
+        let mut stack = vec![self.events[start].point];
+        seen[self.events[start].point] = true;
+        for &p in &self.excused {
+            if !seen[p] {
+                seen[p] = true;
+                stack.push(p);
+            }
+        }
+        while let Some(p) = stack.pop() {
+            if let PointOwner::Control { node, .. } = self.points[p].owner
+                && !node_seen[node]
+            {
+                node_seen[node] = true;
+                for &q in &self.controls[node].points {
+                    if !seen[q] {
+                        seen[q] = true;
+                        stack.push(q);
+                    }
+                }
+            }
+            for &e in &self.points[p].outgoing {
+                let to = self.edges[e].to;
+                if !seen[to] {
+                    seen[to] = true;
+                    stack.push(to);
+                }
+            }
+        }
+        let mut found = Vec::new();
+        let start_name = self.events[start].name.clone();
+        for (i, ev) in self.events.iter().enumerate() {
+            if Some(i) == self.end && !ee_seen[ev.point] {
+                found.push(
+                    Diagnostic::error(
+                        codes::END_UNREACHABLE,
+                        format!("the end node `{}` cannot be reached from `{start_name}` through events", ev.name),
+                        ev.name_span,
+                        "not reached along event edges",
+                    )
+                    .with_help("connect the events in the order they occur, from the start node to the end node (Constraint 2)"),
+                );
+            } else if !seen[ev.point]
+                && (ev.kind == EventKind::Event || Some(i) == self.start || Some(i) == self.end)
+            {
+                found.push(
+                    Diagnostic::error(
+                        codes::UNREACHABLE_NODE,
+                        format!(
+                            "the event `{}` is not reachable from `{start_name}`",
+                            ev.name
+                        ),
+                        ev.name_span,
+                        "never reached",
+                    )
+                    .with_help(format!(
+                        "add an edge into `{}` from its previous event (Constraint 1)",
+                        ev.name
+                    )),
+                );
+            }
+        }
+        for (i, c) in self.controls.iter().enumerate() {
+            if c.points.is_empty() || node_seen[i] {
+                continue;
+            }
+            let anchored = c.points.iter().any(|&p| self.points[p].incoming.is_some());
+            let help = if anchored {
+                "its reference is not reachable either; connect the chain to an event (Constraint 1)".to_string()
+            } else {
+                format!(
+                    "give one of its points a reference, e.g. `E1 -> {}.start by 0.05;` (Constraint 1)",
+                    c.name
+                )
+            };
+            found.push(
+                Diagnostic::error(
+                    codes::UNREACHABLE_NODE,
+                    format!(
+                        "the control node `{}` is not reachable from `{start_name}`",
+                        c.name
+                    ),
+                    c.name_span,
+                    "never placed on the time axis",
+                )
+                .with_help(help),
+            );
+        }
+        self.diagnostics.extend(found);
+    }
+}

@@ -1,0 +1,139 @@
+//! Name resolution: what a node or point name in an edge or in `maximize at` refers to.
+//!
+//! The node must be declared (EG101); an event is named alone and a control node by one
+//! of its points (EG104), which its primitive must have (EG103).
+
+use egc_diag::{Diagnostic, codes};
+use egc_graph::{PointId, PointOwner};
+use egc_syntax::ast;
+
+use super::suggest::{self, Otherwise};
+use super::{Checker, NodeRef};
+
+/// `E1` or `C11.peak` as written.
+pub(super) fn ref_text(r: &ast::PointRef) -> String {
+    match &r.point {
+        Some(p) => format!("{}.{}", r.node.name, p.name),
+        None => r.node.name.clone(),
+    }
+}
+
+impl Checker {
+    /// The node a name refers to, or a reported error.
+    pub(super) fn node(&mut self, name: &ast::Ident) -> Option<NodeRef> {
+        if let Some(&(n, _)) = self.nodes.get(&name.name) {
+            return Some(n);
+        }
+        let help = suggest::help(
+            &name.name,
+            self.node_names(),
+            Otherwise::Say("declare it with `event`, `start`, `end` or `control`".into()),
+        );
+        self.push(
+            Diagnostic::error(
+                codes::UNKNOWN_NODE,
+                format!("unknown node `{}`", name.name),
+                name.span,
+                "not declared",
+            )
+            .with_help(help),
+        );
+        None
+    }
+
+    /// Resolve `E1` or `C11.peak` to a point.
+    pub(super) fn point(&mut self, r: &ast::PointRef) -> Option<PointId> {
+        match (self.node(&r.node)?, &r.point) {
+            // Declared by a broken statement: its points are unknown, and so is this.
+            (NodeRef::Unknown, _) => None,
+            (NodeRef::Event(e), None) => Some(self.events[e].point),
+            (NodeRef::Event(_), Some(p)) => {
+                self.push(
+                    Diagnostic::error(
+                        codes::POINT_FORM,
+                        format!("the event `{}` has no point `{}`", r.node.name, p.name),
+                        r.span,
+                        "an event is a single point",
+                    )
+                    .with_help(format!("write just `{}`", r.node.name)),
+                );
+                None
+            }
+            (NodeRef::Control(c), None) => {
+                let names = self.controls[c].kind.map_or(&[][..], |k| k.point_names());
+                let listed =
+                    suggest::code_list(names.iter().map(|n| format!("{}.{n}", r.node.name)));
+                self.push(
+                    Diagnostic::error(
+                        codes::POINT_FORM,
+                        format!("the control node `{}` is not a point", r.node.name),
+                        r.span,
+                        "name one of its points",
+                    )
+                    .with_help(format!("write one of {listed}")),
+                );
+                None
+            }
+            (NodeRef::Control(c), Some(p)) => {
+                // An unknown primitive was reported already; its points are unknown.
+                let kind = self.controls[c].kind?;
+                let names = kind.point_names();
+                if let Some(i) = names.iter().position(|n| *n == p.name) {
+                    return Some(self.controls[c].points[i]);
+                }
+                let help = suggest::help(
+                    &p.name,
+                    names.iter().copied(),
+                    Otherwise::List("a `bell` has the points"),
+                );
+                self.push(
+                    Diagnostic::error(
+                        codes::UNKNOWN_POINT,
+                        format!(
+                            "the control node `{}` has no point `{}`",
+                            r.node.name, p.name
+                        ),
+                        p.span,
+                        "no such point",
+                    )
+                    .with_help(help),
+                );
+                None
+            }
+        }
+    }
+
+    /// The declared node names, in order (so that "did you mean" picks the same one
+    /// on every run).
+    fn node_names(&self) -> Vec<&str> {
+        let mut names: Vec<&str> = self.nodes.keys().map(String::as_str).collect();
+        names.sort_unstable();
+        names
+    }
+
+    /// A point of the node `r` names, or of the node "did you mean" suggests for it,
+    /// nothing reported: what an edge end that did not resolve was meant to reach.
+    /// Reachability reaches a control node through any of its points, so the first
+    /// one stands for a misspelt point.
+    pub(super) fn meant_point(&self, r: &ast::PointRef) -> Option<PointId> {
+        let node = match self.nodes.get(&r.node.name) {
+            Some(&(node, _)) => node,
+            None => {
+                let meant = suggest::closest(&r.node.name, self.node_names())?;
+                self.nodes[meant].0
+            }
+        };
+        match node {
+            NodeRef::Event(e) => Some(self.events[e].point),
+            NodeRef::Control(c) => self.controls[c].points.first().copied(),
+            NodeRef::Unknown => None,
+        }
+    }
+
+    pub(super) fn event_of(&self, p: PointId) -> Option<usize> {
+        match self.points[p].owner {
+            PointOwner::Event(e) => Some(e),
+            PointOwner::Control { .. } => None,
+        }
+    }
+}

@@ -1,0 +1,102 @@
+//! Where an edge may go: the structural constraints on each edge, checked as it is
+//! lowered (an edge that breaks one is left out of the graph).
+//!
+//! Constraint 5 (EG005): an event's incoming edge comes from an event. Events cannot be
+//! controlled: only their previous event may reference them.
+//! Constraint 6 (EG006): a point is the to-point of at most one edge, so its time has
+//! one reference.
+//!
+//! Besides: `predict` only on an edge between two events (EG124), no edge from a point
+//! to itself (EG131) and none into the start node (EG136).
+
+use egc_diag::{Diagnostic, codes};
+use egc_graph::{EventKind, PointId};
+use egc_syntax::ast;
+
+use super::Checker;
+use super::resolve::ref_text;
+
+impl Checker {
+    /// Whether the edge `e` (`name`, between the resolved points `from` and `to`) may
+    /// join the graph; if not, the reason is reported.
+    pub(super) fn edge_fits(
+        &mut self,
+        e: &ast::EdgeDecl,
+        name: &str,
+        from: PointId,
+        to: PointId,
+        is_ee: bool,
+    ) -> bool {
+        if let Some(p) = &e.predict
+            && !is_ee
+        {
+            self.push(
+                Diagnostic::error(
+                    codes::PREDICT_NOT_EE,
+                    format!("`predict` on `{name}`, which is not an edge between two events"),
+                    p.span,
+                    "a prediction",
+                )
+                .with_help("only an event edge predicts its to-event's time; give a control point's offset with `by`"),
+            );
+        }
+        if from == to {
+            self.push(
+                Diagnostic::error(
+                    codes::SELF_EDGE,
+                    format!("the edge `{name}` goes from a point to itself"),
+                    e.span,
+                    "a point cannot be its own reference",
+                )
+                .with_help("an edge times its to-point from another point"),
+            );
+            return false;
+        }
+        if let Some(ev) = self.event_of(to) {
+            if self.events[ev].kind == EventKind::Start {
+                self.push(
+                    Diagnostic::error(
+                        codes::EDGE_INTO_START,
+                        format!(
+                            "the start node `{}` is the to-point of `{name}`",
+                            self.events[ev].name
+                        ),
+                        e.span,
+                        "an edge into the start node",
+                    )
+                    .with_help("the start node occurs when execution starts; it has no reference"),
+                );
+                return false;
+            }
+            if self.event_of(from).is_none() {
+                // Constraint 5.
+                self.push(
+                    Diagnostic::error(
+                        codes::EDGE_INTO_EVENT,
+                        format!("the event `{}` is the to-point of an edge from the control point `{}`", self.events[ev].name, ref_text(&e.from)),
+                        e.span,
+                        "an edge into an event must come from an event",
+                    )
+                    .with_help("events cannot be controlled: connect an event only from its previous event (Constraint 5)"),
+                );
+                return false;
+            }
+        }
+        if let Some(first) = self.points[to].incoming {
+            // Constraint 6.
+            let first_span = self.edges[first].span;
+            self.push(
+                Diagnostic::error(
+                    codes::TWO_INCOMING_EDGES,
+                    format!("`{}` is the to-point of two edges", ref_text(&e.to)),
+                    e.span,
+                    "second edge into it",
+                )
+                .with_secondary(first_span, "first edge into it")
+                .with_help("a point's time has one reference (Constraint 6); remove one edge or chain them"),
+            );
+            return false;
+        }
+        true
+    }
+}

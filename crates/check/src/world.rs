@@ -1,0 +1,656 @@
+//! The `world NAME { ... }` block: which robot runs (the built-in `hopper`, or a robot
+//! the file declares), on what ground, from where, and the task's settings.
+//!
+//! Keys are the same for every robot, named after its joints and links (`JOINT.q0`,
+//! `ROOT.z0`); the hopper keeps the thesis' own parameters besides (`Lk.mass`,
+//! `Lk.length`, `Lk.diameter`, `drop_height`, `trampoline = off`).
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use egc_diag::{Diagnostic, codes};
+use egc_sim::names::Names;
+use egc_sim::robot::{Base, Robot};
+use egc_sim::{self as sim, Floor, Ground, HopperWorld, SimError, Trampoline, World};
+use egc_syntax::ast::{self, ExprKind, Span, WorldValue};
+
+use super::expr::Lowerer;
+use super::suggest::{self, Otherwise};
+
+/// A robot the file declares: its name, the robot (`None` after an error in it), and
+/// where its root starts unless the world says otherwise (a URDF's mount).
+pub struct DeclaredRobot {
+    pub name: ast::Ident,
+    pub robot: Option<Robot>,
+    pub base_position: [f64; 3],
+}
+
+/// What a value must satisfy.
+#[derive(Clone, Copy)]
+enum Need {
+    Finite,
+    Positive,
+    NonNegative,
+}
+
+impl Need {
+    fn holds(self, x: f64) -> bool {
+        x.is_finite()
+            && match self {
+                Need::Finite => true,
+                Need::Positive => x > 0.0,
+                Need::NonNegative => x >= 0.0,
+            }
+    }
+    fn text(self) -> &'static str {
+        match self {
+            Need::Finite => "a finite number",
+            Need::Positive => "positive",
+            Need::NonNegative => "zero or positive",
+        }
+    }
+}
+
+/// The names of the built-in worlds.
+const WORLDS: &[&str] = &["hopper"];
+
+const TRAMPOLINE_KEYS: &[&str] = &[
+    "mass",
+    "stiffness",
+    "damping",
+    "depth_stiffness",
+    "depth_damping",
+];
+const FLOOR_KEYS: &[&str] = &["stiffness", "damping", "friction", "slip_speed"];
+const JOINT_KEYS: &[&str] = &["range", "stiffness", "damping", "armature", "q0"];
+/// Joint keys the thesis' hopper never had (it has no friction).
+const MORE_JOINT_KEYS: &[&str] = &["friction"];
+const HOPPER_LINK_KEYS: &[&str] = &["mass", "length", "diameter"];
+const ROOT_KEYS: &[&str] = &["x0", "y0", "z0"];
+const GROUNDS: &[&str] = &["none", "floor", "trampoline"];
+
+/// The world being lowered: the hopper's parameters, or any robot as data.
+enum Subject {
+    Hopper(Box<HopperWorld>),
+    Robot {
+        robot: Robot,
+        base_position: [f64; 3],
+    },
+}
+
+/// One joint setting, applied to the robot once it is built.
+enum JointEdit {
+    Range(f64, f64),
+    Stiffness(f64),
+    Damping(f64),
+    Armature(f64),
+    Friction(f64),
+    Q0(f64),
+}
+
+/// Every world key of `names`' robot, for "did you mean".
+fn world_keys(names: &Names, hopper: bool) -> Vec<String> {
+    let mut v: Vec<String> = ["dt", "duration", "gravity", "ground", "base"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    if hopper {
+        v.extend(["drop_height".to_string(), "trampoline".to_string()]);
+    }
+    v.extend(TRAMPOLINE_KEYS.iter().map(|k| format!("trampoline.{k}")));
+    v.extend(FLOOR_KEYS.iter().map(|k| format!("floor.{k}")));
+    for j in &names.joints {
+        for k in JOINT_KEYS.iter().chain(MORE_JOINT_KEYS) {
+            v.push(format!("{}.{k}", j.name));
+        }
+    }
+    if hopper {
+        for l in &names.links {
+            for k in HOPPER_LINK_KEYS {
+                v.push(format!("{}.{k}", l.name));
+            }
+        }
+    }
+    if let Some(root) = names.links.first() {
+        v.extend(ROOT_KEYS.iter().map(|k| format!("{}.{k}", root.name)));
+    }
+    v
+}
+
+/// Fill a [`World`] from the file's world block (the default world if there is none),
+/// with the state names of the robot it runs.
+pub fn lower_world(
+    blocks: &[&ast::WorldBlock],
+    robots: &[DeclaredRobot],
+    diagnostics: &mut Vec<Diagnostic>,
+) -> (World, Names) {
+    let Some(block) = blocks.first() else {
+        return (World::default(), Names::hopper().clone());
+    };
+    for extra in &blocks[1..] {
+        diagnostics.push(
+            Diagnostic::error(
+                codes::DUPLICATE_WORLD,
+                "more than one `world` block",
+                extra.name.span,
+                "second world",
+            )
+            .with_secondary(block.name.span, "first world")
+            .with_help("a file runs in one world; merge the settings into the first block"),
+        );
+    }
+    let name = block.name.name.as_str();
+    let mut subject = match robots.iter().find(|r| r.name.name == name) {
+        // A robot with errors: nothing of the world can be checked against it, and
+        // every name error would be a cascade.
+        Some(DeclaredRobot { robot: None, .. }) => {
+            return (World::default(), Names::unknown(name));
+        }
+        Some(DeclaredRobot {
+            robot: Some(robot),
+            base_position,
+            ..
+        }) => Subject::Robot {
+            robot: robot.clone(),
+            base_position: *base_position,
+        },
+        None => {
+            if !WORLDS.contains(&name) {
+                let declared: Vec<&str> = robots.iter().map(|r| r.name.name.as_str()).collect();
+                let help = if declared.is_empty() {
+                    suggest::help(
+                        name,
+                        WORLDS.iter().copied(),
+                        Otherwise::List("the built-in world is"),
+                    )
+                } else {
+                    suggest::help(
+                        name,
+                        WORLDS.iter().copied().chain(declared),
+                        Otherwise::List(
+                            "the worlds are the built-in `hopper` and the robots this file declares:",
+                        ),
+                    )
+                };
+                diagnostics.push(
+                    Diagnostic::error(
+                        codes::UNKNOWN_WORLD,
+                        format!("unknown world `{name}`"),
+                        block.name.span,
+                        "not a built-in world",
+                    )
+                    .with_help(help),
+                );
+            }
+            Subject::Hopper(Box::default())
+        }
+    };
+    let names = match &subject {
+        Subject::Hopper(_) => Names::hopper().clone(),
+        Subject::Robot { robot, .. } => Names::of(robot),
+    };
+    let hopper = matches!(subject, Subject::Hopper(_));
+    let mut settings = Settings::default();
+    let mut edits: Vec<(usize, JointEdit)> = Vec::new();
+    let mut seen: HashMap<String, Span> = HashMap::new();
+    let keys = world_keys(&names, hopper);
+    let mut params = Vec::new();
+    // World values are constants: they never create parameters, so the vector stays empty.
+    let mut lw = Lowerer::new(diagnostics, &mut params, settings.gravity, &names);
+    // `g` in later values means the gravity set here, so read `gravity` first.
+    let mut entries: Vec<&ast::WorldEntry> = block.entries.iter().collect();
+    entries.sort_by_key(|e| e.key_text() != "gravity");
+    for entry in entries {
+        let key = entry.key_text();
+        let key_span = entry.key_span();
+        if let Some(first) = seen.get(&key) {
+            lw.diagnostics.push(
+                Diagnostic::error(
+                    codes::DUPLICATE_KEY,
+                    format!("`{key}` is set twice"),
+                    key_span,
+                    "set again here",
+                )
+                .with_secondary(*first, "first set here")
+                .with_help("remove one of them"),
+            );
+            continue;
+        }
+        seen.insert(key.clone(), key_span);
+        let parts: Vec<&str> = entry.key.iter().map(|i| i.name.as_str()).collect();
+        let value = Value { entry, key: &key };
+        match parts.as_slice() {
+            ["dt"] => set(&mut settings.dt, value.number(&mut lw, Need::Positive)),
+            ["duration"] => set(&mut settings.duration, value.number(&mut lw, Need::Positive)),
+            ["gravity"] => {
+                if let Some(x) = value.number(&mut lw, Need::NonNegative) {
+                    settings.gravity = x;
+                    lw.gravity = x;
+                }
+            }
+            ["drop_height"] if hopper => {
+                if let (Some(x), Subject::Hopper(h)) = (value.number(&mut lw, Need::Finite), &mut subject) {
+                    h.drop_height = x;
+                }
+            }
+            ["trampoline"] if hopper => match &entry.value {
+                WorldValue::Off(_) => settings.ground = Some(GroundKind::None),
+                WorldValue::Expr(e) => value.bad(
+                    &mut lw,
+                    e.span,
+                    "`trampoline` takes `off`".into(),
+                    "write `trampoline = off;` for free flight, or set `trampoline.stiffness` and the like",
+                ),
+                WorldValue::Range(_, _, s) => value.bad(
+                    &mut lw,
+                    *s,
+                    "`trampoline` takes `off`".into(),
+                    "write `trampoline = off;` for free flight",
+                ),
+            },
+            ["ground"] => {
+                if let Some(w) = value.word(&mut lw, GROUNDS, "`none`, `floor` or `trampoline`") {
+                    settings.ground = Some(match w {
+                        "none" => GroundKind::None,
+                        "floor" => GroundKind::Floor,
+                        _ => GroundKind::Trampoline,
+                    });
+                }
+            }
+            ["base"] => {
+                if let Some(w) = value.word(&mut lw, &["floating", "fixed"], "`floating` or `fixed`") {
+                    settings.base = Some(if w == "fixed" { Base::Fixed } else { Base::Floating });
+                }
+            }
+            ["trampoline", field] if TRAMPOLINE_KEYS.contains(field) => {
+                let need = if *field == "mass" { Need::Positive } else { Need::NonNegative };
+                if let Some(x) = value.number(&mut lw, need) {
+                    let t = &mut settings.trampoline;
+                    match *field {
+                        "mass" => t.mass = x,
+                        "stiffness" => t.stiffness = x,
+                        "damping" => t.damping = x,
+                        "depth_stiffness" => t.depth_stiffness = x,
+                        _ => t.depth_damping = x,
+                    }
+                }
+            }
+            ["floor", field] if FLOOR_KEYS.contains(field) => {
+                let need = if *field == "slip_speed" { Need::Positive } else { Need::NonNegative };
+                if let Some(x) = value.number(&mut lw, need) {
+                    let f = &mut settings.floor;
+                    match *field {
+                        "stiffness" => f.stiffness = x,
+                        "damping" => f.damping = x,
+                        "friction" => f.friction = x,
+                        _ => f.slip_speed = x,
+                    }
+                }
+            }
+            [joint, field]
+                if joint_index(&subject, joint).is_some()
+                    && (JOINT_KEYS.contains(field) || MORE_JOINT_KEYS.contains(field)) =>
+            {
+                let j = joint_index(&subject, joint).unwrap_or(0);
+                if *field == "range" {
+                    if let Some((a, b)) = value.range(&mut lw) {
+                        edits.push((j, JointEdit::Range(a, b)));
+                    }
+                } else {
+                    let need = if *field == "q0" { Need::Finite } else { Need::NonNegative };
+                    if let Some(x) = value.number(&mut lw, need) {
+                        edits.push((
+                            j,
+                            match *field {
+                                "stiffness" => JointEdit::Stiffness(x),
+                                "damping" => JointEdit::Damping(x),
+                                "armature" => JointEdit::Armature(x),
+                                "friction" => JointEdit::Friction(x),
+                                _ => JointEdit::Q0(x),
+                            },
+                        ));
+                    }
+                }
+            }
+            [link, field] if hopper && names.link(link).is_some() && HOPPER_LINK_KEYS.contains(field) => {
+                let l = names.link(link).map_or(0, |l| l as usize);
+                if let (Some(x), Subject::Hopper(h)) = (value.number(&mut lw, Need::Positive), &mut subject) {
+                    let lp = &mut h.robot.links[l];
+                    match *field {
+                        "mass" => lp.mass = x,
+                        "length" => lp.length = x,
+                        _ => lp.diameter = x,
+                    }
+                }
+            }
+            [root, field] if names.link(root) == Some(0) && ROOT_KEYS.contains(field) => {
+                if let Some(x) = value.number(&mut lw, Need::Finite) {
+                    let axis = match *field {
+                        "x0" => 0,
+                        "y0" => 1,
+                        _ => 2,
+                    };
+                    settings.base_position[axis] = Some(x);
+                }
+            }
+            _ => {
+                let (message, help) = unknown_key(&parts, &key, &names, hopper, &keys);
+                lw.diagnostics.push(
+                    Diagnostic::error(codes::UNKNOWN_WORLD_KEY, message, key_span, "unknown setting")
+                        .with_help(help),
+                );
+            }
+        }
+    }
+    // How many steps a run takes, as the simulator will count them: none, or too many
+    // to finish, is a mistake in `dt` or `duration`.
+    if let Err(SimError::InvalidWorld(why)) = sim::steps_of(settings.dt, settings.duration) {
+        let span = seen
+            .get("dt")
+            .or_else(|| seen.get("duration"))
+            .copied()
+            .unwrap_or(block.name.span);
+        let help = if settings.dt > settings.duration {
+            "make `dt` a small fraction of `duration` (the default `dt` is 0.001 s)"
+        } else {
+            "take a larger `dt` (the default is 0.001 s) or a shorter `duration`"
+        };
+        lw.diagnostics
+            .push(Diagnostic::error(codes::BAD_WORLD_VALUE, why, span, "here").with_help(help));
+    }
+    let world = settings.finish(subject, edits);
+    (world, names)
+}
+
+/// What the block sets besides the robot itself.
+struct Settings {
+    dt: f64,
+    duration: f64,
+    gravity: f64,
+    /// `None`: the robot's default ground.
+    ground: Option<GroundKind>,
+    base: Option<Base>,
+    trampoline: Trampoline,
+    floor: Floor,
+    base_position: [Option<f64>; 3],
+}
+
+#[derive(Clone, Copy)]
+enum GroundKind {
+    None,
+    Floor,
+    Trampoline,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        let h = HopperWorld::default();
+        Settings {
+            dt: h.dt,
+            duration: h.duration,
+            gravity: h.gravity,
+            ground: None,
+            base: None,
+            trampoline: Trampoline::default(),
+            floor: Floor::default(),
+            base_position: [None; 3],
+        }
+    }
+}
+
+impl Settings {
+    fn finish(self, subject: Subject, edits: Vec<(usize, JointEdit)>) -> World {
+        let (mut robot, position, default_ground) = match subject {
+            Subject::Hopper(mut h) => {
+                h.dt = self.dt;
+                h.duration = self.duration;
+                h.gravity = self.gravity;
+                h.trampoline = Some(self.trampoline);
+                let w = h.world();
+                // The shipped `robot hopper { ... }` is the hopper, unless the block
+                // changes the thesis' cylinders (a test holds the two equal).
+                let robot = match super::robot::builtin("hopper") {
+                    Some(shipped) if h.robot.links == sim::Hopper::default().links => {
+                        shipped.clone()
+                    }
+                    _ => Arc::unwrap_or_clone(w.robot),
+                };
+                (robot, w.base_position, GroundKind::Trampoline)
+            }
+            Subject::Robot {
+                robot,
+                base_position,
+            } => {
+                let ground = match self.base.unwrap_or(robot.base) {
+                    Base::Fixed => GroundKind::None,
+                    Base::Floating => GroundKind::Floor,
+                };
+                (robot, base_position, ground)
+            }
+        };
+        for (j, edit) in edits {
+            let joint = &mut robot.joints[j];
+            match edit {
+                JointEdit::Range(a, b) => joint.range = (a, b),
+                JointEdit::Stiffness(x) => joint.stiffness = x,
+                JointEdit::Damping(x) => joint.damping = x,
+                JointEdit::Armature(x) => joint.armature = x,
+                JointEdit::Friction(x) => joint.friction = x,
+                JointEdit::Q0(x) => joint.q0 = Some(x),
+            }
+        }
+        if let Some(base) = self.base {
+            robot.base = base;
+        }
+        let mut base_position = position;
+        for (p, set) in base_position.iter_mut().zip(self.base_position) {
+            if let Some(x) = set {
+                *p = x;
+            }
+        }
+        World {
+            robot: Arc::new(robot),
+            ground: match self.ground.unwrap_or(default_ground) {
+                GroundKind::None => Ground::None,
+                GroundKind::Floor => Ground::Floor(self.floor),
+                GroundKind::Trampoline => Ground::Trampoline(self.trampoline),
+            },
+            gravity: self.gravity,
+            base_position,
+            dt: self.dt,
+            duration: self.duration,
+        }
+    }
+}
+
+/// The index in the robot's `joints` of the joint called `name` (fixed ones included:
+/// they have a range and the rest as well, if nothing to move).
+fn joint_index(subject: &Subject, name: &str) -> Option<usize> {
+    match subject {
+        Subject::Hopper(_) => Names::hopper().joint(name).map(|j| j as usize - 1),
+        Subject::Robot { robot, .. } => robot.joint(name),
+    }
+}
+
+fn set(slot: &mut f64, x: Option<f64>) {
+    if let Some(x) = x {
+        *slot = x;
+    }
+}
+
+/// One entry's value, read as the key needs it.
+struct Value<'a> {
+    entry: &'a ast::WorldEntry,
+    key: &'a str,
+}
+
+impl Value<'_> {
+    fn bad(&self, lw: &mut Lowerer, span: Span, msg: String, help: &str) {
+        lw.diagnostics.push(
+            Diagnostic::error(codes::BAD_WORLD_VALUE, msg, span, "bad value")
+                .with_help(help.to_string()),
+        );
+    }
+
+    /// A plain number, checked against `need`.
+    fn number(&self, lw: &mut Lowerer, need: Need) -> Option<f64> {
+        let key = self.key;
+        match &self.entry.value {
+            WorldValue::Expr(e) => {
+                let x = lw.constant(e, "a world setting")?;
+                if need.holds(x) {
+                    Some(x)
+                } else {
+                    self.bad(
+                        lw,
+                        e.span,
+                        format!("`{key}` must be {}, not {x}", need.text()),
+                        "see the world's settings in the language reference",
+                    );
+                    None
+                }
+            }
+            WorldValue::Range(_, _, span) => {
+                self.bad(
+                    lw,
+                    *span,
+                    format!("`{key}` takes a number, not a range"),
+                    "write a single number",
+                );
+                None
+            }
+            WorldValue::Off(span) => {
+                self.bad(
+                    lw,
+                    *span,
+                    format!("`{key}` cannot be `off`"),
+                    "only `trampoline` can be `off`",
+                );
+                None
+            }
+        }
+    }
+
+    /// `[lo, hi]` with lo <= hi, both finite.
+    fn range(&self, lw: &mut Lowerer) -> Option<(f64, f64)> {
+        let key = self.key;
+        match &self.entry.value {
+            WorldValue::Range(lo, hi, span) => {
+                let a = lw.constant(lo, "a world setting");
+                let b = lw.constant(hi, "a world setting");
+                let (a, b) = (a?, b?);
+                if a.is_finite() && b.is_finite() && a <= b {
+                    Some((a, b))
+                } else {
+                    self.bad(
+                        lw,
+                        *span,
+                        format!("`{key}` must be `[lo, hi]` with lo <= hi, not [{a}, {b}]"),
+                        "write the lower bound first",
+                    );
+                    None
+                }
+            }
+            WorldValue::Expr(e) => {
+                self.bad(
+                    lw,
+                    e.span,
+                    format!("`{key}` takes a range"),
+                    "write `[lo, hi]` in radians",
+                );
+                None
+            }
+            WorldValue::Off(s) => {
+                self.bad(
+                    lw,
+                    *s,
+                    format!("`{key}` cannot be `off`"),
+                    "write `[lo, hi]` in radians",
+                );
+                None
+            }
+        }
+    }
+
+    /// One of `words`.
+    fn word<'w>(&self, lw: &mut Lowerer, words: &[&'w str], say: &str) -> Option<&'w str> {
+        let (written, span) = match &self.entry.value {
+            WorldValue::Expr(e) => match &e.kind {
+                ExprKind::Name(p) if p.len() == 1 => (Some(p[0].name.as_str()), e.span),
+                _ => (None, e.span),
+            },
+            WorldValue::Range(_, _, s) | WorldValue::Off(s) => (None, *s),
+        };
+        if let Some(w) = written.and_then(|w| words.iter().find(|x| **x == w)) {
+            return Some(w);
+        }
+        let help = match written {
+            Some(w) => suggest::help(w, words.iter().copied(), Otherwise::List("it is one of")),
+            None => format!("write {say}"),
+        };
+        lw.diagnostics.push(
+            Diagnostic::error(
+                codes::BAD_WORLD_VALUE,
+                format!("`{}` is {say}", self.key),
+                span,
+                "bad value",
+            )
+            .with_help(help),
+        );
+        None
+    }
+}
+
+/// The message and help for a key no arm takes.
+fn unknown_key(
+    parts: &[&str],
+    key: &str,
+    names: &Names,
+    hopper: bool,
+    keys: &[String],
+) -> (String, String) {
+    let first = parts.first().copied().unwrap_or("");
+    if hopper && parts.len() == 2 {
+        // The hopper's numbered names: `J4`, `L7` are near misses of its joints and links.
+        if first.starts_with('J')
+            && names.joint(first).is_none()
+            && first[1..].parse::<usize>().is_ok()
+        {
+            return (
+                format!("unknown joint `{first}`"),
+                "the hopper's joints are `J1`, `J2`, `J3`".to_string(),
+            );
+        }
+        if first.starts_with('L')
+            && names.link(first).is_none()
+            && first[1..].parse::<usize>().is_ok()
+        {
+            return (
+                format!("unknown link `{first}`"),
+                "the hopper's links are `L0`, `L1`, `L2`, `L3`".to_string(),
+            );
+        }
+    }
+    if !hopper
+        && parts.len() == 2
+        && names.link(first).is_some_and(|l| l > 0)
+        && ROOT_KEYS.contains(&parts[1])
+    {
+        let root = &names.links[0].name;
+        return (
+            format!("`{key}`: only the root link has a start position"),
+            format!(
+                "set `{root}.{}`: the other links follow from the joint angles",
+                parts[1]
+            ),
+        );
+    }
+    (
+        format!("unknown world setting `{key}`"),
+        suggest::help(
+            key,
+            keys.iter().map(String::as_str),
+            Otherwise::Say("see the world's settings in the language reference".to_string()),
+        ),
+    )
+}
