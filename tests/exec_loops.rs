@@ -3,7 +3,7 @@
 
 use egc::exec::Dispatcher;
 use egc::graph::{EventGraph, Expr, PointId};
-use egc::internals::testing::{GraphBuilder, ScriptedPlant, drive};
+use egc_exec::testing::{GraphBuilder, ScriptedPlant, drive};
 use egc::sim::Signal;
 
 const TOL: f64 = 1e-9;

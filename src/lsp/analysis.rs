@@ -84,7 +84,7 @@ pub struct Document {
     /// The state names of the robot the document's world runs.
     pub names: crate::sim::names::Names,
     /// What the checker proved of the document's loops.
-    pub loops: Vec<check::cycles::LoopBound>,
+    pub loops: Vec<check::LoopBound>,
     /// The parser or the checker failed on this text (a bug, reported to the user).
     pub internal_error: bool,
     pub nodes: HashMap<String, NodeDecl>,
