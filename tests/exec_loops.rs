@@ -3,8 +3,8 @@
 
 use egc::exec::Dispatcher;
 use egc::graph::{EventGraph, Expr, PointId};
-use egc_exec::testing::{GraphBuilder, ScriptedPlant, drive};
 use egc::sim::Signal;
+use egc_exec::testing::{GraphBuilder, ScriptedPlant, drive};
 
 const TOL: f64 = 1e-9;
 
