@@ -6,9 +6,14 @@
 //!   renamed over it.
 //! - A regular file with more than one hard link is rewritten in place: a rename would
 //!   cut it off from its other names.
-//! - A symbolic link stays a link: what it points to is written as above.
+//! - A symbolic link stays a link: what it points to is written as above. A chain of
+//!   links is followed to its end, dangling or not, and only that last name is written.
 //! - A FIFO, a device or a socket is written *into*, never replaced (`--out /dev/null`
 //!   discards the output; `--out >(gzip)` feeds a pipe).
+//!
+//! That is for a path the user names. The files of an experiment's directory are egc's
+//! own, and a directory shared with others may hold what someone else planted there:
+//! [`write_owned`], [`open_owned`] and [`dir_owned`] never follow a link there.
 
 use std::fs::{File, OpenOptions};
 use std::io::{self, Write};
@@ -36,16 +41,131 @@ pub fn write(path: &Path, bytes: &[u8]) -> io::Result<()> {
     }
 }
 
+/// Links followed before a chain counts as a loop (Linux's own limit).
+const MAX_LINKS: usize = 40;
+
 /// The file a path names when it does not exist yet: itself, or, for a symbolic link
-/// whose target is missing, that target (so the link keeps pointing at the new file).
+/// whose target is missing, the end of its chain of links (so every link keeps pointing
+/// at the new file, and none of them is replaced by it).
 fn dangling_target(path: &Path) -> io::Result<PathBuf> {
-    match std::fs::read_link(path) {
-        Ok(link) => Ok(match path.parent() {
-            Some(dir) if link.is_relative() => dir.join(link),
-            _ => link,
-        }),
-        Err(_) => Ok(path.to_path_buf()),
+    let mut at = path.to_path_buf();
+    for _ in 0..MAX_LINKS {
+        match std::fs::read_link(&at) {
+            Ok(link) => {
+                at = match at.parent() {
+                    Some(dir) if link.is_relative() => dir.join(link),
+                    _ => link,
+                }
+            }
+            Err(_) => return Ok(at),
+        }
     }
+    Err(io::Error::other(
+        "its symbolic links do not end (more than 40 in a row)",
+    ))
+}
+
+/// Write `bytes` to `path`, a file egc owns in an experiment's directory: always as a
+/// new file renamed over the name, whatever the name is now. A symbolic link (dangling
+/// or not), a file with other hard links or a FIFO found under that name is replaced,
+/// never written through, so that whoever may write into a shared directory cannot
+/// redirect egc's writes into another file. A regular file keeps its permissions.
+pub fn write_owned(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    match std::fs::symlink_metadata(path) {
+        Ok(meta) if meta.is_dir() => Err(io::Error::new(
+            io::ErrorKind::IsADirectory,
+            "is a directory",
+        )),
+        Ok(meta) if meta.is_file() && hard_links(&meta) == 1 => replace(path, bytes, Some(&meta)),
+        Ok(_) => replace(path, bytes, None),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => replace(path, bytes, None),
+        Err(e) => Err(e),
+    }
+}
+
+/// Open `path`, a file egc owns in an experiment's directory that is appended to or
+/// locked in place (a log, `.lock`), as `options` say: without following a symbolic
+/// link and without waiting for a FIFO's reader, and refused unless it is a regular
+/// file with no other name (writing into a planted link or hard link would write
+/// another file).
+pub fn open_owned(path: &Path, options: &mut OpenOptions) -> io::Result<File> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK);
+    }
+    #[cfg(not(unix))]
+    if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink()) {
+        return Err(not_followed());
+    }
+    let f = options.open(path).map_err(|e| {
+        // O_NOFOLLOW's answer for a link.
+        #[cfg(unix)]
+        if e.raw_os_error() == Some(libc::ELOOP) {
+            return not_followed();
+        }
+        e
+    })?;
+    let meta = f.metadata()?;
+    if !meta.is_file() {
+        return Err(io::Error::other("is not a regular file"));
+    }
+    if hard_links(&meta) > 1 {
+        return Err(io::Error::other(
+            "has other hard links: egc writes into no file that has another name",
+        ));
+    }
+    Ok(f)
+}
+
+fn not_followed() -> io::Error {
+    io::Error::other("is a symbolic link: egc follows none in an experiment's directory")
+}
+
+/// Make the directory `path` in an experiment's directory, or check that the one there
+/// is a directory and not a symbolic link to one.
+pub fn dir_owned(path: &Path) -> io::Result<()> {
+    match std::fs::create_dir(path) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {
+            let meta = std::fs::symlink_metadata(path)?;
+            if meta.file_type().is_symlink() {
+                Err(not_followed())
+            } else if !meta.is_dir() {
+                Err(io::Error::other("is not a directory"))
+            } else {
+                Ok(())
+            }
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// Whether writing `a` and `b` would write one file: the same existing file (through
+/// links or hard links), or the same name once links and `..` are resolved. A FIFO or a
+/// device is no one file: writing it twice is writing it twice, and loses nothing.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    #[cfg(unix)]
+    if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+        use std::os::unix::fs::MetadataExt;
+        return x.dev() == y.dev() && x.ino() == y.ino() && (x.is_file() || x.is_dir());
+    }
+    match (resolved(a), resolved(b)) {
+        (Some(x), Some(y)) => x == y,
+        _ => false,
+    }
+}
+
+/// The absolute name `path` writes: the end of its chain of links, in its directory's
+/// canonical path.
+fn resolved(path: &Path) -> Option<PathBuf> {
+    let end = dangling_target(path).ok()?;
+    let name = end.file_name()?;
+    let dir = match end.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    Some(std::fs::canonicalize(dir).ok()?.join(name))
 }
 
 #[cfg(unix)]
@@ -193,6 +313,89 @@ mod tests {
         write(&p, b"through the pipe").unwrap();
         assert_eq!(reader.join().unwrap(), b"through the pipe");
         assert!(!std::fs::metadata(&p).unwrap().is_file());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_chain_of_links_stays_links_to_the_end() {
+        use std::os::unix::fs::symlink;
+        let d = dir();
+        let out = d.path().join("out");
+        symlink("l2", &out).unwrap();
+        symlink("missing", d.path().join("l2")).unwrap();
+        write(&out, b"at the end").unwrap();
+        for link in ["out", "l2"] {
+            let meta = std::fs::symlink_metadata(d.path().join(link)).unwrap();
+            assert!(meta.file_type().is_symlink(), "{link}");
+        }
+        assert_eq!(
+            std::fs::read(d.path().join("missing")).unwrap(),
+            b"at the end"
+        );
+        let looped = d.path().join("loop");
+        symlink("loop", &looped).unwrap();
+        assert!(write(&looped, b"x").is_err());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn an_owned_file_replaces_a_planted_link_and_leaves_its_target_alone() {
+        use std::os::unix::fs::symlink;
+        let d = dir();
+        let victim = d.path().join("victim");
+        std::fs::write(&victim, "theirs").unwrap();
+        let planted = d.path().join("summary.json");
+        symlink(&victim, &planted).unwrap();
+        write_owned(&planted, b"ours").unwrap();
+        assert_eq!(std::fs::read(&victim).unwrap(), b"theirs");
+        assert!(std::fs::symlink_metadata(&planted).unwrap().is_file());
+        assert_eq!(std::fs::read(&planted).unwrap(), b"ours");
+
+        let dangling = d.path().join("best.egraph");
+        symlink(d.path().join("created"), &dangling).unwrap();
+        write_owned(&dangling, b"ours").unwrap();
+        assert!(!d.path().join("created").exists());
+
+        let hard = d.path().join("curve.csv");
+        std::fs::hard_link(&victim, &hard).unwrap();
+        write_owned(&hard, b"ours").unwrap();
+        assert_eq!(std::fs::read(&victim).unwrap(), b"theirs");
+
+        // Opened in place (a log): a link, dangling or not, and a hard link are refused.
+        let log = d.path().join("log");
+        symlink(d.path().join("made"), &log).unwrap();
+        let append = || {
+            let mut o = OpenOptions::new();
+            o.create(true).append(true);
+            o
+        };
+        assert!(open_owned(&log, &mut append()).is_err());
+        assert!(!d.path().join("made").exists());
+        let linked = d.path().join("linked");
+        std::fs::hard_link(&victim, &linked).unwrap();
+        assert!(open_owned(&linked, &mut append()).is_err());
+        open_owned(&d.path().join("fresh"), &mut append()).unwrap();
+
+        let runs = d.path().join("runs");
+        symlink(d.path(), &runs).unwrap();
+        assert!(dir_owned(&runs).is_err());
+        dir_owned(&d.path().join("real")).unwrap();
+        dir_owned(&d.path().join("real")).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn one_file_by_any_name_is_the_same_file() {
+        let d = dir();
+        let f = d.path().join("f");
+        std::fs::write(&f, "x").unwrap();
+        let link = d.path().join("link");
+        std::os::unix::fs::symlink("f", &link).unwrap();
+        assert!(same_file(&f, &link));
+        let new = d.path().join("new");
+        assert!(same_file(&new, &d.path().join(".").join("new")));
+        assert!(!same_file(&new, &f));
+        assert!(!same_file(Path::new("/dev/null"), Path::new("/dev/null")));
     }
 
     #[test]
