@@ -73,6 +73,9 @@ pub struct RunMotion {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FinalStats {
     pub mean: f64,
+    /// The sample standard deviation (n - 1); 0 for a single run, whose value varies
+    /// from nothing. (Before, a single run's was written as `null`: read as 0.)
+    #[serde(deserialize_with = "number_or_null")]
     pub std_dev: f64,
     pub min: f64,
     pub q1: f64,
@@ -88,7 +91,8 @@ impl FinalStats {
             let s = crate::learn::stats::summary(finals);
             FinalStats {
                 mean: s.mean,
-                std_dev: s.std_dev,
+                // JSON has no NaN: it would be written as `null`.
+                std_dev: if finals.len() < 2 { 0.0 } else { s.std_dev },
                 min: s.min,
                 q1: s.q1,
                 median: s.median,
@@ -96,5 +100,27 @@ impl FinalStats {
                 max: s.max,
             }
         })
+    }
+}
+
+/// A number, or `null` read as 0 (what a single run's standard deviation was written as).
+fn number_or_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(0.0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_single_runs_spread_is_zero_and_is_written_as_a_number() {
+        let one = FinalStats::of(&[2.5]).expect("one value");
+        assert_eq!(one.std_dev, 0.0);
+        let text = serde_json::to_string(&one).unwrap();
+        assert!(text.contains(r#""std_dev":0.0"#), "{text}");
+        let old = text.replace(r#""std_dev":0.0"#, r#""std_dev":null"#);
+        assert_eq!(serde_json::from_str::<FinalStats>(&old).unwrap(), one);
+        let two = FinalStats::of(&[1.0, 3.0]).expect("two values");
+        assert_eq!(two.std_dev, 2f64.sqrt());
     }
 }
