@@ -125,6 +125,10 @@ pub fn main() -> ExitCode {
 /// (`egc simulate ... | head`) is normal on Unix: end quietly, as other tools do. Any
 /// other failure to write it (a full disk) is the tool failing: say so, exit 2. Every
 /// command prints through `print!`, so this one hook covers them all.
+///
+/// `eprint!` panics alike when standard error fails (`egc check F 2>&1 | head -1`):
+/// a closed pipe ends the command quietly too; any other failure exits 2, unsaid, as
+/// there is nowhere left to say it.
 fn quiet_on_closed_stdout() {
     let default = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
@@ -139,6 +143,12 @@ fn quiet_on_closed_stdout() {
                 std::process::exit(0);
             }
             eprintln!("error: cannot write to standard output: {reason}");
+            std::process::exit(EXIT_FAILURE.into());
+        }
+        if let Some(reason) = message.strip_prefix("failed printing to stderr: ") {
+            if reason.contains("Broken pipe") || reason.contains("os error 32") {
+                std::process::exit(0);
+            }
             std::process::exit(EXIT_FAILURE.into());
         }
         default(info)
