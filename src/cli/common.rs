@@ -5,6 +5,7 @@ use std::path::Path;
 
 use crate::check::{Checked, check_source_at};
 use crate::diag::{self, HumanStyle};
+use crate::files;
 use crate::graph::Program;
 
 /// Colour only for a terminal, and never when `NO_COLOR` is set (to anything but "").
@@ -27,6 +28,32 @@ pub fn read_copy(path: &Path, dir: &Path) -> Result<String, String> {
     let text = read_source(path).map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
     let from = path.parent().unwrap_or(Path::new(""));
     Ok(crate::check::rebase_imports(&text, from, dir))
+}
+
+/// Refuse `outputs` (each with its flag) that would replace one of `inputs` or each
+/// other, before anything is written: writing a command's output over its own input
+/// loses the input, and two outputs to one file keep only the last. The error names
+/// both and says which.
+pub fn check_outputs(outputs: &[(&str, &Path)], inputs: &[&Path]) -> Result<(), String> {
+    for (i, (flag, out)) in outputs.iter().enumerate() {
+        if let Some(input) = inputs.iter().find(|input| files::same_file(out, input)) {
+            return Err(format!(
+                "`{flag} {}` would replace the input `{}`: choose another path",
+                out.display(),
+                input.display()
+            ));
+        }
+        if let Some((other, _)) = outputs[..i]
+            .iter()
+            .find(|(_, earlier)| files::same_file(out, earlier))
+        {
+            return Err(format!(
+                "`{other}` and `{flag}` both write `{}`: one would replace the other; give each its own path",
+                out.display()
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The text on standard input, read as [`read_source`] reads a file.

@@ -172,6 +172,18 @@ fn report(exps: &[Experiment]) -> String {
 }
 
 pub fn run(args: &CompareArgs) -> ExitCode {
+    if let Some(svg) = &args.svg {
+        let read: Vec<PathBuf> = args
+            .dirs
+            .iter()
+            .flat_map(|d| [d.join("summary.json"), d.join("curve.csv")])
+            .collect();
+        let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
+        if let Err(msg) = super::common::check_outputs(&[("--svg", svg)], &inputs) {
+            eprintln!("error: {msg}");
+            return ExitCode::from(EXIT_FAILURE);
+        }
+    }
     let mut exps = Vec::new();
     for d in &args.dirs {
         match Experiment::load(d) {

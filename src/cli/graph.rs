@@ -54,6 +54,20 @@ pub fn run(args: &GraphArgs) -> ExitCode {
         eprintln!("{name}: has errors; no graph");
         return ExitCode::from(EXIT_ERRORS);
     };
+    if let Some(out) = &args.out {
+        let robots: Vec<PathBuf> = checked
+            .imports
+            .iter()
+            .map(|i| PathBuf::from(&i.name))
+            .collect();
+        let inputs: Vec<&Path> = std::iter::once(args.file.as_path())
+            .chain(robots.iter().map(PathBuf::as_path))
+            .collect();
+        if let Err(msg) = super::common::check_outputs(&[("--out", out)], &inputs) {
+            eprintln!("error: {msg}");
+            return ExitCode::from(EXIT_FAILURE);
+        }
+    }
     let graph_name = args
         .file
         .file_stem()

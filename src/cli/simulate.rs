@@ -45,10 +45,29 @@ pub enum SimFormat {
 /// Run the command: exit 0 on a completed run, 1 if the file has errors or the
 /// simulation diverged, 2 on usage or I/O errors.
 pub fn run(args: &SimulateArgs) -> ExitCode {
-    let mut program = match super::load_program(&args.file) {
-        Ok((program, _, _)) => program,
+    let (mut program, checked) = match super::load_program(&args.file) {
+        Ok((program, checked, _)) => (program, checked),
         Err(code) => return ExitCode::from(code),
     };
+    let outputs: Vec<(&str, &Path)> = [("--out", &args.out), ("--svg", &args.svg)]
+        .into_iter()
+        .chain([("--html", &args.html)])
+        .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
+        .collect();
+    let robots: Vec<PathBuf> = checked
+        .imports
+        .iter()
+        .map(|i| PathBuf::from(&i.name))
+        .collect();
+    let inputs: Vec<&Path> = [args.file.as_path()]
+        .into_iter()
+        .chain(args.params.as_deref())
+        .chain(robots.iter().map(PathBuf::as_path))
+        .collect();
+    if let Err(msg) = super::common::check_outputs(&outputs, &inputs) {
+        eprintln!("error: {msg}");
+        return ExitCode::from(2);
+    }
     if let Some(d) = args.duration {
         if !(d.is_finite() && d > 0.0) {
             eprintln!("error: `--duration` must be a positive number of seconds");
