@@ -75,7 +75,7 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
                 PathBuf::from(format!("{}.evolve", stem.unwrap_or_else(|| "egc".into())))
             });
             let source = read(file, &dir)?;
-            let (program, _) = compile(&name, &source, &dir)?;
+            let (program, _, _) = compile(&name, &source, &dir)?;
             if program.graph.objective.is_none() {
                 return Err(fail(experiment::Error::NoObjective { file: name }));
             }
@@ -86,6 +86,10 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
     // Every flag is checked before anything is written.
     let pool = experiment::workers(args.common.jobs).map_err(fail)?;
     let dir = evolution.dir().to_path_buf();
+    if fresh {
+        // Before the lock, which would leave `.lock` in a directory that is not ours.
+        experiment::check_out(&dir, experiment::Kind::Evolve, false).map_err(fail)?;
+    }
     let _lock = DirLock::take(&dir, Access::Exclusive).map_err(fail)?;
     if fresh {
         evolution.create().map_err(fail)?;
@@ -113,7 +117,7 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
         .map_err(fail)?;
     if let Some(dot) = &outcome.best_dot {
         match super::graph::render_svg(dot) {
-            Ok(svg) => crate::files::write(&dir.join("best.svg"), &svg)
+            Ok(svg) => crate::files::write_owned(&dir.join("best.svg"), &svg)
                 .map_err(|e| fail(format!("cannot write `{shown}/best.svg`: {e}")))?,
             Err(why) => eprintln!("note: no `best.svg` ({why}); `best.dot` is there"),
         }

@@ -113,17 +113,21 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         (None, Some(f)) => f.display().to_string(),
         (None, None) => unreachable!("clap requires FILE without --resume"),
     };
-    let (program, init_spans) = compile(&file_name, &source, &dir)?;
+    let (program, init_spans, robots) = compile(&file_name, &source, &dir)?;
     let fresh = plan.is_none();
     let plan = match plan {
         Some(p) => p,
         None => new_plan(args, &program, &file_name).map_err(fail)?,
     };
-    let exp = Experiment::new(dir, plan, source, program, init_spans).map_err(fail)?;
+    let exp = Experiment::new(dir, plan, source, program, init_spans, robots).map_err(fail)?;
     // Every flag is checked before anything is written.
     let pool = experiment::workers(args.common.jobs).map_err(fail)?;
     if let Some(run) = args.run_index {
         return shard(exp, run, &pool, args);
+    }
+    if fresh {
+        // Before the lock, which would leave `.lock` in a directory that is not ours.
+        experiment::check_out(exp.dir(), experiment::Kind::Learn, false).map_err(fail)?;
     }
     // Held until the command ends: no other egc writes the directory meanwhile.
     let _lock = exp.lock(Access::Exclusive).map_err(fail)?;
@@ -259,13 +263,13 @@ pub(super) fn results(outcome: &Outcome, dir: &impl std::fmt::Display) -> String
     text
 }
 
-/// Check and compile `source`, the experiment's copy in `dir`; the program and its
-/// parameters' INIT spans.
+/// Check and compile `source`, the experiment's copy in `dir`; the program, its
+/// parameters' INIT spans and the robot files it imports.
 pub(super) fn compile(
     file_name: &str,
     source: &str,
     dir: &Path,
-) -> Result<(Program, Vec<Span>), ExitCode> {
+) -> Result<(Program, Vec<Span>, Vec<experiment::RobotFile>), ExitCode> {
     let mut checked = check_source_at(source, Some(&dir.join("input.egraph")));
     if checked.has_errors() {
         let style = crate::diag::HumanStyle {
@@ -278,8 +282,9 @@ pub(super) fn compile(
         return Err(ExitCode::from(EXIT_ERRORS));
     }
     let spans = checked.param_spans.iter().map(|s| s.init).collect();
+    let robots = experiment::robot_files(&checked);
     match checked.program.take() {
-        Some(program) => Ok((program, spans)),
+        Some(program) => Ok((program, spans, robots)),
         None => Err(fail(format!("`{file_name}` could not be compiled"))),
     }
 }

@@ -24,9 +24,9 @@ pub fn run(args: &MergeArgs) -> ExitCode {
 fn run_inner(args: &MergeArgs) -> Result<ExitCode, ExitCode> {
     let dir = &args.dir;
     let Stored { source, plan } = Stored::read(dir).map_err(fail)?;
-    let (program, spans) = compile(&plan.file, &source, dir)?;
+    let (program, spans, robots) = compile(&plan.file, &source, dir)?;
     let runs = plan.runs;
-    let exp = Experiment::new(dir.clone(), plan, source, program, spans).map_err(fail)?;
+    let exp = Experiment::new(dir.clone(), plan, source, program, spans, robots).map_err(fail)?;
     match exp.merge().map_err(fail)? {
         Merged::Written(outcome) => {
             let s = &outcome.summary;

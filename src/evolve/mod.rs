@@ -106,16 +106,25 @@ pub struct Evolution {
     dir: PathBuf,
     plan: Plan,
     source: String,
+    /// The robot files `source` imports, which every run's checkpoint is checked
+    /// against.
+    robots: Vec<experiment::RobotFile>,
 }
 
 impl Evolution {
     pub fn new(dir: PathBuf, plan: Plan, source: String) -> Self {
-        Evolution { dir, plan, source }
+        let robots = experiment::robot_files(&run::check_in(&source, &dir));
+        Evolution {
+            dir,
+            plan,
+            source,
+            robots,
+        }
     }
 
     /// The evolution stored in `dir` (for `--resume`).
     pub fn read(dir: &Path) -> Result<Self, Error> {
-        let (source, plan) = experiment::read_layout(dir)?;
+        let (source, plan) = experiment::read_layout(dir, experiment::Kind::Evolve)?;
         Ok(Evolution::new(dir.to_path_buf(), plan, source))
     }
 
@@ -137,13 +146,24 @@ impl Evolution {
 
     /// Lay out a new evolution's directory ([`experiment::lay_out`]).
     pub fn create(&self) -> Result<(), Error> {
-        experiment::lay_out(&self.dir, &self.source, &self.plan)
+        experiment::lay_out(
+            &self.dir,
+            &self.source,
+            &self.plan,
+            experiment::Kind::Evolve,
+        )
     }
 
-    /// Every run, as last checkpointed or from its start, in run order.
+    /// Every run, as last checkpointed or from its start, in run order; a checkpoint
+    /// that is damaged, or was not grown from this directory's input and robot files,
+    /// is an error.
     pub fn runs(&self) -> Result<Vec<Run>, Error> {
         (0..self.plan.learn.runs)
-            .map(|r| Run::load_or_new(&self.runs_dir(), &self.plan, r))
+            .map(|r| {
+                let run = Run::load_or_new(&self.runs_dir(), &self.plan, r, &self.robots)?;
+                run.verify(&self.dir, self.plan.learn.runs, &self.source, &self.robots)?;
+                Ok(run)
+            })
             .collect()
     }
 

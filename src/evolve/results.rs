@@ -159,7 +159,7 @@ impl Evolution {
         jobs: usize,
     ) -> std::io::Result<EvolveOutcome> {
         let (dir, plan) = (&self.dir, &self.plan.learn);
-        files::write(&dir.join("lineage.csv"), lineage_csv(runs).as_bytes())?;
+        files::write_owned(&dir.join("lineage.csv"), lineage_csv(runs).as_bytes())?;
         let mut curve = String::from("run,generation,evaluations,population_best,best\n");
         for r in runs {
             for (g, p) in r.state.curve.iter().enumerate() {
@@ -170,9 +170,9 @@ impl Evolution {
                 ));
             }
         }
-        files::write(&dir.join("curve.csv"), curve.as_bytes())?;
+        files::write_owned(&dir.join("curve.csv"), curve.as_bytes())?;
         let chart = curve_svg(&plan.file, runs, self.plan.total());
-        files::write(&dir.join("curve.svg"), chart.to_string().as_bytes())?;
+        files::write_owned(&dir.join("curve.svg"), chart.to_string().as_bytes())?;
 
         // The best of all runs: the highest value, the lowest run among equals.
         let mut best: Option<(&Run, &super::Structure)> = None;
@@ -187,7 +187,7 @@ impl Evolution {
         let mut parameters = Vec::new();
         if let Some((_, s)) = best {
             let text = seeded_source(&s.source, &s.best_x, dir);
-            files::write(&dir.join("best.egraph"), text.as_bytes())?;
+            files::write_owned(&dir.join("best.egraph"), text.as_bytes())?;
             let checked = check_in(&text, dir);
             if let Some(program) = &checked.program {
                 parameters = program
@@ -197,7 +197,7 @@ impl Evolution {
                     .map(|p| p.name.clone())
                     .collect();
                 let dot = crate::fmt::dot::to_dot("best", &text, &checked.file, program);
-                files::write(&dir.join("best.dot"), dot.as_bytes())?;
+                files::write_owned(&dir.join("best.dot"), dot.as_bytes())?;
                 best_dot = Some(dot);
             }
         }
@@ -259,7 +259,7 @@ impl Evolution {
         };
         let summary = EvolveSummary { summary, evolve };
         let text = serde_json::to_string_pretty(&summary).expect("plain data");
-        files::write(&dir.join("summary.json"), text.as_bytes())?;
+        files::write_owned(&dir.join("summary.json"), text.as_bytes())?;
         Ok(EvolveOutcome { summary, best_dot })
     }
 }

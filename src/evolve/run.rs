@@ -95,6 +95,48 @@ pub struct RunState {
     /// Bytes of the evaluation log that belong to this state.
     pub log_len: u64,
     pub finished: bool,
+    /// SHA-256 of each robot file the given graph imports (as a learning run's stamp
+    /// has them); absent when it imports none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub robots_sha256: Vec<String>,
+}
+
+impl RunState {
+    /// What a checkpoint of run `run` must be for the run to go on from it: its own
+    /// run, at least the given graph, every structure a child of an earlier one (so an
+    /// ancestry ends), and a curve of its structures. Says what is wrong.
+    fn check(&self, run: usize) -> Result<(), String> {
+        if self.run != run {
+            return Err(format!("it holds run {}, not run {run}", self.run));
+        }
+        if self.structures.is_empty() {
+            return Err("it holds no structure, not even the given graph".into());
+        }
+        for (i, s) in self.structures.iter().enumerate() {
+            if s.id != i {
+                return Err(format!("its structure {i} says it is structure {}", s.id));
+            }
+            match (i, s.parent) {
+                (0, None) => {}
+                (0, Some(p)) => return Err(format!("the given graph has a parent ({p})")),
+                (_, None) => return Err(format!("structure {i} has no parent")),
+                (_, Some(p)) if p >= i => {
+                    return Err(format!(
+                        "structure {i}'s parent is {p}, not one of the structures before it"
+                    ));
+                }
+                _ => {}
+            }
+        }
+        let count = self.structures.len();
+        if let Some(p) = self.curve.iter().find(|p| p.structure >= count) {
+            return Err(format!(
+                "its curve names structure {}, of {count}",
+                p.structure
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// What tells a run to stop after its current generation.
@@ -147,23 +189,48 @@ pub fn seeded_source(source: &str, x: &[f64], dir: &Path) -> String {
 }
 
 impl Run {
-    /// Run `run` of `plan` as last checkpointed in `runs_dir`, or from its start.
-    pub fn load_or_new(runs_dir: &Path, plan: &Plan, run: usize) -> Result<Run, Error> {
+    /// Run `run` of `plan` as last checkpointed in `runs_dir`, or from its start (with
+    /// the given graph importing `robots`).
+    pub fn load_or_new(
+        runs_dir: &Path,
+        plan: &Plan,
+        run: usize,
+        robots: &[experiment::RobotFile],
+    ) -> Result<Run, Error> {
         let files = RunPaths::new(runs_dir, run);
         let dir = runs_dir.parent().unwrap_or(Path::new("")).to_path_buf();
+        let damaged = |reason: String| Error::Damaged {
+            path: files.checkpoint.display().to_string(),
+            reason,
+        };
         let state = match std::fs::read_to_string(&files.checkpoint) {
             Ok(text) => {
-                let state: RunState = serde_json::from_str(&text).map_err(|e| Error::Damaged {
-                    path: files.checkpoint.display().to_string(),
-                    reason: e.to_string(),
-                })?;
+                let state: RunState =
+                    serde_json::from_str(&text).map_err(|e| damaged(e.to_string()))?;
+                state.check(run).map_err(damaged)?;
                 // The log may hold a generation the checkpoint does not: cut it off.
-                let log = std::fs::OpenOptions::new()
-                    .write(true)
-                    .create(true)
-                    .truncate(false)
-                    .open(&files.log)
-                    .map_err(|e| file_error("open", &files.log, e))?;
+                let log = crate::files::open_owned(
+                    &files.log,
+                    std::fs::OpenOptions::new()
+                        .write(true)
+                        .create(true)
+                        .truncate(false),
+                )
+                .map_err(|e| file_error("open", &files.log, e))?;
+                let held = log
+                    .metadata()
+                    .map_err(|e| file_error("read", &files.log, e))?
+                    .len();
+                if held < state.log_len {
+                    // Lengthening it would pad it with NUL bytes.
+                    return Err(Error::Damaged {
+                        path: files.log.display().to_string(),
+                        reason: format!(
+                            "it holds {held} bytes, its run's checkpoint vouches for {}",
+                            state.log_len
+                        ),
+                    });
+                }
                 log.set_len(state.log_len)
                     .map_err(|e| file_error("truncate", &files.log, e))?;
                 state
@@ -181,6 +248,7 @@ impl Run {
                     failed_draws: 0,
                     log_len: 0,
                     finished: false,
+                    robots_sha256: robots.iter().map(|r| r.sha256.clone()).collect(),
                 }
             }
             Err(e) => return Err(file_error("read", &files.checkpoint, e)),
@@ -191,12 +259,65 @@ impl Run {
             .and_then(|_| state.structures.last())
             .and_then(|s| compile(&s.source, &dir))
             .map(|(p, _)| p);
+        if let Some(learner) = &state.learner {
+            let last = state.structures.last().expect("checked: not empty");
+            let Some(program) = &program else {
+                return Err(damaged(format!(
+                    "structure {}, being tuned, does not compile",
+                    last.id
+                )));
+            };
+            let dimension = learner.optimizer().best().map(|(x, _)| x.len());
+            let params = program.graph.params.len();
+            if last.status != Status::Tuning || dimension.is_some_and(|n| n != params) {
+                return Err(damaged(format!(
+                    "its search does not fit structure {}, being tuned",
+                    last.id
+                )));
+            }
+        }
         Ok(Run {
             state,
             program,
             files,
             dir,
         })
+    }
+
+    /// Check the run's checkpoint against the evolution in `dir` it belongs to (of
+    /// `runs` runs): grown from `input`, its robot files `robots`.
+    pub fn verify(
+        &self,
+        dir: &Path,
+        runs: usize,
+        input: &str,
+        robots: &[experiment::RobotFile],
+    ) -> Result<(), Error> {
+        let no = experiment::RunNo {
+            index: self.state.run,
+            runs,
+        };
+        let mut what = Vec::new();
+        if self
+            .state
+            .structures
+            .first()
+            .is_some_and(|s| s.source != input)
+        {
+            what.push(format!("`input.egraph` is not the file {no} grew from"));
+        }
+        if let Some(d) =
+            experiment::robot_differences(robots, &self.state.robots_sha256, &no.to_string())
+        {
+            what.push(d);
+        }
+        match what.is_empty() {
+            true => Ok(()),
+            false => Err(Error::Disagrees {
+                dir: dir.to_path_buf(),
+                what: what.join("; "),
+            }),
+        }
     }
 
     /// The run's evaluations so far.
@@ -219,16 +340,16 @@ impl Run {
 
     fn checkpoint(&self) -> Result<(), Error> {
         let text = serde_json::to_string(&self.state).expect("plain data");
-        crate::files::write(&self.files.checkpoint, text.as_bytes())
+        crate::files::write_owned(&self.files.checkpoint, text.as_bytes())
             .map_err(|e| file_error("write", &self.files.checkpoint, e))
     }
 
     fn log(&mut self, lines: &str) -> Result<(), Error> {
-        let mut f = std::fs::OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(&self.files.log)
-            .map_err(|e| file_error("open", &self.files.log, e))?;
+        let mut f = crate::files::open_owned(
+            &self.files.log,
+            std::fs::OpenOptions::new().create(true).append(true),
+        )
+        .map_err(|e| file_error("open", &self.files.log, e))?;
         f.write_all(lines.as_bytes())
             .map_err(|e| file_error("write", &self.files.log, e))?;
         self.state.log_len += lines.len() as u64;

@@ -67,19 +67,35 @@ impl DirLock {
         let path = dir.join(LOCK_FILE);
         // Read and write: NFS's byte-range locks want the one for a shared lock and the
         // other for an exclusive one.
-        let file = OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(&path)
-            .map_err(|e| Error::file("open", &path, e))?;
+        let file = crate::files::open_owned(
+            &path,
+            OpenOptions::new()
+                .read(true)
+                .write(true)
+                .create(true)
+                .truncate(false),
+        )
+        .map_err(|e| Error::file("open", &path, e))?;
         let taken = match access {
             Access::Shared => file.try_lock_shared(),
             Access::Exclusive => file.try_lock(),
         };
         match taken {
-            Ok(()) => Ok(DirLock { _file: file }),
+            Ok(()) => {
+                // Every writer locks first: here it learns that the runs' files it is
+                // about to read, cut back and append to are in this directory.
+                let runs = super::runs_dir(dir);
+                if std::fs::symlink_metadata(&runs).is_ok_and(|m| m.file_type().is_symlink()) {
+                    return Err(Error::file(
+                        "use",
+                        &runs,
+                        std::io::Error::other(
+                            "is a symbolic link: egc follows none in an experiment's directory",
+                        ),
+                    ));
+                }
+                Ok(DirLock { _file: file })
+            }
             Err(TryLockError::WouldBlock) => Err(Error::Locked {
                 dir: dir.to_path_buf(),
                 by: match access {

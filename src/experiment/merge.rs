@@ -48,13 +48,23 @@ impl Experiment {
         if !missing.is_empty() {
             return Ok(Merged::Missing(missing));
         }
-        let mut spent = self.summarised_time();
+        let mut spent = self.summarised_time()?;
         let mut records = Vec::new();
         for run in 0..self.plan.runs {
             if let Some(t) = ShardTime::read(&runs, run)? {
                 spent.wall_time_s += t.wall_time_s;
                 spent.jobs = spent.jobs.max(t.jobs);
-                records.push(ShardTime::path(&runs, run));
+                let path = ShardTime::path(&runs, run);
+                if !spent.wall_time_s.is_finite() {
+                    return Err(Error::Damaged {
+                        path: path.display().to_string(),
+                        reason: format!(
+                            "its `wall_time_s` of {} makes the experiment's time overflow",
+                            t.wall_time_s
+                        ),
+                    });
+                }
+                records.push(path);
             }
         }
         let outcome = self.write_results(&learners, spent.wall_time_s, spent.jobs)?;
@@ -65,15 +75,31 @@ impl Experiment {
     }
 
     /// The time in the directory's summary, if it has one: what earlier merges (or a
-    /// single `learn`) have counted.
-    fn summarised_time(&self) -> ShardTime {
-        std::fs::read_to_string(self.dir.join("summary.json"))
-            .ok()
-            .and_then(|text| serde_json::from_str::<Summary>(&text).ok())
-            .map_or_else(ShardTime::default, |s| ShardTime {
-                wall_time_s: s.wall_time_s,
-                jobs: s.jobs,
-            })
+    /// single `learn`) have counted. A summary that cannot be read, or whose figures
+    /// are no time, is damage: starting again from 0 would lose what it counted.
+    fn summarised_time(&self) -> Result<ShardTime, Error> {
+        let path = self.dir.join("summary.json");
+        let text = match std::fs::read_to_string(&path) {
+            Ok(text) => text,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                return Ok(ShardTime::default());
+            }
+            Err(e) => return Err(Error::file("read", &path, e)),
+        };
+        let damaged = |reason: String| Error::Damaged {
+            path: path.display().to_string(),
+            reason,
+        };
+        let s: Summary = serde_json::from_str(&text).map_err(|e| damaged(e.to_string()))?;
+        let time = ShardTime {
+            wall_time_s: s.wall_time_s,
+            jobs: s.jobs,
+        };
+        // 0 threads: a merge that found no shard's record.
+        match time.fault(0) {
+            Some(fault) => Err(damaged(fault)),
+            None => Ok(time),
+        }
     }
 }
 

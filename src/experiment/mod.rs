@@ -25,6 +25,7 @@
 mod curve;
 mod lock;
 mod merge;
+mod owner;
 mod params;
 mod plan;
 mod results;
@@ -49,6 +50,7 @@ use crate::syntax::ast::Span;
 pub use curve::{MeanCurves, RunCurve, file_name, mean_curves_svg, panels, runs_chart};
 pub use lock::{Access, DirLock};
 pub use merge::{Merged, array_spec};
+pub use owner::{Kind, check_out};
 pub use params::ParamsFile;
 pub use plan::{MissedObjective, Plan, Request};
 pub use results::{Outcome, Results};
@@ -56,7 +58,9 @@ pub use rewrite::with_values;
 pub use run_files::RunFiles;
 pub use run_no::RunNo;
 pub use shard::Shard;
-pub use stamp::{EGC_VERSION, Stamp, plan_differences, sha256_hex};
+pub use stamp::{
+    EGC_VERSION, RobotFile, Stamp, plan_differences, robot_differences, robot_files, sha256_hex,
+};
 pub use summary::{FinalStats, RunMotion, RunSummary, Summary};
 
 use run_files::RunRecorder;
@@ -87,6 +91,14 @@ pub enum Error {
     },
     #[error("`{}` already holds an experiment: continue it with `--resume {}` or choose another `--out`", dir.display(), dir.display())]
     Exists { dir: PathBuf },
+    #[error("`{}` is not empty and holds no experiment ({found} is there): egc writes only into a new or empty directory, or one of its own experiments; choose another `--out`", dir.display())]
+    NotEmpty { dir: PathBuf, found: String },
+    #[error("`{}` holds {}, not {}: continue it with `{} --resume {}`, or choose another directory", dir.display(), held.what(), wanted.what(), held.command(), dir.display())]
+    OtherKind {
+        dir: PathBuf,
+        held: Kind,
+        wanted: Kind,
+    },
     #[error("`{}` holds no learning results: {source}", dir.display())]
     NoResults {
         dir: PathBuf,
@@ -160,29 +172,32 @@ pub struct Stored {
 impl Stored {
     /// Read `input.egraph` and `settings.json` in `dir`.
     pub fn read(dir: &Path) -> Result<Self, Error> {
-        let (source, plan) = read_layout(dir)?;
+        let (source, plan) = read_layout(dir, Kind::Learn)?;
         Ok(Stored { source, plan })
     }
 }
 
-/// Lay out a new experiment directory (of `learn` or `evolve`): `runs/`, the file as
-/// given (`input.egraph`) and the plan (`settings.json`). A directory that holds an
-/// experiment already is left alone.
-pub fn lay_out(dir: &Path, source: &str, plan: &impl serde::Serialize) -> Result<(), Error> {
-    if dir.join("settings.json").exists() {
-        return Err(Error::Exists {
-            dir: dir.to_path_buf(),
-        });
-    }
-    let runs = runs_dir(dir);
-    std::fs::create_dir_all(&runs).map_err(|e| Error::file("create", &runs, e))?;
+/// Lay out a new experiment directory (of `learn` or `evolve`): the file as given
+/// (`input.egraph`), the plan (`settings.json`) and `runs/`. A directory that holds an
+/// experiment already, or anything else, is left alone ([`check_out`]).
+pub fn lay_out(
+    dir: &Path,
+    source: &str,
+    plan: &impl serde::Serialize,
+    kind: Kind,
+) -> Result<(), Error> {
+    check_out(dir, kind, false)?;
+    // The directory itself is the user's path: links to it are followed.
+    std::fs::create_dir_all(dir).map_err(|e| Error::file("create", dir, e))?;
     let plan = serde_json::to_string_pretty(plan).expect("plain data");
-    files::write(&dir.join("input.egraph"), source.as_bytes())
-        .and_then(|_| files::write(&dir.join("settings.json"), plan.as_bytes()))
+    files::write_owned(&dir.join("input.egraph"), source.as_bytes())
+        .and_then(|_| files::write_owned(&dir.join("settings.json"), plan.as_bytes()))
         .map_err(|e| Error::Layout {
             dir: dir.to_path_buf(),
             source: e,
-        })
+        })?;
+    let runs = runs_dir(dir);
+    files::dir_owned(&runs).map_err(|e| Error::file("create", &runs, e))
 }
 
 /// Where the experiment directory `dir` keeps its runs' files.
@@ -190,8 +205,12 @@ pub fn runs_dir(dir: &Path) -> PathBuf {
     dir.join("runs")
 }
 
-/// The file and the plan of the experiment directory `dir` ([`lay_out`]).
-pub fn read_layout<P: serde::de::DeserializeOwned>(dir: &Path) -> Result<(String, P), Error> {
+/// The file and the plan of the experiment directory `dir` ([`lay_out`]), an
+/// experiment of `kind`.
+pub fn read_layout<P: serde::de::DeserializeOwned>(
+    dir: &Path,
+    kind: Kind,
+) -> Result<(String, P), Error> {
     let source =
         std::fs::read_to_string(dir.join("input.egraph")).map_err(|e| Error::NoExperiment {
             dir: dir.to_path_buf(),
@@ -199,9 +218,16 @@ pub fn read_layout<P: serde::de::DeserializeOwned>(dir: &Path) -> Result<(String
         })?;
     let settings = dir.join("settings.json");
     let text = std::fs::read_to_string(&settings).map_err(|e| Error::file("read", &settings, e))?;
-    let plan = serde_json::from_str(&text).map_err(|e| Error::Damaged {
-        path: settings.display().to_string(),
-        reason: e.to_string(),
+    let plan = serde_json::from_str(&text).map_err(|e| match Kind::of_settings(&text) {
+        Some(held) if held != kind => Error::OtherKind {
+            dir: dir.to_path_buf(),
+            held,
+            wanted: kind,
+        },
+        _ => Error::Damaged {
+            path: settings.display().to_string(),
+            reason: e.to_string(),
+        },
     })?;
     Ok((source, plan))
 }
@@ -217,6 +243,8 @@ pub struct Experiment {
     bounds: Bounds,
     /// SHA-256 of `source`, for the runs' stamps.
     input_sha256: String,
+    /// The robot files `source` imports, for the runs' stamps.
+    robots: Vec<RobotFile>,
 }
 
 /// What the runs of one [`Experiment::run`] share.
@@ -292,14 +320,15 @@ pub fn workers(jobs: Option<usize>) -> Result<rayon::ThreadPool, Error> {
 }
 
 impl Experiment {
-    /// The experiment `plan` for `program` (checked from `source`) in `dir`; the
-    /// program must have an objective and parameters with valid bounds.
+    /// The experiment `plan` for `program` (checked from `source`, importing `robots`)
+    /// in `dir`; the program must have an objective and parameters with valid bounds.
     pub fn new(
         dir: PathBuf,
         plan: Plan,
         source: String,
         program: Program,
         init_spans: Vec<Span>,
+        robots: Vec<RobotFile>,
     ) -> Result<Self, Error> {
         if program.graph.objective.is_none() {
             return Err(Error::NoObjective { file: plan.file });
@@ -313,6 +342,7 @@ impl Experiment {
             program,
             init_spans,
             bounds,
+            robots,
         })
     }
 
@@ -334,7 +364,7 @@ impl Experiment {
 
     /// Lay out a new experiment's directory ([`lay_out`]).
     pub fn create(&self) -> Result<(), Error> {
-        lay_out(&self.dir, &self.source, &self.plan)
+        lay_out(&self.dir, &self.source, &self.plan, Kind::Learn)
     }
 
     /// Run `run` as last checkpointed, or from its start.
@@ -360,6 +390,7 @@ impl Experiment {
         Stamp {
             egc: EGC_VERSION.to_string(),
             input_sha256: self.input_sha256.clone(),
+            robots_sha256: self.robots.iter().map(|r| r.sha256.clone()).collect(),
             plan: self.plan.clone(),
             run,
         }
@@ -481,7 +512,9 @@ mod tests {
         };
         let plan = Plan::new(&request, &program.learn, "hop.egraph").expect("a valid plan");
         let spans = checked.param_spans.iter().map(|s| s.init).collect();
-        let exp = Experiment::new(dir.to_path_buf(), plan, source, program, spans).expect("valid");
+        let robots = robot_files(&checked);
+        let exp = Experiment::new(dir.to_path_buf(), plan, source, program, spans, robots)
+            .expect("valid");
         exp.create().expect("a fresh directory");
         exp
     }

@@ -135,7 +135,7 @@ impl Experiment {
                 ));
             }
         }
-        files::write(&dir.join("curve.csv"), curve.as_bytes())?;
+        files::write_owned(&dir.join("curve.csv"), curve.as_bytes())?;
         // evaluations.csv: the per-run logs, in run order.
         let mut evals = String::from("run,generation,fitness");
         for n in &names {
@@ -150,23 +150,23 @@ impl Experiment {
                 evals.push_str(&text);
             }
         }
-        files::write(&dir.join("evaluations.csv"), evals.as_bytes())?;
+        files::write_owned(&dir.join("evaluations.csv"), evals.as_bytes())?;
         let chart = curve::curve_svg(plan, learners);
-        files::write(&dir.join("curve.svg"), chart.to_string().as_bytes())?;
+        files::write_owned(&dir.join("curve.svg"), chart.to_string().as_bytes())?;
         // The best of all runs.
         let best = best_of(learners);
         let mut best_warnings = Vec::new();
         if let Some((x, f)) = &best {
             let params = ParamsFile::new(&program.graph, x, Some(*f));
             let text = serde_json::to_string_pretty(&params).expect("plain data");
-            files::write(&dir.join("best.params.json"), text.as_bytes())?;
+            files::write_owned(&dir.join("best.params.json"), text.as_bytes())?;
             let best_source = rewrite::with_values(&self.source, &self.init_spans, x);
             // In the canonical layout: the learned values are longer than the INITs.
             let best_source = crate::fmt::format_source(&best_source).unwrap_or(best_source);
-            files::write(&dir.join("best.egraph"), best_source.as_bytes())?;
+            files::write_owned(&dir.join("best.egraph"), best_source.as_bytes())?;
             if let Some(ep) = replay(program, x) {
                 let doc = crate::report::motion_svg(program, &ep);
-                files::write(&dir.join("best-motion.svg"), doc.to_string().as_bytes())?;
+                files::write_owned(&dir.join("best-motion.svg"), doc.to_string().as_bytes())?;
                 best_warnings = ep.diagnostics;
             }
         }
@@ -219,7 +219,7 @@ impl Experiment {
             jobs,
         };
         let text = serde_json::to_string_pretty(&summary).expect("plain data");
-        files::write(&dir.join("summary.json"), text.as_bytes())?;
+        files::write_owned(&dir.join("summary.json"), text.as_bytes())?;
         let scored = summary.best_fitness.is_some_and(f64::is_finite);
         let failure = (!scored)
             .then(|| why_nothing_scored(program, plan.missed_objective == MissedObjective::Fail));

@@ -76,17 +76,28 @@ impl RunFiles {
 
     /// Forget a log that no checkpoint vouches for (the run starts afresh).
     pub fn discard_log(&self) -> Result<(), Error> {
-        match std::fs::metadata(&self.evals) {
+        match std::fs::symlink_metadata(&self.evals) {
             Ok(_) => self.cut_log(0),
             Err(_) => Ok(()),
         }
     }
 
+    /// Cut the log back to `len` bytes. A log shorter than that is damage: the
+    /// checkpoint vouches for lines that are not there (lengthening it would pad it
+    /// with NUL bytes).
     fn cut_log(&self, len: u64) -> Result<(), Error> {
-        let f = OpenOptions::new()
-            .write(true)
-            .open(&self.evals)
+        let f = files::open_owned(&self.evals, OpenOptions::new().write(true))
             .map_err(|e| Error::file("open", &self.evals, e))?;
+        let held = f
+            .metadata()
+            .map_err(|e| Error::file("read", &self.evals, e))?
+            .len();
+        if held < len {
+            return Err(Error::Damaged {
+                path: self.evals.display().to_string(),
+                reason: format!("it holds {held} bytes, its run's checkpoint vouches for {len}"),
+            });
+        }
         f.set_len(len)
             .map_err(|e| Error::file("truncate", &self.evals, e))
     }
@@ -113,10 +124,7 @@ impl RunFiles {
     /// Take the run for this process alone: an exclusive advisory lock on its log, so
     /// that two shards of one run refuse each other (shards of different runs do not).
     pub(super) fn lock(&self, dir: &Path, run: usize) -> Result<RunLock, Error> {
-        let log = OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(&self.evals)
+        let log = files::open_owned(&self.evals, OpenOptions::new().create(true).append(true))
             .map_err(|e| Error::file("open", &self.evals, e))?;
         RunLock::take(log, dir, run)
     }
@@ -135,7 +143,7 @@ impl RunFiles {
             evals_bytes,
         };
         let text = serde_json::to_string(&cp).expect("plain data");
-        files::write(&self.checkpoint, text.as_bytes())
+        files::write_owned(&self.checkpoint, text.as_bytes())
             .map_err(|e| Error::file("write", &self.checkpoint, e))
     }
 }
@@ -162,10 +170,7 @@ impl<'a> RunRecorder<'a> {
         stamp: Stamp,
         shared: &'a Shared<'a>,
     ) -> Result<Self, Error> {
-        let log = OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(&files.evals)
+        let log = files::open_owned(&files.evals, OpenOptions::new().create(true).append(true))
             .map_err(|e| Error::file("open", &files.evals, e))?;
         Ok(Self {
             files,

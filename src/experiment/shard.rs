@@ -48,16 +48,38 @@ impl ShardTime {
         runs.join(format!("run-{run:02}.shard.json"))
     }
 
+    /// What is wrong with these figures, if they cannot be a record of a run's shards
+    /// (`least_jobs`: the fewest threads a record may say, 0 where unknown).
+    pub(super) fn fault(&self, least_jobs: usize) -> Option<String> {
+        let most = crate::learn::MAX_JOBS;
+        if !(self.wall_time_s.is_finite() && self.wall_time_s >= 0.0) {
+            Some(format!("`wall_time_s` is {}, not a time", self.wall_time_s))
+        } else if !(least_jobs..=most).contains(&self.jobs) {
+            Some(format!(
+                "`jobs` is {}, not {least_jobs} to {most} threads",
+                self.jobs
+            ))
+        } else {
+            None
+        }
+    }
+
     /// The run's record, if it has one.
     pub(super) fn read(runs: &Path, run: usize) -> Result<Option<Self>, Error> {
         let path = Self::path(runs, run);
+        let damaged = |reason: String| Error::Damaged {
+            path: path.display().to_string(),
+            reason,
+        };
         match std::fs::read_to_string(&path) {
-            Ok(text) => serde_json::from_str(&text)
-                .map(Some)
-                .map_err(|e| Error::Damaged {
-                    path: path.display().to_string(),
-                    reason: e.to_string(),
-                }),
+            Ok(text) => {
+                let time: Self = serde_json::from_str(&text).map_err(|e| damaged(e.to_string()))?;
+                // A shard has at least one thread.
+                match time.fault(1) {
+                    Some(fault) => Err(damaged(fault)),
+                    None => Ok(Some(time)),
+                }
+            }
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
             Err(e) => Err(Error::file("read", &path, e)),
         }
@@ -80,7 +102,16 @@ fn create_or_read(path: &Path, bytes: &[u8]) -> std::io::Result<Option<Vec<u8>>>
     let _ = std::fs::remove_file(&tmp);
     match linked {
         Ok(()) => Ok(None),
-        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => std::fs::read(path).map(Some),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+            // Compared, never read through a link someone planted.
+            if std::fs::symlink_metadata(path)?.file_type().is_symlink() {
+                return Err(std::io::Error::other(format!(
+                    "`{}` is a symbolic link: egc follows none in an experiment's directory",
+                    path.display()
+                )));
+            }
+            std::fs::read(path).map(Some)
+        }
         Err(e) => Err(e),
     }
 }
@@ -94,6 +125,8 @@ impl Experiment {
         if run >= runs {
             return Err(Error::RunIndex { run, runs });
         }
+        // Before the lock, which would leave `.lock` in a directory that is not ours.
+        super::check_out(&self.dir, super::Kind::Learn, true)?;
         let dir_lock = self.lock(Access::Shared)?;
         self.lay_out_shared()?;
         let files = RunFiles::new(&self.runs_dir(), run);
@@ -124,11 +157,12 @@ impl Experiment {
     fn lay_out_shared(&mut self) -> Result<(), Error> {
         let dir = self.dir.clone();
         let runs = self.runs_dir();
-        std::fs::create_dir_all(&runs).map_err(|e| Error::file("create", &runs, e))?;
         let layout = |e| Error::Layout {
             dir: dir.clone(),
             source: e,
         };
+        // Again under the lock: the directory may have changed since it was looked at.
+        super::check_out(&dir, super::Kind::Learn, true)?;
         if let Some(held) =
             create_or_read(&dir.join("input.egraph"), self.source.as_bytes()).map_err(layout)?
             && held != self.source.as_bytes()
@@ -139,15 +173,27 @@ impl Experiment {
             });
         }
         let plan = serde_json::to_string_pretty(&self.plan).expect("plain data");
+        // `runs/` last, so that a directory with it always has its input and settings.
+        let runs_dir = || files::dir_owned(&runs).map_err(|e| Error::file("create", &runs, e));
         let Some(held) =
             create_or_read(&dir.join("settings.json"), plan.as_bytes()).map_err(layout)?
         else {
-            return Ok(());
+            return runs_dir();
         };
-        let held: Plan = serde_json::from_slice(&held).map_err(|e| Error::Damaged {
-            path: dir.join("settings.json").display().to_string(),
-            reason: e.to_string(),
-        })?;
+        let held: Plan =
+            serde_json::from_slice(&held).map_err(|e| {
+                match super::Kind::of_settings(&String::from_utf8_lossy(&held)) {
+                    Some(other) if other != super::Kind::Learn => Error::OtherKind {
+                        dir: dir.clone(),
+                        held: other,
+                        wanted: super::Kind::Learn,
+                    },
+                    _ => Error::Damaged {
+                        path: dir.join("settings.json").display().to_string(),
+                        reason: e.to_string(),
+                    },
+                }
+            })?;
         let differ = plan_differences(&held, &self.plan, ["there", "here"]);
         if !differ.is_empty() {
             return Err(Error::Differs {
@@ -158,7 +204,7 @@ impl Experiment {
         // The same experiment, its file perhaps named another way: the directory's
         // plan is the one every run is stamped with.
         self.plan = held;
-        Ok(())
+        runs_dir()
     }
 
     /// Learn the shard's run until its budget is spent or `stop` is set, on `pool`, and
@@ -178,7 +224,7 @@ impl Experiment {
         };
         let path = ShardTime::path(&self.runs_dir(), shard.learner.run());
         let text = serde_json::to_string_pretty(&time).expect("plain data");
-        files::write(&path, text.as_bytes()).map_err(|e| Error::file("write", &path, e))?;
+        files::write_owned(&path, text.as_bytes()).map_err(|e| Error::file("write", &path, e))?;
         Ok(time.wall_time_s)
     }
 }

@@ -20,9 +20,62 @@ pub struct Stamp {
     pub egc: String,
     /// SHA-256 of `input.egraph`, in hex.
     pub input_sha256: String,
+    /// SHA-256 of each robot file `input.egraph` imports, in the order it imports
+    /// them: the result depends on them as much as on the input. Absent for a file
+    /// that imports none (so its stamps are what they were before robots counted).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub robots_sha256: Vec<String>,
     /// The experiment's plan (`settings.json`).
     pub plan: Plan,
     pub run: usize,
+}
+
+/// A robot file an experiment's input imports: its name (as messages show it) and
+/// the SHA-256 of its text.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotFile {
+    pub name: String,
+    pub sha256: String,
+}
+
+/// The robot files a checked file imports, for its experiment's stamps.
+pub fn robot_files(checked: &crate::check::Checked) -> Vec<RobotFile> {
+    checked
+        .imports
+        .iter()
+        .map(|i| RobotFile {
+            name: i.name.clone(),
+            sha256: sha256_hex(i.text.as_bytes()),
+        })
+        .collect()
+}
+
+/// What differs between the robot files `now` and those a run's stamp holds (`then`),
+/// the run called `no`.
+pub fn robot_differences(now: &[RobotFile], then: &[String], no: &str) -> Option<String> {
+    let hashes: Vec<&str> = now.iter().map(|r| r.sha256.as_str()).collect();
+    if hashes == then.iter().map(String::as_str).collect::<Vec<_>>() {
+        return None;
+    }
+    if now.len() != then.len() {
+        return Some(format!(
+            "`input.egraph` imports {} robot file(s), {no} was learned with {}",
+            now.len(),
+            then.len()
+        ));
+    }
+    let differ: Vec<String> = now
+        .iter()
+        .zip(then)
+        .filter(|(r, t)| r.sha256 != **t)
+        .map(|(r, t)| {
+            format!(
+                "robot file `{}` is not the one {no} was learned with (SHA-256 {:.12}..., the run's {:.12}...)",
+                r.name, r.sha256, t
+            )
+        })
+        .collect();
+    Some(differ.join("; "))
 }
 
 /// SHA-256 of `bytes`, in lower-case hex.
@@ -105,6 +158,10 @@ impl Experiment {
                     "`input.egraph` is not the file {no} was learned from (SHA-256 {:.12}..., the run's {:.12}...)",
                     self.input_sha256, stamp.input_sha256
                 ));
+            }
+            if let Some(d) = robot_differences(&self.robots, &stamp.robots_sha256, &no.to_string())
+            {
+                what.push(d);
             }
             let names = ["in `settings.json`", "in the run"];
             let differ = plan_differences(&self.plan, &stamp.plan, names);
