@@ -270,6 +270,126 @@ struct Window<'a> {
     name: &'a str,
     text: &'a str,
     index: &'a LineIndex<'a>,
+    /// When `text` is a [`Cut`] of the source: the cut and the source's own index, for
+    /// the line and column the report names.
+    cut: Option<(&'a Cut, &'a LineIndex<'a>)>,
+}
+
+/// Lines longer than this (bytes) are cut around the spans drawn on them: miette pads
+/// with a column as a format width, which panics past 65,535, and a minified file's one
+/// line would otherwise be drawn whole under every diagnostic.
+const LONG_LINE: usize = 1000;
+/// Bytes of a cut line kept on each side of a span's start and end.
+const KEEP: usize = 80;
+/// What stands for the cut parts of a line.
+const ELIDED: &str = "…";
+
+/// The lines a diagnostic is drawn with (the spans' lines, one line of context on each
+/// side), the long ones cut around the spans' ends; for mapping between the two texts,
+/// where each piece kept from the source starts in both.
+struct Cut {
+    text: String,
+    /// The source's line of the cut's first line.
+    first_line: usize,
+    /// (offset in the cut, offset in the source, length) of each piece kept.
+    pieces: Vec<(usize, usize, usize)>,
+}
+
+impl Cut {
+    /// The cut of `source` (indexed by `index`) for `spans`, if one of their lines is
+    /// long; `None` when the source can be drawn as it is.
+    fn of(source: &str, index: &LineIndex, spans: &[Span]) -> Option<Cut> {
+        let lo = spans.iter().map(|s| s.start).min()?;
+        let hi = spans.iter().map(|s| s.end).max()?;
+        let first = index.line_of(lo).saturating_sub(1);
+        let last = (index.line_of(hi) + 1).min(index.starts.len() - 1);
+        let content_end = |line: usize| {
+            let end = index.line_end(line);
+            let text = &source[index.starts[line]..end];
+            end - (text.len() - text.trim_end_matches(['\n', '\r']).len())
+        };
+        if (first..=last).all(|l| content_end(l) - index.starts[l] <= LONG_LINE) {
+            return None;
+        }
+        let boundary = |i: usize| {
+            let mut i = i.min(source.len());
+            while !source.is_char_boundary(i) {
+                i -= 1;
+            }
+            i
+        };
+        let mut cut = Cut {
+            text: String::new(),
+            first_line: first,
+            pieces: Vec::new(),
+        };
+        for line in first..=last {
+            let (start, end) = (index.starts[line], content_end(line));
+            let mut keep: Vec<(usize, usize)> = if end - start <= LONG_LINE {
+                vec![(start, end)]
+            } else {
+                let ends = spans.iter().flat_map(|s| [s.start, s.end]);
+                let mut around: Vec<(usize, usize)> = ends
+                    .filter(|&b| start <= b && b <= end)
+                    .map(|b| {
+                        let from = boundary(b.saturating_sub(KEEP).max(start));
+                        (from, boundary((b + KEEP).min(end)))
+                    })
+                    .collect();
+                if around.is_empty() {
+                    around.push((start, boundary(start + 2 * KEEP)));
+                }
+                around
+            };
+            keep.sort_unstable();
+            let mut at = start;
+            for (from, to) in merged(keep) {
+                if from > at {
+                    cut.text.push_str(ELIDED);
+                }
+                cut.pieces.push((cut.text.len(), from, to - from));
+                cut.text.push_str(&source[from..to]);
+                at = to;
+            }
+            if at < end {
+                cut.text.push_str(ELIDED);
+            }
+            cut.text.push_str(&source[end..index.line_end(line)]);
+        }
+        Some(cut)
+    }
+
+    /// Where a source offset kept in the cut is in the cut (a span's ends always are).
+    fn to_cut(&self, offset: usize) -> usize {
+        self.pieces
+            .iter()
+            .find(|&&(_, from, len)| from <= offset && offset <= from + len)
+            .map_or(self.text.len(), |&(at, from, _)| at + offset - from)
+    }
+
+    /// Where an offset of the cut is in the source (the next piece's start for one in
+    /// an elided part).
+    fn to_source(&self, offset: usize) -> usize {
+        self.pieces
+            .iter()
+            .find(|&&(at, _, len)| offset <= at + len)
+            .map_or_else(
+                || self.pieces.last().map_or(0, |&(_, from, len)| from + len),
+                |&(at, from, _)| from + offset.saturating_sub(at),
+            )
+    }
+}
+
+/// Sorted ranges with the overlapping and touching ones merged.
+fn merged(ranges: Vec<(usize, usize)>) -> Vec<(usize, usize)> {
+    let mut out: Vec<(usize, usize)> = Vec::new();
+    for (from, to) in ranges {
+        match out.last_mut() {
+            Some(last) if from <= last.1 => last.1 = last.1.max(to),
+            _ => out.push((from, to)),
+        }
+    }
+    out
 }
 
 impl miette::SourceCode for Window<'_> {
@@ -289,6 +409,16 @@ impl miette::SourceCode for Window<'_> {
         let window = self.text.get(base..end).unwrap_or("");
         let local = miette::SourceSpan::new(span.offset().saturating_sub(base).into(), span.len());
         let contents = miette::SourceCode::read_span(window, &local, before, after)?;
+        // A cut names the source's line, and for the location (read without context)
+        // the source's column.
+        let (lines, column) = match self.cut {
+            None => (first, contents.column()),
+            Some((cut, source)) => {
+                let at = cut.to_source(contents.span().offset() + base);
+                let column = at - source.starts[source.line_of(at)];
+                (first + cut.first_line, if before == 0 { column } else { 0 })
+            }
+        };
         Ok(Box::new(miette::MietteSpanContents::new_named(
             self.name.to_string(),
             contents.data(),
@@ -296,11 +426,11 @@ impl miette::SourceCode for Window<'_> {
                 (contents.span().offset() + base).into(),
                 contents.span().len(),
             ),
-            contents.line() + first,
-            contents.column(),
+            contents.line() + lines,
+            column,
             // miette's own `str` source counts the lines from the file's start, and
             // merges two labels' snippets by that count: keep its count, and its merging.
-            contents.line_count() + first,
+            contents.line_count() + lines,
         )))
     }
 }
@@ -420,13 +550,20 @@ pub fn render_human(
     let index = LineIndex::new(&text);
     let mut out = String::new();
     for (n, d) in diagnostics.iter().enumerate() {
+        let spans = drawn_spans(&text, d);
+        let cut = Cut::of(&text, &index, &spans);
+        let cut_index = cut.as_ref().map(|c| LineIndex::new(&c.text));
         let labels = d
             .labels()
-            .zip(drawn_spans(&text, d))
+            .zip(spans)
             .enumerate()
             .map(|(i, (l, s))| {
                 let message =
                     (!l.message.is_empty()).then(|| escape_controls(&l.message).into_owned());
+                let s = match &cut {
+                    Some(c) => Span::new(c.to_cut(s.start), c.to_cut(s.end)),
+                    None => s,
+                };
                 let span = miette::SourceSpan::new(s.start.into(), s.len());
                 if i == 0 {
                     miette::LabeledSpan::new_primary_with_span(message, span)
@@ -440,10 +577,19 @@ pub fn render_human(
             headline: headline.clone(),
             help: d.help.as_deref().map(|h| escape_controls(h).into_owned()),
             severity: d.severity,
-            source: Window {
-                name: file_name,
-                text: &text,
-                index: &index,
+            source: match (&cut, &cut_index) {
+                (Some(c), Some(ci)) => Window {
+                    name: file_name,
+                    text: &c.text,
+                    index: ci,
+                    cut: Some((c, &index)),
+                },
+                _ => Window {
+                    name: file_name,
+                    text: &text,
+                    index: &index,
+                    cut: None,
+                },
             },
             labels,
         };
@@ -618,6 +764,7 @@ mod tests {
             name: "f",
             text: &source,
             index: &index,
+            cut: None,
         };
         for (at, len, ctx) in [
             (0, 4, 1),
