@@ -581,3 +581,36 @@ fn a_closed_pipe_on_standard_error_ends_a_command_quietly() {
         assert_eq!(o.status.code(), Some(0), "{args:?}");
     }
 }
+
+#[test]
+fn a_diagnostic_far_along_a_long_line_is_drawn_cut_around_its_span() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("long.egraph");
+    // An error past column 70,000, behind a label of two-byte characters (the cut must
+    // fall between characters).
+    let label = "é".repeat(40_000);
+    let line = format!(
+        "start Es; end Ee \"{label}\" when t > 1; Es -> Ee;{}port u -> ;",
+        " ".repeat(30_000)
+    );
+    std::fs::write(&file, format!("{line}\n")).unwrap();
+    let column = line.find("port u").unwrap() + "port u -> ".len() + 1;
+    for command in ["check", "simulate", "graph", "fmt", "learn"] {
+        let mut c = egc();
+        c.arg(command).arg(&file);
+        if command == "learn" {
+            c.arg("--out").arg(tmp.path().join("out"));
+        }
+        let o = c.output().unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{command}: {err}");
+        assert!(!err.contains("panicked"), "{command}: {err}");
+        assert!(
+            err.contains(&format!("long.egraph:1:{column}]")),
+            "{command}: {err}"
+        );
+        assert!(err.contains("…"), "{command}: {err}");
+        // The snippet is the span's neighbourhood, not the line.
+        assert!(err.len() < 4000, "{command}: {} bytes", err.len());
+    }
+}
