@@ -63,18 +63,28 @@ pub fn read_stdin() -> Result<String, String> {
     diag::source_text(bytes)
 }
 
-/// Read and check a file. Diagnostics go to stderr; `Err(code)` is the exit code to
-/// return: 2 when the file cannot be read, 1 when it has errors.
+/// Read and check a file (`-`: standard input, as `check -` reads it, its imports
+/// named from the current directory). Diagnostics go to stderr; `Err(code)` is the exit
+/// code to return: 2 when the file cannot be read, 1 when it has errors.
 pub fn load_program(path: &Path) -> Result<(Program, Checked, String), u8> {
-    let name = path.display().to_string();
-    let source = match read_source(path) {
+    let stdin = path.as_os_str() == "-";
+    let name = match stdin {
+        true => "<stdin>".to_string(),
+        false => path.display().to_string(),
+    };
+    let read = if stdin {
+        read_stdin()
+    } else {
+        read_source(path)
+    };
+    let source = match read {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: cannot read `{name}`: {e}");
             return Err(super::EXIT_FAILURE);
         }
     };
-    let mut checked = check_source_at(&source, Some(path));
+    let mut checked = check_source_at(&source, (!stdin).then_some(path));
     let style = HumanStyle {
         color: use_color(),
         width: None,
