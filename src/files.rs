@@ -22,12 +22,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Write `bytes` to `path` (see the module comment for what happens to what is there).
 pub fn write(path: &Path, bytes: &[u8]) -> io::Result<()> {
-    // Follow symbolic links to what they name, so that the link itself survives.
-    let target = match std::fs::canonicalize(path) {
-        Ok(resolved) => resolved,
-        Err(e) if e.kind() == io::ErrorKind::NotFound => dangling_target(path)?,
-        Err(e) => return Err(e),
-    };
+    let target = target(path)?;
     match std::fs::metadata(&target) {
         Ok(meta) if !meta.is_file() && !meta.is_dir() => write_into(&target, bytes),
         Ok(meta) if meta.is_dir() => Err(io::Error::new(
@@ -39,6 +34,124 @@ pub fn write(path: &Path, bytes: &[u8]) -> io::Result<()> {
         Err(e) if e.kind() == io::ErrorKind::NotFound => replace(&target, bytes, None),
         Err(e) => Err(e),
     }
+}
+
+/// The file `path` names: symbolic links followed to what they name, so that the link
+/// itself survives.
+fn target(path: &Path) -> io::Result<PathBuf> {
+    match std::fs::canonicalize(path) {
+        Ok(resolved) => Ok(resolved),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => dangling_target(path),
+        Err(e) => Err(e),
+    }
+}
+
+/// A file written as it is produced (a long run's trajectory), by the rules of
+/// [`write`]: a regular file is written to a temporary file beside it, which replaces
+/// it at [`Streamed::finish`] (dropped unfinished, it is removed and the old file
+/// stays); a file with other hard links is rewritten in place, a FIFO or a device
+/// written into, as it goes.
+pub struct Streamed {
+    out: io::BufWriter<File>,
+    /// For a replaced file: the temporary file, the name it takes, and the old file's
+    /// permissions and owner.
+    replace: Option<(PathBuf, PathBuf, Option<std::fs::Metadata>)>,
+}
+
+/// Start writing `path` as a [`Streamed`] file.
+pub fn stream(path: &Path) -> io::Result<Streamed> {
+    let target = target(path)?;
+    let (file, replace) = match std::fs::metadata(&target) {
+        Ok(meta) if meta.is_dir() => {
+            return Err(io::Error::new(
+                io::ErrorKind::IsADirectory,
+                "is a directory",
+            ));
+        }
+        Ok(meta) if !meta.is_file() => (OpenOptions::new().write(true).open(&target)?, None),
+        Ok(meta) if hard_links(&meta) > 1 => (
+            OpenOptions::new()
+                .write(true)
+                .truncate(true)
+                .open(&target)?,
+            None,
+        ),
+        Ok(meta) => {
+            let tmp = temporary(&target)?;
+            let f = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
+            (f, Some((tmp, target, Some(meta))))
+        }
+        Err(e) if e.kind() == io::ErrorKind::NotFound => {
+            let tmp = temporary(&target)?;
+            let f = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
+            (f, Some((tmp, target, None)))
+        }
+        Err(e) => return Err(e),
+    };
+    Ok(Streamed {
+        out: io::BufWriter::new(file),
+        replace,
+    })
+}
+
+impl Write for Streamed {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.out.write(buf)
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        self.out.flush()
+    }
+}
+
+impl Streamed {
+    /// Everything is written: flush it, and put a replaced file in its place.
+    pub fn finish(mut self) -> io::Result<()> {
+        self.out.flush()?;
+        let Some((tmp, target, meta)) = self.replace.take() else {
+            return match self.out.get_ref().metadata() {
+                Ok(m) if m.is_file() => self.out.get_ref().sync_all(),
+                _ => Ok(()),
+            };
+        };
+        let result = (|| {
+            let f = self.out.get_ref();
+            f.sync_all()?;
+            if let Some(meta) = &meta {
+                keep_owner_and_mode(f, meta)?;
+            }
+            std::fs::rename(&tmp, &target)
+        })();
+        if result.is_err() {
+            let _ = std::fs::remove_file(&tmp);
+        }
+        result
+    }
+}
+
+impl Drop for Streamed {
+    fn drop(&mut self) {
+        // Not finished: the old file stays, the temporary one goes.
+        if let Some((tmp, _, _)) = &self.replace {
+            let _ = std::fs::remove_file(tmp);
+        }
+    }
+}
+
+/// A name for a temporary file beside `path`, unique among this process' writers.
+fn temporary(path: &Path) -> io::Result<PathBuf> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let file_name = path
+        .file_name()
+        .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "not a file name"))?;
+    Ok(dir.join(format!(
+        ".{}.{}-{}.tmp",
+        file_name.to_string_lossy(),
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    )))
 }
 
 /// Links followed before a chain counts as a loop (Linux's own limit).
@@ -195,19 +308,7 @@ fn write_in_place(path: &Path, bytes: &[u8]) -> io::Result<()> {
 static COUNTER: AtomicU64 = AtomicU64::new(0);
 
 fn replace(path: &Path, bytes: &[u8], old: Option<&std::fs::Metadata>) -> io::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "not a file name"))?;
-    let tmp = dir.join(format!(
-        ".{}.{}-{}.tmp",
-        file_name.to_string_lossy(),
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
+    let tmp = temporary(path)?;
     let result = (|| {
         let mut f = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
         f.write_all(bytes)?;
@@ -396,6 +497,24 @@ mod tests {
         assert!(same_file(&new, &d.path().join(".").join("new")));
         assert!(!same_file(&new, &f));
         assert!(!same_file(Path::new("/dev/null"), Path::new("/dev/null")));
+    }
+
+    #[test]
+    fn a_streamed_file_appears_whole_at_its_finish_or_not_at_all() {
+        let d = dir();
+        let p = d.path().join("t.csv");
+        std::fs::write(&p, "old").unwrap();
+        let mut s = stream(&p).unwrap();
+        s.write_all(b"new, ").unwrap();
+        s.write_all(b"longer").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"old");
+        s.finish().unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"new, longer");
+        let mut s = stream(&p).unwrap();
+        s.write_all(b"abandoned").unwrap();
+        drop(s);
+        assert_eq!(std::fs::read(&p).unwrap(), b"new, longer");
+        assert_eq!(std::fs::read_dir(d.path()).unwrap().count(), 1);
     }
 
     #[test]

@@ -614,3 +614,82 @@ fn a_diagnostic_far_along_a_long_line_is_drawn_cut_around_its_span() {
         assert!(err.len() < 4000, "{command}: {} bytes", err.len());
     }
 }
+
+#[test]
+fn simulate_reads_standard_input_as_check_does() {
+    let file = "examples/hop.learned.egraph";
+    let from_file = egc()
+        .args(["simulate", file, "--format", "json"])
+        .output()
+        .unwrap();
+    succeeded(&from_file);
+    let from_stdin = egc()
+        .args(["simulate", "-", "--format", "json"])
+        .stdin(std::fs::File::open(file).unwrap())
+        .output()
+        .unwrap();
+    succeeded(&from_stdin);
+    assert_eq!(from_stdin.stdout, from_file.stdout);
+    let human = egc()
+        .args(["simulate", "-"])
+        .stdin(std::fs::File::open(file).unwrap())
+        .output()
+        .unwrap();
+    succeeded(&human);
+    assert!(String::from_utf8_lossy(&human.stdout).starts_with("<stdin>: simulated"));
+}
+
+/// The most resident memory `command` had, in kB, read from /proc while it runs (its
+/// output discarded); `None` where there is no /proc.
+fn peak_memory_kb(mut command: std::process::Command) -> Option<u64> {
+    use std::process::Stdio;
+    if !Path::new("/proc/self/status").exists() {
+        return None;
+    }
+    let mut child = command
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let status = format!("/proc/{}/status", child.id());
+    let mut peak = 0;
+    while child.try_wait().unwrap().is_none() {
+        let hwm = std::fs::read_to_string(&status).ok().and_then(|s| {
+            let line = s.lines().find(|l| l.starts_with("VmHWM:"))?.to_string();
+            line.split_whitespace().nth(1)?.parse::<u64>().ok()
+        });
+        peak = peak.max(hwm.unwrap_or(0));
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    Some(peak)
+}
+
+#[test]
+fn a_long_simulation_is_streamed_not_held() {
+    let tmp = tempfile::tempdir().unwrap();
+    let csv = tmp.path().join("t.csv");
+    let svg = tmp.path().join("m.svg");
+    // 300 s of the hopper: 300,001 steps, some 300 MB if every step were kept.
+    let file = tmp.path().join("long.egraph");
+    std::fs::write(
+        &file,
+        "world hopper { duration = 300; }\nstart Es;\nend Ee when t > 1000;\nEs -> Ee;\n",
+    )
+    .unwrap();
+    let mut c = egc();
+    c.arg("simulate")
+        .arg(&file)
+        .arg("--out")
+        .arg(&csv)
+        .arg("--svg")
+        .arg(&svg);
+    let Some(peak) = peak_memory_kb(c) else {
+        eprintln!("skipped: no /proc");
+        return;
+    };
+    assert!(peak < 150_000, "{peak} kB");
+    let rows = std::io::BufRead::lines(std::io::BufReader::new(std::fs::File::open(&csv).unwrap()))
+        .count();
+    assert_eq!(rows, 1 + 300_001);
+    assert!(read(&svg).starts_with("<svg"));
+}

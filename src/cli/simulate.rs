@@ -3,16 +3,17 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::exec::episode::{EpisodeOptions, StopReason, run_episode};
+use crate::exec::episode::{EpisodeOptions, Sample, StopReason, run_episode_with};
 use crate::graph::Program;
+use crate::report::kept::Kept;
 use crate::report::{self, summary};
-use crate::sim::motion::Motion;
+use crate::sim::motion::MotionReader;
 
 use crate::experiment::ParamsFile;
 
 #[derive(clap::Args, Debug)]
 pub struct SimulateArgs {
-    /// The `.egraph` file to run.
+    /// The `.egraph` file to run (`-`: standard input).
     pub file: PathBuf,
     /// Values for the `learn` parameters, as `egc learn` writes them
     /// (`best.params.json`); without it every parameter takes its initial value.
@@ -59,11 +60,17 @@ pub fn run(args: &SimulateArgs) -> ExitCode {
         .iter()
         .map(|i| PathBuf::from(&i.name))
         .collect();
-    let inputs: Vec<&Path> = [args.file.as_path()]
+    let stdin = args.file.as_os_str() == "-";
+    let inputs: Vec<&Path> = (!stdin)
+        .then_some(args.file.as_path())
         .into_iter()
         .chain(args.params.as_deref())
         .chain(robots.iter().map(PathBuf::as_path))
         .collect();
+    let shown = match stdin {
+        true => Path::new("<stdin>"),
+        false => args.file.as_path(),
+    };
     if let Err(msg) = super::common::check_outputs(&outputs, &inputs) {
         eprintln!("error: {msg}");
         return ExitCode::from(2);
@@ -85,45 +92,79 @@ pub fn run(args: &SimulateArgs) -> ExitCode {
             }
         },
     };
+    // Nothing holds the run whole: the table is streamed to its file, the motion read
+    // step by step, and the pictures get the steps `Kept` keeps (all of a run that
+    // fits, so its pictures are those of every step).
     let options = EpisodeOptions {
-        // The motion summary reads every step.
-        record: true,
+        record: false,
         stop_at_objective: false,
     };
-    let episode = match run_episode(&program, &params, options) {
+    let cannot_write = |path: &Path, e: std::io::Error| {
+        eprintln!("error: cannot write `{}`: {e}", path.display());
+        ExitCode::from(2)
+    };
+    let mut rows = match &args.out {
+        Some(path) => match crate::files::stream(path)
+            .and_then(|out| report::trajectory::Rows::new(&program, out))
+        {
+            Ok(rows) => Some(rows),
+            Err(e) => return cannot_write(path, e),
+        },
+        None => None,
+    };
+    let mut written: std::io::Result<()> = Ok(());
+    let mut motion = MotionReader::new(&program.world);
+    let pictures = args.svg.is_some() || args.html.is_some();
+    let mut kept = Kept::new();
+    let mut last: Option<Sample> = None;
+    let ran = run_episode_with(&program, &params, options, &mut |obs, ports| {
+        if let Some(rows) = &mut rows
+            && written.is_ok()
+        {
+            written = rows.step(obs, ports);
+        }
+        motion.step(obs);
+        if pictures {
+            kept.step(obs, ports);
+        } else {
+            // The summaries read the last step.
+            last = Some(Sample {
+                obs: obs.clone(),
+                ports: ports.to_vec(),
+            });
+        }
+    });
+    let mut episode = match ran {
         Ok(e) => e,
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(2);
         }
     };
-    if let Some(path) = &args.out
-        && let Err(e) = report::trajectory::csv(&program, &episode)
-            .and_then(|bytes| crate::files::write(path, &bytes))
+    episode.trajectory = match pictures {
+        true => kept.finish(),
+        false => last.into_iter().collect(),
+    };
+    let motion = motion.finish();
+    if let (Some(path), Some(rows)) = (&args.out, rows)
+        && let Err(e) = written.and_then(|()| rows.finish()?.finish())
     {
-        eprintln!("error: cannot write `{}`: {e}", path.display());
-        return ExitCode::from(2);
+        return cannot_write(path, e);
     }
     if let Some(path) = &args.svg {
         let doc = report::motion_svg(&program, &episode);
         if let Err(e) = crate::files::write(path, doc.to_string().as_bytes()) {
-            eprintln!("error: cannot write `{}`: {e}", path.display());
-            return ExitCode::from(2);
+            return cannot_write(path, e);
         }
     }
     if let Some(path) = &args.html {
-        let page = report::motion_html(&args.file.display().to_string(), &program, &episode);
+        let page = report::motion_html(&shown.display().to_string(), &program, &episode);
         if let Err(e) = crate::files::write(path, page.as_bytes()) {
-            eprintln!("error: cannot write `{}`: {e}", path.display());
-            return ExitCode::from(2);
+            return cannot_write(path, e);
         }
     }
-    let motion = Motion::of(&program.world, episode.trajectory.iter().map(|s| &s.obs));
     match args.format {
-        SimFormat::Human => print!(
-            "{}",
-            summary::human(&args.file, &program, &episode, &motion)
-        ),
+        SimFormat::Human => print!("{}", summary::human(shown, &program, &episode, &motion)),
         SimFormat::Json => {
             let json = summary::to_json(&program, &episode, motion);
             println!(

@@ -81,6 +81,17 @@ pub fn run_episode(
     params: &[f64],
     options: EpisodeOptions,
 ) -> Result<Episode, SimError> {
+    run_episode_with(program, params, options, &mut |_, _| {})
+}
+
+/// [`run_episode`], handing every step's observation and port outputs to `each` as it
+/// is taken: a caller that keeps what it needs of a long run need not record it whole.
+pub fn run_episode_with(
+    program: &Program,
+    params: &[f64],
+    options: EpisodeOptions,
+    each: &mut dyn FnMut(&Observation, &[f64]),
+) -> Result<Episode, SimError> {
     let graph = &program.graph;
     let world = &program.world;
     let mut sim = Simulator::new(world)?;
@@ -114,6 +125,7 @@ pub fn run_episode(
                 ports: ports.to_vec(),
             });
         }
+        each(obs, ports);
         episode.final_time = t;
         // The objective is read from the state at its event's occurrence, with the
         // aggregates as the dispatcher folded them at this instant.

@@ -96,7 +96,12 @@ fn escape_html(s: &str) -> String {
 fn page_data(program: &Program, episode: &Episode) -> PageData {
     let g = &program.graph;
     let world = &program.world;
-    let every = ((FRAME_INTERVAL / world.dt).round() as usize).max(1);
+    // The steps kept of a long run are further apart than `dt` ([`super::kept`]).
+    let spacing = match episode.trajectory.as_slice() {
+        [a, b, ..] => b.obs.t - a.obs.t,
+        _ => world.dt,
+    };
+    let every = ((FRAME_INTERVAL / spacing).round() as usize).max(1);
     let last = episode.trajectory.len().saturating_sub(1);
     let samples: Vec<_> = episode
         .trajectory

@@ -3,8 +3,8 @@
 
 use crate::exec::episode::Episode;
 use crate::graph::Program;
-use crate::sim::Signal;
 use crate::sim::names::Names;
+use crate::sim::{Observation, Signal};
 
 /// The state columns of `--out` (values through the state-name table), then the
 /// contacts, then one column per port. New columns go after the first release's ones,
@@ -68,30 +68,61 @@ fn columns(names: &Names) -> (Vec<String>, Vec<String>) {
     (first, later)
 }
 
-/// The CSV text of a run's trajectory.
-pub fn csv(program: &Program, episode: &Episode) -> std::io::Result<Vec<u8>> {
-    let names = Names::of(&program.world.robot);
-    let (first_names, later_names) = columns(&names);
-    let resolve = |n: &String| names.resolve(n).expect("the columns are state names");
-    let first: Vec<Signal> = first_names.iter().map(resolve).collect();
-    let later: Vec<Signal> = later_names.iter().map(resolve).collect();
-    let mut buf = Vec::new();
-    {
-        let mut w = csv::Writer::from_writer(&mut buf);
+/// The trajectory table written row by row as a run goes (`egc simulate --out` streams
+/// it, so a long run is never held whole): the header, then one row a step.
+pub struct Rows<W: std::io::Write> {
+    out: csv::Writer<W>,
+    first: Vec<Signal>,
+    later: Vec<Signal>,
+    row: Vec<f64>,
+}
+
+impl<W: std::io::Write> Rows<W> {
+    /// Start the table of a run of `program` on `out`, with its header.
+    pub fn new(program: &Program, out: W) -> std::io::Result<Self> {
+        let names = Names::of(&program.world.robot);
+        let (first_names, later_names) = columns(&names);
+        let resolve = |n: &String| names.resolve(n).expect("the columns are state names");
+        let mut w = csv::Writer::from_writer(out);
         let mut header = first_names.clone();
         header.extend(names.links.iter().map(|l| format!("contact({})", l.name)));
         header.extend(later_names.iter().cloned());
         header.extend(program.graph.ports.iter().map(|p| p.name.clone()));
         w.write_record(&header)?;
-        for s in &episode.trajectory {
-            let o = &s.obs;
-            let mut row: Vec<f64> = first.iter().map(|&sig| o.get(sig)).collect();
-            row.extend(o.contact.iter().map(|&c| if c { 1.0 } else { 0.0 }));
-            row.extend(later.iter().map(|&sig| o.get(sig)));
-            row.extend(&s.ports);
-            w.write_record(row.iter().map(|v| format!("{v:?}")))?;
-        }
-        w.flush()?;
+        Ok(Rows {
+            out: w,
+            first: first_names.iter().map(resolve).collect(),
+            later: later_names.iter().map(resolve).collect(),
+            row: Vec::new(),
+        })
     }
-    Ok(buf)
+
+    /// The row of one step: the state at `o.t`, and the port outputs held from then.
+    pub fn step(&mut self, o: &Observation, ports: &[f64]) -> std::io::Result<()> {
+        self.row.clear();
+        self.row.extend(self.first.iter().map(|&sig| o.get(sig)));
+        self.row
+            .extend(o.contact.iter().map(|&c| if c { 1.0 } else { 0.0 }));
+        self.row.extend(self.later.iter().map(|&sig| o.get(sig)));
+        self.row.extend(ports);
+        self.out
+            .write_record(self.row.iter().map(|v| format!("{v:?}")))?;
+        Ok(())
+    }
+
+    /// The table is complete: flush it, and give back what it was written on.
+    pub fn finish(self) -> std::io::Result<W> {
+        self.out
+            .into_inner()
+            .map_err(|e| std::io::Error::other(e.to_string()))
+    }
+}
+
+/// The CSV text of a recorded run's trajectory.
+pub fn csv(program: &Program, episode: &Episode) -> std::io::Result<Vec<u8>> {
+    let mut rows = Rows::new(program, Vec::new())?;
+    for s in &episode.trajectory {
+        rows.step(&s.obs, &s.ports)?;
+    }
+    rows.finish()
 }

@@ -107,11 +107,26 @@ pub fn straight_extent(world: &World) -> f64 {
     extent(&straight, &initial_observation(&straight))
 }
 
-impl Motion {
-    /// Read the phases from every step of a run (`EpisodeOptions::record`).
-    pub fn of<'a>(world: &World, trajectory: impl IntoIterator<Item = &'a Observation>) -> Motion {
+/// Reads a motion step by step ([`Motion::of`] reads a recorded run with it): a long
+/// run need not be kept whole to be read.
+pub struct MotionReader<'w> {
+    world: &'w World,
+    contacts: Vec<Contacts>,
+    /// The moving joints' ranges, in order.
+    ranges: Vec<(f64, f64)>,
+    excursions: Vec<Excursion>,
+    flights: Vec<Flight>,
+    landed: bool,
+    /// The flight under way: its take-off time and com.z, and its apex so far.
+    current: Option<(f64, f64, Apex)>,
+    /// The previous step's contacts and time, once there is one.
+    previous: Option<(Vec<bool>, f64)>,
+}
+
+impl<'w> MotionReader<'w> {
+    pub fn new(world: &'w World) -> Self {
         let robot = &world.robot;
-        let mut contacts: Vec<Contacts> = robot
+        let contacts = robot
             .links
             .iter()
             .map(|l| Contacts {
@@ -120,7 +135,7 @@ impl Motion {
             })
             .collect();
         let moving: Vec<_> = robot.joints.iter().filter(|j| j.moves()).collect();
-        let mut excursions: Vec<Excursion> = moving
+        let excursions = moving
             .iter()
             .map(|j| Excursion {
                 joint: j.name.clone(),
@@ -128,74 +143,93 @@ impl Motion {
                 time: 0.0,
             })
             .collect();
-        let mut flights = Vec::new();
-        let mut landed = false;
-        // The flight under way: its take-off time and com.z, and its apex so far.
-        let mut current: Option<(f64, f64, Apex)> = None;
-        let mut previous: Option<&Observation> = None;
-        for o in trajectory {
-            for (k, c) in contacts.iter_mut().enumerate() {
-                let was = previous.is_some_and(|p| p.contact[k]);
-                if o.contact[k] && !was {
-                    c.intervals.push((o.t, None));
-                } else if !o.contact[k]
-                    && was
-                    && let Some(last) = c.intervals.last_mut()
-                {
-                    last.1 = Some(o.t);
-                }
+        MotionReader {
+            world,
+            contacts,
+            ranges: moving.iter().map(|j| j.range).collect(),
+            excursions,
+            flights: Vec::new(),
+            landed: false,
+            current: None,
+            previous: None,
+        }
+    }
+
+    /// The next step of the run.
+    pub fn step(&mut self, o: &Observation) {
+        let world = self.world;
+        for (k, c) in self.contacts.iter_mut().enumerate() {
+            let was = self.previous.as_ref().is_some_and(|p| p.0[k]);
+            if o.contact[k] && !was {
+                c.intervals.push((o.t, None));
+            } else if !o.contact[k]
+                && was
+                && let Some(last) = c.intervals.last_mut()
+            {
+                last.1 = Some(o.t);
             }
-            for (j, e) in excursions.iter_mut().enumerate() {
-                let (lo, hi) = moving[j].range;
-                let q = o.joints[j].q;
-                let past = (lo - q).max(q - hi).max(0.0);
-                if past > e.past {
-                    e.past = past;
-                    e.time = o.t;
-                }
+        }
+        for (j, e) in self.excursions.iter_mut().enumerate() {
+            let (lo, hi) = self.ranges[j];
+            let q = o.joints[j].q;
+            let past = (lo - q).max(q - hi).max(0.0);
+            if past > e.past {
+                e.past = past;
+                e.time = o.t;
             }
-            let touching = o.contact.iter().any(|&c| c);
-            if touching {
-                landed = true;
-                if let Some((take_off, _, apex)) = current.take() {
-                    flights.push(Flight {
-                        take_off,
-                        touch_down: Some(o.t),
-                        duration: o.t - take_off,
-                        apex,
-                    });
-                }
-            } else if landed {
-                let apex_here = |rise_from: f64| Apex {
-                    time: o.t,
-                    height: o.com[2],
-                    rise: o.com[2] - rise_from,
-                    r33: o.links[0].rot[2][2],
-                    tilt_deg: o.links[0].rot[2][2].clamp(-1.0, 1.0).acos().to_degrees(),
-                    extent: extent(world, o),
-                };
-                match &mut current {
-                    None => current = Some((o.t, o.com[2], apex_here(o.com[2]))),
-                    Some((_, from, apex)) => {
-                        if o.com[2] > apex.height {
-                            *apex = apex_here(*from);
-                        }
+        }
+        let touching = o.contact.iter().any(|&c| c);
+        if touching {
+            self.landed = true;
+            if let Some((take_off, _, apex)) = self.current.take() {
+                self.flights.push(Flight {
+                    take_off,
+                    touch_down: Some(o.t),
+                    duration: o.t - take_off,
+                    apex,
+                });
+            }
+        } else if self.landed {
+            let apex_here = |rise_from: f64| Apex {
+                time: o.t,
+                height: o.com[2],
+                rise: o.com[2] - rise_from,
+                r33: o.links[0].rot[2][2],
+                tilt_deg: o.links[0].rot[2][2].clamp(-1.0, 1.0).acos().to_degrees(),
+                extent: extent(world, o),
+            };
+            match &mut self.current {
+                None => self.current = Some((o.t, o.com[2], apex_here(o.com[2]))),
+                Some((_, from, apex)) => {
+                    if o.com[2] > apex.height {
+                        *apex = apex_here(*from);
                     }
                 }
             }
-            previous = Some(o);
         }
-        if let (Some((take_off, _, apex)), Some(last)) = (current, previous) {
-            flights.push(Flight {
+        match &mut self.previous {
+            Some((contact, t)) => {
+                contact.clone_from(&o.contact);
+                *t = o.t;
+            }
+            None => self.previous = Some((o.contact.clone(), o.t)),
+        }
+    }
+
+    /// The motion of the steps read.
+    pub fn finish(mut self) -> Motion {
+        let world = self.world;
+        if let (Some((take_off, _, apex)), Some((_, last))) = (self.current, &self.previous) {
+            self.flights.push(Flight {
                 take_off,
                 touch_down: None,
-                duration: last.t - take_off,
+                duration: last - take_off,
                 apex,
             });
         }
-        let joints_fine = excursions.iter().all(|e| e.past <= clean::PAST_RANGE);
+        let joints_fine = self.excursions.iter().all(|e| e.past <= clean::PAST_RANGE);
         let extent_needed = clean::EXTENT_SHARE * straight_extent(world);
-        let clean_hop = flights.iter().position(|f| {
+        let clean_hop = self.flights.iter().position(|f| {
             joints_fine
                 && f.duration >= clean::FLIGHT
                 && f.apex.rise >= clean::RISE
@@ -203,13 +237,24 @@ impl Motion {
                 && f.apex.extent >= extent_needed
         });
         Motion {
-            flights,
-            contacts,
-            excursions,
+            flights: self.flights,
+            contacts: self.contacts,
+            excursions: self.excursions,
             clean_hop,
             extent_needed,
-            root: robot.links[0].name.clone(),
+            root: world.robot.links[0].name.clone(),
         }
+    }
+}
+
+impl Motion {
+    /// Read the phases from every step of a run (`EpisodeOptions::record`).
+    pub fn of<'a>(world: &World, trajectory: impl IntoIterator<Item = &'a Observation>) -> Motion {
+        let mut reader = MotionReader::new(world);
+        for o in trajectory {
+            reader.step(o);
+        }
+        reader.finish()
     }
 
     /// [`Motion::extent_needed`] to the centimetre, as the summaries print it (`1.5`).
