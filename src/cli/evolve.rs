@@ -88,7 +88,11 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
     let dir = evolution.dir().to_path_buf();
     if fresh {
         // Before the lock, which would leave `.lock` in a directory that is not ours.
-        experiment::check_out(&dir, experiment::Kind::Evolve, false).map_err(fail)?;
+        // An evolution is refused under the lock (a busy one is then said to be busy).
+        match experiment::check_out(&dir, experiment::Kind::Evolve, false) {
+            Ok(()) | Err(experiment::Error::Exists { .. }) => {}
+            Err(e) => return Err(fail(e)),
+        }
     }
     let _lock = DirLock::take(&dir, Access::Exclusive).map_err(fail)?;
     if fresh {

@@ -127,7 +127,12 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
     }
     if fresh {
         // Before the lock, which would leave `.lock` in a directory that is not ours.
-        experiment::check_out(exp.dir(), experiment::Kind::Learn, false).map_err(fail)?;
+        // An experiment of its own is refused under the lock (a busy one is then said
+        // to be busy).
+        match experiment::check_out(exp.dir(), experiment::Kind::Learn, false) {
+            Ok(()) | Err(experiment::Error::Exists { .. }) => {}
+            Err(e) => return Err(fail(e)),
+        }
     }
     // Held until the command ends: no other egc writes the directory meanwhile.
     let _lock = exp.lock(Access::Exclusive).map_err(fail)?;
