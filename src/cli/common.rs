@@ -5,6 +5,7 @@ use std::path::Path;
 
 use crate::check::{Checked, check_source_at};
 use crate::diag::{self, HumanStyle};
+use crate::files;
 use crate::graph::Program;
 
 /// Colour only for a terminal, and never when `NO_COLOR` is set (to anything but "").
@@ -29,6 +30,32 @@ pub fn read_copy(path: &Path, dir: &Path) -> Result<String, String> {
     Ok(crate::check::rebase_imports(&text, from, dir))
 }
 
+/// Refuse `outputs` (each with its flag) that would replace one of `inputs` or each
+/// other, before anything is written: writing a command's output over its own input
+/// loses the input, and two outputs to one file keep only the last. The error names
+/// both and says which.
+pub fn check_outputs(outputs: &[(&str, &Path)], inputs: &[&Path]) -> Result<(), String> {
+    for (i, (flag, out)) in outputs.iter().enumerate() {
+        if let Some(input) = inputs.iter().find(|input| files::same_file(out, input)) {
+            return Err(format!(
+                "`{flag} {}` would replace the input `{}`: choose another path",
+                out.display(),
+                input.display()
+            ));
+        }
+        if let Some((other, _)) = outputs[..i]
+            .iter()
+            .find(|(_, earlier)| files::same_file(out, earlier))
+        {
+            return Err(format!(
+                "`{other}` and `{flag}` both write `{}`: one would replace the other; give each its own path",
+                out.display()
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The text on standard input, read as [`read_source`] reads a file.
 pub fn read_stdin() -> Result<String, String> {
     let mut bytes = Vec::new();
@@ -36,18 +63,28 @@ pub fn read_stdin() -> Result<String, String> {
     diag::source_text(bytes)
 }
 
-/// Read and check a file. Diagnostics go to stderr; `Err(code)` is the exit code to
-/// return: 2 when the file cannot be read, 1 when it has errors.
+/// Read and check a file (`-`: standard input, as `check -` reads it, its imports
+/// named from the current directory). Diagnostics go to stderr; `Err(code)` is the exit
+/// code to return: 2 when the file cannot be read, 1 when it has errors.
 pub fn load_program(path: &Path) -> Result<(Program, Checked, String), u8> {
-    let name = path.display().to_string();
-    let source = match read_source(path) {
+    let stdin = path.as_os_str() == "-";
+    let name = match stdin {
+        true => "<stdin>".to_string(),
+        false => path.display().to_string(),
+    };
+    let read = if stdin {
+        read_stdin()
+    } else {
+        read_source(path)
+    };
+    let source = match read {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: cannot read `{name}`: {e}");
             return Err(super::EXIT_FAILURE);
         }
     };
-    let mut checked = check_source_at(&source, Some(path));
+    let mut checked = check_source_at(&source, (!stdin).then_some(path));
     let style = HumanStyle {
         color: use_color(),
         width: None,
