@@ -52,16 +52,24 @@ pub(super) fn check(m: &Model, t: &Times) -> Vec<Diagnostic> {
                 }
             }
         }
-        for w in worst {
+        // Against the previous event of the first lap, and in a loop's head also against
+        // the `repeat` edge's from-event, the previous event of every later lap.
+        let per_lap = worst.iter().flat_map(|w| {
+            [t.delays[w.root], t.back_delays[w.root]]
+                .into_iter()
+                .flatten()
+                .map(move |d| (w, d))
+        });
+        for (w, delay) in per_lap {
             let ev_name = m.event_names[w.root];
             let (p_lo, lo) = w.over_bounds;
-            match t.delays[w.root] {
-                Some(Delay::Known {
+            match delay {
+                Delay::Known {
                     lo: d_lo,
                     init: d_init,
                     edge,
                     predicted,
-                }) => {
+                } => {
                     let before = |certain: bool| BeforePrevious {
                         m,
                         edge,
@@ -91,7 +99,7 @@ pub(super) fn check(m: &Model, t: &Times) -> Vec<Diagnostic> {
                         });
                     }
                 }
-                Some(Delay::Unpredicted { edge }) => {
+                Delay::Unpredicted { edge } => {
                     // A direct lead from an unpredicted event is EG003 already.
                     let direct_lead = pts.iter().any(|&q| {
                         m.points[q].incoming.is_some_and(|e| {
@@ -111,7 +119,6 @@ pub(super) fn check(m: &Model, t: &Times) -> Vec<Diagnostic> {
                         );
                     }
                 }
-                None => {}
             }
         }
     }

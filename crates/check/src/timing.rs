@@ -138,6 +138,10 @@ pub(super) struct Times {
     pub event_abs: Vec<f64>,
     /// Per event: the delay of its incoming EE edge, if it has one.
     pub delays: Vec<Option<Delay>>,
+    /// Per event that heads a loop: the delay of its `repeat` edge, which makes that
+    /// edge's from-event its previous event from the second lap on (Constraint 7 per
+    /// lap).
+    pub back_delays: Vec<Option<Delay>>,
 }
 
 impl Times {
@@ -308,10 +312,39 @@ impl Times {
                 }
             }
         }
+        // The `repeat` edges: their delays, as an incoming edge's above.
+        let mut back_delays: Vec<Option<Delay>> = vec![None; m.event_points.len()];
+        for (e, edge) in m.edges.iter().enumerate().filter(|(_, e)| e.is_back) {
+            let PointOwner::Event(ev) = m.points[edge.to].owner else {
+                continue;
+            };
+            back_delays[ev] = Some(match (&edge.m0, &edge.m) {
+                (Some(_), _) => {
+                    let (b, i) = metric(edge);
+                    Delay::Known {
+                        lo: b.lo,
+                        init: i.lo,
+                        edge: e,
+                        predicted: false,
+                    }
+                }
+                (None, Some(pred)) => {
+                    let v = pred.eval(m.init_values, &obs);
+                    Delay::Known {
+                        lo: v,
+                        init: v,
+                        edge: e,
+                        predicted: true,
+                    }
+                }
+                (None, None) => Delay::Unpredicted { edge: e },
+            });
+        }
         Times {
             rel,
             event_abs,
             delays,
+            back_delays,
         }
     }
 }
