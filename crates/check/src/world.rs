@@ -359,7 +359,44 @@ pub fn lower_world(
             .push(Diagnostic::error(codes::BAD_WORLD_VALUE, why, span, "here").with_help(help));
     }
     let world = settings.finish(subject, edits);
+    starts_clear(&world, &seen, lw.diagnostics);
     (world, names)
+}
+
+/// A robot placed (by `drop_height` or its root's `z0`) with part of it below the ground's
+/// surface would be flung out of it at the first step: refused at the setting.
+fn starts_clear(world: &World, seen: &HashMap<String, Span>, diagnostics: &mut Vec<Diagnostic>) {
+    if matches!(world.ground, sim::Ground::None) {
+        return;
+    }
+    let Some((key, span)) = seen
+        .iter()
+        .filter(|(k, _)| *k == "drop_height" || k.ends_with(".z0"))
+        .min_by_key(|(_, s)| s.start)
+    else {
+        return;
+    };
+    let clearance = sim::initial_observation(world).get(sim::Signal::Clearance);
+    // A hair below (the default posture's rounding) is contact, not a mistake.
+    if clearance.is_finite() && clearance >= -1e-9 {
+        return;
+    }
+    let how_far = if clearance.is_finite() {
+        format!("{:.3} m", -clearance)
+    } else {
+        "an unknown depth".to_string()
+    };
+    diagnostics.push(
+        Diagnostic::error(
+            codes::BAD_WORLD_VALUE,
+            format!("with this `{key}` the robot starts {how_far} below the ground's surface"),
+            *span,
+            "the robot starts inside the ground",
+        )
+        .with_help(format!(
+            "raise `{key}` by at least {how_far}: `drop_height` is the height of the robot's top above the surface, and a robot that starts inside the ground is flung out of it"
+        )),
+    );
 }
 
 /// What the block sets besides the robot itself.
