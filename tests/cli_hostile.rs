@@ -693,3 +693,32 @@ fn a_long_simulation_is_streamed_not_held() {
     assert_eq!(rows, 1 + 300_001);
     assert!(read(&svg).starts_with("<svg"));
 }
+
+/// A budget below one generation would make runs that evaluate nothing and end with a
+/// best objective of NaN: refused, for every optimiser, before anything is written.
+#[test]
+fn a_budget_below_one_generation_is_refused_before_anything_is_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = short_hop(tmp.path());
+    for (optimizer, evaluations) in [("cmaes", "5"), ("mgg-spx", "0"), ("random", "3")] {
+        let out = tmp.path().join(format!("tiny-{optimizer}"));
+        let o = run(
+            "learn",
+            &file,
+            &out,
+            &[
+                "--optimizer",
+                optimizer,
+                "--evaluations",
+                evaluations,
+                "--runs",
+                "1",
+            ],
+        );
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{optimizer}: {err}");
+        assert!(err.contains("less than the first generation"), "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(!out.exists(), "{optimizer}: {} was written", out.display());
+    }
+}

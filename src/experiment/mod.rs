@@ -74,6 +74,10 @@ pub enum Error {
     NoRuns,
     #[error("`--jobs` must be at least 1")]
     NoJobs,
+    #[error(
+        "a budget of {evaluations} evaluations is less than the first generation of {first}: a run would evaluate nothing (give `--evaluations` at least {first})"
+    )]
+    BudgetBelowOneGeneration { evaluations: usize, first: usize },
     #[error("`{flag}` is {value}, more than the {most} it may be")]
     TooMany {
         flag: String,
@@ -347,6 +351,23 @@ impl Experiment {
             return Err(Error::NoObjective { file: plan.file });
         }
         let bounds = bounds_of(&program.graph)?;
+        // A budget below the optimiser's first batch would make runs of no evaluation
+        // at all (and a best objective of NaN): refused before anything is written.
+        if let crate::learn::Budget::Evaluations(e) = plan.budget {
+            let fresh = Learner::new(plan.optimizer, &bounds, &plan.settings, 0)?;
+            if plan.evaluations_per_run(fresh.optimizer().batch_size()) == 0 {
+                let first = match plan.optimizer {
+                    crate::learn::OptimizerKind::MggSpx | crate::learn::OptimizerKind::Random => {
+                        plan.settings.population
+                    }
+                    _ => fresh.optimizer().batch_size(),
+                };
+                return Err(Error::BudgetBelowOneGeneration {
+                    evaluations: e,
+                    first,
+                });
+            }
+        }
         Ok(Self {
             dir,
             plan,
