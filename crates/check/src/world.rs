@@ -360,7 +360,41 @@ pub fn lower_world(
     }
     let world = settings.finish(subject, edits);
     starts_clear(&world, &seen, lw.diagnostics);
+    ground_keys_fit(&world, &seen, lw.diagnostics);
     (world, names)
+}
+
+/// `trampoline.*` settings in a world whose ground is not a trampoline (and `floor.*`
+/// where it is not a floor) would change nothing: refused where they are written.
+fn ground_keys_fit(world: &World, seen: &HashMap<String, Span>, diagnostics: &mut Vec<Diagnostic>) {
+    let ground = match world.ground {
+        sim::Ground::None => "no ground (`ground = none`, or `trampoline = off`)",
+        sim::Ground::Trampoline(_) => "the trampoline",
+        sim::Ground::Floor(_) => "the floor",
+    };
+    let mut stray: Vec<(&String, &Span)> = seen
+        .iter()
+        .filter(|(k, _)| match world.ground {
+            sim::Ground::Trampoline(_) => k.starts_with("floor."),
+            sim::Ground::Floor(_) => k.starts_with("trampoline."),
+            sim::Ground::None => k.starts_with("floor.") || k.starts_with("trampoline."),
+        })
+        .collect();
+    stray.sort_by_key(|(_, s)| s.start);
+    for (key, span) in stray {
+        let owner = key.split('.').next().unwrap_or("");
+        diagnostics.push(
+            Diagnostic::error(
+                codes::BAD_WORLD_VALUE,
+                format!("`{key}` sets the {owner}, and this world's robot meets {ground}"),
+                *span,
+                "changes nothing here",
+            )
+            .with_help(format!(
+                "remove it, or set `ground = {owner};` to run the robot on the {owner}"
+            )),
+        );
+    }
 }
 
 /// A robot placed (by `drop_height` or its root's `z0`) with part of it below the ground's
