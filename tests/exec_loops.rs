@@ -1,21 +1,16 @@
 //! Loops (`repeat` edges) in the dispatcher: lap schedules driven by a scripted plant,
 //! asserted against times worked out here from the script, lap by lap.
 
+mod exec_common;
+
 use egc::exec::Dispatcher;
 use egc::graph::{EventGraph, Expr, PointId};
 use egc::sim::Signal;
 use egc_exec::testing::{GraphBuilder, ScriptedPlant, drive};
 
-const TOL: f64 = 1e-9;
+use exec_common::{bell, instant};
 
-/// The first instant k*dt >= t (1e-9 s tolerance), found by counting instants.
-fn instant(t: f64, dt: f64) -> f64 {
-    let mut k = 0u64;
-    while (k as f64) * dt < t - 1e-9 {
-        k += 1;
-    }
-    k as f64 * dt
-}
+const TOL: f64 = 1e-9;
 
 /// Every time point `p` occurred, in order.
 fn times_of(d: &Dispatcher<'_>, p: PointId) -> Vec<f64> {
@@ -37,12 +32,6 @@ fn assert_times(what: &str, got: &[f64], want: &[f64]) {
     for (g, w) in got.iter().zip(want) {
         assert!((g - w).abs() < TOL, "{what}: got {got:?}, want {want:?}");
     }
-}
-
-/// The bell of eq. 5.5, written out independently of `PrimitiveKind::output`.
-fn bell(t: f64, t1: f64, t2: f64, t3: f64, peak: f64) -> f64 {
-    let s = if t < t2 { t2 - t1 } else { t3 - t2 };
-    peak * (-(t - t2).powi(2) / (2.0 * s * s)).exp()
 }
 
 fn contact3() -> Expr {
@@ -115,6 +104,27 @@ fn hop_graph(max_laps: Option<u64>, exit_after: Option<f64>) -> Hop {
     }
 }
 
+/// The lap every test below runs: touch-down `Td` (predicted `td_by` after the start),
+/// take-off `To` watched for 0.05 s after it, and a `repeat` edge back from `To` (by
+/// `back_by`, hold-off 0.1 s, at most `max_laps`), beside an end node that never occurs.
+fn lap(
+    b: &mut GraphBuilder,
+    td_by: Option<f64>,
+    back_by: Option<f64>,
+    max_laps: Option<u64>,
+) -> (usize, usize) {
+    let td = b.event("Td", contact3());
+    let to = b.event("To", no_contact3());
+    let never = b.end("Never", Expr::Const(0.0));
+    b.ee(b.start(), never, None, None);
+    b.ee(b.start(), td, td_by.map(Expr::Const), None);
+    let e = b.ee(td, to, None, None);
+    b.hold_off(e, 0.05);
+    let back = b.repeat(to, td, back_by.map(Expr::Const), None, max_laps, Vec::new());
+    b.hold_off(back, 0.1);
+    (td, to)
+}
+
 #[test]
 fn a_lap_count_bounds_the_laps_and_every_lap_re_arms_its_nodes() {
     let dt = 0.001;
@@ -150,7 +160,6 @@ fn a_lap_count_bounds_the_laps_and_every_lap_re_arms_its_nodes() {
             "torque at {t}: {out}, want {want}"
         );
     }
-    assert!(d.is_over() || !d.end_reached());
 }
 
 #[test]
@@ -221,15 +230,7 @@ fn a_pulse_still_active_at_the_next_lap_finishes_first_and_then_runs_again() {
     let dt = 0.001;
     let mut b = GraphBuilder::new();
     let u1 = b.port("u1", 1);
-    let td = b.event("Td", contact3());
-    let to = b.event("To", no_contact3());
-    let never = b.end("Never", Expr::Const(0.0));
-    b.ee(b.start(), never, None, None);
-    b.ee(b.start(), td, None, None);
-    let e = b.ee(td, to, None, None);
-    b.hold_off(e, 0.05);
-    let back = b.repeat(to, td, None, None, None, Vec::new());
-    b.hold_off(back, 0.1);
+    let (_, to) = lap(&mut b, None, None, None);
     // 0.8 s long, from each take-off: longer than a lap (0.7 s).
     let c = b.bell(
         "C",
@@ -268,17 +269,9 @@ fn a_lead_before_the_head_is_placed_from_the_repeat_edges_prediction() {
     let dt = 0.001;
     let mut b = GraphBuilder::new();
     let u1 = b.port("u1", 1);
-    let td = b.event("Td", contact3());
-    let to = b.event("To", no_contact3());
-    let never = b.end("Never", Expr::Const(0.0));
-    b.ee(b.start(), never, None, None);
     // Touch-down predicted 0.3 s after the start, and 0.5 s after each take-off: both
     // exact for the script.
-    b.ee(b.start(), td, Some(Expr::Const(0.3)), None);
-    let e = b.ee(td, to, None, None);
-    b.hold_off(e, 0.05);
-    let back = b.repeat(to, td, Some(Expr::Const(0.5)), None, Some(4), Vec::new());
-    b.hold_off(back, 0.1);
+    let (td, _) = lap(&mut b, Some(0.3), Some(0.5), Some(4));
     let c = b.bell(
         "C",
         u1,
@@ -310,15 +303,7 @@ fn a_sampled_value_is_the_state_at_the_events_last_occurrence_lap_by_lap() {
     let dt = 0.001;
     let mut b = GraphBuilder::new();
     let u1 = b.port("u1", 1);
-    let td = b.event("Td", contact3());
-    let to = b.event("To", no_contact3());
-    let never = b.end("Never", Expr::Const(0.0));
-    b.ee(b.start(), never, None, None);
-    b.ee(b.start(), td, None, None);
-    let e = b.ee(td, to, None, None);
-    b.hold_off(e, 0.05);
-    let back = b.repeat(to, td, None, None, Some(3), Vec::new());
-    b.hold_off(back, 0.1);
+    let (td, _) = lap(&mut b, None, None, Some(3));
     // The peak is 10 * (the time of this lap's touch-down): `t@Td`, a sample at slot 0
     // after the graph's (no) parameters.
     let sample = Expr::Sampled {

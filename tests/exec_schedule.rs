@@ -1,21 +1,16 @@
 //! Dispatcher schedules against hand-computed times: a scripted plant drives hand-built
 //! graphs; each run is asserted against times worked out here and snapshot-tested.
 
+mod exec_common;
+
 use egc::exec::{Dispatcher, Estimates};
 use egc::graph::{Expr, PointId, PrimitiveKind};
 use egc::sim::Signal;
 use egc_exec::testing::{GraphBuilder, ScriptedPlant, drive, trace};
 
-const TOL: f64 = 1e-9;
+use exec_common::{bell, instant};
 
-/// The first instant k*dt >= t (1e-9 s tolerance), found by counting instants.
-fn instant(t: f64, dt: f64) -> f64 {
-    let mut k = 0u64;
-    while (k as f64) * dt < t - 1e-9 {
-        k += 1;
-    }
-    k as f64 * dt
-}
+const TOL: f64 = 1e-9;
 
 fn occurred_at(d: &Dispatcher<'_>, p: PointId) -> Option<f64> {
     d.occurred_points()
@@ -34,12 +29,6 @@ fn occurred_at(d: &Dispatcher<'_>, p: PointId) -> Option<f64> {
 fn assert_close(what: &str, got: Option<f64>, want: f64) {
     let got = got.unwrap_or_else(|| panic!("{what}: no time"));
     assert!((got - want).abs() < TOL, "{what}: got {got}, want {want}");
-}
-
-/// The bell of eq. 5.5, written out independently of `PrimitiveKind::output`.
-fn bell(t: f64, t1: f64, t2: f64, t3: f64, peak: f64) -> f64 {
-    let s = if t < t2 { t2 - t1 } else { t3 - t2 };
-    peak * (-(t - t2).powi(2) / (2.0 * s * s)).exp()
 }
 
 fn contact3() -> Expr {

@@ -471,7 +471,7 @@ impl Checker {
                 if ra != rb || !in_lap[ra] {
                     continue;
                 }
-                if self.ordered(a, b) || self.ordered(b, a) {
+                if self.ordered(a, b, &bounds) || self.ordered(b, a, &bounds) {
                     continue;
                 }
                 if ia.hi > ib.lo + 1e-9 && ib.hi > ia.lo + 1e-9 {
@@ -567,14 +567,13 @@ impl Checker {
 
     /// Whether node `b` starts after node `a` has ended, by a chain of edges with
     /// non-negative offsets from `a`'s last point to `b`'s first.
-    fn ordered(&self, a: usize, b: usize) -> bool {
+    fn ordered(&self, a: usize, b: usize, bounds: &[Interval]) -> bool {
         let (Some(&a_end), Some(&b_start)) = (
             self.controls[a].points.last(),
             self.controls[b].points.first(),
         ) else {
             return false;
         };
-        let bounds = self.param_ranges();
         let mut at = b_start;
         let mut lo = 0.0;
         for _ in 0..=self.points.len() {
@@ -588,7 +587,7 @@ impl Checker {
             lo += edge
                 .m0
                 .as_ref()
-                .map_or(0.0, |x| interval::range(x, &bounds).lo);
+                .map_or(0.0, |x| interval::range(x, bounds).lo);
             at = edge.from;
         }
         false

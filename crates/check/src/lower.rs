@@ -21,6 +21,18 @@ use super::{Checker, EdgeInfo, NodeRef, fmt_num};
 impl Checker {
     /// Pass 2, in source order (so parameters come in source order): conditions,
     /// primitive arguments, edges, the objective.
+    /// The lowerer for a graph's expressions: `learn` makes parameters, and `X@E` and
+    /// `count(E)` name the file's events.
+    fn graph_lowerer(&mut self) -> Lowerer<'_> {
+        Lowerer::new(
+            &mut self.diagnostics,
+            &mut self.params,
+            self.world.gravity,
+            &self.names,
+        )
+        .sampling(&self.nodes, &mut self.samples)
+    }
+
     pub(super) fn lower_items(&mut self, file: &ast::File) {
         let mut maximize: Option<Span> = None;
         for item in &file.items {
@@ -32,13 +44,7 @@ impl Checker {
                     if self.events[id].decl_span != e.span {
                         continue; // a duplicate, reported
                     }
-                    let mut lw = Lowerer::new(
-                        &mut self.diagnostics,
-                        &mut self.params,
-                        self.world.gravity,
-                        &self.names,
-                    )
-                    .sampling(&self.nodes, &mut self.samples);
+                    let mut lw = self.graph_lowerer();
                     let c = lw.expect(
                         &e.condition,
                         Ty::Bool,
@@ -99,13 +105,7 @@ impl Checker {
                             }
                         },
                     };
-                    let mut lw = Lowerer::new(
-                        &mut self.diagnostics,
-                        &mut self.params,
-                        self.world.gravity,
-                        &self.names,
-                    )
-                    .sampling(&self.nodes, &mut self.samples);
+                    let mut lw = self.graph_lowerer();
                     if let Some(x) = lw.expect(
                         &m.expr,
                         Ty::Real,
@@ -218,13 +218,7 @@ impl Checker {
                 name: format!("{}.{}", c.name.name, a.name.name),
                 site: ParamSite::PrimitiveArg { node: id, arg: i },
             };
-            let mut lw = Lowerer::new(
-                &mut self.diagnostics,
-                &mut self.params,
-                self.world.gravity,
-                &self.names,
-            )
-            .sampling(&self.nodes, &mut self.samples);
+            let mut lw = self.graph_lowerer();
             let what = if i < n_widths {
                 "a primitive width"
             } else {
@@ -324,13 +318,7 @@ impl Checker {
             return;
         }
         self.stop_span = Some(s.span);
-        let mut lw = Lowerer::new(
-            &mut self.diagnostics,
-            &mut self.params,
-            self.world.gravity,
-            &self.names,
-        )
-        .sampling(&self.nodes, &mut self.samples);
+        let mut lw = self.graph_lowerer();
         self.stop = lw.expect(
             &s.condition,
             Ty::Bool,
@@ -352,13 +340,7 @@ impl Checker {
             name: name.clone(),
             site: ParamSite::EdgeMetric(id),
         };
-        let mut lw = Lowerer::new(
-            &mut self.diagnostics,
-            &mut self.params,
-            self.world.gravity,
-            &self.names,
-        )
-        .sampling(&self.nodes, &mut self.samples);
+        let mut lw = self.graph_lowerer();
         let m0 =
             e.by.as_ref()
                 .and_then(|b| lw.expect(b, Ty::Real, &rule, "a metric"));

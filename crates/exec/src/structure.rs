@@ -85,15 +85,9 @@ pub(super) fn unanchored_nodes(g: &EventGraph) -> impl Iterator<Item = ControlId
 /// Per point: the point of the previous event of the event a control point hangs from;
 /// `None` for events, points rooted at the start node and unrooted ones.
 pub(super) fn root_previous(g: &EventGraph) -> Vec<Option<PointId>> {
-    let mut memo: Vec<Option<Option<EventId>>> = vec![None; g.points.len()];
-    (0..g.points.len())
-        .map(|p| {
-            if g.event_of(p).is_some() {
-                return None;
-            }
-            let root = root_event(g, p, &mut memo, 0);
-            root.and_then(|e| g.incoming_ee(e)).map(|e| g.edges[e].from)
-        })
+    root_events(g)
+        .into_iter()
+        .map(|root| root.and_then(|e| g.incoming_ee(e)).map(|e| g.edges[e].from))
         .collect()
 }
 
@@ -226,29 +220,10 @@ fn max_param(g: &EventGraph) -> usize {
             Expr::Sampled { index, .. } | Expr::Count { index, .. } => *max = (*max).max(index + 1),
         }
     }
-    let mut max = 0;
-    for e in &g.edges {
-        for x in e.m0.iter().chain(e.m.iter()).chain(e.hold_off.iter()) {
-            walk(x, &mut max);
-        }
-    }
-    for ev in &g.events {
-        if let Some(c) = &ev.condition {
-            walk(c, &mut max);
-        }
-    }
-    for c in &g.controls {
-        let p = &c.primitive;
-        for x in p.widths.iter().chain(&p.values).chain(&p.signals) {
-            walk(x, &mut max);
-        }
-    }
     // The objective may not hold `learn`, but the dispatcher evaluates it too.
-    if let Some(o) = &g.objective {
-        walk(&o.expr, &mut max);
-    }
-    if let Some(s) = &g.stop {
-        walk(s, &mut max);
+    let mut max = 0;
+    for x in g.exprs() {
+        walk(x, &mut max);
     }
     max
 }

@@ -113,31 +113,13 @@ impl GraphBuilder {
         width_f: Expr,
         peak: Expr,
     ) -> ControlId {
-        let id = self.g.controls.len();
-        let kind = PrimitiveKind::Bell;
-        let mut points = Vec::new();
-        for (index, pname) in kind.point_names().iter().enumerate() {
-            points.push(self.g.points.len());
-            self.g.points.push(Point {
-                name: format!("{name}.{pname}"),
-                owner: PointOwner::Control { node: id, index },
-                incoming: None,
-                outgoing: Vec::new(),
-            });
-        }
-        self.g.controls.push(ControlNode {
-            name: name.to_string(),
-            label: None,
-            port,
-            primitive: Primitive {
-                kind,
-                widths: vec![width_b, width_f],
-                values: vec![peak],
-                signals: Vec::new(),
-            },
-            points,
-        });
-        id
+        let primitive = Primitive {
+            kind: PrimitiveKind::Bell,
+            widths: vec![width_b, width_f],
+            values: vec![peak],
+            signals: Vec::new(),
+        };
+        self.control(name, port, primitive)
     }
 
     /// A servo C-node on `port` (points `NAME.start`, `NAME.end`): `values` are target,
@@ -150,10 +132,21 @@ impl GraphBuilder {
         values: [Expr; 4],
         signals: [Expr; 2],
     ) -> ControlId {
+        let primitive = Primitive {
+            kind: PrimitiveKind::Servo,
+            widths: vec![width],
+            values: values.into(),
+            signals: signals.into(),
+        };
+        self.control(name, port, primitive)
+    }
+
+    /// A C-node of `primitive` on `port`, with a point `NAME.POINT` for each of its
+    /// kind's points.
+    fn control(&mut self, name: &str, port: PortId, primitive: Primitive) -> ControlId {
         let id = self.g.controls.len();
-        let kind = PrimitiveKind::Servo;
         let mut points = Vec::new();
-        for (index, pname) in kind.point_names().iter().enumerate() {
+        for (index, pname) in primitive.kind.point_names().iter().enumerate() {
             points.push(self.g.points.len());
             self.g.points.push(Point {
                 name: format!("{name}.{pname}"),
@@ -166,12 +159,7 @@ impl GraphBuilder {
             name: name.to_string(),
             label: None,
             port,
-            primitive: Primitive {
-                kind,
-                widths: vec![width],
-                values: values.into(),
-                signals: signals.into(),
-            },
+            primitive,
             points,
         });
         id

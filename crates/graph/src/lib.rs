@@ -321,6 +321,47 @@ impl EventGraph {
         self.params.iter().map(|p| p.init).collect()
     }
 
+    /// Every expression of the graph, each once (not those nested in others):
+    /// conditions, metrics, hold-offs, primitive arguments, the objective, the `stop`
+    /// rule. The aggregates' own copies of their arguments are not among them.
+    pub fn exprs(&self) -> impl Iterator<Item = &Expr> {
+        let conditions = self.events.iter().filter_map(|e| e.condition.as_ref());
+        let edges = self
+            .edges
+            .iter()
+            .flat_map(|e| e.m0.iter().chain(&e.m).chain(&e.hold_off));
+        let controls = self.controls.iter().flat_map(|c| {
+            let p = &c.primitive;
+            p.widths.iter().chain(&p.values).chain(&p.signals)
+        });
+        conditions
+            .chain(edges)
+            .chain(controls)
+            .chain(self.objective.iter().map(|o| &o.expr))
+            .chain(&self.stop)
+    }
+
+    /// [`EventGraph::exprs`], to rewrite them.
+    pub fn exprs_mut(&mut self) -> impl Iterator<Item = &mut Expr> {
+        let conditions = self.events.iter_mut().filter_map(|e| e.condition.as_mut());
+        let edges = self
+            .edges
+            .iter_mut()
+            .flat_map(|e| e.m0.iter_mut().chain(&mut e.m).chain(&mut e.hold_off));
+        let controls = self.controls.iter_mut().flat_map(|c| {
+            let p = &mut c.primitive;
+            p.widths
+                .iter_mut()
+                .chain(&mut p.values)
+                .chain(&mut p.signals)
+        });
+        conditions
+            .chain(edges)
+            .chain(controls)
+            .chain(self.objective.iter_mut().map(|o| &mut o.expr))
+            .chain(&mut self.stop)
+    }
+
     /// The event whose point is `p`, if any.
     pub fn event_of(&self, p: PointId) -> Option<EventId> {
         match self.points[p].owner {
@@ -351,36 +392,8 @@ impl EventGraph {
                 }
             };
         };
-        for ev in &mut self.events {
-            if let Some(c) = &mut ev.condition {
-                c.visit_aggregates_mut(&mut number);
-            }
-        }
-        for e in &mut self.edges {
-            for x in
-                e.m0.iter_mut()
-                    .chain(e.m.iter_mut())
-                    .chain(e.hold_off.iter_mut())
-            {
-                x.visit_aggregates_mut(&mut number);
-            }
-        }
-        for c in &mut self.controls {
-            let p = &mut c.primitive;
-            for x in p
-                .widths
-                .iter_mut()
-                .chain(p.values.iter_mut())
-                .chain(p.signals.iter_mut())
-            {
-                x.visit_aggregates_mut(&mut number);
-            }
-        }
-        if let Some(o) = &mut self.objective {
-            o.expr.visit_aggregates_mut(&mut number);
-        }
-        if let Some(s) = &mut self.stop {
-            s.visit_aggregates_mut(&mut number);
+        for x in self.exprs_mut() {
+            x.visit_aggregates_mut(&mut number);
         }
         self.aggregates = list;
     }
@@ -394,39 +407,12 @@ impl EventGraph {
                 *index = base + *slot;
             }
         };
-        for ev in &mut self.events {
-            if let Some(c) = &mut ev.condition {
-                c.visit_samples_mut(&mut visit);
-            }
+        for x in self.exprs_mut() {
+            x.visit_samples_mut(&mut visit);
         }
-        for e in &mut self.edges {
-            for x in
-                e.m0.iter_mut()
-                    .chain(e.m.iter_mut())
-                    .chain(e.hold_off.iter_mut())
-            {
-                x.visit_samples_mut(&mut visit);
-            }
-        }
-        for c in &mut self.controls {
-            let p = &mut c.primitive;
-            for x in p
-                .widths
-                .iter_mut()
-                .chain(&mut p.values)
-                .chain(&mut p.signals)
-            {
-                x.visit_samples_mut(&mut visit);
-            }
-        }
-        if let Some(o) = &mut self.objective {
-            o.expr.visit_samples_mut(&mut visit);
-        }
+        // Aggregates keep a copy of their argument (for states with no history).
         for a in &mut self.aggregates {
             a.arg.visit_samples_mut(&mut visit);
-        }
-        if let Some(s) = &mut self.stop {
-            s.visit_samples_mut(&mut visit);
         }
         for (i, s) in self.samples.iter_mut().enumerate() {
             s.index = base + i;
