@@ -9,6 +9,7 @@ fn program(graph: egc::graph::EventGraph) -> Program {
     Program {
         graph,
         world: World::default(),
+        variation: Default::default(),
         learn: LearnSettings::default(),
     }
 }

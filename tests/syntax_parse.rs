@@ -275,6 +275,34 @@ fn world_values() {
 }
 
 #[test]
+fn spreads_follow_a_value_or_stand_alone() {
+    let src = "world hopper { drop_height = 2.4 +/- 0.3; trampoline.stiffness ± 20%; dt = 2.2 + -0.3; }";
+    let f = parse(src);
+    assert!(f.errors.is_empty(), "{:?}", f.errors);
+    let Some(Item::World(w)) = f.items.first() else {
+        panic!("world")
+    };
+    let text = |s: egc::syntax::ast::Span| &src[s.start..s.end];
+    let WorldValue::Expr(v) = &w.entries[0].value else {
+        panic!("a value")
+    };
+    assert_eq!(text(v.span), "2.4");
+    let spread = w.entries[0].spread.as_ref().expect("a spread");
+    assert_eq!((text(spread.amount.span), spread.percent), ("0.3", false));
+    assert_eq!(text(spread.span), "+/- 0.3");
+    // A spread alone varies the world's own value.
+    assert!(matches!(w.entries[1].value, WorldValue::Unset(_)));
+    let spread = w.entries[1].spread.as_ref().expect("a spread");
+    assert_eq!((text(spread.amount.span), spread.percent), ("20", true));
+    // `+ -` is still a sum: no spread.
+    let WorldValue::Expr(v) = &w.entries[2].value else {
+        panic!("a value")
+    };
+    assert_eq!(text(v.span), "2.2 + -0.3");
+    assert!(w.entries[2].spread.is_none());
+}
+
+#[test]
 fn statement_forms() {
     let src = r#"event E1 "land \"here\"" when contact(L3);
 end Ee when t > 1;

@@ -74,6 +74,11 @@ fn check_file(src: &str, f: &File) {
                             check_span(src, *s, "range");
                         }
                         WorldValue::Off(s) => check_span(src, *s, "off"),
+                        WorldValue::Unset(s) => check_span(src, *s, "key"),
+                    }
+                    if let Some(sp) = &en.spread {
+                        check_span(src, sp.span, "spread");
+                        check_expr(src, &sp.amount);
                     }
                 }
             }

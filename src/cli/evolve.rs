@@ -181,8 +181,15 @@ fn new_plan(
         missed_objective: args.common.missed_objective,
         ..Request::default()
     };
-    let learn =
+    let mut learn =
         experiment::Plan::new(&request, &program.learn, file_name).map_err(|e| e.to_string())?;
+    if learn.worlds > 1 {
+        eprintln!(
+            "note: `evolve` scores every structure in the file's own world; `worlds` is for `egc learn`"
+        );
+        learn.worlds = 1;
+        learn.score = experiment::Score::Mean;
+    }
     let structures = args.structures.unwrap_or(3);
     if structures == 0 {
         return Err(

@@ -50,11 +50,16 @@ pub struct LearnArgs {
     /// every N evaluations, keeping the best so far [default: file, else never].
     #[arg(long, value_name = "N")]
     pub restart_every: Option<usize>,
+    /// Score each candidate on N worlds drawn from the file's spreads
+    /// (`drop_height = 2.4 +/- 0.3;`), by their mean or worst (`learn { score }`)
+    /// [default: file, else 1: the file's own world].
+    #[arg(long, value_name = "N")]
+    pub worlds: Option<usize>,
     /// Output directory [default: `<file stem>.learn`].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Continue the interrupted experiment in DIR, with its own settings.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "runs", "generations", "evaluations", "seed", "optimizer", "mutation_mode", "init_spread", "lambda", "sigma0", "restart_every"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "runs", "generations", "evaluations", "seed", "optimizer", "mutation_mode", "init_spread", "lambda", "sigma0", "restart_every", "worlds"])]
     pub resume: Option<PathBuf>,
     /// Learn only the run of index I (0 to `--runs` - 1: index 2 is run 3), with the seed
     /// it has among them, into `--out` beside the other runs' shards; `egc merge DIR`
@@ -312,6 +317,7 @@ fn new_plan(
         sigma0: args.sigma0,
         restart_every: args.restart_every,
         missed_objective: args.common.missed_objective,
+        worlds: args.worlds,
     };
     let plan = Plan::new(&request, &program.learn, file_name)?;
     if plan.ignores_cma_settings() {

@@ -9,7 +9,7 @@ use crate::report::kept::Kept;
 use crate::report::{self, summary};
 use crate::sim::motion::MotionReader;
 
-use crate::experiment::ParamsFile;
+use crate::experiment::{ParamsFile, worlds};
 
 #[derive(clap::Args, Debug)]
 pub struct SimulateArgs {
@@ -35,6 +35,21 @@ pub struct SimulateArgs {
     /// Override the world's time limit [s].
     #[arg(long, value_name = "SECONDS")]
     pub duration: Option<f64>,
+    /// Instead of the file's own world, run M held-out worlds drawn from its spreads
+    /// (`drop_height = 2.4 +/- 0.3;`) and report the share that succeed (`--hops`).
+    /// Learning never sees these worlds, whatever its seed.
+    #[arg(long, value_name = "M", conflicts_with_all = ["out", "svg", "html"])]
+    pub worlds: Option<usize>,
+    /// The seed the held-out worlds are drawn with.
+    #[arg(long, default_value_t = 1, requires = "worlds")]
+    pub seed: u64,
+    /// A held-out world succeeds with at least N clean hops in a row, each landed on
+    /// the foot alone (as the motion report counts them).
+    #[arg(long, value_name = "N", default_value_t = 1, requires = "worlds")]
+    pub hops: usize,
+    /// Worker threads for `--worlds` [default: all cores]. Results do not depend on it.
+    #[arg(long, short = 'j', value_name = "N", requires = "worlds")]
+    pub jobs: Option<usize>,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -92,6 +107,9 @@ pub fn run(args: &SimulateArgs) -> ExitCode {
             }
         },
     };
+    if let Some(count) = args.worlds {
+        return held_out(args, shown, &program, &params, count);
+    }
     // Nothing holds the run whole: the table is streamed to its file, the motion read
     // step by step, and the pictures get the steps `Kept` keeps (all of a run that
     // fits, so its pictures are those of every step).
@@ -179,6 +197,83 @@ pub fn run(args: &SimulateArgs) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
+}
+
+/// `--worlds M`: the file on M held-out worlds, and the share that succeed.
+fn held_out(
+    args: &SimulateArgs,
+    shown: &Path,
+    program: &Program,
+    params: &[f64],
+    count: usize,
+) -> ExitCode {
+    if count == 0 {
+        eprintln!("error: `--worlds` must be at least 1");
+        return ExitCode::from(2);
+    }
+    if program.variation.is_empty() {
+        eprintln!(
+            "error: `{}` declares no spreads: held-out worlds are drawn from them (write `drop_height = 2.4 +/- 0.3;` and the like in its world block)",
+            shown.display()
+        );
+        return ExitCode::from(2);
+    }
+    let pool = match crate::experiment::workers(args.jobs) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let outcomes = worlds::held_out(program, params, args.seed, count, args.hops, &pool);
+    let succeeded = outcomes.iter().filter(|o| o.succeeded).count();
+    let share = succeeded as f64 / count as f64;
+    match args.format {
+        SimFormat::Json => {
+            let json = serde_json::json!({
+                "worlds": count,
+                "seed": args.seed,
+                "hops": args.hops,
+                "succeeded": succeeded,
+                "share": share,
+                "outcomes": outcomes,
+            });
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&json).expect("plain data serialises")
+            );
+        }
+        SimFormat::Human => {
+            let hop_word = if args.hops == 1 { "hop" } else { "hops" };
+            println!(
+                "{}: {succeeded} of {count} held-out worlds (seed {}) gave at least {} clean {hop_word} in a row ({:.0}%)",
+                shown.display(),
+                args.seed,
+                args.hops,
+                100.0 * share
+            );
+            let mut hops: Vec<usize> = outcomes.iter().map(|o| o.hops_in_a_row).collect();
+            hops.sort_unstable();
+            println!(
+                "  clean hops in a row: least {}, median {}, most {}",
+                hops[0],
+                hops[hops.len() / 2],
+                hops[hops.len() - 1]
+            );
+            let failed: Vec<String> = outcomes
+                .iter()
+                .filter(|o| !o.succeeded)
+                .map(|o| format!("{} ({})", o.world, o.hops_in_a_row))
+                .collect();
+            if !failed.is_empty() {
+                println!(
+                    "  worlds that did not (hops in a row): {}",
+                    failed.join(", ")
+                );
+            }
+        }
+    }
+    ExitCode::SUCCESS
 }
 
 fn read_params(path: &Path, program: &Program) -> Result<Vec<f64>, String> {

@@ -245,6 +245,8 @@ impl Evolution {
             optimizer: plan.optimizer,
             mutation_mode: plan.settings.mutation_mode,
             missed_objective: plan.missed_objective,
+            worlds: 1,
+            score: crate::experiment::Score::Mean,
             settings: plan.settings.clone(),
             budget: plan.budget,
             master_seed: plan.settings.seed,

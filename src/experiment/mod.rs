@@ -35,6 +35,7 @@ mod run_no;
 mod shard;
 mod stamp;
 mod summary;
+pub mod worlds;
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -52,7 +53,7 @@ pub use lock::{Access, DirLock};
 pub use merge::{Merged, array_spec};
 pub use owner::{Kind, check_out};
 pub use params::ParamsFile;
-pub use plan::{MissedObjective, Plan, Request};
+pub use plan::{MissedObjective, Plan, Request, Score};
 pub use results::{Outcome, Results};
 pub use rewrite::with_values;
 pub use run_files::RunFiles;
@@ -72,6 +73,12 @@ pub enum Error {
     Learn(#[from] LearnError),
     #[error("`--runs` must be at least 1")]
     NoRuns,
+    #[error("`--worlds` must be at least 1")]
+    NoWorlds,
+    #[error(
+        "`worlds` = {0}: the worlds are drawn from the world block's spreads (`drop_height = 2.4 +/- 0.3;`), and this file declares none"
+    )]
+    WorldsWithoutSpreads(usize),
     #[error("`--jobs` must be at least 1")]
     NoJobs,
     #[error(
@@ -242,6 +249,8 @@ pub struct Experiment {
     plan: Plan,
     source: String,
     program: Program,
+    /// The worlds each candidate is scored on when the plan asks for more than one.
+    worlds: Vec<Program>,
     /// The span of each parameter's INIT in `source` (for `best.egraph`).
     init_spans: Vec<Span>,
     bounds: Bounds,
@@ -350,6 +359,9 @@ impl Experiment {
         if program.graph.objective.is_none() {
             return Err(Error::NoObjective { file: plan.file });
         }
+        if plan.worlds > 1 && program.variation.is_empty() {
+            return Err(Error::WorldsWithoutSpreads(plan.worlds));
+        }
         let bounds = bounds_of(&program.graph)?;
         // A budget below the optimiser's first batch would make runs of no evaluation
         // at all (and a best objective of NaN): refused before anything is written.
@@ -368,9 +380,20 @@ impl Experiment {
                 });
             }
         }
+        let worlds = if plan.worlds > 1 {
+            worlds::draw(
+                &program,
+                plan.settings.seed,
+                worlds::Stream::Learning,
+                plan.worlds,
+            )
+        } else {
+            Vec::new()
+        };
         Ok(Self {
             dir,
             plan,
+            worlds,
             input_sha256: sha256_hex(source.as_bytes()),
             source,
             program,
@@ -446,7 +469,20 @@ impl Experiment {
     /// event; NaN (a failed evaluation) if the run diverges, or if the event never
     /// occurs and the plan says such a candidate fails.
     fn evaluate(&self, x: &[f64]) -> f64 {
-        fitness(&self.program, self.plan.missed_objective, x)
+        if self.worlds.is_empty() {
+            return fitness(&self.program, self.plan.missed_objective, x);
+        }
+        // One world failing fails the candidate (NaN ranks below every number).
+        let scores = self
+            .worlds
+            .iter()
+            .map(|p| fitness(p, self.plan.missed_objective, x));
+        match self.plan.score {
+            Score::Mean => scores.sum::<f64>() / self.worlds.len() as f64,
+            Score::Worst => {
+                scores.fold(f64::INFINITY, |a, b| if b.is_nan() { b } else { a.min(b) })
+            }
+        }
     }
 
     fn shared<'a>(

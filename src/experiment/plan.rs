@@ -19,6 +19,29 @@ pub enum MissedObjective {
     Fail,
 }
 
+/// How a candidate's scores on several worlds make its fitness (`learn { score }`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Score {
+    /// The mean over the worlds.
+    #[default]
+    Mean,
+    /// The lowest score of any world.
+    Worst,
+}
+
+pub(super) fn one() -> usize {
+    1
+}
+
+pub(super) fn is_one(n: &usize) -> bool {
+    *n == 1
+}
+
+pub(super) fn is_mean(s: &Score) -> bool {
+    *s == Score::Mean
+}
+
 /// What the caller asks for; each `None` leaves the choice to the file's `learn { }`
 /// block, else to the thesis' default.
 #[derive(Clone, Debug, Default)]
@@ -34,6 +57,7 @@ pub struct Request {
     pub sigma0: Option<f64>,
     pub restart_every: Option<usize>,
     pub missed_objective: Option<MissedObjective>,
+    pub worlds: Option<usize>,
 }
 
 /// Everything that fixes an experiment's result.
@@ -48,6 +72,12 @@ pub struct Plan {
     pub runs: usize,
     #[serde(default)]
     pub missed_objective: MissedObjective,
+    /// Worlds each candidate is scored on, drawn from the file's spreads (1: the
+    /// file's own world). Left out of `settings.json` at 1, as before worlds varied.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub worlds: usize,
+    #[serde(default, skip_serializing_if = "is_mean")]
+    pub score: Score,
 }
 
 impl Plan {
@@ -59,6 +89,7 @@ impl Plan {
             ("evaluations", request.evaluations),
             ("lambda", request.lambda),
             ("restart_every", request.restart_every),
+            ("worlds", request.worlds),
         ];
         for (setting, value) in flags {
             if let (Some(v), Some(most)) = (value, crate::learn::most(setting))
@@ -113,6 +144,10 @@ impl Plan {
         if runs == 0 {
             return Err(Error::NoRuns);
         }
+        let worlds = request.worlds.or(file.worlds).unwrap_or(1);
+        if worlds == 0 {
+            return Err(Error::NoWorlds);
+        }
         s.validate(optimizer)?;
         Ok(Plan {
             version: 1,
@@ -125,6 +160,11 @@ impl Plan {
                 (Some(m), _) => m,
                 (None, Some("fail")) => MissedObjective::Fail,
                 (None, _) => MissedObjective::End,
+            },
+            worlds,
+            score: match file.score.as_deref() {
+                Some("worst") => Score::Worst,
+                _ => Score::Mean,
             },
         })
     }

@@ -206,6 +206,8 @@ impl Experiment {
             optimizer: plan.optimizer,
             mutation_mode: plan.settings.mutation_mode,
             missed_objective: plan.missed_objective,
+            worlds: plan.worlds,
+            score: plan.score,
             settings: plan.settings.clone(),
             budget: plan.budget,
             master_seed: plan.settings.seed,

@@ -17,6 +17,14 @@ pub struct Summary {
     pub mutation_mode: MutationMode,
     #[serde(default)]
     pub missed_objective: MissedObjective,
+    /// Worlds each candidate was scored on, and how (left out at 1, as in the plan).
+    #[serde(
+        default = "super::plan::one",
+        skip_serializing_if = "super::plan::is_one"
+    )]
+    pub worlds: usize,
+    #[serde(default, skip_serializing_if = "super::plan::is_mean")]
+    pub score: super::Score,
     pub settings: Settings,
     pub budget: Budget,
     pub master_seed: u64,

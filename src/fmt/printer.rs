@@ -638,15 +638,22 @@ impl<'a> Printer<'a> {
     fn world_entry(&mut self, e: &WorldEntry) {
         let key = e.key_text();
         self.token(e.span.start, &key);
-        self.space();
         let value_start = match &e.value {
-            WorldValue::Expr(x) => x.span.start,
-            WorldValue::Range(_, _, s) | WorldValue::Off(s) => s.start,
+            WorldValue::Expr(x) => Some(x.span.start),
+            WorldValue::Range(_, _, s) | WorldValue::Off(s) => Some(s.start),
+            WorldValue::Unset(_) => None,
         };
-        self.sym(e.key_span().end, value_start, "=");
-        self.space();
+        let mut end = e.key_span().end;
+        if let Some(value_start) = value_start {
+            self.space();
+            self.sym(end, value_start, "=");
+            self.space();
+        }
         match &e.value {
-            WorldValue::Expr(x) => self.expr(x),
+            WorldValue::Expr(x) => {
+                self.expr(x);
+                end = x.span.end;
+            }
             WorldValue::Range(lo, hi, s) => {
                 self.token(s.start, "[");
                 self.expr(lo);
@@ -654,8 +661,23 @@ impl<'a> Printer<'a> {
                 self.space();
                 self.expr(hi);
                 self.token(s.end.saturating_sub(1), "]");
+                end = s.end;
             }
-            WorldValue::Off(s) => self.token(s.start, "off"),
+            WorldValue::Off(s) => {
+                self.token(s.start, "off");
+                end = s.end;
+            }
+            WorldValue::Unset(_) => {}
+        }
+        // `+/-` (or `±`, written as `+/-`) and the spread.
+        if let Some(spread) = &e.spread {
+            self.space();
+            self.sym(end, spread.amount.span.start, "+/-");
+            self.space();
+            self.expr(&spread.amount);
+            if spread.percent {
+                self.token(spread.amount.span.end, "%");
+            }
         }
         self.semi();
     }

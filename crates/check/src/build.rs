@@ -110,6 +110,7 @@ impl Checker {
         Program {
             graph,
             world: self.world.clone(),
+            variation: self.variation.clone(),
             learn: self.learn.clone(),
         }
     }

@@ -26,8 +26,11 @@ const LEARN_KEYS: &[&str] = &[
     "lambda",
     "sigma0",
     "restart_every",
+    "worlds",
+    "score",
 ];
 const MISSED_OBJECTIVE: &[&str] = &["end", "fail"];
+const SCORES: &[&str] = &["mean", "worst"];
 const OPTIMIZERS: &[&str] = &["mgg-spx", "cmaes", "sep-cmaes", "random"];
 const MUTATION_MODES: &[&str] = &["individual", "gene"];
 
@@ -143,6 +146,7 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
             "optimizer" => s.optimizer = choice(lw, OPTIMIZERS),
             "mutation_mode" => s.mutation_mode = choice(lw, MUTATION_MODES),
             "missed_objective" => s.missed_objective = choice(lw, MISSED_OBJECTIVE),
+            "score" => s.score = choice(lw, SCORES),
             "sigma0" => {
                 let Some(x) = lw.constant(&entry.value, "a learning setting") else {
                     continue;
@@ -234,6 +238,7 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
                     "runs" => s.runs = Some(n),
                     "lambda" => s.lambda = Some(n),
                     "restart_every" => s.restart_every = Some(n),
+                    "worlds" => s.worlds = Some(n),
                     _ => s.seed = Some(x as u64),
                 }
             }

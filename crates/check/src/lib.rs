@@ -33,6 +33,7 @@ mod structure;
 pub mod suggest;
 #[doc(hidden)]
 mod timing;
+mod vary;
 mod world;
 
 use std::collections::{HashMap, HashSet};
@@ -325,6 +326,8 @@ struct Checker {
     /// `params`' ranges, as far as computed.
     param_bounds: Vec<Interval>,
     world: egc_sim::World,
+    /// The spreads of the world block: the worlds learning scores on.
+    variation: egc_sim::Variation,
     /// The state names of the world's robot.
     names: egc_sim::names::Names,
     /// The directory imports are read from (`None`: the current one).
@@ -388,7 +391,8 @@ impl Checker {
                 _ => {}
             }
         }
-        (self.world, self.names) = world::lower_world(&worlds, &self.robots, &mut self.diagnostics);
+        (self.world, self.names, self.variation) =
+            world::lower_world(&worlds, &self.robots, &mut self.diagnostics);
         self.declare(file);
         self.lower_items(file);
         self.excuse_broken_edges(file);

@@ -302,7 +302,7 @@ fn lower_setting(s: &ast::WorldEntry, lw: &mut Lowerer) -> Option<Base> {
         _ => {
             let span = match &s.value {
                 WorldValue::Expr(e) => e.span,
-                WorldValue::Range(_, _, sp) | WorldValue::Off(sp) => *sp,
+                WorldValue::Range(_, _, sp) | WorldValue::Off(sp) | WorldValue::Unset(sp) => *sp,
             };
             lw.diagnostics.push(
                 Diagnostic::error(

@@ -11,7 +11,7 @@ use std::sync::Arc;
 use egc_diag::{Diagnostic, codes};
 use egc_sim::names::Names;
 use egc_sim::robot::{Base, Robot};
-use egc_sim::{self as sim, Floor, Ground, HopperWorld, SimError, Trampoline, World};
+use egc_sim::{self as sim, Floor, Ground, HopperWorld, SimError, Trampoline, Variation, World};
 use egc_syntax::ast::{self, ExprKind, Span, WorldValue};
 
 use super::expr::Lowerer;
@@ -123,9 +123,13 @@ pub fn lower_world(
     blocks: &[&ast::WorldBlock],
     robots: &[DeclaredRobot],
     diagnostics: &mut Vec<Diagnostic>,
-) -> (World, Names) {
+) -> (World, Names, Variation) {
     let Some(block) = blocks.first() else {
-        return (World::default(), Names::hopper().clone());
+        return (
+            World::default(),
+            Names::hopper().clone(),
+            Variation::default(),
+        );
     };
     for extra in &blocks[1..] {
         diagnostics.push(
@@ -144,7 +148,7 @@ pub fn lower_world(
         // A robot with errors: nothing of the world can be checked against it, and
         // every name error would be a cascade.
         Some(DeclaredRobot { robot: None, .. }) => {
-            return (World::default(), Names::unknown(name));
+            return (World::default(), Names::unknown(name), Variation::default());
         }
         Some(DeclaredRobot {
             robot: Some(robot),
@@ -247,6 +251,8 @@ pub fn lower_world(
                     "`trampoline` takes `off`".into(),
                     "write `trampoline = off;` for free flight",
                 ),
+                // Only a spread: [`super::vary`] says what is wrong with it.
+                WorldValue::Unset(_) => {}
             },
             ["ground"] => {
                 if let Some(w) = value.word(&mut lw, GROUNDS, "`none`, `floor` or `trampoline`") {
@@ -333,6 +339,11 @@ pub fn lower_world(
                     settings.base_position[axis] = Some(x);
                 }
             }
+            // A robot's link masses are its own block's, but they may vary.
+            [link, "mass"]
+                if !hopper
+                    && names.link(link).is_some()
+                    && matches!(entry.value, WorldValue::Unset(_)) => {}
             _ => {
                 let (message, help) = unknown_key(&parts, &key, &names, hopper, &keys);
                 lw.diagnostics.push(
@@ -361,7 +372,8 @@ pub fn lower_world(
     let world = settings.finish(subject, edits);
     starts_clear(&world, &seen, lw.diagnostics);
     ground_keys_fit(&world, &seen, lw.diagnostics);
-    (world, names)
+    let variation = super::vary::lower_spreads(block, &world, &names, hopper, &mut lw);
+    (world, names, variation)
 }
 
 /// `trampoline.*` settings in a world whose ground is not a trampoline (and `floor.*`
@@ -599,6 +611,8 @@ impl Value<'_> {
                 );
                 None
             }
+            // Only a spread: the world keeps its own value.
+            WorldValue::Unset(_) => None,
         }
     }
 
@@ -640,6 +654,7 @@ impl Value<'_> {
                 );
                 None
             }
+            WorldValue::Unset(_) => None,
         }
     }
 
@@ -651,6 +666,7 @@ impl Value<'_> {
                 _ => (None, e.span),
             },
             WorldValue::Range(_, _, s) | WorldValue::Off(s) => (None, *s),
+            WorldValue::Unset(_) => return None,
         };
         if let Some(w) = written.and_then(|w| words.iter().find(|x| **x == w)) {
             return Some(w);

@@ -93,6 +93,7 @@ codes! {
     BAD_HOLD_OFF = "EG154", "an `after` hold-off on an edge that is not an event edge, or one that can be negative";
     BAD_SAMPLE = "EG155", "a sampled value `X@E` or a `count(E)` names no event or no state name";
     DUPLICATE_STOP = "EG156", "more than one `stop` rule";
+    BAD_SPREAD = "EG157", "a world setting cannot vary, or its spread is bad";
 
     UNUSED_PORT = "EG200", "a port is not written by any control node";
     NEVER_ACTIVE = "EG201", "a control node cannot become active before the time limit";

@@ -7,7 +7,7 @@ pub mod expr;
 
 pub use expr::{AggKind, BinOp, Expr, Func, State, WithAggregates};
 
-use egc_sim::{Signal, World};
+use egc_sim::{Signal, Variation, World};
 
 pub type PointId = usize;
 pub type EdgeId = usize;
@@ -452,6 +452,10 @@ pub struct LearnSettings {
     pub sigma0: Option<f64>,
     /// CMA-ES restarts after every this many evaluations.
     pub restart_every: Option<usize>,
+    /// Worlds each candidate is scored on, drawn from the world block's spreads.
+    pub worlds: Option<usize>,
+    /// `mean` or `worst`: how a candidate's scores on its worlds make its fitness.
+    pub score: Option<String>,
 }
 
 /// A checked file: the graph, the world it runs in, and the learning defaults.
@@ -459,5 +463,7 @@ pub struct LearnSettings {
 pub struct Program {
     pub graph: EventGraph,
     pub world: World,
+    /// The worlds around `world` that the file's spreads declare (empty: `world` only).
+    pub variation: Variation,
     pub learn: LearnSettings,
 }

@@ -252,7 +252,7 @@ impl FromStr for OptimizerKind {
 /// enough that a slip of the keyboard is caught before it allocates or runs for ever.
 pub fn most(setting: &str) -> Option<usize> {
     match setting {
-        "runs" => Some(10_000),
+        "runs" | "worlds" => Some(10_000),
         "population" | "children" | "lambda" => Some(100_000),
         "generations" => Some(10_000_000),
         "evaluations" | "restart_every" => Some(1_000_000_000),

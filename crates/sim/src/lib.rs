@@ -12,7 +12,7 @@
 //! on one cylinder), `floor` (penalty contact with a rigid floor), `planar` (the same dynamics on the x-z plane's components, taken
 //! while the state lies in it, for robots that keep it there), `state` (the state
 //! vector's layout, names and bounds) and `simulator` (RK4, joint limits, divergence
-//! checks, observation).
+//! checks, observation); `vary` draws worlds from a declared distribution.
 
 mod aba;
 pub mod dynamics;
@@ -28,11 +28,13 @@ pub(crate) mod simulator;
 pub mod spatial;
 mod state;
 pub mod trampoline;
+pub mod vary;
 pub mod world;
 
 pub use kinematics::initial_observation;
 pub use observe::{BodyQuantity, JointQuantity, LinkQuantity, Observation, Signal};
 pub use simulator::{MAX_STEPS, SimError, Simulator, WorldState, limit_torque, steps, steps_of};
+pub use vary::Variation;
 pub use world::{
     Floor, Ground, Hopper, HopperWorld, JointParams, LinkParams, N_JOINTS, N_LINKS, Trampoline,
     World,

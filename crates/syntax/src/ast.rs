@@ -84,6 +84,17 @@ pub struct WorldEntry {
     /// Dotted key: `["J1", "range"]`, `["dt"]`.
     pub key: Vec<Ident>,
     pub value: WorldValue,
+    /// `+/- AMOUNT[%]`: the value varies from world to world.
+    pub spread: Option<Spread>,
+    pub span: Span,
+}
+
+/// `+/- AMOUNT` or `+/- AMOUNT%` after a world setting.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spread {
+    pub amount: Expr,
+    /// Written with `%`: a share of the value, not an amount in its unit.
+    pub percent: bool,
     pub span: Span,
 }
 
@@ -108,6 +119,9 @@ pub enum WorldValue {
     Range(Expr, Expr, Span),
     /// `off`
     Off(Span),
+    /// No `= VALUE`, only a spread (`trampoline.stiffness +/- 20%;`): the world's own
+    /// value varies. The span is the key's.
+    Unset(Span),
 }
 
 /// `robot NAME from "PATH";` or `robot NAME { ENTRY ... }`

@@ -9,8 +9,9 @@ use pest::pratt_parser::{Assoc, Op, PrattParser};
 use super::ast::{
     Arg, BinaryOp, ControlDecl, EdgeDecl, EventDecl, Expr, ExprKind, Ident, Item, JointEntry,
     LearnBlock, LearnEntry, LinkEntry, LoopExit, MaximizeDecl, PointRef, PortDecl, Property,
-    PropertyValue, Repeat, RobotBody, RobotDecl, RobotEntry, Span, StartDecl, StopDecl, StrLit,
-    SyntaxError, SyntaxErrorKind, UnaryOp, Until, Vector, WorldBlock, WorldEntry, WorldValue,
+    PropertyValue, Repeat, RobotBody, RobotDecl, RobotEntry, Span, Spread, StartDecl, StopDecl,
+    StrLit, SyntaxError, SyntaxErrorKind, UnaryOp, Until, Vector, WorldBlock, WorldEntry,
+    WorldValue,
 };
 use super::parser::{Rule, internal};
 
@@ -72,6 +73,7 @@ fn parts<'i>(pair: Pair<'i, Rule>) -> impl Iterator<Item = Pair<'i, Rule>> {
                 | Rule::ctx_or
                 | Rule::ctx_laps
                 | Rule::ctx_after
+                | Rule::plus_minus
                 | Rule::kw_port
                 | Rule::kw_start
                 | Rule::kw_event
@@ -282,11 +284,32 @@ pub(super) fn build_world_entry(pair: Pair<'_, Rule>, base: usize) -> Built<Worl
     let span = span_of(&pair, base);
     let mut it = parts(pair);
     let key_pair = next(&mut it, span)?;
+    let key_span = span_of(&key_pair, base);
     let key: Vec<Ident> = key_pair.into_inner().map(|p| ident(&p, base)).collect();
     if key.is_empty() {
         return Err(internal(span));
     }
     let v = next(&mut it, span)?;
+    let build_spread = |p: Pair<'_, Rule>| -> Built<Spread> {
+        let sspan = span_of(&p, base);
+        let mut si = parts(p);
+        let amount = build_expr(next(&mut si, sspan)?, base)?;
+        let percent = si.next().is_some_and(|p| p.as_rule() == Rule::percent);
+        Ok(Spread {
+            amount,
+            percent,
+            span: sspan,
+        })
+    };
+    if v.as_rule() == Rule::spread {
+        let spread = Some(build_spread(v)?);
+        return Ok(WorldEntry {
+            key,
+            value: WorldValue::Unset(key_span),
+            spread,
+            span,
+        });
+    }
     let value = match v.as_rule() {
         Rule::off => WorldValue::Off(span_of(&v, base)),
         Rule::range => {
@@ -298,7 +321,13 @@ pub(super) fn build_world_entry(pair: Pair<'_, Rule>, base: usize) -> Built<Worl
         }
         _ => WorldValue::Expr(build_expr(v, base)?),
     };
-    Ok(WorldEntry { key, value, span })
+    let spread = it.next().map(build_spread).transpose()?;
+    Ok(WorldEntry {
+        key,
+        value,
+        spread,
+        span,
+    })
 }
 
 /// One entry of a robot block (the `robot_entry` pair).

@@ -522,6 +522,8 @@ fn describe(rule: Rule) -> &'static str {
         Rule::property => "a property (`name: value`)",
         Rule::properties => "`(`",
         Rule::off => "`off`",
+        Rule::spread | Rule::plus_minus => "`+/-`",
+        Rule::percent => "`%`",
         Rule::word => "a value",
         Rule::expr
         | Rule::expr_here
