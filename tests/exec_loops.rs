@@ -148,6 +148,14 @@ fn a_lap_count_bounds_the_laps_and_every_lap_re_arms_its_nodes() {
     assert_times("C.start", &times_of(&d, h.c[0]), &starts);
     assert_times("C.peak", &times_of(&d, h.c[1]), &peaks);
     assert_times("C.end", &times_of(&d, h.c[2]), &ends);
+    // Each lap's pulse hangs from that lap's touch-down, whose previous event (the
+    // take-off of the lap before) is re-armed by the touch-down itself: it has occurred
+    // for this lap, so Constraint 7 has nothing to report.
+    assert!(
+        d.diagnostics().iter().all(|x| x.code != "EG007"),
+        "{:?}",
+        d.diagnostics()
+    );
     // The torque is the bell of each lap while it is active, and 0 otherwise.
     for &(t, out) in &outputs {
         let lap = (0..3).find(|&k| t >= starts[k] - TOL && t < ends[k] - TOL);

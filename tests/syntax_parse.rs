@@ -276,7 +276,8 @@ fn world_values() {
 
 #[test]
 fn spreads_follow_a_value_or_stand_alone() {
-    let src = "world hopper { drop_height = 2.4 +/- 0.3; trampoline.stiffness ± 20%; dt = 2.2 + -0.3; }";
+    let src =
+        "world hopper { drop_height = 2.4 +/- 0.3; trampoline.stiffness ± 20%; dt = 2.2 + -0.3; }";
     let f = parse(src);
     assert!(f.errors.is_empty(), "{:?}", f.errors);
     let Some(Item::World(w)) = f.items.first() else {

@@ -71,6 +71,10 @@ pub struct Dispatcher<'g> {
     /// Event points: the edge that last made the event monitored (its entry, or the
     /// `repeat` edge of a loop), whose from-point is its previous event in this lap.
     armed_by: Vec<Option<EdgeId>>,
+    /// Event points: when `armed_by` was called, the instant its from-point occurred. In
+    /// a loop that event may be re-armed before the points hanging from this one are
+    /// placed; Constraint 7 holds them against this occurrence, the one of their lap.
+    armed_at: Vec<f64>,
     /// Event points: the condition is not checked before this time (a hold-off).
     watch_from: Vec<f64>,
     /// EE edges: the hold-off's value, fixed when the reference occurred.
@@ -188,6 +192,7 @@ impl<'g> Dispatcher<'g> {
             seen_widths: structure::per_node(graph, |p| p.widths.len(), None),
             opened_event: vec![false; graph.events.len()],
             armed_by: vec![None; n_points],
+            armed_at: vec![f64::NAN; n_points],
             watch_from: vec![f64::NEG_INFINITY; n_points],
             hold: vec![0.0; n_edges],
             laps: vec![0; graph.loops.len()],
@@ -667,6 +672,7 @@ impl<'g> Dispatcher<'g> {
             self.laps[l] += 1;
         }
         self.armed_by[to] = Some(e);
+        self.armed_at[to] = t1;
         self.watch_from[to] = if edge.hold_off.is_some() {
             t1 + self.hold[e]
         } else {
@@ -819,20 +825,23 @@ impl<'g> Dispatcher<'g> {
     /// it hangs from. Reported; the point occurs at once all the same.
     fn check_constraint7(&mut self, p: PointId, scheduled: Option<f64>) {
         // In a loop, the previous event is the one that armed the root in this lap.
-        let lap_previous = self
+        let root = self
             .root_event
             .get(p)
             .copied()
             .flatten()
-            .and_then(|ev| self.armed_by[self.graph.events[ev].point])
-            .map(|e| self.graph.edges[e].from);
+            .map(|ev| self.graph.events[ev].point);
+        let armed = root.and_then(|r| self.armed_by[r].map(|e| (r, e)));
+        let lap_previous = armed.map(|(_, e)| self.graph.edges[e].from);
         let Some(prev) = lap_previous.or(self.root_previous[p]) else {
             return;
         };
-        let occurred_at = if self.occurred[prev] {
-            self.time[prev]
-        } else {
-            None
+        let occurred_at = match armed {
+            _ if self.occurred[prev] => self.time[prev],
+            // The previous event occurred when it armed the root, and has been re-armed
+            // by a later lap since: this lap's occurrence is the one that counts.
+            Some((r, _)) => Some(self.armed_at[r]),
+            None => None,
         };
         let g = self.graph;
         if let Some(message) = before_previous_event(g, p, prev, scheduled, occurred_at) {
