@@ -140,9 +140,9 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
         .filter(|r| !r.best_mutations.is_empty())
         .count();
     eprintln!(
-        "done in {:.1} s: best objective {:.4}; results in `{shown}`\n  {} tried, {} rejected by the checker\n  {}",
+        "done in {:.1} s: best objective {}; results in `{shown}`\n  {} tried, {} rejected by the checker\n  {}",
         s.summary.wall_time_s,
-        s.summary.best_fitness.unwrap_or(f64::NAN),
+        crate::sim::fixed(s.summary.best_fitness.unwrap_or(f64::NAN), 4),
         count(s.evolve.tried, "structure"),
         s.evolve.rejected,
         match (s.evolve.runs.len(), changed) {
@@ -231,9 +231,9 @@ impl evolve::Observer for Progress {
                 s.rejection.as_deref().unwrap_or("")
             ),
             _ => format!(
-                "{no} structure {}: {what}: best {:.4}",
+                "{no} structure {}: {what}: best {}",
                 s.id,
-                s.best_fitness.unwrap_or(f64::NAN)
+                crate::sim::fixed(s.best_fitness.unwrap_or(f64::NAN), 4)
             ),
         };
         self.say(&line);

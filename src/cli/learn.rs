@@ -237,7 +237,8 @@ fn shard(
         .best()
         .map_or(f64::NAN, |(_, f)| f);
     eprintln!(
-        "{no} done in {wall:.1} s: best objective {best:.4}\n  once all {} are there, `egc merge {dir}` writes the results",
+        "{no} done in {wall:.1} s: best objective {}\n  once all {} are there, `egc merge {dir}` writes the results",
+        crate::sim::fixed(best, 4),
         count(plan.runs, "run")
     );
     Ok(ExitCode::SUCCESS)
@@ -256,8 +257,8 @@ pub(super) fn results(outcome: &Outcome, dir: &impl std::fmt::Display) -> String
         ),
     };
     let mut text = format!(
-        "best objective {:.4}; results in `{dir}`\n{hops}",
-        s.best_fitness.unwrap_or(f64::NAN),
+        "best objective {}; results in `{dir}`\n{hops}",
+        crate::sim::fixed(s.best_fitness.unwrap_or(f64::NAN), 4),
     );
     for d in &outcome.best_warnings {
         text.push_str(&format!(

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use crate::exec::RuntimeDiagnostic;
-use crate::exec::episode::{Episode, EpisodeOptions, StopReason, run_episode};
+use crate::exec::episode::{Episode, StopReason};
 use crate::files;
 use crate::graph::Program;
 use crate::learn::{Learner, Optimizer};
@@ -31,7 +31,7 @@ fn why_nothing_scored(program: &Program, missed_fails: bool) -> String {
     let at_init = "at the initial values";
     match replay(program, &x) {
         None => format!("the world cannot be run {at_init}"),
-        Some(ep) => {
+        Some((ep, _)) => {
             if let StopReason::Diverged(e) = &ep.stop {
                 format!("{at_init}, {e}")
             } else if let Some(d) = ep.diagnostics.iter().find(|d| d.is_error()) {
@@ -65,20 +65,16 @@ fn best_of(learners: &[Learner]) -> Option<(Vec<f64>, f64)> {
     best
 }
 
-/// A run of the program that keeps its trajectory, to the time limit.
-fn replay(program: &Program, x: &[f64]) -> Option<Episode> {
-    let options = EpisodeOptions {
-        record: true,
-        stop_at_objective: false,
-    };
-    run_episode(program, x, options).ok()
+/// A run of the program to the time limit, its steps kept in bounded memory (a long
+/// run's are thinned out, as `egc simulate` thins them), and its motion.
+fn replay(program: &Program, x: &[f64]) -> Option<(Episode, Motion)> {
+    crate::report::kept::replay(program, x).ok()
 }
 
 /// Run the best candidate of `learner` and say what its motion is.
 fn run_motion(program: &Program, learner: &Learner) -> Option<RunMotion> {
     let (x, _) = learner.optimizer().best()?;
-    let ep = replay(program, x)?;
-    let m = Motion::of(&program.world, ep.trajectory.iter().map(|s| &s.obs));
+    let (_, m) = replay(program, x)?;
     Some(RunMotion {
         clean_hop: m.clean_hop.is_some(),
         flight: m.telling_flight().copied(),
@@ -164,7 +160,7 @@ impl Experiment {
             // In the canonical layout: the learned values are longer than the INITs.
             let best_source = crate::fmt::format_source(&best_source).unwrap_or(best_source);
             files::write_owned(&dir.join("best.egraph"), best_source.as_bytes())?;
-            if let Some(ep) = replay(program, x) {
+            if let Some((ep, _)) = replay(program, x) {
                 let doc = crate::report::motion_svg(program, &ep);
                 files::write_owned(&dir.join("best-motion.svg"), doc.to_string().as_bytes())?;
                 best_warnings = ep.diagnostics;

@@ -10,7 +10,8 @@ pub struct RunNo {
 
 impl std::fmt::Display for RunNo {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "run {}/{}", self.index + 1, self.runs)
+        // Widened: an index read from a damaged file may be usize::MAX.
+        write!(f, "run {}/{}", self.index as u128 + 1, self.runs)
     }
 }
 

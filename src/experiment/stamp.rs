@@ -179,14 +179,21 @@ impl Experiment {
                 self.bounds.dimension()
             ));
         }
-        let index = cp.stamp.as_ref().map_or(cp.learner.run(), |s| s.run);
-        if index != run || cp.learner.run() != run {
-            let held = super::RunNo {
-                index,
-                runs: self.plan.runs,
-            };
+        // The stamp and the learner's state each say which run the file holds: either
+        // may be what disagrees, and the message names the one that does.
+        let stamped = cp.stamp.as_ref().map_or(cp.learner.run(), |s| s.run);
+        let learner = cp.learner.run();
+        let file = format!("`runs/run-{run:02}.json`, {no}'s file,");
+        let other = |index| super::RunNo {
+            index,
+            runs: self.plan.runs,
+        };
+        if stamped != run {
+            what.push(format!("{file} holds {}", other(stamped)));
+        } else if learner != run {
             what.push(format!(
-                "`runs/run-{run:02}.json`, {no}'s file, holds {held}"
+                "{file} is stamped as {no} but its learner's state (`learner.run`) is {}'s",
+                other(learner)
             ));
         }
         match what.is_empty() {

@@ -495,11 +495,17 @@ fn publish(uri: &Uri, doc: &Document) -> Notification {
 /// label's range, the help line after the message, secondary labels as related
 /// information.
 pub fn diagnostics(uri: &Uri, doc: &Document) -> Vec<LspDiagnostic> {
-    let mut out: Vec<LspDiagnostic> = doc
-        .diagnostics
-        .iter()
-        .map(|d| to_lsp(uri, doc, d))
-        .collect();
+    // As many as `egc check` shows, errors first, and a word on the rest at the top.
+    let (shown, not_shown) = diag::shown(&doc.diagnostics);
+    let mut out: Vec<LspDiagnostic> = shown.into_iter().map(|d| to_lsp(uri, doc, d)).collect();
+    if let Some(sentence) = not_shown.sentence() {
+        out.push(LspDiagnostic {
+            severity: Some(DiagnosticSeverity::INFORMATION),
+            source: Some("egc".into()),
+            message: sentence,
+            ..LspDiagnostic::default()
+        });
+    }
     if doc.internal_error {
         out.push(LspDiagnostic {
             severity: Some(DiagnosticSeverity::ERROR),

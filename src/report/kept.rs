@@ -77,6 +77,29 @@ impl Kept {
     }
 }
 
+/// One run of `program` with `params` to its time limit, held as [`Kept`] holds it: the
+/// episode with the kept steps as its trajectory, and its motion, read step by step.
+/// What `learn` and `evolve` draw their best candidate's picture from: its memory is
+/// bounded whatever the run's duration, as `egc simulate`'s is.
+pub fn replay(
+    program: &crate::graph::Program,
+    params: &[f64],
+) -> Result<(crate::exec::episode::Episode, crate::sim::motion::Motion), crate::sim::SimError> {
+    use crate::exec::episode::{EpisodeOptions, run_episode_with};
+    let options = EpisodeOptions {
+        record: false,
+        stop_at_objective: false,
+    };
+    let mut kept = Kept::new();
+    let mut motion = crate::sim::motion::MotionReader::new(&program.world);
+    let mut episode = run_episode_with(program, params, options, &mut |obs, ports| {
+        kept.step(obs, ports);
+        motion.step(obs);
+    })?;
+    episode.trajectory = kept.finish();
+    Ok((episode, motion.finish()))
+}
+
 /// What one kept step takes, about.
 fn size_of(obs: &Observation, ports: &[f64]) -> usize {
     std::mem::size_of::<Sample>()

@@ -53,7 +53,7 @@ fn drawn_axis(link: &Link) -> Option<(Vector3<f64>, Vector3<f64>)> {
 pub fn port_label(port: &OutputPort, names: &Names) -> String {
     let joint = names
         .joints
-        .get(usize::from(port.joint).wrapping_sub(1))
+        .get((port.joint as usize).wrapping_sub(1))
         .map_or_else(|| format!("J{}", port.joint), |j| j.name.clone());
     match names.role(&joint) {
         Some(role) => format!("{} -> {joint} ({role})", port.name),

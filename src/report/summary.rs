@@ -166,13 +166,15 @@ pub fn human(file: &Path, program: &Program, episode: &Episode, motion: &Motion)
         Some(v) if episode.objective_event_occurred => {
             writeln!(
                 out,
-                "objective: {v:.4} (at {:.3} s)",
+                "objective: {} (at {:.3} s)",
+                crate::sim::fixed(v, 4),
                 episode.objective_time
             )
         }
         Some(v) => writeln!(
             out,
-            "objective: {v:.4} (read at the end of the run, {:.3} s: its event did not occur)",
+            "objective: {} (read at the end of the run, {:.3} s: its event did not occur)",
+            crate::sim::fixed(v, 4),
             episode.objective_time
         ),
         None if program.graph.objective.is_some() => {

@@ -256,7 +256,7 @@ impl Checker {
     }
 
     pub(super) fn check_ports(&mut self) {
-        let mut by_joint: HashMap<u8, usize> = HashMap::new();
+        let mut by_joint: HashMap<egc_sim::PartIndex, usize> = HashMap::new();
         let mut found = Vec::new();
         for (i, p) in self.ports.iter().enumerate() {
             if let Some(j) = p.joint {

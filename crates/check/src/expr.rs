@@ -55,7 +55,7 @@ impl State for NoState {
     fn signal(&self, _: Signal) -> f64 {
         0.0
     }
-    fn contact(&self, _: Option<u8>) -> bool {
+    fn contact(&self, _: Option<egc_sim::PartIndex>) -> bool {
         false
     }
 }

@@ -344,7 +344,7 @@ mod soundness {
                 _ => self.q,
             }
         }
-        fn contact(&self, _: Option<u8>) -> bool {
+        fn contact(&self, _: Option<egc_sim::PartIndex>) -> bool {
             false
         }
     }

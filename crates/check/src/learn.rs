@@ -152,7 +152,7 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
                 } else {
                     bad(
                         lw,
-                        format!("`sigma0` must be in (0, 1], not {x}"),
+                        format!("`sigma0` must be in (0, 1], not {}", egc_sim::compact(x)),
                         "`sigma0` is CMA-ES' initial step size as a fraction of each range"
                             .to_string(),
                     );
@@ -175,7 +175,7 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
                     };
                     bad(
                         lw,
-                        format!("`{key}` must be {range}, not {x}"),
+                        format!("`{key}` must be {range}, not {}", egc_sim::compact(x)),
                         format!("`{key}` is a fraction"),
                     );
                 } else if key == "mutation" {
@@ -203,7 +203,7 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
                     };
                     bad(
                         lw,
-                        format!("`{key}` must be {what}, not {x}"),
+                        format!("`{key}` must be {what}, not {}", egc_sim::compact(x)),
                         "counts and seeds are whole numbers".to_string(),
                     );
                     continue;

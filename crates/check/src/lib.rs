@@ -291,7 +291,7 @@ struct ControlInfo {
 struct PortInfo {
     name: String,
     name_span: Span,
-    joint: Option<u8>,
+    joint: Option<egc_sim::PartIndex>,
     used: bool,
 }
 
@@ -464,6 +464,10 @@ pub(crate) fn fmt_num(x: f64) -> String {
         } else {
             "-inf".into()
         };
+    }
+    if x.abs() >= 1e9 {
+        // Past here the rounding below would print every digit (or overflow).
+        return egc_sim::compact(x);
     }
     let r = (x * 1e6).round() / 1e6;
     format!("{r}")

@@ -14,7 +14,10 @@ use nalgebra::{Matrix3, Vector3};
 
 use egc_diag::{Diagnostic, codes};
 use egc_sim::names::{Names, RESERVED};
-use egc_sim::robot::{Base, Geometry, Joint, JointKind, Link, Pose, Robot, Shape};
+use egc_sim::robot::{
+    Base, Geometry, INERTIA_HELP, Joint, JointKind, Link, MAX_MASS_OR_INERTIA, Pose, Robot, Shape,
+    inertia_problem, unit_axis,
+};
 use egc_syntax::ast::{
     self, ExprKind, JointEntry, LinkEntry, Property, PropertyValue, RobotEntry, Span, WorldValue,
 };
@@ -43,6 +46,57 @@ const JOINT_PROPERTIES: &[&str] = &[
 const SHAPES: &[&str] = &["sphere", "cylinder", "capsule", "box"];
 const KINDS: &[&str] = &["revolute", "continuous", "prismatic", "fixed"];
 
+/// The most bytes a robot file may have: 16 MiB, some 80,000 links of a typical URDF
+/// file, and a tenth of a GB of memory to read (docs/robots.md, "URDF files"). A larger
+/// file is refused before it is read, so that no import makes a check slow or large.
+pub const MAX_ROBOT_FILE: u64 = 16 << 20;
+
+/// The text of the robot file `path`, or why it is not read: it must be a regular file
+/// (a FIFO would block the check until someone writes to it, and a device such as
+/// `/dev/zero` never ends) of at most [`MAX_ROBOT_FILE`] bytes, in UTF-8.
+pub fn read_robot_file(path: &std::path::Path) -> Result<String, String> {
+    use std::io::Read;
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        // Opening a FIFO for reading waits for a writer; non-blocking, it opens at once
+        // and is refused below. (The flag does nothing to a regular file's reads.)
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NONBLOCK);
+    }
+    let file = options.open(path).map_err(|e| e.to_string())?;
+    // The opened file's own type and size, not the path's: nothing can be swapped in
+    // between the look and the read.
+    let meta = file.metadata().map_err(|e| e.to_string())?;
+    if meta.is_dir() {
+        return Err("it is a directory".to_string());
+    }
+    if !meta.is_file() {
+        return Err(
+            "it is not a regular file (a FIFO, a device or a socket): robots are read from \
+             regular files only"
+                .to_string(),
+        );
+    }
+    let limit = format!(
+        "the {MAX_ROBOT_FILE} bytes ({} MiB) a robot file may have",
+        MAX_ROBOT_FILE >> 20
+    );
+    if meta.len() > MAX_ROBOT_FILE {
+        return Err(format!("it has {} bytes, more than {limit}", meta.len()));
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    // Bounded all the same: the file may grow while it is read.
+    file.take(MAX_ROBOT_FILE + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| e.to_string())?;
+    if bytes.len() as u64 > MAX_ROBOT_FILE {
+        return Err(format!("it grew past {limit} while it was read"));
+    }
+    egc_diag::source_text(bytes)
+}
+
 impl super::Checker {
     /// `robot NAME from "PATH";`: the URDF file read, relative to the file's directory.
     /// Its problems are reported on the URDF file itself; the statement gets one error
@@ -59,21 +113,38 @@ impl super::Checker {
             None => std::path::PathBuf::from(&path.value),
         };
         let shown = full.display().to_string();
-        let text = match std::fs::read(&full)
-            .map_err(|e| e.to_string())
-            .and_then(egc_diag::source_text)
-        {
+        let cannot_read = |why: String, label: &str| {
+            let d = Diagnostic::error(
+                codes::ROBOT_IMPORT,
+                format!(
+                    "cannot read robot `{}` from `{}`: {why}",
+                    name.name, path.value
+                ),
+                path.span,
+                label.to_string(),
+            );
+            if std::path::Path::new(&path.value).is_absolute() {
+                d
+            } else {
+                d.with_help("the path is relative to the directory of this file")
+            }
+        };
+        // A line break in the path would not survive the copy of this file that
+        // `learn` and `evolve` keep (nor a terminal's or a log's line of it).
+        if path.value.chars().any(char::is_control) {
+            self.diagnostics.push(
+                cannot_read(
+                    "the path holds a line break or another control character".to_string(),
+                    "a control character in the path",
+                )
+                .with_help("name the file by a path without control characters"),
+            );
+            return None;
+        }
+        let text = match read_robot_file(&full) {
             Ok(text) => text,
             Err(e) => {
-                self.diagnostics.push(
-                    Diagnostic::error(
-                        codes::ROBOT_IMPORT,
-                        format!("cannot read robot `{}` from `{}`", name.name, path.value),
-                        path.span,
-                        e,
-                    )
-                    .with_help("the path is relative to the directory of this file"),
-                );
+                self.diagnostics.push(cannot_read(e, "not read"));
                 return None;
             }
         };
@@ -113,6 +184,17 @@ impl super::Checker {
                     .map(|d| to_diagnostic(d, false))
                     .collect();
                 (Some((robot, at)), warnings)
+            }
+            Err(_) if !egc_urdf::declares_robot(&text) => {
+                // Not meant as a robot: said on the statement, and nothing of the file is
+                // shown (it may be anything the path names, `/etc/shadow` as well).
+                self.diagnostics.push(
+                    cannot_read("it is not a URDF file".to_string(), "not a URDF file").with_help(
+                        "a URDF file is XML whose first element is `<robot name=\"...\">`; \
+                         nothing of a file that is not one is shown",
+                    ),
+                );
+                return None;
             }
             Err(errors) => {
                 let n = errors.len();
@@ -346,7 +428,11 @@ fn number(p: &Property, lw: &mut Lowerer) -> Option<f64> {
                 bad(
                     lw,
                     e.span,
-                    format!("`{}` must be finite, not {x}", p.name.name),
+                    format!(
+                        "`{}` must be finite, not {}",
+                        p.name.name,
+                        egc_sim::compact(x)
+                    ),
                     "write a finite number",
                 );
                 None
@@ -374,7 +460,11 @@ fn sized(p: &Property, lw: &mut Lowerer, positive: bool) -> Option<f64> {
     bad(
         lw,
         p.value.span(),
-        format!("`{}` must be {need}, not {x}", p.name.name),
+        format!(
+            "`{}` must be {need}, not {}",
+            p.name.name,
+            egc_sim::compact(x)
+        ),
         "see the robot properties in docs/robots.md",
     );
     None
@@ -403,7 +493,7 @@ fn vector(v: &ast::Vector, what: &str, lens: &[usize], lw: &mut Lowerer) -> Opti
             bad(
                 lw,
                 e.span,
-                format!("`{what}` must be finite, not {x}"),
+                format!("`{what}` must be finite, not {}", egc_sim::compact(x)),
                 "write finite numbers",
             );
             return None;
@@ -539,7 +629,7 @@ fn lower_shape(p: &Property, lw: &mut Lowerer) -> Option<Shape> {
             bad(
                 lw,
                 a.span,
-                format!("a shape's size must be > 0, not {x}"),
+                format!("a shape's size must be > 0, not {}", egc_sim::compact(x)),
                 "sizes are in metres",
             );
             return None;
@@ -587,7 +677,20 @@ fn lower_link(l: &LinkEntry, lw: &mut Lowerer) -> Link {
             no_at(p, lw);
         }
         match p.name.name.as_str() {
-            "mass" => mass = sized(p, lw, true),
+            "mass" => {
+                mass = sized(p, lw, true).filter(|&m| {
+                    let ok = m <= MAX_MASS_OR_INERTIA;
+                    if !ok {
+                        bad(
+                            lw,
+                            p.value.span(),
+                            format!("`mass` must be at most {MAX_MASS_OR_INERTIA:e} kg"),
+                            "see the robot properties in docs/robots.md",
+                        );
+                    }
+                    ok
+                })
+            }
             "shape" => link.shapes.extend(lower_shape(p, lw)),
             "com" => com = vec_property(p, &[3], lw).map(|v| vec3(&v)),
             _ => {
@@ -598,8 +701,13 @@ fn lower_link(l: &LinkEntry, lw: &mut Lowerer) -> Link {
                         // URDF's order: ixx, iyy, izz, ixy, ixz, iyz.
                         Matrix3::new(v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2])
                     };
-                    if m.cholesky().is_none() {
-                        bad(lw, p.value.span(), "the inertia must be positive definite".into(), "`[ixx, iyy, izz]` or `[ixx, iyy, izz, ixy, ixz, iyz]` about the centre of mass, kg m^2");
+                    if let Some(why) = inertia_problem(&m) {
+                        bad(
+                            lw,
+                            p.value.span(),
+                            format!("the inertia is impossible: {why}"),
+                            INERTIA_HELP,
+                        );
                         None
                     } else {
                         Some(m)
@@ -627,9 +735,28 @@ fn lower_link(l: &LinkEntry, lw: &mut Lowerer) -> Link {
         .unwrap_or_else(Vector3::zeros);
     match (inertia, first) {
         (Some(i), _) => link.inertia = i,
-        (None, Some(s)) => link.inertia = s.geometry.solid_inertia(link.mass),
-        // A shape that did not lower has been reported already.
-        (None, None) if l.properties.iter().any(|p| p.name.name == "shape") => {}
+        (None, Some(s)) => {
+            link.inertia = s.geometry.solid_inertia(link.mass);
+            // A huge shape's inertia overflows, though its sizes are finite.
+            if let Some(why) = inertia_problem(&link.inertia)
+                && let Some(shape) = l.properties.iter().find(|p| p.name.name == "shape")
+            {
+                bad(
+                    lw,
+                    shape.value.span(),
+                    format!(
+                        "the inertia of this shape as a solid of {} kg is impossible: {why}",
+                        egc_sim::compact(link.mass)
+                    ),
+                    "give the link an `inertia`, or a smaller shape",
+                );
+            }
+        }
+        // A shape or an inertia that did not lower has been reported already.
+        (None, None)
+            if l.properties
+                .iter()
+                .any(|p| p.name.name == "shape" || p.name.name == "inertia") => {}
         (None, None) => lw.diagnostics.push(
             Diagnostic::error(codes::BAD_ROBOT_VALUE, format!("link `{}` has neither a shape nor an inertia", l.name.name), l.name.span, "its inertia is unknown")
                 .with_help("give it a `shape: ...` (its inertia is then the solid shape's) or `inertia: [ixx, iyy, izz]`"),
@@ -690,10 +817,13 @@ fn lower_joint(j: &JointEntry, lw: &mut Lowerer) -> Joint {
             "axis" => {
                 if let Some(v) = vec_property(p, &[3], lw) {
                     let a = vec3(&v);
-                    let n = a.norm();
-                    if n > 0.0 && n.is_finite() {
+                    if let Some(unit) = unit_axis(&a) {
                         // A unit axis as written stays bit for bit.
-                        joint.axis = if (n - 1.0).abs() < 1e-12 { a } else { a / n };
+                        joint.axis = if (a.norm() - 1.0).abs() < 1e-12 {
+                            a
+                        } else {
+                            unit
+                        };
                     } else {
                         bad(
                             lw,
@@ -723,7 +853,11 @@ fn lower_joint(j: &JointEntry, lw: &mut Lowerer) -> Joint {
                         bad(
                             lw,
                             p.value.span(),
-                            format!("the range [{}, {}] is empty", v[0], v[1]),
+                            format!(
+                                "the range [{}, {}] is empty",
+                                egc_sim::compact(v[0]),
+                                egc_sim::compact(v[1])
+                            ),
                             "write `[lo, hi]` with lo <= hi",
                         );
                     }
@@ -877,16 +1011,19 @@ fn assemble(
     let mut new_index = vec![usize::MAX; links.len()];
     new_index[roots[0]] = 0;
     let mut joint_order = Vec::new();
+    // Each link's joints in the order written: the walk is linear in the robot's size.
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); links.len()];
+    for (k, (_, j)) in joints.iter().enumerate() {
+        children[index[j.parent.name.as_str()]].push(k);
+    }
     let mut at = 0;
     while at < order.len() {
         let p = order[at];
-        for (k, (_, j)) in joints.iter().enumerate() {
-            if index[j.parent.name.as_str()] == p {
-                let c = index[j.child.name.as_str()];
-                new_index[c] = order.len();
-                order.push(c);
-                joint_order.push(k);
-            }
+        for &k in &children[p] {
+            let c = index[joints[k].1.child.name.as_str()];
+            new_index[c] = order.len();
+            order.push(c);
+            joint_order.push(k);
         }
         at += 1;
     }

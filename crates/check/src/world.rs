@@ -575,7 +575,11 @@ impl Value<'_> {
                     self.bad(
                         lw,
                         e.span,
-                        format!("`{key}` must be {}, not {x}", need.text()),
+                        format!(
+                            "`{key}` must be {}, not {}",
+                            need.text(),
+                            egc_sim::compact(x)
+                        ),
                         "see the world's settings in the language reference",
                     );
                     None

@@ -145,6 +145,86 @@ pub fn count(n: usize, noun: &str) -> String {
     }
 }
 
+/// How many diagnostics of one file are shown, in every rendering and by the language
+/// server: past a hundred, more of them help no one (a minified file or a wrong one can
+/// make tens of thousands), and drawing each costs time and output. Errors are shown
+/// before warnings; what is left out is counted ([`NotShown`]).
+pub const MAX_SHOWN: usize = 100;
+
+/// How many diagnostics of a file were left out of its rendering.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct NotShown {
+    pub errors: usize,
+    pub warnings: usize,
+}
+
+impl NotShown {
+    pub fn is_empty(&self) -> bool {
+        self.errors + self.warnings == 0
+    }
+
+    /// "9,900 more errors and 1 more warning are not shown", or `None` when every
+    /// diagnostic is.
+    pub fn sentence(&self) -> Option<String> {
+        let more = |n: usize, noun: &str| match n {
+            1 => format!("1 more {noun}"),
+            n => format!("{} more {noun}s", thousands(n)),
+        };
+        let (e, w) = (self.errors, self.warnings);
+        let what = match (e, w) {
+            (0, 0) => return None,
+            (e, 0) => more(e, "error"),
+            (0, w) => more(w, "warning"),
+            (e, w) => format!("{} and {}", more(e, "error"), more(w, "warning")),
+        };
+        let verb = if e + w == 1 { "is" } else { "are" };
+        Some(format!(
+            "{what} {verb} not shown: only the first {MAX_SHOWN} problems of a file are, \
+             errors first"
+        ))
+    }
+}
+
+/// `n` with a comma every three digits: 12,345.
+fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// The diagnostics of one file that are shown, in their order: the errors first, then
+/// the warnings, [`MAX_SHOWN`] in all; and how many of each are not.
+pub fn shown(diagnostics: &[Diagnostic]) -> (Vec<&Diagnostic>, NotShown) {
+    let errors = diagnostics.iter().filter(|d| d.is_error()).count();
+    let warnings = diagnostics.len() - errors;
+    let shown_errors = errors.min(MAX_SHOWN);
+    let shown_warnings = warnings.min(MAX_SHOWN - shown_errors);
+    let (mut e, mut w) = (0, 0);
+    let kept = diagnostics
+        .iter()
+        .filter(|d| {
+            let (count, limit) = if d.is_error() {
+                (&mut e, shown_errors)
+            } else {
+                (&mut w, shown_warnings)
+            };
+            *count += 1;
+            *count <= limit
+        })
+        .collect();
+    let not_shown = NotShown {
+        errors: errors - shown_errors,
+        warnings: warnings - shown_warnings,
+    };
+    (kept, not_shown)
+}
+
 /// Sort diagnostics by position (primary span), then by code, for stable output.
 pub fn sort(diagnostics: &mut [Diagnostic]) {
     diagnostics.sort_by(|a, b| {
@@ -549,7 +629,8 @@ pub fn render_human(
     let text = display_source(source);
     let index = LineIndex::new(&text);
     let mut out = String::new();
-    for (n, d) in diagnostics.iter().enumerate() {
+    let (diagnostics, not_shown) = shown(diagnostics);
+    for (n, d) in diagnostics.into_iter().enumerate() {
         let spans = drawn_spans(&text, d);
         let cut = Cut::of(&text, &index, &spans);
         let cut_index = cut.as_ref().map(|c| LineIndex::new(&c.text));
@@ -620,6 +701,9 @@ pub fn render_human(
             out.push_str(drawn);
         }
     }
+    if let Some(sentence) = not_shown.sentence() {
+        out.push_str(&format!("\nnote: {file_name}: {sentence}\n"));
+    }
     out
 }
 
@@ -627,9 +711,14 @@ pub fn render_human(
 pub fn render_short(diagnostics: &[Diagnostic], file_name: &str, source: &str) -> String {
     let index = LineIndex::new(source);
     let mut out = String::new();
+    let (diagnostics, not_shown) = shown(diagnostics);
     for d in diagnostics {
         let (line, column) = index.line_column(d.primary_span().start);
         out.push_str(&format!("{file_name}:{line}:{column}: {}\n", d.headline()));
+    }
+    // Without a line and column: a tool that reads `file:line:column:` lines skips it.
+    if let Some(sentence) = not_shown.sentence() {
+        out.push_str(&format!("{file_name}: note: {sentence}\n"));
     }
     out
 }
@@ -652,6 +741,9 @@ pub struct JsonFile {
     /// bounds); absent for a file without loops.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub loops: Vec<serde_json::Value>,
+    /// How many diagnostics were left out ([`MAX_SHOWN`]); absent when none were.
+    #[serde(skip_serializing_if = "NotShown::is_empty")]
+    pub not_shown: NotShown,
 }
 
 /// The JSON entry of a file that could not be read.
@@ -661,6 +753,7 @@ pub fn json_unreadable(file_name: &str, error: impl Into<String>) -> JsonFile {
         file: file_name.to_string(),
         diagnostics: Vec::new(),
         error: Some(error.into()),
+        not_shown: NotShown::default(),
     }
 }
 
@@ -694,12 +787,14 @@ pub struct JsonLabel {
 /// The JSON entry of one file.
 pub fn json_file(diagnostics: &[Diagnostic], file_name: &str, source: &str) -> JsonFile {
     let index = LineIndex::new(source);
+    let (diagnostics, not_shown) = shown(diagnostics);
     JsonFile {
         loops: Vec::new(),
         file: file_name.to_string(),
         error: None,
+        not_shown,
         diagnostics: diagnostics
-            .iter()
+            .into_iter()
             .map(|d| JsonDiagnostic {
                 code: d.code.to_string(),
                 severity: d.severity.as_str().to_string(),

@@ -512,7 +512,10 @@ impl<'g> Dispatcher<'g> {
                     self.report(
                         codes::NAN_METRIC,
                         edge_name(self.graph, e),
-                        format!("the est-metric is {v}; the edge gives no estimate"),
+                        format!(
+                            "the est-metric is {}; the edge gives no estimate",
+                            egc_sim::compact(v)
+                        ),
                     );
                     None
                 }
@@ -522,7 +525,10 @@ impl<'g> Dispatcher<'g> {
                 self.report(
                     codes::NAN_METRIC,
                     edge_name(self.graph, e),
-                    format!("the lead metric is {}; 0 is used", self.r0[e]),
+                    format!(
+                        "the lead metric is {}; 0 is used",
+                        egc_sim::compact(self.r0[e])
+                    ),
                 );
                 self.r0[e] = 0.0;
             }
@@ -539,7 +545,7 @@ impl<'g> Dispatcher<'g> {
                     self.report(
                         codes::NAN_WIDTH,
                         width_name(self.graph, c, j),
-                        format!("the estimated width is {v}; 0 is used"),
+                        format!("the estimated width is {}; 0 is used", egc_sim::compact(v)),
                     );
                     0.0
                 };
@@ -611,7 +617,10 @@ impl<'g> Dispatcher<'g> {
                     self.report(
                         codes::NAN_METRIC,
                         name,
-                        format!("the prediction (m) is {r}; the est-metric is used"),
+                        format!(
+                            "the prediction (m) is {}; the est-metric is used",
+                            egc_sim::compact(r)
+                        ),
                     );
                     r = fallback;
                 }
@@ -714,7 +723,10 @@ impl<'g> Dispatcher<'g> {
                 self.report(
                     codes::NAN_METRIC,
                     name,
-                    format!("the prediction (m) is {r}; the previous prediction is kept"),
+                    format!(
+                        "the prediction (m) is {}; the previous prediction is kept",
+                        egc_sim::compact(r)
+                    ),
                 );
             }
             return;
@@ -760,7 +772,13 @@ impl<'g> Dispatcher<'g> {
                     old,
                     codes::NAN_WIDTH,
                     |g| width_name(g, c, j),
-                    || format!("the width is {v}; its estimate {old} is used"),
+                    || {
+                        format!(
+                            "the width is {}; its estimate {} is used",
+                            egc_sim::compact(v),
+                            egc_sim::compact(old)
+                        )
+                    },
                 );
                 self.widths[c][j] = v;
                 self.seen_widths[c][j] = Some(v);
@@ -772,7 +790,10 @@ impl<'g> Dispatcher<'g> {
                     format!("{}.{}", node.name, node.primitive.kind.value_names()[j])
                 };
                 self.values[c][j] = self.finite_or(v, 0.0, codes::NAN_VALUE, arg, || {
-                    format!("the value is {v}; the node outputs nothing")
+                    format!(
+                        "the value is {}; the node outputs nothing",
+                        egc_sim::compact(v)
+                    )
                 });
             }
         }

@@ -206,7 +206,10 @@ fn objective_check(episode: &mut Episode) {
         episode.diagnostics.push(RuntimeDiagnostic {
             code: codes::NAN_OBJECTIVE,
             time: episode.objective_time,
-            message: format!("the objective is {v}: the run has no score"),
+            message: format!(
+                "the objective is {}: the run has no score",
+                egc_sim::compact(v)
+            ),
             subject: "maximize".into(),
         });
     }

@@ -84,7 +84,7 @@ impl GraphBuilder {
     }
 
     /// An output port driving `joint`.
-    pub fn port(&mut self, name: &str, joint: u8) -> PortId {
+    pub fn port(&mut self, name: &str, joint: egc_sim::PartIndex) -> PortId {
         self.g.ports.push(OutputPort {
             name: name.to_string(),
             joint,
@@ -270,7 +270,7 @@ pub type Script = Box<dyn Fn(f64) -> f64>;
 pub struct ScriptedPlant {
     pub t: f64,
     /// (link, from, to): `contact(Llink)` holds for from <= t < to.
-    contacts: Vec<(u8, f64, f64)>,
+    contacts: Vec<(egc_sim::PartIndex, f64, f64)>,
     signals: Vec<(Signal, Script)>,
 }
 
@@ -290,7 +290,7 @@ impl ScriptedPlant {
     }
 
     /// `contact(Llink)` holds for `from <= t < to` (with the instants' tolerance).
-    pub fn contact_between(mut self, link: u8, from: f64, to: f64) -> Self {
+    pub fn contact_between(mut self, link: egc_sim::PartIndex, from: f64, to: f64) -> Self {
         self.contacts.push((link, from, to));
         self
     }
@@ -310,7 +310,7 @@ impl State for ScriptedPlant {
         if signal == Signal::Time { self.t } else { 0.0 }
     }
 
-    fn contact(&self, link: Option<u8>) -> bool {
+    fn contact(&self, link: Option<egc_sim::PartIndex>) -> bool {
         self.contacts.iter().any(|&(l, from, to)| {
             link.is_none_or(|k| k == l) && self.t >= from - 1e-9 && self.t < to - 1e-9
         })

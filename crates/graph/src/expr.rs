@@ -19,7 +19,7 @@ use egc_sim::{Observation, Signal};
 pub trait State {
     fn signal(&self, signal: Signal) -> f64;
     /// `contact(Lk)` for `Some(k)`, `contact()` for `None`.
-    fn contact(&self, link: Option<u8>) -> bool;
+    fn contact(&self, link: Option<egc_sim::PartIndex>) -> bool;
     /// The running value of aggregate `slot` over the run so far, or `None` when this
     /// state keeps no history: the aggregate then evaluates its argument at this state.
     fn aggregate(&self, _slot: usize) -> Option<f64> {
@@ -41,7 +41,7 @@ impl<S: State + ?Sized> State for WithAggregates<'_, S> {
         self.state.signal(signal)
     }
     #[inline]
-    fn contact(&self, link: Option<u8>) -> bool {
+    fn contact(&self, link: Option<egc_sim::PartIndex>) -> bool {
         self.state.contact(link)
     }
     #[inline]
@@ -56,7 +56,7 @@ impl State for Observation {
     fn signal(&self, signal: Signal) -> f64 {
         self.get(signal)
     }
-    fn contact(&self, link: Option<u8>) -> bool {
+    fn contact(&self, link: Option<egc_sim::PartIndex>) -> bool {
         Observation::contact(self, link)
     }
 }
@@ -162,7 +162,7 @@ pub enum Expr {
     /// A `learn` parameter: index into the parameter vector.
     Param(usize),
     Signal(Signal),
-    Contact(Option<u8>),
+    Contact(Option<egc_sim::PartIndex>),
     Neg(Box<Expr>),
     Not(Box<Expr>),
     Bin(BinOp, Box<Expr>, Box<Expr>),
@@ -363,7 +363,7 @@ mod tests {
         fn signal(&self, _: Signal) -> f64 {
             self.z
         }
-        fn contact(&self, link: Option<u8>) -> bool {
+        fn contact(&self, link: Option<egc_sim::PartIndex>) -> bool {
             self.foot && link.is_none_or(|k| k == 3)
         }
     }

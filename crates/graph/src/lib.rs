@@ -227,8 +227,8 @@ pub struct ControlNode {
 #[derive(Clone, Debug, PartialEq)]
 pub struct OutputPort {
     pub name: String,
-    /// Joint number, 1..=3.
-    pub joint: u8,
+    /// The moving joint's number, from 1 (the hopper's 1..=3).
+    pub joint: egc_sim::PartIndex,
 }
 
 /// Where a `learn` value lives.

@@ -3,7 +3,8 @@
 //! language server describes and completes them from it, the trajectory writer takes its
 //! values through it, and a test holds docs/language.md to it.
 
-use super::observe::{BodyQuantity, JointQuantity, LinkQuantity, Signal};
+use super::observe::{BodyQuantity, JointQuantity, LinkQuantity, PartIndex, Signal};
+use std::collections::HashMap;
 use std::sync::LazyLock;
 
 use super::robot::Robot;
@@ -170,6 +171,33 @@ pub struct Names {
     /// The robot has errors: its links and joints are not known, and a name that does
     /// not resolve is no mistake of its own.
     pub unknown: bool,
+    /// Each link's and moving joint's position in `links` and `joints`, made with them
+    /// (which are not changed after): a name resolves in constant time, so that a robot
+    /// of many parts checks, and writes its trajectory's columns, in linear time.
+    index: Index,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+struct Index {
+    links: HashMap<String, usize>,
+    joints: HashMap<String, usize>,
+}
+
+impl Index {
+    fn of(links: &[Part], joints: &[Part]) -> Index {
+        // The first of two parts of one name wins, as a search from the front found it.
+        let positions = |parts: &[Part]| {
+            let mut map = HashMap::with_capacity(parts.len());
+            for (k, p) in parts.iter().enumerate() {
+                map.entry(p.name.clone()).or_insert(k);
+            }
+            map
+        };
+        Index {
+            links: positions(links),
+            joints: positions(joints),
+        }
+    }
 }
 
 impl Default for Names {
@@ -185,16 +213,25 @@ impl Names {
             name: name.to_string(),
             role: role.clone(),
         };
-        Names {
-            robot: robot.name.clone(),
-            links: robot.links.iter().map(|l| part(&l.name, &l.role)).collect(),
+        Names::new(
+            &robot.name,
+            robot.links.iter().map(|l| part(&l.name, &l.role)).collect(),
             // A fixed joint has no angle, rate or torque: it owns no state names.
-            joints: robot
+            robot
                 .joints
                 .iter()
                 .filter(|j| j.moves())
                 .map(|j| part(&j.name, &j.role))
                 .collect(),
+        )
+    }
+
+    fn new(robot: &str, links: Vec<Part>, joints: Vec<Part>) -> Names {
+        Names {
+            robot: robot.to_string(),
+            index: Index::of(&links, &joints),
+            links,
+            joints,
             unknown: false,
         }
     }
@@ -206,6 +243,7 @@ impl Names {
             links: Vec::new(),
             joints: Vec::new(),
             unknown: true,
+            index: Index::default(),
         }
     }
 
@@ -220,12 +258,7 @@ impl Names {
                     })
                     .collect()
             };
-            Names {
-                robot: "hopper".to_string(),
-                links: parts(LINKS),
-                joints: parts(JOINTS),
-                unknown: false,
-            }
+            Names::new("hopper", parts(LINKS), parts(JOINTS))
         });
         &HOPPER
     }
@@ -240,15 +273,15 @@ impl Names {
     }
 
     /// The index of the link called `name`.
-    pub fn link(&self, name: &str) -> Option<u8> {
-        let k = self.links.iter().position(|p| p.name == name)?;
-        u8::try_from(k).ok()
+    pub fn link(&self, name: &str) -> Option<PartIndex> {
+        let k = *self.index.links.get(name)?;
+        PartIndex::try_from(k).ok()
     }
 
     /// The 1-based number of the joint called `name`.
-    pub fn joint(&self, name: &str) -> Option<u8> {
-        let k = self.joints.iter().position(|p| p.name == name)?;
-        u8::try_from(k + 1).ok()
+    pub fn joint(&self, name: &str) -> Option<PartIndex> {
+        let k = *self.index.joints.get(name)?;
+        PartIndex::try_from(k + 1).ok()
     }
 
     /// The owner written before a dot (`L0`, `J2`, `tramp`, `com`, `mom`).
@@ -327,11 +360,9 @@ impl Names {
 
     /// A link's or joint's role (`L3` -> "foot", `J1` -> "hip").
     pub fn role(&self, who: &str) -> Option<&str> {
-        self.links
-            .iter()
-            .chain(&self.joints)
-            .find(|p| p.name == who)
-            .and_then(|p| p.role.as_deref())
+        let link = self.index.links.get(who).map(|&k| &self.links[k]);
+        let joint = || self.index.joints.get(who).map(|&k| &self.joints[k]);
+        link.or_else(joint).and_then(|p| p.role.as_deref())
     }
 }
 

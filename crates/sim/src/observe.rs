@@ -38,15 +38,20 @@ pub enum JointQuantity {
     U,
 }
 
+/// The index of a link in a [`Signal`] (0-based), or of a moving joint (1-based): as
+/// wide as a robot's parts can be many. (A `u8` once made every part from the 257th on
+/// unknown.)
+pub type PartIndex = u32;
+
 /// One real quantity of the observed state.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Signal {
     /// Simulated time [s].
     Time,
     /// `Lk.…`, k = 0..3.
-    Link(u8, LinkQuantity),
+    Link(PartIndex, LinkQuantity),
     /// `Jk.…`, k = 1..3 (stored as 1..3, as written).
-    Joint(u8, JointQuantity),
+    Joint(PartIndex, JointQuantity),
     /// Trampoline surface height z_s [m] and speed [m/s].
     TrampZ,
     TrampVz,
@@ -229,7 +234,7 @@ impl Observation {
     }
 
     /// `contact(L)` for one link, or `contact()` (any link) for `None`.
-    pub fn contact(&self, link: Option<u8>) -> bool {
+    pub fn contact(&self, link: Option<PartIndex>) -> bool {
         match link {
             Some(k) => self.contact[k as usize],
             None => self.contact.iter().any(|&c| c),

@@ -124,6 +124,107 @@ impl Geometry {
     }
 }
 
+/// The largest mass [kg] and moment of inertia [kg m^2] a link may have, 1e50: far past
+/// any body's, and small enough that the simulator's products of them (squares, times
+/// lengths and rates) stay within a double's range (about 1e308) where a larger one
+/// would overflow to infinity in the first step.
+pub const MAX_MASS_OR_INERTIA: f64 = 1e50;
+
+/// What an inertia must be, as a diagnostic's help says it.
+pub const INERTIA_HELP: &str = "about the centre of mass, kg m^2: the moments ixx, iyy, izz > 0, \
+     each at most the sum of the other two (with products ixy, ixz, iyz: the principal \
+     moments), none above 1e50";
+
+/// Why `inertia` (about the centre of mass, in some frame's axes [kg m^2]) is not the
+/// inertia of a rigid body, or one the simulator can compute with; `None` when it is.
+/// A body's principal moments are positive and each at most the sum of the other two
+/// (the "triangle inequalities": I_zz = ∫(x² + y²) dm <= I_xx + I_yy, equal for a flat
+/// plate), here up to a millionth of their sum for values rounded in a file. The reason
+/// names the written moments `ixx`, `iyy`, `izz` when the products are zero.
+pub fn inertia_problem(inertia: &Matrix3<f64>) -> Option<String> {
+    let i = inertia;
+    if !i.iter().all(|x| x.is_finite()) {
+        return Some("it is not finite".to_string());
+    }
+    let largest = i.amax();
+    if largest > MAX_MASS_OR_INERTIA {
+        return Some(format!(
+            "it is too large: {} is more than {MAX_MASS_OR_INERTIA:e} kg m^2",
+            crate::compact(largest)
+        ));
+    }
+    if (i - i.transpose()).amax() > 1e-9 * largest {
+        return Some("it is not symmetric".to_string());
+    }
+    let diagonal = [i[(0, 1)], i[(0, 2)], i[(1, 2)]] == [0.0; 3];
+    let moments: [f64; 3] = if diagonal {
+        [i[(0, 0)], i[(1, 1)], i[(2, 2)]]
+    } else {
+        let mut m: Vec<f64> = i.symmetric_eigenvalues().iter().copied().collect();
+        m.sort_by(f64::total_cmp);
+        [m[0], m[1], m[2]]
+    };
+    let names = if diagonal {
+        ["ixx", "iyy", "izz"]
+    } else {
+        [
+            "the principal moment",
+            "the principal moment",
+            "the principal moment",
+        ]
+    };
+    if let Some(k) = (0..3).find(|&k| moments[k] <= 0.0) {
+        return Some(if diagonal {
+            format!("{} is {}, not > 0", names[k], crate::compact(moments[k]))
+        } else {
+            format!(
+                "it is not positive definite: its principal moments are {}, {} and {}",
+                crate::compact(moments[0]),
+                crate::compact(moments[1]),
+                crate::compact(moments[2])
+            )
+        });
+    }
+    let sum: f64 = moments.iter().sum();
+    for k in 0..3 {
+        let others = sum - moments[k];
+        if moments[k] > others + 1e-6 * sum {
+            let (a, b) = ((k + 1) % 3, (k + 2) % 3);
+            let (a, b) = (a.min(b), a.max(b));
+            return Some(if diagonal {
+                format!(
+                    "no body has it: {} ({}) is more than {} + {} ({})",
+                    names[k],
+                    crate::compact(moments[k]),
+                    names[a],
+                    names[b],
+                    crate::compact(others)
+                )
+            } else {
+                format!(
+                    "no body has it: its largest principal moment ({}) is more than the sum \
+                     of the other two ({})",
+                    crate::compact(moments[k]),
+                    crate::compact(others)
+                )
+            });
+        }
+    }
+    None
+}
+
+/// `axis` as a unit vector, or `None` when it has no direction (zero, or not finite).
+/// Scaled before it is measured, so that a long axis (`[1e308, 1e308, 0]`) is a
+/// direction, not an overflow.
+pub fn unit_axis(axis: &Vector3<f64>) -> Option<Vector3<f64>> {
+    let scale = axis.amax();
+    if !(scale.is_finite() && scale > 0.0) {
+        return None;
+    }
+    let scaled = axis / scale;
+    Some(scaled / scaled.norm())
+}
+
 /// One contact body of a link.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Shape {
@@ -260,12 +361,13 @@ impl Robot {
             if !link.com.iter().all(|x| x.is_finite()) {
                 return Err(format!("link `{name}`: the centre of mass must be finite"));
             }
-            let i = &link.inertia;
-            let symmetric = (i - i.transpose()).amax() <= 1e-9 * i.amax().max(1e-300);
-            if !i.iter().all(|x| x.is_finite()) || !symmetric || i.cholesky().is_none() {
+            if link.mass > MAX_MASS_OR_INERTIA {
                 return Err(format!(
-                    "link `{name}`: the inertia must be symmetric and positive definite"
+                    "link `{name}`: the mass must be at most {MAX_MASS_OR_INERTIA:e} kg"
                 ));
+            }
+            if let Some(why) = inertia_problem(&link.inertia) {
+                return Err(format!("link `{name}`: the inertia is impossible: {why}"));
             }
             if k > 0 && self.joints[k - 1].parent >= k {
                 return Err(format!(

@@ -21,7 +21,10 @@ use super::world::{Ground, Trampoline, World};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
     /// The state became non-finite or absurd; `quantity` is a state name such as `L0.vz`.
-    #[error("simulation diverged in the step to {time:.3} s: `{quantity}` became {value}")]
+    #[error(
+        "simulation diverged in the step to {time:.3} s: `{quantity}` became {}",
+        crate::compact(*value)
+    )]
     Diverged {
         time: f64,
         quantity: String,

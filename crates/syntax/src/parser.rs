@@ -284,9 +284,10 @@ fn parse_block(
     extent: &scan::Extent,
     comments: &[super::ast::Comment],
 ) -> Option<Block> {
-    if broken_limit(extent).is_some() {
-        return None;
-    }
+    // The limits hold for each entry, which pest parses and every later pass walks on its
+    // own (below), not for the block: a robot of 500 links is a long block of short
+    // entries, not one long statement.
+    //
     // pest sees the statement only, as the recovery scan found it: a `;` outside
     // brackets ends every statement, and an error is then found in time linear in
     // the statement, not in the rest of the file.
@@ -339,6 +340,11 @@ fn parse_block(
         }
         let entry = scan::entry_extent(source, pos);
         let statement = Span::new(pos, trim_end(source, pos, entry.end, comments));
+        if let Some(limit) = broken_limit(&entry) {
+            errors.push(too_deep(limit, pos, statement));
+            pos = advance(source, pos, entry.end);
+            continue;
+        }
         let rule = kind.entry();
         let parsed = EventGraphParser::parse(rule, &source[pos..entry.end])
             .ok()

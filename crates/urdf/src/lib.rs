@@ -104,6 +104,13 @@ impl UrdfDiagnostic {
     }
 }
 
+/// Whether a file's diagnostics may show its text: it is meant as a URDF file, its first
+/// element being `<robot>`. A file that is not, whatever it holds, is named in a
+/// diagnostic and never quoted.
+pub fn declares_robot(text: &str) -> bool {
+    xml::declares_robot(text)
+}
+
 /// Reads a URDF robot. Errors come all together where they can (every bad name, every
 /// bad number); the warnings of a file that has errors are dropped with it.
 pub fn read(text: &str, defaults: &Defaults) -> Result<Imported, Vec<UrdfDiagnostic>> {

@@ -91,7 +91,7 @@ fn a_lone_link_is_a_floating_robot_with_its_mass_com_and_inertia() {
     let text = r#"<robot name="bot"><link name="body"><inertial>
         <origin xyz="0.1 -0.2 0.3"/>
         <mass value="2.5"/>
-        <inertia ixx="1" ixy="0.1" ixz="-0.2" iyy="2" iyz="0.3" izz="3"/>
+        <inertia ixx="2" ixy="0.1" ixz="-0.2" iyy="2.5" iyz="0.3" izz="3"/>
     </inertial></link></robot>"#;
     let imported = ok(text);
     let robot = &imported.robot;
@@ -104,7 +104,7 @@ fn a_lone_link_is_a_floating_robot_with_its_mass_com_and_inertia() {
     assert_eq!(body.name, "body");
     assert_eq!(body.mass, 2.5);
     assert_eq!(body.com, Vector3::new(0.1, -0.2, 0.3));
-    let expected = Matrix3::new(1.0, 0.1, -0.2, 0.1, 2.0, 0.3, -0.2, 0.3, 3.0);
+    let expected = Matrix3::new(2.0, 0.1, -0.2, 0.1, 2.5, 0.3, -0.2, 0.3, 3.0);
     assert_eq!(body.inertia, expected);
     assert!(body.shapes.is_empty());
 }
@@ -831,7 +831,11 @@ fn a_mass_that_is_not_positive_and_an_inertia_that_is_not_definite_are_errors() 
         found,
         [
             ("link `a`: the mass must be > 0", "0"),
-            ("link `a`: the inertia is not positive definite", "inertia"),
+            (
+                "link `a`: the inertia is impossible: it is not positive definite: its \
+                 principal moments are -1, 1 and 3",
+                "inertia"
+            ),
         ]
     );
 }
@@ -962,4 +966,69 @@ fn urdf_1_2_limits_without_bounds_are_unbounded() {
     );
     let robot = ok(&text).robot;
     assert_eq!(robot.joints[0].range, (f64::NEG_INFINITY, 1.0));
+}
+
+/// A chain of `n` links, each on a continuous joint below the one before.
+fn chain(n: usize) -> String {
+    let mut parts = vec![link("l0", "")];
+    for k in 1..n {
+        parts.push(link(&format!("l{k}"), ""));
+        parts.push(joint(
+            &format!("j{k}"),
+            "continuous",
+            &format!("l{}", k - 1),
+            &format!("l{k}"),
+            r#"<origin xyz="0 0 -0.1"/>"#,
+        ));
+    }
+    robot(&parts)
+}
+
+/// The least time, over three reads, that reading `text` takes.
+fn read_time(text: &str) -> std::time::Duration {
+    (0..3)
+        .map(|_| {
+            let t0 = std::time::Instant::now();
+            let imported = ok(text);
+            let t = t0.elapsed();
+            assert!(imported.robot.links.len() > 1);
+            t
+        })
+        .min()
+        .unwrap()
+}
+
+#[test]
+fn reading_is_linear_in_the_robots_size() {
+    // Eight times the links take some nine times as long (a search of the joints for
+    // each joint made it twenty). The least of three reads, and a wide margin, for a
+    // busy machine.
+    let (small, large) = (chain(4_000), chain(32_000));
+    let ratio = read_time(&large).as_secs_f64() / read_time(&small).as_secs_f64();
+    assert!(ratio < 14.0, "8x the links took {ratio:.1}x as long");
+}
+
+#[test]
+fn a_file_is_shown_only_when_it_declares_a_robot() {
+    for robot in [
+        "<robot name=\"r\">",
+        "\u{feff}<?xml version=\"1.0\"?>\n<!-- a robot -->\n<robot>",
+        "<!DOCTYPE robot [<!ENTITY a \"<b>\">]>\n<robot name=\"r\"",
+        "<urdf:robot xmlns:urdf=\"u\">",
+        "<robot/>",
+    ] {
+        assert!(super::declares_robot(robot), "{robot:?}");
+    }
+    for other in [
+        "root:x:0:0:root:/root:/bin/bash",
+        "<config password=\"p\"/>",
+        "<robots>",
+        "<!-- <robot> -->",
+        "<?xml version=\"1.0\"?>",
+        "",
+        "<robot",
+        "<!-- unclosed <robot>",
+    ] {
+        assert!(!super::declares_robot(other), "{other:?}");
+    }
 }

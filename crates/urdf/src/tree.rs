@@ -8,7 +8,10 @@ use roxmltree::Node;
 
 use super::xml::{File, attr_span, element, tag_span};
 use super::{Defaults, UrdfDiagnostic, names};
-use egc_sim::robot::{Base, Geometry, Joint, JointKind, Link, Pose, Robot, Shape};
+use egc_sim::robot::{
+    Base, Geometry, INERTIA_HELP, Joint, JointKind, Link, MAX_MASS_OR_INERTIA, Pose, Robot, Shape,
+    inertia_problem, unit_axis,
+};
 
 /// The link that makes a robot fixed-base, by the convention of ROS and Gazebo.
 const WORLD: &str = "world";
@@ -205,7 +208,7 @@ impl Tree {
                 return Err(vec![UrdfDiagnostic::new(
                     format!(
                         "no root link: the joints form a cycle through {}",
-                        link_names(&cycle(&joint_to, model, 0))
+                        link_names(&cycle(&joint_to, model, &index, 0))
                     ),
                     tag_span(file.robot),
                     "in this robot",
@@ -237,7 +240,7 @@ impl Tree {
             return Err(vec![UrdfDiagnostic::new(
                 format!(
                     "the joints form a cycle through {}, apart from the root `{}`",
-                    link_names(&cycle(&joint_to, model, lost)),
+                    link_names(&cycle(&joint_to, model, &index, lost)),
                     model.links[root].name
                 ),
                 attr_span(file.links[lost], "name"),
@@ -263,14 +266,14 @@ impl Tree {
 }
 
 /// The links on the cycle that following parents up from link `from` runs into.
-fn cycle(joint_to: &[Option<usize>], model: &urdf_rs::Robot, from: usize) -> Vec<usize> {
+fn cycle(
+    joint_to: &[Option<usize>],
+    model: &urdf_rs::Robot,
+    index: &HashMap<&str, usize>,
+    from: usize,
+) -> Vec<usize> {
     let parent = |k: usize| {
-        joint_to[k].and_then(|j| {
-            model
-                .links
-                .iter()
-                .position(|l| l.name == model.joints[j].parent.link)
-        })
+        joint_to[k].and_then(|j| index.get(model.joints[j].parent.link.as_str()).copied())
     };
     let mut seen = vec![false; joint_to.len()];
     let mut k = from;
@@ -509,6 +512,15 @@ impl Builder<'_, '_, '_, '_> {
                     .with_help("remove the `<inertial>` of a link that only marks a frame: a fixed joint then merges it into its parent"),
             );
             ok = false;
+        } else if mass > MAX_MASS_OR_INERTIA {
+            let at =
+                element(node, "mass").map_or_else(|| tag_span(node), |m| attr_span(m, "value"));
+            self.errors.push(UrdfDiagnostic::new(
+                format!("link `{name}`: the mass must be at most {MAX_MASS_OR_INERTIA:e} kg"),
+                at,
+                "too large",
+            ));
+            ok = false;
         }
         let i = &inertial.inertia;
         let about_com = Matrix3::new(
@@ -520,15 +532,17 @@ impl Builder<'_, '_, '_, '_> {
         // link's axes it is R I Rᵀ.
         let frame = pose(&inertial.origin);
         let inertia = frame.rotation * about_com * frame.rotation.transpose();
-        if about_com.cholesky().is_none() {
+        // The tensor as written, then as turned: a turn of a large one can overflow.
+        let problem = inertia_problem(&about_com).or_else(|| inertia_problem(&inertia));
+        if let Some(why) = problem {
             let at = element(node, "inertia").map_or_else(|| tag_span(node), tag_span);
             self.errors.push(
                 UrdfDiagnostic::new(
-                    format!("link `{name}`: the inertia is not positive definite"),
+                    format!("link `{name}`: the inertia is impossible: {why}"),
                     at,
-                    "not positive definite",
+                    "not a body's inertia",
                 )
-                .with_help("ixx, iyy and izz must be > 0, and the products small enough that every rotation has a positive moment"),
+                .with_help(INERTIA_HELP),
             );
             ok = false;
         }
@@ -578,9 +592,9 @@ impl Builder<'_, '_, '_, '_> {
             | urdf_rs::JointType::Spherical => return None,
         };
         let mut ok = true;
-        let axis = Vector3::from(joint.axis.xyz.0);
-        let axis = if axis.norm() > 1e-12 {
-            axis.normalize()
+        let axis = unit_axis(&Vector3::from(joint.axis.xyz.0));
+        let axis = if let Some(axis) = axis {
+            axis
         } else if kind == JointKind::Fixed {
             Vector3::x()
         } else {
@@ -697,8 +711,13 @@ fn names_are_names(
     for (link, &k) in links.iter().zip(origin_of) {
         check("link", &link.name, file.links[k]);
     }
+    // By name, in a map: a search of the file's joints for each would be quadratic.
+    let mut of_file: HashMap<&str, usize> = HashMap::with_capacity(model.joints.len());
+    for (j, m) in model.joints.iter().enumerate() {
+        of_file.entry(m.name.as_str()).or_insert(j);
+    }
     for joint in joints {
-        if let Some(j) = model.joints.iter().position(|m| m.name == joint.name) {
+        if let Some(&j) = of_file.get(joint.name.as_str()) {
             check("joint", &joint.name, file.joints[j]);
         }
     }

@@ -23,6 +23,49 @@ pub(super) fn parse(text: &str) -> Result<Document<'_>, UrdfDiagnostic> {
     })
 }
 
+/// Whether `text` is meant as a URDF file: its first element, after the XML declaration,
+/// comments, processing instructions and a document type, is a `<robot>` (with or without
+/// a namespace prefix), whatever follows it. Only such a file's text is shown in a
+/// diagnostic: one that is not (a key, a password file) is named, never quoted.
+pub(super) fn declares_robot(text: &str) -> bool {
+    fn skip_past<'t>(from: &'t str, end: &str) -> Option<&'t str> {
+        from.find(end).map(|i| &from[i + end.len()..])
+    }
+    let mut rest = text.strip_prefix('\u{feff}').unwrap_or(text);
+    loop {
+        rest = rest.trim_start();
+        let next = if rest.starts_with("<?") {
+            skip_past(rest, "?>")
+        } else if rest.starts_with("<!--") {
+            skip_past(rest, "-->")
+        } else if rest.starts_with("<!DOCTYPE") {
+            // An internal subset `[...]` may hold `>`: past its `]` first.
+            let close = rest.find('>');
+            match rest.find('[') {
+                Some(open) if close.is_none_or(|c| open < c) => {
+                    skip_past(rest, "]").and_then(|r| skip_past(r, ">"))
+                }
+                _ => skip_past(rest, ">"),
+            }
+        } else {
+            break;
+        };
+        match next {
+            Some(r) => rest = r,
+            None => return false,
+        }
+    }
+    let Some(tag) = rest.strip_prefix('<') else {
+        return false;
+    };
+    let end = tag
+        .find(|c: char| c.is_whitespace() || c == '>' || c == '/')
+        .unwrap_or(tag.len());
+    let name = &tag[..end];
+    let local = name.rsplit_once(':').map_or(name, |(_, local)| local);
+    local == "robot" && end < tag.len()
+}
+
 /// How deep elements may nest. A URDF file needs about six levels; the bound keeps
 /// `urdf-rs`, which walks the tree recursively, within its stack on any input.
 const MAX_DEPTH: usize = 64;
