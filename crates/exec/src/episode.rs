@@ -1,12 +1,13 @@
-//! One execution of a compiled graph in the built-in world (thesis Algorithm 1's loop):
-//! observe, advance the dispatcher, apply the port torques held over the step, integrate.
+//! One execution of a compiled graph in its world (thesis Algorithm 1's loop): observe,
+//! advance the dispatcher, apply the port torques held over the step, integrate. The
+//! loop drives any [`Engine`]; [`run_episode_with`] picks the world's.
 
 use std::f64::consts::FRAC_PI_2;
 
 use crate::{Dispatcher, RuntimeDiagnostic};
 use egc_diag::codes;
 use egc_graph::{EventGraph, EventId, PointId, Program};
-use egc_sim::{Observation, SimError, Simulator, World};
+use egc_sim::{Engine, Observation, SimError, Simulator, World};
 
 /// What to keep of a run.
 #[derive(Clone, Copy, Debug, Default)]
@@ -94,9 +95,21 @@ pub fn run_episode_with(
     options: EpisodeOptions,
     each: &mut dyn FnMut(&Observation, &[f64]),
 ) -> Result<Episode, SimError> {
+    let sim = Simulator::new(&program.world)?;
+    run_episode_on(sim, program, params, options, each)
+}
+
+/// [`run_episode_with`] on a given engine, built for `program`'s world: generic, so that
+/// each engine's step loop is compiled for it.
+pub fn run_episode_on<E: Engine>(
+    mut sim: E,
+    program: &Program,
+    params: &[f64],
+    options: EpisodeOptions,
+    each: &mut dyn FnMut(&Observation, &[f64]),
+) -> Result<Episode, SimError> {
     let graph = &program.graph;
     let world = &program.world;
-    let mut sim = Simulator::new(world)?;
     let mut dispatcher = Dispatcher::new(graph, params, sim.observation());
     let steps = egc_sim::steps(world)?;
     let objective = graph.objective.as_ref();

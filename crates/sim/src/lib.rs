@@ -3,7 +3,8 @@
 //!
 //! Knows nothing of EventGraphs: it takes joint torques and gives observations.
 //!
-//! [`Simulator`] is the entry point: `new(&world)`, then `step(&torques)` (one per
+//! [`Engine`] is the seam a run drives (observe, step under torques); [`Simulator`],
+//! the built-in engine, is the entry point: `new(&world)`, then `step(&torques)` (one per
 //! moving joint) and read `observation()`. Below it: `robot` (a robot as data), `world`
 //! (the robot, its ground and the task settings; the hopper's parameters), `model` (a
 //! robot's numbers as the dynamics read them), `spatial` (6-D vector algebra), `aba`
@@ -16,6 +17,7 @@
 
 mod aba;
 pub mod dynamics;
+pub mod engine;
 pub(crate) mod floor;
 pub(crate) mod kinematics;
 pub mod model;
@@ -30,6 +32,7 @@ mod state;
 pub mod trampoline;
 pub mod world;
 
+pub use engine::Engine;
 pub use kinematics::initial_observation;
 pub use observe::{BodyQuantity, JointQuantity, LinkQuantity, Observation, Signal};
 pub use simulator::{MAX_STEPS, SimError, Simulator, WorldState, limit_torque, steps, steps_of};
