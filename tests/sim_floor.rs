@@ -53,6 +53,7 @@ fn world(links: Vec<Link>, joints: Vec<Joint>, base_z: f64, duration: f64) -> Wo
         base_position: [0.0, 0.0, base_z],
         dt: 0.001,
         duration,
+        mujoco: None,
     }
 }
 

@@ -190,6 +190,7 @@ fn free_world(robot: Robot) -> World {
         base_position: [0.1, -0.2, 1.0],
         dt: 1e-3,
         duration: 2.0,
+        mujoco: None,
     }
 }
 

@@ -1,4 +1,5 @@
-//! `egc simulate`: one execution of a checked file in the built-in world.
+//! `egc simulate`: one execution of a checked file in its world (the built-in one, or
+//! MuJoCo's).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -35,6 +36,9 @@ pub struct SimulateArgs {
     /// Override the world's time limit [s].
     #[arg(long, value_name = "SECONDS")]
     pub duration: Option<f64>,
+    /// The seed of a MuJoCo world's reset noise (overrides its `seed` setting).
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -81,6 +85,15 @@ pub fn run(args: &SimulateArgs) -> ExitCode {
             return ExitCode::from(2);
         }
         program.world.duration = d;
+    }
+    if let Some(seed) = args.seed {
+        let Some(mj) = &mut program.world.mujoco else {
+            eprintln!(
+                "error: `--seed` draws a MuJoCo world's reset noise, and this world is not one"
+            );
+            return ExitCode::from(2);
+        };
+        std::sync::Arc::make_mut(mj).seed = seed;
     }
     let params = match &args.params {
         None => program.graph.initial_params(),

@@ -626,13 +626,19 @@ impl<'a> Printer<'a> {
         self.token(w.span.start, "world");
         self.space();
         self.ident(&w.name);
-        self.block(
-            w.span,
-            w.name.span.end,
-            &w.entries,
-            |e| e.span,
-            Self::world_entry,
-        );
+        let mut head_end = w.name.span.end;
+        if let Some(path) = &w.model {
+            self.space();
+            self.sym(w.name.span.end, path.span.start, "from");
+            self.label(path);
+            head_end = path.span.end;
+            // `world NAME from "PATH";`: no block to lay out.
+            if self.src[..w.span.end].trim_end().ends_with(';') {
+                self.semi();
+                return;
+            }
+        }
+        self.block(w.span, head_end, &w.entries, |e| e.span, Self::world_entry);
     }
 
     fn world_entry(&mut self, e: &WorldEntry) {

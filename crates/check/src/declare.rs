@@ -47,6 +47,9 @@ impl Checker {
                             )),
                         );
                     }
+                    if let Some(j) = joint {
+                        self.check_actuated(p, j);
+                    }
                     self.port_names
                         .insert(p.name.name.clone(), self.ports.len());
                     self.ports.push(PortInfo {

@@ -25,6 +25,7 @@ pub(crate) mod interval;
 mod learn;
 mod lower;
 mod metric_sign;
+mod mujoco;
 mod order;
 mod reach;
 mod resolve;
@@ -388,7 +389,14 @@ impl Checker {
                 _ => {}
             }
         }
-        (self.world, self.names) = world::lower_world(&worlds, &self.robots, &mut self.diagnostics);
+        (self.world, self.names) = match worlds.first().and_then(|w| Some((*w, w.model.as_ref()?)))
+        {
+            Some((block, path)) => {
+                world::duplicate_worlds(&worlds, &mut self.diagnostics);
+                self.mujoco_world(block, path)
+            }
+            None => world::lower_world(&worlds, &self.robots, &mut self.diagnostics),
+        };
         self.declare(file);
         self.lower_items(file);
         self.excuse_broken_edges(file);

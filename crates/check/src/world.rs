@@ -127,18 +127,7 @@ pub fn lower_world(
     let Some(block) = blocks.first() else {
         return (World::default(), Names::hopper().clone());
     };
-    for extra in &blocks[1..] {
-        diagnostics.push(
-            Diagnostic::error(
-                codes::DUPLICATE_WORLD,
-                "more than one `world` block",
-                extra.name.span,
-                "second world",
-            )
-            .with_secondary(block.name.span, "first world")
-            .with_help("a file runs in one world; merge the settings into the first block"),
-        );
-    }
+    duplicate_worlds(blocks, diagnostics);
     let name = block.name.name.as_str();
     let mut subject = match robots.iter().find(|r| r.name.name == name) {
         // A robot with errors: nothing of the world can be checked against it, and
@@ -530,6 +519,7 @@ impl Settings {
             base_position,
             dt: self.dt,
             duration: self.duration,
+            mujoco: None,
         }
     }
 }
@@ -724,4 +714,154 @@ fn unknown_key(
             Otherwise::Say("see the world's settings in the language reference".to_string()),
         ),
     )
+}
+
+/// The settings of a world that MuJoCo runs (`world NAME from "model.xml" { ... }`):
+/// Gymnasium's conventions where the file asks for them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MujocoSettings {
+    /// MuJoCo steps per control step, ctrl held over them (Gymnasium's frame_skip).
+    pub frame_skip: u32,
+    /// Half-width of the uniform reset noise on qpos and qvel.
+    pub reset_noise: f64,
+    /// The seed the reset noise is drawn from (`egc simulate --seed` overrides it).
+    pub seed: u64,
+    /// Time limit of one run [s]; `None`: as many control steps as `steps` says, or
+    /// Gymnasium's 1,000.
+    pub duration: Option<f64>,
+    /// Time limit as a number of control steps.
+    pub steps: Option<u64>,
+}
+
+/// The keys of a MuJoCo world.
+pub const MUJOCO_KEYS: &[&str] = &["frame_skip", "reset_noise", "seed", "duration", "steps"];
+
+/// A whole number in [lo, hi], written as a number.
+fn whole(value: &Value, lw: &mut Lowerer, lo: f64, hi: f64) -> Option<f64> {
+    let x = value.number(lw, Need::Finite)?;
+    if x.fract() == 0.0 && (lo..=hi).contains(&x) {
+        Some(x)
+    } else {
+        let span = value.entry.span;
+        value.bad(
+            lw,
+            span,
+            format!(
+                "`{}` must be a whole number in [{lo}, {hi}], not {x}",
+                value.key
+            ),
+            "write a whole number",
+        );
+        None
+    }
+}
+
+/// Lower a MuJoCo world's block: its keys are [`MUJOCO_KEYS`], each at most once.
+pub fn lower_mujoco_settings(
+    block: &ast::WorldBlock,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> MujocoSettings {
+    let mut s = MujocoSettings {
+        frame_skip: 1,
+        reset_noise: 0.0,
+        seed: 0,
+        duration: None,
+        steps: None,
+    };
+    let names = Names::unknown(&block.name.name);
+    let mut params = Vec::new();
+    let mut lw = Lowerer::new(
+        diagnostics,
+        &mut params,
+        HopperWorld::default().gravity,
+        &names,
+    );
+    let mut seen: HashMap<String, Span> = HashMap::new();
+    for entry in &block.entries {
+        let key = entry.key_text();
+        let key_span = entry.key_span();
+        if let Some(first) = seen.get(&key) {
+            lw.diagnostics.push(
+                Diagnostic::error(
+                    codes::DUPLICATE_KEY,
+                    format!("`{key}` is set twice"),
+                    key_span,
+                    "set again here",
+                )
+                .with_secondary(*first, "first set here")
+                .with_help("remove one of them"),
+            );
+            continue;
+        }
+        seen.insert(key.clone(), key_span);
+        let value = Value { entry, key: &key };
+        match key.as_str() {
+            "frame_skip" => {
+                if let Some(x) = whole(&value, &mut lw, 1.0, 1e6) {
+                    s.frame_skip = x as u32;
+                }
+            }
+            "reset_noise" => {
+                if let Some(x) = value.number(&mut lw, Need::NonNegative) {
+                    s.reset_noise = x;
+                }
+            }
+            "seed" => {
+                if let Some(x) = whole(&value, &mut lw, 0.0, 2f64.powi(53)) {
+                    s.seed = x as u64;
+                }
+            }
+            "duration" => s.duration = value.number(&mut lw, Need::Positive),
+            "steps" => {
+                s.steps = whole(&value, &mut lw, 1.0, sim::MAX_STEPS as f64).map(|x| x as u64)
+            }
+            _ => {
+                let help = suggest::help(
+                    &key,
+                    MUJOCO_KEYS.iter().copied(),
+                    Otherwise::List("a MuJoCo world's settings are"),
+                );
+                lw.diagnostics.push(
+                    Diagnostic::error(
+                        codes::UNKNOWN_WORLD_KEY,
+                        format!("unknown setting `{key}` for a MuJoCo world"),
+                        key_span,
+                        "unknown setting",
+                    )
+                    .with_help(help),
+                );
+            }
+        }
+    }
+    if let (Some(_), Some(span)) = (s.duration, seen.get("steps").filter(|_| s.steps.is_some())) {
+        lw.diagnostics.push(
+            Diagnostic::error(
+                codes::BAD_WORLD_VALUE,
+                "`steps` and `duration` both set the time limit",
+                *span,
+                "set again here",
+            )
+            .with_help("keep one of them"),
+        );
+    }
+    s
+}
+
+/// More than one `world` block: the first one counts.
+pub fn duplicate_worlds(blocks: &[&ast::WorldBlock], diagnostics: &mut Vec<Diagnostic>) {
+    let Some(block) = blocks.first() else {
+        return;
+    };
+    for extra in &blocks[1..] {
+        diagnostics.push(
+            Diagnostic::error(
+                codes::DUPLICATE_WORLD,
+                "more than one `world` block",
+                extra.name.span,
+                "second world",
+            )
+            .with_secondary(block.name.span, "first world")
+            .with_help("a file runs in one world; merge the settings into the first block"),
+        );
+    }
 }

@@ -93,6 +93,8 @@ codes! {
     BAD_HOLD_OFF = "EG154", "an `after` hold-off on an edge that is not an event edge, or one that can be negative";
     BAD_SAMPLE = "EG155", "a sampled value `X@E` or a `count(E)` names no event or no state name";
     DUPLICATE_STOP = "EG156", "more than one `stop` rule";
+    NO_MUJOCO = "EG170", "a world names a MuJoCo model, and this egc is built without MuJoCo";
+    UNACTUATED_JOINT = "EG171", "a port drives a joint that no motor of the MuJoCo model drives";
 
     UNUSED_PORT = "EG200", "a port is not written by any control node";
     NEVER_ACTIVE = "EG201", "a control node cannot become active before the time limit";

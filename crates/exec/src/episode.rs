@@ -95,6 +95,18 @@ pub fn run_episode_with(
     options: EpisodeOptions,
     each: &mut dyn FnMut(&Observation, &[f64]),
 ) -> Result<Episode, SimError> {
+    if program.world.mujoco.is_some() {
+        #[cfg(feature = "mujoco")]
+        {
+            let engine = egc_mujoco::MujocoEngine::new(&program.world)?;
+            return run_episode_on(engine, program, params, options, each);
+        }
+        // The checker refuses such a file in an egc without MuJoCo (EG170).
+        #[cfg(not(feature = "mujoco"))]
+        return Err(SimError::InvalidWorld(
+            "the world is a MuJoCo model, and this egc is built without MuJoCo".into(),
+        ));
+    }
     let sim = Simulator::new(&program.world)?;
     run_episode_on(sim, program, params, options, each)
 }
@@ -239,6 +251,10 @@ struct LimitWatch {
 
 impl LimitWatch {
     fn watch(&mut self, world: &World, obs: &Observation, t: f64) {
+        // MuJoCo holds its joints' ranges with constraints of its own.
+        if world.mujoco.is_some() {
+            return;
+        }
         let moving = world.robot.joints.iter().filter(|j| j.moves());
         self.reported.resize(obs.joints.len(), false);
         for (j, joint) in moving.enumerate() {

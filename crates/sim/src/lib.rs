@@ -37,6 +37,6 @@ pub use kinematics::initial_observation;
 pub use observe::{BodyQuantity, JointQuantity, LinkQuantity, Observation, Signal};
 pub use simulator::{MAX_STEPS, SimError, Simulator, WorldState, limit_torque, steps, steps_of};
 pub use world::{
-    Floor, Ground, Hopper, HopperWorld, JointParams, LinkParams, N_JOINTS, N_LINKS, Trampoline,
-    World,
+    Actuator, Floor, Ground, Hopper, HopperWorld, JointParams, LinkParams, MujocoWorld, N_JOINTS,
+    N_LINKS, Trampoline, World,
 };

@@ -279,6 +279,11 @@ impl Simulator {
     /// state"): at rest, the root's frame at `base_position` with the identity
     /// orientation, joints at their initial positions, the trampoline at z_s = 0.
     pub fn new(world: &World) -> Result<Simulator, SimError> {
+        if world.mujoco.is_some() {
+            return Err(SimError::InvalidWorld(
+                "the world is a MuJoCo model: the built-in simulator does not run it".into(),
+            ));
+        }
         validate(world)?;
         let model = Model::new(&world.robot);
         let moving: Vec<usize> = (0..world.robot.joints.len())

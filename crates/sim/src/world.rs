@@ -104,6 +104,36 @@ pub struct World {
     pub dt: f64,
     /// Time limit of one run [s].
     pub duration: f64,
+    /// Run in MuJoCo on this MJCF model instead of the built-in simulator (`world NAME
+    /// from "model.xml"`); `robot` then only names the model's bodies and joints.
+    pub mujoco: Option<Arc<MujocoWorld>>,
+}
+
+/// A world that MuJoCo simulates: the MJCF model and Gymnasium's conventions as the
+/// file sets them. Plain data: the engine that reads it is the optional `egc-mujoco`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MujocoWorld {
+    /// The model file, as resolved against the `.egraph` file's directory.
+    pub path: std::path::PathBuf,
+    /// MuJoCo steps per control step (Gymnasium's frame_skip): ctrl is held over them,
+    /// and `World::dt` is `frame_skip` times the model's timestep.
+    pub frame_skip: u32,
+    /// Half-width of the uniform noise added to every qpos and qvel at reset (0: none).
+    pub reset_noise: f64,
+    /// The seed the reset noise is drawn from.
+    pub seed: u64,
+    /// Per moving joint (in `robot`'s order): the actuator that drives it, if any.
+    pub actuators: Vec<Option<Actuator>>,
+}
+
+/// A MuJoCo motor on one joint: torque = gear × ctrl, ctrl clipped to `ctrl_range`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Actuator {
+    /// Index of the actuator in the model.
+    pub index: usize,
+    pub gear: f64,
+    /// `None` where the model does not limit ctrl.
+    pub ctrl_range: Option<(f64, f64)>,
 }
 
 /// The thesis' world as its parameters: the hopper, the trampoline (`None` = free
@@ -278,6 +308,7 @@ impl HopperWorld {
             base_position: [0.0, 0.0, self.drop_height - half],
             dt: self.dt,
             duration: self.duration,
+            mujoco: None,
         }
     }
 }

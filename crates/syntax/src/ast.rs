@@ -74,6 +74,8 @@ impl Item {
 #[derive(Clone, Debug, PartialEq)]
 pub struct WorldBlock {
     pub name: Ident,
+    /// `from "PATH"`: the MJCF model MuJoCo runs the world on.
+    pub model: Option<StrLit>,
     pub entries: Vec<WorldEntry>,
     pub span: Span,
 }

@@ -100,13 +100,18 @@ pub(super) fn build_item(pair: Pair<'_, Rule>, base: usize) -> Built<Item> {
     let rule = pair.as_rule();
     let mut it = parts(pair).peekable();
     Ok(match rule {
-        Rule::world_block => {
+        Rule::world_block | Rule::world_import => {
             let name = ident(&next(&mut it, span)?, base);
+            let model = it
+                .next_if(|p| p.as_rule() == Rule::world_model)
+                .map(|p| world_model(p, base))
+                .transpose()?;
             let entries = it
                 .map(|e| build_world_entry(e, base))
                 .collect::<Built<Vec<_>>>()?;
             Item::World(WorldBlock {
                 name,
+                model,
                 entries,
                 span,
             })
@@ -407,6 +412,12 @@ pub(super) fn build_point(pair: Pair<'_, Rule>, base: usize) -> PointRef {
     );
     let point = it.next().map(|p| ident(&p, base));
     PointRef { node, point, span }
+}
+
+/// `from "PATH"` after a world's name: the path.
+pub(super) fn world_model(pair: Pair<'_, Rule>, base: usize) -> Built<StrLit> {
+    let span = span_of(&pair, base);
+    Ok(build_label(next(&mut parts(pair), span)?, base))
 }
 
 fn build_label(pair: Pair<'_, Rule>, base: usize) -> StrLit {

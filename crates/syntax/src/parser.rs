@@ -11,7 +11,7 @@ use super::ast::{
 };
 use super::build::{
     build_expr, build_item, build_learn_entry, build_point, build_robot_entry, build_world_entry,
-    ident,
+    ident, world_model,
 };
 use super::{keywords, scan};
 
@@ -307,6 +307,13 @@ fn parse_block(
         .into_inner()
         .find(|p| p.as_rule() == Rule::name)
         .map(|p| ident(&p, start));
+    let model = head
+        .clone()
+        .into_inner()
+        .find(|p| p.as_rule() == Rule::world_model)
+        .map(|p| world_model(p, start))
+        .transpose()
+        .ok()?;
     let mut pos = start + head.as_span().end();
     let mut errors = Vec::new();
     let mut world_entries = Vec::new();
@@ -379,6 +386,7 @@ fn parse_block(
     let item = match (kind, name) {
         (BlockKind::World, Some(name)) => Item::World(WorldBlock {
             name,
+            model,
             entries: world_entries,
             span,
         }),
@@ -561,7 +569,9 @@ fn describe(rule: Rule) -> &'static str {
         | Rule::learn_head_here
         | Rule::robot_head_here
         | Rule::robot_import
+        | Rule::world_import
         | Rule::robot_block => "a statement",
+        Rule::world_model => "`from`",
         Rule::world_entry_here | Rule::learn_entry_here => "a key",
         Rule::robot_entry_here | Rule::robot_entry => "`link`, `joint` or a key",
         Rule::link_entry => "a link",
