@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up MuJoCo for egc's optional `mujoco` feature (README, "MuJoCo"):
 #   - a Python virtual environment with the PyPI `mujoco` wheel of the version the
-#     `mujoco-rs` crate binds (and `gymnasium`, for the replay test against Hopper-v5);
+#     `mujoco-rs` crate binds (and `gymnasium` with `imageio` and `packaging`, which its MuJoCo envs
+#     import, for the replay test against Hopper-v5);
 #   - a link directory holding `libmujoco.so`, the wheel's library under the name the
 #     crate's build links against.
 # It prints the environment to build and run with, as shell `export` lines on standard
@@ -29,9 +30,9 @@ if [ ! -x "$venv/bin/python" ]; then
   echo "== making a virtual environment in $venv" >&2
   python3 -m venv "$venv" >&2
 fi
-if ! "$venv/bin/python" -c "import mujoco, gymnasium; assert mujoco.__version__ == '$MUJOCO_VERSION'" 2>/dev/null; then
+if ! "$venv/bin/python" -c "import mujoco, gymnasium, imageio, packaging; assert mujoco.__version__ == '$MUJOCO_VERSION'" 2>/dev/null; then
   echo "== installing mujoco $MUJOCO_VERSION and gymnasium $GYMNASIUM_VERSION" >&2
-  "$venv/bin/pip" install -q "mujoco==$MUJOCO_VERSION" "gymnasium==$GYMNASIUM_VERSION" >&2
+  "$venv/bin/pip" install -q "mujoco==$MUJOCO_VERSION" "gymnasium==$GYMNASIUM_VERSION" imageio packaging >&2
 fi
 wheel="$("$venv/bin/python" -c "import mujoco, os; print(os.path.dirname(mujoco.__file__))")"
 so="$wheel/libmujoco.so.$MUJOCO_VERSION"

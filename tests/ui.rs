@@ -22,6 +22,25 @@ fn ui() {
     insta::glob!("ui/**/*.egraph", |path| {
         let source = std::fs::read_to_string(path).expect("fixture is readable");
         let name = fixture_name(path);
+        // A MuJoCo world is checked against its model in an egc built with MuJoCo
+        // (EG171's fixtures), and refused as a whole in one without (EG170's): each
+        // build checks the fixtures of its own kind.
+        let skip = if cfg!(feature = "mujoco") {
+            "EG170/"
+        } else {
+            "EG171/"
+        };
+        if name.starts_with(skip) {
+            eprintln!(
+                "skipped: {name} is for an egc built {} the `mujoco` feature",
+                if cfg!(feature = "mujoco") {
+                    "without"
+                } else {
+                    "with"
+                }
+            );
+            return;
+        }
         let checked = check_source_at(&source, Some(path));
         // Imported files (a robot's URDF) are named as the fixture is, from `tests/ui/`.
         let root = path

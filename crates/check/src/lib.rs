@@ -138,7 +138,7 @@ pub fn check_source_at(source: &str, path: Option<&Path>) -> Checked {
 }
 
 /// `source`, a file in `from`, as a file in `to` says it: every `robot NAME from "PATH";`
-/// rewritten to name the same file from `to` (so that a copy of the file in an
+/// and `world NAME from "PATH"` rewritten to name the same file from `to` (so that a copy of the file in an
 /// experiment's directory still finds its robots).
 pub fn rebase_imports(source: &str, from: &Path, to: &Path) -> String {
     let file = syntax::parse(source);
@@ -150,6 +150,10 @@ pub fn rebase_imports(source: &str, from: &Path, to: &Path) -> String {
             Item::Robot(ast::RobotDecl {
                 body: ast::RobotBody::Import(path),
                 ..
+            }) => Some(path),
+            // A MuJoCo world's model, as a robot's URDF file.
+            Item::World(ast::WorldBlock {
+                model: Some(path), ..
             }) => Some(path),
             _ => None,
         })

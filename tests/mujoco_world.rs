@@ -1,0 +1,140 @@
+//! A world that names an MJCF model (`world NAME from "model.xml"`), in both builds: in
+//! one without the `mujoco` feature the file is refused with EG170 alone and nothing
+//! runs; in one with it, the model's names check, the reset noise is drawn from the
+//! seed, and the run ends at the stop rule.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+const HOPPER: &str = "examples/mujoco/hopper-v5.egraph";
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn egc(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_egc"))
+        .current_dir(root())
+        .args(args)
+        .output()
+        .expect("egc runs")
+}
+
+#[test]
+fn without_mujoco_the_file_gets_one_error_that_says_how_to_enable_it() {
+    if cfg!(feature = "mujoco") {
+        eprintln!("skipped: this egc is built with the `mujoco` feature");
+        return;
+    }
+    let out = egc(&["check", HOPPER]);
+    assert_eq!(out.status.code(), Some(1));
+    let text =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    let found: Vec<&str> = text
+        .lines()
+        .filter(|l| l.contains("error[") || l.contains("warning["))
+        .collect();
+    assert_eq!(found.len(), 1, "{text}");
+    assert!(found[0].contains("error[EG170]"), "{text}");
+    assert!(
+        text.contains("scripts/mujoco-setup.sh") && text.contains("--features mujoco"),
+        "{text}"
+    );
+    // Nothing runs: `simulate` stops at the same error.
+    let out = egc(&["simulate", HOPPER]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn seed_is_refused_where_the_world_has_no_reset_noise() {
+    let out = egc(&["simulate", "examples/hop.learned.egraph", "--seed", "3"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("`--seed`"));
+}
+
+/// The first row of a run's trajectory: each joint's `q` and `dq`, by name.
+#[cfg(feature = "mujoco")]
+fn initial_state(seed: &str) -> (Vec<String>, Vec<f64>, Vec<String>) {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let csv = dir.path().join("run.csv");
+    let out = egc(&[
+        "simulate",
+        HOPPER,
+        "--seed",
+        seed,
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).expect("the trajectory");
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let first: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let last: Vec<String> = lines
+        .last()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    (header, first, last)
+}
+
+#[cfg(feature = "mujoco")]
+#[test]
+fn the_reset_noise_is_uniform_within_its_width_and_drawn_from_the_seed() {
+    let (header, a, _) = initial_state("0");
+    let (_, b, _) = initial_state("0");
+    let (_, c, _) = initial_state("1");
+    assert_eq!(a, b, "the same seed draws the same state");
+    // hopper.xml's qpos0 (rootz's `ref` is 1.25) and zero velocities.
+    let qpos0 = [
+        ("rootx", 0.0),
+        ("rootz", 1.25),
+        ("rooty", 0.0),
+        ("thigh_joint", 0.0),
+        ("leg_joint", 0.0),
+        ("foot_joint", 0.0),
+    ];
+    let col = |name: &str| header.iter().position(|h| h == name).expect(name);
+    let mut differs = false;
+    for (joint, q0) in qpos0 {
+        for (name, at) in [(format!("{joint}.q"), q0), (format!("{joint}.dq"), 0.0)] {
+            let i = col(&name);
+            let noise = a[i] - at;
+            assert!(noise.abs() <= 5e-3 + 1e-12, "{name}: {noise}");
+            assert!(noise != 0.0, "{name} has no noise");
+            differs |= a[i] != c[i];
+        }
+    }
+    assert!(differs, "another seed draws another state");
+}
+
+#[cfg(feature = "mujoco")]
+#[test]
+fn the_run_stops_once_unhealthy() {
+    let (header, _, last) = initial_state("2");
+    let col = |name: &str| header.iter().position(|h| h == name).expect(name);
+    let z: f64 = last[col("rootz.q")].parse().unwrap();
+    let angle: f64 = last[col("rooty.q")].parse().unwrap();
+    // The shipped graph at its initial values falls within the time limit.
+    assert!(z <= 0.7 || angle.abs() >= 0.2, "z {z}, angle {angle}");
+}
