@@ -52,8 +52,15 @@ fn deep_nesting_is_one_too_deep_error() {
                 let file = parse(&source);
                 let kinds: Vec<_> = file.errors.iter().map(|e| e.kind).collect();
                 assert_eq!(kinds, [SyntaxErrorKind::TooDeep(limit)], "{n}: {short}");
-                // Only the deep statement is lost.
-                assert_eq!(file.items.len(), 2, "{n}: {short}");
+                // Only the deep statement is lost; in a block, only its deep entry (a
+                // robot of many links is a long block of short entries).
+                let kept = if statement.ends_with('}') { 3 } else { 2 };
+                assert_eq!(
+                    file.items.len(),
+                    kept,
+                    "{n}: {short} in {}",
+                    &statement[..20]
+                );
             }
             let Err(e) = parse_expr(&expr) else {
                 panic!("{n}: {short} parsed");

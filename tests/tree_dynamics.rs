@@ -36,16 +36,23 @@ fn rotation(rng: &mut ChaCha8Rng) -> Matrix3<f64> {
 }
 
 /// A random tree of `n` links: random parents, unit axes, origin poses, offset centres of
-/// mass and SPD inertias; about one joint in six fixed and one in six prismatic; every
+/// mass and physical inertias; about one joint in six fixed and one in six prismatic; every
 /// moving joint unlimited and undamped.
 fn random_robot(rng: &mut ChaCha8Rng, n: usize, base: Base) -> Robot {
     let links = (0..n)
         .map(|k| {
             let r = rotation(rng);
+            // The principal moments of a body: sums of two of three second moments
+            // (Ixx = Syy + Szz, ...), so that each is at most the sum of the other two.
+            let second = Vector3::new(
+                rng.random_range(0.005..0.15),
+                rng.random_range(0.005..0.15),
+                rng.random_range(0.005..0.15),
+            );
             let principal = Vector3::new(
-                rng.random_range(0.01..0.3),
-                rng.random_range(0.01..0.3),
-                rng.random_range(0.01..0.3),
+                second.y + second.z,
+                second.x + second.z,
+                second.x + second.y,
             );
             Link {
                 name: format!("B{k}"),
@@ -190,6 +197,7 @@ fn free_world(robot: Robot) -> World {
         base_position: [0.1, -0.2, 1.0],
         dt: 1e-3,
         duration: 2.0,
+        mujoco: None,
     }
 }
 

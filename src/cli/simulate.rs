@@ -1,4 +1,5 @@
-//! `egc simulate`: one execution of a checked file in the built-in world.
+//! `egc simulate`: one execution of a checked file in its world (the built-in one, or
+//! MuJoCo's).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -40,9 +41,10 @@ pub struct SimulateArgs {
     /// Learning never sees these worlds, whatever its seed.
     #[arg(long, value_name = "M", conflicts_with_all = ["out", "svg", "html"])]
     pub worlds: Option<usize>,
-    /// The seed the held-out worlds are drawn with.
-    #[arg(long, default_value_t = 1, requires = "worlds")]
-    pub seed: u64,
+    /// The seed of the held-out worlds (with `--worlds`, default 1), or of a MuJoCo
+    /// world's reset noise (overriding its `seed` setting).
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
     /// A held-out world succeeds with at least N clean hops in a row, each landed on
     /// the foot alone (as the motion report counts them).
     #[arg(long, value_name = "N", default_value_t = 1, requires = "worlds")]
@@ -96,6 +98,15 @@ pub fn run(args: &SimulateArgs) -> ExitCode {
             return ExitCode::from(2);
         }
         program.world.duration = d;
+    }
+    if let (Some(seed), None) = (args.seed, args.worlds) {
+        let Some(mj) = &mut program.world.mujoco else {
+            eprintln!(
+                "error: `--seed` draws a MuJoCo world's reset noise, or with `--worlds` the held-out worlds, and this is neither"
+            );
+            return ExitCode::from(2);
+        };
+        std::sync::Arc::make_mut(mj).seed = seed;
     }
     let params = match &args.params {
         None => program.graph.initial_params(),
@@ -225,14 +236,15 @@ fn held_out(
             return ExitCode::from(2);
         }
     };
-    let outcomes = worlds::held_out(program, params, args.seed, count, args.hops, &pool);
+    let seed = args.seed.unwrap_or(1);
+    let outcomes = worlds::held_out(program, params, seed, count, args.hops, &pool);
     let succeeded = outcomes.iter().filter(|o| o.succeeded).count();
     let share = succeeded as f64 / count as f64;
     match args.format {
         SimFormat::Json => {
             let json = serde_json::json!({
                 "worlds": count,
-                "seed": args.seed,
+                "seed": seed,
                 "hops": args.hops,
                 "succeeded": succeeded,
                 "share": share,
@@ -248,7 +260,7 @@ fn held_out(
             println!(
                 "{}: {succeeded} of {count} held-out worlds (seed {}) gave at least {} clean {hop_word} in a row ({:.0}%)",
                 shown.display(),
-                args.seed,
+                seed,
                 args.hops,
                 100.0 * share
             );

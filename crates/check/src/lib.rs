@@ -25,6 +25,7 @@ pub(crate) mod interval;
 mod learn;
 mod lower;
 mod metric_sign;
+mod mujoco;
 mod order;
 mod reach;
 mod resolve;
@@ -138,7 +139,7 @@ pub fn check_source_at(source: &str, path: Option<&Path>) -> Checked {
 }
 
 /// `source`, a file in `from`, as a file in `to` says it: every `robot NAME from "PATH";`
-/// rewritten to name the same file from `to` (so that a copy of the file in an
+/// and `world NAME from "PATH"` rewritten to name the same file from `to` (so that a copy of the file in an
 /// experiment's directory still finds its robots).
 pub fn rebase_imports(source: &str, from: &Path, to: &Path) -> String {
     let file = syntax::parse(source);
@@ -150,6 +151,10 @@ pub fn rebase_imports(source: &str, from: &Path, to: &Path) -> String {
             Item::Robot(ast::RobotDecl {
                 body: ast::RobotBody::Import(path),
                 ..
+            }) => Some(path),
+            // A MuJoCo world's model, as a robot's URDF file.
+            Item::World(ast::WorldBlock {
+                model: Some(path), ..
             }) => Some(path),
             _ => None,
         })
@@ -392,7 +397,14 @@ impl Checker {
             }
         }
         (self.world, self.names, self.variation) =
-            world::lower_world(&worlds, &self.robots, &mut self.diagnostics);
+            match worlds.first().and_then(|w| Some((*w, w.model.as_ref()?))) {
+                Some((block, path)) => {
+                    world::duplicate_worlds(&worlds, &mut self.diagnostics);
+                    let (world, names) = self.mujoco_world(block, path);
+                    (world, names, egc_sim::Variation::default())
+                }
+                None => world::lower_world(&worlds, &self.robots, &mut self.diagnostics),
+            };
         self.declare(file);
         self.lower_items(file);
         self.excuse_broken_edges(file);

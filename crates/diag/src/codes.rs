@@ -94,6 +94,8 @@ codes! {
     BAD_SAMPLE = "EG155", "a sampled value `X@E` or a `count(E)` names no event or no state name";
     DUPLICATE_STOP = "EG156", "more than one `stop` rule";
     BAD_SPREAD = "EG157", "a world setting cannot vary, or its spread is bad";
+    NO_MUJOCO = "EG170", "a world names a MuJoCo model, and this egc is built without MuJoCo";
+    UNACTUATED_JOINT = "EG171", "a port drives a joint that no motor of the MuJoCo model drives";
 
     UNUSED_PORT = "EG200", "a port is not written by any control node";
     NEVER_ACTIVE = "EG201", "a control node cannot become active before the time limit";
