@@ -395,3 +395,33 @@ fn a_servo_drives_its_port_toward_the_target_within_its_limit() {
     });
     assert!(seen > 250, "{seen}");
 }
+
+#[test]
+fn a_pulse_that_ends_as_its_lap_ends_is_not_held_against_the_next_lap() {
+    let dt = 0.001;
+    let mut b = GraphBuilder::new();
+    let u1 = b.port("u1", 1);
+    let (td, _) = lap(&mut b, None, None, None);
+    // From 0.02 s after each touch-down to 0.1995 s after it: its end is due within the
+    // step in which the take-off (0.2 s after the touch-down) begins the next lap.
+    let c = b.bell(
+        "C",
+        u1,
+        Expr::Const(0.03),
+        Expr::Const(0.1495),
+        Expr::Const(1.0),
+    );
+    b.edge(b.ev(td), b.cp(c, 0), 0.02);
+    let ce = b.cp(c, 2);
+    let g = b.build();
+    let mut plant = hopping(4);
+    let mut d = Dispatcher::new(&g, &[], &plant);
+    drive(&mut d, &mut plant, dt, 3.0, |_| {});
+    assert_eq!(times_of(&d, ce).len(), 4);
+    // The end belongs to the lap of its touch-down, whose previous event came before it.
+    assert!(
+        d.diagnostics().iter().all(|x| x.code != "EG007"),
+        "{:?}",
+        d.diagnostics()
+    );
+}

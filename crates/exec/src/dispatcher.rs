@@ -845,6 +845,16 @@ impl<'g> Dispatcher<'g> {
     /// Constraint 7 at run time: a point mapped before the previous event of the event
     /// it hangs from. Reported; the point occurs at once all the same.
     fn check_constraint7(&mut self, p: PointId, scheduled: Option<f64>) {
+        // In a loop, an active node's later points come after its start, which was held
+        // against the previous event of its own lap; by the time they occur, the next lap
+        // may have begun and made that event another lap's.
+        if !self.graph.loops.is_empty()
+            && let PointOwner::Control { node, index } = self.graph.points[p].owner
+            && index > 0
+            && self.active_nodes.contains(node)
+        {
+            return;
+        }
         // In a loop, the previous event is the one that armed the root in this lap.
         let root = self
             .root_event
