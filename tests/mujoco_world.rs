@@ -138,3 +138,91 @@ fn the_run_stops_once_unhealthy() {
     // The shipped graph at its initial values falls within the time limit.
     assert!(z <= 0.7 || angle.abs() >= 0.2, "z {z}, angle {angle}");
 }
+
+/// `simulate --worlds M --seed S` on a MuJoCo world: M held-out reset-noise draws, each
+/// run, and their objectives (Hopper-v5's return) one by one, with their mean.
+#[cfg(feature = "mujoco")]
+fn held_out_returns(seed: &str) -> Vec<f64> {
+    let out = egc(&[
+        "simulate", HOPPER, "--worlds", "4", "--seed", seed, "--format", "json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    json["outcomes"]
+        .as_array()
+        .expect("outcomes")
+        .iter()
+        .map(|o| o["objective"].as_f64().expect("a return"))
+        .collect()
+}
+
+#[cfg(feature = "mujoco")]
+#[test]
+fn held_out_worlds_of_a_mujoco_world_are_reset_noise_draws() {
+    let a = held_out_returns("5");
+    assert_eq!(a.len(), 4);
+    assert_eq!(a, held_out_returns("5"), "the same seed, the same worlds");
+    // Each world has a reset of its own: the returns differ from world to world and
+    // from those of another seed.
+    for i in 0..a.len() {
+        for j in 0..i {
+            assert_ne!(a[i], a[j], "{a:?}");
+        }
+    }
+    let b = held_out_returns("6");
+    assert!(a.iter().all(|x| !b.contains(x)), "{a:?} {b:?}");
+    // The human summary gives each world's return and their mean.
+    let out = egc(&["simulate", HOPPER, "--worlds", "4", "--seed", "5"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mean = a.iter().sum::<f64>() / 4.0;
+    assert!(text.contains(&format!("mean {mean:.1}")), "{text}");
+    assert!(text.contains(&format!("{:.1}", a[3])), "{text}");
+}
+
+#[cfg(feature = "mujoco")]
+#[test]
+fn learning_scores_a_candidate_on_several_reset_seeds() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let learn = |worlds: &str, out: &str| {
+        let out_dir = dir.path().join(out);
+        let run = egc(&[
+            "learn",
+            HOPPER,
+            "--worlds",
+            worlds,
+            "--runs",
+            "1",
+            "--evaluations",
+            "30",
+            "--seed",
+            "4",
+            "--out",
+            out_dir.to_str().unwrap(),
+        ]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let summary: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(out_dir.join("summary.json")).expect("summary.json"),
+        )
+        .expect("JSON");
+        summary
+    };
+    let one = learn("1", "one");
+    let three = learn("3", "three");
+    assert_eq!(three["worlds"].as_u64(), Some(3), "{three}");
+    // Scored on three resets rather than the file's one, the same candidates (same
+    // seed) get other fitnesses.
+    let best = |s: &serde_json::Value| s["best_fitness"].as_f64();
+    assert!(
+        best(&one).is_some() && best(&three).is_some(),
+        "{one}\n{three}"
+    );
+    assert_ne!(best(&one), best(&three), "{one}\n{three}");
+}

@@ -222,9 +222,9 @@ fn held_out(
         eprintln!("error: `--worlds` must be at least 1");
         return ExitCode::from(2);
     }
-    if program.variation.is_empty() {
+    if !worlds::vary(program) {
         eprintln!(
-            "error: `{}` declares no spreads: held-out worlds are drawn from them (write `drop_height = 2.4 +/- 0.3;` and the like in its world block)",
+            "error: `{}` declares no spreads: held-out worlds are drawn from them (write `drop_height = 2.4 +/- 0.3;` and the like in its world block, or `reset_noise` in a MuJoCo world's)",
             shown.display()
         );
         return ExitCode::from(2);
@@ -254,6 +254,10 @@ fn held_out(
                 "{}",
                 serde_json::to_string_pretty(&json).expect("plain data serialises")
             );
+        }
+        SimFormat::Human if program.world.mujoco.is_some() => {
+            // A MuJoCo world's measure is its return: no hops are counted there.
+            println!("{}", objectives(shown, seed, &outcomes));
         }
         SimFormat::Human => {
             let hop_word = if args.hops == 1 { "hop" } else { "hops" };
@@ -286,6 +290,35 @@ fn held_out(
         }
     }
     ExitCode::SUCCESS
+}
+
+/// The objective over held-out worlds: every world's, their mean and spread.
+fn objectives(shown: &Path, seed: u64, outcomes: &[worlds::WorldOutcome]) -> String {
+    let values: Vec<f64> = outcomes.iter().filter_map(|o| o.objective).collect();
+    let each: Vec<String> = outcomes
+        .iter()
+        .map(|o| match o.objective {
+            Some(v) => format!("{v:.1}"),
+            None => "diverged".to_string(),
+        })
+        .collect();
+    let head = format!(
+        "{}: the objective over {} held-out worlds (seed {seed})",
+        shown.display(),
+        outcomes.len()
+    );
+    if values.is_empty() {
+        return format!("{head}: none gave one\n  each: {}", each.join(", "));
+    }
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let sd = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt();
+    let least = values.iter().copied().fold(f64::INFINITY, f64::min);
+    let most = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    format!(
+        "{head}: mean {mean:.1}, standard deviation {sd:.1}, least {least:.1}, most {most:.1}\n  each: {}",
+        each.join(", ")
+    )
 }
 
 fn read_params(path: &Path, program: &Program) -> Result<Vec<f64>, String> {

@@ -76,7 +76,7 @@ pub enum Error {
     #[error("`--worlds` must be at least 1")]
     NoWorlds,
     #[error(
-        "`worlds` = {0}: the worlds are drawn from the world block's spreads (`drop_height = 2.4 +/- 0.3;`), and this file declares none"
+        "`worlds` = {0}: the worlds are drawn from the world block's spreads (`drop_height = 2.4 +/- 0.3;`) or a MuJoCo world's `reset_noise`, and this file declares neither"
     )]
     WorldsWithoutSpreads(usize),
     #[error("`--jobs` must be at least 1")]
@@ -359,7 +359,7 @@ impl Experiment {
         if program.graph.objective.is_none() {
             return Err(Error::NoObjective { file: plan.file });
         }
-        if plan.worlds > 1 && program.variation.is_empty() {
+        if plan.worlds > 1 && !worlds::vary(&program) {
             return Err(Error::WorldsWithoutSpreads(plan.worlds));
         }
         let bounds = bounds_of(&program.graph)?;

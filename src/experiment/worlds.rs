@@ -27,16 +27,32 @@ impl Stream {
     }
 }
 
+/// Whether `program`'s worlds differ from one another: it declares spreads, or it is a
+/// MuJoCo world with reset noise (each world then has a reset seed of its own).
+pub fn vary(program: &Program) -> bool {
+    !program.variation.is_empty()
+        || program
+            .world
+            .mujoco
+            .as_ref()
+            .is_some_and(|mj| mj.reset_noise > 0.0)
+}
+
 /// `count` worlds drawn from `program`'s spreads with `seed`, as programs that differ
-/// only in their world. World `i` depends on the seed, the stream and `i` alone.
+/// only in their world; a MuJoCo world (which has no spreads, EG157) gets a reset seed
+/// drawn for each, so that its worlds are as many reset-noise draws. World `i` depends
+/// on the seed, the stream and `i` alone.
 pub fn draw(program: &Program, seed: u64, stream: Stream, count: usize) -> Vec<Program> {
     (0..count)
         .map(|i| {
             let mut rng = ChaCha8Rng::seed_from_u64(seed ^ stream.id());
             rng.set_stream(i as u64);
-            let world = program
+            let mut world = program
                 .variation
                 .world(&program.world, &mut || rng.random_range(-1.0..=1.0));
+            if let Some(mj) = &mut world.mujoco {
+                std::sync::Arc::make_mut(mj).seed = rng.random();
+            }
             Program {
                 world,
                 ..program.clone()
@@ -66,6 +82,55 @@ mod tests {
         assert_ne!(few[0].world, few[1].world);
         let held = draw(&p, 7, Stream::HeldOut, 3);
         assert!(held.iter().all(|h| few.iter().all(|f| f.world != h.world)));
+    }
+
+    /// The file's program, run as a MuJoCo world with `reset_noise` (its model is never
+    /// loaded here: drawing only sets the worlds' reset seeds).
+    fn mujoco(reset_noise: f64) -> Program {
+        let mut p = crate::check::check_source("start S; end E when t > 0.1; S -> E;")
+            .program
+            .expect("checks");
+        p.world.mujoco = Some(std::sync::Arc::new(egc_sim::MujocoWorld {
+            path: "hopper.xml".into(),
+            frame_skip: 4,
+            reset_noise,
+            seed: 0,
+            actuators: Vec::new(),
+        }));
+        p
+    }
+
+    fn seeds(worlds: &[Program]) -> Vec<u64> {
+        worlds
+            .iter()
+            .map(|w| w.world.mujoco.as_ref().expect("still MuJoCo").seed)
+            .collect()
+    }
+
+    #[test]
+    fn a_mujoco_world_with_reset_noise_varies_by_its_reset_seed() {
+        assert!(vary(&mujoco(5e-3)));
+        assert!(!vary(&mujoco(0.0)), "without noise every world is the same");
+        assert!(vary(&program()));
+        let plain = crate::check::check_source("start S; end E when t > 0.1; S -> E;");
+        assert!(!vary(&plain.program.expect("checks")));
+        let p = mujoco(5e-3);
+        let learning = seeds(&draw(&p, 7, Stream::Learning, 8));
+        assert_eq!(learning[..3], seeds(&draw(&p, 7, Stream::Learning, 3))[..]);
+        let mut distinct = learning.clone();
+        distinct.sort_unstable();
+        distinct.dedup();
+        assert_eq!(distinct.len(), 8, "{learning:?}");
+        // Another experiment seed, or the held-out stream, gives other reset seeds.
+        let other = seeds(&draw(&p, 8, Stream::Learning, 8));
+        let held = seeds(&draw(&p, 7, Stream::HeldOut, 8));
+        for s in other.iter().chain(&held) {
+            assert!(!learning.contains(s), "{s}");
+        }
+        // Nothing but the seed changes.
+        let w = &draw(&p, 7, Stream::HeldOut, 1)[0];
+        assert_eq!(w.world.mujoco.as_ref().unwrap().reset_noise, 5e-3);
+        assert_eq!(w.graph, p.graph);
     }
 
     #[test]
