@@ -231,6 +231,8 @@ fn description(model: &MjModel) -> Description {
 
 /// An MJCF model running under a graph's control.
 pub struct MujocoEngine {
+    /// The model `data` runs on, shared with it (never copied per step).
+    model: Arc<MjModel>,
     data: MjData<Arc<MjModel>>,
     /// Per observed joint: its qpos and qvel addresses.
     joints: Vec<(usize, usize)>,
@@ -300,6 +302,7 @@ impl MujocoEngine {
             mj_forward(m, d);
         }
         let mut engine = MujocoEngine {
+            model,
             data,
             joints,
             actuators: mj.actuators.clone(),
@@ -341,8 +344,7 @@ impl MujocoEngine {
 
     /// Fill the observation from the current (forwarded) state.
     fn observe(&mut self) {
-        let model = self.data.model().clone();
-        let m = model.ffi();
+        let m = self.model.ffi();
         let d = self.data.ffi();
         let a = Arrays { m };
         let nbody = a.nbody();
@@ -437,7 +439,7 @@ impl Engine for MujocoEngine {
     }
 
     fn step(&mut self, torques: &[f64]) -> Result<(), SimError> {
-        let model = self.data.model().clone();
+        let model = Arc::clone(&self.model);
         let nu = model.ffi().nu as usize;
         // SAFETY: ctrl holds nu numbers; the model and data belong together.
         unsafe {
@@ -467,8 +469,10 @@ impl Engine for MujocoEngine {
         self.bad_warnings = warnings;
         let time = self.data.ffi().time;
         self.observe();
-        let (qpos, qvel) = self.state();
-        if let Some(x) = qpos.iter().chain(&qvel).find(|x| !x.is_finite()) {
+        let (m, d) = (model.ffi(), self.data.ffi());
+        // SAFETY: qpos and qvel hold nq and nv numbers.
+        let (qpos, qvel) = unsafe { (slice(d.qpos, m.nq as usize), slice(d.qvel, m.nv as usize)) };
+        if let Some(x) = qpos.iter().chain(qvel).find(|x| !x.is_finite()) {
             return Err(SimError::Diverged {
                 time,
                 quantity: "qpos/qvel".to_string(),
