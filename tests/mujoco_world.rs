@@ -226,3 +226,66 @@ fn learning_scores_a_candidate_on_several_reset_seeds() {
     );
     assert_ne!(best(&one), best(&three), "{one}\n{three}");
 }
+
+#[cfg(feature = "mujoco")]
+#[test]
+fn the_trajectory_has_every_joints_state_and_torque_and_every_ports_torque() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let csv = dir.path().join("run.csv");
+    let out = egc(&[
+        "simulate",
+        HOPPER,
+        "--seed",
+        "1",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).expect("the trajectory");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    for joint in [
+        "rootx",
+        "rootz",
+        "rooty",
+        "thigh_joint",
+        "leg_joint",
+        "foot_joint",
+    ] {
+        for column in ["q", "dq", "u"] {
+            let name = format!("{joint}.{column}");
+            assert!(header.contains(&name.as_str()), "no {name} in {header:?}");
+        }
+    }
+    let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    // One row per control step after the initial state: the times are dt = 0.008 s apart.
+    for (k, row) in rows.iter().enumerate() {
+        assert!((row[col("t")] - 0.008 * k as f64).abs() < 1e-9, "row {k}");
+    }
+    for (port, joint) in [
+        ("u_hip", "thigh_joint"),
+        ("u_knee", "leg_joint"),
+        ("u_ankle", "foot_joint"),
+    ] {
+        let (p, j) = (col(port), col(&format!("{joint}.u")));
+        // A port's torque at a step is what its motor applies over the step after it,
+        // clipped to the ctrl range (gear 200 x ctrl in [-1, 1]).
+        for k in 1..rows.len() {
+            let commanded = rows[k - 1][p];
+            let applied = rows[k][j];
+            assert!(
+                (commanded.clamp(-200.0, 200.0) - applied).abs() < 1e-9,
+                "{port} at row {}: {commanded}, {joint}.u at the next {applied}",
+                k - 1
+            );
+        }
+        assert!(rows.iter().any(|r| r[p].abs() > 1.0), "{port} never pushed");
+    }
+}
