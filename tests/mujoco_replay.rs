@@ -1,7 +1,9 @@
 //! egc on Hopper-v5 against Gymnasium's own `Hopper-v5`: the per-step ctrl of an `egc
-//! simulate` run of `examples/mujoco/hopper-v5.egraph`, replayed in the env from the
-//! same initial state (`set_state`) by tests/mujoco/replay.py, gives the same return to
-//! 1e-6 relative, over the same number of steps.
+//! simulate` run of `examples/mujoco/hopper-v5.egraph` (whose objective is the return
+//! less the healthy reward, the one it learns) and of `hopper-v5.learned.egraph` (the
+//! whole return), replayed in the env from the same initial state (`set_state`) by
+//! tests/mujoco/replay.py, gives the same objective to 1e-6 relative, over the same
+//! number of steps.
 //!
 //! It needs an egc built with the `mujoco` feature and a Python with `gymnasium` and the
 //! `mujoco` wheel that egc links (`scripts/mujoco-setup.sh` makes one and names it in
@@ -38,8 +40,14 @@ fn python() -> Option<String> {
     }
 }
 
-/// One egc run and its replay: egc's return and step count, Gymnasium's.
-fn replay(python: &str, file: &str, extra: &[&str]) -> ((f64, usize), (f64, usize, bool)) {
+/// One egc run and its replay: egc's objective and step count, and Gymnasium's sum of the
+/// same rewards (`key` of replay.py's output), its step count and whether it terminated.
+fn replay(
+    python: &str,
+    file: &str,
+    key: &str,
+    extra: &[&str],
+) -> ((f64, usize), (f64, usize, bool)) {
     let dir = tempfile::tempdir().expect("a temporary directory");
     let csv = dir.path().join("run.csv");
     let out = Command::new(env!("CARGO_BIN_EXE_egc"))
@@ -74,7 +82,7 @@ fn replay(python: &str, file: &str, extra: &[&str]) -> ((f64, usize), (f64, usiz
         String::from_utf8_lossy(&out.stderr)
     );
     let theirs: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
-    let ret: f64 = theirs["return"]
+    let ret: f64 = theirs[key]
         .as_str()
         .and_then(|s| s.parse().ok())
         .expect("a return");
@@ -92,14 +100,14 @@ fn the_return_is_gymnasiums_to_1e_6() {
     let Some(python) = python() else {
         return;
     };
-    let mut files = vec!["examples/mujoco/hopper-v5.egraph"];
-    let learned = "examples/mujoco/hopper-v5.learned.egraph";
-    if root().join(learned).exists() {
-        files.push(learned);
-    }
-    for file in files {
+    let files = [
+        ("examples/mujoco/hopper-v5.egraph", "return_without_healthy"),
+        ("examples/mujoco/hopper-v5.learned.egraph", "return"),
+    ];
+    for (file, key) in files {
         for seed in ["0", "1", "2"] {
-            let ((ours, steps), (theirs, n, terminated)) = replay(&python, file, &["--seed", seed]);
+            let ((ours, steps), (theirs, n, terminated)) =
+                replay(&python, file, key, &["--seed", seed]);
             eprintln!(
                 "{file} seed {seed}: egc {ours} over {steps} steps, Gymnasium {theirs} over {n}"
             );
