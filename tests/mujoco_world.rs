@@ -232,9 +232,10 @@ fn learning_scores_a_candidate_on_several_reset_seeds() {
 fn the_trajectory_has_every_joints_state_and_torque_and_every_ports_torque() {
     let dir = tempfile::tempdir().expect("a temporary directory");
     let csv = dir.path().join("run.csv");
+    // The learned graph: every motor pushes, and past the motors' +-200 Nm at times.
     let out = egc(&[
         "simulate",
-        HOPPER,
+        "examples/mujoco/hopper-v5.learned.egraph",
         "--seed",
         "1",
         "--out",
@@ -288,4 +289,9 @@ fn the_trajectory_has_every_joints_state_and_torque_and_every_ports_torque() {
         }
         assert!(rows.iter().any(|r| r[p].abs() > 1.0), "{port} never pushed");
     }
+    // The clipping was exercised: some port asked for more than its motor gives.
+    let over = ["u_hip", "u_knee", "u_ankle"]
+        .iter()
+        .any(|port| rows.iter().any(|r| r[col(port)].abs() > 200.0));
+    assert!(over, "no port went past +-200 Nm");
 }
