@@ -42,15 +42,19 @@ fn ui() {
             return;
         }
         let checked = check_source_at(&source, Some(path));
-        // Imported files (a robot's URDF) are named as the fixture is, from `tests/ui/`.
+        // Imported files (a robot's URDF) are named as the fixture is, from `tests/ui/`;
+        // one outside it (the examples' MuJoCo model) from the repository's root, so
+        // that no snapshot holds the path of one checkout.
         let root = path
             .parent()
             .and_then(Path::parent)
             .expect("fixtures sit in a directory");
+        let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
         let shown = |file: &str| {
-            Path::new(file)
-                .strip_prefix(root)
-                .map_or(file.to_string(), |p| p.display().to_string())
+            let file = Path::new(file);
+            file.strip_prefix(root)
+                .or_else(|_| file.strip_prefix(repo))
+                .map_or(file.display().to_string(), |p| p.display().to_string())
         };
         let style = HumanStyle {
             color: false,
