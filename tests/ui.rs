@@ -143,14 +143,20 @@ fn examples_are_clean() {
     let mut n = 0;
     let entries = std::fs::read_dir(&root)
         .expect("examples directory")
-        .chain(std::fs::read_dir(root.join("thesis")).expect("examples/thesis directory"));
+        .chain(std::fs::read_dir(root.join("thesis")).expect("examples/thesis directory"))
+        .chain(std::fs::read_dir(root.join("mujoco")).expect("examples/mujoco directory"));
     for entry in entries {
         let path = entry.expect("entry").path();
         if path.extension().is_none_or(|x| x != "egraph") {
             continue;
         }
-        n += 1;
+        // A MuJoCo world checks only in a build with MuJoCo (EG170 elsewhere, which
+        // tests/mujoco_world.rs checks); the built-in version of the hopper always does.
         let source = std::fs::read_to_string(&path).expect("readable");
+        if !cfg!(feature = "mujoco") && source.contains(" from \"hopper.xml\"") {
+            continue;
+        }
+        n += 1;
         let checked = check_source_at(&source, Some(&path));
         let name = path.display().to_string();
         let report = diag::render_short(&checked.diagnostics, &name, &source);
