@@ -76,7 +76,7 @@ pub enum Error {
     #[error("`--worlds` must be at least 1")]
     NoWorlds,
     #[error(
-        "`worlds` = {0}: the worlds are drawn from the world block's spreads (`drop_height = 2.4 +/- 0.3;`) or a MuJoCo world's `reset_noise`, and this file declares neither"
+        "`worlds` = {0}: the worlds are drawn from the world block's spreads (`drop_height = 2.4 +/- 0.3;`) or a MuJoCo world's `reset_noise`, and this file declares none"
     )]
     WorldsWithoutSpreads(usize),
     #[error("`--jobs` must be at least 1")]
