@@ -138,3 +138,160 @@ fn the_run_stops_once_unhealthy() {
     // The shipped graph at its initial values falls within the time limit.
     assert!(z <= 0.7 || angle.abs() >= 0.2, "z {z}, angle {angle}");
 }
+
+/// `simulate --worlds M --seed S` on a MuJoCo world: M held-out reset-noise draws, each
+/// run, and their objectives (Hopper-v5's return) one by one, with their mean.
+#[cfg(feature = "mujoco")]
+fn held_out_returns(seed: &str) -> Vec<f64> {
+    let out = egc(&[
+        "simulate", HOPPER, "--worlds", "4", "--seed", seed, "--format", "json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    json["outcomes"]
+        .as_array()
+        .expect("outcomes")
+        .iter()
+        .map(|o| o["objective"].as_f64().expect("a return"))
+        .collect()
+}
+
+#[cfg(feature = "mujoco")]
+#[test]
+fn held_out_worlds_of_a_mujoco_world_are_reset_noise_draws() {
+    let a = held_out_returns("5");
+    assert_eq!(a.len(), 4);
+    assert_eq!(a, held_out_returns("5"), "the same seed, the same worlds");
+    // Each world has a reset of its own: the returns differ from world to world and
+    // from those of another seed.
+    for i in 0..a.len() {
+        for j in 0..i {
+            assert_ne!(a[i], a[j], "{a:?}");
+        }
+    }
+    let b = held_out_returns("6");
+    assert!(a.iter().all(|x| !b.contains(x)), "{a:?} {b:?}");
+    // The human summary gives each world's return and their mean.
+    let out = egc(&["simulate", HOPPER, "--worlds", "4", "--seed", "5"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mean = a.iter().sum::<f64>() / 4.0;
+    assert!(text.contains(&format!("mean {mean:.1}")), "{text}");
+    assert!(text.contains(&format!("{:.1}", a[3])), "{text}");
+}
+
+#[cfg(feature = "mujoco")]
+#[test]
+fn learning_scores_a_candidate_on_several_reset_seeds() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let learn = |worlds: &str, out: &str| {
+        let out_dir = dir.path().join(out);
+        let run = egc(&[
+            "learn",
+            HOPPER,
+            "--worlds",
+            worlds,
+            "--runs",
+            "1",
+            "--evaluations",
+            "30",
+            "--seed",
+            "4",
+            "--out",
+            out_dir.to_str().unwrap(),
+        ]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let summary: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(out_dir.join("summary.json")).expect("summary.json"),
+        )
+        .expect("JSON");
+        summary
+    };
+    let one = learn("1", "one");
+    let three = learn("3", "three");
+    assert_eq!(three["worlds"].as_u64(), Some(3), "{three}");
+    // Scored on three resets rather than the file's one, the same candidates (same
+    // seed) get other fitnesses.
+    let best = |s: &serde_json::Value| s["best_fitness"].as_f64();
+    assert!(
+        best(&one).is_some() && best(&three).is_some(),
+        "{one}\n{three}"
+    );
+    assert_ne!(best(&one), best(&three), "{one}\n{three}");
+}
+
+#[cfg(feature = "mujoco")]
+#[test]
+fn the_trajectory_has_every_joints_state_and_torque_and_every_ports_torque() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let csv = dir.path().join("run.csv");
+    // The learned graph: every motor pushes, and past the motors' +-200 Nm at times.
+    let out = egc(&[
+        "simulate",
+        "examples/mujoco/hopper-v5.learned.egraph",
+        "--seed",
+        "1",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).expect("the trajectory");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    for joint in [
+        "rootx",
+        "rootz",
+        "rooty",
+        "thigh_joint",
+        "leg_joint",
+        "foot_joint",
+    ] {
+        for column in ["q", "dq", "u"] {
+            let name = format!("{joint}.{column}");
+            assert!(header.contains(&name.as_str()), "no {name} in {header:?}");
+        }
+    }
+    let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    // One row per control step after the initial state: the times are dt = 0.008 s apart.
+    for (k, row) in rows.iter().enumerate() {
+        assert!((row[col("t")] - 0.008 * k as f64).abs() < 1e-9, "row {k}");
+    }
+    for (port, joint) in [
+        ("u_hip", "thigh_joint"),
+        ("u_knee", "leg_joint"),
+        ("u_ankle", "foot_joint"),
+    ] {
+        let (p, j) = (col(port), col(&format!("{joint}.u")));
+        // A port's torque at a step is what its motor applies over the step after it,
+        // clipped to the ctrl range (gear 200 x ctrl in [-1, 1]).
+        for k in 1..rows.len() {
+            let commanded = rows[k - 1][p];
+            let applied = rows[k][j];
+            assert!(
+                (commanded.clamp(-200.0, 200.0) - applied).abs() < 1e-9,
+                "{port} at row {}: {commanded}, {joint}.u at the next {applied}",
+                k - 1
+            );
+        }
+        assert!(rows.iter().any(|r| r[p].abs() > 1.0), "{port} never pushed");
+    }
+    // The clipping was exercised: some port asked for more than its motor gives.
+    let over = ["u_hip", "u_knee", "u_ankle"]
+        .iter()
+        .any(|port| rows.iter().any(|r| r[col(port)].abs() > 200.0));
+    assert!(over, "no port went past +-200 Nm");
+}

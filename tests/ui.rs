@@ -42,15 +42,19 @@ fn ui() {
             return;
         }
         let checked = check_source_at(&source, Some(path));
-        // Imported files (a robot's URDF) are named as the fixture is, from `tests/ui/`.
+        // Imported files (a robot's URDF) are named as the fixture is, from `tests/ui/`;
+        // one outside it (the examples' MuJoCo model) from the repository's root, so
+        // that no snapshot holds the path of one checkout.
         let root = path
             .parent()
             .and_then(Path::parent)
             .expect("fixtures sit in a directory");
+        let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
         let shown = |file: &str| {
-            Path::new(file)
-                .strip_prefix(root)
-                .map_or(file.to_string(), |p| p.display().to_string())
+            let file = Path::new(file);
+            file.strip_prefix(root)
+                .or_else(|_| file.strip_prefix(repo))
+                .map_or(file.display().to_string(), |p| p.display().to_string())
         };
         let style = HumanStyle {
             color: false,
@@ -139,14 +143,20 @@ fn examples_are_clean() {
     let mut n = 0;
     let entries = std::fs::read_dir(&root)
         .expect("examples directory")
-        .chain(std::fs::read_dir(root.join("thesis")).expect("examples/thesis directory"));
+        .chain(std::fs::read_dir(root.join("thesis")).expect("examples/thesis directory"))
+        .chain(std::fs::read_dir(root.join("mujoco")).expect("examples/mujoco directory"));
     for entry in entries {
         let path = entry.expect("entry").path();
         if path.extension().is_none_or(|x| x != "egraph") {
             continue;
         }
-        n += 1;
+        // A MuJoCo world checks only in a build with MuJoCo (EG170 elsewhere, which
+        // tests/mujoco_world.rs checks); the built-in version of the hopper always does.
         let source = std::fs::read_to_string(&path).expect("readable");
+        if !cfg!(feature = "mujoco") && source.contains(" from \"hopper.xml\"") {
+            continue;
+        }
+        n += 1;
         let checked = check_source_at(&source, Some(&path));
         let name = path.display().to_string();
         let report = diag::render_short(&checked.diagnostics, &name, &source);
