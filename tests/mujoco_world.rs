@@ -295,3 +295,52 @@ fn the_trajectory_has_every_joints_state_and_torque_and_every_ports_torque() {
         .any(|port| rows.iter().any(|r| r[col(port)].abs() > 200.0));
     assert!(over, "no port went past +-200 Nm");
 }
+
+/// The model's geoms are the links' shapes, so that the pictures draw the hopper's
+/// capsules: each body's capsule, its radius and length read here from hopper.xml's
+/// `size` (radius, half-length), and the foot's lying along x.
+#[cfg(feature = "mujoco")]
+#[test]
+fn the_models_geoms_are_the_links_shapes() {
+    use egc::sim::robot::Geometry;
+    let xml = std::fs::read_to_string(root().join("examples/mujoco/hopper.xml")).unwrap();
+    let robot = egc_mujoco::describe(&root().join("examples/mujoco/hopper.xml"))
+        .unwrap()
+        .robot;
+    for (body, geom) in [
+        ("torso", "torso_geom"),
+        ("thigh", "thigh_geom"),
+        ("leg", "leg_geom"),
+        ("foot", "foot_geom"),
+    ] {
+        let line = xml
+            .lines()
+            .find(|l| l.contains(&format!("name=\"{geom}\"")))
+            .unwrap();
+        let size: Vec<f64> = line
+            .split("size=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .split_whitespace()
+            .map(|v| v.parse().unwrap())
+            .collect();
+        let link = robot.links.iter().find(|l| l.name == body).unwrap();
+        let [shape] = link.shapes.as_slice() else {
+            panic!("{body}: {:?}", link.shapes);
+        };
+        let Geometry::Capsule { radius, length } = shape.geometry else {
+            panic!("{body}: {:?}", shape.geometry);
+        };
+        assert!((radius - size[0]).abs() < 1e-12, "{body}");
+        assert!((length - 2.0 * size[1]).abs() < 1e-12, "{body}");
+        let axis = shape.pose.rotation.column(2);
+        if body == "foot" {
+            assert!(axis.x.abs() > 1.0 - 1e-9, "{body}: {axis:?}");
+        } else {
+            assert!(axis.z.abs() > 1.0 - 1e-9, "{body}: {axis:?}");
+        }
+    }
+}

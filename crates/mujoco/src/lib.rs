@@ -23,14 +23,14 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
-use egc_sim::robot::{Base, Joint, JointKind, Link, Pose, Robot};
+use egc_sim::robot::{Base, Geometry, Joint, JointKind, Link, Pose, Robot, Shape};
 use egc_sim::{Actuator, Engine, Observation, SimError, World};
 use mujoco_rs::mujoco_c::{
-    mj_forward, mj_objectVelocity, mj_resetData, mj_step, mjContact, mjData, mjModel, mjtJoint,
-    mjtObj, mjtTrn, mjtWarning,
+    mj_forward, mj_objectVelocity, mj_resetData, mj_step, mjContact, mjData, mjModel, mjtGeom,
+    mjtJoint, mjtObj, mjtTrn, mjtWarning,
 };
 use mujoco_rs::prelude::{MjData, MjModel, MjtObjBase};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -112,6 +112,54 @@ pub fn describe(path: &Path) -> Result<Description, String> {
     Ok(description(&model))
 }
 
+/// Each body's geoms that egc can draw (spheres, capsules, cylinders and boxes; an
+/// ellipsoid as the sphere of its largest semi-axis), in the body's frame, in the
+/// model's order: the pictures draw a link by the axis of its first capsule, cylinder or
+/// box (`report::picture`). MuJoCo keeps its own collision geometry; these only draw.
+fn geoms(a: &Arrays) -> Vec<Vec<Shape>> {
+    let n = a.m.ngeom as usize;
+    let body = a.ints(a.m.geom_bodyid, n);
+    let kind = a.ints(a.m.geom_type, n);
+    let size = a.f64s(a.m.geom_size, 3 * n);
+    let pos = a.f64s(a.m.geom_pos, 3 * n);
+    let quat = a.f64s(a.m.geom_quat, 4 * n);
+    let mut out = vec![Vec::new(); a.nbody()];
+    for g in 0..n {
+        let s = &size[3 * g..3 * g + 3];
+        let geometry = match kind[g] {
+            k if k == mjtGeom::mjGEOM_SPHERE as i32 => Geometry::Sphere { radius: s[0] },
+            k if k == mjtGeom::mjGEOM_ELLIPSOID as i32 => Geometry::Sphere {
+                radius: s[0].max(s[1]).max(s[2]),
+            },
+            // MuJoCo's sizes are half-lengths.
+            k if k == mjtGeom::mjGEOM_CAPSULE as i32 => Geometry::Capsule {
+                radius: s[0],
+                length: 2.0 * s[1],
+            },
+            k if k == mjtGeom::mjGEOM_CYLINDER as i32 => Geometry::Cylinder {
+                radius: s[0],
+                length: 2.0 * s[1],
+            },
+            k if k == mjtGeom::mjGEOM_BOX as i32 => Geometry::Box {
+                size: Vector3::new(2.0 * s[0], 2.0 * s[1], 2.0 * s[2]),
+            },
+            _ => continue,
+        };
+        let q = &quat[4 * g..4 * g + 4];
+        let rotation = UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]))
+            .to_rotation_matrix()
+            .into_inner();
+        out[body[g] as usize].push(Shape {
+            pose: Pose {
+                translation: Vector3::new(pos[3 * g], pos[3 * g + 1], pos[3 * g + 2]),
+                rotation,
+            },
+            geometry,
+        });
+    }
+    out
+}
+
 /// The joints egc names: hinges and slides, in the model's order, as model joint ids.
 fn named_joints(a: &Arrays) -> Vec<usize> {
     let types = a.ints(a.m.jnt_type, a.njnt());
@@ -135,6 +183,7 @@ fn description(model: &MjModel) -> Description {
     let ipos = a.f64s(a.m.body_ipos, 3 * nbody);
     let inertia = a.f64s(a.m.body_inertia, 3 * nbody);
     let parent = a.ints(a.m.body_parentid, nbody);
+    let mut shapes = geoms(&a);
     let links = (1..nbody)
         .map(|b| Link {
             name: name(MjtObjBase::mjOBJ_BODY, b, "body"),
@@ -148,7 +197,7 @@ fn description(model: &MjModel) -> Description {
                 inertia[3 * b + 1],
                 inertia[3 * b + 2],
             )),
-            shapes: Vec::new(),
+            shapes: std::mem::take(&mut shapes[b]),
         })
         .collect();
     let njnt = a.njnt();
