@@ -29,8 +29,45 @@ fn examples_check_clean() {
         .output()
         .expect("runs");
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
-    assert!(out.stderr.is_empty(), "{}", text(&out.stderr));
+    // A clean file is one line on standard error, and nothing on standard output.
+    assert_eq!(
+        text(&out.stderr),
+        "examples/thesis/hop.egraph: ok\nexamples/thesis/hop_loose_hip.egraph: ok\nexamples/thesis/hop_loose_hip_balance.egraph: ok\n"
+    );
     assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn a_file_with_warnings_is_not_called_ok() {
+    let out = egc()
+        .args(["check", "EG200/unused_port.egraph"])
+        .output()
+        .expect("runs");
+    assert!(!text(&out.stderr).contains(": ok"), "{}", text(&out.stderr));
+}
+
+/// A file of parameters and no objective: `check` warns (EG207), `learn` and `evolve`
+/// exit 1, as for any wrong file, and write nothing.
+#[test]
+fn learning_without_an_objective_is_a_wrong_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = egc()
+        .args(["check", "EG207/nothing_to_maximize.egraph"])
+        .output()
+        .expect("runs");
+    assert!(text(&out.stderr).contains("EG207"), "{}", text(&out.stderr));
+    for command in ["learn", "evolve"] {
+        let dir = tmp.path().join(command);
+        let out = egc()
+            .args([command, "EG207/nothing_to_maximize.egraph", "-o"])
+            .arg(&dir)
+            .output()
+            .expect("runs");
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{command}: {err}");
+        assert!(err.contains("no `maximize`"), "{command}: {err}");
+        assert!(!dir.exists(), "{command} wrote {}", dir.display());
+    }
 }
 
 #[test]

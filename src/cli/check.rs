@@ -70,6 +70,14 @@ pub fn run(args: &CheckArgs) -> ExitCode {
             .iter()
             .filter_map(|l| serde_json::to_value(l).ok())
             .collect();
+        let clean = checked
+            .reports(&name, &source)
+            .all(|(_, _, d)| d.is_empty());
+        if clean && args.format == Format::Human {
+            // One line, on standard error with the reports, so that a check that found
+            // nothing says so (and standard output stays free).
+            eprintln!("{name}: ok");
+        }
         for (file, text, diagnostics) in checked.reports(&name, &source) {
             let errors = diagnostics
                 .iter()

@@ -35,7 +35,7 @@ pub struct EvolveArgs {
     #[arg(long)]
     pub optimizer: Option<String>,
     /// Output directory [default: `<file stem>.evolve`].
-    #[arg(long, value_name = "DIR")]
+    #[arg(short = 'o', long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Continue the interrupted evolution in DIR, with its own settings.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "runs", "evaluations", "structures", "child_sigma0", "seed", "optimizer", "missed_objective"])]
@@ -77,7 +77,9 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
             let source = read(file, &dir)?;
             let (program, _, _) = compile(&name, &source, &dir)?;
             if program.graph.objective.is_none() {
-                return Err(fail(experiment::Error::NoObjective { file: name }));
+                return Err(super::learn::wrong_file(experiment::Error::NoObjective {
+                    file: name,
+                }));
             }
             let plan = new_plan(args, &program, &name).map_err(fail)?;
             (Evolution::new(dir, plan, source), true)

@@ -56,7 +56,7 @@ pub struct LearnArgs {
     #[arg(long, value_name = "N")]
     pub worlds: Option<usize>,
     /// Output directory [default: `<file stem>.learn`].
-    #[arg(long, value_name = "DIR")]
+    #[arg(short = 'o', long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Continue the interrupted experiment in DIR, with its own settings.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "runs", "generations", "evaluations", "seed", "optimizer", "mutation_mode", "init_spread", "lambda", "sigma0", "restart_every", "worlds"])]
@@ -73,6 +73,12 @@ pub struct LearnArgs {
 pub(super) fn fail(msg: impl std::fmt::Display) -> ExitCode {
     eprintln!("error: {msg}");
     ExitCode::from(EXIT_FAILURE)
+}
+
+/// Exit 1, saying why: the file is wrong.
+pub(super) fn wrong_file(msg: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {msg}");
+    ExitCode::from(EXIT_ERRORS)
 }
 
 pub fn run(args: &LearnArgs) -> ExitCode {
@@ -119,6 +125,12 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         (None, None) => unreachable!("clap requires FILE without --resume"),
     };
     let (program, init_spans, robots) = compile(&file_name, &source, &dir)?;
+    if program.graph.objective.is_none() {
+        // The file is wrong (exit 1), as `egc check` warns (EG207).
+        return Err(wrong_file(experiment::Error::NoObjective {
+            file: file_name,
+        }));
+    }
     let fresh = plan.is_none();
     let plan = match plan {
         Some(p) => p,

@@ -21,7 +21,7 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "P")]
     pub params: Option<PathBuf>,
     /// Write the trajectory as CSV: one row per step (state at `t`, port outputs).
-    #[arg(long, value_name = "CSV")]
+    #[arg(short = 'o', long, value_name = "CSV")]
     pub out: Option<PathBuf>,
     /// Write a film strip of the motion and a plot of the port torques as SVG.
     #[arg(long, value_name = "SVG")]

@@ -251,11 +251,41 @@ impl Checker {
             );
         }
         if self.end.is_none() && !self.unknown_end {
+            // The likely end node: the last event nothing follows, declared `event`.
+            let candidate = self
+                .events
+                .iter()
+                .filter(|e| e.kind == EventKind::Event)
+                .filter(|e| !self.edges.iter().any(|x| x.from == e.point && !x.is_back))
+                .max_by_key(|e| e.decl_span.start);
+            if let Some(e) = candidate {
+                let d = Diagnostic::error(
+                    codes::MISSING_START_END,
+                    "the graph has no end node",
+                    e.name_span,
+                    format!("no edge leaves `{}`: is it the end node?", e.name),
+                )
+                .with_help(format!(
+                    "declare it with `end` instead of `event`: `end {} ...`",
+                    e.name
+                ));
+                self.push(d);
+                return;
+            }
             self.push(
                 Diagnostic::error(codes::MISSING_START_END, "the graph has no end node", span, "expected `end NAME when ...;` in this file")
-                    .with_help("add an end node, e.g. `end Ee \"apex\" when L0.vz <= 0;`, and connect it from the last event"),
+                    .with_help(format!("add an end node, e.g. `end Ee \"apex\" when {};`, and connect it from the last event", super::expr::example_condition(&self.names))),
             );
         }
+    }
+
+    /// The name of the `j`-th moving joint (1-based), as messages write it.
+    fn joint_name(&self, j: egc_sim::PartIndex) -> String {
+        let k = (j as usize).wrapping_sub(1);
+        self.names
+            .joints
+            .get(k)
+            .map_or_else(|| format!("J{j}"), |p| p.name.clone())
     }
 
     pub(super) fn check_ports(&mut self) {
@@ -267,7 +297,7 @@ impl Checker {
                     found.push(
                         Diagnostic::error(
                             codes::JOINT_TWO_PORTS,
-                            format!("the ports `{}` and `{}` both drive `J{j}`", self.ports[first].name, p.name),
+                            format!("the ports `{}` and `{}` both drive `{}`", self.ports[first].name, p.name, self.joint_name(j)),
                             p.name_span,
                             "second port on this joint",
                         )

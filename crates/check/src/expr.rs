@@ -85,6 +85,45 @@ fn state_names(names: &Names) -> Vec<String> {
     v
 }
 
+/// A condition on `names`' robot for an example in a help: the hopper's body falling
+/// (`L0.vz <= 0`) in the hopper's world, the centre of mass falling on any other robot.
+pub(crate) fn example_condition(names: &Names) -> String {
+    if names == Names::hopper() {
+        "L0.vz <= 0".to_string()
+    } else {
+        "com.vz <= 0".to_string()
+    }
+}
+
+/// How to write a contact on `names`' robot, for a help: the foot (a link whose role is
+/// "foot", else the last link), then every link.
+pub(crate) fn contact_help(names: &Names) -> String {
+    let foot = names
+        .links
+        .iter()
+        .find(|l| l.role.as_deref() == Some("foot") || l.name == "foot")
+        .or(names.links.last());
+    let Some(foot) = foot else {
+        return "write `contact()` for any link".to_string();
+    };
+    let links = names
+        .links
+        .iter()
+        .map(|l| format!("`{}`", l.name))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let what = if foot.role.as_deref() == Some("foot") || foot.name == "foot" {
+        "the foot".to_string()
+    } else {
+        format!("the link `{}`", foot.name)
+    };
+    format!(
+        "write `contact({})` for {what}, or `contact()` for any link ({}'s links are {links})",
+        foot.name,
+        names.robot_phrase()
+    )
+}
+
 /// What the state names are, in one line, for a help.
 fn state_name_summary(names: &Names) -> String {
     if names == Names::hopper() {
@@ -410,8 +449,11 @@ impl<'a> Lowerer<'a> {
                 format!("this is {}", got.describe()),
             )
             .with_help(match want {
-                Ty::Bool => "compare the value, e.g. `L0.vz <= 0`",
-                Ty::Real => "a condition has no numeric value here; use a number",
+                Ty::Bool => format!(
+                    "compare the value, e.g. `{}`",
+                    example_condition(self.names)
+                ),
+                Ty::Real => "a condition has no numeric value here; use a number".to_string(),
             }),
         );
     }
@@ -516,7 +558,7 @@ impl<'a> Lowerer<'a> {
             (Ty::Bool, _) => (
                 format!("`{sym}` combines conditions; both sides are numbers"),
                 "two numbers",
-                "compare the values, e.g. `L0.vz <= 0`".to_string(),
+                format!("compare the values, e.g. `{}`", example_condition(self.names)),
             ),
             (Ty::Real, BinaryOp::Eq | BinaryOp::Ne) => (
                 format!("`{sym}` compares numbers; both sides are conditions"),
@@ -596,7 +638,7 @@ impl<'a> Lowerer<'a> {
                                     a.span,
                                     "not a link",
                                 )
-                                .with_help("write `contact(L3)` for the foot, or `contact()` for any link (links are `L0`..`L3`)"),
+                                .with_help(contact_help(self.names)),
                             );
                             None
                         }
@@ -708,7 +750,8 @@ impl<'a> Lowerer<'a> {
                 if let Some(d) = self.diagnostics.last_mut() {
                     d.help = Some(match ty {
                         Ty::Bool => format!(
-                            "`{name}` takes a condition, e.g. `{name}(L0.vz <= 0)`; for a number use `max_ever(..)` or `min_ever(..)`"
+                            "`{name}` takes a condition, e.g. `{name}({})`; for a number use `max_ever(..)` or `min_ever(..)`",
+                            example_condition(self.names)
                         ),
                         Ty::Real => format!(
                             "`{name}` takes a number; for a condition use `ever(..)` or `always(..)`"

@@ -12,6 +12,8 @@
 //! - [`reach`]: what the start node reaches (Constraints 1 and 2);
 //! - [`timing`]: the order of the point times, and how early each point can come;
 //!   [`order`]: no point before the previous event of its event (Constraint 7);
+//! - [`slips`]: what checks clean but cannot be meant (a joint started outside its
+//!   range, degrees for radians, nothing to maximise);
 //! - [`build`]: the compiled graph, only when there is no error.
 //!
 //! The eight constraints are those of thesis appendix B. Every pass pushes its problems
@@ -30,6 +32,7 @@ mod order;
 mod reach;
 mod resolve;
 pub(crate) mod robot;
+mod slips;
 mod structure;
 pub mod suggest;
 #[doc(hidden)]
@@ -371,6 +374,8 @@ struct Checker {
     loops: Vec<cycles::LoopInfo>,
     /// The sampled values `X@E` the expressions read: (signal, event), by slot.
     samples: Vec<(graph::Recorded, usize)>,
+    /// The to-points of the file's edges, as written (`E1`, `C1.start`).
+    edge_targets: HashSet<String>,
     /// `stop when COND;`, lowered, and where the first one is written.
     stop: Option<Expr>,
     stop_span: Option<Span>,
@@ -421,6 +426,7 @@ impl Checker {
         }
         self.check_start_end(file);
         self.check_ports();
+        self.check_slips(file);
         if self.start.is_some() {
             self.check_signs();
             self.check_reachability();

@@ -35,6 +35,16 @@ impl Checker {
 
     pub(super) fn lower_items(&mut self, file: &ast::File) {
         let mut maximize: Option<Span> = None;
+        // Every point some edge of the file leads into, as written: an edge out of a
+        // point nothing leads into, which breaks a rule, is likely written backwards.
+        self.edge_targets = file
+            .items
+            .iter()
+            .filter_map(|item| match item {
+                Item::Edge(e) if e.repeat.is_none() => Some(super::resolve::ref_text(&e.to)),
+                _ => None,
+            })
+            .collect();
         for item in &file.items {
             match item {
                 Item::Event(e) | Item::End(e) => {
@@ -236,6 +246,11 @@ impl Checker {
                         .map(|p| Interval::new(p.lo, p.hi)),
                 );
                 let r = interval::range(x, &self.param_bounds);
+                self.longer_than_run(
+                    r,
+                    a.value.span,
+                    format!("the width `{}` of `{}`", a.name.name, c.name.name),
+                );
                 if r.lo <= 0.0 {
                     let certain = r.hi <= 0.0;
                     let msg = if certain {
@@ -300,6 +315,39 @@ impl Checker {
                 }
             }
         }
+    }
+
+    /// A width that is longer than the run however it is learned: a slip of units
+    /// (milliseconds for seconds), warned (EG206). A delay that long makes its node
+    /// never active (EG201, [`super::timing`]).
+    fn longer_than_run(&mut self, r: Interval, span: Span, what: String) {
+        let duration = self.world.duration;
+        if !(r.lo > duration && r.lo.is_finite() && duration.is_finite()) {
+            return;
+        }
+        let help = if r.lo >= 5.0 && r.lo > 2.0 * duration && r.lo / 1000.0 < duration {
+            format!(
+                "times are in seconds: if this is in milliseconds, divide it by 1000 ({} ms is `{}`)",
+                fmt_num(r.lo),
+                fmt_num(r.lo / 1000.0)
+            )
+        } else {
+            "make it shorter than the run, or the run longer (`duration` in the world block)"
+                .to_string()
+        };
+        self.push(
+            Diagnostic::warning(
+                codes::LONGER_THAN_RUN,
+                format!(
+                    "{what} is at least {} s, longer than the run ({} s)",
+                    fmt_num(r.lo),
+                    fmt_num(duration)
+                ),
+                span,
+                format!("at least {} s", fmt_num(r.lo)),
+            )
+            .with_help(help),
+        );
     }
 
     /// `stop when COND;`: one per file, a condition on the state (EG156).

@@ -53,6 +53,32 @@ impl Checker {
             );
             return false;
         }
+        // Written backwards: reversed, the edge would go from a point already placed
+        // into `from`, whose node nothing leads into yet (a control node's points are
+        // placed through one of them).
+        let node = e.from.node.name.as_str();
+        let reversed = !is_back
+            && !self
+                .edge_targets
+                .iter()
+                .any(|t| t == node || t.strip_prefix(node).is_some_and(|p| p.starts_with('.')))
+            && self
+                .event_of(from)
+                .is_none_or(|ev| self.events[ev].kind == EventKind::Event)
+            && !self.event_reaches(to, from);
+        let reverse_help = |why: &str| {
+            let by = if e.by.is_some() {
+                " (with its `by`)"
+            } else {
+                ""
+            };
+            format!(
+                "reverse this edge? `{} -> {}`{by}: {why}, and nothing leads into `{}`",
+                ref_text(&e.to),
+                ref_text(&e.from),
+                ref_text(&e.from)
+            )
+        };
         if let Some(ev) = self.event_of(to) {
             if self.events[ev].kind == EventKind::Start {
                 self.push(
@@ -65,8 +91,16 @@ impl Checker {
                         e.span,
                         "an edge into the start node",
                     )
-                    .with_help("the start node occurs when execution starts; it has no reference"),
+                    .with_help(if reversed {
+                        reverse_help("the start node has no reference")
+                    } else {
+                        "the start node occurs when execution starts; it has no reference"
+                            .to_string()
+                    }),
                 );
+                if reversed {
+                    self.excused.push(from);
+                }
                 return false;
             }
             if self.event_of(from).is_none() {
@@ -78,8 +112,15 @@ impl Checker {
                         e.span,
                         "an edge into an event must come from an event",
                     )
-                    .with_help("events cannot be controlled: connect an event only from its previous event (Constraint 5)"),
+                    .with_help(if reversed {
+                        reverse_help("an event is placed only by its previous event (Constraint 5)")
+                    } else {
+                        "events cannot be controlled: connect an event only from its previous event (Constraint 5)".to_string()
+                    }),
                 );
+                if reversed {
+                    self.excused.push(from);
+                }
                 return false;
             }
         }
@@ -91,10 +132,15 @@ impl Checker {
                     "this edge leads back to an earlier event, closing a loop: to repeat the lap, write `repeat {name_arrow} ...` (one way into a lap's first event, and one back)",
                     name_arrow = name.replace("->", " -> ")
                 )
+            } else if reversed {
+                reverse_help("a point's time has one reference (Constraint 6)")
             } else {
                 "a point's time has one reference (Constraint 6); remove one edge or chain them"
                     .to_string()
             };
+            if reversed {
+                self.excused.push(from);
+            }
             self.push(
                 Diagnostic::error(
                     codes::TWO_INCOMING_EDGES,

@@ -372,10 +372,22 @@ fn never_active(m: &Model, t: &Times) -> Vec<Diagnostic> {
                     cspan,
                     format!("starts at {} s at the earliest", fmt_num(earliest_abs)),
                 )
-                .with_help(format!(
-                    "the world's `duration` is {} s; shorten the delays or raise `duration`",
-                    fmt_num(m.world.duration)
-                )),
+                .with_help(if earliest_abs >= 5.0
+                    && earliest_abs > 2.0 * m.world.duration
+                    && earliest_abs / 1000.0 < m.world.duration
+                {
+                    format!(
+                        "the world's `duration` is {} s, and times are in seconds: if the delays are milliseconds, divide them by 1000 ({} ms is `{}`)",
+                        fmt_num(m.world.duration),
+                        fmt_num(earliest_abs),
+                        fmt_num(earliest_abs / 1000.0)
+                    )
+                } else {
+                    format!(
+                        "the world's `duration` is {} s; shorten the delays or raise `duration`",
+                        fmt_num(m.world.duration)
+                    )
+                }),
             );
         }
     }

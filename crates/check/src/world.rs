@@ -174,6 +174,9 @@ pub fn lower_world(
                     )
                     .with_help(help),
                 );
+                // Which robot runs is not known: its settings, joints and state names
+                // are not checked against the hopper's (one mistake, one message).
+                return (World::default(), Names::unknown(name), Variation::default());
             }
             Subject::Hopper(Box::default())
         }

@@ -101,6 +101,10 @@ codes! {
     NEVER_ACTIVE = "EG201", "a control node cannot become active before the time limit";
     BEFORE_UNPREDICTED_EVENT = "EG202", "a point can be placed before the unpredicted event it hangs from";
     ROBOT_IMPORT_PARTIAL = "EG203", "part of a robot file is not simulated";
+    START_OUTSIDE_RANGE = "EG204", "a joint starts outside its range";
+    LOOKS_LIKE_DEGREES = "EG205", "a joint's range or initial position is more than a turn: degrees for radians?";
+    LONGER_THAN_RUN = "EG206", "a pulse width is longer than the run";
+    NOTHING_TO_MAXIMIZE = "EG207", "the file has nothing to maximise";
     LAP_OVERLAP = "EG210", "two pulses on one port may overlap within a lap";
   }
   Run {

@@ -1,0 +1,202 @@
+//! Slips that check clean but cannot be meant, warned with their likely fix:
+//! - a joint that starts outside its range (EG204);
+//! - a revolute joint's range or initial angle of more than a turn, as degrees written
+//!   for radians give (EG205);
+//! - a file that learns but has nothing to maximise (EG207).
+//!
+//! A width longer than the run (EG206) is warned where it is lowered
+//! ([`super::lower`]).
+
+use std::collections::HashMap;
+use std::f64::consts::TAU;
+
+use egc_diag::{Diagnostic, codes};
+use egc_sim::robot::JointKind;
+use egc_syntax::ast::{self, Item, Span};
+
+use super::{Checker, fmt_num};
+
+/// Where a joint's `q0` and `range` are written, by joint name: the world block's
+/// setting over the robot block's property.
+#[derive(Default)]
+struct Written {
+    q0: HashMap<String, Span>,
+    range: HashMap<String, Span>,
+}
+
+impl Written {
+    fn of(file: &ast::File, robot: &str) -> Written {
+        let mut w = Written::default();
+        for item in &file.items {
+            if let Item::Robot(r) = item
+                && r.name.name == robot
+                && let ast::RobotBody::Block(entries) = &r.body
+            {
+                for entry in entries {
+                    if let ast::RobotEntry::Joint(j) = entry {
+                        for p in &j.properties {
+                            let slot = match p.name.name.as_str() {
+                                "q0" => &mut w.q0,
+                                "range" => &mut w.range,
+                                _ => continue,
+                            };
+                            slot.insert(j.name.name.clone(), p.value.span());
+                        }
+                    }
+                }
+            }
+        }
+        if let Some(block) = file.items.iter().find_map(|i| match i {
+            Item::World(b) if b.name.name == robot => Some(b),
+            _ => None,
+        }) {
+            for e in &block.entries {
+                if let [joint, field] = e.key.as_slice() {
+                    let slot = match field.name.as_str() {
+                        "q0" => &mut w.q0,
+                        "range" => &mut w.range,
+                        _ => continue,
+                    };
+                    slot.insert(joint.name.clone(), e.span);
+                }
+            }
+        }
+        w
+    }
+}
+
+/// `x` rad in degrees, if it reads as a count of degrees (more than a turn, at most two).
+fn as_degrees(x: f64) -> Option<f64> {
+    (x.abs() > TAU && x.abs() <= 720.0).then(|| x.to_radians())
+}
+
+impl Checker {
+    /// EG204, EG205 and EG207.
+    pub(super) fn check_slips(&mut self, file: &ast::File) {
+        self.check_nothing_to_maximize(file);
+        if self.names.unknown || self.world.mujoco.is_some() {
+            return;
+        }
+        let robot = self.world.robot.clone();
+        let written = Written::of(file, &self.names.robot);
+        let mut found = Vec::new();
+        for joint in robot.joints.iter().filter(|j| j.moves()) {
+            let name = &joint.name;
+            let revolute = joint.kind == JointKind::Revolute;
+            let (lo, hi) = joint.range;
+            let q0_span = written.q0.get(name).copied();
+            let range_span = written.range.get(name).copied();
+            let bounded = lo.is_finite() && hi.is_finite();
+            let range_text = format!("[{}, {}]", fmt_num(lo), fmt_num(hi));
+            let range_in_degrees = revolute
+                && bounded
+                && (hi - lo > TAU || lo.abs() > TAU || hi.abs() > TAU)
+                && lo.abs() <= 720.0
+                && hi.abs() <= 720.0;
+            if range_in_degrees && let Some(span) = range_span {
+                found.push(
+                    Diagnostic::warning(
+                        codes::LOOKS_LIKE_DEGREES,
+                        format!("the range of `{name}`, {range_text} rad, is more than a turn"),
+                        span,
+                        "degrees?",
+                    )
+                    .with_help(format!(
+                        "angles are in radians: {range_text}° is `[{}, {}]`",
+                        fmt_num((lo.to_radians() * 1e3).round() / 1e3),
+                        fmt_num((hi.to_radians() * 1e3).round() / 1e3)
+                    )),
+                );
+            }
+            let Some(q0) = joint.q0 else { continue };
+            let Some(span) = q0_span.or(range_span) else {
+                continue;
+            };
+            let degrees = if revolute { as_degrees(q0) } else { None };
+            let unit = if joint.kind == JointKind::Prismatic {
+                "m"
+            } else {
+                "rad"
+            };
+            if bounded && !(lo..=hi).contains(&q0) && !range_in_degrees {
+                let help = match degrees {
+                    Some(r) => format!(
+                        "angles are in radians: {}° is `{}`",
+                        fmt_num(q0),
+                        fmt_num((r * 1e3).round() / 1e3)
+                    ),
+                    None => format!(
+                        "start it inside the range (`{name}.q0 = {};`), or widen the range",
+                        fmt_num(q0.clamp(lo, hi))
+                    ),
+                };
+                found.push(
+                    Diagnostic::warning(
+                        codes::START_OUTSIDE_RANGE,
+                        format!(
+                            "`{name}` starts at {} {unit}, outside its range {range_text}",
+                            fmt_num(q0)
+                        ),
+                        span,
+                        "outside the range",
+                    )
+                    .with_help(format!(
+                        "{help}; otherwise the limit spring throws it back at the first step"
+                    )),
+                );
+            } else if let Some(r) = degrees
+                && !range_in_degrees
+            {
+                found.push(
+                    Diagnostic::warning(
+                        codes::LOOKS_LIKE_DEGREES,
+                        format!("`{name}` starts at {} rad, more than a turn", fmt_num(q0)),
+                        span,
+                        "degrees?",
+                    )
+                    .with_help(format!(
+                        "angles are in radians: {}° is `{}`",
+                        fmt_num(q0),
+                        fmt_num((r * 1e3).round() / 1e3)
+                    )),
+                );
+            }
+        }
+        self.diagnostics.extend(found);
+    }
+
+    /// EG207: parameters to learn, or a `learn` block, and no objective.
+    fn check_nothing_to_maximize(&mut self, file: &ast::File) {
+        // A `maximize` may be in a statement that did not parse.
+        if self.objective.is_some() || !file.errors.is_empty() {
+            return;
+        }
+        let block = file.items.iter().find_map(|i| match i {
+            Item::Learn(b) => Some(b.span),
+            _ => None,
+        });
+        let Some(span) = block.or(self.params.first().map(|p| p.spans.learn)) else {
+            return;
+        };
+        // A `maximize` that did not lower is reported already.
+        if file.items.iter().any(|i| matches!(i, Item::Maximize(_))) {
+            return;
+        }
+        let end = self
+            .events
+            .iter()
+            .find(|e| e.kind == egc_graph::EventKind::End)
+            .map_or("Ee".to_string(), |e| e.name.clone());
+        self.push(
+            Diagnostic::warning(
+                codes::NOTHING_TO_MAXIMIZE,
+                "the file learns, but has nothing to maximise",
+                span,
+                "learned for what?",
+            )
+            .with_help(format!(
+                "add an objective, e.g. `maximize at {end}: com.z;`: `egc learn` refuses a file without one"
+            )),
+        );
+    }
+}
