@@ -123,3 +123,30 @@ fn compare_reports_equal_results_unequal_budgets_and_unfinished_experiments() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// Two experiments whose files maximise different objectives: compare says that their
+/// values, and the test between them, are not comparable; the same objective is quiet.
+#[test]
+fn compare_warns_of_different_objectives() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path();
+    let file = short_hop(root);
+    let other = root.join("other.egraph");
+    let source = read(&file);
+    let at = source.find("maximize at Ee:").expect("the hop maximises");
+    let end = at + source[at..].find(';').expect("the objective ends");
+    let changed = format!("{}maximize at Ee: L0.z{}", &source[..at], &source[end..]);
+    std::fs::write(&other, changed).unwrap();
+    let budget = ["--runs", "2", "--generations", "1"];
+    learn(root, &file, "a", &budget);
+    learn(root, &file, "b", &budget);
+    learn(root, &other, "c", &budget);
+    let same = compare(root, &["a", "b"], None);
+    assert!(!same.contains("not comparable"), "{same}");
+    let differ = compare(root, &["a", "c"], None);
+    assert!(
+        differ.contains("warning: the experiments' files have different objectives"),
+        "{differ}"
+    );
+    assert!(differ.contains("`maximize at Ee: L0.z;`"), "{differ}");
+}

@@ -397,3 +397,36 @@ fn what_learn_prints_fits_80_columns() {
         assert!(line.chars().count() <= 80, "{} columns: {line}", line.len());
     }
 }
+
+/// A fixed arm: no clean-hop verdict is told (its motions are no hops), and a budget of
+/// evaluations that is not whole generations says what it is rounded down to.
+#[test]
+fn a_fixed_arm_gets_no_hop_verdict_and_the_budget_rounding_is_said() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("arm.egraph");
+    std::fs::write(
+        &file,
+        "robot arm {\n    base = fixed;\n    link post (mass: 1, shape: box(0.1, 0.1, 0.1));\n    \
+         joint shoulder: post -> upper (origin: [0, 0, -0.05], range: [-1.5, 1.5]);\n    \
+         link upper (mass: 0.5, shape: capsule(0.03, 0.3) at [0, 0, -0.2]);\n}\n\
+         world arm { duration = 0.5; }\nport u -> shoulder;\nstart Es;\nend Ee when t > 0.4;\nEs -> Ee;\n\
+         control C1 on u = bell(width_b: 0.1, width_f: 0.1, peak: learn 1 in [-5, 5]);\n\
+         Es -> C1.peak by 0.2;\nmaximize at Ee: upper.z;\n",
+    )
+    .unwrap();
+    let o = egc()
+        .arg("learn")
+        .arg(&file)
+        .arg("-o")
+        .arg(tmp.path().join("out"))
+        .args(["--quiet", "--runs", "1", "--evaluations", "50"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("note: 50 evaluations round down to 44: whole generations, 20 then 8 each"),
+        "{err}"
+    );
+    assert!(!err.contains("clean hop"), "{err}");
+}

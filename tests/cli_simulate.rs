@@ -381,3 +381,85 @@ fn svg_texts(svg: &str) -> Vec<&str> {
         })
         .collect()
 }
+
+fn simulate_text(file: &std::path::Path) -> String {
+    let o = egc().arg("simulate").arg(file).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// A tree with branches and a prismatic joint, dropped on the floor: the prismatic
+/// joint's excursion is in metres, and no span or verdict is told of a robot whose
+/// links are not a chain to a foot.
+#[test]
+fn a_tree_is_told_in_its_own_units_without_a_verdict() {
+    let tmp = tempfile::tempdir().unwrap();
+    let urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/robots/tree.urdf");
+    let source = std::fs::read_to_string("tests/robots/tree.egraph")
+        .unwrap()
+        .replace(
+            "\"tree.urdf\"",
+            &format!("{:?}", urdf.display().to_string()),
+        )
+        .replace("ground = none;", "ground = floor; torso.z0 = 1.2;")
+        .replace("duration = 1.0;", "duration = 2;");
+    let file = tmp.path().join("tree.egraph");
+    std::fs::write(&file, source).unwrap();
+    let text = simulate_text(&file);
+    let line = text
+        .lines()
+        .find(|l| l.contains("head_lift past"))
+        .expect(&text);
+    assert!(line.contains(" m (at "), "{line}");
+    assert!(text.contains("on the floor"), "{text}");
+    assert!(!text.contains("body spans"), "{text}");
+    assert!(!text.contains("clean hop"), "{text}");
+}
+
+/// The monopod dropped with its pulses at zero skips on its foot: the skips are
+/// bounces, listed apart, not flights with an apex "0.000 m above take-off".
+#[test]
+fn bounces_are_not_listed_as_flights() {
+    let text = simulate_text(std::path::Path::new("examples/robots/monopod.egraph"));
+    assert!(
+        text.contains("2 bounces, the centre of mass rising under 5 mm"),
+        "{text}"
+    );
+    assert!(!text.contains(" 0.000 m above take-off"), "{text}");
+    assert!(!text.contains(" 0.001 m above take-off"), "{text}");
+    assert!(
+        text.contains("not a clean hop: the longest flight lasts 0.056 s"),
+        "{text}"
+    );
+}
+
+/// The trajectory of a robot other than the hopper has a column for every state name
+/// the language reads of its links: centre, velocity, angular velocity, orientation.
+#[test]
+fn a_robot_trajectory_has_every_link_quantity() {
+    let tmp = tempfile::tempdir().unwrap();
+    let csv = tmp.path().join("t.csv");
+    let o = egc()
+        .args(["simulate", "examples/robots/monopod.egraph", "-o"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    for link in ["body", "thigh", "shank", "foot"] {
+        for q in [
+            "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "R11", "R12", "R13", "R21", "R22",
+            "R23", "R31", "R32", "R33",
+        ] {
+            let name = format!("{link}.{q}");
+            assert_eq!(
+                header.iter().filter(|h| **h == name).count(),
+                1,
+                "{name} in {header:?}"
+            );
+        }
+    }
+    // The first release's columns keep their places.
+    assert_eq!(&header[..4], ["t", "body.x", "body.y", "body.z"]);
+}

@@ -1,7 +1,8 @@
 //! `egc compare DIR...`: the final results of learning experiments (or evolutions)
 //! side by side, the rank-sum test between each pair, and their mean curves against
-//! evaluations in one plot. It warns when the experiments had different budgets, or
-//! one of them is unfinished: their results are not comparable as they stand.
+//! evaluations in one plot. It warns when the experiments had different budgets, when
+//! one of them is unfinished, or when their files learn for different objectives or
+//! robots: their results are not comparable as they stand.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -41,6 +42,40 @@ struct Experiment {
     evolved: bool,
     best_so_far: Vec<(f64, f64)>,
     population_best: Vec<(f64, f64)>,
+    /// What its file learned for: the world (robot) it runs and its objective, as
+    /// written in its copy of the file (`None`: the copy cannot be read).
+    task: Option<Task>,
+}
+
+/// The world and the objective of an experiment's file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct Task {
+    world: String,
+    objective: String,
+}
+
+impl Task {
+    /// The task of an experiment's copy of its file (`input.egraph`).
+    fn read(dir: &Path) -> Option<Task> {
+        let source = std::fs::read_to_string(dir.join("input.egraph")).ok()?;
+        let file = crate::syntax::parse(&source);
+        let mut world = "hopper".to_string();
+        let mut objective = None;
+        for item in &file.items {
+            match item {
+                crate::syntax::ast::Item::World(w) => world = w.name.name.clone(),
+                crate::syntax::ast::Item::Maximize(m) => {
+                    let text = source.get(m.span.start..m.span.end)?;
+                    objective = Some(text.split_whitespace().collect::<Vec<_>>().join(" "));
+                }
+                _ => {}
+            }
+        }
+        Some(Task {
+            world,
+            objective: objective?,
+        })
+    }
 }
 
 impl Experiment {
@@ -70,6 +105,7 @@ impl Experiment {
             evolved: results.evolved,
             best_so_far: results.mean_best_so_far,
             population_best: results.mean_population_best,
+            task: Task::read(dir),
         })
     }
 
@@ -114,6 +150,30 @@ fn warnings(exps: &[Experiment]) -> Vec<String> {
         out.push(format!(
             "the budgets differ ({}); compare at equal `--runs` and `--evaluations`",
             each.join(", ")
+        ));
+    }
+    // Values of different objectives, or of one objective on different robots, are
+    // not on one scale: the rank-sum test says nothing of them.
+    let tasks: Vec<&Task> = exps.iter().filter_map(|e| e.task.as_ref()).collect();
+    if tasks.windows(2).any(|w| w[0] != w[1]) {
+        let what = if tasks.windows(2).any(|w| w[0].world != w[1].world) {
+            "worlds (robots) and objectives"
+        } else {
+            "objectives"
+        };
+        let each: Vec<String> = exps
+            .iter()
+            .filter_map(|e| {
+                let t = e.task.as_ref()?;
+                Some(format!(
+                    "{}: world `{}`, `{}`",
+                    e.name, t.world, t.objective
+                ))
+            })
+            .collect();
+        out.push(format!(
+            "the experiments' files have different {what} ({}): their values are not comparable, and neither is the test",
+            each.join("; ")
         ));
     }
     out

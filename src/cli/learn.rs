@@ -179,6 +179,9 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         count(pool.current_num_threads(), "thread"),
         super::common::indented(&format!("with {}", plan.optimizer_text()), 80),
     );
+    if let Some(note) = exp.rounding_note(&learners) {
+        eprintln!("{}", super::common::indented(&format!("note: {note}"), 80));
+    }
     let outcome = exp
         .run(&mut learners, &pool, stop, &progress)
         .map_err(fail)?;
@@ -241,6 +244,9 @@ fn shard(
         count(pool.current_num_threads(), "thread"),
         super::common::indented(&format!("with {}", plan.optimizer_text()), 80),
     );
+    if let Some(note) = exp.rounding_note(std::slice::from_ref(&shard.learner)) {
+        eprintln!("{}", super::common::indented(&format!("note: {note}"), 80));
+    }
     let wall = exp
         .run_shard(&mut shard, pool, stop, &progress)
         .map_err(fail)?;
@@ -265,16 +271,20 @@ fn shard(
 /// after, the clean hops and the best run's warnings.
 pub(super) fn results(outcome: &Outcome, dir: &impl std::fmt::Display) -> String {
     let s = &outcome.summary;
+    // A robot whose motions are not judged hops (a fixed arm, a tree) has no motion
+    // told per run, and no verdict to count.
+    let judged = s.runs.iter().any(|r| r.motion.is_some());
     let hops = match s.runs.len() {
-        1 if s.clean_hops() == 1 => "the best motion is a clean hop".to_string(),
-        1 => "the best motion is not a clean hop (`egc simulate` says why)".to_string(),
+        _ if !judged => String::new(),
+        1 if s.clean_hops() == 1 => "\nthe best motion is a clean hop".to_string(),
+        1 => "\nthe best motion is not a clean hop (`egc simulate` says why)".to_string(),
         n => format!(
-            "clean hops: {} of the {n} runs' best motions (`egc simulate` says why for each)",
+            "\nclean hops: {} of the {n} runs' best motions (`egc simulate` says why for each)",
             s.clean_hops()
         ),
     };
     let mut text = format!(
-        "best objective {}; results in `{dir}`\n{hops}",
+        "best objective {}; results in `{dir}`{hops}",
         crate::sim::fixed(s.best_fitness.unwrap_or(f64::NAN), 4),
     );
     for d in &outcome.best_warnings {

@@ -459,6 +459,12 @@ impl Experiment {
     }
 
     /// Evaluations one run makes in all.
+    /// [`Plan::rounding_note`] for this experiment's optimiser.
+    pub fn rounding_note(&self, learners: &[Learner]) -> Option<String> {
+        let l = learners.first()?;
+        self.plan.rounding_note(l.optimizer().batch_size())
+    }
+
     pub fn evaluations_per_run(&self, learners: &[Learner]) -> usize {
         learners.first().map_or(0, |l| {
             self.plan.evaluations_per_run(l.optimizer().batch_size())

@@ -191,16 +191,40 @@ impl Plan {
         }
     }
 
-    /// Evaluations one run makes under the plan's budget; `batch` is the optimiser's
-    /// batch size (CMA-ES' never changes).
-    pub fn evaluations_per_run(&self, batch: usize) -> usize {
-        // MGG and random search evaluate a whole population first, then fixed batches.
-        let (first, later) = match self.optimizer {
+    /// The first generation's size and every later one's; `batch` is the optimiser's
+    /// batch size. MGG and random search evaluate a whole population first, then fixed
+    /// batches.
+    fn generation_sizes(&self, batch: usize) -> (usize, usize) {
+        match self.optimizer {
             OptimizerKind::MggSpx | OptimizerKind::Random => {
                 (self.settings.population, self.settings.children)
             }
             _ => (batch, batch),
+        }
+    }
+
+    /// When an `--evaluations` budget is not a whole number of generations: what it is
+    /// rounded down to, and why, for the header people read.
+    pub fn rounding_note(&self, batch: usize) -> Option<String> {
+        let Budget::Evaluations(asked) = self.budget else {
+            return None;
         };
+        let made = self.evaluations_per_run(batch);
+        let (first, later) = self.generation_sizes(batch);
+        (made != asked && made > 0).then(|| {
+            let sizes = if first == later {
+                format!("{first} each")
+            } else {
+                format!("{first} then {later} each")
+            };
+            format!("{asked} evaluations round down to {made}: whole generations, {sizes}")
+        })
+    }
+
+    /// Evaluations one run makes under the plan's budget; `batch` is the optimiser's
+    /// batch size (CMA-ES' never changes).
+    pub fn evaluations_per_run(&self, batch: usize) -> usize {
+        let (first, later) = self.generation_sizes(batch);
         match self.budget {
             Budget::Generations(g) => first + g * later,
             Budget::Evaluations(e) if e < first => 0,

@@ -73,6 +73,10 @@ fn replay(program: &Program, x: &[f64]) -> Option<(Episode, Motion)> {
 
 /// Run the best candidate of `learner` and say what its motion is.
 fn run_motion(program: &Program, learner: &Learner) -> Option<RunMotion> {
+    // A robot whose motions are not judged hops (a fixed arm) has none to tell.
+    if !crate::sim::motion::judged(&program.world) {
+        return None;
+    }
     let (x, _) = learner.optimizer().best()?;
     let (_, m) = replay(program, x)?;
     Some(RunMotion {

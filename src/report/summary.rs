@@ -213,29 +213,64 @@ fn motion_text(out: &mut String, m: &Motion, program: &Program) {
         Ground::None => "in contact",
     };
     writeln!(out, "motion:").unwrap();
-    // Flights and hops are a floating robot's on a ground; contacts need a ground.
-    let hops = program.world.robot.base == Base::Floating && program.world.ground != Ground::None;
-    if hops && m.flights.is_empty() {
+    // Flights are a floating robot's on a ground; contacts need a ground. A verdict
+    // (clean hop or not) needs a chain to the foot as well (`motion::judged`).
+    let flies = program.world.robot.base == Base::Floating && program.world.ground != Ground::None;
+    let judged = crate::sim::motion::judged(&program.world);
+    let chain = crate::sim::motion::is_chain(&program.world);
+    if flies && m.flights.is_empty() {
         writeln!(out, "  no flight after the first landing").unwrap();
     }
-    for (i, f) in m.flights.iter().enumerate().filter(|_| hops) {
+    // Flights numbered as people read them: bounces (a foot skipping, the centre of
+    // mass rising less than 5 mm) are listed apart, not as flights.
+    let mut number = vec![None; m.flights.len()];
+    let mut bounces = Vec::new();
+    for (i, f) in m.flights.iter().enumerate().filter(|_| flies) {
+        if f.is_bounce() {
+            bounces.push(f);
+            continue;
+        }
+        let n = number.iter().flatten().count() + 1;
+        number[i] = Some(n);
         let down = match f.touch_down {
             Some(t) => format!("touch-down {t:.3} s"),
             None => "still in the air at the end".to_string(),
         };
         writeln!(
             out,
-            "  flight {}: take-off {:.3} s, {down}: {:.3} s in the air",
-            i + 1,
-            f.take_off,
-            f.duration
+            "  flight {n}: take-off {:.3} s, {down}: {:.3} s in the air",
+            f.take_off, f.duration
         )
         .unwrap();
         let a = &f.apex;
+        let span = if chain {
+            format!("; body spans {:.2} m", a.extent)
+        } else {
+            String::new()
+        };
         writeln!(
             out,
-            "    apex at {:.3} s: com.z {:.3} m, {:.3} m above take-off; trunk tilt {:.1}° ({root}.R33 {:.3}); body spans {:.2} m",
-            a.time, a.height, a.rise, a.tilt_deg, a.r33, a.extent
+            "    apex at {:.3} s: com.z {:.3} m, {:.3} m above take-off; trunk tilt {:.1}° ({root}.R33 {:.3}){span}",
+            a.time, a.height, a.rise, a.tilt_deg, a.r33
+        )
+        .unwrap();
+    }
+    if !bounces.is_empty() {
+        let list = bounces
+            .iter()
+            .map(|f| format!("{:.3} s ({:.0} ms)", f.take_off, f.duration * 1e3))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let what = if bounces.len() == 1 {
+            "bounce"
+        } else {
+            "bounces"
+        };
+        writeln!(
+            out,
+            "  {} {what}, the centre of mass rising under {} mm: {list}",
+            bounces.len(),
+            crate::sim::motion::clean::BOUNCE_RISE * 1e3
         )
         .unwrap();
     }
@@ -263,15 +298,15 @@ fn motion_text(out: &mut String, m: &Motion, program: &Program) {
         if e.past > 0.0 {
             writeln!(
                 out,
-                "  {joint} past its range by up to {:.3} rad (at {:.3} s)",
-                e.past, e.time
+                "  {joint} past its range by up to {:.3} {} (at {:.3} s)",
+                e.past, e.unit, e.time
             )
             .unwrap();
         } else {
             writeln!(out, "  {joint} stayed within its range").unwrap();
         }
     }
-    if !hops {
+    if !judged {
         return;
     }
     if !program.graph.loops.is_empty() {
@@ -302,7 +337,7 @@ fn motion_text(out: &mut String, m: &Motion, program: &Program) {
             out,
             "a clean hop (flight {}): at least {} s in the air, the centre of mass {} m higher, \
              upright ({root}.R33 >= {}) and extended (>= {} m) at the apex, joints within {} rad of their ranges",
-            i + 1,
+            number.get(i).copied().flatten().unwrap_or(i + 1),
             clean::FLIGHT,
             clean::RISE,
             clean::UPRIGHT,

@@ -40,9 +40,16 @@ const LATER_COLUMNS: &[&str] = &[
     "L0.R13", "com.x", "com.y", "com.z", "com.vx", "com.vy", "com.vz", "mom.wx", "mom.wy", "mom.wz",
 ];
 
+const VELOCITIES: &[&str] = &["vx", "vy", "vz", "wx", "wy", "wz"];
+const ROTATION: &[&str] = &[
+    "R11", "R12", "R13", "R21", "R22", "R23", "R31", "R32", "R33",
+];
+
 /// The state columns of a robot: the first release's table with its root link and
 /// joints in the hopper's places (for the hopper, that table exactly), then, for any
-/// other robot, every other link's centre of mass.
+/// other robot, every other link's centre of mass, then the other links' velocities
+/// and angular velocities, then every link's orientation (`R11`..`R33`, the root's
+/// `R13` and `R33` being in the table already).
 fn columns(names: &Names) -> (Vec<String>, Vec<String>) {
     let root = names.links.first().map_or("L0", |l| l.name.as_str());
     let rename = |c: &&str| -> Vec<String> {
@@ -63,6 +70,20 @@ fn columns(names: &Names) -> (Vec<String>, Vec<String>) {
     if names != Names::hopper() {
         for l in names.links.iter().skip(1) {
             later.extend(["x", "y", "z"].map(|q| format!("{}.{q}", l.name)));
+        }
+        // Then what the language reads of every link besides (`arm.vz`, `arm.R33`):
+        // the other links' velocities, and every link's orientation.
+        for l in names.links.iter().skip(1) {
+            later.extend(VELOCITIES.iter().map(|q| format!("{}.{q}", l.name)));
+        }
+        for (k, l) in names.links.iter().enumerate() {
+            let had = |q: &&str| k == 0 && (*q == "R13" || *q == "R33");
+            later.extend(
+                ROTATION
+                    .iter()
+                    .filter(|q| !had(q))
+                    .map(|q| format!("{}.{q}", l.name)),
+            );
         }
     }
     (first, later)

@@ -21,6 +21,29 @@ pub mod clean {
     pub const EXTENT_SHARE: f64 = 1.5 / 2.05;
     /// Largest excursion of a joint past its range at any time [rad].
     pub const PAST_RANGE: f64 = 0.3;
+    /// A flight in which the centre of mass rises less than this [m] is a bounce: a
+    /// foot skipping on the ground, not a flight (summaries list bounces apart).
+    pub const BOUNCE_RISE: f64 = 0.005;
+}
+
+/// Whether a motion of `world`'s robot is judged a hop or not: a floating robot on a
+/// ground, whose links form a chain from the root to the last link (the foot), so that
+/// its span at the apex ([`extent`]) means something. A fixed arm, a robot in free fall
+/// and a tree with branches have no verdict.
+pub fn judged(world: &World) -> bool {
+    world.robot.base == super::robot::Base::Floating
+        && world.ground != super::world::Ground::None
+        && is_chain(world)
+}
+
+/// Whether every link hangs from the one before it (joint k joins link k and k + 1).
+pub fn is_chain(world: &World) -> bool {
+    world
+        .robot
+        .joints
+        .iter()
+        .enumerate()
+        .all(|(k, j)| j.parent == k)
 }
 
 /// The centre of mass' highest point in a flight.
@@ -38,7 +61,7 @@ pub struct Apex {
     pub extent: f64,
 }
 
-/// One stretch with no link touching the trampoline, after the first landing.
+/// One stretch with no link touching the ground, after the first landing.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Flight {
     pub take_off: f64,
@@ -47,6 +70,13 @@ pub struct Flight {
     /// Take-off to touch-down, or to the end of the run.
     pub duration: f64,
     pub apex: Apex,
+}
+
+impl Flight {
+    /// A bounce: the centre of mass rose less than [`clean::BOUNCE_RISE`].
+    pub fn is_bounce(&self) -> bool {
+        self.apex.rise < clean::BOUNCE_RISE
+    }
 }
 
 /// When one link touched the trampoline: `[from, to]` intervals (`to` is `None` while
@@ -61,9 +91,11 @@ pub struct Contacts {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Excursion {
     pub joint: String,
-    /// [rad], and when.
+    /// [rad, or m for a prismatic joint], and when.
     pub past: f64,
     pub time: f64,
+    /// `past`'s unit: `rad`, or `m` for a prismatic joint.
+    pub unit: &'static str,
 }
 
 /// The phases of a recorded run.
@@ -167,6 +199,11 @@ impl<'w> MotionReader<'w> {
                 joint: j.name.clone(),
                 past: 0.0,
                 time: 0.0,
+                unit: if j.kind == super::robot::JointKind::Prismatic {
+                    "m"
+                } else {
+                    "rad"
+                },
             })
             .collect();
         MotionReader {
@@ -329,14 +366,18 @@ impl Motion {
         (self.extent_needed * 100.0).round() / 100.0
     }
 
-    /// The flight that says what the motion is: the clean hop, else the longest flight.
+    /// The flight that says what the motion is: the clean hop, else the longest flight
+    /// that is not a bounce, else the longest bounce.
     pub fn telling_flight(&self) -> Option<&Flight> {
+        let longest = |bounce: bool| {
+            self.flights
+                .iter()
+                .filter(|f| f.is_bounce() == bounce)
+                .max_by(|a, b| a.duration.total_cmp(&b.duration))
+        };
         match self.clean_hop {
             Some(i) => self.flights.get(i),
-            None => self
-                .flights
-                .iter()
-                .max_by(|a, b| a.duration.total_cmp(&b.duration)),
+            None => longest(false).or_else(|| longest(true)),
         }
     }
 
@@ -349,9 +390,10 @@ impl Motion {
         let mut why = Vec::new();
         if let Some(e) = self.excursions.iter().find(|e| e.past > clean::PAST_RANGE) {
             why.push(format!(
-                "{} goes {:.2} rad past its range (at most {})",
+                "{} goes {:.2} {} past its range (at most {})",
                 e.joint,
                 e.past,
+                e.unit,
                 clean::PAST_RANGE
             ));
         }
