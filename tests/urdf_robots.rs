@@ -66,13 +66,10 @@ fn the_tree_floats_with_three_branches_depth_first() {
         .collect();
     assert_eq!(
         warnings,
-        [
-            (
-                "link `imu` has no `<inertial>`: merged into `torso` through fixed joint `imu_mount`",
-                "imu"
-            ),
-            ("`effort` and `velocity` limits are ignored", "limit"),
-        ]
+        [(
+            "link `imu` has no `<inertial>`: merged into `torso` through fixed joint `imu_mount`",
+            "imu"
+        ),]
     );
 }
 

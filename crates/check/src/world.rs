@@ -257,7 +257,23 @@ pub fn lower_world(
             }
             ["base"] => {
                 if let Some(w) = value.word(&mut lw, &["floating", "fixed"], "`floating` or `fixed`") {
-                    settings.base = Some(if w == "fixed" { Base::Fixed } else { Base::Floating });
+                    let massless_root = match &subject {
+                        Subject::Robot { robot, .. } => robot
+                            .links
+                            .first()
+                            .filter(|l| l.mass == egc_urdf::MOUNT_MASS)
+                            .map(|l| l.name.clone()),
+                        Subject::Hopper(_) => None,
+                    };
+                    match massless_root {
+                        Some(root) if w == "floating" => value.bad(
+                            &mut lw,
+                            entry.span,
+                            format!("the root link `{root}` has no mass: the robot cannot float"),
+                            "its URDF file gives the root no `<inertial>`, which makes a fixed base; give it one for a robot that flies",
+                        ),
+                        _ => settings.base = Some(if w == "fixed" { Base::Fixed } else { Base::Floating }),
+                    }
                 }
             }
             ["trampoline", field] if TRAMPOLINE_KEYS.contains(field) => {

@@ -24,7 +24,8 @@
 //!   whose origin is [`Imported::mount`].
 //! - A link without `<inertial>` has no mass and cannot be simulated: if a fixed joint
 //!   welds it to its parent, it is merged into the parent (its shapes and child joints
-//!   move over, with a warning), otherwise it is an error.
+//!   move over, with a warning), otherwise it is an error. A massless root with joints
+//!   below it is a fixed base's mount, kept with [`MOUNT_MASS`] (with a warning).
 //! - Link and joint names must be EventGraph names, because they become state names
 //!   (`LINK.x`, `JOINT.q`), and not the names of whole-body state (`com`, `floor`, ...);
 //!   a link and a joint may not share one. The robot's own name is kept as written
@@ -32,8 +33,9 @@
 //!   name.
 //! - What the simulator has no use for is named in a warning, never dropped silently:
 //!   mesh collision geometry, `<transmission>`, `<gazebo>`, `<mimic>`,
-//!   `<safety_controller>`, `<calibration>`, Coulomb friction, `effort` and `velocity`
-//!   limits, unknown elements. Joint types floating, planar and spherical are errors.
+//!   `<safety_controller>`, `<calibration>`, Coulomb friction, unknown elements
+//!   (`effort` and `velocity` limits, which URDF requires, are read past unwarned).
+//!   Joint types floating, planar and spherical are errors.
 
 mod names;
 mod tree;
@@ -41,6 +43,8 @@ mod xml;
 
 #[cfg(test)]
 mod tests;
+
+pub use tree::MOUNT_MASS;
 
 use std::ops::Range;
 

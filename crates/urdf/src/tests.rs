@@ -428,7 +428,6 @@ fn mimic_safety_calibration_and_coulomb_friction_are_named_in_warnings() {
     assert_eq!(
         messages,
         [
-            ("`effort` and `velocity` limits are ignored", "limit"),
             ("joint `j`: `<mimic>` is ignored", "mimic"),
             (
                 "joint `j`: `<safety_controller>` is ignored",
@@ -441,8 +440,10 @@ fn mimic_safety_calibration_and_coulomb_friction_are_named_in_warnings() {
     assert_eq!(imported.robot.joints[0].friction, 0.1);
 }
 
+/// `effort` and `velocity` are required of a URDF `<limit>`: a valid file warns of
+/// nothing for them.
 #[test]
-fn effort_and_velocity_limits_are_one_warning_for_the_whole_file() {
+fn effort_and_velocity_limits_warn_of_nothing() {
     let text = robot(&[
         link("a", ""),
         link("b", ""),
@@ -453,13 +454,8 @@ fn effort_and_velocity_limits_are_one_warning_for_the_whole_file() {
         joint("j3", "revolute", "c", "d", LIMIT),
     ]);
     let imported = ok(&text);
-    let [w] = &imported.warnings[..] else {
-        panic!("{:#?}", imported.warnings)
-    };
-    assert_eq!(w.message, "`effort` and `velocity` limits are ignored");
-    assert_eq!(w.label, "here and in 2 more joints");
-    assert_eq!(&text[w.span.clone()], "limit");
-    assert!(text[..w.span.start].ends_with("<parent link=\"a\"/><child link=\"b\"/>\n  <"));
+    assert!(imported.warnings.is_empty(), "{:#?}", imported.warnings);
+    assert_eq!(imported.robot.joints[0].range, (-1.0, 2.0));
 }
 
 // ---- errors ----
@@ -553,13 +549,33 @@ fn a_massless_link_on_a_moving_joint_is_an_error() {
     assert_eq!(at, "b");
 }
 
+/// A fixed-base arm's root is commonly massless (KDL requires it; Pinocchio loads it):
+/// the robot is bolted to the world at it, and a warning says so.
 #[test]
-fn a_massless_root_is_an_error() {
+fn a_massless_root_is_a_fixed_base() {
     let text = robot(&[
         "<link name=\"frame\"/>".to_string(),
         link("b", ""),
-        joint("j", "fixed", "frame", "b", ""),
+        joint("j", "revolute", "frame", "b", LIMIT),
     ]);
+    let imported = ok(&text);
+    assert_eq!(imported.robot.base, Base::Fixed);
+    assert_eq!(imported.robot.links[0].name, "frame");
+    assert_eq!(imported.robot.links[0].mass, crate::MOUNT_MASS);
+    assert_eq!(imported.robot.joints.len(), 1);
+    assert_eq!(
+        warnings(&text, &imported, "root"),
+        [(
+            "the root link `frame` has no `<inertial>`: the robot is bolted to the world at it"
+                .to_string(),
+            "frame"
+        )]
+    );
+}
+
+#[test]
+fn a_lone_massless_root_is_an_error() {
+    let text = robot(&["<link name=\"frame\"/>".to_string()]);
     let (e, at) = error(&text);
     assert_eq!(e.message, "the root link `frame` has no `<inertial>`");
     assert_eq!(at, "frame");

@@ -43,6 +43,7 @@ pub(super) fn build(
         origin_of: Vec::new(),
         errors: Vec::new(),
         warnings,
+        massless_root: false,
     };
     let (root, mount) = builder.base()?;
     builder.walk(root);
@@ -51,6 +52,7 @@ pub(super) fn build(
         joints,
         origin_of,
         mut errors,
+        massless_root,
         ..
     } = builder;
     names_are_names(file, model, &origin_of, &links, &joints, &mut errors);
@@ -59,7 +61,7 @@ pub(super) fn build(
     }
     let robot = Robot {
         name: model.name.clone(),
-        base: if mount.is_some() {
+        base: if mount.is_some() || massless_root {
             Base::Fixed
         } else {
             Base::Floating
@@ -330,7 +332,13 @@ struct Builder<'f, 'a, 'input, 'w> {
     origin_of: Vec<usize>,
     errors: Vec<UrdfDiagnostic>,
     warnings: &'w mut Vec<UrdfDiagnostic>,
+    /// The root has no `<inertial>`: the robot is a fixed base's.
+    massless_root: bool,
 }
+
+/// The mass [kg] (and each principal moment [kg m^2]) of a massless root link, which a
+/// fixed base never moves: it counts for nothing in `com.*` at any robot's scale.
+pub const MOUNT_MASS: f64 = 1e-9;
 
 impl Builder<'_, '_, '_, '_> {
     /// The link the robot's tree starts from, and the mount of a fixed base.
@@ -443,18 +451,45 @@ impl Builder<'_, '_, '_, '_> {
         let node = self.file.links[visit.link];
         let name = &self.model.links[visit.link].name;
         let (Some(j), Some(origin)) = (visit.joint, origin) else {
-            self.errors.push(
+            // A massless root is a fixed base's mount (a fixed-base arm's root is commonly
+            // massless; KDL requires it): the robot is bolted to the world at it. The
+            // link keeps a negligible mass, which no fixed base moves.
+            if self.tree.children[visit.link].is_empty() {
+                self.errors.push(
+                    UrdfDiagnostic::new(
+                        format!("the root link `{name}` has no `<inertial>`"),
+                        attr_span(node, "name"),
+                        "massless",
+                    )
+                    .with_help("a robot of one massless link has nothing to simulate: give it an `<inertial>`"),
+                );
+                return (None, Pose::IDENTITY);
+            }
+            self.massless_root = true;
+            self.warnings.push(
                 UrdfDiagnostic::new(
-                    format!("the root link `{name}` has no `<inertial>`"),
+                    format!(
+                        "the root link `{name}` has no `<inertial>`: the robot is bolted to the world at it"
+                    ),
                     attr_span(node, "name"),
-                    "massless",
+                    "a fixed base",
                 )
                 .with_help(
-                    "give it an `<inertial>`; to bolt the robot to the ground, join it to a \
-                     link called `world` by a fixed joint",
+                    "a massless root is a fixed base (`base = floating` is refused); give it an \
+                     `<inertial>` for a robot that flies",
                 ),
             );
-            return (None, Pose::IDENTITY);
+            let k = self.links.len();
+            self.links.push(Link {
+                name: name.clone(),
+                role: None,
+                mass: MOUNT_MASS,
+                com: Vector3::zeros(),
+                inertia: Matrix3::identity() * MOUNT_MASS,
+                shapes,
+            });
+            self.origin_of.push(visit.link);
+            return (Some(k), Pose::IDENTITY);
         };
         let joint = &self.model.joints[j];
         if joint.joint_type != urdf_rs::JointType::Fixed {

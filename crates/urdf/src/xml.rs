@@ -539,25 +539,9 @@ pub(super) fn unsupported(file: &File<'_, '_>) -> Vec<UrdfDiagnostic> {
             }
         }
     }
-    let mut limits = file.joints.iter().filter_map(|&j| {
-        element(j, "limit").filter(|l| l.has_attribute("effort") || l.has_attribute("velocity"))
-    });
-    if let Some(first) = limits.next() {
-        let others = limits.count();
-        let label = match others {
-            0 => "here".to_string(),
-            1 => "here and in 1 more joint".to_string(),
-            n => format!("here and in {n} more joints"),
-        };
-        warnings.push(
-            UrdfDiagnostic::new(
-                "`effort` and `velocity` limits are ignored",
-                tag_span(first),
-                label,
-            )
-            .with_help("the torques a controller applies are not clipped to them"),
-        );
-    }
+    // `effort` and `velocity` are required of every `<limit>` (URDF's schema), so a
+    // warning on them would be on every valid file: they are read past, as
+    // docs/robots.md says (the torques a controller applies are not clipped to them).
     for &joint in &file.joints {
         let name = joint.attribute("name").unwrap_or_default();
         for child in joint.children().filter(Node::is_element) {
