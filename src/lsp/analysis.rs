@@ -58,6 +58,15 @@ pub enum Target {
     Primitive(String),
     /// A primitive argument's name (`width_b`).
     Argument(String),
+    /// A joint of the file's robot as a port names it (`port u -> hip;`), or a link or
+    /// joint where a robot block declares it.
+    Joint(String),
+    /// A `world` block's setting key as written (`ground`, `hip.q0`, `torso.z0`).
+    WorldKey(String),
+    /// The `robot NAME ...` statement's name.
+    Robot(String),
+    /// The word `learn` of a `learn { ... }` block.
+    LearnBlock,
     /// `learn INIT in [LO, HI]`: the parameter's name where one may stand, and the
     /// three parts' spans.
     Learn {
@@ -91,19 +100,46 @@ pub struct Document {
     pub ports: HashMap<String, PortDecl>,
     /// Sorted by span start.
     pub occurrences: Vec<Occurrence>,
+    /// The files the document imports (a robot's URDF), with their own problems
+    /// (EG203 and the like), which are published on those files.
+    pub imports: Vec<check::ImportedFile>,
+    /// The ground the document's robot meets: `none`, `floor` or `trampoline`.
+    pub ground: &'static str,
+    /// Where the robot's links and joints are declared: a robot block's entry, or the
+    /// `robot NAME from "..."` statement of an imported one.
+    pub parts: HashMap<String, Span>,
 }
 
 impl Document {
     pub fn new(text: String, version: i32) -> Self {
+        Document::open(text, version, None)
+    }
+
+    /// The document of the file at `path` (`None`: one that is not saved), whose
+    /// imports are read from the file's directory, as `egc check` reads them.
+    pub fn open(text: String, version: i32, path: Option<&std::path::Path>) -> Self {
         // A bug in the parser or the checker must not take the editor's server down:
         // the document is kept (without its problems) and the failure is reported.
         let analysed = std::panic::catch_unwind(|| {
             let file = syntax::parse(&text);
-            let report = check::check_file(&file, None);
-            (file, report.diagnostics, report.names, report.loops)
+            let report = check::check_file(&file, path.and_then(std::path::Path::parent));
+            let ground = match report.program.as_ref().map(|p| &p.world.ground) {
+                Some(crate::sim::Ground::Floor(_)) => "floor",
+                Some(crate::sim::Ground::Trampoline(_)) => "trampoline",
+                Some(crate::sim::Ground::None) => "none",
+                None => written_ground(&file, &report.names),
+            };
+            (
+                file,
+                report.diagnostics,
+                report.names,
+                report.loops,
+                report.imports,
+                ground,
+            )
         });
         let internal_error = analysed.is_err();
-        let (file, diagnostics, names, loops) = analysed.unwrap_or_default();
+        let (file, diagnostics, names, loops, imports, ground) = analysed.unwrap_or_default();
         let lines = LineIndex::new(&text);
         let mut doc = Document {
             text,
@@ -117,9 +153,19 @@ impl Document {
             nodes: HashMap::new(),
             ports: HashMap::new(),
             occurrences: Vec::new(),
+            imports,
+            ground,
+            parts: HashMap::new(),
         };
         doc.index();
         doc
+    }
+
+    /// Whether a link or joint of the robot is called `name`.
+    pub fn is_part(&self, name: &str) -> bool {
+        self.names.link(name).is_some()
+            || self.names.joint(name).is_some()
+            || self.parts.contains_key(name)
     }
 
     /// The innermost occurrence at a byte offset (a cursor just after a name still
@@ -204,8 +250,53 @@ impl Document {
         let mut occ = Vec::new();
         for item in &self.file.items {
             match item {
-                Item::World(_) | Item::Robot(_) => {}
+                Item::World(w) => {
+                    for e in &w.entries {
+                        let key = e.key_text();
+                        occ.push(Occurrence {
+                            span: e.key_span(),
+                            target: Target::WorldKey(key),
+                        });
+                    }
+                }
+                Item::Robot(r) => {
+                    occ.push(Occurrence {
+                        span: r.name.span,
+                        target: Target::Robot(r.name.name.clone()),
+                    });
+                    match &r.body {
+                        ast::RobotBody::Import(_) => {
+                            for part in self.names.links.iter().chain(&self.names.joints) {
+                                self.parts.entry(part.name.clone()).or_insert(r.name.span);
+                            }
+                        }
+                        ast::RobotBody::Block(entries) => {
+                            for entry in entries {
+                                let names: Vec<&ast::Ident> = match entry {
+                                    ast::RobotEntry::Link(l) => vec![&l.name],
+                                    ast::RobotEntry::Joint(j) => vec![&j.name, &j.parent, &j.child],
+                                    ast::RobotEntry::Setting(_) => Vec::new(),
+                                };
+                                if let Some(declared) = names.first() {
+                                    self.parts
+                                        .entry(declared.name.clone())
+                                        .or_insert(declared.span);
+                                }
+                                for n in names {
+                                    occ.push(Occurrence {
+                                        span: n.span,
+                                        target: Target::Joint(n.name.clone()),
+                                    });
+                                }
+                            }
+                        }
+                    }
+                }
                 Item::Port(p) => {
+                    occ.push(Occurrence {
+                        span: p.joint.span,
+                        target: Target::Joint(p.joint.name.clone()),
+                    });
                     self.ports
                         .entry(p.name.name.clone())
                         .or_insert_with(|| PortDecl {
@@ -308,7 +399,10 @@ impl Document {
                     expr_occurrences(&m.expr, None, &mut occ);
                 }
                 Item::Stop(s) => expr_occurrences(&s.condition, None, &mut occ),
-                Item::Learn(_) => {}
+                Item::Learn(l) => occ.push(Occurrence {
+                    span: Span::new(l.span.start, l.span.start + "learn".len()),
+                    target: Target::LearnBlock,
+                }),
             }
         }
         occ.sort_by_key(|o| (o.span.start, o.span.end));
@@ -320,6 +414,16 @@ impl Document {
         match target {
             Target::Node(n) | Target::Point(n, _) => self.nodes.get(n).map(|d| d.name.span),
             Target::Port(p) => self.ports.get(p).map(|d| d.name.span),
+            Target::Joint(n) | Target::Link(n) => self.parts.get(n).copied(),
+            Target::Name(n) => {
+                // `hip.q` is the joint `hip`'s, `torso.vz` the link `torso`'s.
+                let owner = n.split('.').next()?;
+                self.parts.get(owner).copied()
+            }
+            Target::WorldKey(k) => {
+                let owner = k.split('.').next()?;
+                self.parts.get(owner).copied()
+            }
             _ => None,
         }
     }
@@ -332,6 +436,34 @@ impl Document {
             Some(v) if src.parse::<f64>().is_err() => format!("{src} ({v:.4})"),
             _ => src,
         }
+    }
+}
+
+/// The ground a file's world meets, as written (for a file that does not check): its
+/// `ground = ...`, else the default of its robot (the hopper's trampoline, a floating
+/// robot's floor).
+fn written_ground(file: &ast::File, names: &crate::sim::names::Names) -> &'static str {
+    for item in &file.items {
+        if let Item::World(w) = item {
+            for e in &w.entries {
+                if e.key_text() == "ground"
+                    && let ast::WorldValue::Expr(x) = &e.value
+                    && let ExprKind::Name(parts) = &x.kind
+                {
+                    match parts[0].name.as_str() {
+                        "none" => return "none",
+                        "floor" => return "floor",
+                        "trampoline" => return "trampoline",
+                        _ => {}
+                    }
+                }
+            }
+        }
+    }
+    if names == crate::sim::names::Names::hopper() {
+        "trampoline"
+    } else {
+        "floor"
     }
 }
 

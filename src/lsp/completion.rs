@@ -10,12 +10,13 @@ use super::analysis::{Document, NodeDecl, NodeKind};
 use super::hover::{argument_meaning, function_meaning, point_meaning};
 use crate::graph::PrimitiveKind;
 use crate::sim::names;
+use crate::syntax::ast;
 
 /// The statement and expression keywords.
 pub const KEYWORDS: &[&str] = &[
     "world", "port", "start", "event", "end", "control", "when", "on", "by", "predict", "maximize",
     "at", "learn", "in", "off", "true", "false", "bell", "servo", "repeat", "after", "until",
-    "stop",
+    "stop", "robot", "link", "joint", "from",
 ];
 
 const FUNCTIONS: &[&str] = &[
@@ -51,7 +52,7 @@ pub fn complete(doc: &Document, offset: usize) -> Vec<CompletionItem> {
         .map_or(offset, |(i, _)| i);
     let head = &before[..word_start];
     if let Some(block) = enclosing_block(head) {
-        return in_block(block, head);
+        return in_block(doc, block, head);
     }
     if let Some(arguments) = arguments_to_give(head) {
         return arguments
@@ -75,7 +76,8 @@ pub fn complete(doc: &Document, offset: usize) -> Vec<CompletionItem> {
         return if first_word == Some("port") {
             joints(doc)
         } else {
-            edge_targets(doc)
+            let from = first_word.unwrap_or("");
+            edge_targets(doc, from)
         };
     }
     if let Some(owner_text) = head.strip_suffix('.') {
@@ -110,12 +112,38 @@ const WORLD_KEYS: &[(&str, &str)] = &[
     ("gravity", "gravitational acceleration, along -z [m/s^2]"),
     ("trampoline", "`off`: no trampoline (free flight)"),
 ];
+/// The settings of a `world` block for a robot of the file's own (docs/robots.md).
+const ROBOT_WORLD_KEYS: &[(&str, &str)] = &[
+    ("dt", "simulator and controller step [s]"),
+    ("duration", "time limit of one run [s]"),
+    ("gravity", "gravitational acceleration, along -z [m/s^2]"),
+    (
+        "ground",
+        "`none`, `floor` or `trampoline`: what the robot meets",
+    ),
+    ("base", "`floating` or `fixed`"),
+];
+const ROOT_KEYS: &[(&str, &str)] = &[
+    ("x0", "where the root link starts, along x [m]"),
+    ("y0", "where the root link starts, along y [m]"),
+    ("z0", "where the root link starts, along z [m]"),
+];
+const FLOOR_KEYS: &[(&str, &str)] = &[
+    ("stiffness", "k, per contact point [N/m]"),
+    ("damping", "c, per contact point [Ns/m]"),
+    ("friction", "μ"),
+    (
+        "slip_speed",
+        "below it friction grows linearly from zero [m/s]",
+    ),
+];
 const JOINT_KEYS: &[(&str, &str)] = &[
     ("range", "`[lo, hi]`: the joint's range [rad]"),
     ("stiffness", "limit stiffness K_J [Nm/rad]"),
     ("damping", "limit damping D_J [Nms/rad]"),
     ("armature", "armature (rotor inertia) [kg m^2]"),
     ("q0", "initial angle [rad]"),
+    ("friction", "viscous friction [Nms/rad or Ns/m]"),
 ];
 const LINK_KEYS: &[(&str, &str)] = &[
     ("mass", "the link's mass [kg]"),
@@ -190,17 +218,20 @@ fn enclosing_block(head: &str) -> Option<Block> {
     }
 }
 
-fn in_block(block: Block, head: &str) -> Vec<CompletionItem> {
+fn in_block(doc: &Document, block: Block, head: &str) -> Vec<CompletionItem> {
     let entry = head.rsplit(['{', ';']).next().unwrap_or("");
-    let keys = |list: &[(&str, &str)]| {
+    let keys = |list: &[(&str, &str)]| -> Vec<CompletionItem> {
         list.iter()
             .map(|(k, m)| item(k, CompletionItemKind::PROPERTY, Some((*m).to_string())))
             .collect()
     };
+    let hopper = doc.names == *names::Names::hopper();
     if let Some((key, _)) = entry.split_once('=') {
         // A value: the words a setting takes.
         let words: &[&str] = match (block, key.trim()) {
             (Block::World, "trampoline") => &["off"],
+            (Block::World, "ground") => &["none", "floor", "trampoline"],
+            (Block::World, "base") => &["floating", "fixed"],
             (Block::Learn, "optimizer") => &["mgg-spx", "cmaes", "sep-cmaes", "random"],
             (Block::Learn, "mutation_mode") => &["individual", "gene"],
             (Block::Learn, "missed_objective") => &["end", "fail"],
@@ -212,9 +243,11 @@ fn in_block(block: Block, head: &str) -> Vec<CompletionItem> {
             .map(|w| item(w, CompletionItemKind::VALUE, None))
             .collect();
     }
+    let root = doc.names.links.first().map(|l| l.name.as_str());
+    let is_joint = |who: &str| doc.names.joint(who).is_some();
     match (block, entry.trim().strip_suffix('.')) {
         (Block::Learn, None) => keys(LEARN_KEYS),
-        (Block::World, None) => {
+        (Block::World, None) if hopper => {
             let mut items: Vec<CompletionItem> = keys(WORLD_KEYS);
             for (who, role) in names::JOINTS.iter().chain(names::LINKS) {
                 items.push(item(
@@ -225,11 +258,41 @@ fn in_block(block: Block, head: &str) -> Vec<CompletionItem> {
             }
             items
         }
-        (Block::World, Some("trampoline")) => keys(TRAMPOLINE_KEYS),
-        (Block::World, Some(who)) if names::JOINTS.iter().any(|(j, _)| *j == who) => {
-            keys(JOINT_KEYS)
+        (Block::World, None) => {
+            // The robot's own keys: its joints, its root link, and the ground it meets.
+            let mut items = keys(ROBOT_WORLD_KEYS);
+            let grounds: &[&str] = match doc.ground {
+                "floor" => &["floor"],
+                "trampoline" => &["trampoline"],
+                _ => &[],
+            };
+            for g in grounds {
+                items.push(item(
+                    g,
+                    CompletionItemKind::MODULE,
+                    Some(format!("the {g}'s settings")),
+                ));
+            }
+            for p in doc
+                .names
+                .joints
+                .iter()
+                .chain(root.and_then(|r| doc.names.links.iter().find(|l| l.name == r)))
+            {
+                items.push(item(&p.name, CompletionItemKind::MODULE, p.role.clone()));
+            }
+            items
         }
-        (Block::World, Some(who)) if names::LINKS.iter().any(|(l, _)| *l == who) => keys(LINK_KEYS),
+        (Block::World, Some("trampoline")) => keys(TRAMPOLINE_KEYS),
+        (Block::World, Some("floor")) if !hopper => keys(FLOOR_KEYS),
+        (Block::World, Some(who)) if hopper && names::JOINTS.iter().any(|(j, _)| *j == who) => {
+            keys(&JOINT_KEYS[..JOINT_KEYS.len() - 1])
+        }
+        (Block::World, Some(who)) if hopper && names::LINKS.iter().any(|(l, _)| *l == who) => {
+            keys(LINK_KEYS)
+        }
+        (Block::World, Some(who)) if is_joint(who) => keys(JOINT_KEYS),
+        (Block::World, Some(who)) if Some(who) == root => keys(ROOT_KEYS),
         _ => Vec::new(),
     }
 }
@@ -309,18 +372,47 @@ fn arguments_to_give(head: &str) -> Option<Vec<&'static str>> {
 /// What an edge may lead to: the events and the end node, and every control node with
 /// its points (`C11`, `C11.start`, `C11.peak`, `C11.end`), in the order declared. The
 /// start node, which nothing leads to, is left out.
-fn edge_targets(doc: &Document) -> Vec<CompletionItem> {
+fn edge_targets(doc: &Document, from: &str) -> Vec<CompletionItem> {
+    // What an edge already leads into (an event or a point has one reference), and the
+    // node the edge comes from, are no targets.
+    let taken: Vec<String> = doc
+        .file
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            ast::Item::Edge(e) if e.repeat.is_none() => Some(match &e.to.point {
+                Some(p) => format!("{}.{}", e.to.node.name, p.name),
+                None => e.to.node.name.clone(),
+            }),
+            _ => None,
+        })
+        .collect();
+    let free = |t: &str| !taken.iter().any(|x| x == t);
     let mut items = Vec::new();
     for d in declared(doc, |k| k != NodeKind::Start) {
-        items.push(node_item(d));
+        if d.name.name == from {
+            continue;
+        }
         if d.kind == NodeKind::Control {
-            for p in node_primitive(d).point_names() {
+            // A control node is placed through one of its points.
+            let points = node_primitive(d).point_names();
+            let placed = points
+                .iter()
+                .any(|p| !free(&format!("{}.{p}", d.name.name)))
+                || !free(&d.name.name);
+            if placed {
+                continue;
+            }
+            items.push(node_item(d));
+            for p in points {
                 items.push(item(
                     &format!("{}.{p}", d.name.name),
                     CompletionItemKind::FIELD,
                     point_meaning(p).map(str::to_string),
                 ));
             }
+        } else if free(&d.name.name) {
+            items.push(node_item(d));
         }
     }
     items
@@ -418,7 +510,14 @@ fn node_item(d: &NodeDecl) -> CompletionItem {
 fn everything(doc: &Document) -> Vec<CompletionItem> {
     let mut items = nodes(doc, |_| true);
     items.extend(ports(doc));
-    for name in doc.names.all_names() {
+    // The trampoline's state names only where there is one.
+    let trampoline = doc.ground == "trampoline";
+    for name in doc
+        .names
+        .all_names()
+        .into_iter()
+        .filter(|n| trampoline || !n.starts_with("tramp."))
+    {
         let detail = doc.names.describe(&name).map(|(m, u)| format!("{m} [{u}]"));
         items.push(item(&name, CompletionItemKind::VARIABLE, detail));
     }

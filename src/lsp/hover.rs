@@ -65,7 +65,33 @@ pub fn describe(doc: &Document, target: &Target) -> Option<String> {
             _ => None,
         },
         Target::Argument(a) => argument_meaning(a).map(|m| format!("`{a}`: {m}")),
+        Target::Function(f) if f == "contact" => Some(format!(
+            "`contact(L)`: link L touches {}; `contact()`: any link does",
+            ground_phrase(doc)
+        )),
         Target::Function(f) => function_meaning(f).map(|m| format!("`{f}`: {m}")),
+        Target::Joint(n) => describe_part(doc, n),
+        Target::WorldKey(k) => describe_world_key(doc, k),
+        Target::Robot(r) => {
+            let links = doc.names.links.len();
+            let joints = doc.names.joints.len();
+            Some(if doc.names.robot == *r && !doc.names.unknown {
+                format!(
+                    "robot `{r}`: {links} link{}, {joints} moving joint{}; the world `{r}` runs it on {}",
+                    if links == 1 { "" } else { "s" },
+                    if joints == 1 { "" } else { "s" },
+                    ground_phrase(doc)
+                )
+            } else {
+                format!("robot `{r}`: `world {r} {{ ... }}` runs it")
+            })
+        }
+        Target::LearnBlock => Some(
+            "`learn { ... }`: how `egc learn` tunes the file's `learn` values: `optimizer`, \
+             `runs`, `evaluations` or `generations`, `seed`, and the optimiser's settings \
+             (command-line flags override them)"
+                .to_string(),
+        ),
         Target::Learn {
             param,
             init,
@@ -84,6 +110,91 @@ pub fn describe(doc: &Document, target: &Target) -> Option<String> {
             })
         }
     }
+}
+
+/// What the robot meets, as hover says it.
+fn ground_phrase(doc: &Document) -> &'static str {
+    match doc.ground {
+        "floor" => "the floor",
+        "trampoline" => "the trampoline",
+        _ => "nothing (the world has no ground)",
+    }
+}
+
+/// A link or joint of the file's robot.
+fn describe_part(doc: &Document, name: &str) -> Option<String> {
+    let names = &doc.names;
+    let role = names
+        .role(name)
+        .map_or(String::new(), |r| format!(" ({r})"));
+    let robot = names.robot_phrase();
+    if names.joint(name).is_some() {
+        Some(format!(
+            "joint `{name}`{role} of {robot}: `{name}.q` [rad or m], `{name}.dq`, `{name}.u`; a port drives it"
+        ))
+    } else if names.link(name).is_some() {
+        Some(format!(
+            "link `{name}`{role} of {robot}: `{name}.x` .. `{name}.R33`, `contact({name})`"
+        ))
+    } else if doc.parts.contains_key(name) {
+        Some(format!(
+            "`{name}`: a fixed joint of {robot} (it welds two links; no state names)"
+        ))
+    } else {
+        None
+    }
+}
+
+/// A `world` block's setting.
+fn describe_world_key(doc: &Document, key: &str) -> Option<String> {
+    let fixed = match key {
+        "dt" => "the simulator's and controller's step [s]",
+        "duration" => "the time limit of one run [s]",
+        "gravity" => "gravitational acceleration, along -z [m/s^2]",
+        "ground" => "what the robot meets: `none`, `floor` or `trampoline`",
+        "base" => "`floating` (the robot flies, falls and lands) or `fixed` (bolted to the world)",
+        "drop_height" => {
+            "the hopper's drop: trampoline surface to the top of the robot at t = 0 [m]"
+        }
+        "trampoline" => "`off`: no trampoline (free flight)",
+        _ => "",
+    };
+    if !fixed.is_empty() {
+        return Some(format!("world setting `{key}`: {fixed}"));
+    }
+    let (owner, field) = key.split_once('.')?;
+    let meaning = match (owner, field) {
+        ("floor", "stiffness") => "the floor's stiffness per contact point [N/m]".to_string(),
+        ("floor", "damping") => "the floor's damping per contact point [Ns/m]".to_string(),
+        ("floor", "friction") => "the floor's friction coefficient".to_string(),
+        ("floor", "slip_speed") => {
+            "below it, the floor's friction grows linearly from zero [m/s]".to_string()
+        }
+        ("trampoline", f) => format!("the trampoline's `{f}` (thesis E.3)"),
+        (_, "x0" | "y0" | "z0") if doc.names.link(owner) == Some(0) => {
+            format!(
+                "where the root link `{owner}` starts, along {} [m]",
+                &field[..1]
+            )
+        }
+        (_, f) if doc.names.joint(owner).is_some() || doc.parts.contains_key(owner) => {
+            let what = match f {
+                "q0" => "initial position [rad or m]",
+                "range" => "`[lo, hi]`: beyond it the limit spring and damper act [rad or m]",
+                "stiffness" => "limit spring K_J [Nm/rad or N/m]",
+                "damping" => "limit damper D_J [Nms/rad or Ns/m]",
+                "armature" => "rotor inertia [kg m^2 or kg]",
+                "friction" => "viscous friction [Nms/rad or Ns/m]",
+                _ => return None,
+            };
+            format!("joint `{owner}`'s {what}")
+        }
+        (_, f @ ("mass" | "length" | "diameter")) if doc.names.link(owner).is_some() => {
+            format!("the hopper's link `{owner}`'s {f}")
+        }
+        _ => return None,
+    };
+    Some(format!("world setting `{key}`: {meaning}"))
 }
 
 fn describe_node(doc: &Document, name: &str) -> Option<String> {
@@ -176,7 +287,7 @@ pub fn function_meaning(f: &str) -> Option<&'static str> {
         "max" => "the largest argument",
         "clamp" => "`clamp(x, lo, hi)`: x kept inside [lo, hi]",
         "norm" => "Euclidean norm of the arguments",
-        "contact" => "`contact(L)`: link L touches the trampoline; `contact()`: any link does",
+        "contact" => "`contact(L)`: link L touches the ground; `contact()`: any link does",
         "ever" => "`ever(c)`: c held at some instant of the run so far (from t = 0 to now)",
         "always" => "`always(c)`: c held at every instant of the run so far (from t = 0 to now)",
         "max_ever" => {

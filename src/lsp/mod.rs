@@ -472,14 +472,90 @@ impl Server {
     pub fn analyse_changed(&mut self) -> Vec<Notification> {
         std::mem::take(&mut self.changed)
             .into_iter()
-            .map(|c| {
-                let doc = Document::new(c.text, c.version);
-                let out = publish(&c.uri, &doc);
+            .flat_map(|c| {
+                let path = file_path(&c.uri);
+                let doc = Document::open(c.text, c.version, path.as_deref());
+                let mut out = vec![publish(&c.uri, &doc)];
+                out.extend(publish_imports(&doc));
                 self.documents.insert(c.uri.as_str().to_string(), doc);
                 out
             })
             .collect()
     }
+}
+
+/// The path of a `file:` URI (`None` for another scheme, an unsaved document).
+pub fn file_path(uri: &Uri) -> Option<std::path::PathBuf> {
+    let rest = uri.as_str().strip_prefix("file://")?;
+    let bytes = rest.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%'
+            && let Some(b) = rest
+                .get(i + 1..i + 3)
+                .and_then(|h| u8::from_str_radix(h, 16).ok())
+        {
+            out.push(b);
+            i += 3;
+            continue;
+        }
+        out.push(bytes[i]);
+        i += 1;
+    }
+    let path = std::path::PathBuf::from(String::from_utf8(out).ok()?);
+    path.is_absolute().then_some(path)
+}
+
+/// The `file:` URI of an absolute path.
+fn file_uri(path: &std::path::Path) -> Option<Uri> {
+    let mut text = String::from("file://");
+    for b in path.to_str()?.bytes() {
+        if b.is_ascii_alphanumeric() || b"/-_.~".contains(&b) {
+            text.push(b as char);
+        } else {
+            text.push_str(&format!("%{b:02X}"));
+        }
+    }
+    text.parse().ok()
+}
+
+/// The problems of the files a document imports (a URDF's EG203), each published on
+/// its own file, as `egc check` prints them under it.
+fn publish_imports(doc: &Document) -> Vec<Notification> {
+    doc.imports
+        .iter()
+        .filter_map(|import| {
+            let path = std::path::absolute(&import.name).ok()?;
+            let uri = file_uri(&path)?;
+            let lines = text::LineIndex::new(&import.text);
+            let diagnostics = import
+                .diagnostics
+                .iter()
+                .map(|d| {
+                    let mut message = d.message.clone();
+                    if let Some(help) = &d.help {
+                        message.push_str(&format!("\nhelp: {help}"));
+                    }
+                    LspDiagnostic {
+                        range: lines.range(&import.text, d.primary_span()),
+                        severity: Some(match d.severity {
+                            Severity::Error => DiagnosticSeverity::ERROR,
+                            Severity::Warning => DiagnosticSeverity::WARNING,
+                        }),
+                        code: Some(NumberOrString::String(d.code.to_string())),
+                        source: Some("egc".into()),
+                        message,
+                        ..LspDiagnostic::default()
+                    }
+                })
+                .collect();
+            Some(Notification::new(
+                PublishDiagnostics::METHOD.to_string(),
+                PublishDiagnosticsParams::new(uri, diagnostics, None),
+            ))
+        })
+        .collect()
 }
 
 /// The `publishDiagnostics` notification for a document.

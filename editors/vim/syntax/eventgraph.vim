@@ -60,6 +60,10 @@ syn keyword egState t height top clearance
 syn match egState "\<L\d\+\.\%([xyz]\|v[xyz]\|w[xyz]\|R[1-3][1-3]\)\>"
 syn match egState "\<J\d\+\.\%(q\|dq\|u\)\>"
 syn match egState "\<tramp\.\%(z\|vz\)\>"
+syn match egState "\<com\.\%([xyz]\|v[xyz]\)\>"
+syn match egState "\<mom\.w[xyz]\>"
+" Any robot's links and joints by their names: torso.R33, hip.dq, arm.pitch.
+syn match egState "\%(\.\)\@<!\<\%(\%(tramp\|com\|mom\)\.\)\@!\h\w*\.\%([xyz]\|v[xyz]\|w[xyz]\|R[1-3][1-3]\|pitch\|q\|dq\|u\)\>"
 syn match egPoint "\<\h\w*\.\%(start\|peak\|end\)\>" contains=egPointSuffix
 syn match egPointSuffix contained "\.\%(start\|peak\|end\)\>"
 
