@@ -463,3 +463,28 @@ fn a_robot_trajectory_has_every_link_quantity() {
     // The first release's columns keep their places.
     assert_eq!(&header[..4], ["t", "body.x", "body.y", "body.z"]);
 }
+
+/// The motion player's legend names the ground the robot meets (none for a fixed arm),
+/// and its centre-of-mass path.
+#[test]
+fn the_player_legend_names_the_robots_ground() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (file, ground) in [
+        ("examples/robots/monopod.egraph", "floor"),
+        ("tests/robots/arm.egraph", "none"),
+        ("examples/thesis/hop.egraph", "trampoline"),
+    ] {
+        let page = tmp.path().join(format!("{ground}.html"));
+        let o = egc()
+            .args(["simulate", file, "--html"])
+            .arg(&page)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let html = std::fs::read_to_string(&page).unwrap();
+        assert!(html.contains(&format!("\"ground\":\"{ground}\"")), "{file}");
+        assert!(html.contains("link on the \" + D.ground"), "{file}");
+        assert!(!html.contains("link on the trampoline\""), "{file}");
+        assert!(html.contains("its path"), "{file}");
+    }
+}

@@ -44,6 +44,8 @@ struct PageData {
     lanes: Vec<PageLane>,
     /// The last recorded instant [s].
     end: f64,
+    /// What the robot meets: `none`, `floor` or `trampoline` (the legend names it).
+    ground: &'static str,
 }
 
 #[derive(Serialize)]
@@ -136,6 +138,11 @@ fn page_data(program: &Program, episode: &Episode) -> PageData {
                     .collect()
             })
             .collect(),
+        ground: match world.ground {
+            crate::sim::Ground::None => "none",
+            crate::sim::Ground::Floor(_) => "floor",
+            crate::sim::Ground::Trampoline(_) => "trampoline",
+        },
         surface: world
             .trampoline()
             .map(|_| samples.iter().map(|s| r4(s.obs.tramp_z)).collect()),
