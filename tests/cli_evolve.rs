@@ -333,3 +333,23 @@ fn a_urdf_robot_evolves_from_anywhere_and_resumes_with_its_file() {
         "no mutated structure was evaluated: {lineage:?}"
     );
 }
+
+/// Every run's best motion is told in the summary, as `egc learn` tells it, and the
+/// closing lines count the clean hops; every summary field holds a number, a single
+/// run's standard deviation included.
+#[test]
+fn each_runs_best_motion_is_in_the_summary() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = short_hop(tmp.path());
+    let dir = tmp.path().join("e");
+    let args = ["--runs", "1", "--evaluations", "60", "--structures", "2"];
+    let o = evolve(&file, &dir, &args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("clean hops: "), "{err}");
+    let s = summary(&dir);
+    let runs = s["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 1);
+    assert!(runs[0]["motion"]["clean_hop"].is_boolean(), "{}", runs[0]);
+    assert!(s["final_best"]["std_dev"].is_number(), "{s}");
+}

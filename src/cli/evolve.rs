@@ -153,6 +153,16 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
             (n, _) => format!("{changed} of the {n} runs' best graphs differ from the given one"),
         },
     );
+    // The clean hops of the runs' best motions, as `egc learn` tells them (none for a
+    // robot whose motions are not judged hops).
+    let judged = s.summary.runs.iter().any(|r| r.motion.is_some());
+    if judged {
+        eprintln!(
+            "  clean hops: {} of the {} runs' best motions (`egc simulate` says why)",
+            s.summary.clean_hops(),
+            s.summary.runs.len()
+        );
+    }
     if s.summary.best_fitness.is_none() {
         eprintln!("error: every candidate failed");
         return Ok(ExitCode::from(super::EXIT_ERRORS));

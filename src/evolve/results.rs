@@ -15,6 +15,7 @@ use crate::learn::stats;
 use crate::plot::{Band, Chart, PALETTE, Series};
 
 use super::Evolution;
+use super::Structure;
 use super::lineage::lineage_csv;
 use super::run::{Run, Status, check_in, seeded_source};
 
@@ -215,7 +216,7 @@ impl Evolution {
                 generations: r.state.curve.len(),
                 best_fitness: r.best().and_then(|s| s.best_fitness),
                 finished: r.state.finished,
-                motion: None,
+                motion: r.best().and_then(|s| structure_motion(s, dir)),
             })
             .collect();
         let rejected = |r: &Run| {
@@ -264,4 +265,18 @@ impl Evolution {
         files::write_owned(&dir.join("summary.json"), text.as_bytes())?;
         Ok(EvolveOutcome { summary, best_dot })
     }
+}
+
+/// What a run's best structure does with its best values, as `egc learn` tells each
+/// run's (a robot whose motions are not judged hops has none to tell).
+fn structure_motion(s: &Structure, dir: &std::path::Path) -> Option<crate::experiment::RunMotion> {
+    let program = check_in(&s.source, dir).program?;
+    if !crate::sim::motion::judged(&program.world) || s.best_x.len() != program.graph.params.len() {
+        return None;
+    }
+    let (_, m) = crate::report::kept::replay(&program, &s.best_x).ok()?;
+    Some(crate::experiment::RunMotion {
+        clean_hop: m.clean_hop.is_some(),
+        flight: m.telling_flight().copied(),
+    })
 }
