@@ -942,6 +942,7 @@ fn the_language_server_answers_with_a_document_that_imports_a_fifo_or_a_device()
     });
     let published = rx.recv_timeout(std::time::Duration::from_secs(60));
     let _ = child.kill();
+    let _ = child.wait();
     let published = published.expect("the server did not answer within a minute");
     assert_eq!(published.len(), 2, "{published:?}");
     for p in &published {

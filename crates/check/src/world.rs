@@ -865,9 +865,7 @@ pub fn lower_mujoco_settings(
                 }
             }
             "duration" => s.duration = value.number(&mut lw, Need::Positive),
-            "steps" => {
-                s.steps = whole(&value, &mut lw, 1.0, sim::MAX_STEPS as f64).map(|x| x as u64)
-            }
+            "steps" => s.steps = whole(&value, &mut lw, 1.0, sim::MAX_STEPS).map(|x| x as u64),
             _ => {
                 let help = suggest::help(
                     &key,
