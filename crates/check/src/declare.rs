@@ -26,7 +26,33 @@ impl Checker {
                         continue;
                     }
                     let joint = self.names.joint(&p.joint.name);
-                    if joint.is_none() && !self.names.unknown {
+                    let welded = self
+                        .world
+                        .robot
+                        .joint(&p.joint.name)
+                        .is_some_and(|j| !self.world.robot.joints[j].moves());
+                    if joint.is_none() && !self.names.unknown && welded {
+                        self.push(
+                            Diagnostic::error(
+                                codes::UNKNOWN_JOINT,
+                                format!(
+                                    "port `{}` drives `{}`, a fixed joint of {}",
+                                    p.name.name,
+                                    p.joint.name,
+                                    self.names.robot_phrase()
+                                ),
+                                p.joint.span,
+                                "a fixed joint does not move",
+                            )
+                            .with_help(format!(
+                                "drive a joint that moves ({}), or give `{}` a `type` that moves",
+                                suggest::code_list(
+                                    self.names.joints.iter().map(|j| j.name.as_str())
+                                ),
+                                p.joint.name
+                            )),
+                        );
+                    } else if joint.is_none() && !self.names.unknown {
                         self.push(
                             Diagnostic::error(
                                 codes::UNKNOWN_JOINT,

@@ -638,7 +638,14 @@ impl<'a> Lowerer<'a> {
                                     a.span,
                                     "not a link",
                                 )
-                                .with_help(contact_help(self.names)),
+                                .with_help(match &a.kind {
+                                    ExprKind::Name(p) if p.len() == 1 => suggest::help(
+                                        &p[0].name,
+                                        self.names.links.iter().map(|l| l.name.as_str()),
+                                        Otherwise::Say(contact_help(self.names)),
+                                    ),
+                                    _ => contact_help(self.names),
+                                }),
                             );
                             None
                         }

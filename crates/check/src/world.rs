@@ -378,7 +378,7 @@ pub fn lower_world(
             .push(Diagnostic::error(codes::BAD_WORLD_VALUE, why, span, "here").with_help(help));
     }
     let world = settings.finish(subject, edits);
-    starts_clear(&world, &seen, lw.diagnostics);
+    starts_clear(&world, &seen, block.name.span, lw.diagnostics);
     ground_keys_fit(&world, &seen, lw.diagnostics);
     let variation = super::vary::lower_spreads(block, &world, &names, hopper, &mut lw);
     (world, names, variation)
@@ -419,17 +419,22 @@ fn ground_keys_fit(world: &World, seen: &HashMap<String, Span>, diagnostics: &mu
 
 /// A robot placed (by `drop_height` or its root's `z0`) with part of it below the ground's
 /// surface would be flung out of it at the first step: refused at the setting.
-fn starts_clear(world: &World, seen: &HashMap<String, Span>, diagnostics: &mut Vec<Diagnostic>) {
+fn starts_clear(
+    world: &World,
+    seen: &HashMap<String, Span>,
+    block: Span,
+    diagnostics: &mut Vec<Diagnostic>,
+) {
     if matches!(world.ground, sim::Ground::None) {
         return;
     }
-    let Some((key, span)) = seen
+    // The settings that place the robot, as accepted: the hopper's drop, or the root's
+    // `z0` (another link's, refused already, places nothing).
+    let root_z0 = world.robot.links.first().map(|l| format!("{}.z0", l.name));
+    let placed = seen
         .iter()
-        .filter(|(k, _)| *k == "drop_height" || k.ends_with(".z0"))
-        .min_by_key(|(_, s)| s.start)
-    else {
-        return;
-    };
+        .filter(|(k, _)| *k == "drop_height" || Some(*k) == root_z0.as_ref())
+        .min_by_key(|(_, s)| s.start);
     let clearance = sim::initial_observation(world).get(sim::Signal::Clearance);
     // A hair below (the default posture's rounding) is contact, not a mistake.
     if clearance.is_finite() && clearance >= -1e-9 {
@@ -440,6 +445,29 @@ fn starts_clear(world: &World, seen: &HashMap<String, Span>, diagnostics: &mut V
     } else {
         "an unknown depth".to_string()
     };
+    let Some((key, span)) = placed else {
+        // Nothing places a floating robot of the file's own: its root starts where the
+        // robot block puts it (z = 0 unless its URDF mounts it), inside the ground.
+        if world.robot.base == Base::Floating
+            && let Some(z0) = root_z0
+        {
+            let at = world.base_position[2];
+            diagnostics.push(
+                Diagnostic::error(
+                    codes::BAD_WORLD_VALUE,
+                    format!("the robot starts {how_far} below the ground's surface"),
+                    block,
+                    "nothing raises it",
+                )
+                .with_help(format!(
+                    "set `{z0} = {};` (or more) in this block: the root link's frame starts at z = {} and the robot would be flung out of the ground",
+                    super::fmt_num(((at - clearance) * 1000.0).ceil() / 1000.0),
+                    super::fmt_num(at)
+                )),
+            );
+        }
+        return;
+    };
     diagnostics.push(
         Diagnostic::error(
             codes::BAD_WORLD_VALUE,
@@ -447,9 +475,15 @@ fn starts_clear(world: &World, seen: &HashMap<String, Span>, diagnostics: &mut V
             *span,
             "the robot starts inside the ground",
         )
-        .with_help(format!(
-            "raise `{key}` by at least {how_far}: `drop_height` is the height of the robot's top above the surface, and a robot that starts inside the ground is flung out of it"
-        )),
+        .with_help(if key == "drop_height" {
+            format!(
+                "raise `{key}` by at least {how_far}: `drop_height` is the height of the robot's top above the surface, and a robot that starts inside the ground is flung out of it"
+            )
+        } else {
+            format!(
+                "raise `{key}` by at least {how_far}: `{key}` is the height of the root link's frame, and a robot that starts inside the ground is flung out of it"
+            )
+        }),
     );
 }
 
@@ -744,6 +778,27 @@ fn unknown_key(
                 parts[1]
             ),
         );
+    }
+    if !hopper && let Some(root) = names.links.first() {
+        // The hopper's own settings, written for another robot.
+        let root = &root.name;
+        let robot = names.robot_phrase();
+        if matches!(key, "drop_height" | "trampoline") {
+            return (
+                format!("`{key}` is a setting of the hopper's world, not of {robot}'s"),
+                if key == "drop_height" {
+                    format!("set `{root}.z0`, the height the root link `{root}` starts at")
+                } else {
+                    "write `ground = none;` for free flight".to_string()
+                },
+            );
+        }
+        if parts.len() == 2 && names.link(first).is_some() && HOPPER_LINK_KEYS.contains(&parts[1]) {
+            return (
+                format!("`{key}`: a link's `{}` is not a world setting", parts[1]),
+                format!("set it on `link {first}` in {robot}'s block (`mass:`, `shape:`)"),
+            );
+        }
     }
     (
         format!("unknown world setting `{key}`"),
