@@ -173,7 +173,8 @@ fn a_file_without_objective_or_with_errors_is_refused() {
         &tmp.path().join("x"),
         &["--runs", "1", "--generations", "1"],
     );
-    assert_eq!(o.status.code(), Some(2));
+    // A wrong file: exit 1 (README, "Exit codes"), as `egc check` warns (EG207).
+    assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("no `maximize`"));
 
     let bad = tmp.path().join("bad.egraph");

@@ -76,12 +76,12 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
             });
             let source = read(file, &dir)?;
             let (program, _, _) = compile(&name, &source, &dir)?;
+            let plan = new_plan(args, &program, &name).map_err(fail)?;
             if program.graph.objective.is_none() {
                 return Err(super::learn::wrong_file(experiment::Error::NoObjective {
                     file: name,
                 }));
             }
-            let plan = new_plan(args, &program, &name).map_err(fail)?;
             (Evolution::new(dir, plan, source), true)
         }
     };

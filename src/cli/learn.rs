@@ -125,17 +125,18 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         (None, None) => unreachable!("clap requires FILE without --resume"),
     };
     let (program, init_spans, robots) = compile(&file_name, &source, &dir)?;
-    if program.graph.objective.is_none() {
-        // The file is wrong (exit 1), as `egc check` warns (EG207).
-        return Err(wrong_file(experiment::Error::NoObjective {
-            file: file_name,
-        }));
-    }
     let fresh = plan.is_none();
     let plan = match plan {
         Some(p) => p,
         None => new_plan(args, &program, &file_name).map_err(fail)?,
     };
+    if program.graph.objective.is_none() {
+        // The file is wrong (exit 1), as `egc check` warns (EG207); a bad flag (exit 2)
+        // is said first.
+        return Err(wrong_file(experiment::Error::NoObjective {
+            file: file_name,
+        }));
+    }
     let exp = Experiment::new(dir, plan, source, program, init_spans, robots).map_err(fail)?;
     // Every flag is checked before anything is written.
     let pool = experiment::workers(args.common.jobs).map_err(fail)?;
