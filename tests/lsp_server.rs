@@ -519,7 +519,9 @@ fn labels_after(typed: &str) -> Vec<String> {
 
 #[test]
 fn completion_after_an_arrow_offers_what_an_edge_may_lead_to() {
-    let targets = ["E1", "Ee", "C11", "C11.start", "C11.peak", "C11.end"];
+    // Neither the edge's own source `E1` nor what an edge leads into already (`E1`,
+    // from `Es`) is offered.
+    let targets = ["Ee", "C11", "C11.start", "C11.peak", "C11.end"];
     for typed in ["E1 -> ", "E1 ->", "E1->", "E1 -> C1", "E1 ->\n  "] {
         assert_eq!(labels_after(typed), targets, "after `{typed}`");
     }

@@ -132,7 +132,7 @@ fn lead_file(lead: (f64, f64, f64), width: (f64, f64, f64)) -> String {
         "port u1 -> J1;\nstart Es;\nevent E1 when contact(L3);\nend Ee when L0.vz <= 0;\n\
          Es -> E1 by 0.3;\nE1 -> Ee by 0.1;\n\
          control C1 on u1 = bell(width_b: learn {} in [{}, {}], width_f: 0.1, peak: 1);\n\
-         E1 -> C1.peak by learn {} in [{}, {}];\n",
+         E1 -> C1.peak by learn {} in [{}, {}];\nmaximize at Ee: height;\n",
         width.1, width.0, width.2, lead.1, lead.0, lead.2
     )
 }
