@@ -150,3 +150,34 @@ fn compare_warns_of_different_objectives() {
     );
     assert!(differ.contains("`maximize at Ee: L0.z;`"), "{differ}");
 }
+
+/// The mean best so far is over the same runs at every point: a run whose candidates
+/// had all failed (no finite value) does not pull the mean down when it joins, and a
+/// run that ended keeps its last value.
+#[test]
+fn the_mean_best_so_far_never_falls_when_a_run_joins() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path();
+    let file = short_hop(root);
+    learn(root, &file, "a", &["--runs", "2", "--generations", "2"]);
+    let dir = root.join("a");
+    // Run 0 climbs from 30; run 1 fails twice, then finds 10; run 2 ends after one.
+    std::fs::write(
+        dir.join("curve.csv"),
+        "run,generation,evaluations,population_best,best\n\
+         0,0,20,30,30\n0,1,28,31,31\n0,2,36,32,32\n\
+         1,0,20,-inf,-inf\n1,1,28,-inf,-inf\n1,2,36,10,10\n\
+         2,0,20,20,20\n",
+    )
+    .unwrap();
+    let r = egc::experiment::Results::read(&dir).unwrap();
+    assert_eq!(r.mean_runs, 3);
+    let means: Vec<f64> = r.mean_best_so_far.iter().map(|p| p.1).collect();
+    assert_eq!(
+        means,
+        [(32.0 + 10.0 + 20.0) / 3.0],
+        "{:?}",
+        r.mean_best_so_far
+    );
+    assert!(means.windows(2).all(|w| w[1] >= w[0]));
+}

@@ -41,6 +41,8 @@ struct Experiment {
     evaluations: (usize, usize),
     evolved: bool,
     best_so_far: Vec<(f64, f64)>,
+    /// How many runs the mean best so far holds.
+    mean_runs: usize,
     population_best: Vec<(f64, f64)>,
     /// What its file learned for: the world (robot) it runs and its objective, as
     /// written in its copy of the file (`None`: the copy cannot be read).
@@ -104,6 +106,7 @@ impl Experiment {
             ),
             evolved: results.evolved,
             best_so_far: results.mean_best_so_far,
+            mean_runs: results.mean_runs,
             population_best: results.mean_population_best,
             task: Task::read(dir),
         })
@@ -259,10 +262,22 @@ pub fn run(args: &CompareArgs) -> ExitCode {
     }
     print!("{}", report(&exps));
     if let Some(path) = &args.svg {
+        // The legend says how many runs each mean holds.
+        let names: Vec<String> = exps
+            .iter()
+            .map(|e| {
+                format!(
+                    "{}, mean of {}",
+                    e.name,
+                    crate::diag::count(e.mean_runs, "run")
+                )
+            })
+            .collect();
         let curves: Vec<MeanCurves> = exps
             .iter()
-            .map(|e| MeanCurves {
-                name: &e.name,
+            .zip(&names)
+            .map(|(e, name)| MeanCurves {
+                name,
                 best_so_far: &e.best_so_far,
                 population_best: (!e.evolved).then_some(&e.population_best[..]),
             })

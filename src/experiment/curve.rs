@@ -217,7 +217,8 @@ pub fn mean_curves_svg(curves: &[MeanCurves]) -> svg::Document {
         }
     }
     let chart = Chart {
-        title: "mean over runs".into(),
+        title: "mean over each experiment's runs (best so far: over the same runs throughout)"
+            .into(),
         x_label: "evaluations".into(),
         y_label: "objective".into(),
         series,

@@ -236,8 +236,12 @@ impl Experiment {
 /// The results of an experiment (or an evolution) as `compare` reads them.
 pub struct Results {
     pub summary: Summary,
-    /// (evaluations, mean over runs of the best so far), per generation.
+    /// (evaluations, mean over runs of the best so far), per generation: over the
+    /// same [`Results::mean_runs`] runs at every point (from the first generation at
+    /// which each has a value; a run that ended keeps its last), so it never falls.
     pub mean_best_so_far: Vec<(f64, f64)>,
+    /// How many runs the mean best so far holds: those with a finite value.
+    pub mean_runs: usize,
     /// (evaluations, mean over runs of the population's best), per generation.
     pub mean_population_best: Vec<(f64, f64)>,
     /// Written by `egc evolve` (its summary has evolve's part), not `egc learn`.
@@ -265,15 +269,17 @@ impl Results {
                 path: format!("{}/curve.csv", dir.display()),
                 reason: e.to_string(),
             })?;
-        /// One generation over runs: its evaluations, and the sum and count of each
-        /// curve's finite values.
+        /// One generation over runs: its evaluations, and the sum and count of the
+        /// population's finite bests.
         #[derive(Clone, Default)]
         struct Sums {
             evaluations: f64,
             population: (f64, usize),
-            best: (f64, usize),
         }
         let mut rows: Vec<Sums> = Vec::new();
+        // Each run's best so far by generation (`None` before its first finite value).
+        let mut runs: std::collections::BTreeMap<String, Vec<(f64, Option<f64>)>> =
+            std::collections::BTreeMap::new();
         for rec in reader.records() {
             let rec = rec.map_err(|e| damaged("curve.csv", e.to_string()))?;
             let num = |i: usize| rec.get(i).and_then(|s| s.parse::<f64>().ok());
@@ -285,14 +291,43 @@ impl Results {
                 rows.resize(g + 1, Sums::default());
             }
             let row = &mut rows[g];
-            for (value, sum) in [(num(3), &mut row.population), (num(4), &mut row.best)] {
-                if let Some(v) = value.filter(|v| v.is_finite()) {
-                    row.evaluations = row.evaluations.max(evals);
-                    sum.0 += v;
-                    sum.1 += 1;
-                }
+            if let Some(v) = num(3).filter(|v| v.is_finite()) {
+                row.evaluations = row.evaluations.max(evals);
+                row.population.0 += v;
+                row.population.1 += 1;
             }
+            let run = runs
+                .entry(rec.get(0).unwrap_or("").to_string())
+                .or_default();
+            if run.len() <= g {
+                run.resize(g + 1, (evals, None));
+            }
+            run[g] = (evals, num(4).filter(|v| v.is_finite()));
         }
+        // The mean best so far over the same runs at every point, so that it never
+        // falls because a run joined: every run that reaches a finite value counts,
+        // from the first generation at which all of them have one; a run that has
+        // ended keeps its last best so far.
+        let counted: Vec<&Vec<(f64, Option<f64>)>> = runs
+            .values()
+            .filter(|r| r.iter().any(|(_, v)| v.is_some()))
+            .collect();
+        let generations = counted.iter().map(|r| r.len()).max().unwrap_or(0);
+        let mut mean_best_so_far = Vec::new();
+        for g in 0..generations {
+            let at = |r: &Vec<(f64, Option<f64>)>| {
+                let k = g.min(r.len() - 1);
+                (r[k].0, r[..=k].iter().rev().find_map(|(_, v)| *v))
+            };
+            let values: Option<Vec<f64>> = counted.iter().map(|r| at(r).1).collect();
+            let Some(values) = values else { continue };
+            let evaluations = counted.iter().map(|r| at(r).0).fold(0.0, f64::max);
+            mean_best_so_far.push((
+                evaluations,
+                values.iter().sum::<f64>() / values.len() as f64,
+            ));
+        }
+        let mean_runs = counted.len();
         let mean = |of: fn(&Sums) -> (f64, usize)| {
             rows.iter()
                 .filter(|r| of(r).1 > 0)
@@ -300,7 +335,8 @@ impl Results {
                 .collect()
         };
         Ok(Results {
-            mean_best_so_far: mean(|r| r.best),
+            mean_best_so_far,
+            mean_runs,
             mean_population_best: mean(|r| r.population),
             summary,
             evolved,
