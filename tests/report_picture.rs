@@ -82,3 +82,68 @@ fn the_learned_hop_film_shows_the_motion_and_fits() {
         assert!(p.bottom(i, layout.scale) < next, "{r:?}");
     }
 }
+
+/// The distance from `q` to the segment `s`.
+fn off_segment(s: ((f64, f64), (f64, f64)), q: (f64, f64)) -> f64 {
+    let ((ax, az), (bx, bz)) = s;
+    let (dx, dz) = (bx - ax, bz - az);
+    let len2 = dx * dx + dz * dz;
+    let t = if len2 > 0.0 {
+        (((q.0 - ax) * dx + (q.1 - az) * dz) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (q.0 - ax - t * dx).hypot(q.1 - az - t * dz)
+}
+
+/// For the hopper, a floor robot with a box torso and a sphere foot, the monopod, a
+/// fixed arm and a 3-D tree: in every frame drawn, each link's segment starts on its
+/// parent's, so that the links are joined whatever their shapes.
+#[test]
+fn the_links_of_every_frame_are_joined() {
+    let legbot = "robot legbot {
+    link torso (mass: 3, shape: box(0.3, 0.2, 0.1));
+    joint hip: torso -> leg (origin: [0, 0, -0.05], range: [-1, 1]);
+    link leg (mass: 0.5, shape: capsule(0.03, 0.4) at [0, 0, -0.25]);
+    joint ankle: leg -> foot (type: fixed, origin: [0, 0, -0.5]);
+    link foot (mass: 0.1, shape: sphere(0.04));
+}
+world legbot { ground = floor; torso.z0 = 1.0; duration = 0.5; }
+port u -> hip;
+start Es;
+end Ee when t > 1;
+Es -> Ee;
+control C1 on u = bell(width_b: 0.05, width_f: 0.05, peak: 3);
+Es -> C1.start by 0.1;
+";
+    let files = [
+        ("examples/thesis/hop.egraph", None),
+        ("examples/robots/monopod.egraph", None),
+        ("tests/robots/arm.egraph", None),
+        ("tests/robots/tree.egraph", None),
+        ("legbot", Some(legbot)),
+    ];
+    for (name, text) in files {
+        let src = text.map_or_else(|| std::fs::read_to_string(name).unwrap(), str::to_string);
+        let checked = egc::check::check_source_at(&src, Some(std::path::Path::new(name)));
+        let program = checked.program.unwrap_or_else(|| panic!("{name} checks"));
+        let options = EpisodeOptions {
+            record: true,
+            stop_at_objective: false,
+        };
+        let episode = run_episode(&program, &program.graph.initial_params(), options).unwrap();
+        let robot = &program.world.robot;
+        for step in episode.trajectory.iter().step_by(50) {
+            let segments = egc::report::picture::link_segments(robot, &step.obs);
+            for (k, s) in segments.iter().enumerate().skip(1) {
+                let parent = robot.joints[k - 1].parent;
+                let gap = off_segment(segments[parent], s.0);
+                assert!(
+                    gap < 1e-9,
+                    "{name}: link {k} starts {gap} m off its parent at {} s",
+                    step.obs.t
+                );
+            }
+        }
+    }
+}

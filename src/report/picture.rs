@@ -14,20 +14,48 @@ use nalgebra::{Matrix3, Vector3};
 /// Each link as a segment in the x-z plane, (one end, other end), base first [m]: the
 /// axis of its first cylinder or capsule, or the longest side of its first box, through
 /// that shape's centre; a link with none of these (a sphere, or no shape) is a point at
-/// its centre of mass.
+/// its centre of mass. A link below the root is drawn from the point of its parent's
+/// segment nearest its joint to its own end farther from the joint, so that the links
+/// of a frame are joined whatever their shapes (a box torso, a sphere foot).
 pub fn link_segments(robot: &Robot, obs: &Observation) -> Vec<((f64, f64), (f64, f64))> {
-    obs.links
-        .iter()
-        .zip(&robot.links)
-        .map(|(l, link)| {
-            let rot = Matrix3::from_fn(|i, j| l.rot[i][j]);
-            let (centre, half) = drawn_axis(link).unwrap_or((link.com, Vector3::zeros()));
-            // The observation places the centre of mass; the shape sits at `centre`.
-            let mid = Vector3::from(l.pos) + rot * (centre - link.com);
-            let h = rot * half;
-            ((mid.x + h.x, mid.z + h.z), (mid.x - h.x, mid.z - h.z))
-        })
-        .collect()
+    type P = (f64, f64);
+    let mut out: Vec<(P, P)> = Vec::with_capacity(obs.links.len());
+    for (k, (l, link)) in obs.links.iter().zip(&robot.links).enumerate() {
+        let rot = Matrix3::from_fn(|i, j| l.rot[i][j]);
+        let (centre, half) = drawn_axis(link).unwrap_or((link.com, Vector3::zeros()));
+        // The observation places the centre of mass; the shape sits at `centre`.
+        let mid = Vector3::from(l.pos) + rot * (centre - link.com);
+        let h = rot * half;
+        let (a, b) = ((mid.x + h.x, mid.z + h.z), (mid.x - h.x, mid.z - h.z));
+        let parent = k
+            .checked_sub(1)
+            .and_then(|j| robot.joints.get(j))
+            .map(|j| j.parent)
+            .filter(|&p| p < out.len());
+        let Some(p) = parent else {
+            out.push((a, b));
+            continue;
+        };
+        // The joint: the link frame's origin, in the world.
+        let origin = Vector3::from(l.pos) - rot * link.com;
+        let joint = (origin.x, origin.z);
+        let d = |u: P, v: P| (u.0 - v.0).hypot(u.1 - v.1);
+        let far = if d(a, joint) >= d(b, joint) { a } else { b };
+        out.push((nearest_on(out[p], joint), far));
+    }
+    out
+}
+
+/// The point of the segment `s` nearest `q`.
+fn nearest_on(s: ((f64, f64), (f64, f64)), q: (f64, f64)) -> (f64, f64) {
+    let ((ax, az), (bx, bz)) = s;
+    let (dx, dz) = (bx - ax, bz - az);
+    let len2 = dx * dx + dz * dz;
+    if len2 <= 0.0 || !len2.is_finite() {
+        return (ax, az);
+    }
+    let t = (((q.0 - ax) * dx + (q.1 - az) * dz) / len2).clamp(0.0, 1.0);
+    (ax + t * dx, az + t * dz)
 }
 
 /// The centre and half-axis (link frame) that stand for a link in the pictures.
