@@ -342,6 +342,12 @@ impl Chart {
                 "start",
             ));
         }
+        // Legend text wraps at spaces to fit the room right of the plot, so that no
+        // entry runs off the canvas ("cmaes.learn (cma-es), mean of 15 runs").
+        let room = ((right - 28.0 - 4.0) / (11.0 * CHAR_WIDTH))
+            .floor()
+            .max(4.0) as usize;
+        let legend_lines = |name: &str| wrap(name, room);
         let mut ly = top + 6.0;
         let named = |s: &&Series| !s.name.is_empty();
         let entries = self.series.iter().filter(named).count()
@@ -366,8 +372,17 @@ impl Chart {
                     .set("height", 8.0)
                     .set("fill", color.as_str()),
             );
-            g = g.add(text(left + pw + 28.0, ly + 8.0, name, 11.0, "start"));
-            ly += step;
+            let lines = legend_lines(name);
+            for (i, line) in lines.iter().enumerate() {
+                g = g.add(text(
+                    left + pw + 28.0,
+                    ly + 8.0 + 11.0 * i as f64,
+                    line,
+                    11.0,
+                    "start",
+                ));
+            }
+            ly += step + 11.0 * (lines.len() - 1) as f64;
         }
         for (name, stroke) in &self.strokes {
             g = g.add(stroked(
@@ -379,11 +394,55 @@ impl Chart {
                     .set("stroke", "#555"),
                 *stroke,
             ));
-            g = g.add(text(left + pw + 28.0, ly + 8.0, name, 11.0, "start"));
-            ly += step;
+            let lines = legend_lines(name);
+            for (i, line) in lines.iter().enumerate() {
+                g = g.add(text(
+                    left + pw + 28.0,
+                    ly + 8.0 + 11.0 * i as f64,
+                    line,
+                    11.0,
+                    "start",
+                ));
+            }
+            ly += step + 11.0 * (lines.len() - 1) as f64;
         }
         g
     }
+}
+
+/// The width of a character of sans-serif text, as a share of its font size: a
+/// generous average, so that text measured by it fits where it is drawn.
+pub const CHAR_WIDTH: f64 = 0.6;
+
+/// `text` in lines of at most `width` characters, broken at spaces (a longer word
+/// is broken where it must be).
+pub fn wrap(text: &str, width: usize) -> Vec<String> {
+    let width = width.max(1);
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in text.split(' ') {
+        let mut word = word.to_string();
+        while word.chars().count() > width {
+            if !line.is_empty() {
+                lines.push(std::mem::take(&mut line));
+            }
+            let cut: String = word.chars().take(width).collect();
+            word = word.chars().skip(width).collect();
+            lines.push(cut);
+        }
+        let needed = line.chars().count() + usize::from(!line.is_empty()) + word.chars().count();
+        if !line.is_empty() && needed > width {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(&word);
+    }
+    if !line.is_empty() || lines.is_empty() {
+        lines.push(line);
+    }
+    lines
 }
 
 /// `element` drawn with `stroke`.
@@ -401,6 +460,60 @@ fn stroked<T: svg::Node>(mut element: T, stroke: Stroke) -> T {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn legend_entries_stay_on_the_canvas() {
+        let series = |name: &str| Series {
+            name: name.to_string(),
+            points: vec![(0.0, 1.0), (100.0, 2.0)],
+            color: "#000".to_string(),
+            stroke: Stroke::Solid,
+        };
+        let chart = Chart {
+            series: vec![
+                series("cmaes.learn (cma-es), mean of 15 runs"),
+                series("a_very_long_experiment_directory_name (mgg-spx), mean of 3 runs"),
+            ],
+            ..Chart::default()
+        };
+        let (w, h) = (900.0, 380.0);
+        let svg = chart.render(0.0, 0.0, w, h).to_string();
+        let mut texts = 0;
+        for piece in svg.split("<text").skip(1) {
+            let attr = |name: &str| -> f64 {
+                let at = piece.find(&format!(" {name}=\"")).expect(name) + name.len() + 3;
+                piece[at..].split('"').next().unwrap().parse().unwrap()
+            };
+            let content = piece
+                .split('>')
+                .nth(1)
+                .unwrap()
+                .split('<')
+                .next()
+                .unwrap()
+                .trim();
+            let (x, size) = (attr("x"), attr("font-size"));
+            let width = content.chars().count() as f64 * size * CHAR_WIDTH;
+            let left = if piece.contains("text-anchor=\"start\"") {
+                x
+            } else if piece.contains("text-anchor=\"end\"") {
+                x - width
+            } else {
+                x - width / 2.0
+            };
+            assert!(
+                left >= 0.0 && left + width <= w,
+                "`{content}` at {x}: {left}..{}",
+                left + width
+            );
+            texts += 1;
+        }
+        assert!(texts > 4);
+        assert_eq!(
+            wrap("cmaes.learn (cma-es), mean of 15 runs", 16),
+            ["cmaes.learn", "(cma-es), mean", "of 15 runs"]
+        );
+    }
 
     #[test]
     fn ticks_are_round_and_inside() {
