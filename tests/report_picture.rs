@@ -3,7 +3,7 @@
 //! picture.
 
 use egc::exec::episode::{EpisodeOptions, run_episode};
-use egc::report::picture::every_frame;
+use egc::report::picture::{View, every_frame, link_segments_in};
 use egc_plot::film::{FilmLayout, Pick, pick_frames, place};
 
 #[test]
@@ -98,7 +98,8 @@ fn off_segment(s: ((f64, f64), (f64, f64)), q: (f64, f64)) -> f64 {
 
 /// For the hopper, a floor robot with a box torso and a sphere foot, the monopod, a
 /// fixed arm and a 3-D tree: in every frame drawn, each link's segment starts on its
-/// parent's, so that the links are joined whatever their shapes.
+/// parent's, so that the links are joined whatever their shapes; each is drawn in the
+/// plane of its largest motion (x-z for the planar ones).
 #[test]
 fn the_links_of_every_frame_are_joined() {
     let legbot = "robot legbot {
@@ -133,8 +134,15 @@ Es -> C1.start by 0.1;
         };
         let episode = run_episode(&program, &program.graph.initial_params(), options).unwrap();
         let robot = &program.world.robot;
+        // The plane drawn: x-z for a planar robot, a unit direction for any.
+        let view = View::of(episode.trajectory.iter().map(|s| &s.obs));
+        let [ux, uy] = view.across;
+        assert!((ux.hypot(uy) - 1.0).abs() < 1e-12, "{name}: {view:?}");
+        if name.contains("hop.egraph") || name.contains("monopod") {
+            assert_eq!(view, View::X, "{name}");
+        }
         for step in episode.trajectory.iter().step_by(50) {
-            let segments = egc::report::picture::link_segments(robot, &step.obs);
+            let segments = link_segments_in(robot, &step.obs, view);
             for (k, s) in segments.iter().enumerate().skip(1) {
                 let parent = robot.joints[k - 1].parent;
                 let gap = off_segment(segments[parent], s.0);

@@ -13,7 +13,7 @@ use crate::graph::Program;
 use crate::plot::PALETTE;
 use crate::sim::names::Names;
 
-use super::picture::{control_lanes, link_segments, port_label};
+use super::picture::{View, control_lanes, link_segments_in, port_label};
 use super::summary::stop_text;
 
 /// The page around the data: markup, style and the player's script.
@@ -127,12 +127,14 @@ fn page_data(program: &Program, episode: &Episode) -> PageData {
                 .collect(),
         })
         .collect();
+    // The plane of the robot's largest motion (x-z for a planar one).
+    let view = View::of(samples.iter().map(|s| &s.obs));
     PageData {
         t: samples.iter().map(|s| r4(s.obs.t)).collect(),
         links: samples
             .iter()
             .map(|s| {
-                link_segments(&world.robot, &s.obs)
+                link_segments_in(&world.robot, &s.obs, view)
                     .into_iter()
                     .flat_map(|((xa, za), (xb, zb))| [xa, za, xb, zb].map(r4))
                     .collect()
@@ -148,7 +150,12 @@ fn page_data(program: &Program, episode: &Episode) -> PageData {
             .map(|_| samples.iter().map(|s| r4(s.obs.tramp_z)).collect()),
         com: samples
             .iter()
-            .map(|s| [r4(s.obs.com[0]), r4(s.obs.com[2])])
+            .map(|s| {
+                [
+                    r4(view.across(s.obs.com[0], s.obs.com[1])),
+                    r4(s.obs.com[2]),
+                ]
+            })
             .collect(),
         contact: samples
             .iter()

@@ -18,6 +18,70 @@ use nalgebra::{Matrix3, Vector3};
 /// segment nearest its joint to its own end farther from the joint, so that the links
 /// of a frame are joined whatever their shapes (a box torso, a sphere foot).
 pub fn link_segments(robot: &Robot, obs: &Observation) -> Vec<((f64, f64), (f64, f64))> {
+    link_segments_in(robot, obs, View::X)
+}
+
+/// The direction pictures draw across, in the world's horizontal plane: the plane of
+/// the drawing is this direction and z. A planar robot moving in x-z (the hopper) is
+/// drawn in x-z; a 3-D robot in the vertical plane of its largest horizontal motion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct View {
+    /// A unit vector (x, y).
+    pub across: [f64; 2],
+}
+
+impl View {
+    /// The x-z plane.
+    pub const X: View = View { across: [1.0, 0.0] };
+
+    /// The vertical plane in which the links' centres spread the most over `frames`
+    /// (the principal direction of their horizontal positions), signed so that it
+    /// points along +x where it can; x-z for a motion without horizontal spread.
+    pub fn of<'a>(frames: impl IntoIterator<Item = &'a Observation>) -> View {
+        let (mut n, mut sx, mut sy, mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for o in frames {
+            for l in &o.links {
+                let (x, y) = (l.pos[0], l.pos[1]);
+                if !(x.is_finite() && y.is_finite()) {
+                    continue;
+                }
+                n += 1.0;
+                sx += x;
+                sy += y;
+                sxx += x * x;
+                syy += y * y;
+                sxy += x * y;
+            }
+        }
+        if n < 2.0 {
+            return View::X;
+        }
+        let (mx, my) = (sx / n, sy / n);
+        let (cxx, cyy, cxy) = (sxx / n - mx * mx, syy / n - my * my, sxy / n - mx * my);
+        // A spread in y of less than a millimetre beside x's: a planar x-z motion.
+        if cyy <= 1e-6 * cxx.max(1e-12) && cxy.abs() <= 1e-6 * cxx.max(1e-12) {
+            return View::X;
+        }
+        let angle = 0.5 * (2.0 * cxy).atan2(cxx - cyy);
+        let (mut ux, mut uy) = (angle.cos(), angle.sin());
+        if ux < -1e-12 || (ux.abs() <= 1e-12 && uy < 0.0) {
+            (ux, uy) = (-ux, -uy);
+        }
+        View { across: [ux, uy] }
+    }
+
+    /// A world point's coordinate across the picture.
+    pub fn across(&self, x: f64, y: f64) -> f64 {
+        self.across[0] * x + self.across[1] * y
+    }
+}
+
+/// [`link_segments`] drawn in the plane of `view`.
+pub fn link_segments_in(
+    robot: &Robot,
+    obs: &Observation,
+    view: View,
+) -> Vec<((f64, f64), (f64, f64))> {
     type P = (f64, f64);
     let mut out: Vec<(P, P)> = Vec::with_capacity(obs.links.len());
     for (k, (l, link)) in obs.links.iter().zip(&robot.links).enumerate() {
@@ -26,7 +90,11 @@ pub fn link_segments(robot: &Robot, obs: &Observation) -> Vec<((f64, f64), (f64,
         // The observation places the centre of mass; the shape sits at `centre`.
         let mid = Vector3::from(l.pos) + rot * (centre - link.com);
         let h = rot * half;
-        let (a, b) = ((mid.x + h.x, mid.z + h.z), (mid.x - h.x, mid.z - h.z));
+        let (top, bottom) = (mid + h, mid - h);
+        let (a, b) = (
+            (view.across(top.x, top.y), top.z),
+            (view.across(bottom.x, bottom.y), bottom.z),
+        );
         let parent = k
             .checked_sub(1)
             .and_then(|j| robot.joints.get(j))
@@ -38,7 +106,7 @@ pub fn link_segments(robot: &Robot, obs: &Observation) -> Vec<((f64, f64), (f64,
         };
         // The joint: the link frame's origin, in the world.
         let origin = Vector3::from(l.pos) - rot * link.com;
-        let joint = (origin.x, origin.z);
+        let joint = (view.across(origin.x, origin.y), origin.z);
         let d = |u: P, v: P| (u.0 - v.0).hypot(u.1 - v.1);
         let far = if d(a, joint) >= d(b, joint) { a } else { b };
         out.push((nearest_on(out[p], joint), far));
@@ -100,6 +168,7 @@ pub fn every_frame(program: &Program, episode: &Episode) -> Vec<Frame> {
         .map(|l| l.cylinder().map_or(0.0, |c| c.1))
         .collect();
     let mut next_event = 0;
+    let view = View::of(episode.trajectory.iter().map(|s| &s.obs));
     episode
         .trajectory
         .iter()
@@ -112,7 +181,7 @@ pub fn every_frame(program: &Program, episode: &Episode) -> Vec<Frame> {
             }
             Frame {
                 t: o.t,
-                links: link_segments(robot, o),
+                links: link_segments_in(robot, o, view),
                 diameters: diameters.clone(),
                 surface: program.world.trampoline().map(|_| o.tramp_z),
                 events,

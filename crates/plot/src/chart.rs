@@ -344,9 +344,7 @@ impl Chart {
         }
         // Legend text wraps at spaces to fit the room right of the plot, so that no
         // entry runs off the canvas ("cmaes.learn (cma-es), mean of 15 runs").
-        let room = ((right - 28.0 - 4.0) / (11.0 * CHAR_WIDTH))
-            .floor()
-            .max(4.0) as usize;
+        let room = ((right - 28.0) / (11.0 * CHAR_WIDTH)).floor().max(4.0) as usize;
         let legend_lines = |name: &str| wrap(name, room);
         let mut ly = top + 6.0;
         let named = |s: &&Series| !s.name.is_empty();
@@ -410,9 +408,9 @@ impl Chart {
     }
 }
 
-/// The width of a character of sans-serif text, as a share of its font size: a
-/// generous average, so that text measured by it fits where it is drawn.
-pub const CHAR_WIDTH: f64 = 0.6;
+/// The width of a character of sans-serif text, as a share of its font size: the
+/// average of lower-case text, which legends and labels are measured by.
+pub const CHAR_WIDTH: f64 = 0.5;
 
 /// `text` in lines of at most `width` characters, broken at spaces (a longer word
 /// is broken where it must be).
