@@ -85,6 +85,21 @@ impl Lanes {
                     .set("stroke", "#eee"),
             );
         }
+        // The events' lines first, so that the labels written over them stay legible.
+        for m in &self.markers {
+            if m.x < x0 || m.x > x0 + span {
+                continue;
+            }
+            g = g.add(
+                Line::new()
+                    .set("x1", sx(m.x))
+                    .set("x2", sx(m.x))
+                    .set("y1", top)
+                    .set("y2", bottom)
+                    .set("stroke", "#000")
+                    .set("stroke-dasharray", "4 3"),
+            );
+        }
         for (i, lane) in self.lanes.iter().enumerate() {
             let y = top + i as f64 * ROW_HEIGHT;
             if i > 0 {
@@ -106,15 +121,26 @@ impl Lanes {
             if let (Some(first), Some(last)) = (lane.spans.first(), lane.spans.last())
                 && !lane.note.is_empty()
             {
-                // After the bars, or before them where they end too near the right edge.
+                // After the bars, or before them where they end too near the frame's
+                // right edge; inside the frame's right end where neither fits. A white
+                // halo keeps it readable over the event lines.
                 let (a, b) = (sx(first.x0), sx(last.x1));
-                let fits_after = b + 4.0 + lane.note.chars().count() as f64 * 6.0 <= width;
-                let (x, anchor) = if fits_after {
+                let w = lane.note.chars().count() as f64 * 6.0;
+                let right = PLOT_LEFT + pw;
+                let (x, anchor) = if b + 4.0 + w <= right {
                     (b + 4.0, "start")
-                } else {
+                } else if a - 4.0 - w >= PLOT_LEFT {
                     (a - 4.0, "end")
+                } else {
+                    (right - 2.0, "end")
                 };
-                g = g.add(text(x, y + ROW_HEIGHT - 4.0, &lane.note, anchor).set("fill", "#444"));
+                g = g.add(
+                    text(x, y + ROW_HEIGHT - 4.0, &lane.note, anchor)
+                        .set("fill", "#444")
+                        .set("stroke", "white")
+                        .set("stroke-width", 3)
+                        .set("paint-order", "stroke"),
+                );
             }
             for s in &lane.spans {
                 let (a, b) = (sx(s.x0), sx(s.x1));
@@ -140,20 +166,52 @@ impl Lanes {
                 }
             }
         }
-        for m in &self.markers {
-            if m.x < x0 || m.x > x0 + span {
-                continue;
-            }
-            g = g.add(
-                Line::new()
-                    .set("x1", sx(m.x))
-                    .set("x2", sx(m.x))
-                    .set("y1", top)
-                    .set("y2", bottom)
-                    .set("stroke", "#000")
-                    .set("stroke-dasharray", "4 3"),
-            );
-        }
         g
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A note of a bar that ends near the right edge is drawn inside the frame, before
+    /// the bar, and over the event lines (which come first).
+    #[test]
+    fn notes_stay_inside_the_frame() {
+        let lanes = Lanes {
+            title: String::new(),
+            lanes: vec![Lane {
+                label: "u1".into(),
+                note: "ankle balance".into(),
+                spans: vec![Span {
+                    x0: 0.9,
+                    x1: 1.0,
+                    ticks: Vec::new(),
+                }],
+                color: "#000".into(),
+            }],
+            markers: vec![Marker {
+                x: 0.5,
+                label: String::new(),
+            }],
+            x_range: (0.0, 1.0),
+        };
+        let width = 700.0;
+        let svg = lanes.render(width).to_string();
+        let note = svg.find("ankle balance").expect("the note");
+        let line = svg.find("stroke-dasharray").expect("the event line");
+        assert!(line < note, "the event line is drawn after the note");
+        let tag = &svg[svg[..note].rfind("<text").unwrap()..note];
+        assert!(tag.contains("text-anchor=\"end\""), "{tag}");
+        let x: f64 = tag
+            .split("x=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(x <= width - PLOT_RIGHT, "{x}");
     }
 }
