@@ -35,7 +35,7 @@ pub struct EvolveArgs {
     #[arg(long)]
     pub optimizer: Option<String>,
     /// Output directory [default: `<file stem>.evolve`].
-    #[arg(long, value_name = "DIR")]
+    #[arg(short = 'o', long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Continue the interrupted evolution in DIR, with its own settings.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "runs", "evaluations", "structures", "child_sigma0", "seed", "optimizer", "missed_objective"])]
@@ -76,10 +76,12 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
             });
             let source = read(file, &dir)?;
             let (program, _, _) = compile(&name, &source, &dir)?;
-            if program.graph.objective.is_none() {
-                return Err(fail(experiment::Error::NoObjective { file: name }));
-            }
             let plan = new_plan(args, &program, &name).map_err(fail)?;
+            if program.graph.objective.is_none() {
+                return Err(super::learn::wrong_file(experiment::Error::NoObjective {
+                    file: name,
+                }));
+            }
             (Evolution::new(dir, plan, source), true)
         }
     };
@@ -151,6 +153,16 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
             (n, _) => format!("{changed} of the {n} runs' best graphs differ from the given one"),
         },
     );
+    // The clean hops of the runs' best motions, as `egc learn` tells them (none for a
+    // robot whose motions are not judged hops).
+    let judged = s.summary.runs.iter().any(|r| r.motion.is_some());
+    if judged {
+        eprintln!(
+            "  clean hops: {} of the {} runs' best motions (`egc simulate` says why)",
+            s.summary.clean_hops(),
+            s.summary.runs.len()
+        );
+    }
     if s.summary.best_fitness.is_none() {
         eprintln!("error: every candidate failed");
         return Ok(ExitCode::from(super::EXIT_ERRORS));

@@ -56,7 +56,7 @@ pub struct LearnArgs {
     #[arg(long, value_name = "N")]
     pub worlds: Option<usize>,
     /// Output directory [default: `<file stem>.learn`].
-    #[arg(long, value_name = "DIR")]
+    #[arg(short = 'o', long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Continue the interrupted experiment in DIR, with its own settings.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "runs", "generations", "evaluations", "seed", "optimizer", "mutation_mode", "init_spread", "lambda", "sigma0", "restart_every", "worlds"])]
@@ -73,6 +73,12 @@ pub struct LearnArgs {
 pub(super) fn fail(msg: impl std::fmt::Display) -> ExitCode {
     eprintln!("error: {msg}");
     ExitCode::from(EXIT_FAILURE)
+}
+
+/// Exit 1, saying why: the file is wrong.
+pub(super) fn wrong_file(msg: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {msg}");
+    ExitCode::from(EXIT_ERRORS)
 }
 
 pub fn run(args: &LearnArgs) -> ExitCode {
@@ -124,6 +130,13 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         Some(p) => p,
         None => new_plan(args, &program, &file_name).map_err(fail)?,
     };
+    if program.graph.objective.is_none() {
+        // The file is wrong (exit 1), as `egc check` warns (EG207); a bad flag (exit 2)
+        // is said first.
+        return Err(wrong_file(experiment::Error::NoObjective {
+            file: file_name,
+        }));
+    }
     let exp = Experiment::new(dir, plan, source, program, init_spans, robots).map_err(fail)?;
     // Every flag is checked before anything is written.
     let pool = experiment::workers(args.common.jobs).map_err(fail)?;
@@ -167,6 +180,9 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         count(pool.current_num_threads(), "thread"),
         super::common::indented(&format!("with {}", plan.optimizer_text()), 80),
     );
+    if let Some(note) = exp.rounding_note(&learners) {
+        eprintln!("{}", super::common::indented(&format!("note: {note}"), 80));
+    }
     let outcome = exp
         .run(&mut learners, &pool, stop, &progress)
         .map_err(fail)?;
@@ -229,6 +245,9 @@ fn shard(
         count(pool.current_num_threads(), "thread"),
         super::common::indented(&format!("with {}", plan.optimizer_text()), 80),
     );
+    if let Some(note) = exp.rounding_note(std::slice::from_ref(&shard.learner)) {
+        eprintln!("{}", super::common::indented(&format!("note: {note}"), 80));
+    }
     let wall = exp
         .run_shard(&mut shard, pool, stop, &progress)
         .map_err(fail)?;
@@ -253,16 +272,20 @@ fn shard(
 /// after, the clean hops and the best run's warnings.
 pub(super) fn results(outcome: &Outcome, dir: &impl std::fmt::Display) -> String {
     let s = &outcome.summary;
+    // A robot whose motions are not judged hops (a fixed arm, a tree) has no motion
+    // told per run, and no verdict to count.
+    let judged = s.runs.iter().any(|r| r.motion.is_some());
     let hops = match s.runs.len() {
-        1 if s.clean_hops() == 1 => "the best motion is a clean hop".to_string(),
-        1 => "the best motion is not a clean hop (`egc simulate` says why)".to_string(),
+        _ if !judged => String::new(),
+        1 if s.clean_hops() == 1 => "\nthe best motion is a clean hop".to_string(),
+        1 => "\nthe best motion is not a clean hop (`egc simulate` says why)".to_string(),
         n => format!(
-            "clean hops: {} of the {n} runs' best motions (`egc simulate` says why for each)",
+            "\nclean hops: {} of the {n} runs' best motions (`egc simulate` says why for each)",
             s.clean_hops()
         ),
     };
     let mut text = format!(
-        "best objective {}; results in `{dir}`\n{hops}",
+        "best objective {}; results in `{dir}`{hops}",
         crate::sim::fixed(s.best_fitness.unwrap_or(f64::NAN), 4),
     );
     for d in &outcome.best_warnings {

@@ -13,7 +13,7 @@ use crate::graph::Program;
 use crate::plot::PALETTE;
 use crate::sim::names::Names;
 
-use super::picture::{control_lanes, link_segments, port_label};
+use super::picture::{View, control_lanes, link_segments_in, port_label};
 use super::summary::stop_text;
 
 /// The page around the data: markup, style and the player's script.
@@ -44,6 +44,8 @@ struct PageData {
     lanes: Vec<PageLane>,
     /// The last recorded instant [s].
     end: f64,
+    /// What the robot meets: `none`, `floor` or `trampoline` (the legend names it).
+    ground: &'static str,
 }
 
 #[derive(Serialize)]
@@ -125,23 +127,35 @@ fn page_data(program: &Program, episode: &Episode) -> PageData {
                 .collect(),
         })
         .collect();
+    // The plane of the robot's largest motion (x-z for a planar one).
+    let view = View::of(samples.iter().map(|s| &s.obs));
     PageData {
         t: samples.iter().map(|s| r4(s.obs.t)).collect(),
         links: samples
             .iter()
             .map(|s| {
-                link_segments(&world.robot, &s.obs)
+                link_segments_in(&world.robot, &s.obs, view)
                     .into_iter()
                     .flat_map(|((xa, za), (xb, zb))| [xa, za, xb, zb].map(r4))
                     .collect()
             })
             .collect(),
+        ground: match world.ground {
+            crate::sim::Ground::None => "none",
+            crate::sim::Ground::Floor(_) => "floor",
+            crate::sim::Ground::Trampoline(_) => "trampoline",
+        },
         surface: world
             .trampoline()
             .map(|_| samples.iter().map(|s| r4(s.obs.tramp_z)).collect()),
         com: samples
             .iter()
-            .map(|s| [r4(s.obs.com[0]), r4(s.obs.com[2])])
+            .map(|s| {
+                [
+                    r4(view.across(s.obs.com[0], s.obs.com[1])),
+                    r4(s.obs.com[2]),
+                ]
+            })
             .collect(),
         contact: samples
             .iter()

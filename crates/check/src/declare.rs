@@ -26,7 +26,33 @@ impl Checker {
                         continue;
                     }
                     let joint = self.names.joint(&p.joint.name);
-                    if joint.is_none() && !self.names.unknown {
+                    let welded = self
+                        .world
+                        .robot
+                        .joint(&p.joint.name)
+                        .is_some_and(|j| !self.world.robot.joints[j].moves());
+                    if joint.is_none() && !self.names.unknown && welded {
+                        self.push(
+                            Diagnostic::error(
+                                codes::UNKNOWN_JOINT,
+                                format!(
+                                    "port `{}` drives `{}`, a fixed joint of {}",
+                                    p.name.name,
+                                    p.joint.name,
+                                    self.names.robot_phrase()
+                                ),
+                                p.joint.span,
+                                "a fixed joint does not move",
+                            )
+                            .with_help(format!(
+                                "drive a joint that moves ({}), or give `{}` a `type` that moves",
+                                suggest::code_list(
+                                    self.names.joints.iter().map(|j| j.name.as_str())
+                                ),
+                                p.joint.name
+                            )),
+                        );
+                    } else if joint.is_none() && !self.names.unknown {
                         self.push(
                             Diagnostic::error(
                                 codes::UNKNOWN_JOINT,
@@ -251,11 +277,41 @@ impl Checker {
             );
         }
         if self.end.is_none() && !self.unknown_end {
+            // The likely end node: the last event nothing follows, declared `event`.
+            let candidate = self
+                .events
+                .iter()
+                .filter(|e| e.kind == EventKind::Event)
+                .filter(|e| !self.edges.iter().any(|x| x.from == e.point && !x.is_back))
+                .max_by_key(|e| e.decl_span.start);
+            if let Some(e) = candidate {
+                let d = Diagnostic::error(
+                    codes::MISSING_START_END,
+                    "the graph has no end node",
+                    e.name_span,
+                    format!("no edge leaves `{}`: is it the end node?", e.name),
+                )
+                .with_help(format!(
+                    "declare it with `end` instead of `event`: `end {} ...`",
+                    e.name
+                ));
+                self.push(d);
+                return;
+            }
             self.push(
                 Diagnostic::error(codes::MISSING_START_END, "the graph has no end node", span, "expected `end NAME when ...;` in this file")
-                    .with_help("add an end node, e.g. `end Ee \"apex\" when L0.vz <= 0;`, and connect it from the last event"),
+                    .with_help(format!("add an end node, e.g. `end Ee \"apex\" when {};`, and connect it from the last event", super::expr::example_condition(&self.names))),
             );
         }
+    }
+
+    /// The name of the `j`-th moving joint (1-based), as messages write it.
+    fn joint_name(&self, j: egc_sim::PartIndex) -> String {
+        let k = (j as usize).wrapping_sub(1);
+        self.names
+            .joints
+            .get(k)
+            .map_or_else(|| format!("J{j}"), |p| p.name.clone())
     }
 
     pub(super) fn check_ports(&mut self) {
@@ -267,7 +323,7 @@ impl Checker {
                     found.push(
                         Diagnostic::error(
                             codes::JOINT_TWO_PORTS,
-                            format!("the ports `{}` and `{}` both drive `J{j}`", self.ports[first].name, p.name),
+                            format!("the ports `{}` and `{}` both drive `{}`", self.ports[first].name, p.name, self.joint_name(j)),
                             p.name_span,
                             "second port on this joint",
                         )
