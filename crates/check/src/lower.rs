@@ -246,11 +246,15 @@ impl Checker {
                         .map(|p| Interval::new(p.lo, p.hi)),
                 );
                 let r = interval::range(x, &self.param_bounds);
-                self.longer_than_run(
-                    r,
-                    a.value.span,
-                    format!("the width `{}` of `{}`", a.name.name, c.name.name),
-                );
+                // A servo's window longer than the run is the way to say "for the rest
+                // of the run"; a bell that long is a slip of units.
+                if kind == PrimitiveKind::Bell {
+                    self.longer_than_run(
+                        r,
+                        a.value.span,
+                        format!("the width `{}` of `{}`", a.name.name, c.name.name),
+                    );
+                }
                 if r.lo <= 0.0 {
                     let certain = r.hi <= 0.0;
                     let msg = if certain {
@@ -321,6 +325,10 @@ impl Checker {
     /// (milliseconds for seconds), warned (EG206). A delay that long makes its node
     /// never active (EG201, [`super::timing`]).
     fn longer_than_run(&mut self, r: Interval, span: Span, what: String) {
+        // A world that could not be read has the default duration, not the file's.
+        if self.names.unknown {
+            return;
+        }
         let duration = self.world.duration;
         if !(r.lo > duration && r.lo.is_finite() && duration.is_finite()) {
             return;

@@ -323,3 +323,22 @@ fn the_checker_reads_an_aggregate_as_its_argument_at_the_initial_state() {
     };
     assert_eq!(messages(&plain), messages(&aggregated));
 }
+
+#[test]
+fn a_bell_longer_than_the_run_is_warned_and_a_servo_window_is_not() {
+    // EG206 is the mark of milliseconds in a bell; a servo's window longer than the run
+    // says "to the end of the run" (the Hopper-v5 balance servos).
+    let file = |control: &str| {
+        check_source(&format!(
+            "world hopper {{ duration = 2; }}\nport u1 -> J1;\nstart Es;\n\
+             end Ee when t > 1.5;\nEs -> Ee;\n{control}\nEs -> C1.start by 0.1;\n"
+        ))
+    };
+    let bell = file("control C1 on u1 = bell(width_b: 50, width_f: 0.05, peak: 1);");
+    assert!(codes_of(&bell).contains(&"EG206"), "{:?}", bell.diagnostics);
+    let servo = file(
+        "control C1 on u1 = servo(width: 9, target: 0, kp: 10, kd: 1, limit: 5, \
+         state: J1.q, rate: J1.dq);",
+    );
+    assert!(servo.diagnostics.is_empty(), "{:?}", servo.diagnostics);
+}
