@@ -20,6 +20,8 @@ fn chromium() -> Option<PathBuf> {
 /// Run headless Chromium on `url` with `args` in a profile of its own; its stdout.
 /// A browser that hangs is killed after a minute.
 fn headless(browser: &Path, profile: &Path, args: &[String], url: &str) -> Vec<u8> {
+    std::fs::create_dir_all(profile).expect("the profile directory can be made");
+    let dump = profile.join("stdout");
     let mut child = Command::new(browser)
         .args([
             "--headless",
@@ -34,7 +36,9 @@ fn headless(browser: &Path, profile: &Path, args: &[String], url: &str) -> Vec<u
         .args(args)
         .arg(url)
         .stdin(Stdio::null())
-        .stdout(Stdio::piped())
+        // To a file, not a pipe: a page's DOM is larger than a pipe holds, and Chromium
+        // would block on it while this waits for Chromium.
+        .stdout(std::fs::File::create(&dump).expect("the dump file can be made"))
         .stderr(Stdio::null())
         .spawn()
         .expect("Chromium starts");
@@ -53,9 +57,9 @@ fn headless(browser: &Path, profile: &Path, args: &[String], url: &str) -> Vec<u
         }
         std::thread::sleep(Duration::from_millis(100));
     }
-    let out = child.wait_with_output().expect("Chromium's output");
-    assert!(out.status.success(), "Chromium failed: {:?}", out.status);
-    out.stdout
+    let status = child.wait().expect("Chromium can be waited for");
+    assert!(status.success(), "Chromium failed: {status:?}");
+    std::fs::read(&dump).expect("Chromium's output")
 }
 
 fn screenshot(browser: &Path, dir: &Path, name: &str, url: &str) -> Vec<u8> {
@@ -130,4 +134,99 @@ fn the_page_plays_in_a_browser_and_opens_at_the_given_time() {
         empty.len()
     );
     assert_ne!(at_1_25, at_0_2, "another time, another picture");
+}
+
+/// Put before the page's own script: every text and path point the page draws on a
+/// canvas is checked against that canvas (through the context's transform; a text by
+/// its measured width and alignment), and what falls outside is listed in
+/// `<pre id="outside">`, which the DOM dump then shows.
+const CANVAS_WATCH: &str = r#"<script>
+(() => {
+  const out = [];
+  const note = (ctx, what, x, y) => {
+    const p = ctx.getTransform().transformPoint(new DOMPoint(x, y));
+    const c = ctx.canvas;
+    if (!(p.x >= -0.5 && p.x <= c.width + 0.5 && p.y >= -0.5 && p.y <= c.height + 0.5)) {
+      out.push(c.id + ": " + what + " at " + p.x.toFixed(1) + "," + p.y.toFixed(1));
+    }
+  };
+  const P = CanvasRenderingContext2D.prototype;
+  const fillText = P.fillText;
+  P.fillText = function (text, x, y) {
+    const w = this.measureText(text).width;
+    const a = this.textAlign;
+    const lo = a === "center" ? x - w / 2 : (a === "right" || a === "end") ? x - w : x;
+    note(this, "text `" + text + "`", lo, y);
+    note(this, "text `" + text + "`", lo + w, y);
+    return fillText.apply(this, arguments);
+  };
+  for (const name of ["moveTo", "lineTo"]) {
+    const f = P[name];
+    P[name] = function (x, y) { note(this, name, x, y); return f.apply(this, arguments); };
+  }
+  const publish = () => {
+    let el = document.getElementById("outside");
+    if (!el) { el = document.createElement("pre"); el.id = "outside"; document.body.appendChild(el); }
+    el.textContent = out.length + " outside\n" + out.slice(0, 10).join("\n");
+  };
+  window.addEventListener("load", () => setTimeout(publish, 0));
+})();
+</script>"#;
+
+/// The player of a hopper on the trampoline, a floor robot, a fixed arm and a 3-D URDF
+/// tree, opened at three times: no text or line of either canvas leaves it.
+#[test]
+fn the_player_draws_inside_its_canvases_for_any_robot() {
+    let Some(browser) = chromium() else {
+        eprintln!(
+            "SKIPPED: no Chromium (chromium, chromium-browser or google-chrome) on the PATH; \
+             the players were not opened in a browser"
+        );
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let files = [
+        "examples/thesis/hop.egraph",
+        "examples/robots/monopod.egraph",
+        "tests/robots/arm.egraph",
+        "tests/robots/tree.egraph",
+    ];
+    for (k, file) in files.iter().enumerate() {
+        let page = tmp.path().join(format!("motion-{k}.html"));
+        let o = Command::cargo_bin("egc")
+            .unwrap()
+            .args(["simulate", file, "--html"])
+            .arg(&page)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{file}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let html = std::fs::read_to_string(&page).unwrap();
+        assert!(html.contains("<head>"));
+        std::fs::write(
+            &page,
+            html.replacen("<head>", &format!("<head>\n{CANVAS_WATCH}"), 1),
+        )
+        .unwrap();
+        let url = format!("file://{}", page.display());
+        for t in ["0", "0.3", "0.9"] {
+            let dom = headless(
+                &browser,
+                &tmp.path().join(format!("profile-{k}-{t}")),
+                &["--dump-dom".into()],
+                &format!("{url}#t={t}"),
+            );
+            let dom = String::from_utf8_lossy(&dom);
+            assert!(
+                dom.contains(r#"<pre id="outside">0 outside"#),
+                "{file} at {t} s: {}",
+                dom.split(r#"<pre id="outside">"#)
+                    .nth(1)
+                    .unwrap_or("no report: the page did not load")
+            );
+        }
+    }
 }

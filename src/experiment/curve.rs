@@ -1,7 +1,8 @@
 //! `curve.svg`: each run's best so far and best in population against evaluations,
 //! one colour per run; and over all runs, the mean, median, quartile band and min-max
-//! band of the best in population, with the median best so far, against generations
-//! (thesis Fig. 5.3). Also the mean curves of several experiments in one plot, to
+//! band of the best in population, with the median best so far, against the same
+//! evaluations (thesis Fig. 5.3, which counts generations: runs in step spend the
+//! same evaluations per generation). Also the mean curves of several experiments in one plot, to
 //! compare them. `egc evolve` draws its runs with the same [`runs_chart`].
 
 use crate::learn::Learner;
@@ -70,10 +71,11 @@ pub fn file_name(file: &str) -> String {
         .map_or(file.to_string(), |n| n.to_string_lossy().into_owned())
 }
 
-/// One generation over all runs: its number, and the statistics over runs of the
-/// best in population and of the best so far.
+/// One generation over all runs: the evaluations spent by then (the mean over the
+/// runs that reached it: runs in step spend the same), and the statistics over runs of
+/// the best in population and of the best so far.
 struct Row {
-    generation: f64,
+    evaluations: f64,
     population: Summary,
     best_so_far: Summary,
 }
@@ -110,9 +112,10 @@ pub fn curve_svg(plan: &Plan, learners: &[Learner]) -> svg::Document {
         let finite = |v: &f64| v.is_finite();
         let population: Vec<f64> = at_g().map(|h| h.population_best).filter(finite).collect();
         let best: Vec<f64> = at_g().map(|h| h.best).filter(finite).collect();
+        let spent: Vec<f64> = at_g().map(|h| h.evaluations as f64).collect();
         if !population.is_empty() {
             rows.push(Row {
-                generation: g as f64,
+                evaluations: spent.iter().sum::<f64>() / spent.len() as f64,
                 population: stats::summary(&population),
                 best_so_far: stats::summary(&best),
             });
@@ -120,7 +123,7 @@ pub fn curve_svg(plan: &Plan, learners: &[Learner]) -> svg::Document {
     }
     let line = |name: &str, value: fn(&Row) -> f64, color: &str, stroke| Series {
         name: name.into(),
-        points: rows.iter().map(|r| (r.generation, value(r))).collect(),
+        points: rows.iter().map(|r| (r.evaluations, value(r))).collect(),
         color: color.into(),
         stroke,
     };
@@ -130,14 +133,15 @@ pub fn curve_svg(plan: &Plan, learners: &[Learner]) -> svg::Document {
             .iter()
             .map(|r| {
                 let (lo, hi) = value(r);
-                (r.generation, lo, hi)
+                (r.evaluations, lo, hi)
             })
             .collect(),
         color: color.into(),
     };
     let over_runs = Chart {
         title: format!("{name}: over {} runs ({optimizer})", learners.len()),
-        x_label: "generation".into(),
+        // The same x axis as the panel above, so that the two read together.
+        x_label: "evaluations".into(),
         y_label: "objective".into(),
         series: vec![
             line(
@@ -173,7 +177,18 @@ pub fn curve_svg(plan: &Plan, learners: &[Learner]) -> svg::Document {
         ],
         ..Chart::default()
     };
-    panels(&[each, over_runs])
+    let mut charts = [each, over_runs];
+    let most = learners
+        .iter()
+        .filter_map(|l| l.history().last())
+        .map(|h| h.evaluations as f64)
+        .fold(0.0, f64::max);
+    if most > 0.0 {
+        for c in &mut charts {
+            c.x_range = Some((0.0, most));
+        }
+    }
+    panels(&charts)
 }
 
 /// Charts one above the other, each a [`PANEL`].

@@ -4,7 +4,7 @@
 use crate::exec::episode::Episode;
 use crate::graph::{OutputPort, PointOwner, Program};
 use crate::plot::{
-    self, Chart, FilmLayout, Frame, Lane, Lanes, Marker, PALETTE, Pick, Series, Span,
+    self, Chart, FilmLayout, Frame, Lane, Lanes, Level, Marker, PALETTE, Pick, Series, Span,
 };
 use crate::sim::Observation;
 use crate::sim::names::Names;
@@ -251,7 +251,12 @@ pub fn motion_svg(program: &Program, episode: &Episode) -> svg::Document {
         "motion: a frame whenever the pose has moved {:.2} m since the last, and at each event (red)",
         picked.min_change
     );
-    let (film, fw, fh) = plot::film_strip(&frames, FilmLayout::default(), &caption);
+    let level = match program.world.ground {
+        crate::sim::Ground::Trampoline(_) => Level::Trampoline,
+        crate::sim::Ground::Floor(_) => Level::Floor,
+        crate::sim::Ground::None => Level::Reference,
+    };
+    let (film, fw, fh) = plot::film_strip(&frames, FilmLayout::default(), &caption, level);
     let t_end = episode.trajectory.last().map(|s| s.obs.t).unwrap_or(0.0);
     let x_range = (0.0, t_end.max(dt));
     let series = g

@@ -85,10 +85,13 @@ pub struct Chart {
     pub x_range: Option<(f64, f64)>,
 }
 
+/// How opaque a band is drawn (and its legend swatch).
+const BAND_OPACITY: f64 = 0.2;
+
 /// The room left and right of a chart's plot area [px] (tick labels; the legend):
 /// panels drawn under a chart use it to share the chart's x axis.
 pub const PLOT_LEFT: f64 = 60.0;
-pub const PLOT_RIGHT: f64 = 130.0;
+pub const PLOT_RIGHT: f64 = 140.0;
 
 /// Tick positions that a person would choose: steps of 1, 2 or 5 times a power of ten.
 pub fn nice_ticks(lo: f64, hi: f64, max_ticks: usize) -> Vec<f64> {
@@ -285,7 +288,7 @@ impl Chart {
                     Path::new()
                         .set("d", d.close())
                         .set("fill", b.color.as_str())
-                        .set("fill-opacity", 0.2)
+                        .set("fill-opacity", BAND_OPACITY)
                         .set("stroke", "none"),
                 );
             }
@@ -353,23 +356,37 @@ impl Chart {
             + self.strokes.len();
         // Many entries stand closer, so that all fit beside the plot.
         let step = (ph / entries.max(1) as f64).clamp(9.0, 16.0);
-        for (name, color) in self
+        // A line's swatch is a stroke as the line is drawn, a band's a pale block as the
+        // band is filled, so that the two are told apart.
+        for (name, color, stroke) in self
             .series
             .iter()
-            .map(|s| (&s.name, &s.color))
-            .chain(self.bands.iter().map(|b| (&b.name, &b.color)))
+            .map(|s| (&s.name, &s.color, Some(s.stroke)))
+            .chain(self.bands.iter().map(|b| (&b.name, &b.color, None)))
         {
             if name.is_empty() {
                 continue;
             }
-            g = g.add(
-                Rectangle::new()
-                    .set("x", left + pw + 10.0)
-                    .set("y", ly)
-                    .set("width", 14.0)
-                    .set("height", 8.0)
-                    .set("fill", color.as_str()),
-            );
+            g = match stroke {
+                Some(stroke) => g.add(stroked(
+                    Line::new()
+                        .set("x1", left + pw + 10.0)
+                        .set("x2", left + pw + 24.0)
+                        .set("y1", ly + 4.0)
+                        .set("y2", ly + 4.0)
+                        .set("stroke", color.as_str()),
+                    stroke,
+                )),
+                None => g.add(
+                    Rectangle::new()
+                        .set("x", left + pw + 10.0)
+                        .set("y", ly)
+                        .set("width", 14.0)
+                        .set("height", 8.0)
+                        .set("fill", color.as_str())
+                        .set("fill-opacity", BAND_OPACITY),
+                ),
+            };
             let lines = legend_lines(name);
             for (i, line) in lines.iter().enumerate() {
                 g = g.add(text(
@@ -408,9 +425,11 @@ impl Chart {
     }
 }
 
-/// The width of a character of sans-serif text, as a share of its font size: the
-/// average of lower-case text, which legends and labels are measured by.
-pub const CHAR_WIDTH: f64 = 0.5;
+/// The width of a character of sans-serif text, as a share of its font size, which
+/// legends and labels are measured by: a little over the average of lower-case text in
+/// Helvetica (0.5), since names carry `_`, `>` and digits and the sans-serif a
+/// browser picks may be wider (DejaVu Sans).
+pub const CHAR_WIDTH: f64 = 0.55;
 
 /// `text` in lines of at most `width` characters, broken at spaces (a longer word
 /// is broken where it must be).

@@ -5,7 +5,7 @@
 //! that none overlaps its neighbour and all fit in the picture, [`film_strip`] draws
 //! them.
 
-use svg::node::element::{Circle, Group, Line, Text};
+use svg::node::element::{Circle, Group, Line, Polyline, Text};
 
 use super::chart::nice_ticks;
 
@@ -43,6 +43,35 @@ impl Frame {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
                 (lo.min(x), hi.max(x))
             })
+    }
+}
+
+/// What the strip's level z = 0 is, for its legend.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Level {
+    /// The trampoline's surface at rest; the frames' surfaces are drawn where it is.
+    Trampoline,
+    /// A rigid floor.
+    Floor,
+    /// No ground: only a height of reference.
+    #[default]
+    Reference,
+}
+
+impl Level {
+    /// The legend's entries: (what the line is, dashed?).
+    fn legend(self) -> &'static [(&'static str, bool)] {
+        match self {
+            Level::Trampoline => &[
+                (
+                    "trampoline surface, pressed under the links it holds",
+                    false,
+                ),
+                ("its rest level, z = 0", true),
+            ],
+            Level::Floor => &[("the floor, z = 0", true)],
+            Level::Reference => &[("z = 0", true)],
+        }
     }
 }
 
@@ -164,8 +193,8 @@ impl Default for FilmLayout {
 
 /// Room left of the frames for the height scale [px].
 const AXIS_WIDTH: f64 = 48.0;
-/// Room above the rows for the caption [px].
-const CAPTION_HEIGHT: f64 = 22.0;
+/// Room above the rows for the caption and the legend under it [px].
+const CAPTION_HEIGHT: f64 = 38.0;
 /// Room under each row's figures for the time and event labels [px].
 const LABEL_HEIGHT: f64 = 34.0;
 const MARGIN: f64 = 10.0;
@@ -230,8 +259,78 @@ fn stroke(d: f64, scale: f64) -> f64 {
     (d * scale * 0.5).clamp(1.5, 8.0)
 }
 
-/// Lay the frames out left to right, wrapping rows at `layout.max_width`; each cell is
-/// as wide as its figure (with strokes) or its labels, whichever is wider.
+/// Each cell's row when cells of `widths` are laid left to right, `gap` apart, and a
+/// row is wrapped before a cell that would end past `room` (a cell wider than `room`
+/// gets a row of its own).
+fn wrap(widths: &[f64], room: f64, gap: f64) -> Vec<usize> {
+    let (mut row, mut x) = (0, 0.0);
+    widths
+        .iter()
+        .map(|&w| {
+            if x > 0.0 && x + w > room {
+                row += 1;
+                x = 0.0;
+            }
+            x += w + gap;
+            row
+        })
+        .collect()
+}
+
+/// Each cell's row in as few rows as [`wrap`] needs in `room`, the rows as even as
+/// that number of rows allows: the split, in order, with the least sum of squared row
+/// widths and no row past `room` (a dynamic programme over the break points). So the
+/// last row is not left mostly empty.
+fn balanced_rows(widths: &[f64], room: f64, gap: f64) -> Vec<usize> {
+    let greedy = wrap(widths, room, gap);
+    let n = greedy.last().map_or(0, |&k| k + 1);
+    let m = widths.len();
+    if n <= 1 {
+        return greedy;
+    }
+    let mut prefix = vec![0.0; m + 1];
+    for (i, &w) in widths.iter().enumerate() {
+        prefix[i + 1] = prefix[i] + w;
+    }
+    // Cells i..j as one row: its width, or none when it does not fit (a lone cell always
+    // does, as in `wrap`).
+    let row = |i: usize, j: usize| {
+        let w = prefix[j] - prefix[i] + gap * (j - i - 1) as f64;
+        (j == i + 1 || w <= room).then_some(w)
+    };
+    // cost[r][j]: the best split of the first j cells into r rows; from[r][j]: where
+    // its last row starts.
+    let mut cost = vec![vec![f64::INFINITY; m + 1]; n + 1];
+    let mut from = vec![vec![0; m + 1]; n + 1];
+    cost[0][0] = 0.0;
+    for r in 1..=n {
+        for j in r..=m {
+            for i in (r - 1..j).rev() {
+                let Some(w) = row(i, j) else { break };
+                let c = cost[r - 1][i] + w * w;
+                if c < cost[r][j] {
+                    cost[r][j] = c;
+                    from[r][j] = i;
+                }
+            }
+        }
+    }
+    if !cost[n][m].is_finite() {
+        return greedy;
+    }
+    let mut rows = vec![0; m];
+    let (mut r, mut j) = (n, m);
+    while r > 0 {
+        let i = from[r][j];
+        rows[i..j].fill(r - 1);
+        (r, j) = (r - 1, i);
+    }
+    rows
+}
+
+/// Lay the frames out left to right in as few rows as `layout.max_width` allows, the
+/// rows as even as that allows; each cell is as wide as its figure (with strokes) or
+/// its labels, whichever is wider.
 pub fn place(frames: &[Frame], layout: FilmLayout) -> Placement {
     let s = layout.scale;
     // Room for the thickest stroke's round caps above and below.
@@ -243,24 +342,37 @@ pub fn place(frames: &[Frame], layout: FilmLayout) -> Placement {
             .fold(0.0, f64::max);
     let left = MARGIN + AXIS_WIDTH;
     let right_limit = layout.max_width.max(left + 1.0) - MARGIN;
+    // Each cell is as wide as its figure (with strokes) or its labels.
+    let extents: Vec<(f64, f64)> = frames
+        .iter()
+        .map(|f| {
+            let (lo, hi) = f.x_extent();
+            if lo <= hi { (lo, hi) } else { (0.0, 0.0) }
+        })
+        .collect();
+    let widths: Vec<f64> = frames
+        .iter()
+        .zip(&extents)
+        .map(|(f, &(lo, hi))| {
+            let half_stroke = f
+                .diameters
+                .iter()
+                .map(|&d| stroke(d, s) / 2.0)
+                .fold(0.0, f64::max);
+            let figure = (hi - lo) * s + 2.0 * half_stroke + 8.0;
+            let labels = text_width(&time_label(f)).max(text_width(&f.events.join(" ")));
+            figure.max(labels)
+        })
+        .collect();
+    let rows_of = balanced_rows(&widths, right_limit - left, layout.gap);
     let mut cells = Vec::with_capacity(frames.len());
-    // Each row's (lowest, highest) z so far; the rest level is always in view.
-    let mut z: Vec<(f64, f64)> = vec![(0.0, 0.0)];
-    let (mut row, mut x) = (0, left);
+    // Each row's (lowest, highest) z; the rest level is always in view.
+    let mut z: Vec<(f64, f64)> = Vec::new();
     let mut widest: f64 = 0.0;
-    for f in frames {
-        let half_stroke = f
-            .diameters
-            .iter()
-            .map(|&d| stroke(d, s) / 2.0)
-            .fold(0.0, f64::max);
-        let (lo, hi) = f.x_extent();
-        let (lo, hi) = if lo <= hi { (lo, hi) } else { (0.0, 0.0) };
-        let figure = (hi - lo) * s + 2.0 * half_stroke + 8.0;
-        let labels = text_width(&time_label(f)).max(text_width(&f.events.join(" ")));
-        let w = figure.max(labels);
-        if x > left && x + w > right_limit {
-            row += 1;
+    let (mut row, mut x) = (usize::MAX, left);
+    for ((f, &(lo, hi)), (&w, &r)) in frames.iter().zip(&extents).zip(widths.iter().zip(&rows_of)) {
+        if r != row {
+            row = r;
             x = left;
             z.push((0.0, 0.0));
         }
@@ -280,6 +392,9 @@ pub fn place(frames: &[Frame], layout: FilmLayout) -> Placement {
         });
         x += w + layout.gap;
         widest = widest.max(x - layout.gap);
+    }
+    if z.is_empty() {
+        z.push((0.0, 0.0));
     }
     let mut top = CAPTION_HEIGHT;
     let rows = z
@@ -301,6 +416,60 @@ pub fn place(frames: &[Frame], layout: FilmLayout) -> Placement {
     }
 }
 
+/// The trampoline's surface under frame `f` as a line in pixels across `(x0, x1)`: at
+/// the surface's height `zs`, and, where links are below it (immersed, in the model
+/// of thesis E.3), pressed down under their lowest point and strokes, with slopes of
+/// 45 degrees, so that no link is drawn through the surface.
+fn surface_line(
+    f: &Frame,
+    zs: f64,
+    (x0, x1): (f64, f64),
+    px: impl Fn(f64) -> f64,
+    pz: impl Fn(f64) -> f64,
+    scale: f64,
+) -> Vec<(f64, f64)> {
+    // The parts of the links below the surface: their ends and crossings.
+    let mut below: Vec<(f64, f64, f64)> = Vec::new();
+    for (k, &((xa, za), (xb, zb))) in f.links.iter().enumerate() {
+        let half = stroke(f.diameters.get(k).copied().unwrap_or(0.1), scale) / 2.0;
+        for (x, z) in [(xa, za), (xb, zb)] {
+            if z < zs {
+                below.push((x, z, half));
+            }
+        }
+        if (za < zs) != (zb < zs) && za != zb {
+            let t = (zs - za) / (zb - za);
+            below.push((xa + t * (xb - xa), zs, half));
+        }
+    }
+    let flat = pz(zs);
+    if below.is_empty() {
+        return vec![(x0, flat), (x1, flat)];
+    }
+    let lo = below
+        .iter()
+        .map(|b| px(b.0) - b.2)
+        .fold(f64::INFINITY, f64::min);
+    let hi = below
+        .iter()
+        .map(|b| px(b.0) + b.2)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let deepest = below
+        .iter()
+        .map(|b| pz(b.1) + b.2 + 1.0)
+        .fold(flat, f64::max);
+    let dip = deepest - flat;
+    let clamp = |x: f64| x.clamp(x0, x1);
+    vec![
+        (x0, flat),
+        (clamp(lo - dip), flat),
+        (clamp(lo), deepest),
+        (clamp(hi), deepest),
+        (clamp(hi + dip), flat),
+        (x1, flat),
+    ]
+}
+
 fn label(x: f64, y: f64, s: &str, anchor: &str) -> Text {
     Text::new(s)
         .set("x", x)
@@ -319,13 +488,32 @@ fn hline(x1: f64, x2: f64, y: f64, color: &str) -> Line {
         .set("stroke", color)
 }
 
-/// Draw the frames under `caption`; returns the group and its (width, height) in pixels.
-pub fn film_strip(frames: &[Frame], layout: FilmLayout, caption: &str) -> (Group, f64, f64) {
+/// Draw the frames under `caption`, with a legend for the lines of the ground at
+/// `level`; returns the group and its (width, height) in pixels.
+pub fn film_strip(
+    frames: &[Frame],
+    layout: FilmLayout,
+    caption: &str,
+    level: Level,
+) -> (Group, f64, f64) {
     let s = layout.scale;
     let p = place(frames, layout);
     let left = MARGIN + AXIS_WIDTH;
     let right = p.width - MARGIN;
     let mut g = Group::new().add(label(left, 15.0, caption, "start").set("font-size", 12.0));
+    // The legend, under the caption: the surface in blue, the level z = 0 dashed.
+    let mut lx = left;
+    for &(what, dashed) in level.legend() {
+        let line = if dashed {
+            hline(lx, lx + 18.0, 27.0, "#999").set("stroke-dasharray", "3 3")
+        } else {
+            hline(lx, lx + 18.0, 27.0, "#1f77b4").set("stroke-width", 2)
+        };
+        g = g
+            .add(line)
+            .add(label(lx + 22.0, 30.5, what, "start").set("fill", "#444"));
+        lx += 22.0 + text_width(what) + 14.0;
+    }
     for (row, r) in p.rows.iter().enumerate() {
         // The height scale: gridlines across the row, labels on the left, the rest
         // level of the surface dashed.
@@ -364,7 +552,19 @@ pub fn film_strip(frames: &[Frame], layout: FilmLayout, caption: &str) -> (Group
         let highlighted = !f.events.is_empty();
         let ink = if highlighted { "#d62728" } else { "#222" };
         if let Some(zs) = f.surface {
-            g = g.add(hline(c.x0 + 1.0, c.x1 - 1.0, pz(zs), "#1f77b4").set("stroke-width", 2));
+            let points = surface_line(f, zs, (c.x0 + 1.0, c.x1 - 1.0), px, pz, s);
+            let d = points
+                .iter()
+                .map(|(x, y)| format!("{x:.2},{y:.2}"))
+                .collect::<Vec<_>>()
+                .join(" ");
+            g = g.add(
+                Polyline::new()
+                    .set("points", d)
+                    .set("fill", "none")
+                    .set("stroke", "#1f77b4")
+                    .set("stroke-width", 2),
+            );
         }
         for (k, &((xa, za), (xb, zb))) in f.links.iter().enumerate() {
             let d = f.diameters.get(k).copied().unwrap_or(0.1);
@@ -504,5 +704,81 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn rows_are_as_few_as_fit_and_as_even_as_their_number_allows() {
+        let gap = 6.0;
+        for (n, room) in [(30, 932.0), (7, 932.0), (41, 500.0), (3, 932.0)] {
+            let widths = vec![100.0; n];
+            let greedy = wrap(&widths, room, gap);
+            let even = balanced_rows(&widths, room, gap);
+            let rows = |r: &[usize]| r.last().map_or(0, |&k| k + 1);
+            assert_eq!(rows(&even), rows(&greedy), "{n} in {room}");
+            let mut count = vec![0; rows(&even)];
+            for &r in &even {
+                count[r] += 1;
+            }
+            let (lo, hi) = (count.iter().min().unwrap(), count.iter().max().unwrap());
+            assert!(hi - lo <= 1, "{n} in {room}: {count:?}");
+            // Rows follow in order and no row is wider than the room.
+            assert!(even.windows(2).all(|w| w[1] == w[0] || w[1] == w[0] + 1));
+        }
+        // Uneven widths: no more rows than the greedy wrap, none past the room.
+        let widths: Vec<f64> = (0..40).map(|i| 40.0 + (i * 37 % 90) as f64).collect();
+        let even = balanced_rows(&widths, 600.0, gap);
+        assert_eq!(even.last(), wrap(&widths, 600.0, gap).last());
+        let mut x = vec![0.0; even.last().unwrap() + 1];
+        for (&w, &r) in widths.iter().zip(&even) {
+            x[r] += w + gap;
+        }
+        assert!(x.iter().all(|&w| w - gap <= 600.0), "{x:?}");
+    }
+
+    #[test]
+    fn the_surface_passes_under_links_below_it() {
+        // A leg whose foot is 0.2 m below the surface, and a foot lying on it.
+        let mut f = pose(0.0, 0.0, -2.4, 0.3);
+        f.surface = Some(-0.1);
+        let s = 70.0;
+        let (px, pz) = (|x: f64| 200.0 + x * s, |z: f64| 300.0 - z * s);
+        let line = surface_line(&f, -0.1, (0.0, 400.0), px, pz, s);
+        // The line's pixel y at pixel x (it is a polyline in x).
+        let y_at = |x: f64| {
+            line.windows(2)
+                .find(|w| w[0].0 <= x && x <= w[1].0 && w[1].0 > w[0].0)
+                .map(|w| w[0].1 + (w[1].1 - w[0].1) * (x - w[0].0) / (w[1].0 - w[0].0))
+                .unwrap()
+        };
+        let mut under = 0;
+        for (k, &((xa, za), (xb, zb))) in f.links.iter().enumerate() {
+            let half = stroke(f.diameters[k], s) / 2.0;
+            for (x, z) in [(xa, za), (xb, zb)] {
+                if z < -0.1 {
+                    under += 1;
+                    assert!(y_at(px(x)) >= pz(z) + half, "{x} {z}: {line:?}");
+                }
+            }
+        }
+        assert!(under > 0);
+        // Ends at the surface's height at the cell's edges.
+        assert_eq!(line.first().unwrap().1, pz(-0.1));
+        assert_eq!(line.last().unwrap().1, pz(-0.1));
+        // Nothing below: a straight line.
+        let high = pose(0.0, 0.0, 0.0, 0.3);
+        assert_eq!(surface_line(&high, -0.1, (0.0, 400.0), px, pz, s).len(), 2);
+    }
+
+    #[test]
+    fn the_legend_says_what_the_ground_lines_are() {
+        let frames = vec![pose(0.0, 0.0, 0.0, 0.2)];
+        let svg = |level| {
+            let (g, _, _) = film_strip(&frames, FilmLayout::default(), "c", level);
+            g.to_string()
+        };
+        assert!(svg(Level::Trampoline).contains("trampoline surface"));
+        assert!(svg(Level::Floor).contains("the floor, z = 0"));
+        assert!(!svg(Level::Floor).contains("trampoline"));
+        assert!(!svg(Level::Reference).contains("floor"));
     }
 }

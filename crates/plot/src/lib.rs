@@ -7,7 +7,7 @@ pub mod film;
 pub mod lanes;
 
 pub use chart::{Band, Chart, Marker, PALETTE, Series, Stroke, colors};
-pub use film::{FilmLayout, Frame, Pick, film_strip, pick_frames};
+pub use film::{FilmLayout, Frame, Level, Pick, film_strip, pick_frames};
 pub use lanes::{Lane, Lanes, Span};
 
 use svg::Document;
