@@ -8,6 +8,7 @@ use lsp_types::{CompletionItem, CompletionItemKind};
 
 use super::analysis::{Document, NodeDecl, NodeKind};
 use super::hover::{argument_meaning, function_meaning, point_meaning};
+use crate::check::settings::{self, Setting};
 use crate::graph::PrimitiveKind;
 use crate::sim::names;
 use crate::syntax::ast;
@@ -101,96 +102,6 @@ pub fn complete(doc: &Document, offset: usize) -> Vec<CompletionItem> {
     }
 }
 
-/// The settings of a `world` block (the language reference's table): key, meaning.
-const WORLD_KEYS: &[(&str, &str)] = &[
-    (
-        "drop_height",
-        "trampoline surface to the top of the robot at t = 0 [m]",
-    ),
-    ("dt", "simulator and controller step [s]"),
-    ("duration", "time limit of one run [s]"),
-    ("gravity", "gravitational acceleration, along -z [m/s^2]"),
-    ("trampoline", "`off`: no trampoline (free flight)"),
-];
-/// The settings of a `world` block for a robot of the file's own (docs/robots.md).
-const ROBOT_WORLD_KEYS: &[(&str, &str)] = &[
-    ("dt", "simulator and controller step [s]"),
-    ("duration", "time limit of one run [s]"),
-    ("gravity", "gravitational acceleration, along -z [m/s^2]"),
-    (
-        "ground",
-        "`none`, `floor` or `trampoline`: what the robot meets",
-    ),
-    ("base", "`floating` or `fixed`"),
-];
-const ROOT_KEYS: &[(&str, &str)] = &[
-    ("x0", "where the root link starts, along x [m]"),
-    ("y0", "where the root link starts, along y [m]"),
-    ("z0", "where the root link starts, along z [m]"),
-];
-const FLOOR_KEYS: &[(&str, &str)] = &[
-    ("stiffness", "k, per contact point [N/m]"),
-    ("damping", "c, per contact point [Ns/m]"),
-    ("friction", "μ"),
-    (
-        "slip_speed",
-        "below it friction grows linearly from zero [m/s]",
-    ),
-];
-const JOINT_KEYS: &[(&str, &str)] = &[
-    ("range", "`[lo, hi]`: the joint's range [rad]"),
-    ("stiffness", "limit stiffness K_J [Nm/rad]"),
-    ("damping", "limit damping D_J [Nms/rad]"),
-    ("armature", "armature (rotor inertia) [kg m^2]"),
-    ("q0", "initial angle [rad]"),
-    ("friction", "viscous friction [Nms/rad or Ns/m]"),
-];
-const LINK_KEYS: &[(&str, &str)] = &[
-    ("mass", "the link's mass [kg]"),
-    ("length", "the link's length [m]"),
-    ("diameter", "the link's diameter [m]"),
-];
-const TRAMPOLINE_KEYS: &[(&str, &str)] = &[
-    ("mass", "surface mass M_f [kg]"),
-    ("stiffness", "surface spring K_f [N/m]"),
-    ("damping", "surface damper D_f [Ns/m]"),
-    ("depth_stiffness", "restoring coefficient K_d [N/m^3]"),
-    ("depth_damping", "viscous coefficient D_d [Ns/m^3]"),
-];
-/// The settings of a `learn` block.
-const LEARN_KEYS: &[(&str, &str)] = &[
-    ("population", "population size N_group"),
-    ("children", "children per generation N_child"),
-    ("parents", "parents per generation N_parent"),
-    ("mutation", "mutation probability in [0, 1]"),
-    ("generations", "generations per run"),
-    (
-        "evaluations",
-        "evaluation budget per run (instead of generations)",
-    ),
-    ("runs", "independent runs"),
-    ("seed", "master seed; per-run seeds derive from it"),
-    ("optimizer", "`mgg-spx`, `cmaes`, `sep-cmaes` or `random`"),
-    (
-        "init_spread",
-        "spread of the initial population around INIT, as a fraction of each range",
-    ),
-    ("mutation_mode", "`individual` or `gene`"),
-    (
-        "missed_objective",
-        "`end` (read the objective at the time limit) or `fail` (a candidate whose objective event never occurs ranks below every other)",
-    ),
-    ("lambda", "CMA-ES samples per generation"),
-    (
-        "restart_every",
-        "CMA-ES restarts from the initial distribution after every this many evaluations",
-    ),
-    (
-        "sigma0",
-        "CMA-ES initial step size, as a fraction of each range",
-    ),
-];
-
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Block {
     World,
@@ -220,9 +131,11 @@ fn enclosing_block(head: &str) -> Option<Block> {
 
 fn in_block(doc: &Document, block: Block, head: &str) -> Vec<CompletionItem> {
     let entry = head.rsplit(['{', ';']).next().unwrap_or("");
-    let keys = |list: &[(&str, &str)]| -> Vec<CompletionItem> {
-        list.iter()
-            .map(|(k, m)| item(k, CompletionItemKind::PROPERTY, Some((*m).to_string())))
+    // A table's settings of one owner (none: the keys without one), each with its
+    // meaning, value and default.
+    let keys = |table: &'static [Setting], owner: Option<&str>| -> Vec<CompletionItem> {
+        settings::of(table, owner)
+            .map(|s| item(s.field(), CompletionItemKind::PROPERTY, Some(s.summary())))
             .collect()
     };
     let hopper = doc.names == *names::Names::hopper();
@@ -246,9 +159,15 @@ fn in_block(doc: &Document, block: Block, head: &str) -> Vec<CompletionItem> {
     let root = doc.names.links.first().map(|l| l.name.as_str());
     let is_joint = |who: &str| doc.names.joint(who).is_some();
     match (block, entry.trim().strip_suffix('.')) {
-        (Block::Learn, None) => keys(LEARN_KEYS),
+        (Block::Learn, None) => keys(settings::LEARN, None),
         (Block::World, None) if hopper => {
-            let mut items: Vec<CompletionItem> = keys(WORLD_KEYS);
+            // The hopper's world: the thesis' keys (no `ground` or `base`: it is the
+            // floating robot on its trampoline).
+            let mut items: Vec<CompletionItem> = keys(settings::WORLD, None)
+                .into_iter()
+                .filter(|i| !matches!(i.label.as_str(), "ground" | "base"))
+                .chain(keys(settings::HOPPER, None))
+                .collect();
             for (who, role) in names::JOINTS.iter().chain(names::LINKS) {
                 items.push(item(
                     who,
@@ -260,7 +179,7 @@ fn in_block(doc: &Document, block: Block, head: &str) -> Vec<CompletionItem> {
         }
         (Block::World, None) => {
             // The robot's own keys: its joints, its root link, and the ground it meets.
-            let mut items = keys(ROBOT_WORLD_KEYS);
+            let mut items = keys(settings::WORLD, None);
             let grounds: &[&str] = match doc.ground {
                 "floor" => &["floor"],
                 "trampoline" => &["trampoline"],
@@ -283,16 +202,20 @@ fn in_block(doc: &Document, block: Block, head: &str) -> Vec<CompletionItem> {
             }
             items
         }
-        (Block::World, Some("trampoline")) => keys(TRAMPOLINE_KEYS),
-        (Block::World, Some("floor")) if !hopper => keys(FLOOR_KEYS),
+        (Block::World, Some("trampoline")) => keys(settings::WORLD, Some("trampoline")),
+        (Block::World, Some("floor")) if !hopper => keys(settings::WORLD, Some("floor")),
         (Block::World, Some(who)) if hopper && names::JOINTS.iter().any(|(j, _)| *j == who) => {
-            keys(&JOINT_KEYS[..JOINT_KEYS.len() - 1])
+            // The thesis' joints have no friction.
+            keys(settings::WORLD, Some("JOINT"))
+                .into_iter()
+                .filter(|i| i.label != "friction")
+                .collect()
         }
         (Block::World, Some(who)) if hopper && names::LINKS.iter().any(|(l, _)| *l == who) => {
-            keys(LINK_KEYS)
+            keys(settings::HOPPER, Some("Lk"))
         }
-        (Block::World, Some(who)) if is_joint(who) => keys(JOINT_KEYS),
-        (Block::World, Some(who)) if Some(who) == root => keys(ROOT_KEYS),
+        (Block::World, Some(who)) if is_joint(who) => keys(settings::WORLD, Some("JOINT")),
+        (Block::World, Some(who)) if Some(who) == root => keys(settings::WORLD, Some("ROOT")),
         _ => Vec::new(),
     }
 }

@@ -145,56 +145,36 @@ fn describe_part(doc: &Document, name: &str) -> Option<String> {
     }
 }
 
-/// A `world` block's setting.
+/// A `world` block's setting, as the settings table says it.
 fn describe_world_key(doc: &Document, key: &str) -> Option<String> {
-    let fixed = match key {
-        "dt" => "the simulator's and controller's step [s]",
-        "duration" => "the time limit of one run [s]",
-        "gravity" => "gravitational acceleration, along -z [m/s^2]",
-        "ground" => "what the robot meets: `none`, `floor` or `trampoline`",
-        "base" => "`floating` (the robot flies, falls and lands) or `fixed` (bolted to the world)",
-        "drop_height" => {
-            "the hopper's drop: trampoline surface to the top of the robot at t = 0 [m]"
-        }
-        "trampoline" => "`off`: no trampoline (free flight)",
-        _ => "",
+    use crate::check::settings::{self, HOPPER, WORLD};
+    let hopper = doc.names == *crate::sim::names::Names::hopper();
+    let (owner, field) = match key.split_once('.') {
+        Some((o, f)) => (Some(o), f),
+        None => (None, key),
     };
-    if !fixed.is_empty() {
-        return Some(format!("world setting `{key}`: {fixed}"));
-    }
-    let (owner, field) = key.split_once('.')?;
-    let meaning = match (owner, field) {
-        ("floor", "stiffness") => "the floor's stiffness per contact point [N/m]".to_string(),
-        ("floor", "damping") => "the floor's damping per contact point [Ns/m]".to_string(),
-        ("floor", "friction") => "the floor's friction coefficient".to_string(),
-        ("floor", "slip_speed") => {
-            "below it, the floor's friction grows linearly from zero [m/s]".to_string()
+    // The table's owner for this key's: the robot's joints are JOINT, its root link
+    // ROOT, the hopper's links Lk.
+    let table_owner = owner.map(|o| match o {
+        "floor" | "trampoline" => o,
+        _ if doc.names.joint(o).is_some() || doc.parts.contains_key(o) => "JOINT",
+        _ if doc.names.link(o) == Some(0)
+            && settings::find(WORLD, Some("ROOT"), field).is_some() =>
+        {
+            "ROOT"
         }
-        ("trampoline", f) => format!("the trampoline's `{f}` (thesis E.3)"),
-        (_, "x0" | "y0" | "z0") if doc.names.link(owner) == Some(0) => {
-            format!(
-                "where the root link `{owner}` starts, along {} [m]",
-                &field[..1]
-            )
-        }
-        (_, f) if doc.names.joint(owner).is_some() || doc.parts.contains_key(owner) => {
-            let what = match f {
-                "q0" => "initial position [rad or m]",
-                "range" => "`[lo, hi]`: beyond it the limit spring and damper act [rad or m]",
-                "stiffness" => "limit spring K_J [Nm/rad or N/m]",
-                "damping" => "limit damper D_J [Nms/rad or Ns/m]",
-                "armature" => "rotor inertia [kg m^2 or kg]",
-                "friction" => "viscous friction [Nms/rad or Ns/m]",
-                _ => return None,
-            };
-            format!("joint `{owner}`'s {what}")
-        }
-        (_, f @ ("mass" | "length" | "diameter")) if doc.names.link(owner).is_some() => {
-            format!("the hopper's link `{owner}`'s {f}")
-        }
-        _ => return None,
+        _ if hopper && doc.names.link(o).is_some() => "Lk",
+        _ => o,
+    });
+    let s = settings::find(WORLD, table_owner, field)
+        .or_else(|| settings::find(HOPPER, table_owner, field).filter(|_| hopper))?;
+    let whose = match (owner, table_owner) {
+        (Some(o), Some("JOINT")) => format!("joint `{o}`'s "),
+        (Some(o), Some("ROOT")) => format!("the root link `{o}`: "),
+        (Some(o), Some("Lk")) => format!("the hopper's link `{o}`: "),
+        _ => String::new(),
     };
-    Some(format!("world setting `{key}`: {meaning}"))
+    Some(format!("world setting `{key}`: {whose}{}", s.summary()))
 }
 
 fn describe_node(doc: &Document, name: &str) -> Option<String> {

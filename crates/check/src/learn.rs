@@ -10,25 +10,8 @@ use super::expr::Lowerer;
 use super::fmt_num;
 use super::suggest::{self, Otherwise};
 
-const LEARN_KEYS: &[&str] = &[
-    "population",
-    "children",
-    "parents",
-    "mutation",
-    "generations",
-    "evaluations",
-    "runs",
-    "seed",
-    "optimizer",
-    "init_spread",
-    "mutation_mode",
-    "missed_objective",
-    "lambda",
-    "sigma0",
-    "restart_every",
-    "worlds",
-    "score",
-];
+use super::settings::LEARN;
+
 const MISSED_OBJECTIVE: &[&str] = &["end", "fail"];
 const SCORES: &[&str] = &["mean", "worst"];
 const OPTIMIZERS: &[&str] = &["mgg-spx", "cmaes", "sep-cmaes", "random"];
@@ -84,7 +67,7 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
     let mut seen: HashMap<&str, Span> = HashMap::new();
     for entry in &block.entries {
         let key = entry.key.name.as_str();
-        if !LEARN_KEYS.contains(&key) {
+        if !LEARN.iter().any(|s| s.key == key) {
             lw.diagnostics.push(
                 Diagnostic::error(
                     codes::UNKNOWN_LEARN_KEY,
@@ -94,7 +77,7 @@ pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettin
                 )
                 .with_help(suggest::help(
                     key,
-                    LEARN_KEYS.iter().copied(),
+                    LEARN.iter().map(|s| s.key),
                     Otherwise::List("the settings are"),
                 )),
             );

@@ -32,6 +32,7 @@ mod order;
 mod reach;
 mod resolve;
 pub(crate) mod robot;
+pub mod settings;
 mod slips;
 mod structure;
 pub mod suggest;

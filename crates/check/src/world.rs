@@ -15,6 +15,7 @@ use egc_sim::{self as sim, Floor, Ground, HopperWorld, SimError, Trampoline, Var
 use egc_syntax::ast::{self, ExprKind, Span, WorldValue};
 
 use super::expr::Lowerer;
+use super::settings::{self, HOPPER, MUJOCO, Need, WORLD};
 use super::suggest::{self, Otherwise};
 
 /// A robot the file declares: its name, the robot (`None` after an error in it), and
@@ -25,49 +26,25 @@ pub struct DeclaredRobot {
     pub base_position: [f64; 3],
 }
 
-/// What a value must satisfy.
-#[derive(Clone, Copy)]
-enum Need {
-    Finite,
-    Positive,
-    NonNegative,
-}
-
-impl Need {
-    fn holds(self, x: f64) -> bool {
-        x.is_finite()
-            && match self {
-                Need::Finite => true,
-                Need::Positive => x > 0.0,
-                Need::NonNegative => x >= 0.0,
-            }
-    }
-    fn text(self) -> &'static str {
-        match self {
-            Need::Finite => "a finite number",
-            Need::Positive => "positive",
-            Need::NonNegative => "zero or positive",
-        }
-    }
-}
-
 /// The names of the built-in worlds.
 const WORLDS: &[&str] = &["hopper"];
 
-const TRAMPOLINE_KEYS: &[&str] = &[
-    "mass",
-    "stiffness",
-    "damping",
-    "depth_stiffness",
-    "depth_damping",
-];
-const FLOOR_KEYS: &[&str] = &["stiffness", "damping", "friction", "slip_speed"];
-const JOINT_KEYS: &[&str] = &["range", "stiffness", "damping", "armature", "q0"];
-/// Joint keys the thesis' hopper never had (it has no friction).
-const MORE_JOINT_KEYS: &[&str] = &["friction"];
-const HOPPER_LINK_KEYS: &[&str] = &["mass", "length", "diameter"];
-const ROOT_KEYS: &[&str] = &["x0", "y0", "z0"];
 const GROUNDS: &[&str] = &["none", "floor", "trampoline"];
+
+/// Whether `owner.field` is a key of the world block's [`WORLD`] table, or of the
+/// hopper's [`HOPPER`] (owners as the tables write them: `JOINT`, `ROOT`, `Lk`).
+fn is_key(owner: &str, field: &str) -> bool {
+    settings::find(WORLD, Some(owner), field)
+        .or_else(|| settings::find(HOPPER, Some(owner), field))
+        .is_some()
+}
+
+/// The fields the table gives `owner`.
+fn fields(table: &'static [settings::Setting], owner: &str) -> Vec<&'static str> {
+    settings::of(table, Some(owner))
+        .map(|s| s.field())
+        .collect()
+}
 
 /// The world being lowered: the hopper's parameters, or any robot as data.
 enum Subject {
@@ -90,29 +67,33 @@ enum JointEdit {
 
 /// Every world key of `names`' robot, for "did you mean".
 fn world_keys(names: &Names, hopper: bool) -> Vec<String> {
-    let mut v: Vec<String> = ["dt", "duration", "gravity", "ground", "base"]
-        .iter()
-        .map(|s| s.to_string())
+    let mut v: Vec<String> = settings::of(WORLD, None)
+        .map(|s| s.key.to_string())
         .collect();
     if hopper {
-        v.extend(["drop_height".to_string(), "trampoline".to_string()]);
+        v.extend(settings::of(HOPPER, None).map(|s| s.key.to_string()));
     }
-    v.extend(TRAMPOLINE_KEYS.iter().map(|k| format!("trampoline.{k}")));
-    v.extend(FLOOR_KEYS.iter().map(|k| format!("floor.{k}")));
+    for owner in ["trampoline", "floor"] {
+        v.extend(settings::of(WORLD, Some(owner)).map(|s| s.key.to_string()));
+    }
     for j in &names.joints {
-        for k in JOINT_KEYS.iter().chain(MORE_JOINT_KEYS) {
+        for k in fields(WORLD, "JOINT") {
             v.push(format!("{}.{k}", j.name));
         }
     }
     if hopper {
         for l in &names.links {
-            for k in HOPPER_LINK_KEYS {
+            for k in fields(HOPPER, "Lk") {
                 v.push(format!("{}.{k}", l.name));
             }
         }
     }
     if let Some(root) = names.links.first() {
-        v.extend(ROOT_KEYS.iter().map(|k| format!("{}.{k}", root.name)));
+        v.extend(
+            fields(WORLD, "ROOT")
+                .iter()
+                .map(|k| format!("{}.{k}", root.name)),
+        );
     }
     v
 }
@@ -216,16 +197,20 @@ pub fn lower_world(
         let parts: Vec<&str> = entry.key.iter().map(|i| i.name.as_str()).collect();
         let value = Value { entry, key: &key };
         match parts.as_slice() {
-            ["dt"] => set(&mut settings.dt, value.number(&mut lw, Need::Positive)),
-            ["duration"] => set(&mut settings.duration, value.number(&mut lw, Need::Positive)),
+            ["dt"] => set(&mut settings.dt, value.number(&mut lw, settings::need(WORLD, None, "dt"))),
+            ["duration"] => set(
+                &mut settings.duration,
+                value.number(&mut lw, settings::need(WORLD, None, "duration")),
+            ),
             ["gravity"] => {
-                if let Some(x) = value.number(&mut lw, Need::NonNegative) {
+                if let Some(x) = value.number(&mut lw, settings::need(WORLD, None, "gravity")) {
                     settings.gravity = x;
                     lw.gravity = x;
                 }
             }
             ["drop_height"] if hopper => {
-                if let (Some(x), Subject::Hopper(h)) = (value.number(&mut lw, Need::Finite), &mut subject) {
+                let need = settings::need(HOPPER, None, "drop_height");
+                if let (Some(x), Subject::Hopper(h)) = (value.number(&mut lw, need), &mut subject) {
                     h.drop_height = x;
                 }
             }
@@ -276,8 +261,8 @@ pub fn lower_world(
                     }
                 }
             }
-            ["trampoline", field] if TRAMPOLINE_KEYS.contains(field) => {
-                let need = if *field == "mass" { Need::Positive } else { Need::NonNegative };
+            ["trampoline", field] if is_key("trampoline", field) => {
+                let need = settings::need(WORLD, Some("trampoline"), field);
                 if let Some(x) = value.number(&mut lw, need) {
                     let t = &mut settings.trampoline;
                     match *field {
@@ -289,8 +274,8 @@ pub fn lower_world(
                     }
                 }
             }
-            ["floor", field] if FLOOR_KEYS.contains(field) => {
-                let need = if *field == "slip_speed" { Need::Positive } else { Need::NonNegative };
+            ["floor", field] if is_key("floor", field) => {
+                let need = settings::need(WORLD, Some("floor"), field);
                 if let Some(x) = value.number(&mut lw, need) {
                     let f = &mut settings.floor;
                     match *field {
@@ -302,8 +287,7 @@ pub fn lower_world(
                 }
             }
             [joint, field]
-                if joint_index(&subject, joint).is_some()
-                    && (JOINT_KEYS.contains(field) || MORE_JOINT_KEYS.contains(field)) =>
+                if joint_index(&subject, joint).is_some() && is_key("JOINT", field) =>
             {
                 let j = joint_index(&subject, joint).unwrap_or(0);
                 if *field == "range" {
@@ -311,7 +295,7 @@ pub fn lower_world(
                         edits.push((j, JointEdit::Range(a, b)));
                     }
                 } else {
-                    let need = if *field == "q0" { Need::Finite } else { Need::NonNegative };
+                    let need = settings::need(WORLD, Some("JOINT"), field);
                     if let Some(x) = value.number(&mut lw, need) {
                         edits.push((
                             j,
@@ -326,9 +310,10 @@ pub fn lower_world(
                     }
                 }
             }
-            [link, field] if hopper && names.link(link).is_some() && HOPPER_LINK_KEYS.contains(field) => {
+            [link, field] if hopper && names.link(link).is_some() && is_key("Lk", field) => {
                 let l = names.link(link).map_or(0, |l| l as usize);
-                if let (Some(x), Subject::Hopper(h)) = (value.number(&mut lw, Need::Positive), &mut subject) {
+                let need = settings::need(HOPPER, Some("Lk"), field);
+                if let (Some(x), Subject::Hopper(h)) = (value.number(&mut lw, need), &mut subject) {
                     let lp = &mut h.robot.links[l];
                     match *field {
                         "mass" => lp.mass = x,
@@ -337,8 +322,8 @@ pub fn lower_world(
                     }
                 }
             }
-            [root, field] if names.link(root) == Some(0) && ROOT_KEYS.contains(field) => {
-                if let Some(x) = value.number(&mut lw, Need::Finite) {
+            [root, field] if names.link(root) == Some(0) && is_key("ROOT", field) => {
+                if let Some(x) = value.number(&mut lw, settings::need(WORLD, Some("ROOT"), field)) {
                     let axis = match *field {
                         "x0" => 0,
                         "y0" => 1,
@@ -768,7 +753,7 @@ fn unknown_key(
     if !hopper
         && parts.len() == 2
         && names.link(first).is_some_and(|l| l > 0)
-        && ROOT_KEYS.contains(&parts[1])
+        && is_key("ROOT", parts[1])
     {
         let root = &names.links[0].name;
         return (
@@ -793,7 +778,7 @@ fn unknown_key(
                 },
             );
         }
-        if parts.len() == 2 && names.link(first).is_some() && HOPPER_LINK_KEYS.contains(&parts[1]) {
+        if parts.len() == 2 && names.link(first).is_some() && is_key("Lk", parts[1]) {
             return (
                 format!("`{key}`: a link's `{}` is not a world setting", parts[1]),
                 format!("set it on `link {first}` in {robot}'s block (`mass:`, `shape:`)"),
@@ -827,9 +812,6 @@ pub struct MujocoSettings {
     pub steps: Option<u64>,
 }
 
-/// The keys of a MuJoCo world.
-pub const MUJOCO_KEYS: &[&str] = &["frame_skip", "reset_noise", "seed", "duration", "steps"];
-
 /// A whole number in [lo, hi], written as a number.
 fn whole(value: &Value, lw: &mut Lowerer, lo: f64, hi: f64) -> Option<f64> {
     let x = value.number(lw, Need::Finite)?;
@@ -850,7 +832,7 @@ fn whole(value: &Value, lw: &mut Lowerer, lo: f64, hi: f64) -> Option<f64> {
     }
 }
 
-/// Lower a MuJoCo world's block: its keys are [`MUJOCO_KEYS`], each at most once.
+/// Lower a MuJoCo world's block: its keys are [`MUJOCO`]'s, each at most once.
 pub fn lower_mujoco_settings(
     block: &ast::WorldBlock,
     diagnostics: &mut Vec<Diagnostic>,
@@ -910,7 +892,8 @@ pub fn lower_mujoco_settings(
                 }
             }
             "reset_noise" => {
-                if let Some(x) = value.number(&mut lw, Need::NonNegative) {
+                if let Some(x) = value.number(&mut lw, settings::need(MUJOCO, None, "reset_noise"))
+                {
                     s.reset_noise = x;
                 }
             }
@@ -919,12 +902,14 @@ pub fn lower_mujoco_settings(
                     s.seed = x as u64;
                 }
             }
-            "duration" => s.duration = value.number(&mut lw, Need::Positive),
+            "duration" => {
+                s.duration = value.number(&mut lw, settings::need(MUJOCO, None, "duration"))
+            }
             "steps" => s.steps = whole(&value, &mut lw, 1.0, sim::MAX_STEPS).map(|x| x as u64),
             _ => {
                 let help = suggest::help(
                     &key,
-                    MUJOCO_KEYS.iter().copied(),
+                    MUJOCO.iter().map(|s| s.key),
                     Otherwise::List("a MuJoCo world's settings are"),
                 );
                 lw.diagnostics.push(
