@@ -103,8 +103,8 @@ fn hover_names_the_robots_ground_joints_and_settings() {
         joint.contains("joint `hip`") && joint.contains("robot `legbot`"),
         "{joint}"
     );
-    assert!(hover_text(&doc, at("ground =")).contains("`none`, `floor` or `trampoline`"));
-    assert!(hover_text(&doc, at("hip.q0")).contains("initial position"));
+    assert!(hover_text(&doc, at("ground =")).contains("`none`, `floor`, `trampoline`"));
+    assert!(hover_text(&doc, at("hip.q0")).contains("joint `hip`'s initial angle"));
     assert!(hover_text(&doc, at("torso.z0")).contains("root link `torso`"));
     assert!(
         hover_text(&doc, LEGBOT.find("legbot {").unwrap() + 1).contains("robot `legbot`: 2 links")
@@ -168,4 +168,26 @@ fn urdf_problems_are_published_on_the_urdf_file() {
         !codes.is_empty() && codes.iter().all(|c| *c == "EG203"),
         "{urdf}"
     );
+}
+
+/// Where any name may stand, the editor's list puts the file's own names first: its
+/// nodes, then its ports, the robot's state names, functions, constants, keywords.
+#[test]
+fn general_completion_ranks_the_files_names_before_the_languages() {
+    let (doc, at) = typed("maximize at Ee: ", "");
+    let mut items = complete(&doc, at);
+    assert!(items.iter().all(|i| i.sort_text.is_some()));
+    items.sort_by(|a, b| a.sort_text.cmp(&b.sort_text));
+    let position = |label: &str| {
+        items
+            .iter()
+            .position(|i| i.label == label)
+            .unwrap_or_else(|| panic!("`{label}` is offered"))
+    };
+    let order = ["E1", "u", "torso.z", "sqrt", "pi", "maximize"];
+    for w in order.windows(2) {
+        assert!(position(w[0]) < position(w[1]), "{} before {}", w[0], w[1]);
+    }
+    // Nothing of a trampoline on a floor robot.
+    assert!(!items.iter().any(|i| i.label.starts_with("tramp.")));
 }

@@ -430,37 +430,55 @@ fn node_item(d: &NodeDecl) -> CompletionItem {
     item(&d.name.name, CompletionItemKind::EVENT, Some(detail))
 }
 
+/// Everything a name may be here, ranked for the editor's list (`sort_text`): the
+/// file's nodes, then its ports, the robot's state names, functions, constants and
+/// keywords, so that the file's own names come before the language's.
 fn everything(doc: &Document) -> Vec<CompletionItem> {
-    let mut items = nodes(doc, |_| true);
-    items.extend(ports(doc));
+    let rank = |items: Vec<CompletionItem>, r: usize| {
+        items.into_iter().map(move |mut i| {
+            i.sort_text = Some(format!("{r}{}", i.label));
+            i
+        })
+    };
+    let mut items: Vec<CompletionItem> = rank(nodes(doc, |_| true), 0).collect();
+    items.extend(rank(ports(doc), 1));
     // The trampoline's state names only where there is one.
     let trampoline = doc.ground == "trampoline";
-    for name in doc
+    let state: Vec<CompletionItem> = doc
         .names
         .all_names()
         .into_iter()
         .filter(|n| trampoline || !n.starts_with("tramp."))
-    {
-        let detail = doc.names.describe(&name).map(|(m, u)| format!("{m} [{u}]"));
-        items.push(item(&name, CompletionItemKind::VARIABLE, detail));
-    }
-    for f in FUNCTIONS {
-        items.push(item(
-            f,
-            CompletionItemKind::FUNCTION,
-            function_meaning(f).map(str::to_string),
-        ));
-    }
-    items.push(item("pi", CompletionItemKind::CONSTANT, Some("π".into())));
-    items.push(item(
-        "g",
-        CompletionItemKind::CONSTANT,
-        Some("gravitational acceleration [m/s^2]".into()),
-    ));
-    items.extend(
-        KEYWORDS
-            .iter()
-            .map(|k| item(k, CompletionItemKind::KEYWORD, None)),
-    );
+        .map(|name| {
+            let detail = doc.names.describe(&name).map(|(m, u)| format!("{m} [{u}]"));
+            item(&name, CompletionItemKind::VARIABLE, detail)
+        })
+        .collect();
+    items.extend(rank(state, 2));
+    let functions = FUNCTIONS
+        .iter()
+        .map(|f| {
+            item(
+                f,
+                CompletionItemKind::FUNCTION,
+                function_meaning(f).map(str::to_string),
+            )
+        })
+        .collect();
+    items.extend(rank(functions, 3));
+    let constants = vec![
+        item("pi", CompletionItemKind::CONSTANT, Some("π".into())),
+        item(
+            "g",
+            CompletionItemKind::CONSTANT,
+            Some("gravitational acceleration [m/s^2]".into()),
+        ),
+    ];
+    items.extend(rank(constants, 4));
+    let keywords = KEYWORDS
+        .iter()
+        .map(|k| item(k, CompletionItemKind::KEYWORD, None))
+        .collect();
+    items.extend(rank(keywords, 5));
     items
 }

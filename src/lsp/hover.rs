@@ -157,13 +157,14 @@ fn describe_world_key(doc: &Document, key: &str) -> Option<String> {
     // ROOT, the hopper's links Lk.
     let table_owner = owner.map(|o| match o {
         "floor" | "trampoline" => o,
-        _ if doc.names.joint(o).is_some() || doc.parts.contains_key(o) => "JOINT",
         _ if doc.names.link(o) == Some(0)
             && settings::find(WORLD, Some("ROOT"), field).is_some() =>
         {
             "ROOT"
         }
         _ if hopper && doc.names.link(o).is_some() => "Lk",
+        // A joint, or a part of the file's robot block (whose robot may not be built).
+        _ if doc.names.joint(o).is_some() || doc.parts.contains_key(o) => "JOINT",
         _ => o,
     });
     let s = settings::find(WORLD, table_owner, field)
