@@ -2,7 +2,9 @@
 //! - a joint that starts outside its range (EG204);
 //! - a revolute joint's range or initial angle of more than a turn, as degrees written
 //!   for radians give (EG205);
-//! - a file that learns but has nothing to maximise (EG207).
+//! - a file that learns but has nothing to maximise (EG207);
+//! - `tramp.z` or `tramp.vz` read in a world without a trampoline, where they are 0
+//!   at every instant (EG208).
 //!
 //! A width longer than the run (EG206) is warned where it is lowered
 //! ([`super::lower`]).
@@ -71,11 +73,14 @@ fn as_degrees(x: f64) -> Option<f64> {
 }
 
 impl Checker {
-    /// EG204, EG205 and EG207.
+    /// EG204, EG205, EG207 and EG208.
     pub(super) fn check_slips(&mut self, file: &ast::File) {
         self.check_nothing_to_maximize(file);
         if self.names.unknown || self.world.mujoco.is_some() {
             return;
+        }
+        if self.world.trampoline().is_none() {
+            self.check_no_trampoline_to_read(file);
         }
         let robot = self.world.robot.clone();
         let written = Written::of(file, &self.names.robot);
@@ -166,6 +171,52 @@ impl Checker {
     }
 
     /// EG207: parameters to learn, or a `learn` block, and no objective.
+    /// EG208: every `tramp.z` and `tramp.vz` of the file's expressions, in a world
+    /// whose robot meets no trampoline.
+    fn check_no_trampoline_to_read(&mut self, file: &ast::File) {
+        let mut found = Vec::new();
+        let mut look = |e: &ast::Expr| tramp_names(e, &mut found);
+        for item in &file.items {
+            match item {
+                Item::Event(e) | Item::End(e) => look(&e.condition),
+                Item::Control(c) => c.args.iter().for_each(|a| look(&a.value)),
+                Item::Edge(e) => {
+                    for x in [&e.by, &e.predict].into_iter().flatten() {
+                        look(x);
+                    }
+                    if let Some(x) = &e.after {
+                        look(x);
+                    }
+                }
+                Item::Maximize(m) => look(&m.expr),
+                Item::Stop(s) => look(&s.condition),
+                _ => {}
+            }
+        }
+        let ground = match self.world.ground {
+            egc_sim::Ground::Floor(_) => "the floor",
+            _ => "no ground",
+        };
+        for (name, span) in found {
+            self.push(
+                Diagnostic::warning(
+                    codes::NO_TRAMPOLINE_TO_READ,
+                    format!(
+                        "`{name}` reads the trampoline, and {} meets {ground}",
+                        self.names.robot_phrase()
+                    ),
+                    span,
+                    "0 at every instant",
+                )
+                .with_help(if name == "tramp.z" {
+                    "the height of the ground is 0 here: use `height` (the lowest point of the links) or a link's `z`"
+                } else {
+                    "the ground does not move here: remove it, or run on `ground = trampoline;`"
+                }),
+            );
+        }
+    }
+
     fn check_nothing_to_maximize(&mut self, file: &ast::File) {
         // A `maximize` may be in a statement that did not parse.
         if self.objective.is_some() || !file.errors.is_empty() {
@@ -198,5 +249,29 @@ impl Checker {
                 "add an objective, e.g. `maximize at {end}: com.z;`: `egc learn` refuses a file without one"
             )),
         );
+    }
+}
+
+/// The `tramp.*` names of `e` and their spans, in the order written.
+fn tramp_names(e: &ast::Expr, out: &mut Vec<(String, Span)>) {
+    use ast::ExprKind;
+    match &e.kind {
+        ExprKind::Name(parts) | ExprKind::Sampled { state: parts, .. } => {
+            if parts.len() == 2 && parts[0].name == "tramp" {
+                out.push((format!("tramp.{}", parts[1].name), e.span));
+            }
+        }
+        ExprKind::Unary(_, x) | ExprKind::Paren(x) => tramp_names(x, out),
+        ExprKind::Binary(_, a, b) => {
+            tramp_names(a, out);
+            tramp_names(b, out);
+        }
+        ExprKind::Call(_, args) => args.iter().for_each(|a| tramp_names(a, out)),
+        ExprKind::Learn { init, lo, hi } => {
+            for x in [init, lo, hi] {
+                tramp_names(x, out);
+            }
+        }
+        ExprKind::Number(_) | ExprKind::Bool(_) => {}
     }
 }

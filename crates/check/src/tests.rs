@@ -342,3 +342,36 @@ fn a_bell_longer_than_the_run_is_warned_and_a_servo_window_is_not() {
     );
     assert!(servo.diagnostics.is_empty(), "{:?}", servo.diagnostics);
 }
+
+#[test]
+fn a_world_key_names_the_robots_joints_and_a_bad_word_what_was_written() {
+    let file = |world: &str| {
+        check_source(&format!(
+            "robot legbot {{\n    link torso (mass: 3, shape: box(0.3, 0.2, 0.1));\n    \
+             joint hip: torso -> leg (origin: [0, 0, -0.05], range: [-1, 1]);\n    \
+             link leg (mass: 0.5, shape: capsule(0.03, 0.4) at [0, 0, -0.25]);\n}}\n\
+             world legbot {{ torso.z0 = 1; {world} }}\nport u -> hip;\nstart Es;\n\
+             end Ee when t > 0.5;\nEs -> Ee;\n"
+        ))
+    };
+    let knee = file("knee.q0 = 0.3;");
+    let d = &knee.diagnostics[0];
+    assert_eq!(d.code, "EG118");
+    assert_eq!(d.message, "unknown joint `knee` in `knee.q0`");
+    assert_eq!(d.help.as_deref(), Some("robot `legbot`'s joints are `hip`"));
+    let near = file("hipp.q0 = 0.3;");
+    assert!(
+        near.diagnostics[0]
+            .help
+            .as_deref()
+            .is_some_and(|h| h.starts_with("did you mean `hip.q0`?")),
+        "{:?}",
+        near.diagnostics
+    );
+    let ice = file("ground = ice;");
+    assert!(
+        ice.diagnostics[0].message.ends_with("not `ice`"),
+        "{:?}",
+        ice.diagnostics
+    );
+}

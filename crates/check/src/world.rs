@@ -707,14 +707,12 @@ impl Value<'_> {
             Some(w) => suggest::help(w, words.iter().copied(), Otherwise::List("it is one of")),
             None => format!("write {say}"),
         };
+        let message = match written {
+            Some(w) => format!("`{}` is {say}, not `{w}`", self.key),
+            None => format!("`{}` is {say}", self.key),
+        };
         lw.diagnostics.push(
-            Diagnostic::error(
-                codes::BAD_WORLD_VALUE,
-                format!("`{}` is {say}", self.key),
-                span,
-                "bad value",
-            )
-            .with_help(help),
+            Diagnostic::error(codes::BAD_WORLD_VALUE, message, span, "bad value").with_help(help),
         );
         None
     }
@@ -784,6 +782,30 @@ fn unknown_key(
                 format!("set it on `link {first}` in {robot}'s block (`mass:`, `shape:`)"),
             );
         }
+    }
+    // A joint's setting on a joint the robot does not have: name the joints.
+    if parts.len() == 2
+        && names.joint(first).is_none()
+        && names.link(first).is_none()
+        && is_key("JOINT", parts[1])
+        && !names.joints.is_empty()
+    {
+        let joints = names
+            .joints
+            .iter()
+            .map(|j| format!("`{}`", j.name))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let near = suggest::closest(first, names.joints.iter().map(|j| j.name.as_str()));
+        let help = match near {
+            Some(j) => format!(
+                "did you mean `{j}.{}`? ({}'s joints are {joints})",
+                parts[1],
+                names.robot_phrase()
+            ),
+            None => format!("{}'s joints are {joints}", names.robot_phrase()),
+        };
+        return (format!("unknown joint `{first}` in `{key}`"), help);
     }
     (
         format!("unknown world setting `{key}`"),

@@ -105,6 +105,7 @@ codes! {
     LOOKS_LIKE_DEGREES = "EG205", "a joint's range or initial position is more than a turn: degrees for radians?";
     LONGER_THAN_RUN = "EG206", "a pulse width is longer than the run";
     NOTHING_TO_MAXIMIZE = "EG207", "the file has nothing to maximise";
+    NO_TRAMPOLINE_TO_READ = "EG208", "the trampoline's state is read in a world without a trampoline";
     LAP_OVERLAP = "EG210", "two pulses on one port may overlap within a lap";
   }
   Run {
