@@ -124,6 +124,41 @@ pub(crate) fn contact_help(names: &Names) -> String {
     )
 }
 
+/// The help for the hopper's numbered names (`L0.z`, `J1.q`) written for another
+/// robot: the link or joint of the file's robot at that place, if it has one.
+fn hopper_name_elsewhere(names: &Names, text: &[&str]) -> Option<String> {
+    if names == Names::hopper() {
+        return None;
+    }
+    let [owner, quantity] = text else {
+        return None;
+    };
+    let index = |prefix: char| {
+        owner
+            .strip_prefix(prefix)
+            .and_then(|k| k.parse::<usize>().ok())
+    };
+    let robot = names.robot_phrase();
+    // Links count from 0 (the root), joints from 1, as the hopper's do.
+    let (what, k, part) = if let Some(k) = index('L') {
+        ("link", k, names.links.get(k).map(|l| l.name.as_str()))
+    } else if let Some(k) = index('J') {
+        let joint = k.checked_sub(1).and_then(|i| names.joints.get(i));
+        ("joint", k, joint.map(|j| j.name.as_str()))
+    } else {
+        return None;
+    };
+    let fixed = part.filter(|p| names.resolve(&format!("{p}.{quantity}")).is_some());
+    Some(match fixed {
+        Some(p) => format!(
+            "`{owner}` is the hopper's name for its {what} {k}; {robot}'s {what} {k} is `{p}`: write `{p}.{quantity}`"
+        ),
+        None => format!(
+            "`{owner}` is the hopper's name for its {what} {k}; {robot} names its {what}s by their own names"
+        ),
+    })
+}
+
 /// What the state names are, in one line, for a help.
 fn state_name_summary(names: &Names) -> String {
     if names == Names::hopper() {
@@ -590,11 +625,14 @@ impl<'a> Lowerer<'a> {
         if found.is_none() && !self.names.unknown {
             let written = text.join(".");
             let names = state_names(self.names);
-            let help = suggest::help(
-                &written,
-                names.iter().map(String::as_str),
-                Otherwise::Say(state_name_summary(self.names)),
-            );
+            let help = match hopper_name_elsewhere(self.names, &text) {
+                Some(help) => help,
+                None => suggest::help(
+                    &written,
+                    names.iter().map(String::as_str),
+                    Otherwise::Say(state_name_summary(self.names)),
+                ),
+            };
             self.diagnostics.push(
                 Diagnostic::error(
                     codes::UNKNOWN_NAME,

@@ -375,3 +375,29 @@ fn a_world_key_names_the_robots_joints_and_a_bad_word_what_was_written() {
         ice.diagnostics
     );
 }
+
+#[test]
+fn the_hoppers_numbered_names_on_another_robot_point_to_its_own() {
+    let file = |objective: &str| {
+        check_source(&format!(
+            "robot legbot {{\n    link torso (mass: 3, shape: box(0.3, 0.2, 0.1));\n    \
+             joint hip: torso -> leg (origin: [0, 0, -0.05], range: [-1, 1]);\n    \
+             link leg (mass: 0.5, shape: capsule(0.03, 0.4) at [0, 0, -0.25]);\n}}\n\
+             world legbot {{ torso.z0 = 1; }}\nport u -> hip;\nstart Es;\n\
+             end Ee when t > 0.5;\nEs -> Ee;\nmaximize at Ee: {objective};\n"
+        ))
+    };
+    let help = |c: &Checked| {
+        c.diagnostics
+            .iter()
+            .find(|d| d.code == "EG109")
+            .and_then(|d| d.help.clone())
+            .unwrap_or_default()
+    };
+    assert_eq!(
+        help(&file("L0.z")),
+        "`L0` is the hopper's name for its link 0; robot `legbot`'s link 0 is `torso`: write `torso.z`"
+    );
+    assert!(help(&file("J1.q")).ends_with("write `hip.q`"));
+    assert!(help(&file("J3.q")).contains("names its joints by their own names"));
+}
