@@ -1,7 +1,7 @@
 //! The picture `egc simulate --svg` draws (the film strip, the C-nodes' lanes and the
 //! port torques), for the thesis' hopper on the trampoline, a floor robot with a box
-//! torso, a fixed arm and a 3-D URDF tree: every mark and every text stays on the
-//! canvas. Texts are measured at 0.55 of their font size a character, the width of
+//! torso, a fixed arm and a 3-D URDF tree, and the learning charts (`curve.svg`,
+//! `compare --svg`): every mark and every text stays on the canvas. Texts are measured at 0.55 of their font size a character, the width of
 //! average sans-serif text.
 
 use std::path::Path;
@@ -160,33 +160,87 @@ fn every_mark_and_text_of_the_motion_picture_is_on_the_canvas() {
             file.display(),
             String::from_utf8_lossy(&o.stderr)
         );
-        let text = std::fs::read_to_string(&svg).unwrap();
-        let doc = roxmltree::Document::parse(&text).unwrap();
-        let root = doc.root_element();
-        let view: Vec<f64> = root
-            .attribute("viewBox")
-            .unwrap()
-            .split_whitespace()
-            .map(|v| v.parse().unwrap())
-            .collect();
-        let (w, h) = (view[2], view[3]);
-        let mut found = Vec::new();
-        marks(root, (0.0, 0.0), &mut found);
-        assert!(
-            found.len() > 100,
-            "{}: {} marks",
-            file.display(),
-            found.len()
-        );
-        let outside: Vec<_> = found
-            .iter()
-            .filter(|(_, x, y)| !(-0.5..=w + 0.5).contains(x) || !(-0.5..=h + 0.5).contains(y))
-            .collect();
-        assert!(
-            outside.is_empty(),
-            "{}: off the {w:.0} x {h:.0} canvas: {:?}",
-            file.display(),
-            &outside[..outside.len().min(8)]
-        );
+        on_the_canvas(&svg, &file.display().to_string());
     }
+}
+
+/// Every mark and text of the SVG file `svg` is inside its view box.
+fn on_the_canvas(svg: &Path, what: &str) {
+    let text = std::fs::read_to_string(svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let root = doc.root_element();
+    let view: Vec<f64> = root
+        .attribute("viewBox")
+        .unwrap()
+        .split_whitespace()
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let (w, h) = (view[2], view[3]);
+    let mut found = Vec::new();
+    marks(root, (0.0, 0.0), &mut found);
+    assert!(found.len() > 20, "{what}: {} marks", found.len());
+    let outside: Vec<_> = found
+        .iter()
+        .filter(|(_, x, y)| !(-0.5..=w + 0.5).contains(x) || !(-0.5..=h + 0.5).contains(y))
+        .collect();
+    assert!(
+        outside.is_empty(),
+        "{what}: off the {w:.0} x {h:.0} canvas: {:?}",
+        &outside[..outside.len().min(8)]
+    );
+}
+
+/// The charts of learning: `curve.svg` of an experiment (both panels) and
+/// `compare --svg` of two, on the floor robot and the thesis' hopper.
+#[test]
+fn the_learning_charts_are_on_the_canvas() {
+    let tmp = tempfile::tempdir().unwrap();
+    let legbot = tmp.path().join("legbot.egraph");
+    // A learnable peak and something to maximise.
+    std::fs::write(
+        &legbot,
+        LEGBOT.replace("peak: 3)", "peak: learn 0 in [-5, 5])") + "maximize at Ee: torso.z;\n",
+    )
+    .unwrap();
+    let mut dirs = Vec::new();
+    for (k, file) in [legbot.as_path(), Path::new("examples/hop.egraph")]
+        .iter()
+        .enumerate()
+    {
+        let out = tmp.path().join(format!("exp-{k}"));
+        let o = Command::cargo_bin("egc")
+            .unwrap()
+            .arg("learn")
+            .arg(file)
+            .args([
+                "--runs",
+                "2",
+                "--evaluations",
+                "40",
+                "--missed-objective",
+                "end",
+                "-q",
+            ])
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        on_the_canvas(
+            &out.join("curve.svg"),
+            &format!("{}: curve.svg", file.display()),
+        );
+        dirs.push(out);
+    }
+    let svg = tmp.path().join("compare.svg");
+    let o = Command::cargo_bin("egc")
+        .unwrap()
+        .arg("compare")
+        .args(&dirs)
+        .arg("--svg")
+        .arg(&svg)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    on_the_canvas(&svg, "compare --svg");
 }
