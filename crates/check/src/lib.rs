@@ -375,7 +375,7 @@ struct Checker {
     loops: Vec<cycles::LoopInfo>,
     /// The sampled values `X@E` the expressions read: (signal, event), by slot.
     samples: Vec<(graph::Recorded, usize)>,
-    /// The to-points of the file's edges, as written (`E1`, `C1.start`).
+    /// The nodes the file's edges lead into, as written (`E1`, and `C1` for `C1.start`).
     edge_targets: HashSet<String>,
     /// `stop when COND;`, lowered, and where the first one is written.
     stop: Option<Expr>,

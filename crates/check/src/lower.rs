@@ -35,13 +35,14 @@ impl Checker {
 
     pub(super) fn lower_items(&mut self, file: &ast::File) {
         let mut maximize: Option<Span> = None;
-        // Every point some edge of the file leads into, as written: an edge out of a
-        // point nothing leads into, which breaks a rule, is likely written backwards.
+        // Every node some edge of the file leads into (an event, or a control node
+        // through one of its points), as written: an edge out of a node nothing leads
+        // into, which breaks a rule, is likely written backwards.
         self.edge_targets = file
             .items
             .iter()
             .filter_map(|item| match item {
-                Item::Edge(e) if e.repeat.is_none() => Some(super::resolve::ref_text(&e.to)),
+                Item::Edge(e) if e.repeat.is_none() => Some(e.to.node.name.clone()),
                 _ => None,
             })
             .collect();

@@ -57,11 +57,9 @@ impl Checker {
         // into `from`, whose node nothing leads into yet (a control node's points are
         // placed through one of them).
         let node = e.from.node.name.as_str();
+        // A set lookup, not a scan of the targets: this runs for every edge.
         let reversed = !is_back
-            && !self
-                .edge_targets
-                .iter()
-                .any(|t| t == node || t.strip_prefix(node).is_some_and(|p| p.starts_with('.')))
+            && !self.edge_targets.contains(node)
             && self
                 .event_of(from)
                 .is_none_or(|ev| self.events[ev].kind == EventKind::Event)
