@@ -183,7 +183,7 @@ fn dangling_target(path: &Path) -> io::Result<PathBuf> {
 /// or not), a file with other hard links or a FIFO found under that name is replaced,
 /// never written through, so that whoever may write into a shared directory cannot
 /// redirect egc's writes into another file. A regular file keeps its permissions.
-pub fn write_owned(path: &Path, bytes: &[u8]) -> io::Result<()> {
+pub(crate) fn write_owned(path: &Path, bytes: &[u8]) -> io::Result<()> {
     match std::fs::symlink_metadata(path) {
         Ok(meta) if meta.is_dir() => Err(io::Error::new(
             io::ErrorKind::IsADirectory,
@@ -201,7 +201,7 @@ pub fn write_owned(path: &Path, bytes: &[u8]) -> io::Result<()> {
 /// link and without waiting for a FIFO's reader, and refused unless it is a regular
 /// file with no other name (writing into a planted link or hard link would write
 /// another file).
-pub fn open_owned(path: &Path, options: &mut OpenOptions) -> io::Result<File> {
+pub(crate) fn open_owned(path: &Path, options: &mut OpenOptions) -> io::Result<File> {
     #[cfg(unix)]
     {
         use std::os::unix::fs::OpenOptionsExt;
@@ -237,7 +237,7 @@ fn not_followed() -> io::Error {
 
 /// Make the directory `path` in an experiment's directory, or check that the one there
 /// is a directory and not a symbolic link to one.
-pub fn dir_owned(path: &Path) -> io::Result<()> {
+pub(crate) fn dir_owned(path: &Path) -> io::Result<()> {
     match std::fs::create_dir(path) {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {
@@ -257,7 +257,7 @@ pub fn dir_owned(path: &Path) -> io::Result<()> {
 /// Whether writing `a` and `b` would write one file: the same existing file (through
 /// links or hard links), or the same name once links and `..` are resolved. A FIFO or a
 /// device is no one file: writing it twice is writing it twice, and loses nothing.
-pub fn same_file(a: &Path, b: &Path) -> bool {
+pub(crate) fn same_file(a: &Path, b: &Path) -> bool {
     #[cfg(unix)]
     if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
         use std::os::unix::fs::MetadataExt;
@@ -267,6 +267,32 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
         (Some(x), Some(y)) => x == y,
         _ => false,
     }
+}
+
+/// Refuse `outputs` (each with its flag) that would replace one of `inputs` or each
+/// other, before anything is written: writing a command's output over its own input
+/// loses the input, and two outputs to one file keep only the last. The error names
+/// both and says which.
+pub fn check_outputs(outputs: &[(&str, &Path)], inputs: &[&Path]) -> Result<(), String> {
+    for (i, (flag, out)) in outputs.iter().enumerate() {
+        if let Some(input) = inputs.iter().find(|input| same_file(out, input)) {
+            return Err(format!(
+                "`{flag} {}` would replace the input `{}`: choose another path",
+                out.display(),
+                input.display()
+            ));
+        }
+        if let Some((other, _)) = outputs[..i]
+            .iter()
+            .find(|(_, earlier)| same_file(out, earlier))
+        {
+            return Err(format!(
+                "`{other}` and `{flag}` both write `{}`: one would replace the other; give each its own path",
+                out.display()
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The absolute name `path` writes: the end of its chain of links, in its directory's

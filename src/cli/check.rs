@@ -6,8 +6,9 @@ use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
 
-use crate::check::check_source_at;
-use crate::diag::{self, HumanStyle, Severity};
+use egc::check::check_source_at;
+use egc::diag::{self, Severity};
+use egc::input;
 
 use super::{EXIT_ERRORS, EXIT_FAILURE};
 
@@ -33,27 +34,14 @@ pub struct CheckArgs {
 }
 
 pub fn run(args: &CheckArgs) -> ExitCode {
-    let style = HumanStyle {
-        color: super::common::use_color(),
-        width: None,
-    };
+    let style = super::common::style();
     let mut any_error = false;
     let mut io_failed = false;
     let mut json_files = Vec::new();
     let mut stdout = std::io::stdout().lock();
     for path in &args.files {
-        let stdin = path.as_os_str() == "-";
-        let name = if stdin {
-            "<stdin>".to_string()
-        } else {
-            path.display().to_string()
-        };
-        let read = if stdin {
-            super::common::read_stdin()
-        } else {
-            super::common::read_source(path)
-        };
-        let source = match read {
+        let name = input::name(path);
+        let source = match input::read(path) {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("error: cannot read `{name}`: {e}");
@@ -64,7 +52,7 @@ pub fn run(args: &CheckArgs) -> ExitCode {
                 continue;
             }
         };
-        let checked = check_source_at(&source, (!stdin).then_some(path.as_path()));
+        let checked = check_source_at(&source, (!input::is_stdin(path)).then_some(path.as_path()));
         let mut loops: Vec<serde_json::Value> = checked
             .loops
             .iter()
@@ -79,17 +67,12 @@ pub fn run(args: &CheckArgs) -> ExitCode {
             eprintln!("{name}: ok");
         }
         for (file, text, diagnostics) in checked.reports(&name, &source) {
-            let errors = diagnostics
-                .iter()
-                .filter(|d| d.severity == Severity::Error)
-                .count();
-            let warnings = diagnostics.len() - errors;
-            any_error |= errors > 0;
+            any_error |= diagnostics.iter().any(|d| d.severity == Severity::Error);
             match args.format {
                 Format::Human => {
                     eprint!("{}", diag::render_human(diagnostics, file, text, style));
-                    if errors + warnings > 0 {
-                        eprintln!("{file}: {}", summary(errors, warnings));
+                    if let Some(tally) = diag::tally(diagnostics) {
+                        eprintln!("{file}: {tally}");
                     }
                 }
                 Format::Short => {
@@ -117,14 +100,5 @@ pub fn run(args: &CheckArgs) -> ExitCode {
         ExitCode::from(EXIT_ERRORS)
     } else {
         ExitCode::SUCCESS
-    }
-}
-
-fn summary(errors: usize, warnings: usize) -> String {
-    let plural = |n: usize, w: &str| format!("{n} {w}{}", if n == 1 { "" } else { "s" });
-    match (errors, warnings) {
-        (0, w) => plural(w, "warning"),
-        (e, 0) => plural(e, "error"),
-        (e, w) => format!("{}, {}", plural(e, "error"), plural(w, "warning")),
     }
 }

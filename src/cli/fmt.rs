@@ -6,9 +6,10 @@ use std::process::ExitCode;
 
 use clap::Args;
 
-use crate::diag::{self, Diagnostic, HumanStyle};
-use crate::fmt::format_source;
-use crate::syntax::ast::SyntaxError;
+use egc::diag::{self, Diagnostic};
+use egc::fmt::format_source;
+use egc::input;
+use egc::syntax::ast::SyntaxError;
 
 use super::{EXIT_ERRORS, EXIT_FAILURE};
 
@@ -43,12 +44,7 @@ pub fn run(args: &FmtArgs) -> ExitCode {
     };
     let (mut changed, mut invalid, mut failed) = (false, false, false);
     for path in files {
-        let outcome = if path == Path::new("-") {
-            run_stdin(args.check)
-        } else {
-            run_file(path, args.check)
-        };
-        match outcome {
+        match run_one(path, args.check) {
             Outcome::Unchanged => {}
             Outcome::Changed => changed = true,
             Outcome::Invalid => invalid = true,
@@ -64,47 +60,17 @@ pub fn run(args: &FmtArgs) -> ExitCode {
     }
 }
 
-fn run_stdin(check: bool) -> Outcome {
-    let source = match super::common::read_stdin() {
+/// Format one input (`-`: standard input, written to standard output whether or not it
+/// changes; a file is rewritten only when it changes).
+fn run_one(path: &Path, check: bool) -> Outcome {
+    let stdin = input::is_stdin(path);
+    let name = input::name(path);
+    let source = match input::read(path) {
         Ok(s) => s,
-        Err(e) => {
+        Err(e) if stdin => {
             eprintln!("error: cannot read standard input: {e}");
             return Outcome::Failed;
         }
-    };
-    let formatted = match format_source(&source) {
-        Ok(f) => f,
-        Err(errors) => {
-            report_syntax_errors(&errors, "<stdin>", &source);
-            return Outcome::Invalid;
-        }
-    };
-    if check {
-        if formatted == source {
-            return Outcome::Unchanged;
-        }
-        println!("<stdin>");
-        return Outcome::Changed;
-    }
-    let mut out = std::io::stdout().lock();
-    if let Err(e) = out
-        .write_all(formatted.as_bytes())
-        .and_then(|()| out.flush())
-    {
-        eprintln!("error: cannot write standard output: {e}");
-        return Outcome::Failed;
-    }
-    if formatted == source {
-        Outcome::Unchanged
-    } else {
-        Outcome::Changed
-    }
-}
-
-fn run_file(path: &Path, check: bool) -> Outcome {
-    let name = path.display().to_string();
-    let source = match super::common::read_source(path) {
-        Ok(s) => s,
         Err(e) => {
             eprintln!("error: cannot read `{name}`: {e}");
             return Outcome::Failed;
@@ -117,17 +83,31 @@ fn run_file(path: &Path, check: bool) -> Outcome {
             return Outcome::Invalid;
         }
     };
-    if formatted == source {
-        return Outcome::Unchanged;
-    }
+    let outcome = match formatted == source {
+        true => Outcome::Unchanged,
+        false => Outcome::Changed,
+    };
     if check {
-        println!("{name}");
-        return Outcome::Changed;
+        if matches!(outcome, Outcome::Changed) {
+            println!("{name}");
+        }
+        return outcome;
     }
-    match crate::files::write(path, formatted.as_bytes()) {
-        Ok(()) => Outcome::Changed,
+    let written = match stdin {
+        true => {
+            let mut out = std::io::stdout().lock();
+            out.write_all(formatted.as_bytes())
+                .and_then(|()| out.flush())
+                .map_err(|e| format!("cannot write standard output: {e}"))
+        }
+        false if matches!(outcome, Outcome::Unchanged) => Ok(()),
+        false => egc::files::write(path, formatted.as_bytes())
+            .map_err(|e| format!("cannot write `{name}`: {e}")),
+    };
+    match written {
+        Ok(()) => outcome,
         Err(e) => {
-            eprintln!("error: cannot write `{name}`: {e}");
+            eprintln!("error: {e}");
             Outcome::Failed
         }
     }
@@ -138,14 +118,8 @@ fn run_file(path: &Path, check: bool) -> Outcome {
 fn report_syntax_errors(errors: &[SyntaxError], name: &str, source: &str) {
     let mut diagnostics: Vec<Diagnostic> = errors.iter().map(SyntaxError::to_diagnostic).collect();
     diag::sort(&mut diagnostics);
-    let style = HumanStyle {
-        color: super::common::use_color(),
-        width: None,
-    };
+    let style = super::common::style();
     eprint!("{}", diag::render_human(&diagnostics, name, source, style));
-    let n = diagnostics.len();
-    eprintln!(
-        "{name}: {n} syntax error{}; not formatted",
-        if n == 1 { "" } else { "s" }
-    );
+    let n = diag::count(diagnostics.len(), "syntax error");
+    eprintln!("{name}: {n}; not formatted");
 }

@@ -1,22 +1,19 @@
 //! `egc learn`: tune a file's `learn` values with MGG + SPX (or CMA-ES, random search),
 //! several independent runs in parallel, checkpointed so an interrupted experiment can
 //! be resumed; or, with `--run-index`, one run of them as a shard for `egc merge`. The
-//! experiment itself, and what it writes, is [`crate::experiment`]; this command reads
+//! experiment itself, and what it writes, is [`egc::experiment`]; this command reads
 //! the flags, compiles the file and reports.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::check::check_source_at;
-use crate::diag::count;
-use crate::experiment::{self, Access, Experiment, Outcome, Plan, Request, RunNo, Stored};
-use crate::graph::Program;
-use crate::learn::{GenerationReport, Learner, Optimizer};
-use crate::syntax::ast::Span;
+use egc::experiment::{self, Access, Compiled, Experiment, Kind, Outcome, Plan, Request, Stored};
+use egc::graph::Program;
+use egc::progress::{Board, Progress};
 
-use super::progress::{Board, Progress};
+use super::EXIT_ERRORS;
+use super::common::{fail, wrong_file};
 use super::runs::{RunsArgs, stop_on_ctrl_c};
-use super::{EXIT_ERRORS, EXIT_FAILURE};
 
 #[derive(clap::Args, Debug)]
 pub struct LearnArgs {
@@ -70,23 +67,11 @@ pub struct LearnArgs {
     pub common: RunsArgs,
 }
 
-pub(super) fn fail(msg: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {msg}");
-    ExitCode::from(EXIT_FAILURE)
-}
-
-/// Exit 1, saying why: the file is wrong.
-pub(super) fn wrong_file(msg: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {msg}");
-    ExitCode::from(EXIT_ERRORS)
-}
-
 pub fn run(args: &LearnArgs) -> ExitCode {
     run_inner(args).unwrap_or_else(|code| code)
 }
 
 fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
-    let read = |file: &PathBuf, dir: &Path| super::common::read_copy(file, dir).map_err(fail);
     let (dir, source, plan) = match &args.resume {
         Some(dir) => {
             if args.common.missed_objective.is_some() {
@@ -95,14 +80,8 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
                 ));
             }
             let Stored { source, plan } = Stored::read(dir).map_err(fail)?;
-            if let Some(file) = &args.file
-                && read(file, dir)? != source
-            {
-                return Err(fail(format!(
-                    "`{}` differs from the file the experiment in `{}` learns; resume without FILE, or start a new experiment",
-                    file.display(),
-                    dir.display()
-                )));
+            if let Some(file) = &args.file {
+                Kind::Learn.same_input(file, dir, &source).map_err(fail)?;
             }
             (dir.clone(), source, Some(plan))
         }
@@ -111,11 +90,11 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
                 .file
                 .as_ref()
                 .expect("clap requires FILE without --resume");
-            let dir = args.out.clone().unwrap_or_else(|| {
-                let stem = file.file_stem().map(|s| s.to_string_lossy().into_owned());
-                PathBuf::from(format!("{}.learn", stem.unwrap_or_else(|| "egc".into())))
-            });
-            let source = read(file, &dir)?;
+            let dir = args
+                .out
+                .clone()
+                .unwrap_or_else(|| Kind::Learn.default_dir(file));
+            let source = egc::input::read_copy(file, &dir).map_err(fail)?;
             (dir, source, None)
         }
     };
@@ -124,7 +103,11 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         (None, Some(f)) => f.display().to_string(),
         (None, None) => unreachable!("clap requires FILE without --resume"),
     };
-    let (program, init_spans, robots) = compile(&file_name, &source, &dir)?;
+    let Compiled {
+        program,
+        init_spans,
+        robots,
+    } = compile(&file_name, &source, &dir)?;
     let fresh = plan.is_none();
     let plan = match plan {
         Some(p) => p,
@@ -144,13 +127,7 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
         return shard(exp, run, &pool, args);
     }
     if fresh {
-        // Before the lock, which would leave `.lock` in a directory that is not ours.
-        // An experiment of its own is refused under the lock (a busy one is then said
-        // to be busy).
-        match experiment::check_out(exp.dir(), experiment::Kind::Learn, false) {
-            Ok(()) | Err(experiment::Error::Exists { .. }) => {}
-            Err(e) => return Err(fail(e)),
-        }
+        experiment::check_out_fresh(exp.dir(), Kind::Learn).map_err(fail)?;
     }
     // Held until the command ends: no other egc writes the directory meanwhile.
     let _lock = exp.lock(Access::Exclusive).map_err(fail)?;
@@ -160,34 +137,13 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
     }
     let mut learners = exp.learners().map_err(fail)?;
     let stop = stop_on_ctrl_c();
-
-    let (plan, dir) = (exp.plan(), exp.dir().display());
-    let per_run = exp.evaluations_per_run(&learners);
-    let earlier = learners
-        .iter()
-        .map(|l| (l.run(), l.optimizer().evaluations()));
-    let finished = learners
-        .iter()
-        .filter(|l| !l.has_budget(plan.budget))
-        .count();
-    let board = Board::new(plan.runs, per_run, earlier, finished);
-    let progress = Progress::new(args.common.quiet, board);
-    eprintln!(
-        "learning `{file_name}` -> {dir}\n  {} x {} ({per_run} evaluations per run), {}, {}\n{}",
-        count(plan.runs, "run"),
-        plan.budget,
-        count(exp.bounds().dimension(), "parameter"),
-        count(pool.current_num_threads(), "thread"),
-        super::common::indented(&format!("with {}", plan.optimizer_text()), 80),
-    );
-    if let Some(note) = exp.rounding_note(&learners) {
-        eprintln!("{}", super::common::indented(&format!("note: {note}"), 80));
-    }
+    let progress = Progress::new(args.common.quiet, Board::of_learners(&exp, &learners));
+    eprintln!("{}", exp.header(&learners, pool.current_num_threads()));
     let outcome = exp
         .run(&mut learners, &pool, stop, &progress)
         .map_err(fail)?;
-    let summary = &outcome.summary;
-    if summary.interrupted {
+    let dir = exp.dir().display();
+    if outcome.summary.interrupted {
         eprintln!(
             "interrupted: what has finished is in `{dir}`; continue with `egc learn --resume {dir}`"
         );
@@ -195,8 +151,8 @@ fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
     }
     eprintln!(
         "done in {:.1} s: {}",
-        summary.wall_time_s,
-        results(&outcome, &dir)
+        outcome.summary.wall_time_s,
+        outcome.results(&dir)
     );
     Ok(failed(&outcome))
 }
@@ -220,11 +176,11 @@ fn shard(
     args: &LearnArgs,
 ) -> Result<ExitCode, ExitCode> {
     let mut shard = exp.join(run).map_err(fail)?;
-    let (plan, dir) = (exp.plan(), exp.dir().display());
-    let no = RunNo {
+    let no = experiment::RunNo {
         index: run,
-        runs: plan.runs,
+        runs: exp.plan().runs,
     };
+    let dir = exp.dir().display();
     if shard.already_there {
         eprintln!(
             "{no} (`--run-index {run}`) is in `{dir}` already (same input, settings and index): nothing to do"
@@ -232,95 +188,33 @@ fn shard(
         return Ok(ExitCode::SUCCESS);
     }
     let stop = stop_on_ctrl_c();
-    let per_run = exp.evaluations_per_run(std::slice::from_ref(&shard.learner));
-    let done = shard.learner.optimizer().evaluations();
-    let board = Board::new(plan.runs, per_run, [(run, done)], 0);
-    let progress = Progress::new(args.common.quiet, board);
-    eprintln!(
-        "learning `{}` -> {dir}\n  {no} (`--run-index {run}`, seed {})\n  {} ({per_run} evaluations), {}, {}\n{}",
-        plan.file,
-        shard.learner.seed(),
-        plan.budget,
-        count(exp.bounds().dimension(), "parameter"),
-        count(pool.current_num_threads(), "thread"),
-        super::common::indented(&format!("with {}", plan.optimizer_text()), 80),
-    );
-    if let Some(note) = exp.rounding_note(std::slice::from_ref(&shard.learner)) {
-        eprintln!("{}", super::common::indented(&format!("note: {note}"), 80));
-    }
+    let learners = std::slice::from_ref(&shard.learner);
+    let progress = Progress::new(args.common.quiet, Board::of_learners(&exp, learners));
+    eprintln!("{}", exp.shard_header(&shard, pool.current_num_threads()));
     let wall = exp
         .run_shard(&mut shard, pool, stop, &progress)
         .map_err(fail)?;
-    if shard.learner.has_budget(plan.budget) {
+    if shard.learner.has_budget(exp.plan().budget) {
         eprintln!("interrupted: {no} is checkpointed in `{dir}`; the same command continues it");
         return Ok(ExitCode::from(130));
     }
-    let best = shard
-        .learner
-        .optimizer()
-        .best()
-        .map_or(f64::NAN, |(_, f)| f);
-    eprintln!(
-        "{no} done in {wall:.1} s: best objective {}\n  once all {} are there, `egc merge {dir}` writes the results",
-        crate::sim::fixed(best, 4),
-        count(plan.runs, "run")
-    );
+    eprintln!("{}", exp.shard_done(&shard, wall));
     Ok(ExitCode::SUCCESS)
 }
 
-/// Report the results just written into `dir`: the best objective and, on the lines
-/// after, the clean hops and the best run's warnings.
-pub(super) fn results(outcome: &Outcome, dir: &impl std::fmt::Display) -> String {
-    let s = &outcome.summary;
-    // A robot whose motions are not judged hops (a fixed arm, a tree) has no motion
-    // told per run, and no verdict to count.
-    let judged = s.runs.iter().any(|r| r.motion.is_some());
-    let hops = match s.runs.len() {
-        _ if !judged => String::new(),
-        1 if s.clean_hops() == 1 => "\nthe best motion is a clean hop".to_string(),
-        1 => "\nthe best motion is not a clean hop (`egc simulate` says why)".to_string(),
-        n => format!(
-            "\nclean hops: {} of the {n} runs' best motions (`egc simulate` says why for each)",
-            s.clean_hops()
-        ),
-    };
-    let mut text = format!(
-        "best objective {}; results in `{dir}`{hops}",
-        crate::sim::fixed(s.best_fitness.unwrap_or(f64::NAN), 4),
-    );
-    for d in &outcome.best_warnings {
-        text.push_str(&format!(
-            "\nthe best candidate's run: warning[{}] at {:.3} s: `{}`: {}",
-            d.code, d.time, d.subject, d.message
-        ));
-    }
-    text
-}
-
-/// Check and compile `source`, the experiment's copy in `dir`; the program, its
-/// parameters' INIT spans and the robot files it imports.
-pub(super) fn compile(
-    file_name: &str,
-    source: &str,
-    dir: &Path,
-) -> Result<(Program, Vec<Span>, Vec<experiment::RobotFile>), ExitCode> {
-    let mut checked = check_source_at(source, Some(&dir.join("input.egraph")));
-    if checked.has_errors() {
-        let style = crate::diag::HumanStyle {
-            color: super::common::use_color(),
-            width: None,
-        };
-        let text = checked.render_human(file_name, source, style);
-        eprint!("{text}");
-        eprintln!("error: `{file_name}` has errors; nothing was learned");
-        return Err(ExitCode::from(EXIT_ERRORS));
-    }
-    let spans = checked.param_spans.iter().map(|s| s.init).collect();
-    let robots = experiment::robot_files(&checked);
-    match checked.program.take() {
-        Some(program) => Ok((program, spans, robots)),
-        None => Err(fail(format!("`{file_name}` could not be compiled"))),
-    }
+/// Check and compile `source`, the experiment's copy in `dir`, saying why it cannot be
+/// learned (exit 1 for a wrong file).
+pub(super) fn compile(file_name: &str, source: &str, dir: &Path) -> Result<Compiled, ExitCode> {
+    experiment::compile(source, dir).map_err(|checked| {
+        if !checked.has_errors() {
+            return fail(format!("`{file_name}` could not be compiled"));
+        }
+        eprint!(
+            "{}",
+            checked.render_human(file_name, source, super::common::style())
+        );
+        wrong_file(format!("`{file_name}` has errors; nothing was learned"))
+    })
 }
 
 /// The command line over the file's `learn { }` block over the thesis' defaults.
@@ -351,26 +245,4 @@ fn new_plan(
         );
     }
     Ok(plan)
-}
-
-/// The progress display watches the experiment's runs.
-impl experiment::Observer for Progress {
-    fn generation(&self, report: &GenerationReport) {
-        let best = Some(report.best);
-        self.advance(
-            report.run,
-            Some(report.generation),
-            report.candidates.len(),
-            best,
-        );
-    }
-
-    fn run_finished(&self, learner: &Learner, finished: usize, _runs: usize) {
-        let best = learner.optimizer().best().map(|(_, f)| f);
-        self.finish(learner.run(), best, finished);
-    }
-
-    fn runs_ended(&self) {
-        self.end();
-    }
 }

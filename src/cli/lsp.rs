@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use clap::Args;
 
 use super::EXIT_FAILURE;
-use crate::lsp::Ended;
+use egc::lsp::Ended;
 
 #[derive(Debug, Args)]
 pub struct LspArgs {
@@ -15,7 +15,7 @@ pub struct LspArgs {
 }
 
 pub fn run(_args: &LspArgs) -> ExitCode {
-    match crate::lsp::serve(std::io::stdin(), std::io::stdout().lock()) {
+    match egc::lsp::serve(std::io::stdin(), std::io::stdout().lock()) {
         Ok(Ended::AfterShutdown) => ExitCode::SUCCESS,
         // The protocol's status for an `exit` without `shutdown`.
         Ok(Ended::WithoutShutdown) => ExitCode::from(1),

@@ -5,10 +5,11 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use crate::experiment::{Experiment, Merged, Stored, array_spec};
+use egc::experiment::{Compiled, Experiment, Merged, Stored, array_spec};
 
 use super::EXIT_ERRORS;
-use super::learn::{compile, fail, results};
+use super::common::fail;
+use super::learn::compile;
 
 #[derive(clap::Args, Debug)]
 pub struct MergeArgs {
@@ -24,9 +25,14 @@ pub fn run(args: &MergeArgs) -> ExitCode {
 fn run_inner(args: &MergeArgs) -> Result<ExitCode, ExitCode> {
     let dir = &args.dir;
     let Stored { source, plan } = Stored::read(dir).map_err(fail)?;
-    let (program, spans, robots) = compile(&plan.file, &source, dir)?;
+    let Compiled {
+        program,
+        init_spans,
+        robots,
+    } = compile(&plan.file, &source, dir)?;
     let runs = plan.runs;
-    let exp = Experiment::new(dir.clone(), plan, source, program, spans, robots).map_err(fail)?;
+    let exp =
+        Experiment::new(dir.clone(), plan, source, program, init_spans, robots).map_err(fail)?;
     match exp.merge().map_err(fail)? {
         Merged::Written(outcome) => {
             let s = &outcome.summary;
@@ -34,7 +40,7 @@ fn run_inner(args: &MergeArgs) -> Result<ExitCode, ExitCode> {
                 "merged {runs} runs ({:.1} s of learning, at most {} threads a shard): {}",
                 s.wall_time_s,
                 s.jobs,
-                results(&outcome, &dir.display())
+                outcome.results(&dir.display())
             );
             Ok(super::learn::failed(&outcome))
         }

@@ -4,16 +4,13 @@ mod check;
 mod common;
 mod compare;
 mod evolve;
-mod learn;
-mod merge;
-mod progress;
-mod runs;
-mod simulate;
-
-pub use common::load_program;
 mod fmt;
 mod graph;
+mod learn;
 mod lsp;
+mod merge;
+mod runs;
+mod simulate;
 
 use std::process::ExitCode;
 

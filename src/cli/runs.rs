@@ -3,7 +3,7 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use crate::experiment::MissedObjective;
+use egc::experiment::MissedObjective;
 
 /// The flags of a search made of independent runs in parallel.
 #[derive(clap::Args, Debug)]

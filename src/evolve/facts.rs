@@ -15,7 +15,7 @@ pub struct Range {
 
 impl Range {
     /// The smallest range holding every one of `ranges`, its INIT their mean, clamped.
-    pub fn union(ranges: &[Range]) -> Option<Range> {
+    pub(crate) fn union(ranges: &[Range]) -> Option<Range> {
         let first = ranges.first()?;
         let lo = ranges.iter().fold(first.lo, |a, r| a.min(r.lo));
         let hi = ranges.iter().fold(first.hi, |a, r| a.max(r.hi));
@@ -28,7 +28,7 @@ impl Range {
     }
 
     /// `learn INIT in [LO, HI]`, numbers in their shortest round-trip form.
-    pub fn learn_text(&self) -> String {
+    pub(crate) fn learn_text(&self) -> String {
         format!("learn {} in [{}, {}]", self.init, self.lo, self.hi)
     }
 }
@@ -202,7 +202,7 @@ impl Facts {
     }
 
     /// The events a lead edge may hang on: predicted ones (EG003).
-    pub fn lead_references(&self) -> Vec<String> {
+    pub(crate) fn lead_references(&self) -> Vec<String> {
         self.events
             .iter()
             .filter(|e| e.kind == EventKind::Event && e.predicted)
@@ -211,7 +211,7 @@ impl Facts {
     }
 
     /// Whether some edge starts at a point of node `name`.
-    pub fn is_referenced(&self, name: &str) -> bool {
+    pub(crate) fn is_referenced(&self, name: &str) -> bool {
         self.edges
             .iter()
             .any(|e| e.from.split('.').next() == Some(name) && e.from.contains('.'))

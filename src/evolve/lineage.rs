@@ -26,7 +26,7 @@ fn opt<T: std::fmt::Display>(v: Option<T>) -> String {
 }
 
 /// The lineage file of `runs`.
-pub fn lineage_csv(runs: &[Run]) -> String {
+pub(crate) fn lineage_csv(runs: &[Run]) -> String {
     let mut out = format!("{LINEAGE_HEADER}\n");
     for r in runs {
         for s in &r.state.structures {

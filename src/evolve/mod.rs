@@ -23,6 +23,7 @@
 
 mod facts;
 mod lineage;
+mod messages;
 pub mod mutation;
 pub mod niche;
 mod results;
@@ -40,13 +41,13 @@ use crate::experiment::{self, Error};
 use crate::learn::Budget;
 
 pub use facts::Facts;
-pub use lineage::LINEAGE_HEADER;
+pub use messages::Asked;
 pub use mutation::Mutation;
 pub use results::{EvolveOutcome, EvolveStats, EvolveSummary};
 pub use run::{CurvePoint, Run, RunState, Status, Structure};
 
 /// The comment that opens every line evolve writes into a graph.
-pub const COMMENT: &str = "// evolve:";
+pub(crate) const COMMENT: &str = "// evolve:";
 
 /// Everything that fixes an evolution's result (`settings.json`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -73,7 +74,7 @@ impl Plan {
 
     /// The evaluations the first `tuned + 1` structures of a run may have spent in all:
     /// half of the total for the given graph, then equal shares of the rest.
-    pub fn allotted(&self, tuned: usize) -> usize {
+    pub(crate) fn allotted(&self, tuned: usize) -> usize {
         let total = self.total();
         if self.structures == 0 {
             return total;

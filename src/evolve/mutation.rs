@@ -90,7 +90,7 @@ impl Mutation {
 
     /// The innovation key of what it adds, for [`super::niche::Innovations`]: the same
     /// change made twice in a run is one innovation with one name (NEAT's rule).
-    pub fn added_node_key(port: &str, anchor: &str, tie: Tie) -> String {
+    pub(crate) fn added_node_key(port: &str, anchor: &str, tie: Tie) -> String {
         format!("add {port} {anchor}->{} {tie:?}", tie.point())
     }
 }
@@ -101,7 +101,7 @@ const REMOVE: u32 = 2;
 
 /// A mutation of the graph with `facts`, drawn with `rng`; `name_of` names a new
 /// node from its innovation key. `None` when the graph offers none of the kind drawn.
-pub fn propose(
+pub(crate) fn propose(
     facts: &Facts,
     rng: &mut impl Rng,
     name_of: &mut dyn FnMut(&str) -> String,

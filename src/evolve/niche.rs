@@ -21,7 +21,7 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 /// Genes one structure has and the other lacks, at most, within one niche.
-pub const NICHE_RADIUS: usize = 2;
+pub(crate) const NICHE_RADIUS: usize = 2;
 
 /// The innovation numbers of a run: `keys[n]` is the gene numbered `n`.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -73,7 +73,7 @@ pub fn distance(a: &[usize], b: &[usize]) -> usize {
 }
 
 /// What niche sorting and parent choice see of a structure.
-pub struct Member<'a> {
+pub(crate) struct Member<'a> {
     pub genes: &'a [usize],
     pub niche: Option<usize>,
     /// Its best value once tuned; `None` while untuned or when nothing scored.
@@ -82,7 +82,7 @@ pub struct Member<'a> {
 
 /// The niche of a structure with `genes` among `members` (whose niches are known): the
 /// first founder's within the radius, else a new one.
-pub fn niche_of(genes: &[usize], members: &[Member]) -> usize {
+pub(crate) fn niche_of(genes: &[usize], members: &[Member]) -> usize {
     let mut founders: Vec<(usize, &[usize])> = Vec::new();
     for m in members {
         if let Some(n) = m.niche
@@ -99,7 +99,7 @@ pub fn niche_of(genes: &[usize], members: &[Member]) -> usize {
 
 /// The next parent among `members` (an index), or `None` when none is tuned with a
 /// value: the better of two niche champions drawn at random (ties: the earlier one).
-pub fn choose_parent(members: &[Member], rng: &mut impl Rng) -> Option<usize> {
+pub(crate) fn choose_parent(members: &[Member], rng: &mut impl Rng) -> Option<usize> {
     let mut champions: Vec<usize> = Vec::new();
     for (i, m) in members.iter().enumerate() {
         let (Some(niche), Some(best)) = (m.niche, m.best) else {

@@ -140,17 +140,14 @@ fn curve_svg(file: &str, runs: &[Run], total: usize) -> svg::Document {
 
 impl Evolution {
     /// Write the results of `runs`, this evolution's runs in run order.
-    pub fn write_results(
+    pub(crate) fn write_results(
         &self,
         runs: &[Run],
         wall_time_s: f64,
         jobs: usize,
     ) -> Result<EvolveOutcome, Error> {
         self.try_write_results(runs, wall_time_s, jobs)
-            .map_err(|source| Error::Results {
-                dir: self.dir.clone(),
-                source,
-            })
+            .map_err(Error::results_in(&self.dir))
     }
 
     fn try_write_results(

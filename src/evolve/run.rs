@@ -169,7 +169,7 @@ impl RunPaths {
 }
 
 /// Check a structure of the evolution in `dir` (its robot files named from there).
-pub fn check_in(source: &str, dir: &Path) -> crate::check::Checked {
+pub(crate) fn check_in(source: &str, dir: &Path) -> crate::check::Checked {
     check_source_at(source, Some(&dir.join("input.egraph")))
 }
 
@@ -180,7 +180,7 @@ fn compile(source: &str, dir: &Path) -> Option<(Program, Vec<crate::syntax::ast:
 }
 
 /// `source` with the values `x` as its INITs, in the `egc fmt` layout.
-pub fn seeded_source(source: &str, x: &[f64], dir: &Path) -> String {
+pub(crate) fn seeded_source(source: &str, x: &[f64], dir: &Path) -> String {
     let Some((_, spans)) = compile(source, dir) else {
         return source.to_string();
     };
@@ -191,7 +191,7 @@ pub fn seeded_source(source: &str, x: &[f64], dir: &Path) -> String {
 impl Run {
     /// Run `run` of `plan` as last checkpointed in `runs_dir`, or from its start (with
     /// the given graph importing `robots`).
-    pub fn load_or_new(
+    pub(crate) fn load_or_new(
         runs_dir: &Path,
         plan: &Plan,
         run: usize,
@@ -286,7 +286,7 @@ impl Run {
 
     /// Check the run's checkpoint against the evolution in `dir` it belongs to (of
     /// `runs` runs): grown from `input`, its robot files `robots`.
-    pub fn verify(
+    pub(crate) fn verify(
         &self,
         dir: &Path,
         runs: usize,
@@ -358,7 +358,7 @@ impl Run {
 
     /// Go on until the run's budget is spent, no valid structure can be found, or
     /// `stop` is set.
-    pub fn advance(
+    pub(crate) fn advance(
         &mut self,
         plan: &Plan,
         input: &str,

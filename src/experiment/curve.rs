@@ -11,7 +11,7 @@ use crate::plot::{self, Band, Chart, PALETTE, Series, Stroke};
 use super::Plan;
 
 /// The size of one panel of `curve.svg`.
-pub const PANEL: (f64, f64) = (760.0, 340.0);
+pub(crate) const PANEL: (f64, f64) = (760.0, 340.0);
 
 /// One run's learning curves, against evaluations.
 pub struct RunCurve {

@@ -34,7 +34,7 @@ pub struct DirLock {
 
 /// A held lock on one run of an experiment; dropping it lets go.
 #[derive(Debug)]
-pub struct RunLock {
+pub(crate) struct RunLock {
     _log: File,
 }
 

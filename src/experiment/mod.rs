@@ -22,9 +22,11 @@
 //! process, perhaps on another machine, and [`Experiment::merge`] writes the results
 //! once all are there.
 
+pub mod compare;
 mod curve;
 mod lock;
 mod merge;
+mod messages;
 mod owner;
 mod params;
 mod plan;
@@ -48,20 +50,23 @@ use crate::graph::{EventGraph, Program};
 use crate::learn::{self, Bounds, Budget, GenerationReport, LearnError, Learner, Optimizer};
 use crate::syntax::ast::Span;
 
-pub use curve::{MeanCurves, RunCurve, file_name, mean_curves_svg, panels, runs_chart};
+pub use curve::file_name;
+pub(crate) use curve::{MeanCurves, RunCurve, mean_curves_svg, panels, runs_chart};
 pub use lock::{Access, DirLock};
 pub use merge::{Merged, array_spec};
-pub use owner::{Kind, check_out};
+pub use messages::check_out_fresh;
+pub(crate) use messages::indented;
+pub use owner::Kind;
+pub(crate) use owner::check_out;
 pub use params::ParamsFile;
 pub use plan::{MissedObjective, Plan, Request, Score};
 pub use results::{Outcome, Results};
-pub use rewrite::with_values;
-pub use run_files::RunFiles;
+pub(crate) use rewrite::with_values;
+pub(crate) use run_files::RunFiles;
 pub use run_no::RunNo;
 pub use shard::Shard;
-pub use stamp::{
-    EGC_VERSION, RobotFile, Stamp, plan_differences, robot_differences, robot_files, sha256_hex,
-};
+pub use stamp::RobotFile;
+pub(crate) use stamp::{EGC_VERSION, Stamp, robot_differences, robot_files, sha256_hex};
 pub use summary::{FinalStats, RunMotion, RunSummary, Summary};
 
 use run_files::RunRecorder;
@@ -148,6 +153,14 @@ pub enum Error {
 }
 
 impl Error {
+    /// What writing the results into `dir` makes of an I/O error there.
+    pub(crate) fn results_in(dir: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
+        move |source| Error::Results {
+            dir: dir.to_path_buf(),
+            source,
+        }
+    }
+
     fn file(action: &'static str, path: &Path, source: std::io::Error) -> Self {
         Error::File {
             action,
@@ -191,7 +204,7 @@ impl Stored {
 /// Lay out a new experiment directory (of `learn` or `evolve`): the file as given
 /// (`input.egraph`), the plan (`settings.json`) and `runs/`. A directory that holds an
 /// experiment already, or anything else, is left alone ([`check_out`]).
-pub fn lay_out(
+pub(crate) fn lay_out(
     dir: &Path,
     source: &str,
     plan: &impl serde::Serialize,
@@ -212,13 +225,13 @@ pub fn lay_out(
 }
 
 /// Where the experiment directory `dir` keeps its runs' files.
-pub fn runs_dir(dir: &Path) -> PathBuf {
+pub(crate) fn runs_dir(dir: &Path) -> PathBuf {
     dir.join("runs")
 }
 
 /// The file and the plan of the experiment directory `dir` ([`lay_out`]), an
 /// experiment of `kind`.
-pub fn read_layout<P: serde::de::DeserializeOwned>(
+pub(crate) fn read_layout<P: serde::de::DeserializeOwned>(
     dir: &Path,
     kind: Kind,
 ) -> Result<(String, P), Error> {
@@ -292,11 +305,39 @@ impl Shared<'_> {
     }
 }
 
+/// A file checked and compiled for an experiment: the program, its parameters' INIT
+/// spans (for `best.egraph`) and the robot files it imports (for the runs' stamps).
+pub struct Compiled {
+    pub program: Program,
+    pub init_spans: Vec<Span>,
+    pub robots: Vec<RobotFile>,
+}
+
+/// Check and compile `source`, the experiment's copy in `dir` (its imports named from
+/// there); `Err` is the check that found errors or gave no program, for the caller to
+/// report.
+pub fn compile(source: &str, dir: &Path) -> Result<Compiled, Box<crate::check::Checked>> {
+    let mut checked = crate::check::check_source_at(source, Some(&dir.join("input.egraph")));
+    if checked.has_errors() {
+        return Err(Box::new(checked));
+    }
+    let init_spans = checked.param_spans.iter().map(|s| s.init).collect();
+    let robots = robot_files(&checked);
+    match checked.program.take() {
+        Some(program) => Ok(Compiled {
+            program,
+            init_spans,
+            robots,
+        }),
+        None => Err(Box::new(checked)),
+    }
+}
+
 /// The box of a compiled graph's `learn` parameters, each starting at its initial value
 /// (checked as [`Bounds::new`]). Here, not in `learn`, because the optimisers know
 /// nothing of graphs: every search over a graph's parameters (`learn`, `evolve`) takes
 /// its box from this.
-pub fn bounds_of(graph: &EventGraph) -> Result<Bounds, LearnError> {
+pub(crate) fn bounds_of(graph: &EventGraph) -> Result<Bounds, LearnError> {
     let params = &graph.params;
     Bounds::new(
         params.iter().map(|p| p.lo).collect(),
@@ -460,7 +501,7 @@ impl Experiment {
 
     /// Evaluations one run makes in all.
     /// [`Plan::rounding_note`] for this experiment's optimiser.
-    pub fn rounding_note(&self, learners: &[Learner]) -> Option<String> {
+    pub(crate) fn rounding_note(&self, learners: &[Learner]) -> Option<String> {
         let l = learners.first()?;
         self.plan.rounding_note(l.optimizer().batch_size())
     }

@@ -35,7 +35,7 @@ impl Kind {
 
     /// The kind whose settings `text` holds, by their fields; `None` for neither (or
     /// for text that is not JSON).
-    pub fn of_settings(text: &str) -> Option<Kind> {
+    pub(crate) fn of_settings(text: &str) -> Option<Kind> {
         let value: serde_json::Value = serde_json::from_str(text).ok()?;
         let fields = value.as_object()?;
         if fields.contains_key("learn") && fields.contains_key("structures") {

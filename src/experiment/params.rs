@@ -32,8 +32,18 @@ impl ParamsFile {
         }
     }
 
+    /// The values in the parameters file at `path` (`simulate --params`) as `graph`'s
+    /// parameter vector; the error names the file, or every problem of its values.
+    pub fn read_vector(path: &std::path::Path, graph: &EventGraph) -> Result<Vec<f64>, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
+        let file: ParamsFile = serde_json::from_str(&text)
+            .map_err(|e| format!("`{}` is not a parameters file: {e}", path.display()))?;
+        file.to_vector(graph)
+    }
+
     /// The parameter vector in the graph's order; every problem is named.
-    pub fn to_vector(&self, graph: &EventGraph) -> Result<Vec<f64>, String> {
+    pub(crate) fn to_vector(&self, graph: &EventGraph) -> Result<Vec<f64>, String> {
         let mut problems = Vec::new();
         for name in self.params.keys() {
             if !graph.params.iter().any(|p| &p.name == name) {

@@ -180,7 +180,7 @@ impl Plan {
     }
 
     /// The optimiser with the settings that matter to it, for reports.
-    pub fn optimizer_text(&self) -> String {
+    pub(crate) fn optimizer_text(&self) -> String {
         let s = &self.settings;
         match self.optimizer {
             OptimizerKind::MggSpx => format!(
@@ -205,7 +205,7 @@ impl Plan {
 
     /// When an `--evaluations` budget is not a whole number of generations: what it is
     /// rounded down to, and why, for the header people read.
-    pub fn rounding_note(&self, batch: usize) -> Option<String> {
+    pub(crate) fn rounding_note(&self, batch: usize) -> Option<String> {
         let Budget::Evaluations(asked) = self.budget else {
             return None;
         };
@@ -223,7 +223,7 @@ impl Plan {
 
     /// Evaluations one run makes under the plan's budget; `batch` is the optimiser's
     /// batch size (CMA-ES' never changes).
-    pub fn evaluations_per_run(&self, batch: usize) -> usize {
+    pub(crate) fn evaluations_per_run(&self, batch: usize) -> usize {
         let (first, later) = self.generation_sizes(batch);
         match self.budget {
             Budget::Generations(g) => first + g * later,

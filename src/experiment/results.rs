@@ -96,17 +96,14 @@ fn csv_field(s: &str) -> String {
 impl Experiment {
     /// Write the results of `learners`, the runs of this experiment in run order (a
     /// run that stopped early counts with what it reached).
-    pub fn write_results(
+    pub(crate) fn write_results(
         &self,
         learners: &[Learner],
         wall_time_s: f64,
         jobs: usize,
     ) -> Result<Outcome, Error> {
         self.try_write_results(learners, wall_time_s, jobs)
-            .map_err(|source| Error::Results {
-                dir: self.dir.clone(),
-                source,
-            })
+            .map_err(Error::results_in(&self.dir))
     }
 
     fn try_write_results(

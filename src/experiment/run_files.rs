@@ -75,7 +75,7 @@ impl RunFiles {
     }
 
     /// Forget a log that no checkpoint vouches for (the run starts afresh).
-    pub fn discard_log(&self) -> Result<(), Error> {
+    pub(crate) fn discard_log(&self) -> Result<(), Error> {
         match std::fs::symlink_metadata(&self.evals) {
             Ok(_) => self.cut_log(0),
             Err(_) => Ok(()),

@@ -49,7 +49,7 @@ impl Summary {
     }
 
     /// How many runs' best candidates make a clean hop.
-    pub fn clean_hops(&self) -> usize {
+    pub(crate) fn clean_hops(&self) -> usize {
         let clean = |r: &&RunSummary| r.motion.as_ref().is_some_and(|m| m.clean_hop);
         self.runs.iter().filter(clean).count()
     }

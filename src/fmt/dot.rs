@@ -10,6 +10,8 @@
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
 use std::fmt::Write as _;
+use std::io::Write as _;
+use std::process::{Command, Stdio};
 
 use crate::graph::{EventGraph, EventKind, PointId, Program};
 use crate::syntax::ast::{self, Expr, ExprKind, Item, UnaryOp};
@@ -408,6 +410,47 @@ fn quote(s: &str) -> String {
     }
     q.push('"');
     q
+}
+
+/// DOT -> SVG through Graphviz's `dot -Tsvg` (`egc graph --format svg`, `egc evolve`'s
+/// `best.svg`); the error is the message to print, with its help.
+pub fn render_svg(dot: &str) -> Result<Vec<u8>, String> {
+    let mut child = match Command::new("dot")
+        .arg("-Tsvg")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+    {
+        Ok(c) => c,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(
+                "error: `--format svg` needs Graphviz's `dot`, which is not on PATH\n  \
+                 help: install Graphviz (e.g. `apt install graphviz` or `brew install graphviz`), \
+                 or write DOT with `--format dot` and render it elsewhere"
+                    .into(),
+            );
+        }
+        Err(e) => return Err(format!("error: cannot run `dot`: {e}")),
+    };
+    if let Some(mut stdin) = child.stdin.take() {
+        // `dot` reads all of its input before writing, so writing first cannot block
+        // on a full output pipe.
+        if let Err(e) = stdin.write_all(dot.as_bytes()) {
+            return Err(format!("error: cannot write to `dot`: {e}"));
+        }
+    }
+    let output = child
+        .wait_with_output()
+        .map_err(|e| format!("error: `dot` failed: {e}"))?;
+    if !output.status.success() {
+        return Err(format!(
+            "error: `dot -Tsvg` failed ({}): {}",
+            output.status,
+            String::from_utf8_lossy(&output.stderr).trim_end()
+        ));
+    }
+    Ok(output.stdout)
 }
 
 #[cfg(test)]

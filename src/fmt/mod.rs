@@ -14,13 +14,13 @@ mod printer;
 
 use crate::syntax::{self, ast};
 
-pub use printer::expr_to_string;
+pub(crate) use printer::expr_to_string;
 
 /// Lines longer than this are broken (control nodes, the objective).
 pub const MAX_WIDTH: usize = 100;
 
 /// One indentation level.
-pub const INDENT: usize = 4;
+pub(crate) const INDENT: usize = 4;
 
 /// Format a source text. A file with syntax errors is not formatted: its errors are
 /// returned instead.
@@ -34,6 +34,6 @@ pub fn format_source(source: &str) -> Result<String, Vec<ast::SyntaxError>> {
 }
 
 /// Format a parsed file (without syntax errors) whose source is `source`.
-pub fn format_file(source: &str, file: &ast::File) -> String {
+pub(crate) fn format_file(source: &str, file: &ast::File) -> String {
     printer::print_file(source, file)
 }

@@ -430,7 +430,7 @@ impl Document {
 
     /// A part of a `learn` as written, with its value when it is a plain constant
     /// (`pi / 2` -> `pi / 2 (1.5708)`).
-    pub fn value_text(&self, span: Span) -> String {
+    pub(crate) fn value_text(&self, span: Span) -> String {
         let src = self.slice(span).trim().to_string();
         match syntax::parse_expr(&src).ok().as_ref().and_then(constant) {
             Some(v) if src.parse::<f64>().is_err() => format!("{src} ({v:.4})"),
@@ -511,36 +511,28 @@ fn ref_text(r: &ast::PointRef) -> String {
     }
 }
 
+/// A dotted name (`hip.q`, `E1.t`) as one occurrence over all its parts.
+fn dotted_name(parts: &[ast::Ident]) -> Option<Occurrence> {
+    let (first, last) = (parts.first()?, parts.last()?);
+    let text = parts
+        .iter()
+        .map(|p| p.name.as_str())
+        .collect::<Vec<_>>()
+        .join(".");
+    Some(Occurrence {
+        span: first.span.to(last.span),
+        target: Target::Name(text),
+    })
+}
+
 /// Every name, call and `learn` in an expression; `param` is the parameter name a
 /// `learn` here gets (`None` where the checker forbids one).
 fn expr_occurrences(e: &ast::Expr, param: Option<&str>, out: &mut Vec<Occurrence>) {
     match &e.kind {
         ExprKind::Number(_) | ExprKind::Bool(_) => {}
-        ExprKind::Name(parts) => {
-            if let (Some(first), Some(last)) = (parts.first(), parts.last()) {
-                let text = parts
-                    .iter()
-                    .map(|p| p.name.as_str())
-                    .collect::<Vec<_>>()
-                    .join(".");
-                out.push(Occurrence {
-                    span: first.span.to(last.span),
-                    target: Target::Name(text),
-                });
-            }
-        }
+        ExprKind::Name(parts) => out.extend(dotted_name(parts)),
         ExprKind::Sampled { state, event } => {
-            if let (Some(first), Some(last)) = (state.first(), state.last()) {
-                let text = state
-                    .iter()
-                    .map(|p| p.name.as_str())
-                    .collect::<Vec<_>>()
-                    .join(".");
-                out.push(Occurrence {
-                    span: first.span.to(last.span),
-                    target: Target::Name(text),
-                });
-            }
+            out.extend(dotted_name(state));
             out.push(Occurrence {
                 span: event.span,
                 target: Target::Node(event.name.clone()),

@@ -13,7 +13,7 @@ use crate::sim::names;
 use crate::syntax::ast;
 
 /// The statement and expression keywords.
-pub const KEYWORDS: &[&str] = &[
+pub(crate) const KEYWORDS: &[&str] = &[
     "world", "port", "start", "event", "end", "control", "when", "on", "by", "predict", "maximize",
     "at", "learn", "in", "off", "true", "false", "bell", "servo", "repeat", "after", "until",
     "stop", "robot", "link", "joint", "from",

@@ -247,7 +247,7 @@ fn describe_name(doc: &Document, name: &str) -> Option<String> {
 
 /// The points of a `bell` (thesis 3.2: a C-node's points); a `servo` has `start` and
 /// `end`.
-pub fn point_meaning(point: &str) -> Option<&'static str> {
+pub(crate) fn point_meaning(point: &str) -> Option<&'static str> {
     match point {
         "start" => Some("the pulse begins (torque 0)"),
         "peak" => Some("the torque reaches `peak`, `width_b` after `start`"),
@@ -257,7 +257,7 @@ pub fn point_meaning(point: &str) -> Option<&'static str> {
 }
 
 /// The arguments of a `bell`.
-pub fn argument_meaning(arg: &str) -> Option<&'static str> {
+pub(crate) fn argument_meaning(arg: &str) -> Option<&'static str> {
     match arg {
         "width_b" => Some("time from `start` to `peak` [s]"),
         "width_f" => Some("time from `peak` to `end` [s]"),
@@ -274,7 +274,7 @@ pub fn argument_meaning(arg: &str) -> Option<&'static str> {
 }
 
 /// The built-in functions.
-pub fn function_meaning(f: &str) -> Option<&'static str> {
+pub(crate) fn function_meaning(f: &str) -> Option<&'static str> {
     Some(match f {
         "sqrt" => "square root",
         "abs" => "absolute value",

@@ -63,7 +63,7 @@ pub use hover::hover;
 pub use transport::MAX_CONTENT_LENGTH;
 
 /// Errors that end the server: the client's end of the connection broke.
-pub type ServerError = Box<dyn Error + Send + Sync>;
+pub(crate) type ServerError = Box<dyn Error + Send + Sync>;
 
 /// How many frames the reader reads ahead of the loop: enough to hold a burst of
 /// keystrokes, few enough that a flood waits in the pipe rather than in memory.
@@ -234,7 +234,7 @@ fn spawn_reader(input: impl Read + Send + 'static) -> std::io::Result<Receiver<I
 
 /// The open documents, by URI, and the texts changed since they were analysed.
 #[derive(Default)]
-pub struct Server {
+pub(crate) struct Server {
     documents: HashMap<String, Document>,
     /// Opened or changed, not yet analysed, in the order of their first change.
     changed: Vec<Changed>,
@@ -469,7 +469,7 @@ impl Server {
 
     /// Analyse every changed document at its latest version; returns their
     /// diagnostics, one `publishDiagnostics` each.
-    pub fn analyse_changed(&mut self) -> Vec<Notification> {
+    pub(crate) fn analyse_changed(&mut self) -> Vec<Notification> {
         std::mem::take(&mut self.changed)
             .into_iter()
             .flat_map(|c| {
@@ -485,7 +485,7 @@ impl Server {
 }
 
 /// The path of a `file:` URI (`None` for another scheme, an unsaved document).
-pub fn file_path(uri: &Uri) -> Option<std::path::PathBuf> {
+pub(crate) fn file_path(uri: &Uri) -> Option<std::path::PathBuf> {
     let rest = uri.as_str().strip_prefix("file://")?;
     let bytes = rest.as_bytes();
     let mut out = Vec::with_capacity(bytes.len());
@@ -532,23 +532,7 @@ fn publish_imports(doc: &Document) -> Vec<Notification> {
             let diagnostics = import
                 .diagnostics
                 .iter()
-                .map(|d| {
-                    let mut message = d.message.clone();
-                    if let Some(help) = &d.help {
-                        message.push_str(&format!("\nhelp: {help}"));
-                    }
-                    LspDiagnostic {
-                        range: lines.range(&import.text, d.primary_span()),
-                        severity: Some(match d.severity {
-                            Severity::Error => DiagnosticSeverity::ERROR,
-                            Severity::Warning => DiagnosticSeverity::WARNING,
-                        }),
-                        code: Some(NumberOrString::String(d.code.to_string())),
-                        source: Some("egc".into()),
-                        message,
-                        ..LspDiagnostic::default()
-                    }
-                })
+                .map(|d| lsp_diagnostic(lines.range(&import.text, d.primary_span()), d))
                 .collect();
             Some(Notification::new(
                 PublishDiagnostics::METHOD.to_string(),
@@ -594,13 +578,6 @@ pub fn diagnostics(uri: &Uri, doc: &Document) -> Vec<LspDiagnostic> {
 }
 
 fn to_lsp(uri: &Uri, doc: &Document, d: &diag::Diagnostic) -> LspDiagnostic {
-    let range = doc.lines.range(&doc.text, d.primary_span());
-    // The primary label's text is what an editor shows at the range: the message alone
-    // reads whole (the checker writes it so), with the help line after it.
-    let mut message = d.message.clone();
-    if let Some(help) = &d.help {
-        message.push_str(&format!("\nhelp: {help}"));
-    }
     let related: Vec<DiagnosticRelatedInformation> = d
         .secondary
         .iter()
@@ -610,6 +587,20 @@ fn to_lsp(uri: &Uri, doc: &Document, d: &diag::Diagnostic) -> LspDiagnostic {
         })
         .collect();
     LspDiagnostic {
+        related_information: (!related.is_empty()).then_some(related),
+        ..lsp_diagnostic(doc.lines.range(&doc.text, d.primary_span()), d)
+    }
+}
+
+/// A diagnostic at `range` in the protocol's shape, its secondary labels left out.
+fn lsp_diagnostic(range: lsp_types::Range, d: &diag::Diagnostic) -> LspDiagnostic {
+    // The primary label's text is what an editor shows at the range: the message alone
+    // reads whole (the checker writes it so), with the help line after it.
+    let mut message = d.message.clone();
+    if let Some(help) = &d.help {
+        message.push_str(&format!("\nhelp: {help}"));
+    }
+    LspDiagnostic {
         range,
         severity: Some(match d.severity {
             Severity::Error => DiagnosticSeverity::ERROR,
@@ -618,7 +609,6 @@ fn to_lsp(uri: &Uri, doc: &Document, d: &diag::Diagnostic) -> LspDiagnostic {
         code: Some(NumberOrString::String(d.code.to_string())),
         source: Some("egc".into()),
         message,
-        related_information: (!related.is_empty()).then_some(related),
         ..LspDiagnostic::default()
     }
 }

@@ -10,7 +10,7 @@ use super::analysis::{Document, Target};
 
 /// What a rename or a reference search at `offset` is about: a node or a port (a
 /// point's `C11.` part is the node; the point part itself has no name of its own).
-pub fn renameable(doc: &Document, offset: usize) -> Option<(Span, Target)> {
+pub(crate) fn renameable(doc: &Document, offset: usize) -> Option<(Span, Target)> {
     let (span, target) = doc.target_at(offset)?;
     match target {
         Target::Node(_) | Target::Port(_) => Some((span, target)),

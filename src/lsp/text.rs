@@ -91,7 +91,7 @@ fn to_u32(n: usize) -> u32 {
 }
 
 /// Apply one `didChange` content change: a whole new text, or a range replaced.
-pub fn apply_change(text: &mut String, change: TextDocumentContentChangeEvent) {
+pub(crate) fn apply_change(text: &mut String, change: TextDocumentContentChangeEvent) {
     match change.range {
         None => *text = change.text,
         Some(range) => {

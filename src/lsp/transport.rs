@@ -35,7 +35,7 @@ const LENGTH_HEADER: &[u8] = b"content-length:";
 
 /// What one frame of the input is.
 #[derive(Debug)]
-pub enum Incoming {
+pub(crate) enum Incoming {
     Message(Message),
     /// Not a message: answered with this error.
     Refused(Refusal),
@@ -43,7 +43,7 @@ pub enum Incoming {
 
 /// A JSON-RPC error for input that is not a message.
 #[derive(Debug, Clone)]
-pub struct Refusal {
+pub(crate) struct Refusal {
     /// The body's `id`, when it had a usable one (else the error's `id` is null).
     pub id: Option<RequestId>,
     pub code: ErrorCode,
@@ -69,7 +69,7 @@ impl Refusal {
 }
 
 /// Reads frames off a byte stream, one [`Incoming`] at a time.
-pub struct FrameReader<R> {
+pub(crate) struct FrameReader<R> {
     input: R,
     /// Bytes still to discard from the body of a refused frame.
     skip: u64,
@@ -90,7 +90,7 @@ impl<R: BufRead> FrameReader<R> {
     }
 
     /// The next frame; `None` when the input ends (or cannot be read).
-    pub fn next_incoming(&mut self) -> Option<Incoming> {
+    pub(crate) fn next_incoming(&mut self) -> Option<Incoming> {
         loop {
             match self.frame() {
                 Ok(Frame::Body(body)) => {
@@ -354,7 +354,7 @@ fn classify(body: &[u8]) -> Option<Incoming> {
 }
 
 /// Write one message as a frame.
-pub fn write_message(out: &mut impl Write, message: &Message) -> io::Result<()> {
+pub(crate) fn write_message(out: &mut impl Write, message: &Message) -> io::Result<()> {
     let mut value = serde_json::to_value(message)?;
     if let Value::Object(fields) = &mut value {
         fields.insert("jsonrpc".into(), "2.0".into());
@@ -363,7 +363,7 @@ pub fn write_message(out: &mut impl Write, message: &Message) -> io::Result<()> 
 }
 
 /// Write the error answering a refused frame.
-pub fn write_refusal(out: &mut impl Write, refusal: &Refusal) -> io::Result<()> {
+pub(crate) fn write_refusal(out: &mut impl Write, refusal: &Refusal) -> io::Result<()> {
     let value = json!({
         "jsonrpc": "2.0",
         "id": refusal.id,

@@ -13,7 +13,7 @@ pub const BUDGET: usize = 64 << 20;
 const LEAST: usize = 1000;
 
 #[derive(Default)]
-pub struct Kept {
+pub(crate) struct Kept {
     samples: Vec<Sample>,
     /// Steps between two kept ones.
     stride: usize,

@@ -146,7 +146,7 @@ fn drawn_axis(link: &Link) -> Option<(Vector3<f64>, Vector3<f64>)> {
 }
 
 /// A port as the pictures name it: `u1 -> J1 (hip)`.
-pub fn port_label(port: &OutputPort, names: &Names) -> String {
+pub(crate) fn port_label(port: &OutputPort, names: &Names) -> String {
     let joint = names
         .joints
         .get((port.joint as usize).wrapping_sub(1))
@@ -193,7 +193,7 @@ pub fn every_frame(program: &Program, episode: &Episode) -> Vec<Frame> {
 /// Each C-node's row: active from its first point to its last (or to `t_end` if the
 /// run stopped first), its inner points as ticks; rows grouped by port, in file order
 /// within a port. A C-node that never started has an empty row.
-pub fn control_lanes(program: &Program, episode: &Episode, t_end: f64) -> Vec<Lane> {
+pub(crate) fn control_lanes(program: &Program, episode: &Episode, t_end: f64) -> Vec<Lane> {
     let g = &program.graph;
     let mut times: Vec<Vec<Option<f64>>> = g
         .controls

@@ -14,7 +14,7 @@ use super::suggest::{self, Otherwise};
 
 /// The two types of the language.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Ty {
+pub(crate) enum Ty {
     Real,
     Bool,
 }
@@ -30,7 +30,7 @@ impl Ty {
 
 /// Where an expression stands, which decides whether `learn` may appear in it.
 #[derive(Clone, Debug)]
-pub enum LearnRule {
+pub(crate) enum LearnRule {
     /// A metric's `by` or a primitive argument: `learn` makes a parameter named `name`.
     Allowed { name: String, site: ParamSite },
     /// Anywhere else; the text says where ("an event condition").
@@ -39,7 +39,7 @@ pub enum LearnRule {
 
 /// One `learn` found while lowering.
 #[derive(Clone, Debug)]
-pub struct LearnParam {
+pub(crate) struct LearnParam {
     pub name: String,
     pub init: f64,
     pub lo: f64,
@@ -61,7 +61,7 @@ impl State for NoState {
 }
 
 /// True when `e` reads neither the state nor a parameter.
-pub fn is_constant(e: &Expr) -> bool {
+pub(crate) fn is_constant(e: &Expr) -> bool {
     match e {
         Expr::Const(_) => true,
         Expr::Param(_) | Expr::Signal(_) | Expr::Contact(_) => false,
@@ -74,7 +74,7 @@ pub fn is_constant(e: &Expr) -> bool {
 }
 
 /// The value of a constant expression.
-pub fn eval_constant(e: &Expr) -> f64 {
+pub(crate) fn eval_constant(e: &Expr) -> f64 {
     e.eval(&[], &NoState)
 }
 
@@ -234,7 +234,7 @@ fn equality_help(op: BinaryOp, a: &ast::Expr, b: &ast::Expr) -> String {
 }
 
 /// Lowers expressions, reporting every problem into `diagnostics`.
-pub struct Lowerer<'a> {
+pub(crate) struct Lowerer<'a> {
     pub diagnostics: &'a mut Vec<Diagnostic>,
     pub params: &'a mut Vec<LearnParam>,
     /// `g`, from the world.

@@ -6,7 +6,7 @@ use egc_sim::{LinkQuantity, Signal};
 
 /// A closed interval `[lo, hi]` of reals; infinite ends mean "unbounded".
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Interval {
+pub(crate) struct Interval {
     pub lo: f64,
     pub hi: f64,
 }
@@ -16,7 +16,7 @@ impl Interval {
         lo: f64::NEG_INFINITY,
         hi: f64::INFINITY,
     };
-    pub const BOOL: Interval = Interval { lo: 0.0, hi: 1.0 };
+    pub(crate) const BOOL: Interval = Interval { lo: 0.0, hi: 1.0 };
 
     pub fn new(lo: f64, hi: f64) -> Self {
         if lo.is_nan() || hi.is_nan() || lo > hi {
@@ -119,7 +119,7 @@ impl Interval {
 }
 
 /// What is known of a state quantity at any time.
-pub fn signal_range(s: Signal) -> Interval {
+pub(crate) fn signal_range(s: Signal) -> Interval {
     match s {
         Signal::Time => Interval::non_negative(),
         // Elements of a rotation matrix.
@@ -138,7 +138,11 @@ pub fn range(e: &Expr, params: &[Interval]) -> Interval {
 }
 
 /// As [`range`], with the state ranges given by `state`.
-pub fn range_with(e: &Expr, params: &[Interval], state: &dyn Fn(Signal) -> Interval) -> Interval {
+pub(crate) fn range_with(
+    e: &Expr,
+    params: &[Interval],
+    state: &dyn Fn(Signal) -> Interval,
+) -> Interval {
     let r = |x: &Expr| range_with(x, params, state);
     match e {
         Expr::Const(c) => Interval::point(*c),

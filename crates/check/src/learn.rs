@@ -64,7 +64,7 @@ fn thousands(n: usize) -> String {
 }
 
 /// Read the `learn { }` block.
-pub fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettings {
+pub(crate) fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettings {
     let mut s = LearnSettings::default();
     let Some(block) = blocks.first() else {
         return s;

@@ -35,7 +35,6 @@ pub(crate) mod robot;
 mod slips;
 mod structure;
 pub mod suggest;
-#[doc(hidden)]
 mod timing;
 mod vary;
 mod world;

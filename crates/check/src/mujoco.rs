@@ -18,7 +18,7 @@ const DEFAULT_STEPS: u64 = 1000;
 
 /// The largest model file read: far above any robot's MJCF (Gymnasium's hopper is 3 kB,
 /// the Menagerie's humanoids some 100 kB), and small enough to refuse a wrong file fast.
-pub const MAX_MODEL_BYTES: u64 = 16 << 20;
+pub(crate) const MAX_MODEL_BYTES: u64 = 16 << 20;
 
 impl super::Checker {
     /// The world of `block`, whose model is `path`: MuJoCo's, or, without the feature,

@@ -130,7 +130,7 @@ pub fn help<'a>(
 }
 
 /// Names in backticks, separated by commas: "`a`, `b`, `c`".
-pub fn code_list<T: std::fmt::Display>(names: impl IntoIterator<Item = T>) -> String {
+pub(crate) fn code_list<T: std::fmt::Display>(names: impl IntoIterator<Item = T>) -> String {
     names
         .into_iter()
         .map(|n| format!("`{n}`"))

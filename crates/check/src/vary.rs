@@ -110,7 +110,7 @@ fn knob_of(
 
 /// The variation the block's spreads declare, around `world` (the block's world, already
 /// built). A spread the checker refuses is left out, with its diagnostic.
-pub fn lower_spreads(
+pub(crate) fn lower_spreads(
     block: &ast::WorldBlock,
     world: &World,
     names: &Names,

@@ -19,7 +19,7 @@ use super::suggest::{self, Otherwise};
 
 /// A robot the file declares: its name, the robot (`None` after an error in it), and
 /// where its root starts unless the world says otherwise (a URDF's mount).
-pub struct DeclaredRobot {
+pub(crate) struct DeclaredRobot {
     pub name: ast::Ident,
     pub robot: Option<Robot>,
     pub base_position: [f64; 3],
@@ -119,7 +119,7 @@ fn world_keys(names: &Names, hopper: bool) -> Vec<String> {
 
 /// Fill a [`World`] from the file's world block (the default world if there is none),
 /// with the state names of the robot it runs.
-pub fn lower_world(
+pub(crate) fn lower_world(
     blocks: &[&ast::WorldBlock],
     robots: &[DeclaredRobot],
     diagnostics: &mut Vec<Diagnostic>,
@@ -813,7 +813,7 @@ fn unknown_key(
 /// The settings of a world that MuJoCo runs (`world NAME from "model.xml" { ... }`):
 /// Gymnasium's conventions where the file asks for them.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MujocoSettings {
+pub(crate) struct MujocoSettings {
     /// MuJoCo steps per control step, ctrl held over them (Gymnasium's frame_skip).
     pub frame_skip: u32,
     /// Half-width of the uniform reset noise on qpos and qvel.
@@ -828,7 +828,7 @@ pub struct MujocoSettings {
 }
 
 /// The keys of a MuJoCo world.
-pub const MUJOCO_KEYS: &[&str] = &["frame_skip", "reset_noise", "seed", "duration", "steps"];
+pub(crate) const MUJOCO_KEYS: &[&str] = &["frame_skip", "reset_noise", "seed", "duration", "steps"];
 
 /// A whole number in [lo, hi], written as a number.
 fn whole(value: &Value, lw: &mut Lowerer, lo: f64, hi: f64) -> Option<f64> {
@@ -851,7 +851,7 @@ fn whole(value: &Value, lw: &mut Lowerer, lo: f64, hi: f64) -> Option<f64> {
 }
 
 /// Lower a MuJoCo world's block: its keys are [`MUJOCO_KEYS`], each at most once.
-pub fn lower_mujoco_settings(
+pub(crate) fn lower_mujoco_settings(
     block: &ast::WorldBlock,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> MujocoSettings {
@@ -954,7 +954,7 @@ pub fn lower_mujoco_settings(
 }
 
 /// More than one `world` block: the first one counts.
-pub fn duplicate_worlds(blocks: &[&ast::WorldBlock], diagnostics: &mut Vec<Diagnostic>) {
+pub(crate) fn duplicate_worlds(blocks: &[&ast::WorldBlock], diagnostics: &mut Vec<Diagnostic>) {
     let Some(block) = blocks.first() else {
         return;
     };

@@ -145,11 +145,26 @@ pub fn count(n: usize, noun: &str) -> String {
     }
 }
 
+/// A file's diagnostics counted, as `egc check` ends its report on them: "2 errors, 1
+/// warning"; `None` when there are none.
+pub fn tally(diagnostics: &[Diagnostic]) -> Option<String> {
+    let errors = diagnostics
+        .iter()
+        .filter(|d| d.severity == Severity::Error)
+        .count();
+    match (errors, diagnostics.len() - errors) {
+        (0, 0) => None,
+        (0, w) => Some(count(w, "warning")),
+        (e, 0) => Some(count(e, "error")),
+        (e, w) => Some(format!("{}, {}", count(e, "error"), count(w, "warning"))),
+    }
+}
+
 /// How many diagnostics of one file are shown, in every rendering and by the language
 /// server: past a hundred, more of them help no one (a minified file or a wrong one can
 /// make tens of thousands), and drawing each costs time and output. Errors are shown
 /// before warnings; what is left out is counted ([`NotShown`]).
-pub const MAX_SHOWN: usize = 100;
+pub(crate) const MAX_SHOWN: usize = 100;
 
 /// How many diagnostics of a file were left out of its rendering.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
@@ -270,7 +285,7 @@ impl<'a> LineIndex<'a> {
     }
 
     /// 1-based (line, column) of a byte offset, clamped into the source.
-    pub fn line_column(&self, offset: usize) -> (usize, usize) {
+    pub(crate) fn line_column(&self, offset: usize) -> (usize, usize) {
         let offset = offset.min(self.source.len());
         let line = self.line_of(offset);
         let start = self.starts[line];
@@ -304,7 +319,7 @@ fn is_escaped(c: char) -> bool {
 
 /// `text` with every control character written as a Rust escape (`\u{1b}`, `\0`,
 /// `\n`); the text itself when it has none.
-pub fn escape_controls(text: &str) -> std::borrow::Cow<'_, str> {
+pub(crate) fn escape_controls(text: &str) -> std::borrow::Cow<'_, str> {
     if !text.chars().any(is_escaped) {
         return std::borrow::Cow::Borrowed(text);
     }
@@ -725,7 +740,7 @@ pub fn render_short(diagnostics: &[Diagnostic], file_name: &str, source: &str) -
 
 /// The JSON document of `egc check --format json` (docs/diagnostics.md, "Output formats of `egc check`"; outside tools rely on its shape).
 #[derive(Clone, Debug, Serialize)]
-pub struct JsonReport {
+pub(crate) struct JsonReport {
     pub version: u32,
     pub files: Vec<JsonFile>,
 }

@@ -113,7 +113,7 @@ pub fn run_episode_with(
 
 /// [`run_episode_with`] on a given engine, built for `program`'s world: generic, so that
 /// each engine's step loop is compiled for it.
-pub fn run_episode_on<E: Engine>(
+pub(crate) fn run_episode_on<E: Engine>(
     mut sim: E,
     program: &Program,
     params: &[f64],

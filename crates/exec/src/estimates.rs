@@ -4,7 +4,7 @@ use egc_graph::{ControlId, EdgeId, EventGraph};
 
 /// A running mean.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Tally {
+pub(crate) struct Tally {
     pub sum: f64,
     pub count: u32,
 }

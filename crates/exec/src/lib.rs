@@ -51,6 +51,6 @@ mod structure;
 pub mod testing;
 
 pub use dispatcher::Dispatcher;
-pub use estimates::{Estimates, Tally};
-pub use predict::{EPSILON, passes_update_condition, predict_event_time};
+pub use estimates::Estimates;
+pub use predict::{passes_update_condition, predict_event_time};
 pub use report::RuntimeDiagnostic;

@@ -33,4 +33,4 @@ pub fn passes_update_condition(t_old: f64, t_new: f64) -> bool {
 }
 
 /// ε of eq. 4.5.
-pub const EPSILON: f64 = 0.05;
+pub(crate) const EPSILON: f64 = 0.05;

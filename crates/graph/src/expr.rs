@@ -310,7 +310,7 @@ impl Expr {
     }
 
     /// Every `X@E` in this expression, with mutable access to number them.
-    pub fn visit_samples_mut(&mut self, f: &mut impl FnMut(&mut Expr)) {
+    pub(crate) fn visit_samples_mut(&mut self, f: &mut impl FnMut(&mut Expr)) {
         match self {
             Expr::Const(_) | Expr::Param(_) | Expr::Signal(_) | Expr::Contact(_) => {}
             Expr::Sampled { .. } | Expr::Count { .. } => f(self),
@@ -326,7 +326,7 @@ impl Expr {
 
     /// Every aggregate in this expression, inner ones before the outer ones that read
     /// them (post-order), with mutable access to number their slots.
-    pub fn visit_aggregates_mut(&mut self, f: &mut impl FnMut(&mut Expr)) {
+    pub(crate) fn visit_aggregates_mut(&mut self, f: &mut impl FnMut(&mut Expr)) {
         match self {
             Expr::Const(_)
             | Expr::Param(_)

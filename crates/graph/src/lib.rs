@@ -151,7 +151,7 @@ impl PrimitiveKind {
     }
 
     /// The names of the signal arguments, evaluated at every instant the node is active.
-    pub fn signal_names(self) -> &'static [&'static str] {
+    pub(crate) fn signal_names(self) -> &'static [&'static str] {
         match self {
             PrimitiveKind::Bell => &[],
             PrimitiveKind::Servo => &["state", "rate"],
@@ -342,7 +342,7 @@ impl EventGraph {
     }
 
     /// [`EventGraph::exprs`], to rewrite them.
-    pub fn exprs_mut(&mut self) -> impl Iterator<Item = &mut Expr> {
+    pub(crate) fn exprs_mut(&mut self) -> impl Iterator<Item = &mut Expr> {
         let conditions = self.events.iter_mut().filter_map(|e| e.condition.as_mut());
         let edges = self
             .edges

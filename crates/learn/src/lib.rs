@@ -111,7 +111,7 @@ impl Bounds {
     /// The interval parameter `i` of the initial population is drawn from: INIT plus or
     /// minus `spread` times the range, clipped to the bounds (thesis D.2: hand-set values
     /// scattered with uniform noise).
-    pub fn initial_interval(&self, i: usize, spread: f64) -> (f64, f64) {
+    pub(crate) fn initial_interval(&self, i: usize, spread: f64) -> (f64, f64) {
         let half = spread * self.range(i);
         (
             (self.init[i] - half).max(self.lo[i]),
@@ -121,20 +121,20 @@ impl Bounds {
 
     /// One gene from the initial distribution; also the mutation's source (thesis D.2:
     /// mutants are "generated the same way as the initial population").
-    pub fn sample_initial_gene(&self, i: usize, spread: f64, rng: &mut impl Rng) -> f64 {
+    pub(crate) fn sample_initial_gene(&self, i: usize, spread: f64, rng: &mut impl Rng) -> f64 {
         let (a, b) = self.initial_interval(i, spread);
         uniform(a, b, rng)
     }
 
     /// One whole individual from the initial distribution.
-    pub fn sample_initial(&self, spread: f64, rng: &mut impl Rng) -> Vec<f64> {
+    pub(crate) fn sample_initial(&self, spread: f64, rng: &mut impl Rng) -> Vec<f64> {
         (0..self.dimension())
             .map(|i| self.sample_initial_gene(i, spread, rng))
             .collect()
     }
 
     /// A point uniform in the whole box (random search).
-    pub fn sample_uniform(&self, rng: &mut impl Rng) -> Vec<f64> {
+    pub(crate) fn sample_uniform(&self, rng: &mut impl Rng) -> Vec<f64> {
         (0..self.dimension())
             .map(|i| uniform(self.lo[i], self.hi[i], rng))
             .collect()

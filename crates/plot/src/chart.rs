@@ -87,11 +87,11 @@ pub struct Chart {
 
 /// The room left and right of a chart's plot area [px] (tick labels; the legend):
 /// panels drawn under a chart use it to share the chart's x axis.
-pub const PLOT_LEFT: f64 = 60.0;
-pub const PLOT_RIGHT: f64 = 130.0;
+pub(crate) const PLOT_LEFT: f64 = 60.0;
+pub(crate) const PLOT_RIGHT: f64 = 130.0;
 
 /// Tick positions that a person would choose: steps of 1, 2 or 5 times a power of ten.
-pub fn nice_ticks(lo: f64, hi: f64, max_ticks: usize) -> Vec<f64> {
+pub(crate) fn nice_ticks(lo: f64, hi: f64, max_ticks: usize) -> Vec<f64> {
     if !(lo.is_finite() && hi.is_finite()) || hi <= lo || max_ticks == 0 {
         return vec![lo];
     }
@@ -410,7 +410,7 @@ impl Chart {
 
 /// The width of a character of sans-serif text, as a share of its font size: the
 /// average of lower-case text, which legends and labels are measured by.
-pub const CHAR_WIDTH: f64 = 0.5;
+pub(crate) const CHAR_WIDTH: f64 = 0.5;
 
 /// `text` in lines of at most `width` characters, broken at spaces (a longer word
 /// is broken where it must be).

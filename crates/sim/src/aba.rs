@@ -55,7 +55,7 @@ pub struct Tree<'a, A: Algebra> {
 
 /// How a robot's links hang together, as the recursions walk them.
 #[derive(Clone, Copy, Debug)]
-pub struct Topology<'a> {
+pub(crate) struct Topology<'a> {
     /// `parent[k]` for `k >= 1` (`parent[0]` is unused).
     pub parent: &'a [usize],
     /// The degree of freedom of the joint above link `k >= 1`, `None` for a fixed joint.
@@ -165,7 +165,7 @@ impl<const N: usize> Shape for Chain<N> {
 
 /// One link's work in a pass over the tree ([`Shape::inward`], [`Shape::outward`]).
 /// A trait rather than a closure so that it can be `#[inline(always)]`.
-pub trait LinkStep {
+pub(crate) trait LinkStep {
     fn step(&mut self, k: usize);
 }
 
@@ -205,7 +205,7 @@ impl Shape for Links<'_> {
 }
 
 /// A computation generic over the [`Shape`] of the tree (a closure cannot be).
-pub trait ShapeVisitor: Sized {
+pub(crate) trait ShapeVisitor: Sized {
     type Output;
     fn visit<S: Shape>(self, shape: S) -> Self::Output;
     /// [`Self::visit`] on a [`Chain`] of `N` links, for a visitor that sizes its own

@@ -163,19 +163,19 @@ impl Kinematics {
 
     /// Velocity of the material point of link `k` at world position `r`.
     #[inline]
-    pub fn point_velocity(&self, k: usize, r: &Vector3<f64>) -> Vector3<f64> {
+    pub(crate) fn point_velocity(&self, k: usize, r: &Vector3<f64>) -> Vector3<f64> {
         linear(&self.xi[k]) + angular(&self.xi[k]).cross(r)
     }
 
     /// Centre-of-mass velocity of link `k`.
     #[inline]
-    pub fn com_velocity(&self, k: usize) -> Vector3<f64> {
+    pub(crate) fn com_velocity(&self, k: usize) -> Vector3<f64> {
         self.point_velocity(k, &self.com[k])
     }
 }
 
 /// The storage forward dynamics needs, sized once for a model.
-pub type AbaWorkspace = Workspace<Space>;
+pub(crate) type AbaWorkspace = Workspace<Space>;
 
 /// A workspace for `model`.
 pub fn workspace(model: &Model) -> AbaWorkspace {

@@ -34,7 +34,7 @@ const RIM: [(f64, f64); 8] = [
 /// One contact point of a link: a sphere of `radius` about `centre` (link frame) that
 /// meets the floor at its lowest point; a corner or a rim point has radius 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ContactPoint {
+pub(crate) struct ContactPoint {
     pub link: usize,
     pub centre: Vector3<f64>,
     pub radius: f64,
@@ -42,7 +42,7 @@ pub struct ContactPoint {
 
 /// The floor and the contact points of one robot's shapes.
 #[derive(Clone, Debug, PartialEq)]
-pub struct FloorContact {
+pub(crate) struct FloorContact {
     floor: Floor,
     points: Vec<ContactPoint>,
 }
@@ -69,7 +69,7 @@ impl FloorContact {
     /// Whether every link's points are symmetric about its frame's x-z plane (each
     /// point has its mirror image in y, bit for bit): then, for a state in that plane,
     /// the reaction's out-of-plane parts vanish and the planar path may drop them.
-    pub fn mirror_symmetric(&self) -> bool {
+    pub(crate) fn mirror_symmetric(&self) -> bool {
         self.points.iter().all(|p| {
             p.centre.y == 0.0
                 || self.points.iter().any(|q| {
@@ -84,7 +84,7 @@ impl FloorContact {
 
     /// Adds the floor's reaction on each link to `f_ext` (3-D kinematics `kin`).
     #[inline]
-    pub fn add_forces(&self, kin: &Kinematics, f_ext: &mut [SpatialVector]) {
+    pub(crate) fn add_forces(&self, kin: &Kinematics, f_ext: &mut [SpatialVector]) {
         for p in &self.points {
             let k = p.link;
             let centre = kin.origin[k] + kin.rot[k] * p.centre;
@@ -98,7 +98,7 @@ impl FloorContact {
     /// kinematics `kin`): the 3-D forces' x-z components and their moment about y, the
     /// rest being zero when [`Self::mirror_symmetric`].
     #[inline]
-    pub fn add_planar_forces(&self, kin: &PlanarKinematics, f_ext: &mut [PlanarVector]) {
+    pub(crate) fn add_planar_forces(&self, kin: &PlanarKinematics, f_ext: &mut [PlanarVector]) {
         for p in &self.points {
             let k = p.link;
             let centre = planar_place(kin, k, &p.centre);
@@ -122,7 +122,7 @@ impl FloorContact {
     }
 
     /// [`Self::touching`] for a planar state.
-    pub fn touching_planar(&self, kin: &PlanarKinematics, contact: &mut [bool]) {
+    pub(crate) fn touching_planar(&self, kin: &PlanarKinematics, contact: &mut [bool]) {
         for p in &self.points {
             contact[p.link] |= planar_place(kin, p.link, &p.centre).z < p.radius;
         }

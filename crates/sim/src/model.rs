@@ -240,7 +240,7 @@ impl Model {
     }
 
     /// The links' shape, as the recursions walk it.
-    pub fn topology(&self) -> Topology<'_> {
+    pub(crate) fn topology(&self) -> Topology<'_> {
         Topology {
             parent: &self.parent,
             dof: &self.dof,

@@ -18,7 +18,7 @@ pub mod clean {
     pub const UPRIGHT: f64 = 0.9;
     /// Least vertical span of the body at the apex ([`super::extent`]), as a share of
     /// its span with every joint at zero: the hopper's 1.5 m of 2.05 m.
-    pub const EXTENT_SHARE: f64 = 1.5 / 2.05;
+    pub(crate) const EXTENT_SHARE: f64 = 1.5 / 2.05;
     /// Largest excursion of a joint past its range at any time [rad].
     pub const PAST_RANGE: f64 = 0.3;
     /// A flight in which the centre of mass rises less than this [m] is a bounce: a
@@ -153,7 +153,7 @@ pub fn extent(world: &World, obs: &Observation) -> f64 {
 }
 
 /// [`extent`] with every moving joint at zero: the robot stretched out.
-pub fn straight_extent(world: &World) -> f64 {
+pub(crate) fn straight_extent(world: &World) -> f64 {
     let mut robot = (*world.robot).clone();
     for j in robot.joints.iter_mut().filter(|j| j.moves()) {
         j.q0 = Some(0.0);

@@ -90,7 +90,7 @@ const fn body(
 
 /// Every state name, world frame, z up, SI units.
 #[rustfmt::skip]
-pub const QUANTITIES: &[Quantity] = &[
+pub(crate) const QUANTITIES: &[Quantity] = &[
     q(Global, "t", "simulated time", "s", Reads::Fixed(Signal::Time)),
     q(Global, "height", "z of the lowest point of the links' axes", "m", Reads::Fixed(Signal::Height)),
     q(Global, "top", "z of the highest point of the links' axes", "m", Reads::Fixed(Signal::Top)),
@@ -142,9 +142,9 @@ pub const LINKS: &[(&str, &str)] = &[
 pub const JOINTS: &[(&str, &str)] = &[("J1", "hip"), ("J2", "knee"), ("J3", "ankle")];
 
 /// The owners' names as written before the dot.
-pub const TRAMPOLINE: &str = "tramp";
-pub const COM: &str = "com";
-pub const MOMENTUM: &str = "mom";
+pub(crate) const TRAMPOLINE: &str = "tramp";
+pub(crate) const COM: &str = "com";
+pub(crate) const MOMENTUM: &str = "mom";
 
 /// Names a link or joint may not take: they own whole-body state names (the owners
 /// above), or name the world's grounds. Here, with the state names, so that the robot

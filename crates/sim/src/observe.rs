@@ -188,7 +188,7 @@ impl Observation {
     /// its velocity, and the angular momentum about it,
     /// h = Σ (R_k I_k R_kᵀ ω_k + m_k (p_k - c) × (v_k - v_c)),
     /// with I_k link k's inertia in its own frame (eq. E.1 for a cylinder).
-    pub fn fill_whole_body(&mut self, model: &Model) {
+    pub(crate) fn fill_whole_body(&mut self, model: &Model) {
         let (mass, inertias) = (&model.mass, &model.inertia);
         let total = model.total_mass();
         let (mut c, mut v) = ([0.0; 3], [0.0; 3]);

@@ -101,7 +101,7 @@ fn cross_force(xi: &PlanarVector, f: &PlanarVector) -> PlanarVector {
 
 /// A pure force `f` through the point `p`, about the origin.
 #[inline]
-pub fn force_at(f: &Vector2<f64>, p: &Vector2<f64>) -> PlanarVector {
+pub(crate) fn force_at(f: &Vector2<f64>, p: &Vector2<f64>) -> PlanarVector {
     PlanarVector::new(f.x, f.y, cross_y(p, f))
 }
 
@@ -353,7 +353,7 @@ fn small_sin_cos(d: f64) -> (f64, f64) {
 }
 
 /// The storage the planar ABA needs.
-pub type PlanarWorkspace = Workspace<Plane>;
+pub(crate) type PlanarWorkspace = Workspace<Plane>;
 
 /// A workspace for `model`.
 pub fn workspace(model: &Model) -> PlanarWorkspace {

@@ -10,7 +10,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 /// A spatial motion or force vector (see the module comment for the layout).
 pub type SpatialVector = Vector6<f64>;
 /// A spatial inertia (E.7) or articulated-body inertia (E.13).
-pub type SpatialMatrix = Matrix6<f64>;
+pub(crate) type SpatialMatrix = Matrix6<f64>;
 
 /// The linear part (elements 1-3).
 #[inline]
@@ -32,7 +32,7 @@ pub fn join(lin: &Vector3<f64>, ang: &Vector3<f64>) -> SpatialVector {
 
 /// Motion cross product `ξ × m` (the operator of E.5): `[ω × v_m + v × ω_m; ω × ω_m]`.
 #[inline]
-pub fn cross_motion(xi: &SpatialVector, m: &SpatialVector) -> SpatialVector {
+pub(crate) fn cross_motion(xi: &SpatialVector, m: &SpatialVector) -> SpatialVector {
     let (v, w) = (linear(xi), angular(xi));
     let (mv, mw) = (linear(m), angular(m));
     join(&(w.cross(&mv) + v.cross(&mw)), &w.cross(&mw))
@@ -40,7 +40,7 @@ pub fn cross_motion(xi: &SpatialVector, m: &SpatialVector) -> SpatialVector {
 
 /// Force cross product `ξ ×* f` (the operator of E.10): `[ω × f; v × f + ω × n]`.
 #[inline]
-pub fn cross_force(xi: &SpatialVector, f: &SpatialVector) -> SpatialVector {
+pub(crate) fn cross_force(xi: &SpatialVector, f: &SpatialVector) -> SpatialVector {
     let (v, w) = (linear(xi), angular(xi));
     let (ff, fn_) = (linear(f), angular(f));
     join(&w.cross(&ff), &(v.cross(&ff) + w.cross(&fn_)))
@@ -48,7 +48,7 @@ pub fn cross_force(xi: &SpatialVector, f: &SpatialVector) -> SpatialVector {
 
 /// A pure force `f` acting through the point `p`, as a spatial force about the origin.
 #[inline]
-pub fn force_at(f: &Vector3<f64>, p: &Vector3<f64>) -> SpatialVector {
+pub(crate) fn force_at(f: &Vector3<f64>, p: &Vector3<f64>) -> SpatialVector {
     join(f, &p.cross(f))
 }
 
@@ -61,7 +61,7 @@ pub fn skew(x: &Vector3<f64>) -> Matrix3<f64> {
 /// The spatial inertia of a rigid body of mass `m`, centre of mass `c` and rotational
 /// inertia `inertia` about `c` (world axes), about the world origin. eq. E.7
 #[inline]
-pub fn spatial_inertia(m: f64, c: &Vector3<f64>, inertia: &Matrix3<f64>) -> SpatialMatrix {
+pub(crate) fn spatial_inertia(m: f64, c: &Vector3<f64>, inertia: &Matrix3<f64>) -> SpatialMatrix {
     // Blocks [m 1, -m ĉ; m ĉ, I - m ĉ ĉ], with -ĉ ĉ = |c|² 1 - c cᵀ, written out.
     let (x, y, z) = (m * c.x, m * c.y, m * c.z);
     let lr = inertia + (Matrix3::from_diagonal_element(c.norm_squared()) - c * c.transpose()) * m;
@@ -81,7 +81,7 @@ pub fn spatial_inertia(m: f64, c: &Vector3<f64>, inertia: &Matrix3<f64>) -> Spat
 /// written out for the fixed size (nalgebra's general one dominates the ABA's cost);
 /// `None` if `a` is not positive definite.
 #[inline]
-pub fn solve_spd(a: &SpatialMatrix, b: &SpatialVector) -> Option<SpatialVector> {
+pub(crate) fn solve_spd(a: &SpatialMatrix, b: &SpatialVector) -> Option<SpatialVector> {
     // Lower factor L (a = L Lᵀ), row by row; `inv_diag` holds 1 / L_ii.
     let mut l = [[0.0_f64; 6]; 6];
     let mut inv_diag = [0.0_f64; 6];

@@ -11,10 +11,12 @@ use std::io::IsTerminal;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-use crate::experiment::RunNo;
+use crate::evolve::{self, Status, Structure};
+use crate::experiment::{self, RunNo};
+use crate::learn::{GenerationReport, Learner, Optimizer};
 
 /// The widest line the display draws: it fits an 80-column terminal.
-pub const WIDTH: usize = 80;
+pub(crate) const WIDTH: usize = 80;
 
 /// Runs drawn one line each; more active runs than this are summed up in one line.
 const RUN_LINES: usize = 8;
@@ -74,6 +76,32 @@ impl Board {
         }
     }
 
+    /// A display of an experiment's `learners` (all its runs, or a shard's one), as far
+    /// as each has come.
+    pub fn of_learners(exp: &experiment::Experiment, learners: &[Learner]) -> Self {
+        let plan = exp.plan();
+        let earlier = learners
+            .iter()
+            .map(|l| (l.run(), l.optimizer().evaluations()));
+        let finished = learners
+            .iter()
+            .filter(|l| !l.has_budget(plan.budget))
+            .count();
+        Board::new(
+            plan.runs,
+            exp.evaluations_per_run(learners),
+            earlier,
+            finished,
+        )
+    }
+
+    /// A display of an evolution's `runs`, as far as each has come.
+    pub fn of_evolution(plan: &evolve::Plan, runs: &[evolve::Run]) -> Self {
+        let earlier = runs.iter().map(|r| (r.state.run, r.evaluations()));
+        let finished = runs.iter().filter(|r| r.state.finished).count();
+        Board::new(plan.learn.runs, plan.total(), earlier, finished)
+    }
+
     fn total(&self) -> usize {
         self.earlier.len() * self.per_run
     }
@@ -85,7 +113,7 @@ impl Board {
 
     /// Run `run` has made `evaluations` more (in its generation `generation`, where
     /// its search counts them); `best` is its best so far.
-    pub fn advance(
+    pub(crate) fn advance(
         &mut self,
         run: usize,
         generation: Option<usize>,
@@ -256,7 +284,7 @@ impl Progress {
     }
 
     /// A generation of run `run`, as [`Board::advance`].
-    pub fn advance(
+    pub(crate) fn advance(
         &self,
         run: usize,
         generation: Option<usize>,
@@ -324,6 +352,65 @@ impl Progress {
         if let Shown::Live(bar) = &*self.shown.lock().expect("no panics while holding it") {
             bar.finish_and_clear();
         }
+    }
+}
+
+/// The progress display watches the experiment's runs.
+impl experiment::Observer for Progress {
+    fn generation(&self, report: &GenerationReport) {
+        let best = Some(report.best);
+        self.advance(
+            report.run,
+            Some(report.generation),
+            report.candidates.len(),
+            best,
+        );
+    }
+
+    fn run_finished(&self, learner: &Learner, finished: usize, _runs: usize) {
+        let best = learner.optimizer().best().map(|(_, f)| f);
+        self.finish(learner.run(), best, finished);
+    }
+
+    fn runs_ended(&self) {
+        self.end();
+    }
+}
+
+/// The progress display watches the evolution's runs.
+impl evolve::Observer for Progress {
+    fn generation(&self, run: usize, evaluations: usize, best: Option<f64>) {
+        self.advance(run, None, evaluations, best);
+    }
+
+    fn structure_done(&self, run: usize, s: &Structure) {
+        let what = s
+            .mutation
+            .as_ref()
+            .map_or("the given graph".to_string(), |m| m.describe());
+        let runs = self.runs();
+        let no = RunNo { index: run, runs };
+        let line = match s.status {
+            Status::Rejected => format!(
+                "{no} structure {}: {what}: rejected ({})",
+                s.id,
+                s.rejection.as_deref().unwrap_or("")
+            ),
+            _ => format!(
+                "{no} structure {}: {what}: best {}",
+                s.id,
+                crate::sim::fixed(s.best_fitness.unwrap_or(f64::NAN), 4)
+            ),
+        };
+        self.say(&line);
+    }
+
+    fn run_finished(&self, run: usize, best: Option<f64>, finished: usize, _runs: usize) {
+        self.finish(run, best, finished);
+    }
+
+    fn runs_ended(&self) {
+        self.end();
     }
 }
 
