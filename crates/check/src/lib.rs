@@ -36,7 +36,6 @@ pub mod settings;
 mod slips;
 mod structure;
 pub mod suggest;
-#[doc(hidden)]
 mod timing;
 mod vary;
 mod world;

@@ -20,7 +20,7 @@ use super::suggest::{self, Otherwise};
 
 /// A robot the file declares: its name, the robot (`None` after an error in it), and
 /// where its root starts unless the world says otherwise (a URDF's mount).
-pub struct DeclaredRobot {
+pub(crate) struct DeclaredRobot {
     pub name: ast::Ident,
     pub robot: Option<Robot>,
     pub base_position: [f64; 3],
@@ -100,7 +100,7 @@ fn world_keys(names: &Names, hopper: bool) -> Vec<String> {
 
 /// Fill a [`World`] from the file's world block (the default world if there is none),
 /// with the state names of the robot it runs.
-pub fn lower_world(
+pub(crate) fn lower_world(
     blocks: &[&ast::WorldBlock],
     robots: &[DeclaredRobot],
     diagnostics: &mut Vec<Diagnostic>,
@@ -820,7 +820,7 @@ fn unknown_key(
 /// The settings of a world that MuJoCo runs (`world NAME from "model.xml" { ... }`):
 /// Gymnasium's conventions where the file asks for them.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MujocoSettings {
+pub(crate) struct MujocoSettings {
     /// MuJoCo steps per control step, ctrl held over them (Gymnasium's frame_skip).
     pub frame_skip: u32,
     /// Half-width of the uniform reset noise on qpos and qvel.
@@ -855,7 +855,7 @@ fn whole(value: &Value, lw: &mut Lowerer, lo: f64, hi: f64) -> Option<f64> {
 }
 
 /// Lower a MuJoCo world's block: its keys are [`MUJOCO`]'s, each at most once.
-pub fn lower_mujoco_settings(
+pub(crate) fn lower_mujoco_settings(
     block: &ast::WorldBlock,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> MujocoSettings {
@@ -961,7 +961,7 @@ pub fn lower_mujoco_settings(
 }
 
 /// More than one `world` block: the first one counts.
-pub fn duplicate_worlds(blocks: &[&ast::WorldBlock], diagnostics: &mut Vec<Diagnostic>) {
+pub(crate) fn duplicate_worlds(blocks: &[&ast::WorldBlock], diagnostics: &mut Vec<Diagnostic>) {
     let Some(block) = blocks.first() else {
         return;
     };

@@ -90,11 +90,11 @@ const BAND_OPACITY: f64 = 0.2;
 
 /// The room left and right of a chart's plot area [px] (tick labels; the legend):
 /// panels drawn under a chart use it to share the chart's x axis.
-pub const PLOT_LEFT: f64 = 60.0;
-pub const PLOT_RIGHT: f64 = 140.0;
+pub(crate) const PLOT_LEFT: f64 = 60.0;
+pub(crate) const PLOT_RIGHT: f64 = 140.0;
 
 /// Tick positions that a person would choose: steps of 1, 2 or 5 times a power of ten.
-pub fn nice_ticks(lo: f64, hi: f64, max_ticks: usize) -> Vec<f64> {
+pub(crate) fn nice_ticks(lo: f64, hi: f64, max_ticks: usize) -> Vec<f64> {
     if !(lo.is_finite() && hi.is_finite()) || hi <= lo || max_ticks == 0 {
         return vec![lo];
     }
@@ -429,7 +429,7 @@ impl Chart {
 /// legends and labels are measured by: a little over the average of lower-case text in
 /// Helvetica (0.5), since names carry `_`, `>` and digits and the sans-serif a
 /// browser picks may be wider (DejaVu Sans).
-pub const CHAR_WIDTH: f64 = 0.55;
+pub(crate) const CHAR_WIDTH: f64 = 0.55;
 
 /// `text` in lines of at most `width` characters, broken at spaces (a longer word
 /// is broken where it must be).
