@@ -1,9 +1,13 @@
 //! The observed state Q (`language.md`, "State names"): what a controller can read.
 //!
-//! The simulator fills an [`Observation`] after every step; [`Signal`] names one real
-//! quantity of it without any text, so compiled expressions index it directly.
+//! The simulator fills an [`Observation`] after every step ([`Plant::observe`], on the
+//! path the step took); [`Signal`] names one real quantity of it without any text, so
+//! compiled expressions index it directly.
 
+use super::dynamics::Kinematics;
 use super::model::{Inertia, Model};
+use super::planar::PlanarKinematics;
+use super::plant::Plant;
 
 /// A real-valued quantity of a link.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -239,5 +243,95 @@ impl Observation {
             Some(k) => self.contact[k as usize],
             None => self.contact.iter().any(|&c| c),
         }
+    }
+}
+
+impl Plant {
+    /// The observation of state `x` into `obs` (time not set), with `torques` as the
+    /// joints' `u`; returns whether `x` takes the planar path, whose kinematics are then
+    /// in `pk`.
+    pub(crate) fn observe(
+        &self,
+        kin: &mut Kinematics,
+        x: &[f64],
+        torques: &[f64],
+        planar_path: bool,
+        obs: &mut Observation,
+        pk: &mut PlanarKinematics,
+    ) -> bool {
+        let l = &self.layout;
+        let model = &self.model;
+        let zs = x[l.tramp_z];
+        obs.tramp_z = zs;
+        obs.tramp_vz = x[l.tramp_vz];
+        let planar = planar_path && self.is_planar(x);
+        // The lowest and highest z of each cylinder's axis.
+        let (mut lowest, mut highest) = (f64::INFINITY, f64::NEG_INFINITY);
+        obs.contact.fill(false);
+        let tramp = self.world.trampoline().is_some();
+        let mut ends = |k: usize, a: f64, b: f64| {
+            let (low, high) = (a.min(b), a.max(b));
+            lowest = lowest.min(low);
+            highest = highest.max(high);
+            obs.contact[k] |= tramp && low < zs;
+        };
+        if planar {
+            pk.update(model, &self.planar_state(x));
+            for (seg, (a, b)) in model.segments.iter().zip(&pk.ends) {
+                ends(seg.link, a.y, b.y);
+            }
+            if let Some(floor) = &self.floor {
+                floor.touching_planar(pk, &mut obs.contact);
+            }
+            for (k, link) in obs.links.iter_mut().enumerate() {
+                let ((c, s), com, xi) = (pk.pitch[k], pk.com[k], pk.xi[k]);
+                *link = LinkObservation {
+                    pos: [com.x, 0.0, com.y],
+                    // v_o + ω × c in the plane.
+                    vel: [xi[0] + xi[2] * com.y, 0.0, xi[1] - xi[2] * com.x],
+                    omega: [0.0, xi[2], 0.0],
+                    rot: [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]],
+                };
+            }
+        } else {
+            kin.update(model, &self.tree_state(x), false);
+            for (seg, (a, b)) in model.segments.iter().zip(&kin.ends) {
+                ends(seg.link, a.z, b.z);
+            }
+            if let Some(floor) = &self.floor {
+                floor.touching(kin, &mut obs.contact);
+            }
+            for (k, link) in obs.links.iter_mut().enumerate() {
+                let r = &kin.rot[k];
+                *link = LinkObservation {
+                    pos: kin.com[k].into(),
+                    vel: kin.com_velocity(k).into(),
+                    omega: super::spatial::angular(&kin.xi[k]).into(),
+                    rot: [
+                        [r[(0, 0)], r[(0, 1)], r[(0, 2)]],
+                        [r[(1, 0)], r[(1, 1)], r[(1, 2)]],
+                        [r[(2, 0)], r[(2, 1)], r[(2, 2)]],
+                    ],
+                };
+            }
+        }
+        // A link without cylinders counts by its centre of mass (the hopper's lie between
+        // its axis' ends, so they change nothing there).
+        for link in &obs.links {
+            lowest = lowest.min(link.pos[2]);
+            highest = highest.max(link.pos[2]);
+        }
+        for (j, joint) in obs.joints.iter_mut().enumerate() {
+            *joint = JointObservation {
+                q: x[l.q + j],
+                dq: x[l.dq + j],
+                u: torques[j],
+            };
+        }
+        obs.height = lowest;
+        obs.top = highest;
+        obs.clearance = lowest - zs;
+        obs.fill_whole_body(model);
+        planar
     }
 }
