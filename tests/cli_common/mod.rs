@@ -1,10 +1,11 @@
 //! Helpers shared by the tests of the commands that learn (`learn`, `evolve`,
-//! `compare`): the binary, a cheap example, reading what they wrote.
+//! `compare`): the binary, a cheap example and budget, reading what they wrote, and a
+//! command's outcome (its standard error, success, a bound on its time, its peak memory).
 
 #![allow(dead_code)] // Each test file uses its own part.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Output};
 
 use assert_cmd::cargo::CommandCargoExt;
 
@@ -58,4 +59,60 @@ pub fn imported_robot_from_elsewhere(command: &str, budget: &[&str], temp: &Path
     }
     run(&["--resume", "exp", file]);
     dir
+}
+
+/// The cheapest `learn` there is: one run of the short hop, one generation.
+pub const LEARN: [&str; 4] = ["--runs", "1", "--generations", "1"];
+
+/// `command`'s output; a command that has not ended after a minute is killed, and the
+/// test fails (rather than hanging).
+pub fn within_a_minute(mut command: std::process::Command) -> Output {
+    use std::process::Stdio;
+    let mut child = command
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if t0.elapsed() > std::time::Duration::from_secs(60) {
+            child.kill().unwrap();
+            panic!("{command:?} did not end within a minute");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+pub fn succeeded(o: &Output) {
+    assert!(o.status.success(), "{}", stderr(o));
+}
+
+/// The most resident memory `command` had, in kB, read from /proc while it runs (its
+/// output discarded); `None` where there is no /proc.
+pub fn peak_memory_kb(mut command: std::process::Command) -> Option<u64> {
+    use std::process::Stdio;
+    if !Path::new("/proc/self/status").exists() {
+        return None;
+    }
+    let mut child = command
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let status = format!("/proc/{}/status", child.id());
+    let mut peak = 0;
+    while child.try_wait().unwrap().is_none() {
+        let hwm = std::fs::read_to_string(&status).ok().and_then(|s| {
+            let line = s.lines().find(|l| l.starts_with("VmHWM:"))?.to_string();
+            line.split_whitespace().nth(1)?.parse::<u64>().ok()
+        });
+        peak = peak.max(hwm.unwrap_or(0));
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    Some(peak)
 }
