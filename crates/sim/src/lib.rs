@@ -10,10 +10,14 @@
 //! robot's numbers as the dynamics read them), `spatial` (6-D vector algebra), `aba`
 //! (the articulated-body algorithm on a tree, for either algebra), `dynamics`
 //! (kinematics, inverse dynamics and the unit vector method), `trampoline` (the reaction
-//! on one cylinder), `floor` (penalty contact with a rigid floor), `planar` (the same dynamics on the x-z plane's components, taken
-//! while the state lies in it, for robots that keep it there), `state` (the state
-//! vector's layout, names and bounds) and `simulator` (RK4, joint limits, divergence
-//! checks, observation); `vary` draws worlds from a declared distribution.
+//! on one cylinder), `floor` (penalty contact with a rigid floor), `planar` (the same
+//! dynamics on the x-z plane's components, taken while the state lies in it, for robots
+//! that keep it there), `state` (the state vector's layout, names and bounds), `plant`
+//! (what a run does not change, and the state vector read through it), `forces` (gravity,
+//! the trampoline's and the floor's reactions, joint limits and friction, assembled once
+//! for both algebras), `ode` (ẋ = f(x, u) on either path), `integrate` (the RK4 step),
+//! `observe` (the observation) and `simulator` (a run: stepping, divergence checks);
+//! `vary` draws worlds from a declared distribution.
 
 mod aba;
 pub mod dynamics;
@@ -38,9 +42,10 @@ pub mod vary;
 pub mod world;
 
 pub use engine::Engine;
+pub use forces::limit_torque;
 pub use kinematics::initial_observation;
 pub use observe::{BodyQuantity, JointQuantity, LinkQuantity, Observation, PartIndex, Signal};
-pub use simulator::{MAX_STEPS, SimError, Simulator, WorldState, limit_torque, steps, steps_of};
+pub use simulator::{MAX_STEPS, SimError, Simulator, WorldState, steps, steps_of};
 pub use vary::Variation;
 pub use world::{
     Actuator, Floor, Ground, Hopper, HopperWorld, JointParams, LinkParams, MujocoWorld, N_JOINTS,

@@ -9,7 +9,6 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 
 use super::dynamics::Kinematics;
-pub use super::forces::limit_torque;
 use super::integrate::with_scratch;
 use super::model::Model;
 use super::observe::Observation;
