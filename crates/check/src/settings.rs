@@ -73,6 +73,7 @@ impl Setting {
     }
 }
 
+/// A number and what it must satisfy.
 const fn number(
     key: &'static str,
     value: &'static str,
@@ -89,19 +90,16 @@ const fn number(
     }
 }
 
+/// A setting that is not a number (a word, a range, an integer checked on its own).
 const fn other(
     key: &'static str,
     value: &'static str,
     default: &'static str,
     meaning: &'static str,
 ) -> Setting {
-    Setting {
-        key,
-        value,
-        default,
-        meaning,
-        need: None,
-    }
+    let mut s = number(key, value, default, meaning, Need::Finite);
+    s.need = None;
+    s
 }
 
 use Need::{Finite, NonNegative, Positive};

@@ -357,13 +357,23 @@ impl Chart {
         // Many entries stand closer, so that all fit beside the plot.
         let step = (ph / entries.max(1) as f64).clamp(9.0, 16.0);
         // A line's swatch is a stroke as the line is drawn, a band's a pale block as the
-        // band is filled, so that the two are told apart.
-        for (name, color, stroke) in self
+        // band is filled, so that the two are told apart; the strokes' keys come last,
+        // in grey.
+        let entries = self
             .series
             .iter()
-            .map(|s| (&s.name, &s.color, Some(s.stroke)))
-            .chain(self.bands.iter().map(|b| (&b.name, &b.color, None)))
-        {
+            .map(|s| (s.name.as_str(), s.color.as_str(), Some(s.stroke)))
+            .chain(
+                self.bands
+                    .iter()
+                    .map(|b| (b.name.as_str(), b.color.as_str(), None)),
+            )
+            .chain(
+                self.strokes
+                    .iter()
+                    .map(|(n, s)| (n.as_str(), "#555", Some(*s))),
+            );
+        for (name, color, stroke) in entries {
             if name.is_empty() {
                 continue;
             }
@@ -374,7 +384,7 @@ impl Chart {
                         .set("x2", left + pw + 24.0)
                         .set("y1", ly + 4.0)
                         .set("y2", ly + 4.0)
-                        .set("stroke", color.as_str()),
+                        .set("stroke", color),
                     stroke,
                 )),
                 None => g.add(
@@ -383,32 +393,10 @@ impl Chart {
                         .set("y", ly)
                         .set("width", 14.0)
                         .set("height", 8.0)
-                        .set("fill", color.as_str())
+                        .set("fill", color)
                         .set("fill-opacity", BAND_OPACITY),
                 ),
             };
-            let lines = legend_lines(name);
-            for (i, line) in lines.iter().enumerate() {
-                g = g.add(text(
-                    left + pw + 28.0,
-                    ly + 8.0 + 11.0 * i as f64,
-                    line,
-                    11.0,
-                    "start",
-                ));
-            }
-            ly += step + 11.0 * (lines.len() - 1) as f64;
-        }
-        for (name, stroke) in &self.strokes {
-            g = g.add(stroked(
-                Line::new()
-                    .set("x1", left + pw + 10.0)
-                    .set("x2", left + pw + 24.0)
-                    .set("y1", ly + 4.0)
-                    .set("y2", ly + 4.0)
-                    .set("stroke", "#555"),
-                *stroke,
-            ));
             let lines = legend_lines(name);
             for (i, line) in lines.iter().enumerate() {
                 g = g.add(text(
