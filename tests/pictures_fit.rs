@@ -9,24 +9,6 @@ use std::process::Command;
 
 use assert_cmd::cargo::CommandCargoExt;
 
-const LEGBOT: &str = "robot legbot {
-    link torso (mass: 3, shape: box(0.3, 0.2, 0.1));
-    joint hip: torso -> leg (origin: [0, 0, -0.05], range: [-1, 1]);
-    link leg (mass: 0.5, shape: capsule(0.03, 0.4) at [0, 0, -0.25]);
-    joint ankle: leg -> foot (type: fixed, origin: [0, 0, -0.5]);
-    link foot (mass: 0.1, shape: sphere(0.04));
-}
-world legbot { ground = floor; torso.z0 = 1.0; duration = 1.5; }
-port u -> hip;
-start Es;
-event Td \"touch-down\" when contact(foot);
-end Ee when t > 1.4;
-Es -> Td;
-Td -> Ee by 0.1;
-control C1 \"swing the leg out and back\" on u = bell(width_b: 0.05, width_f: 0.05, peak: 3);
-Es -> C1.start by 0.1;
-";
-
 /// A text's horizontal extent as drawn: its anchor point and its estimated width.
 fn text_extent(x: f64, chars: usize, size: f64, anchor: &str) -> (f64, f64) {
     let w = chars as f64 * size * 0.55;
@@ -136,11 +118,9 @@ fn marks(n: roxmltree::Node, offset: (f64, f64), out: &mut Vec<(String, f64, f64
 #[test]
 fn every_mark_and_text_of_the_motion_picture_is_on_the_canvas() {
     let tmp = tempfile::tempdir().unwrap();
-    let legbot = tmp.path().join("legbot.egraph");
-    std::fs::write(&legbot, LEGBOT).unwrap();
     let files = [
         Path::new("examples/thesis/hop.egraph").to_path_buf(),
-        legbot,
+        Path::new("tests/robots/legbot.egraph").to_path_buf(),
         Path::new("tests/robots/arm.egraph").to_path_buf(),
         Path::new("tests/robots/tree.egraph").to_path_buf(),
     ];
@@ -199,7 +179,10 @@ fn the_learning_charts_are_on_the_canvas() {
     // A learnable peak and something to maximise.
     std::fs::write(
         &legbot,
-        LEGBOT.replace("peak: 3)", "peak: learn 0 in [-5, 5])") + "maximize at Ee: torso.z;\n",
+        std::fs::read_to_string("tests/robots/legbot.egraph")
+            .unwrap()
+            .replace("peak: 3)", "peak: learn 0 in [-5, 5])")
+            + "maximize at Ee: torso.z;\n",
     )
     .unwrap();
     let mut dirs = Vec::new();

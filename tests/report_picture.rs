@@ -102,27 +102,12 @@ fn off_segment(s: ((f64, f64), (f64, f64)), q: (f64, f64)) -> f64 {
 /// plane of its largest motion (x-z for the planar ones).
 #[test]
 fn the_links_of_every_frame_are_joined() {
-    let legbot = "robot legbot {
-    link torso (mass: 3, shape: box(0.3, 0.2, 0.1));
-    joint hip: torso -> leg (origin: [0, 0, -0.05], range: [-1, 1]);
-    link leg (mass: 0.5, shape: capsule(0.03, 0.4) at [0, 0, -0.25]);
-    joint ankle: leg -> foot (type: fixed, origin: [0, 0, -0.5]);
-    link foot (mass: 0.1, shape: sphere(0.04));
-}
-world legbot { ground = floor; torso.z0 = 1.0; duration = 0.5; }
-port u -> hip;
-start Es;
-end Ee when t > 1;
-Es -> Ee;
-control C1 on u = bell(width_b: 0.05, width_f: 0.05, peak: 3);
-Es -> C1.start by 0.1;
-";
     let files = [
         ("examples/thesis/hop.egraph", None),
         ("examples/robots/monopod.egraph", None),
         ("tests/robots/arm.egraph", None),
         ("tests/robots/tree.egraph", None),
-        ("legbot", Some(legbot)),
+        ("tests/robots/legbot.egraph", None),
     ];
     for (name, text) in files {
         let src = text.map_or_else(|| std::fs::read_to_string(name).unwrap(), str::to_string);
