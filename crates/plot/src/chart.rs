@@ -350,16 +350,10 @@ impl Chart {
         let room = ((right - 28.0) / (11.0 * CHAR_WIDTH)).floor().max(4.0) as usize;
         let legend_lines = |name: &str| wrap(name, room);
         let mut ly = top + 6.0;
-        let named = |s: &&Series| !s.name.is_empty();
-        let entries = self.series.iter().filter(named).count()
-            + self.bands.iter().filter(|b| !b.name.is_empty()).count()
-            + self.strokes.len();
-        // Many entries stand closer, so that all fit beside the plot.
-        let step = (ph / entries.max(1) as f64).clamp(9.0, 16.0);
         // A line's swatch is a stroke as the line is drawn, a band's a pale block as the
         // band is filled, so that the two are told apart; the strokes' keys come last,
-        // in grey.
-        let entries = self
+        // in grey. Unnamed lines and bands have no entry.
+        let entries: Vec<(&str, &str, Option<Stroke>)> = self
             .series
             .iter()
             .map(|s| (s.name.as_str(), s.color.as_str(), Some(s.stroke)))
@@ -372,11 +366,12 @@ impl Chart {
                 self.strokes
                     .iter()
                     .map(|(n, s)| (n.as_str(), "#555", Some(*s))),
-            );
+            )
+            .filter(|(name, _, _)| !name.is_empty())
+            .collect();
+        // Many entries stand closer, so that all fit beside the plot.
+        let step = (ph / entries.len().max(1) as f64).clamp(9.0, 16.0);
         for (name, color, stroke) in entries {
-            if name.is_empty() {
-                continue;
-            }
             g = match stroke {
                 Some(stroke) => g.add(stroked(
                     Line::new()
