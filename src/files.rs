@@ -39,6 +39,12 @@ pub fn write(path: &Path, bytes: &[u8]) -> io::Result<()> {
 /// The file `path` names: symbolic links followed to what they name, so that the link
 /// itself survives.
 fn target(path: &Path) -> io::Result<PathBuf> {
+    // A FIFO, a device or a socket is written into under the name given: resolving
+    // `/dev/stdout` to `/proc/self/fd/1` and on would end at `pipe:[...]`, a name that
+    // does not open.
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+        return Ok(path.to_path_buf());
+    }
     match std::fs::canonicalize(path) {
         Ok(resolved) => Ok(resolved),
         Err(e) if e.kind() == io::ErrorKind::NotFound => dangling_target(path),

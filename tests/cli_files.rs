@@ -71,6 +71,39 @@ fn simulate_writes_into_a_fifo_and_through_a_link() {
     );
 }
 
+/// `--out /dev/stdout` is a link to `/proc/self/fd/1`, which for a pipe links on to a
+/// name that does not open (`pipe:[...]`): the pipe is written into under the name given.
+#[test]
+fn simulate_writes_into_dev_stdout_when_it_is_a_pipe() {
+    if !std::path::Path::new("/dev/stdout").exists() {
+        eprintln!("skipped: no /dev/stdout");
+        return;
+    }
+    let out = egc()
+        .args([
+            "simulate",
+            "examples/hop.learned.egraph",
+            "--duration",
+            "0.01",
+            "--out",
+            "/dev/stdout",
+        ])
+        .stdout(Stdio::piped())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    // The header, then one row per step of 1 ms: t = 0, ..., 0.010.
+    // (The summary shares the stream: a row is a line whose first field is a number.)
+    let header = stdout.lines().filter(|l| l.starts_with("t,L0.x,")).count();
+    let rows = stdout
+        .lines()
+        .filter(|l| l.split(',').count() > 2 && l.split(',').all(|f| f.parse::<f64>().is_ok()))
+        .count();
+    assert_eq!((header, rows), (1, 11), "{stdout}");
+}
+
 #[test]
 fn fmt_keeps_permissions_and_hard_links() {
     let dir = tempfile::tempdir().unwrap();

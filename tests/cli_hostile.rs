@@ -556,7 +556,24 @@ fn a_closed_pipe_on_standard_error_ends_a_command_quietly() {
 #[test]
 fn a_long_simulation_is_streamed_not_held() {
     let tmp = tempfile::tempdir().unwrap();
+    // The trajectory (some 160 MB) goes through a FIFO and is counted as it comes, so
+    // the test holds no copy of it on disk either.
     let csv = tmp.path().join("t.csv");
+    if !std::process::Command::new("mkfifo")
+        .arg(&csv)
+        .status()
+        .is_ok_and(|s| s.success())
+    {
+        eprintln!("skipped: mkfifo is not available");
+        return;
+    }
+    let counter = {
+        let csv = csv.clone();
+        std::thread::spawn(move || {
+            std::io::BufRead::lines(std::io::BufReader::new(std::fs::File::open(csv).unwrap()))
+                .count()
+        })
+    };
     let svg = tmp.path().join("m.svg");
     // 300 s of the hopper: 300,001 steps, some 300 MB if every step were kept.
     let file = tmp.path().join("long.egraph");
@@ -576,10 +593,17 @@ fn a_long_simulation_is_streamed_not_held() {
         eprintln!("skipped: no /proc");
         return;
     };
+    // Should egc have ended without opening the FIFO, the counter still waits for a
+    // writer: this one (opened without waiting, gone at once) lets it end at 0 rows.
+    drop(
+        std::os::unix::fs::OpenOptionsExt::custom_flags(
+            std::fs::OpenOptions::new().write(true),
+            libc::O_NONBLOCK,
+        )
+        .open(&csv),
+    );
     assert!(peak < 150_000, "{peak} kB");
-    let rows = std::io::BufRead::lines(std::io::BufReader::new(std::fs::File::open(&csv).unwrap()))
-        .count();
-    assert_eq!(rows, 1 + 300_001);
+    assert_eq!(counter.join().unwrap(), 1 + 300_001);
     assert!(read(&svg).starts_with("<svg"));
 }
 
