@@ -488,3 +488,51 @@ fn the_player_legend_names_the_robots_ground() {
         assert!(html.contains("its path"), "{file}");
     }
 }
+
+/// A robot block's `range` is a stop: a leg swung into it by a 20 Nm pulse goes a few
+/// hundredths of a radian past, where the old default spring (100 Nm/rad, 1 Nms/rad),
+/// given explicitly, lets it go almost half a radian past. Read from the trajectory.
+#[test]
+fn a_robot_blocks_range_is_a_stop_unless_it_says_otherwise() {
+    let dir = tempfile::tempdir().unwrap();
+    let past = |joint_extra: &str| {
+        let file = dir.path().join("swing.egraph");
+        std::fs::write(
+            &file,
+            format!(
+                "robot swing {{\n    link base (mass: 1, shape: box(0.1, 0.1, 0.1));\n    \
+                 joint hip: base -> leg (range: [-0.5, 0.5]{joint_extra});\n    \
+                 link leg (mass: 2, shape: capsule(0.04, 0.6) at [0, 0, -0.3]);\n}}\n\
+                 world swing {{ base = fixed; ground = none; duration = 1.0; }}\n\
+                 port u -> hip;\nstart Es;\nend Ee when t > 0.9;\nEs -> Ee;\n\
+                 control C on u = bell(width_b: 0.1, width_f: 0.1, peak: 20);\n\
+                 Es -> C.start by 0.0;\n"
+            ),
+        )
+        .unwrap();
+        let csv = dir.path().join("t.csv");
+        let o = egc()
+            .args(["simulate"])
+            .arg(&file)
+            .arg("--out")
+            .arg(&csv)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = std::fs::read_to_string(&csv).unwrap();
+        let mut lines = text.lines();
+        let column = lines
+            .next()
+            .unwrap()
+            .split(',')
+            .position(|c| c == "hip.q")
+            .unwrap();
+        lines
+            .map(|l| l.split(',').nth(column).unwrap().parse::<f64>().unwrap())
+            .fold(0.0_f64, |m, q| m.max(q.abs() - 0.5))
+    };
+    let stop = past("");
+    let spring = past(", stiffness: 100, damping: 1");
+    assert!(stop < 0.1, "past the stop by {stop} rad");
+    assert!(spring > 0.3, "past the soft spring by {spring} rad");
+}

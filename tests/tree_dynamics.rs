@@ -439,3 +439,57 @@ fn chains_give_the_same_bits_on_the_chain_path_and_the_general_one() {
     };
     assert_eq!(run(&chain), run(&general), "the hopper's planar ABA");
 }
+
+/// The inertia a joint's stop is tuned to, against the parallel-axis theorem: a
+/// two-link chain whose second joint turns a link of mass m about y, its centre r below
+/// the joint, with I_yy about the centre; the first joint turns both links.
+#[test]
+fn joint_inertias_are_the_parallel_axis_inertias_of_what_each_joint_moves() {
+    let link = |name: &str, mass: f64, iyy: f64, r: f64| Link {
+        name: name.into(),
+        role: None,
+        mass,
+        com: Vector3::new(0.0, 0.0, -r),
+        inertia: Matrix3::from_diagonal(&Vector3::new(iyy, iyy, 0.01)),
+        shapes: Vec::new(),
+    };
+    let joint = |name: &str, parent: usize, z: f64, armature: f64| Joint {
+        name: name.into(),
+        role: None,
+        kind: JointKind::Revolute,
+        parent,
+        origin: Pose::at(0.0, 0.0, z),
+        axis: Vector3::y(),
+        range: (-1.0, 1.0),
+        stiffness: 0.0,
+        damping: 0.0,
+        armature,
+        friction: 0.0,
+        q0: Some(0.0),
+    };
+    for base in [Base::Fixed, Base::Floating] {
+        let robot = Robot {
+            name: "chain".into(),
+            base,
+            links: vec![
+                link("root", 5.0, 0.2, 0.0),
+                link("upper", 2.0, 0.05, 0.3),
+                link("lower", 1.0, 0.02, 0.25),
+            ],
+            joints: vec![joint("hip", 0, 0.0, 0.0), joint("knee", 1, -0.6, 0.004)],
+        };
+        let got = egc_sim::dynamics::joint_inertias(&robot);
+        let knee = 0.02 + 1.0 * 0.25_f64.powi(2) + 0.004;
+        let hip = 0.05 + 2.0 * 0.3_f64.powi(2) + 0.02 + 1.0 * (0.6_f64 + 0.25).powi(2);
+        assert!(
+            (got[1] - knee).abs() < 1e-12,
+            "{base:?}: knee {} vs {knee}",
+            got[1]
+        );
+        assert!(
+            (got[0] - hip).abs() < 1e-12,
+            "{base:?}: hip {} vs {hip}",
+            got[0]
+        );
+    }
+}

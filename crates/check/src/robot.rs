@@ -24,8 +24,9 @@ use parts::{lower_joint, lower_link};
 use tree::assemble;
 use values::word;
 
-/// Limit spring and damper of a joint with a range whose file gives neither: stiff
-/// enough that a 1 kg m^2 link pressing with 10 Nm stays within 0.1 rad of its bound.
+/// Limit spring and damper of an imported URDF joint (URDF has neither): stiff enough
+/// that a 1 kg m^2 link pressing with 10 Nm stays within 0.1 rad of its bound. A robot
+/// block's joint gets a stop tuned to what it moves instead ([`default_stops`]).
 pub const LIMIT_STIFFNESS: f64 = 100.0;
 pub const LIMIT_DAMPING: f64 = 1.0;
 
@@ -333,9 +334,49 @@ pub fn lower_block(name: &ast::Ident, entries: &[RobotEntry], lw: &mut Lowerer) 
             RobotEntry::Setting(_) => {}
         }
     }
-    let robot = assemble(name, base, links, joints, lw)?;
+    // The joints whose `range` is a stop by default: no `stiffness` or no `damping` given.
+    let unset: Vec<(String, bool, bool)> = joints
+        .iter()
+        .map(|(_, j)| {
+            let given = |key: &str| j.properties.iter().any(|p| p.name.name == key);
+            (j.name.name.clone(), !given("stiffness"), !given("damping"))
+        })
+        .collect();
+    let mut robot = assemble(name, base, links, joints, lw)?;
     let errors_after = lw.diagnostics.iter().filter(|d| d.is_error()).count();
-    (errors_after == errors_before).then_some(robot)
+    if errors_after != errors_before {
+        return None;
+    }
+    default_stops(&mut robot, &unset);
+    Some(robot)
+}
+
+/// A robot block's `range` is a stop: where the block gives no `stiffness` (`damping`),
+/// the limit spring (damper) is the one that makes the joint ring at
+/// [`egc_sim::robot::STOP_FREQUENCY`] against the links it moves, so that a learned
+/// motion cannot press far past the range as it could past a soft spring of a fixed
+/// stiffness. (An imported URDF file keeps [`LIMIT_STIFFNESS`] and [`LIMIT_DAMPING`].)
+fn default_stops(robot: &mut Robot, unset: &[(String, bool, bool)]) {
+    if !robot
+        .joints
+        .iter()
+        .any(|j| j.range.0.is_finite() || j.range.1.is_finite())
+    {
+        return;
+    }
+    let inertias = egc_sim::dynamics::joint_inertias(robot);
+    for (joint, inertia) in robot.joints.iter_mut().zip(inertias) {
+        let Some((_, stiffness, damping)) = unset.iter().find(|(n, _, _)| *n == joint.name) else {
+            continue;
+        };
+        let (k, d) = egc_sim::robot::stop(inertia);
+        if *stiffness {
+            joint.stiffness = k;
+        }
+        if *damping {
+            joint.damping = d;
+        }
+    }
 }
 
 /// `base = floating | fixed;`: the one setting of a robot block.

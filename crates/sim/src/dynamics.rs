@@ -508,3 +508,35 @@ pub fn unit_vector(
     }
     Some(rhs)
 }
+
+/// Per joint of `robot`, the inertia its coordinate moves at the initial pose (joints at
+/// [`Joint::initial_position`]): the diagonal H_jj of the joint-space mass matrix, the
+/// links beyond the joint as one rigid body about its axis (their mass along a sliding
+/// joint), with the armature. It does not depend on the base or on how the base is held,
+/// so a robot block can be given it before its world is known. 0 for a fixed joint.
+///
+/// [`Joint::initial_position`]: crate::robot::Joint::initial_position
+pub fn joint_inertias(robot: &crate::robot::Robot) -> Vec<f64> {
+    let model = Model::new(robot);
+    let q: Vec<f64> = model
+        .dof_joint
+        .iter()
+        .map(|&j| robot.joints[j].initial_position())
+        .collect();
+    let dq = vec![0.0; q.len()];
+    let cs = TreeState {
+        base_position: Vector3::zeros(),
+        base_rotation: Matrix3::identity(),
+        q: &q,
+        base_velocity: Vector3::zeros(),
+        base_omega: Vector3::zeros(),
+        dq: &dq,
+    };
+    let h = mass_matrix(&model, &Kinematics::of(&model, &cs));
+    let base = model.n_base_dofs();
+    let mut out = vec![0.0; robot.joints.len()];
+    for (d, &j) in model.dof_joint.iter().enumerate() {
+        out[j] = h[(base + d, base + d)];
+    }
+    out
+}

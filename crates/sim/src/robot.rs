@@ -404,3 +404,20 @@ impl Robot {
         Ok(())
     }
 }
+
+/// The angular frequency [rad/s] at which a joint stop rings by default: period 63 ms,
+/// sixty steps of 1 ms; stiff enough that a link pressing on its stop with its own
+/// weight's moment stays within about a hundredth of a radian of it, and far from RK4's
+/// stability limit at the steps worlds use.
+pub const STOP_FREQUENCY: f64 = 100.0;
+
+/// The limit spring and damper of a stop for a joint that moves the inertia `inertia`
+/// ([`crate::dynamics::joint_inertias`]): ringing at [`STOP_FREQUENCY`] with a damping
+/// ratio of 1/2 (K = I ω², D = 2 ζ I ω). On a floating base the links before the joint
+/// give way, so the inertia a torque meets is smaller and the stop rings faster: some
+/// five times for a root a tenth as heavy as what the joint moves, still within RK4's
+/// stability at 1 ms.
+pub fn stop(inertia: f64) -> (f64, f64) {
+    let omega = STOP_FREQUENCY;
+    (inertia * omega * omega, inertia * omega)
+}
