@@ -55,14 +55,15 @@ impl Checker {
         }
         // Written backwards: reversed, the edge would go from a point already placed
         // into `from`, whose node nothing leads into yet (a control node's points are
-        // placed through one of them).
+        // placed through one of them). The end node too: an edge out of it with none
+        // into it is the edge that should have reached it.
         let node = e.from.node.name.as_str();
         // A set lookup, not a scan of the targets: this runs for every edge.
         let reversed = !is_back
             && !self.edge_targets.contains(node)
             && self
                 .event_of(from)
-                .is_none_or(|ev| self.events[ev].kind == EventKind::Event)
+                .is_none_or(|ev| self.events[ev].kind != EventKind::Start)
             && !self.event_reaches(to, from);
         let reverse_help = |why: &str| {
             let by = if e.by.is_some() {
