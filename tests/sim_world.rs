@@ -109,7 +109,7 @@ fn invalid_worlds_are_errors_naming_the_key() {
             drop_height: f64::INFINITY,
             ..HopperWorld::default()
         },
-        "`base_position` must be finite",
+        "`ROOT.z0` must be finite",
     );
     let mut w = HopperWorld::default();
     if let Some(t) = &mut w.trampoline {
@@ -265,4 +265,64 @@ fn passive_drop_comes_to_rest_on_the_spring() {
         assert!(l.pos[1].abs() < 1e-12 && l.vel[1].abs() < 1e-12);
         assert!(l.vel[0].abs() < 1e-6, "vx {}", l.vel[0]);
     }
+}
+
+/// The simulator refuses a world's number exactly where the settings table, which the
+/// checker holds a file to, says it must not be: for each ground number, the least
+/// value its need refuses (0 for a positive one, -1 for one >= 0) is an error naming the
+/// key, and the least it allows runs.
+#[test]
+fn the_simulator_validates_by_the_settings_table() {
+    use egc::sim::settings::{self, Need, WORLD};
+    use egc::sim::{Floor, Ground, Trampoline};
+    let set = |owner: &str, field: &str, v: f64| {
+        let mut w = World::default();
+        match owner {
+            "floor" => {
+                let mut f = Floor::default();
+                *match field {
+                    "stiffness" => &mut f.stiffness,
+                    "damping" => &mut f.damping,
+                    "friction" => &mut f.friction,
+                    "slip_speed" => &mut f.slip_speed,
+                    _ => panic!("floor.{field} is not mapped here"),
+                } = v;
+                w.ground = Ground::Floor(f);
+            }
+            _ => {
+                let mut t = Trampoline::default();
+                *match field {
+                    "mass" => &mut t.mass,
+                    "stiffness" => &mut t.stiffness,
+                    "damping" => &mut t.damping,
+                    "depth_stiffness" => &mut t.depth_stiffness,
+                    "depth_damping" => &mut t.depth_damping,
+                    _ => panic!("trampoline.{field} is not mapped here"),
+                } = v;
+                w.ground = Ground::Trampoline(t);
+            }
+        }
+        Simulator::new(&w)
+    };
+    let mut checked = 0;
+    for owner in ["floor", "trampoline"] {
+        for s in settings::of(WORLD, Some(owner)) {
+            let (refused, allowed) = match s.need.unwrap() {
+                Need::Positive => (0.0, 1e-9),
+                Need::NonNegative => (-1e-9, 0.0),
+                Need::Finite => (f64::NAN, 0.0),
+            };
+            match set(owner, s.field(), refused) {
+                Err(SimError::InvalidWorld(msg)) => assert!(msg.contains(s.key), "{msg}"),
+                other => panic!("{} = {refused}: {:?}", s.key, other.map(|_| ())),
+            }
+            assert!(
+                set(owner, s.field(), allowed).is_ok(),
+                "{} = {allowed}",
+                s.key
+            );
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 9);
 }

@@ -34,6 +34,7 @@ mod ode;
 pub mod planar;
 mod plant;
 pub mod robot;
+pub mod settings;
 pub(crate) mod simulator;
 pub mod spatial;
 mod state;

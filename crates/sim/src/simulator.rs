@@ -60,25 +60,21 @@ pub struct Simulator {
 
 /// Checks every number of `world`; the message names the offending key.
 pub fn validate(world: &World) -> Result<(), SimError> {
-    fn positive(key: &str, v: f64) -> Result<(), SimError> {
-        if v.is_nan() || v <= 0.0 {
-            return Err(SimError::InvalidWorld(format!("`{key}` must be > 0")));
-        }
-        finite(key, v)
-    }
-    fn non_negative(key: &str, v: f64) -> Result<(), SimError> {
-        if v.is_nan() || v < 0.0 {
-            return Err(SimError::InvalidWorld(format!("`{key}` must be >= 0")));
-        }
-        finite(key, v)
-    }
-    fn finite(key: &str, v: f64) -> Result<(), SimError> {
-        if v.is_finite() {
+    use super::settings::{self, WORLD};
+    // Each number by its need in the settings table, the one the checker holds a file's
+    // values to.
+    let holds = |owner: Option<&str>, field: &str, v: f64| {
+        let need = settings::need(WORLD, owner, field);
+        if need.holds(v) {
             Ok(())
         } else {
-            Err(SimError::InvalidWorld(format!("`{key}` must be finite")))
+            let key = owner.map_or(field.to_string(), |o| format!("{o}.{field}"));
+            Err(SimError::InvalidWorld(format!(
+                "`{key}` must be {}",
+                need.bound()
+            )))
         }
-    }
+    };
     let robot = &world.robot;
     robot.validate().map_err(SimError::InvalidWorld)?;
     for link in &robot.links {
@@ -112,25 +108,27 @@ pub fn validate(world: &World) -> Result<(), SimError> {
     match &world.ground {
         super::world::Ground::None => {}
         super::world::Ground::Trampoline(t) => {
-            positive("trampoline.mass", t.mass)?;
-            non_negative("trampoline.stiffness", t.stiffness)?;
-            non_negative("trampoline.damping", t.damping)?;
-            non_negative("trampoline.depth_stiffness", t.depth_stiffness)?;
-            non_negative("trampoline.depth_damping", t.depth_damping)?;
+            let tramp = |field, v| holds(Some("trampoline"), field, v);
+            tramp("mass", t.mass)?;
+            tramp("stiffness", t.stiffness)?;
+            tramp("damping", t.damping)?;
+            tramp("depth_stiffness", t.depth_stiffness)?;
+            tramp("depth_damping", t.depth_damping)?;
         }
         super::world::Ground::Floor(f) => {
-            non_negative("floor.stiffness", f.stiffness)?;
-            non_negative("floor.damping", f.damping)?;
-            non_negative("floor.friction", f.friction)?;
-            positive("floor.slip_speed", f.slip_speed)?;
+            let floor = |field, v| holds(Some("floor"), field, v);
+            floor("stiffness", f.stiffness)?;
+            floor("damping", f.damping)?;
+            floor("friction", f.friction)?;
+            floor("slip_speed", f.slip_speed)?;
         }
     }
-    finite("gravity", world.gravity)?;
-    for v in world.base_position {
-        finite("base_position", v)?;
+    holds(None, "gravity", world.gravity)?;
+    for (field, v) in ["x0", "y0", "z0"].into_iter().zip(world.base_position) {
+        holds(Some("ROOT"), field, v)?;
     }
-    positive("dt", world.dt)?;
-    non_negative("duration", world.duration)?;
+    holds(None, "dt", world.dt)?;
+    holds(None, "duration", world.duration)?;
     steps(world).map(|_| ())
 }
 
