@@ -363,7 +363,7 @@ pub(crate) fn lower_world(
             .push(Diagnostic::error(codes::BAD_WORLD_VALUE, why, span, "here").with_help(help));
     }
     let world = settings.finish(subject, edits);
-    starts_clear(&world, &seen, block.name.span, lw.diagnostics);
+    starts_clear(&world, &seen, block, lw.diagnostics);
     ground_keys_fit(&world, &seen, lw.diagnostics);
     let variation = super::vary::lower_spreads(block, &world, &names, hopper, &mut lw);
     (world, names, variation)
@@ -407,7 +407,7 @@ fn ground_keys_fit(world: &World, seen: &HashMap<String, Span>, diagnostics: &mu
 fn starts_clear(
     world: &World,
     seen: &HashMap<String, Span>,
-    block: Span,
+    block: &ast::WorldBlock,
     diagnostics: &mut Vec<Diagnostic>,
 ) {
     if matches!(world.ground, sim::Ground::None) {
@@ -432,8 +432,17 @@ fn starts_clear(
     };
     let Some((key, span)) = placed else {
         // Nothing places a floating robot of the file's own: its root starts where the
-        // robot block puts it (z = 0 unless its URDF mounts it), inside the ground.
+        // robot block puts it (z = 0 unless its URDF mounts it), inside the ground. Unless
+        // a setting of this block was refused: it may be the misspelt `z0` (`torso.zz`),
+        // and its error is the one message.
+        let refused = diagnostics.iter().any(|d| {
+            d.is_error()
+                && [codes::UNKNOWN_WORLD_KEY, codes::BAD_WORLD_VALUE].contains(&d.code)
+                && block.span.start <= d.primary_span().start
+                && d.primary_span().end <= block.span.end
+        });
         if world.robot.base == Base::Floating
+            && !refused
             && let Some(z0) = root_z0
         {
             let at = world.base_position[2];
@@ -441,7 +450,7 @@ fn starts_clear(
                 Diagnostic::error(
                     codes::BAD_WORLD_VALUE,
                     format!("the robot starts {how_far} below the ground's surface"),
-                    block,
+                    block.name.span,
                     "nothing raises it",
                 )
                 .with_help(format!(
