@@ -137,8 +137,14 @@ fn an_experiment_of_the_other_kind_is_named_as_such() {
         &evolved,
         "holds an evolution (`egc evolve`)",
     );
+    // `merge` tells the two kinds apart, and merges either.
     let merge = egc().arg("merge").arg(&evolved).output().unwrap();
-    refused(&merge, &evolved, "`egc evolve --resume");
+    succeeded(&merge);
+    assert!(
+        stderr(&merge).contains("merged 1 runs"),
+        "{}",
+        stderr(&merge)
+    );
     refused(
         &resume("evolve", &learned),
         &learned,

@@ -1,11 +1,12 @@
-//! `egc evolve`: structure learning. The search over graph structures and what it
-//! writes is [`egc::evolve`]; this command reads the flags, checks the file and
-//! reports, as `egc learn` does (progress display, Ctrl-C, `--resume`).
+//! `egc evolve`: structure learning; or, with `--run-index`, one run of it as a shard
+//! for `egc merge`. The search over graph structures and what it writes is
+//! [`egc::evolve`]; this command reads the flags, checks the file and reports, as
+//! `egc learn` does (progress display, Ctrl-C, `--resume`, shards).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use egc::evolve::{self, Evolution};
+use egc::evolve::{self, Evolution, EvolveOutcome};
 use egc::experiment::{self, Access, DirLock, Kind};
 use egc::progress::{Board, Progress};
 
@@ -40,6 +41,11 @@ pub struct EvolveArgs {
     /// Continue the interrupted evolution in DIR, with its own settings.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "runs", "evaluations", "structures", "child_sigma0", "seed", "optimizer", "missed_objective"])]
     pub resume: Option<PathBuf>,
+    /// Grow only the run of index I (0 to `--runs` - 1: index 2 is run 3), with the seed
+    /// it has among them, into `--out` beside the other runs' shards; `egc merge DIR`
+    /// writes the results.
+    #[arg(long, value_name = "I", conflicts_with = "resume")]
+    pub run_index: Option<usize>,
     #[command(flatten)]
     pub common: RunsArgs,
 }
@@ -94,6 +100,9 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
     };
     // Every flag is checked before anything is written.
     let pool = experiment::workers(args.common.jobs).map_err(fail)?;
+    if let Some(run) = args.run_index {
+        return shard(evolution, run, &pool, args);
+    }
     let dir = evolution.dir().to_path_buf();
     if fresh {
         experiment::check_out_fresh(&dir, Kind::Evolve).map_err(fail)?;
@@ -110,9 +119,7 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
     let outcome = evolution
         .run(&mut runs, &pool, stop, &progress)
         .map_err(fail)?;
-    if let Some(note) = evolution.write_picture(&outcome).map_err(fail)? {
-        eprintln!("note: {note}");
-    }
+    picture(&evolution, &outcome)?;
     let shown = dir.display();
     let s = &outcome.summary.summary;
     if s.interrupted {
@@ -122,9 +129,61 @@ fn run_inner(args: &EvolveArgs) -> Result<ExitCode, ExitCode> {
         return Ok(ExitCode::from(130));
     }
     eprintln!("{}", outcome.results(&shown));
-    if s.best_fitness.is_none() {
-        eprintln!("error: every candidate failed");
-        return Ok(ExitCode::from(super::EXIT_ERRORS));
+    Ok(failed(&outcome))
+}
+
+/// `best.svg`, saying why when Graphviz cannot draw it.
+pub(super) fn picture(evolution: &Evolution, outcome: &EvolveOutcome) -> Result<(), ExitCode> {
+    if let Some(note) = evolution.write_picture(outcome).map_err(fail)? {
+        eprintln!("note: {note}");
     }
+    Ok(())
+}
+
+/// Exit 1, saying so, when no candidate of any run got a score.
+pub(super) fn failed(outcome: &EvolveOutcome) -> ExitCode {
+    match outcome.summary.summary.best_fitness {
+        Some(_) => ExitCode::SUCCESS,
+        None => {
+            eprintln!("error: every candidate failed");
+            ExitCode::from(super::EXIT_ERRORS)
+        }
+    }
+}
+
+/// Grow run `run` of the evolution as a shard.
+fn shard(
+    mut evolution: Evolution,
+    run: usize,
+    pool: &rayon::ThreadPool,
+    args: &EvolveArgs,
+) -> Result<ExitCode, ExitCode> {
+    let mut shard = evolution.join(run).map_err(fail)?;
+    let no = shard.no(&evolution);
+    let dir = evolution.dir().display();
+    if shard.already_there {
+        eprintln!(
+            "{no} (`--run-index {run}`) is in `{dir}` already (same input, settings and index): nothing to do"
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let stop = stop_on_ctrl_c();
+    let runs = std::slice::from_ref(&shard.run);
+    let progress = Progress::new(
+        args.common.quiet,
+        Board::of_evolution(evolution.plan(), runs),
+    );
+    eprintln!(
+        "{}",
+        evolution.shard_header(&shard, pool.current_num_threads())
+    );
+    let wall = evolution
+        .run_shard(&mut shard, pool, stop, &progress)
+        .map_err(fail)?;
+    if !shard.run.state.finished {
+        eprintln!("interrupted: {no} is checkpointed in `{dir}`; the same command continues it");
+        return Ok(ExitCode::from(130));
+    }
+    eprintln!("{}", evolution.shard_done(&shard, wall));
     Ok(ExitCode::SUCCESS)
 }

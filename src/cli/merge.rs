@@ -1,11 +1,13 @@
 //! `egc merge DIR`: the results of an experiment learned as shards (`egc learn
-//! --run-index`), as one `egc learn` of all its runs writes them
-//! ([`Experiment::merge`]).
+//! --run-index`, [`Experiment::merge`]) or of an evolution grown as shards (`egc evolve
+//! --run-index`, [`Evolution::merge`]), as one `egc learn` or `egc evolve` of all its
+//! runs writes them. Which of the two DIR holds, its `settings.json` tells.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use egc::experiment::{Compiled, Experiment, Merged, Stored, array_spec};
+use egc::evolve::Evolution;
+use egc::experiment::{Compiled, Experiment, Kind, Merged, Stored, array_spec};
 
 use super::EXIT_ERRORS;
 use super::common::fail;
@@ -19,11 +21,15 @@ pub struct MergeArgs {
 }
 
 pub fn run(args: &MergeArgs) -> ExitCode {
-    run_inner(args).unwrap_or_else(|code| code)
+    let merged = match Kind::of_dir(&args.dir) {
+        Some(Kind::Evolve) => merge_evolution(&args.dir),
+        // Anything else is read as a learning experiment, which says what is wrong.
+        _ => merge_experiment(&args.dir),
+    };
+    merged.unwrap_or_else(|code| code)
 }
 
-fn run_inner(args: &MergeArgs) -> Result<ExitCode, ExitCode> {
-    let dir = &args.dir;
+fn merge_experiment(dir: &Path) -> Result<ExitCode, ExitCode> {
     let Stored { source, plan } = Stored::read(dir).map_err(fail)?;
     let Compiled {
         program,
@@ -31,8 +37,8 @@ fn run_inner(args: &MergeArgs) -> Result<ExitCode, ExitCode> {
         robots,
     } = compile(&plan.file, &source, dir)?;
     let runs = plan.runs;
-    let exp =
-        Experiment::new(dir.clone(), plan, source, program, init_spans, robots).map_err(fail)?;
+    let exp = Experiment::new(dir.to_path_buf(), plan, source, program, init_spans, robots)
+        .map_err(fail)?;
     match exp.merge().map_err(fail)? {
         Merged::Written(outcome) => {
             let s = &outcome.summary;
@@ -44,19 +50,41 @@ fn run_inner(args: &MergeArgs) -> Result<ExitCode, ExitCode> {
             );
             Ok(super::learn::failed(&outcome))
         }
-        Merged::Missing(missing) => {
-            let list: Vec<String> = missing.iter().map(|r| r.to_string()).collect();
-            eprintln!(
-                "error: {} of the {runs} runs are not finished in `{}`: {}",
-                missing.len(),
-                dir.display(),
-                list.join(", ")
-            );
-            eprintln!(
-                "learn just those (`--run-index` each), e.g. as a Slurm array: --array={}",
-                array_spec(&missing)
-            );
-            Ok(ExitCode::from(EXIT_ERRORS))
-        }
+        Merged::Missing(missing) => Ok(missing_runs(dir, runs, &missing, "learn")),
     }
+}
+
+fn merge_evolution(dir: &Path) -> Result<ExitCode, ExitCode> {
+    let evolution = Evolution::read(dir).map_err(fail)?;
+    let runs = evolution.plan().learn.runs;
+    match evolution.merge().map_err(fail)? {
+        Merged::Written(outcome) => {
+            super::evolve::picture(&evolution, &outcome)?;
+            let s = &outcome.summary.summary;
+            eprintln!(
+                "merged {runs} runs (at most {} threads a shard): {}",
+                s.jobs,
+                outcome.results(&dir.display())
+            );
+            Ok(super::evolve::failed(&outcome))
+        }
+        Merged::Missing(missing) => Ok(missing_runs(dir, runs, &missing, "evolve")),
+    }
+}
+
+/// Exit 1, listing the `missing` runs of the `runs` in `dir`, and the job array that
+/// does just those with `egc COMMAND --run-index`.
+fn missing_runs(dir: &Path, runs: usize, missing: &[usize], command: &str) -> ExitCode {
+    let list: Vec<String> = missing.iter().map(|r| r.to_string()).collect();
+    eprintln!(
+        "error: {} of the {runs} runs are not finished in `{}`: {}",
+        missing.len(),
+        dir.display(),
+        list.join(", ")
+    );
+    eprintln!(
+        "{command} just those (`--run-index` each), e.g. as a Slurm array: --array={}",
+        array_spec(missing)
+    );
+    ExitCode::from(EXIT_ERRORS)
 }

@@ -55,7 +55,8 @@ pub enum Command {
     /// Exit status: 0 when done, 1 if the file has errors, 2 on usage or I/O errors,
     /// 130 when interrupted.
     Evolve(evolve::EvolveArgs),
-    /// Write the results of an experiment learned as shards (`learn --run-index`).
+    /// Write the results of an experiment learned as shards (`learn --run-index`), or of
+    /// an evolution grown as shards (`evolve --run-index`).
     ///
     /// Exit status: 0 when written, 1 when runs are missing (listed, with the job array
     /// that learns just those) or the file has errors, 2 on I/O errors or when another

@@ -95,12 +95,21 @@ impl Evolution {
     /// (`threads`: the workers').
     pub fn header(&self, threads: usize) -> String {
         let plan = self.plan();
+        let what = format!(
+            "{} x {} evaluations",
+            count(plan.learn.runs, "run"),
+            plan.total()
+        );
+        self.header_of(&what, threads)
+    }
+
+    /// The header around `what` is grown: all runs, or a shard's one.
+    pub(super) fn header_of(&self, what: &str, threads: usize) -> String {
+        let plan = self.plan();
         format!(
-            "evolving `{}` -> {}\n  {} x {} evaluations, {}: half for the given graph,\n  the rest shared by {}\n{}",
+            "evolving `{}` -> {}\n  {what}, {}: half for the given graph,\n  the rest shared by {}\n{}",
             plan.learn.file,
             self.dir().display(),
-            count(plan.learn.runs, "run"),
-            plan.total(),
             count(threads, "thread"),
             count(plan.structures, "mutated structure"),
             indented(&format!("inner loop {}", plan.learn.optimizer_text()), 80),

@@ -28,6 +28,7 @@ pub mod mutation;
 pub mod niche;
 mod results;
 mod run;
+mod shard;
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -45,6 +46,7 @@ pub use messages::Asked;
 pub use mutation::Mutation;
 pub use results::{EvolveOutcome, EvolveStats, EvolveSummary};
 pub use run::{CurvePoint, Run, RunState, Status, Structure};
+pub use shard::EvolveShard;
 
 /// The comment that opens every line evolve writes into a graph.
 pub(crate) const COMMENT: &str = "// evolve:";
@@ -102,11 +104,26 @@ impl Observer for () {
     fn run_finished(&self, _: usize, _: Option<f64>, _: usize, _: usize) {}
 }
 
+impl experiment::KindPlan for Plan {
+    const KIND: experiment::Kind = experiment::Kind::Evolve;
+    fn runs(&self) -> usize {
+        self.learn.runs
+    }
+    fn file(&self) -> &str {
+        &self.learn.file
+    }
+    fn file_mut(&mut self) -> &mut String {
+        &mut self.learn.file
+    }
+}
+
 /// An evolution: its plan, the given graph, and its directory.
 pub struct Evolution {
     dir: PathBuf,
     plan: Plan,
     source: String,
+    /// SHA-256 of `source`, for the runs' stamps.
+    input_sha256: String,
     /// The robot files `source` imports, which every run's checkpoint is checked
     /// against.
     robots: Vec<experiment::RobotFile>,
@@ -118,8 +135,20 @@ impl Evolution {
         Evolution {
             dir,
             plan,
+            input_sha256: experiment::sha256_hex(source.as_bytes()),
             source,
             robots,
+        }
+    }
+
+    /// What run `run` is stamped with when it starts.
+    fn stamp(&self, run: usize) -> experiment::Stamp<Plan> {
+        experiment::Stamp {
+            egc: experiment::EGC_VERSION.to_string(),
+            input_sha256: self.input_sha256.clone(),
+            robots_sha256: self.robots.iter().map(|r| r.sha256.clone()).collect(),
+            plan: self.plan.clone(),
+            run,
         }
     }
 
@@ -159,13 +188,14 @@ impl Evolution {
     /// that is damaged, or was not grown from this directory's input and robot files,
     /// is an error.
     pub fn runs(&self) -> Result<Vec<Run>, Error> {
-        (0..self.plan.learn.runs)
-            .map(|r| {
-                let run = Run::load_or_new(&self.runs_dir(), &self.plan, r, &self.robots)?;
-                run.verify(&self.dir, self.plan.learn.runs, &self.source, &self.robots)?;
-                Ok(run)
-            })
-            .collect()
+        (0..self.plan.learn.runs).map(|r| self.run_of(r)).collect()
+    }
+
+    /// Run `run`, as last checkpointed or from its start, checked as [`Self::runs`].
+    fn run_of(&self, run: usize) -> Result<Run, Error> {
+        let run = Run::load_or_new(self, run)?;
+        run.verify(self)?;
+        Ok(run)
     }
 
     /// Continue every run in parallel on `pool` until it ends or `stop` is set, then

@@ -10,14 +10,14 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::check::check_source_at;
-use crate::experiment::{self, Error, with_values};
+use crate::experiment::{self, Error, RunFiles, Stamp, with_values};
 use crate::graph::Program;
 use crate::learn::{Budget, Learner, Optimizer, Settings, run_seed};
 
 use super::facts::Facts;
 use super::mutation::{self, Mutation};
 use super::niche::{self, Innovations, Member};
-use super::{Observer, Plan};
+use super::{Evolution, Observer, Plan};
 
 /// Draws of mutations in a row that give no valid structure before a run gives up
 /// looking (its remaining evaluations stay unspent).
@@ -95,10 +95,15 @@ pub struct RunState {
     /// Bytes of the evaluation log that belong to this state.
     pub log_len: u64,
     pub finished: bool,
-    /// SHA-256 of each robot file the given graph imports (as a learning run's stamp
-    /// has them); absent when it imports none.
+    /// SHA-256 of each robot file the given graph imports, in checkpoints written
+    /// before runs were stamped (a stamp holds them now); absent when it imports none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub robots_sha256: Vec<String>,
+    /// What the run was grown from, as a learning run's stamp says it: so that shards,
+    /// `merge` and `--resume` tell it from a run of another evolution. Absent in
+    /// checkpoints written before runs were stamped.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stamp: Option<Stamp<Plan>>,
 }
 
 impl RunState {
@@ -148,24 +153,11 @@ pub trait Stop {
 pub struct Run {
     pub state: RunState,
     program: Option<Program>,
-    files: RunPaths,
+    /// Its checkpoint and log, where a learning run has them.
+    files: RunFiles,
     /// The evolution's directory: its structures name their robot files from there,
     /// as its `input.egraph` does.
     dir: PathBuf,
-}
-
-struct RunPaths {
-    checkpoint: PathBuf,
-    log: PathBuf,
-}
-
-impl RunPaths {
-    fn new(runs: &Path, run: usize) -> Self {
-        RunPaths {
-            checkpoint: runs.join(format!("run-{run:02}.json")),
-            log: runs.join(format!("run-{run:02}.evals.csv")),
-        }
-    }
 }
 
 /// Check a structure of the evolution in `dir` (its robot files named from there).
@@ -189,57 +181,21 @@ pub(crate) fn seeded_source(source: &str, x: &[f64], dir: &Path) -> String {
 }
 
 impl Run {
-    /// Run `run` of `plan` as last checkpointed in `runs_dir`, or from its start (with
-    /// the given graph importing `robots`).
-    pub(crate) fn load_or_new(
-        runs_dir: &Path,
-        plan: &Plan,
-        run: usize,
-        robots: &[experiment::RobotFile],
-    ) -> Result<Run, Error> {
-        let files = RunPaths::new(runs_dir, run);
-        let dir = runs_dir.parent().unwrap_or(Path::new("")).to_path_buf();
-        let damaged = |reason: String| Error::Damaged {
-            path: files.checkpoint.display().to_string(),
-            reason,
-        };
-        let state = match std::fs::read_to_string(&files.checkpoint) {
-            Ok(text) => {
-                let state: RunState =
-                    serde_json::from_str(&text).map_err(|e| damaged(e.to_string()))?;
-                state.check(run).map_err(damaged)?;
+    /// Run `run` of `evolution` as last checkpointed, or from its start.
+    pub(crate) fn load_or_new(evolution: &Evolution, run: usize) -> Result<Run, Error> {
+        let files = RunFiles::new(&evolution.runs_dir(), run);
+        let state = match read_state(&files, run)? {
+            Some(state) => {
                 // The log may hold a generation the checkpoint does not: cut it off.
-                let log = crate::files::open_owned(
-                    &files.log,
-                    std::fs::OpenOptions::new()
-                        .write(true)
-                        .create(true)
-                        .truncate(false),
-                )
-                .map_err(|e| file_error("open", &files.log, e))?;
-                let held = log
-                    .metadata()
-                    .map_err(|e| file_error("read", &files.log, e))?
-                    .len();
-                if held < state.log_len {
-                    // Lengthening it would pad it with NUL bytes.
-                    return Err(Error::Damaged {
-                        path: files.log.display().to_string(),
-                        reason: format!(
-                            "it holds {held} bytes, its run's checkpoint vouches for {}",
-                            state.log_len
-                        ),
-                    });
-                }
-                log.set_len(state.log_len)
-                    .map_err(|e| file_error("truncate", &files.log, e))?;
+                files.cut_log(state.log_len)?;
                 state
             }
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                let _ = std::fs::remove_file(&files.log);
+            None => {
+                // Cut back, not removed: a shard's lock is on the log (`RunFiles::lock`).
+                files.discard_log()?;
                 RunState {
                     run,
-                    seed: run_seed(plan.learn.settings.seed, run),
+                    seed: run_seed(evolution.plan.learn.settings.seed, run),
                     innovations: Innovations::default(),
                     structures: Vec::new(),
                     learner: None,
@@ -248,16 +204,39 @@ impl Run {
                     failed_draws: 0,
                     log_len: 0,
                     finished: false,
-                    robots_sha256: robots.iter().map(|r| r.sha256.clone()).collect(),
+                    robots_sha256: Vec::new(),
+                    stamp: Some(evolution.stamp(run)),
                 }
             }
-            Err(e) => return Err(file_error("read", &files.checkpoint, e)),
+        };
+        Run::of_state(state, files, evolution.dir())
+    }
+
+    /// Run `run` of `evolution` if its files hold it finished, changing nothing (for
+    /// `merge`); `None` if it has not ended. A finished run whose log is not the one
+    /// its checkpoint vouches for is damaged.
+    pub(crate) fn finished(evolution: &Evolution, run: usize) -> Result<Option<Run>, Error> {
+        let files = RunFiles::new(&evolution.runs_dir(), run);
+        let Some(state) = read_state(&files, run)?.filter(|s| s.finished) else {
+            return Ok(None);
+        };
+        files.log_matches(state.log_len)?;
+        let run = Run::of_state(state, files, evolution.dir())?;
+        run.verify(evolution)?;
+        Ok(Some(run))
+    }
+
+    /// The run whose checkpoint is `state`, the structure it is tuning compiled.
+    fn of_state(state: RunState, files: RunFiles, dir: &Path) -> Result<Run, Error> {
+        let damaged = |reason: String| Error::Damaged {
+            path: files.checkpoint.display().to_string(),
+            reason,
         };
         let program = state
             .learner
             .as_ref()
             .and_then(|_| state.structures.last())
-            .and_then(|s| compile(&s.source, &dir))
+            .and_then(|s| compile(&s.source, dir))
             .map(|(p, _)| p);
         if let Some(learner) = &state.learner {
             let last = state.structures.last().expect("checked: not empty");
@@ -280,41 +259,57 @@ impl Run {
             state,
             program,
             files,
-            dir,
+            dir: dir.to_path_buf(),
         })
     }
 
-    /// Check the run's checkpoint against the evolution in `dir` it belongs to (of
-    /// `runs` runs): grown from `input`, its robot files `robots`.
-    pub(crate) fn verify(
-        &self,
-        dir: &Path,
-        runs: usize,
-        input: &str,
-        robots: &[experiment::RobotFile],
-    ) -> Result<(), Error> {
+    /// Check the run's checkpoint against `evolution`, the one it is found in: grown
+    /// from its input, its robot files and its settings, as the run's index says.
+    pub(crate) fn verify(&self, evolution: &Evolution) -> Result<(), Error> {
+        let runs = evolution.plan.learn.runs;
         let no = experiment::RunNo {
             index: self.state.run,
             runs,
         };
+        let stamp = self.state.stamp.as_ref();
         let mut what = Vec::new();
-        if self
+        let grown_elsewhere = self
             .state
             .structures
             .first()
-            .is_some_and(|s| s.source != input)
-        {
+            .is_some_and(|s| s.source != evolution.source)
+            || stamp.is_some_and(|s| s.input_sha256 != evolution.input_sha256);
+        if grown_elsewhere {
             what.push(format!("`input.egraph` is not the file {no} grew from"));
         }
-        if let Some(d) =
-            experiment::robot_differences(robots, &self.state.robots_sha256, &no.to_string())
-        {
+        let robots = stamp.map_or(&self.state.robots_sha256, |s| &s.robots_sha256);
+        if let Some(d) = experiment::robot_differences(&evolution.robots, robots, &no.to_string()) {
             what.push(d);
+        }
+        if let Some(stamp) = stamp {
+            let names = ["in `settings.json`", "in the run"];
+            let differ = experiment::plan_differences(&evolution.plan, &stamp.plan, names);
+            if !differ.is_empty() {
+                what.push(format!(
+                    "`settings.json` is not what {no} was grown with: {}",
+                    differ.join(", ")
+                ));
+            }
+            if stamp.run != self.state.run {
+                let other = experiment::RunNo {
+                    index: stamp.run,
+                    runs,
+                };
+                what.push(format!(
+                    "`runs/run-{:02}.json`, {no}'s file, is stamped as {other}",
+                    self.state.run
+                ));
+            }
         }
         match what.is_empty() {
             true => Ok(()),
             false => Err(Error::Disagrees {
-                dir: dir.to_path_buf(),
+                dir: evolution.dir().to_path_buf(),
                 what: what.join("; "),
             }),
         }
@@ -345,13 +340,12 @@ impl Run {
     }
 
     fn log(&mut self, lines: &str) -> Result<(), Error> {
-        let mut f = crate::files::open_owned(
-            &self.files.log,
-            std::fs::OpenOptions::new().create(true).append(true),
-        )
-        .map_err(|e| file_error("open", &self.files.log, e))?;
+        let log = &self.files.evals;
+        let mut f =
+            crate::files::open_owned(log, std::fs::OpenOptions::new().create(true).append(true))
+                .map_err(|e| file_error("open", log, e))?;
         f.write_all(lines.as_bytes())
-            .map_err(|e| file_error("write", &self.files.log, e))?;
+            .map_err(|e| file_error("write", log, e))?;
         self.state.log_len += lines.len() as u64;
         Ok(())
     }
@@ -532,6 +526,25 @@ impl Run {
         self.state.learner = Some(learner);
         self.program = Some(program);
         self.checkpoint()
+    }
+}
+
+/// Run `run`'s checkpoint in `files` as it is, checked to be one a run can go on from
+/// (a damaged one is an error); `None` if it has none yet.
+fn read_state(files: &RunFiles, run: usize) -> Result<Option<RunState>, Error> {
+    let damaged = |reason: String| Error::Damaged {
+        path: files.checkpoint.display().to_string(),
+        reason,
+    };
+    match std::fs::read_to_string(&files.checkpoint) {
+        Ok(text) => {
+            let state: RunState =
+                serde_json::from_str(&text).map_err(|e| damaged(e.to_string()))?;
+            state.check(run).map_err(damaged)?;
+            Ok(Some(state))
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(file_error("read", &files.checkpoint, e)),
     }
 }
 

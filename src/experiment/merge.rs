@@ -1,8 +1,8 @@
 //! `merge`: the results of an experiment whose runs were learned as shards, written as
-//! one `learn` of all runs writes them, once every run is there.
+//! one `learn` (or `evolve`) of all runs writes them, once every run is there.
 //!
 //! The results are built from the runs' files alone, so they are those of a single
-//! `learn` byte for byte, but for two figures of `summary.json` that describe the
+//! `learn` (or `evolve`) byte for byte, but for two figures of `summary.json` that describe the
 //! machines rather than the learning: `wall_time_s` is the wall time the shards spent
 //! learning, added up over the shards (the machine time the experiment took, not how
 //! long one waited for it), and `jobs` is the most worker threads a shard had. Each
@@ -10,96 +10,121 @@
 //! and removes it; a later merge starts from the summary's figures, so merging again,
 //! or after a shard found its run done, changes nothing.
 
-use super::lock::Access;
+use std::path::Path;
+
+use super::lock::{Access, DirLock};
 use super::shard::ShardTime;
-use super::{Error, Experiment, Outcome, RunFiles, Summary};
+use super::{Error, Experiment, Outcome, RunFiles, Summary, runs_dir};
 
 /// What a merge did.
-pub enum Merged {
+pub enum Merged<O = Outcome> {
     /// Wrote the results.
-    Written(Box<Outcome>),
+    Written(Box<O>),
     /// Wrote nothing: these runs (in order) are not finished.
     Missing(Vec<usize>),
 }
 
-impl Experiment {
-    /// Write the results of every run, if all are finished; holds the directory
-    /// exclusively meanwhile.
-    pub fn merge(&self) -> Result<Merged, Error> {
-        let _lock = self.lock(Access::Exclusive)?;
-        let runs = self.runs_dir();
-        let mut learners = Vec::new();
-        let mut missing = Vec::new();
-        for run in 0..self.plan.runs {
-            let files = RunFiles::new(&runs, run);
-            match files.read()? {
-                Some(cp) => {
-                    self.verify(run, &cp)?;
-                    if cp.learner.has_budget(self.plan.budget) {
-                        missing.push(run);
-                    } else {
-                        files.log_matches(&cp)?;
-                        learners.push(cp.learner);
-                    }
-                }
-                None => missing.push(run),
-            }
+/// Merge the `runs` runs of the experiment (of either kind) in `dir`: `finished` reads
+/// run `run` as its files hold it, checked against the experiment (`None` when it is
+/// not finished); once every run is, `write` writes the results of all of them, in run
+/// order, with the time the shards spent and the most threads one had. Holds the
+/// directory exclusively meanwhile.
+pub(crate) fn merge_runs<R, O>(
+    dir: &Path,
+    runs: usize,
+    mut finished: impl FnMut(usize) -> Result<Option<R>, Error>,
+    write: impl FnOnce(&[R], f64, usize) -> Result<O, Error>,
+) -> Result<Merged<O>, Error> {
+    let _lock = DirLock::take(dir, Access::Exclusive)?;
+    let mut done = Vec::new();
+    let mut missing = Vec::new();
+    for run in 0..runs {
+        match finished(run)? {
+            Some(r) => done.push(r),
+            None => missing.push(run),
         }
-        if !missing.is_empty() {
-            return Ok(Merged::Missing(missing));
-        }
-        let mut spent = self.summarised_time()?;
-        let mut records = Vec::new();
-        for run in 0..self.plan.runs {
-            if let Some(t) = ShardTime::read(&runs, run)? {
-                spent.wall_time_s += t.wall_time_s;
-                spent.jobs = spent.jobs.max(t.jobs);
-                let path = ShardTime::path(&runs, run);
-                if !spent.wall_time_s.is_finite() {
-                    return Err(Error::Damaged {
-                        path: path.display().to_string(),
-                        reason: format!(
-                            "its `wall_time_s` of {} makes the experiment's time overflow",
-                            t.wall_time_s
-                        ),
-                    });
-                }
-                records.push(path);
-            }
-        }
-        let outcome = self.write_results(&learners, spent.wall_time_s, spent.jobs)?;
-        for path in records {
-            std::fs::remove_file(&path).map_err(|e| Error::file("remove", &path, e))?;
-        }
-        Ok(Merged::Written(Box::new(outcome)))
     }
-
-    /// The time in the directory's summary, if it has one: what earlier merges (or a
-    /// single `learn`) have counted. A summary that cannot be read, or whose figures
-    /// are no time, is damage: starting again from 0 would lose what it counted.
-    fn summarised_time(&self) -> Result<ShardTime, Error> {
-        let path = self.dir.join("summary.json");
-        let text = match std::fs::read_to_string(&path) {
-            Ok(text) => text,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                return Ok(ShardTime::default());
+    if !missing.is_empty() {
+        return Ok(Merged::Missing(missing));
+    }
+    let runs_dir = runs_dir(dir);
+    let mut spent = summarised_time(dir)?;
+    let mut records = Vec::new();
+    for run in 0..runs {
+        if let Some(t) = ShardTime::read(&runs_dir, run)? {
+            spent.wall_time_s += t.wall_time_s;
+            spent.jobs = spent.jobs.max(t.jobs);
+            let path = ShardTime::path(&runs_dir, run);
+            if !spent.wall_time_s.is_finite() {
+                return Err(Error::Damaged {
+                    path: path.display().to_string(),
+                    reason: format!(
+                        "its `wall_time_s` of {} makes the experiment's time overflow",
+                        t.wall_time_s
+                    ),
+                });
             }
-            Err(e) => return Err(Error::file("read", &path, e)),
-        };
-        let damaged = |reason: String| Error::Damaged {
-            path: path.display().to_string(),
-            reason,
-        };
-        let s: Summary = serde_json::from_str(&text).map_err(|e| damaged(e.to_string()))?;
-        let time = ShardTime {
-            wall_time_s: s.wall_time_s,
-            jobs: s.jobs,
-        };
-        // 0 threads: a merge that found no shard's record.
-        match time.fault(0) {
-            Some(fault) => Err(damaged(fault)),
-            None => Ok(time),
+            records.push(path);
         }
+    }
+    let outcome = write(&done, spent.wall_time_s, spent.jobs)?;
+    for path in records {
+        std::fs::remove_file(&path).map_err(|e| Error::file("remove", &path, e))?;
+    }
+    Ok(Merged::Written(Box::new(outcome)))
+}
+
+impl Experiment {
+    /// Write the results of every run, if all are finished ([`merge_runs`]).
+    pub fn merge(&self) -> Result<Merged, Error> {
+        let runs = self.runs_dir();
+        merge_runs(
+            &self.dir,
+            self.plan.runs,
+            |run| {
+                let files = RunFiles::new(&runs, run);
+                let Some(cp) = files.read()? else {
+                    return Ok(None);
+                };
+                self.verify(run, &cp)?;
+                if cp.learner.has_budget(self.plan.budget) {
+                    return Ok(None);
+                }
+                files.log_matches(cp.evals_bytes)?;
+                Ok(Some(cp.learner))
+            },
+            |learners, wall_time_s, jobs| self.write_results(learners, wall_time_s, jobs),
+        )
+    }
+}
+
+/// The time in the summary of the experiment in `dir`, if it has one: what earlier
+/// merges (or a single `learn` or `evolve`) have counted. A summary that cannot be
+/// read, or whose figures are no time, is damage: starting again from 0 would lose
+/// what it counted.
+fn summarised_time(dir: &Path) -> Result<ShardTime, Error> {
+    let path = dir.join("summary.json");
+    let text = match std::fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Ok(ShardTime::default());
+        }
+        Err(e) => return Err(Error::file("read", &path, e)),
+    };
+    let damaged = |reason: String| Error::Damaged {
+        path: path.display().to_string(),
+        reason,
+    };
+    // An evolution's summary is a learning summary with a part of its own.
+    let s: Summary = serde_json::from_str(&text).map_err(|e| damaged(e.to_string()))?;
+    let time = ShardTime {
+        wall_time_s: s.wall_time_s,
+        jobs: s.jobs,
+    };
+    // 0 threads: a merge that found no shard's record.
+    match time.fault(0) {
+        Some(fault) => Err(damaged(fault)),
+        None => Ok(time),
     }
 }
 

@@ -123,26 +123,26 @@ impl Experiment {
         text
     }
 
-    /// What a shard that has spent its budget says: its best objective, and what comes
-    /// next.
+    /// What a shard that has spent its budget says ([`shard_done`]).
     pub fn shard_done(&self, shard: &Shard, wall_time_s: f64) -> String {
-        let runs = self.plan().runs;
-        let best = shard
-            .learner
-            .optimizer()
-            .best()
-            .map_or(f64::NAN, |(_, f)| f);
-        format!(
-            "{} done in {wall_time_s:.1} s: best objective {}\n  once all {} are there, `egc merge {}` writes the results",
-            RunNo {
-                index: shard.learner.run(),
-                runs
-            },
-            crate::sim::fixed(best, 4),
-            count(runs, "run"),
-            self.dir().display()
-        )
+        let no = RunNo {
+            index: shard.learner.run(),
+            runs: self.plan().runs,
+        };
+        let best = shard.learner.optimizer().best().map(|(_, f)| f);
+        shard_done(no, best, wall_time_s, self.dir())
     }
+}
+
+/// What a shard of either kind that has ended its run `no` in `dir` says: its best
+/// objective, and what comes next.
+pub fn shard_done(no: RunNo, best: Option<f64>, wall_time_s: f64, dir: &Path) -> String {
+    format!(
+        "{no} done in {wall_time_s:.1} s: best objective {}\n  once all {} are there, `egc merge {}` writes the results",
+        crate::sim::fixed(best.unwrap_or(f64::NAN), 4),
+        count(no.runs, "run"),
+        dir.display()
+    )
 }
 
 impl Outcome {

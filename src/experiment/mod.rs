@@ -20,7 +20,8 @@
 //! steps, and [`Experiment::run`] is the two of them for every run at once. A shard
 //! ([`Experiment::join`], [`Experiment::run_shard`]) is one run learned by its own
 //! process, perhaps on another machine, and [`Experiment::merge`] writes the results
-//! once all are there.
+//! once all are there. An evolution ([`crate::evolve`]) lays out its directory, shards
+//! and merges with the same code ([`KindPlan`]).
 
 pub mod compare;
 mod curve;
@@ -53,9 +54,10 @@ use crate::syntax::ast::Span;
 pub use curve::file_name;
 pub(crate) use curve::{MeanCurves, RunCurve, mean_curves_svg, panels, runs_chart};
 pub use lock::{Access, DirLock};
+pub(crate) use merge::merge_runs;
 pub use merge::{Merged, array_spec};
-pub use messages::check_out_fresh;
 pub(crate) use messages::indented;
+pub use messages::{check_out_fresh, shard_done};
 pub use owner::Kind;
 pub(crate) use owner::check_out;
 pub use params::ParamsFile;
@@ -65,8 +67,11 @@ pub(crate) use rewrite::with_values;
 pub(crate) use run_files::RunFiles;
 pub use run_no::RunNo;
 pub use shard::Shard;
+pub(crate) use shard::{Joined, join as join_shard};
 pub use stamp::RobotFile;
-pub(crate) use stamp::{EGC_VERSION, Stamp, robot_differences, robot_files, sha256_hex};
+pub(crate) use stamp::{
+    EGC_VERSION, KindPlan, Stamp, plan_differences, robot_differences, robot_files, sha256_hex,
+};
 pub use summary::{FinalStats, RunMotion, RunSummary, Summary};
 
 use run_files::RunRecorder;

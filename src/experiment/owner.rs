@@ -13,7 +13,7 @@ use super::Error;
 pub enum Kind {
     /// `egc learn` (and its shards, `egc merge`).
     Learn,
-    /// `egc evolve`.
+    /// `egc evolve` (and its shards, `egc merge`).
     Evolve,
 }
 
@@ -31,6 +31,13 @@ impl Kind {
             Kind::Learn => "egc learn",
             Kind::Evolve => "egc evolve",
         }
+    }
+
+    /// The kind of experiment `dir` holds, by its `settings.json`; `None` for neither,
+    /// or a directory without one that can be read.
+    pub fn of_dir(dir: &Path) -> Option<Kind> {
+        let text = std::fs::read_to_string(dir.join("settings.json")).ok()?;
+        Kind::of_settings(&text)
     }
 
     /// The kind whose settings `text` holds, by their fields; `None` for neither (or

@@ -84,10 +84,14 @@ impl RunFiles {
 
     /// Cut the log back to `len` bytes. A log shorter than that is damage: the
     /// checkpoint vouches for lines that are not there (lengthening it would pad it
-    /// with NUL bytes).
-    fn cut_log(&self, len: u64) -> Result<(), Error> {
-        let f = files::open_owned(&self.evals, OpenOptions::new().write(true))
-            .map_err(|e| Error::file("open", &self.evals, e))?;
+    /// with NUL bytes). A missing log is an empty one: an evolution checkpoints a
+    /// structure before it logs its first generation.
+    pub(crate) fn cut_log(&self, len: u64) -> Result<(), Error> {
+        let f = files::open_owned(
+            &self.evals,
+            OpenOptions::new().write(true).create(true).truncate(false),
+        )
+        .map_err(|e| Error::file("open", &self.evals, e))?;
         let held = f
             .metadata()
             .map_err(|e| Error::file("read", &self.evals, e))?
@@ -102,28 +106,28 @@ impl RunFiles {
             .map_err(|e| Error::file("truncate", &self.evals, e))
     }
 
-    /// Whether the log holds exactly what checkpoint `cp` vouches for (at a run's end,
-    /// nothing is written after its last checkpoint).
-    pub(super) fn log_matches(&self, cp: &Checkpoint) -> Result<(), Error> {
-        let len = std::fs::metadata(&self.evals)
-            .map_err(|e| Error::file("read", &self.evals, e))?
-            .len();
-        if len == cp.evals_bytes {
+    /// Whether the log holds exactly the `vouched` bytes its checkpoint vouches for (at
+    /// a run's end, nothing is written after its last checkpoint).
+    pub(crate) fn log_matches(&self, vouched: u64) -> Result<(), Error> {
+        let len = match std::fs::metadata(&self.evals) {
+            Ok(m) => m.len(),
+            // An evolution's run that has logged nothing may have no log.
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound && vouched == 0 => 0,
+            Err(e) => return Err(Error::file("read", &self.evals, e)),
+        };
+        if len == vouched {
             Ok(())
         } else {
             Err(Error::Damaged {
                 path: self.evals.display().to_string(),
-                reason: format!(
-                    "it holds {len} bytes, its run's checkpoint vouches for {}",
-                    cp.evals_bytes
-                ),
+                reason: format!("it holds {len} bytes, its run's checkpoint vouches for {vouched}"),
             })
         }
     }
 
     /// Take the run for this process alone: an exclusive advisory lock on its log, so
     /// that two shards of one run refuse each other (shards of different runs do not).
-    pub(super) fn lock(&self, dir: &Path, run: usize) -> Result<RunLock, Error> {
+    pub(crate) fn lock(&self, dir: &Path, run: usize) -> Result<RunLock, Error> {
         let log = files::open_owned(&self.evals, OpenOptions::new().create(true).append(true))
             .map_err(|e| Error::file("open", &self.evals, e))?;
         RunLock::take(log, dir, run)

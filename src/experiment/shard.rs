@@ -1,5 +1,7 @@
 //! One run of an experiment learned on its own (`egc learn --run-index`), beside the
-//! other runs' shards, on this machine or on others sharing the directory.
+//! other runs' shards, on this machine or on others sharing the directory. An
+//! evolution's shards (`egc evolve --run-index`) join their directory with the same
+//! code ([`join`]), their runs being their own.
 //!
 //! The first shard lays out the directory's shared files; every later one checks that
 //! they are its own. Each is created whole or not at all, and never replaced: it is
@@ -19,8 +21,8 @@ use crate::files;
 use crate::learn::Learner;
 
 use super::lock::{Access, DirLock, RunLock};
-use super::stamp::plan_differences;
-use super::{Error, Experiment, Observer, Plan, RunFiles};
+use super::stamp::{KindPlan, plan_differences};
+use super::{Error, Experiment, Observer, RunFiles, runs_dir};
 
 /// A shard that has joined its experiment's directory, holding its locks.
 pub struct Shard {
@@ -28,6 +30,13 @@ pub struct Shard {
     pub learner: Learner,
     /// Whether the run's result was there already (same input, settings and index).
     pub already_there: bool,
+    joined: Joined,
+}
+
+/// What a shard of either kind holds once it has joined its experiment's directory
+/// ([`join`]): the directory shared with the other shards, its run for itself alone.
+pub struct Joined {
+    run: usize,
     /// What earlier shards of this run spent on it (one that was stopped, then resumed).
     spent: ShardTime,
     _dir: DirLock,
@@ -116,22 +125,118 @@ fn create_or_read(path: &Path, bytes: &[u8]) -> std::io::Result<Option<Vec<u8>>>
     }
 }
 
-impl Experiment {
-    /// Join the directory as the shard of run `run`: lay out the shared files or check
-    /// them, and take the run. A directory that holds another experiment is refused and
-    /// left as it was; so is a run that another shard is learning.
-    pub fn join(&mut self, run: usize) -> Result<Shard, Error> {
-        let runs = self.plan.runs;
-        if run >= runs {
-            return Err(Error::RunIndex { run, runs });
+/// Join `dir` as the shard of run `run` of the experiment `plan` on `source`: lay out
+/// the shared files or check them, and take the run. A directory that holds another
+/// experiment is refused and left as it was; so is a run that another shard is
+/// learning. The directory's plan, if it had one, replaces `plan`: the same experiment,
+/// its file perhaps named another way, and the plan every run is stamped with.
+pub(crate) fn join<P: KindPlan>(
+    dir: &Path,
+    source: &str,
+    plan: &mut P,
+    run: usize,
+) -> Result<Joined, Error> {
+    let runs = plan.runs();
+    if run >= runs {
+        return Err(Error::RunIndex { run, runs });
+    }
+    // Before the lock, which would leave `.lock` in a directory that is not ours.
+    super::check_out(dir, P::KIND, true)?;
+    let dir_lock = DirLock::take(dir, Access::Shared)?;
+    if let Some(held) = lay_out_shared(dir, source, plan)? {
+        *plan = held;
+    }
+    let files = RunFiles::new(&runs_dir(dir), run);
+    let run_lock = files.lock(dir, run)?;
+    let spent = ShardTime::read(&runs_dir(dir), run)?.unwrap_or_default();
+    Ok(Joined {
+        run,
+        spent,
+        _dir: dir_lock,
+        _run: run_lock,
+    })
+}
+
+/// `input.egraph` and `settings.json`, created by the first shard and checked by every
+/// other; returns the plan the directory held already, if it did. The input comes
+/// first: a shard writes settings only into a directory whose input is its own, so the
+/// two always belong together.
+fn lay_out_shared<P: KindPlan>(dir: &Path, source: &str, plan: &P) -> Result<Option<P>, Error> {
+    let runs = runs_dir(dir);
+    let layout = |e| Error::Layout {
+        dir: dir.to_path_buf(),
+        source: e,
+    };
+    // Again under the lock: the directory may have changed since it was looked at.
+    super::check_out(dir, P::KIND, true)?;
+    if let Some(held) =
+        create_or_read(&dir.join("input.egraph"), source.as_bytes()).map_err(layout)?
+        && held != source.as_bytes()
+    {
+        return Err(Error::Differs {
+            dir: dir.to_path_buf(),
+            what: format!("its `input.egraph` is not `{}`", plan.file()),
+        });
+    }
+    let text = serde_json::to_string_pretty(plan).expect("plain data");
+    // `runs/` last, so that a directory with it always has its input and settings.
+    let runs_dir = || files::dir_owned(&runs).map_err(|e| Error::file("create", &runs, e));
+    let Some(held) = create_or_read(&dir.join("settings.json"), text.as_bytes()).map_err(layout)?
+    else {
+        runs_dir()?;
+        return Ok(None);
+    };
+    let held: P = serde_json::from_slice(&held).map_err(|e| {
+        match super::Kind::of_settings(&String::from_utf8_lossy(&held)) {
+            Some(other) if other != P::KIND => Error::OtherKind {
+                dir: dir.to_path_buf(),
+                held: other,
+                wanted: P::KIND,
+            },
+            _ => Error::Damaged {
+                path: dir.join("settings.json").display().to_string(),
+                reason: e.to_string(),
+            },
         }
-        // Before the lock, which would leave `.lock` in a directory that is not ours.
-        super::check_out(&self.dir, super::Kind::Learn, true)?;
-        let dir_lock = self.lock(Access::Shared)?;
-        self.lay_out_shared()?;
+    })?;
+    let differ = plan_differences(&held, plan, ["there", "here"]);
+    if !differ.is_empty() {
+        return Err(Error::Differs {
+            dir: dir.to_path_buf(),
+            what: format!("its settings differ: {}", differ.join(", ")),
+        });
+    }
+    runs_dir()?;
+    Ok(Some(held))
+}
+
+impl Joined {
+    /// Record the time this shard has spent on its run in `dir`, learning since
+    /// `started` on `threads` workers; returns the time all shards of the run have
+    /// spent.
+    pub(crate) fn record_time(
+        &self,
+        dir: &Path,
+        started: Instant,
+        threads: usize,
+    ) -> Result<f64, Error> {
+        let time = ShardTime {
+            wall_time_s: self.spent.wall_time_s + started.elapsed().as_secs_f64(),
+            jobs: self.spent.jobs.max(threads),
+        };
+        let path = ShardTime::path(&runs_dir(dir), self.run);
+        let text = serde_json::to_string_pretty(&time).expect("plain data");
+        files::write_owned(&path, text.as_bytes()).map_err(|e| Error::file("write", &path, e))?;
+        Ok(time.wall_time_s)
+    }
+}
+
+impl Experiment {
+    /// Join the directory as the shard of run `run` ([`join`]), its run as last
+    /// checkpointed or from its start.
+    pub fn join(&mut self, run: usize) -> Result<Shard, Error> {
+        let joined = join(&self.dir, &self.source, &mut self.plan, run)?;
         let files = RunFiles::new(&self.runs_dir(), run);
-        let run_lock = files.lock(&self.dir, run)?;
-        let spent = ShardTime::read(&self.runs_dir(), run)?.unwrap_or_default();
         let (learner, already_there) = match files.read()? {
             Some(cp) => {
                 self.verify(run, &cp)?;
@@ -145,66 +250,8 @@ impl Experiment {
         Ok(Shard {
             learner,
             already_there,
-            spent,
-            _dir: dir_lock,
-            _run: run_lock,
+            joined,
         })
-    }
-
-    /// `input.egraph` and `settings.json`, created by the first shard and checked by
-    /// every other. The input comes first: a shard writes settings only into a directory
-    /// whose input is its own, so the two always belong together.
-    fn lay_out_shared(&mut self) -> Result<(), Error> {
-        let dir = self.dir.clone();
-        let runs = self.runs_dir();
-        let layout = |e| Error::Layout {
-            dir: dir.clone(),
-            source: e,
-        };
-        // Again under the lock: the directory may have changed since it was looked at.
-        super::check_out(&dir, super::Kind::Learn, true)?;
-        if let Some(held) =
-            create_or_read(&dir.join("input.egraph"), self.source.as_bytes()).map_err(layout)?
-            && held != self.source.as_bytes()
-        {
-            return Err(Error::Differs {
-                dir,
-                what: format!("its `input.egraph` is not `{}`", self.plan.file),
-            });
-        }
-        let plan = serde_json::to_string_pretty(&self.plan).expect("plain data");
-        // `runs/` last, so that a directory with it always has its input and settings.
-        let runs_dir = || files::dir_owned(&runs).map_err(|e| Error::file("create", &runs, e));
-        let Some(held) =
-            create_or_read(&dir.join("settings.json"), plan.as_bytes()).map_err(layout)?
-        else {
-            return runs_dir();
-        };
-        let held: Plan =
-            serde_json::from_slice(&held).map_err(|e| {
-                match super::Kind::of_settings(&String::from_utf8_lossy(&held)) {
-                    Some(other) if other != super::Kind::Learn => Error::OtherKind {
-                        dir: dir.clone(),
-                        held: other,
-                        wanted: super::Kind::Learn,
-                    },
-                    _ => Error::Damaged {
-                        path: dir.join("settings.json").display().to_string(),
-                        reason: e.to_string(),
-                    },
-                }
-            })?;
-        let differ = plan_differences(&held, &self.plan, ["there", "here"]);
-        if !differ.is_empty() {
-            return Err(Error::Differs {
-                dir,
-                what: format!("its settings differ: {}", differ.join(", ")),
-            });
-        }
-        // The same experiment, its file perhaps named another way: the directory's
-        // plan is the one every run is stamped with.
-        self.plan = held;
-        runs_dir()
     }
 
     /// Learn the shard's run until its budget is spent or `stop` is set, on `pool`, and
@@ -218,13 +265,8 @@ impl Experiment {
     ) -> Result<f64, Error> {
         let started = Instant::now();
         pool.install(|| self.run_one(&mut shard.learner, stop, observer))?;
-        let time = ShardTime {
-            wall_time_s: shard.spent.wall_time_s + started.elapsed().as_secs_f64(),
-            jobs: shard.spent.jobs.max(pool.current_num_threads()),
-        };
-        let path = ShardTime::path(&self.runs_dir(), shard.learner.run());
-        let text = serde_json::to_string_pretty(&time).expect("plain data");
-        files::write_owned(&path, text.as_bytes()).map_err(|e| Error::file("write", &path, e))?;
-        Ok(time.wall_time_s)
+        shard
+            .joined
+            .record_time(&self.dir, started, pool.current_num_threads())
     }
 }

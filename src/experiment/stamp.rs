@@ -3,19 +3,46 @@
 //! in a directory can be told from one of another experiment (by shards, `merge` and
 //! `--resume`).
 
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use crate::learn::Optimizer;
 
 use super::run_files::Checkpoint;
-use super::{Error, Experiment, Plan, RunFiles};
+use super::{Error, Experiment, Kind, Plan, RunFiles};
 
 /// egc's version, as its stamps record it.
 pub const EGC_VERSION: &str = env!("CARGO_PKG_VERSION");
 
+/// The plan of an experiment of either kind (`learn`'s [`Plan`], `evolve`'s), as its
+/// shards, stamps and merge see it: so that one body of code lays out, checks and merges
+/// the directories of both.
+pub(crate) trait KindPlan: Clone + Serialize + DeserializeOwned {
+    /// The kind of experiment this is the plan of.
+    const KIND: Kind;
+    /// The experiment's independent runs.
+    fn runs(&self) -> usize;
+    /// The file as it was given.
+    fn file(&self) -> &str;
+    fn file_mut(&mut self) -> &mut String;
+}
+
+impl KindPlan for Plan {
+    const KIND: Kind = Kind::Learn;
+    fn runs(&self) -> usize {
+        self.runs
+    }
+    fn file(&self) -> &str {
+        &self.file
+    }
+    fn file_mut(&mut self) -> &mut String {
+        &mut self.file
+    }
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Stamp {
+pub struct Stamp<P = Plan> {
     /// The version of egc that learned the run.
     pub egc: String,
     /// SHA-256 of `input.egraph`, in hex.
@@ -26,7 +53,7 @@ pub struct Stamp {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub robots_sha256: Vec<String>,
     /// The experiment's plan (`settings.json`).
-    pub plan: Plan,
+    pub plan: P,
     pub run: usize,
 }
 
@@ -90,13 +117,11 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 /// plans called by `names`: ``"`budget.evaluations` is 60 there, 40 here"``. The file's
 /// name as given is no setting: shards on different machines may spell its path
 /// differently, and the input itself is compared by content.
-pub fn plan_differences(a: &Plan, b: &Plan, names: [&str; 2]) -> Vec<String> {
-    let value = |p: &Plan| {
-        let mut v = serde_json::to_value(p).expect("plain data");
-        if let Some(o) = v.as_object_mut() {
-            o.remove("file");
-        }
-        v
+pub(crate) fn plan_differences<P: KindPlan>(a: &P, b: &P, names: [&str; 2]) -> Vec<String> {
+    let value = |p: &P| {
+        let mut p = p.clone();
+        p.file_mut().clear();
+        serde_json::to_value(p).expect("plain data")
     };
     let mut out = Vec::new();
     differences("", &value(a), &value(b), &mut out);
