@@ -11,7 +11,10 @@ mod cli_common;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-use cli_common::{LEARN, egc, peak_memory_kb, read, short_hop, stderr, succeeded, within_a_minute};
+use cli_common::{
+    LEARN, egc, heavier, monopod, peak_memory_kb, read, short_hop, stderr, succeeded,
+    within_a_minute,
+};
 
 /// The cheapest `evolve`: one run, a few evaluations for one mutated structure.
 const EVOLVE: [&str; 6] = ["--runs", "1", "--evaluations", "40", "--structures", "1"];
@@ -163,27 +166,6 @@ fn an_experiment_of_the_other_kind_is_named_as_such() {
         &[&LEARN[..], &["--run-index", "0"]].concat(),
     );
     refused(&shard, &evolved, "holds an evolution");
-}
-
-/// The monopod example and its URDF, copied into `dir` (so the test may edit the robot).
-fn monopod(dir: &Path) -> (PathBuf, PathBuf) {
-    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/robots");
-    let file = dir.join("monopod.egraph");
-    let urdf = dir.join("monopod.urdf");
-    std::fs::copy(examples.join("monopod.egraph"), &file).unwrap();
-    std::fs::copy(examples.join("monopod.urdf"), &urdf).unwrap();
-    (file, urdf)
-}
-
-/// The body of the monopod ten times as heavy.
-fn heavier(urdf: &Path) {
-    let text = read(urdf);
-    assert!(text.contains(r#"<mass value="5.0"/>"#));
-    std::fs::write(
-        urdf,
-        text.replace(r#"<mass value="5.0"/>"#, r#"<mass value="50.0"/>"#),
-    )
-    .unwrap();
 }
 
 #[test]

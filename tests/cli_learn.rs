@@ -246,13 +246,13 @@ fn a_directory_being_written_refuses_a_second_writer_but_shards_share_it() {
     let busy = tmp.path().join("busy");
     let first = start_learning(&file, &busy, &long, "run-00.evals.csv");
     let merge = |dir: &Path| egc().arg("merge").arg(dir).output().unwrap();
-    let locked = "is locked by another `learn`, `--resume`, `merge` or shard writing it";
+    let locked = "is locked by another `learn`, `evolve`, `--resume`, `merge` or shard writing it";
     refused(&learn(&file, &busy, &long), locked);
     refused(&merge(&busy), locked);
     let shard = |run: &'static str| [&long[..], &["--run-index", run]].concat();
     refused(
         &learn(&file, &busy, &shard("1")),
-        "is locked by a `learn`, `--resume` or `merge` writing it",
+        "is locked by a `learn`, `evolve`, `--resume` or `merge` writing it",
     );
     interrupt(first);
 

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-use cli_common::{egc, read, short_hop, stderr, succeeded};
+use cli_common::{egc, heavier, monopod, read, short_hop, stderr, succeeded};
 
 /// Three runs of one mutated structure each, at a budget a test can afford.
 const BUDGET: [&str; 8] = [
@@ -276,6 +276,21 @@ fn hand_edited_and_stale_shard_files_are_errors_not_panics() {
     );
     std::fs::write(&settings, &kept).unwrap();
     succeeded(&merge(&shards));
+}
+
+#[test]
+fn shards_grown_with_another_robot_do_not_merge() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (file, urdf) = monopod(tmp.path());
+    let shards = tmp.path().join("shards");
+    let budget = ["--runs", "2", "--evaluations", "30"];
+    succeeded(&shard(&file, &shards, 0, &budget));
+    heavier(&urdf);
+    succeeded(&shard(&file, &shards, 1, &budget));
+    refused(
+        &merge(&shards),
+        "monopod.urdf` is not the one run 1/2 was learned with",
+    );
 }
 
 #[test]

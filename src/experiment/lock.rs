@@ -1,6 +1,7 @@
-//! Who may write an experiment's directory at once. A `learn`, a `--resume` and a
-//! `merge` write all of it and take `.lock` exclusively; a shard (`--run-index`) writes
-//! only its own run, so shards share `.lock` and each takes its run's log exclusively
+//! Who may write an experiment's directory at once. A `learn`, an `evolve`, a
+//! `--resume` and a `merge` write all of it and take `.lock` exclusively; a shard
+//! (`--run-index`) writes only its own run, so shards share `.lock` and each takes its
+//! run's log exclusively
 //! ([`RunFiles::lock`](super::RunFiles)). A writer that cannot have its lock at once is
 //! refused rather than made to wait: a second `learn` into a busy directory is a
 //! mistake to report, not a queue.
@@ -99,8 +100,8 @@ impl DirLock {
             Err(TryLockError::WouldBlock) => Err(Error::Locked {
                 dir: dir.to_path_buf(),
                 by: match access {
-                    Access::Shared => "a `learn`, `--resume` or `merge`",
-                    Access::Exclusive => "another `learn`, `--resume`, `merge` or shard",
+                    Access::Shared => "a `learn`, `evolve`, `--resume` or `merge`",
+                    Access::Exclusive => "another `learn`, `evolve`, `--resume`, `merge` or shard",
                 },
             }),
             Err(TryLockError::Error(e)) => Err(Error::file("lock", &path, e)),

@@ -22,6 +22,27 @@ pub fn short_hop(dir: &Path) -> PathBuf {
     path
 }
 
+/// The monopod example and its URDF, copied into `dir` (so the test may edit the robot).
+pub fn monopod(dir: &Path) -> (PathBuf, PathBuf) {
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/robots");
+    let file = dir.join("monopod.egraph");
+    let urdf = dir.join("monopod.urdf");
+    std::fs::copy(examples.join("monopod.egraph"), &file).unwrap();
+    std::fs::copy(examples.join("monopod.urdf"), &urdf).unwrap();
+    (file, urdf)
+}
+
+/// The body of the monopod ten times as heavy.
+pub fn heavier(urdf: &Path) {
+    let text = read(urdf);
+    assert!(text.contains(r#"<mass value="5.0"/>"#));
+    std::fs::write(
+        urdf,
+        text.replace(r#"<mass value="5.0"/>"#, r#"<mass value="50.0"/>"#),
+    )
+    .unwrap();
+}
+
 pub fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
