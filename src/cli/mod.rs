@@ -59,8 +59,8 @@ pub enum Command {
     /// an evolution grown as shards (`evolve --run-index`).
     ///
     /// Exit status: 0 when written, 1 when runs are missing (listed, with the job array
-    /// that learns just those) or the file has errors, 2 on I/O errors or when another
-    /// egc writes the directory.
+    /// that learns or grows just those) or the file has errors, 2 on I/O errors or when
+    /// another egc writes the directory.
     Merge(merge::MergeArgs),
     /// Compare learning experiments: final results, rank-sum tests, mean curves.
     Compare(compare::CompareArgs),

@@ -19,7 +19,12 @@
 //! `runs/run-NN.json` (each run's checkpoint, [`RunState`]) and `runs/run-NN.evals.csv`
 //! (its log: structure, generation, fitness), and the results ([`results`]):
 //! `lineage.csv`, `curve.csv`, `curve.svg`, `best.egraph`, `best.dot` and
-//! `summary.json`.
+//! `summary.json`. Each checkpoint is stamped with what its run was grown from, as a
+//! learning run's is ([`experiment::Stamp`]).
+//!
+//! A run depends only on the plan and its index, so the runs can also be grown one by
+//! one as shards, on other machines, and merged ([`shard`]): the results are those of
+//! one evolution of all runs.
 
 mod facts;
 mod lineage;
