@@ -99,3 +99,38 @@ impl Evolution {
         experiment::shard_done(shard.no(self), best, wall_time_s, &self.dir)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Asked, Plan};
+    use crate::experiment::plan_differences;
+
+    fn plan(asked: &Asked, file: &str) -> Plan {
+        let source = std::fs::read_to_string("examples/thesis/hop.egraph").expect("the example");
+        let program = crate::check::check_source(&source)
+            .program
+            .expect("the example checks");
+        Plan::new(asked, &program, file, &mut Vec::new()).expect("a plan")
+    }
+
+    #[test]
+    fn shards_compare_an_evolutions_settings_but_not_its_files_name() {
+        let names = ["there", "here"];
+        let a = plan(&Asked::default(), "hop.egraph");
+        // The file's name is the inner plan's: shards on other machines spell it so.
+        let moved = plan(&Asked::default(), "/elsewhere/hop.egraph");
+        assert!(plan_differences(&a, &moved, names).is_empty());
+        let other = Asked {
+            structures: Some(4),
+            seed: Some(2),
+            ..Asked::default()
+        };
+        assert_eq!(
+            plan_differences(&a, &plan(&other, "hop.egraph"), names),
+            [
+                "`learn.settings.seed` is 1 there, 2 here",
+                "`structures` is 3 there, 4 here",
+            ]
+        );
+    }
+}
