@@ -12,7 +12,7 @@ use egc::progress::{Board, Progress};
 
 use super::common::{fail, wrong_file};
 use super::learn::compile;
-use super::runs::{RunsArgs, stop_on_ctrl_c};
+use super::runs::{RunsArgs, shard_already_there, shard_interrupted, stop_on_ctrl_c};
 
 #[derive(clap::Args, Debug)]
 pub struct EvolveArgs {
@@ -160,12 +160,8 @@ fn shard(
 ) -> Result<ExitCode, ExitCode> {
     let mut shard = evolution.join(run).map_err(fail)?;
     let no = shard.no(&evolution);
-    let dir = evolution.dir().display();
     if shard.already_there {
-        eprintln!(
-            "{no} (`--run-index {run}`) is in `{dir}` already (same input, settings and index): nothing to do"
-        );
-        return Ok(ExitCode::SUCCESS);
+        return Ok(shard_already_there(no, evolution.dir()));
     }
     let stop = stop_on_ctrl_c();
     let runs = std::slice::from_ref(&shard.run);
@@ -181,8 +177,7 @@ fn shard(
         .run_shard(&mut shard, pool, stop, &progress)
         .map_err(fail)?;
     if !shard.run.state.finished {
-        eprintln!("interrupted: {no} is checkpointed in `{dir}`; the same command continues it");
-        return Ok(ExitCode::from(130));
+        return Ok(shard_interrupted(no, evolution.dir()));
     }
     eprintln!("{}", evolution.shard_done(&shard, wall));
     Ok(ExitCode::SUCCESS)

@@ -13,7 +13,7 @@ use egc::progress::{Board, Progress};
 
 use super::EXIT_ERRORS;
 use super::common::{fail, wrong_file};
-use super::runs::{RunsArgs, stop_on_ctrl_c};
+use super::runs::{RunsArgs, shard_already_there, shard_interrupted, stop_on_ctrl_c};
 
 #[derive(clap::Args, Debug)]
 pub struct LearnArgs {
@@ -180,12 +180,8 @@ fn shard(
         index: run,
         runs: exp.plan().runs,
     };
-    let dir = exp.dir().display();
     if shard.already_there {
-        eprintln!(
-            "{no} (`--run-index {run}`) is in `{dir}` already (same input, settings and index): nothing to do"
-        );
-        return Ok(ExitCode::SUCCESS);
+        return Ok(shard_already_there(no, exp.dir()));
     }
     let stop = stop_on_ctrl_c();
     let learners = std::slice::from_ref(&shard.learner);
@@ -195,8 +191,7 @@ fn shard(
         .run_shard(&mut shard, pool, stop, &progress)
         .map_err(fail)?;
     if shard.learner.has_budget(exp.plan().budget) {
-        eprintln!("interrupted: {no} is checkpointed in `{dir}`; the same command continues it");
-        return Ok(ExitCode::from(130));
+        return Ok(shard_interrupted(no, exp.dir()));
     }
     eprintln!("{}", exp.shard_done(&shard, wall));
     Ok(ExitCode::SUCCESS)

@@ -1,9 +1,12 @@
-//! What `egc learn` and `egc evolve` share: the flags of their independent runs, and
-//! Ctrl-C, which stops every run after its current generation.
+//! What `egc learn` and `egc evolve` share: the flags of their independent runs,
+//! Ctrl-C, which stops every run after its current generation, and what their shards
+//! say.
 
+use std::path::Path;
+use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use egc::experiment::MissedObjective;
+use egc::experiment::{MissedObjective, RunNo};
 
 /// The flags of a search made of independent runs in parallel.
 #[derive(clap::Args, Debug)]
@@ -38,4 +41,23 @@ static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 pub fn stop_on_ctrl_c() -> &'static AtomicBool {
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
     &INTERRUPTED
+}
+
+/// A shard whose run `no` had ended in `dir` already: exit 0, saying so.
+pub fn shard_already_there(no: RunNo, dir: &Path) -> ExitCode {
+    eprintln!(
+        "{no} (`--run-index {}`) is in `{}` already (same input, settings and index): nothing to do",
+        no.index,
+        dir.display()
+    );
+    ExitCode::SUCCESS
+}
+
+/// A shard stopped by Ctrl-C before its run `no` ended: exit 130, saying how to go on.
+pub fn shard_interrupted(no: RunNo, dir: &Path) -> ExitCode {
+    eprintln!(
+        "interrupted: {no} is checkpointed in `{}`; the same command continues it",
+        dir.display()
+    );
+    ExitCode::from(130)
 }
