@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A real Slurm on this one machine learns an experiment as a job array of shards
 # (`egc learn --run-index`) and merges it in a job that depends on the array; the result
-# must be what one `egc learn` of all runs writes (docs/cluster.md).
+# must be what one `egc learn` of all runs writes (docs/cluster.md). Then the same for an
+# evolution (`egc evolve --run-index`).
 #
 # It installs Slurm and MUNGE where it can (Debian's slurm-wlm and munge, as root), and
 # starts munged, slurmctld and slurmd for itself only: its own key, socket, ports,
@@ -120,47 +121,54 @@ done
 [ -n "$up" ] || { logs; skip "slurmctld and slurmd did not bring the node up"; }
 echo "== Slurm $(sinfo -V | cut -d' ' -f2) is up: $NODE"
 
-# The reference: one process, all runs.
-WORK=$STATE/work
-mkdir -p "$WORK"
-BUDGET=(--runs "$RUNS" --evaluations "$EVALUATIONS")
-t0=$(date +%s.%N)
-"$EGC" learn "$FILE" "${BUDGET[@]}" --out "$WORK/single" --jobs 2 --quiet 2>"$STATE/single.log" ||
-  fail "the single-process learn failed"
-t1=$(date +%s.%N)
-
-# The shards as a job array, one CPU each, and the merge once they all succeeded.
-cat >"$STATE/shards.sbatch" <<JOB
+# KIND (learn or evolve) of FILE with the budget BUDGET..., twice: in one process of
+# all runs (the reference), and as a job array of one shard a run with a merge job that
+# depends on it. Every file must be alike, and none more, but summary.json's wall time
+# and thread count.
+experiment() {
+  local kind=$1 file=$2
+  shift 2
+  local budget=("$@") work=$STATE/$kind
+  mkdir -p "$work"
+  local t0 t1 t2 t3
+  t0=$(date +%s.%N)
+  "$EGC" "$kind" "$file" "${budget[@]}" --out "$work/single" --jobs 2 --quiet 2>"$STATE/$kind-single.log" ||
+    fail "the single-process $kind failed"
+  t1=$(date +%s.%N)
+  cat >"$STATE/$kind.sbatch" <<JOB
 #!/bin/bash
-#SBATCH --job-name=egc-shards
+#SBATCH --job-name=egc-$kind-shards
 #SBATCH --array=0-$((RUNS - 1))
 #SBATCH --cpus-per-task=1
-#SBATCH --output=$STATE/shard-%a.out
-exec "$EGC" learn "$FILE" ${BUDGET[*]} --run-index "\$SLURM_ARRAY_TASK_ID" \\
-  --out "$WORK/sharded" --jobs 1 --quiet
+#SBATCH --output=$STATE/$kind-shard-%a.out
+exec "$EGC" $kind "$file" ${budget[*]} --run-index "\$SLURM_ARRAY_TASK_ID" \\
+  --out "$work/sharded" --jobs 1 --quiet
 JOB
-t2=$(date +%s.%N)
-array=$(sbatch --parsable --chdir="$WORK" "$STATE/shards.sbatch")
-merge=$(sbatch --parsable --chdir="$WORK" --job-name=egc-merge --dependency="afterok:$array" \
-  --kill-on-invalid-dep=yes --output="$STATE/merge.out" --wrap="exec '$EGC' merge '$WORK/sharded'")
-for _ in $(seq 1200); do
-  [ -z "$(squeue -h -j "$array,$merge" 2>/dev/null)" ] && break
-  sleep 0.25
-done
-t3=$(date +%s.%N)
+  t2=$(date +%s.%N)
+  local array merge state
+  array=$(sbatch --parsable --chdir="$work" "$STATE/$kind.sbatch")
+  merge=$(sbatch --parsable --chdir="$work" --job-name=egc-$kind-merge --dependency="afterok:$array" \
+    --kill-on-invalid-dep=yes --output="$STATE/$kind-merge.out" --wrap="exec '$EGC' merge '$work/sharded'")
+  for _ in $(seq 1200); do
+    [ -z "$(squeue -h -j "$array,$merge" 2>/dev/null)" ] && break
+    sleep 0.25
+  done
+  t3=$(date +%s.%N)
+  [ -z "$(squeue -h -j "$array,$merge")" ] || fail "the $kind jobs did not end within 5 minutes"
+  state=$(scontrol show job --oneliner "$merge" | grep -o 'JobState=[A-Z_]* .*ExitCode=[0-9:]*' || true)
+  case $state in
+  JobState=COMPLETED*ExitCode=0:0) ;;
+  *) fail "the $kind merge job did not succeed: ${state:-unknown}" ;;
+  esac
+  diff -rq --exclude=summary.json "$work/single" "$work/sharded" || fail "the merged $kind results differ"
+  local machine='^  "(wall_time_s|jobs)": '
+  diff <(grep -Ev "$machine" "$work/single/summary.json") \
+    <(grep -Ev "$machine" "$work/sharded/summary.json") || fail "the $kind summary.json differs"
+  printf '%s: single process (2 threads): %.1f s; job array of %d shards + merge, submit to end: %.1f s\n' \
+    "$kind" "$(awk "BEGIN { print $t1 - $t0 }")" "$RUNS" "$(awk "BEGIN { print $t3 - $t2 }")"
+}
 
-[ -z "$(squeue -h -j "$array,$merge")" ] || fail "the jobs did not end within 5 minutes"
-state=$(scontrol show job --oneliner "$merge" | grep -o 'JobState=[A-Z_]* .*ExitCode=[0-9:]*' || true)
-case $state in
-JobState=COMPLETED*ExitCode=0:0) ;;
-*) fail "the merge job did not succeed: ${state:-unknown}" ;;
-esac
-# Every file alike and none more, but summary.json's wall time and thread count.
-diff -rq --exclude=summary.json "$WORK/single" "$WORK/sharded" || fail "the merged results differ"
-machine='^  "(wall_time_s|jobs)": '
-diff <(grep -Ev "$machine" "$WORK/single/summary.json") \
-  <(grep -Ev "$machine" "$WORK/sharded/summary.json") || fail "summary.json differs"
-
-printf 'single process (2 threads): %.1f s; job array of %d shards + merge, submit to end: %.1f s\n' \
-  "$(awk "BEGIN { print $t1 - $t0 }")" "$RUNS" "$(awk "BEGIN { print $t3 - $t2 }")"
-echo "slurm: 1 passed, 0 failed"
+experiment learn "$FILE" --runs "$RUNS" --evaluations "$EVALUATIONS"
+# An evolution's runs each tune the given graph and its mutated structures.
+experiment evolve "$FILE" --runs "$RUNS" --evaluations "$((2 * EVALUATIONS))" --structures 2
+echo "slurm: 2 passed, 0 failed"
