@@ -2,7 +2,12 @@
 
 use std::collections::HashMap;
 
-use egc_diag::{Diagnostic, codes};
+use egc_diag::Diagnostic;
+use egc_diag::problems::learn::{
+    BadChoice, BadCount, BadFraction, BadSigma0, BudgetBelowPopulation, ChoiceNotName,
+    CountTooLarge, DuplicateLearnBlock, TooManyParents, TwoBudgets, UnknownLearnSetting,
+};
+use egc_diag::problems::settings::SetTwice;
 use egc_graph::LearnSettings;
 use egc_syntax::ast::{self, BinaryOp, ExprKind, Span};
 
@@ -54,55 +59,46 @@ pub(crate) fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> Lear
     };
     for extra in &blocks[1..] {
         lw.diagnostics.push(
-            Diagnostic::error(
-                codes::DUPLICATE_LEARN_BLOCK,
-                "more than one `learn` block",
-                keyword(extra.span),
-                "second block",
-            )
-            .with_secondary(keyword(block.span), "first block")
-            .with_help("merge the settings into one block"),
+            DuplicateLearnBlock {
+                span: keyword(extra.span),
+                first: keyword(block.span),
+            }
+            .into(),
         );
     }
     let mut seen: HashMap<&str, Span> = HashMap::new();
     for entry in &block.entries {
         let key = entry.key.name.as_str();
         if !LEARN.iter().any(|s| s.key == key) {
+            let suggestion = suggest::help(
+                key,
+                LEARN.iter().map(|s| s.key),
+                Otherwise::List("the settings are"),
+            );
             lw.diagnostics.push(
-                Diagnostic::error(
-                    codes::UNKNOWN_LEARN_KEY,
-                    format!("unknown learning setting `{key}`"),
-                    entry.key.span,
-                    "unknown setting",
-                )
-                .with_help(suggest::help(
-                    key,
-                    LEARN.iter().map(|s| s.key),
-                    Otherwise::List("the settings are"),
-                )),
+                UnknownLearnSetting {
+                    key: key.to_string(),
+                    span: entry.key.span,
+                    suggestion,
+                }
+                .into(),
             );
             continue;
         }
         if let Some(first) = seen.get(key) {
             lw.diagnostics.push(
-                Diagnostic::error(
-                    codes::DUPLICATE_KEY,
-                    format!("`{key}` is set twice"),
-                    entry.key.span,
-                    "set again here",
-                )
-                .with_secondary(*first, "first set here")
-                .with_help("remove one of them"),
+                SetTwice {
+                    key: key.to_string(),
+                    span: entry.key.span,
+                    first: *first,
+                }
+                .into(),
             );
             continue;
         }
         seen.insert(key, entry.key.span);
-        let bad = |lw: &mut Lowerer, msg: String, help: String| {
-            lw.diagnostics.push(
-                Diagnostic::error(codes::BAD_LEARN_VALUE, msg, entry.value.span, "bad value")
-                    .with_help(help),
-            );
-        };
+        let span = entry.value.span;
+        let bad = |lw: &mut Lowerer, problem: Diagnostic| lw.diagnostics.push(problem);
         let choice = |lw: &mut Lowerer, options: &[&str]| -> Option<String> {
             match name_value(&entry.value) {
                 Some(v) if options.contains(&v.as_str()) => Some(v),
@@ -112,15 +108,23 @@ pub(crate) fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> Lear
                         options.iter().copied(),
                         Otherwise::List("choose one of"),
                     );
-                    bad(lw, format!("`{key}` cannot be `{v}`"), help);
+                    let (key, value, suggestion) = (key.to_string(), v, help);
+                    bad(
+                        lw,
+                        BadChoice {
+                            key,
+                            value,
+                            span,
+                            suggestion,
+                        }
+                        .into(),
+                    );
                     None
                 }
                 None => {
-                    bad(
-                        lw,
-                        format!("`{key}` takes a name"),
-                        format!("choose one of {}", suggest::code_list(options)),
-                    );
+                    let choices = suggest::code_list(options);
+                    let key = key.to_string();
+                    bad(lw, ChoiceNotName { key, choices, span }.into());
                     None
                 }
             }
@@ -137,12 +141,8 @@ pub(crate) fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> Lear
                 if x > 0.0 && x <= 1.0 {
                     s.sigma0 = Some(x);
                 } else {
-                    bad(
-                        lw,
-                        format!("`sigma0` must be in (0, 1], not {}", egc_sim::compact(x)),
-                        "`sigma0` is CMA-ES' initial step size as a fraction of each range"
-                            .to_string(),
-                    );
+                    let value = egc_sim::compact(x);
+                    bad(lw, BadSigma0 { value, span }.into());
                 }
             }
             "mutation" | "init_spread" => {
@@ -160,10 +160,16 @@ pub(crate) fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> Lear
                     } else {
                         "in (0, 1]"
                     };
+                    let (key, value) = (key.to_string(), egc_sim::compact(x));
                     bad(
                         lw,
-                        format!("`{key}` must be {range}, not {}", egc_sim::compact(x)),
-                        format!("`{key}` is a fraction"),
+                        BadFraction {
+                            key,
+                            range,
+                            value,
+                            span,
+                        }
+                        .into(),
                     );
                 } else if key == "mutation" {
                     s.mutation = Some(x);
@@ -188,26 +194,32 @@ pub(crate) fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> Lear
                     } else {
                         "a positive whole number"
                     };
+                    let (key, value) = (key.to_string(), egc_sim::compact(x));
                     bad(
                         lw,
-                        format!("`{key}` must be {what}, not {}", egc_sim::compact(x)),
-                        "counts and seeds are whole numbers".to_string(),
+                        BadCount {
+                            key,
+                            what,
+                            value,
+                            span,
+                        }
+                        .into(),
                     );
                     continue;
                 }
                 if let Some(max) = egc_learn::most(key)
                     && x > max as f64
                 {
+                    let (key, max, value) = (key.to_string(), thousands(max), fmt_num(x));
                     bad(
                         lw,
-                        format!(
-                            "`{key}` must be at most {}, not {}",
-                            thousands(max),
-                            fmt_num(x)
-                        ),
-                        format!(
-                            "`{key}` is capped so that a typo cannot start a learning that never ends"
-                        ),
+                        CountTooLarge {
+                            key,
+                            max,
+                            value,
+                            span,
+                        }
+                        .into(),
                     );
                     continue;
                 }
@@ -231,14 +243,11 @@ pub(crate) fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> Lear
     if let (Some(&g), Some(&e)) = (seen.get("generations"), seen.get("evaluations")) {
         let (second, first) = if g.start > e.start { (g, e) } else { (e, g) };
         lw.diagnostics.push(
-            Diagnostic::error(
-                codes::BAD_LEARN_VALUE,
-                "`generations` and `evaluations` both set the budget of a run",
-                second,
-                "a second budget",
-            )
-            .with_secondary(first, "the first budget")
-            .with_help("keep one of them"),
+            TwoBudgets {
+                span: second,
+                first,
+            }
+            .into(),
         );
     }
     // A run evaluates at least one population (or CMA-ES generation) first.
@@ -251,19 +260,14 @@ pub(crate) fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> Lear
         && let Some(&span) = seen.get("evaluations")
     {
         lw.diagnostics.push(
-            Diagnostic::error(
-                codes::BAD_LEARN_VALUE,
-                format!("a budget of {e} evaluations is less than one `{key}` of {n}"),
+            BudgetBelowPopulation {
+                evaluations: e,
+                key: key.to_string(),
+                size: n,
                 span,
-                "below one population",
-            )
-            .with_secondary(
-                seen.get(key).copied().unwrap_or(span),
-                format!("`{key}` is set here"),
-            )
-            .with_help(format!(
-                "give `evaluations` at least {n}, or a smaller `{key}`"
-            )),
+                set: seen.get(key).copied().unwrap_or(span),
+            }
+            .into(),
         );
     }
     if let (Some(p), Some(n)) = (s.parents, s.population)
@@ -271,15 +275,12 @@ pub(crate) fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> Lear
         && let Some(span) = seen.get("parents")
     {
         lw.diagnostics.push(
-            Diagnostic::error(
-                codes::BAD_LEARN_VALUE,
-                format!("{p} parents cannot be drawn from a population of {n}"),
-                *span,
-                "too many parents",
-            )
-            .with_help(
-                "parents are drawn without replacement, so `parents` must not exceed `population`",
-            ),
+            TooManyParents {
+                parents: p,
+                population: n,
+                span: *span,
+            }
+            .into(),
         );
     }
     s

@@ -8,6 +8,11 @@ use std::sync::LazyLock;
 
 use nalgebra::Matrix3;
 
+use egc_diag::problems::robot::{
+    BadBase, CannotReadRobot, DuplicatePartName, ReservedPartName, UnknownRobotSetting,
+    UrdfHasErrors,
+};
+use egc_diag::problems::settings::SetTwice;
 use egc_diag::{Diagnostic, codes};
 use egc_sim::names::{Names, RESERVED};
 use egc_sim::robot::{Base, Joint, Link, Pose, Robot};
@@ -96,38 +101,30 @@ impl super::Checker {
             None => std::path::PathBuf::from(&path.value),
         };
         let shown = full.display().to_string();
-        let cannot_read = |why: String, label: &str| {
-            let d = Diagnostic::error(
-                codes::ROBOT_IMPORT,
-                format!(
-                    "cannot read robot `{}` from `{}`: {why}",
-                    name.name, path.value
-                ),
-                path.span,
-                label.to_string(),
-            );
-            if std::path::Path::new(&path.value).is_absolute() {
-                d
-            } else {
-                d.with_help("the path is relative to the directory of this file")
-            }
+        let cannot_read = |why: String, label: &'static str, hint: Option<&'static str>| {
+            Diagnostic::from(CannotReadRobot {
+                robot: name.name.clone(),
+                path: path.value.clone(),
+                why,
+                span: path.span,
+                label,
+                hint,
+            })
         };
         // A line break in the path would not survive the copy of this file that
         // `learn` and `evolve` keep (nor a terminal's or a log's line of it).
         if path.value.chars().any(char::is_control) {
-            self.diagnostics.push(
-                cannot_read(
-                    "the path holds a line break or another control character".to_string(),
-                    "a control character in the path",
-                )
-                .with_help("name the file by a path without control characters"),
-            );
+            self.diagnostics.push(cannot_read(
+                "the path holds a line break or another control character".to_string(),
+                "a control character in the path",
+                Some("name the file by a path without control characters"),
+            ));
             return None;
         }
         let text = match read_robot_file(&full) {
             Ok(text) => text,
             Err(e) => {
-                self.diagnostics.push(cannot_read(e, "not read"));
+                self.diagnostics.push(cannot_read(e, "not read", None));
                 return None;
             }
         };
@@ -171,29 +168,26 @@ impl super::Checker {
             Err(_) if !egc_urdf::declares_robot(&text) => {
                 // Not meant as a robot: said on the statement, and nothing of the file is
                 // shown (it may be anything the path names, `/etc/shadow` as well).
-                self.diagnostics.push(
-                    cannot_read("it is not a URDF file".to_string(), "not a URDF file").with_help(
+                self.diagnostics.push(cannot_read(
+                    "it is not a URDF file".to_string(),
+                    "not a URDF file",
+                    Some(
                         "a URDF file is XML whose first element is `<robot name=\"...\">`; \
                          nothing of a file that is not one is shown",
                     ),
-                );
+                ));
                 return None;
             }
             Err(errors) => {
                 let n = errors.len();
                 self.diagnostics.push(
-                    Diagnostic::error(
-                        codes::ROBOT_IMPORT,
-                        format!(
-                            "robot `{}`: `{}` has {n} error{}",
-                            name.name,
-                            path.value,
-                            if n == 1 { "" } else { "s" }
-                        ),
-                        path.span,
-                        "read from here",
-                    )
-                    .with_help("the errors are reported on the URDF file"),
+                    UrdfHasErrors {
+                        robot: name.name.clone(),
+                        path: path.value.clone(),
+                        count: n,
+                        span: path.span,
+                    }
+                    .into(),
                 );
                 (
                     None,
@@ -279,14 +273,12 @@ pub fn lower_block(name: &ast::Ident, entries: &[RobotEntry], lw: &mut Lowerer) 
                 let key = s.key_text();
                 if let Some(first) = settings.insert(key.clone(), s.key_span()) {
                     lw.diagnostics.push(
-                        Diagnostic::error(
-                            codes::DUPLICATE_KEY,
-                            format!("`{key}` is set twice"),
-                            s.key_span(),
-                            "set again here",
-                        )
-                        .with_secondary(first, "first set here")
-                        .with_help("remove one of them"),
+                        SetTwice {
+                            key,
+                            span: s.key_span(),
+                            first,
+                        }
+                        .into(),
                     );
                     continue;
                 }
@@ -300,30 +292,21 @@ pub fn lower_block(name: &ast::Ident, entries: &[RobotEntry], lw: &mut Lowerer) 
         };
         if RESERVED.contains(&declared.name.as_str()) {
             lw.diagnostics.push(
-                Diagnostic::error(
-                    codes::BAD_ROBOT_VALUE,
-                    format!("`{}` cannot name a link or a joint", declared.name),
-                    declared.span,
-                    "a reserved name",
-                )
-                .with_help(format!(
-                    "`{}.…` reads the whole robot or the world; choose another name",
-                    declared.name
-                )),
+                ReservedPartName {
+                    name: declared.name.clone(),
+                    span: declared.span,
+                }
+                .into(),
             );
         } else if let Some(first) = names.insert(&declared.name, declared.span) {
             lw.diagnostics.push(
-                Diagnostic::error(
-                    codes::DUPLICATE_NAME,
-                    format!(
-                        "`{}` names two parts of robot `{}`",
-                        declared.name, name.name
-                    ),
-                    declared.span,
-                    "declared again here",
-                )
-                .with_secondary(first, "first declared here")
-                .with_help("links and joints share one namespace: rename one of them"),
+                DuplicatePartName {
+                    name: declared.name.clone(),
+                    robot: name.name.clone(),
+                    span: declared.span,
+                    first,
+                }
+                .into(),
             );
             continue;
         }
@@ -342,18 +325,14 @@ pub fn lower_block(name: &ast::Ident, entries: &[RobotEntry], lw: &mut Lowerer) 
 fn lower_setting(s: &ast::WorldEntry, lw: &mut Lowerer) -> Option<Base> {
     let key = s.key_text();
     if key != "base" {
+        let suggestion = suggest::help(&key, ["base"], Otherwise::List("a robot block sets"));
         lw.diagnostics.push(
-            Diagnostic::error(
-                codes::UNKNOWN_ROBOT_PROPERTY,
-                format!("unknown robot setting `{key}`"),
-                s.key_span(),
-                "not a robot setting",
-            )
-            .with_help(suggest::help(
-                &key,
-                ["base"],
-                Otherwise::List("a robot block sets"),
-            )),
+            UnknownRobotSetting {
+                key,
+                span: s.key_span(),
+                suggestion,
+            }
+            .into(),
         );
         return None;
     }
@@ -369,17 +348,7 @@ fn lower_setting(s: &ast::WorldEntry, lw: &mut Lowerer) -> Option<Base> {
                 WorldValue::Expr(e) => e.span,
                 WorldValue::Range(_, _, sp) | WorldValue::Off(sp) | WorldValue::Unset(sp) => *sp,
             };
-            lw.diagnostics.push(
-                Diagnostic::error(
-                    codes::BAD_ROBOT_VALUE,
-                    "`base` is `floating` or `fixed`",
-                    span,
-                    "bad value",
-                )
-                .with_help(
-                    "`floating`: the root link flies and falls; `fixed`: it is bolted to the world",
-                ),
-            );
+            lw.diagnostics.push(BadBase { span }.into());
             None
         }
     }

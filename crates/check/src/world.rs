@@ -8,7 +8,14 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use egc_diag::{Diagnostic, codes};
+use egc_diag::Diagnostic;
+use egc_diag::problems::settings::SetTwice;
+use egc_diag::problems::world::{
+    BadStepCount, BadWorldRange, CannotBeOff, DuplicateWorld, MasslessRootFloats, MujocoSpread,
+    NotAWord, NotWhole, NumberNotRange, PlacedInGround, RangeNotNumber, StartsInGround,
+    StepsAndDuration, StrayGroundKey, TrampolineTakesOff, UnknownMujocoSetting, UnknownWorld,
+    UnknownWorldSetting, WrongNumber,
+};
 use egc_sim::names::Names;
 use egc_sim::robot::{Base, Robot};
 use egc_sim::{self as sim, Floor, Ground, HopperWorld, SimError, Trampoline, Variation, World};
@@ -147,13 +154,12 @@ pub(crate) fn lower_world(
                     )
                 };
                 diagnostics.push(
-                    Diagnostic::error(
-                        codes::UNKNOWN_WORLD,
-                        format!("unknown world `{name}`"),
-                        block.name.span,
-                        "not a built-in world",
-                    )
-                    .with_help(help),
+                    UnknownWorld {
+                        name: name.to_string(),
+                        span: block.name.span,
+                        suggestion: help,
+                    }
+                    .into(),
                 );
                 // Which robot runs is not known: its settings, joints and state names
                 // are not checked against the hopper's (one mistake, one message).
@@ -182,14 +188,12 @@ pub(crate) fn lower_world(
         let key_span = entry.key_span();
         if let Some(first) = seen.get(&key) {
             lw.diagnostics.push(
-                Diagnostic::error(
-                    codes::DUPLICATE_KEY,
-                    format!("`{key}` is set twice"),
-                    key_span,
-                    "set again here",
-                )
-                .with_secondary(*first, "first set here")
-                .with_help("remove one of them"),
+                SetTwice {
+                    key,
+                    span: key_span,
+                    first: *first,
+                }
+                .into(),
             );
             continue;
         }
@@ -197,7 +201,10 @@ pub(crate) fn lower_world(
         let parts: Vec<&str> = entry.key.iter().map(|i| i.name.as_str()).collect();
         let value = Value { entry, key: &key };
         match parts.as_slice() {
-            ["dt"] => set(&mut settings.dt, value.number(&mut lw, settings::need(WORLD, None, "dt"))),
+            ["dt"] => set(
+                &mut settings.dt,
+                value.number(&mut lw, settings::need(WORLD, None, "dt")),
+            ),
             ["duration"] => set(
                 &mut settings.duration,
                 value.number(&mut lw, settings::need(WORLD, None, "duration")),
@@ -218,15 +225,17 @@ pub(crate) fn lower_world(
                 WorldValue::Off(_) => settings.ground = Some(GroundKind::None),
                 WorldValue::Expr(e) => value.bad(
                     &mut lw,
-                    e.span,
-                    "`trampoline` takes `off`".into(),
-                    "write `trampoline = off;` for free flight, or set `trampoline.stiffness` and the like",
+                    TrampolineTakesOff {
+                        span: e.span,
+                        range: false,
+                    },
                 ),
                 WorldValue::Range(_, _, s) => value.bad(
                     &mut lw,
-                    *s,
-                    "`trampoline` takes `off`".into(),
-                    "write `trampoline = off;` for free flight",
+                    TrampolineTakesOff {
+                        span: *s,
+                        range: true,
+                    },
                 ),
                 // Only a spread: [`super::vary`] says what is wrong with it.
                 WorldValue::Unset(_) => {}
@@ -241,7 +250,9 @@ pub(crate) fn lower_world(
                 }
             }
             ["base"] => {
-                if let Some(w) = value.word(&mut lw, &["floating", "fixed"], "`floating` or `fixed`") {
+                if let Some(w) =
+                    value.word(&mut lw, &["floating", "fixed"], "`floating` or `fixed`")
+                {
                     let massless_root = match &subject {
                         Subject::Robot { robot, .. } => robot
                             .links
@@ -253,11 +264,18 @@ pub(crate) fn lower_world(
                     match massless_root {
                         Some(root) if w == "floating" => value.bad(
                             &mut lw,
-                            entry.span,
-                            format!("the root link `{root}` has no mass: the robot cannot float"),
-                            "its URDF file gives the root no `<inertial>`, which makes a fixed base; give it one for a robot that flies",
+                            MasslessRootFloats {
+                                root,
+                                span: entry.span,
+                            },
                         ),
-                        _ => settings.base = Some(if w == "fixed" { Base::Fixed } else { Base::Floating }),
+                        _ => {
+                            settings.base = Some(if w == "fixed" {
+                                Base::Fixed
+                            } else {
+                                Base::Floating
+                            })
+                        }
                     }
                 }
             }
@@ -286,9 +304,7 @@ pub(crate) fn lower_world(
                     }
                 }
             }
-            [joint, field]
-                if joint_index(&subject, joint).is_some() && is_key("JOINT", field) =>
-            {
+            [joint, field] if joint_index(&subject, joint).is_some() && is_key("JOINT", field) => {
                 let j = joint_index(&subject, joint).unwrap_or(0);
                 if *field == "range" {
                     if let Some((a, b)) = value.range(&mut lw) {
@@ -340,8 +356,12 @@ pub(crate) fn lower_world(
             _ => {
                 let (message, help) = unknown_key(&parts, &key, &names, hopper, &keys);
                 lw.diagnostics.push(
-                    Diagnostic::error(codes::UNKNOWN_WORLD_KEY, message, key_span, "unknown setting")
-                        .with_help(help),
+                    UnknownWorldSetting {
+                        message,
+                        help,
+                        span: key_span,
+                    }
+                    .into(),
                 );
             }
         }
@@ -359,8 +379,14 @@ pub(crate) fn lower_world(
         } else {
             "take a larger `dt` (the default is 0.001 s) or a shorter `duration`"
         };
-        lw.diagnostics
-            .push(Diagnostic::error(codes::BAD_WORLD_VALUE, why, span, "here").with_help(help));
+        lw.diagnostics.push(
+            BadStepCount {
+                why,
+                span,
+                hint: help,
+            }
+            .into(),
+        );
     }
     let world = settings.finish(subject, edits);
     starts_clear(&world, &seen, block.name.span, lw.diagnostics);
@@ -389,15 +415,13 @@ fn ground_keys_fit(world: &World, seen: &HashMap<String, Span>, diagnostics: &mu
     for (key, span) in stray {
         let owner = key.split('.').next().unwrap_or("");
         diagnostics.push(
-            Diagnostic::error(
-                codes::BAD_WORLD_VALUE,
-                format!("`{key}` sets the {owner}, and this world's robot meets {ground}"),
-                *span,
-                "changes nothing here",
-            )
-            .with_help(format!(
-                "remove it, or set `ground = {owner};` to run the robot on the {owner}"
-            )),
+            StrayGroundKey {
+                key: key.clone(),
+                owner: owner.to_string(),
+                ground,
+                span: *span,
+            }
+            .into(),
         );
     }
 }
@@ -438,37 +462,25 @@ fn starts_clear(
         {
             let at = world.base_position[2];
             diagnostics.push(
-                Diagnostic::error(
-                    codes::BAD_WORLD_VALUE,
-                    format!("the robot starts {how_far} below the ground's surface"),
-                    block,
-                    "nothing raises it",
-                )
-                .with_help(format!(
-                    "set `{z0} = {};` (or more) in this block: the root link's frame starts at z = {} and the robot would be flung out of the ground",
-                    super::fmt_num(((at - clearance) * 1000.0).ceil() / 1000.0),
-                    super::fmt_num(at)
-                )),
+                StartsInGround {
+                    how_far,
+                    span: block,
+                    z0,
+                    raise_to: super::fmt_num(((at - clearance) * 1000.0).ceil() / 1000.0),
+                    at: super::fmt_num(at),
+                }
+                .into(),
             );
         }
         return;
     };
     diagnostics.push(
-        Diagnostic::error(
-            codes::BAD_WORLD_VALUE,
-            format!("with this `{key}` the robot starts {how_far} below the ground's surface"),
-            *span,
-            "the robot starts inside the ground",
-        )
-        .with_help(if key == "drop_height" {
-            format!(
-                "raise `{key}` by at least {how_far}: `drop_height` is the height of the robot's top above the surface, and a robot that starts inside the ground is flung out of it"
-            )
-        } else {
-            format!(
-                "raise `{key}` by at least {how_far}: `{key}` is the height of the root link's frame, and a robot that starts inside the ground is flung out of it"
-            )
-        }),
+        PlacedInGround {
+            key: key.clone(),
+            how_far,
+            span: *span,
+        }
+        .into(),
     );
 }
 
@@ -596,11 +608,8 @@ struct Value<'a> {
 }
 
 impl Value<'_> {
-    fn bad(&self, lw: &mut Lowerer, span: Span, msg: String, help: &str) {
-        lw.diagnostics.push(
-            Diagnostic::error(codes::BAD_WORLD_VALUE, msg, span, "bad value")
-                .with_help(help.to_string()),
-        );
+    fn bad(&self, lw: &mut Lowerer, problem: impl Into<Diagnostic>) {
+        lw.diagnostics.push(problem.into());
     }
 
     /// A plain number, checked against `need`.
@@ -614,13 +623,12 @@ impl Value<'_> {
                 } else {
                     self.bad(
                         lw,
-                        e.span,
-                        format!(
-                            "`{key}` must be {}, not {}",
-                            need.text(),
-                            egc_sim::compact(x)
-                        ),
-                        "see the world's settings in the language reference",
+                        WrongNumber {
+                            key: key.to_string(),
+                            need: need.text(),
+                            value: egc_sim::compact(x),
+                            span: e.span,
+                        },
                     );
                     None
                 }
@@ -628,18 +636,21 @@ impl Value<'_> {
             WorldValue::Range(_, _, span) => {
                 self.bad(
                     lw,
-                    *span,
-                    format!("`{key}` takes a number, not a range"),
-                    "write a single number",
+                    NumberNotRange {
+                        key: key.to_string(),
+                        span: *span,
+                    },
                 );
                 None
             }
             WorldValue::Off(span) => {
                 self.bad(
                     lw,
-                    *span,
-                    format!("`{key}` cannot be `off`"),
-                    "only `trampoline` can be `off`",
+                    CannotBeOff {
+                        key: key.to_string(),
+                        span: *span,
+                        hint: "only `trampoline` can be `off`",
+                    },
                 );
                 None
             }
@@ -661,9 +672,12 @@ impl Value<'_> {
                 } else {
                     self.bad(
                         lw,
-                        *span,
-                        format!("`{key}` must be `[lo, hi]` with lo <= hi, not [{a}, {b}]"),
-                        "write the lower bound first",
+                        BadWorldRange {
+                            key: key.to_string(),
+                            lo: a,
+                            hi: b,
+                            span: *span,
+                        },
                     );
                     None
                 }
@@ -671,18 +685,21 @@ impl Value<'_> {
             WorldValue::Expr(e) => {
                 self.bad(
                     lw,
-                    e.span,
-                    format!("`{key}` takes a range"),
-                    "write `[lo, hi]` in radians",
+                    RangeNotNumber {
+                        key: key.to_string(),
+                        span: e.span,
+                    },
                 );
                 None
             }
             WorldValue::Off(s) => {
                 self.bad(
                     lw,
-                    *s,
-                    format!("`{key}` cannot be `off`"),
-                    "write `[lo, hi]` in radians",
+                    CannotBeOff {
+                        key: key.to_string(),
+                        span: *s,
+                        hint: "write `[lo, hi]` in radians",
+                    },
                 );
                 None
             }
@@ -703,16 +720,17 @@ impl Value<'_> {
         if let Some(w) = written.and_then(|w| words.iter().find(|x| **x == w)) {
             return Some(w);
         }
-        let help = match written {
-            Some(w) => suggest::help(w, words.iter().copied(), Otherwise::List("it is one of")),
-            None => format!("write {say}"),
-        };
-        let message = match written {
-            Some(w) => format!("`{}` is {say}, not `{w}`", self.key),
-            None => format!("`{}` is {say}", self.key),
-        };
-        lw.diagnostics.push(
-            Diagnostic::error(codes::BAD_WORLD_VALUE, message, span, "bad value").with_help(help),
+        let suggestion = written
+            .map(|w| suggest::help(w, words.iter().copied(), Otherwise::List("it is one of")));
+        self.bad(
+            lw,
+            NotAWord {
+                key: self.key.to_string(),
+                say: say.to_string(),
+                written: written.map(str::to_string),
+                suggestion,
+                span,
+            },
         );
         None
     }
@@ -843,12 +861,13 @@ fn whole(value: &Value, lw: &mut Lowerer, lo: f64, hi: f64) -> Option<f64> {
         let span = value.entry.span;
         value.bad(
             lw,
-            span,
-            format!(
-                "`{}` must be a whole number in [{lo}, {hi}], not {x}",
-                value.key
-            ),
-            "write a whole number",
+            NotWhole {
+                key: value.key.to_string(),
+                lo,
+                hi,
+                value: x,
+                span,
+            },
         );
         None
     }
@@ -880,14 +899,12 @@ pub(crate) fn lower_mujoco_settings(
         let key_span = entry.key_span();
         if let Some(first) = seen.get(&key) {
             lw.diagnostics.push(
-                Diagnostic::error(
-                    codes::DUPLICATE_KEY,
-                    format!("`{key}` is set twice"),
-                    key_span,
-                    "set again here",
-                )
-                .with_secondary(*first, "first set here")
-                .with_help("remove one of them"),
+                SetTwice {
+                    key,
+                    span: key_span,
+                    first: *first,
+                }
+                .into(),
             );
             continue;
         }
@@ -896,13 +913,11 @@ pub(crate) fn lower_mujoco_settings(
             // The model's own numbers are MuJoCo's; egc varies only its own worlds, and
             // a MuJoCo world's start is varied by `reset_noise`.
             lw.diagnostics.push(
-                Diagnostic::error(
-                    codes::BAD_SPREAD,
-                    format!("`{key}` of a MuJoCo world cannot vary"),
-                    spread.span,
-                    "a spread",
-                )
-                .with_help("a MuJoCo world's start is varied by `reset_noise`; remove the spread"),
+                MujocoSpread {
+                    key,
+                    span: spread.span,
+                }
+                .into(),
             );
             continue;
         }
@@ -935,27 +950,18 @@ pub(crate) fn lower_mujoco_settings(
                     Otherwise::List("a MuJoCo world's settings are"),
                 );
                 lw.diagnostics.push(
-                    Diagnostic::error(
-                        codes::UNKNOWN_WORLD_KEY,
-                        format!("unknown setting `{key}` for a MuJoCo world"),
-                        key_span,
-                        "unknown setting",
-                    )
-                    .with_help(help),
+                    UnknownMujocoSetting {
+                        key,
+                        span: key_span,
+                        suggestion: help,
+                    }
+                    .into(),
                 );
             }
         }
     }
     if let (Some(_), Some(span)) = (s.duration, seen.get("steps").filter(|_| s.steps.is_some())) {
-        lw.diagnostics.push(
-            Diagnostic::error(
-                codes::BAD_WORLD_VALUE,
-                "`steps` and `duration` both set the time limit",
-                *span,
-                "set again here",
-            )
-            .with_help("keep one of them"),
-        );
+        lw.diagnostics.push(StepsAndDuration { span: *span }.into());
     }
     s
 }
@@ -967,14 +973,11 @@ pub(crate) fn duplicate_worlds(blocks: &[&ast::WorldBlock], diagnostics: &mut Ve
     };
     for extra in &blocks[1..] {
         diagnostics.push(
-            Diagnostic::error(
-                codes::DUPLICATE_WORLD,
-                "more than one `world` block",
-                extra.name.span,
-                "second world",
-            )
-            .with_secondary(block.name.span, "first world")
-            .with_help("a file runs in one world; merge the settings into the first block"),
+            DuplicateWorld {
+                span: extra.name.span,
+                first: block.name.span,
+            }
+            .into(),
         );
     }
 }

@@ -3,6 +3,8 @@
 //! problem, and the JSON shape of the language reference).
 
 pub mod codes;
+pub mod problem;
+pub mod problems;
 mod span;
 
 use std::fmt;

@@ -7,7 +7,11 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use egc_diag::{Diagnostic, codes};
+use egc_diag::problems::robot::{
+    BadShape, ContinuousWithRange, EmptyRange, ImpossibleInertia, ImpossibleShapeInertia,
+    LinkWithoutInertia, LinkWithoutMass, MassTooLarge, ShapeSizeNotPositive, UnknownJointType,
+    UnknownShape, ZeroAxis,
+};
 use egc_sim::robot::{
     Geometry, INERTIA_HELP, Joint, JointKind, Link, MAX_MASS_OR_INERTIA, Pose, Shape,
     inertia_problem, unit_axis,
@@ -37,15 +41,7 @@ const SHAPES: &[&str] = &["sphere", "cylinder", "capsule", "box"];
 const KINDS: &[&str] = &["revolute", "continuous", "prismatic", "fixed"];
 
 fn lower_shape(p: &Property, lw: &mut Lowerer) -> Option<Shape> {
-    let bad_shape = |lw: &mut Lowerer, span: Span| {
-        bad(
-            lw,
-            span,
-            "a shape is `sphere(r)`, `cylinder(r, l)`, `capsule(r, l)` or `box(x, y, z)`"
-                .to_string(),
-            "sizes in metres; a cylinder or capsule lies along the link's z axis",
-        )
-    };
+    let bad_shape = |lw: &mut Lowerer, span: Span| bad(lw, BadShape { span });
     let PropertyValue::Expr(e) = &p.value else {
         bad_shape(lw, p.value.span());
         return None;
@@ -55,18 +51,17 @@ fn lower_shape(p: &Property, lw: &mut Lowerer) -> Option<Shape> {
         return None;
     };
     if !SHAPES.contains(&name.name.as_str()) {
-        lw.diagnostics.push(
-            Diagnostic::error(
-                codes::BAD_ROBOT_VALUE,
-                format!("unknown shape `{}`", name.name),
-                name.span,
-                "not a shape",
-            )
-            .with_help(suggest::help(
-                &name.name,
-                SHAPES.iter().copied(),
-                Otherwise::List("the shapes are"),
-            )),
+        bad(
+            lw,
+            UnknownShape {
+                name: name.name.clone(),
+                span: name.span,
+                suggestion: suggest::help(
+                    &name.name,
+                    SHAPES.iter().copied(),
+                    Otherwise::List("the shapes are"),
+                ),
+            },
         );
         return None;
     }
@@ -87,9 +82,10 @@ fn lower_shape(p: &Property, lw: &mut Lowerer) -> Option<Shape> {
         if !(x.is_finite() && x > 0.0) {
             bad(
                 lw,
-                a.span,
-                format!("a shape's size must be > 0, not {}", egc_sim::compact(x)),
-                "sizes are in metres",
+                ShapeSizeNotPositive {
+                    span: a.span,
+                    value: egc_sim::compact(x),
+                },
             );
             return None;
         }
@@ -142,9 +138,10 @@ pub(super) fn lower_link(l: &LinkEntry, lw: &mut Lowerer) -> Link {
                     if !ok {
                         bad(
                             lw,
-                            p.value.span(),
-                            format!("`mass` must be at most {MAX_MASS_OR_INERTIA:e} kg"),
-                            "see the robot properties in docs/robots.md",
+                            MassTooLarge {
+                                span: p.value.span(),
+                                max: MAX_MASS_OR_INERTIA,
+                            },
                         );
                     }
                     ok
@@ -163,9 +160,11 @@ pub(super) fn lower_link(l: &LinkEntry, lw: &mut Lowerer) -> Link {
                     if let Some(why) = inertia_problem(&m) {
                         bad(
                             lw,
-                            p.value.span(),
-                            format!("the inertia is impossible: {why}"),
-                            INERTIA_HELP,
+                            ImpossibleInertia {
+                                span: p.value.span(),
+                                why,
+                                hint: INERTIA_HELP,
+                            },
                         );
                         None
                     } else {
@@ -177,14 +176,12 @@ pub(super) fn lower_link(l: &LinkEntry, lw: &mut Lowerer) -> Link {
     }
     match mass {
         Some(m) => link.mass = m,
-        None if !l.properties.iter().any(|p| p.name.name == "mass") => lw.diagnostics.push(
-            Diagnostic::error(
-                codes::BAD_ROBOT_VALUE,
-                format!("link `{}` has no mass", l.name.name),
-                l.name.span,
-                "needs `mass: KG`",
-            )
-            .with_help("every link has a mass > 0, e.g. `mass: 1.2`"),
+        None if !l.properties.iter().any(|p| p.name.name == "mass") => bad(
+            lw,
+            LinkWithoutMass {
+                link: l.name.name.clone(),
+                span: l.name.span,
+            },
         ),
         None => {}
     }
@@ -202,12 +199,11 @@ pub(super) fn lower_link(l: &LinkEntry, lw: &mut Lowerer) -> Link {
             {
                 bad(
                     lw,
-                    shape.value.span(),
-                    format!(
-                        "the inertia of this shape as a solid of {} kg is impossible: {why}",
-                        egc_sim::compact(link.mass)
-                    ),
-                    "give the link an `inertia`, or a smaller shape",
+                    ImpossibleShapeInertia {
+                        span: shape.value.span(),
+                        mass: egc_sim::compact(link.mass),
+                        why,
+                    },
                 );
             }
         }
@@ -216,9 +212,12 @@ pub(super) fn lower_link(l: &LinkEntry, lw: &mut Lowerer) -> Link {
             if l.properties
                 .iter()
                 .any(|p| p.name.name == "shape" || p.name.name == "inertia") => {}
-        (None, None) => lw.diagnostics.push(
-            Diagnostic::error(codes::BAD_ROBOT_VALUE, format!("link `{}` has neither a shape nor an inertia", l.name.name), l.name.span, "its inertia is unknown")
-                .with_help("give it a `shape: ...` (its inertia is then the solid shape's) or `inertia: [ixx, iyy, izz]`"),
+        (None, None) => bad(
+            lw,
+            LinkWithoutInertia {
+                link: l.name.name.clone(),
+                span: l.name.span,
+            },
         ),
     }
     link
@@ -255,21 +254,12 @@ pub(super) fn lower_joint(j: &JointEntry, lw: &mut Lowerer) -> Joint {
                     Some("continuous") => joint.kind = JointKind::Continuous,
                     Some("prismatic") => joint.kind = JointKind::Prismatic,
                     Some("fixed") => joint.kind = JointKind::Fixed,
-                    _ => lw.diagnostics.push(
-                        Diagnostic::error(
-                            codes::BAD_ROBOT_VALUE,
-                            "unknown joint type",
-                            p.value.span(),
-                            "bad value",
-                        )
-                        .with_help(format!(
-                            "a joint's type is one of {}",
-                            KINDS
-                                .iter()
-                                .map(|k| format!("`{k}`"))
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        )),
+                    _ => bad(
+                        lw,
+                        UnknownJointType {
+                            span: p.value.span(),
+                            kinds: KINDS,
+                        },
                     ),
                 }
             }
@@ -286,9 +276,9 @@ pub(super) fn lower_joint(j: &JointEntry, lw: &mut Lowerer) -> Joint {
                     } else {
                         bad(
                             lw,
-                            p.value.span(),
-                            "a joint's axis cannot be zero".into(),
-                            "write the direction it turns about, e.g. `[0, 1, 0]`",
+                            ZeroAxis {
+                                span: p.value.span(),
+                            },
                         );
                     }
                 }
@@ -311,13 +301,11 @@ pub(super) fn lower_joint(j: &JointEntry, lw: &mut Lowerer) -> Joint {
                     } else {
                         bad(
                             lw,
-                            p.value.span(),
-                            format!(
-                                "the range [{}, {}] is empty",
-                                egc_sim::compact(v[0]),
-                                egc_sim::compact(v[1])
-                            ),
-                            "write `[lo, hi]` with lo <= hi",
+                            EmptyRange {
+                                span: p.value.span(),
+                                lo: egc_sim::compact(v[0]),
+                                hi: egc_sim::compact(v[1]),
+                            },
                         );
                     }
                 }
@@ -335,12 +323,7 @@ pub(super) fn lower_joint(j: &JointEntry, lw: &mut Lowerer) -> Joint {
     if joint.kind == JointKind::Continuous
         && let Some(span) = range_span
     {
-        bad(
-            lw,
-            span,
-            "a continuous joint has no range".into(),
-            "remove the range, or make the joint `revolute`",
-        );
+        bad(lw, ContinuousWithRange { span });
     }
     joint
 }

@@ -4,9 +4,11 @@
 
 use std::collections::HashMap;
 
-use egc_diag::{Diagnostic, codes};
+use egc_diag::problems::robot::{
+    JointToItself, LinkOnCycle, NoLinks, NoRootLink, RootLinks, TwoParents, UnknownLink,
+};
 use egc_sim::robot::{Base, Joint, Link, Robot};
-use egc_syntax::ast::{self, JointEntry, LinkEntry, Span};
+use egc_syntax::ast::{self, JointEntry, LinkEntry};
 
 use crate::expr::Lowerer;
 use crate::suggest::{self, Otherwise};
@@ -25,29 +27,24 @@ pub(super) fn assemble(
         .enumerate()
         .map(|(i, (l, _))| (l.name.clone(), i))
         .collect();
-    let not_tree = |lw: &mut Lowerer, span: Span, message: String, label: &str, help: &str| {
-        lw.diagnostics.push(
-            Diagnostic::error(codes::ROBOT_NOT_TREE, message, span, label.to_string())
-                .with_help(help.to_string()),
-        );
-    };
     let mut parent_of: Vec<Option<usize>> = vec![None; links.len()];
     let mut ok = true;
     for (k, (_, j)) in joints.iter().enumerate() {
         for end in [&j.parent, &j.child] {
             if !index.contains_key(end.name.as_str()) {
+                let suggestion = suggest::help(
+                    &end.name,
+                    links.iter().map(|(l, _)| l.name.as_str()),
+                    Otherwise::List("its links are"),
+                );
                 lw.diagnostics.push(
-                    Diagnostic::error(
-                        codes::ROBOT_NOT_TREE,
-                        format!("robot `{}` has no link `{}`", name.name, end.name),
-                        end.span,
-                        "unknown link",
-                    )
-                    .with_help(suggest::help(
-                        &end.name,
-                        links.iter().map(|(l, _)| l.name.as_str()),
-                        Otherwise::List("its links are"),
-                    )),
+                    UnknownLink {
+                        robot: name.name.clone(),
+                        link: end.name.clone(),
+                        span: end.span,
+                        suggestion,
+                    }
+                    .into(),
                 );
                 ok = false;
             }
@@ -59,27 +56,23 @@ pub(super) fn assemble(
             continue;
         };
         if p == c {
-            not_tree(
-                lw,
-                j.child.span,
-                format!(
-                    "joint `{}` joins link `{}` to itself",
-                    j.name.name, j.child.name
-                ),
-                "the same link",
-                "a joint joins a parent link to a child link",
+            lw.diagnostics.push(
+                JointToItself {
+                    joint: j.name.name.clone(),
+                    link: j.child.name.clone(),
+                    span: j.child.span,
+                }
+                .into(),
             );
             ok = false;
         } else if let Some(first) = parent_of[c] {
             lw.diagnostics.push(
-                Diagnostic::error(
-                    codes::ROBOT_NOT_TREE,
-                    format!("link `{}` is the child of two joints", j.child.name),
-                    j.child.span,
-                    "second parent joint",
-                )
-                .with_secondary(joints[first].1.child.span, "first parent joint")
-                .with_help("in a tree every link but the root hangs from one joint"),
+                TwoParents {
+                    link: j.child.name.clone(),
+                    span: j.child.span,
+                    first: joints[first].1.child.span,
+                }
+                .into(),
             );
             ok = false;
         } else {
@@ -87,12 +80,12 @@ pub(super) fn assemble(
         }
     }
     if links.is_empty() {
-        not_tree(
-            lw,
-            name.span,
-            format!("robot `{}` has no link", name.name),
-            "no `link` in it",
-            "declare its links: `link body (mass: 1, shape: box(0.2, 0.2, 0.1));`",
+        lw.diagnostics.push(
+            NoLinks {
+                robot: name.name.clone(),
+                span: name.span,
+            }
+            .into(),
         );
         return None;
     }
@@ -107,28 +100,26 @@ pub(super) fn assemble(
             Some((f, r)) => (*f, r.to_vec()),
             // Every link has a parent: the joints go round in a cycle.
             None => {
-                not_tree(
-                    lw,
-                    name.span,
-                    format!("the joints of robot `{}` form a cycle", name.name),
-                    "no root link",
-                    "a tree has one link that hangs from no joint",
+                lw.diagnostics.push(
+                    NoRootLink {
+                        robot: name.name.clone(),
+                        span: name.span,
+                    }
+                    .into(),
                 );
                 return None;
             }
         };
-        let mut d = Diagnostic::error(
-            codes::ROBOT_NOT_TREE,
-            format!("robot `{}` has {} root links", name.name, roots.len()),
-            links[rest[0]].1.name.span,
-            "hangs from no joint",
-        )
-        .with_secondary(links[first].1.name.span, "also a root");
-        for &r in &rest[1..] {
-            d = d.with_secondary(links[r].1.name.span, "also a root");
-        }
-        lw.diagnostics
-            .push(d.with_help("join every link but one to a parent with a `joint`"));
+        let others = std::iter::once(first).chain(rest[1..].iter().copied());
+        lw.diagnostics.push(
+            RootLinks {
+                robot: name.name.clone(),
+                count: roots.len(),
+                span: links[rest[0]].1.name.span,
+                others: others.map(|r| links[r].1.name.span).collect(),
+            }
+            .into(),
+        );
         return None;
     }
     // Breadth first from the root; a link never reached sits on a cycle.
@@ -156,12 +147,12 @@ pub(super) fn assemble(
         let lost = (0..links.len())
             .find(|&i| new_index[i] == usize::MAX)
             .unwrap_or(0);
-        not_tree(
-            lw,
-            links[lost].1.name.span,
-            format!("link `{}` is on a cycle of joints", links[lost].0.name),
-            "not reachable from the root",
-            "a tree has no loops: remove one joint of the cycle",
+        lw.diagnostics.push(
+            LinkOnCycle {
+                link: links[lost].0.name.clone(),
+                span: links[lost].1.name.span,
+            }
+            .into(),
         );
         return None;
     }

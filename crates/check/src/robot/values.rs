@@ -6,7 +6,12 @@ use std::collections::HashMap;
 
 use nalgebra::Vector3;
 
-use egc_diag::{Diagnostic, codes};
+use egc_diag::Diagnostic;
+use egc_diag::problems::robot::{
+    AtNotShape, NotFinite, NumberNotVector, UnknownPartProperty, VectorLength, VectorNotNumber,
+    WrongSign,
+};
+use egc_diag::problems::settings::GivenTwice;
 use egc_syntax::ast::{self, ExprKind, Property, PropertyValue, Span};
 
 use crate::expr::Lowerer;
@@ -20,11 +25,9 @@ pub(super) fn word(e: &ast::Expr) -> Option<&str> {
     }
 }
 
-pub(super) fn bad(lw: &mut Lowerer, span: Span, message: String, help: &str) {
-    lw.diagnostics.push(
-        Diagnostic::error(codes::BAD_ROBOT_VALUE, message, span, "bad value")
-            .with_help(help.to_string()),
-    );
+/// Reports a problem of a robot block.
+pub(super) fn bad(lw: &mut Lowerer, problem: impl Into<Diagnostic>) {
+    lw.diagnostics.push(problem.into());
 }
 
 /// A constant number, `None` after reporting.
@@ -37,13 +40,12 @@ pub(super) fn number(p: &Property, lw: &mut Lowerer) -> Option<f64> {
             } else {
                 bad(
                     lw,
-                    e.span,
-                    format!(
-                        "`{}` must be finite, not {}",
-                        p.name.name,
-                        egc_sim::compact(x)
-                    ),
-                    "write a finite number",
+                    NotFinite {
+                        name: p.name.name.clone(),
+                        span: e.span,
+                        value: egc_sim::compact(x),
+                        in_vector: false,
+                    },
                 );
                 None
             }
@@ -51,9 +53,10 @@ pub(super) fn number(p: &Property, lw: &mut Lowerer) -> Option<f64> {
         PropertyValue::Vector(v) => {
             bad(
                 lw,
-                v.span,
-                format!("`{}` takes a number, not a vector", p.name.name),
-                "write one number",
+                NumberNotVector {
+                    name: p.name.name.clone(),
+                    span: v.span,
+                },
             );
             None
         }
@@ -69,13 +72,12 @@ pub(super) fn sized(p: &Property, lw: &mut Lowerer, positive: bool) -> Option<f6
     let need = if positive { "> 0" } else { ">= 0" };
     bad(
         lw,
-        p.value.span(),
-        format!(
-            "`{}` must be {need}, not {}",
-            p.name.name,
-            egc_sim::compact(x)
-        ),
-        "see the robot properties in docs/robots.md",
+        WrongSign {
+            name: p.name.name.clone(),
+            span: p.value.span(),
+            need,
+            value: egc_sim::compact(x),
+        },
     );
     None
 }
@@ -88,16 +90,14 @@ pub(super) fn vector(
     lw: &mut Lowerer,
 ) -> Option<Vec<f64>> {
     if !lens.contains(&v.items.len()) {
-        let want = lens
-            .iter()
-            .map(|n| n.to_string())
-            .collect::<Vec<_>>()
-            .join(" or ");
         bad(
             lw,
-            v.span,
-            format!("`{what}` takes {want} numbers, not {}", v.items.len()),
-            "write `[x, y, z]`",
+            VectorLength {
+                name: what.to_string(),
+                span: v.span,
+                lens: lens.to_vec(),
+                len: v.items.len(),
+            },
         );
         return None;
     }
@@ -107,9 +107,12 @@ pub(super) fn vector(
         if !x.is_finite() {
             bad(
                 lw,
-                e.span,
-                format!("`{what}` must be finite, not {}", egc_sim::compact(x)),
-                "write finite numbers",
+                NotFinite {
+                    name: what.to_string(),
+                    span: e.span,
+                    value: egc_sim::compact(x),
+                    in_vector: true,
+                },
             );
             return None;
         }
@@ -124,9 +127,10 @@ pub(super) fn vec_property(p: &Property, lens: &[usize], lw: &mut Lowerer) -> Op
         PropertyValue::Expr(e) => {
             bad(
                 lw,
-                e.span,
-                format!("`{}` takes a vector `[x, y, z]`", p.name.name),
-                "write `[x, y, z]`",
+                VectorNotNumber {
+                    name: p.name.name.clone(),
+                    span: e.span,
+                },
             );
             None
         }
@@ -142,9 +146,10 @@ pub(super) fn no_at(p: &Property, lw: &mut Lowerer) {
     if let Some(at) = &p.at {
         bad(
             lw,
-            at.span,
-            format!("`{}` takes no `at`", p.name.name),
-            "only a `shape` is placed with `at [x, y, z]`",
+            AtNotShape {
+                name: p.name.name.clone(),
+                span: at.span,
+            },
         );
     }
 }
@@ -153,7 +158,7 @@ pub(super) fn no_at(p: &Property, lw: &mut Lowerer) {
 pub(super) fn check_names(
     properties: &[Property],
     known: &[&str],
-    what: &str,
+    what: &'static str,
     lw: &mut Lowerer,
 ) -> Vec<bool> {
     let mut seen: HashMap<&str, Span> = HashMap::new();
@@ -162,33 +167,31 @@ pub(super) fn check_names(
         .map(|p| {
             let n = p.name.name.as_str();
             if !known.contains(&n) {
-                lw.diagnostics.push(
-                    Diagnostic::error(
-                        codes::UNKNOWN_ROBOT_PROPERTY,
-                        format!("a {what} has no property `{n}`"),
-                        p.name.span,
-                        "unknown property",
-                    )
-                    .with_help(suggest::help(
-                        n,
-                        known.iter().copied(),
-                        Otherwise::List(&format!("a {what} has")),
-                    )),
+                bad(
+                    lw,
+                    UnknownPartProperty {
+                        what,
+                        name: n.to_string(),
+                        span: p.name.span,
+                        suggestion: suggest::help(
+                            n,
+                            known.iter().copied(),
+                            Otherwise::List(&format!("a {what} has")),
+                        ),
+                    },
                 );
                 return false;
             }
             if n != "shape"
                 && let Some(first) = seen.insert(n, p.name.span)
             {
-                lw.diagnostics.push(
-                    Diagnostic::error(
-                        codes::DUPLICATE_KEY,
-                        format!("`{n}` is given twice"),
-                        p.name.span,
-                        "given again here",
-                    )
-                    .with_secondary(first, "first given here")
-                    .with_help("remove one of them"),
+                bad(
+                    lw,
+                    GivenTwice {
+                        key: n.to_string(),
+                        span: p.name.span,
+                        first,
+                    },
                 );
                 return false;
             }

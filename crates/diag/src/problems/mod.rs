@@ -1,0 +1,71 @@
+//! The kinds of problems, by what they are about: each is declared once ([`problems!`]),
+//! and its callers build it by name.
+
+pub mod graph;
+pub mod learn;
+pub mod names;
+pub mod robot;
+pub mod settings;
+pub mod world;
+
+use crate::problem::Kind;
+
+/// Every kind declared, in declaration order.
+pub fn all() -> Vec<Kind> {
+    [
+        graph::KINDS,
+        learn::KINDS,
+        names::KINDS,
+        robot::KINDS,
+        settings::KINDS,
+        world::KINDS,
+    ]
+    .concat()
+}
+
+/// `` `a`, `b`, `c` ``: names quoted and listed, as the helps list the choices.
+pub fn ticked(names: &[&str]) -> String {
+    names
+        .iter()
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Severity;
+    use crate::codes;
+
+    /// A code's kinds agree on its severity: warnings are the EG2xx codes and the
+    /// run-time codes that are not [`codes::RUN_ERRORS`].
+    #[test]
+    fn every_kind_has_its_codes_severity() {
+        for kind in all() {
+            let code = codes::ALL.iter().find(|c| c.code == kind.code);
+            let Some(code) = code else {
+                panic!("{}: {} is not in the codes table", kind.name, kind.code);
+            };
+            let warning = match code.stage {
+                codes::Stage::Check => code.code.starts_with("EG2"),
+                codes::Stage::Run => !codes::RUN_ERRORS.contains(&code.code),
+            };
+            let expected = if warning {
+                Severity::Warning
+            } else {
+                Severity::Error
+            };
+            assert_eq!(kind.severity, expected, "{}", kind.name);
+        }
+    }
+
+    #[test]
+    fn kind_names_are_unique() {
+        let mut names: Vec<_> = all().iter().map(|k| k.name).collect();
+        names.sort_unstable();
+        for w in names.windows(2) {
+            assert_ne!(w[0], w[1]);
+        }
+    }
+}
