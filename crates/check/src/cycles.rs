@@ -27,7 +27,10 @@
 
 use serde::Serialize;
 
-use egc_diag::{Diagnostic, codes};
+use egc_diag::problems::loops::{
+    BadLapCount, HoldOffNotEventEdge, LapOverlap, LoopWithoutUntil, NegativeHoldOff, NestedLoop,
+    RepeatNotBack, RepeatNotEventEdge, TwoRepeatEdges, UntilControlNode, ZenoLoop,
+};
 use egc_graph::{self as graph, PointId, PointOwner};
 use egc_sim::initial_observation;
 use egc_syntax::ast::{self, Span};
@@ -100,27 +103,23 @@ impl Checker {
     ) -> bool {
         if !is_ee {
             self.push(
-                Diagnostic::error(
-                    codes::NOT_A_LOOP,
-                    format!("the `repeat` edge `{name}` does not join two events"),
-                    e.span,
-                    "a `repeat` edge",
-                )
-                .with_help("a loop goes from the last event of a lap back to its first event; control points follow the events they hang from"),
+                RepeatNotEventEdge {
+                    edge: name.to_string(),
+                    span: e.span,
+                }
+                .into(),
             );
             return false;
         }
         if let Some(first) = self.loops.iter().find(|l| self.edges[l.edge].to == to) {
             let first_span = first.span;
             self.push(
-                Diagnostic::error(
-                    codes::TWO_INCOMING_EDGES,
-                    format!("`{}` is the to-point of two `repeat` edges", ref_name(&e.to)),
-                    e.span,
-                    "second `repeat` edge into it",
-                )
-                .with_secondary(first_span, "first `repeat` edge into it")
-                .with_help("a lap's first event has one way in and one way back (Constraint 6 per lap); remove one `repeat` edge"),
+                TwoRepeatEdges {
+                    point: ref_name(&e.to),
+                    span: e.span,
+                    first: first_span,
+                }
+                .into(),
             );
             return false;
         }
@@ -146,13 +145,11 @@ impl Checker {
     ) -> bool {
         if !is_ee {
             self.push(
-                Diagnostic::error(
-                    codes::BAD_HOLD_OFF,
-                    format!("`after` on `{name}`, which is not an edge between two events"),
+                HoldOffNotEventEdge {
+                    edge: name.to_string(),
                     span,
-                    "a hold-off",
-                )
-                .with_help("`after` keeps an event from being watched for too early; a control point's offset is its `by`"),
+                }
+                .into(),
             );
             return false;
         }
@@ -194,13 +191,13 @@ impl Checker {
                 let (f, h) = (self.points[from].name.clone(), self.points[to].name.clone());
                 let name = edge.name.clone();
                 self.push(
-                    Diagnostic::error(
-                        codes::NOT_A_LOOP,
-                        format!("`repeat {}` does not lead back to an earlier event", name.replace("->", " -> ")),
-                        l.span,
-                        format!("`{h}` does not come before `{f}`"),
-                    )
-                    .with_help(format!("a `repeat` edge goes from the last event of a lap back to its first: `{h}` must be on the chain of event edges that leads to `{f}`")),
+                    RepeatNotBack {
+                        edge: name.replace("->", " -> "),
+                        last: h.to_string(),
+                        first: f.to_string(),
+                        span: l.span,
+                    }
+                    .into(),
                 );
                 continue;
             }
@@ -221,13 +218,11 @@ impl Checker {
         let name = self.edges[l.edge].name.replace("->", " -> ");
         let Some(until) = l.until.clone() else {
             self.push(
-                Diagnostic::error(
-                    codes::LOOP_WITHOUT_EXIT,
-                    format!("the loop `repeat {name}` does not say when it ends"),
-                    l.span,
-                    "no `until`",
-                )
-                .with_help("end it with `until EVENT` (no lap begins once the event has occurred), `until N laps`, or `until duration` (laps to the end of the run); several may be joined with `or`"),
+                LoopWithoutUntil {
+                    edge: name.to_string(),
+                    span: l.span,
+                }
+                .into(),
             );
             return false;
         };
@@ -238,13 +233,11 @@ impl Checker {
                 ast::LoopExit::Laps { count, span } => {
                     if !(count.is_finite() && *count >= 1.0 && count.fract() == 0.0) {
                         self.push(
-                            Diagnostic::error(
-                                codes::LOOP_WITHOUT_EXIT,
-                                format!("a loop's lap count must be a whole number of at least 1, not {}", fmt_num(*count)),
-                                *span,
-                                "not a lap count",
-                            )
-                            .with_help("the first lap counts: `until 1 lap` runs the lap once"),
+                            BadLapCount {
+                                count: fmt_num(*count),
+                                span: *span,
+                            }
+                            .into(),
                         );
                         ok = false;
                     } else if count > &(u64::MAX as f64) {
@@ -259,13 +252,11 @@ impl Checker {
                     Some(NodeRef::Unknown) => ok = false,
                     Some(NodeRef::Control(_)) => {
                         self.push(
-                            Diagnostic::error(
-                                codes::LOOP_WITHOUT_EXIT,
-                                format!("`until` needs an event, and `{}` is a control node", ident.name),
-                                ident.span,
-                                "a control node",
-                            )
-                            .with_help("a loop ends at an event: name one that marks when no lap should begin"),
+                            UntilControlNode {
+                                node: ident.name.clone(),
+                                span: ident.span,
+                            }
+                            .into(),
                         );
                         ok = false;
                     }
@@ -313,14 +304,13 @@ impl Checker {
                         self.edges[outer.edge].name.replace("->", " -> "),
                     );
                     self.push(
-                        Diagnostic::error(
-                            codes::NESTED_LOOP,
-                            format!("the loop `repeat {iname}` lies inside the lap of `repeat {oname}`"),
-                            inner.span,
-                            "an inner loop",
-                        )
-                        .with_secondary(outer.span, "the outer loop")
-                        .with_help("loops inside loops are not supported: write the inner lap's events out in the outer lap, or make the loops follow each other"),
+                        NestedLoop {
+                            inner: iname.to_string(),
+                            outer: oname.to_string(),
+                            span: inner.span,
+                            outer_span: outer.span,
+                        }
+                        .into(),
                     );
                     break;
                 }
@@ -371,23 +361,14 @@ impl Checker {
             .collect();
         // NaN bounds count as no minimum.
         if min_lap.is_nan() || min_lap <= 0.0 {
-            let mut d = Diagnostic::error(
-                codes::ZENO_LOOP,
-                format!("the loop `repeat {}` can run a lap in no time", name.replace("->", " -> ")),
-                l.span,
-                "no minimum lap time",
-            )
-            .with_help(format!(
-                "give an event edge of the lap ({}) a hold-off with a positive lower bound, such as `after 0.05`: its to-event is watched for only that long after its reference, so laps cannot follow each other without end",
-                events.join(" -> ")
-            ));
-            for &e in cycle.iter().take(cycle.len() - 1).take(4) {
-                d = d.with_secondary(
-                    self.edges[e].span,
-                    "part of the lap, without a positive hold-off",
-                );
-            }
-            self.push(d);
+            let edges = cycle.iter().take(cycle.len() - 1).take(4);
+            let d = ZenoLoop {
+                edge: name.replace("->", " -> "),
+                events: events.join(" -> "),
+                span: l.span,
+                edges: edges.map(|&e| self.edges[e].span).collect(),
+            };
+            self.push(d.into());
             return None;
         }
         let duration = self.world.duration;
@@ -432,13 +413,12 @@ impl Checker {
             let r = interval::range(h, &bounds);
             if r.lo.is_nan() || r.lo < 0.0 {
                 found.push(
-                    Diagnostic::error(
-                        codes::BAD_HOLD_OFF,
-                        format!("the hold-off of `{}` can be negative", e.name),
+                    NegativeHoldOff {
+                        edge: e.name.clone(),
+                        low: fmt_num(r.lo),
                         span,
-                        format!("can be as low as {}", fmt_num(r.lo)),
-                    )
-                    .with_help("a hold-off is how long the to-event is not watched for: a constant or `learn` value of at least 0"),
+                    }
+                    .into(),
                 );
             }
         }
@@ -478,14 +458,17 @@ impl Checker {
                     let ev = &self.events[ra].name;
                     let port = &self.ports[ca.port.unwrap_or(0)].name;
                     found.push(
-                        Diagnostic::warning(
-                            codes::LAP_OVERLAP,
-                            format!("`{}` and `{}` may overlap on `{port}` within a lap", ca.name, cb.name),
-                            cb.name_span,
-                            format!("active {} s after `{ev}`", span_text(ib)),
-                        )
-                        .with_secondary(ca.name_span, format!("active {} s after `{ev}`", span_text(ia)))
-                        .with_help(format!("their torques add on `{port}`; chain one to the other's end (`{}.end -> {}.start`), or bound their offsets and widths apart", ca.name, cb.name)),
+                        LapOverlap {
+                            first: ca.name.clone(),
+                            second: cb.name.clone(),
+                            port: port.clone(),
+                            event: ev.to_string(),
+                            span: cb.name_span,
+                            active: span_text(ib),
+                            first_span: ca.name_span,
+                            first_active: span_text(ia),
+                        }
+                        .into(),
                     );
                 }
             }

@@ -7,7 +7,10 @@
 
 use std::collections::HashMap;
 
-use egc_diag::{Diagnostic, codes};
+use egc_diag::problems::names::{
+    DeclaredTwice, FixedJointDriven, JointTwoPorts, NoEnd, NoEndBut, NoStart, SecondStartEnd,
+    UnknownJoint, UnknownPrimitive, UnusedPort,
+};
 use egc_graph::{EventKind, Point, PointOwner, PrimitiveKind};
 use egc_syntax::ast::{self, DeclKind, Item, Salvaged, Span};
 
@@ -32,45 +35,33 @@ impl Checker {
                         .joint(&p.joint.name)
                         .is_some_and(|j| !self.world.robot.joints[j].moves());
                     if joint.is_none() && !self.names.unknown && welded {
+                        let moving =
+                            suggest::code_list(self.names.joints.iter().map(|j| j.name.as_str()));
                         self.push(
-                            Diagnostic::error(
-                                codes::UNKNOWN_JOINT,
-                                format!(
-                                    "port `{}` drives `{}`, a fixed joint of {}",
-                                    p.name.name,
-                                    p.joint.name,
-                                    self.names.robot_phrase()
-                                ),
-                                p.joint.span,
-                                "a fixed joint does not move",
-                            )
-                            .with_help(format!(
-                                "drive a joint that moves ({}), or give `{}` a `type` that moves",
-                                suggest::code_list(
-                                    self.names.joints.iter().map(|j| j.name.as_str())
-                                ),
-                                p.joint.name
-                            )),
+                            FixedJointDriven {
+                                port: p.name.name.clone(),
+                                joint: p.joint.name.clone(),
+                                robot: self.names.robot_phrase(),
+                                moving,
+                                span: p.joint.span,
+                            }
+                            .into(),
                         );
                     } else if joint.is_none() && !self.names.unknown {
+                        let suggestion = suggest::help(
+                            &p.joint.name,
+                            self.names.joints.iter().map(|j| j.name.as_str()),
+                            Otherwise::List(&format!("{}'s joints are", self.names.robot_phrase())),
+                        );
                         self.push(
-                            Diagnostic::error(
-                                codes::UNKNOWN_JOINT,
-                                format!(
-                                    "port `{}` drives an unknown joint `{}`",
-                                    p.name.name, p.joint.name
-                                ),
-                                p.joint.span,
-                                format!("not a joint of {}", self.names.robot_phrase()),
-                            )
-                            .with_help(suggest::help(
-                                &p.joint.name,
-                                self.names.joints.iter().map(|j| j.name.as_str()),
-                                Otherwise::List(&format!(
-                                    "{}'s joints are",
-                                    self.names.robot_phrase()
-                                )),
-                            )),
+                            UnknownJoint {
+                                port: p.name.name.clone(),
+                                joint: p.joint.name.clone(),
+                                robot: self.names.robot_phrase(),
+                                span: p.joint.span,
+                                suggestion,
+                            }
+                            .into(),
                         );
                     }
                     if let Some(j) = joint {
@@ -107,18 +98,18 @@ impl Checker {
                         Some(kind) => Some(kind),
                         None => {
                             let other = c.primitive.name.as_str();
+                            let suggestion = suggest::help(
+                                other,
+                                PrimitiveKind::ALL.iter().map(|(n, _)| *n),
+                                Otherwise::List("the built-in primitives are"),
+                            );
                             self.push(
-                                Diagnostic::error(
-                                    codes::UNKNOWN_PRIMITIVE,
-                                    format!("unknown primitive `{other}`"),
-                                    c.primitive.span,
-                                    "not a primitive",
-                                )
-                                .with_help(suggest::help(
-                                    other,
-                                    PrimitiveKind::ALL.iter().map(|(n, _)| *n),
-                                    Otherwise::List("the built-in primitives are"),
-                                )),
+                                UnknownPrimitive {
+                                    name: other.to_string(),
+                                    span: c.primitive.span,
+                                    suggestion,
+                                }
+                                .into(),
                             );
                             None
                         }
@@ -184,14 +175,13 @@ impl Checker {
 
     pub(super) fn duplicate(&mut self, name: &ast::Ident, first: Span, what: &str) {
         self.push(
-            Diagnostic::error(
-                codes::DUPLICATE_NAME,
-                format!("the {what} `{}` is declared twice", name.name),
-                name.span,
-                "declared again here",
-            )
-            .with_secondary(first, "first declared here")
-            .with_help(format!("give each {what} its own name")),
+            DeclaredTwice {
+                what: what.to_string(),
+                name: name.name.clone(),
+                span: name.span,
+                first,
+            }
+            .into(),
         );
     }
 
@@ -222,16 +212,12 @@ impl Checker {
                     };
                     let first_span = self.events[first].name_span;
                     self.push(
-                        Diagnostic::error(
-                            codes::DUPLICATE_START_END,
-                            format!("more than one {word} node"),
-                            name.span,
-                            format!("second {word} node"),
-                        )
-                        .with_secondary(first_span, format!("first {word} node"))
-                        .with_help(format!(
-                            "a graph has exactly one {word} node; make this one an `event`"
-                        )),
+                        SecondStartEnd {
+                            word,
+                            span: name.span,
+                            first: first_span,
+                        }
+                        .into(),
                     );
                 } else if kind == EventKind::Start {
                     self.start = Some(id);
@@ -266,15 +252,7 @@ impl Checker {
             Span::new(i.span().start, i.span().start)
         });
         if self.start.is_none() && !self.unknown_start {
-            self.push(
-                Diagnostic::error(
-                    codes::MISSING_START_END,
-                    "the graph has no start node",
-                    span,
-                    "expected `start NAME;` in this file",
-                )
-                .with_help("add `start Es;` and connect the first event from it: `Es -> E1;`"),
-            );
+            self.push(NoStart { span }.into());
         }
         if self.end.is_none() && !self.unknown_end {
             // The likely end node: the last event nothing follows, declared `event`.
@@ -285,23 +263,15 @@ impl Checker {
                 .filter(|e| !self.edges.iter().any(|x| x.from == e.point && !x.is_back))
                 .max_by_key(|e| e.decl_span.start);
             if let Some(e) = candidate {
-                let d = Diagnostic::error(
-                    codes::MISSING_START_END,
-                    "the graph has no end node",
-                    e.name_span,
-                    format!("no edge leaves `{}`: is it the end node?", e.name),
-                )
-                .with_help(format!(
-                    "declare it with `end` instead of `event`: `end {} ...`",
-                    e.name
-                ));
-                self.push(d);
+                let d = NoEndBut {
+                    event: e.name.clone(),
+                    span: e.name_span,
+                };
+                self.push(d.into());
                 return;
             }
-            self.push(
-                Diagnostic::error(codes::MISSING_START_END, "the graph has no end node", span, "expected `end NAME when ...;` in this file")
-                    .with_help(format!("add an end node, e.g. `end Ee \"apex\" when {};`, and connect it from the last event", super::expr::example_condition(&self.names))),
-            );
+            let condition = super::expr::example_condition(&self.names);
+            self.push(NoEnd { span, condition }.into());
         }
     }
 
@@ -321,14 +291,14 @@ impl Checker {
             if let Some(j) = p.joint {
                 if let Some(&first) = by_joint.get(&j) {
                     found.push(
-                        Diagnostic::error(
-                            codes::JOINT_TWO_PORTS,
-                            format!("the ports `{}` and `{}` both drive `{}`", self.ports[first].name, p.name, self.joint_name(j)),
-                            p.name_span,
-                            "second port on this joint",
-                        )
-                        .with_secondary(self.ports[first].name_span, "first port on this joint")
-                        .with_help("a port already sums its inputs: write every control node for this joint `on` one port"),
+                        JointTwoPorts {
+                            first_port: self.ports[first].name.clone(),
+                            port: p.name.clone(),
+                            joint: self.joint_name(j),
+                            span: p.name_span,
+                            first: self.ports[first].name_span,
+                        }
+                        .into(),
                     );
                 } else {
                     by_joint.insert(j, i);
@@ -337,13 +307,11 @@ impl Checker {
             // A control node that did not parse may well be written `on` this port.
             if !p.used && !self.unknown_control {
                 found.push(
-                    Diagnostic::warning(
-                        codes::UNUSED_PORT,
-                        format!("the port `{}` is not written by any control node", p.name),
-                        p.name_span,
-                        "unused",
-                    )
-                    .with_help("remove it, or write a control node `on` it"),
+                    UnusedPort {
+                        port: p.name.clone(),
+                        span: p.name_span,
+                    }
+                    .into(),
                 );
             }
         }

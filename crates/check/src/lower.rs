@@ -8,7 +8,11 @@
 //! graph is [`super::structure`]'s question. There is one objective (EG128), read at an
 //! event (EG127).
 
-use egc_diag::{Diagnostic, codes};
+use egc_diag::problems::nodes::{
+    DuplicateArgument, DuplicateMaximize, DuplicateStop, LongerThanRun, MissingArguments,
+    ObjectiveAtControl, UnknownArgument, UnknownPort, WidthNotPositive,
+};
+use egc_diag::codes;
 use egc_graph::{Expr, Objective, ParamSite, PrimitiveKind};
 use egc_syntax::ast::{self, Item, Span};
 
@@ -70,16 +74,11 @@ impl Checker {
                 Item::Maximize(m) => {
                     if let Some(first) = maximize {
                         self.push(
-                            Diagnostic::error(
-                                codes::DUPLICATE_MAXIMIZE,
-                                "more than one `maximize`",
-                                m.span,
-                                "second objective",
-                            )
-                            .with_secondary(first, "first objective")
-                            .with_help(
-                                "a file has one objective; combine the terms into one expression",
-                            ),
+                            DuplicateMaximize {
+                                span: m.span,
+                                first,
+                            }
+                            .into(),
                         );
                         continue;
                     }
@@ -91,13 +90,11 @@ impl Checker {
                             Some(NodeRef::Unknown) => None,
                             Some(NodeRef::Control(_)) => {
                                 self.push(
-                                    Diagnostic::error(
-                                        codes::BAD_OBJECTIVE_EVENT,
-                                        format!("`maximize at` needs an event, and `{}` is a control node", name.name),
-                                        name.span,
-                                        "a control node",
-                                    )
-                                    .with_help("name the event at whose occurrence the objective is read"),
+                                    ObjectiveAtControl {
+                                        node: name.name.clone(),
+                                        span: name.span,
+                                    }
+                                    .into(),
                                 );
                                 None
                             }
@@ -156,13 +153,12 @@ impl Checker {
                     Otherwise::Say(format!("declare it: `port {} -> J1;`", c.port.name)),
                 );
                 self.push(
-                    Diagnostic::error(
-                        codes::UNKNOWN_PORT,
-                        format!("unknown port `{}`", c.port.name),
-                        c.port.span,
-                        "not declared",
-                    )
-                    .with_help(help),
+                    UnknownPort {
+                        port: c.port.name.clone(),
+                        span: c.port.span,
+                        help,
+                    }
+                    .into(),
                 );
             }
         }
@@ -198,29 +194,24 @@ impl Checker {
                     }),
                 );
                 self.push(
-                    Diagnostic::error(
-                        codes::UNKNOWN_ARGUMENT,
-                        format!(
-                            "the primitive `{}` has no argument `{}`",
-                            c.primitive.name, a.name.name
-                        ),
-                        a.name.span,
-                        "unknown argument",
-                    )
-                    .with_help(help),
+                    UnknownArgument {
+                        primitive: c.primitive.name.clone(),
+                        argument: a.name.name.clone(),
+                        span: a.name.span,
+                        help,
+                    }
+                    .into(),
                 );
                 continue;
             };
             if let Some(first) = given[i] {
                 self.push(
-                    Diagnostic::error(
-                        codes::DUPLICATE_ARGUMENT,
-                        format!("the argument `{}` is given twice", a.name.name),
-                        a.name.span,
-                        "given again here",
-                    )
-                    .with_secondary(first, "first given here")
-                    .with_help("remove one of them"),
+                    DuplicateArgument {
+                        argument: a.name.name.clone(),
+                        span: a.name.span,
+                        first,
+                    }
+                    .into(),
                 );
                 continue;
             }
@@ -257,21 +248,15 @@ impl Checker {
                     );
                 }
                 if r.lo <= 0.0 {
-                    let certain = r.hi <= 0.0;
-                    let msg = if certain {
-                        format!(
-                            "the width `{}` of `{}` is never positive",
-                            a.name.name, c.name.name
-                        )
-                    } else {
-                        format!(
-                            "the width `{}` of `{}` can be zero or negative",
-                            a.name.name, c.name.name
-                        )
-                    };
                     self.push(
-                        Diagnostic::error(codes::WIDTH_NOT_POSITIVE, msg, a.value.span, format!("can be as low as {}", fmt_num(r.lo)))
-                            .with_help("a width is the time between two points of the primitive and must be > 0, e.g. `learn 0.1 in [0.01, 0.4]`"),
+                        WidthNotPositive {
+                            width: a.name.name.clone(),
+                            node: c.name.name.clone(),
+                            never: r.hi <= 0.0,
+                            low: fmt_num(r.lo),
+                            span: a.value.span,
+                        }
+                        .into(),
                     );
                 }
             }
@@ -284,22 +269,14 @@ impl Checker {
             .map(|(n, _)| *n)
             .collect();
         if !missing.is_empty() {
-            let list = suggest::code_list(&missing);
-            let plural = if missing.len() == 1 { "" } else { "s" };
             self.push(
-                Diagnostic::error(
-                    codes::MISSING_ARGUMENT,
-                    format!(
-                        "the control node `{}` is missing the argument{plural} {list}",
-                        c.name.name
-                    ),
-                    c.primitive.span,
-                    format!("`{}` needs {list}", c.primitive.name),
-                )
-                .with_help(format!(
-                    "add {}",
-                    suggest::code_list(missing.iter().map(|n| format!("{n}: ...")))
-                )),
+                MissingArguments {
+                    node: c.name.name.clone(),
+                    primitive: c.primitive.name.clone(),
+                    missing: missing.iter().map(|n| n.to_string()).collect(),
+                    span: c.primitive.span,
+                }
+                .into(),
             );
         }
         let n_values = kind.value_names().len();
@@ -345,17 +322,14 @@ impl Checker {
                 .to_string()
         };
         self.push(
-            Diagnostic::warning(
-                codes::LONGER_THAN_RUN,
-                format!(
-                    "{what} is at least {} s, longer than the run ({} s)",
-                    fmt_num(r.lo),
-                    fmt_num(duration)
-                ),
+            LongerThanRun {
+                what: what.to_string(),
+                low: fmt_num(r.lo),
+                duration: fmt_num(duration),
                 span,
-                format!("at least {} s", fmt_num(r.lo)),
-            )
-            .with_help(help),
+                help,
+            }
+            .into(),
         );
     }
 
@@ -363,14 +337,11 @@ impl Checker {
     fn lower_stop(&mut self, s: &ast::StopDecl) {
         if let Some(first) = self.stop_span {
             self.push(
-                Diagnostic::error(
-                    codes::DUPLICATE_STOP,
-                    "more than one `stop` rule",
-                    s.span,
-                    "second rule",
-                )
-                .with_secondary(first, "first rule")
-                .with_help("a run stops at the first instant one condition holds: join the conditions with `||`"),
+                DuplicateStop {
+                    span: s.span,
+                    first,
+                }
+                .into(),
             );
             return;
         }

@@ -6,7 +6,7 @@
 //! Constraint 2 (EG002): the end node is reachable from the start node along events and
 //! event edges alone.
 
-use egc_diag::{Diagnostic, codes};
+use egc_diag::problems::graph::{ControlUnreachable, EndUnreachable, EventUnreachable};
 use egc_graph::{EventKind, PointOwner};
 
 use super::Checker;
@@ -82,31 +82,23 @@ impl Checker {
         for (i, ev) in self.events.iter().enumerate() {
             if Some(i) == self.end && !ee_seen[ev.point] {
                 found.push(
-                    Diagnostic::error(
-                        codes::END_UNREACHABLE,
-                        format!("the end node `{}` cannot be reached from `{start_name}` through events", ev.name),
-                        ev.name_span,
-                        "not reached along event edges",
-                    )
-                    .with_help("connect the events in the order they occur, from the start node to the end node (Constraint 2)"),
+                    EndUnreachable {
+                        end: ev.name.clone(),
+                        start: start_name.to_string(),
+                        span: ev.name_span,
+                    }
+                    .into(),
                 );
             } else if !seen[ev.point]
                 && (ev.kind == EventKind::Event || Some(i) == self.start || Some(i) == self.end)
             {
                 found.push(
-                    Diagnostic::error(
-                        codes::UNREACHABLE_NODE,
-                        format!(
-                            "the event `{}` is not reachable from `{start_name}`",
-                            ev.name
-                        ),
-                        ev.name_span,
-                        "never reached",
-                    )
-                    .with_help(format!(
-                        "add an edge into `{}` from its previous event (Constraint 1)",
-                        ev.name
-                    )),
+                    EventUnreachable {
+                        event: ev.name.clone(),
+                        start: start_name.to_string(),
+                        span: ev.name_span,
+                    }
+                    .into(),
                 );
             }
         }
@@ -124,16 +116,13 @@ impl Checker {
                 )
             };
             found.push(
-                Diagnostic::error(
-                    codes::UNREACHABLE_NODE,
-                    format!(
-                        "the control node `{}` is not reachable from `{start_name}`",
-                        c.name
-                    ),
-                    c.name_span,
-                    "never placed on the time axis",
-                )
-                .with_help(help),
+                ControlUnreachable {
+                    control: c.name.clone(),
+                    start: start_name.to_string(),
+                    span: c.name_span,
+                    help,
+                }
+                .into(),
             );
         }
         self.diagnostics.extend(found);

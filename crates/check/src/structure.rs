@@ -9,7 +9,9 @@
 //! Besides: `predict` only on an edge between two events (EG124), no edge from a point
 //! to itself (EG131) and none into the start node (EG136).
 
-use egc_diag::{Diagnostic, codes};
+use egc_diag::problems::graph::{
+    EdgeIntoEvent, EdgeIntoStart, PredictNotEventEdge, SelfEdge, TwoIncomingEdges,
+};
 use egc_graph::{EventKind, PointId};
 use egc_syntax::ast;
 
@@ -31,25 +33,21 @@ impl Checker {
             && !is_ee
         {
             self.push(
-                Diagnostic::error(
-                    codes::PREDICT_NOT_EE,
-                    format!("`predict` on `{name}`, which is not an edge between two events"),
-                    p.span,
-                    "a prediction",
-                )
-                .with_help("only an event edge predicts its to-event's time; give a control point's offset with `by`"),
+                PredictNotEventEdge {
+                    edge: name.to_string(),
+                    span: p.span,
+                }
+                .into(),
             );
         }
         let is_back = e.repeat.is_some();
         if from == to && !is_back {
             self.push(
-                Diagnostic::error(
-                    codes::SELF_EDGE,
-                    format!("the edge `{name}` goes from a point to itself"),
-                    e.span,
-                    "a point cannot be its own reference",
-                )
-                .with_help("an edge times its to-point from another point"),
+                SelfEdge {
+                    edge: name.to_string(),
+                    span: e.span,
+                }
+                .into(),
             );
             return false;
         }
@@ -79,22 +77,19 @@ impl Checker {
         };
         if let Some(ev) = self.event_of(to) {
             if self.events[ev].kind == EventKind::Start {
+                let help = if reversed {
+                    reverse_help("the start node has no reference")
+                } else {
+                    "the start node occurs when execution starts; it has no reference".to_string()
+                };
                 self.push(
-                    Diagnostic::error(
-                        codes::EDGE_INTO_START,
-                        format!(
-                            "the start node `{}` is the to-point of `{name}`",
-                            self.events[ev].name
-                        ),
-                        e.span,
-                        "an edge into the start node",
-                    )
-                    .with_help(if reversed {
-                        reverse_help("the start node has no reference")
-                    } else {
-                        "the start node occurs when execution starts; it has no reference"
-                            .to_string()
-                    }),
+                    EdgeIntoStart {
+                        start: self.events[ev].name.clone(),
+                        edge: name.to_string(),
+                        span: e.span,
+                        help,
+                    }
+                    .into(),
                 );
                 if reversed {
                     self.excused.push(from);
@@ -103,18 +98,19 @@ impl Checker {
             }
             if self.event_of(from).is_none() {
                 // Constraint 5.
+                let help = if reversed {
+                    reverse_help("an event is placed only by its previous event (Constraint 5)")
+                } else {
+                    "events cannot be controlled: connect an event only from its previous event (Constraint 5)".to_string()
+                };
                 self.push(
-                    Diagnostic::error(
-                        codes::EDGE_INTO_EVENT,
-                        format!("the event `{}` is the to-point of an edge from the control point `{}`", self.events[ev].name, ref_text(&e.from)),
-                        e.span,
-                        "an edge into an event must come from an event",
-                    )
-                    .with_help(if reversed {
-                        reverse_help("an event is placed only by its previous event (Constraint 5)")
-                    } else {
-                        "events cannot be controlled: connect an event only from its previous event (Constraint 5)".to_string()
-                    }),
+                    EdgeIntoEvent {
+                        event: self.events[ev].name.clone(),
+                        from: ref_text(&e.from),
+                        span: e.span,
+                        help,
+                    }
+                    .into(),
                 );
                 if reversed {
                     self.excused.push(from);
@@ -140,14 +136,13 @@ impl Checker {
                 self.excused.push(from);
             }
             self.push(
-                Diagnostic::error(
-                    codes::TWO_INCOMING_EDGES,
-                    format!("`{}` is the to-point of two edges", ref_text(&e.to)),
-                    e.span,
-                    "second edge into it",
-                )
-                .with_secondary(first_span, "first edge into it")
-                .with_help(help),
+                TwoIncomingEdges {
+                    point: ref_text(&e.to),
+                    span: e.span,
+                    first: first_span,
+                    help,
+                }
+                .into(),
             );
             return false;
         }

@@ -3,7 +3,9 @@
 
 pub mod graph;
 pub mod learn;
+pub mod loops;
 pub mod names;
+pub mod nodes;
 pub mod robot;
 pub mod settings;
 pub mod world;
@@ -15,7 +17,9 @@ pub fn all() -> Vec<Kind> {
     [
         graph::KINDS,
         learn::KINDS,
+        loops::KINDS,
         names::KINDS,
+        nodes::KINDS,
         robot::KINDS,
         settings::KINDS,
         world::KINDS,
@@ -25,6 +29,11 @@ pub fn all() -> Vec<Kind> {
 
 /// `` `a`, `b`, `c` ``: names quoted and listed, as the helps list the choices.
 pub fn ticked(names: &[&str]) -> String {
+    ticked_all(names)
+}
+
+/// [`ticked`] of any names.
+pub fn ticked_all<T: std::fmt::Display>(names: &[T]) -> String {
     names
         .iter()
         .map(|n| format!("`{n}`"))
