@@ -3,6 +3,11 @@
 
 use std::collections::HashMap;
 
+use egc_diag::problems::expr::{
+    Arity, ContactNotLink, CountNotEvent, EmptyLearnRange, InfiniteLearnRange, LearnInitOutside,
+    LearnNotAllowed, NotConstant, SampleAtControl, SampleAtUnknown, SampleInSetting,
+    SampledConstant, TypeMismatch, UnknownFunction, UnknownName,
+};
 use egc_diag::{Diagnostic, codes};
 use egc_graph::{AggKind, BinOp, Expr, Func, ParamSite, Recorded, State};
 use egc_sim::Signal;
@@ -354,15 +359,7 @@ impl<'a> Lowerer<'a> {
             }
             _ => {
                 let what = event.map_or("its argument".to_string(), |e| format!("`{}`", e.name));
-                self.diagnostics.push(
-                    Diagnostic::error(
-                        codes::BAD_SAMPLE,
-                        format!("`count` takes one event, and {what} is not one"),
-                        span,
-                        "not an event",
-                    )
-                    .with_help("`count(E)` is how many times the event E has occurred so far, such as `count(To)` for the take-offs"),
-                );
+                self.diagnostics.push(CountNotEvent { what, span }.into());
                 None
             }
         }
@@ -373,27 +370,12 @@ impl<'a> Lowerer<'a> {
         let x = self.name(state, span)?;
         let Expr::Signal(signal) = x else {
             let written: Vec<&str> = state.iter().map(|i| i.name.as_str()).collect();
-            self.diagnostics.push(
-                Diagnostic::error(
-                    codes::BAD_SAMPLE,
-                    format!("`{}` is a constant, not a state name to sample", written.join(".")),
-                    span,
-                    "not a state name",
-                )
-                .with_help("`X@E` is the value the state name X had when the event E last occurred, such as `com.vx@E2`"),
-            );
+            let name = written.join(".");
+            self.diagnostics.push(SampledConstant { name, span }.into());
             return None;
         };
         let Some(sampling) = self.sampling.as_mut() else {
-            self.diagnostics.push(
-                Diagnostic::error(
-                    codes::BAD_SAMPLE,
-                    "a sampled value cannot stand in a setting",
-                    span,
-                    "a value of the run",
-                )
-                .with_help("`X@E` is known only while the graph runs: use it in a condition, a metric, a primitive's argument or the objective"),
-            );
+            self.diagnostics.push(SampleInSetting { span }.into());
             return None;
         };
         match sampling.nodes.get(&event.name) {
@@ -408,13 +390,11 @@ impl<'a> Lowerer<'a> {
             Some((super::NodeRef::Unknown, _)) => None,
             Some((super::NodeRef::Control(_), _)) => {
                 self.diagnostics.push(
-                    Diagnostic::error(
-                        codes::BAD_SAMPLE,
-                        format!("`@` needs an event, and `{}` is a control node", event.name),
-                        event.span,
-                        "a control node",
-                    )
-                    .with_help("a value is sampled when an event occurs: name the event, such as `com.vx@E2`"),
+                    SampleAtControl {
+                        node: event.name.clone(),
+                        span: event.span,
+                    }
+                    .into(),
                 );
                 None
             }
@@ -430,13 +410,12 @@ impl<'a> Lowerer<'a> {
                     Otherwise::Say("name an event declared with `event`, `start` or `end`".into()),
                 );
                 self.diagnostics.push(
-                    Diagnostic::error(
-                        codes::BAD_SAMPLE,
-                        format!("`@{}` names no event", event.name),
-                        event.span,
-                        "not declared",
-                    )
-                    .with_help(help),
+                    SampleAtUnknown {
+                        event: event.name.clone(),
+                        span: event.span,
+                        suggestion: help,
+                    }
+                    .into(),
                 );
                 None
             }
@@ -458,13 +437,11 @@ impl<'a> Lowerer<'a> {
         let x = self.expect(e, Ty::Real, &LearnRule::Forbidden(what), what)?;
         if !is_constant(&x) {
             self.diagnostics.push(
-                Diagnostic::error(
-                    codes::NOT_CONSTANT,
-                    format!("{what} must be a constant"),
-                    e.span,
-                    "this reads the state",
-                )
-                .with_help("use numbers, `pi`, `g` and arithmetic on them"),
+                NotConstant {
+                    what: what.to_string(),
+                    span: e.span,
+                }
+                .into(),
             );
             return None;
         }
@@ -472,24 +449,16 @@ impl<'a> Lowerer<'a> {
     }
 
     fn mismatch(&mut self, span: Span, want: Ty, got: Ty, what: &str) {
+        let condition = (want == Ty::Bool).then(|| example_condition(self.names));
         self.diagnostics.push(
-            Diagnostic::error(
-                codes::TYPE_MISMATCH,
-                format!(
-                    "{what} must be {}, found {}",
-                    want.describe(),
-                    got.describe()
-                ),
+            TypeMismatch {
+                what: what.to_string(),
+                want: want.describe(),
+                got: got.describe(),
+                condition,
                 span,
-                format!("this is {}", got.describe()),
-            )
-            .with_help(match want {
-                Ty::Bool => format!(
-                    "compare the value, e.g. `{}`",
-                    example_condition(self.names)
-                ),
-                Ty::Real => "a condition has no numeric value here; use a number".to_string(),
-            }),
+            }
+            .into(),
         );
     }
 
@@ -634,13 +603,12 @@ impl<'a> Lowerer<'a> {
                 ),
             };
             self.diagnostics.push(
-                Diagnostic::error(
-                    codes::UNKNOWN_NAME,
-                    format!("unknown name `{written}`"),
+                UnknownName {
+                    name: written,
                     span,
-                    "not a state name or a constant",
-                )
-                .with_help(help),
+                    help,
+                }
+                .into(),
             );
         }
         found
@@ -669,22 +637,16 @@ impl<'a> Lowerer<'a> {
                         Some(k) => Some((Expr::Contact(Some(k)), Ty::Bool)),
                         None if self.names.unknown => None,
                         None => {
-                            self.diagnostics.push(
-                                Diagnostic::error(
-                                    codes::BAD_CONTACT_ARGUMENT,
-                                    "`contact` takes a link name",
-                                    a.span,
-                                    "not a link",
-                                )
-                                .with_help(match &a.kind {
-                                    ExprKind::Name(p) if p.len() == 1 => suggest::help(
-                                        &p[0].name,
-                                        self.names.links.iter().map(|l| l.name.as_str()),
-                                        Otherwise::Say(contact_help(self.names)),
-                                    ),
-                                    _ => contact_help(self.names),
-                                }),
-                            );
+                            let help = match &a.kind {
+                                ExprKind::Name(p) if p.len() == 1 => suggest::help(
+                                    &p[0].name,
+                                    self.names.links.iter().map(|l| l.name.as_str()),
+                                    Otherwise::Say(contact_help(self.names)),
+                                ),
+                                _ => contact_help(self.names),
+                            };
+                            let span = a.span;
+                            self.diagnostics.push(ContactNotLink { span, help }.into());
                             None
                         }
                     }
@@ -712,18 +674,18 @@ impl<'a> Lowerer<'a> {
             "if" => (Func::If, (3, 3)),
             "norm" => (Func::Norm, (1, usize::MAX)),
             _ => {
+                let suggestion = suggest::help(
+                    name,
+                    FUNCTIONS.iter().copied(),
+                    Otherwise::List("the functions are"),
+                );
                 self.diagnostics.push(
-                    Diagnostic::error(
-                        codes::UNKNOWN_FUNCTION,
-                        format!("unknown function `{name}`"),
-                        f.span,
-                        "not a function",
-                    )
-                    .with_help(suggest::help(
-                        name,
-                        FUNCTIONS.iter().copied(),
-                        Otherwise::List("the functions are"),
-                    )),
+                    UnknownFunction {
+                        name: name.to_string(),
+                        span: f.span,
+                        suggestion,
+                    }
+                    .into(),
                 );
                 // Still check the arguments.
                 for a in args {
@@ -818,16 +780,15 @@ impl<'a> Lowerer<'a> {
     }
 
     fn arity(&mut self, f: &ast::Ident, span: Span, want: &str, got: usize) {
-        let plural = if want == "1" { "" } else { "s" };
         self.diagnostics.push(
-            Diagnostic::error(
-                codes::ARITY,
-                format!("`{}` takes {want} argument{plural}, not {got}", f.name),
+            Arity {
+                function: f.name.clone(),
+                want: want.to_string(),
+                got,
                 span,
-                format!("called with {got}"),
-            )
-            .with_secondary(f.span, "this function")
-            .with_help(format!("call `{}` with {want} argument{plural}", f.name)),
+                function_span: f.span,
+            }
+            .into(),
         );
     }
 
@@ -842,15 +803,8 @@ impl<'a> Lowerer<'a> {
         let (name, site) = match rule {
             LearnRule::Allowed { name, site } => (name.clone(), *site),
             LearnRule::Forbidden(what) => {
-                self.diagnostics.push(
-                    Diagnostic::error(
-                        codes::LEARN_NOT_ALLOWED,
-                        format!("`learn` is not allowed in {what}"),
-                        span,
-                        "no parameter may stand here",
-                    )
-                    .with_help("`learn` may stand in an edge's `by` metric and in a primitive's arguments only"),
-                );
+                let what = what.to_string();
+                self.diagnostics.push(LearnNotAllowed { what, span }.into());
                 return None;
             }
         };
@@ -860,17 +814,12 @@ impl<'a> Lowerer<'a> {
         let (v_init, v_lo, v_hi) = (v_init?, v_lo?, v_hi?);
         if v_lo.is_infinite() || v_hi.is_infinite() {
             self.diagnostics.push(
-                Diagnostic::error(
-                    codes::INFINITE_LEARN_RANGE,
-                    format!(
-                        "the `learn` range [{}, {}] is not finite",
-                        super::fmt_num(v_lo),
-                        super::fmt_num(v_hi)
-                    ),
-                    lo.span.to(hi.span),
-                    "an infinite bound",
-                )
-                .with_help("the optimiser samples within the bounds: give both as finite numbers"),
+                InfiniteLearnRange {
+                    lo: super::fmt_num(v_lo),
+                    hi: super::fmt_num(v_hi),
+                    span: lo.span.to(hi.span),
+                }
+                .into(),
             );
             return None;
         }
@@ -879,28 +828,25 @@ impl<'a> Lowerer<'a> {
             .is_none_or(|o| o == std::cmp::Ordering::Greater)
         {
             self.diagnostics.push(
-                Diagnostic::error(
-                    codes::EMPTY_LEARN_RANGE,
-                    format!("the `learn` range [{v_lo}, {v_hi}] is empty"),
-                    lo.span.to(hi.span),
-                    "the lower bound is above the upper bound",
-                )
-                .with_help(format!("write the bounds in order: `[{v_hi}, {v_lo}]`")),
+                EmptyLearnRange {
+                    lo: v_lo,
+                    hi: v_hi,
+                    span: lo.span.to(hi.span),
+                }
+                .into(),
             );
             return None;
         }
         if !(v_lo..=v_hi).contains(&v_init) {
             self.diagnostics.push(
-                Diagnostic::error(
-                    codes::LEARN_INIT_OUTSIDE,
-                    format!("the initial value {v_init} is outside the range [{v_lo}, {v_hi}]"),
-                    init.span,
-                    "outside the range",
-                )
-                .with_secondary(lo.span.to(hi.span), "the range")
-                .with_help(
-                    "the optimiser starts at the initial value, so it must lie within the bounds",
-                ),
+                LearnInitOutside {
+                    init: v_init,
+                    lo: v_lo,
+                    hi: v_hi,
+                    span: init.span,
+                    range: lo.span.to(hi.span),
+                }
+                .into(),
             );
             return None;
         }

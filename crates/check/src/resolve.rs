@@ -3,7 +3,7 @@
 //! The node must be declared (EG101); an event is named alone and a control node by one
 //! of its points (EG104), which its primitive must have (EG103).
 
-use egc_diag::{Diagnostic, codes};
+use egc_diag::problems::names::{ControlNotPoint, EventHasNoPoints, UnknownNode, UnknownPoint};
 use egc_graph::{PointId, PointOwner};
 use egc_syntax::ast;
 
@@ -30,13 +30,12 @@ impl Checker {
             Otherwise::Say("declare it with `event`, `start`, `end` or `control`".into()),
         );
         self.push(
-            Diagnostic::error(
-                codes::UNKNOWN_NODE,
-                format!("unknown node `{}`", name.name),
-                name.span,
-                "not declared",
-            )
-            .with_help(help),
+            UnknownNode {
+                name: name.name.clone(),
+                span: name.span,
+                help,
+            }
+            .into(),
         );
         None
     }
@@ -49,13 +48,12 @@ impl Checker {
             (NodeRef::Event(e), None) => Some(self.events[e].point),
             (NodeRef::Event(_), Some(p)) => {
                 self.push(
-                    Diagnostic::error(
-                        codes::POINT_FORM,
-                        format!("the event `{}` has no point `{}`", r.node.name, p.name),
-                        r.span,
-                        "an event is a single point",
-                    )
-                    .with_help(format!("write just `{}`", r.node.name)),
+                    EventHasNoPoints {
+                        event: r.node.name.clone(),
+                        point: p.name.clone(),
+                        span: r.span,
+                    }
+                    .into(),
                 );
                 None
             }
@@ -64,13 +62,12 @@ impl Checker {
                 let listed =
                     suggest::code_list(names.iter().map(|n| format!("{}.{n}", r.node.name)));
                 self.push(
-                    Diagnostic::error(
-                        codes::POINT_FORM,
-                        format!("the control node `{}` is not a point", r.node.name),
-                        r.span,
-                        "name one of its points",
-                    )
-                    .with_help(format!("write one of {listed}")),
+                    ControlNotPoint {
+                        node: r.node.name.clone(),
+                        points: listed,
+                        span: r.span,
+                    }
+                    .into(),
                 );
                 None
             }
@@ -87,16 +84,13 @@ impl Checker {
                     Otherwise::List("a `bell` has the points"),
                 );
                 self.push(
-                    Diagnostic::error(
-                        codes::UNKNOWN_POINT,
-                        format!(
-                            "the control node `{}` has no point `{}`",
-                            r.node.name, p.name
-                        ),
-                        p.span,
-                        "no such point",
-                    )
-                    .with_help(help),
+                    UnknownPoint {
+                        node: r.node.name.clone(),
+                        point: p.name.clone(),
+                        span: p.span,
+                        help,
+                    }
+                    .into(),
                 );
                 None
             }

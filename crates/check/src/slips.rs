@@ -12,7 +12,9 @@
 use std::collections::HashMap;
 use std::f64::consts::TAU;
 
-use egc_diag::{Diagnostic, codes};
+use egc_diag::problems::slips::{
+    NoTrampolineToRead, NothingToMaximize, RangeInDegrees, StartInDegrees, StartOutsideRange,
+};
 use egc_sim::robot::JointKind;
 use egc_syntax::ast::{self, Item, Span};
 
@@ -100,17 +102,14 @@ impl Checker {
                 && hi.abs() <= 720.0;
             if range_in_degrees && let Some(span) = range_span {
                 found.push(
-                    Diagnostic::warning(
-                        codes::LOOKS_LIKE_DEGREES,
-                        format!("the range of `{name}`, {range_text} rad, is more than a turn"),
+                    RangeInDegrees {
+                        joint: name.to_string(),
+                        range: range_text.clone(),
+                        lo: fmt_num((lo.to_radians() * 1e3).round() / 1e3),
+                        hi: fmt_num((hi.to_radians() * 1e3).round() / 1e3),
                         span,
-                        "degrees?",
-                    )
-                    .with_help(format!(
-                        "angles are in radians: {range_text}° is `[{}, {}]`",
-                        fmt_num((lo.to_radians() * 1e3).round() / 1e3),
-                        fmt_num((hi.to_radians() * 1e3).round() / 1e3)
-                    )),
+                    }
+                    .into(),
                 );
             }
             let Some(q0) = joint.q0 else { continue };
@@ -136,34 +135,27 @@ impl Checker {
                     ),
                 };
                 found.push(
-                    Diagnostic::warning(
-                        codes::START_OUTSIDE_RANGE,
-                        format!(
-                            "`{name}` starts at {} {unit}, outside its range {range_text}",
-                            fmt_num(q0)
-                        ),
+                    StartOutsideRange {
+                        joint: name.to_string(),
+                        start: fmt_num(q0),
+                        unit,
+                        range: range_text.clone(),
                         span,
-                        "outside the range",
-                    )
-                    .with_help(format!(
-                        "{help}; otherwise the limit spring throws it back at the first step"
-                    )),
+                        help,
+                    }
+                    .into(),
                 );
             } else if let Some(r) = degrees
                 && !range_in_degrees
             {
                 found.push(
-                    Diagnostic::warning(
-                        codes::LOOKS_LIKE_DEGREES,
-                        format!("`{name}` starts at {} rad, more than a turn", fmt_num(q0)),
+                    StartInDegrees {
+                        joint: name.to_string(),
+                        start: fmt_num(q0),
+                        radians: fmt_num((r * 1e3).round() / 1e3),
                         span,
-                        "degrees?",
-                    )
-                    .with_help(format!(
-                        "angles are in radians: {}° is `{}`",
-                        fmt_num(q0),
-                        fmt_num((r * 1e3).round() / 1e3)
-                    )),
+                    }
+                    .into(),
                 );
             }
         }
@@ -199,20 +191,13 @@ impl Checker {
         };
         for (name, span) in found {
             self.push(
-                Diagnostic::warning(
-                    codes::NO_TRAMPOLINE_TO_READ,
-                    format!(
-                        "`{name}` reads the trampoline, and {} meets {ground}",
-                        self.names.robot_phrase()
-                    ),
+                NoTrampolineToRead {
+                    name,
+                    robot: self.names.robot_phrase(),
+                    ground,
                     span,
-                    "0 at every instant",
-                )
-                .with_help(if name == "tramp.z" {
-                    "the height of the ground is 0 here: use `height` (the lowest point of the links) or a link's `z`"
-                } else {
-                    "the ground does not move here: remove it, or run on `ground = trampoline;`"
-                }),
+                }
+                .into(),
             );
         }
     }
@@ -238,17 +223,7 @@ impl Checker {
             .iter()
             .find(|e| e.kind == egc_graph::EventKind::End)
             .map_or("Ee".to_string(), |e| e.name.clone());
-        self.push(
-            Diagnostic::warning(
-                codes::NOTHING_TO_MAXIMIZE,
-                "the file learns, but has nothing to maximise",
-                span,
-                "learned for what?",
-            )
-            .with_help(format!(
-                "add an objective, e.g. `maximize at {end}: com.z;`: `egc learn` refuses a file without one"
-            )),
-        );
+        self.push(NothingToMaximize { end, span }.into());
     }
 }
 

@@ -1,6 +1,7 @@
 //! The kinds of problems, by what they are about: each is declared once ([`problems!`]),
 //! and its callers build it by name.
 
+pub mod expr;
 pub mod graph;
 pub mod learn;
 pub mod loops;
@@ -8,6 +9,7 @@ pub mod names;
 pub mod nodes;
 pub mod robot;
 pub mod settings;
+pub mod slips;
 pub mod world;
 
 use crate::problem::Kind;
@@ -15,6 +17,7 @@ use crate::problem::Kind;
 /// Every kind declared, in declaration order.
 pub fn all() -> Vec<Kind> {
     [
+        expr::KINDS,
         graph::KINDS,
         learn::KINDS,
         loops::KINDS,
@@ -22,6 +25,7 @@ pub fn all() -> Vec<Kind> {
         nodes::KINDS,
         robot::KINDS,
         settings::KINDS,
+        slips::KINDS,
         world::KINDS,
     ]
     .concat()

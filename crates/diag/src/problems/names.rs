@@ -76,4 +76,32 @@ crate::problems! {
         message("the port `{port}` is not written by any control node")
         label(span, "unused")
         help("remove it, or write a control node `on` it");
+
+    /// A reference to an undeclared node.
+    struct UnknownNode { name: String, span: Span, help: String }
+        = error(UNKNOWN_NODE)
+        message("unknown node `{name}`")
+        label(span, "not declared")
+        help("{help}");
+
+    /// `E.point` of an event.
+    struct EventHasNoPoints { event: String, point: String, span: Span }
+        = error(POINT_FORM)
+        message("the event `{event}` has no point `{point}`")
+        label(span, "an event is a single point")
+        help("write just `{event}`");
+
+    /// A control node named without a point; `points` lists its points.
+    struct ControlNotPoint { node: String, points: String, span: Span }
+        = error(POINT_FORM)
+        message("the control node `{node}` is not a point")
+        label(span, "name one of its points")
+        help("write one of {points}");
+
+    /// A point a control node does not have.
+    struct UnknownPoint { node: String, point: String, span: Span, help: String }
+        = error(UNKNOWN_POINT)
+        message("the control node `{node}` has no point `{point}`")
+        label(span, "no such point")
+        help("{help}");
 }
