@@ -8,11 +8,11 @@
 //! graph is [`super::structure`]'s question. There is one objective (EG128), read at an
 //! event (EG127).
 
+use egc_diag::codes;
 use egc_diag::problems::nodes::{
     DuplicateArgument, DuplicateMaximize, DuplicateStop, LongerThanRun, MissingArguments,
     ObjectiveAtControl, UnknownArgument, UnknownPort, WidthNotPositive,
 };
-use egc_diag::codes;
 use egc_graph::{Expr, Objective, ParamSite, PrimitiveKind};
 use egc_syntax::ast::{self, Item, Span};
 

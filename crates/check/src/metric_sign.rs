@@ -12,7 +12,9 @@
 //! an edge leads or delays is fixed: a `learn` range on one side of zero, a state
 //! expression provably >= 0.
 
-use egc_diag::{Diagnostic, codes};
+use egc_diag::problems::metrics::{
+    EventEdgeNotPositive, LeadOnUnpredicted, LeadReadsState, SignNotFixed,
+};
 use egc_graph::PointOwner;
 
 use super::interval;
@@ -31,21 +33,15 @@ impl Checker {
             if e.is_ee {
                 if r.lo <= 0.0 {
                     e.broken = true;
-                    let msg = if r.hi <= 0.0 {
-                        format!(
-                            "the metric of the event edge `{}` is never positive",
-                            e.name
-                        )
-                    } else {
-                        format!(
-                            "the metric of the event edge `{}` can be zero or negative",
-                            e.name
-                        )
-                    };
                     found.push(
-                        Diagnostic::error(codes::EE_METRIC_NOT_POSITIVE, msg, span, format!("can be as low as {}", fmt_num(r.lo)))
-                            .with_secondary(e.span, "an edge between two events")
-                            .with_help("events cannot be controlled, so between two events there is only delay (Constraint 3): make the metric positive"),
+                        EventEdgeNotPositive {
+                            edge: e.name.clone(),
+                            never: r.hi <= 0.0,
+                            low: fmt_num(r.lo),
+                            span,
+                            edge_span: e.span,
+                        }
+                        .into(),
                     );
                 }
                 continue;
@@ -58,37 +54,25 @@ impl Checker {
                 if !m0.is_state_free() {
                     e.broken = true;
                     found.push(
-                        Diagnostic::error(
-                            codes::LEAD_READS_STATE,
-                            format!("the negative metric of `{}` reads the state", e.name),
+                        LeadReadsState {
+                            edge: e.name.clone(),
                             span,
-                            "a lead that depends on the state",
-                        )
-                        .with_help("a lead's to-point comes before its reference, so its metric is fixed when execution starts (Constraint 4): use constants and `learn` only"),
+                        }
+                        .into(),
                     );
                 }
                 continue;
             }
             e.broken = true;
-            let (msg, help) = if m0.is_state_free() {
-                (
-                    format!("the metric of `{}` can be negative or positive", e.name),
-                    "whether an edge leads or delays is fixed when execution starts (Constraint 8): keep its `learn` range on one side of zero",
-                )
-            } else {
-                (
-                    format!("the sign of the metric of `{}` cannot be proved", e.name),
-                    "whether an edge leads or delays is fixed when execution starts (Constraint 8): make the metric provably >= 0, e.g. with `abs(..)` or `max(0, ..)`",
-                )
-            };
             found.push(
-                Diagnostic::error(
-                    codes::SIGN_NOT_FIXED,
-                    msg,
+                SignNotFixed {
+                    edge: e.name.clone(),
+                    state_free: m0.is_state_free(),
+                    lo: fmt_num(r.lo),
+                    hi: fmt_num(r.hi),
                     span,
-                    format!("ranges over [{}, {}]", fmt_num(r.lo), fmt_num(r.hi)),
-                )
-                .with_help(help),
+                }
+                .into(),
             );
         }
         // Constraint 3, second part: a lead needs a prediction of its reference event.
@@ -109,27 +93,15 @@ impl Checker {
             // A `by` or `predict` that failed to lower was reported; it still predicts.
             let predicted = incoming.is_some_and(|i| i.by_span.is_some() || i.predict_written);
             if !predicted {
-                let mut d = Diagnostic::error(
-                    codes::EE_METRIC_NOT_POSITIVE,
-                    format!(
-                        "`{}` leads the event `{}`, which is not predicted",
-                        self.points[e.to].name, self.events[ev].name
-                    ),
-                    e.span,
-                    "a lead from this event",
+                found.push(
+                    LeadOnUnpredicted {
+                        point: self.points[e.to].name.clone(),
+                        event: self.events[ev].name.clone(),
+                        span: e.span,
+                        incoming: incoming.map(|i| (i.name.clone(), i.span)),
+                    }
+                    .into(),
                 );
-                d = match incoming {
-                    Some(i) => d
-                        .with_secondary(i.span, "this edge has neither `by` nor `predict`")
-                        .with_help(format!(
-                            "give `{}` a prediction so the lead can be scheduled before it happens",
-                            i.name
-                        )),
-                    None => d.with_help(
-                        "nothing can happen before the start node; make the metric a delay",
-                    ),
-                };
-                found.push(d);
             }
         }
         self.diagnostics.extend(found);

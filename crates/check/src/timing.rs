@@ -10,7 +10,8 @@
 //! [`super::order`] checks Constraint 7, and a control node that cannot start before the
 //! world's `duration` is EG201 (a warning).
 
-use egc_diag::{Diagnostic, codes};
+use egc_diag::Diagnostic;
+use egc_diag::problems::metrics::{NeverActive, TimingCycle};
 use egc_graph::{Expr, Point, PointId, PointOwner};
 use egc_sim::{World, initial_observation};
 use egc_syntax::ast::Span;
@@ -363,31 +364,30 @@ fn never_active(m: &Model, t: &Times) -> Vec<Diagnostic> {
             && earliest_abs > m.world.duration + TOLERANCE
             && root_is_start_connected(m)
         {
-            out.push(
-                Diagnostic::warning(
-                    codes::NEVER_ACTIVE,
-                    format!(
-                        "the control node `{cname}` cannot become active before the time limit"
-                    ),
-                    cspan,
-                    format!("starts at {} s at the earliest", fmt_num(earliest_abs)),
+            let help = if earliest_abs >= 5.0
+                && earliest_abs > 2.0 * m.world.duration
+                && earliest_abs / 1000.0 < m.world.duration
+            {
+                format!(
+                    "the world's `duration` is {} s, and times are in seconds: if the delays are milliseconds, divide them by 1000 ({} ms is `{}`)",
+                    fmt_num(m.world.duration),
+                    fmt_num(earliest_abs),
+                    fmt_num(earliest_abs / 1000.0)
                 )
-                .with_help(if earliest_abs >= 5.0
-                    && earliest_abs > 2.0 * m.world.duration
-                    && earliest_abs / 1000.0 < m.world.duration
-                {
-                    format!(
-                        "the world's `duration` is {} s, and times are in seconds: if the delays are milliseconds, divide them by 1000 ({} ms is `{}`)",
-                        fmt_num(m.world.duration),
-                        fmt_num(earliest_abs),
-                        fmt_num(earliest_abs / 1000.0)
-                    )
-                } else {
-                    format!(
-                        "the world's `duration` is {} s; shorten the delays or raise `duration`",
-                        fmt_num(m.world.duration)
-                    )
-                }),
+            } else {
+                format!(
+                    "the world's `duration` is {} s; shorten the delays or raise `duration`",
+                    fmt_num(m.world.duration)
+                )
+            };
+            out.push(
+                NeverActive {
+                    node: cname.to_string(),
+                    earliest: fmt_num(earliest_abs),
+                    span: cspan,
+                    help,
+                }
+                .into(),
             );
         }
     }
@@ -446,20 +446,15 @@ fn cycle(m: &Model, deps: &[Vec<PointId>], indegree: &[usize]) -> Diagnostic {
         .take(6)
         .collect();
     let primary = spans.first().map_or(Span::new(0, 0), |s| s.0);
-    let mut d = Diagnostic::error(
-        codes::CYCLE,
-        format!(
-            "the times of {} depend on each other in a cycle",
-            code_list(&names)
-        ),
-        primary,
-        "this edge closes a cycle",
-    )
-    .with_help(
-        "every point's time must follow from the start node; break the cycle by removing an edge",
-    );
-    for s in spans.iter().skip(1).take(4) {
-        d = d.with_secondary(s.0, format!("part of the cycle: `{}`", s.1));
+    TimingCycle {
+        points: code_list(&names),
+        span: primary,
+        others: spans
+            .iter()
+            .skip(1)
+            .take(4)
+            .map(|s| (s.0, s.1.to_string()))
+            .collect(),
     }
-    d
+    .into()
 }

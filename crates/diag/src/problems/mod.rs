@@ -5,6 +5,7 @@ pub mod expr;
 pub mod graph;
 pub mod learn;
 pub mod loops;
+pub mod metrics;
 pub mod names;
 pub mod nodes;
 pub mod robot;
@@ -21,6 +22,7 @@ pub fn all() -> Vec<Kind> {
         graph::KINDS,
         learn::KINDS,
         loops::KINDS,
+        metrics::KINDS,
         names::KINDS,
         nodes::KINDS,
         robot::KINDS,
