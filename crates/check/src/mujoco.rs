@@ -5,7 +5,8 @@
 //! error that says how to build one with it, and nothing else is checked against the
 //! unknown model.
 
-use egc_diag::{Diagnostic, codes};
+use egc_diag::Diagnostic;
+use egc_diag::problems::world::{CannotReadModel, NoMujoco, UnactuatedJoint};
 use egc_sim::World;
 use egc_sim::names::Names;
 use egc_syntax::ast;
@@ -36,30 +37,20 @@ impl super::Checker {
         };
         if !cfg!(feature = "mujoco") {
             self.push(
-                Diagnostic::error(
-                    codes::NO_MUJOCO,
-                    format!(
-                        "world `{}` is a MuJoCo model, and this egc is built without MuJoCo",
-                        block.name.name
-                    ),
-                    path.span,
-                    "an MJCF model",
-                )
-                .with_help(
-                    "build egc with MuJoCo: run `scripts/mujoco-setup.sh`, then build with \
-                     the environment it prints and `--features mujoco` (README, \"MuJoCo\")",
-                ),
+                NoMujoco {
+                    world: block.name.name.clone(),
+                    span: path.span,
+                }
+                .into(),
             );
             return (World::default(), Names::unknown(&block.name.name));
         }
         let read_error = |why: String| {
-            Diagnostic::error(
-                codes::ROBOT_IMPORT,
-                format!("cannot read MuJoCo model `{}`", path.value),
-                path.span,
+            Diagnostic::from(CannotReadModel {
+                path: path.value.clone(),
                 why,
-            )
-            .with_help("the path is relative to the directory of this file")
+                span: path.span,
+            })
         };
         // A regular file of bounded size: MuJoCo is not handed a FIFO or a device, nor
         // a file it would take long to refuse.
@@ -124,13 +115,12 @@ impl super::Checker {
                 format!("the joints with a motor are: {}", driven.join(", "))
             };
             self.push(
-                Diagnostic::error(
-                    codes::UNACTUATED_JOINT,
-                    format!("no motor of the model drives joint `{}`", port.joint.name),
-                    port.joint.span,
-                    "no actuator on this joint",
-                )
-                .with_help(help),
+                UnactuatedJoint {
+                    joint: port.joint.name.clone(),
+                    span: port.joint.span,
+                    help,
+                }
+                .into(),
             );
         }
     }

@@ -9,7 +9,11 @@
 
 use std::collections::HashMap;
 
-use egc_diag::{Diagnostic, codes};
+use egc_diag::Diagnostic;
+use egc_diag::problems::spreads::{
+    FixedSetting, PercentOfPosition, ShareTooLarge, SpreadCrossesZero, SpreadIntoGround,
+    SpreadNotFinite,
+};
 use egc_sim::vary::{FloorKnob, JointKnob, Knob, Spread, TrampolineKnob, Variation, Varied};
 use egc_sim::{self as sim, World, names::Names};
 use egc_syntax::ast::{self, Span};
@@ -129,19 +133,13 @@ pub(crate) fn lower_spreads(
         let (knob, share, keep) = match knob_of(&parts, names, world, hopper) {
             Ok(k) => k,
             Err(why) => {
-                let why = if why.is_empty() {
-                    String::new()
-                } else {
-                    format!(": {why}")
-                };
                 lw.diagnostics.push(
-                    Diagnostic::error(
-                        codes::BAD_SPREAD,
-                        format!("`{key}` cannot vary from world to world{why}"),
-                        spread.span,
-                        "a spread on a fixed setting",
-                    )
-                    .with_help("spreads go on masses, the ground's numbers, gravity, joint parameters, `q0`, `drop_height` and the root's `x0`/`y0`/`z0`"),
+                    FixedSetting {
+                        key,
+                        why: why.to_string(),
+                        span: spread.span,
+                    }
+                    .into(),
                 );
                 continue;
             }
@@ -154,42 +152,26 @@ pub(crate) fn lower_spreads(
         let Some(amount) = lw.constant(&spread.amount, "a spread") else {
             continue;
         };
-        let bad = |lw: &mut Lowerer, message: String, help: String| {
-            lw.diagnostics.push(
-                Diagnostic::error(codes::BAD_SPREAD, message, spread.span, "bad spread")
-                    .with_help(help),
-            );
-        };
+        let span = spread.span;
+        let bad = |lw: &mut Lowerer, problem: Diagnostic| lw.diagnostics.push(problem);
         if !(amount.is_finite() && amount >= 0.0) {
-            bad(
-                lw,
-                format!("a spread must be a finite number >= 0, not {amount}"),
-                "write how far the value may move either way".into(),
-            );
+            bad(lw, SpreadNotFinite { amount, span }.into());
             continue;
         }
         let spread = if spread.percent {
             if !share {
-                bad(
-                    lw,
-                    format!("`{key}` is a position: its spread is in its own unit, not in %"),
-                    format!(
-                        "write how far it may move in its own unit: `{key} = {} +/- {}`",
-                        value_text(entry).unwrap_or_else(|| "VALUE".into()),
-                        trim(amount / 100.0 * value_of(entry).unwrap_or(nominal).abs())
-                    ),
-                );
+                let problem = PercentOfPosition {
+                    key,
+                    value: value_text(entry).unwrap_or_else(|| "VALUE".into()),
+                    amount: trim(amount / 100.0 * value_of(entry).unwrap_or(nominal).abs()),
+                    span,
+                };
+                bad(lw, problem.into());
                 continue;
             }
             if amount >= 100.0 {
-                bad(
-                    lw,
-                    format!(
-                        "a spread of {}% can take `{key}` to zero or below",
-                        trim(amount)
-                    ),
-                    "keep a share spread below 100%".into(),
-                );
+                let amount = trim(amount);
+                bad(lw, ShareTooLarge { key, amount, span }.into());
                 continue;
             }
             Spread::Relative(amount / 100.0)
@@ -208,15 +190,14 @@ pub(crate) fn lower_spreads(
             } else {
                 ">= 0"
             };
-            bad(
-                lw,
-                format!(
-                    "`{key}` is {} here, and with this spread it goes down to {}: it must stay {must}",
-                    trim(nominal),
-                    trim(low)
-                ),
-                format!("keep the spread below {}", trim(nominal)),
-            );
+            let problem = SpreadCrossesZero {
+                key,
+                nominal: trim(nominal),
+                low: trim(low),
+                must,
+                span,
+            };
+            bad(lw, problem.into());
             continue;
         }
         if let Knob::BasePosition(2) = knob {
@@ -231,18 +212,13 @@ pub(crate) fn lower_spreads(
         let clearance = sim::initial_observation(world).get(sim::Signal::Clearance);
         if clearance.is_finite() && clearance - amount < -1e-9 {
             lw.diagnostics.push(
-                Diagnostic::error(
-                    codes::BAD_SPREAD,
-                    format!(
-                        "with this spread on `{key}` the robot can start {:.3} m below the ground's surface",
-                        amount - clearance
-                    ),
+                SpreadIntoGround {
+                    key,
+                    depth: amount - clearance,
+                    clearance,
                     span,
-                    "the lowest world starts inside the ground",
-                )
-                .with_help(format!(
-                    "the robot starts {clearance:.3} m above the surface: keep the spread below that, or raise `{key}`"
-                )),
+                }
+                .into(),
             );
         }
     }

@@ -11,6 +11,7 @@ pub mod nodes;
 pub mod robot;
 pub mod settings;
 pub mod slips;
+pub mod spreads;
 pub mod world;
 
 use crate::problem::Kind;
@@ -28,6 +29,7 @@ pub fn all() -> Vec<Kind> {
         robot::KINDS,
         settings::KINDS,
         slips::KINDS,
+        spreads::KINDS,
         world::KINDS,
     ]
     .concat()
@@ -72,6 +74,35 @@ mod tests {
                 Severity::Error
             };
             assert_eq!(kind.severity, expected, "{}", kind.name);
+        }
+    }
+
+    /// The codes whose diagnostics are made elsewhere than from a kind declared here: a
+    /// syntax error is the parser's own sentence, EG007's and EG202's are written in
+    /// one place of the checker's ordering, a URDF file's problems are the URDF reader's
+    /// (EG203, and EG142 besides the kinds), and the run-time codes are the
+    /// dispatcher's.
+    const UNTYPED: &[&str] = &[
+        codes::SYNTAX,
+        codes::BEFORE_PREVIOUS_EVENT,
+        codes::BEFORE_UNPREDICTED_EVENT,
+        codes::ROBOT_IMPORT_PARTIAL,
+    ];
+
+    /// Every code of the table has a kind, or is one of [`UNTYPED`] (and then has
+    /// none): a code cannot be in the table and said nowhere, and a code that gets its
+    /// kinds leaves the list.
+    #[test]
+    fn every_code_has_a_kind() {
+        let kinds = all();
+        for code in codes::ALL {
+            let typed = kinds.iter().any(|k| k.code == code.code);
+            let untyped = UNTYPED.contains(&code.code) || code.stage == codes::Stage::Run;
+            assert!(
+                typed != untyped,
+                "{}: typed {typed}, listed as untyped {untyped}",
+                code.code
+            );
         }
     }
 

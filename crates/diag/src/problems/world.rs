@@ -155,4 +155,25 @@ crate::problems! {
         message("the root link `{root}` has no mass: the robot cannot float")
         label(span, "bad value")
         help("its URDF file gives the root no `<inertial>`, which makes a fixed base; give it one for a robot that flies");
+
+    /// A MuJoCo world in an egc built without MuJoCo.
+    struct NoMujoco { world: String, span: Span }
+        = error(NO_MUJOCO)
+        message("world `{world}` is a MuJoCo model, and this egc is built without MuJoCo")
+        label(span, "an MJCF model")
+        help("build egc with MuJoCo: run `scripts/mujoco-setup.sh`, then build with the environment it prints and `--features mujoco` (README, \"MuJoCo\")");
+
+    /// A MuJoCo model that cannot be read; the label says why.
+    struct CannotReadModel { path: String, why: String, span: Span }
+        = error(ROBOT_IMPORT)
+        message("cannot read MuJoCo model `{path}`")
+        label(span, "{why}")
+        help("the path is relative to the directory of this file");
+
+    /// A port on a joint no motor of the model drives; `help` names the driven ones.
+    struct UnactuatedJoint { joint: String, span: Span, help: String }
+        = error(UNACTUATED_JOINT)
+        message("no motor of the model drives joint `{joint}`")
+        label(span, "no actuator on this joint")
+        help("{help}");
 }
