@@ -3,12 +3,12 @@
 
 use std::collections::HashMap;
 
+use egc_diag::Diagnostic;
 use egc_diag::problems::expr::{
     Arity, ContactNotLink, CountNotEvent, EmptyLearnRange, InfiniteLearnRange, LearnInitOutside,
-    LearnNotAllowed, NotConstant, SampleAtControl, SampleAtUnknown, SampleInSetting,
-    SampledConstant, TypeMismatch, UnknownFunction, UnknownName,
+    LearnNotAllowed, NotConstant, OperatorMismatch, SampleAtControl, SampleAtUnknown,
+    SampleInSetting, SampledConstant, TypeMismatch, UnknownFunction, UnknownName,
 };
-use egc_diag::{Diagnostic, codes};
 use egc_graph::{AggKind, BinOp, Expr, Func, ParamSite, Recorded, State};
 use egc_sim::Signal;
 use egc_sim::names::Names;
@@ -580,8 +580,15 @@ impl<'a> Lowerer<'a> {
                 "a condition has no numeric value; `if(c, 1, 0)` is 1 where `c` holds and 0 elsewhere".to_string(),
             ),
         };
-        self.diagnostics
-            .push(Diagnostic::error(codes::TYPE_MISMATCH, message, span, label).with_help(help));
+        self.diagnostics.push(
+            OperatorMismatch {
+                message,
+                label,
+                help,
+                span,
+            }
+            .into(),
+        );
     }
 
     fn name(&mut self, parts: &[ast::Ident], span: Span) -> Option<Expr> {

@@ -8,7 +8,7 @@
 //! a shape, a mass, a joint type, ...): the codes are what a reader looks up, the kinds
 //! are the sentences.
 
-use crate::{Label, Severity, Span};
+use crate::Severity;
 
 /// A kind of problem, as [`problems!`] declares it: its name, code and severity, so that
 /// the declarations can be checked against the codes table.
@@ -17,15 +17,6 @@ pub struct Kind {
     pub name: &'static str,
     pub code: &'static str,
     pub severity: Severity,
-}
-
-/// The secondary labels of a problem from `(span, text)` pairs, for the kinds whose
-/// context is a list (every other definition of a name, every edge of a cycle).
-pub fn labels(pairs: impl IntoIterator<Item = (Span, String)>) -> Vec<Label> {
-    pairs
-        .into_iter()
-        .map(|(span, message)| Label::new(span, message))
-        .collect()
 }
 
 /// Declares kinds of problems, and `KINDS`, the list of them. Each kind reads:

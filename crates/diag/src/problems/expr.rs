@@ -114,4 +114,13 @@ crate::problems! {
         label(span, "outside the range")
         secondary(range, "the range")
         help("the optimiser starts at the initial value, so it must lie within the bounds");
+
+    /// An operator whose operands have the wrong type: `message`, `label` and `help`
+    /// depend on the operator and on what it wants, so the checker's one function that
+    /// tells the cases apart gives them.
+    struct OperatorMismatch { message: String, label: &'static str, help: String, span: Span }
+        = error(TYPE_MISMATCH)
+        message("{message}")
+        label(span, "{label}")
+        help("{help}");
 }
