@@ -8,12 +8,12 @@ use std::sync::LazyLock;
 
 use nalgebra::Matrix3;
 
+use egc_diag::Diagnostic;
 use egc_diag::problems::robot::{
-    BadBase, CannotReadRobot, DuplicatePartName, ReservedPartName, UnknownRobotSetting,
-    UrdfHasErrors,
+    BadBase, CannotReadRobot, DuplicatePartName, ReservedPartName, UnknownRobotSetting, UrdfError,
+    UrdfHasErrors, UrdfWarning,
 };
 use egc_diag::problems::settings::SetTwice;
-use egc_diag::{Diagnostic, codes};
 use egc_sim::names::{Names, RESERVED};
 use egc_sim::robot::{Base, Joint, Link, Pose, Robot};
 use egc_syntax::ast::{self, JointEntry, LinkEntry, RobotEntry, Span, WorldValue};
@@ -135,17 +135,26 @@ impl super::Checker {
         };
         let to_diagnostic = |d: egc_urdf::UrdfDiagnostic, error: bool| {
             let span = Span::new(d.span.start, d.span.end);
-            let out = if error {
-                Diagnostic::error(codes::ROBOT_IMPORT, d.message, span, d.label)
-            } else {
-                Diagnostic::warning(codes::ROBOT_IMPORT_PARTIAL, d.message, span, d.label)
-            };
-            d.related
-                .into_iter()
-                .fold(out, |out, (r, label)| {
-                    out.with_secondary(Span::new(r.start, r.end), label)
+            let related = d.related.into_iter();
+            let related = related.map(|(r, label)| (Span::new(r.start, r.end), label));
+            let (message, label, related, help) = (d.message, d.label, related.collect(), d.help);
+            if error {
+                Diagnostic::from(UrdfError {
+                    message,
+                    span,
+                    label,
+                    related,
+                    help,
                 })
-                .with_help_opt(d.help)
+            } else {
+                Diagnostic::from(UrdfWarning {
+                    message,
+                    span,
+                    label,
+                    related,
+                    help,
+                })
+            }
         };
         let (robot, diagnostics) = match egc_urdf::read(&text, &defaults) {
             Ok(imported) => {
@@ -365,7 +374,7 @@ mod tests {
         let robot_problems: Vec<_> = checked
             .diagnostics
             .iter()
-            .filter(|d| d.code.starts_with("EG1") && d.code != codes::MISSING_START_END)
+            .filter(|d| d.code.starts_with("EG1") && d.code != egc_diag::codes::MISSING_START_END)
             .collect();
         assert!(robot_problems.is_empty(), "{robot_problems:?}");
         let hopper = builtin("hopper").expect("the hopper lowers");

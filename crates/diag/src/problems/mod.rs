@@ -79,14 +79,11 @@ mod tests {
 
     /// The codes whose diagnostics are made elsewhere than from a kind declared here: a
     /// syntax error is the parser's own sentence, EG007's and EG202's are written in
-    /// one place of the checker's ordering, a URDF file's problems are the URDF reader's
-    /// (EG203, and EG142 besides the kinds), and the run-time codes are the
-    /// dispatcher's.
+    /// one place of the checker's ordering, and the run-time codes are the dispatcher's.
     const UNTYPED: &[&str] = &[
         codes::SYNTAX,
         codes::BEFORE_PREVIOUS_EVENT,
         codes::BEFORE_UNPREDICTED_EVENT,
-        codes::ROBOT_IMPORT_PARTIAL,
     ];
 
     /// Every code of the table has a kind, or is one of [`UNTYPED`] (and then has
