@@ -29,6 +29,11 @@ pub const MAX_OPERATORS: usize = 1000;
 /// Parse a whole file. Never panics; every broken statement becomes one
 /// `SyntaxError` in `File::errors`, and parsing resumes at the next statement.
 pub fn parse(source: &str) -> File {
+    parse_on(source, threads())
+}
+
+/// [`parse`] on up to `threads` threads.
+fn parse_on(source: &str, threads: usize) -> File {
     let scanned = scan::scan(source);
     let mut file = File {
         comments: scanned.comments,
@@ -36,50 +41,166 @@ pub fn parse(source: &str) -> File {
     };
     // A byte-order mark some editors write is not part of the text.
     let mut pos = if source.starts_with('\u{feff}') { 3 } else { 0 };
+    // The whole file is split into statements before any is parsed (`split`); should a
+    // parsed statement ever end before its extent, the rest is read one statement at a
+    // time, each split where the one before it ended.
+    let mut limit = usize::MAX;
     loop {
+        let (pieces, next) = split(source, pos, scanned.unterminated_comment, &file, limit);
+        let statements: Vec<(usize, scan::Extent)> = pieces
+            .iter()
+            .filter_map(|p| match p {
+                Piece::Statement(pos, extent) => Some((*pos, *extent)),
+                Piece::Block(_) | Piece::Error(_) => None,
+            })
+            .collect();
+        let mut outcomes =
+            parse_statements(source, &statements, &file.comments, threads).into_iter();
+        let mut resume = next;
+        for piece in pieces {
+            match piece {
+                Piece::Block(block) => {
+                    let Block { item, errors, .. } = *block;
+                    file.items.push(item);
+                    file.errors.extend(errors);
+                }
+                Piece::Error(error) => file.errors.push(error),
+                Piece::Statement(start, extent) => match outcomes.next() {
+                    Some(Ok((item, end))) => {
+                        file.items.push(item);
+                        if end != extent.end.min(source.len()) {
+                            resume = Some(advance(source, start, end));
+                            limit = 1;
+                            break;
+                        }
+                    }
+                    Some(Err(error)) => file.errors.push(error),
+                    None => {}
+                },
+            }
+        }
+        match resume {
+            Some(at) => pos = at,
+            None => break,
+        }
+    }
+    file
+}
+
+/// One statement of a file, in the order of the text: a block (parsed while splitting:
+/// its end is only known once its entries are), an unterminated comment, or a statement
+/// to parse, where it starts and its extent.
+enum Piece {
+    Block(Box<Block>),
+    Error(SyntaxError),
+    Statement(usize, scan::Extent),
+}
+
+/// Up to `limit` statements from `pos`, as the recovery scan finds them, and where the
+/// next one would start (`None` at the end of the file); blocks are parsed on the way.
+///
+/// A statement is taken to end where its extent does, parsed or not: a parsed one ends
+/// with its `;` (or is a block), and the extent ends at the first `;` outside braces (a
+/// statement that parses has no braces), so where each statement starts is known before
+/// any is parsed, and they can be parsed in any order.
+fn split(
+    source: &str,
+    mut pos: usize,
+    unterminated: Option<usize>,
+    file: &File,
+    limit: usize,
+) -> (Vec<Piece>, Option<usize>) {
+    let mut pieces = Vec::new();
+    while pieces.len() < limit {
         let before = pos;
         pos = scan::skip_trivia(source, pos);
-        if let Some(open) = scanned
-            .unterminated_comment
-            .filter(|&o| before <= o && o < pos)
-        {
-            file.errors.push(unterminated_comment(source, open, open));
-            break;
+        if let Some(open) = unterminated.filter(|&o| before <= o && o < pos) {
+            pieces.push(Piece::Error(unterminated_comment(source, open, open)));
+            return (pieces, None);
         }
         if pos >= source.len() {
-            break;
+            return (pieces, None);
         }
         let extent = scan::statement_extent(source, pos);
         if let Some(block) = parse_block(source, pos, &extent, &file.comments) {
-            file.items.push(block.item);
             let stop = block
                 .errors
                 .iter()
                 .any(|e| e.kind == SyntaxErrorKind::Unterminated(Unclosed::BlockComment));
-            file.errors.extend(block.errors);
+            let end = block.end;
+            pieces.push(Piece::Block(Box::new(block)));
             if stop {
-                break;
+                return (pieces, None);
             }
-            pos = advance(source, pos, block.end);
+            pos = advance(source, pos, end);
             continue;
         }
-        match parse_statement(source, pos, &extent, &file.comments) {
-            Ok((item, end)) => {
-                file.items.push(item);
-                pos = advance(source, pos, end);
-            }
-            Err(mut error) => {
-                let stop = extent.unterminated_comment.is_some();
-                error.salvaged = salvage(source, pos, extent.end);
-                file.errors.push(error);
-                if stop {
-                    break;
-                }
-                pos = advance(source, pos, extent.end);
+        pieces.push(Piece::Statement(pos, extent));
+        // An unterminated comment runs to the end of the file (and breaks the statement).
+        if extent.unterminated_comment.is_some() {
+            return (pieces, None);
+        }
+        pos = advance(source, pos, extent.end);
+    }
+    (pieces, Some(pos))
+}
+
+/// Below this many statements a file is parsed on the calling thread alone: a thread
+/// costs more than it saves.
+const PARALLEL_MIN: usize = 2_000;
+
+/// The threads a long file is parsed on: one per core, up to 8.
+fn threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get().min(8))
+}
+
+/// Each statement, as `parse_statement` reads it (with what a broken one salvages), in
+/// order, with where each parsed one ends. A long file is parsed on every core: pest's time is most of a check's, and
+/// statements are parsed independently of each other.
+fn parse_statements(
+    source: &str,
+    statements: &[(usize, scan::Extent)],
+    comments: &[super::ast::Comment],
+    threads: usize,
+) -> Vec<Result<(Item, usize), SyntaxError>> {
+    let one = |&(pos, ref extent): &(usize, scan::Extent)| {
+        parse_statement(source, pos, extent, comments).map_err(|mut error| {
+            error.salvaged = salvage(source, pos, extent.end);
+            error
+        })
+    };
+    if threads <= 1 || statements.len() < PARALLEL_MIN {
+        return statements.iter().map(one).collect();
+    }
+    let chunk = statements.len().div_ceil(threads);
+    std::thread::scope(|scope| {
+        let one = &one;
+        // The same stack as a main thread's: pest recurses into brackets (up to
+        // `MAX_DEPTH` of them).
+        let spawned: Vec<_> = statements
+            .chunks(chunk)
+            .skip(1)
+            .map(|part| {
+                let work = move || part.iter().map(one).collect::<Vec<_>>();
+                std::thread::Builder::new()
+                    .stack_size(8 << 20)
+                    .spawn_scoped(scope, work)
+                    .map_err(|_| part)
+            })
+            .collect();
+        let mut out: Vec<_> = statements[..chunk].iter().map(one).collect();
+        for handle in spawned {
+            match handle {
+                Ok(handle) => match handle.join() {
+                    Ok(part) => out.extend(part),
+                    Err(panic) => std::panic::resume_unwind(panic),
+                },
+                // No thread to be had: this one parses that part too.
+                Err(part) => out.extend(part.iter().map(one)),
             }
         }
-    }
-    file
+        out
+    })
 }
 
 /// What the start of the broken statement at `start` (ending at `end`) still says: the
@@ -801,6 +922,28 @@ mod tests {
             assert!(parse(&source).errors.is_empty());
             assert!(std::fs::write(&path, source).is_ok());
             println!("{}", path.display());
+        }
+    }
+
+    /// A long file, broken statements and blocks among its good ones, parses the same on
+    /// several threads as on one.
+    #[test]
+    fn threads_change_nothing() {
+        let mut source = String::new();
+        for (i, line) in crate::testgen::graph(1_000).lines().enumerate() {
+            source.push_str(line);
+            source.push('\n');
+            match i % 97 {
+                13 => source.push_str("event E when ;\n"),
+                41 => source.push_str("learn { generations = 3; bad = ; }\n"),
+                60 => source.push_str("control C on u1 = bell(width_b: (1;\n"),
+                _ => {}
+            }
+        }
+        let one = parse_on(&source, 1);
+        assert!(one.items.len() > PARALLEL_MIN && one.errors.len() > 20);
+        for threads in [2, 3, 8] {
+            assert!(parse_on(&source, threads) == one, "{threads} threads");
         }
     }
 
