@@ -2,12 +2,12 @@
 
 use std::collections::HashMap;
 
-use egc_diag::Diagnostic;
 use egc_diag::problems::learn::{
     BadChoice, BadCount, BadFraction, BadSigma0, BudgetBelowPopulation, ChoiceNotName,
     CountTooLarge, DuplicateLearnBlock, TooManyParents, TwoBudgets, UnknownLearnSetting,
 };
 use egc_diag::problems::settings::SetTwice;
+use egc_diag::{Diagnostic, thousands};
 use egc_graph::LearnSettings;
 use egc_syntax::ast::{self, BinaryOp, ExprKind, Span};
 
@@ -36,19 +36,6 @@ fn name_value(e: &ast::Expr) -> Option<String> {
 /// The `learn` keyword at the start of a block.
 fn keyword(block: Span) -> Span {
     Span::new(block.start, (block.start + 5).min(block.end))
-}
-
-/// `1000000000` as `1,000,000,000`.
-fn thousands(n: usize) -> String {
-    let digits = n.to_string();
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i).is_multiple_of(3) {
-            out.push(',');
-        }
-        out.push(c);
-    }
-    out
 }
 
 /// Read the `learn { }` block.

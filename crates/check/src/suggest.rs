@@ -131,11 +131,7 @@ pub fn help<'a>(
 
 /// Names in backticks, separated by commas: "`a`, `b`, `c`".
 pub(crate) fn code_list<T: std::fmt::Display>(names: impl IntoIterator<Item = T>) -> String {
-    names
-        .into_iter()
-        .map(|n| format!("`{n}`"))
-        .collect::<Vec<_>>()
-        .join(", ")
+    egc_diag::problems::ticked_all(&names.into_iter().collect::<Vec<_>>())
 }
 
 #[cfg(test)]

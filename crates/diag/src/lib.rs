@@ -203,7 +203,7 @@ impl NotShown {
 }
 
 /// `n` with a comma every three digits: 12,345.
-fn thousands(n: usize) -> String {
+pub fn thousands(n: usize) -> String {
     let digits = n.to_string();
     let mut out = String::new();
     for (i, c) in digits.chars().enumerate() {
