@@ -118,11 +118,24 @@ impl Document {
     /// The document of the file at `path` (`None`: one that is not saved), whose
     /// imports are read from the file's directory, as `egc check` reads them.
     pub fn open(text: String, version: i32, path: Option<&std::path::Path>) -> Self {
+        Document::open_with(text, version, path, std::sync::Arc::new(check::Disk))
+    }
+
+    /// [`Document::open`], with the imports read through `files`.
+    pub fn open_with(
+        text: String,
+        version: i32,
+        path: Option<&std::path::Path>,
+        files: std::sync::Arc<dyn check::Files>,
+    ) -> Self {
         // A bug in the parser or the checker must not take the editor's server down:
         // the document is kept (without its problems) and the failure is reported.
-        let analysed = std::panic::catch_unwind(|| {
+        // (`files` is the one thing shared past a panic; the server's store of robot
+        // files starts again empty if one interrupted it.)
+        let analysed = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             let file = syntax::parse(&text);
-            let report = check::check_file(&file, path.and_then(std::path::Path::parent));
+            let report =
+                check::check_file_with(&file, path.and_then(std::path::Path::parent), files);
             let ground = match report.program.as_ref().map(|p| &p.world.ground) {
                 Some(crate::sim::Ground::Floor(_)) => "floor",
                 Some(crate::sim::Ground::Trampoline(_)) => "trampoline",
@@ -137,7 +150,7 @@ impl Document {
                 report.imports,
                 ground,
             )
-        });
+        }));
         let internal_error = analysed.is_err();
         let (file, diagnostics, names, loops, imports, ground) = analysed.unwrap_or_default();
         let lines = LineIndex::new(&text);

@@ -20,6 +20,7 @@
 pub(crate) mod analysis;
 pub(crate) mod completion;
 pub(crate) mod hover;
+pub(crate) mod imports;
 pub(crate) mod rename;
 pub(crate) mod symbols;
 pub(crate) mod text;
@@ -238,6 +239,8 @@ pub(crate) struct Server {
     documents: HashMap<String, Document>,
     /// Opened or changed, not yet analysed, in the order of their first change.
     changed: Vec<Changed>,
+    /// The robot files the documents import, read once while they stay as they are.
+    files: std::sync::Arc<imports::KeptFiles>,
 }
 
 /// A document's latest text, waiting to be analysed.
@@ -474,7 +477,8 @@ impl Server {
             .into_iter()
             .flat_map(|c| {
                 let path = file_path(&c.uri);
-                let doc = Document::open(c.text, c.version, path.as_deref());
+                let doc =
+                    Document::open_with(c.text, c.version, path.as_deref(), self.files.clone());
                 let mut out = vec![publish(&c.uri, &doc)];
                 out.extend(publish_imports(&doc));
                 self.documents.insert(c.uri.as_str().to_string(), doc);

@@ -119,6 +119,27 @@ pub struct ImportedFile {
     pub diagnostics: Vec<Diagnostic>,
 }
 
+/// Where the checker gets the files a file imports (a robot's URDF): the one way it
+/// touches the file system. `egc check` and the other commands read the disk
+/// ([`Disk`]); the language server keeps the texts it has read, keyed by the file's
+/// size and time, so that a keystroke in the `.egraph` file reads no URDF again.
+pub trait Files: Send + Sync {
+    /// The text of the file at `path` (the importing file's directory joined with the
+    /// path as written), or why it is not read, in words for a diagnostic.
+    fn read(&self, path: &Path) -> Result<String, String>;
+}
+
+/// The files on disk, read by [`robot::read_robot_file`]'s rules: regular files only, of
+/// bounded size, in UTF-8.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Disk;
+
+impl Files for Disk {
+    fn read(&self, path: &Path) -> Result<String, String> {
+        robot::read_robot_file(path)
+    }
+}
+
 /// Parse, check and lower one file; the files it imports are read relative to the
 /// current directory.
 pub fn check_source(source: &str) -> Checked {
@@ -243,8 +264,18 @@ pub struct Report {
 /// Check and lower a parsed file; the files it imports are read relative to `dir` (the
 /// current directory for `None`).
 pub fn check_file(file: &ast::File, dir: Option<&Path>) -> Report {
+    check_file_with(file, dir, std::sync::Arc::new(Disk))
+}
+
+/// [`check_file`], with the imports read through `files`.
+pub fn check_file_with(
+    file: &ast::File,
+    dir: Option<&Path>,
+    files: std::sync::Arc<dyn Files>,
+) -> Report {
     let mut cx = Checker {
         dir: dir.map(Path::to_path_buf),
+        files: Some(files),
         ..Checker::default()
     };
     cx.run(file);
@@ -340,6 +371,8 @@ struct Checker {
     names: egc_sim::names::Names,
     /// The directory imports are read from (`None`: the current one).
     dir: Option<PathBuf>,
+    /// What reads them (`None`: [`Disk`]).
+    files: Option<std::sync::Arc<dyn Files>>,
     imports: Vec<ImportedFile>,
     /// The robots the file declares (`None`: one with an error).
     robots: Vec<world::DeclaredRobot>,

@@ -122,7 +122,11 @@ impl super::Checker {
             ));
             return None;
         }
-        let text = match read_robot_file(&full) {
+        let read = match &self.files {
+            Some(files) => files.read(&full),
+            None => read_robot_file(&full),
+        };
+        let text = match read {
             Ok(text) => text,
             Err(e) => {
                 self.diagnostics.push(cannot_read(e, "not read", None));

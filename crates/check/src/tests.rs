@@ -401,3 +401,45 @@ fn the_hoppers_numbered_names_on_another_robot_point_to_its_own() {
     assert!(help(&file("J1.q")).ends_with("write `hip.q`"));
     assert!(help(&file("J3.q")).contains("names its joints by their own names"));
 }
+
+/// Imports come through [`crate::Files`] and nothing else: a robot file served from
+/// memory, under a path that does not exist, is imported as if it were on disk; the
+/// same file read from the disk says it is not there.
+#[test]
+fn imports_are_read_through_the_files_given() {
+    struct Memory;
+    impl crate::Files for Memory {
+        fn read(&self, path: &std::path::Path) -> Result<String, String> {
+            if path.ends_with("nowhere/leg.urdf") {
+                Ok(r#"<robot name="leg">
+  <link name="base"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="hip" type="revolute"><parent link="base"/><child link="leg"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <link name="leg"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+</robot>"#
+                    .to_string())
+            } else {
+                Err("not in memory".to_string())
+            }
+        }
+    }
+    let source = "robot leg from \"nowhere/leg.urdf\";\nworld leg { ground = none; }\n\
+                  port u -> hip;\nstart Es;\nend Ee when t > 1;\nEs -> Ee;\n";
+    let file = egc_syntax::parse(source);
+    let served = crate::check_file_with(&file, None, std::sync::Arc::new(Memory));
+    assert!(
+        !served.diagnostics.iter().any(|d| d.is_error()),
+        "{:?}",
+        served.diagnostics
+    );
+    let program = served.program.expect("the file lowers");
+    assert_eq!(program.world.robot.joints[0].name, "hip");
+    let on_disk = crate::check_file(&file, None);
+    assert!(
+        on_disk
+            .diagnostics
+            .iter()
+            .any(|d| d.code == egc_diag::codes::ROBOT_IMPORT),
+        "{:?}",
+        on_disk.diagnostics
+    );
+}
