@@ -310,6 +310,30 @@ pub(super) struct Sampling<'a> {
 }
 
 impl<'a> Lowerer<'a> {
+    /// Whether `key` is set at `span` for the first time in its block (`seen` holds
+    /// the block's keys so far, where each was first set); a second setting is
+    /// reported, pointing at the first, and is to be skipped.
+    pub(crate) fn first_setting(
+        &mut self,
+        seen: &mut HashMap<String, Span>,
+        key: &str,
+        span: Span,
+    ) -> bool {
+        if let Some(&first) = seen.get(key) {
+            self.diagnostics.push(
+                egc_diag::problems::settings::SetTwice {
+                    key: key.to_string(),
+                    span,
+                    first,
+                }
+                .into(),
+            );
+            return false;
+        }
+        seen.insert(key.to_string(), span);
+        true
+    }
+
     pub fn new(
         diagnostics: &'a mut Vec<Diagnostic>,
         params: &'a mut Vec<LearnParam>,

@@ -6,7 +6,6 @@ use egc_diag::problems::learn::{
     BadChoice, BadCount, BadFraction, BadSigma0, BudgetBelowPopulation, ChoiceNotName,
     CountTooLarge, DuplicateLearnBlock, TooManyParents, TwoBudgets, UnknownLearnSetting,
 };
-use egc_diag::problems::settings::SetTwice;
 use egc_diag::{Diagnostic, thousands};
 use egc_graph::LearnSettings;
 use egc_syntax::ast::{self, BinaryOp, ExprKind, Span};
@@ -53,7 +52,7 @@ pub(crate) fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> Lear
             .into(),
         );
     }
-    let mut seen: HashMap<&str, Span> = HashMap::new();
+    let mut seen: HashMap<String, Span> = HashMap::new();
     for entry in &block.entries {
         let key = entry.key.name.as_str();
         if !LEARN.iter().any(|s| s.key == key) {
@@ -72,18 +71,9 @@ pub(crate) fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> Lear
             );
             continue;
         }
-        if let Some(first) = seen.get(key) {
-            lw.diagnostics.push(
-                SetTwice {
-                    key: key.to_string(),
-                    span: entry.key.span,
-                    first: *first,
-                }
-                .into(),
-            );
+        if !lw.first_setting(&mut seen, key, entry.key.span) {
             continue;
         }
-        seen.insert(key, entry.key.span);
         let span = entry.value.span;
         let bad = |lw: &mut Lowerer, problem: Diagnostic| lw.diagnostics.push(problem);
         let choice = |lw: &mut Lowerer, options: &[&str]| -> Option<String> {

@@ -13,7 +13,6 @@ use egc_diag::problems::robot::{
     BadBase, CannotReadRobot, DuplicatePartName, ReservedPartName, UnknownRobotSetting, UrdfError,
     UrdfHasErrors, UrdfWarning,
 };
-use egc_diag::problems::settings::SetTwice;
 use egc_sim::names::{Names, RESERVED};
 use egc_sim::robot::{Base, Joint, Link, Pose, Robot};
 use egc_syntax::ast::{self, JointEntry, LinkEntry, RobotEntry, Span, WorldValue};
@@ -284,16 +283,7 @@ pub fn lower_block(name: &ast::Ident, entries: &[RobotEntry], lw: &mut Lowerer) 
     for entry in entries {
         let declared = match entry {
             RobotEntry::Setting(s) => {
-                let key = s.key_text();
-                if let Some(first) = settings.insert(key.clone(), s.key_span()) {
-                    lw.diagnostics.push(
-                        SetTwice {
-                            key,
-                            span: s.key_span(),
-                            first,
-                        }
-                        .into(),
-                    );
+                if !lw.first_setting(&mut settings, &s.key_text(), s.key_span()) {
                     continue;
                 }
                 if let Some(b) = lower_setting(s, lw) {

@@ -9,7 +9,6 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use egc_diag::Diagnostic;
-use egc_diag::problems::settings::SetTwice;
 use egc_diag::problems::world::{
     BadStepCount, BadWorldRange, CannotBeOff, DuplicateWorld, MasslessRootFloats, MujocoSpread,
     NotAWord, NotWhole, NumberNotRange, PlacedInGround, RangeNotNumber, StartsInGround,
@@ -186,18 +185,9 @@ pub(crate) fn lower_world(
     for entry in entries {
         let key = entry.key_text();
         let key_span = entry.key_span();
-        if let Some(first) = seen.get(&key) {
-            lw.diagnostics.push(
-                SetTwice {
-                    key,
-                    span: key_span,
-                    first: *first,
-                }
-                .into(),
-            );
+        if !lw.first_setting(&mut seen, &key, key_span) {
             continue;
         }
-        seen.insert(key.clone(), key_span);
         let parts: Vec<&str> = entry.key.iter().map(|i| i.name.as_str()).collect();
         let value = Value { entry, key: &key };
         match parts.as_slice() {
@@ -910,18 +900,9 @@ pub(crate) fn lower_mujoco_settings(
     for entry in &block.entries {
         let key = entry.key_text();
         let key_span = entry.key_span();
-        if let Some(first) = seen.get(&key) {
-            lw.diagnostics.push(
-                SetTwice {
-                    key,
-                    span: key_span,
-                    first: *first,
-                }
-                .into(),
-            );
+        if !lw.first_setting(&mut seen, &key, key_span) {
             continue;
         }
-        seen.insert(key.clone(), key_span);
         if let Some(spread) = &entry.spread {
             // The model's own numbers are MuJoCo's; egc varies only its own worlds, and
             // a MuJoCo world's start is varied by `reset_noise`.
