@@ -12,7 +12,8 @@
 //! When E is not predicted at all (neither `by` nor `predict`), a point that can come
 //! before E waits for it and then starts late: EG202, a warning.
 
-use egc_diag::{Diagnostic, Severity, codes};
+use egc_diag::Diagnostic;
+use egc_diag::problems::metrics::{BeforePrevious as Certain, BeforeUnpredicted, MayBePrevious};
 use egc_graph::PointId;
 use egc_syntax::ast::Span;
 
@@ -108,14 +109,15 @@ pub(super) fn check(m: &Model, t: &Times) -> Vec<Diagnostic> {
                     });
                     if lo < -TOLERANCE && !direct_lead {
                         out.push(
-                            Diagnostic::warning(
-                                codes::BEFORE_UNPREDICTED_EVENT,
-                                format!("`{}` can be placed before `{ev_name}`, which is not predicted", m.points[p_lo].name),
-                                cspan,
-                                format!("`{}` can be {} before `{ev_name}`", m.points[p_lo].name, seconds(-lo)),
-                            )
-                            .with_secondary(m.edges[edge].span, "this edge has neither `by` nor `predict`")
-                            .with_help(format!("`{ev_name}` has no estimate until it occurs, so `{cname}` waits for it and then starts late; predict `{ev_name}` or anchor `{cname}` at its first point")),
+                            BeforeUnpredicted {
+                                point: m.points[p_lo].name.clone(),
+                                event: ev_name.to_string(),
+                                node: cname.to_string(),
+                                by: seconds(-lo),
+                                span: cspan,
+                                edge_span: m.edges[edge].span,
+                            }
+                            .into(),
                         );
                     }
                 }
@@ -156,31 +158,38 @@ impl BeforePrevious<'_> {
             };
             format!("`{ev_name}` {may} {} after `{prev_name}`", seconds(delay))
         };
-        let (severity, message, label, help) = if self.certain {
-            (
-                Severity::Error,
-                format!("`{point}` comes before `{prev_name}`, the event before `{ev_name}`"),
-                format!(
-                    "`{point}` is at least {} before `{ev_name}`",
-                    seconds(early)
-                ),
-                format!(
-                    "points hanging from `{ev_name}` must not come before `{prev_name}` (Constraint 7): shorten the lead or the widths of `{cname}`"
-                ),
-            )
+        let (point, prev, event, node) = (
+            point.clone(),
+            prev_name.clone(),
+            ev_name.to_string(),
+            cname.to_string(),
+        );
+        let (early, edge_span) = (seconds(early), m.edges[self.edge].span);
+        if self.certain {
+            Certain {
+                point,
+                prev,
+                event,
+                node,
+                early,
+                after,
+                span: at,
+                edge_span,
+            }
+            .into()
         } else {
-            (
-                Severity::Warning,
-                format!("`{point}` can come before `{prev_name}`, the event before `{ev_name}`"),
-                format!("`{point}` can be {} before `{ev_name}`", seconds(early)),
-                format!(
-                    "some learnable values within their bounds break Constraint 7; tighten the bounds of `{cname}` or of its edge so it stays after `{prev_name}`"
-                ),
-            )
-        };
-        Diagnostic::new(severity, codes::BEFORE_PREVIOUS_EVENT, message, at, label)
-            .with_help(help)
-            .with_secondary(m.edges[self.edge].span, after)
+            MayBePrevious {
+                point,
+                prev,
+                event,
+                node,
+                early,
+                after,
+                span: at,
+                edge_span,
+            }
+            .into()
+        }
     }
 }
 

@@ -50,6 +50,34 @@ crate::problems! {
                 "make the metric provably >= 0, e.g. with `abs(..)` or `max(0, ..)`"
             });
 
+    /// Constraint 7, certain at the initial values: `point` of `node` comes `early` (in
+    /// words) before `event`, and so before `prev`, the event before it; `after` says
+    /// how far `event` comes after `prev`, on its incoming edge `edge_span`.
+    struct BeforePrevious { point: String, prev: String, event: String, node: String, early: String, after: String, span: Span, edge_span: Span }
+        = error(BEFORE_PREVIOUS_EVENT)
+        message("`{point}` comes before `{prev}`, the event before `{event}`")
+        label(span, "`{point}` is at least {early} before `{event}`")
+        secondary(edge_span, "{after}")
+        help("points hanging from `{event}` must not come before `{prev}` (Constraint 7): shorten the lead or the widths of `{node}`");
+
+    /// Constraint 7, possible within the `learn` bounds: as [`BeforePrevious`], a
+    /// warning.
+    struct MayBePrevious { point: String, prev: String, event: String, node: String, early: String, after: String, span: Span, edge_span: Span }
+        = warning(BEFORE_PREVIOUS_EVENT)
+        message("`{point}` can come before `{prev}`, the event before `{event}`")
+        label(span, "`{point}` can be {early} before `{event}`")
+        secondary(edge_span, "{after}")
+        help("some learnable values within their bounds break Constraint 7; tighten the bounds of `{node}` or of its edge so it stays after `{prev}`");
+
+    /// A point of a node hanging on an event that is not predicted can be placed before
+    /// it (`by` is how long, in words); `edge_span` is the event's incoming edge.
+    struct BeforeUnpredicted { point: String, event: String, node: String, by: String, span: Span, edge_span: Span }
+        = warning(BEFORE_UNPREDICTED_EVENT)
+        message("`{point}` can be placed before `{event}`, which is not predicted")
+        label(span, "`{point}` can be {by} before `{event}`")
+        secondary(edge_span, "this edge has neither `by` nor `predict`")
+        help("`{event}` has no estimate until it occurs, so `{node}` waits for it and then starts late; predict `{event}` or anchor `{node}` at its first point");
+
     /// A cycle of the points' times: `points` (listed) depend on each other, the edges
     /// (`span` the first, `others` up to four more, with their names) close it.
     struct TimingCycle { points: String, span: Span, others: Vec<(Span, String)> }

@@ -65,6 +65,9 @@ mod tests {
                 panic!("{}: {} is not in the codes table", kind.name, kind.code);
             };
             let warning = match code.stage {
+                // Constraint 7 is an error where it certainly breaks (at the initial
+                // values) and a warning where it may (within the `learn` bounds).
+                codes::Stage::Check if kind.name == "MayBePrevious" => true,
                 codes::Stage::Check => code.code.starts_with("EG2"),
                 codes::Stage::Run => !codes::RUN_ERRORS.contains(&code.code),
             };
@@ -80,11 +83,7 @@ mod tests {
     /// The codes whose diagnostics are made elsewhere than from a kind declared here: a
     /// syntax error is the parser's own sentence, EG007's and EG202's are written in
     /// one place of the checker's ordering, and the run-time codes are the dispatcher's.
-    const UNTYPED: &[&str] = &[
-        codes::SYNTAX,
-        codes::BEFORE_PREVIOUS_EVENT,
-        codes::BEFORE_UNPREDICTED_EVENT,
-    ];
+    const UNTYPED: &[&str] = &[codes::SYNTAX];
 
     /// Every code of the table has a kind, or is one of [`UNTYPED`] (and then has
     /// none): a code cannot be in the table and said nowhere, and a code that gets its
