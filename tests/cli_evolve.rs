@@ -7,9 +7,10 @@ mod cli_common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use std::time::{Duration, Instant};
 
-use cli_common::{egc, imported_robot_from_elsewhere, read, short_hop};
+use cli_common::{
+    egc, imported_robot_from_elsewhere, interrupt, read, short_hop, wait_for_evaluations,
+};
 
 fn evolve(file: &Path, out: &Path, extra: &[&str]) -> Output {
     egc()
@@ -221,7 +222,7 @@ fn an_interrupted_evolution_resumes_to_the_same_result() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 
     let cut = tmp.path().join("cut");
-    let mut child = egc()
+    let child = egc()
         .arg("evolve")
         .arg(&file)
         .arg("--out")
@@ -233,17 +234,8 @@ fn an_interrupted_evolution_resumes_to_the_same_result() {
         .unwrap();
     // Wait for the first logged evaluations (the Ctrl-C handler is in place by then).
     let log = cut.join("runs").join("run-00.evals.csv");
-    let t0 = Instant::now();
-    while std::fs::metadata(&log).map_or(true, |m| m.len() == 0) {
-        assert!(
-            t0.elapsed() < Duration::from_secs(60),
-            "no evaluation logged"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    // SAFETY: sending a signal to our own child process.
-    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
-    assert_eq!(child.wait().unwrap().code(), Some(130));
+    wait_for_evaluations(&log);
+    assert_eq!(interrupt(child).code(), Some(130));
     assert!(summary(&cut)["interrupted"].as_bool().unwrap());
 
     let o = egc()

@@ -4,10 +4,11 @@
 mod cli_common;
 
 use std::path::Path;
-use std::time::{Duration, Instant};
 
 use assert_cmd::assert::OutputAssertExt;
-use cli_common::{egc, imported_robot_from_elsewhere, read, short_hop};
+use cli_common::{
+    egc, imported_robot_from_elsewhere, interrupt, read, short_hop, wait_for_evaluations,
+};
 
 fn learn(file: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     egc()
@@ -106,7 +107,7 @@ fn an_interrupted_experiment_resumes_to_the_same_result() {
     assert!(learn(&file, &whole, &args).status.success());
 
     let cut = tmp.path().join("cut");
-    let mut child = egc()
+    let child = egc()
         .arg("learn")
         .arg(&file)
         .arg("--out")
@@ -118,17 +119,8 @@ fn an_interrupted_experiment_resumes_to_the_same_result() {
         .unwrap();
     // Wait for the first logged evaluations (the Ctrl-C handler is in place by then).
     let log = cut.join("runs").join("run-00.evals.csv");
-    let t0 = Instant::now();
-    while std::fs::metadata(&log).map_or(true, |m| m.len() == 0) {
-        assert!(
-            t0.elapsed() < Duration::from_secs(60),
-            "no evaluation logged"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    // SAFETY: sending a signal to our own child process.
-    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
-    let status = child.wait().unwrap();
+    wait_for_evaluations(&log);
+    let status = interrupt(child);
     assert_eq!(
         status.code(),
         Some(130),
@@ -215,21 +207,12 @@ fn start_learning(file: &Path, out: &Path, args: &[&str], log: &str) -> std::pro
         .spawn()
         .unwrap();
     let log = out.join("runs").join(log);
-    let t0 = Instant::now();
-    while std::fs::metadata(&log).map_or(true, |m| m.len() == 0) {
-        assert!(
-            t0.elapsed() < Duration::from_secs(60),
-            "no evaluation logged"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    wait_for_evaluations(&log);
     child
 }
 
-fn interrupt(mut child: std::process::Child) {
-    // SAFETY: sending a signal to our own child process.
-    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
-    assert_eq!(child.wait().unwrap().code(), Some(130));
+fn interrupted(child: std::process::Child) {
+    assert_eq!(interrupt(child).code(), Some(130));
 }
 
 fn refused(o: &std::process::Output, says: &str) {
@@ -254,7 +237,7 @@ fn a_directory_being_written_refuses_a_second_writer_but_shards_share_it() {
         &learn(&file, &busy, &shard("1")),
         "is locked by a `learn`, `evolve`, `--resume` or `merge` writing it",
     );
-    interrupt(first);
+    interrupted(first);
 
     // Shards of two runs learn at once; a second shard of one run, or a merge, is
     // refused meanwhile.
@@ -266,8 +249,8 @@ fn a_directory_being_written_refuses_a_second_writer_but_shards_share_it() {
         "is being learned by another shard",
     );
     refused(&merge(&shared), locked);
-    interrupt(zero);
-    interrupt(one);
+    interrupted(zero);
+    interrupted(one);
 }
 
 #[test]

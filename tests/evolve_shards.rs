@@ -10,9 +10,10 @@ mod cli_common;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use std::time::{Duration, Instant};
 
-use cli_common::{egc, heavier, monopod, read, short_hop, stderr, succeeded};
+use cli_common::{
+    egc, heavier, interrupt, monopod, read, short_hop, stderr, succeeded, wait_for_evaluations,
+};
 
 /// Three runs of one mutated structure each, at a budget a test can afford.
 const BUDGET: [&str; 8] = [
@@ -303,7 +304,7 @@ fn an_interrupted_shard_goes_on_and_resume_finishes_an_evolution_begun_as_shards
     let budget = ["--runs", "2", "--evaluations", "300"];
     succeeded(&evolve(&file, &whole, &budget).output().unwrap());
 
-    let mut child = evolve(
+    let child = evolve(
         &file,
         &shards,
         &[&budget[..], &["--run-index", "0"]].concat(),
@@ -313,17 +314,8 @@ fn an_interrupted_shard_goes_on_and_resume_finishes_an_evolution_begun_as_shards
     .unwrap();
     // Wait for the first logged evaluations (the Ctrl-C handler is in place by then).
     let log = shards.join("runs").join("run-00.evals.csv");
-    let t0 = Instant::now();
-    while std::fs::metadata(&log).map_or(true, |m| m.len() == 0) {
-        assert!(
-            t0.elapsed() < Duration::from_secs(60),
-            "no evaluation logged"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    // SAFETY: sending a signal to our own child process.
-    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
-    assert_eq!(child.wait().unwrap().code(), Some(130));
+    wait_for_evaluations(&log);
+    assert_eq!(interrupt(child).code(), Some(130));
     let o = merge(&shards);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("--array=0-1"), "{}", stderr(&o));

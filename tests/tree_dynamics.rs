@@ -493,3 +493,44 @@ fn joint_inertias_are_the_parallel_axis_inertias_of_what_each_joint_moves() {
         );
     }
 }
+
+/// The composite-body inertias against the whole mass matrix's diagonal (the unit
+/// vector method) on random trees at their initial poses.
+#[test]
+fn joint_inertias_are_the_mass_matrix_diagonal_on_random_trees() {
+    let mut rng = ChaCha8Rng::seed_from_u64(0x7eee_0002);
+    for case in 0..100 {
+        let base = if case % 2 == 0 {
+            Base::Floating
+        } else {
+            Base::Fixed
+        };
+        let n = rng.random_range(2..9);
+        let robot = random_robot(&mut rng, n, base);
+        let model = Model::new(&robot);
+        let q: Vec<f64> = model
+            .dof_joint
+            .iter()
+            .map(|&j| robot.joints[j].initial_position())
+            .collect();
+        let dq = vec![0.0; q.len()];
+        let cs = TreeState {
+            base_position: Vector3::zeros(),
+            base_rotation: Matrix3::identity(),
+            q: &q,
+            base_velocity: Vector3::zeros(),
+            base_omega: Vector3::zeros(),
+            dq: &dq,
+        };
+        let h = mass_matrix(&model, &Kinematics::of(&model, &cs));
+        let got = egc_sim::dynamics::joint_inertias(&robot);
+        for (d, &j) in model.dof_joint.iter().enumerate() {
+            let expected = h[(model.n_base_dofs() + d, model.n_base_dofs() + d)];
+            assert!(
+                (got[j] - expected).abs() <= 1e-12 * expected.max(1.0),
+                "case {case}, joint {j}: {} vs {expected}",
+                got[j]
+            );
+        }
+    }
+}

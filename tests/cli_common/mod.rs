@@ -137,3 +137,23 @@ pub fn peak_memory_kb(mut command: std::process::Command) -> Option<u64> {
     }
     Some(peak)
 }
+
+/// Wait until `log` (a run's `run-NN.evals.csv`) holds an evaluation: by then the
+/// command holds its locks and its Ctrl-C handler is in place.
+pub fn wait_for_evaluations(log: &Path) {
+    let t0 = std::time::Instant::now();
+    while std::fs::metadata(log).map_or(true, |m| m.len() == 0) {
+        assert!(
+            t0.elapsed() < std::time::Duration::from_secs(60),
+            "no evaluation logged"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+/// Ctrl-C for `child`, as a terminal sends it; its exit status.
+pub fn interrupt(mut child: std::process::Child) -> std::process::ExitStatus {
+    // SAFETY: sending a signal to our own child process.
+    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
+    child.wait().unwrap()
+}

@@ -158,37 +158,27 @@ impl BeforePrevious<'_> {
             };
             format!("`{ev_name}` {may} {} after `{prev_name}`", seconds(delay))
         };
-        let (point, prev, event, node) = (
-            point.clone(),
-            prev_name.clone(),
-            ev_name.to_string(),
-            cname.to_string(),
-        );
-        let (early, edge_span) = (seconds(early), m.edges[self.edge].span);
+        let edge_span = m.edges[self.edge].span;
+        // The two kinds differ only in what they say: the fields are the same.
+        macro_rules! kind {
+            ($kind:ident) => {
+                $kind {
+                    point: point.clone(),
+                    prev: prev_name.clone(),
+                    event: ev_name.to_string(),
+                    node: cname.to_string(),
+                    early: seconds(early),
+                    after,
+                    span: at,
+                    edge_span,
+                }
+                .into()
+            };
+        }
         if self.certain {
-            Certain {
-                point,
-                prev,
-                event,
-                node,
-                early,
-                after,
-                span: at,
-                edge_span,
-            }
-            .into()
+            kind!(Certain)
         } else {
-            MayBePrevious {
-                point,
-                prev,
-                event,
-                node,
-                early,
-                after,
-                span: at,
-                edge_span,
-            }
-            .into()
+            kind!(MayBePrevious)
         }
     }
 }

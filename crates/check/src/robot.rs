@@ -321,11 +321,14 @@ pub fn lower_block(name: &ast::Ident, entries: &[RobotEntry], lw: &mut Lowerer) 
         }
     }
     // The joints whose `range` is a stop by default: no `stiffness` or no `damping` given.
-    let unset: Vec<(String, bool, bool)> = joints
+    let unset: HashMap<String, (bool, bool)> = joints
         .iter()
         .map(|(_, j)| {
             let given = |key: &str| j.properties.iter().any(|p| p.name.name == key);
-            (j.name.name.clone(), !given("stiffness"), !given("damping"))
+            (
+                j.name.name.clone(),
+                (!given("stiffness"), !given("damping")),
+            )
         })
         .collect();
     let mut robot = assemble(name, base, links, joints, lw)?;
@@ -342,7 +345,7 @@ pub fn lower_block(name: &ast::Ident, entries: &[RobotEntry], lw: &mut Lowerer) 
 /// [`egc_sim::robot::STOP_FREQUENCY`] against the links it moves, so that a learned
 /// motion cannot press far past the range as it could past a soft spring of a fixed
 /// stiffness. (An imported URDF file keeps [`LIMIT_STIFFNESS`] and [`LIMIT_DAMPING`].)
-fn default_stops(robot: &mut Robot, unset: &[(String, bool, bool)]) {
+fn default_stops(robot: &mut Robot, unset: &HashMap<String, (bool, bool)>) {
     if !robot
         .joints
         .iter()
@@ -352,14 +355,14 @@ fn default_stops(robot: &mut Robot, unset: &[(String, bool, bool)]) {
     }
     let inertias = egc_sim::dynamics::joint_inertias(robot);
     for (joint, inertia) in robot.joints.iter_mut().zip(inertias) {
-        let Some((_, stiffness, damping)) = unset.iter().find(|(n, _, _)| *n == joint.name) else {
+        let Some(&(stiffness, damping)) = unset.get(&joint.name) else {
             continue;
         };
         let (k, d) = egc_sim::robot::stop(inertia);
-        if *stiffness {
+        if stiffness {
             joint.stiffness = k;
         }
-        if *damping {
+        if damping {
             joint.damping = d;
         }
     }

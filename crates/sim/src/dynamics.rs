@@ -515,6 +515,10 @@ pub fn unit_vector(
 /// joint), with the armature. It does not depend on the base or on how the base is held,
 /// so a robot block can be given it before its world is known. 0 for a fixed joint.
 ///
+/// The composite rigid body of each link's subtree, in O(N): the spatial inertias are
+/// all about the world origin, so a subtree's is the sum of its links', and
+/// H_jj = s_jᵀ I^c_j s_j (not the whole of [`mass_matrix`], O(N²) in memory).
+///
 /// [`Joint::initial_position`]: crate::robot::Joint::initial_position
 pub fn joint_inertias(robot: &crate::robot::Robot) -> Vec<f64> {
     let model = Model::new(robot);
@@ -532,11 +536,18 @@ pub fn joint_inertias(robot: &crate::robot::Robot) -> Vec<f64> {
         base_omega: Vector3::zeros(),
         dq: &dq,
     };
-    let h = mass_matrix(&model, &Kinematics::of(&model, &cs));
-    let base = model.n_base_dofs();
+    let kin = Kinematics::of(&model, &cs);
+    // Children come after their parents: summed from the leaves up.
+    let mut composite = kin.inertia.clone();
+    for k in (1..model.n_links()).rev() {
+        let child = composite[k];
+        composite[model.parent[k]] += child;
+    }
     let mut out = vec![0.0; robot.joints.len()];
-    for (d, &j) in model.dof_joint.iter().enumerate() {
-        out[j] = h[(base + d, base + d)];
+    for ((dof, s), body) in model.dof.iter().zip(&kin.s).zip(&composite).skip(1) {
+        if let Some(d) = *dof {
+            out[model.dof_joint[d]] = s.dot(&(body * s)) + model.armature[d];
+        }
     }
     out
 }
