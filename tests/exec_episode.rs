@@ -218,3 +218,48 @@ fn a_joint_far_past_its_range_is_reported_once_when_it_gets_there() {
         .fold(f64::MIN, f64::max);
     assert!(most < hi + 0.6, "knee reached {most}");
 }
+
+/// The shipped learned hop with its objective read at the apex, as learning runs it.
+fn learned_hop(objective: &str) -> Program {
+    let src = std::fs::read_to_string("examples/hop.learned.egraph").unwrap();
+    let start = src.find("maximize").expect("the file has an objective");
+    let end = start + src[start..].find(';').unwrap() + 1;
+    let src = format!("{}{objective}{}", &src[..start], &src[end..]);
+    let checked = egc::check::check_source(&src);
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+    checked.program.unwrap()
+}
+
+/// A run that hands its steps to nobody computes the whole body's quantities only for
+/// a graph that reads them: the episode must be the same either way, and a graph that
+/// reads `com.z` and `com.vx` must get the values the watched run shows at the apex.
+#[test]
+fn an_unwatched_run_gives_the_episode_of_a_watched_one() {
+    let options = EpisodeOptions {
+        record: false,
+        stop_at_objective: true,
+    };
+    for objective in ["maximize at Ee: height;", "maximize at Ee: com.z + com.vx;"] {
+        let p = learned_hop(objective);
+        let params = p.graph.initial_params();
+        let unwatched = run_episode(&p, &params, options).unwrap();
+        let mut last = (f64::NAN, f64::NAN);
+        let watched = egc::exec::episode::run_episode_with(&p, &params, options, &mut |obs, _| {
+            last = (obs.com[2], obs.com_vel[0]);
+        })
+        .unwrap();
+        assert_eq!(unwatched.events, watched.events, "{objective}");
+        assert_eq!(unwatched.final_time, watched.final_time, "{objective}");
+        let value = unwatched.objective.expect("the apex occurs");
+        assert_eq!(Some(value), watched.objective, "{objective}");
+        assert!(last.0.is_finite() && last.1.is_finite());
+        if objective.contains("com") {
+            // The objective is read at the last step handed out, the apex.
+            assert_eq!(value, last.0 + last.1);
+            assert!(
+                value > 0.5,
+                "the centre of mass is above the surface: {value}"
+            );
+        }
+    }
+}

@@ -84,7 +84,10 @@ pub fn run_episode(
     params: &[f64],
     options: EpisodeOptions,
 ) -> Result<Episode, SimError> {
-    run_episode_with(program, params, options, &mut |_, _| {})
+    // Only the graph sees the steps (and the trajectory, if recorded): the whole body's
+    // quantities are computed only if one of them reads them.
+    let whole_body = options.record || program.graph.reads_whole_body();
+    run_episode_seen(program, params, options, whole_body, &mut |_, _| {})
 }
 
 /// [`run_episode`], handing every step's observation and port outputs to `each` as it
@@ -93,6 +96,18 @@ pub fn run_episode_with(
     program: &Program,
     params: &[f64],
     options: EpisodeOptions,
+    each: &mut dyn FnMut(&Observation, &[f64]),
+) -> Result<Episode, SimError> {
+    run_episode_seen(program, params, options, true, each)
+}
+
+/// [`run_episode_with`], the built-in simulator's observations carrying the whole body's
+/// quantities only if `whole_body`.
+fn run_episode_seen(
+    program: &Program,
+    params: &[f64],
+    options: EpisodeOptions,
+    whole_body: bool,
     each: &mut dyn FnMut(&Observation, &[f64]),
 ) -> Result<Episode, SimError> {
     if program.world.mujoco.is_some() {
@@ -107,7 +122,10 @@ pub fn run_episode_with(
             "the world is a MuJoCo model, and this egc is built without MuJoCo".into(),
         ));
     }
-    let sim = Simulator::new(&program.world)?;
+    let mut sim = Simulator::new(&program.world)?;
+    if !whole_body {
+        sim.set_whole_body(false);
+    }
     run_episode_on(sim, program, params, options, each)
 }
 

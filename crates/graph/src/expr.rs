@@ -309,6 +309,19 @@ impl Expr {
         }
     }
 
+    /// Whether this expression reads a signal that `wanted` picks, anywhere in it
+    /// (sampled values and the aggregates' arguments included).
+    pub fn reads(&self, wanted: &impl Fn(Signal) -> bool) -> bool {
+        match self {
+            Expr::Const(_) | Expr::Param(_) | Expr::Contact(_) | Expr::Count { .. } => false,
+            Expr::Signal(s) | Expr::Sampled { signal: s, .. } => wanted(*s),
+            Expr::Neg(a) | Expr::Not(a) => a.reads(wanted),
+            Expr::Bin(_, a, b) => a.reads(wanted) || b.reads(wanted),
+            Expr::Call(_, args) => args.iter().any(|a| a.reads(wanted)),
+            Expr::Aggregate { arg, .. } => arg.reads(wanted),
+        }
+    }
+
     /// Every `X@E` in this expression, with mutable access to number them.
     pub(crate) fn visit_samples_mut(&mut self, f: &mut impl FnMut(&mut Expr)) {
         match self {

@@ -341,6 +341,13 @@ impl EventGraph {
             .chain(&self.stop)
     }
 
+    /// Whether an expression reads a whole-body quantity (`com.…`, `mom.…`): a run of a
+    /// graph that reads none need not compute them at every step.
+    pub fn reads_whole_body(&self) -> bool {
+        self.exprs()
+            .any(|e| e.reads(&|s| matches!(s, Signal::Body(_))))
+    }
+
     /// [`EventGraph::exprs`], to rewrite them.
     pub(crate) fn exprs_mut(&mut self) -> impl Iterator<Item = &mut Expr> {
         let conditions = self.events.iter_mut().filter_map(|e| e.condition.as_mut());

@@ -137,18 +137,46 @@ impl ForceAlgebra for Plane {
 /// (docs/robot.md, "Joint limits"), plus its viscous friction.
 #[inline]
 pub fn limit_torque(joint: &Joint, q: f64, dq: f64) -> f64 {
-    let (lo, hi) = joint.range;
-    let limit = if q < lo {
-        -joint.stiffness * (q - lo) - joint.damping * dq
-    } else if q > hi {
-        -joint.stiffness * (q - hi) - joint.damping * dq
-    } else {
-        0.0
-    };
-    if joint.friction == 0.0 {
-        limit
-    } else {
-        limit - joint.friction * dq
+    DofLimit::of(joint).torque(q, dq)
+}
+
+/// One moving joint's limit spring/damper and friction: the numbers the derivative's
+/// joint loop reads, kept side by side per degree of freedom ([`Plant::limits`]) rather
+/// than looked up through the robot's joint list at every derivative.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct DofLimit {
+    range: (f64, f64),
+    stiffness: f64,
+    damping: f64,
+    friction: f64,
+}
+
+impl DofLimit {
+    pub(crate) fn of(joint: &Joint) -> DofLimit {
+        DofLimit {
+            range: joint.range,
+            stiffness: joint.stiffness,
+            damping: joint.damping,
+            friction: joint.friction,
+        }
+    }
+
+    /// [`limit_torque`] at angle `q` and rate `dq`.
+    #[inline]
+    fn torque(&self, q: f64, dq: f64) -> f64 {
+        let (lo, hi) = self.range;
+        let limit = if q < lo {
+            -self.stiffness * (q - lo) - self.damping * dq
+        } else if q > hi {
+            -self.stiffness * (q - hi) - self.damping * dq
+        } else {
+            0.0
+        };
+        if self.friction == 0.0 {
+            limit
+        } else {
+            limit - self.friction * dq
+        }
     }
 }
 
@@ -174,9 +202,9 @@ impl Plant {
         f_ext: &mut [A::Vector],
     ) -> f64 {
         let model = &self.model;
-        let com = A::com(kin);
-        for (k, f) in f_ext.iter_mut().enumerate() {
-            *f = A::weight(self.world.gravity, model.mass[k], &com[k]);
+        let gravity = self.world.gravity;
+        for ((f, &mass), com) in f_ext.iter_mut().zip(&model.mass).zip(A::com(kin)) {
+            *f = A::weight(gravity, mass, com);
         }
         let mut tramp_acc = 0.0;
         if let Some(tramp) = self.world.trampoline() {
@@ -200,9 +228,10 @@ impl Plant {
     /// The commanded torques plus each joint's limit torque, into `tau`.
     #[inline]
     pub(crate) fn joint_torques(&self, torques: &[f64], q: &[f64], dq: &[f64], tau: &mut [f64]) {
-        for (d, t) in tau.iter_mut().enumerate() {
-            let joint = &self.world.robot.joints[self.moving[d]];
-            *t = torques[d] + limit_torque(joint, q[d], dq[d]);
+        let n = tau.len();
+        let each = torques[..n].iter().zip(&q[..n]).zip(&dq[..n]);
+        for ((t, ((u, &q), &dq)), limit) in tau.iter_mut().zip(each).zip(&self.limits[..n]) {
+            *t = u + limit.torque(q, dq);
         }
     }
 }

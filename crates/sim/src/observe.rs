@@ -188,11 +188,24 @@ impl Observation {
         }
     }
 
+    /// The whole-body quantities from the links' if `on`, else NaN: a run whose
+    /// controller never reads them need not pay for them at every step, and a NaN shows
+    /// a read that should not have happened.
+    pub(crate) fn whole_body(&mut self, model: &Model, on: bool) {
+        if on {
+            self.fill_whole_body(model);
+        } else {
+            self.com = [f64::NAN; 3];
+            self.com_vel = [f64::NAN; 3];
+            self.momentum = [f64::NAN; 3];
+        }
+    }
+
     /// Fill the whole-body quantities from the links': the centre of mass c = Σ m_k p_k / M,
     /// its velocity, and the angular momentum about it,
     /// h = Σ (R_k I_k R_kᵀ ω_k + m_k (p_k - c) × (v_k - v_c)),
     /// with I_k link k's inertia in its own frame (eq. E.1 for a cylinder).
-    pub(crate) fn fill_whole_body(&mut self, model: &Model) {
+    fn fill_whole_body(&mut self, model: &Model) {
         let (mass, inertias) = (&model.mass, &model.inertia);
         let total = model.total_mass();
         let (mut c, mut v) = ([0.0; 3], [0.0; 3]);
@@ -247,8 +260,8 @@ impl Observation {
 }
 
 impl Plant {
-    /// The observation of state `x` into `obs` (time not set), with `torques` as the
-    /// joints' `u`; returns whether `x` takes the planar path, whose kinematics are then
+    /// The observation of state `x` into `obs` (time not set, and the whole body left to
+    /// [`Observation::whole_body`]), with `torques` as the joints' `u`; returns whether `x` takes the planar path, whose kinematics are then
     /// in `pk`.
     pub(crate) fn observe(
         &self,
@@ -331,7 +344,6 @@ impl Plant {
         obs.height = lowest;
         obs.top = highest;
         obs.clearance = lowest - zs;
-        obs.fill_whole_body(model);
         planar
     }
 }

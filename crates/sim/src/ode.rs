@@ -164,9 +164,12 @@ fn joints_and_surface(
     tramp_acc: f64,
     dx: &mut [f64],
 ) {
-    for j in 0..l.n {
-        dx[l.q + j] = dq[j];
-        dx[l.dq + j] = qdd[j];
+    let n = l.n;
+    for (d, &v) in dx[l.q..l.q + n].iter_mut().zip(&dq[..n]) {
+        *d = v;
+    }
+    for (d, &v) in dx[l.dq..l.dq + n].iter_mut().zip(&qdd[..n]) {
+        *d = v;
     }
     dx[l.tramp_z] = vzs;
     dx[l.tramp_vz] = tramp_acc;

@@ -6,6 +6,7 @@ use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector2, Vector3, Vector4};
 
 use super::dynamics::TreeState;
 use super::floor::FloorContact;
+use super::forces::DofLimit;
 use super::model::Model;
 use super::planar::{self, PlanarState};
 use super::simulator::SimError;
@@ -20,8 +21,8 @@ pub(crate) struct Plant {
     pub(crate) world: World,
     pub(crate) model: Model,
     pub(crate) layout: Layout,
-    /// The moving joints (`Robot::joints` indices), per degree of freedom.
-    pub(crate) moving: Vec<usize>,
+    /// The moving joints' limits, per degree of freedom.
+    pub(crate) limits: Vec<DofLimit>,
     /// Whether the robot keeps a planar motion planar (`planar::keeps_plane`).
     pub(crate) keeps_plane: bool,
     /// The floor and the robot's contact points, if the ground is a floor.
@@ -70,7 +71,10 @@ impl Plant {
             layout,
             bounds: layout.bounds(),
             names: layout.names(&world.robot, &moving),
-            moving,
+            limits: moving
+                .iter()
+                .map(|&j| DofLimit::of(&world.robot.joints[j]))
+                .collect(),
             initial: Vec::new(),
         };
         plant.initial = plant.state_vector(&state)?;

@@ -51,6 +51,8 @@ pub struct Simulator {
     x_planar: bool,
     /// Whether states in the x-z plane take the planar path (`planar`).
     planar_path: bool,
+    /// Whether observations carry the whole body's quantities ([`Self::set_whole_body`]).
+    whole_body: bool,
     /// The next state, its observation and its planar kinematics, kept only if the
     /// step succeeds.
     next: Vec<f64>,
@@ -184,6 +186,7 @@ impl Simulator {
             next_kin: pk,
             x_planar: false,
             planar_path: true,
+            whole_body: true,
             next: vec![0.0; len],
         };
         sim.observe_current();
@@ -221,6 +224,14 @@ impl Simulator {
     /// benchmarks can compare them.
     pub fn set_planar_path(&mut self, on: bool) {
         self.planar_path = on;
+        self.observe_current();
+    }
+
+    /// Whether every observation carries the whole body's centre of mass, its velocity
+    /// and angular momentum (the default); off, they are NaN, and a step is a few per
+    /// cent cheaper for a controller that reads none of them.
+    pub fn set_whole_body(&mut self, on: bool) {
+        self.whole_body = on;
         self.observe_current();
     }
 
@@ -265,6 +276,7 @@ impl Simulator {
             next_obs,
             next_kin,
             planar_path,
+            whole_body,
             ..
         } = self;
         let plant = &**plant;
@@ -277,14 +289,16 @@ impl Simulator {
                     value,
                 });
             }
-            Ok(plant.observe(
+            let planar = plant.observe(
                 &mut scratch.buf.kin,
                 next,
                 torques,
                 *planar_path,
                 next_obs,
                 next_kin,
-            ))
+            );
+            next_obs.whole_body(&plant.model, *whole_body);
+            Ok(planar)
         })?;
         if let Some((quantity, value)) = first_bad_link(&self.plant.world.robot, &self.next_obs) {
             return Err(SimError::Diverged {
@@ -318,6 +332,7 @@ impl Simulator {
                 &mut self.x_kin,
             )
         });
+        self.obs.whole_body(&plant.model, self.whole_body);
         self.obs.t = self.time();
     }
 
