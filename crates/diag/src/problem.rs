@@ -96,3 +96,58 @@ macro_rules! problems {
     (@severity error) => { $crate::Severity::Error };
     (@severity warning) => { $crate::Severity::Warning };
 }
+
+/// What a problem found at run time has of its own, as [`run_problems!`] declares it:
+/// its code and severity, and its sentence. The executor stamps it with the instant and
+/// the point or edge it concerns.
+pub trait RunProblem {
+    const CODE: &'static str;
+    const SEVERITY: Severity;
+    fn message(&self) -> String;
+}
+
+/// Declares kinds of problems that only a run shows, and `KINDS`, the list of them, as
+/// [`problems!`] does for the checker's (a run has no source span to label):
+///
+/// ```text
+/// /// Doc comment.
+/// struct Name { field: Type, ... }
+///     = warning(CODE)                    // or error(CODE)
+///     message("format string", args...)  // fields are in scope by name
+///     ;
+/// ```
+#[macro_export]
+macro_rules! run_problems {
+    ($(
+        $(#[$meta:meta])*
+        struct $name:ident { $($(#[$fmeta:meta])* $field:ident : $fty:ty),* $(,)? }
+        = $sev:ident ( $code:ident )
+        message ( $($msg:tt)+ )
+        ;
+    )*) => {
+        $(
+            $(#[$meta])*
+            #[derive(Clone, Debug, PartialEq)]
+            pub struct $name { $($(#[$fmeta])* pub $field: $fty),* }
+
+            impl $crate::problem::RunProblem for $name {
+                const CODE: &'static str = $crate::codes::$code;
+                const SEVERITY: $crate::Severity = $crate::problems!(@severity $sev);
+                #[allow(unused_variables, clippy::useless_format)]
+                fn message(&self) -> String {
+                    let $name { $($field),* } = self;
+                    format!($($msg)+)
+                }
+            }
+        )*
+
+        /// Every kind of problem declared here.
+        pub const KINDS: &[$crate::problem::Kind] = &[$(
+            $crate::problem::Kind {
+                name: stringify!($name),
+                code: <$name as $crate::problem::RunProblem>::CODE,
+                severity: <$name as $crate::problem::RunProblem>::SEVERITY,
+            },
+        )*];
+    };
+}

@@ -6,7 +6,7 @@
 //! touches only the members of these sets and what an occurrence or an accepted
 //! re-prediction propagates to; nothing loops over the whole graph.
 
-use egc_diag::codes;
+use crate::problems::{NanEstMetric, NanLeadMetric, NanWidthEstimate, UnanchoredNode};
 use egc_graph::{
     ControlId, EdgeId, EventGraph, EventId, Expr, PointId, Recorded, State, WithAggregates,
 };
@@ -234,13 +234,7 @@ impl<'g> Dispatcher<'g> {
             work: 0,
         };
         for c in structure::unanchored_nodes(graph) {
-            d.report(
-                codes::UNANCHORED_NODE,
-                graph.controls[c].name.clone(),
-                "no point of this node has an incoming edge; it can never be placed on the \
-                 time axis"
-                    .to_string(),
-            );
+            d.report(graph.controls[c].name.clone(), UnanchoredNode {});
         }
         // Without aggregates the state is read directly, as in `step`.
         if graph.aggregates.is_empty() {
@@ -517,27 +511,14 @@ impl<'g> Dispatcher<'g> {
             let est = self.estimates.edge_metric(e).or(initial);
             self.est_metric[e] = match est {
                 Some(v) if !v.is_finite() => {
-                    self.report(
-                        codes::NAN_METRIC,
-                        edge_name(self.graph, e),
-                        format!(
-                            "the est-metric is {}; the edge gives no estimate",
-                            egc_sim::compact(v)
-                        ),
-                    );
+                    self.report(edge_name(self.graph, e), NanEstMetric { value: v });
                     None
                 }
                 other => other,
             };
             if edge.is_lead && !self.r0[e].is_finite() {
-                self.report(
-                    codes::NAN_METRIC,
-                    edge_name(self.graph, e),
-                    format!(
-                        "the lead metric is {}; 0 is used",
-                        egc_sim::compact(self.r0[e])
-                    ),
-                );
+                let value = self.r0[e];
+                self.report(edge_name(self.graph, e), NanLeadMetric { value });
                 self.r0[e] = 0.0;
             }
         }
@@ -550,11 +531,7 @@ impl<'g> Dispatcher<'g> {
                 self.widths[c][j] = if v.is_finite() {
                     v
                 } else {
-                    self.report(
-                        codes::NAN_WIDTH,
-                        width_name(self.graph, c, j),
-                        format!("the estimated width is {}; 0 is used", egc_sim::compact(v)),
-                    );
+                    self.report(width_name(self.graph, c, j), NanWidthEstimate { value: v });
                     0.0
                 };
             }

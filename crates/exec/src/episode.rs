@@ -2,10 +2,10 @@
 //! advance the dispatcher, apply the port torques held over the step, integrate. The
 //! loop drives any [`Engine`]; [`run_episode_with`] picks the world's.
 
+use crate::problems::{LimitOverrun, NanObjective};
 use std::f64::consts::FRAC_PI_2;
 
 use crate::{Dispatcher, RuntimeDiagnostic};
-use egc_diag::codes;
 use egc_graph::{EventGraph, EventId, PointId, Program};
 use egc_sim::{Engine, Observation, SimError, Simulator, World};
 
@@ -246,15 +246,9 @@ fn objective_check(episode: &mut Episode) {
     if let Some(v) = episode.objective
         && !v.is_finite()
     {
-        episode.diagnostics.push(RuntimeDiagnostic {
-            code: codes::NAN_OBJECTIVE,
-            time: episode.objective_time,
-            message: format!(
-                "the objective is {}: the run has no score",
-                egc_sim::compact(v)
-            ),
-            subject: "maximize".into(),
-        });
+        let time = episode.objective_time;
+        let problem = NanObjective { value: v };
+        (episode.diagnostics).push(RuntimeDiagnostic::new(time, "maximize".into(), problem));
     }
 }
 
@@ -284,17 +278,14 @@ impl LimitWatch {
             let past = (lo - q).max(q - hi);
             if past > LIMIT_OVERRUN && !self.reported[j] {
                 self.reported[j] = true;
-                let name = joint.name.clone();
-                self.found.push(RuntimeDiagnostic {
-                    code: codes::LIMIT_OVERRUN,
-                    time: t,
-                    message: format!(
-                        "`{name}.q` is {past:.2} rad past its range [{lo:.3}, {hi:.3}]: \
-                         its limit (stiffness {} Nm/rad) does not hold against the torques",
-                        joint.stiffness
-                    ),
-                    subject: name,
-                });
+                let problem = LimitOverrun {
+                    joint: joint.name.clone(),
+                    past,
+                    lo,
+                    hi,
+                    stiffness: joint.stiffness,
+                };
+                (self.found).push(RuntimeDiagnostic::new(t, joint.name.clone(), problem));
             }
         }
     }

@@ -43,6 +43,7 @@ mod estimates;
 mod index_set;
 mod placement;
 mod predict;
+pub mod problems;
 mod report;
 mod structure;
 /// A graph builder and a scripted plant for the dispatcher's tests and benchmarks: only

@@ -3,9 +3,11 @@
 //! The run always goes on.
 
 use egc_diag::codes;
+use egc_diag::problem::RunProblem;
 use egc_graph::{ControlId, EdgeId, EventGraph, PointId};
 
 use super::dispatcher::INSTANT_TOLERANCE;
+use super::problems::BeforePrevious;
 
 /// A problem found while executing a graph. The run always goes on.
 #[derive(Clone, Debug, PartialEq)]
@@ -20,6 +22,16 @@ pub struct RuntimeDiagnostic {
 }
 
 impl RuntimeDiagnostic {
+    /// `problem`, found at `time`, about the point or edge `subject` names.
+    pub fn new<P: RunProblem>(time: f64, subject: String, problem: P) -> RuntimeDiagnostic {
+        RuntimeDiagnostic {
+            code: P::CODE,
+            time,
+            message: problem.message(),
+            subject,
+        }
+    }
+
     /// Whether the run's result cannot be trusted ([`codes::RUN_ERRORS`]).
     pub fn is_error(&self) -> bool {
         codes::RUN_ERRORS.contains(&self.code)
@@ -45,7 +57,7 @@ pub(super) fn width_name(g: &EventGraph, c: ControlId, j: usize) -> String {
     format!("{}.{arg}", node.name)
 }
 
-/// Constraint 7 at run time (EG007): the message if the control point `p`, mapped at
+/// Constraint 7 at run time (EG007): the problem if the control point `p`, mapped at
 /// `scheduled`, comes before `prev`, the previous event of the event it hangs from, which
 /// occurred at `prev_at` (`None`: it has not occurred yet).
 pub(super) fn before_previous_event(
@@ -54,7 +66,7 @@ pub(super) fn before_previous_event(
     prev: PointId,
     scheduled: Option<f64>,
     prev_at: Option<f64>,
-) -> Option<String> {
+) -> Option<BeforePrevious> {
     let violated = match (scheduled, prev_at) {
         (Some(ts), Some(tb)) => ts < tb - INSTANT_TOLERANCE,
         // The previous event has not even occurred.
@@ -64,16 +76,10 @@ pub(super) fn before_previous_event(
     if !violated {
         return None;
     }
-    let when = scheduled.map_or("an unknown time".to_string(), |t| format!("{t:.6} s"));
-    Some(match prev_at {
-        Some(tb) => format!(
-            "`{}` is mapped at {when}, before its root's previous event `{}` \
-             ({tb:.6} s); it occurs at once",
-            g.points[p].name, g.points[prev].name
-        ),
-        None => format!(
-            "`{}` occurs before its root's previous event `{}` has occurred",
-            g.points[p].name, g.points[prev].name
-        ),
+    Some(BeforePrevious {
+        point: g.points[p].name.clone(),
+        when: scheduled,
+        previous: g.points[prev].name.clone(),
+        at: prev_at,
     })
 }

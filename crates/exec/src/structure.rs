@@ -3,7 +3,7 @@
 //! place, and for every control point the previous event of the event it hangs from
 //! (Constraint 7 at run time).
 
-use egc_diag::codes;
+use crate::problems::ParamCount;
 use egc_graph::{ControlId, EventGraph, EventId, Expr, PointId, PointOwner, Primitive};
 
 use super::RuntimeDiagnostic;
@@ -18,18 +18,12 @@ pub(super) fn parameter_vector(
     for (slot, &v) in full.iter_mut().zip(params) {
         *slot = v;
     }
-    let wrong_length = (params.len() != g.params.len()).then(|| RuntimeDiagnostic {
-        code: codes::PARAM_COUNT,
-        time: 0.0,
-        message: format!(
-            "the graph has {} but {} given; missing ones take their initial values",
-            egc_diag::count(g.params.len(), "parameter"),
-            match params.len() {
-                1 => "1 value was".to_string(),
-                n => format!("{n} values were"),
-            }
-        ),
-        subject: String::new(),
+    let wrong_length = (params.len() != g.params.len()).then(|| {
+        let problem = ParamCount {
+            params: g.params.len(),
+            given: params.len(),
+        };
+        RuntimeDiagnostic::new(0.0, String::new(), problem)
     });
     // Expressions index the parameter vector; one that does not fit (a malformed
     // graph) must not panic, so pad it.

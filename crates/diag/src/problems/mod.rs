@@ -81,8 +81,8 @@ mod tests {
     }
 
     /// The codes whose diagnostics are made elsewhere than from a kind declared here: a
-    /// syntax error is the parser's own sentence, EG007's and EG202's are written in
-    /// one place of the checker's ordering, and the run-time codes are the dispatcher's.
+    /// syntax error is the parser's own sentence. The run-time codes' kinds are declared
+    /// where runs are made (`egc_exec::problems`, which holds them to the table).
     const UNTYPED: &[&str] = &[codes::SYNTAX];
 
     /// Every code of the table has a kind, or is one of [`UNTYPED`] (and then has

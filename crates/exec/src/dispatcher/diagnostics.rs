@@ -1,20 +1,17 @@
 //! How the dispatcher reports what only execution shows (EX001, EX002, EX007, and
 //! EG003 again), and what stands in for a value that is not a number.
 
+use crate::problems::{NanMetric, PredictionNotPositive};
 use crate::report::{RuntimeDiagnostic, edge_name};
-use egc_diag::codes;
+use egc_diag::problem::RunProblem;
 use egc_graph::{EdgeId, EventGraph, State};
 
 use super::Dispatcher;
 
 impl Dispatcher<'_> {
-    pub(super) fn report(&mut self, code: &'static str, subject: String, message: String) {
-        self.diagnostics.push(RuntimeDiagnostic {
-            code,
-            time: self.now,
-            message,
-            subject,
-        });
+    pub(super) fn report<P: RunProblem>(&mut self, subject: String, problem: P) {
+        self.diagnostics
+            .push(RuntimeDiagnostic::new(self.now, subject, problem));
     }
 
     /// A metric value that is not a number is replaced by the edge's est-metric (0 if
@@ -31,30 +28,23 @@ impl Dispatcher<'_> {
 
     pub(super) fn checked_metric(&mut self, e: EdgeId, v: f64) -> f64 {
         let est = self.est_metric[e].unwrap_or(0.0);
-        self.finite_or(
-            v,
-            est,
-            codes::NAN_METRIC,
-            |g| edge_name(g, e),
-            || format!("the metric is {v}; its est-metric {est} is used"),
-        )
+        self.finite_or(v, est, |g| edge_name(g, e), || NanMetric { value: v, est })
     }
 
-    /// `v` if it is a number; else `fallback`, reported under `code` for the point,
-    /// edge or argument `subject` names, with `message`.
-    pub(super) fn finite_or(
+    /// `v` if it is a number; else `fallback`, reported as `problem` for the point,
+    /// edge or argument `subject` names.
+    pub(super) fn finite_or<P: RunProblem>(
         &mut self,
         v: f64,
         fallback: f64,
-        code: &'static str,
         subject: impl FnOnce(&EventGraph) -> String,
-        message: impl FnOnce() -> String,
+        problem: impl FnOnce() -> P,
     ) -> f64 {
         if v.is_finite() {
             return v;
         }
         let subject = subject(self.graph);
-        self.report(code, subject, message());
+        self.report(subject, problem());
         fallback
     }
 
@@ -65,14 +55,7 @@ impl Dispatcher<'_> {
         }
         self.prediction_reported[e] = true;
         let name = edge_name(self.graph, e);
-        self.report(
-            codes::EE_METRIC_NOT_POSITIVE,
-            name,
-            format!(
-                "the event prediction is not positive ({metric:.6} s after the reference); \
-                 it is ignored"
-            ),
-        );
+        self.report(name, PredictionNotPositive { metric });
     }
 
     /// After an ignored prediction at the reference's occurrence: the est-metric if it

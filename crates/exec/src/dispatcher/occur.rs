@@ -3,7 +3,7 @@
 //! while active (Edge.CalcRest, Algorithm 8), a control point occurs (C-Node.Call,
 //! Algorithm 12), and Constraint 7 is held at run time.
 
-use egc_diag::codes;
+use crate::problems::{NanPrediction, NanPredictionKept, NanValue, NanWidth};
 use egc_graph::{EdgeId, EventGraph, EventKind, PointId, PointOwner, Recorded, State};
 
 use crate::predict::{passes_update_condition, predict_event_time};
@@ -57,14 +57,7 @@ impl Dispatcher<'_> {
                     // Fall back to the est-metric for the whole metric r0 + r.
                     let fallback = self.est_metric[e].unwrap_or(0.0) - r0;
                     let name = edge_name(self.graph, e);
-                    self.report(
-                        codes::NAN_METRIC,
-                        name,
-                        format!(
-                            "the prediction (m) is {}; the est-metric is used",
-                            egc_sim::compact(r)
-                        ),
-                    );
+                    self.report(name, NanPrediction { value: r });
                     r = fallback;
                 }
                 self.r_at_call[e] = r;
@@ -164,14 +157,7 @@ impl Dispatcher<'_> {
             if !self.prediction_reported[e] {
                 self.prediction_reported[e] = true;
                 let name = edge_name(self.graph, e);
-                self.report(
-                    codes::NAN_METRIC,
-                    name,
-                    format!(
-                        "the prediction (m) is {}; the previous prediction is kept",
-                        egc_sim::compact(r)
-                    ),
-                );
+                self.report(name, NanPredictionKept { value: r });
             }
             return;
         }
@@ -214,14 +200,10 @@ impl Dispatcher<'_> {
                 let v = self.finite_or(
                     v,
                     old,
-                    codes::NAN_WIDTH,
                     |g| width_name(g, c, j),
-                    || {
-                        format!(
-                            "the width is {}; its estimate {} is used",
-                            egc_sim::compact(v),
-                            egc_sim::compact(old)
-                        )
+                    || NanWidth {
+                        value: v,
+                        estimate: old,
                     },
                 );
                 self.widths[c][j] = v;
@@ -233,12 +215,7 @@ impl Dispatcher<'_> {
                     let node = &g.controls[c];
                     format!("{}.{}", node.name, node.primitive.kind.value_names()[j])
                 };
-                self.values[c][j] = self.finite_or(v, 0.0, codes::NAN_VALUE, arg, || {
-                    format!(
-                        "the value is {}; the node outputs nothing",
-                        egc_sim::compact(v)
-                    )
-                });
+                self.values[c][j] = self.finite_or(v, 0.0, arg, || NanValue { value: v });
             }
         }
         for &e in &g.points[p].outgoing {
@@ -313,12 +290,8 @@ impl Dispatcher<'_> {
             None => None,
         };
         let g = self.graph;
-        if let Some(message) = before_previous_event(g, p, prev, scheduled, occurred_at) {
-            self.report(
-                codes::BEFORE_PREVIOUS_EVENT,
-                g.points[p].name.clone(),
-                message,
-            );
+        if let Some(problem) = before_previous_event(g, p, prev, scheduled, occurred_at) {
+            self.report(g.points[p].name.clone(), problem);
         }
     }
 }

@@ -1,7 +1,7 @@
 //! Re-timing: a point's new time propagates along the edges to the points it places
 //! (Edge.Update, C-Node.Update, Algorithm 13).
 
-use egc_diag::codes;
+use crate::problems::TimingCycle;
 use egc_graph::{ControlId, PointId, PointOwner};
 
 use crate::placement::{self, Slot};
@@ -37,13 +37,7 @@ impl Dispatcher<'_> {
             if updates > budget {
                 self.retime_stack.clear();
                 let name = g.points[p].name.clone();
-                self.report(
-                    codes::TIMING_CYCLE,
-                    name,
-                    "the times of the points depend on each other in a cycle; \
-                     re-timing stopped"
-                        .to_string(),
-                );
+                self.report(name, TimingCycle {});
                 return;
             }
             let point = &g.points[p];
