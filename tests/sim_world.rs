@@ -82,7 +82,7 @@ fn reset_returns_to_the_initial_state() {
 #[test]
 fn invalid_worlds_are_errors_naming_the_key() {
     let check = |w: HopperWorld, expected: &str| match Simulator::new(&w.world()) {
-        Err(SimError::InvalidWorld(msg)) => assert_eq!(msg, expected),
+        Err(SimError::InvalidWorld(problem)) => assert_eq!(problem.to_string(), expected),
         other => panic!("expected an invalid world, got {other:?}"),
     };
     let mut w = HopperWorld::default();
@@ -313,7 +313,10 @@ fn the_simulator_validates_by_the_settings_table() {
                 Need::Finite => (f64::NAN, 0.0),
             };
             match set(owner, s.field(), refused) {
-                Err(SimError::InvalidWorld(msg)) => assert!(msg.contains(s.key), "{msg}"),
+                Err(SimError::InvalidWorld(problem)) => {
+                    let msg = problem.to_string();
+                    assert!(msg.contains(s.key), "{msg}");
+                }
                 other => panic!("{} = {refused}: {:?}", s.key, other.map(|_| ())),
             }
             assert!(

@@ -371,7 +371,7 @@ pub(crate) fn lower_world(
         };
         lw.diagnostics.push(
             BadStepCount {
-                why,
+                why: why.to_string(),
                 span,
                 hint: help,
             }

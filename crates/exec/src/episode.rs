@@ -118,9 +118,7 @@ fn run_episode_seen(
         }
         // The checker refuses such a file in an egc without MuJoCo (EG170).
         #[cfg(not(feature = "mujoco"))]
-        return Err(SimError::InvalidWorld(
-            "the world is a MuJoCo model, and this egc is built without MuJoCo".into(),
-        ));
+        return Err(SimError::InvalidWorld(egc_sim::WorldProblem::NoMujoco));
     }
     let mut sim = Simulator::new(&program.world)?;
     if !whole_body {

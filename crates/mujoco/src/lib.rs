@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use egc_sim::robot::{Base, Geometry, Joint, JointKind, Link, Pose, Robot, Shape};
-use egc_sim::{Actuator, Engine, Observation, SimError, World};
+use egc_sim::{Actuator, Engine, Observation, SimError, World, WorldProblem};
 use mujoco_rs::mujoco_c::{
     mj_forward, mj_objectVelocity, mj_resetData, mj_step, mjContact, mjData, mjModel, mjtGeom,
     mjtJoint, mjtObj, mjtTrn, mjtWarning,
@@ -310,8 +310,9 @@ impl MujocoEngine {
         let mj = world
             .mujoco
             .as_ref()
-            .ok_or_else(|| SimError::InvalidWorld("the world names no MuJoCo model".to_string()))?;
-        let model = loaded(&mj.path).map_err(SimError::InvalidWorld)?;
+            .ok_or(SimError::InvalidWorld(WorldProblem::NoMujocoModel))?;
+        let model = loaded(&mj.path)
+            .map_err(|why| SimError::InvalidWorld(WorldProblem::MujocoLoad(why)))?;
         let a = Arrays { m: model.ffi() };
         let joints = named_joints(&a)
             .into_iter()
@@ -322,10 +323,9 @@ impl MujocoEngine {
             })
             .collect::<Vec<_>>();
         if joints.len() != mj.actuators.len() {
-            return Err(SimError::InvalidWorld(format!(
-                "`{}` has changed since it was checked",
-                mj.path.display()
-            )));
+            return Err(SimError::InvalidWorld(WorldProblem::MujocoChanged {
+                path: mj.path.clone(),
+            }));
         }
         let nbody = a.nbody();
         let mass = a.f64s(a.m.body_mass, nbody).to_vec();

@@ -33,6 +33,7 @@ pub(crate) mod observe;
 mod ode;
 pub mod planar;
 mod plant;
+pub mod problem;
 pub mod robot;
 pub mod settings;
 pub(crate) mod simulator;
@@ -46,6 +47,7 @@ pub use engine::Engine;
 pub use forces::limit_torque;
 pub use kinematics::initial_observation;
 pub use observe::{BodyQuantity, JointQuantity, LinkQuantity, Observation, PartIndex, Signal};
+pub use problem::WorldProblem;
 pub use simulator::{MAX_STEPS, SimError, Simulator, WorldState, steps, steps_of};
 pub use vary::Variation;
 pub use world::{

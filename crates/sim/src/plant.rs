@@ -9,6 +9,7 @@ use super::floor::FloorContact;
 use super::forces::DofLimit;
 use super::model::Model;
 use super::planar::{self, PlanarState};
+use super::problem::WorldProblem;
 use super::simulator::SimError;
 use super::state::{Layout, WorldState};
 use super::world::{Ground, World};
@@ -86,10 +87,9 @@ impl Plant {
     pub(crate) fn state_vector(&self, state: &WorldState) -> Result<Vec<f64>, SimError> {
         let layout = self.layout;
         if state.q.len() != layout.n || state.dq.len() != layout.n {
-            return Err(SimError::InvalidWorld(format!(
-                "the state needs {} joint positions and rates",
-                layout.n
-            )));
+            return Err(SimError::InvalidWorld(WorldProblem::StateLength {
+                joints: layout.n,
+            }));
         }
         let mut x = vec![0.0; layout.len];
         layout.write(state, &mut x);
@@ -98,17 +98,15 @@ impl Plant {
             x[layout.tramp_vz] = 0.0;
         }
         if let Some((i, value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            let quantity = &self.names[i];
-            return Err(SimError::InvalidWorld(format!(
-                "state `{quantity}` must be finite, got {value}"
-            )));
+            return Err(SimError::InvalidWorld(WorldProblem::NotFinite {
+                quantity: self.names[i].clone(),
+                value: *value,
+            }));
         }
         if let Some((_, quat, _, _)) = layout.base {
             let n = quat_norm(&x, quat);
             if n == 0.0 {
-                return Err(SimError::InvalidWorld(
-                    "state orientation must be a non-zero quaternion".into(),
-                ));
+                return Err(SimError::InvalidWorld(WorldProblem::ZeroQuaternion));
             }
             for v in &mut x[quat..quat + 4] {
                 *v /= n;

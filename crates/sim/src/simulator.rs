@@ -14,6 +14,7 @@ use super::model::Model;
 use super::observe::Observation;
 use super::planar::PlanarKinematics;
 use super::plant::Plant;
+use super::problem::WorldProblem;
 use super::robot::Robot;
 use super::state::MAX_SPEED;
 pub use super::state::WorldState;
@@ -32,9 +33,9 @@ pub enum SimError {
         quantity: String,
         value: f64,
     },
-    /// A world parameter is out of range; the message names its key.
+    /// The world (or a state set on it) cannot be run; the problem names its key.
     #[error("invalid world: {0}")]
-    InvalidWorld(String),
+    InvalidWorld(WorldProblem),
 }
 
 /// A world's simulator: one RK4 step of `world.dt` at a time.
@@ -71,14 +72,14 @@ pub fn validate(world: &World) -> Result<(), SimError> {
             Ok(())
         } else {
             let key = owner.map_or(field.to_string(), |o| format!("{o}.{field}"));
-            Err(SimError::InvalidWorld(format!(
-                "`{key}` must be {}",
-                need.bound()
-            )))
+            Err(SimError::InvalidWorld(WorldProblem::OutOfBound {
+                key,
+                bound: need.bound().to_string(),
+            }))
         }
     };
     let robot = &world.robot;
-    robot.validate().map_err(SimError::InvalidWorld)?;
+    (robot.validate()).map_err(|why| SimError::InvalidWorld(WorldProblem::Robot(why)))?;
     for link in &robot.links {
         for shape in &link.shapes {
             use super::robot::Geometry;
@@ -90,10 +91,9 @@ pub fn validate(world: &World) -> Result<(), SimError> {
                 Geometry::Box { size } => size.iter().copied().collect(),
             };
             if !sizes.iter().all(|v| v.is_finite() && *v > 0.0) {
-                return Err(SimError::InvalidWorld(format!(
-                    "link `{}`: a shape's sizes must be > 0",
-                    link.name
-                )));
+                return Err(SimError::InvalidWorld(WorldProblem::ShapeSize {
+                    link: link.name.clone(),
+                }));
             }
         }
     }
@@ -101,10 +101,9 @@ pub fn validate(world: &World) -> Result<(), SimError> {
         let (lo, hi) = joint.range;
         // An infinite end is allowed: that side has no limit.
         if lo == f64::INFINITY || hi == f64::NEG_INFINITY {
-            return Err(SimError::InvalidWorld(format!(
-                "`{}.range` must be an interval [lo, hi] with lo <= hi",
-                joint.name
-            )));
+            return Err(SimError::InvalidWorld(WorldProblem::EmptyRange {
+                joint: joint.name.clone(),
+            }));
         }
     }
     match &world.ground {
@@ -148,14 +147,15 @@ pub fn steps(world: &World) -> Result<usize, SimError> {
 pub fn steps_of(dt: f64, duration: f64) -> Result<usize, SimError> {
     let n = (duration / dt).round();
     if dt > duration {
-        return Err(SimError::InvalidWorld(format!(
-            "`dt` ({dt} s) is larger than `duration` ({duration} s): the run would have no step"
-        )));
+        return Err(SimError::InvalidWorld(WorldProblem::NoStep {
+            dt,
+            duration,
+        }));
     }
     if n > MAX_STEPS {
-        return Err(SimError::InvalidWorld(format!(
-            "`duration` / `dt` is {n:.3e} steps, more than the {MAX_STEPS:.0e} one run may take"
-        )));
+        return Err(SimError::InvalidWorld(WorldProblem::TooManySteps {
+            steps: n,
+        }));
     }
     Ok(n as usize)
 }
@@ -166,9 +166,7 @@ impl Simulator {
     /// orientation, joints at their initial positions, the trampoline at z_s = 0.
     pub fn new(world: &World) -> Result<Simulator, SimError> {
         if world.mujoco.is_some() {
-            return Err(SimError::InvalidWorld(
-                "the world is a MuJoCo model: the built-in simulator does not run it".into(),
-            ));
+            return Err(SimError::InvalidWorld(WorldProblem::MujocoWorld));
         }
         validate(world)?;
         let plant = Plant::new(world)?;
