@@ -36,15 +36,19 @@ use egc_sim::initial_observation;
 use egc_syntax::ast::{self, Span};
 
 use super::interval::{self, Interval};
-use super::{Checker, NodeRef, fmt_num};
+use egc_diag::Diagnostic;
+
+use super::lower::{Lowered, Lowering};
+use super::{Analysis, NodeRef, fmt_num};
 
 /// A `repeat` edge as lowered, before the loop passes.
+#[derive(Clone)]
 pub(crate) struct LoopInfo {
     /// Index into the checker's edges.
     pub edge: usize,
     pub span: Span,
     pub until: Option<ast::Until>,
-    /// The head's event, and the resolved exits, once [`Checker::check_loops`] ran.
+    /// The head's event, and the resolved exits, once [`check_loops`] ran.
     pub head: usize,
     pub max_laps: Option<u64>,
     pub exits: Vec<usize>,
@@ -90,7 +94,7 @@ impl LoopBound {
     }
 }
 
-impl Checker {
+impl Lowering<'_> {
     /// Whether the `repeat` edge `e` may join the graph; if so, it is recorded as a loop
     /// (its head keeps its entry as `incoming`).
     pub(super) fn repeat_fits(
@@ -102,7 +106,7 @@ impl Checker {
         to: PointId,
     ) -> bool {
         if !is_ee {
-            self.push(
+            self.sink.push(
                 RepeatNotEventEdge {
                     edge: name.to_string(),
                     span: e.span,
@@ -111,9 +115,14 @@ impl Checker {
             );
             return false;
         }
-        if let Some(first) = self.loops.iter().find(|l| self.edges[l.edge].to == to) {
+        if let Some(first) = self
+            .out
+            .loops
+            .iter()
+            .find(|l| self.out.edges[l.edge].to == to)
+        {
             let first_span = first.span;
-            self.push(
+            self.sink.push(
                 TwoRepeatEdges {
                     point: ref_name(&e.to),
                     span: e.span,
@@ -123,8 +132,8 @@ impl Checker {
             );
             return false;
         }
-        self.loops.push(LoopInfo {
-            edge: self.edges.len(),
+        self.out.loops.push(LoopInfo {
+            edge: self.out.edges.len(),
             span: e.span,
             until: repeat.until.clone(),
             head: 0,
@@ -144,7 +153,7 @@ impl Checker {
         lowered: Option<&graph::Expr>,
     ) -> bool {
         if !is_ee {
-            self.push(
+            self.sink.push(
                 HoldOffNotEventEdge {
                     edge: name.to_string(),
                     span,
@@ -155,7 +164,9 @@ impl Checker {
         }
         lowered.is_some()
     }
+}
 
+impl Lowered {
     /// Whether the event point `ancestor` lies on the chain of event edges that leads to
     /// the point `p` (or is `p`), over the edges lowered so far.
     pub(super) fn event_reaches(&self, ancestor: PointId, p: PointId) -> bool {
@@ -171,53 +182,58 @@ impl Checker {
         }
         false
     }
+}
 
-    /// The loop passes (module docs): EG150-EG154 and EG210, and each loop's bound.
-    pub(super) fn check_loops(&mut self) {
-        self.check_hold_off_signs();
-        if self.loops.is_empty() {
-            return;
-        }
-        let loops = std::mem::take(&mut self.loops);
-        let mut kept = Vec::with_capacity(loops.len());
-        for mut l in loops {
-            let edge = &self.edges[l.edge];
-            let (from, to) = (edge.from, edge.to);
-            let Some(head) = self.event_of(to) else {
-                continue;
-            };
-            l.head = head;
-            if !self.event_reaches(to, from) {
-                let (f, h) = (self.points[from].name.clone(), self.points[to].name.clone());
-                let name = edge.name.clone();
-                self.push(
-                    RepeatNotBack {
-                        edge: name.replace("->", " -> "),
-                        last: h.to_string(),
-                        first: f.to_string(),
-                        span: l.span,
-                    }
-                    .into(),
-                );
-                continue;
-            }
-            if self.lower_until(&mut l) {
-                kept.push(l);
-            }
-        }
-        self.check_nesting(&mut kept);
-        for l in &mut kept {
-            l.bound = self.bound(l);
-        }
-        self.check_overlaps(&kept);
-        self.loops = kept;
+/// The loop passes (module docs): EG150-EG154 and EG210. The loops that check clean,
+/// with their heads, exits and bounds: what the program and the report are given.
+pub(super) fn check_loops(a: &Analysis, sink: &mut Vec<Diagnostic>) -> Vec<LoopInfo> {
+    a.check_hold_off_signs(sink);
+    let loops = &a.lowered.loops;
+    if loops.is_empty() {
+        return Vec::new();
     }
+    let mut kept = Vec::with_capacity(loops.len());
+    for l in loops {
+        let mut l = l.clone();
+        let edge = &a.lowered.edges[l.edge];
+        let (from, to) = (edge.from, edge.to);
+        let Some(head) = a.declared.event_of(to) else {
+            continue;
+        };
+        l.head = head;
+        if !a.lowered.event_reaches(to, from) {
+            let points = &a.lowered.points;
+            let (f, h) = (points[from].name.clone(), points[to].name.clone());
+            let name = edge.name.clone();
+            sink.push(
+                RepeatNotBack {
+                    edge: name.replace("->", " -> "),
+                    last: h.to_string(),
+                    first: f.to_string(),
+                    span: l.span,
+                }
+                .into(),
+            );
+            continue;
+        }
+        if a.lower_until(&mut l, sink) {
+            kept.push(l);
+        }
+    }
+    a.check_nesting(&mut kept, sink);
+    for l in &mut kept {
+        l.bound = a.bound(l, sink);
+    }
+    a.check_overlaps(&kept, sink);
+    kept
+}
 
+impl Analysis<'_> {
     /// Resolve `until`: its events and lap count (EG152, EG101).
-    fn lower_until(&mut self, l: &mut LoopInfo) -> bool {
-        let name = self.edges[l.edge].name.replace("->", " -> ");
+    fn lower_until(&self, l: &mut LoopInfo, sink: &mut Vec<Diagnostic>) -> bool {
+        let name = self.lowered.edges[l.edge].name.replace("->", " -> ");
         let Some(until) = l.until.clone() else {
-            self.push(
+            sink.push(
                 LoopWithoutUntil {
                     edge: name.to_string(),
                     span: l.span,
@@ -232,7 +248,7 @@ impl Checker {
                 ast::LoopExit::Duration(_) => {}
                 ast::LoopExit::Laps { count, span } => {
                     if !(count.is_finite() && *count >= 1.0 && count.fract() == 0.0) {
-                        self.push(
+                        sink.push(
                             BadLapCount {
                                 count: fmt_num(*count),
                                 span: *span,
@@ -247,11 +263,11 @@ impl Checker {
                         l.max_laps = Some(l.max_laps.map_or(n, |m| m.min(n)));
                     }
                 }
-                ast::LoopExit::Event(ident) => match self.node(ident) {
+                ast::LoopExit::Event(ident) => match self.declared.node(ident, sink) {
                     Some(NodeRef::Event(e)) => l.exits.push(e),
                     Some(NodeRef::Unknown) => ok = false,
                     Some(NodeRef::Control(_)) => {
-                        self.push(
+                        sink.push(
                             UntilControlNode {
                                 node: ident.name.clone(),
                                 span: ident.span,
@@ -270,17 +286,17 @@ impl Checker {
     /// The events of the lap of the loop whose head is `head`: the head and every event
     /// its event edges lead to (not along `repeat` edges).
     fn lap_events(&self, head: usize) -> Vec<usize> {
-        let mut seen = vec![false; self.events.len()];
+        let mut seen = vec![false; self.declared.events.len()];
         let mut stack = vec![head];
         seen[head] = true;
         let mut out = Vec::new();
         while let Some(ev) = stack.pop() {
             out.push(ev);
-            for &e in &self.points[self.events[ev].point].outgoing {
-                let edge = &self.edges[e];
+            for &e in &self.lowered.points[self.declared.events[ev].point].outgoing {
+                let edge = &self.lowered.edges[e];
                 if edge.is_ee
                     && !edge.is_back
-                    && let Some(next) = self.event_of(edge.to)
+                    && let Some(next) = self.declared.event_of(edge.to)
                     && !seen[next]
                 {
                     seen[next] = true;
@@ -292,7 +308,7 @@ impl Checker {
     }
 
     /// EG153: a loop whose head lies in another loop's lap.
-    fn check_nesting(&mut self, loops: &mut Vec<LoopInfo>) {
+    fn check_nesting(&self, loops: &mut Vec<LoopInfo>, sink: &mut Vec<Diagnostic>) {
         let laps: Vec<Vec<usize>> = loops.iter().map(|l| self.lap_events(l.head)).collect();
         let mut nested = vec![false; loops.len()];
         for (i, inner) in loops.iter().enumerate() {
@@ -300,10 +316,10 @@ impl Checker {
                 if i != j && !nested[j] && laps[j].contains(&inner.head) {
                     nested[i] = true;
                     let (iname, oname) = (
-                        self.edges[inner.edge].name.replace("->", " -> "),
-                        self.edges[outer.edge].name.replace("->", " -> "),
+                        self.lowered.edges[inner.edge].name.replace("->", " -> "),
+                        self.lowered.edges[outer.edge].name.replace("->", " -> "),
                     );
-                    self.push(
+                    sink.push(
                         NestedLoop {
                             inner: iname.to_string(),
                             outer: oname.to_string(),
@@ -327,14 +343,14 @@ impl Checker {
     /// back edge's `from`, then the back edge).
     fn cycle_edges(&self, l: &LoopInfo) -> Vec<usize> {
         let mut chain = Vec::new();
-        let head = self.events[l.head].point;
-        let mut at = self.edges[l.edge].from;
+        let head = self.declared.events[l.head].point;
+        let mut at = self.lowered.edges[l.edge].from;
         while at != head {
-            let Some(e) = self.points[at].incoming else {
+            let Some(e) = self.lowered.points[at].incoming else {
                 break;
             };
             chain.push(e);
-            at = self.edges[e].from;
+            at = self.lowered.edges[e].from;
         }
         chain.reverse();
         chain.push(l.edge);
@@ -342,21 +358,21 @@ impl Checker {
     }
 
     /// EG150, and the bound of a loop that has a minimum lap time.
-    fn bound(&mut self, l: &LoopInfo) -> Option<LoopBound> {
+    fn bound(&self, l: &LoopInfo, sink: &mut Vec<Diagnostic>) -> Option<LoopBound> {
         let cycle = self.cycle_edges(l);
-        let bounds = self.param_ranges();
+        let bounds = &self.bounds;
         let min_lap: f64 = cycle
             .iter()
-            .filter_map(|&e| self.edges[e].hold_off.as_ref())
-            .map(|h| interval::range(h, &bounds).lo.max(0.0))
+            .filter_map(|&e| self.lowered.edges[e].hold_off.as_ref())
+            .map(|h| interval::range(h, bounds).lo.max(0.0))
             .sum();
-        let name = self.edges[l.edge].name.clone();
-        let events: Vec<String> = std::iter::once(self.events[l.head].name.clone())
+        let name = self.lowered.edges[l.edge].name.clone();
+        let events: Vec<String> = std::iter::once(self.declared.events[l.head].name.clone())
             .chain(
                 cycle
                     .iter()
                     .take(cycle.len() - 1)
-                    .map(|&e| self.points[self.edges[e].to].name.clone()),
+                    .map(|&e| self.lowered.points[self.lowered.edges[e].to].name.clone()),
             )
             .collect();
         // NaN bounds count as no minimum.
@@ -366,12 +382,12 @@ impl Checker {
                 edge: name.replace("->", " -> "),
                 events: events.join(" -> "),
                 span: l.span,
-                edges: edges.map(|&e| self.edges[e].span).collect(),
+                edges: edges.map(|&e| self.lowered.edges[e].span).collect(),
             };
-            self.push(d.into());
+            sink.push(d.into());
             return None;
         }
-        let duration = self.world.duration;
+        let duration = self.setting.world.duration;
         let by_time = (duration / min_lap).floor();
         let by_time = if by_time >= (u64::MAX - 1) as f64 {
             u64::MAX
@@ -380,10 +396,10 @@ impl Checker {
         };
         let max_laps = l.max_laps.map_or(by_time, |n| n.min(by_time));
         // The cycle time before any run: the est-metrics at the initial state (C.1).
-        let obs = initial_observation(&self.world);
-        let init: Vec<f64> = self.params.iter().map(|p| p.init).collect();
+        let obs = initial_observation(&self.setting.world);
+        let init: Vec<f64> = self.lowered.params.iter().map(|p| p.init).collect();
         let estimated = cycle.iter().try_fold(0.0, |acc, &e| {
-            let edge = &self.edges[e];
+            let edge = &self.lowered.edges[e];
             if edge.m0.is_none() && edge.m.is_none() {
                 return None;
             }
@@ -392,7 +408,7 @@ impl Checker {
             v.is_finite().then_some(acc + v)
         });
         Some(LoopBound {
-            head: self.events[l.head].name.clone(),
+            head: self.declared.events[l.head].name.clone(),
             edge: name,
             cycle: events,
             min_lap_time: min_lap,
@@ -403,14 +419,14 @@ impl Checker {
     }
 
     /// EG154: a hold-off whose lower bound is negative.
-    fn check_hold_off_signs(&mut self) {
-        let bounds = self.param_ranges();
+    fn check_hold_off_signs(&self, sink: &mut Vec<Diagnostic>) {
+        let bounds = &self.bounds;
         let mut found = Vec::new();
-        for e in &self.edges {
+        for e in &self.lowered.edges {
             let (Some(h), Some(span)) = (&e.hold_off, e.after_span) else {
                 continue;
             };
-            let r = interval::range(h, &bounds);
+            let r = interval::range(h, bounds);
             if r.lo.is_nan() || r.lo < 0.0 {
                 found.push(
                     NegativeHoldOff {
@@ -422,27 +438,30 @@ impl Checker {
                 );
             }
         }
-        self.diagnostics.extend(found);
+        sink.extend(found);
     }
 
     /// EG210: pulses on one port, hanging from one event of a lap, that may overlap.
-    fn check_overlaps(&mut self, loops: &[LoopInfo]) {
-        let mut in_lap = vec![false; self.events.len()];
+    fn check_overlaps(&self, loops: &[LoopInfo], sink: &mut Vec<Diagnostic>) {
+        let mut in_lap = vec![false; self.declared.events.len()];
         for l in loops {
             for ev in self.lap_events(l.head) {
                 in_lap[ev] = true;
             }
         }
-        let bounds = self.param_ranges();
+        let bounds = &self.bounds;
         // Per C-node: the event it hangs from and its active interval relative to it.
-        let spans: Vec<Option<(usize, Interval)>> = (0..self.controls.len())
-            .map(|c| self.activity(c, &bounds))
+        let controls = &self.declared.controls;
+        let ports = &self.lowered.controls;
+        let spans: Vec<Option<(usize, Interval)>> = (0..controls.len())
+            .map(|c| self.activity(c, bounds))
             .collect();
         let mut found = Vec::new();
-        for a in 0..self.controls.len() {
-            for b in a + 1..self.controls.len() {
-                let (ca, cb) = (&self.controls[a], &self.controls[b]);
-                if ca.port.is_none() || ca.port != cb.port {
+        for a in 0..controls.len() {
+            for b in a + 1..controls.len() {
+                let (ca, cb) = (&controls[a], &controls[b]);
+                let port = ports[a].port;
+                if port.is_none() || port != ports[b].port {
                     continue;
                 }
                 let (Some((ra, ia)), Some((rb, ib))) = (spans[a], spans[b]) else {
@@ -451,12 +470,12 @@ impl Checker {
                 if ra != rb || !in_lap[ra] {
                     continue;
                 }
-                if self.ordered(a, b, &bounds) || self.ordered(b, a, &bounds) {
+                if self.ordered(a, b, bounds) || self.ordered(b, a, bounds) {
                     continue;
                 }
                 if ia.hi > ib.lo + 1e-9 && ib.hi > ia.lo + 1e-9 {
-                    let ev = &self.events[ra].name;
-                    let port = &self.ports[ca.port.unwrap_or(0)].name;
+                    let ev = &self.declared.events[ra].name;
+                    let port = &self.declared.ports[port.unwrap_or(0)].name;
                     found.push(
                         LapOverlap {
                             first: ca.name.clone(),
@@ -473,21 +492,17 @@ impl Checker {
                 }
             }
         }
-        self.diagnostics.extend(found);
+        sink.extend(found);
     }
 
     /// The event a C-node hangs from and the interval in which it can be active,
     /// relative to that event: from the earliest its first point can come to the latest
     /// its last can, over the `learn` bounds. `None` when not bounded.
     fn activity(&self, c: usize, bounds: &[Interval]) -> Option<(usize, Interval)> {
-        let node = &self.controls[c];
-        let widths: Vec<Interval> = node
-            .widths
-            .iter()
-            .map(|w| w.as_ref().map(|w| interval::range(w, bounds)))
-            .collect::<Option<_>>()?;
+        let widths = self.widths(c, bounds)?;
         // The anchored point with its offset from its root event.
-        let (index, root, at) = node.points.iter().enumerate().find_map(|(i, &p)| {
+        let points = &self.declared.controls[c].points;
+        let (index, root, at) = points.iter().enumerate().find_map(|(i, &p)| {
             let (root, at) = self.offset_from_event(p, bounds)?;
             Some((i, root, at))
         })?;
@@ -507,30 +522,26 @@ impl Checker {
     fn offset_from_event(&self, p: PointId, bounds: &[Interval]) -> Option<(usize, Interval)> {
         let mut at = p;
         let mut total = Interval::point(0.0);
-        for _ in 0..=self.points.len() {
-            if let PointOwner::Event(ev) = self.points[at].owner {
+        for _ in 0..=self.lowered.points.len() {
+            if let PointOwner::Event(ev) = self.lowered.points[at].owner {
                 return Some((ev, total));
             }
-            let e = self.points[at].incoming?;
-            let edge = &self.edges[e];
+            let e = self.lowered.points[at].incoming?;
+            let edge = &self.lowered.edges[e];
             let m = edge
                 .m0
                 .as_ref()
                 .map_or(Interval::point(0.0), |x| interval::range(x, bounds));
             total = total.plus(m);
             let from = edge.from;
-            if let PointOwner::Control { node, index } = self.points[from].owner {
+            if let PointOwner::Control { node, index } = self.lowered.points[from].owner {
                 // Through the reference's node: from its anchored point.
-                let (i, q) = self.controls[node]
+                let (i, q) = self.declared.controls[node]
                     .points
                     .iter()
                     .enumerate()
-                    .find(|(_, q)| self.points[**q].incoming.is_some())?;
-                let widths: Vec<Interval> = self.controls[node]
-                    .widths
-                    .iter()
-                    .map(|w| w.as_ref().map(|w| interval::range(w, bounds)))
-                    .collect::<Option<_>>()?;
+                    .find(|(_, q)| self.lowered.points[**q].incoming.is_some())?;
+                let widths = self.widths(node, bounds)?;
                 let (lo, hi) = (i.min(index), i.max(index));
                 let gap = widths[lo..hi]
                     .iter()
@@ -548,25 +559,34 @@ impl Checker {
         None
     }
 
+    /// The ranges of the widths of control node `c`, if every one lowered.
+    fn widths(&self, c: usize, bounds: &[Interval]) -> Option<Vec<Interval>> {
+        self.lowered.controls[c]
+            .widths
+            .iter()
+            .map(|w| w.as_ref().map(|w| interval::range(w, bounds)))
+            .collect()
+    }
+
     /// Whether node `b` starts after node `a` has ended, by a chain of edges with
     /// non-negative offsets from `a`'s last point to `b`'s first.
     fn ordered(&self, a: usize, b: usize, bounds: &[Interval]) -> bool {
         let (Some(&a_end), Some(&b_start)) = (
-            self.controls[a].points.last(),
-            self.controls[b].points.first(),
+            self.declared.controls[a].points.last(),
+            self.declared.controls[b].points.first(),
         ) else {
             return false;
         };
         let mut at = b_start;
         let mut lo = 0.0;
-        for _ in 0..=self.points.len() {
+        for _ in 0..=self.lowered.points.len() {
             if at == a_end {
                 return lo >= 0.0;
             }
-            let Some(e) = self.points[at].incoming else {
+            let Some(e) = self.lowered.points[at].incoming else {
                 return false;
             };
-            let edge = &self.edges[e];
+            let edge = &self.lowered.edges[e];
             lo += edge
                 .m0
                 .as_ref()
@@ -575,24 +595,24 @@ impl Checker {
         }
         false
     }
+}
 
-    /// The loops for the compiled graph.
-    pub(super) fn lowered_loops(&self) -> Vec<graph::Loop> {
-        self.loops
-            .iter()
-            .map(|l| graph::Loop {
-                head: l.head,
-                back_edge: l.edge,
-                max_laps: l.max_laps,
-                exits: l.exits.clone(),
-            })
-            .collect()
-    }
+/// The checked loops for the compiled graph.
+pub(super) fn lowered_loops(loops: &[LoopInfo]) -> Vec<graph::Loop> {
+    loops
+        .iter()
+        .map(|l| graph::Loop {
+            head: l.head,
+            back_edge: l.edge,
+            max_laps: l.max_laps,
+            exits: l.exits.clone(),
+        })
+        .collect()
+}
 
-    /// Every loop's bound, in source order.
-    pub(super) fn loop_bounds(&self) -> Vec<LoopBound> {
-        self.loops.iter().filter_map(|l| l.bound.clone()).collect()
-    }
+/// Every checked loop's bound, in source order.
+pub(super) fn loop_bounds(loops: &[LoopInfo]) -> Vec<LoopBound> {
+    loops.iter().filter_map(|l| l.bound.clone()).collect()
 }
 
 fn span_text(i: Interval) -> String {

@@ -37,8 +37,28 @@ fn keyword(block: Span) -> Span {
     Span::new(block.start, (block.start + 5).min(block.end))
 }
 
+/// The file's `learn { }` blocks, read in the setting's world. Learning settings are
+/// constants: they never make parameters.
+pub(crate) fn lower_learn_blocks(
+    file: &ast::File,
+    setting: &super::setting::Setting,
+    sink: &mut Vec<Diagnostic>,
+) -> LearnSettings {
+    let blocks: Vec<&ast::LearnBlock> = file
+        .items
+        .iter()
+        .filter_map(|item| match item {
+            ast::Item::Learn(l) => Some(l),
+            _ => None,
+        })
+        .collect();
+    let mut unused = Vec::new();
+    let mut lw = Lowerer::new(sink, &mut unused, setting.world.gravity, &setting.names);
+    lower_learn(&blocks, &mut lw)
+}
+
 /// Read the `learn { }` block.
-pub(crate) fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettings {
+fn lower_learn(blocks: &[&ast::LearnBlock], lw: &mut Lowerer) -> LearnSettings {
     let mut s = LearnSettings::default();
     let Some(block) = blocks.first() else {
         return s;

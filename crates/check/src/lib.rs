@@ -1,22 +1,28 @@
-//! The checker: semantic passes over the AST and lowering to the compiled graph.
+//! The checker: semantic stages over the AST and lowering to the compiled graph.
 //!
-//! The passes, in the order [`Checker::run`] calls them, each in its own module:
-//! - [`world`]: the `world` and `learn` blocks (settings and their values);
-//! - [`declare`]: every node, point and port name (duplicates, unknown primitives and
-//!   joints), whether the file has one start and one end node, and one port a joint;
-//! - [`resolve`]: what a name in an edge or `maximize at` refers to;
-//! - [`lower`]: expressions ([`expr`]), primitive arguments, edges and the objective,
-//!   in source order, so that parameters are numbered in source order;
-//! - [`structure`]: where an edge may go (Constraints 5 and 6);
-//! - [`metric_sign`]: the sign of every metric (Constraints 3, 4 and 8);
-//! - [`reach`]: what the start node reaches (Constraints 1 and 2);
-//! - [`timing`]: the order of the point times, and how early each point can come;
-//!   [`order`]: no point before the previous event of its event (Constraint 7);
-//! - [`slips`]: what checks clean but cannot be meant (a joint started outside its
-//!   range, degrees for radians, nothing to maximise);
-//! - [`build`]: the compiled graph, only when there is no error.
+//! Each stage takes what the ones before it produced and returns its own result, in the
+//! order [`run`] calls them, each in its own module:
+//! - [`setting`] ([`setting::Setting`]): the robots and the `world` block ([`world`],
+//!   [`robot`], [`mujoco`]); the only stage that reads files, through [`Files`];
+//! - [`declare`] ([`declare::Declared`]): every node, point and port name (duplicates,
+//!   unknown primitives and joints); [`resolve`]: what a name refers to;
+//! - [`lower`] ([`lower::Lowered`]): expressions ([`expr`]), primitive arguments, edges
+//!   and the objective, in source order, so that parameters are numbered in source
+//!   order; [`structure`]: where an edge may go (Constraints 5 and 6); and the `learn`
+//!   block ([`learn`]);
+//! - the analyses, which read the stages before them through one [`Analysis`]: whether
+//!   the file has one start and one end node, and one port a joint ([`declare`]);
+//!   [`slips`]: what checks clean but cannot be meant (a joint started outside its
+//!   range, degrees for radians, nothing to maximise); [`metric_sign`]: the sign of every
+//!   metric (Constraints 3, 4 and 8), giving [`metric_sign::Signs`]; [`reach`]: what the
+//!   start node reaches (Constraints 1 and 2); [`cycles`]: the loops, giving the ones
+//!   that check clean; [`timing`]: the order of the point times, and how early each
+//!   point can come, and [`order`]: no point before the previous event of its event
+//!   (Constraint 7);
+//! - [`build`]: the compiled graph, only when there is no error, consuming the lowered
+//!   graph and what the analyses gave.
 //!
-//! The eight constraints are those of thesis appendix B. Every pass pushes its problems
+//! The eight constraints are those of thesis appendix B. Every stage pushes its problems
 //! into one list and goes on; the list is sorted by position at the end.
 
 mod build;
@@ -32,6 +38,7 @@ mod order;
 mod reach;
 mod resolve;
 pub(crate) mod robot;
+mod setting;
 pub mod settings;
 mod slips;
 mod structure;
@@ -40,18 +47,14 @@ mod timing;
 mod vary;
 mod world;
 
-use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use ast::{Item, Span};
 use egc_diag::{self as diag, Diagnostic};
-use egc_graph::{
-    self as graph, EventKind, Expr, Objective, Point, PointId, PrimitiveKind, Program,
-};
+use egc_graph::{self as graph, EventKind, Expr, PointId, PrimitiveKind, Program};
 use egc_syntax::{self as syntax, ast};
 
 pub use cycles::LoopBound;
-use expr::{LearnParam, Lowerer};
 use interval::Interval;
 
 /// A checked file.
@@ -273,24 +276,96 @@ pub fn check_file_with(
     dir: Option<&Path>,
     files: std::sync::Arc<dyn Files>,
 ) -> Report {
-    let mut cx = Checker {
-        dir: dir.map(Path::to_path_buf),
-        files: Some(files),
-        ..Checker::default()
+    run(
+        file,
+        &setting::Reader {
+            dir,
+            files: &*files,
+        },
+    )
+}
+
+/// The stages in order, each handed what the ones before it produced. The graph-wide
+/// analyses need a start node to measure from; the program is built only when no stage
+/// found an error. Every stage pushes its problems into one list and goes on.
+fn run(file: &ast::File, reader: &setting::Reader) -> Report {
+    let mut sink: Vec<Diagnostic> = file.errors.iter().map(|e| e.to_diagnostic()).collect();
+    let setting = setting::settle(file, reader, &mut sink);
+    let declared = declare::declare(file, &setting, &mut sink);
+    let lowered = lower::lower(file, &setting, &declared, &mut sink);
+    let learn = learn::lower_learn_blocks(file, &setting, &mut sink);
+    let analysis = Analysis::new(&setting, &declared, &lowered);
+    declare::check_start_end(&analysis, file, &mut sink);
+    declare::check_ports(&analysis, &mut sink);
+    slips::check_slips(&analysis, file, &mut sink);
+    let timed = declared.start.map(|_| {
+        let signs = metric_sign::check_signs(&analysis, &mut sink);
+        reach::check_reachability(&analysis, &mut sink);
+        let loops = cycles::check_loops(&analysis, &mut sink);
+        timing::check_timing(&analysis, &signs, &mut sink);
+        (signs, loops)
+    });
+    let loops = timed
+        .as_ref()
+        .map_or_else(Vec::new, |(_, l)| cycles::loop_bounds(l));
+    diag::sort(&mut sink);
+    let ok = !sink.iter().any(Diagnostic::is_error);
+    let param_spans = match ok {
+        true => lowered.params.iter().map(|p| p.spans).collect(),
+        false => Vec::new(),
     };
-    cx.run(file);
-    let loops = cx.loop_bounds();
-    let mut diagnostics = cx.diagnostics;
-    diag::sort(&mut diagnostics);
-    let ok = !diagnostics.iter().any(Diagnostic::is_error);
-    let spans = cx.params.iter().map(|p| p.spans).collect();
+    // Without an error there is a start node: its absence is EG125, or the error of the
+    // statement that declares it.
+    let program = match timed {
+        Some((signs, checked_loops)) if ok => Some(build::build(
+            &setting,
+            &declared,
+            lowered,
+            build::Analysed {
+                signs,
+                loops: checked_loops,
+                learn,
+            },
+        )),
+        _ => None,
+    };
     Report {
         loops,
-        diagnostics,
-        program: if ok { cx.program } else { None },
-        param_spans: if ok { spans } else { Vec::new() },
-        imports: cx.imports,
-        names: cx.names,
+        diagnostics: sink,
+        program,
+        param_spans,
+        imports: setting.imports,
+        names: setting.names,
+    }
+}
+
+/// What the analyses read, all of it final: they run after lowering, so none of them
+/// sees a graph half-built, and none changes what another one reads.
+pub(crate) struct Analysis<'a> {
+    pub setting: &'a setting::Setting,
+    pub declared: &'a declare::Declared,
+    pub lowered: &'a lower::Lowered,
+    /// Every parameter's range over its `learn` bounds: the same for every analysis.
+    pub bounds: Vec<Interval>,
+}
+
+impl<'a> Analysis<'a> {
+    fn new(
+        setting: &'a setting::Setting,
+        declared: &'a declare::Declared,
+        lowered: &'a lower::Lowered,
+    ) -> Self {
+        let bounds = lowered
+            .params
+            .iter()
+            .map(|p| Interval::new(p.lo, p.hi))
+            .collect();
+        Analysis {
+            setting,
+            declared,
+            lowered,
+            bounds,
+        }
     }
 }
 
@@ -304,6 +379,7 @@ enum NodeRef {
     Unknown,
 }
 
+/// An event node as declared; its condition is lowered later ([`lower::Lowered`]).
 struct EventInfo {
     name: String,
     name_span: Span,
@@ -311,28 +387,23 @@ struct EventInfo {
     label: Option<String>,
     kind: EventKind,
     point: PointId,
-    condition: Option<Expr>,
 }
 
+/// A control node as declared; its arguments are lowered later ([`lower::ControlArgs`]).
 struct ControlInfo {
     name: String,
     name_span: Span,
     decl_span: Span,
     label: Option<String>,
-    port: Option<usize>,
     kind: Option<PrimitiveKind>,
-    /// Lowered widths and values; `None` where an argument is missing or wrong.
-    widths: Vec<Option<Expr>>,
-    values: Vec<Option<Expr>>,
-    signals: Vec<Option<Expr>>,
     points: Vec<PointId>,
 }
 
+/// A port as declared; whether a control node writes it is known after lowering.
 struct PortInfo {
     name: String,
     name_span: Span,
     joint: Option<egc_sim::PartIndex>,
-    used: bool,
 }
 
 /// An edge whose ends resolved.
@@ -346,8 +417,8 @@ pub(crate) struct EdgeInfo {
     /// The edge has a `predict` clause (which may have failed to lower).
     pub predict_written: bool,
     pub is_ee: bool,
-    pub is_lead: bool,
-    /// The metric failed to lower or its sign is wrong: timing below it is not analysed.
+    /// A metric failed to lower: timing below it is not analysed (nor below one whose
+    /// sign is wrong, [`metric_sign::Signs`]).
     pub broken: bool,
     /// The text `E1->C11.peak`.
     pub name: String,
@@ -356,159 +427,6 @@ pub(crate) struct EdgeInfo {
     pub after_span: Option<Span>,
     /// A `repeat` edge: it closes a loop and is not its to-point's `incoming`.
     pub is_back: bool,
-}
-
-#[derive(Default)]
-struct Checker {
-    diagnostics: Vec<Diagnostic>,
-    params: Vec<LearnParam>,
-    /// `params`' ranges, as far as computed.
-    param_bounds: Vec<Interval>,
-    world: egc_sim::World,
-    /// The spreads of the world block: the worlds learning scores on.
-    variation: egc_sim::Variation,
-    /// The state names of the world's robot.
-    names: egc_sim::names::Names,
-    /// The directory imports are read from (`None`: the current one).
-    dir: Option<PathBuf>,
-    /// What reads them (`None`: [`Disk`]).
-    files: Option<std::sync::Arc<dyn Files>>,
-    imports: Vec<ImportedFile>,
-    /// The robots the file declares (`None`: one with an error).
-    robots: Vec<world::DeclaredRobot>,
-    nodes: HashMap<String, (NodeRef, Span)>,
-    events: Vec<EventInfo>,
-    controls: Vec<ControlInfo>,
-    ports: Vec<PortInfo>,
-    port_names: HashMap<String, usize>,
-    /// Ports declared by statements that did not parse (their joints are unknown).
-    unknown_ports: HashSet<String>,
-    /// Start and end nodes declared by statements that did not parse.
-    unknown_start: bool,
-    unknown_end: bool,
-    /// A control node was declared by a statement that did not parse (its port is
-    /// unknown).
-    unknown_control: bool,
-    /// To-points of edges left out of the graph because of an error: reachability
-    /// counts them as reached, so that one error is not followed by an EG001 for
-    /// everything behind it.
-    excused: Vec<PointId>,
-    /// An edge left out for a to-point that names no node, not even nearly: which node
-    /// it was meant to reach is unknown, so every node that no edge reaches is excused.
-    unknown_target: bool,
-    points: Vec<Point>,
-    edges: Vec<EdgeInfo>,
-    start: Option<usize>,
-    end: Option<usize>,
-    objective: Option<Objective>,
-    learn: graph::LearnSettings,
-    program: Option<Program>,
-    /// The `repeat` edges, as lowered ([`cycles`]).
-    loops: Vec<cycles::LoopInfo>,
-    /// The sampled values `X@E` the expressions read: (signal, event), by slot.
-    samples: Vec<(graph::Recorded, usize)>,
-    /// The nodes the file's edges lead into, as written (`E1`, and `C1` for `C1.start`).
-    edge_targets: HashSet<String>,
-    /// `stop when COND;`, lowered, and where the first one is written.
-    stop: Option<Expr>,
-    stop_span: Option<Span>,
-}
-
-impl Checker {
-    fn push(&mut self, d: Diagnostic) {
-        self.diagnostics.push(d);
-    }
-
-    /// The passes in order. The graph-wide constraints need a start node to measure
-    /// from; the program is built only when no pass found an error.
-    fn run(&mut self, file: &ast::File) {
-        for e in &file.errors {
-            self.push(e.to_diagnostic());
-        }
-        let (mut worlds, mut learns) = (Vec::new(), Vec::new());
-        for item in &file.items {
-            match item {
-                Item::World(w) => worlds.push(w),
-                Item::Learn(l) => learns.push(l),
-                Item::Robot(r) => self.declare_robot(r),
-                _ => {}
-            }
-        }
-        (self.world, self.names, self.variation) =
-            match worlds.first().and_then(|w| Some((*w, w.model.as_ref()?))) {
-                Some((block, path)) => {
-                    world::duplicate_worlds(&worlds, &mut self.diagnostics);
-                    let (world, names) = self.mujoco_world(block, path);
-                    (world, names, egc_sim::Variation::default())
-                }
-                None => world::lower_world(&worlds, &self.robots, &mut self.diagnostics),
-            };
-        self.declare(file);
-        self.lower_items(file);
-        self.excuse_broken_edges(file);
-        {
-            // Learning settings are constants: they never make parameters.
-            let mut unused = Vec::new();
-            let mut lw = Lowerer::new(
-                &mut self.diagnostics,
-                &mut unused,
-                self.world.gravity,
-                &self.names,
-            );
-            self.learn = learn::lower_learn(&learns, &mut lw);
-        }
-        self.check_start_end(file);
-        self.check_ports();
-        self.check_slips(file);
-        if self.start.is_some() {
-            self.check_signs();
-            self.check_reachability();
-            self.check_loops();
-            self.check_timing();
-        }
-        if !self.diagnostics.iter().any(Diagnostic::is_error) {
-            self.program = Some(self.build());
-        }
-    }
-
-    /// A `robot` statement: lowered now, as the world block selects one by its name.
-    fn declare_robot(&mut self, r: &ast::RobotDecl) {
-        if let Some(first) = self.robots.iter().find(|d| d.name.name == r.name.name) {
-            let first = first.name.span;
-            self.duplicate(&r.name, first, "robot");
-            return;
-        }
-        let robot = match &r.body {
-            ast::RobotBody::Block(entries) => {
-                let mut unused = Vec::new();
-                let mut lw = Lowerer::new(
-                    &mut self.diagnostics,
-                    &mut unused,
-                    self.world.gravity,
-                    &self.names,
-                );
-                robot::lower_block(&r.name, entries, &mut lw).map(|robot| (robot, [0.0; 3]))
-            }
-            ast::RobotBody::Import(path) => self.import_robot(&r.name, path),
-        };
-        let (robot, base_position) = match robot {
-            Some((robot, at)) => (Some(robot), at),
-            None => (None, [0.0; 3]),
-        };
-        self.robots.push(world::DeclaredRobot {
-            name: r.name.clone(),
-            robot,
-            base_position,
-        });
-    }
-
-    /// Every parameter's range, over its `learn` bounds.
-    fn param_ranges(&self) -> Vec<Interval> {
-        self.params
-            .iter()
-            .map(|p| Interval::new(p.lo, p.hi))
-            .collect()
-    }
 }
 
 /// A number for messages: short, without noise digits.

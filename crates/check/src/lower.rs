@@ -1,4 +1,4 @@
-//! Pass 2, lowering, in source order (so that parameters are numbered in source order):
+//! Stage 3, lowering, in source order (so that parameters are numbered in source order):
 //! event conditions, primitive arguments, edges and the objective become expressions of
 //! the compiled graph ([`super::expr`] checks names and types).
 //!
@@ -13,50 +13,152 @@ use egc_diag::problems::nodes::{
     DuplicateArgument, DuplicateMaximize, DuplicateStop, LongerThanRun, MissingArguments,
     ObjectiveAtControl, UnknownArgument, UnknownPort, WidthNotPositive,
 };
-use egc_graph::{Expr, Objective, ParamSite, PrimitiveKind};
+use std::collections::HashSet;
+
+use egc_diag::Diagnostic;
+use egc_graph::{Expr, Objective, ParamSite, Point, PointId, PrimitiveKind, Recorded};
 use egc_syntax::ast::{self, Item, Span};
 
-use super::expr::{LearnRule, Lowerer, Ty};
+use super::cycles::LoopInfo;
+use super::declare::Declared;
+use super::expr::{LearnParam, LearnRule, Lowerer, Ty};
 use super::interval::{self, Interval};
 use super::resolve::ref_text;
+use super::setting::Setting;
 use super::suggest::{self, Otherwise};
-use super::{Checker, EdgeInfo, NodeRef, fmt_num};
+use super::{EdgeInfo, NodeRef, fmt_num};
 
-impl Checker {
-    /// Pass 2, in source order (so parameters come in source order): conditions,
-    /// primitive arguments, edges, the objective.
+/// The graph as lowered: the expressions of every node and edge, the edges that may
+/// join the graph, and what the edges left out excuse. The analyses read it whole;
+/// only the program's build consumes it.
+pub(crate) struct Lowered {
+    /// In source order.
+    pub params: Vec<LearnParam>,
+    /// The declared points, linked by the edges that joined the graph.
+    pub points: Vec<Point>,
+    pub edges: Vec<EdgeInfo>,
+    /// Per event: its condition (`None` for the start node, or after an error).
+    pub conditions: Vec<Option<Expr>>,
+    /// Per control node: what its statement lowered to.
+    pub controls: Vec<ControlArgs>,
+    /// Per port: whether a control node writes it.
+    pub port_used: Vec<bool>,
+    pub objective: Option<Objective>,
+    /// `stop when COND;`, lowered.
+    pub stop: Option<Expr>,
+    /// The sampled values `X@E` the expressions read: (signal, event), by slot.
+    pub samples: Vec<(Recorded, usize)>,
+    /// The `repeat` edges, as lowered ([`super::cycles`]).
+    pub loops: Vec<LoopInfo>,
+    /// To-points of edges left out of the graph because of an error: reachability
+    /// counts them as reached, so that one error is not followed by an EG001 for
+    /// everything behind it.
+    pub excused: Vec<PointId>,
+    /// An edge left out for a to-point that names no node, not even nearly: which node
+    /// it was meant to reach is unknown, so every node that no edge reaches is excused.
+    pub unknown_target: bool,
+}
+
+/// A control node's statement, lowered.
+#[derive(Default)]
+pub(crate) struct ControlArgs {
+    pub port: Option<usize>,
+    /// Lowered widths and values; `None` where an argument is missing or wrong.
+    pub widths: Vec<Option<Expr>>,
+    pub values: Vec<Option<Expr>>,
+    pub signals: Vec<Option<Expr>>,
+}
+
+/// Stage 3: the file's statements in source order (so that parameters are numbered in
+/// source order), resolved against `declared`.
+pub(super) fn lower(
+    file: &ast::File,
+    setting: &Setting,
+    declared: &Declared,
+    sink: &mut Vec<Diagnostic>,
+) -> Lowered {
+    let out = Lowered {
+        params: Vec::new(),
+        points: declared.points.clone(),
+        edges: Vec::new(),
+        conditions: vec![None; declared.events.len()],
+        controls: declared
+            .controls
+            .iter()
+            .map(|_| ControlArgs::default())
+            .collect(),
+        port_used: vec![false; declared.ports.len()],
+        objective: None,
+        stop: None,
+        samples: Vec::new(),
+        loops: Vec::new(),
+        excused: Vec::new(),
+        unknown_target: false,
+    };
+    // Every node some edge of the file leads into (an event, or a control node
+    // through one of its points), as written: an edge out of a node nothing leads
+    // into, which breaks a rule, is likely written backwards.
+    let edge_targets = file
+        .items
+        .iter()
+        .filter_map(|item| match item {
+            Item::Edge(e) if e.repeat.is_none() => Some(e.to.node.name.clone()),
+            _ => None,
+        })
+        .collect();
+    let mut lowering = Lowering {
+        setting,
+        declared,
+        sink,
+        out,
+        param_bounds: Vec::new(),
+        edge_targets,
+        stop_span: None,
+    };
+    lowering.lower_items(file);
+    lowering.excuse_broken_edges(file);
+    lowering.out
+}
+
+/// Lowering's work in progress, private to this stage: the graph so far, and what
+/// lowering one statement needs of the ones before it.
+pub(super) struct Lowering<'a> {
+    pub setting: &'a Setting,
+    pub declared: &'a Declared,
+    pub sink: &'a mut Vec<Diagnostic>,
+    pub out: Lowered,
+    /// `out.params`' ranges, as far as computed.
+    param_bounds: Vec<Interval>,
+    /// The nodes the file's edges lead into, as written (`E1`, and `C1` for `C1.start`).
+    pub edge_targets: HashSet<String>,
+    /// Where the first `stop` rule is written.
+    stop_span: Option<Span>,
+}
+
+impl Lowering<'_> {
     /// The lowerer for a graph's expressions: `learn` makes parameters, and `X@E` and
     /// `count(E)` name the file's events.
     fn graph_lowerer(&mut self) -> Lowerer<'_> {
         Lowerer::new(
-            &mut self.diagnostics,
-            &mut self.params,
-            self.world.gravity,
-            &self.names,
+            self.sink,
+            &mut self.out.params,
+            self.setting.world.gravity,
+            &self.setting.names,
         )
-        .sampling(&self.nodes, &mut self.samples)
+        .sampling(&self.declared.nodes, &mut self.out.samples)
     }
 
-    pub(super) fn lower_items(&mut self, file: &ast::File) {
+    /// Conditions, primitive arguments, edges, the objective, in source order.
+    fn lower_items(&mut self, file: &ast::File) {
         let mut maximize: Option<Span> = None;
-        // Every node some edge of the file leads into (an event, or a control node
-        // through one of its points), as written: an edge out of a node nothing leads
-        // into, which breaks a rule, is likely written backwards.
-        self.edge_targets = file
-            .items
-            .iter()
-            .filter_map(|item| match item {
-                Item::Edge(e) if e.repeat.is_none() => Some(e.to.node.name.clone()),
-                _ => None,
-            })
-            .collect();
         for item in &file.items {
             match item {
                 Item::Event(e) | Item::End(e) => {
-                    let Some(&(NodeRef::Event(id), _)) = self.nodes.get(&e.name.name) else {
+                    let Some(&(NodeRef::Event(id), _)) = self.declared.nodes.get(&e.name.name)
+                    else {
                         continue;
                     };
-                    if self.events[id].decl_span != e.span {
+                    if self.declared.events[id].decl_span != e.span {
                         continue; // a duplicate, reported
                     }
                     let mut lw = self.graph_lowerer();
@@ -66,14 +168,14 @@ impl Checker {
                         &LearnRule::Forbidden("an event condition"),
                         "an event condition",
                     );
-                    self.events[id].condition = c;
+                    self.out.conditions[id] = c;
                 }
                 Item::Control(c) => self.lower_control(c),
                 Item::Edge(e) => self.lower_edge(e),
                 Item::Stop(s) => self.lower_stop(s),
                 Item::Maximize(m) => {
                     if let Some(first) = maximize {
-                        self.push(
+                        self.sink.push(
                             DuplicateMaximize {
                                 span: m.span,
                                 first,
@@ -85,11 +187,11 @@ impl Checker {
                     maximize = Some(m.span);
                     let at = match &m.at {
                         None => None,
-                        Some(name) => match self.node(name) {
+                        Some(name) => match self.declared.node(name, self.sink) {
                             Some(NodeRef::Event(e)) => Some(e),
                             Some(NodeRef::Unknown) => None,
                             Some(NodeRef::Control(_)) => {
-                                self.push(
+                                self.sink.push(
                                     ObjectiveAtControl {
                                         node: name.name.clone(),
                                         span: name.span,
@@ -100,7 +202,7 @@ impl Checker {
                             }
                             None => {
                                 // `node` reported EG101; say what `at` needs as well.
-                                if let Some(d) = self.diagnostics.last_mut()
+                                if let Some(d) = self.sink.last_mut()
                                     && d.code == codes::UNKNOWN_NODE
                                 {
                                     d.code = codes::BAD_OBJECTIVE_EVENT;
@@ -120,7 +222,7 @@ impl Checker {
                         &LearnRule::Forbidden("the objective"),
                         "the objective",
                     ) {
-                        self.objective = Some(Objective {
+                        self.out.objective = Some(Objective {
                             expr: x,
                             at,
                             at_stop: m.at_stop.is_some(),
@@ -132,27 +234,28 @@ impl Checker {
         }
     }
 
-    pub(super) fn lower_control(&mut self, c: &ast::ControlDecl) {
-        let Some(&(NodeRef::Control(id), _)) = self.nodes.get(&c.name.name) else {
+    fn lower_control(&mut self, c: &ast::ControlDecl) {
+        let declared = self.declared;
+        let Some(&(NodeRef::Control(id), _)) = declared.nodes.get(&c.name.name) else {
             return;
         };
-        if self.controls[id].decl_span != c.span {
+        if declared.controls[id].decl_span != c.span {
             return; // a duplicate, reported
         }
-        match self.port_names.get(&c.port.name) {
+        match declared.port_names.get(&c.port.name) {
             Some(&p) => {
-                self.controls[id].port = Some(p);
-                self.ports[p].used = true;
+                self.out.controls[id].port = Some(p);
+                self.out.port_used[p] = true;
             }
             // Declared by a statement that did not parse.
-            None if self.unknown_ports.contains(&c.port.name) => {}
+            None if declared.unknown_ports.contains(&c.port.name) => {}
             None => {
                 let help = suggest::help(
                     &c.port.name,
-                    self.port_names.keys().map(String::as_str),
+                    declared.port_names.keys().map(String::as_str),
                     Otherwise::Say(format!("declare it: `port {} -> J1;`", c.port.name)),
                 );
-                self.push(
+                self.sink.push(
                     UnknownPort {
                         port: c.port.name.clone(),
                         span: c.port.span,
@@ -162,14 +265,14 @@ impl Checker {
                 );
             }
         }
-        let Some(kind) = self.controls[id].kind else {
+        let Some(kind) = declared.controls[id].kind else {
             // Unknown primitive: still check the argument expressions.
             for a in &c.args {
                 let mut lw = Lowerer::new(
-                    &mut self.diagnostics,
-                    &mut self.params,
-                    self.world.gravity,
-                    &self.names,
+                    self.sink,
+                    &mut self.out.params,
+                    self.setting.world.gravity,
+                    &self.setting.names,
                 );
                 let rule = LearnRule::Allowed {
                     name: format!("{}.{}", c.name.name, a.name.name),
@@ -193,7 +296,7 @@ impl Checker {
                         PrimitiveKind::Servo => "a `servo` takes",
                     }),
                 );
-                self.push(
+                self.sink.push(
                     UnknownArgument {
                         primitive: c.primitive.name.clone(),
                         argument: a.name.name.clone(),
@@ -205,7 +308,7 @@ impl Checker {
                 continue;
             };
             if let Some(first) = given[i] {
-                self.push(
+                self.sink.push(
                     DuplicateArgument {
                         argument: a.name.name.clone(),
                         span: a.name.span,
@@ -233,7 +336,7 @@ impl Checker {
                 // Extend the cached bounds by the parameters made since (no rescans).
                 let known = self.param_bounds.len();
                 self.param_bounds.extend(
-                    self.params[known..]
+                    self.out.params[known..]
                         .iter()
                         .map(|p| Interval::new(p.lo, p.hi)),
                 );
@@ -248,7 +351,7 @@ impl Checker {
                     );
                 }
                 if r.lo <= 0.0 {
-                    self.push(
+                    self.sink.push(
                         WidthNotPositive {
                             width: a.name.name.clone(),
                             node: c.name.name.clone(),
@@ -269,7 +372,7 @@ impl Checker {
             .map(|(n, _)| *n)
             .collect();
         if !missing.is_empty() {
-            self.push(
+            self.sink.push(
                 MissingArguments {
                     node: c.name.name.clone(),
                     primitive: c.primitive.name.clone(),
@@ -280,20 +383,21 @@ impl Checker {
             );
         }
         let n_values = kind.value_names().len();
-        self.controls[id].signals = lowered.split_off(n_widths + n_values);
-        self.controls[id].values = lowered.split_off(n_widths);
-        self.controls[id].widths = lowered;
+        let args = &mut self.out.controls[id];
+        args.signals = lowered.split_off(n_widths + n_values);
+        args.values = lowered.split_off(n_widths);
+        args.widths = lowered;
     }
 
     /// The to-point of every edge statement that did not parse is excused from
     /// reachability, as is that of an edge left out for an error (a misspelt to-point
     /// included: the one it was meant to name).
-    pub(super) fn excuse_broken_edges(&mut self, file: &ast::File) {
+    fn excuse_broken_edges(&mut self, file: &ast::File) {
         for e in &file.errors {
             if let Some(ast::Salvaged::EdgeTo(to)) = e.salvaged.as_deref() {
-                match self.meant_point(to) {
-                    Some(p) => self.excused.push(p),
-                    None => self.unknown_target = true,
+                match self.declared.meant_point(to) {
+                    Some(p) => self.out.excused.push(p),
+                    None => self.out.unknown_target = true,
                 }
             }
         }
@@ -304,10 +408,10 @@ impl Checker {
     /// never active (EG201, [`super::timing`]).
     fn longer_than_run(&mut self, r: Interval, span: Span, what: String) {
         // A world that could not be read has the default duration, not the file's.
-        if self.names.unknown {
+        if self.setting.names.unknown {
             return;
         }
-        let duration = self.world.duration;
+        let duration = self.setting.world.duration;
         if !(r.lo > duration && r.lo.is_finite() && duration.is_finite()) {
             return;
         }
@@ -321,7 +425,7 @@ impl Checker {
             "make it shorter than the run, or the run longer (`duration` in the world block)"
                 .to_string()
         };
-        self.push(
+        self.sink.push(
             LongerThanRun {
                 what: what.to_string(),
                 low: fmt_num(r.lo),
@@ -336,7 +440,7 @@ impl Checker {
     /// `stop when COND;`: one per file, a condition on the state (EG156).
     fn lower_stop(&mut self, s: &ast::StopDecl) {
         if let Some(first) = self.stop_span {
-            self.push(
+            self.sink.push(
                 DuplicateStop {
                     span: s.span,
                     first,
@@ -347,7 +451,7 @@ impl Checker {
         }
         self.stop_span = Some(s.span);
         let mut lw = self.graph_lowerer();
-        self.stop = lw.expect(
+        self.out.stop = lw.expect(
             &s.condition,
             Ty::Bool,
             &LearnRule::Forbidden("a `stop` rule"),
@@ -355,13 +459,14 @@ impl Checker {
         );
     }
 
-    pub(super) fn lower_edge(&mut self, e: &ast::EdgeDecl) {
-        let from = self.point(&e.from);
-        let to = self.point(&e.to);
+    fn lower_edge(&mut self, e: &ast::EdgeDecl) {
+        let declared = self.declared;
+        let from = declared.point(&e.from, self.sink);
+        let to = declared.point(&e.to, self.sink);
         let name = format!("{}->{}", ref_text(&e.from), ref_text(&e.to));
-        let id = self.edges.len();
+        let id = self.out.edges.len();
         let is_ee = match (from, to) {
-            (Some(f), Some(t)) => self.event_of(f).is_some() && self.event_of(t).is_some(),
+            (Some(f), Some(t)) => declared.event_of(f).is_some() && declared.event_of(t).is_some(),
             _ => false,
         };
         let rule = LearnRule::Allowed {
@@ -389,14 +494,14 @@ impl Checker {
             .as_ref()
             .and_then(|a| lw.expect(a, Ty::Real, &hold_rule, "a hold-off"));
         let (Some(from), Some(to)) = (from, to) else {
-            match to.or_else(|| self.meant_point(&e.to)) {
-                Some(p) => self.excused.push(p),
-                None => self.unknown_target = true,
+            match to.or_else(|| declared.meant_point(&e.to)) {
+                Some(p) => self.out.excused.push(p),
+                None => self.out.unknown_target = true,
             }
             return;
         };
         if !self.edge_fits(e, &name, from, to, is_ee) {
-            self.excused.push(to);
+            self.out.excused.push(to);
             return;
         }
         let broken = (e.by.is_some() && m0.is_none()) || (e.predict.is_some() && m.is_none());
@@ -404,7 +509,7 @@ impl Checker {
         if let Some(after) = &e.after
             && !self.hold_off_fits(after.span, &name, is_ee, hold_off.as_ref())
         {
-            self.excused.push(to);
+            self.out.excused.push(to);
             return;
         }
         if let Some(repeat) = &e.repeat {
@@ -412,10 +517,10 @@ impl Checker {
                 return;
             }
         } else {
-            self.points[to].incoming = Some(id);
+            self.out.points[to].incoming = Some(id);
         }
-        self.points[from].outgoing.push(id);
-        self.edges.push(EdgeInfo {
+        self.out.points[from].outgoing.push(id);
+        self.out.edges.push(EdgeInfo {
             span: e.span,
             from,
             to,
@@ -424,7 +529,6 @@ impl Checker {
             by_span: e.by.as_ref().map(|b| b.span),
             predict_written: e.predict.is_some(),
             is_ee,
-            is_lead: false,
             broken,
             name,
             hold_off,

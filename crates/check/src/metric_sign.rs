@@ -17,93 +17,107 @@ use egc_diag::problems::metrics::{
 };
 use egc_graph::PointOwner;
 
-use super::interval;
-use super::{Checker, fmt_num};
+use egc_diag::Diagnostic;
 
-impl Checker {
-    /// Constraints 3, 4 and 8; marks the leads, and the edges whose timing is not
-    /// analysed because their sign is wrong.
-    pub(super) fn check_signs(&mut self) {
-        let bounds = self.param_ranges();
-        let mut found = Vec::new();
-        for e in &mut self.edges {
-            let Some(m0) = &e.m0 else { continue };
-            let span = e.by_span.unwrap_or(e.span);
-            let r = interval::range(m0, &bounds);
-            if e.is_ee {
-                if r.lo <= 0.0 {
-                    e.broken = true;
-                    found.push(
-                        EventEdgeNotPositive {
-                            edge: e.name.clone(),
-                            never: r.hi <= 0.0,
-                            low: fmt_num(r.lo),
-                            span,
-                            edge_span: e.span,
-                        }
-                        .into(),
-                    );
-                }
-                continue;
-            }
-            if r.lo >= 0.0 {
-                continue; // a delay
-            }
-            if r.hi <= 0.0 {
-                e.is_lead = true;
-                if !m0.is_state_free() {
-                    e.broken = true;
-                    found.push(
-                        LeadReadsState {
-                            edge: e.name.clone(),
-                            span,
-                        }
-                        .into(),
-                    );
-                }
-                continue;
-            }
-            e.broken = true;
-            found.push(
-                SignNotFixed {
-                    edge: e.name.clone(),
-                    state_free: m0.is_state_free(),
-                    lo: fmt_num(r.lo),
-                    hi: fmt_num(r.hi),
-                    span,
-                }
-                .into(),
-            );
-        }
-        // Constraint 3, second part: a lead needs a prediction of its reference event.
-        // An event whose incoming edge had an error may well be predicted once it is
-        // fixed: that error is enough.
-        let mut excused = vec![false; self.points.len()];
-        for &p in &self.excused {
-            excused[p] = true;
-        }
-        for e in &self.edges {
-            if !e.is_lead || excused[e.from] {
-                continue;
-            }
-            let PointOwner::Event(ev) = self.points[e.from].owner else {
-                continue;
-            };
-            let incoming = self.points[e.from].incoming.map(|i| &self.edges[i]);
-            // A `by` or `predict` that failed to lower was reported; it still predicts.
-            let predicted = incoming.is_some_and(|i| i.by_span.is_some() || i.predict_written);
-            if !predicted {
+use super::interval;
+use super::{Analysis, fmt_num};
+
+/// What the signs of the metrics say of each edge, by edge index: the timing analysis
+/// and the program read it, and it is known only once every metric is lowered.
+pub(crate) struct Signs {
+    /// The edge is a lead: its metric is negative.
+    pub lead: Vec<bool>,
+    /// Its metric failed to lower or its sign is wrong: timing below it is not analysed.
+    pub broken: Vec<bool>,
+}
+
+/// Constraints 3, 4 and 8: the leads, and the edges whose timing is not analysed
+/// because their sign is wrong.
+pub(super) fn check_signs(a: &Analysis, sink: &mut Vec<Diagnostic>) -> Signs {
+    let (edges, points) = (&a.lowered.edges, &a.lowered.points);
+    let mut signs = Signs {
+        lead: vec![false; edges.len()],
+        broken: edges.iter().map(|e| e.broken).collect(),
+    };
+    let mut found = Vec::new();
+    for (i, e) in edges.iter().enumerate() {
+        let Some(m0) = &e.m0 else { continue };
+        let span = e.by_span.unwrap_or(e.span);
+        let r = interval::range(m0, &a.bounds);
+        if e.is_ee {
+            if r.lo <= 0.0 {
+                signs.broken[i] = true;
                 found.push(
-                    LeadOnUnpredicted {
-                        point: self.points[e.to].name.clone(),
-                        event: self.events[ev].name.clone(),
-                        span: e.span,
-                        incoming: incoming.map(|i| (i.name.clone(), i.span)),
+                    EventEdgeNotPositive {
+                        edge: e.name.clone(),
+                        never: r.hi <= 0.0,
+                        low: fmt_num(r.lo),
+                        span,
+                        edge_span: e.span,
                     }
                     .into(),
                 );
             }
+            continue;
         }
-        self.diagnostics.extend(found);
+        if r.lo >= 0.0 {
+            continue; // a delay
+        }
+        if r.hi <= 0.0 {
+            signs.lead[i] = true;
+            if !m0.is_state_free() {
+                signs.broken[i] = true;
+                found.push(
+                    LeadReadsState {
+                        edge: e.name.clone(),
+                        span,
+                    }
+                    .into(),
+                );
+            }
+            continue;
+        }
+        signs.broken[i] = true;
+        found.push(
+            SignNotFixed {
+                edge: e.name.clone(),
+                state_free: m0.is_state_free(),
+                lo: fmt_num(r.lo),
+                hi: fmt_num(r.hi),
+                span,
+            }
+            .into(),
+        );
     }
+    // Constraint 3, second part: a lead needs a prediction of its reference event.
+    // An event whose incoming edge had an error may well be predicted once it is
+    // fixed: that error is enough.
+    let mut excused = vec![false; points.len()];
+    for &p in &a.lowered.excused {
+        excused[p] = true;
+    }
+    for (e, _) in edges.iter().zip(&signs.lead).filter(|(_, lead)| **lead) {
+        if excused[e.from] {
+            continue;
+        }
+        let PointOwner::Event(ev) = points[e.from].owner else {
+            continue;
+        };
+        let incoming = points[e.from].incoming.map(|i| &edges[i]);
+        // A `by` or `predict` that failed to lower was reported; it still predicts.
+        let predicted = incoming.is_some_and(|i| i.by_span.is_some() || i.predict_written);
+        if !predicted {
+            found.push(
+                LeadOnUnpredicted {
+                    point: points[e.to].name.clone(),
+                    event: a.declared.events[ev].name.clone(),
+                    span: e.span,
+                    incoming: incoming.map(|i| (i.name.clone(), i.span)),
+                }
+                .into(),
+            );
+        }
+    }
+    sink.extend(found);
+    signs
 }

@@ -104,7 +104,7 @@ pub(super) fn check(m: &Model, t: &Times) -> Vec<Diagnostic> {
                     // A direct lead from an unpredicted event is EG003 already.
                     let direct_lead = pts.iter().any(|&q| {
                         m.points[q].incoming.is_some_and(|e| {
-                            m.edges[e].is_lead && m.edges[e].from == m.event_points[w.root]
+                            m.signs.lead[e] && m.edges[e].from == m.event_points[w.root]
                         })
                     });
                     if lo < -TOLERANCE && !direct_lead {

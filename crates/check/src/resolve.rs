@@ -7,8 +7,11 @@ use egc_diag::problems::names::{ControlNotPoint, EventHasNoPoints, UnknownNode, 
 use egc_graph::{PointId, PointOwner};
 use egc_syntax::ast;
 
+use egc_diag::Diagnostic;
+
+use super::NodeRef;
+use super::declare::Declared;
 use super::suggest::{self, Otherwise};
-use super::{Checker, NodeRef};
 
 /// `E1` or `C11.peak` as written.
 pub(super) fn ref_text(r: &ast::PointRef) -> String {
@@ -18,9 +21,11 @@ pub(super) fn ref_text(r: &ast::PointRef) -> String {
     }
 }
 
-impl Checker {
+/// Names resolve against the declarations alone, so resolving is the same in lowering
+/// and in the analyses after it.
+impl Declared {
     /// The node a name refers to, or a reported error.
-    pub(super) fn node(&mut self, name: &ast::Ident) -> Option<NodeRef> {
+    pub(super) fn node(&self, name: &ast::Ident, sink: &mut Vec<Diagnostic>) -> Option<NodeRef> {
         if let Some(&(n, _)) = self.nodes.get(&name.name) {
             return Some(n);
         }
@@ -29,7 +34,7 @@ impl Checker {
             self.node_names(),
             Otherwise::Say("declare it with `event`, `start`, `end` or `control`".into()),
         );
-        self.push(
+        sink.push(
             UnknownNode {
                 name: name.name.clone(),
                 span: name.span,
@@ -41,13 +46,13 @@ impl Checker {
     }
 
     /// Resolve `E1` or `C11.peak` to a point.
-    pub(super) fn point(&mut self, r: &ast::PointRef) -> Option<PointId> {
-        match (self.node(&r.node)?, &r.point) {
+    pub(super) fn point(&self, r: &ast::PointRef, sink: &mut Vec<Diagnostic>) -> Option<PointId> {
+        match (self.node(&r.node, sink)?, &r.point) {
             // Declared by a broken statement: its points are unknown, and so is this.
             (NodeRef::Unknown, _) => None,
             (NodeRef::Event(e), None) => Some(self.events[e].point),
             (NodeRef::Event(_), Some(p)) => {
-                self.push(
+                sink.push(
                     EventHasNoPoints {
                         event: r.node.name.clone(),
                         point: p.name.clone(),
@@ -61,7 +66,7 @@ impl Checker {
                 let names = self.controls[c].kind.map_or(&[][..], |k| k.point_names());
                 let listed =
                     suggest::code_list(names.iter().map(|n| format!("{}.{n}", r.node.name)));
-                self.push(
+                sink.push(
                     ControlNotPoint {
                         node: r.node.name.clone(),
                         points: listed,
@@ -83,7 +88,7 @@ impl Checker {
                     names.iter().copied(),
                     Otherwise::List("a `bell` has the points"),
                 );
-                self.push(
+                sink.push(
                     UnknownPoint {
                         node: r.node.name.clone(),
                         point: p.name.clone(),

@@ -85,138 +85,129 @@ pub fn read_robot_file(path: &std::path::Path) -> Result<String, String> {
     egc_diag::source_text(bytes)
 }
 
-impl super::Checker {
-    /// `robot NAME from "PATH";`: the URDF file read, relative to the file's directory.
-    /// Its problems are reported on the URDF file itself; the statement gets one error
-    /// if there are any errors there.
-    pub(super) fn import_robot(
-        &mut self,
-        name: &ast::Ident,
-        path: &ast::StrLit,
-    ) -> Option<(Robot, [f64; 3])> {
-        // `..` taken away lexically: the importing file's directory need not exist yet
-        // (an experiment's copy is checked before its directory is made).
-        let full: std::path::PathBuf = match &self.dir {
-            Some(dir) => super::lexical(&dir.join(&path.value)),
-            None => std::path::PathBuf::from(&path.value),
-        };
-        let shown = full.display().to_string();
-        let cannot_read = |why: String, label: &'static str, hint: Option<&'static str>| {
-            Diagnostic::from(CannotReadRobot {
-                robot: name.name.clone(),
-                path: path.value.clone(),
-                why,
-                span: path.span,
+/// `robot NAME from "PATH";`: the URDF file read, relative to the file's directory.
+/// Its problems are reported on the URDF file itself (it joins `imports`); the statement
+/// gets one error if there are any errors there.
+pub(super) fn import_robot(
+    name: &ast::Ident,
+    path: &ast::StrLit,
+    reader: &super::setting::Reader,
+    imports: &mut Vec<super::ImportedFile>,
+    sink: &mut Vec<Diagnostic>,
+) -> Option<(Robot, [f64; 3])> {
+    let full = reader.full(&path.value);
+    let shown = full.display().to_string();
+    let cannot_read = |why: String, label: &'static str, hint: Option<&'static str>| {
+        Diagnostic::from(CannotReadRobot {
+            robot: name.name.clone(),
+            path: path.value.clone(),
+            why,
+            span: path.span,
+            label,
+            hint,
+        })
+    };
+    // A line break in the path would not survive the copy of this file that
+    // `learn` and `evolve` keep (nor a terminal's or a log's line of it).
+    if path.value.chars().any(char::is_control) {
+        sink.push(cannot_read(
+            "the path holds a line break or another control character".to_string(),
+            "a control character in the path",
+            Some("name the file by a path without control characters"),
+        ));
+        return None;
+    }
+    let text = match reader.files.read(&full) {
+        Ok(text) => text,
+        Err(e) => {
+            sink.push(cannot_read(e, "not read", None));
+            return None;
+        }
+    };
+    let defaults = egc_urdf::Defaults {
+        limit_stiffness: LIMIT_STIFFNESS,
+        limit_damping: LIMIT_DAMPING,
+        armature: 0.0,
+    };
+    let to_diagnostic = |d: egc_urdf::UrdfDiagnostic, error: bool| {
+        let span = Span::new(d.span.start, d.span.end);
+        let related = d.related.into_iter();
+        let related = related.map(|(r, label)| (Span::new(r.start, r.end), label));
+        let (message, label, related, help) = (d.message, d.label, related.collect(), d.help);
+        if error {
+            Diagnostic::from(UrdfError {
+                message,
+                span,
                 label,
-                hint,
+                related,
+                help,
             })
-        };
-        // A line break in the path would not survive the copy of this file that
-        // `learn` and `evolve` keep (nor a terminal's or a log's line of it).
-        if path.value.chars().any(char::is_control) {
-            self.diagnostics.push(cannot_read(
-                "the path holds a line break or another control character".to_string(),
-                "a control character in the path",
-                Some("name the file by a path without control characters"),
+        } else {
+            Diagnostic::from(UrdfWarning {
+                message,
+                span,
+                label,
+                related,
+                help,
+            })
+        }
+    };
+    let (robot, diagnostics) = match egc_urdf::read(&text, &defaults) {
+        Ok(imported) => {
+            let mut robot = imported.robot;
+            robot.name = name.name.clone();
+            // A fixed base starts where the URDF bolts it to the world, turned as the
+            // mount turns it: the turn is folded into the root link, whose frame then
+            // stays parallel to the world's.
+            let at = imported.mount.map_or([0.0; 3], |m| m.translation.into());
+            if let Some(mount) = imported.mount {
+                turn_root(&mut robot, &mount.rotation);
+            }
+            let warnings = imported
+                .warnings
+                .into_iter()
+                .map(|d| to_diagnostic(d, false))
+                .collect();
+            (Some((robot, at)), warnings)
+        }
+        Err(_) if !egc_urdf::declares_robot(&text) => {
+            // Not meant as a robot: said on the statement, and nothing of the file is
+            // shown (it may be anything the path names, `/etc/shadow` as well).
+            sink.push(cannot_read(
+                "it is not a URDF file".to_string(),
+                "not a URDF file",
+                Some(
+                    "a URDF file is XML whose first element is `<robot name=\"...\">`; \
+                         nothing of a file that is not one is shown",
+                ),
             ));
             return None;
         }
-        let read = match &self.files {
-            Some(files) => files.read(&full),
-            None => read_robot_file(&full),
-        };
-        let text = match read {
-            Ok(text) => text,
-            Err(e) => {
-                self.diagnostics.push(cannot_read(e, "not read", None));
-                return None;
-            }
-        };
-        let defaults = egc_urdf::Defaults {
-            limit_stiffness: LIMIT_STIFFNESS,
-            limit_damping: LIMIT_DAMPING,
-            armature: 0.0,
-        };
-        let to_diagnostic = |d: egc_urdf::UrdfDiagnostic, error: bool| {
-            let span = Span::new(d.span.start, d.span.end);
-            let related = d.related.into_iter();
-            let related = related.map(|(r, label)| (Span::new(r.start, r.end), label));
-            let (message, label, related, help) = (d.message, d.label, related.collect(), d.help);
-            if error {
-                Diagnostic::from(UrdfError {
-                    message,
-                    span,
-                    label,
-                    related,
-                    help,
-                })
-            } else {
-                Diagnostic::from(UrdfWarning {
-                    message,
-                    span,
-                    label,
-                    related,
-                    help,
-                })
-            }
-        };
-        let (robot, diagnostics) = match egc_urdf::read(&text, &defaults) {
-            Ok(imported) => {
-                let mut robot = imported.robot;
-                robot.name = name.name.clone();
-                // A fixed base starts where the URDF bolts it to the world, turned as the
-                // mount turns it: the turn is folded into the root link, whose frame then
-                // stays parallel to the world's.
-                let at = imported.mount.map_or([0.0; 3], |m| m.translation.into());
-                if let Some(mount) = imported.mount {
-                    turn_root(&mut robot, &mount.rotation);
+        Err(errors) => {
+            let n = errors.len();
+            sink.push(
+                UrdfHasErrors {
+                    robot: name.name.clone(),
+                    path: path.value.clone(),
+                    count: n,
+                    span: path.span,
                 }
-                let warnings = imported
-                    .warnings
-                    .into_iter()
-                    .map(|d| to_diagnostic(d, false))
-                    .collect();
-                (Some((robot, at)), warnings)
-            }
-            Err(_) if !egc_urdf::declares_robot(&text) => {
-                // Not meant as a robot: said on the statement, and nothing of the file is
-                // shown (it may be anything the path names, `/etc/shadow` as well).
-                self.diagnostics.push(cannot_read(
-                    "it is not a URDF file".to_string(),
-                    "not a URDF file",
-                    Some(
-                        "a URDF file is XML whose first element is `<robot name=\"...\">`; \
-                         nothing of a file that is not one is shown",
-                    ),
-                ));
-                return None;
-            }
-            Err(errors) => {
-                let n = errors.len();
-                self.diagnostics.push(
-                    UrdfHasErrors {
-                        robot: name.name.clone(),
-                        path: path.value.clone(),
-                        count: n,
-                        span: path.span,
-                    }
-                    .into(),
-                );
-                (
-                    None,
-                    errors.into_iter().map(|d| to_diagnostic(d, true)).collect(),
-                )
-            }
-        };
-        let mut diagnostics: Vec<Diagnostic> = diagnostics;
-        egc_diag::sort(&mut diagnostics);
-        self.imports.push(super::ImportedFile {
-            name: shown,
-            text,
-            diagnostics,
-        });
-        robot
-    }
+                .into(),
+            );
+            (
+                None,
+                errors.into_iter().map(|d| to_diagnostic(d, true)).collect(),
+            )
+        }
+    };
+    let mut diagnostics: Vec<Diagnostic> = diagnostics;
+    egc_diag::sort(&mut diagnostics);
+    imports.push(super::ImportedFile {
+        name: shown,
+        text,
+        diagnostics,
+    });
+    robot
 }
 
 /// Express the root link in a frame turned by `r` (the root's old frame is `r` in the

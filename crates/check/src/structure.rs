@@ -15,10 +15,10 @@ use egc_diag::problems::graph::{
 use egc_graph::{EventKind, PointId};
 use egc_syntax::ast;
 
-use super::Checker;
+use super::lower::Lowering;
 use super::resolve::ref_text;
 
-impl Checker {
+impl Lowering<'_> {
     /// Whether the edge `e` (`name`, between the resolved points `from` and `to`) may
     /// join the graph; if not, the reason is reported.
     pub(super) fn edge_fits(
@@ -32,7 +32,7 @@ impl Checker {
         if let Some(p) = &e.predict
             && !is_ee
         {
-            self.push(
+            self.sink.push(
                 PredictNotEventEdge {
                     edge: name.to_string(),
                     span: p.span,
@@ -42,7 +42,7 @@ impl Checker {
         }
         let is_back = e.repeat.is_some();
         if from == to && !is_back {
-            self.push(
+            self.sink.push(
                 SelfEdge {
                     edge: name.to_string(),
                     span: e.span,
@@ -60,9 +60,10 @@ impl Checker {
         let reversed = !is_back
             && !self.edge_targets.contains(node)
             && self
+                .declared
                 .event_of(from)
-                .is_none_or(|ev| self.events[ev].kind != EventKind::Start)
-            && !self.event_reaches(to, from);
+                .is_none_or(|ev| self.declared.events[ev].kind != EventKind::Start)
+            && !self.out.event_reaches(to, from);
         let reverse_help = |why: &str| {
             let by = if e.by.is_some() {
                 " (with its `by`)"
@@ -76,16 +77,16 @@ impl Checker {
                 ref_text(&e.from)
             )
         };
-        if let Some(ev) = self.event_of(to) {
-            if self.events[ev].kind == EventKind::Start {
+        if let Some(ev) = self.declared.event_of(to) {
+            if self.declared.events[ev].kind == EventKind::Start {
                 let help = if reversed {
                     reverse_help("the start node has no reference")
                 } else {
                     "the start node occurs when execution starts; it has no reference".to_string()
                 };
-                self.push(
+                self.sink.push(
                     EdgeIntoStart {
-                        start: self.events[ev].name.clone(),
+                        start: self.declared.events[ev].name.clone(),
                         edge: name.to_string(),
                         span: e.span,
                         help,
@@ -93,20 +94,20 @@ impl Checker {
                     .into(),
                 );
                 if reversed {
-                    self.excused.push(from);
+                    self.out.excused.push(from);
                 }
                 return false;
             }
-            if self.event_of(from).is_none() {
+            if self.declared.event_of(from).is_none() {
                 // Constraint 5.
                 let help = if reversed {
                     reverse_help("an event is placed only by its previous event (Constraint 5)")
                 } else {
                     "events cannot be controlled: connect an event only from its previous event (Constraint 5)".to_string()
                 };
-                self.push(
+                self.sink.push(
                     EdgeIntoEvent {
-                        event: self.events[ev].name.clone(),
+                        event: self.declared.events[ev].name.clone(),
                         from: ref_text(&e.from),
                         span: e.span,
                         help,
@@ -114,15 +115,15 @@ impl Checker {
                     .into(),
                 );
                 if reversed {
-                    self.excused.push(from);
+                    self.out.excused.push(from);
                 }
                 return false;
             }
         }
-        if let Some(first) = self.points[to].incoming.filter(|_| !is_back) {
+        if let Some(first) = self.out.points[to].incoming.filter(|_| !is_back) {
             // Constraint 6.
-            let first_span = self.edges[first].span;
-            let help = if is_ee && self.event_reaches(to, from) {
+            let first_span = self.out.edges[first].span;
+            let help = if is_ee && self.out.event_reaches(to, from) {
                 format!(
                     "this edge leads back to an earlier event, closing a loop: to repeat the lap, write `repeat {name_arrow} ...` (one way into a lap's first event, and one back)",
                     name_arrow = name.replace("->", " -> ")
@@ -134,9 +135,9 @@ impl Checker {
                     .to_string()
             };
             if reversed {
-                self.excused.push(from);
+                self.out.excused.push(from);
             }
-            self.push(
+            self.sink.push(
                 TwoIncomingEdges {
                     point: ref_text(&e.to),
                     span: e.span,

@@ -17,13 +17,16 @@ use egc_sim::{World, initial_observation};
 use egc_syntax::ast::Span;
 
 use super::interval::{self, Interval};
+use super::metric_sign::Signs;
 use super::suggest::code_list;
-use super::{Checker, EdgeInfo, fmt_num, order};
+use super::{Analysis, EdgeInfo, fmt_num, order};
 
 /// What the timing analysis reads of the checked file.
 pub(crate) struct Model<'a> {
     pub points: &'a [Point],
     pub edges: &'a [EdgeInfo],
+    /// Which edges lead, and below which timing is not analysed.
+    pub signs: &'a Signs,
     pub control_widths: Vec<&'a [Option<Expr>]>,
     pub control_points: Vec<&'a [PointId]>,
     pub control_spans: Vec<(&'a str, Span)>,
@@ -91,44 +94,39 @@ fn neighbours(m: &Model, node: usize, index: usize) -> (Option<usize>, Option<us
     (before, after)
 }
 
-impl Checker {
-    /// The timing passes: EG132, then Constraint 7 ([`order`]) and EG201.
-    pub(super) fn check_timing(&mut self) {
-        let bounds = self.param_ranges();
-        let init: Vec<Interval> = self
-            .params
+/// The timing passes: EG132, then Constraint 7 ([`order`]) and EG201.
+pub(super) fn check_timing(a: &Analysis, signs: &Signs, sink: &mut Vec<Diagnostic>) {
+    let (d, l) = (a.declared, a.lowered);
+    let init: Vec<Interval> = l.params.iter().map(|p| Interval::point(p.init)).collect();
+    let init_values: Vec<f64> = l.params.iter().map(|p| p.init).collect();
+    let model = Model {
+        points: &l.points,
+        edges: &l.edges,
+        signs,
+        control_widths: l.controls.iter().map(|c| c.widths.as_slice()).collect(),
+        control_points: d.controls.iter().map(|c| c.points.as_slice()).collect(),
+        control_spans: d
+            .controls
             .iter()
-            .map(|p| Interval::point(p.init))
-            .collect();
-        let init_values: Vec<f64> = self.params.iter().map(|p| p.init).collect();
-        let model = Model {
-            points: &self.points,
-            edges: &self.edges,
-            control_widths: self.controls.iter().map(|c| c.widths.as_slice()).collect(),
-            control_points: self.controls.iter().map(|c| c.points.as_slice()).collect(),
-            control_spans: self
-                .controls
-                .iter()
-                .map(|c| (c.name.as_str(), c.name_span))
-                .collect(),
-            event_points: self.events.iter().map(|e| e.point).collect(),
-            event_names: self.events.iter().map(|e| e.name.as_str()).collect(),
-            start: self.start.unwrap_or(0),
-            bounds: &bounds,
-            init: &init,
-            init_values: &init_values,
-            world: &self.world,
-        };
-        let found = match Times::of(&model) {
-            Ok(times) => {
-                let mut found = order::check(&model, &times);
-                found.extend(never_active(&model, &times));
-                found
-            }
-            Err(cycle) => vec![*cycle],
-        };
-        self.diagnostics.extend(found);
-    }
+            .map(|c| (c.name.as_str(), c.name_span))
+            .collect(),
+        event_points: d.events.iter().map(|e| e.point).collect(),
+        event_names: d.events.iter().map(|e| e.name.as_str()).collect(),
+        start: d.start.unwrap_or(0),
+        bounds: &a.bounds,
+        init: &init,
+        init_values: &init_values,
+        world: &a.setting.world,
+    };
+    let found = match Times::of(&model) {
+        Ok(times) => {
+            let mut found = order::check(&model, &times);
+            found.extend(never_active(&model, &times));
+            found
+        }
+        Err(cycle) => vec![*cycle],
+    };
+    sink.extend(found);
 }
 
 /// How early every point can come.
@@ -259,7 +257,7 @@ impl Times {
                 }
                 PointOwner::Control { node, index } => {
                     if let Some(e) = m.points[p].incoming {
-                        if m.edges[e].broken {
+                        if m.signs.broken[e] {
                             continue; // reported already; nothing to say below it
                         }
                         let shift = metric(&m.edges[e]);
