@@ -3,7 +3,8 @@
 //! Each stage takes what the ones before it produced and returns its own result, in the
 //! order [`run`] calls them, each in its own module:
 //! - [`setting`] ([`setting::Setting`]): the robots and the `world` block ([`world`],
-//!   [`robot`], [`mujoco`]); the only stage that reads files, through [`Files`];
+//!   [`robot`], [`mujoco`]); the only stage that reads files (a robot's URDF through
+//!   [`Files`]);
 //! - [`declare`] ([`declare::Declared`]): every node, point and port name (duplicates,
 //!   unknown primitives and joints); [`resolve`]: what a name refers to;
 //! - [`lower`] ([`lower::Lowered`]): expressions ([`expr`]), primitive arguments, edges
@@ -310,9 +311,10 @@ fn run(file: &ast::File, reader: &setting::Reader) -> Report {
         .map_or_else(Vec::new, |(_, l)| cycles::loop_bounds(l));
     diag::sort(&mut sink);
     let ok = !sink.iter().any(Diagnostic::is_error);
-    let param_spans = match ok {
-        true => lowered.params.iter().map(|p| p.spans).collect(),
-        false => Vec::new(),
+    let param_spans = if ok {
+        lowered.params.iter().map(|p| p.spans).collect()
+    } else {
+        Vec::new()
     };
     // Without an error there is a start node: its absence is EG125, or the error of the
     // statement that declares it.

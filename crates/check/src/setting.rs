@@ -11,7 +11,8 @@ use egc_syntax::ast::{self, Item};
 use super::expr::Lowerer;
 use super::{Files, ImportedFile, declare, lexical, mujoco, robot, world};
 
-/// Where the imports of a file are read from: the one way the stages touch files.
+/// Where the imports of a file are read from, and by what (the CLI's disk, or the
+/// language server's store of unchanged files).
 pub(crate) struct Reader<'a> {
     /// The importing file's directory (`None`: the current one).
     pub dir: Option<&'a Path>,
