@@ -12,8 +12,9 @@ use super::lower::Lowered;
 use super::metric_sign::Signs;
 use super::setting::Setting;
 
-/// What the program takes from the stages after lowering: known only once the
-/// analyses have run, and consumed by the build.
+/// What the program takes besides the declarations and the lowered graph: the signs
+/// and the loops that checked clean, known only once the analyses ran, and the
+/// `learn` block's settings.
 pub(super) struct Analysed {
     pub signs: Signs,
     /// The loops that checked clean.

@@ -2,6 +2,10 @@
 //!
 //! The node must be declared (EG101); an event is named alone and a control node by one
 //! of its points (EG104), which its primitive must have (EG103).
+//!
+//! Resolving is a question put to the declarations ([`Declared`]), not a stage of its
+//! own: lowering asks it of each statement as it lowers it (and the loop analysis of
+//! each `until`), so that a statement's problems come together, in source order.
 
 use egc_diag::problems::names::{ControlNotPoint, EventHasNoPoints, UnknownNode, UnknownPoint};
 use egc_graph::{PointId, PointOwner};
