@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use cli_common::{
-    egc, imported_robot_from_elsewhere, interrupt, read, short_hop, wait_for_evaluations,
+    egc, imported_robot_from_elsewhere, interrupted, read, resume, short_hop, simulated_objective,
 };
 
 fn evolve(file: &Path, out: &Path, extra: &[&str]) -> Output {
@@ -69,18 +69,6 @@ fn results(dir: &Path) -> Vec<(String, String)> {
     files
 }
 
-fn simulated_objective(file: &Path) -> f64 {
-    let o = egc()
-        .arg("simulate")
-        .arg(file)
-        .args(["--format", "json"])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    v["objective"].as_f64().expect("an objective")
-}
-
 #[test]
 fn the_best_graph_is_clean_changed_reproduces_its_value_and_threads_change_nothing() {
     let tmp = tempfile::tempdir().unwrap();
@@ -104,7 +92,7 @@ fn the_best_graph_is_clean_changed_reproduces_its_value_and_threads_change_nothi
         .args(["fmt", "--check"])
         .arg(&best_graph)
         .assert_success();
-    assert_eq!(simulated_objective(&best_graph), best);
+    assert_eq!(simulated_objective([&best_graph]), best);
 
     // It is a mutated structure, and says which mutation made what it added.
     let (run, id) = (
@@ -222,27 +210,13 @@ fn an_interrupted_evolution_resumes_to_the_same_result() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 
     let cut = tmp.path().join("cut");
-    let child = egc()
-        .arg("evolve")
-        .arg(&file)
-        .arg("--out")
-        .arg(&cut)
-        .arg("--quiet")
-        .args(args)
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    // Wait for the first logged evaluations (the Ctrl-C handler is in place by then).
-    let log = cut.join("runs").join("run-00.evals.csv");
-    wait_for_evaluations(&log);
-    assert_eq!(interrupt(child).code(), Some(130));
+    let mut command = egc();
+    command.arg("evolve").arg(&file).arg("--out").arg(&cut);
+    command.arg("--quiet").args(args);
+    assert_eq!(interrupted(command, &cut).code(), Some(130));
     assert!(summary(&cut)["interrupted"].as_bool().unwrap());
 
-    let o = egc()
-        .args(["evolve", "--quiet", "--resume"])
-        .arg(&cut)
-        .output()
-        .unwrap();
+    let o = resume("evolve", &cut);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for ((name, x), (_, y)) in results(&whole).iter().zip(results(&cut)) {
         assert_eq!(*x, y, "{name} differs after resuming");

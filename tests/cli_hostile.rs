@@ -12,8 +12,8 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 
 use cli_common::{
-    LEARN, egc, heavier, monopod, peak_memory_kb, read, short_hop, stderr, succeeded,
-    within_a_minute,
+    LEARN, egc, heavier, monopod, peak_memory_kb, read, resume, resume_command, short_hop, stderr,
+    succeeded, within_a_minute,
 };
 
 /// The cheapest `evolve`: one run, a few evaluations for one mutated structure.
@@ -37,6 +37,15 @@ fn learn(file: &Path, out: &Path) -> Output {
 
 fn evolve(file: &Path, out: &Path) -> Output {
     run("evolve", file, out, &EVOLVE)
+}
+
+/// The short hop in `dir`, learned into `dir/learned` and evolved into `dir/evolved`.
+fn learned_and_evolved(dir: &Path) -> (PathBuf, PathBuf, PathBuf) {
+    let file = short_hop(dir);
+    let (learned, evolved) = (dir.join("learned"), dir.join("evolved"));
+    succeeded(&learn(&file, &learned));
+    succeeded(&evolve(&file, &evolved));
+    (file, learned, evolved)
 }
 
 /// Exit 2, one error that names `path` and says `says`, and no panic.
@@ -123,18 +132,7 @@ fn a_fresh_learn_refuses_a_directory_with_old_runs_but_no_settings() {
 #[test]
 fn an_experiment_of_the_other_kind_is_named_as_such() {
     let tmp = tempfile::tempdir().unwrap();
-    let file = short_hop(tmp.path());
-    let learned = tmp.path().join("learned");
-    let evolved = tmp.path().join("evolved");
-    succeeded(&learn(&file, &learned));
-    succeeded(&evolve(&file, &evolved));
-    let resume = |command: &str, dir: &Path| {
-        egc()
-            .args([command, "--quiet", "--resume"])
-            .arg(dir)
-            .output()
-            .unwrap()
-    };
+    let (file, learned, evolved) = learned_and_evolved(tmp.path());
     refused(
         &resume("learn", &evolved),
         &evolved,
@@ -190,13 +188,6 @@ fn a_resume_or_a_merge_with_another_robot_is_refused() {
     succeeded(&run("evolve", &file, &evolved, &evolve_budget));
 
     heavier(&urdf);
-    let resume = |command: &str, dir: &Path| {
-        egc()
-            .args([command, "--quiet", "--resume"])
-            .arg(dir)
-            .output()
-            .unwrap()
-    };
     refused(
         &resume("learn", &whole),
         &whole,
@@ -225,11 +216,7 @@ fn evolve_resume_refuses_an_edited_input() {
     let input = out.join("input.egraph");
     let edited = read(&input).replace("duration = 0.9;", "duration = 0.8;");
     std::fs::write(&input, edited).unwrap();
-    let o = egc()
-        .args(["evolve", "--quiet", "--resume"])
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = resume("evolve", &out);
     refused(&o, &out, "`input.egraph` is not the file run 1/1 grew from");
 }
 
@@ -243,11 +230,7 @@ fn edit_json(path: &Path, edit: impl FnOnce(&mut serde_json::Value)) {
 #[test]
 fn a_checkpoint_that_vouches_for_more_log_than_there_is_is_damage_not_padding() {
     let tmp = tempfile::tempdir().unwrap();
-    let file = short_hop(tmp.path());
-    let learned = tmp.path().join("learned");
-    let evolved = tmp.path().join("evolved");
-    succeeded(&learn(&file, &learned));
-    succeeded(&evolve(&file, &evolved));
+    let (_, learned, evolved) = learned_and_evolved(tmp.path());
     let cases = [
         ("learn", learned.as_path(), "evals_bytes"),
         ("evolve", evolved.as_path(), "log_len"),
@@ -259,11 +242,7 @@ fn a_checkpoint_that_vouches_for_more_log_than_there_is_is_damage_not_padding() 
         edit_json(&runs.join("run-00.json"), |v| {
             v[field] = serde_json::json!(len + 100_000);
         });
-        let o = egc()
-            .args([command, "--quiet", "--resume"])
-            .arg(dir)
-            .output()
-            .unwrap();
+        let o = resume(command, dir);
         refused(&o, &log, "its run's checkpoint vouches for");
         assert_eq!(std::fs::metadata(&log).unwrap().len(), len, "{command}");
     }
@@ -303,9 +282,7 @@ fn a_damaged_evolve_checkpoint_is_an_error_not_a_panic_or_a_loop() {
             assert!(n >= 1, "the evolution tried a mutated structure");
             edit(v, n.max(1));
         });
-        let mut resume = egc();
-        resume.args(["evolve", "--quiet", "--resume"]).arg(&out);
-        let o = within_a_minute(resume);
+        let o = within_a_minute(resume_command("evolve", &out));
         refused(&o, &checkpoint, says);
         assert!(stderr(&o).contains("is damaged"), "{what}: {}", stderr(&o));
     }
@@ -318,13 +295,6 @@ fn links_planted_in_an_experiment_directory_are_never_written_through() {
     let file = short_hop(tmp.path());
     let out = tmp.path().join("shared");
     succeeded(&learn(&file, &out));
-    let resume = || {
-        egc()
-            .args(["learn", "--quiet", "--resume"])
-            .arg(&out)
-            .output()
-            .unwrap()
-    };
     let victim = tmp.path().join("victim.txt");
     std::fs::write(&victim, "theirs").unwrap();
     let created = tmp.path().join("created.txt");
@@ -333,7 +303,7 @@ fn links_planted_in_an_experiment_directory_are_never_written_through() {
         std::fs::remove_file(out.join(name)).unwrap();
         symlink(to, out.join(name)).unwrap();
     }
-    succeeded(&resume());
+    succeeded(&resume("learn", &out));
     assert_eq!(read(&victim), "theirs");
     assert!(!created.exists());
     for name in ["summary.json", "curve.svg"] {
@@ -346,13 +316,17 @@ fn links_planted_in_an_experiment_directory_are_never_written_through() {
     let theirs = read(&victim);
     std::fs::remove_file(&log).unwrap();
     symlink(&victim, &log).unwrap();
-    refused(&resume(), &log, "is a symbolic link");
+    refused(&resume("learn", &out), &log, "is a symbolic link");
     assert_eq!(read(&victim), theirs);
     std::fs::remove_file(&log).unwrap();
     std::fs::write(&log, &theirs).unwrap();
     std::fs::remove_file(out.join(".lock")).unwrap();
     symlink(&created, out.join(".lock")).unwrap();
-    refused(&resume(), &out.join(".lock"), "is a symbolic link");
+    refused(
+        &resume("learn", &out),
+        &out.join(".lock"),
+        "is a symbolic link",
+    );
     assert!(!created.exists());
     // So is a `runs/` that is a link to another directory.
     std::fs::remove_file(out.join(".lock")).unwrap();
@@ -360,7 +334,11 @@ fn links_planted_in_an_experiment_directory_are_never_written_through() {
     std::fs::rename(out.join("runs"), &elsewhere).unwrap();
     symlink(&elsewhere, out.join("runs")).unwrap();
     let before = snapshot(&elsewhere);
-    refused(&resume(), &out.join("runs"), "is a symbolic link");
+    refused(
+        &resume("learn", &out),
+        &out.join("runs"),
+        "is a symbolic link",
+    );
     assert_eq!(snapshot(&elsewhere), before);
     let fresh = tmp.path().join("fresh");
     std::fs::create_dir(&fresh).unwrap();
@@ -640,11 +618,7 @@ fn a_run_file_whose_learner_names_another_run_says_so() {
         edit_json(&checkpoint, |v| {
             v["learner"]["run"] = serde_json::json!(edited)
         });
-        let o = egc()
-            .args(["learn", "--quiet", "--resume"])
-            .arg(&out)
-            .output()
-            .unwrap();
+        let o = resume("learn", &out);
         let err = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{err}");
         assert!(

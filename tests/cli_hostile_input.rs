@@ -11,7 +11,14 @@ mod cli_common;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-use cli_common::{LEARN, egc, peak_memory_kb, read, stderr, succeeded, within_a_minute};
+use cli_common::{
+    LEARN, egc, egc_output, peak_memory_kb, simulate_into, stderr, succeeded, within_a_minute,
+};
+
+fn mkfifo(path: &Path) {
+    let made = std::process::Command::new("mkfifo").arg(path).status();
+    assert!(made.unwrap().success(), "mkfifo {}", path.display());
+}
 
 #[test]
 fn a_diagnostic_far_along_a_long_line_is_drawn_cut_around_its_span() {
@@ -49,10 +56,7 @@ fn a_diagnostic_far_along_a_long_line_is_drawn_cut_around_its_span() {
 #[test]
 fn simulate_reads_standard_input_as_check_does() {
     let file = "examples/hop.learned.egraph";
-    let from_file = egc()
-        .args(["simulate", file, "--format", "json"])
-        .output()
-        .unwrap();
+    let from_file = egc_output(["simulate", file, "--format", "json"]);
     succeeded(&from_file);
     let from_stdin = egc()
         .args(["simulate", "-", "--format", "json"])
@@ -123,16 +127,7 @@ fn a_robot_of_more_than_256_links_has_every_part_named() {
     );
     let check = egc().arg("check").arg(&file).output().unwrap();
     succeeded(&check);
-    let csv = tmp.path().join("t.csv");
-    let o = egc()
-        .arg("simulate")
-        .arg(&file)
-        .arg("--out")
-        .arg(&csv)
-        .output()
-        .unwrap();
-    succeeded(&o);
-    let table = read(&csv);
+    let table = simulate_into(&file, "--out", "t.csv");
     let header: Vec<&str> = table.lines().next().unwrap().split(',').collect();
     for column in ["j299.q", "j299.u", "l299.z", "contact(l299)"] {
         assert!(header.contains(&column), "no {column}");
@@ -161,13 +156,7 @@ fn a_robot_is_imported_from_a_regular_file_of_bounded_size_only() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     let fifo = dir.join("fifo.urdf");
-    assert!(
-        std::process::Command::new("mkfifo")
-            .arg(&fifo)
-            .status()
-            .unwrap()
-            .success()
-    );
+    mkfifo(&fifo);
     // Past the size a robot file may have, and never read: a sparse file of 17 MiB.
     let huge = dir.join("huge.urdf");
     std::fs::File::create(&huge)
@@ -210,13 +199,7 @@ fn the_language_server_answers_with_a_document_that_imports_a_fifo_or_a_device()
     use std::io::{BufRead, Read, Write};
     let tmp = tempfile::tempdir().unwrap();
     let fifo = tmp.path().join("fifo.urdf");
-    assert!(
-        std::process::Command::new("mkfifo")
-            .arg(&fifo)
-            .status()
-            .unwrap()
-            .success()
-    );
+    mkfifo(&fifo);
     let mut child = egc()
         .arg("lsp")
         .stdin(std::process::Stdio::piped())

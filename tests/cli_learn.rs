@@ -7,19 +7,31 @@ use std::path::Path;
 
 use assert_cmd::assert::OutputAssertExt;
 use cli_common::{
-    egc, imported_robot_from_elsewhere, interrupt, read, short_hop, wait_for_evaluations,
+    egc, imported_robot_from_elsewhere, interrupt, read, resume, short_hop, simulated_objective,
+    started_logging,
 };
 
+fn learning(file: &Path, out: &Path, extra: &[&str]) -> std::process::Command {
+    let mut c = egc();
+    c.arg("learn").arg(file).arg("--out").arg(out);
+    c.args(["--quiet", "--seed", "7"]).args(extra);
+    c
+}
+
 fn learn(file: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
-    egc()
-        .arg("learn")
-        .arg(file)
-        .arg("--out")
-        .arg(out)
-        .args(["--quiet", "--seed", "7"])
-        .args(extra)
-        .output()
-        .unwrap()
+    learning(file, out, extra).output().unwrap()
+}
+
+/// `a` and `b` hold the same learned graph, curve, evaluations and parameters.
+fn same_outputs(a: &Path, b: &Path, when: &str) {
+    for f in [
+        "best.egraph",
+        "curve.csv",
+        "evaluations.csv",
+        "best.params.json",
+    ] {
+        assert_eq!(read(&a.join(f)), read(&b.join(f)), "{f} differs {when}");
+    }
 }
 
 #[test]
@@ -38,18 +50,7 @@ fn thread_count_does_not_change_the_result() {
             .status
             .success()
     );
-    for f in [
-        "best.egraph",
-        "curve.csv",
-        "evaluations.csv",
-        "best.params.json",
-    ] {
-        assert_eq!(
-            read(&a.join(f)),
-            read(&b.join(f)),
-            "{f} differs between --jobs 1 and 2"
-        );
-    }
+    same_outputs(&a, &b, "between --jobs 1 and 2");
     // 3 runs x (generation 0 + 4) = 15 curve rows, 3 x (20 + 4 x 8) = 156 evaluations.
     assert_eq!(read(&a.join("curve.csv")).lines().count(), 1 + 15);
     assert_eq!(read(&a.join("evaluations.csv")).lines().count(), 1 + 156);
@@ -80,20 +81,10 @@ fn best_graph_and_parameters_reproduce_the_best_objective() {
         .arg(out.join("best.egraph"))
         .assert()
         .success();
-    let run = |args: &[&std::ffi::OsStr]| -> f64 {
-        let o = egc()
-            .arg("simulate")
-            .args(args)
-            .args(["--format", "json"])
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-        v["objective"].as_f64().expect("an objective")
-    };
-    let from_graph = run(&[out.join("best.egraph").as_os_str()]);
+    let from_graph = simulated_objective([out.join("best.egraph")]);
     let params = out.join("best.params.json");
-    let from_params = run(&[file.as_os_str(), "--params".as_ref(), params.as_os_str()]);
+    let from_params =
+        simulated_objective([file.as_os_str(), "--params".as_ref(), params.as_os_str()]);
     assert_eq!(from_graph, best);
     assert_eq!(from_params, best);
 }
@@ -107,20 +98,7 @@ fn an_interrupted_experiment_resumes_to_the_same_result() {
     assert!(learn(&file, &whole, &args).status.success());
 
     let cut = tmp.path().join("cut");
-    let child = egc()
-        .arg("learn")
-        .arg(&file)
-        .arg("--out")
-        .arg(&cut)
-        .args(["--quiet", "--seed", "7"])
-        .args(args)
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    // Wait for the first logged evaluations (the Ctrl-C handler is in place by then).
-    let log = cut.join("runs").join("run-00.evals.csv");
-    wait_for_evaluations(&log);
-    let status = interrupt(child);
+    let status = cli_common::interrupted(learning(&file, &cut, &args), &cut);
     assert_eq!(
         status.code(),
         Some(130),
@@ -132,24 +110,9 @@ fn an_interrupted_experiment_resumes_to_the_same_result() {
         "the run was cut short ({partial} rows)"
     );
 
-    let o = egc()
-        .args(["learn", "--quiet", "--resume"])
-        .arg(&cut)
-        .output()
-        .unwrap();
+    let o = resume("learn", &cut);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    for f in [
-        "best.egraph",
-        "curve.csv",
-        "evaluations.csv",
-        "best.params.json",
-    ] {
-        assert_eq!(
-            read(&whole.join(f)),
-            read(&cut.join(f)),
-            "{f} differs after resuming"
-        );
-    }
+    same_outputs(&whole, &cut, "after resuming");
 }
 
 #[test]
@@ -196,22 +159,11 @@ fn an_existing_experiment_is_not_overwritten() {
 /// Start `egc learn` with `args` and wait until it has logged an evaluation into `out`
 /// (by then it holds its locks, and its Ctrl-C handler is in place).
 fn start_learning(file: &Path, out: &Path, args: &[&str], log: &str) -> std::process::Child {
-    let child = egc()
-        .arg("learn")
-        .arg(file)
-        .arg("--out")
-        .arg(out)
-        .args(["--quiet", "--seed", "7", "--jobs", "1"])
-        .args(args)
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    let log = out.join("runs").join(log);
-    wait_for_evaluations(&log);
-    child
+    let command = learning(file, out, &[&["--jobs", "1"], args].concat());
+    started_logging(command, &out.join("runs").join(log))
 }
 
-fn interrupted(child: std::process::Child) {
+fn stopped(child: std::process::Child) {
     assert_eq!(interrupt(child).code(), Some(130));
 }
 
@@ -237,7 +189,7 @@ fn a_directory_being_written_refuses_a_second_writer_but_shards_share_it() {
         &learn(&file, &busy, &shard("1")),
         "is locked by a `learn`, `evolve`, `--resume` or `merge` writing it",
     );
-    interrupted(first);
+    stopped(first);
 
     // Shards of two runs learn at once; a second shard of one run, or a merge, is
     // refused meanwhile.
@@ -249,8 +201,8 @@ fn a_directory_being_written_refuses_a_second_writer_but_shards_share_it() {
         "is being learned by another shard",
     );
     refused(&merge(&shared), locked);
-    interrupted(zero);
-    interrupted(one);
+    stopped(zero);
+    stopped(one);
 }
 
 #[test]
@@ -263,19 +215,12 @@ fn resuming_refuses_a_directory_whose_input_or_settings_changed() {
             .status
             .success()
     );
-    let resume = || {
-        egc()
-            .args(["learn", "--quiet", "--resume"])
-            .arg(&out)
-            .output()
-            .unwrap()
-    };
     let input = out.join("input.egraph");
     let original = read(&input);
     // A graph with more parameters in place of the one learned.
     let more = read(Path::new("examples/thesis/hop_loose_hip_balance.egraph"));
     std::fs::write(&input, &more).unwrap();
-    let o = resume();
+    let o = resume("learn", &out);
     refused(
         &o,
         "`input.egraph` is not the file run 1/2 was learned from",
@@ -287,11 +232,11 @@ fn resuming_refuses_a_directory_whose_input_or_settings_changed() {
     let plan = read(&settings);
     std::fs::write(&settings, plan.replace("\"runs\": 2", "\"runs\": 3")).unwrap();
     refused(
-        &resume(),
+        &resume("learn", &out),
         "`settings.json` is not what run 1/3 was learned with: `runs` is 3 in `settings.json`, 2 in the run",
     );
     std::fs::write(&settings, plan).unwrap();
-    let o = resume();
+    let o = resume("learn", &out);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
 

@@ -1,20 +1,13 @@
 //! `egc simulate` as users see it: the JSON shape, the trajectory columns, the picture,
 //! and clear errors for bad parameters files and bad input.
 
-use std::process::Command;
+mod cli_common;
 
-use assert_cmd::cargo::CommandCargoExt;
-
-fn egc() -> Command {
-    Command::cargo_bin("egc").expect("the binary is built")
-}
+use cli_common::{egc, egc_output, simulate_into};
 
 #[test]
 fn json_summary_has_the_fixed_shape() {
-    let o = egc()
-        .args(["simulate", "examples/thesis/hop.egraph", "--format", "json"])
-        .output()
-        .unwrap();
+    let o = egc_output(["simulate", "examples/thesis/hop.egraph", "--format", "json"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let events: Vec<&str> = v["events"]
@@ -84,60 +77,53 @@ fn trajectory_csv_has_a_row_per_step_and_the_fixed_columns() {
     assert!(svg_text.starts_with("<svg") && svg_text.contains("E1"));
 }
 
+/// `egc simulate` of the thesis' hop with the parameters file `p`.
+fn hop_with_params(p: &std::path::Path) -> std::process::Output {
+    let hop = "examples/thesis/hop.egraph";
+    egc()
+        .args(["simulate", hop, "--params"])
+        .arg(p)
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn a_parameters_file_that_does_not_fit_is_named_precisely() {
     let tmp = tempfile::tempdir().unwrap();
     let p = tmp.path().join("p.json");
     std::fs::write(&p, r#"{"version": 1, "params": {"C11.width_bb": 0.1}}"#).unwrap();
-    let o = egc()
-        .args(["simulate", "examples/thesis/hop.egraph", "--params"])
-        .arg(&p)
-        .output()
-        .unwrap();
+    let o = hop_with_params(&p);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("unknown parameter `C11.width_bb`"), "{err}");
     assert!(err.contains("did you mean `C11.width_b`"), "{err}");
     assert!(err.contains("missing parameter `C11.width_f`"), "{err}");
     std::fs::write(&p, "not json").unwrap();
-    let o = egc()
-        .args(["simulate", "examples/thesis/hop.egraph", "--params"])
-        .arg(&p)
-        .output()
-        .unwrap();
+    let o = hop_with_params(&p);
     assert_eq!(o.status.code(), Some(2));
 }
 
 #[test]
 fn bad_input_exit_codes() {
-    let o = egc()
-        .args(["simulate", "no/such/file.egraph"])
-        .output()
-        .unwrap();
+    let o = egc_output(["simulate", "no/such/file.egraph"]);
     assert_eq!(o.status.code(), Some(2));
     let tmp = tempfile::tempdir().unwrap();
     let bad = tmp.path().join("bad.egraph");
     std::fs::write(&bad, "start Es;\nport u1 -> J7;\n").unwrap();
     let o = egc().arg("simulate").arg(&bad).output().unwrap();
     assert_eq!(o.status.code(), Some(1));
-    let o = egc()
-        .args(["simulate", "examples/thesis/hop.egraph", "--duration", "-1"])
-        .output()
-        .unwrap();
+    let o = egc_output(["simulate", "examples/thesis/hop.egraph", "--duration", "-1"]);
     assert_eq!(o.status.code(), Some(2));
 }
 
 #[test]
 fn json_says_what_the_motion_is() {
-    let o = egc()
-        .args([
-            "simulate",
-            "examples/hop.learned.egraph",
-            "--format",
-            "json",
-        ])
-        .output()
-        .unwrap();
+    let o = egc_output([
+        "simulate",
+        "examples/hop.learned.egraph",
+        "--format",
+        "json",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let m = &v["motion"];
@@ -168,10 +154,7 @@ fn json_says_what_the_motion_is() {
 
 #[test]
 fn the_human_summary_gives_the_verdict() {
-    let o = egc()
-        .args(["simulate", "examples/thesis/hop.egraph"])
-        .output()
-        .unwrap();
+    let o = egc_output(["simulate", "examples/thesis/hop.egraph"]);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("motion:"), "{text}");
     // The thesis' task at its initial values collapses: the verdict says why.
@@ -332,15 +315,7 @@ fn the_motion_page_is_self_contained_and_carries_the_run() {
 
 #[test]
 fn the_picture_names_joints_by_role_and_gives_c_nodes_their_own_lanes() {
-    let tmp = tempfile::tempdir().unwrap();
-    let svg = tmp.path().join("motion.svg");
-    let o = egc()
-        .args(["simulate", "examples/hop.learned.egraph", "--svg"])
-        .arg(&svg)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let text = std::fs::read_to_string(&svg).unwrap();
+    let text = simulate_into("examples/hop.learned.egraph", "--svg", "motion.svg");
     let texts = svg_texts(&text);
     let count = |s: &str| texts.iter().filter(|t| **t == s).count();
     for name in [
@@ -437,15 +412,7 @@ fn bounces_are_not_listed_as_flights() {
 /// the language reads of its links: centre, velocity, angular velocity, orientation.
 #[test]
 fn a_robot_trajectory_has_every_link_quantity() {
-    let tmp = tempfile::tempdir().unwrap();
-    let csv = tmp.path().join("t.csv");
-    let o = egc()
-        .args(["simulate", "examples/robots/monopod.egraph", "-o"])
-        .arg(&csv)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let text = std::fs::read_to_string(&csv).unwrap();
+    let text = simulate_into("examples/robots/monopod.egraph", "-o", "t.csv");
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
     for link in ["body", "thigh", "shank", "foot"] {
         for q in [
@@ -535,4 +502,22 @@ fn a_robot_blocks_range_is_a_stop_unless_it_says_otherwise() {
     let spring = past(", stiffness: 100, damping: 1");
     assert!(stop < 0.1, "past the stop by {stop} rad");
     assert!(spring > 0.3, "past the soft spring by {spring} rad");
+}
+
+/// The shipped pictures of the learned forward hop are what `egc simulate` writes of it,
+/// not copies kept apart from the page template and the charts: when either changes,
+/// they are written again with the command in the message.
+#[test]
+fn the_shipped_motion_page_and_picture_are_the_ones_egc_writes() {
+    let file = "examples/robots/monopod_forward.learned.egraph";
+    for (flag, shipped) in [
+        ("--html", "docs/monopod_forward.learned.html"),
+        ("--svg", "docs/monopod_forward.learned.svg"),
+    ] {
+        let written = simulate_into(file, flag, "shipped");
+        assert!(
+            written == std::fs::read_to_string(shipped).unwrap(),
+            "{shipped} is not what egc writes: `egc simulate {file} {flag} {shipped}`"
+        );
+    }
 }

@@ -5,7 +5,7 @@ mod cli_common;
 
 use std::path::Path;
 
-use cli_common::{egc, read};
+use cli_common::{egc, egc_output, read};
 
 /// A short task whose world block carries `spreads`.
 fn task(dir: &Path, spreads: &str) -> std::path::PathBuf {
@@ -82,10 +82,7 @@ fn held_out_outcomes_do_not_depend_on_threads_and_count_their_successes() {
 fn held_out_worlds_need_spreads() {
     let tmp = tempfile::tempdir().unwrap();
     let file = task(tmp.path(), "");
-    let o = egc()
-        .args(["simulate", file.to_str().unwrap(), "--worlds", "3"])
-        .output()
-        .unwrap();
+    let o = egc_output(["simulate", file.to_str().unwrap(), "--worlds", "3"]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("declares no spreads"), "{err}");

@@ -4,6 +4,17 @@
 
 use egc::check::settings::{self, HOPPER, LEARN, MUJOCO, WORLD};
 
+/// `key` is a setting the checker knows, and took its value without a word about it.
+fn accepted(c: &egc::check::Checked, key: &str) {
+    assert!(
+        c.diagnostics
+            .iter()
+            .all(|d| d.code != "EG118" && !d.message.contains(&format!("`{key}`"))),
+        "`{key}`: {:?}",
+        c.diagnostics
+    );
+}
+
 #[test]
 fn the_language_reference_shows_the_settings_table() {
     let doc = std::fs::read_to_string("docs/language.md").unwrap();
@@ -67,13 +78,7 @@ fn the_checker_takes_the_tables_keys_and_no_others() {
             entry += "    body.z0 = 1;\n";
         }
         let c = egc::check::check_source(&file(&entry));
-        assert!(
-            c.diagnostics
-                .iter()
-                .all(|d| d.code != "EG118" && !d.message.contains(&format!("`{key}`"))),
-            "`{key}`: {:?}",
-            c.diagnostics
-        );
+        accepted(&c, &key);
     }
     for s in HOPPER {
         let key = s.key.replace("Lk.", "L1.");
@@ -81,13 +86,7 @@ fn the_checker_takes_the_tables_keys_and_no_others() {
             "world hopper {{ {key} = {}; }}\nstart Es;\nend Ee when t > 0.1;\nEs -> Ee;\n",
             value(s)
         ));
-        assert!(
-            c.diagnostics
-                .iter()
-                .all(|d| d.code != "EG118" && !d.message.contains(&format!("`{key}`"))),
-            "`{key}`: {:?}",
-            c.diagnostics
-        );
+        accepted(&c, &key);
     }
     let c = egc::check::check_source(&file("    floor.bounce = 1;\n"));
     assert!(

@@ -11,9 +11,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use cli_common::{
-    egc, heavier, interrupt, monopod, read, short_hop, stderr, succeeded, wait_for_evaluations,
-};
+use cli_common::{egc, heavier, interrupted, monopod, read, resume, short_hop, stderr, succeeded};
 
 /// Three runs of one mutated structure each, at a budget a test can afford.
 const BUDGET: [&str; 8] = [
@@ -236,11 +234,7 @@ fn hand_edited_and_stale_shard_files_are_errors_not_panics() {
         &shard(&file, &shards, 1, &[]),
         "`settings.json` is not what run 2/3 was grown with",
     );
-    let o = egc()
-        .args(["evolve", "--quiet", "--resume"])
-        .arg(&shards)
-        .output()
-        .unwrap();
+    let o = resume("evolve", &shards);
     refused(&o, "`settings.json` is not what run 2/3 was grown with");
 
     // Run 1's file holding run 0, its stamp only saying another index, garbage.
@@ -304,29 +298,19 @@ fn an_interrupted_shard_goes_on_and_resume_finishes_an_evolution_begun_as_shards
     let budget = ["--runs", "2", "--evaluations", "300"];
     succeeded(&evolve(&file, &whole, &budget).output().unwrap());
 
-    let child = evolve(
+    let run_0 = evolve(
         &file,
         &shards,
         &[&budget[..], &["--run-index", "0"]].concat(),
-    )
-    .stderr(std::process::Stdio::null())
-    .spawn()
-    .unwrap();
-    // Wait for the first logged evaluations (the Ctrl-C handler is in place by then).
-    let log = shards.join("runs").join("run-00.evals.csv");
-    wait_for_evaluations(&log);
-    assert_eq!(interrupt(child).code(), Some(130));
+    );
+    assert_eq!(interrupted(run_0, &shards).code(), Some(130));
     let o = merge(&shards);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("--array=0-1"), "{}", stderr(&o));
 
     // The same command goes on from the checkpoint; `--resume` grows the rest.
     succeeded(&shard(&file, &shards, 0, &budget));
-    let o = egc()
-        .args(["evolve", "--quiet", "--resume"])
-        .arg(&shards)
-        .output()
-        .unwrap();
+    let o = resume("evolve", &shards);
     succeeded(&o);
     std::fs::remove_file(shards.join("runs/run-00.shard.json")).unwrap();
     assert_same(&whole, &shards);

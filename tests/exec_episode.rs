@@ -1,9 +1,12 @@
 //! One execution in the real world: the loop of observe -> dispatch -> torque -> step.
 
+mod exec_common;
+
 use egc::exec::episode::{EpisodeOptions, StopReason, run_episode};
-use egc::graph::{Expr, LearnSettings, Program};
+use egc::graph::{EventId, Expr, LearnSettings, Program};
 use egc::sim::{Signal, World, initial_observation};
 use egc_exec::testing::GraphBuilder;
+use exec_common::KNEE_PULSE;
 
 fn program(graph: egc::graph::EventGraph) -> Program {
     Program {
@@ -14,17 +17,35 @@ fn program(graph: egc::graph::EventGraph) -> Program {
     }
 }
 
+/// Es -> E1 (the foot touches) -> Ee (at once true), maximizing the time: read at Ee
+/// when `at_the_end`, else with no event named.
+fn time_of_the_landing(at_the_end: bool) -> (Program, EventId, EventId) {
+    let mut b = GraphBuilder::new();
+    let es = b.start();
+    let e1 = b.event("E1", Expr::Contact(Some(3)));
+    let ee = b.end("Ee", Expr::Const(1.0));
+    b.ee(es, e1, None, None);
+    b.ee(e1, ee, None, None);
+    let mut g = b.build();
+    g.objective = Some(egc::graph::Objective {
+        expr: Expr::Signal(Signal::Time),
+        at: at_the_end.then_some(ee),
+        at_stop: false,
+    });
+    (program(g), e1, ee)
+}
+
+/// When event `e` occurred in `ep` (`what` says why it should have).
+fn occurrence(ep: &egc::exec::episode::Episode, e: EventId, what: &str) -> f64 {
+    let found = ep.events.iter().find(|&&(x, _)| x == e);
+    found.expect(what).1
+}
+
 #[test]
 fn bell_pulse_appears_on_its_port_between_start_and_end_only() {
     let mut b = GraphBuilder::new();
     let u2 = b.port("u2", 2);
-    let c = b.bell(
-        "C1",
-        u2,
-        Expr::Const(0.05),
-        Expr::Const(0.08),
-        Expr::Const(5.0),
-    );
+    let c = b.const_bell("C1", u2, 0.05, 0.08, 5.0);
     let es = b.start();
     let (from, to) = (b.ev(es), b.cp(c, 0));
     b.edge(from, to, 0.1);
@@ -77,19 +98,7 @@ fn bell_pulse_appears_on_its_port_between_start_and_end_only() {
 #[test]
 fn landing_event_and_objective_in_free_fall() {
     // Es -> E1 (foot touches), E1 -> Ee (immediately true): objective read at Ee.
-    let mut b = GraphBuilder::new();
-    let es = b.start();
-    let e1 = b.event("E1", Expr::Contact(Some(3)));
-    let ee = b.end("Ee", Expr::Const(1.0));
-    b.ee(es, e1, None, None);
-    b.ee(e1, ee, None, None);
-    let mut g = b.build();
-    g.objective = Some(egc::graph::Objective {
-        expr: Expr::Signal(Signal::Time),
-        at: Some(ee),
-        at_stop: false,
-    });
-    let p = program(g);
+    let (p, e1, ee) = time_of_the_landing(true);
     let ep = run_episode(
         &p,
         &[],
@@ -102,24 +111,14 @@ fn landing_event_and_objective_in_free_fall() {
     let h = initial_observation(&p.world).clearance;
     let t_fall = (2.0 * h / p.world.gravity).sqrt();
     let dt = p.world.dt;
-    let landing = ep
-        .events
-        .iter()
-        .find(|&&(e, _)| e == e1)
-        .expect("the robot lands")
-        .1;
+    let landing = occurrence(&ep, e1, "the robot lands");
     // The event occurs at the first instant at which the foot is below the surface.
     assert!(
         landing >= t_fall - 1e-9 && landing <= t_fall + dt + 1e-9,
         "{landing} vs {t_fall}"
     );
     // Ee is monitored from E1's instant and occurs at the next one.
-    let apex = ep
-        .events
-        .iter()
-        .find(|&&(e, _)| e == ee)
-        .expect("end occurs")
-        .1;
+    let apex = occurrence(&ep, ee, "end occurs");
     assert!((apex - landing - dt).abs() < 1e-9);
     assert_eq!(ep.stop, StopReason::Objective);
     assert!(ep.objective_event_occurred);
@@ -128,19 +127,7 @@ fn landing_event_and_objective_in_free_fall() {
 
 #[test]
 fn objective_without_event_is_read_when_the_end_node_occurs() {
-    let mut b = GraphBuilder::new();
-    let es = b.start();
-    let e1 = b.event("E1", Expr::Contact(Some(3)));
-    let ee = b.end("Ee", Expr::Const(1.0));
-    b.ee(es, e1, None, None);
-    b.ee(e1, ee, None, None);
-    let mut g = b.build();
-    g.objective = Some(egc::graph::Objective {
-        expr: Expr::Signal(Signal::Time),
-        at: None,
-        at_stop: false,
-    });
-    let p = program(g);
+    let (p, _, ee) = time_of_the_landing(false);
     let ep = run_episode(
         &p,
         &[],
@@ -150,12 +137,7 @@ fn objective_without_event_is_read_when_the_end_node_occurs() {
         },
     )
     .expect("valid world");
-    let end = ep
-        .events
-        .iter()
-        .find(|&&(e, _)| e == ee)
-        .expect("end occurs")
-        .1;
+    let end = occurrence(&ep, ee, "end occurs");
     assert!(ep.objective_event_occurred);
     assert_eq!(ep.objective, Some(end));
 }
@@ -163,16 +145,8 @@ fn objective_without_event_is_read_when_the_end_node_occurs() {
 /// A knee pulse far beyond what the hopper's limit springs hold, in a world with the given
 /// extra settings.
 fn knee_pulse(world: &str) -> Program {
-    let src = format!(
-        "world hopper {{ duration = 1.0; {world} }}
-         port u2 -> J2;
-         start Es;
-         end Ee when t > 0.9;
-         Es -> Ee;
-         control C on u2 = bell(width_b: 0.2, width_f: 0.2, peak: 60);
-         Es -> C.start by 0.05;
-         maximize at Ee: height;"
-    );
+    let world = format!("duration = 1.0; {world}");
+    let src = KNEE_PULSE.replace("duration = 1.0;", &world) + "maximize at Ee: height;\n";
     let checked = egc::check::check_source(&src);
     assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
     checked.program.unwrap()

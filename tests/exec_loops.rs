@@ -86,13 +86,7 @@ fn hop_graph(max_laps: Option<u64>, exit_after: Option<f64>) -> Hop {
     b.hold_off(e, 0.05);
     let back = b.repeat(to, td, None, None, max_laps, exits);
     b.hold_off(back, 0.1);
-    let c = b.bell(
-        "C",
-        u1,
-        Expr::Const(0.03),
-        Expr::Const(0.03),
-        Expr::Const(5.0),
-    );
+    let c = b.const_bell("C", u1, 0.03, 0.03, 5.0);
     b.edge(b.ev(td), b.cp(c, 0), 0.02);
     let (tdp, top) = (b.ev(td), b.ev(to));
     let cps = [b.cp(c, 0), b.cp(c, 1), b.cp(c, 2)];
@@ -240,13 +234,7 @@ fn a_pulse_still_active_at_the_next_lap_finishes_first_and_then_runs_again() {
     let u1 = b.port("u1", 1);
     let (_, to) = lap(&mut b, None, None, None);
     // 0.8 s long, from each take-off: longer than a lap (0.7 s).
-    let c = b.bell(
-        "C",
-        u1,
-        Expr::Const(0.4),
-        Expr::Const(0.4),
-        Expr::Const(1.0),
-    );
+    let c = b.const_bell("C", u1, 0.4, 0.4, 1.0);
     b.edge(b.ev(to), b.cp(c, 0), 0.0);
     let (cs, ce) = (b.cp(c, 0), b.cp(c, 2));
     let g = b.build();
@@ -280,13 +268,7 @@ fn a_lead_before_the_head_is_placed_from_the_repeat_edges_prediction() {
     // Touch-down predicted 0.3 s after the start, and 0.5 s after each take-off: both
     // exact for the script.
     let (td, _) = lap(&mut b, Some(0.3), Some(0.5), Some(4));
-    let c = b.bell(
-        "C",
-        u1,
-        Expr::Const(0.05),
-        Expr::Const(0.05),
-        Expr::Const(1.0),
-    );
+    let c = b.const_bell("C", u1, 0.05, 0.05, 1.0);
     b.edge(b.ev(td), b.cp(c, 1), -0.1);
     let peak = b.cp(c, 1);
     let g = b.build();
@@ -404,13 +386,7 @@ fn a_pulse_that_ends_as_its_lap_ends_is_not_held_against_the_next_lap() {
     let (td, _) = lap(&mut b, None, None, None);
     // From 0.02 s after each touch-down to 0.1995 s after it: its end is due within the
     // step in which the take-off (0.2 s after the touch-down) begins the next lap.
-    let c = b.bell(
-        "C",
-        u1,
-        Expr::Const(0.03),
-        Expr::Const(0.1495),
-        Expr::Const(1.0),
-    );
+    let c = b.const_bell("C", u1, 0.03, 0.1495, 1.0);
     b.edge(b.ev(td), b.cp(c, 0), 0.02);
     let ce = b.cp(c, 2);
     let g = b.build();

@@ -4,7 +4,7 @@
 mod exec_common;
 
 use egc::exec::{Dispatcher, Estimates};
-use egc::graph::{Expr, PointId, PrimitiveKind};
+use egc::graph::{EventId, Expr, PointId, PrimitiveKind};
 use egc::sim::Signal;
 use egc_exec::testing::{GraphBuilder, ScriptedPlant, drive, trace};
 
@@ -39,24 +39,29 @@ fn no_contact3() -> Expr {
     Expr::Not(Box::new(Expr::Contact(Some(3))))
 }
 
+/// Es -> E1 (link 3 touches down; `m0` and `m` predict it) -> Ee (it leaves again):
+/// the frame most of these graphs hang their nodes on.
+fn landing_then_take_off(
+    b: &mut GraphBuilder,
+    m0: Option<Expr>,
+    m: Option<Expr>,
+) -> (EventId, EventId) {
+    let e1 = b.event("E1", contact3());
+    let ee = b.end("Ee", no_contact3());
+    b.ee(b.start(), e1, m0, m);
+    b.ee(e1, ee, None, None);
+    (e1, ee)
+}
+
 #[test]
 fn lead_edge_with_constant_prediction() {
     let dt = 0.01;
     let mut b = GraphBuilder::new();
     let u1 = b.port("u1", 1);
-    let e1 = b.event("E1", contact3());
-    let ee = b.end("Ee", no_contact3());
-    b.ee(b.start(), e1, Some(Expr::Const(0.5)), None);
-    b.ee(e1, ee, None, None);
-    let c = b.bell(
-        "C11",
-        u1,
-        Expr::Const(0.1),
-        Expr::Const(0.1),
-        Expr::Const(10.0),
-    );
+    let (e1, ee) = landing_then_take_off(&mut b, Some(Expr::Const(0.5)), None);
+    let c = b.const_bell("C11", u1, 0.1, 0.1, 10.0);
     b.edge(b.ev(e1), b.cp(c, 1), -0.1);
-    let (start, peak, end) = (b.cp(c, 0), b.cp(c, 1), b.cp(c, 2));
+    let (start, peak, end) = b.bell_points(c);
     let g = b.build();
 
     // The landing comes late (0.53) but the lead points hang on its prediction 0.5.
@@ -109,18 +114,9 @@ fn prediction_changes_below_and_above_epsilon() {
     let dt = 0.01;
     let mut b = GraphBuilder::new();
     let u1 = b.port("u1", 1);
-    let e1 = b.event("E1", contact3());
-    let ee = b.end("Ee", no_contact3());
     // m only: t2 = t + r (rule 3).
-    b.ee(b.start(), e1, None, Some(Expr::Signal(Signal::Clearance)));
-    b.ee(e1, ee, None, None);
-    let c = b.bell(
-        "C12",
-        u1,
-        Expr::Const(0.1),
-        Expr::Const(0.1),
-        Expr::Const(5.0),
-    );
+    let (e1, _) = landing_then_take_off(&mut b, None, Some(Expr::Signal(Signal::Clearance)));
+    let c = b.const_bell("C12", u1, 0.1, 0.1, 5.0);
     b.edge(b.ev(e1), b.cp(c, 0), 0.1);
     let start = b.cp(c, 0);
     let g = b.build();
@@ -174,15 +170,11 @@ fn prediction_changes_below_and_above_epsilon() {
 fn prediction_with_both_metric_parts_follows_eq_a9() {
     let dt = 0.01;
     let mut b = GraphBuilder::new();
-    let e1 = b.event("E1", contact3());
-    let ee = b.end("Ee", no_contact3());
-    b.ee(
-        b.start(),
-        e1,
+    let (e1, _) = landing_then_take_off(
+        &mut b,
         Some(Expr::Const(0.3)),
         Some(Expr::Signal(Signal::Clearance)),
     );
-    b.ee(e1, ee, None, None);
     let g = b.build();
     let p1 = g.events[e1].point;
     let mut plant = ScriptedPlant::new()
@@ -212,15 +204,12 @@ fn node_anchored_at_both_ends() {
     let dt = 0.01;
     let mut b = GraphBuilder::new();
     let u1 = b.port("u1", 1);
-    let e1 = b.event("E1", contact3());
-    let ee = b.end("Ee", no_contact3());
-    b.ee(b.start(), e1, Some(Expr::Const(0.5)), None);
-    b.ee(e1, ee, None, None);
+    let (e1, _) = landing_then_take_off(&mut b, Some(Expr::Const(0.5)), None);
     let (wb, wf) = (0.1, 0.3);
-    let c = b.bell("C1", u1, Expr::Const(wb), Expr::Const(wf), Expr::Const(1.0));
+    let c = b.const_bell("C1", u1, wb, wf, 1.0);
     b.edge(b.ev(e1), b.cp(c, 0), 0.1);
     b.edge(b.ev(e1), b.cp(c, 2), 0.4);
-    let (start, peak, end) = (b.cp(c, 0), b.cp(c, 1), b.cp(c, 2));
+    let (start, peak, end) = b.bell_points(c);
     let g = b.build();
 
     let mut plant = ScriptedPlant::new().contact_between(3, 0.52, 1.2);
@@ -247,24 +236,9 @@ fn chained_nodes_end_to_start() {
     let dt = 0.004;
     let mut b = GraphBuilder::new();
     let u1 = b.port("u1", 1);
-    let e1 = b.event("E1", contact3());
-    let ee = b.end("Ee", no_contact3());
-    b.ee(b.start(), e1, Some(Expr::Const(0.5)), None);
-    b.ee(e1, ee, None, None);
-    let c1 = b.bell(
-        "C12",
-        u1,
-        Expr::Const(0.1),
-        Expr::Const(0.1),
-        Expr::Const(2.0),
-    );
-    let c2 = b.bell(
-        "C13",
-        u1,
-        Expr::Const(0.2),
-        Expr::Const(0.1),
-        Expr::Const(3.0),
-    );
+    let (e1, _) = landing_then_take_off(&mut b, Some(Expr::Const(0.5)), None);
+    let c1 = b.const_bell("C12", u1, 0.1, 0.1, 2.0);
+    let c2 = b.const_bell("C13", u1, 0.2, 0.1, 3.0);
     b.edge(b.ev(e1), b.cp(c1, 0), 0.1);
     b.edge(b.cp(c1, 2), b.cp(c2, 0), 0.05);
     let g = b.build();
@@ -307,19 +281,10 @@ fn point_already_past_occurs_at_once() {
     let dt = 0.01;
     let mut b = GraphBuilder::new();
     let u1 = b.port("u1", 1);
-    let e1 = b.event("E1", contact3());
-    let ee = b.end("Ee", no_contact3());
-    b.ee(b.start(), e1, None, Some(Expr::Signal(Signal::Clearance)));
-    b.ee(e1, ee, None, None);
-    let c = b.bell(
-        "C11",
-        u1,
-        Expr::Const(0.1),
-        Expr::Const(0.1),
-        Expr::Const(1.0),
-    );
+    let (e1, _) = landing_then_take_off(&mut b, None, Some(Expr::Signal(Signal::Clearance)));
+    let c = b.const_bell("C11", u1, 0.1, 0.1, 1.0);
     b.edge(b.ev(e1), b.cp(c, 1), -0.2);
-    let (start, peak, end) = (b.cp(c, 0), b.cp(c, 1), b.cp(c, 2));
+    let (start, peak, end) = b.bell_points(c);
     let g = b.build();
     // The landing was expected at 1.0; at 0.5 the prediction jumps to 0.55.
     let rest = |t: f64| if t < 0.5 - 1e-9 { 1.0 - t } else { 0.55 - t };
@@ -344,20 +309,11 @@ fn constraint7_violation_at_run_time() {
     let dt = 0.01;
     let mut b = GraphBuilder::new();
     let u1 = b.port("u1", 1);
-    let e1 = b.event("E1", contact3());
-    let ee = b.end("Ee", no_contact3());
-    b.ee(b.start(), e1, Some(Expr::Const(0.3)), None);
-    b.ee(e1, ee, None, None);
-    let c = b.bell(
-        "C11",
-        u1,
-        Expr::Const(0.1),
-        Expr::Const(0.1),
-        Expr::Const(1.0),
-    );
+    let (e1, _) = landing_then_take_off(&mut b, Some(Expr::Const(0.3)), None);
+    let c = b.const_bell("C11", u1, 0.1, 0.1, 1.0);
     // The peak 0.35 s before a landing predicted at 0.3: before Es.
     b.edge(b.ev(e1), b.cp(c, 1), -0.35);
-    let (start, peak, end) = (b.cp(c, 0), b.cp(c, 1), b.cp(c, 2));
+    let (start, peak, end) = b.bell_points(c);
     let g = b.build();
     let mut plant = ScriptedPlant::new().contact_between(3, 0.3, 0.6);
     let mut d = Dispatcher::new(&g, &[], &plant);
@@ -416,10 +372,7 @@ fn est_metric_averages_over_three_executions() {
     let dt = 0.01;
     let mut b = GraphBuilder::new();
     let u1 = b.port("u1", 1);
-    let e1 = b.event("E1", contact3());
-    let ee = b.end("Ee", no_contact3());
-    b.ee(b.start(), e1, Some(Expr::Const(0.5)), None);
-    b.ee(e1, ee, None, None);
+    let (e1, _) = landing_then_take_off(&mut b, Some(Expr::Const(0.5)), None);
     // A state-dependent delay and width: read at the landing and at the node's start.
     let c = b.bell(
         "C12",
@@ -495,31 +448,10 @@ fn outputs_of_overlapping_nodes_sum_on_their_port() {
     let mut b = GraphBuilder::new();
     let u1 = b.port("u1", 1);
     let u2 = b.port("u2", 2);
-    let e1 = b.event("E1", contact3());
-    let ee = b.end("Ee", no_contact3());
-    b.ee(b.start(), e1, Some(Expr::Const(0.5)), None);
-    b.ee(e1, ee, None, None);
-    let c1 = b.bell(
-        "C1",
-        u1,
-        Expr::Const(0.1),
-        Expr::Const(0.2),
-        Expr::Const(10.0),
-    );
-    let c2 = b.bell(
-        "C2",
-        u1,
-        Expr::Const(0.05),
-        Expr::Const(0.05),
-        Expr::Const(-4.0),
-    );
-    let c3 = b.bell(
-        "C3",
-        u2,
-        Expr::Const(0.1),
-        Expr::Const(0.1),
-        Expr::Const(7.0),
-    );
+    let (e1, _) = landing_then_take_off(&mut b, Some(Expr::Const(0.5)), None);
+    let c1 = b.const_bell("C1", u1, 0.1, 0.2, 10.0);
+    let c2 = b.const_bell("C2", u1, 0.05, 0.05, -4.0);
+    let c3 = b.const_bell("C3", u2, 0.1, 0.1, 7.0);
     b.edge(b.ev(e1), b.cp(c1, 0), 0.0);
     b.edge(b.ev(e1), b.cp(c2, 1), 0.15);
     b.edge(b.ev(e1), b.cp(c3, 0), 0.3);
@@ -564,24 +496,12 @@ fn delay_edges_wait_for_their_reference() {
     // Unpredicted: E2 has no estimate until it occurs.
     b.ee(e1, e2, None, None);
     b.ee(e2, ee, None, None);
-    let c = b.bell(
-        "C12",
-        u1,
-        Expr::Const(0.1),
-        Expr::Const(0.1),
-        Expr::Const(1.0),
-    );
+    let c = b.const_bell("C12", u1, 0.1, 0.1, 1.0);
     b.edge(b.ev(e1), b.cp(c, 0), 0.1);
     // The end hangs on the take-off.
     b.edge(b.ev(e2), b.cp(c, 2), 0.0);
-    let lonely = b.bell(
-        "C9",
-        u1,
-        Expr::Const(0.1),
-        Expr::Const(0.1),
-        Expr::Const(1.0),
-    );
-    let (start, peak, end) = (b.cp(c, 0), b.cp(c, 1), b.cp(c, 2));
+    let lonely = b.const_bell("C9", u1, 0.1, 0.1, 1.0);
+    let (start, peak, end) = b.bell_points(c);
     let g = b.build();
     // The landing is expected at 0.5 but comes at 0.7; the take-off at 0.95.
     let mut plant = ScriptedPlant::new().contact_between(3, 0.7, 0.95);
@@ -622,10 +542,7 @@ fn nan_prediction_is_reported_and_the_run_goes_on() {
     let dt = 0.01;
     let mut b = GraphBuilder::new();
     let u1 = b.port("u1", 1);
-    let e1 = b.event("E1", contact3());
-    let ee = b.end("Ee", no_contact3());
-    b.ee(b.start(), e1, None, Some(Expr::Signal(Signal::Clearance)));
-    b.ee(e1, ee, None, None);
+    let (e1, _) = landing_then_take_off(&mut b, None, Some(Expr::Signal(Signal::Clearance)));
     let c = b.bell(
         "C12",
         u1,
@@ -665,19 +582,10 @@ fn node_anchored_at_its_end_steps_back_by_the_widths() {
     let dt = 0.01;
     let mut b = GraphBuilder::new();
     let u1 = b.port("u1", 1);
-    let e1 = b.event("E1", contact3());
-    let ee = b.end("Ee", no_contact3());
-    b.ee(b.start(), e1, Some(Expr::Const(0.6)), None);
-    b.ee(e1, ee, None, None);
-    let c = b.bell(
-        "C21",
-        u1,
-        Expr::Const(0.15),
-        Expr::Const(0.05),
-        Expr::Const(1.0),
-    );
+    let (e1, _) = landing_then_take_off(&mut b, Some(Expr::Const(0.6)), None);
+    let c = b.const_bell("C21", u1, 0.15, 0.05, 1.0);
     b.edge(b.ev(e1), b.cp(c, 2), -0.02);
-    let (start, peak, end) = (b.cp(c, 0), b.cp(c, 1), b.cp(c, 2));
+    let (start, peak, end) = b.bell_points(c);
     let g = b.build();
     let mut plant = ScriptedPlant::new().contact_between(3, 0.6, 1.0);
     let mut d = Dispatcher::new(&g, &[], &plant);

@@ -2,9 +2,12 @@
 //! independently of the DOT writer, SVG through Graphviz when it is installed, and
 //! the command line's exit codes.
 
+mod cli_common;
+
 use std::path::{Path, PathBuf};
 
 use assert_cmd::Command;
+use cli_common::succeeded;
 use egc::syntax::ast::{ExprKind, Item, UnaryOp};
 
 fn examples() -> Vec<PathBuf> {
@@ -27,12 +30,7 @@ fn dot_of(path: &Path) -> String {
         .arg(path)
         .output()
         .expect("runs");
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     String::from_utf8(out.stdout).expect("utf-8")
 }
 
@@ -270,12 +268,7 @@ fn graphviz_renders_every_example() {
             .arg(&path)
             .output()
             .expect("runs");
-        assert_eq!(
-            out.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        succeeded(&out);
         let text = std::fs::read_to_string(&svg).expect("svg written");
         assert!(text.contains("<svg"), "{}", path.display());
         // Every node made it into the drawing.

@@ -5,9 +5,11 @@
 //! simulator's `com.*`), and every row's contacts are read from the table, not from
 //! `egc simulate`'s motion summary.
 
+mod cli_common;
+
 use std::collections::HashMap;
 
-use assert_cmd::Command;
+use cli_common::trajectory;
 
 const LINKS: [&str; 4] = ["body", "thigh", "shank", "foot"];
 
@@ -28,30 +30,6 @@ fn masses() -> HashMap<String, f64> {
     }
     assert_eq!(masses.len(), LINKS.len(), "{masses:?}");
     masses
-}
-
-fn trajectory(file: &str) -> Vec<HashMap<String, f64>> {
-    let dir = tempfile::tempdir().unwrap();
-    let csv = dir.path().join("t.csv");
-    Command::cargo_bin("egc")
-        .unwrap()
-        .args(["simulate", file, "--out"])
-        .arg(&csv)
-        .assert()
-        .success();
-    let mut reader = csv::Reader::from_path(&csv).unwrap();
-    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
-    reader
-        .records()
-        .map(|rec| {
-            let rec = rec.unwrap();
-            header
-                .iter()
-                .cloned()
-                .zip(rec.iter().map(|v| v.parse::<f64>().unwrap()))
-                .collect()
-        })
-        .collect()
 }
 
 #[test]

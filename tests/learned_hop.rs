@@ -4,10 +4,10 @@
 //! along -z at q = 0), independently of the simulator's kinematics and of
 //! `egc simulate`'s own motion summary.
 
+mod cli_common;
+
 use std::collections::HashMap;
 use std::f64::consts::PI;
-
-use assert_cmd::Command;
 
 /// Table E.1: mass [kg] and length [m] of L0..L3.
 const MASS: [f64; 4] = [2.75, 2.10, 2.10, 1.20];
@@ -56,27 +56,7 @@ fn forward(r: &Row) -> (f64, f64, f64) {
 }
 
 fn trajectory(file: &str) -> Vec<Row> {
-    let dir = tempfile::tempdir().unwrap();
-    let csv = dir.path().join("t.csv");
-    Command::cargo_bin("egc")
-        .unwrap()
-        .args(["simulate", file, "--out"])
-        .arg(&csv)
-        .assert()
-        .success();
-    let mut reader = csv::Reader::from_path(&csv).unwrap();
-    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
-    reader
-        .records()
-        .map(|rec| {
-            let rec = rec.unwrap();
-            Row(header
-                .iter()
-                .cloned()
-                .zip(rec.iter().map(|v| v.parse::<f64>().unwrap()))
-                .collect())
-        })
-        .collect()
+    cli_common::trajectory(file).into_iter().map(Row).collect()
 }
 
 #[test]

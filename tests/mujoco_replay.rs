@@ -9,8 +9,12 @@
 //! `mujoco` wheel that egc links (`scripts/mujoco-setup.sh` makes one and names it in
 //! `EGC_MUJOCO_PYTHON`). Elsewhere it says that it skipped, and passes.
 
+mod cli_common;
+
 use std::path::PathBuf;
 use std::process::Command;
+
+use cli_common::succeeded;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -58,11 +62,7 @@ fn replay(
         .args(extra)
         .output()
         .expect("egc runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let summary: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     let ours = summary["objective"].as_f64().expect("an objective");
     let rows = std::fs::read_to_string(&csv)
@@ -76,11 +76,7 @@ fn replay(
         .arg(&csv)
         .output()
         .expect("python runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let theirs: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     let ret: f64 = theirs[key]
         .as_str()

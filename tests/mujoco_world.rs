@@ -57,25 +57,25 @@ fn seed_is_refused_where_the_world_has_no_reset_noise() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("`--seed`"));
 }
 
-/// The first row of a run's trajectory: each joint's `q` and `dq`, by name.
+/// The trajectory `egc simulate FILE --seed SEED --out` writes, as text.
 #[cfg(feature = "mujoco")]
-fn initial_state(seed: &str) -> (Vec<String>, Vec<f64>, Vec<String>) {
+fn trajectory(file: &str, seed: &str) -> String {
     let dir = tempfile::tempdir().expect("a temporary directory");
     let csv = dir.path().join("run.csv");
-    let out = egc(&[
-        "simulate",
-        HOPPER,
-        "--seed",
-        seed,
-        "--out",
-        csv.to_str().unwrap(),
-    ]);
+    let csv_arg = csv.to_str().unwrap();
+    let out = egc(&["simulate", file, "--seed", seed, "--out", csv_arg]);
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let text = std::fs::read_to_string(&csv).expect("the trajectory");
+    std::fs::read_to_string(&csv).expect("the trajectory")
+}
+
+/// The first row of a run's trajectory: each joint's `q` and `dq`, by name.
+#[cfg(feature = "mujoco")]
+fn initial_state(seed: &str) -> (Vec<String>, Vec<f64>, Vec<String>) {
+    let text = trajectory(HOPPER, seed);
     let mut lines = text.lines();
     let header: Vec<String> = lines
         .next()
@@ -230,23 +230,8 @@ fn learning_scores_a_candidate_on_several_reset_seeds() {
 #[cfg(feature = "mujoco")]
 #[test]
 fn the_trajectory_has_every_joints_state_and_torque_and_every_ports_torque() {
-    let dir = tempfile::tempdir().expect("a temporary directory");
-    let csv = dir.path().join("run.csv");
     // The learned graph: every motor pushes, and past the motors' +-200 Nm at times.
-    let out = egc(&[
-        "simulate",
-        "examples/mujoco/hopper-v5.learned.egraph",
-        "--seed",
-        "1",
-        "--out",
-        csv.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = std::fs::read_to_string(&csv).expect("the trajectory");
+    let text = trajectory("examples/mujoco/hopper-v5.learned.egraph", "1");
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let rows: Vec<Vec<f64>> = lines

@@ -1,6 +1,8 @@
 //! Forward dynamics cross-checks: the articulated-body algorithm against the unit vector
 //! method, and against inverse dynamics, on random states, torques and external forces.
 
+mod sim_common;
+
 use egc::sim::Hopper;
 use egc_sim::dynamics::{
     Kinematics, TreeState, articulated_body, inverse_dynamics, unit_vector, workspace,
@@ -11,20 +13,9 @@ use nalgebra::{DVector, Matrix3, SVector};
 use nalgebra::{UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use sim_common::{uniform, vec3};
 
 const CASES: usize = 1_000;
-
-fn uniform(rng: &mut ChaCha8Rng, scale: f64) -> f64 {
-    rng.random_range(-scale..scale)
-}
-
-fn vec3(rng: &mut ChaCha8Rng, scale: f64) -> Vector3<f64> {
-    Vector3::new(
-        uniform(rng, scale),
-        uniform(rng, scale),
-        uniform(rng, scale),
-    )
-}
 
 /// A hopper configuration (the thesis' chain, through the generic tree code).
 struct ChainState {

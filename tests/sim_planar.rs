@@ -2,6 +2,8 @@
 //! articulated-body algorithm and the trampoline's reaction on random planar states, then
 //! whole simulations on both paths.
 
+mod sim_common;
+
 use egc::sim::{HopperWorld, Observation, Simulator, Trampoline, World, WorldState};
 use egc_sim::dynamics::{Kinematics, TreeState, articulated_body, workspace};
 use egc_sim::model::Model;
@@ -11,12 +13,9 @@ use egc_sim::trampoline;
 use nalgebra::{Matrix3, Vector2, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use sim_common::uniform;
 
 const CASES: usize = 1_000;
-
-fn uniform(rng: &mut ChaCha8Rng, scale: f64) -> f64 {
-    rng.random_range(-scale..scale)
-}
 
 /// The plane's three components {0, 2, 4} of a 3-D spatial vector.
 fn in_plane(v: &SpatialVector) -> PlanarVector {

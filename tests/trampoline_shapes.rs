@@ -2,7 +2,7 @@
 //! one-link robot of each shape, dropped onto `ground = trampoline`, sinks into it, is
 //! thrown back up, and at no time falls through it.
 
-use std::process::Command;
+mod cli_common;
 
 /// `egc simulate` on a one-link robot of `shape` dropped from 1 m for 2 s: its z and
 /// `contact(LINK)` at every step.
@@ -15,31 +15,9 @@ fn drop(shape: &str) -> Vec<(f64, bool)> {
          start Es;\nend Ee when t > 5;\nEs -> Ee;\n"
     );
     std::fs::write(&file, text).unwrap();
-    let csv = dir.path().join("run.csv");
-    let out = Command::new(env!("CARGO_BIN_EXE_egc"))
-        .arg("simulate")
-        .arg(&file)
-        .arg("--out")
-        .arg(&csv)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{shape}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let mut r = csv::Reader::from_path(&csv).unwrap();
-    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
-    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
-    let (z, contact) = (col("lump.z"), col("contact(lump)"));
-    r.records()
-        .map(|rec| {
-            let rec = rec.unwrap();
-            (
-                rec[z].parse().unwrap(),
-                rec[contact].parse::<f64>().unwrap() != 0.0,
-            )
-        })
+    cli_common::trajectory(&file)
+        .iter()
+        .map(|row| (row["lump.z"], row["contact(lump)"] != 0.0))
         .collect()
 }
 

@@ -4,6 +4,8 @@
 //! their compile-time path against the general one, bit for bit; and the simulator's
 //! conservation of momentum and energy on such trees.
 
+mod sim_common;
+
 use std::sync::Arc;
 
 use egc::sim::robot::{Base, Geometry, Joint, JointKind, Link, Pose, Robot, Shape};
@@ -16,18 +18,7 @@ use egc_sim::spatial::SpatialVector;
 use nalgebra::{DVector, Matrix3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
-fn uniform(rng: &mut ChaCha8Rng, scale: f64) -> f64 {
-    rng.random_range(-scale..scale)
-}
-
-fn vec3(rng: &mut ChaCha8Rng, scale: f64) -> Vector3<f64> {
-    Vector3::new(
-        uniform(rng, scale),
-        uniform(rng, scale),
-        uniform(rng, scale),
-    )
-}
+use sim_common::{uniform, vec3};
 
 fn rotation(rng: &mut ChaCha8Rng) -> Matrix3<f64> {
     UnitQuaternion::from_scaled_axis(vec3(rng, 3.0))

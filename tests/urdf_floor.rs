@@ -2,7 +2,11 @@
 //! `tests/robots/monopod.urdf`, dropped from 0.36 m with no torques, falls, topples and
 //! lies still after 4 s, its sphere foot on the floor without sinking into it.
 
+mod cli_common;
+
 use std::process::Command;
+
+use cli_common::succeeded;
 
 #[test]
 fn a_dropped_urdf_robot_comes_to_rest_on_the_floor() {
@@ -11,11 +15,7 @@ fn a_dropped_urdf_robot_comes_to_rest_on_the_floor() {
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("egc runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     assert!((json["final_time"].as_f64().unwrap() - 4.0).abs() < 1e-9);
     let f = &json["final_state"];

@@ -33,12 +33,8 @@ impl Range {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum EventKind {
-    Start,
-    Event,
-    End,
-}
+/// A mutation tells events apart as the compiled graph does.
+pub use crate::graph::EventKind;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Event {

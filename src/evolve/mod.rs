@@ -245,6 +245,7 @@ impl Evolution {
         }
         let wall = started.elapsed().as_secs_f64();
         self.write_results(runs, wall, pool.current_num_threads())
+            .map_err(Error::results_in(&self.dir))
     }
 }
 

@@ -7,9 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::experiment::{
-    Error, FinalStats, RunCurve, RunSummary, Summary, file_name, panels, runs_chart,
-};
+use crate::experiment::{FinalStats, RunCurve, RunSummary, Summary, file_name, panels, runs_chart};
 use crate::files;
 use crate::learn::stats;
 use crate::plot::{Band, Chart, PALETTE, Series};
@@ -145,16 +143,6 @@ impl Evolution {
         runs: &[Run],
         wall_time_s: f64,
         jobs: usize,
-    ) -> Result<EvolveOutcome, Error> {
-        self.try_write_results(runs, wall_time_s, jobs)
-            .map_err(Error::results_in(&self.dir))
-    }
-
-    fn try_write_results(
-        &self,
-        runs: &[Run],
-        wall_time_s: f64,
-        jobs: usize,
     ) -> std::io::Result<EvolveOutcome> {
         let (dir, plan) = (&self.dir, &self.plan.learn);
         files::write_owned(&dir.join("lineage.csv"), lineage_csv(runs).as_bytes())?;
@@ -237,17 +225,10 @@ impl Evolution {
                 .collect(),
             best_structure: best.map(|(r, s)| (r.state.run, s.id)),
         };
+        // An evolution scores each candidate on the file's own world.
         let summary = Summary {
-            version: 1,
-            file: plan.file.clone(),
-            optimizer: plan.optimizer,
-            mutation_mode: plan.settings.mutation_mode,
-            missed_objective: plan.missed_objective,
             worlds: 1,
             score: crate::experiment::Score::Mean,
-            settings: plan.settings.clone(),
-            budget: plan.budget,
-            master_seed: plan.settings.seed,
             runs: run_summaries,
             final_best,
             best_run: best.map(|(r, _)| r.state.run),
@@ -256,6 +237,7 @@ impl Evolution {
             interrupted: runs.iter().any(|r| !r.state.finished),
             wall_time_s,
             jobs,
+            ..Summary::planned(plan)
         };
         let summary = EvolveSummary { summary, evolve };
         let text = serde_json::to_string_pretty(&summary).expect("plain data");

@@ -33,7 +33,7 @@ pub(crate) fn merge_runs<R, O>(
     dir: &Path,
     runs: usize,
     mut finished: impl FnMut(usize) -> Result<Option<R>, Error>,
-    write: impl FnOnce(&[R], f64, usize) -> Result<O, Error>,
+    write: impl FnOnce(&[R], f64, usize) -> std::io::Result<O>,
 ) -> Result<Merged<O>, Error> {
     let _lock = DirLock::take(dir, Access::Exclusive)?;
     let mut done = Vec::new();
@@ -67,7 +67,7 @@ pub(crate) fn merge_runs<R, O>(
             records.push(path);
         }
     }
-    let outcome = write(&done, spent.wall_time_s, spent.jobs)?;
+    let outcome = write(&done, spent.wall_time_s, spent.jobs).map_err(Error::results_in(dir))?;
     for path in records {
         std::fs::remove_file(&path).map_err(|e| Error::file("remove", &path, e))?;
     }

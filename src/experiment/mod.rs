@@ -611,6 +611,7 @@ impl Experiment {
             return Err(e);
         }
         self.write_results(learners, wall, pool.current_num_threads())
+            .map_err(Error::results_in(&self.dir))
     }
 }
 

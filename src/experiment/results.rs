@@ -101,16 +101,6 @@ impl Experiment {
         learners: &[Learner],
         wall_time_s: f64,
         jobs: usize,
-    ) -> Result<Outcome, Error> {
-        self.try_write_results(learners, wall_time_s, jobs)
-            .map_err(Error::results_in(&self.dir))
-    }
-
-    fn try_write_results(
-        &self,
-        learners: &[Learner],
-        wall_time_s: f64,
-        jobs: usize,
     ) -> std::io::Result<Outcome> {
         let (dir, plan, program) = (&self.dir, &self.plan, &self.program);
         let names: Vec<String> = program
@@ -198,16 +188,6 @@ impl Experiment {
             })
             .collect();
         let summary = Summary {
-            version: 1,
-            file: plan.file.clone(),
-            optimizer: plan.optimizer,
-            mutation_mode: plan.settings.mutation_mode,
-            missed_objective: plan.missed_objective,
-            worlds: plan.worlds,
-            score: plan.score,
-            settings: plan.settings.clone(),
-            budget: plan.budget,
-            master_seed: plan.settings.seed,
             runs,
             final_best,
             best_run: best_run.map(|(r, _)| r),
@@ -216,6 +196,7 @@ impl Experiment {
             interrupted: learners.iter().any(|l| l.has_budget(plan.budget)),
             wall_time_s,
             jobs,
+            ..Summary::planned(plan)
         };
         let text = serde_json::to_string_pretty(&summary).expect("plain data");
         files::write_owned(&dir.join("summary.json"), text.as_bytes())?;

@@ -43,6 +43,31 @@ pub struct Summary {
 }
 
 impl Summary {
+    /// What `plan` asked for, with nothing run yet: `egc learn` and `egc evolve` fill in
+    /// what their runs reached.
+    pub(crate) fn planned(plan: &super::Plan) -> Summary {
+        Summary {
+            version: 1,
+            file: plan.file.clone(),
+            optimizer: plan.optimizer,
+            mutation_mode: plan.settings.mutation_mode,
+            missed_objective: plan.missed_objective,
+            worlds: plan.worlds,
+            score: plan.score,
+            settings: plan.settings.clone(),
+            budget: plan.budget,
+            master_seed: plan.settings.seed,
+            runs: Vec::new(),
+            final_best: None,
+            best_run: None,
+            best_fitness: None,
+            parameters: Vec::new(),
+            interrupted: false,
+            wall_time_s: 0.0,
+            jobs: 0,
+        }
+    }
+
     /// The runs' best values that are finite, in run order.
     pub fn finals(&self) -> Vec<f64> {
         self.runs.iter().filter_map(|r| r.best_fitness).collect()

@@ -13,6 +13,77 @@ pub fn egc() -> Command {
     Command::cargo_bin("egc").expect("the binary is built")
 }
 
+/// What `egc ARGS` did.
+pub fn egc_output<S: AsRef<std::ffi::OsStr>>(args: impl IntoIterator<Item = S>) -> Output {
+    egc().args(args).output().unwrap()
+}
+
+/// `egc COMMAND --quiet --resume DIR`, not yet run.
+pub fn resume_command(command: &str, dir: &Path) -> Command {
+    let mut c = egc();
+    c.args([command, "--quiet", "--resume"]).arg(dir);
+    c
+}
+
+/// What `egc COMMAND --quiet --resume DIR` did.
+pub fn resume(command: &str, dir: &Path) -> Output {
+    resume_command(command, dir).output().unwrap()
+}
+
+/// The objective `egc simulate ARGS --format json` reports (it must succeed).
+pub fn simulated_objective<S: AsRef<std::ffi::OsStr>>(args: impl IntoIterator<Item = S>) -> f64 {
+    let o = egc()
+        .arg("simulate")
+        .args(args)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    v["objective"].as_f64().expect("an objective")
+}
+
+/// What `egc simulate FILE FLAG PATH` writes to PATH (`name` in a temporary directory);
+/// the command must succeed.
+pub fn simulate_into(file: impl AsRef<std::ffi::OsStr>, flag: &str, name: &str) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join(name);
+    let o = egc()
+        .arg("simulate")
+        .arg(file.as_ref())
+        .arg(flag)
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{:?}: {}",
+        file.as_ref(),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    read(&path)
+}
+
+/// The trajectory `egc simulate FILE --out` writes: each row's values by column name.
+pub fn trajectory(
+    file: impl AsRef<std::ffi::OsStr>,
+) -> Vec<std::collections::HashMap<String, f64>> {
+    let text = simulate_into(file, "--out", "t.csv");
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    reader
+        .records()
+        .map(|rec| {
+            let rec = rec.unwrap();
+            header
+                .iter()
+                .cloned()
+                .zip(rec.iter().map(|v| v.parse::<f64>().unwrap()))
+                .collect()
+        })
+        .collect()
+}
+
 /// The hop example with a short time limit, so each evaluation is cheap.
 pub fn short_hop(dir: &Path) -> PathBuf {
     let src = std::fs::read_to_string("examples/thesis/hop.egraph").unwrap();
@@ -149,6 +220,22 @@ pub fn wait_for_evaluations(log: &Path) {
         );
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
+}
+
+/// `command` (a `learn` or `evolve`) started, its standard error dropped, once it has
+/// logged an evaluation into `log` (by then it holds its locks and its Ctrl-C handler
+/// is in place).
+pub fn started_logging(mut command: Command, log: &Path) -> std::process::Child {
+    let child = command.stderr(std::process::Stdio::null()).spawn().unwrap();
+    wait_for_evaluations(log);
+    child
+}
+
+/// `command` (writing to `dir`) interrupted with Ctrl-C once its first run has logged an
+/// evaluation; its exit status.
+pub fn interrupted(command: Command, dir: &Path) -> std::process::ExitStatus {
+    let log = dir.join("runs").join("run-00.evals.csv");
+    interrupt(started_logging(command, &log))
 }
 
 /// Ctrl-C for `child`, as a terminal sends it; its exit status.

@@ -122,6 +122,23 @@ impl GraphBuilder {
         self.control(name, port, primitive)
     }
 
+    /// A bell whose widths and peak are constants, the form most hand-built graphs use.
+    pub fn const_bell(
+        &mut self,
+        name: &str,
+        port: PortId,
+        width_b: f64,
+        width_f: f64,
+        peak: f64,
+    ) -> ControlId {
+        let (b, f, p) = (
+            Expr::Const(width_b),
+            Expr::Const(width_f),
+            Expr::Const(peak),
+        );
+        self.bell(name, port, b, f, p)
+    }
+
     /// A servo C-node on `port` (points `NAME.start`, `NAME.end`): `values` are target,
     /// kp, kd, limit; `signals` state and rate.
     pub fn servo(
@@ -173,6 +190,11 @@ impl GraphBuilder {
     /// Control point `index` (0 start, 1 peak, 2 end for a bell) of C-node `c`.
     pub fn cp(&self, c: ControlId, index: usize) -> PointId {
         self.g.controls[c].points[index]
+    }
+
+    /// A bell's three points: start, peak, end.
+    pub fn bell_points(&self, c: ControlId) -> (PointId, PointId, PointId) {
+        (self.cp(c, 0), self.cp(c, 1), self.cp(c, 2))
     }
 
     /// A general edge. `is_lead` must agree with the metric's sign (Constraint 8).

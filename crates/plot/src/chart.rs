@@ -1,6 +1,8 @@
 //! Line charts in SVG: series, spread bands, shaded intervals and event markers.
 
-use svg::node::element::{Group, Line, Path, Rectangle, Text, path::Data};
+use svg::node::element::{Group, Path, Rectangle, path::Data};
+
+use super::text;
 
 /// Colours that stay distinguishable side by side.
 pub const PALETTE: [&str; 8] = [
@@ -124,15 +126,6 @@ fn format_tick(v: f64) -> String {
     }
 }
 
-fn text(x: f64, y: f64, s: &str, size: f64, anchor: &str) -> Text {
-    Text::new(s)
-        .set("x", x)
-        .set("y", y)
-        .set("font-size", size)
-        .set("font-family", "sans-serif")
-        .set("text-anchor", anchor)
-}
-
 impl Chart {
     fn data_range(&self) -> ((f64, f64), (f64, f64)) {
         let mut xs = (f64::INFINITY, f64::NEG_INFINITY);
@@ -228,37 +221,16 @@ impl Chart {
         }
         for t in nice_ticks(x0, x1, 8) {
             let px = sx(t);
-            g = g.add(
-                Line::new()
-                    .set("x1", px)
-                    .set("x2", px)
-                    .set("y1", top + ph)
-                    .set("y2", top + ph + 4.0)
-                    .set("stroke", "#444"),
-            );
+            g = g.add(super::vline(px, top + ph, top + ph + 4.0, "#444"));
             g = g.add(text(px, top + ph + 16.0, &format_tick(t), 10.0, "middle"));
         }
         for t in nice_ticks(y0, y1, 6) {
             let py = sy(t);
-            g = g.add(
-                Line::new()
-                    .set("x1", left)
-                    .set("x2", left + pw)
-                    .set("y1", py)
-                    .set("y2", py)
-                    .set("stroke", "#ddd"),
-            );
+            g = g.add(super::hline(left, left + pw, py, "#ddd"));
             g = g.add(text(left - 6.0, py + 3.5, &format_tick(t), 10.0, "end"));
         }
         if y0 < 0.0 && y1 > 0.0 {
-            g = g.add(
-                Line::new()
-                    .set("x1", left)
-                    .set("x2", left + pw)
-                    .set("y1", sy(0.0))
-                    .set("y2", sy(0.0))
-                    .set("stroke", "#888"),
-            );
+            g = g.add(super::hline(left, left + pw, sy(0.0), "#888"));
         }
         g = g.add(text(
             left + pw / 2.0,
@@ -328,15 +300,7 @@ impl Chart {
                 _ => 0.0,
             };
             last_label = Some((px, lift));
-            g = g.add(
-                Line::new()
-                    .set("x1", px)
-                    .set("x2", px)
-                    .set("y1", top)
-                    .set("y2", top + ph)
-                    .set("stroke", "#000")
-                    .set("stroke-dasharray", "4 3"),
-            );
+            g = g.add(super::vline(px, top, top + ph, "#000").set("stroke-dasharray", "4 3"));
             g = g.add(text(
                 px + 3.0,
                 top + ph - 4.0 - lift,
@@ -374,12 +338,7 @@ impl Chart {
         for (name, color, stroke) in entries {
             g = match stroke {
                 Some(stroke) => g.add(stroked(
-                    Line::new()
-                        .set("x1", left + pw + 10.0)
-                        .set("x2", left + pw + 24.0)
-                        .set("y1", ly + 4.0)
-                        .set("y2", ly + 4.0)
-                        .set("stroke", color),
+                    super::hline(left + pw + 10.0, left + pw + 24.0, ly + 4.0, color),
                     stroke,
                 )),
                 None => g.add(

@@ -471,21 +471,7 @@ fn surface_line(
 }
 
 fn label(x: f64, y: f64, s: &str, anchor: &str) -> Text {
-    Text::new(s)
-        .set("x", x)
-        .set("y", y)
-        .set("font-size", FONT)
-        .set("font-family", "sans-serif")
-        .set("text-anchor", anchor)
-}
-
-fn hline(x1: f64, x2: f64, y: f64, color: &str) -> Line {
-    Line::new()
-        .set("x1", x1)
-        .set("x2", x2)
-        .set("y1", y)
-        .set("y2", y)
-        .set("stroke", color)
+    super::text(x, y, s, FONT, anchor)
 }
 
 /// Draw the frames under `caption`, with a legend for the lines of the ground at
@@ -505,9 +491,9 @@ pub fn film_strip(
     let mut lx = left;
     for &(what, dashed) in level.legend() {
         let line = if dashed {
-            hline(lx, lx + 18.0, 27.0, "#999").set("stroke-dasharray", "3 3")
+            super::hline(lx, lx + 18.0, 27.0, "#999").set("stroke-dasharray", "3 3")
         } else {
-            hline(lx, lx + 18.0, 27.0, "#1f77b4").set("stroke-width", 2)
+            super::hline(lx, lx + 18.0, 27.0, "#1f77b4").set("stroke-width", 2)
         };
         g = g
             .add(line)
@@ -522,21 +508,14 @@ pub fn film_strip(
         for z in nice_ticks(r.z_range.0, r.z_range.1, most) {
             let y = p.y(row, z, s);
             g = g
-                .add(hline(left, right, y, "#eee"))
-                .add(hline(left - 4.0, left, y, "#444"))
+                .add(super::hline(left, right, y, "#eee"))
+                .add(super::hline(left - 4.0, left, y, "#444"))
                 .add(label(left - 6.0, y + 3.5, &format!("{z:.1}"), "end"));
         }
         let (top, bottom) = (r.top, p.bottom(row, s));
         g = g
-            .add(
-                Line::new()
-                    .set("x1", left)
-                    .set("x2", left)
-                    .set("y1", top)
-                    .set("y2", bottom)
-                    .set("stroke", "#444"),
-            )
-            .add(hline(left, right, p.y(row, 0.0, s), "#999").set("stroke-dasharray", "3 3"))
+            .add(super::vline(left, top, bottom, "#444"))
+            .add(super::hline(left, right, p.y(row, 0.0, s), "#999").set("stroke-dasharray", "3 3"))
             .add(label(0.0, 0.0, "z [m]", "middle").set(
                 "transform",
                 format!(

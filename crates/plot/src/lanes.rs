@@ -2,7 +2,7 @@
 //! drawn to share the x axis of a [`Chart`](super::Chart) of the same width placed
 //! under it.
 
-use svg::node::element::{Group, Line, Rectangle, Text};
+use svg::node::element::{Group, Rectangle, Text};
 
 use super::chart::{Marker, PLOT_LEFT, PLOT_RIGHT, nice_ticks};
 
@@ -38,12 +38,7 @@ const ROW_HEIGHT: f64 = 16.0;
 const BOTTOM: f64 = 6.0;
 
 fn text(x: f64, y: f64, s: &str, anchor: &str) -> Text {
-    Text::new(s)
-        .set("x", x)
-        .set("y", y)
-        .set("font-size", 10.0)
-        .set("font-family", "sans-serif")
-        .set("text-anchor", anchor)
+    super::text(x, y, s, 10.0, anchor)
 }
 
 impl Lanes {
@@ -76,41 +71,19 @@ impl Lanes {
         );
         // The chart's own x ticks, as gridlines, so times read across.
         for t in nice_ticks(x0, x0 + span, 8) {
-            g = g.add(
-                Line::new()
-                    .set("x1", sx(t))
-                    .set("x2", sx(t))
-                    .set("y1", top)
-                    .set("y2", bottom)
-                    .set("stroke", "#eee"),
-            );
+            g = g.add(super::vline(sx(t), top, bottom, "#eee"));
         }
         // The events' lines first, so that the labels written over them stay legible.
         for m in &self.markers {
             if m.x < x0 || m.x > x0 + span {
                 continue;
             }
-            g = g.add(
-                Line::new()
-                    .set("x1", sx(m.x))
-                    .set("x2", sx(m.x))
-                    .set("y1", top)
-                    .set("y2", bottom)
-                    .set("stroke", "#000")
-                    .set("stroke-dasharray", "4 3"),
-            );
+            g = g.add(super::vline(sx(m.x), top, bottom, "#000").set("stroke-dasharray", "4 3"));
         }
         for (i, lane) in self.lanes.iter().enumerate() {
             let y = top + i as f64 * ROW_HEIGHT;
             if i > 0 {
-                g = g.add(
-                    Line::new()
-                        .set("x1", PLOT_LEFT)
-                        .set("x2", PLOT_LEFT + pw)
-                        .set("y1", y)
-                        .set("y2", y)
-                        .set("stroke", "#f4f4f4"),
-                );
+                g = g.add(super::hline(PLOT_LEFT, PLOT_LEFT + pw, y, "#f4f4f4"));
             }
             g = g.add(text(
                 PLOT_LEFT - 6.0,
@@ -155,12 +128,7 @@ impl Lanes {
                 );
                 for &t in &s.ticks {
                     g = g.add(
-                        Line::new()
-                            .set("x1", sx(t))
-                            .set("x2", sx(t))
-                            .set("y1", y + 2.0)
-                            .set("y2", y + ROW_HEIGHT - 2.0)
-                            .set("stroke", "#000")
+                        super::vline(sx(t), y + 2.0, y + ROW_HEIGHT - 2.0, "#000")
                             .set("stroke-width", 1.5),
                     );
                 }
