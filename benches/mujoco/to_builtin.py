@@ -27,26 +27,39 @@ initial joint angles' spreads.
 import re
 import sys
 
-ROBOT = """robot mjhopper {
+
+def joint(name, label, parent, child, origin, range_):
+    """One hinge of hopper.xml with its armature, damping and limit spring: the three
+    differ only in their names, positions and ranges."""
+    head = f'    joint {name} "{label}": {parent} -> {child} ('
+    pad = " " * (len(head) + 1)  # continuation lines one column right of `origin`
+    return (
+        f"{head}origin: [0, 0, {origin}], axis: [0, -1, 0],\n"
+        f"{pad}range: {range_},\n"
+        f"{pad}armature: 1, friction: 1,\n"
+        f"{pad}stiffness: 10000, damping: 100);\n"
+    )
+
+
+BENT = "[-2.6179938779914944, 0]"
+ROBOT = (
+    """robot mjhopper {
     link torso "trunk" (mass: 3.6651914291880923, shape: capsule(0.05, 0.4),
                         inertia: [0.06924594, 0.06924594, 0.00445059]);
-    joint thigh_joint "hip": torso -> thigh (origin: [0, 0, -0.2], axis: [0, -1, 0],
-                                              range: [-2.6179938779914944, 0],
-                                              armature: 1, friction: 1,
-                                              stiffness: 10000, damping: 100);
-    link thigh (mass: 4.057890510886818, shape: capsule(0.05, 0.45) at [0, 0, -0.225],
+"""
+    + joint("thigh_joint", "hip", "torso", "thigh", "-0.2", BENT)
+    + """    link thigh (mass: 4.057890510886818, shape: capsule(0.05, 0.45) at [0, 0, -0.225],
                 inertia: [0.09329876, 0.09329876, 0.00494146]);
-    joint leg_joint "knee": thigh -> leg (origin: [0, 0, -0.45], axis: [0, -1, 0],
-                                           range: [-2.6179938779914944, 0],
-                                           armature: 1, friction: 1,
-                                           stiffness: 10000, damping: 100);
-    link leg (mass: 2.7813566959781637, shape: capsule(0.04, 0.5) at [0, 0, -0.25],
+"""
+    + joint("leg_joint", "knee", "thigh", "leg", "-0.45", BENT)
+    + """    link leg (mass: 2.7813566959781637, shape: capsule(0.04, 0.5) at [0, 0, -0.25],
               inertia: [0.07230254, 0.07230254, 0.00218219]);
-    joint foot_joint "ankle": leg -> foot (origin: [0, 0, -0.5], axis: [0, -1, 0],
-                                            range: [-0.7853981633974483, 0.7853981633974483],
-                                            armature: 1, friction: 1,
-                                            stiffness: 10000, damping: 100);
-    link foot (mass: 5.315574769873931, shape: box(0.51, 0.12, 0.12) at [0.065, 0, 0],
+"""
+    + joint(
+        "foot_joint", "ankle", "leg", "foot", "-0.5",
+        "[-0.7853981633974483, 0.7853981633974483]",
+    )
+    + """    link foot (mass: 5.315574769873931, shape: box(0.51, 0.12, 0.12) at [0.065, 0, 0],
                inertia: [0.00924231, 0.10352308, 0.10352308]);
 }
 
@@ -60,6 +73,7 @@ world mjhopper {
     leg_joint.q0 = 0 +/- 0.005;
     foot_joint.q0 = 0 +/- 0.005;
 }"""
+)
 
 NAMES = {
     "rootx.q": "torso.x",
