@@ -62,7 +62,7 @@ fn the_tree_floats_with_three_branches_depth_first() {
     let warnings: Vec<_> = imported
         .warnings
         .iter()
-        .map(|w| (w.message.as_str(), &text[w.span.clone()]))
+        .map(|w| (w.message.as_str(), &text[w.primary.span.range()]))
         .collect();
     assert_eq!(
         warnings,

@@ -10,8 +10,8 @@ use nalgebra::Matrix3;
 
 use egc_diag::Diagnostic;
 use egc_diag::problems::robot::{
-    BadBase, CannotReadRobot, DuplicatePartName, ReservedPartName, UnknownRobotSetting, UrdfError,
-    UrdfHasErrors, UrdfWarning,
+    BadBase, CannotReadRobot, DuplicatePartName, ReservedPartName, UnknownRobotSetting,
+    UrdfHasErrors,
 };
 use egc_sim::names::{Names, RESERVED};
 use egc_sim::robot::{Base, Joint, Link, Pose, Robot};
@@ -137,29 +137,6 @@ impl super::Checker {
             limit_damping: LIMIT_DAMPING,
             armature: 0.0,
         };
-        let to_diagnostic = |d: egc_urdf::UrdfDiagnostic, error: bool| {
-            let span = Span::new(d.span.start, d.span.end);
-            let related = d.related.into_iter();
-            let related = related.map(|(r, label)| (Span::new(r.start, r.end), label));
-            let (message, label, related, help) = (d.message, d.label, related.collect(), d.help);
-            if error {
-                Diagnostic::from(UrdfError {
-                    message,
-                    span,
-                    label,
-                    related,
-                    help,
-                })
-            } else {
-                Diagnostic::from(UrdfWarning {
-                    message,
-                    span,
-                    label,
-                    related,
-                    help,
-                })
-            }
-        };
         let (robot, diagnostics) = match egc_urdf::read(&text, &defaults) {
             Ok(imported) => {
                 let mut robot = imported.robot;
@@ -171,12 +148,7 @@ impl super::Checker {
                 if let Some(mount) = imported.mount {
                     turn_root(&mut robot, &mount.rotation);
                 }
-                let warnings = imported
-                    .warnings
-                    .into_iter()
-                    .map(|d| to_diagnostic(d, false))
-                    .collect();
-                (Some((robot, at)), warnings)
+                (Some((robot, at)), imported.warnings)
             }
             Err(_) if !egc_urdf::declares_robot(&text) => {
                 // Not meant as a robot: said on the statement, and nothing of the file is
@@ -202,10 +174,7 @@ impl super::Checker {
                     }
                     .into(),
                 );
-                (
-                    None,
-                    errors.into_iter().map(|d| to_diagnostic(d, true)).collect(),
-                )
+                (None, errors)
             }
         };
         let mut diagnostics: Vec<Diagnostic> = diagnostics;

@@ -18,6 +18,10 @@ impl Span {
     pub fn is_empty(&self) -> bool {
         self.start == self.end
     }
+    /// The same bytes as a range, to index the text with.
+    pub fn range(self) -> std::ops::Range<usize> {
+        self.start..self.end
+    }
     /// The smallest span covering both.
     pub fn to(self, other: Span) -> Span {
         Span::new(self.start.min(other.start), self.end.max(other.end))

@@ -14,6 +14,8 @@
 //! articulated-body recursions run over plain index ranges. Builders (the `robot` block,
 //! the URDF reader) sort into this order.
 
+pub mod topology;
+
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 /// How the root link is held.

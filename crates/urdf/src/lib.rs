@@ -46,8 +46,8 @@ mod tests;
 
 pub use tree::MOUNT_MASS;
 
-use std::ops::Range;
-
+use egc_diag::Diagnostic;
+use egc_diag::problems::urdf::NotUrdf;
 use egc_sim::robot::{Pose, Robot};
 
 /// What a robot needs that URDF does not say: the same for every joint.
@@ -69,43 +69,8 @@ pub struct Imported {
     /// Where a fixed base is bolted: the root's frame in the world (the origin of the
     /// joint from the `world` link). `None` for a floating base.
     pub mount: Option<Pose>,
-    pub warnings: Vec<UrdfDiagnostic>,
-}
-
-/// One problem, at a place in the URDF text.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct UrdfDiagnostic {
-    pub message: String,
-    /// Byte offsets into the URDF text: the element or attribute concerned.
-    pub span: Range<usize>,
-    /// What the span shows, said next to it.
-    pub label: String,
-    /// Other places the problem involves (the first of two definitions), each with its
-    /// label.
-    pub related: Vec<(Range<usize>, String)>,
-    pub help: Option<String>,
-}
-
-impl UrdfDiagnostic {
-    fn new(message: impl Into<String>, span: Range<usize>, label: impl Into<String>) -> Self {
-        UrdfDiagnostic {
-            message: message.into(),
-            span,
-            label: label.into(),
-            related: Vec::new(),
-            help: None,
-        }
-    }
-
-    fn with_related(mut self, span: Range<usize>, label: impl Into<String>) -> Self {
-        self.related.push((span, label.into()));
-        self
-    }
-
-    fn with_help(mut self, help: impl Into<String>) -> Self {
-        self.help = Some(help.into());
-        self
-    }
+    /// What is read but not simulated, in the order of the file; each points into it.
+    pub warnings: Vec<Diagnostic>,
 }
 
 /// Whether a file's diagnostics may show its text: it is meant as a URDF file, its first
@@ -117,22 +82,24 @@ pub fn declares_robot(text: &str) -> bool {
 
 /// Reads a URDF robot. Errors come all together where they can (every bad name, every
 /// bad number); the warnings of a file that has errors are dropped with it.
-pub fn read(text: &str, defaults: &Defaults) -> Result<Imported, Vec<UrdfDiagnostic>> {
+pub fn read(text: &str, defaults: &Defaults) -> Result<Imported, Vec<Diagnostic>> {
     let doc = xml::parse(text).map_err(|e| vec![e])?;
     let file = xml::File::new(&doc)?;
     let model = urdf_rs::read_from_string(text).map_err(|e| {
         // The XML checks catch what urdf-rs rejects, with a position; should one slip
         // through, it is reported on the robot element.
-        vec![UrdfDiagnostic::new(
-            format!("not a valid URDF robot: {e}"),
-            xml::tag_span(file.robot),
-            "in this robot",
-        )]
+        vec![
+            NotUrdf {
+                why: e.to_string(),
+                span: xml::tag_span(file.robot),
+            }
+            .into(),
+        ]
     })?;
     let mut warnings = xml::unsupported(&file);
     let (robot, mount) = tree::build(&file, &model, defaults, &mut warnings)?;
     // In the order of the file, as a reader meets them.
-    warnings.sort_by_key(|w| w.span.start);
+    warnings.sort_by_key(|w| w.primary.span.start);
     Ok(Imported {
         robot,
         mount,

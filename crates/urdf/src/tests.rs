@@ -5,7 +5,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{Defaults, Imported, UrdfDiagnostic, read};
+use egc_diag::Diagnostic;
+
+use super::{Defaults, Imported, read};
 
 mod errors;
 mod files;
@@ -54,7 +56,7 @@ fn ok(text: &str) -> Imported {
 }
 
 /// The errors of a file that must not read.
-fn errors(text: &str) -> Vec<UrdfDiagnostic> {
+fn errors(text: &str) -> Vec<Diagnostic> {
     match read(text, &DEFAULTS) {
         Ok(imported) => panic!("{text}\nread as {:#?}", imported.robot),
         Err(errors) => errors,
@@ -62,11 +64,11 @@ fn errors(text: &str) -> Vec<UrdfDiagnostic> {
 }
 
 /// The one error of a file, and the text its span covers.
-fn error(text: &str) -> (UrdfDiagnostic, &str) {
+fn error(text: &str) -> (Diagnostic, &str) {
     let errors = errors(text);
     assert_eq!(errors.len(), 1, "{errors:#?}");
     let e = errors.into_iter().next().unwrap_or_else(|| unreachable!());
-    let at = &text[e.span.clone()];
+    let at = &text[e.primary.span.range()];
     (e, at)
 }
 
@@ -76,7 +78,7 @@ fn warnings<'t>(text: &'t str, imported: &Imported, part: &str) -> Vec<(String, 
         .warnings
         .iter()
         .filter(|w| w.message.contains(part))
-        .map(|w| (w.message.clone(), &text[w.span.clone()]))
+        .map(|w| (w.message.clone(), &text[w.primary.span.range()]))
         .collect()
 }
 

@@ -1,5 +1,6 @@
-//! From `urdf-rs`'s model to a [`Robot`]: the root, the topological order, massless
-//! links merged into their parents, and each link's and joint's numbers.
+//! From `urdf-rs`'s model to a [`Robot`]: the tree (joined by
+//! [`egc_sim::robot::topology`], as a robot block's is), massless links merged into
+//! their parents on its walk, and each link's and joint's numbers.
 
 use std::collections::HashMap;
 
@@ -7,7 +8,16 @@ use nalgebra::{Matrix3, Vector3};
 use roxmltree::Node;
 
 use super::xml::{File, attr_span, element, tag_span};
-use super::{Defaults, UrdfDiagnostic, names};
+use super::{Defaults, names};
+use egc_diag::Diagnostic;
+use egc_diag::problems::urdf::{
+    AxisIsZero, CycleApartFromRoot, DefinedTwice, JointJoinsItself, LimitsReversed,
+    LinkAndJointName, LinkInertiaImpossible, LinkMassTooLarge, MassNotPositive, MasslessMerged,
+    MasslessMoved, MasslessOnlyLink, MasslessRoot, NegativeDamping, NoLimit, NoSuchLink,
+    NoUrdfLinks, NoUrdfRoot, NotAName, NotSimulatable, ReadersDisagree, ReservedUrdfName,
+    SecondParent, SeveralRoots, WorldJointMoves, WorldJoints,
+};
+use egc_sim::robot::topology::{self, End, JointProblem, NotATree, Tree};
 use egc_sim::robot::{
     Base, Geometry, INERTIA_HELP, Joint, JointKind, Link, MAX_MASS_OR_INERTIA, Pose, Robot, Shape,
     inertia_problem, unit_axis,
@@ -21,18 +31,19 @@ pub(super) fn build(
     file: &File<'_, '_>,
     model: &urdf_rs::Robot,
     defaults: &Defaults,
-    warnings: &mut Vec<UrdfDiagnostic>,
-) -> Result<(Robot, Option<Pose>), Vec<UrdfDiagnostic>> {
+    warnings: &mut Vec<Diagnostic>,
+) -> Result<(Robot, Option<Pose>), Vec<Diagnostic>> {
     if model.links.len() != file.links.len() || model.joints.len() != file.joints.len() {
         // Both read the `<link>` and `<joint>` children of `<robot>` in order; this
         // would be a disagreement between the two XML readers.
-        return Err(vec![UrdfDiagnostic::new(
-            "the URDF reader and the XML reader disagree about this robot's links and joints",
-            tag_span(file.robot),
-            "in this robot",
-        )]);
+        return Err(vec![
+            ReadersDisagree {
+                span: tag_span(file.robot),
+            }
+            .into(),
+        ]);
     }
-    let tree = Tree::new(file, model)?;
+    let tree = tree(file, model)?;
     let mut builder = Builder {
         file,
         model,
@@ -72,241 +83,144 @@ pub(super) fn build(
     // The checks above give every problem a place; this holds the robot to what the
     // simulator assumes, should one have been missed.
     robot.validate().map_err(|why| {
-        vec![UrdfDiagnostic::new(
-            format!("not a robot the simulator can run: {why}"),
-            tag_span(file.robot),
-            "this robot",
-        )]
+        vec![
+            NotSimulatable {
+                why,
+                span: tag_span(file.robot),
+            }
+            .into(),
+        ]
     })?;
     Ok((robot, mount))
 }
 
-/// Who is whose parent, by index into the file's links and joints.
-struct Tree {
-    /// The joints whose parent is each link, in document order.
-    children: Vec<Vec<usize>>,
-    /// The child link of each joint.
-    child: Vec<usize>,
-    /// The link that is no joint's child.
-    root: usize,
-}
-
-impl Tree {
-    fn new(file: &File<'_, '_>, model: &urdf_rs::Robot) -> Result<Tree, Vec<UrdfDiagnostic>> {
-        let mut errors = Vec::new();
-        if model.links.is_empty() {
-            return Err(vec![UrdfDiagnostic::new(
-                "the robot has no `<link>`",
-                tag_span(file.robot),
-                "no links in it",
-            )]);
-        }
-        let mut index: HashMap<&str, usize> = HashMap::new();
-        for (k, link) in model.links.iter().enumerate() {
-            if let Some(&first) = index.get(link.name.as_str()) {
-                errors.push(again("link", &link.name, file.links[first], file.links[k]));
-            } else {
-                index.insert(&link.name, k);
+/// The file's links and joints as a tree: each name once, a link's and a joint's
+/// different, the joints joining the links into one tree.
+fn tree(file: &File<'_, '_>, model: &urdf_rs::Robot) -> Result<Tree, Vec<Diagnostic>> {
+    if model.links.is_empty() {
+        return Err(vec![
+            NoUrdfLinks {
+                span: tag_span(file.robot),
             }
+            .into(),
+        ]);
+    }
+    let mut errors = Vec::new();
+    let mut index: HashMap<&str, usize> = HashMap::new();
+    for (k, link) in model.links.iter().enumerate() {
+        if let Some(&first) = index.get(link.name.as_str()) {
+            errors.push(again("link", &link.name, file.links[first], file.links[k]));
+        } else {
+            index.insert(&link.name, k);
         }
-        let mut joint_names: HashMap<&str, usize> = HashMap::new();
-        for (j, joint) in model.joints.iter().enumerate() {
-            if let Some(&first) = joint_names.get(joint.name.as_str()) {
-                errors.push(again(
-                    "joint",
-                    &joint.name,
-                    file.joints[first],
-                    file.joints[j],
-                ));
-            } else {
-                joint_names.insert(&joint.name, j);
-            }
-            if let Some(&k) = index.get(joint.name.as_str()) {
-                errors.push(
-                    UrdfDiagnostic::new(
-                        format!("`{}` names both a link and a joint", joint.name),
-                        attr_span(file.joints[j], "name"),
-                        "this joint",
-                    )
-                    .with_related(attr_span(file.links[k], "name"), "this link")
-                    .with_help("state names would be ambiguous: rename the joint or the link"),
-                );
-            }
+    }
+    let mut joint_names: HashMap<&str, usize> = HashMap::new();
+    for (j, joint) in model.joints.iter().enumerate() {
+        if let Some(&first) = joint_names.get(joint.name.as_str()) {
+            errors.push(again(
+                "joint",
+                &joint.name,
+                file.joints[first],
+                file.joints[j],
+            ));
+        } else {
+            joint_names.insert(&joint.name, j);
         }
-        let mut children = vec![Vec::new(); model.links.len()];
-        let mut joint_to: Vec<Option<usize>> = vec![None; model.links.len()];
-        for (j, joint) in model.joints.iter().enumerate() {
-            let node = file.joints[j];
-            let end = |which: &'static str, name: &str, errors: &mut Vec<UrdfDiagnostic>| {
-                let found = index.get(name).copied();
-                if found.is_none() {
-                    let at = element(node, which)
-                        .map_or_else(|| tag_span(node), |e| attr_span(e, "link"));
-                    errors.push(UrdfDiagnostic::new(
-                        format!("joint `{}`: no link called `{name}`", joint.name),
-                        at,
-                        format!("unknown {which} link"),
-                    ));
+        if let Some(&k) = index.get(joint.name.as_str()) {
+            errors.push(
+                LinkAndJointName {
+                    name: joint.name.clone(),
+                    span: attr_span(file.joints[j], "name"),
+                    link: attr_span(file.links[k], "name"),
                 }
-                found
-            };
-            let parent = end("parent", &joint.parent.link, &mut errors);
-            let child = end("child", &joint.child.link, &mut errors);
-            let (Some(parent), Some(child)) = (parent, child) else {
-                continue;
-            };
-            if parent == child {
-                errors.push(UrdfDiagnostic::new(
-                    format!(
-                        "joint `{}` joins link `{}` to itself",
-                        joint.name, joint.child.link
-                    ),
-                    attr_span(element(node, "child").unwrap_or(node), "link"),
-                    "the parent again",
-                ));
-                continue;
-            }
-            if let Some(first) = joint_to[child] {
-                errors.push(
-                    UrdfDiagnostic::new(
-                        format!(
-                            "link `{}` is the child of two joints, `{}` and `{}`",
-                            joint.child.link, model.joints[first].name, joint.name
-                        ),
-                        attr_span(element(node, "child").unwrap_or(node), "link"),
-                        "a second parent",
-                    )
-                    .with_related(
-                        attr_span(
-                            element(file.joints[first], "child").unwrap_or(file.joints[first]),
-                            "link",
-                        ),
-                        "the first",
-                    )
-                    .with_help(
-                        "a URDF robot is a tree: every link but the root has one parent joint",
-                    ),
-                );
-                continue;
-            }
-            joint_to[child] = Some(j);
-            children[parent].push(j);
-        }
-        if !errors.is_empty() {
-            return Err(errors);
-        }
-        let roots: Vec<usize> = (0..model.links.len())
-            .filter(|&k| joint_to[k].is_none())
-            .collect();
-        let link_names = |ks: &[usize]| {
-            ks.iter()
-                .map(|&k| format!("`{}`", model.links[k].name))
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
-        let root = match roots[..] {
-            [root] => root,
-            [] => {
-                return Err(vec![UrdfDiagnostic::new(
-                    format!(
-                        "no root link: the joints form a cycle through {}",
-                        link_names(&cycle(&joint_to, model, &index, 0))
-                    ),
-                    tag_span(file.robot),
-                    "in this robot",
-                )]);
-            }
-            [_, second, ..] => {
-                return Err(vec![
-                    UrdfDiagnostic::new(
-                        format!("several root links: {}", link_names(&roots)),
-                        attr_span(file.links[second], "name"),
-                        "no joint's child",
-                    )
-                    .with_help("a robot is one tree: join these links by joints (fixed, if they do not move)"),
-                ]);
-            }
-        };
-        // With one root, a link it does not reach lies on a cycle (or below one).
-        let mut reached = vec![false; model.links.len()];
-        let mut stack = vec![root];
-        while let Some(k) = stack.pop() {
-            reached[k] = true;
-            stack.extend(
-                children[k]
-                    .iter()
-                    .map(|&j| index[model.joints[j].child.link.as_str()]),
+                .into(),
             );
         }
-        if let Some(lost) = reached.iter().position(|r| !r) {
-            return Err(vec![UrdfDiagnostic::new(
-                format!(
-                    "the joints form a cycle through {}, apart from the root `{}`",
-                    link_names(&cycle(&joint_to, model, &index, lost)),
-                    model.links[root].name
-                ),
-                attr_span(file.links[lost], "name"),
-                "not reached from the root",
-            )]);
-        }
-        let child = model
+    }
+    let joined = topology::join(
+        model.links.iter().map(|l| l.name.as_str()),
+        model
             .joints
             .iter()
-            .map(|joint| index[joint.child.link.as_str()])
-            .collect();
-        Ok(Tree {
-            children,
-            child,
-            root,
-        })
-    }
-
-    /// The link joint `j` leads to.
-    fn child(&self, j: usize) -> usize {
-        self.child[j]
-    }
+            .map(|j| (j.parent.link.as_str(), j.child.link.as_str())),
+    );
+    let link_names = |ks: &[usize]| ks.iter().map(|&k| model.links[k].name.clone()).collect();
+    let error: Diagnostic = match joined {
+        Err(NotATree::Joints(problems)) => {
+            errors.extend(problems.into_iter().map(|p| joint_problem(file, model, p)));
+            return Err(errors);
+        }
+        // As after a joint's error, the whole is not looked at after a name's.
+        _ if !errors.is_empty() => return Err(errors),
+        Ok(tree) => return Ok(tree),
+        Err(NotATree::NoRoot { cycle }) => NoUrdfRoot {
+            cycle: link_names(&cycle),
+            span: tag_span(file.robot),
+        }
+        .into(),
+        Err(NotATree::SeveralRoots { roots }) => SeveralRoots {
+            span: attr_span(file.links[roots[1]], "name"),
+            roots: link_names(&roots),
+        }
+        .into(),
+        Err(NotATree::Unreached { link, root, cycle }) => CycleApartFromRoot {
+            cycle: link_names(&cycle),
+            root: model.links[root].name.clone(),
+            span: attr_span(file.links[link], "name"),
+        }
+        .into(),
+    };
+    Err(vec![error])
 }
 
-/// The links on the cycle that following parents up from link `from` runs into.
-fn cycle(
-    joint_to: &[Option<usize>],
-    model: &urdf_rs::Robot,
-    index: &HashMap<&str, usize>,
-    from: usize,
-) -> Vec<usize> {
-    let parent = |k: usize| {
-        joint_to[k].and_then(|j| index.get(model.joints[j].parent.link.as_str()).copied())
+/// A joint's end that does not join, in the words of URDF.
+fn joint_problem(file: &File<'_, '_>, model: &urdf_rs::Robot, problem: JointProblem) -> Diagnostic {
+    // The `<child link>` of joint `j`.
+    let child_span = |j: usize| {
+        let node = file.joints[j];
+        attr_span(element(node, "child").unwrap_or(node), "link")
     };
-    let mut seen = vec![false; joint_to.len()];
-    let mut k = from;
-    while !seen[k] {
-        seen[k] = true;
-        match parent(k) {
-            Some(p) => k = p,
-            None => return vec![from],
+    match problem {
+        JointProblem::UnknownLink { joint, end } => {
+            let (m, node) = (&model.joints[joint], file.joints[joint]);
+            let (end, link) = match end {
+                End::Parent => ("parent", &m.parent.link),
+                End::Child => ("child", &m.child.link),
+            };
+            NoSuchLink {
+                joint: m.name.clone(),
+                link: link.clone(),
+                end,
+                span: element(node, end).map_or_else(|| tag_span(node), |e| attr_span(e, "link")),
+            }
+            .into()
         }
-    }
-    let start = k;
-    let mut on_cycle = vec![start];
-    while let Some(p) = parent(*on_cycle.last().unwrap_or(&start)) {
-        if p == start {
-            break;
+        JointProblem::ToItself { joint } => JointJoinsItself {
+            joint: model.joints[joint].name.clone(),
+            link: model.joints[joint].child.link.clone(),
+            span: child_span(joint),
         }
-        on_cycle.push(p);
+        .into(),
+        JointProblem::TwoParents { joint, first } => SecondParent {
+            link: model.joints[joint].child.link.clone(),
+            first_joint: model.joints[first].name.clone(),
+            joint: model.joints[joint].name.clone(),
+            span: child_span(joint),
+            first: child_span(first),
+        }
+        .into(),
     }
-    on_cycle.reverse();
-    on_cycle
 }
 
 /// A second `what` called `name`.
-fn again(what: &str, name: &str, first: Node<'_, '_>, second: Node<'_, '_>) -> UrdfDiagnostic {
-    UrdfDiagnostic::new(
-        format!("{what} `{name}` is defined twice"),
-        attr_span(second, "name"),
-        "again here",
-    )
-    .with_related(attr_span(first, "name"), "first here")
-    .with_help(format!("give each {what} its own name"))
+fn again(what: &'static str, name: &str, first: Node<'_, '_>, second: Node<'_, '_>) -> Diagnostic {
+    DefinedTwice {
+        what,
+        name: name.to_string(),
+        span: attr_span(second, "name"),
+        first: attr_span(first, "name"),
+    }
+    .into()
 }
 
 /// One link to visit: reached through `joint` (`None` for the root), to be hung on the
@@ -321,6 +235,10 @@ struct Visit {
     offset: Pose,
 }
 
+/// Where the children of a visited link hang: the robot's link (`None` when it could
+/// not be read) and the offset, as [`Visit`] has them.
+type Hook = (Option<usize>, Pose);
+
 struct Builder<'f, 'a, 'input, 'w> {
     file: &'f File<'a, 'input>,
     model: &'f urdf_rs::Robot,
@@ -330,8 +248,8 @@ struct Builder<'f, 'a, 'input, 'w> {
     joints: Vec<Joint>,
     /// For each robot link, the file's link it came from.
     origin_of: Vec<usize>,
-    errors: Vec<UrdfDiagnostic>,
-    warnings: &'w mut Vec<UrdfDiagnostic>,
+    errors: Vec<Diagnostic>,
+    warnings: &'w mut Vec<Diagnostic>,
     /// The root has no `<inertial>`: the robot is a fixed base's.
     massless_root: bool,
 }
@@ -342,7 +260,7 @@ pub const MOUNT_MASS: f64 = 1e-9;
 
 impl Builder<'_, '_, '_, '_> {
     /// The link the robot's tree starts from, and the mount of a fixed base.
-    fn base(&mut self) -> Result<(usize, Option<Pose>), Vec<UrdfDiagnostic>> {
+    fn base(&mut self) -> Result<(usize, Option<Pose>), Vec<Diagnostic>> {
         let root = self.tree.root;
         let node = self.file.links[root];
         if self.model.links[root].name != WORLD || element(node, "inertial").is_some() {
@@ -351,61 +269,46 @@ impl Builder<'_, '_, '_, '_> {
         match self.tree.children[root][..] {
             [j] if self.model.joints[j].joint_type == urdf_rs::JointType::Fixed => {
                 let joint = &self.model.joints[j];
-                Ok((self.tree.child(j), Some(pose(&joint.origin))))
+                Ok((self.tree.child[j], Some(pose(&joint.origin))))
             }
             [j] => Err(vec![
-                UrdfDiagnostic::new(
-                    format!(
-                        "joint `{}` from `world` must be fixed",
-                        self.model.joints[j].name
-                    ),
-                    attr_span(self.file.joints[j], "type"),
-                    "moves",
-                )
-                .with_help(
-                    "`world` bolts the robot to the ground; a moving first joint needs a \
-                     base link with a mass between them",
-                ),
+                WorldJointMoves {
+                    joint: self.model.joints[j].name.clone(),
+                    span: attr_span(self.file.joints[j], "type"),
+                }
+                .into(),
             ]),
             _ => Err(vec![
-                UrdfDiagnostic::new(
-                    format!(
-                        "`world` must have exactly one joint, not {}",
-                        self.tree.children[root].len()
-                    ),
-                    attr_span(node, "name"),
-                    "the fixed base",
-                )
-                .with_help("join one base link to `world` by a fixed joint, and the rest to it"),
+                WorldJoints {
+                    count: self.tree.children[root].len(),
+                    span: attr_span(node, "name"),
+                }
+                .into(),
             ]),
         }
     }
 
-    /// Visits the tree from `root` depth first, children in document order, so that
-    /// every parent comes before its children (the order `Robot` requires).
+    /// Visits the tree from `root` in the tree's order (depth first, children in
+    /// document order), so that every parent comes before its children (the order
+    /// `Robot` requires).
     fn walk(&mut self, root: usize) {
-        let mut stack = vec![Visit {
-            link: root,
-            joint: None,
-            parent: None,
-            offset: Pose::IDENTITY,
-        }];
-        while let Some(visit) = stack.pop() {
-            let (parent, offset) = self.visit(&visit);
-            for &j in self.tree.children[visit.link].iter().rev() {
-                stack.push(Visit {
-                    link: self.tree.child(j),
-                    joint: Some(j),
-                    parent,
-                    offset,
-                });
-            }
+        let tree = self.tree;
+        let mut hooks: Vec<Hook> = vec![(None, Pose::IDENTITY); self.model.links.len()];
+        for step in tree.depth_first(root) {
+            let hook = step.joint.map(|j| hooks[tree.parent[j]]);
+            let (parent, offset) = hook.unwrap_or((None, Pose::IDENTITY));
+            hooks[step.link] = self.visit(&Visit {
+                link: step.link,
+                joint: step.joint,
+                parent,
+                offset,
+            });
         }
     }
 
     /// Adds the link (or merges it into its parent); returns the robot link and offset
     /// its children hang on (no link when it could not be read).
-    fn visit(&mut self, visit: &Visit) -> (Option<usize>, Pose) {
+    fn visit(&mut self, visit: &Visit) -> Hook {
         let node = self.file.links[visit.link];
         let link = &self.model.links[visit.link];
         let origin = visit
@@ -456,28 +359,21 @@ impl Builder<'_, '_, '_, '_> {
             // link keeps a negligible mass, which no fixed base moves.
             if self.tree.children[visit.link].is_empty() {
                 self.errors.push(
-                    UrdfDiagnostic::new(
-                        format!("the root link `{name}` has no `<inertial>`"),
-                        attr_span(node, "name"),
-                        "massless",
-                    )
-                    .with_help("a robot of one massless link has nothing to simulate: give it an `<inertial>`"),
+                    MasslessOnlyLink {
+                        link: name.clone(),
+                        span: attr_span(node, "name"),
+                    }
+                    .into(),
                 );
                 return (None, Pose::IDENTITY);
             }
             self.massless_root = true;
             self.warnings.push(
-                UrdfDiagnostic::new(
-                    format!(
-                        "the root link `{name}` has no `<inertial>`: the robot is bolted to the world at it"
-                    ),
-                    attr_span(node, "name"),
-                    "a fixed base",
-                )
-                .with_help(
-                    "a massless root is a fixed base (`base = floating` is refused); give it an \
-                     `<inertial>` for a robot that flies",
-                ),
+                MasslessRoot {
+                    link: name.clone(),
+                    span: attr_span(node, "name"),
+                }
+                .into(),
             );
             let k = self.links.len();
             self.links.push(Link {
@@ -494,15 +390,12 @@ impl Builder<'_, '_, '_, '_> {
         let joint = &self.model.joints[j];
         if joint.joint_type != urdf_rs::JointType::Fixed {
             self.errors.push(
-                UrdfDiagnostic::new(
-                    format!(
-                        "link `{name}` has no `<inertial>`, and joint `{}` moves it",
-                        joint.name
-                    ),
-                    attr_span(node, "name"),
-                    "massless",
-                )
-                .with_help("a massless link cannot be simulated: give it an `<inertial>`"),
+                MasslessMoved {
+                    link: name.clone(),
+                    joint: joint.name.clone(),
+                    span: attr_span(node, "name"),
+                }
+                .into(),
             );
             return (None, Pose::IDENTITY);
         }
@@ -515,19 +408,13 @@ impl Builder<'_, '_, '_, '_> {
             geometry: s.geometry,
         }));
         self.warnings.push(
-            UrdfDiagnostic::new(
-                format!(
-                    "link `{name}` has no `<inertial>`: merged into `{}` through fixed joint `{}`",
-                    parent.name, joint.name
-                ),
-                attr_span(node, "name"),
-                "massless",
-            )
-            .with_help(format!(
-                "its shapes and child joints belong to `{}` now; `{name}` and `{}` have no \
-                 state names",
-                parent.name, joint.name
-            )),
+            MasslessMerged {
+                link: name.clone(),
+                parent: parent.name.clone(),
+                joint: joint.name.clone(),
+                span: attr_span(node, "name"),
+            }
+            .into(),
         );
         (visit.parent, origin)
     }
@@ -543,18 +430,24 @@ impl Builder<'_, '_, '_, '_> {
             let at =
                 element(node, "mass").map_or_else(|| tag_span(node), |m| attr_span(m, "value"));
             self.errors.push(
-                UrdfDiagnostic::new(format!("link `{name}`: the mass must be > 0"), at, "not > 0")
-                    .with_help("remove the `<inertial>` of a link that only marks a frame: a fixed joint then merges it into its parent"),
+                MassNotPositive {
+                    link: name.clone(),
+                    span: at,
+                }
+                .into(),
             );
             ok = false;
         } else if mass > MAX_MASS_OR_INERTIA {
             let at =
                 element(node, "mass").map_or_else(|| tag_span(node), |m| attr_span(m, "value"));
-            self.errors.push(UrdfDiagnostic::new(
-                format!("link `{name}`: the mass must be at most {MAX_MASS_OR_INERTIA:e} kg"),
-                at,
-                "too large",
-            ));
+            self.errors.push(
+                LinkMassTooLarge {
+                    link: name.clone(),
+                    max: MAX_MASS_OR_INERTIA,
+                    span: at,
+                }
+                .into(),
+            );
             ok = false;
         }
         let i = &inertial.inertia;
@@ -572,12 +465,13 @@ impl Builder<'_, '_, '_, '_> {
         if let Some(why) = problem {
             let at = element(node, "inertia").map_or_else(|| tag_span(node), tag_span);
             self.errors.push(
-                UrdfDiagnostic::new(
-                    format!("link `{name}`: the inertia is impossible: {why}"),
-                    at,
-                    "not a body's inertia",
-                )
-                .with_help(INERTIA_HELP),
+                LinkInertiaImpossible {
+                    link: name.clone(),
+                    why,
+                    hint: INERTIA_HELP,
+                    span: at,
+                }
+                .into(),
             );
             ok = false;
         }
@@ -634,11 +528,13 @@ impl Builder<'_, '_, '_, '_> {
             Vector3::x()
         } else {
             let at = element(node, "axis").map_or_else(|| tag_span(node), |a| attr_span(a, "xyz"));
-            self.errors.push(UrdfDiagnostic::new(
-                format!("joint `{name}`: the axis is zero"),
-                at,
-                "no direction",
-            ));
+            self.errors.push(
+                AxisIsZero {
+                    joint: name.clone(),
+                    span: at,
+                }
+                .into(),
+            );
             ok = false;
             Vector3::x()
         };
@@ -649,15 +545,16 @@ impl Builder<'_, '_, '_, '_> {
             JointKind::Revolute | JointKind::Prismatic => match limit {
                 None => {
                     self.errors.push(
-                        UrdfDiagnostic::new(
-                            format!(
-                                "joint `{name}`: a {} joint needs a `<limit>`",
-                                if kind == JointKind::Revolute { "revolute" } else { "prismatic" }
-                            ),
-                            attr_span(node, "type"),
-                            "no `<limit>`",
-                        )
-                        .with_help("add `<limit lower=\"..\" upper=\"..\" effort=\"..\" velocity=\"..\"/>`, or make a turning joint without limits `continuous`"),
+                        NoLimit {
+                            joint: name.clone(),
+                            kind: if kind == JointKind::Revolute {
+                                "revolute"
+                            } else {
+                                "prismatic"
+                            },
+                            span: attr_span(node, "type"),
+                        }
+                        .into(),
                     );
                     ok = false;
                     (0.0, 0.0)
@@ -665,11 +562,15 @@ impl Builder<'_, '_, '_, '_> {
                 Some(limit) => {
                     let (lo, hi) = (joint.limit.lower, joint.limit.upper);
                     if lo > hi {
-                        self.errors.push(UrdfDiagnostic::new(
-                            format!("joint `{name}`: the lower limit {lo} is above the upper {hi}"),
-                            tag_span(limit),
-                            "empty range",
-                        ));
+                        self.errors.push(
+                            LimitsReversed {
+                                joint: name.clone(),
+                                lower: lo,
+                                upper: hi,
+                                span: tag_span(limit),
+                            }
+                            .into(),
+                        );
                         ok = false;
                     }
                     (lo, hi)
@@ -680,11 +581,13 @@ impl Builder<'_, '_, '_, '_> {
         if friction < 0.0 {
             let at = element(node, "dynamics")
                 .map_or_else(|| tag_span(node), |d| attr_span(d, "damping"));
-            self.errors.push(UrdfDiagnostic::new(
-                format!("joint `{name}`: the damping must be >= 0"),
-                at,
-                "negative",
-            ));
+            self.errors.push(
+                NegativeDamping {
+                    joint: name.clone(),
+                    span: at,
+                }
+                .into(),
+            );
             ok = false;
         }
         ok.then(|| Joint {
@@ -712,34 +615,28 @@ fn names_are_names(
     origin_of: &[usize],
     links: &[Link],
     joints: &[Joint],
-    errors: &mut Vec<UrdfDiagnostic>,
+    errors: &mut Vec<Diagnostic>,
 ) {
-    let mut check = |what: &str, name: &str, node: Node<'_, '_>| {
+    let mut check = |what: &'static str, name: &str, node: Node<'_, '_>| {
         let span = attr_span(node, "name");
         if !names::is_name(name) {
             errors.push(
-                UrdfDiagnostic::new(
-                    format!("{what} `{name}` is not a name in EventGraph"),
+                NotAName {
+                    what,
+                    name: name.to_string(),
+                    suggestion: names::suggest(name),
                     span,
-                    "not a name",
-                )
-                .with_help(format!(
-                    "state names are made of it; rename it, e.g. `{}` (letters, digits and \
-                     `_`, not starting with a digit, not a keyword)",
-                    names::suggest(name)
-                )),
+                }
+                .into(),
             );
         } else if names::is_reserved(name) {
             errors.push(
-                UrdfDiagnostic::new(
-                    format!("`{name}` cannot name a link or a joint"),
+                ReservedUrdfName {
+                    what,
+                    name: name.to_string(),
                     span,
-                    "a reserved name",
-                )
-                .with_help(format!(
-                    "`{name}.…` reads the whole robot or the world; rename it, e.g. \
-                     `{name}_{what}`"
-                )),
+                }
+                .into(),
             );
         }
     };

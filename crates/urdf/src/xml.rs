@@ -2,15 +2,19 @@
 //! the checks that give `urdf-rs`'s rejections a place in the file, and the warnings for
 //! what the simulator leaves out.
 
-use std::ops::Range;
-
+use egc_diag::problems::urdf::{
+    CalibrationIgnored, CoulombFrictionIgnored, ElementTwice, EmptyGeometry, GazeboIgnored,
+    MalformedXml, MeshCollisionIgnored, MimicIgnored, MissingAttribute, MissingElement,
+    NestedTooDeep, NotARobotElement, NotNumbers, NumberIsNan, NumberNotFinite, QuaternionBefore11,
+    SafetyControllerIgnored, SecondShape, SizeNotPositive, TransmissionIgnored,
+    UnknownElementIgnored, UnknownGeometry, UnknownUrdfJointType, UnsupportedJointType,
+};
+use egc_diag::{Diagnostic, Span};
 use roxmltree::{Document, Node};
-
-use super::UrdfDiagnostic;
 
 /// Parses the XML (not yet the URDF); a malformed file is an error at the place the XML
 /// parser stopped.
-pub(super) fn parse(text: &str) -> Result<Document<'_>, UrdfDiagnostic> {
+pub(super) fn parse(text: &str) -> Result<Document<'_>, Diagnostic> {
     let options = roxmltree::ParsingOptions {
         allow_dtd: true,
         ..roxmltree::ParsingOptions::default()
@@ -19,7 +23,11 @@ pub(super) fn parse(text: &str) -> Result<Document<'_>, UrdfDiagnostic> {
         let pos = e.pos();
         let at = byte_offset(text, pos.row, pos.col);
         let end = text[at..].chars().next().map_or(at, |c| at + c.len_utf8());
-        UrdfDiagnostic::new(format!("malformed XML: {e}"), at..end, "here")
+        MalformedXml {
+            why: e.to_string(),
+            span: Span::new(at, end),
+        }
+        .into()
     })
 }
 
@@ -71,7 +79,7 @@ pub(super) fn declares_robot(text: &str) -> bool {
 const MAX_DEPTH: usize = 64;
 
 /// The first element nested deeper than [`MAX_DEPTH`], as an error.
-fn too_deep(doc: &Document<'_>) -> Option<UrdfDiagnostic> {
+fn too_deep(doc: &Document<'_>) -> Option<Diagnostic> {
     // Depths by node id: a node's parent comes before it in document order.
     let mut depth = vec![0_usize; doc.descendants().count() + 1];
     for node in doc.descendants() {
@@ -80,11 +88,13 @@ fn too_deep(doc: &Document<'_>) -> Option<UrdfDiagnostic> {
             .map_or(0, |p| depth[p.id().get() as usize] + 1);
         depth[node.id().get() as usize] = d;
         if d > MAX_DEPTH && node.is_element() {
-            return Some(UrdfDiagnostic::new(
-                format!("elements are nested more than {MAX_DEPTH} deep"),
-                tag_span(node),
-                "too deep",
-            ));
+            return Some(
+                NestedTooDeep {
+                    max: MAX_DEPTH,
+                    span: tag_span(node),
+                }
+                .into(),
+            );
         }
     }
     None
@@ -125,17 +135,16 @@ pub(super) struct File<'a, 'input> {
 }
 
 impl<'a, 'input> File<'a, 'input> {
-    pub(super) fn new(doc: &'a Document<'input>) -> Result<Self, Vec<UrdfDiagnostic>> {
+    pub(super) fn new(doc: &'a Document<'input>) -> Result<Self, Vec<Diagnostic>> {
         let robot = doc.root_element();
         if !robot.has_tag_name("robot") {
-            return Err(vec![UrdfDiagnostic::new(
-                format!(
-                    "a URDF file holds a `<robot>`, not a `<{}>`",
-                    robot.tag_name().name()
-                ),
-                tag_span(robot),
-                "expected `robot`",
-            )]);
+            return Err(vec![
+                NotARobotElement {
+                    tag: robot.tag_name().name().to_string(),
+                    span: tag_span(robot),
+                }
+                .into(),
+            ]);
         }
         if let Some(deep) = too_deep(doc) {
             return Err(vec![deep]);
@@ -184,15 +193,17 @@ pub(super) fn element<'a, 'input>(
 }
 
 /// The element's tag name after its `<`: short, and where the element begins.
-pub(super) fn tag_span(node: Node<'_, '_>) -> Range<usize> {
+pub(super) fn tag_span(node: Node<'_, '_>) -> Span {
     let start = node.range().start + 1;
-    start..start + node.tag_name().name().len()
+    Span::new(start, start + node.tag_name().name().len())
 }
 
 /// The value of the attribute `name`, or the element's tag when it has none.
-pub(super) fn attr_span(node: Node<'_, '_>, name: &str) -> Range<usize> {
-    node.attribute_node(name)
-        .map_or_else(|| tag_span(node), |a| a.range_value())
+pub(super) fn attr_span(node: Node<'_, '_>, name: &str) -> Span {
+    node.attribute_node(name).map_or_else(
+        || tag_span(node),
+        |a| Span::new(a.range_value().start, a.range_value().end),
+    )
 }
 
 /// What a number may be.
@@ -208,25 +219,25 @@ enum Number {
 
 /// The checks of the tree, collecting every error.
 struct Checker {
-    errors: Vec<UrdfDiagnostic>,
+    errors: Vec<Diagnostic>,
     /// URDF >= 1.2 defaults a `<limit>`'s `velocity`.
     version_1_2: bool,
 }
 
 impl Checker {
-    fn error(&mut self, diagnostic: UrdfDiagnostic) {
-        self.errors.push(diagnostic);
+    fn error(&mut self, diagnostic: impl Into<Diagnostic>) {
+        self.errors.push(diagnostic.into());
     }
 
     /// An attribute the element must have.
     fn required<'a>(&mut self, node: Node<'a, '_>, attr: &str) -> Option<&'a str> {
         let value = node.attribute(attr);
         if value.is_none() {
-            self.error(UrdfDiagnostic::new(
-                format!("`<{}>` needs a `{attr}` attribute", node.tag_name().name()),
-                tag_span(node),
-                format!("no `{attr}`"),
-            ));
+            self.error(MissingAttribute {
+                element: node.tag_name().name().to_string(),
+                attr: attr.to_string(),
+                span: tag_span(node),
+            });
         }
         value
     }
@@ -240,30 +251,22 @@ impl Checker {
             .split_whitespace()
             .map(|w| w.parse::<f64>().ok())
             .collect();
-        let what = if count == 1 {
-            "a number".to_string()
-        } else {
-            format!("{count} numbers separated by spaces")
-        };
         let well_formed = parsed.len() == count && parsed.iter().all(Option::is_some);
         let numbers = parsed.iter().flatten();
-        let problem = if !well_formed {
-            Some(format!("`{attr}` must be {what}"))
+        let (attr, span, value) = (attr.to_string(), attr_span(node, attr), value.to_string());
+        if !well_formed {
+            self.error(NotNumbers {
+                attr,
+                count,
+                value,
+                span,
+            });
         } else if numbers.clone().any(|x| x.is_nan()) {
-            Some(format!("`{attr}` must not be NaN"))
+            self.error(NumberIsNan { attr, value, span });
         } else if kind != Number::Extended && numbers.clone().any(|x| x.is_infinite()) {
-            Some(format!("`{attr}` must be finite"))
+            self.error(NumberNotFinite { attr, value, span });
         } else if kind == Number::Positive && numbers.clone().any(|&x| x <= 0.0) {
-            Some(format!("`{attr}` must be > 0"))
-        } else {
-            None
-        };
-        if let Some(message) = problem {
-            self.error(UrdfDiagnostic::new(
-                message,
-                attr_span(node, attr),
-                format!("`{value}`"),
-            ));
+            self.error(SizeNotPositive { attr, value, span });
         }
     }
 
@@ -271,11 +274,11 @@ impl Checker {
     fn at_most_once(&mut self, node: Node<'_, '_>, tags: &[&'static str]) {
         for &tag in tags {
             if let Some(again) = elements(node, tag).nth(1) {
-                self.error(UrdfDiagnostic::new(
-                    format!("`<{}>` has more than one `<{tag}>`", node.tag_name().name()),
-                    tag_span(again),
-                    "again here",
-                ));
+                self.error(ElementTwice {
+                    element: node.tag_name().name().to_string(),
+                    tag: tag.to_string(),
+                    span: tag_span(again),
+                });
             }
         }
     }
@@ -335,22 +338,15 @@ impl Checker {
         };
         let mut shapes = geometry.children().filter(Node::is_element);
         let Some(shape) = shapes.next() else {
-            self.error(
-                UrdfDiagnostic::new(
-                    "`<geometry>` is empty",
-                    tag_span(geometry),
-                    "no shape in it",
-                )
-                .with_help("give it one `<sphere>`, `<box>`, `<cylinder>` or `<capsule>`"),
-            );
+            self.error(EmptyGeometry {
+                span: tag_span(geometry),
+            });
             return;
         };
         if let Some(extra) = shapes.next() {
-            self.error(UrdfDiagnostic::new(
-                "`<geometry>` holds one shape",
-                tag_span(extra),
-                "a second shape",
-            ));
+            self.error(SecondShape {
+                span: tag_span(extra),
+            });
         }
         let attrs: &[(&str, usize)] = match shape.tag_name().name() {
             "sphere" => &[("radius", 1)],
@@ -362,14 +358,10 @@ impl Checker {
                 &[]
             }
             other => {
-                self.error(
-                    UrdfDiagnostic::new(
-                        format!("unknown geometry `<{other}>`"),
-                        tag_span(shape),
-                        "not a URDF shape",
-                    )
-                    .with_help("the shapes are `<sphere>`, `<box>`, `<cylinder>`, `<capsule>` and `<mesh>`"),
-                );
+                self.error(UnknownGeometry {
+                    tag: other.to_string(),
+                    span: tag_span(shape),
+                });
                 &[]
             }
         };
@@ -391,25 +383,14 @@ impl Checker {
         if let Some(kind) = self.required(joint, "type") {
             match kind {
                 "revolute" | "continuous" | "prismatic" | "fixed" => {}
-                "floating" | "planar" | "spherical" => self.error(
-                    UrdfDiagnostic::new(
-                        format!("joints of type `{kind}` are not supported"),
-                        attr_span(joint, "type"),
-                        "not supported",
-                    )
-                    .with_help(
-                        "a joint here is revolute, continuous, prismatic or fixed; a \
-                         free-flying root needs no joint (the root link floats)",
-                    ),
-                ),
-                other => self.error(
-                    UrdfDiagnostic::new(
-                        format!("unknown joint type `{other}`"),
-                        attr_span(joint, "type"),
-                        "not a URDF joint type",
-                    )
-                    .with_help("the types are revolute, continuous, prismatic and fixed"),
-                ),
+                "floating" | "planar" | "spherical" => self.error(UnsupportedJointType {
+                    kind: kind.to_string(),
+                    span: attr_span(joint, "type"),
+                }),
+                other => self.error(UnknownUrdfJointType {
+                    kind: other.to_string(),
+                    span: attr_span(joint, "type"),
+                }),
             }
         }
         self.at_most_once(
@@ -471,18 +452,18 @@ impl Checker {
 }
 
 /// `<parent>` lacks the child element `<tag>`.
-fn missing(parent: Node<'_, '_>, tag: &str) -> UrdfDiagnostic {
-    UrdfDiagnostic::new(
-        format!("`<{}>` needs a `<{tag}>`", parent.tag_name().name()),
-        tag_span(parent),
-        format!("no `<{tag}>` in it"),
-    )
+fn missing(parent: Node<'_, '_>, tag: &str) -> MissingElement {
+    MissingElement {
+        element: parent.tag_name().name().to_string(),
+        tag: tag.to_string(),
+        span: tag_span(parent),
+    }
 }
 
 /// The warnings for what is read but has no part in the simulation. (Visual elements
 /// and materials are left out without one: they only draw the robot.)
-pub(super) fn unsupported(file: &File<'_, '_>) -> Vec<UrdfDiagnostic> {
-    let mut warnings = Vec::new();
+pub(super) fn unsupported(file: &File<'_, '_>) -> Vec<Diagnostic> {
+    let mut warnings: Vec<Diagnostic> = Vec::new();
     if version(file.robot) < (1, 1) {
         let quaternions = file
             .robot
@@ -490,12 +471,10 @@ pub(super) fn unsupported(file: &File<'_, '_>) -> Vec<UrdfDiagnostic> {
             .filter(|n| n.has_tag_name("origin") && n.has_attribute("quat_xyzw"));
         for origin in quaternions {
             warnings.push(
-                UrdfDiagnostic::new(
-                    "`quat_xyzw` is ignored before URDF 1.1",
-                    attr_span(origin, "quat_xyzw"),
-                    "ignored",
-                )
-                .with_help("write `<robot version=\"1.1\" ...>`, or give the orientation as `rpy`"),
+                QuaternionBefore11 {
+                    span: attr_span(origin, "quat_xyzw"),
+                }
+                .into(),
             );
         }
     }
@@ -503,14 +482,17 @@ pub(super) fn unsupported(file: &File<'_, '_>) -> Vec<UrdfDiagnostic> {
         match child.tag_name().name() {
             "link" | "joint" | "material" => {}
             "transmission" => warnings.push(
-                UrdfDiagnostic::new("`<transmission>` is ignored", tag_span(child), "ignored")
-                    .with_help("the EventGraph's ports drive the joints directly (`JOINT.u`)"),
+                TransmissionIgnored {
+                    span: tag_span(child),
+                }
+                .into(),
             ),
-            "gazebo" => warnings.push(UrdfDiagnostic::new(
-                "`<gazebo>` extensions are ignored",
-                tag_span(child),
-                "ignored",
-            )),
+            "gazebo" => warnings.push(
+                GazeboIgnored {
+                    span: tag_span(child),
+                }
+                .into(),
+            ),
             other => warnings.push(unknown(child, other)),
         }
     }
@@ -523,15 +505,11 @@ pub(super) fn unsupported(file: &File<'_, '_>) -> Vec<UrdfDiagnostic> {
                     let mesh = element(child, "geometry").and_then(|g| element(g, "mesh"));
                     if let Some(mesh) = mesh {
                         warnings.push(
-                            UrdfDiagnostic::new(
-                                format!("link `{name}`: mesh collision geometry is ignored"),
-                                tag_span(mesh),
-                                "gives no contact",
-                            )
-                            .with_help(
-                                "approximate the mesh with spheres, boxes, cylinders or \
-                                 capsules",
-                            ),
+                            MeshCollisionIgnored {
+                                link: name.to_string(),
+                                span: tag_span(mesh),
+                            }
+                            .into(),
                         );
                     }
                 }
@@ -553,36 +531,35 @@ pub(super) fn unsupported(file: &File<'_, '_>) -> Vec<UrdfDiagnostic> {
                         .and_then(|f| f.trim().parse::<f64>().ok());
                     if friction.is_some_and(|f| f != 0.0) {
                         warnings.push(
-                            UrdfDiagnostic::new(
-                                format!("joint `{name}`: Coulomb friction is ignored"),
-                                attr_span(child, "friction"),
-                                "ignored",
-                            )
-                            .with_help("only `damping` (viscous friction) acts on the joint"),
+                            CoulombFrictionIgnored {
+                                joint: name.to_string(),
+                                span: attr_span(child, "friction"),
+                            }
+                            .into(),
                         );
                     }
                 }
                 "mimic" => warnings.push(
-                    UrdfDiagnostic::new(
-                        format!("joint `{name}`: `<mimic>` is ignored"),
-                        tag_span(child),
-                        "ignored",
-                    )
-                    .with_help(format!("`{name}` moves on its own, driven by `{name}.u`")),
+                    MimicIgnored {
+                        joint: name.to_string(),
+                        span: tag_span(child),
+                    }
+                    .into(),
                 ),
                 "safety_controller" => warnings.push(
-                    UrdfDiagnostic::new(
-                        format!("joint `{name}`: `<safety_controller>` is ignored"),
-                        tag_span(child),
-                        "ignored",
-                    )
-                    .with_help("the range's limit spring and damper bound the motion"),
+                    SafetyControllerIgnored {
+                        joint: name.to_string(),
+                        span: tag_span(child),
+                    }
+                    .into(),
                 ),
-                "calibration" => warnings.push(UrdfDiagnostic::new(
-                    format!("joint `{name}`: `<calibration>` is ignored"),
-                    tag_span(child),
-                    "ignored",
-                )),
+                "calibration" => warnings.push(
+                    CalibrationIgnored {
+                        joint: name.to_string(),
+                        span: tag_span(child),
+                    }
+                    .into(),
+                ),
                 other => warnings.push(unknown(child, other)),
             }
         }
@@ -590,10 +567,10 @@ pub(super) fn unsupported(file: &File<'_, '_>) -> Vec<UrdfDiagnostic> {
     warnings
 }
 
-fn unknown(node: Node<'_, '_>, tag: &str) -> UrdfDiagnostic {
-    UrdfDiagnostic::new(
-        format!("unknown element `<{tag}>` is ignored"),
-        tag_span(node),
-        "ignored",
-    )
+fn unknown(node: Node<'_, '_>, tag: &str) -> Diagnostic {
+    UnknownElementIgnored {
+        tag: tag.to_string(),
+        span: tag_span(node),
+    }
+    .into()
 }

@@ -12,6 +12,7 @@ pub mod robot;
 pub mod settings;
 pub mod slips;
 pub mod spreads;
+pub mod urdf;
 pub mod world;
 
 use crate::problem::Kind;
@@ -30,6 +31,7 @@ pub fn all() -> Vec<Kind> {
         settings::KINDS,
         slips::KINDS,
         spreads::KINDS,
+        urdf::KINDS,
         world::KINDS,
     ]
     .concat()

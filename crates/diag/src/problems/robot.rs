@@ -246,21 +246,4 @@ crate::problems! {
         message("robot `{robot}`: `{path}` has {count} error{}", if count == 1 { "" } else { "s" })
         label(span, "read from here")
         help("the errors are reported on the URDF file");
-
-    /// An error of a URDF file, as the URDF reader words it: its message, its label,
-    /// the other places it involves (each with its label), its help.
-    struct UrdfError { message: String, span: Span, label: String, related: Vec<(Span, String)>, help: Option<String> }
-        = error(ROBOT_IMPORT)
-        message("{message}")
-        label(span, "{label}")
-        more(related.iter().map(|(s, l)| crate::Label::new(*s, l.clone())))
-        help_opt(help);
-
-    /// A part of a URDF file that is not simulated, as the URDF reader words it.
-    struct UrdfWarning { message: String, span: Span, label: String, related: Vec<(Span, String)>, help: Option<String> }
-        = warning(ROBOT_IMPORT_PARTIAL)
-        message("{message}")
-        label(span, "{label}")
-        more(related.iter().map(|(s, l)| crate::Label::new(*s, l.clone())))
-        help_opt(help);
 }

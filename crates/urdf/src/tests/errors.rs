@@ -11,7 +11,7 @@ fn malformed_xml_points_at_where_the_parser_stopped() {
     let text = "<robot name=\"bot\">\n  <link name=\"a\">\n  </lnk>\n</robot>";
     let (e, _) = error(text);
     assert!(e.message.starts_with("malformed XML"), "{}", e.message);
-    let line = text[..e.span.start].matches('\n').count() + 1;
+    let line = text[..e.primary.span.start].matches('\n').count() + 1;
     assert_eq!(line, 3, "{e:#?}");
 }
 
@@ -31,7 +31,7 @@ fn a_malformed_number_is_an_error_at_its_attribute() {
     let errors = errors(&text);
     let found: Vec<_> = errors
         .iter()
-        .map(|e| (e.message.as_str(), &text[e.span.clone()]))
+        .map(|e| (e.message.as_str(), &text[e.primary.span.range()]))
         .collect();
     assert_eq!(
         found,
@@ -52,7 +52,7 @@ fn missing_parts_are_errors_at_their_element() {
     let errors = errors(text);
     let found: Vec<_> = errors
         .iter()
-        .map(|e| (e.message.as_str(), &text[e.span.clone()]))
+        .map(|e| (e.message.as_str(), &text[e.primary.span.range()]))
         .collect();
     assert_eq!(
         found,
@@ -214,7 +214,7 @@ fn joints_must_name_links_that_exist_and_differ() {
     let errors = errors(&text);
     let found: Vec<_> = errors
         .iter()
-        .map(|e| (e.message.as_str(), &text[e.span.clone()]))
+        .map(|e| (e.message.as_str(), &text[e.primary.span.range()]))
         .collect();
     assert_eq!(
         found,
@@ -246,8 +246,12 @@ fn a_name_given_twice_is_an_error() {
     let places: Vec<_> = errors
         .iter()
         .map(|e| {
-            let related = &e.related[0];
-            (e.span.start, related.0.start, related.1.as_str())
+            let related = &e.secondary[0];
+            (
+                e.primary.span.start,
+                related.span.start,
+                related.message.as_str(),
+            )
         })
         .collect();
     let name_at = |n: usize, name: &str| {
@@ -326,7 +330,7 @@ fn names_that_own_whole_body_state_names_are_errors() {
         .map(|e| {
             (
                 e.message.as_str(),
-                &text[e.span.clone()],
+                &text[e.primary.span.range()],
                 e.help.clone().unwrap_or_default(),
             )
         })
@@ -360,7 +364,7 @@ fn a_zero_axis_an_empty_range_and_a_missing_limit_are_errors() {
     let errors = errors(&text);
     let found: Vec<_> = errors
         .iter()
-        .map(|e| (e.message.as_str(), &text[e.span.clone()]))
+        .map(|e| (e.message.as_str(), &text[e.primary.span.range()]))
         .collect();
     assert_eq!(
         found,
@@ -387,7 +391,7 @@ fn a_mass_that_is_not_positive_and_an_inertia_that_is_not_definite_are_errors() 
     let errors = errors(text);
     let found: Vec<_> = errors
         .iter()
-        .map(|e| (e.message.as_str(), &text[e.span.clone()]))
+        .map(|e| (e.message.as_str(), &text[e.primary.span.range()]))
         .collect();
     assert_eq!(
         found,
@@ -445,7 +449,7 @@ fn errors_below_a_link_that_cannot_be_read_are_reported_too() {
     let errors = errors(text);
     let found: Vec<_> = errors
         .iter()
-        .map(|e| (e.message.as_str(), &text[e.span.clone()]))
+        .map(|e| (e.message.as_str(), &text[e.primary.span.range()]))
         .collect();
     assert_eq!(
         found,

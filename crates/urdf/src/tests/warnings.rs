@@ -30,7 +30,7 @@ fn transmission_gazebo_and_unknown_elements_are_named_in_warnings() {
     let messages: Vec<_> = imported
         .warnings
         .iter()
-        .map(|w| (w.message.as_str(), &text[w.span.clone()]))
+        .map(|w| (w.message.as_str(), &text[w.primary.span.range()]))
         .collect();
     assert_eq!(
         messages,
@@ -67,7 +67,7 @@ fn mimic_safety_calibration_and_coulomb_friction_are_named_in_warnings() {
     let messages: Vec<_> = imported
         .warnings
         .iter()
-        .map(|w| (w.message.as_str(), &text[w.span.clone()]))
+        .map(|w| (w.message.as_str(), &text[w.primary.span.range()]))
         .collect();
     assert_eq!(
         messages,
