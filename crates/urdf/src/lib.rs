@@ -1,5 +1,6 @@
 //! URDF robots as data: a URDF file becomes a [`Robot`], with diagnostics that point
-//! into the file.
+//! into the file: each is one of the kinds of [`egc_diag::problems::urdf`], errors
+//! EG142 and warnings EG203.
 //!
 //! Two readers see the same text: `urdf-rs` reads the model's values (it knows the URDF
 //! versions, `quat_xyzw`, the defaults of omitted attributes), and `roxmltree` gives
@@ -83,7 +84,7 @@ pub fn declares_robot(text: &str) -> bool {
 /// Reads a URDF robot. Errors come all together where they can (every bad name, every
 /// bad number); the warnings of a file that has errors are dropped with it.
 pub fn read(text: &str, defaults: &Defaults) -> Result<Imported, Vec<Diagnostic>> {
-    let doc = xml::parse(text).map_err(|e| vec![e])?;
+    let doc = xml::parse(text)?;
     let file = xml::File::new(&doc)?;
     let model = urdf_rs::read_from_string(text).map_err(|e| {
         // The XML checks catch what urdf-rs rejects, with a position; should one slip

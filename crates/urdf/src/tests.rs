@@ -50,7 +50,10 @@ fn robot(parts: &[String]) -> String {
 
 fn ok(text: &str) -> Imported {
     match read(text, &DEFAULTS) {
-        Ok(imported) => imported,
+        Ok(imported) => {
+            assert!(!imported.warnings.iter().any(Diagnostic::is_error));
+            imported
+        }
         Err(errors) => panic!("{text}\ngave errors: {errors:#?}"),
     }
 }
@@ -59,7 +62,11 @@ fn ok(text: &str) -> Imported {
 fn errors(text: &str) -> Vec<Diagnostic> {
     match read(text, &DEFAULTS) {
         Ok(imported) => panic!("{text}\nread as {:#?}", imported.robot),
-        Err(errors) => errors,
+        Err(errors) => {
+            // An error's kind is an error's, a warning's (in `ok`) a warning's.
+            assert!(errors.iter().all(Diagnostic::is_error), "{errors:#?}");
+            errors
+        }
     }
 }
 

@@ -14,7 +14,7 @@ use roxmltree::{Document, Node};
 
 /// Parses the XML (not yet the URDF); a malformed file is an error at the place the XML
 /// parser stopped.
-pub(super) fn parse(text: &str) -> Result<Document<'_>, Diagnostic> {
+pub(super) fn parse(text: &str) -> Result<Document<'_>, Vec<Diagnostic>> {
     let options = roxmltree::ParsingOptions {
         allow_dtd: true,
         ..roxmltree::ParsingOptions::default()
@@ -23,11 +23,13 @@ pub(super) fn parse(text: &str) -> Result<Document<'_>, Diagnostic> {
         let pos = e.pos();
         let at = byte_offset(text, pos.row, pos.col);
         let end = text[at..].chars().next().map_or(at, |c| at + c.len_utf8());
-        MalformedXml {
-            why: e.to_string(),
-            span: Span::new(at, end),
-        }
-        .into()
+        vec![
+            MalformedXml {
+                why: e.to_string(),
+                span: Span::new(at, end),
+            }
+            .into(),
+        ]
     })
 }
 
