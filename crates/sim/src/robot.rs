@@ -12,7 +12,7 @@
 //! The order is topological and one-to-one: link `k >= 1` is the child of `joints[k - 1]`,
 //! whose `parent` is a link before it. So a tree of n links has n - 1 joints, and the
 //! articulated-body recursions run over plain index ranges. Builders (the `robot` block,
-//! the URDF reader) sort into this order.
+//! the URDF reader) sort into this order, both by [`topology`] (depth first).
 
 pub mod topology;
 

@@ -146,3 +146,47 @@ fn joint_problem(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use egc_sim::names::Names;
+
+    use super::super::lower_block;
+    use crate::expr::Lowerer;
+    use egc_syntax::ast;
+
+    /// A branching block is numbered depth first, as a URDF file is: `j2`'s branch is
+    /// finished before `j3` (breadth first would number `z` before `y`).
+    #[test]
+    fn a_branching_block_is_numbered_depth_first() {
+        let text = "robot b {
+            link a (mass: 1, shape: sphere(0.1));
+            link x (mass: 1, shape: sphere(0.1));
+            link y (mass: 1, shape: sphere(0.1));
+            link z (mass: 1, shape: sphere(0.1));
+            joint j1: a -> x ();
+            joint j3: a -> z ();
+            joint j2: x -> y ();
+        }";
+        let file = egc_syntax::parse(text);
+        let Some(ast::Item::Robot(ast::RobotDecl {
+            name,
+            body: ast::RobotBody::Block(entries),
+            ..
+        })) = file.items.first()
+        else {
+            panic!("a robot block: {:?}", file.items);
+        };
+        let (mut diagnostics, mut params) = (Vec::new(), Vec::new());
+        let mut lw = Lowerer::new(&mut diagnostics, &mut params, 9.8, Names::hopper());
+        let robot = lower_block(name, entries, &mut lw).expect("a tree");
+        let links: Vec<_> = robot.links.iter().map(|l| l.name.as_str()).collect();
+        assert_eq!(links, ["a", "x", "y", "z"]);
+        let joints: Vec<_> = robot
+            .joints
+            .iter()
+            .map(|j| (j.name.as_str(), j.parent))
+            .collect();
+        assert_eq!(joints, [("j1", 0), ("j2", 1), ("j3", 0)]);
+    }
+}
