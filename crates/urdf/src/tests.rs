@@ -79,6 +79,33 @@ fn error(text: &str) -> (Diagnostic, &str) {
     (e, at)
 }
 
+/// The file's one error, held to its message and to the text its label covers.
+fn says(text: &str, message: &str, at: &str) -> Diagnostic {
+    let (e, covered) = error(text);
+    assert_eq!(e.message, message);
+    assert_eq!(covered, at);
+    e
+}
+
+/// The file's errors, held to their messages and the texts their labels cover, in
+/// order.
+fn found(text: &str, expected: &[(&str, &str)]) {
+    held(text, &errors(text), expected);
+}
+
+/// The file's warnings (it must read), held as [`found`] holds errors.
+fn warned(text: &str, expected: &[(&str, &str)]) {
+    held(text, &ok(text).warnings, expected);
+}
+
+fn held(text: &str, diagnostics: &[Diagnostic], expected: &[(&str, &str)]) {
+    let found: Vec<_> = diagnostics
+        .iter()
+        .map(|d| (d.message.as_str(), &text[d.primary.span.range()]))
+        .collect();
+    assert_eq!(found, expected);
+}
+
 /// The warnings whose message contains `part`, with the text their spans cover.
 fn warnings<'t>(text: &'t str, imported: &Imported, part: &str) -> Vec<(String, &'t str)> {
     imported

@@ -3,7 +3,7 @@
 
 use egc_sim::robot::Base;
 
-use super::{DEFAULTS, LIMIT, error, errors, joint, link, ok, robot, warnings};
+use super::{DEFAULTS, LIMIT, error, errors, found, joint, link, ok, robot, says, warnings};
 use crate::{names, read};
 
 #[test]
@@ -17,9 +17,11 @@ fn malformed_xml_points_at_where_the_parser_stopped() {
 
 #[test]
 fn a_file_that_is_not_a_robot_is_an_error() {
-    let (e, at) = error("<model name=\"m\"/>");
-    assert_eq!(e.message, "a URDF file holds a `<robot>`, not a `<model>`");
-    assert_eq!(at, "model");
+    says(
+        "<model name=\"m\"/>",
+        "a URDF file holds a `<robot>`, not a `<model>`",
+        "model",
+    );
 }
 
 #[test]
@@ -28,17 +30,12 @@ fn a_malformed_number_is_an_error_at_its_attribute() {
         "body",
         r#"<collision><origin xyz="1 2 x"/><geometry><sphere radius="0"/></geometry></collision>"#,
     )]);
-    let errors = errors(&text);
-    let found: Vec<_> = errors
-        .iter()
-        .map(|e| (e.message.as_str(), &text[e.primary.span.range()]))
-        .collect();
-    assert_eq!(
-        found,
-        [
+    found(
+        &text,
+        &[
             ("`xyz` must be 3 numbers separated by spaces", "1 2 x"),
             ("`radius` must be > 0", "0"),
-        ]
+        ],
     );
 }
 
@@ -49,19 +46,14 @@ fn missing_parts_are_errors_at_their_element() {
 <collision><geometry></geometry></collision></link>
 <joint name="j" type="fixed"><parent link="a"/></joint>
 </robot>"#;
-    let errors = errors(text);
-    let found: Vec<_> = errors
-        .iter()
-        .map(|e| (e.message.as_str(), &text[e.primary.span.range()]))
-        .collect();
-    assert_eq!(
-        found,
-        [
+    found(
+        text,
+        &[
             ("`<inertial>` needs a `<mass>`", "inertial"),
             ("`<inertia>` needs a `iyz` attribute", "inertia"),
             ("`<geometry>` is empty", "geometry"),
             ("`<joint>` needs a `<child>`", "joint"),
-        ]
+        ],
     );
 }
 
@@ -73,9 +65,7 @@ fn floating_planar_and_unknown_joint_types_are_errors() {
         ("ball", "unknown joint type `ball`"),
     ] {
         let text = robot(&[link("a", ""), link("b", ""), joint("j", kind, "a", "b", "")]);
-        let (e, at) = error(&text);
-        assert_eq!(e.message, message);
-        assert_eq!(at, kind);
+        let e = says(&text, message, kind);
         assert!(e.help.is_some());
     }
 }
@@ -87,12 +77,11 @@ fn a_massless_link_on_a_moving_joint_is_an_error() {
         "<link name=\"b\"/>".to_string(),
         joint("j", "continuous", "a", "b", ""),
     ]);
-    let (e, at) = error(&text);
-    assert_eq!(
-        e.message,
-        "link `b` has no `<inertial>`, and joint `j` moves it"
+    says(
+        &text,
+        "link `b` has no `<inertial>`, and joint `j` moves it",
+        "b",
     );
-    assert_eq!(at, "b");
 }
 
 /// A fixed-base arm's root is commonly massless (KDL requires it; Pinocchio loads it):
@@ -122,9 +111,7 @@ fn a_massless_root_is_a_fixed_base() {
 #[test]
 fn a_lone_massless_root_is_an_error() {
     let text = robot(&["<link name=\"frame\"/>".to_string()]);
-    let (e, at) = error(&text);
-    assert_eq!(e.message, "the root link `frame` has no `<inertial>`");
-    assert_eq!(at, "frame");
+    says(&text, "the root link `frame` has no `<inertial>`", "frame");
 }
 
 #[test]
@@ -134,9 +121,11 @@ fn the_joint_from_world_must_be_one_and_fixed() {
         link("b", ""),
         joint("j", "continuous", "world", "b", ""),
     ]);
-    let (e, at) = error(&moving);
-    assert_eq!(e.message, "joint `j` from `world` must be fixed");
-    assert_eq!(at, "continuous");
+    says(
+        &moving,
+        "joint `j` from `world` must be fixed",
+        "continuous",
+    );
     let two = robot(&[
         "<link name=\"world\"/>".to_string(),
         link("b", ""),
@@ -144,17 +133,13 @@ fn the_joint_from_world_must_be_one_and_fixed() {
         joint("j", "fixed", "world", "b", ""),
         joint("k", "fixed", "world", "c", ""),
     ]);
-    let (e, at) = error(&two);
-    assert_eq!(e.message, "`world` must have exactly one joint, not 2");
-    assert_eq!(at, "world");
+    says(&two, "`world` must have exactly one joint, not 2", "world");
 }
 
 #[test]
 fn several_roots_are_an_error_naming_them() {
     let text = robot(&[link("a", ""), link("b", ""), link("c", "")]);
-    let (e, at) = error(&text);
-    assert_eq!(e.message, "several root links: `a`, `b`, `c`");
-    assert_eq!(at, "b");
+    says(&text, "several root links: `a`, `b`, `c`", "b");
 }
 
 #[test]
@@ -179,12 +164,11 @@ fn a_cycle_is_an_error_naming_its_links() {
         joint("bc", "fixed", "b", "c", ""),
         joint("cb", "fixed", "c", "b", ""),
     ]);
-    let (e, at) = error(&beside_a_root);
-    assert_eq!(
-        e.message,
-        "the joints form a cycle through `c`, `b`, apart from the root `root`"
+    says(
+        &beside_a_root,
+        "the joints form a cycle through `c`, `b`, apart from the root `root`",
+        "b",
     );
-    assert_eq!(at, "b");
 }
 
 #[test]
@@ -211,17 +195,12 @@ fn joints_must_name_links_that_exist_and_differ() {
         joint("j", "fixed", "a", "nowhere", ""),
         joint("k", "fixed", "b", "b", ""),
     ]);
-    let errors = errors(&text);
-    let found: Vec<_> = errors
-        .iter()
-        .map(|e| (e.message.as_str(), &text[e.primary.span.range()]))
-        .collect();
-    assert_eq!(
-        found,
-        [
+    found(
+        &text,
+        &[
             ("joint `j`: no link called `nowhere`", "nowhere"),
             ("joint `k` joins link `b` to itself", "b"),
-        ]
+        ],
     );
 }
 
@@ -309,9 +288,7 @@ fn names_that_are_not_eventgraph_names_are_errors_with_a_suggestion() {
         link("b", ""),
         joint("in", "fixed", "a", "b", ""),
     ]);
-    let (e, at) = error(&joint);
-    assert_eq!(e.message, "joint `in` is not a name in EventGraph");
-    assert_eq!(at, "in");
+    says(&joint, "joint `in` is not a name in EventGraph", "in");
     // The robot's own name is the `robot NAME from` statement's business.
     let spaced = format!("<robot name=\"my robot\">{}</robot>", link("a", ""));
     assert_eq!(ok(&spaced).robot.name, "my robot");
@@ -361,24 +338,19 @@ fn a_zero_axis_an_empty_range_and_a_missing_limit_are_errors() {
         ),
         joint("unlimited", "prismatic", "c", "d", ""),
     ]);
-    let errors = errors(&text);
-    let found: Vec<_> = errors
-        .iter()
-        .map(|e| (e.message.as_str(), &text[e.primary.span.range()]))
-        .collect();
-    assert_eq!(
-        found,
-        [
+    found(
+        &text,
+        &[
             ("joint `zero`: the axis is zero", "0 0 0"),
             (
                 "joint `empty`: the lower limit 1 is above the upper -1",
-                "limit"
+                "limit",
             ),
             (
                 "joint `unlimited`: a prismatic joint needs a `<limit>`",
-                "prismatic"
+                "prismatic",
             ),
-        ]
+        ],
     );
 }
 
@@ -388,21 +360,16 @@ fn a_mass_that_is_not_positive_and_an_inertia_that_is_not_definite_are_errors() 
         <mass value="0"/>
         <inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/>
     </inertial></link></robot>"#;
-    let errors = errors(text);
-    let found: Vec<_> = errors
-        .iter()
-        .map(|e| (e.message.as_str(), &text[e.primary.span.range()]))
-        .collect();
-    assert_eq!(
-        found,
-        [
+    found(
+        text,
+        &[
             ("link `a`: the mass must be > 0", "0"),
             (
                 "link `a`: the inertia is impossible: it is not positive definite: its \
                  principal moments are -1, 1 and 3",
-                "inertia"
+                "inertia",
             ),
-        ]
+        ],
     );
 }
 
@@ -446,16 +413,11 @@ fn errors_below_a_link_that_cannot_be_read_are_reported_too() {
 <joint name="weld" type="fixed"><parent link="a"/><child link="flange"/></joint>
 <joint name="spin" type="continuous"><parent link="flange"/><child link="c"/><axis xyz="0 0 0"/></joint>
 </robot>"#;
-    let errors = errors(text);
-    let found: Vec<_> = errors
-        .iter()
-        .map(|e| (e.message.as_str(), &text[e.primary.span.range()]))
-        .collect();
-    assert_eq!(
-        found,
-        [
+    found(
+        text,
+        &[
             ("link `a`: the mass must be > 0", "-1"),
             ("joint `spin`: the axis is zero", "0 0 0"),
-        ]
+        ],
     );
 }

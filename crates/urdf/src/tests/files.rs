@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{close_v, error, joint, link, ok, robot, warnings};
+use super::{close_v, joint, link, ok, robot, says, warnings};
 
 #[test]
 fn quat_xyzw_is_read_from_urdf_1_1_and_named_in_a_warning_before() {
@@ -52,9 +52,7 @@ fn elements_nested_too_deep_are_an_error() {
         "<x>".repeat(depth),
         "</x>".repeat(depth)
     );
-    let (e, at) = error(&text);
-    assert_eq!(e.message, "elements are nested more than 64 deep");
-    assert_eq!(at, "x");
+    says(&text, "elements are nested more than 64 deep", "x");
 }
 
 #[test]

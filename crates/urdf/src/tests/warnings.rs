@@ -1,7 +1,7 @@
 //! What the reader passes over and names in a warning: meshes, transmissions, Gazebo
 //! and unknown elements, mimic and safety settings, Coulomb friction.
 
-use super::{LIMIT, joint, link, ok, robot, warnings};
+use super::{LIMIT, joint, link, ok, robot, warned, warnings};
 
 #[test]
 fn mesh_collision_geometry_is_named_in_a_warning() {
@@ -26,23 +26,17 @@ fn transmission_gazebo_and_unknown_elements_are_named_in_warnings() {
         link("body", "<sensor/>"),
         "<transmission name=\"t\"/>\n<gazebo/>\n<ros2_control/>\n".to_string(),
     ]);
-    let imported = ok(&text);
-    let messages: Vec<_> = imported
-        .warnings
-        .iter()
-        .map(|w| (w.message.as_str(), &text[w.primary.span.range()]))
-        .collect();
-    assert_eq!(
-        messages,
-        [
+    warned(
+        &text,
+        &[
             ("unknown element `<sensor>` is ignored", "sensor"),
             ("`<transmission>` is ignored", "transmission"),
             ("`<gazebo>` extensions are ignored", "gazebo"),
             (
                 "unknown element `<ros2_control>` is ignored",
-                "ros2_control"
+                "ros2_control",
             ),
-        ]
+        ],
     );
 }
 
@@ -63,25 +57,19 @@ fn mimic_safety_calibration_and_coulomb_friction_are_named_in_warnings() {
                <dynamics damping="0.1" friction="0.3"/>"#,
         ),
     ]);
-    let imported = ok(&text);
-    let messages: Vec<_> = imported
-        .warnings
-        .iter()
-        .map(|w| (w.message.as_str(), &text[w.primary.span.range()]))
-        .collect();
-    assert_eq!(
-        messages,
-        [
+    warned(
+        &text,
+        &[
             ("joint `j`: `<mimic>` is ignored", "mimic"),
             (
                 "joint `j`: `<safety_controller>` is ignored",
-                "safety_controller"
+                "safety_controller",
             ),
             ("joint `j`: `<calibration>` is ignored", "calibration"),
             ("joint `j`: Coulomb friction is ignored", "0.3"),
-        ]
+        ],
     );
-    assert_eq!(imported.robot.joints[0].friction, 0.1);
+    assert_eq!(ok(&text).robot.joints[0].friction, 0.1);
 }
 
 /// `effort` and `velocity` are required of a URDF `<limit>`: a valid file warns of
