@@ -275,11 +275,15 @@ pub(crate) fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
-/// Refuse `outputs` (each with its flag) that would replace one of `inputs` or each
-/// other, before anything is written: writing a command's output over its own input
-/// loses the input, and two outputs to one file keep only the last. The error names
-/// both and says which.
-pub fn check_outputs(outputs: &[(&str, &Path)], inputs: &[&Path]) -> Result<(), String> {
+/// Refuse `outputs` (each with its flag; `None`: not asked for) that would replace one
+/// of `inputs` or each other, before anything is written: writing a command's output
+/// over its own input loses the input, and two outputs to one file keep only the last.
+/// The error names both and says which.
+pub fn check_outputs(outputs: &[(&str, Option<&Path>)], inputs: &[PathBuf]) -> Result<(), String> {
+    let outputs: Vec<(&str, &Path)> = outputs
+        .iter()
+        .filter_map(|&(flag, out)| out.map(|out| (flag, out)))
+        .collect();
     for (i, (flag, out)) in outputs.iter().enumerate() {
         if let Some(input) = inputs.iter().find(|input| same_file(out, input)) {
             return Err(format!(

@@ -35,3 +35,4 @@ pub mod input;
 pub mod lsp;
 pub mod progress;
 pub mod report;
+pub mod search;

@@ -37,6 +37,11 @@ pub fn wrong_file(msg: impl std::fmt::Display) -> ExitCode {
     ExitCode::from(EXIT_ERRORS)
 }
 
+/// Exit 1 saying `why` when every candidate of a search failed; else 0.
+pub fn failed(why: Option<String>) -> ExitCode {
+    why.map_or(ExitCode::SUCCESS, wrong_file)
+}
+
 /// Read and check a file (`-`: standard input, as `check -` reads it, its imports
 /// named from the current directory). Diagnostics go to stderr; `Err(code)` is the exit
 /// code to return: 2 when the file cannot be read, 1 when it has errors.

@@ -1,7 +1,7 @@
 //! `egc compare DIR...`: the final results of learning experiments (or evolutions)
 //! side by side, and their mean curves in one plot ([`egc::experiment::compare`]).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use egc::experiment::compare::{self, Compared};
@@ -20,13 +20,10 @@ pub struct CompareArgs {
 }
 
 pub fn run(args: &CompareArgs) -> ExitCode {
-    if let Some(svg) = &args.svg {
-        let read = compare::inputs(&args.dirs);
-        let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
-        if let Err(msg) = egc::files::check_outputs(&[("--svg", svg)], &inputs) {
-            eprintln!("error: {msg}");
-            return ExitCode::from(EXIT_FAILURE);
-        }
+    let inputs = compare::inputs(&args.dirs);
+    if let Err(msg) = egc::files::check_outputs(&[("--svg", args.svg.as_deref())], &inputs) {
+        eprintln!("error: {msg}");
+        return ExitCode::from(EXIT_FAILURE);
     }
     let mut exps = Vec::new();
     for d in &args.dirs {

@@ -52,13 +52,10 @@ pub fn run(args: &GraphArgs) -> ExitCode {
         eprintln!("{name}: has errors; no graph");
         return ExitCode::from(EXIT_ERRORS);
     };
-    if let Some(out) = &args.out {
-        let read = egc::input::files_read(&args.file, &checked);
-        let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
-        if let Err(msg) = egc::files::check_outputs(&[("--out", out)], &inputs) {
-            eprintln!("error: {msg}");
-            return ExitCode::from(EXIT_FAILURE);
-        }
+    let inputs = egc::input::files_read(&args.file, &checked);
+    if let Err(msg) = egc::files::check_outputs(&[("--out", args.out.as_deref())], &inputs) {
+        eprintln!("error: {msg}");
+        return ExitCode::from(EXIT_FAILURE);
     }
     let graph_name = args
         .file

@@ -7,13 +7,12 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use egc::experiment::{self, Access, Compiled, Experiment, Kind, Outcome, Plan, Request, Stored};
+use egc::experiment::{self, Compiled, Experiment, Plan, Request};
 use egc::graph::Program;
-use egc::progress::{Board, Progress};
+use egc::search::Opened;
 
-use super::EXIT_ERRORS;
 use super::common::{fail, wrong_file};
-use super::runs::{RunsArgs, shard_already_there, shard_interrupted, stop_on_ctrl_c};
+use super::runs::{RunsArgs, search};
 
 #[derive(clap::Args, Debug)]
 pub struct LearnArgs {
@@ -72,129 +71,32 @@ pub fn run(args: &LearnArgs) -> ExitCode {
 }
 
 fn run_inner(args: &LearnArgs) -> Result<ExitCode, ExitCode> {
-    let (dir, source, plan) = match &args.resume {
-        Some(dir) => {
-            if args.common.missed_objective.is_some() {
-                return Err(fail(
-                    "`--resume` continues with the experiment's own settings; drop `--missed-objective`",
-                ));
-            }
-            let Stored { source, plan } = Stored::read(dir).map_err(fail)?;
-            if let Some(file) = &args.file {
-                Kind::Learn.same_input(file, dir, &source).map_err(fail)?;
-            }
-            (dir.clone(), source, Some(plan))
-        }
-        None => {
-            let file = args
-                .file
-                .as_ref()
-                .expect("clap requires FILE without --resume");
-            let dir = args
-                .out
-                .clone()
-                .unwrap_or_else(|| Kind::Learn.default_dir(file));
-            let source = egc::input::read_copy(file, &dir).map_err(fail)?;
-            (dir, source, None)
-        }
-    };
-    let file_name = match (&plan, &args.file) {
-        (Some(p), _) => p.file.clone(),
-        (None, Some(f)) => f.display().to_string(),
-        (None, None) => unreachable!("clap requires FILE without --resume"),
-    };
+    if args.resume.is_some() && args.common.missed_objective.is_some() {
+        return Err(fail(
+            "`--resume` continues with the experiment's own settings; drop `--missed-objective`",
+        ));
+    }
+    let (resume, out) = (args.resume.as_deref(), args.out.as_deref());
+    let opened = Opened::<Plan>::new(resume, args.file.as_deref(), out).map_err(fail)?;
     let Compiled {
         program,
         init_spans,
         robots,
-    } = compile(&file_name, &source, &dir)?;
-    let fresh = plan.is_none();
-    let plan = match plan {
+    } = compile(&opened.file, &opened.source, &opened.dir)?;
+    let fresh = opened.stored.is_none();
+    let plan = match opened.stored {
         Some(p) => p,
-        None => new_plan(args, &program, &file_name).map_err(fail)?,
+        None => new_plan(args, &program, &opened.file).map_err(fail)?,
     };
     if program.graph.objective.is_none() {
         // The file is wrong (exit 1), as `egc check` warns (EG207); a bad flag (exit 2)
         // is said first.
-        return Err(wrong_file(experiment::Error::NoObjective {
-            file: file_name,
-        }));
+        let file = opened.file;
+        return Err(wrong_file(experiment::Error::NoObjective { file }));
     }
+    let (dir, source) = (opened.dir, opened.source);
     let exp = Experiment::new(dir, plan, source, program, init_spans, robots).map_err(fail)?;
-    // Every flag is checked before anything is written.
-    let pool = experiment::workers(args.common.jobs).map_err(fail)?;
-    if let Some(run) = args.run_index {
-        return shard(exp, run, &pool, args);
-    }
-    if fresh {
-        experiment::check_out_fresh(exp.dir(), Kind::Learn).map_err(fail)?;
-    }
-    // Held until the command ends: no other egc writes the directory meanwhile.
-    let _lock = exp.lock(Access::Exclusive).map_err(fail)?;
-    match fresh {
-        true => exp.create().map_err(fail)?,
-        false => exp.verify_runs().map_err(fail)?,
-    }
-    let mut learners = exp.learners().map_err(fail)?;
-    let stop = stop_on_ctrl_c();
-    let progress = Progress::new(args.common.quiet, Board::of_learners(&exp, &learners));
-    eprintln!("{}", exp.header(&learners, pool.current_num_threads()));
-    let outcome = exp
-        .run(&mut learners, &pool, stop, &progress)
-        .map_err(fail)?;
-    let dir = exp.dir().display();
-    if outcome.summary.interrupted {
-        eprintln!(
-            "interrupted: what has finished is in `{dir}`; continue with `egc learn --resume {dir}`"
-        );
-        return Ok(ExitCode::from(130));
-    }
-    eprintln!(
-        "done in {:.1} s: {}",
-        outcome.summary.wall_time_s,
-        outcome.results(&dir)
-    );
-    Ok(failed(&outcome))
-}
-
-/// Exit 1, saying why, when no candidate of any run got a score.
-pub(super) fn failed(outcome: &Outcome) -> ExitCode {
-    match &outcome.failure {
-        Some(why) => {
-            eprintln!("error: every candidate failed: {why}");
-            ExitCode::from(EXIT_ERRORS)
-        }
-        None => ExitCode::SUCCESS,
-    }
-}
-
-/// Learn run `run` of the experiment as a shard.
-fn shard(
-    mut exp: Experiment,
-    run: usize,
-    pool: &rayon::ThreadPool,
-    args: &LearnArgs,
-) -> Result<ExitCode, ExitCode> {
-    let mut shard = exp.join(run).map_err(fail)?;
-    let no = experiment::RunNo {
-        index: run,
-        runs: exp.plan().runs,
-    };
-    if shard.already_there {
-        return Ok(shard_already_there(no, exp.dir()));
-    }
-    let stop = stop_on_ctrl_c();
-    let learners = std::slice::from_ref(&shard.learner);
-    let progress = Progress::new(args.common.quiet, Board::of_learners(&exp, learners));
-    eprintln!("{}", exp.shard_header(&shard, pool.current_num_threads()));
-    let wall = exp
-        .run_shard(&mut shard, pool, stop, &progress)
-        .map_err(fail)?;
-    if shard.learner.has_budget(exp.plan().budget) {
-        return Ok(shard_interrupted(no, exp.dir()));
-    }
-    eprintln!("{}", exp.shard_done(&shard, wall));
-    Ok(ExitCode::SUCCESS)
+    search(exp, fresh, args.run_index, &args.common)
 }
 
 /// Check and compile `source`, the experiment's copy in `dir`, saying why it cannot be

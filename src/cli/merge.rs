@@ -7,10 +7,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use egc::evolve::Evolution;
-use egc::experiment::{Compiled, Experiment, Kind, Merged, Stored, array_spec};
+use egc::experiment::{Compiled, Experiment, Kind, Merged, Stored, missing_runs};
 
-use super::EXIT_ERRORS;
-use super::common::fail;
+use super::common::{fail, failed, wrong_file};
 use super::learn::compile;
 
 #[derive(clap::Args, Debug)]
@@ -48,9 +47,9 @@ fn merge_experiment(dir: &Path) -> Result<ExitCode, ExitCode> {
                 s.jobs,
                 outcome.results(&dir.display())
             );
-            Ok(super::learn::failed(&outcome))
+            Ok(failed(outcome.failed()))
         }
-        Merged::Missing(missing) => Ok(missing_runs(dir, runs, &missing, "learn")),
+        Merged::Missing(missing) => Ok(wrong_file(missing_runs(dir, runs, &missing, "learn"))),
     }
 }
 
@@ -59,32 +58,17 @@ fn merge_evolution(dir: &Path) -> Result<ExitCode, ExitCode> {
     let runs = evolution.plan().learn.runs;
     match evolution.merge().map_err(fail)? {
         Merged::Written(outcome) => {
-            super::evolve::picture(&evolution, &outcome)?;
+            if let Some(note) = evolution.write_picture(&outcome).map_err(fail)? {
+                eprintln!("note: {note}");
+            }
             let s = &outcome.summary.summary;
             eprintln!(
                 "merged {runs} runs (at most {} threads a shard): {}",
                 s.jobs,
                 outcome.results(&dir.display())
             );
-            Ok(super::evolve::failed(&outcome))
+            Ok(failed(outcome.failed()))
         }
-        Merged::Missing(missing) => Ok(missing_runs(dir, runs, &missing, "evolve")),
+        Merged::Missing(missing) => Ok(wrong_file(missing_runs(dir, runs, &missing, "evolve"))),
     }
-}
-
-/// Exit 1, listing the `missing` runs of the `runs` in `dir`, and the job array that
-/// does just those with `egc COMMAND --run-index`.
-fn missing_runs(dir: &Path, runs: usize, missing: &[usize], command: &str) -> ExitCode {
-    let list: Vec<String> = missing.iter().map(|r| r.to_string()).collect();
-    eprintln!(
-        "error: {} of the {runs} runs are not finished in `{}`: {}",
-        missing.len(),
-        dir.display(),
-        list.join(", ")
-    );
-    eprintln!(
-        "{command} just those (`--run-index` each), e.g. as a Slurm array: --array={}",
-        array_spec(missing)
-    );
-    ExitCode::from(EXIT_ERRORS)
 }

@@ -1,12 +1,12 @@
-//! What `egc learn` and `egc evolve` share: the flags of their independent runs,
-//! Ctrl-C, which stops every run after its current generation, and what their shards
-//! say.
+//! What `egc learn` and `egc evolve` share: the flags of their independent runs, and
+//! running them (Ctrl-C stops every run after its current generation).
 
-use std::path::Path;
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
 
-use egc::experiment::{MissedObjective, RunNo};
+use egc::experiment::{self, MissedObjective};
+use egc::search::{Ended, Search};
+
+use super::common::fail;
 
 /// The flags of a search made of independent runs in parallel.
 #[derive(clap::Args, Debug)]
@@ -33,31 +33,30 @@ pub struct RunsArgs {
     pub quiet: bool,
 }
 
-/// Set by Ctrl-C: every run stops after its current generation.
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
-
-/// From now on Ctrl-C stops the runs (and does not end the process): the flag they
-/// watch.
-pub fn stop_on_ctrl_c() -> &'static AtomicBool {
-    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
-    &INTERRUPTED
-}
-
-/// A shard whose run `no` had ended in `dir` already: exit 0, saying so.
-pub fn shard_already_there(no: RunNo, dir: &Path) -> ExitCode {
-    eprintln!(
-        "{no} (`--run-index {}`) is in `{}` already (same input, settings and index): nothing to do",
-        no.index,
-        dir.display()
-    );
-    ExitCode::SUCCESS
-}
-
-/// A shard stopped by Ctrl-C before its run `no` ended: exit 130, saying how to go on.
-pub fn shard_interrupted(no: RunNo, dir: &Path) -> ExitCode {
-    eprintln!(
-        "interrupted: {no} is checkpointed in `{}`; the same command continues it",
-        dir.display()
-    );
-    ExitCode::from(130)
+/// Every run of `search` (`fresh`: a new one), or with `--run-index` one of them as a
+/// shard ([`egc::search`]), once every flag is checked; exit 0 when done, 1 when every
+/// candidate failed, 130 when interrupted.
+pub fn search<S: Search>(
+    mut search: S,
+    fresh: bool,
+    run_index: Option<usize>,
+    common: &RunsArgs,
+) -> Result<ExitCode, ExitCode> {
+    // Every flag is checked before anything is written.
+    let pool = experiment::workers(common.jobs).map_err(fail)?;
+    let say = |text: &str| eprintln!("{text}");
+    let ended = match run_index {
+        Some(run) => egc::search::shard(&mut search, run, &pool, common.quiet, &say),
+        None => egc::search::run(&search, fresh, &pool, common.quiet, &say),
+    };
+    Ok(match ended.map_err(fail)? {
+        Ended::Done { text, failed } => {
+            eprintln!("{text}");
+            super::common::failed(failed)
+        }
+        Ended::Interrupted(text) => {
+            eprintln!("{text}");
+            ExitCode::from(130)
+        }
+    })
 }

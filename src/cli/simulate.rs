@@ -9,7 +9,7 @@ use egc::experiment::{ParamsFile, worlds};
 use egc::graph::Program;
 use egc::report::held_out::{self, Asked};
 use egc::report::record::{Recorded, record};
-use egc::report::{self, summary};
+use egc::report::summary;
 
 use super::common::fail;
 
@@ -68,16 +68,13 @@ pub fn run(args: &SimulateArgs) -> ExitCode {
         Ok((program, checked, _)) => (program, checked),
         Err(code) => return ExitCode::from(code),
     };
-    let outputs: Vec<(&str, &Path)> = [("--out", &args.out), ("--svg", &args.svg)]
-        .into_iter()
-        .chain([("--html", &args.html)])
-        .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
-        .collect();
-    let read: Vec<PathBuf> = egc::input::files_read(&args.file, &checked)
-        .into_iter()
-        .chain(args.params.clone())
-        .collect();
-    let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
+    let outputs = [
+        ("--out", args.out.as_deref()),
+        ("--svg", args.svg.as_deref()),
+        ("--html", args.html.as_deref()),
+    ];
+    let mut inputs = egc::input::files_read(&args.file, &checked);
+    inputs.extend(args.params.clone());
     let shown = PathBuf::from(egc::input::name(&args.file));
     if let Err(msg) = egc::files::check_outputs(&outputs, &inputs) {
         return fail(msg);
@@ -107,33 +104,15 @@ pub fn run(args: &SimulateArgs) -> ExitCode {
         return held_out(args, &shown, &program, &params, count);
     }
     let pictures = args.svg.is_some() || args.html.is_some();
-    let Recorded { episode, motion } =
-        match record(&program, &params, args.out.as_deref(), pictures) {
-            Ok(recorded) => recorded,
-            Err(e) => return fail(e),
-        };
-    let write = |path: &Path, bytes: &[u8]| {
-        egc::files::write(path, bytes)
-            .map_err(|e| fail(format!("cannot write `{}`: {e}", path.display())))
+    let recorded = match record(&program, &params, args.out.as_deref(), pictures) {
+        Ok(recorded) => recorded,
+        Err(e) => return fail(e),
     };
-    if let Some(path) = &args.svg
-        && let Err(code) = write(
-            path,
-            report::motion_svg(&program, &episode)
-                .to_string()
-                .as_bytes(),
-        )
-    {
-        return code;
+    let (svg, html) = (args.svg.as_deref(), args.html.as_deref());
+    if let Err(e) = recorded.write_pictures(&program, &shown.display().to_string(), svg, html) {
+        return fail(e);
     }
-    if let Some(path) = &args.html
-        && let Err(code) = write(
-            path,
-            report::motion_html(&shown.display().to_string(), &program, &episode).as_bytes(),
-        )
-    {
-        return code;
-    }
+    let Recorded { episode, motion } = recorded;
     match args.format {
         SimFormat::Human => print!("{}", summary::human(&shown, &program, &episode, &motion)),
         SimFormat::Json => {

@@ -3,7 +3,7 @@
 //! start), and the results with the best graph's picture (after).
 
 use crate::diag::count;
-use crate::experiment::{self, MissedObjective, Request, indented};
+use crate::experiment::{self, Error, MissedObjective, Request, indented};
 use crate::graph::Program;
 
 use super::{Evolution, EvolveOutcome, Plan};
@@ -118,20 +118,30 @@ impl Evolution {
 
     /// `best.svg`, the best graph's picture, drawn from `best.dot` by Graphviz: `Ok` with
     /// a note to print when Graphviz cannot draw it (`best.dot` is there all the same).
-    pub fn write_picture(&self, outcome: &EvolveOutcome) -> Result<Option<String>, String> {
+    pub fn write_picture(&self, outcome: &EvolveOutcome) -> Result<Option<String>, Error> {
         let Some(dot) = &outcome.best_dot else {
             return Ok(None);
         };
         match crate::fmt::dot::render_svg(dot) {
             Ok(svg) => crate::files::write_owned(&self.dir().join("best.svg"), &svg)
                 .map(|()| None)
-                .map_err(|e| format!("cannot write `{}/best.svg`: {e}", self.dir().display())),
+                .map_err(|source| Error::File {
+                    action: "write",
+                    path: format!("{}/best.svg", self.dir().display()),
+                    source,
+                }),
             Err(why) => Ok(Some(format!("no `best.svg` ({why}); `best.dot` is there"))),
         }
     }
 }
 
 impl EvolveOutcome {
+    /// What the command says when no candidate of any run got a score (exit 1).
+    pub fn failed(&self) -> Option<String> {
+        let best = self.summary.summary.best_fitness;
+        best.is_none().then(|| "every candidate failed".to_string())
+    }
+
     /// The results just written into `dir`: the best objective, the structures tried,
     /// whether the best graphs differ from the given one and, for a robot whose motions
     /// are judged hops, the clean hops of the runs' best motions, as `egc learn` tells

@@ -15,13 +15,7 @@ use crate::experiment::{self, Error, Merged, RunNo};
 use super::{Evolution, EvolveOutcome, Halt, Observer, Run};
 
 /// A shard that has joined its evolution's directory, holding its locks.
-pub struct EvolveShard {
-    /// The run, as last checkpointed or from its start.
-    pub run: Run,
-    /// Whether the run had ended there already (same input, settings and index).
-    pub already_there: bool,
-    joined: experiment::Joined,
-}
+pub type EvolveShard = experiment::Shard<Run>;
 
 impl EvolveShard {
     /// The run as people count them.

@@ -128,6 +128,19 @@ fn summarised_time(dir: &Path) -> Result<ShardTime, Error> {
     }
 }
 
+/// What a merge that found the `missing` runs of the `runs` in `dir` unfinished says: the
+/// list, and the job array that does just those with `egc COMMAND --run-index`.
+pub fn missing_runs(dir: &Path, runs: usize, missing: &[usize], command: &str) -> String {
+    let list: Vec<String> = missing.iter().map(|r| r.to_string()).collect();
+    format!(
+        "{} of the {runs} runs are not finished in `{}`: {}\n{command} just those (`--run-index` each), e.g. as a Slurm array: --array={}",
+        missing.len(),
+        dir.display(),
+        list.join(", "),
+        array_spec(missing)
+    )
+}
+
 /// Runs as a job array's index list, consecutive runs as ranges: `3-5,7` (the form
 /// of Slurm's `--array`).
 pub fn array_spec(runs: &[usize]) -> String {

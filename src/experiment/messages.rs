@@ -91,8 +91,8 @@ impl Experiment {
     /// The same for one shard (`--run-index`).
     pub fn shard_header(&self, shard: &Shard, threads: usize) -> String {
         let plan = self.plan();
-        let learners = std::slice::from_ref(&shard.learner);
-        let run = shard.learner.run();
+        let learners = std::slice::from_ref(&shard.run);
+        let run = shard.run.run();
         let head = format!(
             "learning `{}` -> {}\n  {} (`--run-index {run}`, seed {})\n  {} ({} evaluations), {}, {}",
             plan.file,
@@ -101,7 +101,7 @@ impl Experiment {
                 index: run,
                 runs: plan.runs
             },
-            shard.learner.seed(),
+            shard.run.seed(),
             plan.budget,
             self.evaluations_per_run(learners),
             count(self.bounds().dimension(), "parameter"),
@@ -126,10 +126,10 @@ impl Experiment {
     /// What a shard that has spent its budget says ([`shard_done`]).
     pub fn shard_done(&self, shard: &Shard, wall_time_s: f64) -> String {
         let no = RunNo {
-            index: shard.learner.run(),
+            index: shard.run.run(),
             runs: self.plan().runs,
         };
-        let best = shard.learner.optimizer().best().map(|(_, f)| f);
+        let best = shard.run.optimizer().best().map(|(_, f)| f);
         shard_done(no, best, wall_time_s, self.dir())
     }
 }
@@ -146,6 +146,12 @@ pub fn shard_done(no: RunNo, best: Option<f64>, wall_time_s: f64, dir: &Path) ->
 }
 
 impl Outcome {
+    /// What the command says when no candidate of any run got a score (exit 1), and why.
+    pub fn failed(&self) -> Option<String> {
+        let why = self.failure.as_ref()?;
+        Some(format!("every candidate failed: {why}"))
+    }
+
     /// The results just written into `dir`: the best objective and, on the lines after,
     /// the clean hops and the best run's warnings.
     pub fn results(&self, dir: &impl Display) -> String {

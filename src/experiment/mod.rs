@@ -55,7 +55,7 @@ pub use curve::file_name;
 pub(crate) use curve::{MeanCurves, RunCurve, mean_curves_svg, panels, runs_chart};
 pub use lock::{Access, DirLock};
 pub(crate) use merge::merge_runs;
-pub use merge::{Merged, array_spec};
+pub use merge::{Merged, array_spec, missing_runs};
 pub(crate) use messages::indented;
 pub use messages::{check_out_fresh, shard_done};
 pub use owner::Kind;
@@ -67,10 +67,11 @@ pub(crate) use rewrite::with_values;
 pub(crate) use run_files::RunFiles;
 pub use run_no::RunNo;
 pub use shard::Shard;
-pub(crate) use shard::{Joined, join as join_shard};
+pub(crate) use shard::join as join_shard;
+pub use stamp::KindPlan;
 pub use stamp::RobotFile;
 pub(crate) use stamp::{
-    EGC_VERSION, KindPlan, Stamp, plan_differences, robot_differences, robot_files, sha256_hex,
+    EGC_VERSION, Stamp, plan_differences, robot_differences, robot_files, sha256_hex,
 };
 pub use summary::{FinalStats, RunMotion, RunSummary, Summary};
 

@@ -24,13 +24,14 @@ use super::lock::{Access, DirLock, RunLock};
 use super::stamp::{KindPlan, plan_differences};
 use super::{Error, Experiment, Observer, RunFiles, runs_dir};
 
-/// A shard that has joined its experiment's directory, holding its locks.
-pub struct Shard {
+/// A shard that has joined its experiment's directory, holding its locks: of a
+/// learning experiment (its run a [`Learner`]) or of an evolution (an evolution's run).
+pub struct Shard<R = Learner> {
     /// The run, as last checkpointed or from its start.
-    pub learner: Learner,
-    /// Whether the run's result was there already (same input, settings and index).
+    pub run: R,
+    /// Whether the run had ended there already (same input, settings and index).
     pub already_there: bool,
-    joined: Joined,
+    pub(crate) joined: Joined,
 }
 
 /// What a shard of either kind holds once it has joined its experiment's directory
@@ -248,7 +249,7 @@ impl Experiment {
             None => (self.learner(run)?, false),
         };
         Ok(Shard {
-            learner,
+            run: learner,
             already_there,
             joined,
         })
@@ -264,7 +265,7 @@ impl Experiment {
         observer: &dyn Observer,
     ) -> Result<f64, Error> {
         let started = Instant::now();
-        pool.install(|| self.run_one(&mut shard.learner, stop, observer))?;
+        pool.install(|| self.run_one(&mut shard.run, stop, observer))?;
         shard
             .joined
             .record_time(&self.dir, started, pool.current_num_threads())

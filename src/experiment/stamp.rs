@@ -18,7 +18,7 @@ pub const EGC_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// The plan of an experiment of either kind (`learn`'s [`Plan`], `evolve`'s), as its
 /// shards, stamps and merge see it: so that one body of code lays out, checks and merges
 /// the directories of both.
-pub(crate) trait KindPlan: Clone + Serialize + DeserializeOwned {
+pub trait KindPlan: Clone + Serialize + DeserializeOwned {
     /// The kind of experiment this is the plan of.
     const KIND: Kind;
     /// The experiment's independent runs.

@@ -31,6 +31,37 @@ pub enum RecordError {
     Run(String),
 }
 
+impl Recorded {
+    /// Write the pictures asked for: the film strip and the port torques as SVG into
+    /// `svg` ([`super::motion_svg`]), the page that plays the motion of the file named
+    /// `file` into `html` ([`super::motion_html`]).
+    pub fn write_pictures(
+        &self,
+        program: &Program,
+        file: &str,
+        svg: Option<&Path>,
+        html: Option<&Path>,
+    ) -> Result<(), RecordError> {
+        let write = |path: &Path, bytes: &[u8]| {
+            crate::files::write(path, bytes).map_err(|source| RecordError::Write {
+                path: path.to_path_buf(),
+                source,
+            })
+        };
+        if let Some(path) = svg {
+            let doc = super::motion_svg(program, &self.episode);
+            write(path, doc.to_string().as_bytes())?;
+        }
+        if let Some(path) = html {
+            write(
+                path,
+                super::motion_html(file, program, &self.episode).as_bytes(),
+            )?;
+        }
+        Ok(())
+    }
+}
+
 /// Run `program` with `params` once, to its time limit: the trajectory table into
 /// `csv` (by [`crate::files::stream`]'s rules) when given, and every step the pictures
 /// need kept when `pictures`.
