@@ -9,20 +9,31 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
 
+/// A link of diameter `d` whose axis runs from `a` to `b`, moving at `xi`, over a surface
+/// at height `zs` moving at `vzs`.
+struct Link {
+    d: f64,
+    a: Vector3<f64>,
+    b: Vector3<f64>,
+    xi: SpatialVector,
+    zs: f64,
+    vzs: f64,
+}
+
 /// The reaction by midpoint quadrature of the per-length force densities along the
 /// immersed axis: restoring K_d (A / |p_x - p1|) depth, upwards; viscous D_d d v_r sinθ with
 /// sinθ interpolated linearly between its end values (E.34) and no vertical part where
 /// v_r.z > 0. Moments of both about the origin.
-fn quadrature(
-    tramp: &Trampoline,
-    d: f64,
-    a: &Vector3<f64>,
-    b: &Vector3<f64>,
-    xi: &SpatialVector,
-    zs: f64,
-    vzs: f64,
-) -> Option<SpatialVector> {
-    let (p1, p2) = if a.z <= b.z { (*a, *b) } else { (*b, *a) };
+fn quadrature(tramp: &Trampoline, link: &Link) -> Option<SpatialVector> {
+    let &Link {
+        d,
+        a,
+        b,
+        ref xi,
+        zs,
+        vzs,
+    } = link;
+    let (p1, p2) = if a.z <= b.z { (a, b) } else { (b, a) };
     if p1.z >= zs {
         return None;
     }
@@ -85,7 +96,17 @@ fn closed_form_reaction_matches_quadrature() {
         );
         let (zs, vzs) = (r(0.2), r(1.0));
         let exact = reaction(&tramp, d, &a, &b, &xi, zs, vzs);
-        let numeric = quadrature(&tramp, d, &a, &b, &xi, zs, vzs);
+        let numeric = quadrature(
+            &tramp,
+            &Link {
+                d,
+                a,
+                b,
+                xi,
+                zs,
+                vzs,
+            },
+        );
         match (exact, numeric) {
             (None, None) => {}
             (Some(e), Some(n)) => {

@@ -11,7 +11,8 @@ use std::sync::Arc;
 use egc::sim::robot::{Base, Geometry, Joint, JointKind, Link, Pose, Robot, Shape};
 use egc::sim::{Ground, Simulator, World};
 use egc_sim::dynamics::{
-    Kinematics, TreeState, articulated_body, inverse_dynamics, mass_matrix, unit_vector, workspace,
+    Kinematics, TreeState, articulated_body, initial_kinematics, inverse_dynamics, mass_matrix,
+    unit_vector, workspace,
 };
 use egc_sim::model::Model;
 use egc_sim::spatial::SpatialVector;
@@ -499,21 +500,7 @@ fn joint_inertias_are_the_mass_matrix_diagonal_on_random_trees() {
         let n = rng.random_range(2..9);
         let robot = random_robot(&mut rng, n, base);
         let model = Model::new(&robot);
-        let q: Vec<f64> = model
-            .dof_joint
-            .iter()
-            .map(|&j| robot.joints[j].initial_position())
-            .collect();
-        let dq = vec![0.0; q.len()];
-        let cs = TreeState {
-            base_position: Vector3::zeros(),
-            base_rotation: Matrix3::identity(),
-            q: &q,
-            base_velocity: Vector3::zeros(),
-            base_omega: Vector3::zeros(),
-            dq: &dq,
-        };
-        let h = mass_matrix(&model, &Kinematics::of(&model, &cs));
+        let h = mass_matrix(&model, &initial_kinematics(&model, &robot));
         let got = egc_sim::dynamics::joint_inertias(&robot);
         for (d, &j) in model.dof_joint.iter().enumerate() {
             let expected = h[(model.n_base_dofs() + d, model.n_base_dofs() + d)];

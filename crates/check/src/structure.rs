@@ -9,6 +9,7 @@
 //! Besides: `predict` only on an edge between two events (EG124), no edge from a point
 //! to itself (EG131) and none into the start node (EG136).
 
+use egc_diag::Diagnostic;
 use egc_diag::problems::graph::{
     EdgeIntoEvent, EdgeIntoStart, PredictNotEventEdge, SelfEdge, TwoIncomingEdges,
 };
@@ -77,47 +78,42 @@ impl Lowering<'_> {
                 ref_text(&e.from)
             )
         };
+        // The help for a refused edge: how to reverse it, if it looks written backwards.
+        let help = |why: &str, otherwise: &str| {
+            if reversed {
+                reverse_help(why)
+            } else {
+                otherwise.to_string()
+            }
+        };
         if let Some(ev) = self.declared.event_of(to) {
-            if self.declared.events[ev].kind == EventKind::Start {
-                let help = if reversed {
-                    reverse_help("the start node has no reference")
-                } else {
-                    "the start node occurs when execution starts; it has no reference".to_string()
+            let event = &self.declared.events[ev];
+            if event.kind == EventKind::Start {
+                let problem = EdgeIntoStart {
+                    start: event.name.clone(),
+                    edge: name.to_string(),
+                    span: e.span,
+                    help: help(
+                        "the start node has no reference",
+                        "the start node occurs when execution starts; it has no reference",
+                    ),
                 };
-                self.sink.push(
-                    EdgeIntoStart {
-                        start: self.declared.events[ev].name.clone(),
-                        edge: name.to_string(),
-                        span: e.span,
-                        help,
-                    }
-                    .into(),
-                );
-                if reversed {
-                    self.out.excused.push(from);
-                }
-                return false;
+                return self.refuse(problem.into(), reversed, from);
             }
             if self.declared.event_of(from).is_none() {
                 // Constraint 5.
-                let help = if reversed {
-                    reverse_help("an event is placed only by its previous event (Constraint 5)")
-                } else {
-                    "events cannot be controlled: connect an event only from its previous event (Constraint 5)".to_string()
-                };
-                self.sink.push(
-                    EdgeIntoEvent {
-                        event: self.declared.events[ev].name.clone(),
-                        from: ref_text(&e.from),
-                        span: e.span,
-                        help,
-                    }
-                    .into(),
+                let help = help(
+                    "an event is placed only by its previous event (Constraint 5)",
+                    "events cannot be controlled: connect an event only from its previous event (Constraint 5)",
                 );
-                if reversed {
-                    self.out.excused.push(from);
-                }
-                return false;
+                let from_text = ref_text(&e.from);
+                let problem = EdgeIntoEvent {
+                    event: event.name.clone(),
+                    from: from_text,
+                    span: e.span,
+                    help,
+                };
+                return self.refuse(problem.into(), reversed, from);
             }
         }
         if let Some(first) = self.out.points[to].incoming.filter(|_| !is_back) {
@@ -128,26 +124,31 @@ impl Lowering<'_> {
                     "this edge leads back to an earlier event, closing a loop: to repeat the lap, write `repeat {name_arrow} ...` (one way into a lap's first event, and one back)",
                     name_arrow = name.replace("->", " -> ")
                 )
-            } else if reversed {
-                reverse_help("a point's time has one reference (Constraint 6)")
             } else {
-                "a point's time has one reference (Constraint 6); remove one edge or chain them"
-                    .to_string()
+                help(
+                    "a point's time has one reference (Constraint 6)",
+                    "a point's time has one reference (Constraint 6); remove one edge or chain them",
+                )
             };
-            if reversed {
-                self.out.excused.push(from);
-            }
-            self.sink.push(
-                TwoIncomingEdges {
-                    point: ref_text(&e.to),
-                    span: e.span,
-                    first: first_span,
-                    help,
-                }
-                .into(),
-            );
-            return false;
+            let problem = TwoIncomingEdges {
+                point: ref_text(&e.to),
+                span: e.span,
+                first: first_span,
+                help,
+            };
+            return self.refuse(problem.into(), reversed, from);
         }
         true
+    }
+
+    /// Reports why an edge cannot join the graph, and returns `false`. An edge that looks
+    /// written backwards would have reached `from`: that point counts as reached, so that
+    /// it is not reported unreachable as well.
+    fn refuse(&mut self, problem: Diagnostic, reversed: bool, from: PointId) -> bool {
+        self.sink.push(problem);
+        if reversed {
+            self.out.excused.push(from);
+        }
+        false
     }
 }

@@ -206,6 +206,32 @@ impl Times {
             None => (Interval::point(0.0), Interval::point(0.0)),
         };
         let obs = initial_observation(m.world);
+        // The delay of the EE edge `e`: by its metric or, without one, by its est-metric
+        // before any execution (the prediction at t = 0).
+        let delay_of = |e: usize| {
+            let edge = &m.edges[e];
+            match (&edge.m0, &edge.m) {
+                (Some(_), _) => {
+                    let (b, i) = metric(edge);
+                    Delay::Known {
+                        lo: b.lo,
+                        init: i.lo,
+                        edge: e,
+                        predicted: false,
+                    }
+                }
+                (None, Some(pred)) => {
+                    let v = pred.eval(m.init_values, &obs);
+                    Delay::Known {
+                        lo: v,
+                        init: v,
+                        edge: e,
+                        predicted: true,
+                    }
+                }
+                (None, None) => Delay::Unpredicted { edge: e },
+            }
+        };
 
         let mut rel: Vec<Vec<Rel>> = vec![Vec::new(); n];
         // Absolute lower bound of each event's time, for "never active".
@@ -225,34 +251,18 @@ impl Times {
                             PointOwner::Event(pe) => event_abs[pe],
                             PointOwner::Control { .. } => 0.0,
                         };
-                        delays[ev] = Some(match (&edge.m0, &edge.m) {
-                            (Some(_), _) => {
-                                let (b, i) = metric(edge);
-                                event_abs[ev] = prev + b.lo.max(0.0);
-                                Delay::Known {
-                                    lo: b.lo,
-                                    init: i.lo,
-                                    edge: e,
-                                    predicted: false,
-                                }
-                            }
-                            (None, Some(pred)) => {
-                                // The est-metric before any execution: the prediction at
-                                // t = 0.
-                                let v = pred.eval(m.init_values, &obs);
-                                event_abs[ev] = prev;
-                                Delay::Known {
-                                    lo: v,
-                                    init: v,
-                                    edge: e,
-                                    predicted: true,
-                                }
-                            }
-                            (None, None) => {
-                                event_abs[ev] = prev;
-                                Delay::Unpredicted { edge: e }
-                            }
-                        });
+                        let delay = delay_of(e);
+                        // A metric's lower bound delays the event after its previous one;
+                        // a prediction is no bound, and leaves it at the previous one.
+                        event_abs[ev] = match delay {
+                            Delay::Known {
+                                lo,
+                                predicted: false,
+                                ..
+                            } => prev + lo.max(0.0),
+                            _ => prev,
+                        };
+                        delays[ev] = Some(delay);
                     }
                 }
                 PointOwner::Control { node, index } => {
@@ -317,27 +327,7 @@ impl Times {
             let PointOwner::Event(ev) = m.points[edge.to].owner else {
                 continue;
             };
-            back_delays[ev] = Some(match (&edge.m0, &edge.m) {
-                (Some(_), _) => {
-                    let (b, i) = metric(edge);
-                    Delay::Known {
-                        lo: b.lo,
-                        init: i.lo,
-                        edge: e,
-                        predicted: false,
-                    }
-                }
-                (None, Some(pred)) => {
-                    let v = pred.eval(m.init_values, &obs);
-                    Delay::Known {
-                        lo: v,
-                        init: v,
-                        edge: e,
-                        predicted: true,
-                    }
-                }
-                (None, None) => Delay::Unpredicted { edge: e },
-            });
+            back_delays[ev] = Some(delay_of(e));
         }
         Times {
             rel,

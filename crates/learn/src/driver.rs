@@ -32,22 +32,21 @@ impl std::fmt::Display for Budget {
 }
 
 /// What the observer sees after each generation: enough to redraw a learning curve and
-/// to log every evaluation (run, generation, fitness, parameters).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// to log every evaluation (run, generation, fitness, parameters). Handed to the
+/// observer and not kept: what a checkpoint or a result holds of a generation is its
+/// [`GenerationSummary`].
+#[derive(Clone, Debug, PartialEq)]
 pub struct GenerationReport {
     pub run: usize,
     /// 0 for the initial batch.
     pub generation: usize,
     /// Evaluations so far, this generation's included.
     pub evaluations: usize,
-    #[serde(with = "score::one")]
     pub population_best: f64,
     /// Best fitness so far.
-    #[serde(with = "score::one")]
     pub best: f64,
     /// The batch evaluated in this generation, and its fitnesses in the same order.
     pub candidates: Vec<Vec<f64>>,
-    #[serde(with = "score::many")]
     pub fitness: Vec<f64>,
 }
 

@@ -206,6 +206,16 @@ impl Mgg {
     }
 }
 
+/// The size of MGG's batch after `generations` told: the initial population of
+/// `population`, then a generation's `children`.
+pub(crate) fn batch_size(generations: usize, population: usize, children: usize) -> usize {
+    if generations == 0 {
+        population
+    } else {
+        children
+    }
+}
+
 impl Optimizer for Mgg {
     fn ask(&mut self) -> Vec<Vec<f64>> {
         match &self.pending {
@@ -262,11 +272,7 @@ impl Optimizer for Mgg {
     }
 
     fn batch_size(&self) -> usize {
-        if self.generations == 0 {
-            self.population.len()
-        } else {
-            self.children
-        }
+        batch_size(self.generations, self.population.len(), self.children)
     }
 
     fn kind(&self) -> OptimizerKind {

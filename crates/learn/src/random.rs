@@ -4,6 +4,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use super::mgg;
 use super::{
     BestSoFar, Bounds, LearnError, Optimizer, OptimizerKind, OptimizerState, Settings, all_len,
     canonical_batch, ensure,
@@ -91,11 +92,7 @@ impl Optimizer for RandomSearch {
     }
 
     fn batch_size(&self) -> usize {
-        if self.generations == 0 {
-            self.first_batch
-        } else {
-            self.batch
-        }
+        mgg::batch_size(self.generations, self.first_batch, self.batch)
     }
 
     fn kind(&self) -> OptimizerKind {

@@ -12,10 +12,14 @@
 
 use std::ops::{Add, AddAssign, Mul, Neg, Sub};
 
+use nalgebra::SVector;
+
+use super::model::Model;
+
 /// A spatial algebra: motion and force vectors share one type (as in the thesis' E.2
 /// layout), and an inertia maps motions to forces.
 pub trait Algebra {
-    type Vector: Copy
+    type Vector: Coordinates
         + Add<Output = Self::Vector>
         + Sub<Output = Self::Vector>
         + Neg<Output = Self::Vector>
@@ -23,9 +27,7 @@ pub trait Algebra {
         + AddAssign;
     type Inertia: Copy;
 
-    fn zero() -> Self::Vector;
     fn zero_inertia() -> Self::Inertia;
-    fn dot(a: &Self::Vector, b: &Self::Vector) -> f64;
     /// `ξ × m` (eq. E.5).
     fn cross_motion(xi: &Self::Vector, m: &Self::Vector) -> Self::Vector;
     /// `ξ ×* f` (eq. E.10).
@@ -39,18 +41,51 @@ pub trait Algebra {
     fn solve(i: &Self::Inertia, b: &Self::Vector) -> Option<Self::Vector>;
 }
 
-/// What the algorithm reads of a tree's kinematics: each link's spatial velocity and
-/// inertia about the origin, and each joint's motion subspace (indexed by its child link).
-pub struct Tree<'a, A: Algebra> {
-    pub topology: Topology<'a>,
+/// An algebra's vectors: both algebras' are nalgebra's fixed-size columns, whose zero and
+/// dot product serve them alike.
+pub trait Coordinates: Copy {
+    fn zero() -> Self;
+    fn dot(&self, other: &Self) -> f64;
+}
+
+impl<const D: usize> Coordinates for SVector<f64, D> {
+    #[inline]
+    fn zero() -> Self {
+        Self::zeros()
+    }
+    #[inline]
+    fn dot(&self, other: &Self) -> f64 {
+        nalgebra::Matrix::dot(self, other)
+    }
+}
+
+/// A tree's kinematics in one algebra, as the algorithm reads them: per link `k`, its
+/// spatial velocity and its spatial inertia about the origin, and the motion subspace of
+/// the joint above it (zero for the root).
+pub trait TreeKinematics {
+    type Algebra: Algebra;
+    fn links(&self) -> LinkArrays<'_, Self>;
+}
+
+/// The vectors of a [`TreeKinematics`]' algebra.
+pub type Vector<K> = <<K as TreeKinematics>::Algebra as Algebra>::Vector;
+type Inertia<K> = <<K as TreeKinematics>::Algebra as Algebra>::Inertia;
+/// `(ξ, I, s)` of [`TreeKinematics::links`], each per link.
+pub type LinkArrays<'a, K> = (&'a [Vector<K>], &'a [Inertia<K>], &'a [Vector<K>]);
+
+/// What the algorithm reads of a model and its kinematics: each link's spatial velocity
+/// and inertia about the origin, and each joint's motion subspace (indexed by its child
+/// link).
+struct Tree<'a, A: Algebra> {
+    topology: Topology<'a>,
     /// Whether the root link moves freely (else it is bolted to the world).
-    pub floating: bool,
-    pub xi: &'a [A::Vector],
-    pub inertia: &'a [A::Inertia],
+    floating: bool,
+    xi: &'a [A::Vector],
+    inertia: &'a [A::Inertia],
     /// `s[k]`: the motion subspace of the joint above link `k >= 1`.
-    pub s: &'a [A::Vector],
+    s: &'a [A::Vector],
     /// Per degree of freedom (eq. E.11).
-    pub armature: &'a [f64],
+    armature: &'a [f64],
 }
 
 /// How a robot's links hang together, as the recursions walk them.
@@ -258,30 +293,34 @@ impl<A: Algebra> Workspace<A> {
     pub fn new(n: usize) -> Workspace<A> {
         Workspace {
             ia: vec![A::zero_inertia(); n],
-            pa: vec![A::zero(); n],
-            u: vec![A::zero(); n],
-            c: vec![A::zero(); n],
-            a: vec![A::zero(); n],
+            pa: vec![A::Vector::zero(); n],
+            u: vec![A::Vector::zero(); n],
+            c: vec![A::Vector::zero(); n],
+            a: vec![A::Vector::zero(); n],
             d_inv: vec![0.0; n],
             u_res: vec![0.0; n],
         }
     }
 }
 
-/// The articulated-body algorithm with one external force per link (`f_ext`, about the
-/// origin) and the joint armature: writes the joint accelerations for the total joint
-/// torques `tau` (both per degree of freedom) to `qdd` and returns the root's
-/// acceleration (zero for a fixed base), or `None` if the root's articulated inertia is
-/// not positive definite (non-finite input). O(N).
+/// Featherstone's articulated-body algorithm (eqs. E.13-E.18) on `model` at the
+/// kinematics `kin`, in their algebra, with one external force per link (`f_ext`, about
+/// the origin) and the joint armature. O(N).
+///
+/// `tau` are the total joint torques (per degree of freedom); the joint accelerations go
+/// to `qdd`. Returns the root's acceleration (zero for a fixed base): the spatial ξ̇_0 in
+/// 3-D, `[v̇_ox, v̇_oz, ω̇_y]` in the plane; or `None` only if the root's articulated
+/// inertia is not positive definite (non-finite input).
 #[inline]
-pub fn articulated_body<A: Algebra>(
-    tree: Tree<'_, A>,
-    ws: &mut Workspace<A>,
+pub fn articulated_body<K: TreeKinematics>(
+    model: &Model,
+    kin: &K,
+    ws: &mut Workspace<K::Algebra>,
     dq: &[f64],
     tau: &[f64],
-    f_ext: &[A::Vector],
+    f_ext: &[Vector<K>],
     qdd: &mut [f64],
-) -> Option<A::Vector> {
+) -> Option<Vector<K>> {
     struct Run<'t, 'w, A: Algebra> {
         tree: Tree<'t, A>,
         ws: &'w mut Workspace<A>,
@@ -303,10 +342,10 @@ pub fn articulated_body<A: Algebra>(
         fn visit_chain<const N: usize>(self) -> Option<A::Vector> {
             let mut ia = [A::zero_inertia(); N];
             let (mut pa, mut u, mut c, mut a) = (
-                [A::zero(); N],
-                [A::zero(); N],
-                [A::zero(); N],
-                [A::zero(); N],
+                [A::Vector::zero(); N],
+                [A::Vector::zero(); N],
+                [A::Vector::zero(); N],
+                [A::Vector::zero(); N],
             );
             let (mut d_inv, mut u_res) = ([0.0; N], [0.0; N]);
             let ws = Storage {
@@ -323,6 +362,15 @@ pub fn articulated_body<A: Algebra>(
             )
         }
     }
+    let (xi, inertia, s) = kin.links();
+    let tree = Tree::<K::Algebra> {
+        topology: model.topology(),
+        floating: model.floating,
+        xi,
+        inertia,
+        s,
+        armature: &model.armature,
+    };
     tree.topology.visit(Run {
         tree,
         ws,
@@ -390,7 +438,7 @@ fn recursion<A: Algebra, S: Shape>(
     let base = if tree.floating {
         -A::solve(&ia[0], &pa[0])?
     } else {
-        A::zero()
+        A::Vector::zero()
     };
     a[0] = base;
     shape.outward(&mut Outward::<A, S> {
@@ -439,8 +487,8 @@ impl<A: Algebra, S: Shape> LinkStep for Inward<'_, A, S> {
         // ṡ_j q̇_j, eq. E.5 (ξ_j × s_j = ξ_parent × s_j).
         let cj = A::cross_motion(&self.xi[j], s) * self.dq[d];
         let u = A::apply(&ia[j], s);
-        let dinv = 1.0 / (A::dot(s, &u) + self.armature[d]);
-        let res = self.tau[d] - A::dot(s, &pa[j]);
+        let dinv = 1.0 / (s.dot(&u) + self.armature[d]);
+        let res = self.tau[d] - s.dot(&pa[j]);
         // eqs. E.13, E.14
         let ia_j = A::minus_outer(&ia[j], &u, dinv);
         let pa_j = pa[j] + A::apply(&ia_j, &cj) + u * (res * dinv);
@@ -476,7 +524,7 @@ impl<A: Algebra, S: Shape> LinkStep for Outward<'_, A, S> {
         };
         let a_pre = ap + self.c[j];
         // eq. E.15
-        let qdd = (self.u_res[j] - A::dot(&self.u[j], &a_pre)) * self.d_inv[j];
+        let qdd = (self.u_res[j] - self.u[j].dot(&a_pre)) * self.d_inv[j];
         self.qdd[d] = qdd;
         // eq. E.6
         self.a[j] = a_pre + self.s_all[j] * qdd;

@@ -10,8 +10,10 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, SVector, Vector3};
 
-use super::aba::{self, Algebra, Shape, ShapeVisitor, Tree, Workspace};
+pub use super::aba::articulated_body;
+use super::aba::{Algebra, Shape, ShapeVisitor, TreeKinematics, Workspace};
 use super::model::{Axis, Model, Motion};
+use super::robot::Robot;
 use super::spatial::{
     SpatialMatrix, SpatialVector, angular, cross_force, cross_motion, join, linear, solve_spd,
     spatial_inertia,
@@ -182,32 +184,12 @@ pub fn workspace(model: &Model) -> AbaWorkspace {
     Workspace::new(model.n_links())
 }
 
-/// Featherstone's articulated-body algorithm, extended with one external spatial force per
-/// link (`f_ext`, about the origin) and the joint armature (eqs. E.13-E.18). O(N).
-///
-/// `tau` are the total joint torques (per degree of freedom); the joint accelerations go
-/// to `qdd`; returns the root's spatial acceleration ξ̇_0 (zero for a fixed base), or
-/// `None` only if the root's articulated inertia is not positive definite (non-finite
-/// input).
-#[inline]
-pub fn articulated_body(
-    model: &Model,
-    kin: &Kinematics,
-    ws: &mut AbaWorkspace,
-    dq: &[f64],
-    tau: &[f64],
-    f_ext: &[SpatialVector],
-    qdd: &mut [f64],
-) -> Option<SpatialVector> {
-    let tree = Tree::<Space> {
-        topology: model.topology(),
-        floating: model.floating,
-        xi: &kin.xi,
-        inertia: &kin.inertia,
-        s: &kin.s,
-        armature: &model.armature,
-    };
-    aba::articulated_body(tree, ws, dq, tau, f_ext, qdd)
+impl TreeKinematics for Kinematics {
+    type Algebra = Space;
+    #[inline]
+    fn links(&self) -> (&[SpatialVector], &[SpatialMatrix], &[SpatialVector]) {
+        (&self.xi, &self.inertia, &self.s)
+    }
 }
 
 /// The 6-D spatial algebra of E.2-E.18.
@@ -219,16 +201,8 @@ impl Algebra for Space {
     type Inertia = SpatialMatrix;
 
     #[inline]
-    fn zero() -> SpatialVector {
-        SpatialVector::zeros()
-    }
-    #[inline]
     fn zero_inertia() -> SpatialMatrix {
         SpatialMatrix::zeros()
-    }
-    #[inline]
-    fn dot(a: &SpatialVector, b: &SpatialVector) -> f64 {
-        a.dot(b)
     }
     #[inline]
     fn cross_motion(xi: &SpatialVector, m: &SpatialVector) -> SpatialVector {
@@ -340,21 +314,13 @@ impl ShapeVisitor for Run<'_, '_, '_> {
     /// [`Rnea::run`] on a tree of shape `shape`.
     #[inline]
     fn visit<S: Shape>(self, shape: S) {
-        let Run {
-            work,
-            model,
-            kin,
-            terms,
-            base_acc,
-            qdd,
-            out,
-        } = self;
+        let (model, kin, terms, qdd, out) = (self.model, self.kin, self.terms, self.qdd, self.out);
         let n = shape.n_links();
         let nb = model.n_base_dofs();
-        let (a, f) = work.a_f.split_at_mut(n);
+        let (a, f) = self.work.a_f.split_at_mut(n);
         let (s_all, xi, inertia) = (&kin.s[..n], &kin.xi[..n], &kin.inertia[..n]);
         a[0] = if model.floating {
-            *base_acc
+            *self.base_acc
         } else {
             SpatialVector::zeros()
         };
@@ -509,19 +475,12 @@ pub fn unit_vector(
     Some(rhs)
 }
 
-/// Per joint of `robot`, the inertia its coordinate moves at the initial pose (joints at
-/// [`Joint::initial_position`]): the diagonal H_jj of the joint-space mass matrix, the
-/// links beyond the joint as one rigid body about its axis (their mass along a sliding
-/// joint), with the armature. It does not depend on the base or on how the base is held,
-/// so a robot block can be given it before its world is known. 0 for a fixed joint.
-///
-/// The composite rigid body of each link's subtree, in O(N): the spatial inertias are
-/// all about the world origin, so a subtree's is the sum of its links', and
-/// H_jj = s_jᵀ I^c_j s_j (not the whole of [`mass_matrix`], O(N²) in memory).
+/// The kinematics of `robot` (whose model is `model`) at rest in its initial pose: the
+/// root at the origin, unturned, and the joints at [`Joint::initial_position`], the pose
+/// [`joint_inertias`] are taken in.
 ///
 /// [`Joint::initial_position`]: crate::robot::Joint::initial_position
-pub fn joint_inertias(robot: &crate::robot::Robot) -> Vec<f64> {
-    let model = Model::new(robot);
+pub fn initial_kinematics(model: &Model, robot: &Robot) -> Kinematics {
     let q: Vec<f64> = model
         .dof_joint
         .iter()
@@ -536,7 +495,23 @@ pub fn joint_inertias(robot: &crate::robot::Robot) -> Vec<f64> {
         base_omega: Vector3::zeros(),
         dq: &dq,
     };
-    let kin = Kinematics::of(&model, &cs);
+    Kinematics::of(model, &cs)
+}
+
+/// Per joint of `robot`, the inertia its coordinate moves at the initial pose (joints at
+/// [`Joint::initial_position`]): the diagonal H_jj of the joint-space mass matrix, the
+/// links beyond the joint as one rigid body about its axis (their mass along a sliding
+/// joint), with the armature. It does not depend on the base or on how the base is held,
+/// so a robot block can be given it before its world is known. 0 for a fixed joint.
+///
+/// The composite rigid body of each link's subtree, in O(N): the spatial inertias are
+/// all about the world origin, so a subtree's is the sum of its links', and
+/// H_jj = s_jᵀ I^c_j s_j (not the whole of [`mass_matrix`], O(N²) in memory).
+///
+/// [`Joint::initial_position`]: crate::robot::Joint::initial_position
+pub fn joint_inertias(robot: &Robot) -> Vec<f64> {
+    let model = Model::new(robot);
+    let kin = initial_kinematics(&model, robot);
     // Children come after their parents: summed from the leaves up.
     let mut composite = kin.inertia.clone();
     for k in (1..model.n_links()).rev() {

@@ -4,7 +4,8 @@
 
 use nalgebra::{Vector2, Vector3};
 
-use super::dynamics::{self, AbaWorkspace, Kinematics, Space, articulated_body};
+use super::aba::articulated_body;
+use super::dynamics::{self, AbaWorkspace, Kinematics, Space};
 use super::model::Model;
 use super::planar::{self, PlanarKinematics, PlanarVector, PlanarWorkspace, Plane};
 use super::plant::Plant;
@@ -65,17 +66,9 @@ impl Plant {
         let tramp_acc = self.external_forces::<Plane>(kin, x[l.tramp_z], vzs, f_ext);
         let (q, dq) = (&x[l.q..l.q + l.n], &x[l.dq..l.dq + l.n]);
         self.joint_torques(torques, q, dq, &mut buf.tau);
-        let Some(base) = planar::articulated_body(
-            &self.model,
-            kin,
-            &mut buf.planar_ws,
-            dq,
-            &buf.tau,
-            f_ext,
-            &mut buf.qdd,
-        ) else {
-            dx.fill(f64::NAN);
-            return;
+        let (ws, tau, qdd) = (&mut buf.planar_ws, &buf.tau, &mut buf.qdd);
+        let Some(base) = articulated_body(&self.model, kin, ws, dq, tau, f_ext, qdd) else {
+            return not_a_number(dx);
         };
         if let Some((pos, quat, vel, omega)) = l.base {
             let (position, velocity, w) = (
@@ -122,17 +115,9 @@ impl Plant {
         let tramp_acc = self.external_forces::<Space>(kin, x[l.tramp_z], vzs, f_ext);
         self.joint_torques(torques, cs.q, cs.dq, &mut buf.tau);
         dx.fill(0.0);
-        let Some(acc) = articulated_body(
-            model,
-            kin,
-            &mut buf.ws,
-            cs.dq,
-            &buf.tau,
-            f_ext,
-            &mut buf.qdd,
-        ) else {
-            dx.fill(f64::NAN);
-            return;
+        let (ws, tau, qdd) = (&mut buf.ws, &buf.tau, &mut buf.qdd);
+        let Some(acc) = articulated_body(model, kin, ws, cs.dq, tau, f_ext, qdd) else {
+            return not_a_number(dx);
         };
         if let Some((pos, quat, vel, omega)) = l.base {
             let w = cs.base_omega;
@@ -151,6 +136,13 @@ impl Plant {
         }
         joints_and_surface(l, cs.dq, &buf.qdd, vzs, tramp_acc, dx);
     }
+}
+
+/// The derivative of a state the dynamics cannot be solved in (non-finite input): all
+/// NaN, so that the step fails rather than goes on.
+#[cold]
+fn not_a_number(dx: &mut [f64]) {
+    dx.fill(f64::NAN);
 }
 
 /// The derivative's joint part (q̇ = dq, q̈ from the dynamics) and the trampoline

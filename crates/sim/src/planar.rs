@@ -17,7 +17,8 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
-use super::aba::{self, Algebra, Shape, ShapeVisitor, Tree, Workspace};
+pub use super::aba::articulated_body;
+use super::aba::{Algebra, Shape, ShapeVisitor, TreeKinematics, Workspace};
 use super::model::{Axis, Model, Motion, Offset};
 use super::trampoline::{Immersion, Segment, four_cases, immersion};
 use super::world::Trampoline;
@@ -27,8 +28,8 @@ use super::world::Trampoline;
 pub type PlanarVector = Vector3<f64>;
 /// A planar spatial inertia: rows and columns {0, 2, 4} of the 3-D one. Inertias and
 /// articulated inertias are symmetric, so only the upper triangle is kept, and the few
-/// operations the algorithm needs are written out (nalgebra's general 3x3 products cost
-/// about twice as much here).
+/// operations the algorithm needs are written out in [`Plane`] (nalgebra's general 3x3
+/// products cost about twice as much here).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlanarMatrix {
     /// Row-major upper triangle: (0,0), (0,1), (0,2), (1,1), (1,2), (2,2).
@@ -41,62 +42,12 @@ impl PlanarMatrix {
         let [a, b, c, d, e, f] = self.upper;
         Matrix3::new(a, b, c, b, d, e, c, e, f)
     }
-
-    #[inline]
-    fn mul(&self, v: &PlanarVector) -> PlanarVector {
-        let [a, b, c, d, e, f] = self.upper;
-        PlanarVector::new(
-            a * v[0] + b * v[1] + c * v[2],
-            b * v[0] + d * v[1] + e * v[2],
-            c * v[0] + e * v[1] + f * v[2],
-        )
-    }
-
-    /// `self - k u uᵀ`.
-    #[inline]
-    fn minus_outer(&self, u: &PlanarVector, k: f64) -> PlanarMatrix {
-        let [a, b, c, d, e, f] = self.upper;
-        let (ku0, ku1, ku2) = (k * u[0], k * u[1], k * u[2]);
-        PlanarMatrix {
-            upper: [
-                a - ku0 * u[0],
-                b - ku0 * u[1],
-                c - ku0 * u[2],
-                d - ku1 * u[1],
-                e - ku1 * u[2],
-                f - ku2 * u[2],
-            ],
-        }
-    }
-
-    #[inline]
-    fn add_assign(&mut self, other: &PlanarMatrix) {
-        for (x, y) in self.upper.iter_mut().zip(&other.upper) {
-            *x += y;
-        }
-    }
 }
 
 /// The y component of `a × b` for two vectors of the x-z plane.
 #[inline]
 fn cross_y(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
     a.y * b.x - a.x * b.y
-}
-
-/// `ξ × m` (eq. E.5) in the plane: the angular part of two y rotations' product is zero.
-#[inline]
-fn cross_motion(xi: &PlanarVector, m: &PlanarVector) -> PlanarVector {
-    PlanarVector::new(
-        xi[2] * m[1] - xi[1] * m[2],
-        xi[0] * m[2] - xi[2] * m[0],
-        0.0,
-    )
-}
-
-/// `ξ ×* f` (eq. E.10) in the plane.
-#[inline]
-fn cross_force(xi: &PlanarVector, f: &PlanarVector) -> PlanarVector {
-    PlanarVector::new(xi[2] * f[1], -xi[2] * f[0], xi[1] * f[0] - xi[0] * f[1])
 }
 
 /// A pure force `f` through the point `p`, about the origin.
@@ -269,7 +220,7 @@ impl PlanarKinematics {
     }
 
     /// [`Self::compute`] on a tree of shape `shape`, every slice cut to its size first
-    /// (see [`aba`]'s recursion).
+    /// (see [`super::aba`]'s recursion).
     #[inline]
     fn compute_shaped<S: Shape>(&mut self, shape: S, model: &Model, cs: &PlanarState<'_>) {
         let (n, nd) = (shape.n_links(), shape.n_dofs());
@@ -360,28 +311,12 @@ pub fn workspace(model: &Model) -> PlanarWorkspace {
     Workspace::new(model.n_links())
 }
 
-/// The articulated-body algorithm (eqs. E.13-E.18) in the plane: writes the joint
-/// accelerations to `qdd` and returns `[v̇_ox, v̇_oz, ω̇_y]` of the root, or `None` if
-/// the root's articulated inertia is not positive definite.
-#[inline]
-pub fn articulated_body(
-    model: &Model,
-    kin: &PlanarKinematics,
-    ws: &mut PlanarWorkspace,
-    dq: &[f64],
-    tau: &[f64],
-    f_ext: &[PlanarVector],
-    qdd: &mut [f64],
-) -> Option<PlanarVector> {
-    let tree = Tree::<Plane> {
-        topology: model.topology(),
-        floating: model.floating,
-        xi: &kin.xi,
-        inertia: &kin.inertia,
-        s: &kin.s,
-        armature: &model.armature,
-    };
-    aba::articulated_body(tree, ws, dq, tau, f_ext, qdd)
+impl TreeKinematics for PlanarKinematics {
+    type Algebra = Plane;
+    #[inline]
+    fn links(&self) -> (&[PlanarVector], &[PlanarMatrix], &[PlanarVector]) {
+        (&self.xi, &self.inertia, &self.s)
+    }
 }
 
 /// The planar algebra: the x-z plane's three spatial components.
@@ -393,36 +328,51 @@ impl Algebra for Plane {
     type Inertia = PlanarMatrix;
 
     #[inline]
-    fn zero() -> PlanarVector {
-        PlanarVector::zeros()
-    }
-    #[inline]
     fn zero_inertia() -> PlanarMatrix {
         PlanarMatrix { upper: [0.0; 6] }
     }
-    #[inline]
-    fn dot(a: &PlanarVector, b: &PlanarVector) -> f64 {
-        a.dot(b)
-    }
+    /// The angular part of two y rotations' product is zero.
     #[inline]
     fn cross_motion(xi: &PlanarVector, m: &PlanarVector) -> PlanarVector {
-        cross_motion(xi, m)
+        PlanarVector::new(
+            xi[2] * m[1] - xi[1] * m[2],
+            xi[0] * m[2] - xi[2] * m[0],
+            0.0,
+        )
     }
     #[inline]
     fn cross_force(xi: &PlanarVector, f: &PlanarVector) -> PlanarVector {
-        cross_force(xi, f)
+        PlanarVector::new(xi[2] * f[1], -xi[2] * f[0], xi[1] * f[0] - xi[0] * f[1])
     }
     #[inline]
     fn apply(i: &PlanarMatrix, v: &PlanarVector) -> PlanarVector {
-        i.mul(v)
+        let [a, b, c, d, e, f] = i.upper;
+        PlanarVector::new(
+            a * v[0] + b * v[1] + c * v[2],
+            b * v[0] + d * v[1] + e * v[2],
+            c * v[0] + e * v[1] + f * v[2],
+        )
     }
     #[inline]
     fn minus_outer(i: &PlanarMatrix, u: &PlanarVector, k: f64) -> PlanarMatrix {
-        i.minus_outer(u, k)
+        let [a, b, c, d, e, f] = i.upper;
+        let (ku0, ku1, ku2) = (k * u[0], k * u[1], k * u[2]);
+        PlanarMatrix {
+            upper: [
+                a - ku0 * u[0],
+                b - ku0 * u[1],
+                c - ku0 * u[2],
+                d - ku1 * u[1],
+                e - ku1 * u[2],
+                f - ku2 * u[2],
+            ],
+        }
     }
     #[inline]
     fn add_assign(i: &mut PlanarMatrix, other: &PlanarMatrix) {
-        i.add_assign(other);
+        for (x, y) in i.upper.iter_mut().zip(&other.upper) {
+            *x += y;
+        }
     }
     #[inline]
     fn solve(i: &PlanarMatrix, b: &PlanarVector) -> Option<PlanarVector> {

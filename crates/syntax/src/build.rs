@@ -268,11 +268,26 @@ pub(super) fn build_item(pair: Pair<'_, Rule>, base: usize) -> Built<Item> {
     })
 }
 
-pub(super) fn build_learn_entry(pair: Pair<'_, Rule>, base: usize) -> Built<LearnEntry> {
+/// An entry that gives a name a value (`NAME VALUE ...`): its span, the name, the value's
+/// pair, and the parts after it.
+fn named_value<'i>(
+    pair: Pair<'i, Rule>,
+    base: usize,
+) -> Built<(
+    Span,
+    Ident,
+    Pair<'i, Rule>,
+    impl Iterator<Item = Pair<'i, Rule>>,
+)> {
     let span = span_of(&pair, base);
     let mut it = parts(pair);
-    let key = ident(&next(&mut it, span)?, base);
-    let v = next(&mut it, span)?;
+    let name = ident(&next(&mut it, span)?, base);
+    let value = next(&mut it, span)?;
+    Ok((span, name, value, it))
+}
+
+pub(super) fn build_learn_entry(pair: Pair<'_, Rule>, base: usize) -> Built<LearnEntry> {
+    let (span, key, v, _) = named_value(pair, base)?;
     let value = if v.as_rule() == Rule::word {
         let id = ident(&v, base);
         Expr {
@@ -379,10 +394,7 @@ pub(super) fn build_robot_entry(pair: Pair<'_, Rule>, base: usize) -> Built<Robo
 }
 
 fn build_property(pair: Pair<'_, Rule>, base: usize) -> Built<Property> {
-    let span = span_of(&pair, base);
-    let mut it = parts(pair);
-    let name = ident(&next(&mut it, span)?, base);
-    let v = next(&mut it, span)?;
+    let (span, name, v, mut it) = named_value(pair, base)?;
     let value = if v.as_rule() == Rule::vector {
         PropertyValue::Vector(build_vector(v, base)?)
     } else {
