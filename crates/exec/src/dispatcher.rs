@@ -6,7 +6,6 @@
 //! touches only the members of these sets and what an occurrence or an accepted
 //! re-prediction propagates to; nothing loops over the whole graph.
 
-use crate::problems::{NanEstMetric, NanLeadMetric, NanWidthEstimate, UnanchoredNode};
 use egc_graph::{
     ControlId, EdgeId, EventGraph, EventId, Expr, PointId, Recorded, State, WithAggregates,
 };
@@ -15,6 +14,7 @@ use super::estimates::Estimates;
 use super::index_set::IndexSet;
 use super::report::{RuntimeDiagnostic, edge_name, width_name};
 use super::structure;
+use crate::problems::{NanEstMetric, NanLeadMetric, NanWidthEstimate, UnanchoredNode};
 
 // What a step does, in child modules so that they see the dispatcher's state: its
 // reports, the occurrences, the waiting set and the opening of nodes, re-timing, and

@@ -2,9 +2,9 @@
 //! advance the dispatcher, apply the port torques held over the step, integrate. The
 //! loop drives any [`Engine`]; [`run_episode_with`] picks the world's.
 
-use crate::problems::{LimitOverrun, NanObjective};
 use std::f64::consts::FRAC_PI_2;
 
+use crate::problems::{LimitOverrun, NanObjective};
 use crate::{Dispatcher, RuntimeDiagnostic};
 use egc_graph::{EventGraph, EventId, PointId, Program};
 use egc_sim::{Engine, Observation, SimError, Simulator, World};
@@ -246,7 +246,9 @@ fn objective_check(episode: &mut Episode) {
     {
         let time = episode.objective_time;
         let problem = NanObjective { value: v };
-        (episode.diagnostics).push(RuntimeDiagnostic::new(time, "maximize".into(), problem));
+        episode
+            .diagnostics
+            .push(RuntimeDiagnostic::new(time, "maximize".into(), problem));
     }
 }
 
@@ -283,7 +285,8 @@ impl LimitWatch {
                     hi,
                     stiffness: joint.stiffness,
                 };
-                (self.found).push(RuntimeDiagnostic::new(t, joint.name.clone(), problem));
+                self.found
+                    .push(RuntimeDiagnostic::new(t, joint.name.clone(), problem));
             }
         }
     }

@@ -3,10 +3,10 @@
 //! place, and for every control point the previous event of the event it hangs from
 //! (Constraint 7 at run time).
 
-use crate::problems::ParamCount;
 use egc_graph::{ControlId, EventGraph, EventId, Expr, PointId, PointOwner, Primitive};
 
 use super::RuntimeDiagnostic;
+use crate::problems::ParamCount;
 
 /// The parameter vector for `params` (`graph.params` order): a missing entry takes its
 /// initial value, and a vector of the wrong length is reported (EX004).

@@ -79,7 +79,9 @@ pub fn validate(world: &World) -> Result<(), SimError> {
         }
     };
     let robot = &world.robot;
-    (robot.validate()).map_err(|why| SimError::InvalidWorld(WorldProblem::Robot(why)))?;
+    robot
+        .validate()
+        .map_err(|why| SimError::InvalidWorld(WorldProblem::Robot(why)))?;
     for link in &robot.links {
         for shape in &link.shapes {
             use super::robot::Geometry;
@@ -230,7 +232,8 @@ impl Simulator {
     /// cent cheaper for a controller that reads none of them.
     pub fn set_whole_body(&mut self, on: bool) {
         self.whole_body = on;
-        self.observe_current();
+        // The links are observed already: only the whole body's part changes.
+        self.obs.whole_body(&self.plant.model, on);
     }
 
     /// The robot's mass properties.

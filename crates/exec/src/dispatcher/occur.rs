@@ -3,10 +3,10 @@
 //! while active (Edge.CalcRest, Algorithm 8), a control point occurs (C-Node.Call,
 //! Algorithm 12), and Constraint 7 is held at run time.
 
-use crate::problems::{NanPrediction, NanPredictionKept, NanValue, NanWidth};
 use egc_graph::{EdgeId, EventGraph, EventKind, PointId, PointOwner, Recorded, State};
 
 use crate::predict::{passes_update_condition, predict_event_time};
+use crate::problems::{NanPrediction, NanPredictionKept, NanValue, NanWidth};
 use crate::report::{before_previous_event, edge_name, width_name};
 
 use super::Dispatcher;

@@ -1,10 +1,10 @@
 //! Re-timing: a point's new time propagates along the edges to the points it places
 //! (Edge.Update, C-Node.Update, Algorithm 13).
 
-use crate::problems::TimingCycle;
 use egc_graph::{ControlId, PointId, PointOwner};
 
 use crate::placement::{self, Slot};
+use crate::problems::TimingCycle;
 
 use super::Dispatcher;
 
